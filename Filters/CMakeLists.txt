@@ -1,0 +1,50 @@
+# One VTK module: the VTK-free algorithms of Core/ compiled together with their thin VTK
+# wrappers in VTK/. Only the wrappers (CLASSES) are wrapped for ParaView's client-server layer.
+set(classes
+  VTK/vtkBioMeshPhantomSource
+  VTK/vtkBioMeshQuality
+  VTK/vtkBioMeshStairStepSurface
+  VTK/vtkBioMeshTetrahedralize)
+
+set(core_sources
+  Core/label_volume.cxx
+  Core/parallel.cxx
+  Core/phantom.cxx
+  Core/quality.cxx
+  Core/stair_step_surface.cxx
+  Core/surface_topology.cxx
+  Core/tetgen_process.cxx
+  Core/tetrahedralize.cxx)
+
+set(core_headers
+  Core/errors.h
+  Core/label_volume.h
+  Core/parallel.h
+  Core/phantom.h
+  Core/progress.h
+  Core/quality.h
+  Core/stair_step_surface.h
+  Core/surface_mesh.h
+  Core/surface_topology.h
+  Core/tetgen_process.h
+  Core/tetrahedralize.h
+  Core/volume_mesh.h)
+
+vtk_module_add_module(BioMesh3D::Filters
+  CLASSES ${classes}
+  SOURCES ${core_sources} VTK/vtkBioMeshConvert.cxx
+  PRIVATE_HEADERS ${core_headers} VTK/vtkBioMeshConvert.h)
+
+vtk_module_include(BioMesh3D::Filters
+  PUBLIC
+    "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/VTK>"
+    "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>"
+  PRIVATE
+    "${TETGEN_INCLUDE_DIR}")
+vtk_module_link(BioMesh3D::Filters PRIVATE "${TETGEN_LIBRARY}" Eigen3::Eigen)
+
+# verdict.h includes verdict_config.h, which Debian's paraview-dev does not install.
+find_file(BIOMESH_VERDICT_CONFIG verdict_config.h PATHS ${VTK_PREFIX_PATH}/include PATH_SUFFIXES paraview-5.11 vtk-9.2 NO_CACHE)
+if(NOT BIOMESH_VERDICT_CONFIG)
+  vtk_module_include(BioMesh3D::Filters PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Core/compat")
+endif()

@@ -1,0 +1,39 @@
+#pragma once
+// Label volume to the exact stair-step boundary surface of every material at once.
+#include <cstdint>
+#include <vector>
+
+#include "label_volume.h"
+#include "progress.h"
+#include "surface_mesh.h"
+
+namespace biomesh
+{
+/// Parameters of stair_step_surface().
+struct StairStepParams
+{
+  /// Label treated as empty space; also the label assumed outside the volume. Default 0.
+  int32_t background = 0;
+  /// Labels to keep; every other label is merged into the background. Empty (default): all.
+  std::vector<int32_t> keep;
+  /// Integer resampling factor applied first, by majority vote (resample_majority). Default 1.
+  int resample = 1;
+  /// Output triangles (true, default; each voxel face split along one diagonal) or quads.
+  bool triangles = true;
+};
+
+/// Builds one surface holding every face between two voxels of different labels exactly once
+/// (voxels outside the volume count as background), with merged points at voxel corners and
+/// the labels of both sides on each face (see SurfaceMesh for the orientation convention).
+/// The result partitions space: every material's boundary is closed and consistently
+/// oriented. Edges are non-manifold where three or more materials meet, and also where voxels
+/// of one material touch only along an edge (diagonal contact): points are never duplicated.
+///
+/// Memory: labels of the (resampled) volume plus ~1.6 bits per voxel corner for the point
+/// index, plus the output. Time: linear in voxels, multithreaded over slices with
+/// parallel_for; output order depends only on the input (not on the thread count).
+///
+/// \throw InvalidInputError for an invalid volume (see validate()).
+SurfaceMesh stair_step_surface(
+  const LabelVolume& volume, const StairStepParams& params, const ProgressFn& progress = {});
+} // namespace biomesh

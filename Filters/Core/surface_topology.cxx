@@ -1,0 +1,247 @@
+#include "surface_topology.h"
+
+#include <algorithm>
+#include <array>
+#include <unordered_map>
+
+#include "errors.h"
+
+namespace biomesh
+{
+namespace
+{
+struct EdgeUse
+{
+  int64_t a, b;     // a < b
+  int32_t material; // label whose boundary this is
+  int32_t sign;     // +1 when that boundary traverses a->b, -1 for b->a
+  int64_t face;
+  bool operator<(const EdgeUse& o) const
+  {
+    if (a != o.a)
+      return a < o.a;
+    if (b != o.b)
+      return b < o.b;
+    if (material != o.material)
+      return material < o.material;
+    return face < o.face;
+  }
+};
+} // namespace
+
+SurfaceTopology surface_topology(const SurfaceMesh& s)
+{
+  SurfaceTopology t;
+  const int n = s.verts_per_face;
+  const int64_t nf = s.face_count();
+  std::vector<EdgeUse> uses;
+  uses.reserve(size_t(nf * n * 2));
+  std::vector<std::array<int64_t, 4>> keys;
+  keys.reserve(size_t(nf));
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int64_t* v = s.faces.data() + f * n;
+    std::array<int64_t, 4> key{ -1, -1, -1, -1 };
+    std::copy(v, v + n, key.begin());
+    std::sort(key.begin(), key.begin() + n);
+    bool degenerate = false;
+    for (int i = 1; i < n; ++i)
+    {
+      degenerate |= key[size_t(i)] == key[size_t(i - 1)];
+    }
+    keys.push_back(key);
+    if (degenerate)
+    {
+      ++t.degenerate_faces;
+      continue;
+    }
+    const int32_t lo = s.materials[size_t(2 * f)], hi = s.materials[size_t(2 * f + 1)];
+    if (!(lo < hi))
+    {
+      ++t.bad_material_pairs;
+    }
+    for (int i = 0; i < n; ++i)
+    {
+      const int64_t p = v[i], q = v[(i + 1) % n];
+      const int64_t a = std::min(p, q), b = std::max(p, q);
+      const int32_t dir = p < q ? 1 : -1;
+      // lo's outward boundary is the face as given; hi's is the reversed face.
+      uses.push_back({ a, b, lo, dir, f });
+      uses.push_back({ a, b, hi, -dir, f });
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  for (size_t i = 1; i < keys.size(); ++i)
+  {
+    if (keys[i] == keys[i - 1])
+    {
+      ++t.duplicate_faces;
+    }
+  }
+  std::sort(uses.begin(), uses.end());
+  size_t i = 0;
+  while (i < uses.size())
+  {
+    size_t j = i;
+    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b)
+    {
+      ++j;
+    }
+    ++t.edges;
+    // Each face contributes two uses (one per side): faces at the edge = uses / 2.
+    const int64_t faces = int64_t(j - i) / 2;
+    if (faces == 1)
+    {
+      ++t.boundary_edges;
+    }
+    if (faces > 2)
+    {
+      ++t.nonmanifold_edges;
+    }
+    int materials = 0;
+    size_t m = i;
+    while (m < j)
+    {
+      size_t e = m;
+      int64_t count = 0, balance = 0;
+      while (e < j && uses[e].material == uses[m].material)
+      {
+        ++count;
+        balance += uses[e].sign;
+        ++e;
+      }
+      ++materials;
+      const bool open = count % 2 != 0;
+      const bool misoriented = !open && balance != 0;
+      t.open_material_edges += open;
+      t.misoriented_material_edges += misoriented;
+      if ((open || misoriented) && t.first_bad_edge[0] < 0)
+      {
+        t.first_bad_edge[0] = uses[m].a;
+        t.first_bad_edge[1] = uses[m].b;
+        t.first_bad_material = uses[m].material;
+      }
+      m = e;
+    }
+    if (materials >= 3)
+    {
+      ++t.junction_edges;
+    }
+    i = j;
+  }
+  return t;
+}
+
+int64_t euler_characteristic(const SurfaceMesh& s, int32_t a, int32_t b)
+{
+  const int n = s.verts_per_face;
+  const int64_t nf = s.face_count();
+  std::vector<int64_t> verts;
+  std::vector<std::pair<int64_t, int64_t>> edges;
+  int64_t faces = 0;
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    if (a != -1 || b != -1)
+    {
+      if (s.materials[size_t(2 * f)] != a || s.materials[size_t(2 * f + 1)] != b)
+      {
+        continue;
+      }
+    }
+    ++faces;
+    const int64_t* v = s.faces.data() + f * n;
+    for (int i = 0; i < n; ++i)
+    {
+      verts.push_back(v[i]);
+      const int64_t p = v[i], q = v[(i + 1) % n];
+      edges.emplace_back(std::min(p, q), std::max(p, q));
+    }
+  }
+  std::sort(verts.begin(), verts.end());
+  std::sort(edges.begin(), edges.end());
+  const int64_t V = std::unique(verts.begin(), verts.end()) - verts.begin();
+  const int64_t E = std::unique(edges.begin(), edges.end()) - edges.begin();
+  return V - E + faces;
+}
+
+SurfaceMesh triangulate(const SurfaceMesh& s)
+{
+  if (s.verts_per_face == 3)
+  {
+    return s;
+  }
+  if (s.verts_per_face != 4)
+  {
+    throw InvalidInputError("surface faces must be triangles or quads");
+  }
+  SurfaceMesh t;
+  t.points = s.points;
+  t.verts_per_face = 3;
+  const int64_t nf = s.face_count();
+  t.faces.resize(size_t(nf * 6));
+  t.materials.resize(size_t(nf * 4));
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int64_t* q = s.faces.data() + 4 * f;
+    int64_t* o = t.faces.data() + 6 * f;
+    o[0] = q[0];
+    o[1] = q[1];
+    o[2] = q[2];
+    o[3] = q[0];
+    o[4] = q[2];
+    o[5] = q[3];
+    for (int r = 0; r < 2; ++r)
+    {
+      t.materials[size_t(4 * f + 2 * r)] = s.materials[size_t(2 * f)];
+      t.materials[size_t(4 * f + 2 * r + 1)] = s.materials[size_t(2 * f + 1)];
+    }
+  }
+  return t;
+}
+
+std::vector<double> material_volumes(const SurfaceMesh& s, const std::vector<int32_t>& labels)
+{
+  std::unordered_map<int32_t, size_t> where;
+  for (size_t i = 0; i < labels.size(); ++i)
+  {
+    where[labels[i]] = i;
+  }
+  std::vector<double> vol(labels.size(), 0.0);
+  const int n = s.verts_per_face;
+  const int64_t nf = s.face_count();
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int64_t* v = s.faces.data() + f * n;
+    double sum = 0;
+    // Fan triangulation from v[0]; each triangle contributes det(p0,p1,p2)/6.
+    const double* p0 = s.points.data() + 3 * v[0];
+    for (int i = 1; i + 1 < n; ++i)
+    {
+      const double* p1 = s.points.data() + 3 * v[i];
+      const double* p2 = s.points.data() + 3 * v[i + 1];
+      sum += (p0[0] * (p1[1] * p2[2] - p1[2] * p2[1]) - p0[1] * (p1[0] * p2[2] - p1[2] * p2[0]) +
+               p0[2] * (p1[0] * p2[1] - p1[1] * p2[0])) /
+             6.0;
+    }
+    auto lo = where.find(s.materials[size_t(2 * f)]);
+    auto hi = where.find(s.materials[size_t(2 * f + 1)]);
+    if (lo != where.end())
+    {
+      vol[lo->second] += sum;
+    }
+    if (hi != where.end())
+    {
+      vol[hi->second] -= sum;
+    }
+  }
+  return vol;
+}
+
+std::vector<int32_t> surface_labels(const SurfaceMesh& s)
+{
+  std::vector<int32_t> l(s.materials);
+  std::sort(l.begin(), l.end());
+  l.erase(std::unique(l.begin(), l.end()), l.end());
+  return l;
+}
+} // namespace biomesh

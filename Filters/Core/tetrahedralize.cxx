@@ -1,0 +1,572 @@
+#include "tetrahedralize.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <deque>
+#include <limits>
+#include <sstream>
+#include <unordered_map>
+
+#include "errors.h"
+#include "surface_topology.h"
+#include "tetgen_process.h"
+
+namespace biomesh
+{
+namespace
+{
+std::string point_str(const double* p)
+{
+  std::ostringstream s;
+  s.precision(6);
+  s << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+  return s.str();
+}
+
+void face_centroid(const SurfaceMesh& s, int64_t f, double c[3])
+{
+  c[0] = c[1] = c[2] = 0;
+  for (int i = 0; i < 3; ++i)
+  {
+    const double* p = s.points.data() + 3 * s.faces[size_t(3 * f + i)];
+    for (int a = 0; a < 3; ++a)
+      c[a] += p[a] / 3.0;
+  }
+}
+
+std::string format_number(double v)
+{
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
+
+// Checks what TetGen cannot be trusted to report well, naming the first offending place.
+void validate_surface(const SurfaceMesh& s)
+{
+  if (s.face_count() == 0 || s.point_count() == 0)
+  {
+    throw InvalidInputError("the surface is empty: nothing to tetrahedralize");
+  }
+  if (s.materials.size() != size_t(2 * s.face_count()))
+  {
+    throw InvalidInputError("the surface needs two material labels per face (`Materials`)");
+  }
+  if (s.point_count() >= std::numeric_limits<int>::max() / 2 ||
+      s.face_count() >= std::numeric_limits<int>::max() / 4)
+  {
+    throw InvalidInputError("the surface is too large for TetGen's 32-bit indices");
+  }
+  for (int64_t i = 0; i < s.point_count() * 3; ++i)
+  {
+    if (!std::isfinite(s.points[size_t(i)]))
+    {
+      throw InvalidInputError("surface point " + std::to_string(i / 3) + " is not finite");
+    }
+  }
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      const int64_t v = s.faces[size_t(3 * f + i)];
+      if (v < 0 || v >= s.point_count())
+      {
+        throw InvalidInputError("surface face " + std::to_string(f) + " uses point id " +
+                                std::to_string(v) + ", out of range");
+      }
+    }
+    if (s.materials[size_t(2 * f)] == s.materials[size_t(2 * f + 1)])
+    {
+      double c[3];
+      face_centroid(s, f, c);
+      throw InvalidInputError("surface face " + std::to_string(f) + " near " + point_str(c) +
+                              " has the same material (" +
+                              std::to_string(s.materials[size_t(2 * f)]) + ") on both sides");
+    }
+  }
+  const SurfaceTopology t = surface_topology(s);
+  if (t.degenerate_faces)
+  {
+    throw InvalidInputError(std::to_string(t.degenerate_faces) +
+                            " surface faces repeat a vertex (degenerate); remove them first");
+  }
+  if (t.duplicate_faces)
+  {
+    throw InvalidInputError(
+      std::to_string(t.duplicate_faces) +
+      " surface faces are duplicates of others (overlapping faces); remove them first");
+  }
+  if (t.open_material_edges || t.misoriented_material_edges)
+  {
+    const double* a = s.points.data() + 3 * t.first_bad_edge[0];
+    const double* b = s.points.data() + 3 * t.first_bad_edge[1];
+    const double mid[3] = { 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), 0.5 * (a[2] + b[2]) };
+    if (t.open_material_edges)
+    {
+      throw TopologyError("the boundary of material " + std::to_string(t.first_bad_material) +
+                          " is open (a hole or a missing face) at the edge between points " +
+                          std::to_string(t.first_bad_edge[0]) + " and " +
+                          std::to_string(t.first_bad_edge[1]) + " near " + point_str(mid) + "; " +
+                          std::to_string(t.open_material_edges) +
+                          " open (edge, material) pairs in all");
+    }
+    // Misorientation does not stop TetGen or the region labelling; it is not an error here.
+  }
+}
+
+struct RegionLabelling
+{
+  std::vector<int32_t> label; // per region (attribute index), background for pockets
+  std::vector<double> seed;   // 3 per region
+  std::vector<double> volume; // per region
+};
+
+// Labels the regions of a -pAA tetrahedralization from the material pairs of their faces.
+RegionLabelling label_regions(const SurfaceMesh& s, const TetGenOutput& o, int32_t background)
+{
+  const int64_t ntets = int64_t(o.tets.size() / 4);
+  if (ntets == 0)
+  {
+    throw SolverError("TetGen produced no tetrahedra: the surface encloses no volume");
+  }
+  // Attributes are 1..R (TetGen numbers the regions it finds); map them to 0..R-1.
+  std::vector<int> region(static_cast<size_t>(ntets));
+  int nreg = 0;
+  for (int64_t t = 0; t < ntets; ++t)
+  {
+    const int r = int(std::lround(o.tet_attributes[size_t(t)])) - 1;
+    if (r < 0)
+    {
+      throw SolverError("TetGen returned an unlabelled region");
+    }
+    region[size_t(t)] = r;
+    nreg = std::max(nreg, r + 1);
+  }
+  const int EXT = nreg; // the unbounded exterior
+  RegionLabelling L;
+  L.seed.assign(size_t(3 * nreg), 0.0);
+  L.volume.assign(size_t(nreg), 0.0);
+  std::vector<double> best(size_t(nreg), -1.0);
+  for (int64_t t = 0; t < ntets; ++t)
+  {
+    const int* v = o.tets.data() + 4 * t;
+    const double* p[4];
+    for (int i = 0; i < 4; ++i)
+      p[i] = o.points.data() + 3 * v[i];
+    const double vol = std::abs(tet_signed_volume(p[0], p[1], p[2], p[3]));
+    const int r = region[size_t(t)];
+    L.volume[size_t(r)] += vol;
+    if (vol > best[size_t(r)])
+    {
+      best[size_t(r)] = vol;
+      for (int a = 0; a < 3; ++a)
+        L.seed[size_t(3 * r + a)] = 0.25 * (p[0][a] + p[1][a] + p[2][a] + p[3][a]);
+    }
+  }
+
+  // Sides of each constrained face; an adjacency that does not hold the face is the exterior.
+  struct Side
+  {
+    int r0, r1;
+    int32_t lo, hi;
+    int64_t face;
+  };
+  std::vector<Side> sides;
+  const int64_t ntri = int64_t(o.trifaces.size() / 3);
+  sides.reserve(size_t(ntri));
+  auto tet_has_face = [&](int t, const int* f)
+  {
+    if (t < 0 || t >= ntets)
+      return false;
+    const int* v = o.tets.data() + 4 * int64_t(t);
+    for (int i = 0; i < 3; ++i)
+    {
+      if (v[0] != f[i] && v[1] != f[i] && v[2] != f[i] && v[3] != f[i])
+        return false;
+    }
+    return true;
+  };
+  for (int64_t i = 0; i < ntri; ++i)
+  {
+    const int marker = o.triface_markers[size_t(i)];
+    if (marker <= 0 || marker > s.face_count())
+    {
+      continue; // not from an input face
+    }
+    const int* f = o.trifaces.data() + 3 * i;
+    const int a = o.adjacent_tets[size_t(2 * i)], b = o.adjacent_tets[size_t(2 * i + 1)];
+    const int ra = tet_has_face(a, f) ? region[size_t(a)] : EXT;
+    const int rb = tet_has_face(b, f) ? region[size_t(b)] : EXT;
+    const int64_t face = marker - 1;
+    sides.push_back(
+      { ra, rb, s.materials[size_t(2 * face)], s.materials[size_t(2 * face + 1)], face });
+  }
+
+  // Candidates: a region's label is in the pair of every face around it.
+  const int32_t UNSET = std::numeric_limits<int32_t>::min();
+  std::vector<std::vector<int32_t>> cand(size_t(nreg + 1));
+  std::vector<char> seen(size_t(nreg + 1), 0);
+  std::vector<std::vector<int>> adj(size_t(nreg + 1));
+  for (size_t k = 0; k < sides.size(); ++k)
+  {
+    const Side& sd = sides[k];
+    if (sd.r0 == sd.r1)
+    {
+      double c[3];
+      face_centroid(s, sd.face, c);
+      throw TopologyError(
+        "surface face " + std::to_string(sd.face) + " near " + point_str(c) + " (materials " +
+        std::to_string(sd.lo) + "|" + std::to_string(sd.hi) +
+        ") has the same region on both sides: it does not separate two materials (a dangling "
+        "or doubled face, or a hole elsewhere in that material's boundary)");
+    }
+    for (int r : { sd.r0, sd.r1 })
+    {
+      auto& c = cand[size_t(r)];
+      if (!seen[size_t(r)])
+      {
+        c = { sd.lo, sd.hi };
+        seen[size_t(r)] = 1;
+      }
+      else
+      {
+        c.erase(
+          std::remove_if(c.begin(), c.end(), [&](int32_t l) { return l != sd.lo && l != sd.hi; }),
+          c.end());
+      }
+      adj[size_t(r)].push_back(int(k));
+    }
+  }
+  std::vector<int32_t> lab(size_t(nreg + 1), UNSET);
+  std::deque<int> queue;
+  auto conflict = [&](const Side& sd)
+  {
+    double c[3];
+    face_centroid(s, sd.face, c);
+    return TopologyError(
+      "the material labels do not fit together around surface face " + std::to_string(sd.face) +
+      " near " + point_str(c) + " (materials " + std::to_string(sd.lo) + "|" +
+      std::to_string(sd.hi) +
+      "): a region would need two labels; check the `Materials` of the faces there");
+  };
+  auto assign = [&](int r, int32_t l)
+  {
+    lab[size_t(r)] = l;
+    queue.push_back(r);
+    while (!queue.empty())
+    {
+      const int q = queue.front();
+      queue.pop_front();
+      for (int k : adj[size_t(q)])
+      {
+        const Side& sd = sides[size_t(k)];
+        const int other = sd.r0 == q ? sd.r1 : sd.r0;
+        const int32_t mine = lab[size_t(q)];
+        if (mine != sd.lo && mine != sd.hi)
+          throw conflict(sd);
+        const int32_t want = mine == sd.lo ? sd.hi : sd.lo;
+        if (lab[size_t(other)] == UNSET)
+        {
+          lab[size_t(other)] = want;
+          queue.push_back(other);
+        }
+        else if (lab[size_t(other)] != want)
+        {
+          throw conflict(sd);
+        }
+      }
+    }
+  };
+  for (int r = 0; r <= nreg; ++r)
+  {
+    if (lab[size_t(r)] == UNSET && seen[size_t(r)] && cand[size_t(r)].empty())
+    {
+      for (int k : adj[size_t(r)])
+        throw conflict(sides[size_t(k)]);
+    }
+    if (lab[size_t(r)] == UNSET && cand[size_t(r)].size() == 1)
+      assign(r, cand[size_t(r)][0]);
+  }
+  // Ambiguous leftovers (e.g. one closed sheet only): the exterior is background if it can
+  // be, then the smallest candidate label decides.
+  if (lab[size_t(EXT)] == UNSET && seen[size_t(EXT)])
+  {
+    const auto& c = cand[size_t(EXT)];
+    assign(EXT, std::find(c.begin(), c.end(), background) != c.end()
+                  ? background
+                  : *std::min_element(c.begin(), c.end()));
+  }
+  for (int r = 0; r < nreg; ++r)
+  {
+    if (lab[size_t(r)] == UNSET)
+    {
+      if (!seen[size_t(r)])
+        throw SolverError("a TetGen region has no constrained face around it");
+      assign(r, *std::min_element(cand[size_t(r)].begin(), cand[size_t(r)].end()));
+    }
+  }
+  if (lab[size_t(EXT)] != UNSET && lab[size_t(EXT)] != background)
+  {
+    // Meshable space outside the surface cannot exist: TetGen always leaves it empty.
+    const Side* any = nullptr;
+    for (int k : adj[size_t(EXT)])
+    {
+      any = &sides[size_t(k)];
+      break;
+    }
+    double c[3] = { 0, 0, 0 };
+    if (any)
+      face_centroid(s, any->face, c);
+    throw TopologyError(
+      "the outside of the surface would carry material " + std::to_string(lab[size_t(EXT)]) +
+      " rather than the background " + std::to_string(background) + " (e.g. at the face near " +
+      point_str(c) +
+      "); the outer boundary's `Materials` must pair each material with the background");
+  }
+  L.label.assign(lab.begin(), lab.begin() + nreg);
+  return L;
+}
+
+TetGenInput make_input(const SurfaceMesh& s)
+{
+  TetGenInput in;
+  in.points = s.points;
+  in.triangles.resize(s.faces.size());
+  for (size_t i = 0; i < s.faces.size(); ++i)
+    in.triangles[i] = int(s.faces[i]);
+  in.facet_markers.resize(size_t(s.face_count()));
+  for (int64_t f = 0; f < s.face_count(); ++f)
+    in.facet_markers[size_t(f)] = int(f + 1);
+  return in;
+}
+
+// After a failed run: ask TetGen's -d check for the intersecting faces and describe them.
+std::string diagnose(const SurfaceMesh& s, const TetGenInput& in, const TetGenLimits& limits)
+{
+  TetGenOutput o;
+  const TetGenStatus st = run_tetgen("pdzQ", in, o, limits);
+  if (!st.ok || o.trifaces.empty())
+  {
+    return "";
+  }
+  std::unordered_map<uint64_t, int64_t> byKey;
+  auto key = [](int64_t a, int64_t b, int64_t c)
+  {
+    int64_t v[3] = { a, b, c };
+    std::sort(v, v + 3);
+    return uint64_t(v[0]) * 0x9E3779B97F4A7C15ull ^ uint64_t(v[1]) * 0xC2B2AE3D27D4EB4Full ^
+           uint64_t(v[2]) * 0x165667B19E3779F9ull;
+  };
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    byKey[key(s.faces[size_t(3 * f)], s.faces[size_t(3 * f + 1)], s.faces[size_t(3 * f + 2)])] = f;
+  }
+  std::vector<int64_t> found;
+  double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+  for (size_t i = 0; i + 2 < o.trifaces.size(); i += 3)
+  {
+    auto it = byKey.find(key(o.trifaces[i], o.trifaces[i + 1], o.trifaces[i + 2]));
+    if (it != byKey.end())
+    {
+      found.push_back(it->second);
+      double c[3];
+      face_centroid(s, it->second, c);
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], c[a]);
+        hi[a] = std::max(hi[a], c[a]);
+      }
+    }
+  }
+  if (found.empty())
+  {
+    return "";
+  }
+  std::sort(found.begin(), found.end());
+  std::ostringstream m;
+  m << "; " << found.size() << " faces intersect other faces, e.g. face";
+  for (size_t i = 0; i < std::min<size_t>(found.size(), 4); ++i)
+  {
+    const int64_t f = found[i];
+    double c[3];
+    face_centroid(s, f, c);
+    m << (i ? ", " : " ") << f << " (materials " << s.materials[size_t(2 * f)] << "|"
+      << s.materials[size_t(2 * f + 1)] << ") near " << point_str(c);
+  }
+  m << "; all within the box " << point_str(lo) << " - " << point_str(hi);
+  return m.str();
+}
+
+std::string last_lines(const std::string& log, int n)
+{
+  std::vector<std::string> lines;
+  std::istringstream in(log);
+  std::string line;
+  while (std::getline(in, line))
+  {
+    if (!line.empty())
+      lines.push_back(line);
+  }
+  std::string out;
+  for (size_t i = lines.size() > size_t(n) ? lines.size() - size_t(n) : 0; i < lines.size(); ++i)
+  {
+    out += (out.empty() ? "" : " / ") + lines[i];
+  }
+  return out;
+}
+
+[[noreturn]] void fail(const SurfaceMesh& s, const TetGenInput& in, const TetGenStatus& st,
+  const TetGenLimits& limits, const char* pass)
+{
+  std::string msg = st.describe() + " in the " + pass + " pass";
+  if (!st.timed_out)
+  {
+    msg += diagnose(s, in, limits);
+  }
+  const std::string tail = last_lines(st.log, 3);
+  if (!tail.empty())
+  {
+    msg += "; TetGen said: " + tail;
+  }
+  throw SolverError(msg);
+}
+} // namespace
+
+std::string tetgen_switches(const TetrahedralizeParams& p)
+{
+  std::string sw = "pzQA";
+  if (p.radius_edge_ratio > 0)
+  {
+    sw += "q" + format_number(p.radius_edge_ratio);
+    if (p.min_dihedral > 0)
+      sw += "/" + format_number(p.min_dihedral);
+  }
+  else if (p.min_dihedral > 0)
+  {
+    sw += "q2/" + format_number(p.min_dihedral);
+  }
+  if (p.max_volume > 0 || !p.max_volume_per_material.empty())
+  {
+    // "a" alone: per-region bounds, which carry the global bound too (see the region list).
+    sw += "a";
+  }
+  if (p.keep_boundary)
+    sw += "Y";
+  if (!p.extra_points.empty())
+    sw += "i";
+  return sw;
+}
+
+VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& p,
+  TetrahedralizeReport* report, const ProgressFn& progress)
+{
+  ProgressRange prog(progress);
+  if (input.verts_per_face != 3 && input.verts_per_face != 4)
+  {
+    throw InvalidInputError("surface faces must be triangles or quads");
+  }
+  const SurfaceMesh s = input.verts_per_face == 3 ? input : triangulate(input);
+  validate_surface(s);
+  if (p.radius_edge_ratio < 0 || p.min_dihedral < 0 || p.min_dihedral >= 70 || p.max_volume < 0)
+  {
+    throw InvalidInputError("TetGen bounds must be non-negative (minimum dihedral below 70)");
+  }
+  if (p.extra_points.size() % 3)
+  {
+    throw InvalidInputError("extra points must be given as x,y,z triples");
+  }
+  prog(0.02);
+
+  TetGenLimits limits;
+  limits.isolate = p.isolate;
+  limits.seconds = p.time_limit;
+  limits.memory_bytes = p.memory_limit;
+
+  // Pass 1: boundary-conforming tetrahedralization only, to find the regions.
+  TetGenInput in = make_input(s);
+  TetGenOutput o1;
+  const std::string sw1 = "pzQAAnn";
+  TetGenStatus st1 = run_tetgen(sw1, in, o1, limits, prog.sub(0.02, 0.3));
+  if (!st1.ok)
+  {
+    fail(s, in, st1, limits, "region-finding");
+  }
+  const RegionLabelling L = label_regions(s, o1, p.background);
+  o1 = TetGenOutput();
+  prog(0.32);
+
+  if (report)
+  {
+    report->regions.clear();
+    report->holes = 0;
+    report->switches_seed = sw1;
+    report->seconds_seed = st1.seconds;
+  }
+  for (size_t r = 0; r < L.label.size(); ++r)
+  {
+    const double* c = L.seed.data() + 3 * r;
+    if (L.label[r] == p.background)
+    {
+      in.holes.insert(in.holes.end(), c, c + 3);
+      if (report)
+        ++report->holes;
+      continue;
+    }
+    double vmax = -1; // TetGen: a negative bound means "no bound for this region"
+    auto it = p.max_volume_per_material.find(L.label[r]);
+    if (it != p.max_volume_per_material.end() && it->second > 0)
+      vmax = it->second;
+    else if (p.max_volume > 0)
+      vmax = p.max_volume;
+    in.regions.insert(in.regions.end(), { c[0], c[1], c[2], double(L.label[r]), vmax });
+    if (report)
+      report->regions.push_back({ L.label[r], { c[0], c[1], c[2] }, L.volume[r] });
+  }
+  if (in.regions.empty())
+  {
+    throw InvalidInputError("the surface encloses only background (label " +
+                            std::to_string(p.background) + "): no material to mesh");
+  }
+  in.extra_points = p.extra_points;
+
+  // Pass 2: the quality mesh with one seed per region.
+  const std::string sw2 = tetgen_switches(p);
+  TetGenOutput o2;
+  TetGenStatus st2 = run_tetgen(sw2, in, o2, limits, prog.sub(0.32, 0.95));
+  if (!st2.ok)
+  {
+    in.regions.clear();
+    in.holes.clear();
+    in.extra_points.clear();
+    fail(s, in, st2, limits, "meshing");
+  }
+  if (report)
+  {
+    report->switches = sw2;
+    report->seconds_mesh = st2.seconds;
+  }
+
+  VolumeMesh m;
+  m.verts_per_cell = 4;
+  m.points = std::move(o2.points);
+  const int64_t nt = int64_t(o2.tets.size() / 4);
+  m.cells.resize(size_t(nt * 4));
+  m.material.resize(size_t(nt));
+  for (int64_t t = 0; t < nt; ++t)
+  {
+    int64_t v[4];
+    for (int i = 0; i < 4; ++i)
+      v[i] = o2.tets[size_t(4 * t + i)];
+    const double vol = tet_signed_volume(m.points.data() + 3 * v[0], m.points.data() + 3 * v[1],
+      m.points.data() + 3 * v[2], m.points.data() + 3 * v[3]);
+    if (vol < 0)
+      std::swap(v[0], v[1]); // VTK ordering: positive volume
+    std::copy(v, v + 4, m.cells.begin() + 4 * t);
+    m.material[size_t(t)] = int32_t(std::lround(o2.tet_attributes[size_t(t)]));
+  }
+  prog(1.0);
+  return m;
+}
+} // namespace biomesh

@@ -1,0 +1,79 @@
+#pragma once
+// Conforming multi-material tetrahedral meshing of a multi-material surface with TetGen 1.5.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "progress.h"
+#include "surface_mesh.h"
+#include "volume_mesh.h"
+
+namespace biomesh
+{
+/// Parameters of tetrahedralize(). Each maps onto a TetGen switch.
+struct TetrahedralizeParams
+{
+  /// Radius-edge ratio bound (-q): refine until every tet's circumradius / shortest edge is at
+  /// most this. 0 disables quality refinement. Default 1.414 (TetGen's recommended bound).
+  double radius_edge_ratio = 1.414;
+  /// Minimum dihedral angle bound in degrees (-q.../angle); 0 leaves TetGen's default. Default 0.
+  double min_dihedral = 0.0;
+  /// Maximum tet volume for every material (-a), in the surface's units cubed; 0 = none.
+  double max_volume = 0.0;
+  /// Maximum tet volume per material label, overriding max_volume for those labels.
+  std::map<int32_t, double> max_volume_per_material;
+  /// Keep the input surface unsplit (-Y): boundary and interface triangles are not refined,
+  /// so the surface mesh is exactly the tet mesh's boundary. Default false.
+  bool keep_boundary = false;
+  /// Extra points (x,y,z triples) inserted as mesh nodes (-i), e.g. electrode positions.
+  std::vector<double> extra_points;
+  /// Label of empty space: regions found to carry it (enclosed pockets) stay empty. Default 0.
+  int32_t background = 0;
+  /// Run TetGen in a child process so that its crashes, aborts and exit() calls cannot take
+  /// the host process down. Default true.
+  bool isolate = true;
+  /// Wall-clock limit for each TetGen run in seconds (isolated runs only); 0 = none.
+  double time_limit = 0.0;
+  /// Address-space limit for the TetGen child in bytes (isolated runs only); 0 = none.
+  int64_t memory_limit = 0;
+};
+
+/// What tetrahedralize() found and did, for reports.
+struct TetrahedralizeReport
+{
+  /// One seed per connected region of each material: label and point inside.
+  struct Region
+  {
+    int32_t label;
+    double seed[3];
+    double volume; ///< volume of the region in the first (seed-finding) pass
+  };
+  std::vector<Region> regions;
+  int64_t holes = 0;         ///< enclosed background regions left empty
+  std::string switches_seed; ///< TetGen switches of the seed-finding pass
+  std::string switches;      ///< TetGen switches of the meshing pass
+  double seconds_seed = 0, seconds_mesh = 0;
+};
+
+/// Tetrahedralizes the space enclosed by a multi-material surface: a constrained Delaunay
+/// tetrahedralization (Si, TetGen 1.5) that conforms to every input face, with the label of the
+/// material on each side of it. Regions are found automatically: a first TetGen pass (-pAA)
+/// splits space into the connected regions the surface bounds; each region's label follows
+/// from the `materials` pairs of its bounding faces (propagated across faces from the exterior,
+/// so face orientation does not matter); the meshing pass then gets one seed per region
+/// (-A with per-region volume bounds) and one hole per enclosed background region.
+///
+/// Output: tets with positive volume (VTK ordering), `material` = the original label values;
+/// the first surface().point_count() points are the input points, unchanged.
+///
+/// \throw InvalidInputError empty surface, non-finite points, bad faces, labels inconsistent.
+/// \throw TopologyError a material's boundary is open (the message names the edge).
+/// \throw SolverError TetGen failed, crashed, or timed out; the message names the
+///        intersecting faces and their location when TetGen's -d check finds them.
+VolumeMesh tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeParams& params,
+  TetrahedralizeReport* report = nullptr, const ProgressFn& progress = {});
+
+/// TetGen switches for the meshing pass (without the region and hole lists), for messages.
+std::string tetgen_switches(const TetrahedralizeParams& params);
+} // namespace biomesh

@@ -1,0 +1,350 @@
+#include "vtkBioMeshConvert.h"
+
+#include <vtkAlgorithm.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkDataArray.h>
+#include <vtkDataSet.h>
+#include <vtkIdList.h>
+#include <vtkIdTypeArray.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkMatrix3x3.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "parallel.h"
+
+namespace biomesh
+{
+namespace vtkconv
+{
+namespace
+{
+template <typename T>
+bool copy_labels(const T* src, int64_t n, int32_t* dst, std::string& error)
+{
+  if constexpr (std::is_floating_point<T>::value)
+  {
+    for (int64_t i = 0; i < n; ++i)
+    {
+      const T v = src[i];
+      if (!(v == std::floor(v)) || v < T(std::numeric_limits<int32_t>::min()) ||
+          v > T(std::numeric_limits<int32_t>::max()))
+      {
+        std::ostringstream s;
+        s << "label array holds non-integer value " << double(v) << " at voxel " << i
+          << "; labels must be whole numbers (is this a segmentation?)";
+        error = s.str();
+        return false;
+      }
+      dst[i] = int32_t(v);
+    }
+  }
+  else
+  {
+    for (int64_t i = 0; i < n; ++i)
+    {
+      const auto v = src[i];
+      if constexpr (sizeof(T) >= 4)
+      {
+        if (v > T(std::numeric_limits<int32_t>::max()) ||
+            (std::is_signed<T>::value && v < T(std::numeric_limits<int32_t>::min())))
+        {
+          std::ostringstream s;
+          s << "label value " << (long long)v << " at voxel " << i << " does not fit in 32 bits";
+          error = s.str();
+          return false;
+        }
+      }
+      dst[i] = int32_t(v);
+    }
+  }
+  return true;
+}
+} // namespace
+
+bool image_is_axis_aligned(vtkImageData* image)
+{
+  vtkMatrix3x3* d = image->GetDirectionMatrix();
+  if (!d)
+    return true;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (std::abs(d->GetElement(i, j) - (i == j ? 1.0 : 0.0)) > 1e-12)
+        return false;
+  return true;
+}
+
+bool image_to_labels(
+  vtkImageData* image, vtkDataArray* array, bool cellData, LabelVolume& out, std::string& error)
+{
+  if (!image)
+  {
+    error = "no input image";
+    return false;
+  }
+  if (!array)
+  {
+    error = "the input image has no label array (point or cell scalars)";
+    return false;
+  }
+  if (array->GetNumberOfComponents() != 1)
+  {
+    error = "the label array '" + std::string(array->GetName() ? array->GetName() : "") + "' has " +
+            std::to_string(array->GetNumberOfComponents()) + " components; a label volume has one";
+    return false;
+  }
+  int ext[6];
+  image->GetExtent(ext);
+  double sp[3], org[3];
+  image->GetSpacing(sp);
+  image->GetOrigin(org);
+  for (int a = 0; a < 3; ++a)
+  {
+    int64_t n = int64_t(ext[2 * a + 1]) - ext[2 * a] + 1;
+    if (cellData)
+      n = std::max<int64_t>(n - 1, 1);
+    out.dims[size_t(a)] = ext[2 * a + 1] < ext[2 * a] ? 0 : n;
+    out.spacing[size_t(a)] = std::abs(sp[a]);
+    // Voxel centre of index 0, in the image's (axis-aligned) frame.
+    out.origin[size_t(a)] = org[a] + (ext[2 * a] + (cellData ? 0.5 : 0.0)) * sp[a];
+  }
+  const int64_t n = out.voxel_count();
+  if (n <= 0 || image->GetNumberOfPoints() == 0)
+  {
+    error = "the input image is empty";
+    return false;
+  }
+  if (array->GetNumberOfTuples() != n)
+  {
+    error = "the label array has " + std::to_string(array->GetNumberOfTuples()) + " values for " +
+            std::to_string(n) + " voxels";
+    return false;
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    if (sp[a] < 0)
+    {
+      error = "negative image spacing is not supported";
+      return false;
+    }
+  }
+  try
+  {
+    out.labels.resize(size_t(n));
+  }
+  catch (const std::bad_alloc&)
+  {
+    error = "not enough memory for " + std::to_string(n) + " labels";
+    return false;
+  }
+  bool ok = true;
+  switch (array->GetDataType())
+  {
+    vtkTemplateMacro(ok = copy_labels(static_cast<const VTK_TT*>(array->GetVoidPointer(0)), n,
+                       out.labels.data(), error));
+    default:
+      error = std::string("unsupported label array type ") + array->GetDataTypeAsString();
+      ok = false;
+  }
+  return ok;
+}
+
+void surface_to_polydata(const SurfaceMesh& s, vtkPolyData* pd)
+{
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  const int64_t np = s.point_count();
+  pts->SetNumberOfPoints(np);
+  std::copy(
+    s.points.begin(), s.points.end(), static_cast<double*>(pts->GetData()->GetVoidPointer(0)));
+  const int nv = s.verts_per_face;
+  const int64_t nf = s.face_count();
+  vtkNew<vtkIdTypeArray> offsets, conn;
+  offsets->SetNumberOfValues(nf + 1);
+  conn->SetNumberOfValues(nf * nv);
+  for (int64_t f = 0; f <= nf; ++f)
+    offsets->SetValue(f, f * nv);
+  std::copy(s.faces.begin(), s.faces.end(), conn->GetPointer(0));
+  vtkNew<vtkCellArray> polys;
+  polys->SetData(offsets, conn);
+  vtkNew<vtkIntArray> mat;
+  mat->SetName("Materials");
+  mat->SetNumberOfComponents(2);
+  mat->SetComponentName(0, "Low");
+  mat->SetComponentName(1, "High");
+  mat->SetNumberOfTuples(nf);
+  std::copy(s.materials.begin(), s.materials.end(), mat->GetPointer(0));
+  pd->Initialize();
+  pd->SetPoints(pts);
+  pd->SetPolys(polys);
+  pd->GetCellData()->AddArray(mat);
+}
+
+bool polydata_to_surface(vtkPolyData* pd, SurfaceMesh& s, std::string& error)
+{
+  if (!pd || pd->GetNumberOfPoints() == 0 || pd->GetNumberOfPolys() == 0)
+  {
+    error = "the input surface is empty (no points or no polygons)";
+    return false;
+  }
+  if (pd->GetNumberOfStrips() > 0)
+  {
+    error = "the input surface has triangle strips; apply Triangulate first";
+    return false;
+  }
+  vtkDataArray* mat = pd->GetCellData()->GetArray("Materials");
+  if (!mat)
+  {
+    error = "the input surface has no `Materials` cell array (two labels per face); make it "
+            "with BioMesh Stair-Step Surface";
+    return false;
+  }
+  if (mat->GetNumberOfComponents() != 2)
+  {
+    error = "the `Materials` cell array must have 2 components, it has " +
+            std::to_string(mat->GetNumberOfComponents());
+    return false;
+  }
+  // Cell data is ordered verts, lines, polys, strips.
+  const vtkIdType first = pd->GetNumberOfVerts() + pd->GetNumberOfLines();
+  s = SurfaceMesh();
+  s.verts_per_face = 3;
+  const vtkIdType np = pd->GetNumberOfPoints();
+  s.points.resize(size_t(3 * np));
+  for (vtkIdType i = 0; i < np; ++i)
+    pd->GetPoint(i, s.points.data() + 3 * i);
+  vtkCellArray* polys = pd->GetPolys();
+  const vtkIdType npoly = polys->GetNumberOfCells();
+  s.faces.reserve(size_t(3 * npoly));
+  s.materials.reserve(size_t(2 * npoly));
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < npoly; ++c)
+  {
+    polys->GetCellAtId(c, ids);
+    const vtkIdType n = ids->GetNumberOfIds();
+    if (n != 3 && n != 4)
+    {
+      error = "surface polygon " + std::to_string(c) + " has " + std::to_string(n) +
+              " vertices; only triangles and quads are supported (apply Triangulate first)";
+      return false;
+    }
+    const double a = mat->GetComponent(first + c, 0), b = mat->GetComponent(first + c, 1);
+    if (a != std::floor(a) || b != std::floor(b))
+    {
+      error = "`Materials` of face " + std::to_string(c) + " are not whole numbers";
+      return false;
+    }
+    const int32_t lo = int32_t(std::min(a, b)), hi = int32_t(std::max(a, b));
+    const bool flip = a > b; // keep the convention "normal points from low to high"
+    auto push = [&](vtkIdType p, vtkIdType q, vtkIdType r)
+    {
+      if (flip)
+        std::swap(q, r);
+      s.faces.insert(s.faces.end(), { p, q, r });
+      s.materials.insert(s.materials.end(), { lo, hi });
+    };
+    push(ids->GetId(0), ids->GetId(1), ids->GetId(2));
+    if (n == 4)
+      push(ids->GetId(0), ids->GetId(2), ids->GetId(3));
+  }
+  return true;
+}
+
+void volume_to_ugrid(const VolumeMesh& m, vtkUnstructuredGrid* ug)
+{
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToDouble();
+  pts->SetNumberOfPoints(m.point_count());
+  std::copy(
+    m.points.begin(), m.points.end(), static_cast<double*>(pts->GetData()->GetVoidPointer(0)));
+  const int nv = m.verts_per_cell;
+  const int64_t nc = m.cell_count();
+  vtkNew<vtkIdTypeArray> offsets, conn;
+  offsets->SetNumberOfValues(nc + 1);
+  for (int64_t c = 0; c <= nc; ++c)
+    offsets->SetValue(c, c * nv);
+  conn->SetNumberOfValues(nc * nv);
+  std::copy(m.cells.begin(), m.cells.end(), conn->GetPointer(0));
+  vtkNew<vtkCellArray> cells;
+  cells->SetData(offsets, conn);
+  vtkNew<vtkUnsignedCharArray> types;
+  types->SetNumberOfValues(nc);
+  types->FillValue(nv == 4 ? VTK_TETRA : VTK_HEXAHEDRON);
+  vtkNew<vtkIntArray> mat;
+  mat->SetName("Material");
+  mat->SetNumberOfTuples(nc);
+  std::copy(m.material.begin(), m.material.end(), mat->GetPointer(0));
+  ug->Initialize();
+  ug->SetPoints(pts);
+  ug->SetCells(types, cells);
+  ug->GetCellData()->AddArray(mat);
+  ug->GetCellData()->SetActiveScalars("Material");
+}
+
+bool dataset_to_volume(vtkDataSet* ds, VolumeMesh& m, bool requireMaterial, std::string& error)
+{
+  if (!ds || ds->GetNumberOfCells() == 0)
+  {
+    error = "the input mesh has no cells";
+    return false;
+  }
+  const vtkIdType nc = ds->GetNumberOfCells();
+  const int type = ds->GetCellType(0);
+  if (type != VTK_TETRA && type != VTK_HEXAHEDRON)
+  {
+    error = std::string("unsupported cell type ") + std::to_string(type) +
+            " (cell 0); tetrahedra (10) and hexahedra (12) are supported";
+    return false;
+  }
+  vtkDataArray* mat = ds->GetCellData()->GetArray("Material");
+  if (!mat && requireMaterial)
+  {
+    error = "the input mesh has no `Material` cell array";
+    return false;
+  }
+  m = VolumeMesh();
+  m.verts_per_cell = type == VTK_TETRA ? 4 : 8;
+  const vtkIdType np = ds->GetNumberOfPoints();
+  m.points.resize(size_t(3 * np));
+  for (vtkIdType i = 0; i < np; ++i)
+    ds->GetPoint(i, m.points.data() + 3 * i);
+  m.cells.resize(size_t(nc * m.verts_per_cell));
+  m.material.assign(size_t(nc), 0);
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    if (ds->GetCellType(c) != type)
+    {
+      error = "the mesh mixes cell types (cell " + std::to_string(c) + " is type " +
+              std::to_string(ds->GetCellType(c)) + ", cell 0 is " + std::to_string(type) + ")";
+      return false;
+    }
+    ds->GetCellPoints(c, ids);
+    for (int i = 0; i < m.verts_per_cell; ++i)
+      m.cells[size_t(c * m.verts_per_cell + i)] = ids->GetId(i);
+    if (mat)
+      m.material[size_t(c)] = int32_t(std::lround(mat->GetComponent(c, 0)));
+  }
+  return true;
+}
+
+ProgressFn progress_of(vtkAlgorithm* algo, double lo, double hi)
+{
+  return [algo, lo, hi](double f)
+  {
+    algo->UpdateProgress(lo + (hi - lo) * std::min(1.0, std::max(0.0, f)));
+    return !algo->GetAbortExecute();
+  };
+}
+} // namespace vtkconv
+} // namespace biomesh

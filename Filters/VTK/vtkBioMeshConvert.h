@@ -1,0 +1,50 @@
+#pragma once
+// Conversions between VTK data objects and the plain arrays of Filters/Core. Each costs O(n)
+// once at the wrapper boundary. Private to the filter library (not wrapped).
+#include <string>
+
+#include "label_volume.h"
+#include "progress.h"
+#include "surface_mesh.h"
+#include "volume_mesh.h"
+
+class vtkAlgorithm;
+class vtkDataArray;
+class vtkDataSet;
+class vtkImageData;
+class vtkPolyData;
+class vtkUnstructuredGrid;
+
+namespace biomesh
+{
+namespace vtkconv
+{
+/// Labels of `image` from `array` (point data: voxel centres at the points; cell data: voxel
+/// centres at the cell centres). Integer arrays of any type are accepted; floating-point
+/// arrays only when every value is a whole number within int32. On failure returns false
+/// with `error` set.
+bool image_to_labels(
+  vtkImageData* image, vtkDataArray* array, bool cellData, LabelVolume& out, std::string& error);
+
+/// The image's direction matrix is identity (axis-aligned).
+bool image_is_axis_aligned(vtkImageData* image);
+
+/// Writes `s` into `pd` (points, polys, cell array "Materials" with 2 int components).
+void surface_to_polydata(const SurfaceMesh& s, vtkPolyData* pd);
+
+/// Reads `pd`'s polygons (triangles and quads; quads are split) and its "Materials" cell
+/// array. Returns false with `error` set for missing/invalid arrays or other cell types.
+bool polydata_to_surface(vtkPolyData* pd, SurfaceMesh& s, std::string& error);
+
+/// Writes `m` into `ug` with cell array "Material" (int).
+void volume_to_ugrid(const VolumeMesh& m, vtkUnstructuredGrid* ug);
+
+/// Reads tets or hexes (one type only) and the "Material" cell array (zeros when absent and
+/// `requireMaterial` is false). Returns false with `error` set otherwise.
+bool dataset_to_volume(vtkDataSet* ds, VolumeMesh& m, bool requireMaterial, std::string& error);
+
+/// A ProgressFn that forwards to algo->UpdateProgress(lo + (hi-lo) f) and stops when the
+/// algorithm's AbortExecute flag is set. Only call it from the thread running RequestData.
+ProgressFn progress_of(vtkAlgorithm* algo, double lo = 0.0, double hi = 1.0);
+} // namespace vtkconv
+} // namespace biomesh

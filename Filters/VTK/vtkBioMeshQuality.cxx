@@ -1,0 +1,208 @@
+#include "vtkBioMeshQuality.h"
+
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkIdList.h>
+#include <vtkIdTypeArray.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "parallel.h"
+#include "quality.h"
+#include "vtkBioMeshConvert.h"
+
+vtkStandardNewMacro(vtkBioMeshQuality);
+
+vtkBioMeshQuality::vtkBioMeshQuality()
+{
+  this->SetNumberOfOutputPorts(3);
+}
+
+int vtkBioMeshQuality::FillOutputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 0)
+  {
+    return this->Superclass::FillOutputPortInformation(port, info);
+  }
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkTable");
+  return 1;
+}
+
+int vtkBioMeshQuality::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
+  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
+  vtkTable* table = vtkTable::GetData(outputVector, 1);
+  vtkTable* hist = vtkTable::GetData(outputVector, 2);
+  if (!input || input->GetNumberOfCells() == 0)
+  {
+    vtkErrorMacro("Quality: the input mesh has no cells");
+    return 0;
+  }
+  output->ShallowCopy(input);
+  const vtkIdType nc = input->GetNumberOfCells();
+  vtkDataArray* matArray = input->GetCellData()->GetArray("Material");
+
+  // Gather supported cells (tets, hexes) in cell order.
+  std::vector<vtkIdType> cells;
+  cells.reserve(size_t(nc));
+  vtkIdType unsupported = 0;
+  for (vtkIdType c = 0; c < nc; ++c)
+  {
+    const int t = input->GetCellType(c);
+    if (t == VTK_TETRA || t == VTK_HEXAHEDRON)
+      cells.push_back(c);
+    else
+      ++unsupported;
+  }
+  if (cells.empty())
+  {
+    vtkErrorMacro("Quality: the mesh has no tetrahedra or hexahedra (cell 0 has type "
+                  << input->GetCellType(0) << ")");
+    return 0;
+  }
+  if (unsupported)
+  {
+    vtkWarningMacro("Quality: " << unsupported
+                                << " cells are neither tetrahedra nor hexahedra; their metrics "
+                                   "are NaN and they are left out of the tables");
+  }
+  this->UpdateProgress(0.05);
+
+  std::vector<biomesh::CellMetrics> metrics(cells.size());
+  vtkPoints* pts = input->GetPoints();
+  // Reading cells and points of a vtkUnstructuredGrid is thread-safe with a per-chunk id list.
+  try
+  {
+    biomesh::parallel_for(int64_t(cells.size()), 8192,
+      [&](int64_t b, int64_t e)
+      {
+        vtkNew<vtkIdList> ids;
+        double p[8][3];
+        for (int64_t k = b; k < e; ++k)
+        {
+          input->GetCellPoints(cells[size_t(k)], ids);
+          const vtkIdType n = ids->GetNumberOfIds();
+          for (vtkIdType i = 0; i < n && i < 8; ++i)
+            pts->GetPoint(ids->GetId(i), p[i]);
+          metrics[size_t(k)] = n == 4 ? biomesh::tet_metrics(p) : biomesh::hex_metrics(p);
+        }
+      });
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Quality: " << e.what());
+    return 0;
+  }
+  this->UpdateProgress(0.85);
+
+  const auto& names = biomesh::metric_names();
+  for (int i = 0; i < int(names.size()); ++i)
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(names[size_t(i)].c_str());
+    a->SetNumberOfTuples(nc);
+    a->FillValue(std::numeric_limits<double>::quiet_NaN());
+    for (size_t k = 0; k < cells.size(); ++k)
+      a->SetValue(cells[k], biomesh::metric_value(metrics[k], i));
+    output->GetCellData()->AddArray(a);
+  }
+
+  std::vector<int32_t> material;
+  if (matArray)
+  {
+    material.resize(cells.size());
+    for (size_t k = 0; k < cells.size(); ++k)
+      material[k] = int32_t(std::lround(matArray->GetComponent(cells[k], 0)));
+  }
+  const auto summary = biomesh::summarize_quality(metrics, material);
+  vtkNew<vtkStringArray> cMetric, cMaterial;
+  cMetric->SetName("Metric");
+  cMaterial->SetName("Material");
+  vtkNew<vtkIdTypeArray> cCells;
+  cCells->SetName("Cells");
+  vtkNew<vtkDoubleArray> cMin, cAvg, cMax;
+  cMin->SetName("Minimum");
+  cAvg->SetName("Average");
+  cMax->SetName("Maximum");
+  for (const auto& s : summary)
+  {
+    cMetric->InsertNextValue(s.metric);
+    cMaterial->InsertNextValue(s.all ? std::string("all") : std::to_string(s.material));
+    cCells->InsertNextValue(s.cells);
+    cMin->InsertNextValue(s.minimum);
+    cAvg->InsertNextValue(s.average);
+    cMax->InsertNextValue(s.maximum);
+  }
+  table->Initialize();
+  table->AddColumn(cMetric);
+  table->AddColumn(cMaterial);
+  table->AddColumn(cCells);
+  table->AddColumn(cMin);
+  table->AddColumn(cAvg);
+  table->AddColumn(cMax);
+
+  // Scaled-Jacobian histogram, overall and per material.
+  std::vector<double> sj(metrics.size());
+  double lowest = 1;
+  for (size_t k = 0; k < metrics.size(); ++k)
+  {
+    sj[k] = metrics[k].scaled_jacobian;
+    lowest = std::min(lowest, sj[k]);
+  }
+  const double lo = lowest < 0 ? -1.0 : 0.0, hi = 1.0;
+  const int bins = this->HistogramBins;
+  vtkNew<vtkDoubleArray> bStart, bEnd, bCenter;
+  bStart->SetName("BinStart");
+  bEnd->SetName("BinEnd");
+  bCenter->SetName("BinCenter");
+  for (int b = 0; b < bins; ++b)
+  {
+    const double s = lo + (hi - lo) * b / bins, e = lo + (hi - lo) * (b + 1) / bins;
+    bStart->InsertNextValue(s);
+    bEnd->InsertNextValue(e);
+    bCenter->InsertNextValue(0.5 * (s + e));
+  }
+  hist->Initialize();
+  hist->AddColumn(bStart);
+  hist->AddColumn(bEnd);
+  hist->AddColumn(bCenter);
+  auto addCounts = [&](const char* name, const std::vector<double>& values)
+  {
+    const auto h = biomesh::histogram(values, bins, lo, hi);
+    vtkNew<vtkIdTypeArray> col;
+    col->SetName(name);
+    for (int64_t v : h)
+      col->InsertNextValue(v);
+    hist->AddColumn(col);
+  };
+  addCounts("All", sj);
+  if (!material.empty())
+  {
+    std::map<int32_t, std::vector<double>> per;
+    for (size_t k = 0; k < sj.size(); ++k)
+      per[material[k]].push_back(sj[k]);
+    for (const auto& kv : per)
+      addCounts(("Material " + std::to_string(kv.first)).c_str(), kv.second);
+  }
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkBioMeshQuality::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "HistogramBins: " << this->HistogramBins << "\n";
+}

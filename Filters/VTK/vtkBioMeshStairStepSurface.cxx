@@ -1,0 +1,163 @@
+#include "vtkBioMeshStairStepSurface.h"
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkDataObject.h>
+#include <vtkDataSetAttributes.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkLogger.h>
+#include <vtkMatrix3x3.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkTimerLog.h>
+
+#include <algorithm>
+
+#include "stair_step_surface.h"
+#include "vtkBioMeshConvert.h"
+
+vtkStandardNewMacro(vtkBioMeshStairStepSurface);
+
+vtkBioMeshStairStepSurface::vtkBioMeshStairStepSurface()
+{
+  // Default label array: the active point scalars.
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+void vtkBioMeshStairStepSurface::AddKeepLabel(int label)
+{
+  if (std::find(this->KeepLabels.begin(), this->KeepLabels.end(), label) == this->KeepLabels.end())
+  {
+    this->KeepLabels.push_back(label);
+    this->Modified();
+  }
+}
+
+void vtkBioMeshStairStepSurface::RemoveAllKeepLabels()
+{
+  if (!this->KeepLabels.empty())
+  {
+    this->KeepLabels.clear();
+    this->Modified();
+  }
+}
+
+int vtkBioMeshStairStepSurface::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  return 1;
+}
+
+int vtkBioMeshStairStepSurface::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  if (!image)
+  {
+    vtkErrorMacro("Stair-step surface: the input is not an image");
+    return 0;
+  }
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+  if (!array)
+  {
+    // No (valid) selection, e.g. a pvpython script that set none before the input ran: use
+    // the point scalars, else the only single-component point array, else the cell scalars.
+    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+    array = image->GetPointData()->GetScalars();
+    if (!array)
+    {
+      vtkDataArray* only = nullptr;
+      int candidates = 0;
+      for (int i = 0; i < image->GetPointData()->GetNumberOfArrays(); ++i)
+      {
+        vtkDataArray* a = image->GetPointData()->GetArray(i);
+        if (a && a->GetNumberOfComponents() == 1)
+        {
+          only = a;
+          ++candidates;
+        }
+      }
+      array = candidates == 1 ? only : nullptr;
+    }
+    if (!array && image->GetCellData()->GetScalars())
+    {
+      array = image->GetCellData()->GetScalars();
+      association = vtkDataObject::FIELD_ASSOCIATION_CELLS;
+    }
+  }
+  biomesh::LabelVolume volume;
+  std::string error;
+  if (!biomesh::vtkconv::image_to_labels(
+        image, array, association == vtkDataObject::FIELD_ASSOCIATION_CELLS, volume, error))
+  {
+    vtkErrorMacro("Stair-step surface: " << error);
+    return 0;
+  }
+  biomesh::StairStepParams p;
+  p.background = this->BackgroundLabel;
+  p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
+  p.resample = this->ResampleFactor;
+  p.triangles = this->OutputTriangles;
+  biomesh::SurfaceMesh surface;
+  try
+  {
+    vtkNew<vtkTimerLog> timer;
+    timer->StartTimer();
+    surface = biomesh::stair_step_surface(volume, p, biomesh::vtkconv::progress_of(this, 0, 0.9));
+    timer->StopTimer();
+    vtkLog(INFO, "stair-step surface: "
+                   << volume.voxel_count() << " voxels -> " << surface.face_count() << " faces, "
+                   << surface.point_count() << " points in " << timer->GetElapsedTime() << " s");
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Stair-step surface: " << e.what());
+    return 0;
+  }
+  volume = biomesh::LabelVolume(); // release the labels before building the output
+  if (surface.face_count() == 0)
+  {
+    vtkWarningMacro("Stair-step surface: the image holds a single label after filtering "
+                    "(nothing but background or one material filling everything), so there "
+                    "is no interface; the output is empty");
+  }
+  biomesh::vtkconv::surface_to_polydata(surface, output);
+  if (!biomesh::vtkconv::image_is_axis_aligned(image))
+  {
+    vtkMatrix3x3* d = image->GetDirectionMatrix();
+    double org[3];
+    image->GetOrigin(org);
+    vtkPoints* pts = output->GetPoints();
+    for (vtkIdType i = 0; i < pts->GetNumberOfPoints(); ++i)
+    {
+      double x[3], r[3];
+      pts->GetPoint(i, x);
+      for (int a = 0; a < 3; ++a)
+        x[a] -= org[a];
+      d->MultiplyPoint(x, r);
+      for (int a = 0; a < 3; ++a)
+        r[a] += org[a];
+      pts->SetPoint(i, r);
+    }
+  }
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkBioMeshStairStepSurface::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
+  os << indent << "KeepLabels:";
+  for (int l : this->KeepLabels)
+    os << " " << l;
+  os << "\n" << indent << "ResampleFactor: " << this->ResampleFactor << "\n";
+  os << indent << "OutputTriangles: " << this->OutputTriangles << "\n";
+}

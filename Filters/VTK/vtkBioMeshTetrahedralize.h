@@ -1,0 +1,121 @@
+/**
+ * @class   vtkBioMeshTetrahedralize
+ * @brief   Multi-material surface to a conforming tetrahedral mesh with TetGen 1.5.
+ *
+ * Input 0: a surface of triangles or quads with cell array `Materials` (2 labels per face),
+ * such as vtkBioMeshStairStepSurface's output. Optional input 1: points to insert as mesh
+ * nodes (e.g. electrode positions), in addition to the ExtraPoints property.
+ *
+ * Output: a vtkUnstructuredGrid of tetrahedra with int cell array `Material` holding the
+ * original label values. Regions are found automatically (one TetGen region seed per
+ * connected component of each material; enclosed background pockets stay empty); see
+ * biomesh::tetrahedralize. TetGen runs in a child process by default, so its failures (it
+ * aborts on some invalid inputs) come back as an error naming the problem faces and their
+ * location instead of taking the application down.
+ *
+ * TetGen is AGPL-3.0 licensed; see the project README for what that means for you.
+ * @sa vtkBioMeshStairStepSurface, vtkBioMeshQuality
+ */
+#ifndef vtkBioMeshTetrahedralize_h
+#define vtkBioMeshTetrahedralize_h
+
+#include "BioMesh3DFiltersModule.h"
+#include <vtkUnstructuredGridAlgorithm.h>
+
+#include <map>
+#include <vector>
+
+class BIOMESH3DFILTERS_EXPORT vtkBioMeshTetrahedralize : public vtkUnstructuredGridAlgorithm
+{
+public:
+  static vtkBioMeshTetrahedralize* New();
+  vtkTypeMacro(vtkBioMeshTetrahedralize, vtkUnstructuredGridAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  ///@{
+  /// Radius-edge ratio bound (TetGen -q), default 1.414; 0 disables quality refinement.
+  vtkSetClampMacro(RadiusEdgeRatio, double, 0.0, 100.0);
+  vtkGetMacro(RadiusEdgeRatio, double);
+  ///@}
+
+  ///@{
+  /// Minimum dihedral angle bound in degrees (TetGen -q.../angle), default 0 (TetGen's own).
+  vtkSetClampMacro(MinDihedralAngle, double, 0.0, 60.0);
+  vtkGetMacro(MinDihedralAngle, double);
+  ///@}
+
+  ///@{
+  /// Maximum tet volume for all materials (TetGen -a), default 0: no bound.
+  vtkSetClampMacro(MaxVolume, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(MaxVolume, double);
+  ///@}
+
+  ///@{
+  /// Maximum tet volume of one material, overriding MaxVolume for it.
+  void SetMaterialMaxVolume(int label, double volume);
+  void RemoveAllMaterialMaxVolumes();
+  ///@}
+
+  ///@{
+  /// Keep the input surface unsplit (TetGen -Y), default off.
+  vtkSetMacro(KeepBoundary, bool);
+  vtkGetMacro(KeepBoundary, bool);
+  vtkBooleanMacro(KeepBoundary, bool);
+  ///@}
+
+  ///@{
+  /// Label of empty space (default 0).
+  vtkSetMacro(BackgroundLabel, int);
+  vtkGetMacro(BackgroundLabel, int);
+  ///@}
+
+  ///@{
+  /// Extra points to insert as mesh nodes (TetGen -i).
+  void AddExtraPoint(double x, double y, double z);
+  void RemoveAllExtraPoints();
+  ///@}
+
+  ///@{
+  /// Run TetGen in a child process (default on). Off runs it in this process, where an
+  /// invalid input can abort the whole application.
+  vtkSetMacro(RunInChildProcess, bool);
+  vtkGetMacro(RunInChildProcess, bool);
+  vtkBooleanMacro(RunInChildProcess, bool);
+  ///@}
+
+  ///@{
+  /// Wall-clock limit per TetGen run in seconds (default 0: none; child process only).
+  vtkSetClampMacro(TimeLimit, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(TimeLimit, double);
+  ///@}
+
+  ///@{
+  /// Memory limit of the TetGen child in MiB (default 0: none).
+  vtkSetClampMacro(MemoryLimitMB, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(MemoryLimitMB, double);
+  ///@}
+
+protected:
+  vtkBioMeshTetrahedralize();
+  ~vtkBioMeshTetrahedralize() override = default;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  double RadiusEdgeRatio = 1.414;
+  double MinDihedralAngle = 0.0;
+  double MaxVolume = 0.0;
+  std::map<int, double> MaterialMaxVolumes;
+  bool KeepBoundary = false;
+  int BackgroundLabel = 0;
+  std::vector<double> ExtraPoints;
+  bool RunInChildProcess = true;
+  double TimeLimit = 0.0;
+  double MemoryLimitMB = 0.0;
+
+private:
+  vtkBioMeshTetrahedralize(const vtkBioMeshTetrahedralize&) = delete;
+  void operator=(const vtkBioMeshTetrahedralize&) = delete;
+};
+
+#endif

@@ -1,0 +1,38 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="sources">
+    <SourceProxy name="BioMeshPhantomSource" class="vtkBioMeshPhantomSource" label="BioMesh Phantom">
+      <Documentation short_help="Synthetic segmented label volumes."
+                     long_help="Makes a label volume (image with point array Labels) for trying the pipeline without data.">
+        Synthetic segmented label volumes at any resolution and spacing. Nested Spheres:
+        background 0 and concentric spheres 1, 2, 3. Torso: air 0, soft tissue 1, two lungs 2,
+        a heart 3 touching both lungs, spine bone 4, blood pool 5 inside the heart. Liver: an
+        organ 1 with a vessel 2 and a few stray single voxels 3. Shapes scale with the volume.
+      </Documentation>
+      <IntVectorProperty name="PhantomType" command="SetPhantomType" number_of_elements="1" default_values="1">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Nested Spheres"/>
+          <Entry value="1" text="Torso"/>
+          <Entry value="2" text="Liver"/>
+        </EnumerationDomain>
+        <Documentation>Which phantom to make (default Torso).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Dimensions" command="SetDimensions" number_of_elements="3" default_values="64 64 64">
+        <IntRangeDomain name="range" min="1 1 1"/>
+        <Documentation>Number of voxels along x, y and z (default 64 64 64).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Spacing" command="SetSpacing" number_of_elements="3" default_values="1 1 1">
+        <DoubleRangeDomain name="range" min="0 0 0"/>
+        <Documentation>Voxel size along x, y and z, e.g. in mm (default 1 1 1).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Origin" command="SetOrigin" number_of_elements="3" default_values="0 0 0" panel_visibility="advanced">
+        <Documentation>Position of the centre of voxel (0,0,0) (default 0 0 0).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <Documentation>Seed of the random parts (the Liver phantom's stray voxels), default 1.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="BioMesh3D"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>

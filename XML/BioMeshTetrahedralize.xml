@@ -1,0 +1,88 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="BioMeshTetrahedralize" class="vtkBioMeshTetrahedralize" label="BioMesh Tetrahedralize">
+      <Documentation short_help="Multi-material surface to a conforming tet mesh with TetGen."
+                     long_help="TetGen constrained Delaunay tetrahedralization with one region per connected component of each material.">
+        Tetrahedralizes the space enclosed by a multi-material surface (cell array Materials)
+        with TetGen 1.5. Regions are found automatically, one seed per connected component of
+        each material; enclosed background pockets stay empty. The output has the int cell
+        array Material with the original label values. TetGen runs in a child process, so a
+        TetGen failure is reported as an error naming the faces and location instead of
+        stopping ParaView. TetGen is AGPL-3.0 licensed.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection" port_index="0">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="cell" number_of_components="2"/>
+        <Documentation>A closed multi-material surface with the cell array Materials.</Documentation>
+      </InputProperty>
+      <InputProperty name="ExtraPointsInput" label="Extra Points" command="SetInputConnection" port_index="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet"/>
+        </DataTypeDomain>
+        <Hints>
+          <Optional/>
+        </Hints>
+        <Documentation>Optional: points to insert as mesh nodes (e.g. electrode positions).</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="RadiusEdgeRatio" command="SetRadiusEdgeRatio" number_of_elements="1" default_values="1.414">
+        <DoubleRangeDomain name="range" min="0" max="10"/>
+        <Documentation>Quality bound (TetGen -q): refine until every tet's circumradius to
+        shortest edge ratio is at most this. 0 turns quality refinement off. Default 1.414.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MinDihedralAngle" command="SetMinDihedralAngle" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="60"/>
+        <Documentation>Minimum dihedral angle bound in degrees (TetGen -q ratio/angle). 0
+        (default) keeps TetGen's own bound.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaxVolume" command="SetMaxVolume" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Maximum tet volume for every material (TetGen -a), in the surface's units
+        cubed (mm^3 for a CT in mm). 0 (default): no bound.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaterialMaxVolumes" command="SetMaterialMaxVolume" clean_command="RemoveAllMaterialMaxVolumes"
+                            repeat_command="1" number_of_elements_per_command="2" number_of_elements="0" panel_visibility="advanced">
+        <Documentation>Pairs (label, maximum tet volume) overriding Max Volume for single
+        materials, e.g. a finer heart. Empty by default.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="KeepBoundary" command="SetKeepBoundary" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Keep the input surface unsplit (TetGen -Y): the mesh's boundary and
+        interfaces are exactly the input triangles. Default off.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="BackgroundLabel" command="SetBackgroundLabel" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <Documentation>Label of empty space: regions carrying it stay unmeshed. Default 0.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="ExtraPoints" command="AddExtraPoint" clean_command="RemoveAllExtraPoints"
+                            repeat_command="1" number_of_elements_per_command="3" number_of_elements="0" panel_visibility="advanced">
+        <Documentation>Points (x y z) to insert as mesh nodes (TetGen -i), e.g. electrode
+        positions. Empty by default.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="RunInChildProcess" command="SetRunInChildProcess" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Run TetGen in a child process (default on), so that a TetGen crash on a
+        bad surface cannot take ParaView down. Turn off only for debugging.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="TimeLimit" command="SetTimeLimit" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Wall-clock limit per TetGen run in seconds; 0 (default): none.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MemoryLimitMB" command="SetMemoryLimitMB" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Memory limit of the TetGen child process in MiB; 0 (default): none.</Documentation>
+      </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="BioMesh3D"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
