@@ -47,6 +47,36 @@ void fill_tetgenio(const TetGenInput& in, tetgenio& io, tetgenio& add)
     }
     io.facetmarkerlist[f] = in.facet_markers.empty() ? 0 : in.facet_markers[size_t(f)];
   }
+  if (!in.tets.empty())
+  {
+    const int nt = int(in.tets.size() / 4);
+    io.numberoftetrahedra = nt;
+    io.numberofcorners = 4;
+    io.tetrahedronlist = new int[in.tets.size()];
+    std::copy(in.tets.begin(), in.tets.end(), io.tetrahedronlist);
+    if (in.tet_attributes.size() == size_t(nt))
+    {
+      io.numberoftetrahedronattributes = 1;
+      io.tetrahedronattributelist = new REAL[size_t(nt)];
+      std::copy(in.tet_attributes.begin(), in.tet_attributes.end(), io.tetrahedronattributelist);
+    }
+    if (in.tet_volumes.size() == size_t(nt))
+    {
+      io.tetrahedronvolumelist = new REAL[size_t(nt)];
+      std::copy(in.tet_volumes.begin(), in.tet_volumes.end(), io.tetrahedronvolumelist);
+    }
+    io.numberoftrifaces = int(in.trifaces.size() / 3);
+    if (io.numberoftrifaces > 0)
+    {
+      io.trifacelist = new int[in.trifaces.size()];
+      std::copy(in.trifaces.begin(), in.trifaces.end(), io.trifacelist);
+      io.trifacemarkerlist = new int[size_t(io.numberoftrifaces)];
+      for (int f = 0; f < io.numberoftrifaces; ++f)
+        io.trifacemarkerlist[f] = in.triface_markers.size() == size_t(io.numberoftrifaces)
+                                    ? in.triface_markers[size_t(f)]
+                                    : 0;
+    }
+  }
   if (!in.regions.empty())
   {
     io.numberofregions = int(in.regions.size() / 5);

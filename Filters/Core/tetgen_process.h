@@ -24,6 +24,13 @@ struct TetGenInput
   std::vector<double> regions;      ///< x,y,z,attribute,max volume per region seed
   std::vector<double> holes;        ///< x,y,z per hole seed
   std::vector<double> extra_points; ///< x,y,z per point to insert (-i)
+  /// A previous mesh to refine (-r): tets (4 per), their attributes and volume bounds (-a:
+  /// one per tet, negative = none), and its boundary faces with markers. Empty otherwise.
+  std::vector<int> tets;
+  std::vector<double> tet_attributes;
+  std::vector<double> tet_volumes;
+  std::vector<int> trifaces;
+  std::vector<int> triface_markers;
 };
 
 /// TetGen's output arrays, zero-based.

@@ -447,11 +447,10 @@ std::string tetgen_switches(const TetrahedralizeParams& p)
   {
     sw += "q2/" + format_number(p.min_dihedral);
   }
-  if (p.max_volume > 0 || !p.max_volume_per_material.empty())
-  {
-    // "a" alone: per-region bounds, which carry the global bound too (see the region list).
-    sw += "a";
-  }
+  if (p.max_volume > 0)
+    sw += "a" + format_number(p.max_volume); // global bound
+  if (!p.max_volume_per_material.empty())
+    sw += "a"; // per-region bounds from the region list
   if (p.keep_boundary)
     sw += "Y";
   if (!p.extra_points.empty())
@@ -518,8 +517,6 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
     auto it = p.max_volume_per_material.find(L.label[r]);
     if (it != p.max_volume_per_material.end() && it->second > 0)
       vmax = it->second;
-    else if (p.max_volume > 0)
-      vmax = p.max_volume;
     in.regions.insert(in.regions.end(), { c[0], c[1], c[2], double(L.label[r]), vmax });
     if (report)
       report->regions.push_back({ L.label[r], { c[0], c[1], c[2] }, L.volume[r] });
@@ -546,6 +543,57 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   {
     report->switches = sw2;
     report->seconds_mesh = st2.seconds;
+  }
+
+  // TetGen 1.5's per-region volume bounds (-A with -a) are not always met; refine the tets
+  // that exceed their material's bound with a per-tet volume list (-ra), which is.
+  if (!p.max_volume_per_material.empty())
+  {
+    auto bound_of = [&](int32_t label)
+    {
+      auto it = p.max_volume_per_material.find(label);
+      if (it != p.max_volume_per_material.end() && it->second > 0)
+        return it->second;
+      return p.max_volume > 0 ? p.max_volume : -1.0;
+    };
+    for (int round = 0; round < 4; ++round)
+    {
+      const int64_t nt2 = int64_t(o2.tets.size() / 4);
+      std::vector<double> bounds(static_cast<size_t>(nt2));
+      int64_t violations = 0;
+      for (int64_t t = 0; t < nt2; ++t)
+      {
+        const int* v = o2.tets.data() + 4 * t;
+        const double vol = std::abs(tet_signed_volume(o2.points.data() + 3 * v[0],
+          o2.points.data() + 3 * v[1], o2.points.data() + 3 * v[2], o2.points.data() + 3 * v[3]));
+        bounds[size_t(t)] = bound_of(int32_t(std::lround(o2.tet_attributes[size_t(t)])));
+        violations += bounds[size_t(t)] > 0 && vol > bounds[size_t(t)];
+      }
+      if (violations == 0)
+        break;
+      TetGenInput rin;
+      rin.points = std::move(o2.points);
+      rin.tets = std::move(o2.tets);
+      rin.tet_attributes = std::move(o2.tet_attributes);
+      rin.tet_volumes = std::move(bounds);
+      rin.trifaces = std::move(o2.trifaces);
+      rin.triface_markers = std::move(o2.triface_markers);
+      std::string swr = "rzQa";
+      if (p.radius_edge_ratio > 0)
+        swr += "q" + format_number(p.radius_edge_ratio) +
+               (p.min_dihedral > 0 ? "/" + format_number(p.min_dihedral) : std::string());
+      if (p.keep_boundary)
+        swr += "Y";
+      o2 = TetGenOutput();
+      const TetGenStatus str = run_tetgen(swr, rin, o2, limits);
+      if (!str.ok || o2.tet_attributes.size() * 4 != o2.tets.size())
+        throw SolverError(str.describe() + " while refining to the per-material volume bounds");
+      if (report)
+      {
+        report->switches += " + " + swr;
+        report->seconds_mesh += str.seconds;
+      }
+    }
   }
 
   VolumeMesh m;

@@ -1,0 +1,652 @@
+// biomesh3d: the BioMesh3D pipeline from the command line.
+//
+//   biomesh3d tet INPUT -o OUT.vtu [--resample F] [--report REPORT.json] ...
+//   biomesh3d surface INPUT -o OUT.vtp [--resample F] ...
+//   biomesh3d quality MESH.vtu [--report REPORT.json]
+//   biomesh3d phantom NAME -o OUT.nrrd [--dims NXxNYxNZ] [--spacing SXxSYxSZ]
+//
+// INPUT is a label volume file (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti) or a phantom spec
+// (phantom:torso, phantom:spheres, phantom:liver, optionally :DIMS[:SPACING]).
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkLogger.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkSMPTools.h>
+#include <vtkSmartPointer.h>
+#include <vtkTable.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkVariant.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <sys/resource.h>
+
+#include "biomesh_io.h"
+#include "json_writer.h"
+#include "surface_topology.h"
+#include "vtkBioMeshConvert.h"
+#include "vtkBioMeshPhantomSource.h"
+#include "vtkBioMeshQuality.h"
+#include "vtkBioMeshStairStepSurface.h"
+#include "vtkBioMeshTetrahedralize.h"
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+using biomesh::io::JsonWriter;
+
+const char* kUsage =
+  "usage:\n"
+  "  biomesh3d tet INPUT -o OUT.vtu [--resample F] [--report R.json] [--background L]\n"
+  "                [--keep L,L,...] [--radius-edge R] [--min-dihedral DEG] [--max-volume V]\n"
+  "                [--keep-boundary] [--extra-point X,Y,Z]... [--tetgen-time-limit S]\n"
+  "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
+  "                [--quads] [--report R.json]\n"
+  "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
+  "  biomesh3d phantom torso|spheres|liver -o OUT.nrrd|.vti|.mha [--dims NXxNYxNZ]\n"
+  "                [--spacing SXxSYxSZ] [--seed N]\n"
+  "common options: --threads N (SMP threads), --verbose (VTK log messages)\n"
+  "INPUT: a label volume (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti) or "
+  "phantom:NAME[:DIMS[:SPACING]]\n"
+  "  e.g. phantom:torso, phantom:torso:96, phantom:liver:438x353x165:0.8x0.8x1.5\n";
+
+struct Failure
+{
+  std::string message;
+  int code;
+};
+
+[[noreturn]] void fail(const std::string& msg, int code = 1)
+{
+  throw Failure{ msg, code };
+}
+
+struct Args
+{
+  std::string command;
+  std::vector<std::string> positional;
+  std::map<std::string, std::vector<std::string>> options;
+  bool has(const std::string& k) const { return options.count(k) > 0; }
+  std::string get(const std::string& k, const std::string& def = "") const
+  {
+    auto it = options.find(k);
+    return it == options.end() || it->second.empty() ? def : it->second.back();
+  }
+};
+
+Args parse(int argc, char** argv, const std::map<std::string, bool>& known)
+{
+  Args a;
+  a.command = argc > 1 ? argv[1] : "";
+  for (int i = 2; i < argc; ++i)
+  {
+    std::string s = argv[i];
+    if (s.size() > 1 && s[0] == '-' && !(s.size() > 1 && (std::isdigit(s[1]) || s[1] == '.')))
+    {
+      auto it = known.find(s);
+      if (it == known.end())
+        fail("unknown option '" + s + "' for '" + a.command + "'\n" + kUsage, 2);
+      if (it->second)
+      {
+        if (i + 1 >= argc)
+          fail("option " + s + " needs a value", 2);
+        a.options[s].push_back(argv[++i]);
+      }
+      else
+      {
+        a.options[s].push_back("");
+      }
+    }
+    else
+    {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+double to_double(const std::string& s, const std::string& what)
+{
+  try
+  {
+    size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used != s.size() || !std::isfinite(v))
+      throw 1;
+    return v;
+  }
+  catch (...)
+  {
+    fail(what + " must be a number, got '" + s + "'", 2);
+  }
+}
+
+int to_int(const std::string& s, const std::string& what)
+{
+  const double v = to_double(s, what);
+  if (v != std::floor(v) || std::abs(v) > 2e9)
+    fail(what + " must be a whole number, got '" + s + "'", 2);
+  return int(v);
+}
+
+std::vector<double> to_list(const std::string& s, const std::string& what)
+{
+  std::vector<double> v;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+    v.push_back(to_double(item, what));
+  return v;
+}
+
+double seconds_since(Clock::time_point t0)
+{
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+double child_peak_memory_mb()
+{
+  struct rusage ru;
+  getrusage(RUSAGE_CHILDREN, &ru);
+  return double(ru.ru_maxrss) / 1024.0;
+}
+
+struct Stage
+{
+  std::string name;
+  double seconds;
+  std::vector<std::pair<std::string, double>> counts;
+};
+
+struct Report
+{
+  std::string command, input, output;
+  std::vector<Stage> stages;
+  vtkSmartPointer<vtkTable> quality, histogram;
+  std::vector<std::pair<std::string, std::string>> notes;
+  // per material: label -> (tet volume, surface-enclosed volume, tets)
+  std::map<int, std::array<double, 3>> materials;
+
+  void print_stage(const Stage& s) const
+  {
+    std::printf("  %-22s %8.3f s", s.name.c_str(), s.seconds);
+    for (const auto& c : s.counts)
+      std::printf("  %s %.0f", c.first.c_str(), c.second);
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+
+  void write_json(const std::string& path) const
+  {
+    JsonWriter j;
+    j.begin_object();
+    j.value("command", command).value("input", input).value("output", output);
+    j.value("smp_backend", vtkSMPTools::GetBackend());
+    j.value("threads", vtkSMPTools::GetEstimatedNumberOfThreads());
+    j.value("peak_memory_mb", biomesh::io::peak_memory_mb());
+    j.value("tetgen_peak_memory_mb", child_peak_memory_mb());
+    j.begin_array("stages");
+    for (const auto& s : stages)
+    {
+      j.begin_object().value("name", s.name).value("seconds", s.seconds);
+      for (const auto& c : s.counts)
+        j.value(c.first.c_str(), c.second);
+      j.end_object();
+    }
+    j.end_array();
+    if (!materials.empty())
+    {
+      j.begin_array("materials");
+      for (const auto& m : materials)
+      {
+        j.begin_object()
+          .value("label", m.first)
+          .value("tets", (long long)m.second[2])
+          .value("tet_volume", m.second[0])
+          .value("surface_volume", m.second[1])
+          .value("relative_difference",
+            m.second[1] != 0 ? (m.second[0] - m.second[1]) / m.second[1] : 0.0)
+          .end_object();
+      }
+      j.end_array();
+    }
+    if (quality)
+    {
+      j.begin_array("quality");
+      for (vtkIdType r = 0; r < quality->GetNumberOfRows(); ++r)
+      {
+        j.begin_object()
+          .value("metric", quality->GetValueByName(r, "Metric").ToString())
+          .value("material", quality->GetValueByName(r, "Material").ToString())
+          .value("cells", (long long)quality->GetValueByName(r, "Cells").ToLongLong())
+          .value("minimum", quality->GetValueByName(r, "Minimum").ToDouble())
+          .value("average", quality->GetValueByName(r, "Average").ToDouble())
+          .value("maximum", quality->GetValueByName(r, "Maximum").ToDouble())
+          .end_object();
+      }
+      j.end_array();
+    }
+    if (histogram)
+    {
+      j.begin_object("scaled_jacobian_histogram");
+      for (vtkIdType c = 0; c < histogram->GetNumberOfColumns(); ++c)
+      {
+        j.begin_array(histogram->GetColumnName(c));
+        for (vtkIdType r = 0; r < histogram->GetNumberOfRows(); ++r)
+          j.value(nullptr, histogram->GetValue(r, c).ToDouble());
+        j.end_array();
+      }
+      j.end_object();
+    }
+    if (!notes.empty())
+    {
+      j.begin_object("notes");
+      for (const auto& n : notes)
+        j.value(n.first.c_str(), n.second);
+      j.end_object();
+    }
+    j.end_object();
+    std::ofstream f(path);
+    if (!f || !(f << j.str()))
+      fail("cannot write the report to '" + path + "'");
+  }
+};
+
+void print_quality(vtkTable* t)
+{
+  std::printf("\nquality (Verdict; dihedral angles in degrees)\n");
+  std::printf(
+    "  %-17s %-9s %10s %12s %12s %12s\n", "metric", "material", "cells", "low", "average", "high");
+  for (vtkIdType r = 0; r < t->GetNumberOfRows(); ++r)
+  {
+    std::printf("  %-17s %-9s %10lld %12.5g %12.5g %12.5g\n",
+      t->GetValueByName(r, "Metric").ToString().c_str(),
+      t->GetValueByName(r, "Material").ToString().c_str(),
+      (long long)t->GetValueByName(r, "Cells").ToLongLong(),
+      t->GetValueByName(r, "Minimum").ToDouble(), t->GetValueByName(r, "Average").ToDouble(),
+      t->GetValueByName(r, "Maximum").ToDouble());
+  }
+  std::fflush(stdout);
+}
+
+template <typename Filter>
+void run(Filter* f, const char* what)
+{
+  biomesh::io::MessageCapture cap;
+  cap.watch(f);
+  f->Update();
+  if (!cap.errors().empty())
+    fail(cap.errors());
+  if (!cap.warnings().empty())
+    std::fprintf(stderr, "biomesh3d: warning: %s: %s\n", what, cap.warnings().c_str());
+}
+
+vtkSmartPointer<vtkImageData> read_input(const std::string& spec, Report& rep)
+{
+  const auto t0 = Clock::now();
+  std::string error;
+  vtkSmartPointer<vtkImageData> image = biomesh::io::read_label_image(spec, error);
+  if (!image)
+    fail(error);
+  vtkDataArray* a = image->GetPointData()->GetScalars();
+  if (!a && image->GetPointData()->GetNumberOfArrays() > 0)
+    a = image->GetPointData()->GetArray(0);
+  if (!a)
+    fail("'" + spec + "' holds no voxel values");
+  const int dt = a->GetDataType();
+  if (dt == VTK_FLOAT || dt == VTK_DOUBLE)
+  {
+    // Accepted only when every value is whole (checked by the filter); say so up front.
+    double r[2];
+    a->GetRange(r);
+    std::fprintf(stderr,
+      "biomesh3d: note: '%s' has floating-point voxels; they must be whole numbers\n",
+      spec.c_str());
+  }
+  double range[2];
+  a->GetRange(range);
+  if (range[0] == range[1])
+  {
+    fail("the volume holds a single label (" + std::to_string((long long)range[0]) +
+         "): there is nothing to mesh");
+  }
+  int dims[3];
+  image->GetDimensions(dims);
+  rep.stages.push_back({ "read", seconds_since(t0),
+    { { "voxels", double(image->GetNumberOfPoints()) }, { "nx", double(dims[0]) },
+      { "ny", double(dims[1]) }, { "nz", double(dims[2]) } } });
+  rep.print_stage(rep.stages.back());
+  return image;
+}
+
+vtkSmartPointer<vtkPolyData> make_surface(vtkImageData* image, const Args& a, Report& rep)
+{
+  const auto t0 = Clock::now();
+  vtkNew<vtkBioMeshStairStepSurface> ss;
+  ss->SetInputData(image);
+  if (a.has("--resample"))
+  {
+    const int f = to_int(a.get("--resample"), "--resample");
+    if (f < 1 || f > 64)
+      fail("--resample must be between 1 and 64", 2);
+    ss->SetResampleFactor(f);
+  }
+  if (a.has("--background"))
+    ss->SetBackgroundLabel(to_int(a.get("--background"), "--background"));
+  if (a.has("--keep"))
+    for (double l : to_list(a.get("--keep"), "--keep"))
+      ss->AddKeepLabel(int(l));
+  ss->SetOutputTriangles(!a.has("--quads"));
+  run(ss.Get(), "stair-step surface");
+  vtkSmartPointer<vtkPolyData> surface = ss->GetOutput();
+  if (surface->GetNumberOfCells() == 0)
+  {
+    fail("the surface is empty: after resampling and label selection the volume holds a single "
+         "label, so there is no interface to mesh");
+  }
+  rep.stages.push_back({ "stair-step surface", seconds_since(t0),
+    { { "triangles", double(surface->GetNumberOfCells()) },
+      { "points", double(surface->GetNumberOfPoints()) } } });
+  rep.print_stage(rep.stages.back());
+  return surface;
+}
+
+void quality_stage(vtkUnstructuredGrid* mesh, const Args& a, Report& rep, const char* name)
+{
+  const auto t0 = Clock::now();
+  vtkNew<vtkBioMeshQuality> q;
+  q->SetInputData(mesh);
+  if (a.has("--bins"))
+    q->SetHistogramBins(to_int(a.get("--bins"), "--bins"));
+  run(q.Get(), "quality");
+  rep.quality = vtkTable::SafeDownCast(q->GetOutputDataObject(1));
+  rep.histogram = vtkTable::SafeDownCast(q->GetOutputDataObject(2));
+  rep.stages.push_back(
+    { name, seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
+  rep.print_stage(rep.stages.back());
+}
+
+void write_output(vtkDataObject* data, const std::string& path, Report& rep)
+{
+  const auto t0 = Clock::now();
+  std::string error;
+  if (!biomesh::io::write_data(data, path, error))
+    fail(error);
+  rep.stages.push_back({ "write", seconds_since(t0), {} });
+  rep.print_stage(rep.stages.back());
+}
+
+std::string output_of(const Args& a, const char* needExt)
+{
+  if (!a.has("-o"))
+    fail(std::string("missing -o OUT") + needExt, 2);
+  return a.get("-o");
+}
+
+int cmd_tet(const Args& a)
+{
+  if (a.positional.size() != 1)
+    fail(std::string("tet takes one INPUT\n") + kUsage, 2);
+  Report rep;
+  rep.command = "tet";
+  rep.input = a.positional[0];
+  rep.output = output_of(a, ".vtu");
+  const std::string ext = biomesh::io::extension(rep.output);
+  if (ext != ".vtu" && ext != ".vtk")
+    fail("tet writes .vtu or .vtk meshes, not '" + ext + "'", 2);
+  std::printf("biomesh3d tet %s -> %s (%s, %d threads)\n", rep.input.c_str(), rep.output.c_str(),
+    vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads());
+  vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
+  vtkSmartPointer<vtkPolyData> surface = make_surface(image, a, rep);
+  image = nullptr;
+
+  const auto t0 = Clock::now();
+  vtkNew<vtkBioMeshTetrahedralize> tet;
+  tet->SetInputData(surface);
+  if (a.has("--radius-edge"))
+    tet->SetRadiusEdgeRatio(to_double(a.get("--radius-edge"), "--radius-edge"));
+  if (a.has("--min-dihedral"))
+    tet->SetMinDihedralAngle(to_double(a.get("--min-dihedral"), "--min-dihedral"));
+  if (a.has("--max-volume"))
+    tet->SetMaxVolume(to_double(a.get("--max-volume"), "--max-volume"));
+  if (a.has("--background"))
+    tet->SetBackgroundLabel(to_int(a.get("--background"), "--background"));
+  tet->SetKeepBoundary(a.has("--keep-boundary"));
+  if (a.has("--tetgen-time-limit"))
+    tet->SetTimeLimit(to_double(a.get("--tetgen-time-limit"), "--tetgen-time-limit"));
+  if (a.has("--extra-point"))
+  {
+    for (const auto& s : a.options.at("--extra-point"))
+    {
+      const auto p = to_list(s, "--extra-point");
+      if (p.size() != 3)
+        fail("--extra-point takes X,Y,Z", 2);
+      tet->AddExtraPoint(p[0], p[1], p[2]);
+    }
+  }
+  run(tet.Get(), "tetrahedralize");
+  vtkUnstructuredGrid* mesh = tet->GetOutput();
+  auto* regions = vtkIntArray::SafeDownCast(mesh->GetFieldData()->GetArray("RegionLabels"));
+  rep.stages.push_back({ "tetrahedralize", seconds_since(t0),
+    { { "tets", double(mesh->GetNumberOfCells()) }, { "points", double(mesh->GetNumberOfPoints()) },
+      { "regions", double(regions ? regions->GetNumberOfTuples() : 0) } } });
+  rep.print_stage(rep.stages.back());
+  if (mesh->GetNumberOfCells() == 0)
+    fail("TetGen produced no tetrahedra");
+
+  // Volumes per material: tets versus the volume the surface encloses.
+  {
+    biomesh::SurfaceMesh s;
+    std::string error;
+    biomesh::vtkconv::polydata_to_surface(surface, s, error);
+    std::vector<int32_t> labels = biomesh::surface_labels(s);
+    const auto vols = biomesh::material_volumes(s, labels);
+    for (size_t i = 0; i < labels.size(); ++i)
+      rep.materials[labels[i]] = { 0.0, vols[i], 0.0 };
+    vtkDataArray* mat = mesh->GetCellData()->GetArray("Material");
+    for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
+    {
+      vtkIdType npts;
+      const vtkIdType* ids;
+      mesh->GetCellPoints(c, npts, ids);
+      double p[4][3];
+      for (int i = 0; i < 4; ++i)
+        mesh->GetPoint(ids[i], p[i]);
+      auto& m = rep.materials[int(mat->GetComponent(c, 0))];
+      m[0] += biomesh::tet_signed_volume(p[0], p[1], p[2], p[3]);
+      m[2] += 1;
+    }
+    rep.materials.erase(tet->GetBackgroundLabel());
+  }
+  quality_stage(mesh, a, rep, "quality");
+  write_output(mesh, rep.output, rep);
+
+  std::printf("\nmaterials (volume in input units cubed)\n  %-8s %10s %14s %14s %10s\n", "label",
+    "tets", "tet volume", "surface vol.", "diff");
+  for (const auto& m : rep.materials)
+  {
+    std::printf("  %-8d %10.0f %14.6g %14.6g %9.4f%%\n", m.first, m.second[2], m.second[0],
+      m.second[1], m.second[1] != 0 ? 100.0 * (m.second[0] - m.second[1]) / m.second[1] : 0.0);
+  }
+  print_quality(rep.quality);
+  std::printf("\npeak memory: %.0f MiB (this process), %.0f MiB (TetGen child)\n",
+    biomesh::io::peak_memory_mb(), child_peak_memory_mb());
+  if (a.has("--report"))
+    rep.write_json(a.get("--report"));
+  return 0;
+}
+
+int cmd_surface(const Args& a)
+{
+  if (a.positional.size() != 1)
+    fail(std::string("surface takes one INPUT\n") + kUsage, 2);
+  Report rep;
+  rep.command = "surface";
+  rep.input = a.positional[0];
+  rep.output = output_of(a, ".vtp");
+  const std::string ext = biomesh::io::extension(rep.output);
+  if (ext != ".vtp" && ext != ".vtk")
+    fail("surface writes .vtp or .vtk, not '" + ext + "'", 2);
+  std::printf("biomesh3d surface %s -> %s\n", rep.input.c_str(), rep.output.c_str());
+  vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
+  vtkSmartPointer<vtkPolyData> surface = make_surface(image, a, rep);
+  write_output(surface, rep.output, rep);
+  if (a.has("--report"))
+    rep.write_json(a.get("--report"));
+  return 0;
+}
+
+int cmd_quality(const Args& a)
+{
+  if (a.positional.size() != 1)
+    fail(std::string("quality takes one MESH\n") + kUsage, 2);
+  Report rep;
+  rep.command = "quality";
+  rep.input = a.positional[0];
+  const auto t0 = Clock::now();
+  std::string error;
+  vtkSmartPointer<vtkDataObject> d = biomesh::io::read_data(rep.input, error);
+  if (!d)
+    fail(error);
+  vtkUnstructuredGrid* mesh = vtkUnstructuredGrid::SafeDownCast(d);
+  if (!mesh)
+    fail("'" + rep.input + "' is not an unstructured grid (a .vtu or legacy .vtk mesh)");
+  if (mesh->GetNumberOfCells() == 0)
+    fail("'" + rep.input + "' holds no cells");
+  rep.stages.push_back(
+    { "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
+  rep.print_stage(rep.stages.back());
+  quality_stage(mesh, a, rep, "quality");
+  print_quality(rep.quality);
+  if (a.has("--report"))
+    rep.write_json(a.get("--report"));
+  return 0;
+}
+
+int cmd_phantom(const Args& a)
+{
+  if (a.positional.size() != 1)
+    fail(std::string("phantom takes one NAME (torso, spheres, liver)\n") + kUsage, 2);
+  const std::string out = output_of(a, ".nrrd");
+  std::string spec =
+    "phantom:" + a.positional[0] + ":" + a.get("--dims", "64") + ":" + a.get("--spacing", "1");
+  std::string error;
+  vtkSmartPointer<vtkImageData> image;
+  if (a.has("--seed"))
+  {
+    vtkNew<vtkBioMeshPhantomSource> src;
+    // Parse through the spec reader for validation, then re-run with the seed.
+    image = biomesh::io::read_label_image(spec, error);
+    if (!image)
+      fail(error);
+    int dims[3];
+    image->GetDimensions(dims);
+    src->SetPhantomType(a.positional[0] == "spheres" ? 0 : a.positional[0] == "torso" ? 1 : 2);
+    src->SetDimensions(dims);
+    src->SetSpacing(image->GetSpacing());
+    src->SetSeed(to_int(a.get("--seed"), "--seed"));
+    src->Update();
+    image = src->GetOutput();
+  }
+  else
+  {
+    image = biomesh::io::read_label_image(spec, error);
+  }
+  if (!image)
+    fail(error);
+  if (!biomesh::io::write_data(image, out, error))
+    fail(error);
+  int dims[3];
+  image->GetDimensions(dims);
+  std::printf("wrote %s: %d x %d x %d voxels\n", out.c_str(), dims[0], dims[1], dims[2]);
+  return 0;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  // ParaView's VTK defaults to the Sequential SMP backend; use threads unless the user chose.
+  if (!std::getenv("VTK_SMP_BACKEND_IN_USE"))
+    vtkSMPTools::SetBackend("STDThread");
+  const std::map<std::string, bool> common = { { "--threads", true }, { "--verbose", false },
+    { "-o", true }, { "--report", true }, { "--help", false }, { "-h", false } };
+  std::map<std::string, bool> known = common;
+  const std::string cmd = argc > 1 ? argv[1] : "";
+  if (cmd == "tet" || cmd == "surface")
+  {
+    for (const char* k : { "--resample", "--background", "--keep" })
+      known[k] = true;
+    known["--quads"] = false;
+  }
+  if (cmd == "tet")
+  {
+    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point",
+           "--tetgen-time-limit", "--bins" })
+      known[k] = true;
+    known["--keep-boundary"] = false;
+    known.erase("--quads");
+  }
+  if (cmd == "quality")
+    known["--bins"] = true;
+  if (cmd == "phantom")
+    for (const char* k : { "--dims", "--spacing", "--seed" })
+      known[k] = true;
+  try
+  {
+    if (cmd.empty() || cmd == "-h" || cmd == "--help" || cmd == "help")
+    {
+      std::printf("%s", kUsage);
+      return cmd.empty() ? 2 : 0;
+    }
+    const Args a = parse(argc, argv, known);
+    if (a.has("--help") || a.has("-h"))
+    {
+      std::printf("%s", kUsage);
+      return 0;
+    }
+    vtkLogger::SetStderrVerbosity(
+      a.has("--verbose") ? vtkLogger::VERBOSITY_INFO : vtkLogger::VERBOSITY_WARNING);
+    if (a.has("--threads"))
+    {
+      const int n = to_int(a.get("--threads"), "--threads");
+      if (n < 1)
+        fail("--threads must be at least 1", 2);
+      vtkSMPTools::Initialize(n);
+    }
+    if (cmd == "tet")
+      return cmd_tet(a);
+    if (cmd == "surface")
+      return cmd_surface(a);
+    if (cmd == "quality")
+      return cmd_quality(a);
+    if (cmd == "phantom")
+      return cmd_phantom(a);
+    fail("unknown command '" + cmd + "'\n" + kUsage, 2);
+  }
+  catch (const Failure& f)
+  {
+    std::fflush(stdout);
+    std::fprintf(stderr, "biomesh3d: error: %s\n", f.message.c_str());
+    return f.code;
+  }
+  catch (const std::exception& e)
+  {
+    std::fflush(stdout);
+    std::fprintf(stderr, "biomesh3d: error: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,474 @@
+#include "biomesh_io.h"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkDataObject.h>
+#include <vtkDataSetReader.h>
+#include <vtkDataSetWriter.h>
+#include <vtkImageData.h>
+#include <vtkMetaImageReader.h>
+#include <vtkMetaImageWriter.h>
+#include <vtkNIFTIImageReader.h>
+#include <vtkNew.h>
+#include <vtkNrrdReader.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLImageDataReader.h>
+#include <vtkXMLImageDataWriter.h>
+#include <vtkXMLPolyDataReader.h>
+#include <vtkXMLPolyDataWriter.h>
+#include <vtkXMLUnstructuredGridReader.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <sys/resource.h>
+#include <sys/stat.h>
+#include <vector>
+
+#include "vtkBioMeshPhantomSource.h"
+
+namespace biomesh
+{
+namespace io
+{
+std::string extension(const std::string& path)
+{
+  std::string lower(path);
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+    [](unsigned char c) { return char(std::tolower(c)); });
+  const size_t slash = lower.find_last_of('/');
+  const std::string name = slash == std::string::npos ? lower : lower.substr(slash + 1);
+  if (name.size() > 7 && name.compare(name.size() - 7, 7, ".nii.gz") == 0)
+    return ".nii.gz";
+  const size_t dot = name.find_last_of('.');
+  return dot == std::string::npos ? "" : name.substr(dot);
+}
+
+namespace
+{
+bool parse_triple(const std::string& s, double v[3])
+{
+  std::vector<double> parts;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, 'x'))
+  {
+    try
+    {
+      size_t used = 0;
+      parts.push_back(std::stod(item, &used));
+      if (used != item.size())
+        return false;
+    }
+    catch (...)
+    {
+      return false;
+    }
+  }
+  if (parts.size() == 1)
+    parts = { parts[0], parts[0], parts[0] };
+  if (parts.size() != 3)
+    return false;
+  std::copy(parts.begin(), parts.end(), v);
+  return true;
+}
+
+bool file_readable(const std::string& path)
+{
+  std::ifstream f(path, std::ios::binary);
+  return bool(f);
+}
+
+// Writes an image as NRRD (raw, little endian), the format of the paper's data sets.
+bool write_nrrd(vtkImageData* image, const std::string& path, std::string& error)
+{
+  vtkDataArray* a = image->GetPointData()->GetScalars();
+  if (!a || a->GetNumberOfComponents() != 1)
+  {
+    error = "NRRD export needs an image with one-component point scalars";
+    return false;
+  }
+  const char* type = nullptr;
+  switch (a->GetDataType())
+  {
+    case VTK_UNSIGNED_CHAR:
+      type = "uint8";
+      break;
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+      type = "int8";
+      break;
+    case VTK_SHORT:
+      type = "int16";
+      break;
+    case VTK_UNSIGNED_SHORT:
+      type = "uint16";
+      break;
+    case VTK_INT:
+      type = "int32";
+      break;
+    case VTK_UNSIGNED_INT:
+      type = "uint32";
+      break;
+    case VTK_FLOAT:
+      type = "float";
+      break;
+    case VTK_DOUBLE:
+      type = "double";
+      break;
+    default:
+      error = std::string("NRRD export does not support ") + a->GetDataTypeAsString();
+      return false;
+  }
+  int dims[3];
+  double sp[3], org[3];
+  image->GetDimensions(dims);
+  image->GetSpacing(sp);
+  image->GetOrigin(org);
+  int ext[6];
+  image->GetExtent(ext);
+  for (int i = 0; i < 3; ++i)
+    org[i] += ext[2 * i] * sp[i];
+  std::ofstream f(path, std::ios::binary);
+  if (!f)
+  {
+    error = "cannot open " + path + " for writing";
+    return false;
+  }
+  f.precision(17);
+  f << "NRRD0004\n# written by biomesh3d\ntype: " << type << "\ndimension: 3\nspace: "
+    << "left-posterior-superior\nsizes: " << dims[0] << " " << dims[1] << " " << dims[2]
+    << "\nspace directions: (" << sp[0] << ",0,0) (0," << sp[1] << ",0) (0,0," << sp[2]
+    << ")\nspace origin: (" << org[0] << "," << org[1] << "," << org[2]
+    << ")\nkinds: domain domain domain\nendian: little\nencoding: raw\n\n";
+  f.write(static_cast<const char*>(a->GetVoidPointer(0)),
+    std::streamsize(a->GetNumberOfTuples() * a->GetDataTypeSize()));
+  if (!f)
+  {
+    error = "failed writing " + path + " (disk full?)";
+    return false;
+  }
+  return true;
+}
+} // namespace
+
+vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::string& error)
+{
+  if (spec.rfind("phantom:", 0) == 0)
+  {
+    std::vector<std::string> parts;
+    std::stringstream in(spec.substr(8));
+    std::string item;
+    while (std::getline(in, item, ':'))
+      parts.push_back(item);
+    if (parts.empty())
+    {
+      error = "phantom spec needs a name: phantom:torso, phantom:spheres or phantom:liver";
+      return nullptr;
+    }
+    vtkNew<vtkBioMeshPhantomSource> src;
+    const std::string& name = parts[0];
+    if (name == "torso")
+      src->SetPhantomTypeToTorso();
+    else if (name == "spheres")
+      src->SetPhantomTypeToNestedSpheres();
+    else if (name == "liver")
+      src->SetPhantomTypeToLiver();
+    else
+    {
+      error = "unknown phantom '" + name + "' (torso, spheres or liver)";
+      return nullptr;
+    }
+    double d[3] = { 64, 64, 64 }, s[3] = { 1, 1, 1 };
+    if (parts.size() > 1 && !parse_triple(parts[1], d))
+    {
+      error = "phantom dimensions '" + parts[1] + "' are not N or NXxNYxNZ";
+      return nullptr;
+    }
+    if (parts.size() > 2 && !parse_triple(parts[2], s))
+    {
+      error = "phantom spacing '" + parts[2] + "' is not S or SXxSYxSZ";
+      return nullptr;
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      if (d[i] < 1 || d[i] > 100000 || !(s[i] > 0))
+      {
+        error = "phantom dimensions must be 1..100000 and spacing positive";
+        return nullptr;
+      }
+    }
+    src->SetDimensions(int(d[0]), int(d[1]), int(d[2]));
+    src->SetSpacing(s);
+    MessageCapture cap;
+    cap.watch(src);
+    src->Update();
+    if (!cap.errors().empty())
+    {
+      error = cap.errors();
+      return nullptr;
+    }
+    vtkSmartPointer<vtkImageData> out = src->GetOutput();
+    return out;
+  }
+
+  if (!file_readable(spec))
+  {
+    error = "cannot read '" + spec + "': no such file or no permission";
+    return nullptr;
+  }
+  const std::string ext = extension(spec);
+  vtkSmartPointer<vtkAlgorithm> reader;
+  if (ext == ".nrrd" || ext == ".nhdr")
+  {
+    auto r = vtkSmartPointer<vtkNrrdReader>::New();
+    if (!r->CanReadFile(spec.c_str()))
+    {
+      error = "'" + spec + "' is not a NRRD file this reader understands";
+      return nullptr;
+    }
+    r->SetFileName(spec.c_str());
+    reader = r;
+  }
+  else if (ext == ".nii" || ext == ".nii.gz")
+  {
+    auto r = vtkSmartPointer<vtkNIFTIImageReader>::New();
+    r->SetFileName(spec.c_str());
+    reader = r;
+  }
+  else if (ext == ".mha" || ext == ".mhd")
+  {
+    auto r = vtkSmartPointer<vtkMetaImageReader>::New();
+    r->SetFileName(spec.c_str());
+    reader = r;
+  }
+  else if (ext == ".vti")
+  {
+    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
+    r->SetFileName(spec.c_str());
+    reader = r;
+  }
+  else
+  {
+    error = "unknown label volume format '" + ext +
+            "' (use .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd or .vti)";
+    return nullptr;
+  }
+  MessageCapture cap;
+  cap.watch(reader);
+  reader->Update();
+  vtkImageData* image = vtkImageData::SafeDownCast(reader->GetOutputDataObject(0));
+  if (!cap.errors().empty() || !image || image->GetNumberOfPoints() == 0)
+  {
+    error = "failed to read '" + spec + "'" +
+            (cap.errors().empty() ? std::string(": no voxels") : ": " + cap.errors());
+    return nullptr;
+  }
+  vtkSmartPointer<vtkImageData> out = image;
+  return out;
+}
+
+bool write_data(vtkDataObject* data, const std::string& path, std::string& error)
+{
+  const std::string ext = extension(path);
+  MessageCapture cap;
+  int ok = 0;
+  if (ext == ".vtu" && vtkUnstructuredGrid::SafeDownCast(data))
+  {
+    vtkNew<vtkXMLUnstructuredGridWriter> w;
+    cap.watch(w);
+    w->SetInputData(data);
+    w->SetFileName(path.c_str());
+    w->SetDataModeToBinary();
+    ok = w->Write();
+  }
+  else if (ext == ".vtp" && vtkPolyData::SafeDownCast(data))
+  {
+    vtkNew<vtkXMLPolyDataWriter> w;
+    cap.watch(w);
+    w->SetInputData(data);
+    w->SetFileName(path.c_str());
+    w->SetDataModeToBinary();
+    ok = w->Write();
+  }
+  else if (ext == ".vti" && vtkImageData::SafeDownCast(data))
+  {
+    vtkNew<vtkXMLImageDataWriter> w;
+    cap.watch(w);
+    w->SetInputData(data);
+    w->SetFileName(path.c_str());
+    w->SetDataModeToBinary();
+    ok = w->Write();
+  }
+  else if (ext == ".vtk")
+  {
+    vtkNew<vtkDataSetWriter> w;
+    cap.watch(w);
+    w->SetInputData(data);
+    w->SetFileName(path.c_str());
+    w->SetFileTypeToBinary();
+    ok = w->Write();
+  }
+  else if (ext == ".nrrd" && vtkImageData::SafeDownCast(data))
+  {
+    return write_nrrd(vtkImageData::SafeDownCast(data), path, error);
+  }
+  else if ((ext == ".mha" || ext == ".mhd") && vtkImageData::SafeDownCast(data))
+  {
+    vtkNew<vtkMetaImageWriter> w;
+    cap.watch(w);
+    w->SetInputData(data);
+    w->SetFileName(path.c_str());
+    w->SetCompression(false);
+    w->Write();
+    ok = cap.errors().empty();
+  }
+  else
+  {
+    error = "cannot write a " + std::string(data ? data->GetClassName() : "null") + " as '" + ext +
+            "' (" +
+            (vtkUnstructuredGrid::SafeDownCast(data) ? "use .vtu or .vtk"
+              : vtkPolyData::SafeDownCast(data)      ? "use .vtp or .vtk"
+                                                     : "use .vti, .nrrd, .mha or .vtk") +
+            ")";
+    return false;
+  }
+  if (!ok || !cap.errors().empty())
+  {
+    error = "failed to write '" + path + "'" +
+            (cap.errors().empty() ? std::string() : ": " + cap.errors());
+    return false;
+  }
+  return true;
+}
+
+vtkSmartPointer<vtkDataObject> read_data(const std::string& path, std::string& error)
+{
+  if (!file_readable(path))
+  {
+    error = "cannot read '" + path + "': no such file or no permission";
+    return nullptr;
+  }
+  const std::string ext = extension(path);
+  vtkSmartPointer<vtkAlgorithm> reader;
+  if (ext == ".vtu")
+  {
+    auto r = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else if (ext == ".vtp")
+  {
+    auto r = vtkSmartPointer<vtkXMLPolyDataReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else if (ext == ".vti")
+  {
+    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else if (ext == ".vtk")
+  {
+    auto r = vtkSmartPointer<vtkDataSetReader>::New();
+    r->SetFileName(path.c_str());
+    reader = r;
+  }
+  else
+  {
+    error = "unknown mesh format '" + ext + "' (use .vtu, .vtp, .vti or .vtk)";
+    return nullptr;
+  }
+  MessageCapture cap;
+  cap.watch(reader);
+  reader->Update();
+  vtkDataObject* d = reader->GetOutputDataObject(0);
+  if (!cap.errors().empty() || !d)
+  {
+    error = "failed to read '" + path + "'" +
+            (cap.errors().empty() ? std::string() : ": " + cap.errors());
+    return nullptr;
+  }
+  vtkSmartPointer<vtkDataObject> out = d;
+  return out;
+}
+
+struct MessageCapture::Impl
+{
+  std::vector<std::string> errors, warnings;
+  vtkNew<vtkCallbackCommand> cb;
+  std::vector<vtkSmartPointer<vtkObject>> watched;
+};
+
+MessageCapture::MessageCapture()
+  : impl(new Impl)
+{
+  impl->cb->SetClientData(impl);
+  impl->cb->SetCallback(
+    [](vtkObject*, unsigned long event, void* client, void* call)
+    {
+      auto* self = static_cast<Impl*>(client);
+      std::string msg = call ? static_cast<const char*>(call) : "";
+      // Strip VTK's "ERROR: In file, line N\nvtkClass (0x...): " prefix to the message proper.
+      const size_t colon = msg.find("): ");
+      if (colon != std::string::npos)
+        msg = msg.substr(colon + 3);
+      while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' '))
+        msg.pop_back();
+      (event == vtkCommand::ErrorEvent ? self->errors : self->warnings).push_back(msg);
+    });
+}
+
+MessageCapture::~MessageCapture()
+{
+  for (auto& o : impl->watched)
+    o->RemoveObserver(impl->cb);
+  delete impl;
+}
+
+void MessageCapture::watch(vtkObject* obj)
+{
+  obj->AddObserver(vtkCommand::ErrorEvent, impl->cb);
+  obj->AddObserver(vtkCommand::WarningEvent, impl->cb);
+  impl->watched.emplace_back(obj);
+}
+
+static std::string join(const std::vector<std::string>& v)
+{
+  std::string s;
+  for (const auto& m : v)
+    s += (s.empty() ? "" : "; ") + m;
+  return s;
+}
+
+std::string MessageCapture::errors() const
+{
+  return join(impl->errors);
+}
+
+std::string MessageCapture::warnings() const
+{
+  return join(impl->warnings);
+}
+
+void MessageCapture::clear()
+{
+  impl->errors.clear();
+  impl->warnings.clear();
+}
+
+double peak_memory_mb()
+{
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return double(ru.ru_maxrss) / 1024.0;
+}
+} // namespace io
+} // namespace biomesh

@@ -1,0 +1,300 @@
+#pragma once
+// Fixtures and invariant checks shared by the GoogleTest suites.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include "label_volume.h"
+#include "surface_mesh.h"
+#include "volume_mesh.h"
+
+namespace biomesh
+{
+namespace test
+{
+/// A volume of the given size filled with `fill`.
+inline LabelVolume make_volume(int64_t nx, int64_t ny, int64_t nz, int32_t fill = 0,
+  std::array<double, 3> spacing = { 1, 1, 1 }, std::array<double, 3> origin = { 0, 0, 0 })
+{
+  LabelVolume v;
+  v.dims = { nx, ny, nz };
+  v.spacing = spacing;
+  v.origin = origin;
+  v.labels.assign(size_t(nx * ny * nz), fill);
+  return v;
+}
+
+inline void set(LabelVolume& v, int64_t i, int64_t j, int64_t k, int32_t l)
+{
+  v.labels[size_t(v.index(i, j, k))] = l;
+}
+
+/// One voxel of label 1 in a 3^3 background.
+inline LabelVolume single_voxel()
+{
+  LabelVolume v = make_volume(3, 3, 3);
+  set(v, 1, 1, 1, 1);
+  return v;
+}
+
+/// A 2x2x2 block of label 1 in a 4^3 background.
+inline LabelVolume block2()
+{
+  LabelVolume v = make_volume(4, 4, 4);
+  for (int k = 1; k < 3; ++k)
+    for (int j = 1; j < 3; ++j)
+      for (int i = 1; i < 3; ++i)
+        set(v, i, j, k, 1);
+  return v;
+}
+
+/// Three materials meeting at a corner: an octant split of a 4^3 block (labels 1, 2, 3)
+/// inside background, so junction curves meet at corner points.
+inline LabelVolume three_at_corner()
+{
+  LabelVolume v = make_volume(6, 6, 6);
+  for (int k = 1; k < 5; ++k)
+    for (int j = 1; j < 5; ++j)
+      for (int i = 1; i < 5; ++i)
+        set(v, i, j, k, i < 3 ? 1 : (j < 3 ? 2 : 3));
+  return v;
+}
+
+/// Two voxels of label 1 touching only along an edge (diagonal contact).
+inline LabelVolume diagonal_edge_contact()
+{
+  LabelVolume v = make_volume(4, 4, 3);
+  set(v, 1, 1, 1, 1);
+  set(v, 2, 2, 1, 1);
+  return v;
+}
+
+/// Nested balls: label 1 ball of radius r1 containing a label 2 ball of radius r2 (voxels).
+inline LabelVolume nested_balls(int n, double r1, double r2, int32_t l1 = 1, int32_t l2 = 2)
+{
+  LabelVolume v = make_volume(n, n, n);
+  const double c = 0.5 * (n - 1);
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        const double d = std::sqrt((i - c) * (i - c) + (j - c) * (j - c) + (k - c) * (k - c));
+        if (d <= r2)
+          set(v, i, j, k, l2);
+        else if (d <= r1)
+          set(v, i, j, k, l1);
+      }
+  return v;
+}
+
+/// A pseudo-random volume of `labels` labels (including 0) from a seed.
+inline LabelVolume random_volume(int n, int labels, uint32_t seed)
+{
+  LabelVolume v = make_volume(n, n, n);
+  uint32_t s = seed * 2654435761u + 1u;
+  for (auto& l : v.labels)
+  {
+    s = s * 1664525u + 1013904223u;
+    l = int32_t((s >> 16) % uint32_t(labels));
+  }
+  return v;
+}
+
+/// Voxel count per label.
+inline std::map<int32_t, int64_t> voxel_counts(const LabelVolume& v)
+{
+  std::map<int32_t, int64_t> m;
+  for (int32_t l : v.labels)
+    m[l]++;
+  return m;
+}
+
+/// Rounds a coordinate to 1e-7 so that positions computed in different orders compare equal.
+inline double quantize(double x)
+{
+  return std::round(x * 1e7) / 1e7;
+}
+
+/// Every voxel face between different labels (outside = background), as (quad centre,
+/// low, high), computed by brute force for comparison with the stair-step filter.
+inline std::multiset<std::tuple<double, double, double, int32_t, int32_t>> brute_force_faces(
+  const LabelVolume& v, int32_t bg = 0)
+{
+  std::multiset<std::tuple<double, double, double, int32_t, int32_t>> out;
+  auto L = [&](int64_t i, int64_t j, int64_t k)
+  {
+    if (i < 0 || j < 0 || k < 0 || i >= v.dims[0] || j >= v.dims[1] || k >= v.dims[2])
+      return bg;
+    return v.at(i, j, k);
+  };
+  const auto& o = v.origin;
+  const auto& s = v.spacing;
+  for (int64_t k = -1; k < v.dims[2]; ++k)
+    for (int64_t j = -1; j < v.dims[1]; ++j)
+      for (int64_t i = -1; i < v.dims[0]; ++i)
+      {
+        const int32_t a = L(i, j, k);
+        const int64_t nb[3][3] = { { i + 1, j, k }, { i, j + 1, k }, { i, j, k + 1 } };
+        for (int d = 0; d < 3; ++d)
+        {
+          const int64_t* q = nb[d];
+          // Only faces touching the volume.
+          const bool inside = (i >= 0 && j >= 0 && k >= 0) ||
+                              (q[0] >= 0 && q[1] >= 0 && q[2] >= 0 && q[0] < v.dims[0] &&
+                                q[1] < v.dims[1] && q[2] < v.dims[2]);
+          if (!inside)
+            continue;
+          const int32_t b = L(q[0], q[1], q[2]);
+          if (a == b)
+            continue;
+          double c[3] = { o[0] + i * s[0], o[1] + j * s[1], o[2] + k * s[2] };
+          c[d] += 0.5 * s[size_t(d)];
+          out.emplace(
+            quantize(c[0]), quantize(c[1]), quantize(c[2]), std::min(a, b), std::max(a, b));
+        }
+      }
+  return out;
+}
+
+/// Label of the voxel containing point p (outside the volume: bg).
+inline int32_t label_at(const LabelVolume& v, const double p[3], int32_t bg = 0)
+{
+  int64_t idx[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    idx[a] = int64_t(std::floor((p[a] - v.origin[size_t(a)]) / v.spacing[size_t(a)] + 0.5));
+    if (idx[a] < 0 || idx[a] >= v.dims[size_t(a)])
+      return bg;
+  }
+  return v.at(idx[0], idx[1], idx[2]);
+}
+
+/// Summary of how a tet mesh agrees with the label volume it came from.
+struct TetMeshCheck
+{
+  int64_t non_positive = 0;         ///< tets with volume <= 0
+  int64_t overshared_faces = 0;     ///< faces shared by more than two tets (overlap)
+  int64_t bad_interface_faces = 0;  ///< material-changing faces not on a matching voxel face
+  int64_t bad_boundary_faces = 0;   ///< outer faces not between the tet's label and background
+  std::map<int32_t, double> volume; ///< tet volume per material
+  int64_t voxels_checked = 0, voxels_agree = 0;
+};
+
+/// Checks conformity and labels of a tet mesh of a stair-step surface of `v`.
+inline TetMeshCheck check_tet_mesh(const VolumeMesh& m, const LabelVolume& v, int32_t bg = 0)
+{
+  TetMeshCheck r;
+  const int64_t nt = m.cell_count();
+  std::map<std::array<int64_t, 3>, std::vector<int64_t>> faces;
+  static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+  for (int64_t t = 0; t < nt; ++t)
+  {
+    const int64_t* c = m.cells.data() + 4 * t;
+    const double* p[4];
+    for (int i = 0; i < 4; ++i)
+      p[i] = m.points.data() + 3 * c[i];
+    const double vol = tet_signed_volume(p[0], p[1], p[2], p[3]);
+    if (!(vol > 0))
+      r.non_positive++;
+    r.volume[m.material[size_t(t)]] += vol;
+    for (const auto& f : fv)
+    {
+      std::array<int64_t, 3> key = { c[f[0]], c[f[1]], c[f[2]] };
+      std::sort(key.begin(), key.end());
+      faces[key].push_back(t);
+    }
+  }
+  const double eps = 0.25 * std::min({ v.spacing[0], v.spacing[1], v.spacing[2] });
+  for (const auto& kv : faces)
+  {
+    if (kv.second.size() > 2)
+    {
+      r.overshared_faces++;
+      continue;
+    }
+    const double* a = m.points.data() + 3 * kv.first[0];
+    const double* b = m.points.data() + 3 * kv.first[1];
+    const double* c = m.points.data() + 3 * kv.first[2];
+    double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+    double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+    double n[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+      u[0] * w[1] - u[1] * w[0] };
+    const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    double cen[3], p1[3], p2[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      n[i] /= len;
+      cen[i] = (a[i] + b[i] + c[i]) / 3.0;
+      p1[i] = cen[i] + eps * n[i];
+      p2[i] = cen[i] - eps * n[i];
+    }
+    const int32_t l1 = label_at(v, p1, bg), l2 = label_at(v, p2, bg);
+    if (kv.second.size() == 1)
+    {
+      const int32_t mine = m.material[size_t(kv.second[0])];
+      if (!((l1 == mine && l2 == bg) || (l2 == mine && l1 == bg)))
+        r.bad_boundary_faces++;
+    }
+    else
+    {
+      const int32_t m0 = m.material[size_t(kv.second[0])], m1 = m.material[size_t(kv.second[1])];
+      if (m0 != m1 && !((l1 == m0 && l2 == m1) || (l1 == m1 && l2 == m0)))
+        r.bad_interface_faces++;
+    }
+  }
+  // Label of the tet containing each voxel centre.
+  std::vector<int32_t> found(v.labels.size(), std::numeric_limits<int32_t>::min());
+  for (int64_t t = 0; t < nt; ++t)
+  {
+    const int64_t* c = m.cells.data() + 4 * t;
+    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+    const double* p[4];
+    for (int i = 0; i < 4; ++i)
+    {
+      p[i] = m.points.data() + 3 * c[i];
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], p[i][a]);
+        hi[a] = std::max(hi[a], p[i][a]);
+      }
+    }
+    int64_t i0[3], i1[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      i0[a] = std::max<int64_t>(
+        0, int64_t(std::ceil((lo[a] - v.origin[size_t(a)]) / v.spacing[size_t(a)])));
+      i1[a] = std::min<int64_t>(v.dims[size_t(a)] - 1,
+        int64_t(std::floor((hi[a] - v.origin[size_t(a)]) / v.spacing[size_t(a)])));
+    }
+    const double vol = tet_signed_volume(p[0], p[1], p[2], p[3]);
+    for (int64_t k = i0[2]; k <= i1[2]; ++k)
+      for (int64_t j = i0[1]; j <= i1[1]; ++j)
+        for (int64_t i = i0[0]; i <= i1[0]; ++i)
+        {
+          const double x[3] = { v.origin[0] + i * v.spacing[0], v.origin[1] + j * v.spacing[1],
+            v.origin[2] + k * v.spacing[2] };
+          const double tol = -1e-12 * std::abs(vol);
+          if (tet_signed_volume(x, p[1], p[2], p[3]) >= tol &&
+              tet_signed_volume(p[0], x, p[2], p[3]) >= tol &&
+              tet_signed_volume(p[0], p[1], x, p[3]) >= tol &&
+              tet_signed_volume(p[0], p[1], p[2], x) >= tol)
+            found[size_t(v.index(i, j, k))] = m.material[size_t(t)];
+        }
+  }
+  for (size_t i = 0; i < v.labels.size(); ++i)
+  {
+    const int32_t want = v.labels[i];
+    const int32_t got = found[i] == std::numeric_limits<int32_t>::min() ? bg : found[i];
+    r.voxels_checked++;
+    r.voxels_agree += got == want;
+  }
+  return r;
+}
+} // namespace test
+} // namespace biomesh

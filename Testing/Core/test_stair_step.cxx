@@ -1,0 +1,211 @@
+#include <gtest/gtest.h>
+
+#include <vtkSMPTools.h>
+
+#include "errors.h"
+#include "phantom.h"
+#include "stair_step_surface.h"
+#include "surface_topology.h"
+#include "test_helpers.h"
+
+using namespace biomesh;
+using namespace biomesh::test;
+
+namespace
+{
+std::multiset<std::tuple<double, double, double, int32_t, int32_t>> quad_centres(
+  const SurfaceMesh& s)
+{
+  std::multiset<std::tuple<double, double, double, int32_t, int32_t>> out;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    double c[3] = { 0, 0, 0 };
+    for (int i = 0; i < 4; ++i)
+      for (int a = 0; a < 3; ++a)
+        c[a] += 0.25 * s.points[size_t(3 * s.faces[size_t(4 * f + i)] + a)];
+    out.emplace(quantize(c[0]), quantize(c[1]), quantize(c[2]), s.materials[size_t(2 * f)],
+      s.materials[size_t(2 * f + 1)]);
+  }
+  return out;
+}
+
+// Every invariant of a stair-step surface of v, for any fixture.
+void expect_partition(const LabelVolume& v, int32_t bg = 0)
+{
+  StairStepParams p;
+  p.background = bg;
+  p.triangles = false;
+  const SurfaceMesh quads = stair_step_surface(v, p);
+  // Exactly the faces between different labels, each once, with the right labels.
+  EXPECT_EQ(quad_centres(quads), brute_force_faces(v, bg));
+  p.triangles = true;
+  const SurfaceMesh tris = stair_step_surface(v, p);
+  EXPECT_EQ(tris.face_count(), 2 * quads.face_count());
+  EXPECT_EQ(tris.point_count(), quads.point_count());
+  // Merged points: no two points coincide.
+  std::set<std::array<double, 3>> pts;
+  for (int64_t i = 0; i < tris.point_count(); ++i)
+    pts.insert({ tris.points[size_t(3 * i)], tris.points[size_t(3 * i + 1)],
+      tris.points[size_t(3 * i + 2)] });
+  EXPECT_EQ(int64_t(pts.size()), tris.point_count());
+  for (const SurfaceMesh* s : { &quads, &tris })
+  {
+    const SurfaceTopology t = surface_topology(*s);
+    EXPECT_EQ(t.open_material_edges, 0) << "every material's boundary is closed";
+    EXPECT_EQ(t.misoriented_material_edges, 0) << "and consistently oriented";
+    EXPECT_EQ(t.degenerate_faces, 0);
+    EXPECT_EQ(t.duplicate_faces, 0) << "no overlaps";
+    EXPECT_EQ(t.bad_material_pairs, 0);
+    EXPECT_EQ(t.boundary_edges, 0);
+    // Enclosed volume of each material equals its voxel volume (divergence theorem).
+    std::map<int32_t, int64_t> counts = voxel_counts(v);
+    std::vector<int32_t> labels;
+    for (const auto& kv : counts)
+      if (kv.first != bg)
+        labels.push_back(kv.first);
+    const auto vols = material_volumes(*s, labels);
+    for (size_t i = 0; i < labels.size(); ++i)
+      EXPECT_NEAR(vols[i], counts[labels[i]] * v.voxel_volume(), 1e-9 * (1 + vols[i]))
+        << "label " << labels[i];
+  }
+}
+} // namespace
+
+TEST(StairStep, SingleVoxelIsACube)
+{
+  StairStepParams p;
+  p.triangles = false;
+  const SurfaceMesh s = stair_step_surface(single_voxel(), p);
+  EXPECT_EQ(s.face_count(), 6);
+  EXPECT_EQ(s.point_count(), 8);
+  EXPECT_EQ(euler_characteristic(s), 2);
+  expect_partition(single_voxel());
+}
+
+TEST(StairStep, Block2HasTwentyFourQuads)
+{
+  StairStepParams p;
+  p.triangles = false;
+  const SurfaceMesh s = stair_step_surface(block2(), p);
+  EXPECT_EQ(s.face_count(), 24);
+  EXPECT_EQ(s.point_count(), 26);
+  EXPECT_EQ(euler_characteristic(s), 2);
+  expect_partition(block2());
+}
+
+TEST(StairStep, ThreeMaterialsAtACornerShareInterfaces)
+{
+  const LabelVolume v = three_at_corner();
+  expect_partition(v);
+  const SurfaceMesh s = stair_step_surface(v, {});
+  const SurfaceTopology t = surface_topology(s);
+  EXPECT_GT(t.junction_edges, 0) << "junction curves where three materials meet";
+  EXPECT_GT(t.nonmanifold_edges, 0);
+  // Interfaces 1|2, 1|3, 2|3 and each with background.
+  std::set<std::pair<int32_t, int32_t>> pairs;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+    pairs.insert({ s.materials[size_t(2 * f)], s.materials[size_t(2 * f + 1)] });
+  EXPECT_EQ(pairs.size(), 6u);
+}
+
+TEST(StairStep, DiagonalContactStaysClosed)
+{
+  expect_partition(diagonal_edge_contact());
+  const SurfaceTopology t = surface_topology(stair_step_surface(diagonal_edge_contact(), {}));
+  EXPECT_EQ(t.nonmanifold_edges, 1) << "the shared edge carries four faces";
+}
+
+TEST(StairStep, LabelsOnTheVolumeBorderAreClosed)
+{
+  LabelVolume v = make_volume(3, 3, 3, 4);
+  set(v, 1, 1, 1, 9);
+  expect_partition(v);
+}
+
+TEST(StairStep, RandomVolumesAreExactPartitions)
+{
+  for (uint32_t seed = 1; seed <= 12; ++seed)
+  {
+    SCOPED_TRACE(seed);
+    expect_partition(random_volume(7, 2 + int(seed % 5), seed));
+  }
+}
+
+TEST(StairStep, AnisotropicSpacingAndOriginAndLargeLabels)
+{
+  LabelVolume v = nested_balls(14, 6, 3, 85, 255);
+  v.spacing = { 0.7, 1.3, 2.1 };
+  v.origin = { -5, 3, 100 };
+  expect_partition(v);
+  const SurfaceMesh s = stair_step_surface(v, {});
+  const auto labels = surface_labels(s);
+  EXPECT_EQ(labels, (std::vector<int32_t>{ 0, 85, 255 }));
+}
+
+TEST(StairStep, NonZeroBackground)
+{
+  LabelVolume v = block2();
+  for (auto& l : v.labels)
+    l = l == 0 ? 7 : 3;
+  expect_partition(v, 7);
+}
+
+TEST(StairStep, KeepLabelsAndResample)
+{
+  const LabelVolume v = three_at_corner();
+  StairStepParams p;
+  p.keep = { 1, 3 };
+  const SurfaceMesh s = stair_step_surface(v, p);
+  EXPECT_EQ(surface_labels(s), (std::vector<int32_t>{ 0, 1, 3 }));
+  LabelVolume kept = v;
+  keep_labels(kept, { 1, 3 }, 0);
+  expect_partition(kept);
+
+  PhantomParams pp;
+  pp.dims = { 48, 48, 48 };
+  const LabelVolume torso = make_phantom(pp);
+  StairStepParams r;
+  r.resample = 2;
+  const SurfaceMesh coarse = stair_step_surface(torso, r);
+  ResampleParams rp;
+  rp.factor = 2;
+  const LabelVolume small = resample_majority(torso, rp);
+  r.resample = 1;
+  const SurfaceMesh direct = stair_step_surface(small, r);
+  EXPECT_EQ(coarse.faces, direct.faces);
+  EXPECT_EQ(coarse.points, direct.points);
+  expect_partition(small);
+}
+
+TEST(StairStep, SingleLabelGivesAnEmptySurface)
+{
+  EXPECT_EQ(stair_step_surface(make_volume(5, 5, 5, 0), {}).face_count(), 0);
+  // A label filling the whole volume still has a boundary with the outside background.
+  EXPECT_EQ(stair_step_surface(make_volume(2, 2, 2, 3), {}).face_count(), 2 * 24);
+}
+
+TEST(StairStep, InvalidVolumesThrow)
+{
+  EXPECT_THROW(stair_step_surface(LabelVolume(), {}), InvalidInputError);
+  StairStepParams p;
+  p.resample = 0;
+  EXPECT_THROW(stair_step_surface(block2(), p), InvalidInputError);
+}
+
+TEST(StairStep, SameOutputForOneAndTwoThreadsAndAcrossRuns)
+{
+  PhantomParams pp;
+  pp.dims = { 40, 44, 36 };
+  const LabelVolume v = make_phantom(pp);
+  vtkSMPTools::SetBackend("STDThread");
+  vtkSMPTools::Initialize(1);
+  const SurfaceMesh one = stair_step_surface(v, {});
+  vtkSMPTools::Initialize(2);
+  const SurfaceMesh two = stair_step_surface(v, {});
+  const SurfaceMesh again = stair_step_surface(v, {});
+  EXPECT_EQ(one.points, two.points);
+  EXPECT_EQ(one.faces, two.faces);
+  EXPECT_EQ(one.materials, two.materials);
+  EXPECT_EQ(two.faces, again.faces);
+  expect_partition(v);
+}

@@ -1,0 +1,397 @@
+// Pipeline tests of the VTK wrappers: output types, array names, counts, invariants and the
+// failure of RequestData (with a message) on bad input. No rendering.
+#include <gtest/gtest.h>
+
+#include <vtkCallbackCommand.h>
+#include <vtkCellArray.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkLongLongArray.h>
+#include <vtkMatrix3x3.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkShortArray.h>
+#include <vtkTable.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnsignedShortArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkVariant.h>
+
+#include <string>
+
+#include "surface_topology.h"
+#include "test_helpers.h"
+#include "vtkBioMeshConvert.h"
+#include "vtkBioMeshPhantomSource.h"
+#include "vtkBioMeshQuality.h"
+#include "vtkBioMeshStairStepSurface.h"
+#include "vtkBioMeshTetrahedralize.h"
+
+namespace
+{
+// Captures vtkErrorMacro output of one algorithm.
+struct Errors
+{
+  std::string text;
+  vtkNew<vtkCallbackCommand> cb;
+  explicit Errors(vtkObject* o)
+  {
+    cb->SetClientData(this);
+    cb->SetCallback([](vtkObject*, unsigned long, void* cd, void* call)
+      { static_cast<Errors*>(cd)->text += call ? static_cast<const char*>(call) : ""; });
+    o->AddObserver(vtkCommand::ErrorEvent, cb);
+    o->AddObserver(vtkCommand::WarningEvent, cb);
+  }
+};
+
+template <typename ArrayT>
+vtkSmartPointer<vtkImageData> image_of(const biomesh::LabelVolume& v, double scale = 1.0)
+{
+  auto img = vtkSmartPointer<vtkImageData>::New();
+  img->SetDimensions(int(v.dims[0]), int(v.dims[1]), int(v.dims[2]));
+  img->SetSpacing(v.spacing[0], v.spacing[1], v.spacing[2]);
+  img->SetOrigin(v.origin[0], v.origin[1], v.origin[2]);
+  vtkNew<ArrayT> a;
+  a->SetName("labels");
+  a->SetNumberOfValues(v.voxel_count());
+  for (int64_t i = 0; i < v.voxel_count(); ++i)
+    a->SetValue(i, static_cast<typename ArrayT::ValueType>(v.labels[size_t(i)] * scale));
+  img->GetPointData()->SetScalars(a);
+  return img;
+}
+
+vtkSmartPointer<vtkPolyData> surface_of(vtkImageData* img)
+{
+  vtkNew<vtkBioMeshStairStepSurface> s;
+  s->SetInputData(img);
+  s->Update();
+  vtkSmartPointer<vtkPolyData> out = s->GetOutput();
+  return out;
+}
+} // namespace
+
+TEST(PhantomSource, ProducesLabelsImage)
+{
+  vtkNew<vtkBioMeshPhantomSource> src;
+  src->SetDimensions(20, 24, 28);
+  src->SetSpacing(0.5, 1, 2);
+  src->SetOrigin(1, 2, 3);
+  src->Update();
+  vtkImageData* img = src->GetOutput();
+  int d[3];
+  img->GetDimensions(d);
+  EXPECT_EQ(d[0], 20);
+  EXPECT_EQ(d[2], 28);
+  EXPECT_DOUBLE_EQ(img->GetSpacing()[2], 2.0);
+  EXPECT_DOUBLE_EQ(img->GetOrigin()[1], 2.0);
+  vtkDataArray* a = img->GetPointData()->GetArray("Labels");
+  ASSERT_NE(a, nullptr);
+  double r[2];
+  a->GetRange(r);
+  EXPECT_EQ(r[0], 0);
+  EXPECT_EQ(r[1], 5);
+}
+
+TEST(PhantomSource, BadDimensionsFail)
+{
+  vtkNew<vtkBioMeshPhantomSource> src;
+  Errors e(src);
+  src->SetDimensions(0, 4, 4);
+  src->Update();
+  EXPECT_NE(e.text.find("Dimensions"), std::string::npos);
+}
+
+TEST(StairStepFilter, MaterialsArrayAndPartitionForEveryIntegerType)
+{
+  const biomesh::LabelVolume v = biomesh::test::three_at_corner();
+  std::vector<vtkSmartPointer<vtkImageData>> images = { image_of<vtkUnsignedCharArray>(v),
+    image_of<vtkShortArray>(v), image_of<vtkUnsignedShortArray>(v), image_of<vtkIntArray>(v),
+    image_of<vtkLongLongArray>(v), image_of<vtkFloatArray>(v), image_of<vtkDoubleArray>(v) };
+  for (auto& img : images)
+  {
+    SCOPED_TRACE(img->GetPointData()->GetScalars()->GetClassName());
+    vtkSmartPointer<vtkPolyData> pd = surface_of(img);
+    vtkDataArray* m = pd->GetCellData()->GetArray("Materials");
+    ASSERT_NE(m, nullptr);
+    EXPECT_EQ(m->GetNumberOfComponents(), 2);
+    biomesh::SurfaceMesh s;
+    std::string err;
+    ASSERT_TRUE(biomesh::vtkconv::polydata_to_surface(pd, s, err)) << err;
+    EXPECT_TRUE(biomesh::surface_topology(s).closed_and_oriented());
+    EXPECT_EQ(s.face_count(), 2 * int64_t(biomesh::test::brute_force_faces(v).size()));
+  }
+}
+
+TEST(StairStepFilter, CellDataImagesDirectionAndOptions)
+{
+  const biomesh::LabelVolume v = biomesh::test::block2();
+  // Voxels as cells: a 5^3 point image with 4^3 cell labels.
+  vtkNew<vtkImageData> img;
+  img->SetDimensions(5, 5, 5);
+  vtkNew<vtkIntArray> a;
+  a->SetName("seg");
+  a->SetNumberOfValues(64);
+  for (int i = 0; i < 64; ++i)
+    a->SetValue(i, v.labels[size_t(i)]);
+  img->GetCellData()->SetScalars(a);
+  vtkSmartPointer<vtkPolyData> pd = surface_of(img);
+  EXPECT_EQ(pd->GetNumberOfCells(), 48);
+  double b[6];
+  pd->GetBounds(b);
+  EXPECT_DOUBLE_EQ(b[0], 1.0);
+  EXPECT_DOUBLE_EQ(b[1], 3.0);
+
+  // A direction matrix rotating x to y.
+  vtkSmartPointer<vtkImageData> rot = image_of<vtkIntArray>(v);
+  vtkNew<vtkMatrix3x3> d;
+  d->Zero();
+  d->SetElement(1, 0, 1);
+  d->SetElement(0, 1, -1);
+  d->SetElement(2, 2, 1);
+  rot->SetDirectionMatrix(d);
+  vtkSmartPointer<vtkPolyData> rp = surface_of(rot);
+  rp->GetBounds(b);
+  EXPECT_NEAR(b[0], -2.5, 1e-12);
+  EXPECT_NEAR(b[1], -0.5, 1e-12);
+  EXPECT_NEAR(b[2], 0.5, 1e-12);
+
+  vtkNew<vtkBioMeshStairStepSurface> s;
+  s->SetInputData(image_of<vtkIntArray>(biomesh::test::three_at_corner()));
+  s->AddKeepLabel(2);
+  s->SetOutputTriangles(false);
+  s->Update();
+  EXPECT_EQ(s->GetOutput()->GetNumberOfCells(), 40) << "one 4x2x2 box... of quads";
+  s->RemoveAllKeepLabels();
+  s->SetResampleFactor(2);
+  s->Update();
+  EXPECT_GT(s->GetOutput()->GetNumberOfCells(), 0);
+}
+
+TEST(StairStepFilter, BadInputsFailWithMessages)
+{
+  {
+    vtkNew<vtkBioMeshStairStepSurface> s;
+    Errors e(s);
+    s->SetInputData(image_of<vtkFloatArray>(biomesh::test::block2(), 0.5));
+    s->Update();
+    EXPECT_NE(e.text.find("non-integer"), std::string::npos) << e.text;
+    EXPECT_EQ(s->GetOutput()->GetNumberOfCells(), 0);
+  }
+  {
+    vtkNew<vtkBioMeshStairStepSurface> s;
+    Errors e(s);
+    vtkNew<vtkImageData> empty;
+    s->SetInputData(empty);
+    s->Update();
+    EXPECT_FALSE(e.text.empty());
+  }
+  {
+    vtkNew<vtkBioMeshStairStepSurface> s;
+    Errors e(s);
+    vtkNew<vtkImageData> noscalars;
+    noscalars->SetDimensions(3, 3, 3);
+    s->SetInputData(noscalars);
+    s->Update();
+    EXPECT_NE(e.text.find("no label array"), std::string::npos) << e.text;
+  }
+  {
+    vtkNew<vtkBioMeshStairStepSurface> s;
+    Errors e(s);
+    vtkNew<vtkImageData> vec;
+    vec->SetDimensions(3, 3, 3);
+    vtkNew<vtkIntArray> a;
+    a->SetNumberOfComponents(3);
+    a->SetNumberOfTuples(27);
+    a->FillValue(1);
+    vec->GetPointData()->SetScalars(a);
+    s->SetInputData(vec);
+    s->Update();
+    EXPECT_NE(e.text.find("components"), std::string::npos) << e.text;
+  }
+  {
+    vtkNew<vtkBioMeshStairStepSurface> s;
+    Errors e(s);
+    s->SetInputData(image_of<vtkIntArray>(biomesh::test::make_volume(4, 4, 4, 0)));
+    s->Update();
+    EXPECT_NE(e.text.find("single label"), std::string::npos) << "a warning says why";
+    EXPECT_EQ(s->GetOutput()->GetNumberOfCells(), 0);
+  }
+}
+
+TEST(TetrahedralizeFilter, MaterialArrayAndInvariants)
+{
+  const biomesh::LabelVolume v = biomesh::test::nested_balls(12, 5, 2, 85, 255);
+  vtkSmartPointer<vtkPolyData> pd = surface_of(image_of<vtkUnsignedCharArray>(v));
+  vtkNew<vtkBioMeshTetrahedralize> t;
+  t->SetInputData(pd);
+  t->AddExtraPoint(5.5, 5.5, 5.6);
+  t->Update();
+  vtkUnstructuredGrid* ug = t->GetOutput();
+  ASSERT_GT(ug->GetNumberOfCells(), 0);
+  vtkIntArray* mat = vtkIntArray::SafeDownCast(ug->GetCellData()->GetArray("Material"));
+  ASSERT_NE(mat, nullptr);
+  EXPECT_EQ(ug->GetCellType(0), VTK_TETRA);
+  std::set<int> labels;
+  for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c)
+    labels.insert(mat->GetValue(c));
+  EXPECT_EQ(labels, (std::set<int>{ 85, 255 }));
+  biomesh::VolumeMesh m;
+  std::string err;
+  ASSERT_TRUE(biomesh::vtkconv::dataset_to_volume(ug, m, true, err)) << err;
+  const auto c = biomesh::test::check_tet_mesh(m, v);
+  EXPECT_EQ(c.non_positive, 0);
+  EXPECT_EQ(c.bad_interface_faces, 0);
+  EXPECT_EQ(c.voxels_agree, c.voxels_checked);
+  ASSERT_NE(ug->GetFieldData()->GetArray("RegionLabels"), nullptr);
+  EXPECT_EQ(ug->GetFieldData()->GetArray("RegionLabels")->GetNumberOfTuples(), 2);
+}
+
+TEST(TetrahedralizeFilter, ExtraPointsPortAndPerMaterialVolume)
+{
+  const biomesh::LabelVolume v = biomesh::test::three_at_corner();
+  vtkSmartPointer<vtkPolyData> pd = surface_of(image_of<vtkIntArray>(v));
+  vtkNew<vtkPolyData> electrodes;
+  vtkNew<vtkPoints> pts;
+  pts->InsertNextPoint(2.25, 2.25, 2.25);
+  electrodes->SetPoints(pts);
+  vtkNew<vtkBioMeshTetrahedralize> t;
+  t->SetInputData(0, pd);
+  t->SetInputData(1, electrodes);
+  t->SetMaterialMaxVolume(3, 0.05);
+  t->Update();
+  vtkUnstructuredGrid* ug = t->GetOutput();
+  bool found = false;
+  for (vtkIdType i = 0; i < ug->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    ug->GetPoint(i, x);
+    found |= x[0] == 2.25 && x[1] == 2.25 && x[2] == 2.25;
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(TetrahedralizeFilter, BadInputsFailWithMessages)
+{
+  {
+    vtkNew<vtkBioMeshTetrahedralize> t;
+    Errors e(t);
+    vtkNew<vtkPolyData> empty;
+    t->SetInputData(empty);
+    t->Update();
+    EXPECT_NE(e.text.find("empty"), std::string::npos) << e.text;
+  }
+  {
+    vtkSmartPointer<vtkPolyData> pd = surface_of(image_of<vtkIntArray>(biomesh::test::block2()));
+    pd->GetCellData()->RemoveArray("Materials");
+    vtkNew<vtkBioMeshTetrahedralize> t;
+    Errors e(t);
+    t->SetInputData(pd);
+    t->Update();
+    EXPECT_NE(e.text.find("Materials"), std::string::npos) << e.text;
+    EXPECT_EQ(t->GetOutput()->GetNumberOfCells(), 0);
+  }
+  {
+    vtkSmartPointer<vtkPolyData> pd = surface_of(image_of<vtkIntArray>(biomesh::test::block2()));
+    vtkNew<vtkIntArray> wrong;
+    wrong->SetName("Materials");
+    wrong->SetNumberOfComponents(3);
+    wrong->SetNumberOfTuples(pd->GetNumberOfCells());
+    pd->GetCellData()->AddArray(wrong);
+    vtkNew<vtkBioMeshTetrahedralize> t;
+    Errors e(t);
+    t->SetInputData(pd);
+    t->Update();
+    EXPECT_NE(e.text.find("2 components"), std::string::npos) << e.text;
+  }
+  {
+    // A polygon with five vertices.
+    vtkNew<vtkPolyData> pd;
+    vtkNew<vtkPoints> pts;
+    for (int i = 0; i < 5; ++i)
+      pts->InsertNextPoint(std::cos(i * 1.2566), std::sin(i * 1.2566), 0);
+    pd->SetPoints(pts);
+    vtkNew<vtkCellArray> polys;
+    vtkIdType ids[5] = { 0, 1, 2, 3, 4 };
+    polys->InsertNextCell(5, ids);
+    pd->SetPolys(polys);
+    vtkNew<vtkIntArray> m;
+    m->SetName("Materials");
+    m->SetNumberOfComponents(2);
+    m->InsertNextTuple2(0, 1);
+    pd->GetCellData()->AddArray(m);
+    vtkNew<vtkBioMeshTetrahedralize> t;
+    Errors e(t);
+    t->SetInputData(pd);
+    t->Update();
+    EXPECT_NE(e.text.find("5 vertices"), std::string::npos) << e.text;
+  }
+}
+
+TEST(QualityFilter, ArraysTableAndHistogram)
+{
+  const biomesh::LabelVolume v = biomesh::test::three_at_corner();
+  vtkNew<vtkBioMeshTetrahedralize> t;
+  t->SetInputData(surface_of(image_of<vtkIntArray>(v)));
+  vtkNew<vtkBioMeshQuality> q;
+  q->SetInputConnection(t->GetOutputPort());
+  q->SetHistogramBins(10);
+  q->Update();
+  vtkUnstructuredGrid* ug = vtkUnstructuredGrid::SafeDownCast(q->GetOutputDataObject(0));
+  for (const char* name : { "ScaledJacobian", "AspectRatio", "Shape", "Volume", "MinDihedralAngle",
+         "MaxDihedralAngle", "Material" })
+    EXPECT_NE(ug->GetCellData()->GetArray(name), nullptr) << name;
+  vtkTable* table = vtkTable::SafeDownCast(q->GetOutputDataObject(1));
+  ASSERT_NE(table, nullptr);
+  EXPECT_EQ(table->GetNumberOfRows(), 4 * 6) << "all + three materials, six metrics";
+  EXPECT_EQ(table->GetValueByName(0, "Material").ToString(), "all");
+  EXPECT_EQ(table->GetValueByName(0, "Metric").ToString(), "ScaledJacobian");
+  EXPECT_GT(table->GetValueByName(0, "Minimum").ToDouble(), 0.0);
+  vtkTable* hist = vtkTable::SafeDownCast(q->GetOutputDataObject(2));
+  ASSERT_NE(hist, nullptr);
+  EXPECT_EQ(hist->GetNumberOfRows(), 10);
+  EXPECT_EQ(hist->GetNumberOfColumns(), 3 + 1 + 3);
+  vtkIdType total = 0;
+  for (vtkIdType r = 0; r < 10; ++r)
+    total += hist->GetValueByName(r, "All").ToLongLong();
+  EXPECT_EQ(total, ug->GetNumberOfCells());
+}
+
+TEST(QualityFilter, HexesMixedCellsAndEmptyInput)
+{
+  vtkNew<vtkUnstructuredGrid> ug;
+  vtkNew<vtkPoints> pts;
+  const double c[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  for (const auto& p : c)
+    pts->InsertNextPoint(p);
+  ug->SetPoints(pts);
+  vtkIdType hex[8] = { 0, 1, 2, 3, 4, 5, 6, 7 };
+  ug->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+  vtkIdType tri[3] = { 0, 1, 2 };
+  ug->InsertNextCell(VTK_TRIANGLE, 3, tri);
+  vtkNew<vtkBioMeshQuality> q;
+  Errors e(q);
+  q->SetInputData(ug);
+  q->Update();
+  vtkDataArray* sj = vtkUnstructuredGrid::SafeDownCast(q->GetOutputDataObject(0))
+                       ->GetCellData()
+                       ->GetArray("ScaledJacobian");
+  ASSERT_NE(sj, nullptr);
+  EXPECT_NEAR(sj->GetTuple1(0), 1.0, 1e-12);
+  EXPECT_TRUE(std::isnan(sj->GetTuple1(1)));
+  EXPECT_NE(e.text.find("neither"), std::string::npos) << "warns about the triangle";
+
+  vtkNew<vtkBioMeshQuality> q2;
+  Errors e2(q2);
+  vtkNew<vtkUnstructuredGrid> empty;
+  q2->SetInputData(empty);
+  q2->Update();
+  EXPECT_NE(e2.text.find("no cells"), std::string::npos);
+}

@@ -1,0 +1,154 @@
+// The server-manager XML documents every property, and its defaults equal the C++ defaults.
+#include <gtest/gtest.h>
+
+#include <vtkNew.h>
+#include <vtkXMLDataElement.h>
+#include <vtkXMLDataParser.h>
+
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "vtkBioMeshPhantomSource.h"
+#include "vtkBioMeshQuality.h"
+#include "vtkBioMeshStairStepSurface.h"
+#include "vtkBioMeshTetrahedralize.h"
+
+#ifndef BIOMESH_XML_DIR
+#error BIOMESH_XML_DIR must be defined
+#endif
+
+namespace
+{
+using Getter = std::function<std::vector<double>()>;
+
+std::vector<double> parse_values(const char* s)
+{
+  std::vector<double> v;
+  std::istringstream in(s ? s : "");
+  double x;
+  while (in >> x)
+    v.push_back(x);
+  return v;
+}
+
+struct ProxyCheck
+{
+  const char* file;
+  const char* proxy;
+  std::map<std::string, Getter> getters;
+};
+
+void check(const ProxyCheck& c)
+{
+  vtkNew<vtkXMLDataParser> parser;
+  const std::string path = std::string(BIOMESH_XML_DIR) + "/" + c.file;
+  parser->SetFileName(path.c_str());
+  ASSERT_TRUE(parser->Parse()) << path;
+  vtkXMLDataElement* root = parser->GetRootElement();
+  vtkXMLDataElement* proxy = root->LookupElementWithName("SourceProxy");
+  ASSERT_NE(proxy, nullptr);
+  EXPECT_STREQ(proxy->GetAttribute("name"), c.proxy);
+  bool inMenu = false;
+  std::map<std::string, bool> seen;
+  for (int i = 0; i < proxy->GetNumberOfNestedElements(); ++i)
+  {
+    vtkXMLDataElement* e = proxy->GetNestedElement(i);
+    const std::string tag = e->GetName();
+    if (tag == "Hints")
+    {
+      vtkXMLDataElement* m = e->FindNestedElementWithName("ShowInMenu");
+      inMenu = m && std::string(m->GetAttribute("category")) == "BioMesh3D";
+      continue;
+    }
+    if (tag.find("Property") == std::string::npos)
+      continue;
+    const std::string name = e->GetAttribute("name");
+    vtkXMLDataElement* doc = e->FindNestedElementWithName("Documentation");
+    EXPECT_TRUE(doc && doc->GetCharacterData() && std::string(doc->GetCharacterData()).size() > 10)
+      << c.proxy << "." << name << " is undocumented";
+    if (tag == "InputProperty" || tag == "StringVectorProperty")
+      continue;
+    const char* def = e->GetAttribute("default_values");
+    const char* repeat = e->GetAttribute("repeat_command");
+    auto it = c.getters.find(name);
+    ASSERT_NE(it, c.getters.end())
+      << c.proxy << "." << name << " has no C++ counterpart in the test";
+    seen[name] = true;
+    if (repeat && std::string(repeat) == "1")
+    {
+      EXPECT_TRUE(it->second().empty()) << name << " starts empty";
+      continue;
+    }
+    ASSERT_NE(def, nullptr) << c.proxy << "." << name << " has no default";
+    EXPECT_EQ(parse_values(def), it->second()) << c.proxy << "." << name;
+  }
+  EXPECT_TRUE(inMenu) << c.proxy << " is not in the BioMesh3D menu";
+  EXPECT_EQ(seen.size(), c.getters.size()) << "every checked property appears in the XML";
+}
+} // namespace
+
+TEST(XmlDefaults, PhantomSource)
+{
+  vtkNew<vtkBioMeshPhantomSource> o;
+  check({ "BioMeshPhantomSource.xml", "BioMeshPhantomSource",
+    { { "PhantomType", [&] { return std::vector<double>{ double(o->GetPhantomType()) }; } },
+      { "Dimensions",
+        [&]
+        {
+          int* d = o->GetDimensions();
+          return std::vector<double>{ double(d[0]), double(d[1]), double(d[2]) };
+        } },
+      { "Spacing",
+        [&]
+        {
+          double* d = o->GetSpacing();
+          return std::vector<double>{ d[0], d[1], d[2] };
+        } },
+      { "Origin",
+        [&]
+        {
+          double* d = o->GetOrigin();
+          return std::vector<double>{ d[0], d[1], d[2] };
+        } },
+      { "Seed", [&] { return std::vector<double>{ double(o->GetSeed()) }; } } } });
+}
+
+TEST(XmlDefaults, StairStepSurface)
+{
+  vtkNew<vtkBioMeshStairStepSurface> o;
+  check({ "BioMeshStairStepSurface.xml", "BioMeshStairStepSurface",
+    { { "BackgroundLabel", [&] { return std::vector<double>{ double(o->GetBackgroundLabel()) }; } },
+      { "KeepLabels",
+        [&] { return std::vector<double>(size_t(o->GetNumberOfKeepLabels()), 0.0); } },
+      { "ResampleFactor", [&] { return std::vector<double>{ double(o->GetResampleFactor()) }; } },
+      { "OutputTriangles",
+        [&] { return std::vector<double>{ double(o->GetOutputTriangles()) }; } } } });
+}
+
+TEST(XmlDefaults, Tetrahedralize)
+{
+  vtkNew<vtkBioMeshTetrahedralize> o;
+  auto one = [](double v) { return std::vector<double>{ v }; };
+  check({ "BioMeshTetrahedralize.xml", "BioMeshTetrahedralize",
+    { { "RadiusEdgeRatio", [&] { return one(o->GetRadiusEdgeRatio()); } },
+      { "MinDihedralAngle", [&] { return one(o->GetMinDihedralAngle()); } },
+      { "MaxVolume", [&] { return one(o->GetMaxVolume()); } },
+      { "MaterialMaxVolumes", [&] { return std::vector<double>(); } },
+      { "KeepBoundary", [&] { return one(o->GetKeepBoundary()); } },
+      { "BackgroundLabel", [&] { return one(o->GetBackgroundLabel()); } },
+      { "ExtraPoints", [&] { return std::vector<double>(); } },
+      { "RunInChildProcess", [&] { return one(o->GetRunInChildProcess()); } },
+      { "TimeLimit", [&] { return one(o->GetTimeLimit()); } },
+      { "MemoryLimitMB", [&] { return one(o->GetMemoryLimitMB()); } } } });
+}
+
+TEST(XmlDefaults, Quality)
+{
+  vtkNew<vtkBioMeshQuality> o;
+  check({ "BioMeshQuality.xml", "BioMeshQuality",
+    { { "HistogramBins",
+      [&] { return std::vector<double>{ double(o->GetHistogramBins()) }; } } } });
+}
