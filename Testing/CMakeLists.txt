@@ -24,3 +24,27 @@ biomesh_gtest(biomesh_vtk_tests
   VTK/test_xml_defaults.cxx)
 target_compile_definitions(biomesh_vtk_tests PRIVATE
   BIOMESH_XML_DIR="${PROJECT_SOURCE_DIR}/XML")
+
+# pvpython: load the plugin and run every proxy.
+find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
+set(biomesh_plugin_file "$<TARGET_FILE:BioMesh3D>")
+add_test(NAME pvpython.plugin
+  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_plugin.py" "${biomesh_plugin_file}" "${PROJECT_SOURCE_DIR}/Data")
+set_tests_properties(pvpython.plugin PROPERTIES TIMEOUT 300 ENVIRONMENT "VTK_SMP_BACKEND_IN_USE=STDThread")
+
+# The command line tool, each case its own test; outputs are read back with VTK's readers.
+foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quality
+    phantom_command_writes_readable_volumes bad_inputs torso_96_end_to_end
+    large_anisotropic_volume_resample_3)
+  add_test(NAME cli.${case}
+    COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+      "${CMAKE_CURRENT_SOURCE_DIR}/CLI/test_cli.py" "$<TARGET_FILE:biomesh3d>"
+      "${CMAKE_CURRENT_BINARY_DIR}/cli_${case}" "${PROJECT_SOURCE_DIR}/Data" ${case})
+  set_tests_properties(cli.${case} PROPERTIES TIMEOUT 300)
+endforeach()
+set_tests_properties(cli.torso_96_end_to_end cli.large_anisotropic_volume_resample_3 PROPERTIES RUN_SERIAL TRUE)
+
+# The plain VTK program runs its pipeline and reads its output back.
+add_test(NAME example.vtk_pipeline
+  COMMAND biomesh3d_vtk_example "${CMAKE_CURRENT_BINARY_DIR}/example_torso.vtu" 32)

@@ -29,6 +29,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -37,6 +38,7 @@
 
 #include "biomesh_io.h"
 #include "json_writer.h"
+#include "label_volume.h"
 #include "surface_topology.h"
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshPhantomSource.h"
@@ -99,7 +101,7 @@ Args parse(int argc, char** argv, const std::map<std::string, bool>& known)
     {
       auto it = known.find(s);
       if (it == known.end())
-        fail("unknown option '" + s + "' for '" + a.command + "'\n" + kUsage, 2);
+        fail("unknown option '" + s + "' for '" + a.command + "'", 2);
       if (it->second)
       {
         if (i + 1 >= argc)
@@ -333,6 +335,38 @@ vtkSmartPointer<vtkImageData> read_input(const std::string& spec, Report& rep)
   return image;
 }
 
+// Labels of the input that have no face in the surface (e.g. stray voxels removed by the
+// majority vote) are worth a warning: the user may not expect them to vanish.
+void report_vanished_labels(
+  vtkImageData* image, vtkPolyData* surface, int resample, bool filtered, int background)
+{
+  vtkDataArray* a = image->GetPointData()->GetScalars();
+  biomesh::LabelVolume v;
+  std::string error;
+  if (!a || !biomesh::vtkconv::image_to_labels(image, a, false, v, error))
+    return;
+  const auto hist = biomesh::label_histogram(v);
+  std::set<int> present;
+  if (vtkDataArray* m = surface->GetCellData()->GetArray("Materials"))
+  {
+    for (vtkIdType c = 0; c < m->GetNumberOfTuples(); ++c)
+    {
+      present.insert(int(m->GetComponent(c, 0)));
+      present.insert(int(m->GetComponent(c, 1)));
+    }
+  }
+  for (const auto& h : hist)
+  {
+    if (h.label == background || present.count(h.label))
+      continue;
+    std::fprintf(stderr, "biomesh3d: warning: label %d (%lld voxels) is not in the surface: %s\n",
+      h.label, (long long)h.voxels,
+      filtered       ? "it was not among the labels kept"
+      : resample > 1 ? "it vanished in the majority vote of the resampling"
+                     : "it has no interface");
+  }
+}
+
 vtkSmartPointer<vtkPolyData> make_surface(vtkImageData* image, const Args& a, Report& rep)
 {
   const auto t0 = Clock::now();
@@ -353,6 +387,8 @@ vtkSmartPointer<vtkPolyData> make_surface(vtkImageData* image, const Args& a, Re
   ss->SetOutputTriangles(!a.has("--quads"));
   run(ss.Get(), "stair-step surface");
   vtkSmartPointer<vtkPolyData> surface = ss->GetOutput();
+  report_vanished_labels(image, surface, ss->GetResampleFactor(), ss->GetNumberOfKeepLabels() > 0,
+    ss->GetBackgroundLabel());
   if (surface->GetNumberOfCells() == 0)
   {
     fail("the surface is empty: after resampling and label selection the volume holds a single "
@@ -400,7 +436,7 @@ std::string output_of(const Args& a, const char* needExt)
 int cmd_tet(const Args& a)
 {
   if (a.positional.size() != 1)
-    fail(std::string("tet takes one INPUT\n") + kUsage, 2);
+    fail(std::string("tet takes one INPUT"), 2);
   Report rep;
   rep.command = "tet";
   rep.input = a.positional[0];
@@ -493,7 +529,7 @@ int cmd_tet(const Args& a)
 int cmd_surface(const Args& a)
 {
   if (a.positional.size() != 1)
-    fail(std::string("surface takes one INPUT\n") + kUsage, 2);
+    fail(std::string("surface takes one INPUT"), 2);
   Report rep;
   rep.command = "surface";
   rep.input = a.positional[0];
@@ -513,7 +549,7 @@ int cmd_surface(const Args& a)
 int cmd_quality(const Args& a)
 {
   if (a.positional.size() != 1)
-    fail(std::string("quality takes one MESH\n") + kUsage, 2);
+    fail(std::string("quality takes one MESH"), 2);
   Report rep;
   rep.command = "quality";
   rep.input = a.positional[0];
@@ -540,7 +576,7 @@ int cmd_quality(const Args& a)
 int cmd_phantom(const Args& a)
 {
   if (a.positional.size() != 1)
-    fail(std::string("phantom takes one NAME (torso, spheres, liver)\n") + kUsage, 2);
+    fail(std::string("phantom takes one NAME (torso, spheres, liver)"), 2);
   const std::string out = output_of(a, ".nrrd");
   std::string spec =
     "phantom:" + a.positional[0] + ":" + a.get("--dims", "64") + ":" + a.get("--spacing", "1");
@@ -635,12 +671,13 @@ int main(int argc, char** argv)
       return cmd_quality(a);
     if (cmd == "phantom")
       return cmd_phantom(a);
-    fail("unknown command '" + cmd + "'\n" + kUsage, 2);
+    fail("unknown command '" + cmd + "'", 2);
   }
   catch (const Failure& f)
   {
     std::fflush(stdout);
-    std::fprintf(stderr, "biomesh3d: error: %s\n", f.message.c_str());
+    std::fprintf(stderr, "biomesh3d: error: %s%s\n", f.message.c_str(),
+      f.code == 2 ? " (see biomesh3d --help)" : "");
     return f.code;
   }
   catch (const std::exception& e)

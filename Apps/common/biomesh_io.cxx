@@ -1,11 +1,13 @@
 #include "biomesh_io.h"
 
+#include <vtkAlgorithm.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDataObject.h>
 #include <vtkDataSetReader.h>
 #include <vtkDataSetWriter.h>
+#include <vtkExecutive.h>
 #include <vtkImageData.h>
 #include <vtkMetaImageReader.h>
 #include <vtkMetaImageWriter.h>
@@ -404,6 +406,7 @@ struct MessageCapture::Impl
 {
   std::vector<std::string> errors, warnings;
   vtkNew<vtkCallbackCommand> cb;
+  vtkNew<vtkCallbackCommand> quiet; // swallows the executive's "returned failure" echo
   std::vector<vtkSmartPointer<vtkObject>> watched;
 };
 
@@ -429,7 +432,10 @@ MessageCapture::MessageCapture()
 MessageCapture::~MessageCapture()
 {
   for (auto& o : impl->watched)
+  {
     o->RemoveObserver(impl->cb);
+    o->RemoveObserver(impl->quiet);
+  }
   delete impl;
 }
 
@@ -438,6 +444,12 @@ void MessageCapture::watch(vtkObject* obj)
   obj->AddObserver(vtkCommand::ErrorEvent, impl->cb);
   obj->AddObserver(vtkCommand::WarningEvent, impl->cb);
   impl->watched.emplace_back(obj);
+  if (auto* alg = vtkAlgorithm::SafeDownCast(obj))
+  {
+    impl->quiet->SetCallback([](vtkObject*, unsigned long, void*, void*) {});
+    alg->GetExecutive()->AddObserver(vtkCommand::ErrorEvent, impl->quiet);
+    impl->watched.emplace_back(alg->GetExecutive());
+  }
 }
 
 static std::string join(const std::vector<std::string>& v)

@@ -453,8 +453,6 @@ std::string tetgen_switches(const TetrahedralizeParams& p)
     sw += "a"; // per-region bounds from the region list
   if (p.keep_boundary)
     sw += "Y";
-  if (!p.extra_points.empty())
-    sw += "i";
   return sw;
 }
 
@@ -526,7 +524,9 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
     throw InvalidInputError("the surface encloses only background (label " +
                             std::to_string(p.background) + "): no material to mesh");
   }
-  in.extra_points = p.extra_points;
+  // Extra points become isolated vertices of the PLC: TetGen keeps every input point as a
+  // mesh node. (Its -i insertion crashed on several phantoms with Debian's TetGen 1.5.)
+  in.points.insert(in.points.end(), p.extra_points.begin(), p.extra_points.end());
 
   // Pass 2: the quality mesh with one seed per region.
   const std::string sw2 = tetgen_switches(p);
@@ -536,7 +536,7 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   {
     in.regions.clear();
     in.holes.clear();
-    in.extra_points.clear();
+    in.points.resize(s.points.size());
     fail(s, in, st2, limits, "meshing");
   }
   if (report)

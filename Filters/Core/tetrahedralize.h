@@ -26,7 +26,9 @@ struct TetrahedralizeParams
   /// Keep the input surface unsplit (-Y): boundary and interface triangles are not refined,
   /// so the surface mesh is exactly the tet mesh's boundary. Default false.
   bool keep_boundary = false;
-  /// Extra points (x,y,z triples) inserted as mesh nodes (-i), e.g. electrode positions.
+  /// Extra points (x,y,z triples) that become mesh nodes, e.g. electrode positions; given to
+  /// TetGen as isolated PLC vertices. Points outside every material are dropped with the
+  /// exterior.
   std::vector<double> extra_points;
   /// Label of empty space: regions found to carry it (enclosed pockets) stay empty. Default 0.
   int32_t background = 0;

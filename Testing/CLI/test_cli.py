@@ -1,0 +1,177 @@
+"""Command line tests for biomesh3d, run with pvpython (for VTK's readers).
+
+Usage: pvpython test_cli.py BIOMESH3D WORK_DIR DATA_DIR TEST_NAME
+Each TEST_NAME is one ctest test; every output file is read back with VTK's readers.
+"""
+import json
+import os
+import struct
+import subprocess
+import sys
+import time
+
+from paraview.vtk.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
+
+exe, work, data, name = sys.argv[1:5]
+os.makedirs(work, exist_ok=True)
+
+
+def run(*args, expect=0):
+    t0 = time.time()
+    p = subprocess.run([exe] + [str(a) for a in args], capture_output=True, text=True)
+    dt = time.time() - t0
+    print("$ biomesh3d", " ".join(str(a) for a in args), "-> exit %d in %.1f s" % (p.returncode, dt))
+    if p.returncode != expect:
+        print(p.stdout)
+        print(p.stderr)
+        raise AssertionError("exit code %d, expected %d" % (p.returncode, expect))
+    return p, dt
+
+
+def path(f):
+    return os.path.join(work, f)
+
+
+def read_vtu(f):
+    r = vtkXMLUnstructuredGridReader()
+    r.SetFileName(f)
+    r.Update()
+    return r.GetOutput()
+
+
+def read_vtp(f):
+    r = vtkXMLPolyDataReader()
+    r.SetFileName(f)
+    r.Update()
+    return r.GetOutput()
+
+
+def write_nrrd(f, dims, values, typ="uint8", fmt="B"):
+    with open(f, "wb") as out:
+        out.write(("NRRD0004\ntype: %s\ndimension: 3\nspace: left-posterior-superior\nsizes: %d %d %d\n"
+                   "space directions: (1,0,0) (0,1,0) (0,0,1)\n"
+                   "kinds: domain domain domain\nendian: little\nencoding: raw\n\n" % (typ, dims[0], dims[1], dims[2])).encode())
+        out.write(struct.pack("<%d%s" % (len(values), fmt), *values))
+
+
+def one_line_error(p, *needles):
+    err = p.stderr.strip().splitlines()
+    assert len(err) >= 1 and err[-1].startswith("biomesh3d: error: "), p.stderr
+    for n in needles:
+        assert n in err[-1], "'%s' not in: %s" % (n, err[-1])
+
+
+def test_tet_phantom_with_report():
+    out, rep = path("torso.vtu"), path("torso.json")
+    p, _ = run("tet", "phantom:torso:40", "-o", out, "--report", rep)
+    assert "ScaledJacobian" in p.stdout and "tetrahedralize" in p.stdout
+    m = read_vtu(out)
+    assert m.GetNumberOfCells() > 10000, m.GetNumberOfCells()
+    mat = m.GetCellData().GetArray("Material")
+    assert mat is not None
+    assert set(int(mat.GetValue(i)) for i in range(m.GetNumberOfCells())) == {1, 2, 3, 4, 5}
+    r = json.load(open(rep))
+    names = [s["name"] for s in r["stages"]]
+    assert names[:4] == ["read", "stair-step surface", "tetrahedralize", "quality"], names
+    assert r["smp_backend"] == "STDThread"
+    assert any(q["metric"] == "MinDihedralAngle" and q["material"] == "all" for q in r["quality"])
+    for mm in r["materials"]:
+        assert abs(mm["relative_difference"]) < 0.005, mm
+    assert len(r["scaled_jacobian_histogram"]["All"]) == 20
+
+
+def test_tet_nrrd_file_and_options():
+    out = path("spheres.vtu")
+    run("tet", os.path.join(data, "spheres_24x24x20.nrrd"), "-o", out, "--radius-edge", "2",
+        "--max-volume", "5", "--extra-point", "12,12,12", "--threads", "1")
+    m = read_vtu(out)
+    assert m.GetNumberOfCells() > 0
+    found = any(tuple(m.GetPoint(i)) == (12.0, 12.0, 12.0) for i in range(m.GetNumberOfPoints()))
+    assert found, "extra point is a mesh node"
+
+
+def test_surface_and_quality():
+    out = path("torso.vtp")
+    run("surface", "phantom:torso:32", "-o", out, "--resample", "2")
+    s = read_vtp(out)
+    assert s.GetNumberOfCells() > 0
+    assert s.GetCellData().GetArray("Materials").GetNumberOfComponents() == 2
+    mesh = path("q.vtu")
+    run("tet", "phantom:spheres:20", "-o", mesh)
+    p, _ = run("quality", mesh, "--report", path("q.json"))
+    assert "MaxDihedralAngle" in p.stdout
+    assert json.load(open(path("q.json")))["quality"][0]["cells"] == read_vtu(mesh).GetNumberOfCells()
+
+
+def test_phantom_command_writes_readable_volumes():
+    for ext in ("nrrd", "vti", "mha"):
+        f = path("liver." + ext)
+        run("phantom", "liver", "--dims", "40x30x20", "--spacing", "0.8x0.8x1.5", "-o", f)
+        run("surface", f, "-o", path("liver_%s.vtp" % ext))
+        assert read_vtp(path("liver_%s.vtp" % ext)).GetNumberOfCells() > 0
+
+
+def test_bad_inputs():
+    p, _ = run("tet", path("missing.nrrd"), "-o", path("x.vtu"), expect=1)
+    one_line_error(p, "cannot read")
+    junk = path("junk.nrrd")
+    open(junk, "w").write("this is not a nrrd file\n")
+    p, _ = run("tet", junk, "-o", path("x.vtu"), expect=1)
+    one_line_error(p)
+    flt = path("float.nrrd")
+    # (VTK's NRRD reader takes a first axis of 9 or fewer samples for vector components.)
+    write_nrrd(flt, (12, 12, 12), [0.5 * (i % 3) for i in range(12 ** 3)], "float", "f")
+    p, _ = run("tet", flt, "-o", path("x.vtu"), expect=1)
+    one_line_error(p, "non-integer")
+    single = path("single.nrrd")
+    write_nrrd(single, (12, 12, 12), [3] * 12 ** 3)
+    p, _ = run("tet", single, "-o", path("x.vtu"), expect=1)
+    one_line_error(p, "single label")
+    p, _ = run("tet", "phantom:torso:16", "--keep", "99", "-o", path("x.vtu"), expect=1)
+    one_line_error(p, "empty")
+    p, _ = run("tet", "phantom:nosuch", "-o", path("x.vtu"), expect=1)
+    one_line_error(p, "unknown phantom")
+    p, _ = run("tet", "phantom:torso:16", "-o", path("x.stl"), expect=2)
+    one_line_error(p, ".stl")
+    p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), "--bogus", expect=2)
+    one_line_error(p, "unknown option")
+    p, _ = run("tet", "phantom:torso:16", expect=2)
+    one_line_error(p, "-o")
+    p, _ = run("quality", path("missing.vtu"), expect=1)
+    one_line_error(p, "cannot read")
+    p, _ = run("tet", "phantom:torso:16", "-o", "/nonexistent/dir/x.vtu", expect=1)
+    one_line_error(p, "write")
+    p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), "--resample", "0", expect=2)
+    one_line_error(p, "resample")
+    p, _ = run(expect=2)
+
+
+def test_torso_96_end_to_end():
+    # Acceptance: a 96^3 torso meshes end to end in under a minute (ctest TIMEOUT enforces it
+    # loosely; the time is printed for the record).
+    out = path("torso96.vtu")
+    _, dt = run("tet", "phantom:torso:96", "-o", out, "--report", path("torso96.json"))
+    print("torso 96^3 end to end: %.1f s" % dt)
+    assert dt < 60, dt
+    assert read_vtu(out).GetNumberOfCells() > 100000
+
+
+def test_large_anisotropic_volume_resample_3():
+    # Acceptance: ~25 M voxels (438x353x165, anisotropic), 4 labels, one of them a handful of
+    # stray voxels, meshes with --resample 3.
+    vol = path("liver_25M.nrrd")
+    run("phantom", "liver", "--dims", "438x353x165", "--spacing", "0.8x0.8x1.5", "-o", vol)
+    assert os.path.getsize(vol) > 25_000_000
+    out = path("liver_25M.vtu")
+    p, dt = run("tet", vol, "--resample", "3", "-o", out, "--report", path("liver_25M.json"))
+    print("25 M voxels, --resample 3: %.1f s" % dt)
+    r = json.load(open(path("liver_25M.json")))
+    assert r["stages"][0]["voxels"] == 438 * 353 * 165
+    m = read_vtu(out)
+    labels = set(int(m.GetCellData().GetArray("Material").GetValue(i)) for i in range(m.GetNumberOfCells()))
+    assert {1, 2} <= labels, labels
+    assert "label 3" in p.stderr, "the vanished stray-voxel label is reported: " + p.stderr
+
+
+globals()["test_" + name]()
+print("passed:", name)

@@ -1,0 +1,108 @@
+"""pvpython test: load the BioMesh3D plugin and run every proxy through paraview.simple.
+
+Usage: pvpython --force-offscreen-rendering test_plugin.py PLUGIN.so DATA_DIR
+"""
+import math
+import sys
+
+from paraview.simple import *  # noqa: F401,F403
+from paraview import servermanager as sm
+
+plugin, data_dir = sys.argv[1], sys.argv[2]
+LoadPlugin(plugin, remote=False, ns=globals())
+
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+# Every proxy is there.
+for name in ("BioMeshPhantom", "BioMeshStairStepSurface", "BioMeshTetrahedralize", "BioMeshQuality"):
+    check(name in globals(), "proxy %s is available from paraview.simple" % name)
+
+# The whole pipeline on a phantom, without updating in between (as a script would).
+phantom = BioMeshPhantom(PhantomType="Torso", Dimensions=[40, 40, 36], Spacing=[1.0, 1.0, 1.25])
+surface = BioMeshStairStepSurface(Input=phantom)
+tets = BioMeshTetrahedralize(Input=surface)
+quality = BioMeshQuality(Input=tets)
+quality.UpdatePipeline()
+
+s = sm.Fetch(surface)
+mat2 = s.GetCellData().GetArray("Materials")
+check(mat2 is not None and mat2.GetNumberOfComponents() == 2, "surface has cell array Materials with 2 components")
+check(s.GetNumberOfCells() > 1000, "surface has %d triangles" % s.GetNumberOfCells())
+pairs = set()
+for c in range(s.GetNumberOfCells()):
+    lo, hi = mat2.GetTuple2(c)
+    check_pair = lo < hi
+    if not check_pair:
+        failures.append("Materials not sorted at face %d" % c)
+        break
+    pairs.add((int(lo), int(hi)))
+check((2, 3) in pairs and (1, 2) in pairs and (3, 5) in pairs, "interfaces lung|heart, tissue|lung, heart|blood present")
+
+m = sm.Fetch(tets)
+mat = m.GetCellData().GetArray("Material")
+check(mat is not None and mat.GetNumberOfComponents() == 1, "tet mesh has cell array Material")
+labels = set(int(mat.GetValue(i)) for i in range(m.GetNumberOfCells()))
+check(labels == {1, 2, 3, 4, 5}, "tet labels are the torso's: %s" % sorted(labels))
+check(all(m.GetCellType(i) == 10 for i in range(0, m.GetNumberOfCells(), 97)), "cells are tetrahedra")
+
+q = sm.Fetch(quality)
+for name in ("ScaledJacobian", "AspectRatio", "Shape", "Volume", "MinDihedralAngle", "MaxDihedralAngle"):
+    check(q.GetCellData().GetArray(name) is not None, "quality array %s" % name)
+vol = q.GetCellData().GetArray("Volume")
+check(min(vol.GetValue(i) for i in range(vol.GetNumberOfTuples())) > 0, "no tet with non-positive volume")
+
+table = sm.Fetch(quality, idx=1)
+check(table.GetNumberOfRows() == 6 * 6, "quality table has 6 metrics x (all + 5 materials) rows")
+col = table.GetColumnByName("Metric")
+check(col is not None and col.GetValue(0) == "ScaledJacobian", "table column Metric")
+avg = table.GetColumnByName("Average").GetValue(0)
+check(0.3 < avg <= 1.0, "average scaled Jacobian %.3f is plausible" % avg)
+hist = sm.Fetch(quality, idx=2)
+total = sum(hist.GetColumnByName("All").GetValue(r) for r in range(hist.GetNumberOfRows()))
+check(total == m.GetNumberOfCells(), "histogram counts every tet")
+
+# Volume per material equals the voxel volume (stair-step surfaces are exact).
+img = sm.Fetch(phantom)
+arr = img.GetPointData().GetArray("Labels")
+voxels = {}
+for i in range(arr.GetNumberOfTuples()):
+    voxels[int(arr.GetValue(i))] = voxels.get(int(arr.GetValue(i)), 0) + 1
+tetvol = {}
+for i in range(vol.GetNumberOfTuples()):
+    k = int(mat.GetValue(i))
+    tetvol[k] = tetvol.get(k, 0.0) + vol.GetValue(i)
+for k in sorted(tetvol):
+    want = voxels[k] * 1.25
+    check(abs(tetvol[k] - want) <= 0.005 * want, "material %d volume %.2f vs voxels %.2f" % (k, tetvol[k], want))
+
+# A NRRD file from Data/ through ParaView's own reader.
+reader = OpenDataFile(data_dir + "/torso_32.nrrd")
+rs = BioMeshStairStepSurface(Input=reader)
+rt = BioMeshTetrahedralize(Input=rs)
+rt.UpdatePipeline()
+rimg = sm.Fetch(reader)
+check(abs(rimg.GetSpacing()[0] - 1.5) < 1e-12, "ParaView reads the NRRD spacing 1.5")
+check(rt.GetDataInformation().GetNumberOfCells() > 0, "NRRD -> stair-step -> tets in ParaView")
+
+# Bad input must fail cleanly, not crash: a surface without Materials.
+sph = Sphere()
+bad = BioMeshTetrahedralize(Input=sph)
+bad.UpdatePipeline()
+check(bad.GetDataInformation().GetNumberOfCells() == 0, "a surface without Materials gives an empty result, no crash")
+
+# Properties with their documented defaults.
+check(abs(tets.RadiusEdgeRatio[0] - 1.414) < 1e-12 if hasattr(tets.RadiusEdgeRatio, "__getitem__") else abs(tets.RadiusEdgeRatio - 1.414) < 1e-12,
+      "RadiusEdgeRatio default 1.414")
+check(surface.BackgroundLabel == 0 and surface.ResampleFactor == 1, "stair-step defaults")
+
+if failures:
+    print("%d FAILED" % len(failures))
+    sys.exit(1)
+print("all passed")
