@@ -51,3 +51,7 @@ if(BIOMESH_BUILD_TESTING)
   enable_testing()
   add_subdirectory(Testing)
 endif()
+
+if(BIOMESH_BUILD_BENCHMARKS)
+  add_subdirectory(Testing/Benchmarks)
+endif()

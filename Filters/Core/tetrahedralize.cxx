@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <deque>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <unordered_map>
 
@@ -124,7 +125,21 @@ struct RegionLabelling
 };
 
 // Labels the regions of a -pAA tetrahedralization from the material pairs of their faces.
-RegionLabelling label_regions(const SurfaceMesh& s, const TetGenOutput& o, int32_t background)
+// Centroid of output triface i.
+void triface_centroid(const TetGenOutput& o, int64_t i, double c[3])
+{
+  c[0] = c[1] = c[2] = 0;
+  for (int k = 0; k < 3; ++k)
+    for (int a = 0; a < 3; ++a)
+      c[a] += o.points[size_t(3 * o.trifaces[size_t(3 * i + k)] + a)] / 3.0;
+}
+
+// Facet markers name material pairs, not faces: TetGen merges coplanar neighbouring triangles
+// with equal markers into one facet, which makes far fewer constrained segments (stair-step
+// surfaces: ~1.5x faster meshing, fewer Steiner points) than one marker per triangle.
+using PairTable = std::vector<std::pair<int32_t, int32_t>>;
+
+RegionLabelling label_regions(const TetGenOutput& o, const PairTable& pairs, int32_t background)
 {
   const int64_t ntets = int64_t(o.tets.size() / 4);
   if (ntets == 0)
@@ -171,7 +186,7 @@ RegionLabelling label_regions(const SurfaceMesh& s, const TetGenOutput& o, int32
   {
     int r0, r1;
     int32_t lo, hi;
-    int64_t face;
+    int64_t face; // output triface index, for messages
   };
   std::vector<Side> sides;
   const int64_t ntri = int64_t(o.trifaces.size() / 3);
@@ -191,7 +206,7 @@ RegionLabelling label_regions(const SurfaceMesh& s, const TetGenOutput& o, int32
   for (int64_t i = 0; i < ntri; ++i)
   {
     const int marker = o.triface_markers[size_t(i)];
-    if (marker <= 0 || marker > s.face_count())
+    if (marker <= 0 || marker > int(pairs.size()))
     {
       continue; // not from an input face
     }
@@ -199,9 +214,8 @@ RegionLabelling label_regions(const SurfaceMesh& s, const TetGenOutput& o, int32
     const int a = o.adjacent_tets[size_t(2 * i)], b = o.adjacent_tets[size_t(2 * i + 1)];
     const int ra = tet_has_face(a, f) ? region[size_t(a)] : EXT;
     const int rb = tet_has_face(b, f) ? region[size_t(b)] : EXT;
-    const int64_t face = marker - 1;
-    sides.push_back(
-      { ra, rb, s.materials[size_t(2 * face)], s.materials[size_t(2 * face + 1)], face });
+    const auto& pr = pairs[size_t(marker - 1)];
+    sides.push_back({ ra, rb, pr.first, pr.second, i });
   }
 
   // Candidates: a region's label is in the pair of every face around it.
@@ -215,10 +229,10 @@ RegionLabelling label_regions(const SurfaceMesh& s, const TetGenOutput& o, int32
     if (sd.r0 == sd.r1)
     {
       double c[3];
-      face_centroid(s, sd.face, c);
+      triface_centroid(o, sd.face, c);
       throw TopologyError(
-        "surface face " + std::to_string(sd.face) + " near " + point_str(c) + " (materials " +
-        std::to_string(sd.lo) + "|" + std::to_string(sd.hi) +
+        "the surface face near " + point_str(c) + " (materials " + std::to_string(sd.lo) + "|" +
+        std::to_string(sd.hi) +
         ") has the same region on both sides: it does not separate two materials (a dangling "
         "or doubled face, or a hole elsewhere in that material's boundary)");
     }
@@ -244,11 +258,10 @@ RegionLabelling label_regions(const SurfaceMesh& s, const TetGenOutput& o, int32
   auto conflict = [&](const Side& sd)
   {
     double c[3];
-    face_centroid(s, sd.face, c);
+    triface_centroid(o, sd.face, c);
     return TopologyError(
-      "the material labels do not fit together around surface face " + std::to_string(sd.face) +
-      " near " + point_str(c) + " (materials " + std::to_string(sd.lo) + "|" +
-      std::to_string(sd.hi) +
+      "the material labels do not fit together around the surface face near " + point_str(c) +
+      " (materials " + std::to_string(sd.lo) + "|" + std::to_string(sd.hi) +
       "): a region would need two labels; check the `Materials` of the faces there");
   };
   auto assign = [&](int r, int32_t l)
@@ -318,7 +331,7 @@ RegionLabelling label_regions(const SurfaceMesh& s, const TetGenOutput& o, int32
     }
     double c[3] = { 0, 0, 0 };
     if (any)
-      face_centroid(s, any->face, c);
+      triface_centroid(o, any->face, c);
     throw TopologyError(
       "the outside of the surface would carry material " + std::to_string(lab[size_t(EXT)]) +
       " rather than the background " + std::to_string(background) + " (e.g. at the face near " +
@@ -329,16 +342,28 @@ RegionLabelling label_regions(const SurfaceMesh& s, const TetGenOutput& o, int32
   return L;
 }
 
-TetGenInput make_input(const SurfaceMesh& s)
+TetGenInput make_input(const SurfaceMesh& s, PairTable& pairs)
 {
   TetGenInput in;
   in.points = s.points;
   in.triangles.resize(s.faces.size());
   for (size_t i = 0; i < s.faces.size(); ++i)
     in.triangles[i] = int(s.faces[i]);
+  std::map<std::pair<int32_t, int32_t>, int> ids;
+  pairs.clear();
   in.facet_markers.resize(size_t(s.face_count()));
   for (int64_t f = 0; f < s.face_count(); ++f)
-    in.facet_markers[size_t(f)] = int(f + 1);
+  {
+    const std::pair<int32_t, int32_t> pr(
+      s.materials[size_t(2 * f)], s.materials[size_t(2 * f + 1)]);
+    auto it = ids.find(pr);
+    if (it == ids.end())
+    {
+      it = ids.emplace(pr, int(pairs.size()) + 1).first;
+      pairs.push_back(pr);
+    }
+    in.facet_markers[size_t(f)] = it->second;
+  }
   return in;
 }
 
@@ -436,7 +461,7 @@ std::string last_lines(const std::string& log, int n)
 
 std::string tetgen_switches(const TetrahedralizeParams& p)
 {
-  std::string sw = "pzQA";
+  std::string sw = "pzQAAnn";
   if (p.radius_edge_ratio > 0)
   {
     sw += "q" + format_number(p.radius_edge_ratio);
@@ -481,69 +506,65 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   limits.seconds = p.time_limit;
   limits.memory_bytes = p.memory_limit;
 
-  // Pass 1: boundary-conforming tetrahedralization only, to find the regions.
-  TetGenInput in = make_input(s);
-  TetGenOutput o1;
-  const std::string sw1 = "pzQAAnn";
-  TetGenStatus st1 = run_tetgen(sw1, in, o1, limits, prog.sub(0.02, 0.3));
-  if (!st1.ok)
+  // One TetGen run: the quality mesh, with every region the surface bounds numbered (-AA)
+  // and the tets next to each constrained face listed (-nn) for the labelling below.
+  PairTable pairs;
+  TetGenInput in = make_input(s, pairs);
+  // Extra points become isolated vertices of the PLC: TetGen keeps every input point as a
+  // mesh node. (Its -i insertion crashed on several phantoms with Debian's TetGen 1.5.)
+  in.points.insert(in.points.end(), p.extra_points.begin(), p.extra_points.end());
+  const std::string sw = tetgen_switches(p);
+  TetGenOutput o;
+  TetGenStatus st = run_tetgen(sw, in, o, limits, prog.sub(0.02, 0.85));
+  if (!st.ok)
   {
-    fail(s, in, st1, limits, "region-finding");
+    in.points.resize(s.points.size());
+    fail(s, in, st, limits, "meshing");
   }
-  const RegionLabelling L = label_regions(s, o1, p.background);
-  o1 = TetGenOutput();
-  prog(0.32);
+  if (report)
+  {
+    report->switches = sw;
+    report->seconds_mesh = st.seconds;
+  }
 
+  // Each region's label from the material pairs of its faces; background regions (enclosed
+  // pockets) are dropped.
+  const RegionLabelling L = label_regions(o, pairs, p.background);
   if (report)
   {
     report->regions.clear();
     report->holes = 0;
-    report->switches_seed = sw1;
-    report->seconds_seed = st1.seconds;
-  }
-  for (size_t r = 0; r < L.label.size(); ++r)
-  {
-    const double* c = L.seed.data() + 3 * r;
-    if (L.label[r] == p.background)
+    for (size_t r = 0; r < L.label.size(); ++r)
     {
-      in.holes.insert(in.holes.end(), c, c + 3);
-      if (report)
+      const double* c = L.seed.data() + 3 * r;
+      if (L.label[r] == p.background)
         ++report->holes;
-      continue;
+      else
+        report->regions.push_back({ L.label[r], { c[0], c[1], c[2] }, L.volume[r] });
     }
-    double vmax = -1; // TetGen: a negative bound means "no bound for this region"
-    auto it = p.max_volume_per_material.find(L.label[r]);
-    if (it != p.max_volume_per_material.end() && it->second > 0)
-      vmax = it->second;
-    in.regions.insert(in.regions.end(), { c[0], c[1], c[2], double(L.label[r]), vmax });
-    if (report)
-      report->regions.push_back({ L.label[r], { c[0], c[1], c[2] }, L.volume[r] });
   }
-  if (in.regions.empty())
   {
-    throw InvalidInputError("the surface encloses only background (label " +
-                            std::to_string(p.background) + "): no material to mesh");
+    const size_t nt0 = o.tets.size() / 4;
+    size_t kept = 0;
+    for (size_t t = 0; t < nt0; ++t)
+    {
+      const int32_t label = L.label[size_t(std::lround(o.tet_attributes[t]) - 1)];
+      if (label == p.background)
+        continue;
+      std::copy(o.tets.begin() + long(4 * t), o.tets.begin() + long(4 * t + 4),
+        o.tets.begin() + long(4 * kept));
+      o.tet_attributes[kept++] = double(label);
+    }
+    if (kept == 0)
+    {
+      throw InvalidInputError("the surface encloses only background (label " +
+                              std::to_string(p.background) + "): no material to mesh");
+    }
+    o.tets.resize(4 * kept);
+    o.tet_attributes.resize(kept);
+    o.adjacent_tets.clear();
   }
-  // Extra points become isolated vertices of the PLC: TetGen keeps every input point as a
-  // mesh node. (Its -i insertion crashed on several phantoms with Debian's TetGen 1.5.)
-  in.points.insert(in.points.end(), p.extra_points.begin(), p.extra_points.end());
-
-  // Pass 2: the quality mesh with one seed per region.
-  const std::string sw2 = tetgen_switches(p);
-  TetGenOutput o2;
-  TetGenStatus st2 = run_tetgen(sw2, in, o2, limits, prog.sub(0.32, 0.95));
-  if (!st2.ok)
-  {
-    in.regions.clear();
-    in.holes.clear();
-    in.points.resize(s.points.size());
-    fail(s, in, st2, limits, "meshing");
-  }
-  if (report)
-  {
-    report->switches = sw2;
-    report->seconds_mesh = st2.seconds;
-  }
+  prog(0.88);
 
   // TetGen 1.5's per-region volume bounds (-A with -a) are not always met; refine the tets
   // that exceed their material's bound with a per-tet volume list (-ra), which is.
@@ -558,35 +579,35 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
     };
     for (int round = 0; round < 4; ++round)
     {
-      const int64_t nt2 = int64_t(o2.tets.size() / 4);
+      const int64_t nt2 = int64_t(o.tets.size() / 4);
       std::vector<double> bounds(static_cast<size_t>(nt2));
       int64_t violations = 0;
       for (int64_t t = 0; t < nt2; ++t)
       {
-        const int* v = o2.tets.data() + 4 * t;
-        const double vol = std::abs(tet_signed_volume(o2.points.data() + 3 * v[0],
-          o2.points.data() + 3 * v[1], o2.points.data() + 3 * v[2], o2.points.data() + 3 * v[3]));
-        bounds[size_t(t)] = bound_of(int32_t(std::lround(o2.tet_attributes[size_t(t)])));
+        const int* v = o.tets.data() + 4 * t;
+        const double vol = std::abs(tet_signed_volume(o.points.data() + 3 * v[0],
+          o.points.data() + 3 * v[1], o.points.data() + 3 * v[2], o.points.data() + 3 * v[3]));
+        bounds[size_t(t)] = bound_of(int32_t(std::lround(o.tet_attributes[size_t(t)])));
         violations += bounds[size_t(t)] > 0 && vol > bounds[size_t(t)];
       }
       if (violations == 0)
         break;
       TetGenInput rin;
-      rin.points = std::move(o2.points);
-      rin.tets = std::move(o2.tets);
-      rin.tet_attributes = std::move(o2.tet_attributes);
+      rin.points = std::move(o.points);
+      rin.tets = std::move(o.tets);
+      rin.tet_attributes = std::move(o.tet_attributes);
       rin.tet_volumes = std::move(bounds);
-      rin.trifaces = std::move(o2.trifaces);
-      rin.triface_markers = std::move(o2.triface_markers);
+      rin.trifaces = std::move(o.trifaces);
+      rin.triface_markers = std::move(o.triface_markers);
       std::string swr = "rzQa";
       if (p.radius_edge_ratio > 0)
         swr += "q" + format_number(p.radius_edge_ratio) +
                (p.min_dihedral > 0 ? "/" + format_number(p.min_dihedral) : std::string());
       if (p.keep_boundary)
         swr += "Y";
-      o2 = TetGenOutput();
-      const TetGenStatus str = run_tetgen(swr, rin, o2, limits);
-      if (!str.ok || o2.tet_attributes.size() * 4 != o2.tets.size())
+      o = TetGenOutput();
+      const TetGenStatus str = run_tetgen(swr, rin, o, limits);
+      if (!str.ok || o.tet_attributes.size() * 4 != o.tets.size())
         throw SolverError(str.describe() + " while refining to the per-material volume bounds");
       if (report)
       {
@@ -595,24 +616,46 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       }
     }
   }
+  prog(0.95);
+
+  // Drop the points only dropped tets used (inside pockets), keeping the order of the rest:
+  // the input points all stay first and unchanged.
+  std::vector<int64_t> remap(o.points.size() / 3, -1);
+  for (int id : o.tets)
+    remap[size_t(id)] = 0;
+  int64_t used = 0;
+  for (auto& r : remap)
+    if (r == 0)
+      r = used++;
+  if (used != int64_t(remap.size()))
+  {
+    std::vector<double> pts(size_t(3 * used));
+    for (size_t i = 0; i < remap.size(); ++i)
+      if (remap[i] >= 0)
+        std::copy(o.points.begin() + long(3 * i), o.points.begin() + long(3 * i + 3),
+          pts.begin() + 3 * remap[i]);
+    o.points.swap(pts);
+    for (int& id : o.tets)
+      id = int(remap[size_t(id)]);
+  }
 
   VolumeMesh m;
   m.verts_per_cell = 4;
-  m.points = std::move(o2.points);
-  const int64_t nt = int64_t(o2.tets.size() / 4);
+  m.points = std::move(o.points);
+  const int64_t nt = int64_t(o.tets.size() / 4);
   m.cells.resize(size_t(nt * 4));
   m.material.resize(size_t(nt));
   for (int64_t t = 0; t < nt; ++t)
   {
     int64_t v[4];
     for (int i = 0; i < 4; ++i)
-      v[i] = o2.tets[size_t(4 * t + i)];
+      v[i] = o.tets[size_t(4 * t + i)];
     const double vol = tet_signed_volume(m.points.data() + 3 * v[0], m.points.data() + 3 * v[1],
       m.points.data() + 3 * v[2], m.points.data() + 3 * v[3]);
     if (vol < 0)
       std::swap(v[0], v[1]); // VTK ordering: positive volume
     std::copy(v, v + 4, m.cells.begin() + 4 * t);
-    m.material[size_t(t)] = int32_t(std::lround(o2.tet_attributes[size_t(t)]));
+    m.material[size_t(t)] = int32_t(std::lround(o.tet_attributes[size_t(t)]));
   }
   prog(1.0);
   return m;

@@ -44,27 +44,29 @@ struct TetrahedralizeParams
 /// What tetrahedralize() found and did, for reports.
 struct TetrahedralizeReport
 {
-  /// One seed per connected region of each material: label and point inside.
+  /// Each connected region of each material: its label and a point inside it (the centroid
+  /// of its largest tet, i.e. the region seed one would give TetGen).
   struct Region
   {
     int32_t label;
     double seed[3];
-    double volume; ///< volume of the region in the first (seed-finding) pass
+    double volume; ///< volume of the region
   };
   std::vector<Region> regions;
-  int64_t holes = 0;         ///< enclosed background regions left empty
-  std::string switches_seed; ///< TetGen switches of the seed-finding pass
-  std::string switches;      ///< TetGen switches of the meshing pass
-  double seconds_seed = 0, seconds_mesh = 0;
+  int64_t holes = 0;    ///< enclosed background regions left empty
+  std::string switches; ///< TetGen switches used (and of the -ra refinement, if any)
+  double seconds_mesh = 0;
 };
 
 /// Tetrahedralizes the space enclosed by a multi-material surface: a constrained Delaunay
 /// tetrahedralization (Si, TetGen 1.5) that conforms to every input face, with the label of the
-/// material on each side of it. Regions are found automatically: a first TetGen pass (-pAA)
-/// splits space into the connected regions the surface bounds; each region's label follows
-/// from the `materials` pairs of its bounding faces (propagated across faces from the exterior,
-/// so face orientation does not matter); the meshing pass then gets one seed per region
-/// (-A with per-region volume bounds) and one hole per enclosed background region.
+/// material on each side of it. Regions are found automatically, without seeds from the user:
+/// TetGen numbers every connected region the surface bounds (-AA), which is one region per
+/// connected component of each material; each region's label follows from the `materials`
+/// pairs of its bounding faces, propagated across faces from the exterior (so face
+/// orientation does not matter and a material's components each get their label); enclosed
+/// regions of the background (pockets) are removed. Per-material volume bounds are then met by
+/// refining with a per-tet volume list (-ra), as TetGen's own per-region bounds are not.
 ///
 /// Output: tets with positive volume (VTK ordering), `material` = the original label values;
 /// the first surface().point_count() points are the input points, unchanged.
@@ -76,6 +78,6 @@ struct TetrahedralizeReport
 VolumeMesh tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeParams& params,
   TetrahedralizeReport* report = nullptr, const ProgressFn& progress = {});
 
-/// TetGen switches for the meshing pass (without the region and hole lists), for messages.
+/// TetGen switches of the meshing run.
 std::string tetgen_switches(const TetrahedralizeParams& params);
 } // namespace biomesh

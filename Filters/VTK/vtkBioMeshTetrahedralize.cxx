@@ -124,9 +124,8 @@ int vtkBioMeshTetrahedralize::RequestData(
   }
   vtkLog(INFO, "tetrahedralize: " << surface.face_count() << " triangles, " << report.regions.size()
                                   << " regions, " << report.holes << " holes -> "
-                                  << mesh.cell_count() << " tets (" << report.switches_seed << " "
-                                  << report.seconds_seed << " s, " << report.switches << " "
-                                  << report.seconds_mesh << " s)");
+                                  << mesh.cell_count() << " tets (TetGen -" << report.switches
+                                  << ", " << report.seconds_mesh << " s)");
   biomesh::vtkconv::volume_to_ugrid(mesh, output);
 
   // The regions TetGen was given, for users who want to see where the seeds went.

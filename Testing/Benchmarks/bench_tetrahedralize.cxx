@@ -1,0 +1,93 @@
+// BioMesh Tetrahedralize beside a direct TetGen call on the same stair-step surfaces.
+// The direct call is what a user would write: one in-process tetrahedralize("pq1.414") with
+// no region seeds (so no materials) and no protection against TetGen crashes. Ours adds the
+// region-finding pass, the child process and the per-material labels.
+#define TETLIBRARY
+#include <tetgen.h>
+
+#include <vtkBioMeshPhantomSource.h>
+#include <vtkBioMeshStairStepSurface.h>
+#include <vtkBioMeshTetrahedralize.h>
+#include <vtkCellArray.h>
+#include <vtkIdList.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
+#include <vtkUnstructuredGrid.h>
+
+#include "bench_common.h"
+
+namespace
+{
+int direct_tetgen(vtkPolyData* pd)
+{
+  tetgenio in, out;
+  in.firstnumber = 0;
+  in.numberofpoints = int(pd->GetNumberOfPoints());
+  in.pointlist = new REAL[size_t(3 * in.numberofpoints)];
+  for (int i = 0; i < in.numberofpoints; ++i)
+    pd->GetPoint(i, in.pointlist + 3 * i);
+  const int nf = int(pd->GetNumberOfPolys());
+  in.numberoffacets = nf;
+  in.facetlist = new tetgenio::facet[size_t(nf)];
+  vtkNew<vtkIdList> ids;
+  for (int f = 0; f < nf; ++f)
+  {
+    pd->GetPolys()->GetCellAtId(f, ids);
+    tetgenio::facet& fc = in.facetlist[f];
+    fc.numberofpolygons = 1;
+    fc.polygonlist = new tetgenio::polygon[1];
+    fc.numberofholes = 0;
+    fc.holelist = nullptr;
+    fc.polygonlist[0].numberofvertices = 3;
+    fc.polygonlist[0].vertexlist = new int[3];
+    for (int i = 0; i < 3; ++i)
+      fc.polygonlist[0].vertexlist[i] = int(ids->GetId(i));
+  }
+  char sw[] = "pzQq1.414";
+  tetrahedralize(sw, &in, &out);
+  return out.numberoftetrahedra;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  const bench::Options o = bench::init(argc, argv,
+    "BioMesh Tetrahedralize vs one direct in-process TetGen -pq1.414 call (torso stair-step "
+    "surfaces)",
+    "TetGen's CDT + refinement is O(n log n) in output tets in practice; ours adds a "
+    "boundary-only CDT pass (~0.3-0.4x of the meshing pass) and a fork (copy-on-write, "
+    "negligible); memory: TetGen's ~1.4 kB per output tet, in the child process");
+  std::vector<int> sizes = { 48, 64, 96, 128 };
+  if (o.quick)
+    sizes = { 24 };
+  const int reps = o.quick ? 1 : 1; // TetGen runs are long and stable; one each
+  std::printf("%-10s %10s %10s %10s %12s %12s %10s %8s %9s %9s\n", "torso", "triangles", "ours s",
+    "tets", "us/tet", "direct s", "tets", "ratio", "peak MiB", "child MiB");
+  for (int n : sizes)
+  {
+    vtkNew<vtkBioMeshPhantomSource> src;
+    src->SetDimensions(n, n, n);
+    vtkNew<vtkBioMeshStairStepSurface> ss;
+    ss->SetInputConnection(src->GetOutputPort());
+    ss->Update();
+    vtkPolyData* pd = ss->GetOutput();
+    vtkNew<vtkBioMeshTetrahedralize> tet;
+    tet->SetInputData(pd);
+    vtkIdType ours = 0;
+    const double tOurs = bench::seconds(
+      [&]
+      {
+        tet->Modified();
+        tet->Update();
+        ours = tet->GetOutput()->GetNumberOfCells();
+      },
+      reps);
+    int direct = 0;
+    const double tDirect = bench::seconds([&] { direct = direct_tetgen(pd); }, reps);
+    std::printf("%-10d %10lld %10.3f %10lld %12.2f %12.3f %10d %8.2f %9.0f %9.0f\n", n,
+      (long long)pd->GetNumberOfCells(), tOurs, (long long)ours, 1e6 * tOurs / double(ours),
+      tDirect, direct, tOurs / tDirect, bench::peak_rss_mb(), bench::child_peak_rss_mb());
+  }
+  std::printf("# ratio = ours / direct TetGen (the price of materials and crash safety)\n");
+  return 0;
+}
