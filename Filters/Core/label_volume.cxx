@@ -11,35 +11,58 @@
 
 namespace biomesh
 {
-void validate(const LabelVolume& v)
+void validate_geometry(const std::array<int64_t, 3>& dims, const std::array<double, 3>& spacing,
+  const std::array<double, 3>& origin)
 {
   for (int a = 0; a < 3; ++a)
   {
-    if (v.dims[a] <= 0)
+    if (dims[size_t(a)] <= 0)
     {
       std::ostringstream s;
-      s << "label volume is empty (dimensions " << v.dims[0] << " x " << v.dims[1] << " x "
-        << v.dims[2] << ")";
+      s << "label volume is empty (dimensions " << dims[0] << " x " << dims[1] << " x " << dims[2]
+        << ")";
       throw InvalidInputError(s.str());
     }
-    if (!(v.spacing[a] > 0) || !std::isfinite(v.spacing[a]))
+    if (!(spacing[size_t(a)] > 0) || !std::isfinite(spacing[size_t(a)]))
     {
       std::ostringstream s;
       s << "label volume spacing must be positive and finite, axis " << a << " has "
-        << v.spacing[a];
+        << spacing[size_t(a)];
       throw InvalidInputError(s.str());
     }
-    if (!std::isfinite(v.origin[a]))
+    if (!std::isfinite(origin[size_t(a)]))
     {
       throw InvalidInputError("label volume origin is not finite");
     }
   }
+}
+
+void validate(const LabelVolume& v)
+{
+  validate_geometry(v.dims, v.spacing, v.origin);
   if (int64_t(v.labels.size()) != v.voxel_count())
   {
     std::ostringstream s;
     s << "label volume has " << v.labels.size() << " labels for " << v.voxel_count() << " voxels";
     throw InvalidInputError(s.str());
   }
+}
+
+template <typename T>
+LabelVolume to_volume(const LabelView<T>& v)
+{
+  LabelVolume out;
+  out.dims = v.dims;
+  out.spacing = v.spacing;
+  out.origin = v.origin;
+  out.labels.resize(size_t(v.voxel_count()));
+  parallel_for(v.voxel_count(), 1 << 20,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t i = b; i < e; ++i)
+        out.labels[size_t(i)] = int32_t(v.labels[i]);
+    });
+  return out;
 }
 
 std::vector<LabelCount> label_histogram(const LabelVolume& v)
@@ -108,10 +131,11 @@ void keep_labels(LabelVolume& v, const std::vector<int32_t>& keep, int32_t backg
     });
 }
 
+template <typename T>
 LabelVolume resample_majority(
-  const LabelVolume& in, const ResampleParams& params, const ProgressFn& progress)
+  const LabelView<T>& in, const ResampleParams& params, const ProgressFn& progress)
 {
-  validate(in);
+  validate_geometry(in.dims, in.spacing, in.origin);
   const int f = params.factor;
   if (f < 1)
   {
@@ -119,7 +143,7 @@ LabelVolume resample_majority(
   }
   if (f == 1)
   {
-    return in;
+    return to_volume(in);
   }
   if (f > 64)
   {
@@ -155,10 +179,10 @@ LabelVolume resample_majority(
             {
               for (int64_t j = J * f; j < jmax; ++j)
               {
-                const int32_t* row = in.labels.data() + in.index(0, j, k);
+                const T* row = in.labels + in.dims[0] * (j + in.dims[1] * k);
                 for (int64_t i = I * f; i < imax; ++i)
                 {
-                  const int32_t l = row[i];
+                  const int32_t l = int32_t(row[i]);
                   bool found = false;
                   for (auto& c : counts)
                   {
@@ -209,4 +233,24 @@ LabelVolume resample_majority(
   report(1.0);
   return out;
 }
+
+LabelVolume resample_majority(
+  const LabelVolume& in, const ResampleParams& params, const ProgressFn& progress)
+{
+  validate(in);
+  if (params.factor == 1)
+    return in;
+  return resample_majority(view_of(in), params, progress);
+}
+
+#define BIOMESH_INSTANTIATE(T)                                                                     \
+  template LabelVolume to_volume<T>(const LabelView<T>&);                                          \
+  template LabelVolume resample_majority<T>(                                                       \
+    const LabelView<T>&, const ResampleParams&, const ProgressFn&);
+BIOMESH_INSTANTIATE(int8_t)
+BIOMESH_INSTANTIATE(uint8_t)
+BIOMESH_INSTANTIATE(int16_t)
+BIOMESH_INSTANTIATE(uint16_t)
+BIOMESH_INSTANTIATE(int32_t)
+#undef BIOMESH_INSTANTIATE
 } // namespace biomesh

@@ -24,6 +24,38 @@ struct LabelVolume
   double voxel_volume() const { return spacing[0] * spacing[1] * spacing[2]; }
 };
 
+/// A label volume whose labels (of any integer type T) live elsewhere, e.g. in a vtkDataArray:
+/// the algorithms that take one avoid converting a scan to int32 first (for a 25 M-voxel
+/// uint8 volume that copy costs more than the stair-step extraction itself).
+template <typename T>
+struct LabelView
+{
+  const T* labels = nullptr;
+  std::array<int64_t, 3> dims{ 0, 0, 0 };
+  std::array<double, 3> spacing{ 1, 1, 1 };
+  std::array<double, 3> origin{ 0, 0, 0 };
+  int64_t voxel_count() const { return dims[0] * dims[1] * dims[2]; }
+};
+
+/// View of a LabelVolume's own labels.
+inline LabelView<int32_t> view_of(const LabelVolume& v)
+{
+  LabelView<int32_t> w;
+  w.labels = v.labels.data();
+  w.dims = v.dims;
+  w.spacing = v.spacing;
+  w.origin = v.origin;
+  return w;
+}
+
+/// An int32 copy of a view.
+template <typename T>
+LabelVolume to_volume(const LabelView<T>& v);
+
+/// Throws InvalidInputError unless dims are positive and spacing positive and finite.
+void validate_geometry(const std::array<int64_t, 3>& dims, const std::array<double, 3>& spacing,
+  const std::array<double, 3>& origin);
+
 /// Throws InvalidInputError unless dims are positive, labels has one entry per voxel and the
 /// spacing is positive and finite.
 void validate(const LabelVolume& volume);
@@ -55,6 +87,10 @@ struct ResampleParams
 /// Multithreaded over output slices; deterministic.
 LabelVolume resample_majority(
   const LabelVolume& volume, const ResampleParams& params, const ProgressFn& progress = {});
+/// The same on a view (instantiated for int8, uint8, int16, uint16, int32 labels).
+template <typename T>
+LabelVolume resample_majority(
+  const LabelView<T>& volume, const ResampleParams& params, const ProgressFn& progress = {});
 
 /// Bytes the label array of a volume with these dimensions needs.
 inline int64_t label_bytes(const std::array<int64_t, 3>& dims)

@@ -1,6 +1,8 @@
 #include "stair_step_surface.h"
 
 #include <algorithm>
+#include <limits>
+#include <type_traits>
 
 #include "errors.h"
 #include "parallel.h"
@@ -9,20 +11,24 @@ namespace biomesh
 {
 namespace
 {
-// Labels with the outside of the volume reading as background.
-struct PaddedLabels
+// Voxel rows, with rows outside the volume reading as background.
+template <typename T>
+struct Rows
 {
-  const int32_t* L;
+  const T* L;
   int64_t nx, ny, nz;
-  int32_t bg;
-  int32_t operator()(int64_t i, int64_t j, int64_t k) const
+  T bg;
+  std::vector<T> bgRow; // nx background labels
+
+  const T* row(int64_t j, int64_t k) const
   {
-    if (i < 0 || j < 0 || k < 0 || i >= nx || j >= ny || k >= nz)
+    if (j < 0 || k < 0 || j >= ny || k >= nz)
     {
-      return bg;
+      return bgRow.data();
     }
-    return L[i + nx * (j + ny * k)];
+    return L + nx * (j + ny * k);
   }
+  bool same(const T* a, const T* b) const { return a == b || std::equal(a, a + nx, b); }
 };
 
 // Compact ids of the used voxel corners: a bit per corner plus per-word ranks, so that
@@ -44,30 +50,68 @@ struct CornerIndex
   }
 };
 
+// Marks the used corners of corner row (j, k): those where the 2x2x2 voxels around do not all
+// carry one label. Rows that are equal (the common case inside organs and air) reduce the
+// test to a change along x.
+template <typename T>
+void mark_corner_row(const Rows<T>& R, int64_t j, int64_t k, uint64_t* w)
+{
+  const int64_t nx = R.nx;
+  const T* r[4] = { R.row(j - 1, k - 1), R.row(j, k - 1), R.row(j - 1, k), R.row(j, k) };
+  const T bg = R.bg;
+  auto set = [&](int64_t i) { w[i >> 6] |= uint64_t(1) << (i & 63); };
+  const bool allSame = R.same(r[0], r[1]) && R.same(r[0], r[2]) && R.same(r[0], r[3]);
+  // i = 0 and i = nx see the background outside.
+  for (int64_t i : { int64_t(0), nx })
+  {
+    const int64_t v = i == 0 ? 0 : nx - 1;
+    bool used = r[0][v] != bg || r[1][v] != bg || r[2][v] != bg || r[3][v] != bg;
+    if (used)
+      set(i);
+  }
+  if (allSame)
+  {
+    const T* a = r[0];
+    for (int64_t i = 1; i < nx; ++i)
+      if (a[i - 1] != a[i])
+        set(i);
+    return;
+  }
+  for (int64_t i = 1; i < nx; ++i)
+  {
+    const T l0 = r[0][i - 1];
+    const bool used = r[0][i] != l0 || r[1][i - 1] != l0 || r[1][i] != l0 || r[2][i - 1] != l0 ||
+                      r[2][i] != l0 || r[3][i - 1] != l0 || r[3][i] != l0;
+    if (used)
+      set(i);
+  }
+}
+
 // Calls emit(a, b, c, d, lo, hi) for each boundary face of slab k in a fixed order; corners a..d
 // are given so that the quad's normal points from label lo to label hi.
-template <typename Emit>
-void slab_faces(const PaddedLabels& L, const CornerIndex& C, int64_t k, Emit&& emit)
+template <typename T, typename Emit>
+void slab_faces(const Rows<T>& R, const CornerIndex& C, int64_t k, Emit&& emit)
 {
-  const int64_t nx = L.nx, ny = L.ny, nz = L.nz;
+  const int64_t nx = R.nx, ny = R.ny, nz = R.nz;
+  const T bg = R.bg;
   // z-faces on plane k: between voxel (i,j,k-1) below and (i,j,k) above; +z normal order.
   for (int64_t j = 0; j < ny; ++j)
   {
+    const T* lower = R.row(j, k - 1);
+    const T* upper = R.row(j, k);
+    if (R.same(lower, upper))
+      continue;
     for (int64_t i = 0; i < nx; ++i)
     {
-      const int32_t below = L(i, j, k - 1), above = L(i, j, k);
+      const int32_t below = lower[i], above = upper[i];
       if (below != above)
       {
         const int64_t a = C.id(i, j, k), b = C.id(i + 1, j, k), c = C.id(i + 1, j + 1, k),
                       d = C.id(i, j + 1, k);
         if (below < above)
-        {
           emit(a, b, c, d, below, above);
-        }
         else
-        {
           emit(a, d, c, b, above, below);
-        }
       }
     }
   }
@@ -78,85 +122,51 @@ void slab_faces(const PaddedLabels& L, const CornerIndex& C, int64_t k, Emit&& e
   // x-faces of voxel layer k: between (i-1,j,k) and (i,j,k); +x normal order.
   for (int64_t j = 0; j < ny; ++j)
   {
+    const T* row = R.row(j, k);
     for (int64_t i = 0; i <= nx; ++i)
     {
-      const int32_t left = L(i - 1, j, k), right = L(i, j, k);
+      const int32_t left = i > 0 ? row[i - 1] : bg, right = i < nx ? row[i] : bg;
       if (left != right)
       {
         const int64_t a = C.id(i, j, k), b = C.id(i, j + 1, k), c = C.id(i, j + 1, k + 1),
                       d = C.id(i, j, k + 1);
         if (left < right)
-        {
           emit(a, b, c, d, left, right);
-        }
         else
-        {
           emit(a, d, c, b, right, left);
-        }
       }
     }
   }
   // y-faces of voxel layer k: between (i,j-1,k) and (i,j,k); +y normal order.
   for (int64_t j = 0; j <= ny; ++j)
   {
+    const T* frontRow = R.row(j - 1, k);
+    const T* backRow = R.row(j, k);
+    if (R.same(frontRow, backRow))
+      continue;
     for (int64_t i = 0; i < nx; ++i)
     {
-      const int32_t front = L(i, j - 1, k), back = L(i, j, k);
+      const int32_t front = frontRow[i], back = backRow[i];
       if (front != back)
       {
         const int64_t a = C.id(i, j, k), b = C.id(i, j, k + 1), c = C.id(i + 1, j, k + 1),
                       d = C.id(i + 1, j, k);
         if (front < back)
-        {
           emit(a, b, c, d, front, back);
-        }
         else
-        {
           emit(a, d, c, b, back, front);
-        }
       }
     }
   }
 }
-} // namespace
-
-SurfaceMesh stair_step_surface(
-  const LabelVolume& input, const StairStepParams& params, const ProgressFn& progress)
+// The extraction proper, on labels read in place.
+template <typename T>
+SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, ProgressRange& report)
 {
-  validate(input);
-  ProgressRange report(progress);
-  if (params.resample < 1)
-  {
-    throw InvalidInputError("resample factor must be at least 1");
-  }
-
-  // Resampling and label filtering make a working copy only when they change something.
-  LabelVolume work;
-  const LabelVolume* vol = &input;
-  if (params.resample > 1 || !params.keep.empty())
-  {
-    ResampleParams rp;
-    rp.factor = params.resample;
-    rp.background = params.background;
-    if (!params.keep.empty())
-    {
-      work = input;
-      keep_labels(work, params.keep, params.background);
-      if (params.resample > 1)
-      {
-        work = resample_majority(work, rp);
-      }
-    }
-    else
-    {
-      work = resample_majority(input, rp);
-    }
-    vol = &work;
-  }
-  report(0.1);
-
+  const LabelView<T>* vol = &view;
   const int64_t nx = vol->dims[0], ny = vol->dims[1], nz = vol->dims[2];
-  const PaddedLabels L{ vol->labels.data(), nx, ny, nz, params.background };
+  const T bg = T(params.background);
+  Rows<T> L{ vol->labels, nx, ny, nz, bg, std::vector<T>(size_t(nx), bg) };
 
   CornerIndex C;
   C.cx = nx + 1;
@@ -179,17 +189,7 @@ SurfaceMesh stair_step_surface(
           const int64_t row = j + C.cy * k;
           uint64_t* w = C.bits.data() + row * C.wpr;
           int64_t count = 0;
-          for (int64_t i = 0; i < C.cx; ++i)
-          {
-            const int32_t l0 = L(i - 1, j - 1, k - 1);
-            const bool used = L(i, j - 1, k - 1) != l0 || L(i - 1, j, k - 1) != l0 ||
-                              L(i, j, k - 1) != l0 || L(i - 1, j - 1, k) != l0 ||
-                              L(i, j - 1, k) != l0 || L(i - 1, j, k) != l0 || L(i, j, k) != l0;
-            if (used)
-            {
-              w[i >> 6] |= uint64_t(1) << (i & 63);
-            }
-          }
+          mark_corner_row(L, j, k, w);
           uint32_t* r = C.wordRank.data() + row * C.wpr;
           for (int64_t q = 0; q < C.wpr; ++q)
           {
@@ -298,4 +298,66 @@ SurfaceMesh stair_step_surface(
   report(1.0);
   return out;
 }
+
+bool fits(int32_t v, int64_t lo, int64_t hi)
+{
+  return v >= lo && v <= hi;
+}
+} // namespace
+
+template <typename T>
+SurfaceMesh stair_step_surface(
+  const LabelView<T>& input, const StairStepParams& params, const ProgressFn& progress)
+{
+  validate_geometry(input.dims, input.spacing, input.origin);
+  if (!input.labels)
+  {
+    throw InvalidInputError("label volume has no labels");
+  }
+  if (params.resample < 1)
+  {
+    throw InvalidInputError("resample factor must be at least 1");
+  }
+  ProgressRange report(progress);
+  const bool bgFits = fits(params.background, int64_t(std::numeric_limits<T>::min()),
+    int64_t(std::numeric_limits<T>::max()));
+  // Label filtering (or a background this type cannot hold) needs an int32 working copy;
+  // resampling makes a smaller one; otherwise the labels are read where they are.
+  if (!params.keep.empty() || (!bgFits && !std::is_same<T, int32_t>::value))
+  {
+    LabelVolume work = to_volume(input);
+    keep_labels(work, params.keep, params.background);
+    StairStepParams rest = params;
+    rest.keep.clear();
+    return stair_step_surface(view_of(work), rest, progress);
+  }
+  if (params.resample > 1)
+  {
+    ResampleParams rp;
+    rp.factor = params.resample;
+    rp.background = params.background;
+    const LabelVolume small = resample_majority(input, rp);
+    report(0.1);
+    return extract(view_of(small), params, report);
+  }
+  return extract(input, params, report);
+}
+
+SurfaceMesh stair_step_surface(
+  const LabelVolume& input, const StairStepParams& params, const ProgressFn& progress)
+{
+  validate(input);
+  return stair_step_surface(view_of(input), params, progress);
+}
+
+template SurfaceMesh stair_step_surface<int8_t>(
+  const LabelView<int8_t>&, const StairStepParams&, const ProgressFn&);
+template SurfaceMesh stair_step_surface<uint8_t>(
+  const LabelView<uint8_t>&, const StairStepParams&, const ProgressFn&);
+template SurfaceMesh stair_step_surface<int16_t>(
+  const LabelView<int16_t>&, const StairStepParams&, const ProgressFn&);
+template SurfaceMesh stair_step_surface<uint16_t>(
+  const LabelView<uint16_t>&, const StairStepParams&, const ProgressFn&);
+template SurfaceMesh stair_step_surface<int32_t>(
+  const LabelView<int32_t>&, const StairStepParams&, const ProgressFn&);
 } // namespace biomesh

@@ -36,4 +36,10 @@ struct StairStepParams
 /// \throw InvalidInputError for an invalid volume (see validate()).
 SurfaceMesh stair_step_surface(
   const LabelVolume& volume, const StairStepParams& params, const ProgressFn& progress = {});
+
+/// The same on labels of type T read in place (instantiated for int8, uint8, int16, uint16,
+/// int32): no int32 copy of the scan unless labels are filtered (`keep`).
+template <typename T>
+SurfaceMesh stair_step_surface(
+  const LabelView<T>& volume, const StairStepParams& params, const ProgressFn& progress = {});
 } // namespace biomesh

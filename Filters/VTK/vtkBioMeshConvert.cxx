@@ -29,43 +29,52 @@ namespace vtkconv
 {
 namespace
 {
+// Converts any scalar type to int32 labels, in parallel chunks; fails (with the first bad
+// voxel, in voxel order) on values that are not whole or do not fit in 32 bits.
 template <typename T>
 bool copy_labels(const T* src, int64_t n, int32_t* dst, std::string& error)
 {
-  if constexpr (std::is_floating_point<T>::value)
-  {
-    for (int64_t i = 0; i < n; ++i)
+  const int64_t grain = 1 << 18;
+  const int64_t chunks = (n + grain - 1) / grain;
+  std::vector<int64_t> firstBad(size_t(std::max<int64_t>(chunks, 1)), -1);
+  parallel_for(n, grain,
+    [&](int64_t b, int64_t e)
     {
-      const T v = src[i];
-      if (!(v == std::floor(v)) || v < T(std::numeric_limits<int32_t>::min()) ||
-          v > T(std::numeric_limits<int32_t>::max()))
+      for (int64_t i = b; i < e; ++i)
       {
-        std::ostringstream s;
-        s << "label array holds non-integer value " << double(v) << " at voxel " << i
-          << "; labels must be whole numbers (is this a segmentation?)";
-        error = s.str();
-        return false;
-      }
-      dst[i] = int32_t(v);
-    }
-  }
-  else
-  {
-    for (int64_t i = 0; i < n; ++i)
-    {
-      const auto v = src[i];
-      if constexpr (sizeof(T) >= 4)
-      {
-        if (v > T(std::numeric_limits<int32_t>::max()) ||
-            (std::is_signed<T>::value && v < T(std::numeric_limits<int32_t>::min())))
+        const T v = src[i];
+        bool ok = true;
+        if constexpr (std::is_floating_point<T>::value)
         {
-          std::ostringstream s;
-          s << "label value " << (long long)v << " at voxel " << i << " does not fit in 32 bits";
-          error = s.str();
-          return false;
+          ok = v == std::floor(v) && v >= T(std::numeric_limits<int32_t>::min()) &&
+               v <= T(std::numeric_limits<int32_t>::max());
         }
+        else if constexpr (sizeof(T) >= 4)
+        {
+          ok = !(v > T(std::numeric_limits<int32_t>::max()) ||
+                 (std::is_signed<T>::value && v < T(std::numeric_limits<int32_t>::min())));
+        }
+        if (!ok)
+        {
+          firstBad[size_t(b / grain)] = i;
+          return;
+        }
+        dst[i] = int32_t(v);
       }
-      dst[i] = int32_t(v);
+    });
+  for (int64_t bad : firstBad)
+  {
+    if (bad >= 0)
+    {
+      std::ostringstream s;
+      if constexpr (std::is_floating_point<T>::value)
+        s << "label array holds non-integer value " << double(src[bad]) << " at voxel " << bad
+          << "; labels must be whole numbers (is this a segmentation?)";
+      else
+        s << "label value " << (long long)src[bad] << " at voxel " << bad
+          << " does not fit in 32 bits";
+      error = s.str();
+      return false;
     }
   }
   return true;
@@ -84,8 +93,9 @@ bool image_is_axis_aligned(vtkImageData* image)
   return true;
 }
 
-bool image_to_labels(
-  vtkImageData* image, vtkDataArray* array, bool cellData, LabelVolume& out, std::string& error)
+bool image_geometry(vtkImageData* image, vtkDataArray* array, bool cellData,
+  std::array<int64_t, 3>& dims, std::array<double, 3>& spacing, std::array<double, 3>& origin,
+  std::string& error)
 {
   if (!image)
   {
@@ -110,15 +120,20 @@ bool image_to_labels(
   image->GetOrigin(org);
   for (int a = 0; a < 3; ++a)
   {
+    if (sp[a] < 0)
+    {
+      error = "negative image spacing is not supported";
+      return false;
+    }
     int64_t n = int64_t(ext[2 * a + 1]) - ext[2 * a] + 1;
     if (cellData)
       n = std::max<int64_t>(n - 1, 1);
-    out.dims[size_t(a)] = ext[2 * a + 1] < ext[2 * a] ? 0 : n;
-    out.spacing[size_t(a)] = std::abs(sp[a]);
+    dims[size_t(a)] = ext[2 * a + 1] < ext[2 * a] ? 0 : n;
+    spacing[size_t(a)] = sp[a];
     // Voxel centre of index 0, in the image's (axis-aligned) frame.
-    out.origin[size_t(a)] = org[a] + (ext[2 * a] + (cellData ? 0.5 : 0.0)) * sp[a];
+    origin[size_t(a)] = org[a] + (ext[2 * a] + (cellData ? 0.5 : 0.0)) * sp[a];
   }
-  const int64_t n = out.voxel_count();
+  const int64_t n = dims[0] * dims[1] * dims[2];
   if (n <= 0 || image->GetNumberOfPoints() == 0)
   {
     error = "the input image is empty";
@@ -130,14 +145,17 @@ bool image_to_labels(
             std::to_string(n) + " voxels";
     return false;
   }
-  for (int a = 0; a < 3; ++a)
+  return true;
+}
+
+bool image_to_labels(
+  vtkImageData* image, vtkDataArray* array, bool cellData, LabelVolume& out, std::string& error)
+{
+  if (!image_geometry(image, array, cellData, out.dims, out.spacing, out.origin, error))
   {
-    if (sp[a] < 0)
-    {
-      error = "negative image spacing is not supported";
-      return false;
-    }
+    return false;
   }
+  const int64_t n = out.voxel_count();
   try
   {
     out.labels.resize(size_t(n));

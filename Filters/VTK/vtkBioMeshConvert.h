@@ -1,6 +1,8 @@
 #pragma once
 // Conversions between VTK data objects and the plain arrays of Filters/Core. Each costs O(n)
 // once at the wrapper boundary. Private to the filter library (not wrapped).
+#include <array>
+#include <cstdint>
 #include <string>
 
 #include "label_volume.h"
@@ -25,6 +27,12 @@ namespace vtkconv
 /// with `error` set.
 bool image_to_labels(
   vtkImageData* image, vtkDataArray* array, bool cellData, LabelVolume& out, std::string& error);
+
+/// Voxel grid of `image` for `array` (see image_to_labels) without touching the values.
+/// Returns false with `error` set for empty images or arrays of the wrong size or shape.
+bool image_geometry(vtkImageData* image, vtkDataArray* array, bool cellData,
+  std::array<int64_t, 3>& dims, std::array<double, 3>& spacing, std::array<double, 3>& origin,
+  std::string& error);
 
 /// The image's direction matrix is identity (axis-aligned).
 bool image_is_axis_aligned(vtkImageData* image);

@@ -16,6 +16,8 @@
 #include <vtkTimerLog.h>
 
 #include <algorithm>
+#include <array>
+#include <type_traits>
 
 #include "stair_step_surface.h"
 #include "vtkBioMeshConvert.h"
@@ -92,10 +94,11 @@ int vtkBioMeshStairStepSurface::RequestData(
       association = vtkDataObject::FIELD_ASSOCIATION_CELLS;
     }
   }
-  biomesh::LabelVolume volume;
+  std::array<int64_t, 3> dims;
+  std::array<double, 3> spacing, origin;
   std::string error;
-  if (!biomesh::vtkconv::image_to_labels(
-        image, array, association == vtkDataObject::FIELD_ASSOCIATION_CELLS, volume, error))
+  const bool cellData = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  if (!biomesh::vtkconv::image_geometry(image, array, cellData, dims, spacing, origin, error))
   {
     vtkErrorMacro("Stair-step surface: " << error);
     return 0;
@@ -106,22 +109,63 @@ int vtkBioMeshStairStepSurface::RequestData(
   p.resample = this->ResampleFactor;
   p.triangles = this->OutputTriangles;
   biomesh::SurfaceMesh surface;
+  const biomesh::ProgressFn progress = biomesh::vtkconv::progress_of(this, 0, 0.9);
+  // Labels of up to 32 bits are read where they are; other types are converted first.
+  auto inPlace = [&](auto* typed)
+  {
+    using T = std::remove_const_t<std::remove_pointer_t<decltype(typed)>>;
+    biomesh::LabelView<T> view;
+    view.labels = typed;
+    view.dims = dims;
+    view.spacing = spacing;
+    view.origin = origin;
+    surface = biomesh::stair_step_surface(view, p, progress);
+  };
   try
   {
     vtkNew<vtkTimerLog> timer;
     timer->StartTimer();
-    surface = biomesh::stair_step_surface(volume, p, biomesh::vtkconv::progress_of(this, 0, 0.9));
+    void* raw = array->GetVoidPointer(0);
+    switch (array->GetDataType())
+    {
+      case VTK_CHAR:
+      case VTK_SIGNED_CHAR:
+        inPlace(static_cast<const int8_t*>(raw));
+        break;
+      case VTK_UNSIGNED_CHAR:
+        inPlace(static_cast<const uint8_t*>(raw));
+        break;
+      case VTK_SHORT:
+        inPlace(static_cast<const int16_t*>(raw));
+        break;
+      case VTK_UNSIGNED_SHORT:
+        inPlace(static_cast<const uint16_t*>(raw));
+        break;
+      case VTK_INT:
+        inPlace(static_cast<const int32_t*>(raw));
+        break;
+      default:
+      {
+        biomesh::LabelVolume volume;
+        if (!biomesh::vtkconv::image_to_labels(image, array, cellData, volume, error))
+        {
+          vtkErrorMacro("Stair-step surface: " << error);
+          return 0;
+        }
+        surface = biomesh::stair_step_surface(volume, p, progress);
+      }
+    }
     timer->StopTimer();
-    vtkLog(INFO, "stair-step surface: "
-                   << volume.voxel_count() << " voxels -> " << surface.face_count() << " faces, "
-                   << surface.point_count() << " points in " << timer->GetElapsedTime() << " s");
+    vtkLog(INFO, "stair-step surface: " << dims[0] * dims[1] * dims[2] << " voxels -> "
+                                        << surface.face_count() << " faces, "
+                                        << surface.point_count() << " points in "
+                                        << timer->GetElapsedTime() << " s");
   }
   catch (const std::exception& e)
   {
     vtkErrorMacro("Stair-step surface: " << e.what());
     return 0;
   }
-  volume = biomesh::LabelVolume(); // release the labels before building the output
   if (surface.face_count() == 0)
   {
     vtkWarningMacro("Stair-step surface: the image holds a single label after filtering "

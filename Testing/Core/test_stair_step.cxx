@@ -209,3 +209,36 @@ TEST(StairStep, SameOutputForOneAndTwoThreadsAndAcrossRuns)
   EXPECT_EQ(two.faces, again.faces);
   expect_partition(v);
 }
+
+TEST(StairStep, ViewsOfNarrowTypesMatchTheInt32Path)
+{
+  PhantomParams pp;
+  pp.dims = { 30, 26, 22 };
+  const LabelVolume v = make_phantom(pp);
+  std::vector<uint8_t> u8(v.labels.begin(), v.labels.end());
+  std::vector<int16_t> i16(v.labels.begin(), v.labels.end());
+  LabelView<uint8_t> a;
+  a.labels = u8.data();
+  a.dims = v.dims;
+  LabelView<int16_t> b;
+  b.labels = i16.data();
+  b.dims = v.dims;
+  for (StairStepParams p :
+    { StairStepParams{}, StairStepParams{ 0, { 2, 3 }, 1, true }, StairStepParams{ 0, {}, 2, true },
+      StairStepParams{ 1, {}, 1, false }, StairStepParams{ -1, {}, 1, true } })
+  {
+    const SurfaceMesh ref = stair_step_surface(v, p);
+    const SurfaceMesh sa = stair_step_surface(a, p), sb = stair_step_surface(b, p);
+    EXPECT_EQ(sa.faces, ref.faces);
+    EXPECT_EQ(sa.materials, ref.materials);
+    EXPECT_EQ(sa.points, ref.points);
+    EXPECT_EQ(sb.faces, ref.faces);
+    EXPECT_EQ(sb.materials, ref.materials);
+  }
+  // A background uint8 cannot hold (-1): outside reads as -1, so every label has faces there.
+  StairStepParams neg;
+  neg.background = -1;
+  const SurfaceMesh s = stair_step_surface(a, neg);
+  EXPECT_EQ(surface_labels(s).front(), -1);
+  EXPECT_TRUE(surface_topology(s).closed_and_oriented());
+}
