@@ -1,7 +1,7 @@
 // BioMesh Tetrahedralize beside a direct TetGen call on the same stair-step surfaces.
 // The direct call is what a user would write: one in-process tetrahedralize("pq1.414") with
-// no region seeds (so no materials) and no protection against TetGen crashes. Ours adds the
-// region-finding pass, the child process and the per-material labels.
+// no regions (so no materials) and no protection against TetGen crashes. Ours adds the
+// region numbering (-AA) and labelling, the child process and the conversion to VTK.
 #define TETLIBRARY
 #include <tetgen.h>
 
@@ -54,9 +54,9 @@ int main(int argc, char** argv)
   const bench::Options o = bench::init(argc, argv,
     "BioMesh Tetrahedralize vs one direct in-process TetGen -pq1.414 call (torso stair-step "
     "surfaces)",
-    "TetGen's CDT + refinement is O(n log n) in output tets in practice; ours adds a "
-    "boundary-only CDT pass (~0.3-0.4x of the meshing pass) and a fork (copy-on-write, "
-    "negligible); memory: TetGen's ~1.4 kB per output tet, in the child process");
+    "TetGen's CDT + refinement is O(n log n) in output tets in practice; ours adds the region "
+    "labelling (O(tets)), a fork (copy-on-write) and streaming the mesh back (O(tets)); memory: "
+    "TetGen's ~0.6 kB per output tet lives in the child process, the parent holds the result");
   std::vector<int> sizes = { 48, 64, 96, 128 };
   if (o.quick)
     sizes = { 24 };
