@@ -59,7 +59,7 @@ const char* kUsage =
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
   "                [--quads] [--report R.json]\n"
   "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
-  "  biomesh3d phantom torso|spheres|liver -o OUT.nrrd|.vti|.mha [--dims NXxNYxNZ]\n"
+  "  biomesh3d phantom torso|spheres|liver -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ]\n"
   "                [--spacing SXxSYxSZ] [--seed N]\n"
   "common options: --threads N (SMP threads), --verbose (VTK log messages)\n"
   "INPUT: a label volume (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti) or "

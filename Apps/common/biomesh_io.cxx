@@ -12,6 +12,7 @@
 #include <vtkMetaImageReader.h>
 #include <vtkMetaImageWriter.h>
 #include <vtkNIFTIImageReader.h>
+#include <vtkNIFTIImageWriter.h>
 #include <vtkNew.h>
 #include <vtkNrrdReader.h>
 #include <vtkPointData.h>
@@ -321,6 +322,15 @@ bool write_data(vtkDataObject* data, const std::string& path, std::string& error
   {
     return write_nrrd(vtkImageData::SafeDownCast(data), path, error);
   }
+  else if ((ext == ".nii" || ext == ".nii.gz") && vtkImageData::SafeDownCast(data))
+  {
+    vtkNew<vtkNIFTIImageWriter> w;
+    cap.watch(w);
+    w->SetInputData(data);
+    w->SetFileName(path.c_str());
+    w->Write();
+    ok = cap.errors().empty();
+  }
   else if ((ext == ".mha" || ext == ".mhd") && vtkImageData::SafeDownCast(data))
   {
     vtkNew<vtkMetaImageWriter> w;
@@ -337,7 +347,7 @@ bool write_data(vtkDataObject* data, const std::string& path, std::string& error
             "' (" +
             (vtkUnstructuredGrid::SafeDownCast(data) ? "use .vtu or .vtk"
               : vtkPolyData::SafeDownCast(data)      ? "use .vtp or .vtk"
-                                                     : "use .vti, .nrrd, .mha or .vtk") +
+                                                     : "use .vti, .nrrd, .nii, .mha or .vtk") +
             ")";
     return false;
   }

@@ -20,7 +20,7 @@ namespace io
 vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::string& error);
 
 /// Writes by extension: .vtu/.vtp/.vti (XML, inline binary: this VTK cannot read back its
-/// own appended-mode files), .vtk (legacy binary), .nrrd and .mha for images.
+/// own appended-mode files), .vtk (legacy binary), .nrrd, .nii/.nii.gz and .mha for images.
 bool write_data(vtkDataObject* data, const std::string& path, std::string& error);
 
 /// Reads .vtu, .vtp, .vti or .vtk. Returns null with `error` set on failure.

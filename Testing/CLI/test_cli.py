@@ -104,11 +104,15 @@ def test_surface_and_quality():
 
 
 def test_phantom_command_writes_readable_volumes():
-    for ext in ("nrrd", "vti", "mha"):
+    counts = []
+    for ext in ("nrrd", "vti", "mha", "nii", "nii.gz"):
         f = path("liver." + ext)
         run("phantom", "liver", "--dims", "40x30x20", "--spacing", "0.8x0.8x1.5", "-o", f)
         run("surface", f, "-o", path("liver_%s.vtp" % ext))
-        assert read_vtp(path("liver_%s.vtp" % ext)).GetNumberOfCells() > 0
+        s = read_vtp(path("liver_%s.vtp" % ext))
+        assert s.GetNumberOfCells() > 0
+        counts.append(s.GetNumberOfCells())
+    assert len(set(counts)) == 1, "every format gives the same surface: %s" % counts
 
 
 def test_bad_inputs():
