@@ -7,7 +7,8 @@ function(biomesh_gtest name)
   target_include_directories(${name} PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Common")
   target_link_libraries(${name} PRIVATE BioMesh3D::Filters VTK::CommonCore VTK::CommonDataModel
     VTK::CommonExecutionModel VTK::IOXMLParser GTest::gtest GTest::gtest_main)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 300 LABELS unit
+    ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
 endfunction()
 
 biomesh_gtest(biomesh_core_tests
@@ -25,13 +26,16 @@ biomesh_gtest(biomesh_vtk_tests
 target_compile_definitions(biomesh_vtk_tests PRIVATE
   BIOMESH_XML_DIR="${PROJECT_SOURCE_DIR}/XML")
 
-# pvpython: load the plugin and run every proxy.
+# pvpython: load the plugin and run every proxy. (Not in the sanitizer build: an ASan-built
+# plugin cannot be loaded into the uninstrumented pvpython.)
 find_program(PVPYTHON_EXECUTABLE pvpython REQUIRED)
-set(biomesh_plugin_file "$<TARGET_FILE:BioMesh3D>")
-add_test(NAME pvpython.plugin
-  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
-    "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_plugin.py" "${biomesh_plugin_file}" "${PROJECT_SOURCE_DIR}/Data")
-set_tests_properties(pvpython.plugin PROPERTIES TIMEOUT 300 ENVIRONMENT "VTK_SMP_BACKEND_IN_USE=STDThread")
+if(NOT BIOMESH_SANITIZE)
+  set(biomesh_plugin_file "$<TARGET_FILE:BioMesh3D>")
+  add_test(NAME pvpython.plugin
+    COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_plugin.py" "${biomesh_plugin_file}" "${PROJECT_SOURCE_DIR}/Data")
+  set_tests_properties(pvpython.plugin PROPERTIES TIMEOUT 300 ENVIRONMENT "VTK_SMP_BACKEND_IN_USE=STDThread")
+endif()
 
 # The command line tool, each case its own test; outputs are read back with VTK's readers.
 foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quality
