@@ -7,27 +7,37 @@ set(classes
   VTK/vtkBioMeshTetrahedralize)
 
 set(core_sources
+  Core/fair.cxx
   Core/label_volume.cxx
   Core/parallel.cxx
   Core/phantom.cxx
+  Core/quadric_decimation.cxx
   Core/quality.cxx
   Core/stair_step_surface.cxx
+  Core/surface_check.cxx
+  Core/surface_features.cxx
   Core/surface_topology.cxx
   Core/tetgen_process.cxx
-  Core/tetrahedralize.cxx)
+  Core/tetrahedralize.cxx
+  Core/triangle_geometry.cxx)
 
 set(core_headers
   Core/errors.h
+  Core/fair.h
   Core/label_volume.h
   Core/parallel.h
   Core/phantom.h
   Core/progress.h
+  Core/quadric_decimation.h
   Core/quality.h
   Core/stair_step_surface.h
+  Core/surface_check.h
+  Core/surface_features.h
   Core/surface_mesh.h
   Core/surface_topology.h
   Core/tetgen_process.h
   Core/tetrahedralize.h
+  Core/triangle_geometry.h
   Core/volume_mesh.h)
 
 vtk_module_add_module(BioMesh3D::Filters

@@ -12,6 +12,7 @@ function(biomesh_gtest name)
 endfunction()
 
 biomesh_gtest(biomesh_core_tests
+  Core/test_fair.cxx
   Core/test_label_volume.cxx
   Core/test_phantom.cxx
   Core/test_quality.cxx

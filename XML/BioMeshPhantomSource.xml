@@ -6,13 +6,15 @@
         Synthetic segmented label volumes at any resolution and spacing. Nested Spheres:
         background 0 and concentric spheres 1, 2, 3. Torso: air 0, soft tissue 1, two lungs 2,
         a heart 3 touching both lungs, spine bone 4, blood pool 5 inside the heart. Liver: an
-        organ 1 with a vessel 2 and a few stray single voxels 3. Shapes scale with the volume.
+        organ 1 with a vessel 2 and a few stray single voxels 3. Balls: two overlapping balls 2
+        and 3 sharing an interface disc inside a ball 1. Shapes scale with the volume.
       </Documentation>
       <IntVectorProperty name="PhantomType" command="SetPhantomType" number_of_elements="1" default_values="1">
         <EnumerationDomain name="enum">
           <Entry value="0" text="Nested Spheres"/>
           <Entry value="1" text="Torso"/>
           <Entry value="2" text="Liver"/>
+          <Entry value="3" text="Balls"/>
         </EnumerationDomain>
         <Documentation>Which phantom to make (default Torso).</Documentation>
       </IntVectorProperty>

@@ -59,7 +59,7 @@ const char* kUsage =
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
   "                [--quads] [--report R.json]\n"
   "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
-  "  biomesh3d phantom torso|spheres|liver -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ]\n"
+  "  biomesh3d phantom torso|spheres|liver|balls -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ]\n"
   "                [--spacing SXxSYxSZ] [--seed N]\n"
   "common options: --threads N (SMP threads), --verbose (VTK log messages)\n"
   "INPUT: a label volume (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti) or "
@@ -591,7 +591,10 @@ int cmd_phantom(const Args& a)
       fail(error);
     int dims[3];
     image->GetDimensions(dims);
-    src->SetPhantomType(a.positional[0] == "spheres" ? 0 : a.positional[0] == "torso" ? 1 : 2);
+    src->SetPhantomType(a.positional[0] == "spheres" ? 0
+        : a.positional[0] == "torso"                 ? 1
+        : a.positional[0] == "liver"                 ? 2
+                                                     : 3);
     src->SetDimensions(dims);
     src->SetSpacing(image->GetSpacing());
     src->SetSeed(to_int(a.get("--seed"), "--seed"));

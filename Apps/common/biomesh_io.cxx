@@ -183,9 +183,11 @@ vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::str
       src->SetPhantomTypeToNestedSpheres();
     else if (name == "liver")
       src->SetPhantomTypeToLiver();
+    else if (name == "balls")
+      src->SetPhantomTypeToBalls();
     else
     {
-      error = "unknown phantom '" + name + "' (torso, spheres or liver)";
+      error = "unknown phantom '" + name + "' (torso, spheres, liver or balls)";
       return nullptr;
     }
     double d[3] = { 64, 64, 64 }, s[3] = { 1, 1, 1 };

@@ -131,6 +131,14 @@ std::array<double, 3> nested_sphere_radii(const PhantomParams& p)
   return { 0.85 * h, 0.55 * h, 0.3 * h };
 }
 
+BallsGeometry balls_geometry(const PhantomParams& p)
+{
+  double h = 1e300;
+  for (int a = 0; a < 3; ++a)
+    h = std::min(h, 0.5 * p.dims[a] * p.spacing[a]);
+  return { phantom_centre(p), 0.9 * h, 0.4 * h, 0.25 * h };
+}
+
 LabelVolume make_phantom(const PhantomParams& p)
 {
   LabelVolume v;
@@ -157,6 +165,7 @@ LabelVolume make_phantom(const PhantomParams& p)
     h[a] = 0.5 * p.dims[a] * p.spacing[a];
   }
   const auto radii = nested_sphere_radii(p);
+  const BallsGeometry balls = balls_geometry(p);
 
   // Liver vessel: two segments in physical coordinates, radius 2.5 % of the smallest extent.
   const double hmin = std::min({ h[0], h[1], h[2] });
@@ -196,6 +205,25 @@ LabelVolume make_phantom(const PhantomParams& p)
               case PhantomType::Torso:
                 row[i] = torso_label(u);
                 break;
+              case PhantomType::Balls:
+              {
+                double d0 = 0, d2 = 0, d3 = 0;
+                for (int a = 0; a < 3; ++a)
+                {
+                  const double x = pt[a] - c[a];
+                  const double s2 = a == 0 ? x + balls.offset : x;
+                  const double s3 = a == 0 ? x - balls.offset : x;
+                  d0 += x * x;
+                  d2 += s2 * s2;
+                  d3 += s3 * s3;
+                }
+                const double r2 = balls.inner_radius * balls.inner_radius;
+                int32_t l = d0 <= balls.outer_radius * balls.outer_radius ? 1 : 0;
+                if (d2 <= r2 || d3 <= r2)
+                  l = pt[0] < c[0] ? 2 : 3; // the overlap is split by the plane x = centre
+                row[i] = l;
+                break;
+              }
               case PhantomType::Liver:
               {
                 int32_t l = (liverA.contains(u) || liverB.contains(u)) ? 1 : 0;

@@ -18,6 +18,10 @@ enum class PhantomType
   /// A liver-like organ 1 with a bent vessel 2 running through it and a handful of stray
   /// single voxels 3 in the background; meant for large anisotropic volumes.
   Liver = 2,
+  /// Two balls 2 and 3 that overlap and share an interface disc (the plane between their
+  /// centres), inside a larger ball 1: sheets, a junction circle where 1, 2 and 3 meet, and
+  /// known geometry (balls_geometry()) for accuracy tests.
+  Balls = 3,
 };
 
 /// Parameters of make_phantom().
@@ -46,6 +50,16 @@ std::array<double, 3> nested_sphere_radii(const PhantomParams& params);
 
 /// Physical centre of the volume's bounding box.
 std::array<double, 3> phantom_centre(const PhantomParams& params);
+
+/// Analytic description of the Balls phantom, physical units: outer ball (centre, radius
+/// outer_radius), inner balls of radius inner_radius at centre -/+ offset along x; their
+/// shared disc lies in the plane x = centre x.
+struct BallsGeometry
+{
+  std::array<double, 3> centre;
+  double outer_radius, inner_radius, offset;
+};
+BallsGeometry balls_geometry(const PhantomParams& params);
 
 /// Number of stray voxels the Liver phantom places (label 3).
 constexpr int liver_stray_voxel_count = 7;

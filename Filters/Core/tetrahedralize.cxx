@@ -220,9 +220,9 @@ RegionLabelling label_regions(const TetGenOutput& o, const PairTable& pairs, int
 
   // Candidates: a region's label is in the pair of every face around it.
   const int32_t UNSET = std::numeric_limits<int32_t>::min();
-  std::vector<std::vector<int32_t>> cand(size_t(nreg + 1));
+  std::vector<std::vector<int32_t>> cand(static_cast<size_t>(nreg + 1));
   std::vector<char> seen(size_t(nreg + 1), 0);
-  std::vector<std::vector<int>> adj(size_t(nreg + 1));
+  std::vector<std::vector<int>> adj(static_cast<size_t>(nreg + 1));
   for (size_t k = 0; k < sides.size(); ++k)
   {
     const Side& sd = sides[k];
@@ -629,7 +629,7 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       r = used++;
   if (used != int64_t(remap.size()))
   {
-    std::vector<double> pts(size_t(3 * used));
+    std::vector<double> pts(static_cast<size_t>(3 * used));
     for (size_t i = 0; i < remap.size(); ++i)
       if (remap[i] >= 0)
         std::copy(o.points.begin() + long(3 * i), o.points.begin() + long(3 * i + 3),

@@ -8,6 +8,7 @@
  * - Torso: air 0, soft tissue 1, two lungs 2 (one label, two components), a heart 3 touching
  *   both lungs (lung-heart-tissue triple curves), spine bone 4, blood pool 5 inside the heart.
  * - Liver: organ 1, a bent vessel 2 through it, and a handful of stray single voxels 3.
+ * - Balls: two overlapping balls 2 and 3 sharing an interface disc, inside a ball 1.
  * Shapes scale with the volume's extent, so any resolution and (anisotropic) spacing works.
  *
  * @sa biomesh::make_phantom
@@ -29,16 +30,18 @@ public:
   {
     NESTED_SPHERES = 0,
     TORSO = 1,
-    LIVER = 2
+    LIVER = 2,
+    BALLS = 3
   };
 
   ///@{
   /// Which phantom (default TORSO).
-  vtkSetClampMacro(PhantomType, int, NESTED_SPHERES, LIVER);
+  vtkSetClampMacro(PhantomType, int, NESTED_SPHERES, BALLS);
   vtkGetMacro(PhantomType, int);
   void SetPhantomTypeToNestedSpheres() { this->SetPhantomType(NESTED_SPHERES); }
   void SetPhantomTypeToTorso() { this->SetPhantomType(TORSO); }
   void SetPhantomTypeToLiver() { this->SetPhantomType(LIVER); }
+  void SetPhantomTypeToBalls() { this->SetPhantomType(BALLS); }
   ///@}
 
   ///@{

@@ -298,3 +298,108 @@ inline TetMeshCheck check_tet_mesh(const VolumeMesh& m, const LabelVolume& v, in
 }
 } // namespace test
 } // namespace biomesh
+
+#include "triangle_geometry.h"
+
+namespace biomesh
+{
+namespace test
+{
+/// Largest distance from the vertices and face centroids of `a` to the surface `b` (a one-sided
+/// Hausdorff distance sampled at those points), with a uniform grid over b's triangles.
+inline double one_sided_hausdorff(const SurfaceMesh& a, const SurfaceMesh& b)
+{
+  using geom::V3;
+  auto P = [](const SurfaceMesh& s, int64_t id)
+  {
+    return V3{ s.points[size_t(3 * id)], s.points[size_t(3 * id + 1)],
+      s.points[size_t(3 * id + 2)] };
+  };
+  double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+  for (int64_t i = 0; i < b.point_count(); ++i)
+    for (int k = 0; k < 3; ++k)
+    {
+      lo[k] = std::min(lo[k], b.points[size_t(3 * i + k)]);
+      hi[k] = std::max(hi[k], b.points[size_t(3 * i + k)]);
+    }
+  const double h = 2.0;
+  int64_t n[3];
+  for (int k = 0; k < 3; ++k)
+    n[k] = int64_t((hi[k] - lo[k]) / h) + 1;
+  std::vector<std::vector<int64_t>> cells(size_t(n[0] * n[1] * n[2]));
+  auto cell = [&](double x, int k)
+  { return std::clamp(int64_t((x - lo[k]) / h), int64_t(0), n[k] - 1); };
+  for (int64_t f = 0; f < b.face_count(); ++f)
+  {
+    int64_t r[6];
+    for (int k = 0; k < 3; ++k)
+    {
+      double mn = 1e300, mx = -1e300;
+      for (int i = 0; i < 3; ++i)
+      {
+        const double x = b.points[size_t(3 * b.faces[size_t(3 * f + i)] + k)];
+        mn = std::min(mn, x);
+        mx = std::max(mx, x);
+      }
+      r[2 * k] = cell(mn, k);
+      r[2 * k + 1] = cell(mx, k);
+    }
+    for (int64_t z = r[4]; z <= r[5]; ++z)
+      for (int64_t y = r[2]; y <= r[3]; ++y)
+        for (int64_t x = r[0]; x <= r[1]; ++x)
+          cells[size_t(x + n[0] * (y + n[1] * z))].push_back(f);
+  }
+  auto dist = [&](const V3& p)
+  {
+    const int64_t c[3] = { cell(p[0], 0), cell(p[1], 1), cell(p[2], 2) };
+    double best = 1e300;
+    for (int64_t ring = 0; ring < std::max({ n[0], n[1], n[2] }); ++ring)
+    {
+      for (int64_t z = c[2] - ring; z <= c[2] + ring; ++z)
+        for (int64_t y = c[1] - ring; y <= c[1] + ring; ++y)
+          for (int64_t x = c[0] - ring; x <= c[0] + ring; ++x)
+          {
+            if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2])
+              continue;
+            if (std::max({ std::abs(x - c[0]), std::abs(y - c[1]), std::abs(z - c[2]) }) != ring)
+              continue;
+            for (int64_t f : cells[size_t(x + n[0] * (y + n[1] * z))])
+              best = std::min(
+                best, geom::point_triangle_distance(p, P(b, b.faces[size_t(3 * f)]),
+                        P(b, b.faces[size_t(3 * f + 1)]), P(b, b.faces[size_t(3 * f + 2)])));
+          }
+      if (best <= ring * h)
+        break;
+    }
+    return best;
+  };
+  double worst = 0;
+  for (int64_t i = 0; i < a.point_count(); ++i)
+    worst = std::max(worst, dist(P(a, i)));
+  for (int64_t f = 0; f < a.face_count(); ++f)
+  {
+    const V3 p0 = P(a, a.faces[size_t(3 * f)]), p1 = P(a, a.faces[size_t(3 * f + 1)]),
+             p2 = P(a, a.faces[size_t(3 * f + 2)]);
+    worst = std::max(worst, dist(geom::mul(geom::add(geom::add(p0, p1), p2), 1.0 / 3.0)));
+  }
+  return worst;
+}
+
+/// Smallest triangle angle of a surface, degrees.
+inline double smallest_angle(const SurfaceMesh& s)
+{
+  double mn = 180;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    geom::V3 p[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      const int64_t v = s.faces[size_t(3 * f + i)];
+      p[i] = { s.points[size_t(3 * v)], s.points[size_t(3 * v + 1)], s.points[size_t(3 * v + 2)] };
+    }
+    mn = std::min(mn, geom::min_angle_deg(p[0], p[1], p[2]));
+  }
+  return mn;
+}
+} // namespace test
+} // namespace biomesh

@@ -1,0 +1,317 @@
+#include "fair.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "errors.h"
+#include "parallel.h"
+#include "surface_check.h"
+#include "surface_features.h"
+
+namespace biomesh
+{
+double taubin_mu(double lambda, double pass_band)
+{
+  return 1.0 / (pass_band - 1.0 / lambda);
+}
+
+namespace
+{
+double cot(const double* a, const double* b, const double* c)
+{
+  // Cotangent of the angle at a in triangle abc.
+  const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+  const double v[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+  const double d = u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+  const double cx = u[1] * v[2] - u[2] * v[1], cy = u[2] * v[0] - u[0] * v[2],
+               cz = u[0] * v[1] - u[1] * v[0];
+  const double s = std::sqrt(cx * cx + cy * cy + cz * cz);
+  return s > 0 ? d / s : 0.0;
+}
+// A triangle whose three vertices all lie on curves and that has two feature edges is an
+// "ear" of the curve: smoothing the curve pulls its middle vertex onto the third edge (the
+// chord) and folds the triangle over its neighbour. Flipping the chord into the neighbouring
+// triangle of the same sheet removes the ear. Returns the number of flips.
+int64_t flip_ears(SurfaceMesh& s)
+{
+  int64_t flips = 0;
+  for (int round = 0; round < 3; ++round)
+  {
+    const SurfaceFeatures F = classify_surface(s);
+    std::vector<char> used(size_t(s.face_count()), 0);
+    int64_t done = 0;
+    for (int64_t f = 0; f < s.face_count(); ++f)
+    {
+      if (used[size_t(f)])
+        continue;
+      int64_t* t = s.faces.data() + 3 * f;
+      int features = 0, chordSlot = -1;
+      bool allOnCurves = true;
+      for (int i = 0; i < 3; ++i)
+      {
+        allOnCurves &= F.kind[size_t(t[i])] != VertexKind::Sheet;
+        const int64_t e = F.find_edge(t[i], t[(i + 1) % 3]);
+        if (F.edge_is_feature[size_t(e)])
+          ++features;
+        else
+          chordSlot = i;
+      }
+      if (!allOnCurves || features != 2 || chordSlot < 0)
+        continue;
+      const int64_t a = t[chordSlot], b = t[(chordSlot + 1) % 3], apex = t[(chordSlot + 2) % 3];
+      const int64_t e = F.find_edge(a, b);
+      const int64_t o0 = F.edge_face_offsets[size_t(e)];
+      const int64_t g =
+        F.edge_faces[size_t(o0)] == f ? F.edge_faces[size_t(o0 + 1)] : F.edge_faces[size_t(o0)];
+      if (used[size_t(g)])
+        continue;
+      int64_t* u = s.faces.data() + 3 * g;
+      int64_t w = -1;
+      for (int i = 0; i < 3; ++i)
+        if (u[i] != a && u[i] != b)
+          w = u[i];
+      if (w < 0 || F.kind[size_t(w)] != VertexKind::Sheet || F.find_edge(apex, w) >= 0)
+        continue;
+      // The quad a-w-b-apex must be convex for the new diagonal apex-w to keep orientations.
+      auto P = [&](int64_t id) { return s.points.data() + 3 * id; };
+      auto normal = [&](int64_t p, int64_t q, int64_t r, double* n)
+      {
+        const double *x = P(p), *y = P(q), *z = P(r);
+        const double d1[3] = { y[0] - x[0], y[1] - x[1], y[2] - x[2] };
+        const double d2[3] = { z[0] - x[0], z[1] - x[1], z[2] - x[2] };
+        n[0] = d1[1] * d2[2] - d1[2] * d2[1];
+        n[1] = d1[2] * d2[0] - d1[0] * d2[2];
+        n[2] = d1[0] * d2[1] - d1[1] * d2[0];
+      };
+      // f = (a, b, apex) in its orientation; new faces (apex, a, w) and (apex, w, b).
+      double n0[3], n1[3], n2[3];
+      normal(a, b, apex, n0);
+      normal(apex, a, w, n1);
+      normal(apex, w, b, n2);
+      const double d1 = n0[0] * n1[0] + n0[1] * n1[1] + n0[2] * n1[2];
+      const double d2 = n0[0] * n2[0] + n0[1] * n2[1] + n0[2] * n2[2];
+      if (!(d1 > 0 && d2 > 0))
+        continue;
+      t[0] = apex;
+      t[1] = a;
+      t[2] = w;
+      u[0] = apex;
+      u[1] = w;
+      u[2] = b;
+      used[size_t(f)] = used[size_t(g)] = 1;
+      ++done;
+    }
+    flips += done;
+    if (!done)
+      break;
+  }
+  return flips;
+}
+} // namespace
+
+SurfaceMesh fair(
+  const SurfaceMesh& input, const FairParams& p, FairReport* report, const ProgressFn& progress)
+{
+  ProgressRange prog(progress);
+  if (input.verts_per_face != 3)
+    throw InvalidInputError("fairing needs a triangle surface");
+  if (input.materials.size() != size_t(2 * input.face_count()))
+    throw InvalidInputError("the surface needs two material labels per face (`Materials`)");
+  if (p.iterations < 0 || !(p.lambda > 0 && p.lambda < 1))
+    throw InvalidInputError("fairing needs iterations >= 0 and 0 < lambda < 1");
+  const double mu = p.mu != 0 ? p.mu : taubin_mu(p.lambda, p.pass_band);
+  if (!(mu < -p.lambda))
+    throw InvalidInputError("Taubin's mu must be below -lambda (pass band too large?)");
+  const int64_t nv = input.point_count();
+  for (int64_t id : input.faces)
+    if (id < 0 || id >= nv)
+      throw InvalidInputError("a face uses point id " + std::to_string(id) + ", out of range");
+  for (int64_t id : p.pinned)
+    if (id < 0 || id >= nv)
+      throw InvalidInputError("pinned point id " + std::to_string(id) + " is out of range");
+
+  // Ear flips first (connectivity only; materials and orientation kept).
+  SurfaceMesh work = input;
+  const int64_t flips = p.smooth_curves ? flip_ears(work) : 0;
+  const SurfaceMesh& in = work;
+  const SurfaceFeatures F = classify_surface(in);
+  std::vector<uint8_t> movable(size_t(nv), 0);
+  for (int64_t v = 0; v < nv; ++v)
+    movable[size_t(v)] = F.kind[size_t(v)] == VertexKind::Sheet ||
+                         (p.smooth_curves && F.kind[size_t(v)] == VertexKind::Curve);
+  for (int64_t id : p.pinned)
+    movable[size_t(id)] = 0;
+  if (report)
+  {
+    report->sheet_vertices = F.count(VertexKind::Sheet);
+    report->curve_vertices = F.count(VertexKind::Curve);
+    report->corners = F.count(VertexKind::Corner);
+    report->pinned = int64_t(p.pinned.size());
+    report->mu = mu;
+    report->ear_flips = flips;
+  }
+
+  SurfaceMesh out = in;
+  std::vector<double> cur = in.points, next = in.points;
+  // Cotangent weights per (vertex, neighbour slot) of the CSR neighbour lists.
+  std::vector<double> weight;
+  const bool cotangent = p.weighting == FairWeighting::Cotangent;
+  if (cotangent)
+    weight.assign(F.neighbours.size(), 0.0);
+  auto slot = [&](int64_t v, int64_t w)
+  {
+    const auto b = F.neighbours.begin() + F.neighbour_offsets[size_t(v)];
+    const auto e = F.neighbours.begin() + F.neighbour_offsets[size_t(v + 1)];
+    return int64_t(std::lower_bound(b, e, w) - F.neighbours.begin());
+  };
+  // Slots of each face's three edges, both directions, precomputed once.
+  std::vector<std::array<int64_t, 6>> faceSlots;
+  if (cotangent)
+  {
+    faceSlots.resize(size_t(in.face_count()));
+    for (int64_t f = 0; f < in.face_count(); ++f)
+    {
+      const int64_t* t = in.faces.data() + 3 * f;
+      for (int i = 0; i < 3; ++i)
+      {
+        const int64_t b = t[(i + 1) % 3], c = t[(i + 2) % 3];
+        faceSlots[size_t(f)][size_t(2 * i)] = slot(b, c);
+        faceSlots[size_t(f)][size_t(2 * i + 1)] = slot(c, b);
+      }
+    }
+  }
+
+  auto step = [&](double factor)
+  {
+    if (cotangent)
+    {
+      std::fill(weight.begin(), weight.end(), 0.0);
+      for (int64_t f = 0; f < in.face_count(); ++f)
+      {
+        const int64_t* t = in.faces.data() + 3 * f;
+        for (int i = 0; i < 3; ++i)
+        {
+          const double w = 0.5 * cot(cur.data() + 3 * t[i], cur.data() + 3 * t[(i + 1) % 3],
+                                   cur.data() + 3 * t[(i + 2) % 3]);
+          weight[size_t(faceSlots[size_t(f)][size_t(2 * i)])] += w;
+          weight[size_t(faceSlots[size_t(f)][size_t(2 * i + 1)])] += w;
+        }
+      }
+    }
+    parallel_for(nv, 4096,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t v = b; v < e; ++v)
+        {
+          double* x = next.data() + 3 * v;
+          const double* c = cur.data() + 3 * v;
+          x[0] = c[0];
+          x[1] = c[1];
+          x[2] = c[2];
+          if (!movable[size_t(v)])
+            continue;
+          double d[3] = { 0, 0, 0 };
+          if (F.kind[size_t(v)] == VertexKind::Curve)
+          {
+            const auto& cn = F.curve_neighbours[size_t(v)];
+            for (int a = 0; a < 3; ++a)
+              d[a] = 0.5 * (cur[size_t(3 * cn[0] + a)] + cur[size_t(3 * cn[1] + a)]) - c[a];
+          }
+          else
+          {
+            double wsum = 0;
+            for (int64_t k = F.neighbour_offsets[size_t(v)]; k < F.neighbour_offsets[size_t(v + 1)];
+                 ++k)
+            {
+              const int64_t w = F.neighbours[size_t(k)];
+              // Clamped at zero: negative cotangent weights (obtuse angles) destabilise Taubin.
+              const double wt = cotangent ? std::max(weight[size_t(k)], 0.0) : 1.0;
+              wsum += wt;
+              for (int a = 0; a < 3; ++a)
+                d[a] += wt * (cur[size_t(3 * w + a)] - c[a]);
+            }
+            if (!(wsum > 0))
+            {
+              // Degenerate weights: fall back to the umbrella operator.
+              wsum = 0;
+              d[0] = d[1] = d[2] = 0;
+              for (int64_t k = F.neighbour_offsets[size_t(v)];
+                   k < F.neighbour_offsets[size_t(v + 1)]; ++k)
+              {
+                const int64_t w = F.neighbours[size_t(k)];
+                wsum += 1;
+                for (int a = 0; a < 3; ++a)
+                  d[a] += cur[size_t(3 * w + a)] - c[a];
+              }
+            }
+            for (int a = 0; a < 3; ++a)
+              d[a] /= wsum;
+          }
+          for (int a = 0; a < 3; ++a)
+            x[a] = c[a] + factor * d[a];
+        }
+      });
+    cur.swap(next);
+  };
+
+  for (int it = 0; it < p.iterations; ++it)
+  {
+    step(p.lambda);
+    step(mu);
+    prog(0.8 * double(it + 1) / double(std::max(p.iterations, 1)));
+  }
+  out.points = cur;
+
+  if (p.prevent_intersections && p.iterations > 0)
+  {
+    // The input has no intersections (if it has, the caller's check reports them); undo the
+    // moves around intersecting faces, widening the undone ring each round.
+    std::vector<uint8_t> reverted(size_t(nv), 0);
+    const auto before = find_intersections(in);
+    std::vector<char> preexisting(size_t(in.face_count()), 0);
+    for (const auto& pr : before)
+      preexisting[size_t(pr.first)] = preexisting[size_t(pr.second)] = 1;
+    for (int round = 0; round < 12; ++round)
+    {
+      auto hits = find_intersections(out);
+      hits.erase(std::remove_if(hits.begin(), hits.end(),
+                   [&](const std::pair<int64_t, int64_t>& h)
+                   { return preexisting[size_t(h.first)] && preexisting[size_t(h.second)]; }),
+        hits.end());
+      if (hits.empty())
+        break;
+      std::vector<int64_t> verts;
+      for (const auto& h : hits)
+        for (int64_t f : { h.first, h.second })
+          for (int i = 0; i < 3; ++i)
+            verts.push_back(out.faces[size_t(3 * f + i)]);
+      std::sort(verts.begin(), verts.end());
+      verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+      if (round > 0)
+      {
+        // Widen by one ring.
+        std::vector<int64_t> ring = verts;
+        for (int64_t v : verts)
+          for (int64_t k = F.neighbour_offsets[size_t(v)]; k < F.neighbour_offsets[size_t(v + 1)];
+               ++k)
+            ring.push_back(F.neighbours[size_t(k)]);
+        std::sort(ring.begin(), ring.end());
+        ring.erase(std::unique(ring.begin(), ring.end()), ring.end());
+        verts.swap(ring);
+      }
+      for (int64_t v : verts)
+      {
+        std::copy(
+          in.points.begin() + 3 * v, in.points.begin() + 3 * v + 3, out.points.begin() + 3 * v);
+        reverted[size_t(v)] = 1;
+      }
+      if (report)
+        report->reverted_rounds = round + 1;
+    }
+    if (report)
+      report->reverted_vertices = int64_t(std::count(reverted.begin(), reverted.end(), uint8_t(1)));
+  }
+  prog(1.0);
+  return out;
+}
+} // namespace biomesh

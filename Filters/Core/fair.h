@@ -1,0 +1,65 @@
+#pragma once
+// Fairing of multi-material surfaces: Taubin's lambda|mu low-pass filter (Taubin, "A signal
+// processing approach to fair surface design", SIGGRAPH 1995) with equal or cotangent weights
+// (Desbrun, Meyer, Schroeder, Barr, "Implicit fairing of irregular meshes using diffusion and
+// curvature flow", SIGGRAPH 1999), applied to the whole partition at once: sheet vertices
+// move with their sheet neighbours, junction-curve vertices along their curve, corners and
+// pinned points stay.
+#include <cstdint>
+#include <vector>
+
+#include "progress.h"
+#include "surface_mesh.h"
+
+namespace biomesh
+{
+enum class FairWeighting
+{
+  Uniform = 0,   ///< equal edge weights (umbrella operator)
+  Cotangent = 1, ///< Desbrun's curvature-normal weights (cot a + cot b)/2, recomputed each step
+};
+
+/// Parameters of fair().
+struct FairParams
+{
+  /// lambda|mu step pairs. Default 30.
+  int iterations = 30;
+  /// Positive (shrinking) step factor, 0 < lambda < 1. Default 0.5.
+  double lambda = 0.5;
+  /// Pass-band frequency k_PB = 1/lambda + 1/mu (Taubin recommends 0.01-0.1); mu follows as
+  /// 1 / (k_PB - 1/lambda). Default 0.1 (mu = -0.526).
+  double pass_band = 0.1;
+  /// Explicit mu (< -lambda) overriding pass_band when non-zero. Default 0.
+  double mu = 0.0;
+  FairWeighting weighting = FairWeighting::Uniform;
+  /// Move junction-curve vertices along their curves (1D smoothing). Default true.
+  bool smooth_curves = true;
+  /// Point ids that never move.
+  std::vector<int64_t> pinned;
+  /// After smoothing, undo the moves of vertices whose triangles intersect others (growing the
+  /// undone region until the surface is intersection free). Default true.
+  bool prevent_intersections = true;
+};
+
+/// What fair() did.
+struct FairReport
+{
+  int64_t sheet_vertices = 0, curve_vertices = 0, corners = 0, pinned = 0;
+  int64_t reverted_vertices = 0; ///< moves undone to avoid intersections
+  int reverted_rounds = 0;
+  int64_t ear_flips = 0; ///< chords flipped so that no triangle has two curve edges
+  double mu = 0;
+};
+
+/// mu for a given lambda and pass band.
+double taubin_mu(double lambda, double pass_band);
+
+/// Fairs a triangle surface with `materials`. Orientation and materials are kept; point
+/// positions change, and where a triangle has two junction-curve edges (an "ear", common at
+/// stair-step curve corners) its third edge is flipped first so that smoothing the curve cannot
+/// fold it. Parallel over vertices with double-buffered positions: the result does
+/// not depend on the thread count.
+/// \throw InvalidInputError non-triangles, missing materials, bad parameters.
+SurfaceMesh fair(const SurfaceMesh& surface, const FairParams& params, FairReport* report = nullptr,
+  const ProgressFn& progress = {});
+} // namespace biomesh

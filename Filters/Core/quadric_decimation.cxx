@@ -1,0 +1,1033 @@
+#include "quadric_decimation.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+#include "errors.h"
+#include "parallel.h"
+#include "surface_features.h"
+#include "triangle_geometry.h"
+
+namespace biomesh
+{
+namespace
+{
+using geom::V3;
+constexpr double kPi = 3.14159265358979323846;
+
+// Symmetric 4x4 quadric: cost(x) = x^T A x + 2 b^T x + c, stored as the upper triangle.
+struct Quadric
+{
+  double q[10] = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 }; // xx xy xz xw yy yz yw zz zw ww
+
+  void add_plane(const V3& n, double d, double w = 1.0)
+  {
+    const double p[4] = { n[0], n[1], n[2], d };
+    int k = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i; j < 4; ++j)
+        q[k++] += w * p[i] * p[j];
+  }
+  Quadric& operator+=(const Quadric& o)
+  {
+    for (int i = 0; i < 10; ++i)
+      q[i] += o.q[i];
+    return *this;
+  }
+  double eval(const V3& x) const
+  {
+    const double X = x[0], Y = x[1], Z = x[2];
+    return q[0] * X * X + 2 * q[1] * X * Y + 2 * q[2] * X * Z + 2 * q[3] * X + q[4] * Y * Y +
+           2 * q[5] * Y * Z + 2 * q[6] * Y + q[7] * Z * Z + 2 * q[8] * Z + q[9];
+  }
+  Eigen::Matrix3d A() const
+  {
+    Eigen::Matrix3d m;
+    m << q[0], q[1], q[2], q[1], q[4], q[5], q[2], q[5], q[7];
+    return m;
+  }
+  Eigen::Vector3d b() const { return Eigen::Vector3d(q[3], q[6], q[8]); }
+};
+
+struct Candidate
+{
+  double cost;
+  int64_t u, v; // u is removed, v kept (moved to target)
+  uint32_t vu, vv;
+  V3 target;
+  bool operator>(const Candidate& o) const
+  {
+    if (cost != o.cost)
+      return cost > o.cost;
+    if (u != o.u)
+      return u > o.u;
+    return v > o.v;
+  }
+};
+
+class Decimator
+{
+public:
+  Decimator(const SurfaceMesh& s, const DecimateParams& p, DecimateReport& r)
+    : P(p)
+    , R(r)
+  {
+    const int64_t nv = s.point_count(), nf = s.face_count();
+    pos.resize(size_t(nv));
+    for (int64_t i = 0; i < nv; ++i)
+      pos[size_t(i)] = { s.points[size_t(3 * i)], s.points[size_t(3 * i + 1)],
+        s.points[size_t(3 * i + 2)] };
+    faces.resize(size_t(nf));
+    pairs.resize(size_t(nf));
+    for (int64_t f = 0; f < nf; ++f)
+    {
+      faces[size_t(f)] = { s.faces[size_t(3 * f)], s.faces[size_t(3 * f + 1)],
+        s.faces[size_t(3 * f + 2)] };
+      pairs[size_t(f)] = { s.materials[size_t(2 * f)], s.materials[size_t(2 * f + 1)] };
+    }
+    faceAlive.assign(size_t(nf), 1);
+    vertAlive.assign(size_t(nv), 1);
+    vf.resize(size_t(nv));
+    for (int64_t f = 0; f < nf; ++f)
+      for (int64_t v : faces[size_t(f)])
+        vf[size_t(v)].push_back(f);
+    const SurfaceFeatures F = classify_surface(s);
+    kind = F.kind;
+    locked.assign(size_t(nv), 0);
+    for (int64_t id : p.pinned)
+      locked[size_t(id)] = 1;
+    // Edges with a single face: the boundary of an open surface.
+    for (size_t e = 0; e < F.edges.size(); ++e)
+    {
+      if (F.edge_face_offsets[e + 1] - F.edge_face_offsets[e] == 1 && p.preserve_boundary)
+      {
+        locked[size_t(F.edges[e][0])] = 1;
+        locked[size_t(F.edges[e][1])] = 1;
+      }
+    }
+    version.assign(size_t(nv), 0);
+    refused.resize(size_t(nv));
+    stamp.assign(size_t(nf), 0);
+    aliveFaces = nf;
+
+    // Plane quadrics of the faces (unweighted: the cost is a sum of squared distances), plus
+    // line quadrics along feature edges so that curves keep their course.
+    Q.resize(size_t(nv));
+    std::vector<double> edgeLengths;
+    for (int64_t f = 0; f < nf; ++f)
+    {
+      const auto& t = faces[size_t(f)];
+      V3 n = geom::cross(geom::sub(pos[size_t(t[1])], pos[size_t(t[0])]),
+        geom::sub(pos[size_t(t[2])], pos[size_t(t[0])]));
+      const double len = geom::norm(n);
+      if (!(len > 0))
+        continue;
+      n = geom::mul(n, 1.0 / len);
+      const double d = -geom::dot(n, pos[size_t(t[0])]);
+      for (int64_t v : t)
+        Q[size_t(v)].add_plane(n, d);
+    }
+    for (size_t e = 0; e < F.edges.size(); ++e)
+    {
+      const int64_t a = F.edges[e][0], b = F.edges[e][1];
+      const V3 dir0 = geom::sub(pos[size_t(b)], pos[size_t(a)]);
+      const double len = geom::norm(dir0);
+      edgeLengths.push_back(len);
+      if (!F.edge_is_feature[e] || !(len > 0))
+        continue;
+      // Two planes through the edge, perpendicular to each other and to the edge.
+      const V3 dir = geom::mul(dir0, 1.0 / len);
+      V3 any = std::abs(dir[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+      V3 n1 = geom::cross(dir, any);
+      n1 = geom::mul(n1, 1.0 / geom::norm(n1));
+      const V3 n2 = geom::cross(dir, n1);
+      for (int64_t v : { a, b })
+      {
+        Q[size_t(v)].add_plane(n1, -geom::dot(n1, pos[size_t(a)]));
+        Q[size_t(v)].add_plane(n2, -geom::dot(n2, pos[size_t(a)]));
+      }
+    }
+    std::sort(edgeLengths.begin(), edgeLengths.end());
+    medianEdge = edgeLengths.empty() ? 1.0 : edgeLengths[edgeLengths.size() / 2];
+    maxError = p.max_error > 0 ? p.max_error : (p.max_error == 0 ? 2.0 * medianEdge : -1.0);
+    R.max_error_used = maxError;
+    cosNormal = std::cos(p.max_normal_change * kPi / 180.0);
+    sinMinAngle = std::sin(p.min_angle * kPi / 180.0);
+    if (p.prevent_intersections)
+      build_grid();
+    for (size_t e = 0; e < F.edges.size(); ++e)
+      push(F.edges[e][0], F.edges[e][1]);
+  }
+
+  void run(int64_t targetFaces, const ProgressRange& prog)
+  {
+    const int64_t start = aliveFaces;
+    int64_t steps = 0;
+    while (aliveFaces > targetFaces && !heap.empty())
+    {
+      const Candidate c = heap.top();
+      heap.pop();
+      if (!vertAlive[size_t(c.u)] || !vertAlive[size_t(c.v)] || version[size_t(c.u)] != c.vu ||
+          version[size_t(c.v)] != c.vv)
+        continue;
+      if (maxError > 0 && c.cost > maxError * maxError)
+      {
+        ++R.rejected_error;
+        break; // every remaining candidate costs more
+      }
+      if (!try_collapse(c))
+      {
+        // Remember the refusal once on each side.
+        for (int side = 0; side < 2; ++side)
+        {
+          auto& l = refused[size_t(side ? c.v : c.u)];
+          const int64_t other = side ? c.u : c.v;
+          if (std::find(l.begin(), l.end(), other) == l.end())
+            l.push_back(other);
+        }
+        continue;
+      }
+      ++R.collapses;
+      if ((++steps & 4095) == 0 && start > targetFaces)
+        prog(double(start - aliveFaces) / double(start - targetFaces));
+    }
+  }
+
+  // Edge flips within sheets that raise the smaller angle of the two triangles, keep the
+  // normals close and create no intersection: cleans up the slivers the collapses leave.
+  int64_t improve_by_flips(int rounds)
+  {
+    int64_t flips = 0;
+    for (int round = 0; round < rounds; ++round)
+    {
+      int64_t done = 0;
+      for (size_t f = 0; f < faces.size(); ++f)
+      {
+        if (!faceAlive[f])
+          continue;
+        for (int i = 0; i < 3; ++i)
+        {
+          const auto& t = faces[f];
+          if (try_flip(int64_t(f), t[size_t(i)], t[size_t((i + 1) % 3)]))
+          {
+            ++done;
+            break;
+          }
+        }
+      }
+      flips += done;
+      if (!done)
+        break;
+    }
+    return flips;
+  }
+
+  bool try_flip(int64_t f, int64_t a, int64_t b)
+  {
+    if (locked[size_t(a)] && locked[size_t(b)])
+      return false;
+    if (is_feature(a, b))
+      return false;
+    std::vector<int64_t> fab;
+    edge_faces(a, b, fab);
+    if (fab.size() != 2)
+      return false;
+    const int64_t g = fab[0] == f ? fab[1] : fab[0];
+    // f = (a, b, c) with a -> b; g = (b, a, d).
+    int64_t c = -1, d = -1;
+    for (int64_t w : faces[size_t(f)])
+      if (w != a && w != b)
+        c = w;
+    for (int64_t w : faces[size_t(g)])
+      if (w != a && w != b)
+        d = w;
+    if (c < 0 || d < 0 || c == d)
+      return false;
+    // Valence above 3 at a and b, and no existing edge c-d.
+    if (vf[size_t(a)].size() <= 3 || vf[size_t(b)].size() <= 3)
+      return false;
+    for (int64_t h : vf[size_t(c)])
+    {
+      const auto& t = faces[size_t(h)];
+      if (t[0] == d || t[1] == d || t[2] == d)
+        return false;
+    }
+    const V3 &pa = pos[size_t(a)], &pb = pos[size_t(b)], &pc = pos[size_t(c)], &pd = pos[size_t(d)];
+    const double before = std::min(face_min_angle(pa, pb, pc), face_min_angle(pb, pa, pd));
+    const double after = std::min(face_min_angle(pa, pd, pc), face_min_angle(pd, pb, pc));
+    if (!(after > before + 1e-6))
+      return false;
+    // Keep the surface: the two old and two new normals within a small angle of each other.
+    const V3 n0 = geom::cross(geom::sub(pb, pa), geom::sub(pc, pa));
+    const V3 n1 = geom::cross(geom::sub(pa, pb), geom::sub(pd, pb));
+    const V3 m0 = geom::cross(geom::sub(pd, pa), geom::sub(pc, pa));
+    const V3 m1 = geom::cross(geom::sub(pb, pd), geom::sub(pc, pd));
+    auto cosang = [](const V3& x, const V3& y)
+    {
+      const double l = geom::norm(x) * geom::norm(y);
+      return l > 0 ? geom::dot(x, y) / l : -1.0;
+    };
+    const double flat = std::cos(maxFlipAngle * kPi / 180.0);
+    if (cosang(n0, n1) < flat || cosang(m0, n0) < flat || cosang(m1, n0) < flat ||
+        cosang(m0, n1) < flat || cosang(m1, n1) < flat)
+      return false;
+    // A flip moves the volume of the tetrahedron abcd from one side of the sheet to the
+    // other; keep that tiny next to the edge's own scale.
+    const double lab = geom::norm(geom::sub(pb, pa));
+    const double tetVolume =
+      std::abs(geom::dot(geom::sub(pb, pa), geom::cross(geom::sub(pc, pa), geom::sub(pd, pa)))) /
+      6.0;
+    if (tetVolume > maxFlipVolume * lab * lab * lab)
+      return false;
+    // The orientation of f is a -> b -> c, so the new faces are (a, d, c) and (d, b, c).
+    const std::array<int64_t, 3> nf0{ a, d, c }, nf1{ d, b, c };
+    if (P.prevent_intersections)
+    {
+      const std::vector<std::array<V3, 3>> tris = { { pa, pd, pc }, { pd, pb, pc } };
+      const std::vector<std::array<int64_t, 3>> ids = { nf0, nf1 };
+      // Exclude f and g themselves: test against faces near, skipping those two.
+      if (flip_intersects(tris, ids, f, g))
+        return false;
+    }
+    for (int64_t w : faces[size_t(f)])
+    {
+      auto& l = vf[size_t(w)];
+      l.erase(std::remove(l.begin(), l.end(), f), l.end());
+    }
+    for (int64_t w : faces[size_t(g)])
+    {
+      auto& l = vf[size_t(w)];
+      l.erase(std::remove(l.begin(), l.end(), g), l.end());
+    }
+    faces[size_t(f)] = nf0;
+    faces[size_t(g)] = nf1;
+    for (int64_t w : nf0)
+      vf[size_t(w)].push_back(f);
+    for (int64_t w : nf1)
+      vf[size_t(w)].push_back(g);
+    grid_update(f);
+    grid_update(g);
+    return true;
+  }
+
+  bool flip_intersects(const std::vector<std::array<V3, 3>>& tris,
+    const std::vector<std::array<int64_t, 3>>& ids, int64_t f, int64_t g)
+  {
+    for (size_t i = 0; i < tris.size(); ++i)
+    {
+      if (++curStamp == 0)
+      {
+        std::fill(stamp.begin(), stamp.end(), 0);
+        curStamp = 1;
+      }
+      const auto r = range_of(tris[i]);
+      for (int64_t z = r[4]; z <= r[5]; ++z)
+        for (int64_t y = r[2]; y <= r[3]; ++y)
+          for (int64_t x = r[0]; x <= r[1]; ++x)
+            for (int64_t h : cells[size_t(x + gn[0] * (y + gn[1] * z))])
+            {
+              if (stamp[size_t(h)] == curStamp || h == f || h == g || !faceAlive[size_t(h)])
+                continue;
+              stamp[size_t(h)] = curStamp;
+              if (pair_intersects(tris[i], ids[i], tri(h), faces[size_t(h)]))
+                return true;
+            }
+    }
+    return pair_intersects(tris[0], ids[0], tris[1], ids[1]);
+  }
+
+  // Triangles below the angle bound (left by the input, e.g. a faired stair-step surface):
+  // flip one of their edges if that helps, else collapse their shortest edge (all topology,
+  // normal and intersection checks apply; the error bound does not). Returns how many remain.
+  int64_t remove_small_angles(int rounds)
+  {
+    if (P.min_angle <= 0)
+      return 0;
+    const double savedAngle = maxFlipAngle, savedVolume = maxFlipVolume;
+    maxFlipAngle = 25.0;
+    maxFlipVolume = 2e-2;
+    int64_t remaining = 0;
+    for (int round = 0; round < rounds; ++round)
+    {
+      remaining = 0;
+      int64_t fixed = 0;
+      for (size_t f = 0; f < faces.size(); ++f)
+      {
+        if (!faceAlive[f])
+          continue;
+        const auto t = faces[f];
+        const double ang = face_min_angle(pos[size_t(t[0])], pos[size_t(t[1])], pos[size_t(t[2])]);
+        if (ang >= P.min_angle)
+          continue;
+        bool done = false;
+        // Flip the edge opposite the largest angle first (a sliver's long edge).
+        int order[3] = { 0, 1, 2 };
+        auto edgeLen = [&](int i) {
+          return geom::norm(
+            geom::sub(pos[size_t(t[size_t(i)])], pos[size_t(t[size_t((i + 1) % 3)])]));
+        };
+        std::sort(order, order + 3, [&](int a, int b) { return edgeLen(a) > edgeLen(b); });
+        for (int i : order)
+          if (!done && try_flip(int64_t(f), t[size_t(i)], t[size_t((i + 1) % 3)]))
+            done = true;
+        if (!done)
+        {
+          // Collapse the shortest edge.
+          for (int k = 2; k >= 0 && !done; --k)
+          {
+            const int i = order[k];
+            Candidate c;
+            if (plan(t[size_t(i)], t[size_t((i + 1) % 3)], c) && try_collapse(c))
+            {
+              ++R.collapses;
+              done = true;
+            }
+          }
+        }
+        fixed += done;
+        remaining += !done;
+      }
+      if (!fixed)
+        break;
+    }
+    maxFlipAngle = savedAngle;
+    maxFlipVolume = savedVolume;
+    return remaining;
+  }
+
+  SurfaceMesh result() const
+  {
+    SurfaceMesh out;
+    std::vector<int64_t> remap(pos.size(), -1);
+    int64_t n = 0;
+    for (size_t v = 0; v < pos.size(); ++v)
+    {
+      if (vertAlive[v] && !vf[v].empty())
+      {
+        remap[v] = n++;
+        out.points.insert(out.points.end(), pos[v].begin(), pos[v].end());
+      }
+    }
+    for (size_t f = 0; f < faces.size(); ++f)
+    {
+      if (!faceAlive[f])
+        continue;
+      for (int64_t v : faces[f])
+        out.faces.push_back(remap[size_t(v)]);
+      out.materials.push_back(pairs[f].first);
+      out.materials.push_back(pairs[f].second);
+    }
+    return out;
+  }
+
+  int64_t alive_faces() const { return aliveFaces; }
+
+private:
+  const DecimateParams& P;
+  DecimateReport& R;
+  std::vector<V3> pos;
+  std::vector<std::array<int64_t, 3>> faces;
+  std::vector<std::pair<int32_t, int32_t>> pairs;
+  std::vector<char> faceAlive, vertAlive, locked;
+  std::vector<std::vector<int64_t>> vf;
+  std::vector<VertexKind> kind;
+  std::vector<Quadric> Q;
+  std::vector<uint32_t> version;
+  // Partners of refused collapses, reconsidered when the vertex's neighbourhood changes.
+  std::vector<std::vector<int64_t>> refused;
+  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap;
+  int64_t aliveFaces = 0;
+  double medianEdge = 1, maxError = -1, cosNormal = 0.5;
+  double maxFlipAngle = 10.0, maxFlipVolume = 2e-3, sinMinAngle = 0;
+  std::vector<int64_t> scratchFuv, scratchChanged;
+  std::vector<std::array<V3, 3>> scratchTri;
+  std::vector<std::array<int64_t, 3>> scratchIds;
+  // Intersection grid.
+  double glo[3] = { 0, 0, 0 }, gh = 1;
+  int64_t gn[3] = { 1, 1, 1 };
+  std::vector<std::vector<int64_t>> cells;
+  std::vector<std::array<int64_t, 6>> faceRange;
+  std::vector<uint32_t> stamp;
+  uint32_t curStamp = 0;
+
+  VertexKind eff_kind(int64_t v) const
+  {
+    return locked[size_t(v)] ? VertexKind::Corner : kind[size_t(v)];
+  }
+
+  // Faces around edge (a, b).
+  void edge_faces(int64_t a, int64_t b, std::vector<int64_t>& out) const
+  {
+    out.clear();
+    for (int64_t f : vf[size_t(a)])
+    {
+      const auto& t = faces[size_t(f)];
+      if (t[0] == b || t[1] == b || t[2] == b)
+        out.push_back(f);
+    }
+  }
+
+  bool is_feature(int64_t a, int64_t b) const
+  {
+    int n = 0;
+    int64_t fs[2] = { -1, -1 };
+    for (int64_t f : vf[size_t(a)])
+    {
+      const auto& t = faces[size_t(f)];
+      if (t[0] == b || t[1] == b || t[2] == b)
+      {
+        if (n < 2)
+          fs[n] = f;
+        ++n;
+      }
+    }
+    if (n != 2 || pairs[size_t(fs[0])] != pairs[size_t(fs[1])])
+      return true;
+    auto dir = [&](int64_t f)
+    {
+      const auto& t = faces[size_t(f)];
+      for (int i = 0; i < 3; ++i)
+        if (t[i] == a)
+          return t[(i + 1) % 3] == b;
+      return false;
+    };
+    return dir(fs[0]) == dir(fs[1]);
+  }
+
+  static double face_min_angle(const V3& a, const V3& b, const V3& c)
+  {
+    return geom::min_angle_deg(a, b, c);
+  }
+  // Sine of the smallest angle: monotonic in the angle (which is at most 60 degrees), and
+  // much cheaper than the angle itself.
+  static double min_angle_sin(const V3& a, const V3& b, const V3& c)
+  {
+    const V3 ab = geom::sub(b, a), ac = geom::sub(c, a), bc = geom::sub(c, b);
+    const double la = geom::dot(bc, bc), lb = geom::dot(ac, ac), lc = geom::dot(ab, ab);
+    if (!(la > 0 && lb > 0 && lc > 0))
+      return 0;
+    const double area2 = geom::norm(geom::cross(ab, ac));
+    const double big = la <= lb && la <= lc ? lb * lc : (lb <= la && lb <= lc ? la * lc : la * lb);
+    return area2 / std::sqrt(big);
+  }
+
+  // Chooses direction and target of the collapse of edge (a, b); false if not allowed.
+  bool plan(int64_t a, int64_t b, Candidate& c) const
+  {
+    const VertexKind ka = eff_kind(a), kb = eff_kind(b);
+    const bool feature = is_feature(a, b);
+    const Quadric q = [&]
+    {
+      Quadric s = Q[size_t(a)];
+      s += Q[size_t(b)];
+      return s;
+    }();
+    auto finish = [&](int64_t u, int64_t v, const V3& x)
+    {
+      c.u = u;
+      c.v = v;
+      c.target = x;
+      c.cost = std::max(0.0, q.eval(x));
+      c.vu = version[size_t(u)];
+      c.vv = version[size_t(v)];
+      return true;
+    };
+    if (!feature)
+    {
+      if (ka == VertexKind::Sheet && kb == VertexKind::Sheet)
+      {
+        const int64_t v = std::min(a, b), u = std::max(a, b);
+        return finish(u, v, optimum(q, u, v));
+      }
+      if (ka == VertexKind::Sheet)
+        return finish(a, b, pos[size_t(b)]);
+      if (kb == VertexKind::Sheet)
+        return finish(b, a, pos[size_t(a)]);
+      return false; // a chord between two curves or corners
+    }
+    if (ka == VertexKind::Curve && kb == VertexKind::Curve)
+    {
+      const int64_t v = std::min(a, b), u = std::max(a, b);
+      const V3 mid = geom::mul(geom::add(pos[size_t(a)], pos[size_t(b)]), 0.5);
+      V3 best = pos[size_t(a)];
+      double bc = q.eval(best);
+      for (const V3& x : { pos[size_t(b)], mid })
+      {
+        const double cx = q.eval(x);
+        if (cx < bc)
+        {
+          bc = cx;
+          best = x;
+        }
+      }
+      return finish(u, v, best);
+    }
+    if (ka == VertexKind::Curve && kb == VertexKind::Corner)
+      return finish(a, b, pos[size_t(b)]);
+    if (kb == VertexKind::Curve && ka == VertexKind::Corner)
+      return finish(b, a, pos[size_t(a)]);
+    return false;
+  }
+
+  // Quadric optimum of a sheet collapse, volume-preserving if asked; falls back to the best
+  // of the endpoints and the midpoint when the system is singular.
+  V3 optimum(const Quadric& q, int64_t u, int64_t v) const
+  {
+    const V3 mid = geom::mul(geom::add(pos[size_t(u)], pos[size_t(v)]), 0.5);
+    const Eigen::Matrix3d A = q.A();
+    const Eigen::Vector3d b = q.b();
+    if (P.preserve_volume)
+    {
+      // Volume of the faces around u and v now, and its gradient after the collapse.
+      double V0 = 0;
+      Eigen::Vector3d g(0, 0, 0);
+      std::vector<int64_t> around = vf[size_t(u)];
+      around.insert(around.end(), vf[size_t(v)].begin(), vf[size_t(v)].end());
+      std::sort(around.begin(), around.end());
+      around.erase(std::unique(around.begin(), around.end()), around.end());
+      for (int64_t f : around)
+      {
+        const auto& t = faces[size_t(f)];
+        const V3 &p0 = pos[size_t(t[0])], &p1 = pos[size_t(t[1])], &p2 = pos[size_t(t[2])];
+        V0 += geom::dot(p0, geom::cross(p1, p2)) / 6.0;
+        int hasU = -1, hasV = -1;
+        for (int i = 0; i < 3; ++i)
+        {
+          if (t[i] == u)
+            hasU = i;
+          if (t[i] == v)
+            hasV = i;
+        }
+        if (hasU >= 0 && hasV >= 0)
+          continue; // removed by the collapse
+        const int i = hasU >= 0 ? hasU : hasV;
+        const V3 cr = geom::cross(pos[size_t(t[(i + 1) % 3])], pos[size_t(t[(i + 2) % 3])]);
+        g += Eigen::Vector3d(cr[0], cr[1], cr[2]) / 6.0;
+      }
+      if (g.norm() > 0)
+      {
+        Eigen::Matrix4d K;
+        K.topLeftCorner<3, 3>() = 2 * A;
+        K.block<3, 1>(0, 3) = g;
+        K.block<1, 3>(3, 0) = g.transpose();
+        K(3, 3) = 0;
+        Eigen::Vector4d rhs;
+        rhs.head<3>() = -2 * b;
+        rhs(3) = V0;
+        Eigen::FullPivLU<Eigen::Matrix4d> lu(K);
+        lu.setThreshold(1e-10);
+        if (lu.rank() == 4)
+        {
+          const Eigen::Vector4d x = lu.solve(rhs);
+          const V3 r{ x(0), x(1), x(2) };
+          if (geom::norm(geom::sub(r, mid)) <
+              4 * medianEdge + geom::norm(geom::sub(pos[size_t(u)], pos[size_t(v)])))
+            return r;
+        }
+        // Flat neighbourhood: keep the midpoint's volume by moving it along g.
+        const Eigen::Vector3d m(mid[0], mid[1], mid[2]);
+        const Eigen::Vector3d x = m + g * ((V0 - g.dot(m)) / g.squaredNorm());
+        return { x(0), x(1), x(2) };
+      }
+    }
+    Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+    lu.setThreshold(1e-10);
+    if (lu.rank() == 3)
+    {
+      const Eigen::Vector3d x = lu.solve(-b);
+      const V3 r{ x(0), x(1), x(2) };
+      if (geom::norm(geom::sub(r, mid)) < 4 * medianEdge)
+        return r;
+    }
+    V3 best = mid;
+    double bc = q.eval(mid);
+    for (const V3& x : { pos[size_t(u)], pos[size_t(v)] })
+      if (q.eval(x) < bc)
+      {
+        bc = q.eval(x);
+        best = x;
+      }
+    return best;
+  }
+
+  void push(int64_t a, int64_t b)
+  {
+    Candidate c;
+    if (plan(a, b, c))
+      heap.push(c);
+  }
+
+  std::vector<int64_t> neighbours(int64_t v) const
+  {
+    std::vector<int64_t> n;
+    for (int64_t f : vf[size_t(v)])
+      for (int64_t w : faces[size_t(f)])
+        if (w != v)
+          n.push_back(w);
+    std::sort(n.begin(), n.end());
+    n.erase(std::unique(n.begin(), n.end()), n.end());
+    return n;
+  }
+
+  bool try_collapse(const Candidate& c)
+  {
+    const int64_t u = c.u, v = c.v;
+    std::vector<int64_t>& fuv = scratchFuv;
+    edge_faces(u, v, fuv);
+    if (fuv.empty())
+      return false;
+    auto inFuv = [&](int64_t f) { return std::find(fuv.begin(), fuv.end(), f) != fuv.end(); };
+
+    // Geometry of the changed faces first: it refuses most candidates, and cheaply.
+    std::vector<int64_t>& changed = scratchChanged;
+    changed.clear();
+    for (int64_t f : vf[size_t(u)])
+      if (!inFuv(f))
+        changed.push_back(f);
+    const bool vMoves = c.target != pos[size_t(v)];
+    if (vMoves)
+      for (int64_t f : vf[size_t(v)])
+        if (!inFuv(f))
+          changed.push_back(f);
+    auto newpos = [&](int64_t w) -> V3 { return (w == u || w == v) ? c.target : pos[size_t(w)]; };
+    double oldMin = 1;
+    for (int64_t w : { u, v })
+      for (int64_t f : vf[size_t(w)])
+      {
+        const auto& t = faces[size_t(f)];
+        oldMin =
+          std::min(oldMin, min_angle_sin(pos[size_t(t[0])], pos[size_t(t[1])], pos[size_t(t[2])]));
+      }
+    std::vector<std::array<V3, 3>>& newTri = scratchTri;
+    std::vector<std::array<int64_t, 3>>& newIds = scratchIds;
+    newTri.clear();
+    newIds.clear();
+    for (int64_t f : changed)
+    {
+      const auto& t = faces[size_t(f)];
+      const V3 o0 = pos[size_t(t[0])], o1 = pos[size_t(t[1])], o2 = pos[size_t(t[2])];
+      const V3 n0 = newpos(t[0]), n1 = newpos(t[1]), n2 = newpos(t[2]);
+      const V3 nOld = geom::cross(geom::sub(o1, o0), geom::sub(o2, o0));
+      const V3 nNew = geom::cross(geom::sub(n1, n0), geom::sub(n2, n0));
+      const double lo = geom::norm(nOld), ln = geom::norm(nNew);
+      if (!(ln > 0) || !(lo > 0) || geom::dot(nOld, nNew) < cosNormal * lo * ln)
+      {
+        ++R.rejected_normal;
+        return false;
+      }
+      const double ang = min_angle_sin(n0, n1, n2);
+      if (ang < sinMinAngle && ang < oldMin)
+      {
+        ++R.rejected_angle;
+        return false;
+      }
+      newTri.push_back({ n0, n1, n2 });
+      std::array<int64_t, 3> ids = t;
+      for (auto& w : ids)
+        if (w == u)
+          w = v;
+      newIds.push_back(ids);
+    }
+
+    // Link condition: common neighbours are exactly the apexes of the faces on the edge.
+    std::vector<int64_t> opp;
+    for (int64_t f : fuv)
+      for (int64_t w : faces[size_t(f)])
+        if (w != u && w != v)
+          opp.push_back(w);
+    std::sort(opp.begin(), opp.end());
+    if (std::adjacent_find(opp.begin(), opp.end()) != opp.end())
+    {
+      ++R.rejected_topology;
+      return false;
+    }
+    const std::vector<int64_t> nu = neighbours(u), nv = neighbours(v);
+    std::vector<int64_t> common;
+    std::set_intersection(nu.begin(), nu.end(), nv.begin(), nv.end(), std::back_inserter(common));
+    if (common != opp)
+    {
+      ++R.rejected_topology;
+      return false;
+    }
+    const bool featureEdge = is_feature(u, v);
+    for (int64_t w : opp)
+    {
+      // No two curves or a curve and a sheet edge may merge.
+      if (is_feature(u, w) || (featureEdge && is_feature(v, w)))
+      {
+        ++R.rejected_topology;
+        return false;
+      }
+    }
+    // No duplicate faces: (u, a, b) and (v, a, b) must not both exist.
+    for (int64_t f : vf[size_t(u)])
+    {
+      if (inFuv(f))
+        continue;
+      int64_t a = -1, b = -1;
+      for (int64_t w : faces[size_t(f)])
+        if (w != u)
+          (a < 0 ? a : b) = w;
+      for (int64_t g : vf[size_t(v)])
+      {
+        const auto& t = faces[size_t(g)];
+        const bool ha = t[0] == a || t[1] == a || t[2] == a;
+        const bool hb = t[0] == b || t[1] == b || t[2] == b;
+        if (ha && hb)
+        {
+          ++R.rejected_topology;
+          return false;
+        }
+      }
+    }
+    if (P.prevent_intersections && intersects(newTri, newIds, u, v))
+    {
+      ++R.rejected_intersection;
+      return false;
+    }
+
+    // Apply.
+    for (int64_t f : fuv)
+    {
+      faceAlive[size_t(f)] = 0;
+      --aliveFaces;
+      grid_remove(f);
+      for (int64_t w : faces[size_t(f)])
+      {
+        auto& l = vf[size_t(w)];
+        l.erase(std::remove(l.begin(), l.end(), f), l.end());
+      }
+    }
+    for (int64_t f : vf[size_t(u)])
+    {
+      for (auto& w : faces[size_t(f)])
+        if (w == u)
+          w = v;
+      vf[size_t(v)].push_back(f);
+    }
+    vf[size_t(u)].clear();
+    vertAlive[size_t(u)] = 0;
+    pos[size_t(v)] = c.target;
+    Q[size_t(v)] += Q[size_t(u)];
+    version[size_t(u)]++;
+    version[size_t(v)]++;
+    for (int64_t f : changed)
+      grid_update(f);
+    // Costs changed only on the edges at v; refused collapses around v get another chance
+    // since their neighbourhood changed.
+    const std::vector<int64_t> ring = neighbours(v);
+    refused[size_t(u)].clear();
+    refused[size_t(v)].clear();
+    for (int64_t w : ring)
+    {
+      push(v, w);
+      std::vector<int64_t> again;
+      again.swap(refused[size_t(w)]);
+      for (int64_t x : again)
+      {
+        auto& back = refused[size_t(x)];
+        back.erase(std::remove(back.begin(), back.end(), w), back.end());
+        if (x != v && vertAlive[size_t(x)])
+          push(w, x);
+      }
+    }
+    return true;
+  }
+
+  // ---- intersection grid ----------------------------------------------------------------
+  void build_grid()
+  {
+    double hi[3] = { -1e300, -1e300, -1e300 };
+    glo[0] = glo[1] = glo[2] = 1e300;
+    for (const V3& p : pos)
+      for (int a = 0; a < 3; ++a)
+      {
+        glo[a] = std::min(glo[a], p[size_t(a)]);
+        hi[a] = std::max(hi[a], p[size_t(a)]);
+      }
+    gh = 2.0 * medianEdge;
+    for (;;)
+    {
+      int64_t total = 1;
+      for (int a = 0; a < 3; ++a)
+        total *= int64_t((hi[a] - glo[a]) / gh) + 1;
+      if (total <= (int64_t(1) << 23))
+        break;
+      gh *= 1.5;
+    }
+    for (int a = 0; a < 3; ++a)
+      gn[a] = int64_t((hi[a] - glo[a]) / gh) + 1;
+    cells.assign(size_t(gn[0] * gn[1] * gn[2]), {});
+    faceRange.resize(faces.size());
+    for (size_t f = 0; f < faces.size(); ++f)
+      grid_insert(int64_t(f));
+  }
+
+  std::array<int64_t, 6> range_of(const std::array<V3, 3>& t) const
+  {
+    std::array<int64_t, 6> r;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double lo = std::min({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
+      const double hi = std::max({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
+      r[size_t(2 * a)] = std::clamp(int64_t(std::floor((lo - glo[a]) / gh)), int64_t(0), gn[a] - 1);
+      r[size_t(2 * a + 1)] =
+        std::clamp(int64_t(std::floor((hi - glo[a]) / gh)), int64_t(0), gn[a] - 1);
+    }
+    return r;
+  }
+
+  std::array<V3, 3> tri(int64_t f) const
+  {
+    const auto& t = faces[size_t(f)];
+    return { pos[size_t(t[0])], pos[size_t(t[1])], pos[size_t(t[2])] };
+  }
+
+  void grid_insert(int64_t f)
+  {
+    const auto r = range_of(tri(f));
+    faceRange[size_t(f)] = r;
+    for (int64_t z = r[4]; z <= r[5]; ++z)
+      for (int64_t y = r[2]; y <= r[3]; ++y)
+        for (int64_t x = r[0]; x <= r[1]; ++x)
+          cells[size_t(x + gn[0] * (y + gn[1] * z))].push_back(f);
+  }
+
+  void grid_remove(int64_t f)
+  {
+    if (!P.prevent_intersections)
+      return;
+    const auto r = faceRange[size_t(f)];
+    for (int64_t z = r[4]; z <= r[5]; ++z)
+      for (int64_t y = r[2]; y <= r[3]; ++y)
+        for (int64_t x = r[0]; x <= r[1]; ++x)
+        {
+          auto& c = cells[size_t(x + gn[0] * (y + gn[1] * z))];
+          c.erase(std::remove(c.begin(), c.end(), f), c.end());
+        }
+  }
+
+  void grid_update(int64_t f)
+  {
+    if (!P.prevent_intersections)
+      return;
+    grid_remove(f);
+    grid_insert(f);
+  }
+
+  bool intersects(const std::vector<std::array<V3, 3>>& tris,
+    const std::vector<std::array<int64_t, 3>>& ids, int64_t u, int64_t v)
+  {
+    // New faces against each other (they all share v).
+    for (size_t i = 0; i < tris.size(); ++i)
+      for (size_t j = i + 1; j < tris.size(); ++j)
+        if (pair_intersects(tris[i], ids[i], tris[j], ids[j]))
+          return true;
+    // Against every other face near them.
+    for (size_t i = 0; i < tris.size(); ++i)
+    {
+      if (++curStamp == 0)
+      {
+        std::fill(stamp.begin(), stamp.end(), 0);
+        curStamp = 1;
+      }
+      const auto r = range_of(tris[i]);
+      for (int64_t z = r[4]; z <= r[5]; ++z)
+        for (int64_t y = r[2]; y <= r[3]; ++y)
+          for (int64_t x = r[0]; x <= r[1]; ++x)
+            for (int64_t g : cells[size_t(x + gn[0] * (y + gn[1] * z))])
+            {
+              if (stamp[size_t(g)] == curStamp)
+                continue;
+              stamp[size_t(g)] = curStamp;
+              const auto& t = faces[size_t(g)];
+              if (t[0] == u || t[1] == u || t[2] == u || t[0] == v || t[1] == v || t[2] == v)
+                continue; // replaced or removed by this collapse, or among the new faces
+              if (pair_intersects(tris[i], ids[i], tri(g), t))
+                return true;
+            }
+    }
+    return false;
+  }
+
+  static bool pair_intersects(const std::array<V3, 3>& ta, const std::array<int64_t, 3>& ia,
+    const std::array<V3, 3>& tb, const std::array<int64_t, 3>& ib)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      const double a0 = std::min({ ta[0][size_t(a)], ta[1][size_t(a)], ta[2][size_t(a)] });
+      const double a1 = std::max({ ta[0][size_t(a)], ta[1][size_t(a)], ta[2][size_t(a)] });
+      const double b0 = std::min({ tb[0][size_t(a)], tb[1][size_t(a)], tb[2][size_t(a)] });
+      const double b1 = std::max({ tb[0][size_t(a)], tb[1][size_t(a)], tb[2][size_t(a)] });
+      if (a1 < b0 || b1 < a0)
+        return false;
+    }
+    int sa[3], sb[3], ns = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (ia[size_t(i)] == ib[size_t(j)])
+        {
+          sa[ns] = i;
+          sb[ns] = j;
+          ++ns;
+        }
+    V3 A[3], B[3];
+    int k = 0;
+    for (int i = 0; i < ns; ++i)
+      A[k++] = ta[size_t(sa[i])];
+    for (int i = 0; i < 3; ++i)
+      if (std::find(sa, sa + ns, i) == sa + ns)
+        A[k++] = ta[size_t(i)];
+    k = 0;
+    for (int i = 0; i < ns; ++i)
+      B[k++] = tb[size_t(sb[i])];
+    for (int i = 0; i < 3; ++i)
+      if (std::find(sb, sb + ns, i) == sb + ns)
+        B[k++] = tb[size_t(i)];
+    return geom::triangles_intersect(A, B, ns);
+  }
+};
+} // namespace
+
+SurfaceMesh decimate(
+  const SurfaceMesh& s, const DecimateParams& p, DecimateReport* report, const ProgressFn& progress)
+{
+  ProgressRange prog(progress);
+  if (s.verts_per_face != 3)
+    throw InvalidInputError("decimation needs a triangle surface");
+  if (s.materials.size() != size_t(2 * s.face_count()))
+    throw InvalidInputError("the surface needs two material labels per face (`Materials`)");
+  if (!(p.target_reduction >= 0 && p.target_reduction < 1))
+    throw InvalidInputError("target reduction must be in [0, 1)");
+  if (p.min_angle < 0 || p.min_angle >= 60)
+    throw InvalidInputError("minimum angle must be in [0, 60) degrees");
+  if (!(p.max_normal_change > 0 && p.max_normal_change <= 180))
+    throw InvalidInputError("maximum normal change must be in (0, 180] degrees");
+  for (int64_t id : s.faces)
+    if (id < 0 || id >= s.point_count())
+      throw InvalidInputError("a face uses point id " + std::to_string(id) + ", out of range");
+  for (int64_t id : p.pinned)
+    if (id < 0 || id >= s.point_count())
+      throw InvalidInputError("pinned point id " + std::to_string(id) + " is out of range");
+  DecimateReport local;
+  DecimateReport& r = report ? *report : local;
+  r = DecimateReport();
+  r.input_faces = s.face_count();
+  if (s.face_count() == 0)
+    return s;
+  Decimator d(s, p, r);
+  prog(0.1);
+  const int64_t target = int64_t(std::ceil(double(s.face_count()) * (1.0 - p.target_reduction)));
+  d.run(target, ProgressRange(prog.sub(0.1, 0.9)));
+  if (p.flip_edges)
+    r.flips = d.improve_by_flips(8);
+  r.small_angle_faces = d.remove_small_angles(6);
+  SurfaceMesh out = d.result();
+  r.output_faces = out.face_count();
+  prog(1.0);
+  return out;
+}
+} // namespace biomesh

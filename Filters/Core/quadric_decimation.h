@@ -1,0 +1,72 @@
+#pragma once
+// Topology-preserving quadric edge-collapse decimation of multi-material surfaces, after
+// Garland and Heckbert ("Surface simplification using quadric error metrics", SIGGRAPH 1997),
+// working on the whole non-manifold partition: sheets, junction curves and corners.
+#include <cstdint>
+#include <vector>
+
+#include "progress.h"
+#include "surface_mesh.h"
+
+namespace biomesh
+{
+/// Parameters of decimate().
+struct DecimateParams
+{
+  /// Fraction of the triangles to remove, in [0, 1). Default 0.9.
+  double target_reduction = 0.9;
+  /// Largest allowed quadric error, as a distance (square root of the summed squared distances
+  /// to the planes of the original faces merged into a vertex), in surface units; collapses
+  /// beyond it are not made. 0 (default): twice the median input edge length (two voxels
+  /// for stair-step surfaces; the sum over many planes overestimates the distance: measured
+  /// Hausdorff distances stay near half a voxel). Negative: no bound.
+  double max_error = 0.0;
+  /// No collapse may create a triangle with an angle below this (degrees), unless the
+  /// triangles it replaces were already worse. Default 15.
+  double min_angle = 15.0;
+  /// Largest change of a face normal a collapse may cause, degrees (< 90 rejects flips).
+  /// Default 60.
+  double max_normal_change = 60.0;
+  /// Place sheet vertices so that the volume on either side of their sheet is unchanged
+  /// (a linear constraint on the quadric optimum). Default true.
+  bool preserve_volume = true;
+  /// Keep the boundary of an open surface fixed (its vertices are corners). When false,
+  /// boundary curves are simplified like junction curves. Default true.
+  bool preserve_boundary = true;
+  /// Refuse collapses whose new triangles would intersect other triangles. Default true.
+  bool prevent_intersections = true;
+  /// After the collapses, flip sheet edges where that raises the smaller angle of the two
+  /// triangles (nearly flat pairs only, no new intersection). Default true.
+  bool flip_edges = true;
+  /// Point ids that must stay (e.g. electrodes); they are never removed or moved.
+  std::vector<int64_t> pinned;
+};
+
+/// What decimate() did.
+struct DecimateReport
+{
+  int64_t input_faces = 0, output_faces = 0;
+  int64_t collapses = 0;
+  int64_t flips = 0;
+  /// Triangles still below min_angle after the clean-up (e.g. between corners that cannot move).
+  int64_t small_angle_faces = 0;
+  /// Candidate collapses refused, by reason.
+  int64_t rejected_topology = 0, rejected_normal = 0, rejected_angle = 0, rejected_intersection = 0,
+          rejected_error = 0;
+  double max_error_used = 0;
+};
+
+/// Decimates a closed or open triangle surface with `materials` by edge collapses ordered by
+/// quadric error. Vertices are classified as in classify_surface(): corners never move and
+/// are never removed; curve vertices only collapse along their curve (onto a neighbour on the
+/// curve or the midpoint between); sheet vertices collapse within their sheet, to the
+/// (volume-preserving) quadric optimum. A collapse is refused when it would break the link
+/// condition (change topology: no new non-manifold edge, genus and connectivity of every
+/// sheet kept), merge two sheets or curves, flip or turn a face normal too far, create a
+/// triangle below the minimum angle, create an intersection, or exceed the error bound.
+/// Output: the surviving points (compacted, in their original order) and faces, `materials`
+/// kept per face. Sequential (priority order), deterministic.
+/// \throw InvalidInputError non-triangles, missing materials, bad parameters.
+SurfaceMesh decimate(const SurfaceMesh& surface, const DecimateParams& params,
+  DecimateReport* report = nullptr, const ProgressFn& progress = {});
+} // namespace biomesh

@@ -1,0 +1,405 @@
+#include "surface_check.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+
+#include "errors.h"
+#include "parallel.h"
+#include "triangle_geometry.h"
+
+namespace biomesh
+{
+namespace
+{
+using geom::V3;
+
+V3 point(const SurfaceMesh& s, int64_t id)
+{
+  const double* p = s.points.data() + 3 * id;
+  return { p[0], p[1], p[2] };
+}
+
+// Uniform grid over the surface's bounding box; faces binned by their bounding boxes.
+struct Grid
+{
+  double lo[3], h;
+  int64_t n[3];
+  std::vector<std::array<int64_t, 6>> range; // per face: cell index ranges i0,i1,j0,j1,k0,k1
+  std::vector<int64_t> offsets, items;       // CSR: cell -> faces (only non-empty via sort)
+  std::vector<int64_t> cells;                // sorted distinct cell ids with items
+
+  int64_t cell_id(int64_t i, int64_t j, int64_t k) const { return i + n[0] * (j + n[1] * k); }
+};
+
+Grid build_grid(const SurfaceMesh& s, const std::vector<char>* active)
+{
+  Grid g;
+  const int64_t nf = s.face_count();
+  double hi[3] = { -1e300, -1e300, -1e300 };
+  g.lo[0] = g.lo[1] = g.lo[2] = 1e300;
+  double edgeSum = 0;
+  int64_t edgeCount = 0;
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    for (int i = 0; i < 3; ++i)
+    {
+      const V3 p = point(s, s.faces[size_t(3 * f + i)]);
+      const V3 q = point(s, s.faces[size_t(3 * f + (i + 1) % 3)]);
+      for (int a = 0; a < 3; ++a)
+      {
+        g.lo[a] = std::min(g.lo[a], p[size_t(a)]);
+        hi[a] = std::max(hi[a], p[size_t(a)]);
+      }
+      edgeSum += geom::norm(geom::sub(p, q));
+      ++edgeCount;
+    }
+  }
+  double h = edgeCount ? 1.5 * edgeSum / double(edgeCount) : 1.0;
+  if (!(h > 0))
+    h = 1.0;
+  // Keep the grid within ~16 M cells.
+  for (;;)
+  {
+    int64_t total = 1;
+    for (int a = 0; a < 3; ++a)
+      total *= int64_t((hi[a] - g.lo[a]) / h) + 1;
+    if (total <= (int64_t(1) << 24))
+      break;
+    h *= 1.5;
+  }
+  g.h = h;
+  for (int a = 0; a < 3; ++a)
+    g.n[a] = int64_t((hi[a] - g.lo[a]) / h) + 1;
+  g.range.resize(size_t(nf));
+  std::vector<int64_t> count(size_t(nf), 0);
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    if (active && !(*active)[size_t(f)])
+      continue;
+    double b0[3] = { 1e300, 1e300, 1e300 }, b1[3] = { -1e300, -1e300, -1e300 };
+    for (int i = 0; i < 3; ++i)
+    {
+      const V3 p = point(s, s.faces[size_t(3 * f + i)]);
+      for (int a = 0; a < 3; ++a)
+      {
+        b0[a] = std::min(b0[a], p[size_t(a)]);
+        b1[a] = std::max(b1[a], p[size_t(a)]);
+      }
+    }
+    auto& r = g.range[size_t(f)];
+    for (int a = 0; a < 3; ++a)
+    {
+      // A small margin so that touching faces land in a common cell.
+      r[size_t(2 * a)] =
+        std::clamp(int64_t(std::floor((b0[a] - g.lo[a]) / h - 1e-9)), int64_t(0), g.n[a] - 1);
+      r[size_t(2 * a + 1)] =
+        std::clamp(int64_t(std::floor((b1[a] - g.lo[a]) / h + 1e-9)), int64_t(0), g.n[a] - 1);
+    }
+    count[size_t(f)] = (r[1] - r[0] + 1) * (r[3] - r[2] + 1) * (r[5] - r[4] + 1);
+  }
+  std::vector<int64_t> start(size_t(nf) + 1, 0);
+  for (int64_t f = 0; f < nf; ++f)
+    start[size_t(f + 1)] = start[size_t(f)] + count[size_t(f)];
+  std::vector<std::pair<int64_t, int64_t>> pairs(static_cast<size_t>(start.back()));
+  parallel_for(nf, 8192,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t f = b; f < e; ++f)
+      {
+        if (!count[size_t(f)])
+          continue;
+        const auto& r = g.range[size_t(f)];
+        int64_t k = start[size_t(f)];
+        for (int64_t z = r[4]; z <= r[5]; ++z)
+          for (int64_t y = r[2]; y <= r[3]; ++y)
+            for (int64_t x = r[0]; x <= r[1]; ++x)
+              pairs[size_t(k++)] = { g.cell_id(x, y, z), f };
+      }
+    });
+  std::sort(pairs.begin(), pairs.end());
+  g.items.resize(pairs.size());
+  for (size_t i = 0; i < pairs.size(); ++i)
+  {
+    if (i == 0 || pairs[i].first != pairs[i - 1].first)
+    {
+      g.cells.push_back(pairs[i].first);
+      g.offsets.push_back(int64_t(i));
+    }
+    g.items[i] = pairs[i].second;
+  }
+  g.offsets.push_back(int64_t(pairs.size()));
+  return g;
+}
+
+int shared_vertices(const int64_t* a, const int64_t* b, V3 ta[3], V3 tb[3], const SurfaceMesh& s)
+{
+  // Order the shared vertices first, in the same order in both triangles.
+  int sa[3], sb[3], ns = 0;
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (a[i] == b[j])
+      {
+        sa[ns] = i;
+        sb[ns] = j;
+        ++ns;
+      }
+  int oa[3], ob[3];
+  int k = 0;
+  for (int i = 0; i < ns; ++i)
+    oa[k++] = sa[i];
+  for (int i = 0; i < 3; ++i)
+    if (std::find(sa, sa + ns, i) == sa + ns)
+      oa[k++] = i;
+  k = 0;
+  for (int i = 0; i < ns; ++i)
+    ob[k++] = sb[i];
+  for (int i = 0; i < 3; ++i)
+    if (std::find(sb, sb + ns, i) == sb + ns)
+      ob[k++] = i;
+  for (int i = 0; i < 3; ++i)
+  {
+    ta[i] = point(s, a[oa[i]]);
+    tb[i] = point(s, b[ob[i]]);
+  }
+  return ns;
+}
+
+bool boxes_overlap(const SurfaceMesh& s, int64_t f, int64_t g)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    double f0 = 1e300, f1 = -1e300, g0 = 1e300, g1 = -1e300;
+    for (int i = 0; i < 3; ++i)
+    {
+      const double x = s.points[size_t(3 * s.faces[size_t(3 * f + i)] + a)];
+      const double y = s.points[size_t(3 * s.faces[size_t(3 * g + i)] + a)];
+      f0 = std::min(f0, x);
+      f1 = std::max(f1, x);
+      g0 = std::min(g0, y);
+      g1 = std::max(g1, y);
+    }
+    if (f1 < g0 || g1 < f0)
+      return false;
+  }
+  return true;
+}
+
+bool faces_intersect(const SurfaceMesh& s, int64_t f, int64_t g)
+{
+  const int64_t* a = s.faces.data() + 3 * f;
+  const int64_t* b = s.faces.data() + 3 * g;
+  V3 ta[3], tb[3];
+  const int ns = shared_vertices(a, b, ta, tb, s);
+  return geom::triangles_intersect(ta, tb, ns);
+}
+
+// All intersecting pairs, testing each pair once in the first grid cell both faces share.
+std::vector<std::pair<int64_t, int64_t>> grid_pairs(
+  const SurfaceMesh& s, const Grid& g, const std::vector<char>* query)
+{
+  const int64_t ncells = int64_t(g.cells.size());
+  const int64_t grain = 256;
+  const int64_t chunks = (ncells + grain - 1) / grain;
+  std::vector<std::vector<std::pair<int64_t, int64_t>>> found(size_t(std::max<int64_t>(chunks, 1)));
+  parallel_for(ncells, grain,
+    [&](int64_t cb, int64_t ce)
+    {
+      auto& out = found[size_t(cb / grain)];
+      for (int64_t c = cb; c < ce; ++c)
+      {
+        const int64_t id = g.cells[size_t(c)];
+        const int64_t x = id % g.n[0], y = (id / g.n[0]) % g.n[1], z = id / (g.n[0] * g.n[1]);
+        const int64_t b = g.offsets[size_t(c)], e = g.offsets[size_t(c + 1)];
+        for (int64_t i = b; i < e; ++i)
+        {
+          const int64_t f = g.items[size_t(i)];
+          const auto& rf = g.range[size_t(f)];
+          for (int64_t j = i + 1; j < e; ++j)
+          {
+            const int64_t h = g.items[size_t(j)];
+            if (query && !(*query)[size_t(f)] && !(*query)[size_t(h)])
+              continue;
+            const auto& rh = g.range[size_t(h)];
+            // First common cell of the two ranges; test the pair only there.
+            if (std::max(rf[0], rh[0]) != x || std::max(rf[2], rh[2]) != y ||
+                std::max(rf[4], rh[4]) != z)
+              continue;
+            if (!boxes_overlap(s, f, h))
+              continue;
+            if (faces_intersect(s, f, h))
+              out.emplace_back(std::min(f, h), std::max(f, h));
+          }
+        }
+      }
+    });
+  std::vector<std::pair<int64_t, int64_t>> all;
+  for (auto& v : found)
+    all.insert(all.end(), v.begin(), v.end());
+  std::sort(all.begin(), all.end());
+  all.erase(std::unique(all.begin(), all.end()), all.end());
+  return all;
+}
+} // namespace
+
+std::vector<std::pair<int64_t, int64_t>> find_intersections(
+  const SurfaceMesh& s, const std::vector<int64_t>& query)
+{
+  if (s.verts_per_face != 3)
+    throw InvalidInputError("intersection tests need triangles");
+  const Grid g = build_grid(s, nullptr);
+  if (query.empty())
+    return grid_pairs(s, g, nullptr);
+  std::vector<char> q(size_t(s.face_count()), 0);
+  for (int64_t f : query)
+    q[size_t(f)] = 1;
+  return grid_pairs(s, g, &q);
+}
+
+SurfaceCheckReport check_surface(
+  const SurfaceMesh& s, const SurfaceCheckParams& params, const ProgressFn& progress)
+{
+  ProgressRange report(progress);
+  if (s.verts_per_face != 3)
+    throw InvalidInputError("the surface check needs triangles (triangulate quads first)");
+  if (s.materials.size() != size_t(2 * s.face_count()))
+    throw InvalidInputError("the surface needs two material labels per face (`Materials`)");
+  for (int64_t id : s.faces)
+    if (id < 0 || id >= s.point_count())
+      throw InvalidInputError("a face uses point id " + std::to_string(id) + ", out of range");
+  SurfaceCheckReport r;
+  const int64_t nf = s.face_count();
+
+  // Degenerate and duplicate faces.
+  std::vector<std::pair<std::array<int64_t, 3>, int64_t>> keys(static_cast<size_t>(nf));
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int64_t* v = s.faces.data() + 3 * f;
+    std::array<int64_t, 3> k{ v[0], v[1], v[2] };
+    std::sort(k.begin(), k.end());
+    keys[size_t(f)] = { k, f };
+    bool degenerate = k[0] == k[1] || k[1] == k[2];
+    if (!degenerate)
+    {
+      const V3 a = point(s, v[0]), b = point(s, v[1]), c = point(s, v[2]);
+      const double longest = std::max(
+        { geom::norm(geom::sub(b, a)), geom::norm(geom::sub(c, b)), geom::norm(geom::sub(a, c)) });
+      degenerate = !(geom::double_area(a, b, c) > params.degenerate_area_ratio * longest * longest);
+    }
+    if (degenerate)
+      r.degenerate_faces.push_back(f);
+  }
+  std::sort(keys.begin(), keys.end());
+  for (size_t i = 1; i < keys.size(); ++i)
+    if (keys[i].first == keys[i - 1].first)
+      r.duplicate_faces.push_back(keys[i].second);
+  std::sort(r.duplicate_faces.begin(), r.duplicate_faces.end());
+  report(0.1);
+
+  // Edges: per material, count faces; open if odd.
+  struct Use
+  {
+    int64_t a, b;
+    int32_t m;
+    int64_t f;
+  };
+  std::vector<Use> uses;
+  uses.reserve(size_t(6 * nf));
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int64_t* v = s.faces.data() + 3 * f;
+    for (int i = 0; i < 3; ++i)
+    {
+      const int64_t p = v[i], q = v[(i + 1) % 3];
+      if (p == q)
+        continue;
+      uses.push_back({ std::min(p, q), std::max(p, q), s.materials[size_t(2 * f)], f });
+      uses.push_back({ std::min(p, q), std::max(p, q), s.materials[size_t(2 * f + 1)], f });
+    }
+  }
+  std::sort(uses.begin(), uses.end(),
+    [](const Use& x, const Use& y) {
+      return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.m < y.m;
+    });
+  std::vector<std::pair<int64_t, int64_t>> boundary;
+  for (size_t i = 0; i < uses.size();)
+  {
+    size_t j = i;
+    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b)
+      ++j;
+    const int64_t faces = int64_t(j - i) / 2;
+    int materials = 0;
+    bool open = false;
+    for (size_t k = i; k < j;)
+    {
+      size_t e = k;
+      while (e < j && uses[e].m == uses[k].m)
+        ++e;
+      ++materials;
+      open |= (e - k) % 2 != 0;
+      k = e;
+    }
+    const std::pair<int64_t, int64_t> edge(uses[i].a, uses[i].b);
+    if (open)
+      r.open_edges.push_back(edge);
+    if (faces == 1)
+      boundary.push_back(edge);
+    if (faces > 2)
+    {
+      if (open)
+        r.bad_nonmanifold_edges.push_back(edge);
+      else if (materials < 3)
+        r.diagonal_edges.push_back(edge);
+      else
+        r.junction_edges++;
+    }
+    else if (faces == 2 && materials >= 3)
+    {
+      r.junction_edges++; // two faces of different pairs meeting: a sheet boundary
+    }
+    i = j;
+  }
+  r.boundary_edges = int64_t(boundary.size());
+  // Boundary loops: connected components of boundary edges (union-find over their points).
+  if (!boundary.empty())
+  {
+    std::vector<int64_t> pts;
+    for (const auto& e : boundary)
+    {
+      pts.push_back(e.first);
+      pts.push_back(e.second);
+    }
+    std::sort(pts.begin(), pts.end());
+    pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+    std::vector<int64_t> parent(pts.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    auto find = [&](int64_t x)
+    {
+      while (parent[size_t(x)] != x)
+        x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+      return x;
+    };
+    auto idx = [&](int64_t p)
+    { return int64_t(std::lower_bound(pts.begin(), pts.end(), p) - pts.begin()); };
+    for (const auto& e : boundary)
+    {
+      const int64_t a = find(idx(e.first)), b = find(idx(e.second));
+      if (a != b)
+        parent[size_t(a)] = b;
+    }
+    for (size_t i = 0; i < pts.size(); ++i)
+      r.boundary_loops += find(int64_t(i)) == int64_t(i);
+  }
+  report(0.3);
+
+  if (params.intersections && nf > 1)
+  {
+    const Grid g = build_grid(s, nullptr);
+    report(0.4);
+    r.intersecting_pairs = grid_pairs(s, g, nullptr);
+  }
+  report(1.0);
+  return r;
+}
+} // namespace biomesh

@@ -1,0 +1,63 @@
+#pragma once
+// Finds what makes TetGen fail before TetGen runs: intersecting triangles, holes, bad
+// non-manifold edges, degenerate and duplicate triangles.
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "progress.h"
+#include "surface_mesh.h"
+
+namespace biomesh
+{
+/// Parameters of check_surface().
+struct SurfaceCheckParams
+{
+  /// A triangle whose area is below this fraction of its longest edge squared is degenerate.
+  /// Default 1e-12.
+  double degenerate_area_ratio = 1e-12;
+  /// Look for intersecting triangles (the expensive part). Default true.
+  bool intersections = true;
+};
+
+/// What check_surface() found. Face and edge lists are sorted.
+struct SurfaceCheckReport
+{
+  /// Pairs (f < g) of triangles that intersect other than along shared vertices and edges
+  /// (coplanar fold-overs across a shared edge count, as do touching non-neighbours).
+  std::vector<std::pair<int64_t, int64_t>> intersecting_pairs;
+  std::vector<int64_t> degenerate_faces; ///< repeated vertex or (near) zero area
+  std::vector<int64_t> duplicate_faces;  ///< same three vertices as an earlier face
+  /// Edges (point id pairs) where some material's boundary is open (an odd number of its
+  /// faces): holes and missing faces.
+  std::vector<std::pair<int64_t, int64_t>> open_edges;
+  /// Edges with more than two faces that are not junction curves: every material closed
+  /// there, but fewer than three materials (a material touching itself diagonally). TetGen
+  /// meshes these; listed for information.
+  std::vector<std::pair<int64_t, int64_t>> diagonal_edges;
+  /// Edges with more than two faces where some material is open (odd) as well: broken
+  /// junctions. Also in open_edges.
+  std::vector<std::pair<int64_t, int64_t>> bad_nonmanifold_edges;
+  int64_t junction_edges = 0; ///< valid junction curve edges (three or more materials)
+  int64_t boundary_loops = 0; ///< connected loops of edges with a single face (holes)
+  int64_t boundary_edges = 0; ///< edges with a single face
+
+  /// Nothing here would make TetGen fail.
+  bool tetgen_ready() const
+  {
+    return intersecting_pairs.empty() && degenerate_faces.empty() && duplicate_faces.empty() &&
+           open_edges.empty();
+  }
+};
+
+/// Checks a triangle surface with `materials`. Intersections: uniform grid broad phase (cell
+/// size 1.5 mean edge lengths), exact-ish predicates in long double; parallel over grid
+/// cells, deterministic. Time ~O(F) for well-shaped surfaces.
+SurfaceCheckReport check_surface(const SurfaceMesh& surface, const SurfaceCheckParams& params = {},
+  const ProgressFn& progress = {});
+
+/// Intersecting pairs among a subset of faces `query` against all faces (used by the
+/// improvement filters to test only what they moved). Same predicates as check_surface().
+std::vector<std::pair<int64_t, int64_t>> find_intersections(
+  const SurfaceMesh& surface, const std::vector<int64_t>& query = {});
+} // namespace biomesh

@@ -1,0 +1,231 @@
+#include <gtest/gtest.h>
+
+#include <vtkSMPTools.h>
+
+#include <cmath>
+#include <set>
+
+#include "errors.h"
+#include "fair.h"
+#include "phantom.h"
+#include "stair_step_surface.h"
+#include "surface_check.h"
+#include "surface_features.h"
+#include "surface_topology.h"
+#include "test_helpers.h"
+
+using namespace biomesh;
+using namespace biomesh::test;
+
+namespace
+{
+struct BallsFixture
+{
+  PhantomParams params;
+  BallsGeometry g;
+  LabelVolume volume;
+  SurfaceMesh surface;
+  BallsFixture()
+  {
+    params.type = PhantomType::Balls;
+    params.dims = { 80, 80, 80 };
+    g = balls_geometry(params);
+    volume = make_phantom(params);
+    surface = stair_step_surface(volume, {});
+  }
+  // Distance of point p to the analytic surface of a material pair.
+  double distance(const double* p, int32_t lo, int32_t hi) const
+  {
+    auto dist = [&](double ox)
+    {
+      const double d[3] = { p[0] - g.centre[0] - ox, p[1] - g.centre[1], p[2] - g.centre[2] };
+      return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    };
+    if (lo == 0 && hi == 1)
+      return std::abs(dist(0) - g.outer_radius);
+    if (lo == 1 && hi == 2)
+      return std::abs(dist(-g.offset) - g.inner_radius);
+    if (lo == 1 && hi == 3)
+      return std::abs(dist(g.offset) - g.inner_radius);
+    if (lo == 2 && hi == 3)
+      return std::abs(p[0] - g.centre[0]);
+    ADD_FAILURE() << "unexpected pair " << lo << "|" << hi;
+    return 1e9;
+  }
+  // RMS and max over vertices of the distance to every analytic surface the vertex lies on.
+  std::pair<double, double> error(const SurfaceMesh& s) const
+  {
+    std::vector<double> err(size_t(s.point_count()), 0.0);
+    for (int64_t f = 0; f < s.face_count(); ++f)
+      for (int i = 0; i < 3; ++i)
+      {
+        const int64_t v = s.faces[size_t(3 * f + i)];
+        err[size_t(v)] =
+          std::max(err[size_t(v)], distance(s.points.data() + 3 * v, s.materials[size_t(2 * f)],
+                                     s.materials[size_t(2 * f + 1)]));
+      }
+    double sum = 0, mx = 0;
+    for (double e : err)
+    {
+      sum += e * e;
+      mx = std::max(mx, e);
+    }
+    return { std::sqrt(sum / double(err.size())), mx };
+  }
+};
+
+const BallsFixture& balls()
+{
+  static const BallsFixture f;
+  return f;
+}
+} // namespace
+
+TEST(Fair, BallsPhantomAccuracyVolumesAndNoIntersections)
+{
+  const BallsFixture& B = balls();
+  ASSERT_GE(B.g.inner_radius, 15.0);
+  const auto before = B.error(B.surface);
+  EXPECT_GT(before.second, 0.8) << "stair-step vertices are up to 0.87 voxel off";
+  for (FairWeighting w : { FairWeighting::Uniform, FairWeighting::Cotangent })
+  {
+    SCOPED_TRACE(w == FairWeighting::Uniform ? "uniform" : "cotangent");
+    FairParams p;
+    p.weighting = w;
+    FairReport rep;
+    const SurfaceMesh s = fair(B.surface, p, &rep);
+    const auto after = B.error(s);
+    std::printf("fair (%s): RMS %.3f max %.3f voxel (stair-step: RMS %.3f max %.3f); sheet %lld, "
+                "curve %lld, corners %lld, reverted %lld, ear flips %lld\n",
+      w == FairWeighting::Uniform ? "uniform" : "cotangent", after.first, after.second,
+      before.first, before.second, (long long)rep.sheet_vertices, (long long)rep.curve_vertices,
+      (long long)rep.corners, (long long)rep.reverted_vertices, (long long)rep.ear_flips);
+    EXPECT_LE(after.first, 0.25);
+    EXPECT_LE(after.second, 0.8);
+    const std::vector<int32_t> labels = { 1, 2, 3 };
+    const auto v0 = material_volumes(B.surface, labels), v1 = material_volumes(s, labels);
+    for (size_t i = 0; i < labels.size(); ++i)
+      EXPECT_NEAR(v1[i], v0[i], 0.01 * v0[i]) << "material " << labels[i];
+    EXPECT_TRUE(find_intersections(s).empty());
+    EXPECT_EQ(s.face_count(), B.surface.face_count());
+    EXPECT_EQ(s.materials, B.surface.materials);
+    EXPECT_TRUE(surface_topology(s).closed_and_oriented());
+    EXPECT_EQ(rep.reverted_vertices, 0) << "no move had to be undone";
+  }
+}
+
+TEST(Fair, JunctionCircleIsOneCurveThatStaysOnTheCircle)
+{
+  const BallsFixture& B = balls();
+  const SurfaceFeatures F = classify_surface(B.surface);
+  // Feature edges whose faces carry 1|2, 1|3 and 2|3: the junction circle.
+  std::vector<std::array<int64_t, 2>> circle;
+  for (size_t e = 0; e < F.edges.size(); ++e)
+  {
+    std::set<std::pair<int32_t, int32_t>> pairs;
+    for (int64_t k = F.edge_face_offsets[e]; k < F.edge_face_offsets[e + 1]; ++k)
+    {
+      const int64_t f = F.edge_faces[size_t(k)];
+      pairs.insert({ B.surface.materials[size_t(2 * f)], B.surface.materials[size_t(2 * f + 1)] });
+    }
+    if (pairs.count({ 1, 2 }) && pairs.count({ 1, 3 }) && pairs.count({ 2, 3 }))
+      circle.push_back(F.edges[e]);
+  }
+  ASSERT_GT(circle.size(), 20u);
+  // One closed loop: every vertex has degree 2 and the edges are connected.
+  std::map<int64_t, std::vector<int64_t>> adj;
+  for (const auto& e : circle)
+  {
+    adj[e[0]].push_back(e[1]);
+    adj[e[1]].push_back(e[0]);
+  }
+  for (const auto& kv : adj)
+    EXPECT_EQ(kv.second.size(), 2u);
+  std::set<int64_t> seen;
+  int64_t cur = adj.begin()->first, prev = -1;
+  while (!seen.count(cur))
+  {
+    seen.insert(cur);
+    const int64_t nxt = adj[cur][0] == prev ? adj[cur][1] : adj[cur][0];
+    prev = cur;
+    cur = nxt;
+  }
+  EXPECT_EQ(seen.size(), adj.size()) << "a single curve";
+  const SurfaceMesh s = fair(B.surface, {});
+  const double rc = std::sqrt(B.g.inner_radius * B.g.inner_radius - B.g.offset * B.g.offset);
+  double worst = 0, worstBefore = 0;
+  for (const auto& kv : adj)
+  {
+    auto err = [&](const SurfaceMesh& m)
+    {
+      const double* p = m.points.data() + 3 * kv.first;
+      const double y = p[1] - B.g.centre[1], z = p[2] - B.g.centre[2];
+      return std::hypot(std::abs(p[0] - B.g.centre[0]), std::hypot(y, z) - rc);
+    };
+    worst = std::max(worst, err(s));
+    worstBefore = std::max(worstBefore, err(B.surface));
+  }
+  EXPECT_LT(worst, worstBefore) << "the curve gets closer to the analytic circle";
+  EXPECT_LE(worst, 0.8);
+}
+
+TEST(Fair, CornersAndPinnedPointsStayAndResultIsDeterministic)
+{
+  const LabelVolume v = three_at_corner();
+  const SurfaceMesh s = stair_step_surface(v, {});
+  const SurfaceFeatures F = classify_surface(s);
+  FairParams p;
+  p.pinned = { 0, 5 };
+  vtkSMPTools::SetBackend("STDThread");
+  vtkSMPTools::Initialize(1);
+  const SurfaceMesh a = fair(s, p);
+  vtkSMPTools::Initialize(2);
+  const SurfaceMesh b = fair(s, p);
+  EXPECT_EQ(a.points, b.points) << "same result for 1 and 2 threads";
+  int64_t moved = 0;
+  for (int64_t i = 0; i < s.point_count(); ++i)
+  {
+    const bool same =
+      std::equal(s.points.begin() + 3 * i, s.points.begin() + 3 * i + 3, a.points.begin() + 3 * i);
+    if (F.kind[size_t(i)] == VertexKind::Corner || i == 0 || i == 5)
+      EXPECT_TRUE(same) << "vertex " << i;
+    moved += !same;
+  }
+  EXPECT_GT(moved, 0);
+  EXPECT_GT(F.count(VertexKind::Curve), 0);
+  EXPECT_GT(F.count(VertexKind::Corner), 0);
+  EXPECT_TRUE(surface_topology(a).closed_and_oriented());
+}
+
+TEST(Fair, ThinLayerDoesNotSelfIntersect)
+{
+  // A one-voxel-thin sheet of label 2 between two blocks: fairing must not cross it.
+  LabelVolume v = make_volume(12, 12, 12);
+  for (int k = 2; k < 10; ++k)
+    for (int j = 2; j < 10; ++j)
+      for (int i = 2; i < 10; ++i)
+        set(v, i, j, k, i == 6 ? 2 : (i < 6 ? 1 : 3));
+  FairParams p;
+  p.iterations = 60;
+  FairReport r;
+  const SurfaceMesh s = fair(stair_step_surface(v, {}), p, &r);
+  EXPECT_TRUE(find_intersections(s).empty());
+}
+
+TEST(Fair, BadInput)
+{
+  StairStepParams quads;
+  quads.triangles = false;
+  EXPECT_THROW(fair(stair_step_surface(block2(), quads), {}), InvalidInputError);
+  SurfaceMesh s = stair_step_surface(block2(), {});
+  SurfaceMesh nomat = s;
+  nomat.materials.clear();
+  EXPECT_THROW(fair(nomat, {}), InvalidInputError);
+  FairParams bad;
+  bad.lambda = 1.5;
+  EXPECT_THROW(fair(s, bad), InvalidInputError);
+  FairParams pin;
+  pin.pinned = { 100000 };
+  EXPECT_THROW(fair(s, pin), InvalidInputError);
+  EXPECT_EQ(fair(SurfaceMesh(), {}).face_count(), 0) << "an empty surface stays empty";
+}
