@@ -1,14 +1,18 @@
 # One VTK module: the VTK-free algorithms of Core/ compiled together with their thin VTK
 # wrappers in VTK/. Only the wrappers (CLASSES) are wrapped for ParaView's client-server layer.
 set(classes
+  VTK/vtkBioMeshDecimate
+  VTK/vtkBioMeshFair
   VTK/vtkBioMeshPhantomSource
   VTK/vtkBioMeshQuality
   VTK/vtkBioMeshStairStepSurface
+  VTK/vtkBioMeshSurfaceCheck
   VTK/vtkBioMeshTetrahedralize)
 
 set(core_sources
   Core/fair.cxx
   Core/label_volume.cxx
+  Core/mesh_agreement.cxx
   Core/parallel.cxx
   Core/phantom.cxx
   Core/quadric_decimation.cxx
@@ -25,6 +29,7 @@ set(core_headers
   Core/errors.h
   Core/fair.h
   Core/label_volume.h
+  Core/mesh_agreement.h
   Core/parallel.h
   Core/phantom.h
   Core/progress.h

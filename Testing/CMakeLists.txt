@@ -12,14 +12,20 @@ function(biomesh_gtest name)
 endfunction()
 
 biomesh_gtest(biomesh_core_tests
+  Core/test_decimate.cxx
   Core/test_fair.cxx
   Core/test_label_volume.cxx
   Core/test_phantom.cxx
   Core/test_quality.cxx
   Core/test_stair_step.cxx
+  Core/test_surface_check.cxx
   Core/test_surface_topology.cxx
   Core/test_tetgen_process.cxx
   Core/test_tetrahedralize.cxx)
+
+# Acceptance runs on 128^3 phantoms (tens of seconds).
+biomesh_gtest(biomesh_acceptance_tests
+  Acceptance/test_surface_pipeline.cxx)
 
 biomesh_gtest(biomesh_vtk_tests
   VTK/test_filters.cxx

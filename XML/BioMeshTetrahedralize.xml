@@ -57,7 +57,9 @@
       <IntVectorProperty name="KeepBoundary" command="SetKeepBoundary" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
         <Documentation>Keep the input surface unsplit (TetGen -Y): the mesh's boundary and
-        interfaces are exactly the input triangles. Default off.</Documentation>
+        interfaces are exactly the input triangles. Default off; turn it on for decimated
+        surfaces, whose large triangles TetGen's refinement would otherwise split again
+        (several times more tets).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="BackgroundLabel" command="SetBackgroundLabel" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <Documentation>Label of empty space: regions carrying it stay unmeshed. Default 0.</Documentation>

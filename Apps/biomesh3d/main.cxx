@@ -39,11 +39,15 @@
 #include "biomesh_io.h"
 #include "json_writer.h"
 #include "label_volume.h"
+#include "mesh_agreement.h"
 #include "surface_topology.h"
 #include "vtkBioMeshConvert.h"
+#include "vtkBioMeshDecimate.h"
+#include "vtkBioMeshFair.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
+#include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshTetrahedralize.h"
 
 namespace
@@ -54,10 +58,13 @@ using biomesh::io::JsonWriter;
 const char* kUsage =
   "usage:\n"
   "  biomesh3d tet INPUT -o OUT.vtu [--resample F] [--report R.json] [--background L]\n"
-  "                [--keep L,L,...] [--radius-edge R] [--min-dihedral DEG] [--max-volume V]\n"
-  "                [--keep-boundary] [--extra-point X,Y,Z]... [--tetgen-time-limit S]\n"
+  "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
+  "                [--decimate REDUCTION] [--radius-edge R] [--min-dihedral DEG]\n"
+  "                [--max-volume V] [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
+  "                [--tetgen-time-limit S] [--no-agreement]\n"
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
-  "                [--quads] [--report R.json]\n"
+  "                [--no-fair] [--fair-iterations N] [--no-decimate] [--decimate REDUCTION]\n"
+  "                [--quads (with --no-fair --no-decimate)] [--report R.json]\n"
   "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
   "  biomesh3d phantom torso|spheres|liver|balls -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ]\n"
   "                [--spacing SXxSYxSZ] [--seed N]\n"
@@ -182,6 +189,7 @@ struct Report
   std::vector<std::pair<std::string, std::string>> notes;
   // per material: label -> (tet volume, surface-enclosed volume, tets)
   std::map<int, std::array<double, 3>> materials;
+  double agreement = -1; // fraction of voxel centres in a tet of their label
 
   void print_stage(const Stage& s) const
   {
@@ -219,13 +227,15 @@ struct Report
           .value("label", m.first)
           .value("tets", (long long)m.second[2])
           .value("tet_volume", m.second[0])
-          .value("surface_volume", m.second[1])
+          .value("voxel_volume", m.second[1])
           .value("relative_difference",
             m.second[1] != 0 ? (m.second[0] - m.second[1]) / m.second[1] : 0.0)
           .end_object();
       }
       j.end_array();
     }
+    if (agreement >= 0)
+      j.value("label_agreement", agreement);
     if (quality)
     {
       j.begin_array("quality");
@@ -367,9 +377,12 @@ void report_vanished_labels(
   }
 }
 
-vtkSmartPointer<vtkPolyData> make_surface(vtkImageData* image, const Args& a, Report& rep)
+// Surface stages: stair-step, fair, decimate, check. `voxelVolumes` gets the volume of each
+// label in the (resampled) voxel grid: the stair-step surface encloses exactly that.
+vtkSmartPointer<vtkPolyData> make_surface(
+  vtkImageData* image, const Args& a, Report& rep, std::map<int, double>* voxelVolumes = nullptr)
 {
-  const auto t0 = Clock::now();
+  auto t0 = Clock::now();
   vtkNew<vtkBioMeshStairStepSurface> ss;
   ss->SetInputData(image);
   if (a.has("--resample"))
@@ -384,6 +397,10 @@ vtkSmartPointer<vtkPolyData> make_surface(vtkImageData* image, const Args& a, Re
   if (a.has("--keep"))
     for (double l : to_list(a.get("--keep"), "--keep"))
       ss->AddKeepLabel(int(l));
+  const bool doFair = !a.has("--no-fair");
+  const bool doDecimate = !a.has("--no-decimate");
+  if (a.has("--quads") && (doFair || doDecimate))
+    fail("--quads needs --no-fair and --no-decimate (fairing and decimation make triangles)", 2);
   ss->SetOutputTriangles(!a.has("--quads"));
   run(ss.Get(), "stair-step surface");
   vtkSmartPointer<vtkPolyData> surface = ss->GetOutput();
@@ -398,6 +415,88 @@ vtkSmartPointer<vtkPolyData> make_surface(vtkImageData* image, const Args& a, Re
     { { "triangles", double(surface->GetNumberOfCells()) },
       { "points", double(surface->GetNumberOfPoints()) } } });
   rep.print_stage(rep.stages.back());
+  if (voxelVolumes)
+  {
+    biomesh::SurfaceMesh sm;
+    std::string error;
+    if (biomesh::vtkconv::polydata_to_surface(surface, sm, error))
+    {
+      const std::vector<int32_t> labels = biomesh::surface_labels(sm);
+      const auto vols = biomesh::material_volumes(sm, labels);
+      for (size_t i = 0; i < labels.size(); ++i)
+        (*voxelVolumes)[labels[i]] = vols[i];
+    }
+  }
+
+  if (doFair)
+  {
+    t0 = Clock::now();
+    vtkNew<vtkBioMeshFair> fair;
+    fair->SetInputData(surface);
+    if (a.has("--fair-iterations"))
+    {
+      const int n = to_int(a.get("--fair-iterations"), "--fair-iterations");
+      if (n < 0)
+        fail("--fair-iterations must be at least 0", 2);
+      fair->SetNumberOfIterations(n);
+    }
+    run(fair.Get(), "fair");
+    surface = fair->GetOutput();
+    rep.stages.push_back({ "fair", seconds_since(t0),
+      { { "triangles", double(surface->GetNumberOfCells()) },
+        { "iterations", double(fair->GetNumberOfIterations()) } } });
+    rep.print_stage(rep.stages.back());
+  }
+  if (doDecimate)
+  {
+    t0 = Clock::now();
+    vtkNew<vtkBioMeshDecimate> dec;
+    dec->SetInputData(surface);
+    if (a.has("--decimate"))
+    {
+      const double r = to_double(a.get("--decimate"), "--decimate");
+      if (!(r >= 0 && r < 1))
+        fail("--decimate takes the fraction of triangles to remove, in [0, 1)", 2);
+      dec->SetTargetReduction(r);
+    }
+    run(dec.Get(), "decimate");
+    surface = dec->GetOutput();
+    rep.stages.push_back({ "decimate", seconds_since(t0),
+      { { "triangles", double(surface->GetNumberOfCells()) },
+        { "points", double(surface->GetNumberOfPoints()) } } });
+    rep.print_stage(rep.stages.back());
+  }
+
+  // The surface check: refuse to call TetGen on a surface it would fail on.
+  t0 = Clock::now();
+  vtkNew<vtkBioMeshSurfaceCheck> check;
+  check->SetInputData(surface);
+  run(check.Get(), "surface check");
+  vtkTable* summary = vtkTable::SafeDownCast(check->GetOutputDataObject(1));
+  int64_t problems = 0;
+  for (vtkIdType r = 0; r < summary->GetNumberOfRows(); ++r)
+    if (summary->GetValueByName(r, "BlocksTetGen").ToInt())
+      problems += summary->GetValueByName(r, "Count").ToLongLong();
+  rep.stages.push_back(
+    { "surface check", seconds_since(t0), { { "problems", double(problems) } } });
+  rep.print_stage(rep.stages.back());
+  if (!check->GetTetGenReady())
+  {
+    std::string list;
+    for (vtkIdType r = 0; r < summary->GetNumberOfRows(); ++r)
+      if (summary->GetValueByName(r, "BlocksTetGen").ToInt())
+        list += (list.empty() ? "" : ", ") + summary->GetValueByName(r, "Check").ToString() + ": " +
+                summary->GetValueByName(r, "Count").ToString();
+    std::printf("\nsurface check\n");
+    for (vtkIdType r = 0; r < summary->GetNumberOfRows(); ++r)
+      std::printf("  %-32s %10s%s\n", summary->GetValueByName(r, "Check").ToString().c_str(),
+        summary->GetValueByName(r, "Count").ToString().c_str(),
+        summary->GetValueByName(r, "BlocksTetGen").ToInt() ? "  (blocks TetGen)" : "");
+    fail(
+      "the surface check found problems that would make TetGen fail (" + list +
+      "); not calling TetGen. Try --no-decimate or fewer --fair-iterations, or inspect the surface "
+      "with BioMesh Surface Check in ParaView");
+  }
   return surface;
 }
 
@@ -447,8 +546,8 @@ int cmd_tet(const Args& a)
   std::printf("biomesh3d tet %s -> %s (%s, %d threads)\n", rep.input.c_str(), rep.output.c_str(),
     vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads());
   vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
-  vtkSmartPointer<vtkPolyData> surface = make_surface(image, a, rep);
-  image = nullptr;
+  std::map<int, double> voxelVolumes;
+  vtkSmartPointer<vtkPolyData> surface = make_surface(image, a, rep, &voxelVolumes);
 
   const auto t0 = Clock::now();
   vtkNew<vtkBioMeshTetrahedralize> tet;
@@ -461,7 +560,12 @@ int cmd_tet(const Args& a)
     tet->SetMaxVolume(to_double(a.get("--max-volume"), "--max-volume"));
   if (a.has("--background"))
     tet->SetBackgroundLabel(to_int(a.get("--background"), "--background"));
-  tet->SetKeepBoundary(a.has("--keep-boundary"));
+  // After decimation the surface is kept as it is (TetGen -Y): TetGen's Delaunay refinement
+  // otherwise splits the large decimated triangles that interior points encroach (torso 128^3:
+  // 19 k triangles grow back to 103 k and the mesh to 440 k tets; with -Y: 71 k tets), and the
+  // mesh boundary is then exactly the surface the check passed.
+  const bool decimated = !a.has("--no-decimate");
+  tet->SetKeepBoundary(a.has("--keep-boundary") || (decimated && !a.has("--split-boundary")));
   if (a.has("--tetgen-time-limit"))
     tet->SetTimeLimit(to_double(a.get("--tetgen-time-limit"), "--tetgen-time-limit"));
   if (a.has("--extra-point"))
@@ -484,15 +588,11 @@ int cmd_tet(const Args& a)
   if (mesh->GetNumberOfCells() == 0)
     fail("TetGen produced no tetrahedra");
 
-  // Volumes per material: tets versus the volume the surface encloses.
+  // Volumes per material: tets versus the voxels (the stair-step surface encloses exactly
+  // the voxel volume).
   {
-    biomesh::SurfaceMesh s;
-    std::string error;
-    biomesh::vtkconv::polydata_to_surface(surface, s, error);
-    std::vector<int32_t> labels = biomesh::surface_labels(s);
-    const auto vols = biomesh::material_volumes(s, labels);
-    for (size_t i = 0; i < labels.size(); ++i)
-      rep.materials[labels[i]] = { 0.0, vols[i], 0.0 };
+    for (const auto& kv : voxelVolumes)
+      rep.materials[kv.first] = { 0.0, kv.second, 0.0 };
     vtkDataArray* mat = mesh->GetCellData()->GetArray("Material");
     for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
     {
@@ -508,16 +608,53 @@ int cmd_tet(const Args& a)
     }
     rep.materials.erase(tet->GetBackgroundLabel());
   }
+
+  // Label agreement at voxel centres, on the grid that was meshed (after resampling).
+  if (!a.has("--no-agreement"))
+  {
+    const auto ta = Clock::now();
+    biomesh::LabelVolume labels;
+    std::string error;
+    vtkDataArray* arr = image->GetPointData()->GetScalars();
+    biomesh::VolumeMesh vm;
+    if (arr && biomesh::vtkconv::image_to_labels(image, arr, false, labels, error) &&
+        biomesh::vtkconv::dataset_to_volume(mesh, vm, true, error))
+    {
+      const int bg = a.has("--background") ? to_int(a.get("--background"), "--background") : 0;
+      if (a.has("--keep"))
+      {
+        std::vector<int32_t> keep;
+        for (double l : to_list(a.get("--keep"), "--keep"))
+          keep.push_back(int32_t(l));
+        biomesh::keep_labels(labels, keep, bg);
+      }
+      if (a.has("--resample"))
+      {
+        biomesh::ResampleParams rp;
+        rp.factor = to_int(a.get("--resample"), "--resample");
+        rp.background = bg;
+        labels = biomesh::resample_majority(labels, rp);
+      }
+      const biomesh::LabelAgreement ag = biomesh::label_agreement(vm, labels, bg);
+      rep.agreement = ag.fraction();
+      rep.stages.push_back({ "label agreement", seconds_since(ta),
+        { { "voxels", double(ag.voxels) }, { "agreeing", double(ag.agree) } } });
+      rep.print_stage(rep.stages.back());
+    }
+  }
+  image = nullptr;
   quality_stage(mesh, a, rep, "quality");
   write_output(mesh, rep.output, rep);
 
   std::printf("\nmaterials (volume in input units cubed)\n  %-8s %10s %14s %14s %10s\n", "label",
-    "tets", "tet volume", "surface vol.", "diff");
+    "tets", "tet volume", "voxel volume", "diff");
   for (const auto& m : rep.materials)
   {
     std::printf("  %-8d %10.0f %14.6g %14.6g %9.4f%%\n", m.first, m.second[2], m.second[0],
       m.second[1], m.second[1] != 0 ? 100.0 * (m.second[0] - m.second[1]) / m.second[1] : 0.0);
   }
+  if (rep.agreement >= 0)
+    std::printf("\nlabel agreement at voxel centres: %.3f %%\n", 100.0 * rep.agreement);
   print_quality(rep.quality);
   std::printf("\npeak memory: %.0f MiB (this process), %.0f MiB (TetGen child)\n",
     biomesh::io::peak_memory_mb(), child_peak_memory_mb());
@@ -592,8 +729,8 @@ int cmd_phantom(const Args& a)
     int dims[3];
     image->GetDimensions(dims);
     src->SetPhantomType(a.positional[0] == "spheres" ? 0
-        : a.positional[0] == "torso"                 ? 1
-        : a.positional[0] == "liver"                 ? 2
+                        : a.positional[0] == "torso" ? 1
+                        : a.positional[0] == "liver" ? 2
                                                      : 3);
     src->SetDimensions(dims);
     src->SetSpacing(image->GetSpacing());
@@ -627,9 +764,11 @@ int main(int argc, char** argv)
   const std::string cmd = argc > 1 ? argv[1] : "";
   if (cmd == "tet" || cmd == "surface")
   {
-    for (const char* k : { "--resample", "--background", "--keep" })
+    for (const char* k :
+      { "--resample", "--background", "--keep", "--fair-iterations", "--decimate" })
       known[k] = true;
-    known["--quads"] = false;
+    for (const char* k : { "--quads", "--no-fair", "--no-decimate" })
+      known[k] = false;
   }
   if (cmd == "tet")
   {
@@ -637,6 +776,8 @@ int main(int argc, char** argv)
            "--tetgen-time-limit", "--bins" })
       known[k] = true;
     known["--keep-boundary"] = false;
+    known["--split-boundary"] = false;
+    known["--no-agreement"] = false;
     known.erase("--quads");
   }
   if (cmd == "quality")

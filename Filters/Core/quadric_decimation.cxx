@@ -90,6 +90,8 @@ public:
     }
     faceAlive.assign(size_t(nf), 1);
     vertAlive.assign(size_t(nv), 1);
+    refPos = pos;
+    refFaces = faces;
     vf.resize(size_t(nv));
     for (int64_t f = 0; f < nf; ++f)
       for (int64_t v : faces[size_t(f)])
@@ -398,6 +400,234 @@ public:
     return remaining;
   }
 
+  // Tangential relaxation (after Botsch and Kobbelt's remeshing): each sheet vertex moves
+  // halfway towards the centroid of its neighbours within its tangent plane, and is projected
+  // back onto the input surface of its own sheet; moves that would turn a normal by more than
+  // 30 degrees, create a triangle worse than the bound (or worse than before), or an
+  // intersection are skipped. Interleaved with edge flips. Makes the triangles rounder, which
+  // is what TetGen's quality refinement needs (long thin boundary triangles make it split the
+  // boundary over and over).
+  int64_t relax(int iterations)
+  {
+    if (refCells.empty())
+      build_reference_grid();
+    int64_t moves = 0;
+    const double cos30 = std::cos(30.0 * kPi / 180.0);
+    // Flips inside the relaxation must be nearly flat: on a convex sheet every flip cuts a
+    // corner off, and thousands of them shrink thin structures.
+    const double savedAngle = maxFlipAngle, savedVolume = maxFlipVolume;
+    maxFlipAngle = 5.0;
+    maxFlipVolume = 1e-4;
+    for (int it = 0; it < iterations; ++it)
+    {
+      if (P.flip_edges)
+        improve_by_flips(2);
+      for (size_t vi = 0; vi < pos.size(); ++vi)
+      {
+        const int64_t v = int64_t(vi);
+        if (!vertAlive[vi] || vf[vi].empty() || eff_kind(v) != VertexKind::Sheet)
+          continue;
+        // Area-weighted vertex normal and centroid of the one-ring.
+        V3 n{ 0, 0, 0 }, c{ 0, 0, 0 };
+        double wsum = 0;
+        for (int64_t f : vf[vi])
+        {
+          const auto& t = faces[size_t(f)];
+          const V3 fn = geom::cross(geom::sub(pos[size_t(t[1])], pos[size_t(t[0])]),
+            geom::sub(pos[size_t(t[2])], pos[size_t(t[0])]));
+          const double area = 0.5 * geom::norm(fn);
+          n = geom::add(n, fn);
+          const V3 centroid =
+            geom::mul(geom::add(geom::add(pos[size_t(t[0])], pos[size_t(t[1])]), pos[size_t(t[2])]),
+              1.0 / 3.0);
+          c = geom::add(c, geom::mul(centroid, area));
+          wsum += area;
+        }
+        const double nl = geom::norm(n);
+        if (!(nl > 0) || !(wsum > 0))
+          continue;
+        // Vertices on creases (faces around them more than 30 degrees apart) stay: sliding
+        // them would round the crease off.
+        {
+          bool crease = false;
+          for (int64_t f : vf[vi])
+          {
+            const auto& t = faces[size_t(f)];
+            const V3 fn = geom::cross(geom::sub(pos[size_t(t[1])], pos[size_t(t[0])]),
+              geom::sub(pos[size_t(t[2])], pos[size_t(t[0])]));
+            const double fl = geom::norm(fn);
+            if (fl > 0 && geom::dot(fn, n) < cos30 * fl * nl)
+              crease = true;
+          }
+          if (crease)
+            continue;
+        }
+        n = geom::mul(n, 1.0 / nl);
+        c = geom::mul(c, 1.0 / wsum);
+        V3 d = geom::sub(c, pos[vi]);
+        d = geom::sub(d, geom::mul(n, geom::dot(d, n)));
+        const V3 moved = geom::add(pos[vi], geom::mul(d, 0.5));
+        // Project the tangentially moved vertex back onto the input sheet, keeping its signed
+        // offset along the input's normal: decimated vertices sit slightly off the smooth
+        // input (volume-preserving placement puts them outside on convex parts); projecting
+        // them onto it would inscribe the polyhedron and shrink small structures, while a
+        // plain offset vector would drift sideways from one pass to the next.
+        const auto pr = pairs[size_t(vf[vi][0])];
+        V3 here, there, nHere, nThere;
+        if (!project(pos[vi], pr, here, &nHere) || !project(moved, pr, there, &nThere))
+          continue;
+        const double offset = geom::dot(geom::sub(pos[vi], here), nHere);
+        const V3 x = geom::add(there, geom::mul(nThere, offset));
+        if (!(geom::norm(geom::sub(x, pos[vi])) > 1e-12 * medianEdge))
+          continue;
+        // Validate.
+        bool ok = true;
+        double oldMin = 1, newMin = 1;
+        std::vector<std::array<V3, 3>> tris;
+        std::vector<std::array<int64_t, 3>> ids;
+        for (int64_t f : vf[vi])
+        {
+          const auto& t = faces[size_t(f)];
+          V3 o[3], q[3];
+          for (int i = 0; i < 3; ++i)
+          {
+            o[i] = pos[size_t(t[size_t(i)])];
+            q[i] = t[size_t(i)] == v ? x : o[i];
+          }
+          const V3 no = geom::cross(geom::sub(o[1], o[0]), geom::sub(o[2], o[0]));
+          const V3 nn = geom::cross(geom::sub(q[1], q[0]), geom::sub(q[2], q[0]));
+          const double lo = geom::norm(no), ln = geom::norm(nn);
+          if (!(lo > 0 && ln > 0) || geom::dot(no, nn) < cos30 * lo * ln)
+          {
+            ok = false;
+            break;
+          }
+          oldMin = std::min(oldMin, min_angle_sin(o[0], o[1], o[2]));
+          newMin = std::min(newMin, min_angle_sin(q[0], q[1], q[2]));
+          // The face must not sag away from the input: its centroid may not get further from
+          // the input sheet than it was (or than a quarter edge).
+          {
+            const V3 co = geom::mul(geom::add(geom::add(o[0], o[1]), o[2]), 1.0 / 3.0);
+            const V3 cn = geom::mul(geom::add(geom::add(q[0], q[1]), q[2]), 1.0 / 3.0);
+            V3 po, pn;
+            const auto fp = pairs[size_t(f)];
+            if (!project(co, fp, po) || !project(cn, fp, pn) ||
+                geom::norm(geom::sub(cn, pn)) >
+                  std::max(geom::norm(geom::sub(co, po)), 0.25 * medianEdge))
+            {
+              ok = false;
+              break;
+            }
+          }
+          tris.push_back({ q[0], q[1], q[2] });
+          ids.push_back(t);
+        }
+        if (!ok || (newMin < oldMin && newMin < sinMinAngle))
+          continue;
+        if (P.prevent_intersections && !cells.empty() && moved_intersects(tris, ids, v))
+          continue;
+        pos[vi] = x;
+        for (int64_t f : vf[vi])
+          grid_update(f);
+        ++moves;
+      }
+    }
+    if (P.flip_edges)
+      improve_by_flips(2);
+    maxFlipAngle = savedAngle;
+    maxFlipVolume = savedVolume;
+    return moves;
+  }
+
+  void build_reference_grid()
+  {
+    refCells.assign(cells.empty() ? size_t(gn[0] * gn[1] * gn[2]) : cells.size(), {});
+    if (cells.empty())
+    {
+      // No intersection grid was built: make its frame now.
+      build_grid_frame();
+      refCells.assign(size_t(gn[0] * gn[1] * gn[2]), {});
+    }
+    for (size_t f = 0; f < refFaces.size(); ++f)
+    {
+      const auto& t = refFaces[f];
+      const auto r = range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
+      for (int64_t z = r[4]; z <= r[5]; ++z)
+        for (int64_t y = r[2]; y <= r[3]; ++y)
+          for (int64_t x = r[0]; x <= r[1]; ++x)
+            refCells[size_t(x + gn[0] * (y + gn[1] * z))].push_back(int64_t(f));
+    }
+  }
+
+  // Closest point to p on the input faces of material pair pr, within two grid cells.
+  bool project(
+    const V3& p, const std::pair<int32_t, int32_t>& pr, V3& out, V3* normal = nullptr) const
+  {
+    const int64_t c[3] = { std::clamp(
+                             int64_t(std::floor((p[0] - glo[0]) / gh)), int64_t(0), gn[0] - 1),
+      std::clamp(int64_t(std::floor((p[1] - glo[1]) / gh)), int64_t(0), gn[1] - 1),
+      std::clamp(int64_t(std::floor((p[2] - glo[2]) / gh)), int64_t(0), gn[2] - 1) };
+    double best = 1e300;
+    for (int64_t z = std::max<int64_t>(0, c[2] - 1); z <= std::min(gn[2] - 1, c[2] + 1); ++z)
+      for (int64_t y = std::max<int64_t>(0, c[1] - 1); y <= std::min(gn[1] - 1, c[1] + 1); ++y)
+        for (int64_t x = std::max<int64_t>(0, c[0] - 1); x <= std::min(gn[0] - 1, c[0] + 1); ++x)
+          for (int64_t f : refCells[size_t(x + gn[0] * (y + gn[1] * z))])
+          {
+            if (pairs[size_t(f)] != pr)
+              continue;
+            const auto& t = refFaces[size_t(f)];
+            V3 q;
+            const double d = geom::point_triangle_distance(
+              p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])], &q);
+            if (d < best)
+            {
+              best = d;
+              out = q;
+              if (normal)
+              {
+                const V3 n = geom::cross(geom::sub(refPos[size_t(t[1])], refPos[size_t(t[0])]),
+                  geom::sub(refPos[size_t(t[2])], refPos[size_t(t[0])]));
+                const double l = geom::norm(n);
+                *normal = l > 0 ? geom::mul(n, 1.0 / l) : V3{ 0, 0, 0 };
+              }
+            }
+          }
+    return best < gh;
+  }
+
+  bool moved_intersects(const std::vector<std::array<V3, 3>>& tris,
+    const std::vector<std::array<int64_t, 3>>& ids, int64_t v)
+  {
+    for (size_t i = 0; i < tris.size(); ++i)
+      for (size_t j = i + 1; j < tris.size(); ++j)
+        if (pair_intersects(tris[i], ids[i], tris[j], ids[j]))
+          return true;
+    for (size_t i = 0; i < tris.size(); ++i)
+    {
+      if (++curStamp == 0)
+      {
+        std::fill(stamp.begin(), stamp.end(), 0);
+        curStamp = 1;
+      }
+      const auto r = range_of(tris[i]);
+      for (int64_t z = r[4]; z <= r[5]; ++z)
+        for (int64_t y = r[2]; y <= r[3]; ++y)
+          for (int64_t x = r[0]; x <= r[1]; ++x)
+            for (int64_t g : cells[size_t(x + gn[0] * (y + gn[1] * z))])
+            {
+              if (stamp[size_t(g)] == curStamp)
+                continue;
+              stamp[size_t(g)] = curStamp;
+              const auto& t = faces[size_t(g)];
+              if (t[0] == v || t[1] == v || t[2] == v)
+                continue;
+              if (pair_intersects(tris[i], ids[i], tri(g), t))
+                return true;
+            }
+    }
+    return false;
+  }
+
   SurfaceMesh result() const
   {
     SurfaceMesh out;
@@ -445,6 +675,10 @@ private:
   std::vector<int64_t> scratchFuv, scratchChanged;
   std::vector<std::array<V3, 3>> scratchTri;
   std::vector<std::array<int64_t, 3>> scratchIds;
+  // The input surface, for projecting relaxed vertices back onto it.
+  std::vector<V3> refPos;
+  std::vector<std::array<int64_t, 3>> refFaces;
+  std::vector<std::vector<int64_t>> refCells;
   // Intersection grid.
   double glo[3] = { 0, 0, 0 }, gh = 1;
   int64_t gn[3] = { 1, 1, 1 };
@@ -840,6 +1074,15 @@ private:
   // ---- intersection grid ----------------------------------------------------------------
   void build_grid()
   {
+    build_grid_frame();
+    cells.assign(size_t(gn[0] * gn[1] * gn[2]), {});
+    faceRange.resize(faces.size());
+    for (size_t f = 0; f < faces.size(); ++f)
+      grid_insert(int64_t(f));
+  }
+
+  void build_grid_frame()
+  {
     double hi[3] = { -1e300, -1e300, -1e300 };
     glo[0] = glo[1] = glo[2] = 1e300;
     for (const V3& p : pos)
@@ -860,10 +1103,6 @@ private:
     }
     for (int a = 0; a < 3; ++a)
       gn[a] = int64_t((hi[a] - glo[a]) / gh) + 1;
-    cells.assign(size_t(gn[0] * gn[1] * gn[2]), {});
-    faceRange.resize(faces.size());
-    for (size_t f = 0; f < faces.size(); ++f)
-      grid_insert(int64_t(f));
   }
 
   std::array<int64_t, 6> range_of(const std::array<V3, 3>& t) const
@@ -1025,6 +1264,11 @@ SurfaceMesh decimate(
   if (p.flip_edges)
     r.flips = d.improve_by_flips(8);
   r.small_angle_faces = d.remove_small_angles(6);
+  if (p.relax_iterations > 0)
+  {
+    r.relaxed_moves = d.relax(p.relax_iterations);
+    r.small_angle_faces = d.remove_small_angles(3);
+  }
   SurfaceMesh out = d.result();
   r.output_faces = out.face_count();
   prog(1.0);

@@ -38,6 +38,11 @@ struct DecimateParams
   /// After the collapses, flip sheet edges where that raises the smaller angle of the two
   /// triangles (nearly flat pairs only, no new intersection). Default true.
   bool flip_edges = true;
+  /// Tangential relaxation passes after decimation: sheet vertices slide towards the centroid
+  /// of their neighbours and are projected back onto the input sheet, with edge flips in
+  /// between, so that triangles get rounder (what TetGen's quality refinement needs). 0 turns
+  /// it off. Default 3 (more passes measured no better).
+  int relax_iterations = 3;
   /// Point ids that must stay (e.g. electrodes); they are never removed or moved.
   std::vector<int64_t> pinned;
 };
@@ -50,6 +55,7 @@ struct DecimateReport
   int64_t flips = 0;
   /// Triangles still below min_angle after the clean-up (e.g. between corners that cannot move).
   int64_t small_angle_faces = 0;
+  int64_t relaxed_moves = 0; ///< vertex moves made by the relaxation
   /// Candidate collapses refused, by reason.
   int64_t rejected_topology = 0, rejected_normal = 0, rejected_angle = 0, rejected_intersection = 0,
           rejected_error = 0;

@@ -12,16 +12,19 @@
 #include <vtkIntArray.h>
 #include <vtkMatrix3x3.h>
 #include <vtkNew.h>
+#include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
 
 #include "parallel.h"
+#include "surface_features.h"
 
 namespace biomesh
 {
@@ -276,6 +279,48 @@ bool polydata_to_surface(vtkPolyData* pd, SurfaceMesh& s, std::string& error)
       push(ids->GetId(0), ids->GetId(2), ids->GetId(3));
   }
   return true;
+}
+
+bool pinned_points(vtkPolyData* pd, const std::vector<vtkIdType>& ids, const std::string& arrayName,
+  std::vector<int64_t>& out, std::string& error)
+{
+  out.clear();
+  for (vtkIdType id : ids)
+  {
+    if (id < 0 || id >= pd->GetNumberOfPoints())
+    {
+      error = "pinned point id " + std::to_string(id) + " is out of range (the surface has " +
+              std::to_string(pd->GetNumberOfPoints()) + " points)";
+      return false;
+    }
+    out.push_back(id);
+  }
+  if (!arrayName.empty())
+  {
+    vtkDataArray* a = pd->GetPointData()->GetArray(arrayName.c_str());
+    if (!a)
+    {
+      error = "the pinned-point array '" + arrayName + "' is not a point array of the input";
+      return false;
+    }
+    for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+      if (a->GetComponent(i, 0) != 0)
+        out.push_back(i);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return true;
+}
+
+void add_vertex_kinds(const SurfaceMesh& s, vtkPolyData* pd)
+{
+  const SurfaceFeatures F = classify_surface(s);
+  vtkNew<vtkUnsignedCharArray> kinds;
+  kinds->SetName("VertexKind");
+  kinds->SetNumberOfValues(s.point_count());
+  for (int64_t i = 0; i < s.point_count(); ++i)
+    kinds->SetValue(i, static_cast<unsigned char>(F.kind[size_t(i)]));
+  pd->GetPointData()->AddArray(kinds);
 }
 
 void volume_to_ugrid(const VolumeMesh& m, vtkUnstructuredGrid* ug)

@@ -4,6 +4,9 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include <vtkType.h>
 
 #include "label_volume.h"
 #include "progress.h"
@@ -43,6 +46,15 @@ void surface_to_polydata(const SurfaceMesh& s, vtkPolyData* pd);
 /// Reads `pd`'s polygons (triangles and quads; quads are split) and its "Materials" cell
 /// array. Returns false with `error` set for missing/invalid arrays or other cell types.
 bool polydata_to_surface(vtkPolyData* pd, SurfaceMesh& s, std::string& error);
+
+/// Point ids to pin: `ids` plus the points where the point array `arrayName` (if not empty)
+/// is non-zero. Returns false with `error` set when the array is missing or ids are out of
+/// range.
+bool pinned_points(vtkPolyData* pd, const std::vector<vtkIdType>& ids, const std::string& arrayName,
+  std::vector<int64_t>& out, std::string& error);
+
+/// Adds point array "VertexKind" (0 sheet, 1 junction curve, 2 corner) classifying `s`.
+void add_vertex_kinds(const SurfaceMesh& s, vtkPolyData* pd);
 
 /// Writes `m` into `ug` with cell array "Material" (int).
 void volume_to_ugrid(const VolumeMesh& m, vtkUnstructuredGrid* ug);

@@ -66,18 +66,31 @@ def test_tet_phantom_with_report():
     p, _ = run("tet", "phantom:torso:40", "-o", out, "--report", rep)
     assert "ScaledJacobian" in p.stdout and "tetrahedralize" in p.stdout
     m = read_vtu(out)
-    assert m.GetNumberOfCells() > 10000, m.GetNumberOfCells()
+    assert m.GetNumberOfCells() > 2000, m.GetNumberOfCells()
     mat = m.GetCellData().GetArray("Material")
     assert mat is not None
     assert set(int(mat.GetValue(i)) for i in range(m.GetNumberOfCells())) == {1, 2, 3, 4, 5}
     r = json.load(open(rep))
     names = [s["name"] for s in r["stages"]]
-    assert names[:4] == ["read", "stair-step surface", "tetrahedralize", "quality"], names
+    assert names[:7] == ["read", "stair-step surface", "fair", "decimate", "surface check",
+                         "tetrahedralize", "label agreement"], names
+    stages = {s["name"]: s for s in r["stages"]}
+    assert stages["decimate"]["triangles"] < 0.2 * stages["stair-step surface"]["triangles"]
     assert r["smp_backend"] == "STDThread"
     assert any(q["metric"] == "MinDihedralAngle" and q["material"] == "all" for q in r["quality"])
+    # Smoothing moves interfaces by a fraction of a voxel: small materials change most.
     for mm in r["materials"]:
-        assert abs(mm["relative_difference"]) < 0.005, mm
+        assert abs(mm["relative_difference"]) < 0.05, mm
+    assert r["label_agreement"] > 0.97, r["label_agreement"]
     assert len(r["scaled_jacobian_histogram"]["All"]) == 20
+    # The stair-step route keeps volumes exactly.
+    run("tet", "phantom:torso:32", "-o", path("exact.vtu"), "--no-fair", "--no-decimate",
+        "--report", path("exact.json"))
+    ex = json.load(open(path("exact.json")))
+    assert [s["name"] for s in ex["stages"]][2] == "surface check"
+    for mm in ex["materials"]:
+        assert abs(mm["relative_difference"]) < 1e-6, mm
+    assert ex["label_agreement"] == 1.0
 
 
 def test_tet_nrrd_file_and_options():
@@ -96,6 +109,11 @@ def test_surface_and_quality():
     s = read_vtp(out)
     assert s.GetNumberOfCells() > 0
     assert s.GetCellData().GetArray("Materials").GetNumberOfComponents() == 2
+    assert s.GetPointData().GetArray("VertexKind") is not None
+    raw = path("raw.vtp")
+    run("surface", "phantom:torso:32", "-o", raw, "--no-fair", "--no-decimate", "--quads")
+    assert read_vtp(raw).GetCell(0).GetNumberOfPoints() == 4
+    run("surface", "phantom:torso:32", "-o", path("half.vtp"), "--decimate", "0.5", "--fair-iterations", "5")
     mesh = path("q.vtu")
     run("tet", "phantom:spheres:20", "-o", mesh)
     p, _ = run("quality", mesh, "--report", path("q.json"))
@@ -147,6 +165,10 @@ def test_bad_inputs():
     one_line_error(p, "write")
     p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), "--resample", "0", expect=2)
     one_line_error(p, "resample")
+    p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), "--decimate", "1.5", expect=2)
+    one_line_error(p, "--decimate")
+    p, _ = run("surface", "phantom:torso:16", "-o", path("x.vtp"), "--quads", expect=2)
+    one_line_error(p, "--quads")
     p, _ = run(expect=2)
 
 
@@ -157,7 +179,7 @@ def test_torso_96_end_to_end():
     _, dt = run("tet", "phantom:torso:96", "-o", out, "--report", path("torso96.json"))
     print("torso 96^3 end to end: %.1f s" % dt)
     assert dt < 60, dt
-    assert read_vtu(out).GetNumberOfCells() > 100000
+    assert read_vtu(out).GetNumberOfCells() > 20000
 
 
 def test_large_anisotropic_volume_resample_3():

@@ -21,7 +21,8 @@ def check(cond, what):
 
 
 # Every proxy is there.
-for name in ("BioMeshPhantom", "BioMeshStairStepSurface", "BioMeshTetrahedralize", "BioMeshQuality"):
+for name in ("BioMeshPhantom", "BioMeshStairStepSurface", "BioMeshFair", "BioMeshDecimate",
+             "BioMeshSurfaceCheck", "BioMeshTetrahedralize", "BioMeshQuality"):
     check(name in globals(), "proxy %s is available from paraview.simple" % name)
 
 # The whole pipeline on a phantom, without updating in between (as a script would).
@@ -90,6 +91,23 @@ rt.UpdatePipeline()
 rimg = sm.Fetch(reader)
 check(abs(rimg.GetSpacing()[0] - 1.5) < 1e-12, "ParaView reads the NRRD spacing 1.5")
 check(rt.GetDataInformation().GetNumberOfCells() > 0, "NRRD -> stair-step -> tets in ParaView")
+
+# The surface improvement chain: fair, decimate, check, tets with the boundary kept.
+faired = BioMeshFair(Input=surface)
+decimated = BioMeshDecimate(Input=faired, TargetReduction=0.8)
+checked = BioMeshSurfaceCheck(Input=decimated)
+smooth = BioMeshTetrahedralize(Input=decimated, KeepBoundary=1)
+smooth.UpdatePipeline()
+checked.UpdatePipeline()
+dsurf = sm.Fetch(decimated)
+check(dsurf.GetNumberOfCells() < 0.3 * s.GetNumberOfCells(), "decimated to %d triangles" % dsurf.GetNumberOfCells())
+check(dsurf.GetCellData().GetArray("Materials") is not None, "decimated surface keeps Materials")
+check(sm.Fetch(faired).GetPointData().GetArray("VertexKind") is not None, "fair adds VertexKind")
+summary = sm.Fetch(checked, idx=1)
+blocking = sum(summary.GetColumnByName("Count").GetValue(r) * summary.GetColumnByName("BlocksTetGen").GetValue(r)
+               for r in range(summary.GetNumberOfRows()))
+check(blocking == 0, "the surface check finds nothing that blocks TetGen")
+check(smooth.GetDataInformation().GetNumberOfCells() > 0, "tets from the decimated surface")
 
 # Bad input must fail cleanly, not crash: a surface without Materials.
 sph = Sphere()

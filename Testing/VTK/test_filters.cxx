@@ -18,6 +18,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkShortArray.h>
+#include <vtkSmartPointer.h>
 #include <vtkTable.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedShortArray.h>
@@ -29,9 +30,12 @@
 #include "surface_topology.h"
 #include "test_helpers.h"
 #include "vtkBioMeshConvert.h"
+#include "vtkBioMeshDecimate.h"
+#include "vtkBioMeshFair.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
+#include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshTetrahedralize.h"
 
 namespace
@@ -394,4 +398,123 @@ TEST(QualityFilter, HexesMixedCellsAndEmptyInput)
   q2->SetInputData(empty);
   q2->Update();
   EXPECT_NE(e2.text.find("no cells"), std::string::npos);
+}
+
+TEST(FairFilter, KeepsMaterialsAddsKindsAndPins)
+{
+  vtkSmartPointer<vtkPolyData> pd =
+    surface_of(image_of<vtkIntArray>(biomesh::test::three_at_corner()));
+  vtkNew<vtkIntArray> pin;
+  pin->SetName("pin");
+  pin->SetNumberOfValues(pd->GetNumberOfPoints());
+  pin->FillValue(0);
+  pin->SetValue(7, 1);
+  pd->GetPointData()->AddArray(pin);
+  vtkNew<vtkBioMeshFair> f;
+  f->SetInputData(pd);
+  f->SetPinnedArrayName("pin");
+  f->AddPinnedPoint(3);
+  f->SetWeightingToCotangent();
+  f->Update();
+  vtkPolyData* out = f->GetOutput();
+  ASSERT_EQ(out->GetNumberOfPoints(), pd->GetNumberOfPoints());
+  EXPECT_NE(out->GetCellData()->GetArray("Materials"), nullptr);
+  EXPECT_NE(out->GetPointData()->GetArray("VertexKind"), nullptr);
+  for (vtkIdType id : { vtkIdType(3), vtkIdType(7) })
+  {
+    double a[3], b[3];
+    pd->GetPoint(id, a);
+    out->GetPoint(id, b);
+    EXPECT_EQ(a[0], b[0]);
+    EXPECT_EQ(a[1], b[1]);
+    EXPECT_EQ(a[2], b[2]);
+  }
+  vtkNew<vtkBioMeshFair> bad;
+  Errors e(bad);
+  bad->SetInputData(pd);
+  bad->SetPinnedArrayName("nosuch");
+  bad->Update();
+  EXPECT_NE(e.text.find("nosuch"), std::string::npos) << e.text;
+  vtkNew<vtkBioMeshFair> bad2;
+  Errors e2(bad2);
+  vtkNew<vtkPolyData> empty;
+  bad2->SetInputData(empty);
+  bad2->Update();
+  EXPECT_NE(e2.text.find("empty"), std::string::npos) << e2.text;
+}
+
+TEST(DecimateFilter, ReducesAndKeepsMaterials)
+{
+  vtkSmartPointer<vtkPolyData> pd =
+    surface_of(image_of<vtkIntArray>(biomesh::test::nested_balls(20, 8, 4)));
+  vtkNew<vtkBioMeshFair> f;
+  f->SetInputData(pd);
+  vtkNew<vtkBioMeshDecimate> d;
+  d->SetInputConnection(f->GetOutputPort());
+  d->SetTargetReduction(0.7);
+  d->Update();
+  vtkPolyData* out = d->GetOutput();
+  EXPECT_LT(out->GetNumberOfCells(), pd->GetNumberOfCells());
+  ASSERT_NE(out->GetCellData()->GetArray("Materials"), nullptr);
+  biomesh::SurfaceMesh s;
+  std::string err;
+  ASSERT_TRUE(biomesh::vtkconv::polydata_to_surface(out, s, err)) << err;
+  EXPECT_TRUE(biomesh::surface_topology(s).closed_and_oriented());
+  vtkNew<vtkBioMeshDecimate> bad;
+  Errors e(bad);
+  pd->GetCellData()->RemoveArray("Materials");
+  bad->SetInputData(pd);
+  bad->Update();
+  EXPECT_NE(e.text.find("Materials"), std::string::npos) << e.text;
+}
+
+TEST(SurfaceCheckFilter, MarksProblemsAndSummarises)
+{
+  vtkSmartPointer<vtkPolyData> pd = surface_of(image_of<vtkIntArray>(biomesh::test::block2()));
+  vtkNew<vtkBioMeshSurfaceCheck> ok;
+  ok->SetInputData(pd);
+  ok->Update();
+  EXPECT_TRUE(ok->GetTetGenReady());
+  // Punch a hole: two triangles of one quad.
+  vtkNew<vtkPolyData> holed;
+  holed->DeepCopy(pd);
+  holed->DeleteCells();
+  vtkNew<vtkCellArray> polys;
+  vtkNew<vtkIntArray> mats;
+  mats->SetName("Materials");
+  mats->SetNumberOfComponents(2);
+  vtkDataArray* m = pd->GetCellData()->GetArray("Materials");
+  for (vtkIdType c = 2; c < pd->GetNumberOfCells(); ++c)
+  {
+    vtkIdType npts;
+    const vtkIdType* ids;
+    pd->GetCellPoints(c, npts, ids);
+    polys->InsertNextCell(npts, ids);
+    mats->InsertNextTuple(m->GetTuple(c));
+  }
+  vtkNew<vtkPolyData> h;
+  h->SetPoints(pd->GetPoints());
+  h->SetPolys(polys);
+  h->GetCellData()->AddArray(mats);
+  vtkNew<vtkBioMeshSurfaceCheck> c;
+  c->SetInputData(h);
+  c->Update();
+  EXPECT_FALSE(c->GetTetGenReady());
+  vtkPolyData* out = vtkPolyData::SafeDownCast(c->GetOutputDataObject(0));
+  for (const char* name : { "Intersections", "Degenerate", "Duplicate", "OpenEdge",
+         "BadNonManifold", "DiagonalContact", "Problem" })
+    EXPECT_NE(out->GetCellData()->GetArray(name), nullptr) << name;
+  vtkTable* t = vtkTable::SafeDownCast(c->GetOutputDataObject(1));
+  ASSERT_NE(t, nullptr);
+  bool found = false;
+  for (vtkIdType r = 0; r < t->GetNumberOfRows(); ++r)
+    if (t->GetValueByName(r, "Check").ToString() == "Boundary loops")
+    {
+      found = true;
+      EXPECT_EQ(t->GetValueByName(r, "Count").ToInt(), 1);
+      EXPECT_EQ(t->GetValueByName(r, "BlocksTetGen").ToInt(), 1);
+    }
+  EXPECT_TRUE(found);
+  vtkPolyData* edges = vtkPolyData::SafeDownCast(c->GetOutputDataObject(2));
+  EXPECT_EQ(edges->GetNumberOfLines(), 4) << "the hole's four edges";
 }

@@ -11,9 +11,12 @@
 #include <string>
 #include <vector>
 
+#include "vtkBioMeshDecimate.h"
+#include "vtkBioMeshFair.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
+#include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshTetrahedralize.h"
 
 #ifndef BIOMESH_XML_DIR
@@ -151,4 +154,43 @@ TEST(XmlDefaults, Quality)
   check({ "BioMeshQuality.xml", "BioMeshQuality",
     { { "HistogramBins",
       [&] { return std::vector<double>{ double(o->GetHistogramBins()) }; } } } });
+}
+
+TEST(XmlDefaults, Fair)
+{
+  vtkNew<vtkBioMeshFair> o;
+  auto one = [](double v) { return std::vector<double>{ v }; };
+  check({ "BioMeshFair.xml", "BioMeshFair",
+    { { "NumberOfIterations", [&] { return one(o->GetNumberOfIterations()); } },
+      { "Weighting", [&] { return one(o->GetWeighting()); } },
+      { "Lambda", [&] { return one(o->GetLambda()); } },
+      { "PassBand", [&] { return one(o->GetPassBand()); } },
+      { "Mu", [&] { return one(o->GetMu()); } },
+      { "SmoothCurves", [&] { return one(o->GetSmoothCurves()); } },
+      { "PreventIntersections", [&] { return one(o->GetPreventIntersections()); } },
+      { "PinnedPoints", [&] { return std::vector<double>(); } } } });
+}
+
+TEST(XmlDefaults, Decimate)
+{
+  vtkNew<vtkBioMeshDecimate> o;
+  auto one = [](double v) { return std::vector<double>{ v }; };
+  check({ "BioMeshDecimate.xml", "BioMeshDecimate",
+    { { "TargetReduction", [&] { return one(o->GetTargetReduction()); } },
+      { "MaximumError", [&] { return one(o->GetMaximumError()); } },
+      { "MinimumAngle", [&] { return one(o->GetMinimumAngle()); } },
+      { "MaximumNormalChange", [&] { return one(o->GetMaximumNormalChange()); } },
+      { "PreserveVolume", [&] { return one(o->GetPreserveVolume()); } },
+      { "PreserveBoundary", [&] { return one(o->GetPreserveBoundary()); } },
+      { "PreventIntersections", [&] { return one(o->GetPreventIntersections()); } },
+      { "FlipEdges", [&] { return one(o->GetFlipEdges()); } },
+      { "PinnedPoints", [&] { return std::vector<double>(); } } } });
+}
+
+TEST(XmlDefaults, SurfaceCheck)
+{
+  vtkNew<vtkBioMeshSurfaceCheck> o;
+  check({ "BioMeshSurfaceCheck.xml", "BioMeshSurfaceCheck",
+    { { "CheckIntersections",
+      [&] { return std::vector<double>{ double(o->GetCheckIntersections()) }; } } } });
 }

@@ -1,0 +1,82 @@
+#include "mesh_agreement.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "errors.h"
+
+namespace biomesh
+{
+LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_t background)
+{
+  validate(v);
+  if (m.verts_per_cell != 4)
+    throw InvalidInputError("label agreement needs a tetrahedral mesh");
+  const int32_t none = std::numeric_limits<int32_t>::max();
+  std::vector<int32_t> found(v.labels.size(), none);
+  const int64_t nt = m.cell_count();
+  for (int64_t t = 0; t < nt; ++t)
+  {
+    const int64_t* c = m.cells.data() + 4 * t;
+    const double* p[4];
+    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+    for (int i = 0; i < 4; ++i)
+    {
+      p[i] = m.points.data() + 3 * c[i];
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[a] = std::min(lo[a], p[i][a]);
+        hi[a] = std::max(hi[a], p[i][a]);
+      }
+    }
+    int64_t i0[3], i1[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      i0[a] = std::max<int64_t>(
+        0, int64_t(std::ceil((lo[a] - v.origin[size_t(a)]) / v.spacing[size_t(a)])));
+      i1[a] = std::min<int64_t>(v.dims[size_t(a)] - 1,
+        int64_t(std::floor((hi[a] - v.origin[size_t(a)]) / v.spacing[size_t(a)])));
+    }
+    const double vol = tet_signed_volume(p[0], p[1], p[2], p[3]);
+    if (!(std::abs(vol) > 0))
+      continue;
+    const double tol = -1e-12 * std::abs(vol);
+    const double s = vol > 0 ? 1.0 : -1.0;
+    const int32_t label = m.material[size_t(t)];
+    for (int64_t k = i0[2]; k <= i1[2]; ++k)
+      for (int64_t j = i0[1]; j <= i1[1]; ++j)
+        for (int64_t i = i0[0]; i <= i1[0]; ++i)
+        {
+          const double x[3] = { v.origin[0] + i * v.spacing[0], v.origin[1] + j * v.spacing[1],
+            v.origin[2] + k * v.spacing[2] };
+          if (s * tet_signed_volume(x, p[1], p[2], p[3]) >= tol &&
+              s * tet_signed_volume(p[0], x, p[2], p[3]) >= tol &&
+              s * tet_signed_volume(p[0], p[1], x, p[3]) >= tol &&
+              s * tet_signed_volume(p[0], p[1], p[2], x) >= tol)
+          {
+            int32_t& f = found[size_t(v.index(i, j, k))];
+            f = std::min(f, label);
+          }
+        }
+  }
+  LabelAgreement r;
+  r.voxels = int64_t(v.labels.size());
+  for (size_t i = 0; i < v.labels.size(); ++i)
+  {
+    const int32_t want = v.labels[i];
+    const int32_t got = found[i] == none ? background : found[i];
+    auto& pl = r.per_label[want];
+    pl.first++;
+    if (got == want)
+    {
+      r.agree++;
+      pl.second++;
+    }
+  }
+  for (const auto& kv : r.per_label)
+    r.voxel_volume[kv.first] = double(kv.second.first) * v.voxel_volume();
+  return r;
+}
+} // namespace biomesh

@@ -1,0 +1,181 @@
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "errors.h"
+#include "fair.h"
+#include "phantom.h"
+#include "quadric_decimation.h"
+#include "stair_step_surface.h"
+#include "surface_check.h"
+#include "surface_features.h"
+#include "surface_topology.h"
+#include "test_helpers.h"
+#include "tetrahedralize.h"
+
+using namespace biomesh;
+using namespace biomesh::test;
+
+namespace
+{
+std::set<std::pair<int32_t, int32_t>> sheet_pairs(const SurfaceMesh& s)
+{
+  std::set<std::pair<int32_t, int32_t>> p;
+  for (size_t i = 0; i < s.materials.size(); i += 2)
+    p.insert({ s.materials[i], s.materials[i + 1] });
+  return p;
+}
+
+// Every invariant the issue asks of a decimated multi-material surface.
+void expect_decimation_invariants(const SurfaceMesh& in, const SurfaceMesh& out,
+  const DecimateParams& p, double hausdorffBound, double volumeTol, int64_t reportedSmall = 0)
+{
+  EXPECT_TRUE(surface_topology(out).closed_and_oriented()) << "every material closed and oriented";
+  for (const auto& pr : sheet_pairs(in))
+    EXPECT_EQ(
+      euler_characteristic(out, pr.first, pr.second), euler_characteristic(in, pr.first, pr.second))
+      << "sheet " << pr.first << "|" << pr.second << " keeps its Euler characteristic";
+  EXPECT_EQ(sheet_pairs(out), sheet_pairs(in)) << "no sheet vanishes or appears";
+  const SurfaceCheckReport c = check_surface(out);
+  EXPECT_TRUE(c.intersecting_pairs.empty()) << c.intersecting_pairs.size() << " intersecting pairs";
+  EXPECT_TRUE(c.tetgen_ready());
+  // Triangles below the angle bound are only those the report owns up to.
+  int64_t small = 0;
+  for (int64_t f = 0; f < out.face_count(); ++f)
+  {
+    SurfaceMesh one;
+    one.points = out.points;
+    one.faces.assign(out.faces.begin() + 3 * f, out.faces.begin() + 3 * f + 3);
+    small += smallest_angle(one) < p.min_angle - 1e-9;
+  }
+  EXPECT_LE(small, reportedSmall) << "triangles below " << p.min_angle << " degrees";
+  const double h = std::max(one_sided_hausdorff(in, out), one_sided_hausdorff(out, in));
+  EXPECT_LE(h, hausdorffBound) << "symmetric Hausdorff distance";
+  const std::vector<int32_t> labels = surface_labels(in);
+  const auto v0 = material_volumes(in, labels), v1 = material_volumes(out, labels);
+  for (size_t i = 0; i < labels.size(); ++i)
+    if (labels[i] != 0)
+      EXPECT_NEAR(v1[i], v0[i], volumeTol * v0[i]) << "material " << labels[i];
+}
+} // namespace
+
+TEST(Decimate, TorsoKeepsThePartition)
+{
+  // The 90 % / 128^3 acceptance run is in Testing/Acceptance; this is its small sibling.
+  PhantomParams pp;
+  pp.dims = { 64, 64, 64 };
+  const SurfaceMesh in = fair(stair_step_surface(make_phantom(pp), {}), {});
+  DecimateParams p;
+  p.target_reduction = 0.85;
+  DecimateReport r;
+  const SurfaceMesh out = decimate(in, p, &r);
+  std::printf("decimate torso 64^3: %lld -> %lld triangles, %lld collapses, %lld flips, refused "
+              "topology %lld normal %lld angle %lld intersection %lld\n",
+    (long long)r.input_faces, (long long)r.output_faces, (long long)r.collapses, (long long)r.flips,
+    (long long)r.rejected_topology, (long long)r.rejected_normal, (long long)r.rejected_angle,
+    (long long)r.rejected_intersection);
+  EXPECT_LE(double(out.face_count()), 0.15 * double(in.face_count()) + 1);
+  expect_decimation_invariants(in, out, p, 1.0, 0.015, r.small_angle_faces);
+  // Junction curves and corners survive: the output still has curve vertices and corners.
+  const SurfaceFeatures F = classify_surface(out);
+  EXPECT_GT(F.count(VertexKind::Curve), 0);
+  // TetGen accepts it.
+  TetrahedralizeParams tp;
+  tp.keep_boundary = true;
+  EXPECT_GT(tetrahedralize(out, tp).cell_count(), 0);
+}
+
+TEST(Decimate, RawStairStepAndThreeMaterialCorners)
+{
+  // Straight from the stair-step filter (non-manifold, flat faces, 90 degree edges).
+  const SurfaceMesh in = stair_step_surface(nested_balls(24, 10, 5), {});
+  DecimateParams p;
+  p.target_reduction = 0.8;
+  const SurfaceMesh out = decimate(in, p);
+  EXPECT_LT(out.face_count(), in.face_count());
+  DecimateReport rr;
+  const SurfaceMesh again = decimate(in, p, &rr);
+  expect_decimation_invariants(in, again, p, 1.5, 0.02, rr.small_angle_faces);
+
+  const SurfaceMesh corner = stair_step_surface(three_at_corner(), {});
+  const SurfaceFeatures F0 = classify_surface(corner);
+  DecimateReport rc;
+  const SurfaceMesh dc = decimate(corner, p, &rc);
+  expect_decimation_invariants(corner, dc, p, 1.5, 0.05, rc.small_angle_faces);
+  // Corners never move nor vanish: every input corner position is an output point.
+  std::set<std::array<double, 3>> outPts;
+  for (int64_t i = 0; i < dc.point_count(); ++i)
+    outPts.insert(
+      { dc.points[size_t(3 * i)], dc.points[size_t(3 * i + 1)], dc.points[size_t(3 * i + 2)] });
+  for (int64_t i = 0; i < corner.point_count(); ++i)
+    if (F0.kind[size_t(i)] == VertexKind::Corner)
+      EXPECT_TRUE(outPts.count({ corner.points[size_t(3 * i)], corner.points[size_t(3 * i + 1)],
+        corner.points[size_t(3 * i + 2)] }))
+        << "corner " << i;
+}
+
+TEST(Decimate, PinnedPointsStayAndDiagonalContactsSurvive)
+{
+  const SurfaceMesh in = stair_step_surface(diagonal_edge_contact(), {});
+  DecimateParams p;
+  p.target_reduction = 0.5;
+  p.pinned = { 0, 3 };
+  const SurfaceMesh out = decimate(in, p);
+  EXPECT_TRUE(surface_topology(out).closed_and_oriented());
+  EXPECT_EQ(surface_topology(out).nonmanifold_edges, 1) << "the diagonal contact edge stays";
+  std::set<std::array<double, 3>> outPts;
+  for (int64_t i = 0; i < out.point_count(); ++i)
+    outPts.insert(
+      { out.points[size_t(3 * i)], out.points[size_t(3 * i + 1)], out.points[size_t(3 * i + 2)] });
+  for (int64_t id : p.pinned)
+    EXPECT_TRUE(outPts.count(
+      { in.points[size_t(3 * id)], in.points[size_t(3 * id + 1)], in.points[size_t(3 * id + 2)] }));
+}
+
+TEST(Decimate, OpenSurfaceBoundaryIsKept)
+{
+  SurfaceMesh s = fair(stair_step_surface(nested_balls(20, 8, 3), {}), {});
+  // Drop the faces with y above the centre: an open surface.
+  SurfaceMesh open;
+  open.points = s.points;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    double y = 0;
+    for (int i = 0; i < 3; ++i)
+      y += s.points[size_t(3 * s.faces[size_t(3 * f + i)] + 1)] / 3;
+    if (y < 9.5)
+    {
+      open.faces.insert(open.faces.end(), s.faces.begin() + 3 * f, s.faces.begin() + 3 * f + 3);
+      open.materials.insert(
+        open.materials.end(), s.materials.begin() + 2 * f, s.materials.begin() + 2 * f + 2);
+    }
+  }
+  const int64_t boundaryBefore = surface_topology(open).boundary_edges;
+  DecimateParams p;
+  p.target_reduction = 0.7;
+  const SurfaceMesh out = decimate(open, p);
+  EXPECT_EQ(surface_topology(out).boundary_edges, boundaryBefore) << "boundary kept";
+  EXPECT_TRUE(find_intersections(out).empty());
+}
+
+TEST(Decimate, DeterministicAndBadInput)
+{
+  const SurfaceMesh in = fair(stair_step_surface(three_at_corner(), {}), {});
+  const SurfaceMesh a = decimate(in, {}), b = decimate(in, {});
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.faces, b.faces);
+  EXPECT_EQ(a.materials, b.materials);
+  StairStepParams quads;
+  quads.triangles = false;
+  EXPECT_THROW(decimate(stair_step_surface(block2(), quads), {}), InvalidInputError);
+  SurfaceMesh nomat = in;
+  nomat.materials.pop_back();
+  EXPECT_THROW(decimate(nomat, {}), InvalidInputError);
+  DecimateParams bad;
+  bad.target_reduction = 1.0;
+  EXPECT_THROW(decimate(in, bad), InvalidInputError);
+  bad.target_reduction = 0.5;
+  bad.min_angle = 70;
+  EXPECT_THROW(decimate(in, bad), InvalidInputError);
+  EXPECT_EQ(decimate(SurfaceMesh(), {}).face_count(), 0);
+}

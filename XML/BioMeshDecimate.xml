@@ -1,0 +1,70 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="filters">
+    <SourceProxy name="BioMeshDecimate" class="vtkBioMeshDecimate" label="BioMesh Decimate">
+      <Documentation short_help="Topology-preserving quadric decimation of a multi-material surface."
+                     long_help="Garland-Heckbert edge collapses that keep junction curves, corners, sheets and Materials.">
+        Quadric edge-collapse decimation (Garland and Heckbert) of a surface with the cell array
+        Materials that keeps the partition intact: corners stay, junction-curve vertices only
+        slide along their curve, sheet vertices collapse within their sheet to the
+        volume-preserving optimum. Collapses that would change topology, flip a normal, create
+        a thin triangle or an intersection are refused. Output keeps Materials and adds
+        VertexKind.
+      </Documentation>
+      <InputProperty name="Input" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPolyData"/>
+        </DataTypeDomain>
+        <Documentation>A multi-material surface with the cell array Materials.</Documentation>
+      </InputProperty>
+      <DoubleVectorProperty name="TargetReduction" command="SetTargetReduction" number_of_elements="1" default_values="0.9">
+        <DoubleRangeDomain name="range" min="0" max="0.999"/>
+        <Documentation>Fraction of the triangles to remove (default 0.9).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaximumError" command="SetMaximumError" number_of_elements="1" default_values="0">
+        <Documentation>Largest quadric error as a distance in the surface's units (mm for a CT
+        in mm); 0 (default): twice the median edge length (two voxels on stair-step surfaces);
+        negative: no bound.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MinimumAngle" command="SetMinimumAngle" number_of_elements="1" default_values="15">
+        <DoubleRangeDomain name="range" min="0" max="59"/>
+        <Documentation>No collapse may create a triangle with an angle below this, in degrees
+        (default 15); thin triangles left by the input are flipped or collapsed away.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaximumNormalChange" command="SetMaximumNormalChange" number_of_elements="1" default_values="60" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="1" max="180"/>
+        <Documentation>Largest change of a face normal one collapse may cause, degrees (default 60).</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="PreserveVolume" command="SetPreserveVolume" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Volume-preserving vertex placement (default on).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="PreserveBoundary" command="SetPreserveBoundary" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Keep the boundary of an open surface fixed (default on).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="PreventIntersections" command="SetPreventIntersections" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Refuse collapses whose triangles would intersect others (default on).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="FlipEdges" command="SetFlipEdges" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Flip edges afterwards where that raises the smaller angle (default on).</Documentation>
+      </IntVectorProperty>
+      <IdTypeVectorProperty name="PinnedPoints" command="AddPinnedPoint" clean_command="RemoveAllPinnedPoints"
+                            repeat_command="1" number_of_elements_per_command="1" number_of_elements="0" panel_visibility="advanced">
+        <Documentation>Point ids that are never removed or moved. Empty by default.</Documentation>
+      </IdTypeVectorProperty>
+      <StringVectorProperty name="PinnedArrayName" command="SetPinnedArrayName" number_of_elements="1" default_values="" panel_visibility="advanced">
+        <Documentation>Name of a point array; points where it is non-zero are kept. Empty
+        (default): none.</Documentation>
+      </StringVectorProperty>
+      <Hints>
+        <ShowInMenu category="BioMesh3D"/>
+      </Hints>
+    </SourceProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
