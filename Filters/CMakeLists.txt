@@ -13,6 +13,7 @@ set(core_sources
   Core/fair.cxx
   Core/label_volume.cxx
   Core/mesh_agreement.cxx
+  Core/mesh_improvement.cxx
   Core/parallel.cxx
   Core/phantom.cxx
   Core/quadric_decimation.cxx
@@ -30,6 +31,7 @@ set(core_headers
   Core/fair.h
   Core/label_volume.h
   Core/mesh_agreement.h
+  Core/mesh_improvement.h
   Core/parallel.h
   Core/phantom.h
   Core/progress.h

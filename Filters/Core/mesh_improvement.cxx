@@ -1,0 +1,1696 @@
+#include "mesh_improvement.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <unordered_map>
+#include <unordered_set>
+
+#include "errors.h"
+#include "parallel.h"
+#include "triangle_geometry.h"
+
+namespace biomesh
+{
+namespace
+{
+using geom::V3;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Regular tet reference: W columns e1, (1/2, sqrt(3)/2, 0), (1/2, sqrt(3)/6, sqrt(2/3));
+// Winv is its inverse (upper triangular).
+const double kWinv[3][3] = { { 1.0, -1.0 / std::sqrt(3.0), -1.0 / std::sqrt(6.0) },
+  { 0.0, 2.0 / std::sqrt(3.0), -1.0 / std::sqrt(6.0) }, { 0.0, 0.0, std::sqrt(1.5) } };
+
+double det3(const double a[3][3])
+{
+  return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
+         a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+         a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+}
+
+// T = A * Winv where A has columns p1-p0, p2-p0, p3-p0 (A[row][col]).
+void tet_T(const double p[4][3], double T[3][3])
+{
+  double A[3][3];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      A[r][c] = p[c + 1][r] - p[0][r];
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+    {
+      double s = 0;
+      for (int k = 0; k < 3; ++k)
+        s += A[r][k] * kWinv[k][c];
+      T[r][c] = s;
+    }
+}
+
+// Inverse mean ratio |T|^2 / (3 det(T)^(2/3)) and its gradient with respect to the 4 vertices
+// (grad may be null). Returns +inf for det <= 0.
+double tet_inverse_mean_ratio(const double p[4][3], double grad[4][3])
+{
+  double T[3][3];
+  tet_T(p, T);
+  const double d = det3(T);
+  if (!(d > 0))
+    return kInf;
+  double f2 = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      f2 += T[r][c] * T[r][c];
+  const double d23 = std::cbrt(d * d);
+  const double mu = f2 / (3.0 * d23);
+  if (grad)
+  {
+    // d mu / dT = 2/(3 d^(2/3)) (T - |T|^2/3 T^-T)
+    double inv[3][3]; // inverse of T
+    inv[0][0] = (T[1][1] * T[2][2] - T[1][2] * T[2][1]) / d;
+    inv[0][1] = (T[0][2] * T[2][1] - T[0][1] * T[2][2]) / d;
+    inv[0][2] = (T[0][1] * T[1][2] - T[0][2] * T[1][1]) / d;
+    inv[1][0] = (T[1][2] * T[2][0] - T[1][0] * T[2][2]) / d;
+    inv[1][1] = (T[0][0] * T[2][2] - T[0][2] * T[2][0]) / d;
+    inv[1][2] = (T[0][2] * T[1][0] - T[0][0] * T[1][2]) / d;
+    inv[2][0] = (T[1][0] * T[2][1] - T[1][1] * T[2][0]) / d;
+    inv[2][1] = (T[0][1] * T[2][0] - T[0][0] * T[2][1]) / d;
+    inv[2][2] = (T[0][0] * T[1][1] - T[0][1] * T[1][0]) / d;
+    double G[3][3];
+    const double s = 2.0 / (3.0 * d23);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c)
+        G[r][c] = s * (T[r][c] - f2 / 3.0 * inv[c][r]);
+    // d mu / dA = G * Winv^T ; column c of dA is the gradient for vertex c+1.
+    for (int c = 0; c < 3; ++c)
+      for (int r = 0; r < 3; ++r)
+      {
+        double g = 0;
+        for (int k = 0; k < 3; ++k)
+          g += G[r][k] * kWinv[c][k];
+        grad[c + 1][r] = g;
+      }
+    for (int r = 0; r < 3; ++r)
+      grad[0][r] = -(grad[1][r] + grad[2][r] + grad[3][r]);
+  }
+  return mu;
+}
+
+// Hex corners: for corner i, its three neighbours ordered so that the corner tet is positive
+// for a VTK hexahedron.
+const int kHexCorner[8][4] = { { 0, 1, 3, 4 }, { 1, 2, 0, 5 }, { 2, 3, 1, 6 }, { 3, 0, 2, 7 },
+  { 4, 7, 5, 0 }, { 5, 4, 6, 1 }, { 6, 5, 7, 2 }, { 7, 6, 4, 3 } };
+
+double corner_det(const double p[8][3], int c)
+{
+  const int* k = kHexCorner[c];
+  double A[3][3];
+  for (int r = 0; r < 3; ++r)
+    for (int j = 0; j < 3; ++j)
+      A[r][j] = p[k[j + 1]][r] - p[k[0]][r];
+  return det3(A);
+}
+
+// Mean ratio of a corner with a cube as reference: 3 det^(2/3) / |A|^2.
+double corner_mean_ratio(const double p[8][3], int c)
+{
+  const int* k = kHexCorner[c];
+  double A[3][3], f2 = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int j = 0; j < 3; ++j)
+    {
+      A[r][j] = p[k[j + 1]][r] - p[k[0]][r];
+      f2 += A[r][j] * A[r][j];
+    }
+  const double d = det3(A);
+  if (!(f2 > 0))
+    return 0;
+  const double m = 3.0 * std::cbrt(std::abs(d) * std::abs(d)) / f2;
+  return d > 0 ? m : -m;
+}
+
+double hex_inverse_mean_ratio(const double p[8][3])
+{
+  double s = 0;
+  for (int c = 0; c < 8; ++c)
+  {
+    const double m = corner_mean_ratio(p, c);
+    if (!(m > 0))
+      return kInf;
+    s += 1.0 / m;
+  }
+  return s / 8.0;
+}
+
+enum class NodeState : uint8_t
+{
+  Free,
+  Slide,
+  Fixed
+};
+
+struct Umbrella
+{
+  std::vector<std::array<V3, 3>> tris; // the original surface triangles around a node
+};
+
+class Improver
+{
+public:
+  Improver(const VolumeMesh& in, const ImproveParams& p, ImproveReport& r)
+    : P(p)
+    , R(r)
+    , m(in)
+  {
+    nvc = m.verts_per_cell;
+    tets = nvc == 4;
+    const int64_t np = m.point_count();
+    active.assign(size_t(m.cell_count()), 1);
+    if (!p.materials.empty())
+      for (int64_t c = 0; c < m.cell_count(); ++c)
+        active[size_t(c)] = std::find(p.materials.begin(), p.materials.end(),
+                              m.material[size_t(c)]) != p.materials.end();
+    if (!p.cells.empty())
+    {
+      std::vector<char> sel(size_t(m.cell_count()), 0);
+      for (int64_t c : p.cells)
+        sel[size_t(c)] = 1;
+      for (int64_t c = 0; c < m.cell_count(); ++c)
+        active[size_t(c)] = active[size_t(c)] && sel[size_t(c)];
+    }
+    classify_nodes(np);
+    rebuild();
+  }
+
+  double cell_inverse_quality(int64_t c, int64_t node, const V3& x, double grad[3]) const
+  {
+    // Inverse mean ratio of cell c with node `node` at x; gradient wrt that node (tets).
+    if (tets)
+    {
+      double p[4][3], g[4][3];
+      int which = -1;
+      for (int i = 0; i < 4; ++i)
+      {
+        const int64_t id = m.cells[size_t(4 * c + i)];
+        const double* q = id == node ? x.data() : m.points.data() + 3 * id;
+        if (id == node)
+          which = i;
+        p[i][0] = q[0];
+        p[i][1] = q[1];
+        p[i][2] = q[2];
+      }
+      const double v = tet_inverse_mean_ratio(p, grad ? g : nullptr);
+      if (grad && which >= 0 && std::isfinite(v))
+        for (int a = 0; a < 3; ++a)
+          grad[a] += g[which][a];
+      return v;
+    }
+    double p[8][3];
+    for (int i = 0; i < 8; ++i)
+    {
+      const int64_t id = m.cells[size_t(8 * c + i)];
+      const double* q = id == node ? x.data() : m.points.data() + 3 * id;
+      p[i][0] = q[0];
+      p[i][1] = q[1];
+      p[i][2] = q[2];
+    }
+    return hex_inverse_mean_ratio(p);
+  }
+
+  double cell_quality(int64_t c) const
+  {
+    if (tets)
+    {
+      double p[4][3];
+      load<4>(c, p);
+      return tet_mean_ratio(p);
+    }
+    double p[8][3];
+    load<8>(c, p);
+    return hex_mean_ratio(p);
+  }
+
+  bool cell_valid_with(int64_t c, int64_t node, const V3& x) const
+  {
+    if (tets)
+    {
+      double p[4][3];
+      load<4>(c, p, node, &x);
+      return tet_signed_volume(p[0], p[1], p[2], p[3]) > 0;
+    }
+    double p[8][3];
+    load<8>(c, p, node, &x);
+    for (int k = 0; k < 8; ++k)
+      if (!(corner_det(p, k) > 0))
+        return false;
+    return true;
+  }
+
+  double cell_quality_with(int64_t c, int64_t node, const V3& x) const
+  {
+    if (tets)
+    {
+      double p[4][3];
+      load<4>(c, p, node, &x);
+      return tet_mean_ratio(p);
+    }
+    double p[8][3];
+    load<8>(c, p, node, &x);
+    return hex_mean_ratio(p);
+  }
+
+  template <int N>
+  void load(int64_t c, double p[N][3], int64_t node = -1, const V3* x = nullptr) const
+  {
+    for (int i = 0; i < N; ++i)
+    {
+      const int64_t id = m.cells[size_t(N * c + i)];
+      const double* q = (id == node && x) ? x->data() : m.points.data() + 3 * id;
+      p[i][0] = q[0];
+      p[i][1] = q[1];
+      p[i][2] = q[2];
+    }
+  }
+
+  V3 pos(int64_t v) const
+  {
+    return { m.points[size_t(3 * v)], m.points[size_t(3 * v + 1)], m.points[size_t(3 * v + 2)] };
+  }
+  void set(int64_t v, const V3& x)
+  {
+    m.points[size_t(3 * v)] = x[0];
+    m.points[size_t(3 * v + 1)] = x[1];
+    m.points[size_t(3 * v + 2)] = x[2];
+  }
+
+  // Sliding nodes stay on their original surface triangles.
+  V3 constrain(int64_t v, const V3& x) const
+  {
+    if (state[size_t(v)] != NodeState::Slide)
+      return x;
+    const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
+    double best = kInf;
+    V3 out = x;
+    for (const auto& t : u.tris)
+    {
+      V3 q;
+      const double d = geom::point_triangle_distance(x, t[0], t[1], t[2], &q);
+      if (d < best)
+      {
+        best = d;
+        out = q;
+      }
+    }
+    return out;
+  }
+
+  bool movable(int64_t v) const { return state[size_t(v)] != NodeState::Fixed; }
+
+  // ---- methods ------------------------------------------------------------------------
+  void laplacian(int iterations)
+  {
+    for (int it = 0; it < iterations; ++it)
+    {
+      std::vector<double> next = m.points;
+      parallel_for(m.point_count(), 4096,
+        [&](int64_t b, int64_t e)
+        {
+          for (int64_t v = b; v < e; ++v)
+          {
+            if (!movable(v))
+              continue;
+            const V3 x = constrain(v, centroid(v));
+            next[size_t(3 * v)] = x[0];
+            next[size_t(3 * v + 1)] = x[1];
+            next[size_t(3 * v + 2)] = x[2];
+          }
+        });
+      m.points.swap(next);
+      ++R.sweeps;
+    }
+  }
+
+  void smart_laplacian(int iterations)
+  {
+    for (int it = 0; it < iterations; ++it)
+    {
+      int64_t moved = 0;
+      for (const auto& color : colors)
+      {
+        std::vector<char> did(color.size(), 0);
+        parallel_for(int64_t(color.size()), 256,
+          [&](int64_t b, int64_t e)
+          {
+            for (int64_t k = b; k < e; ++k)
+            {
+              const int64_t v = color[size_t(k)];
+              const V3 x = constrain(v, centroid(v));
+              double oldMin = kInf, newMin = kInf;
+              bool ok = true;
+              for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && ok; ++i)
+              {
+                const int64_t c = nc[size_t(i)];
+                oldMin = std::min(oldMin, cell_quality(c));
+                if (!cell_valid_with(c, v, x))
+                  ok = false;
+                else
+                  newMin = std::min(newMin, cell_quality_with(c, v, x));
+              }
+              if (ok && newMin >= oldMin && geom::norm(geom::sub(x, pos(v))) > 0)
+              {
+                set(v, x);
+                did[size_t(k)] = 1;
+              }
+            }
+          });
+        moved += std::count(did.begin(), did.end(), 1);
+      }
+      R.moves += moved;
+      ++R.sweeps;
+      if (moved == 0)
+        break;
+    }
+  }
+
+  // Knupp's untangling: minimise sum(|a - beta| - (a - beta)) over the corner determinants a
+  // around each node (smoothed by eps), which is zero once every a >= beta.
+  void untangle(int sweeps)
+  {
+    // Scale: median |det| of the corners.
+    std::vector<double> dets;
+    for (int64_t c = 0; c < m.cell_count(); c += std::max<int64_t>(1, m.cell_count() / 20000))
+      dets.push_back(std::abs(cell_min_det(c)));
+    std::nth_element(dets.begin(), dets.begin() + long(dets.size() / 2), dets.end());
+    const double scale = dets.empty() ? 1.0 : std::max(dets[dets.size() / 2], 1e-300);
+    const double beta = 0.02 * scale, eps = 1e-3 * scale;
+    for (int s = 0; s < sweeps; ++s)
+    {
+      if (count_inverted_now() == 0)
+        break;
+      for (const auto& color : colors)
+      {
+        parallel_for(int64_t(color.size()), 256,
+          [&](int64_t b, int64_t e)
+          {
+            for (int64_t k = b; k < e; ++k)
+            {
+              const int64_t v = color[size_t(k)];
+              bool tangled = false;
+              for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && !tangled; ++i)
+                tangled = cell_min_det(nc[size_t(i)]) < beta;
+              if (!tangled)
+                continue;
+              untangle_node(v, beta, eps);
+            }
+          });
+      }
+      ++R.sweeps;
+    }
+  }
+
+  double untangle_objective(int64_t v, const V3& x, double beta, double eps) const
+  {
+    double f = 0;
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+    {
+      const int64_t c = nc[size_t(i)];
+      if (tets)
+      {
+        double p[4][3];
+        load<4>(c, p, v, &x);
+        const double a = 6.0 * tet_signed_volume(p[0], p[1], p[2], p[3]) - beta;
+        f += std::sqrt(a * a + eps * eps) - a;
+      }
+      else
+      {
+        double p[8][3];
+        load<8>(c, p, v, &x);
+        for (int k = 0; k < 8; ++k)
+        {
+          const double a = corner_det(p, k) - beta;
+          f += std::sqrt(a * a + eps * eps) - a;
+        }
+      }
+    }
+    return f;
+  }
+
+  void untangle_node(int64_t v, double beta, double eps)
+  {
+    V3 x = pos(v);
+    const double h = local_size(v);
+    double f = untangle_objective(v, x, beta, eps);
+    for (int it = 0; it < 20; ++it)
+    {
+      V3 g;
+      const double dh = 1e-6 * h;
+      for (int a = 0; a < 3; ++a)
+      {
+        V3 xp = x, xm = x;
+        xp[size_t(a)] += dh;
+        xm[size_t(a)] -= dh;
+        g[size_t(a)] =
+          (untangle_objective(v, xp, beta, eps) - untangle_objective(v, xm, beta, eps)) / (2 * dh);
+      }
+      const double gn = geom::norm(g);
+      if (!(gn > 0))
+        break;
+      double t = 0.5 * h / gn;
+      bool improved = false;
+      for (int ls = 0; ls < 20; ++ls, t *= 0.5)
+      {
+        const V3 y = constrain(v, geom::sub(x, geom::mul(g, t)));
+        const double fy = untangle_objective(v, y, beta, eps);
+        if (fy < f)
+        {
+          x = y;
+          f = fy;
+          improved = true;
+          break;
+        }
+      }
+      if (!improved || f <= 1e-12 * (eps + beta))
+        break;
+    }
+    set(v, x);
+  }
+
+  // Shape optimisation: per node, minimise the summed inverse mean ratio of its cells by
+  // gradient steps with backtracking; a step is taken only if it lowers the sum and keeps
+  // every cell valid (the inverse mean ratio is infinite for inverted cells: a barrier).
+  double shape(int sweeps)
+  {
+    double last = total_inverse();
+    for (int s = 0; s < sweeps; ++s)
+    {
+      for (const auto& color : colors)
+      {
+        parallel_for(int64_t(color.size()), 128,
+          [&](int64_t b, int64_t e)
+          {
+            for (int64_t k = b; k < e; ++k)
+              shape_node(color[size_t(k)]);
+          });
+      }
+      ++R.sweeps;
+      const double now = total_inverse();
+      if (!(now < last * (1 - P.tolerance)))
+      {
+        last = now;
+        break;
+      }
+      last = now;
+    }
+    return last;
+  }
+
+  double node_objective(int64_t v, const V3& x, V3* grad) const
+  {
+    // Sum of (inverse mean ratio)^power over the node's cells: power 1 optimises the
+    // average, larger powers weigh the worst cell more (an approximation of max-min).
+    double f = 0;
+    double g[3] = { 0, 0, 0 };
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+    {
+      double gc[3] = { 0, 0, 0 };
+      const double q = cell_inverse_quality(nc[size_t(i)], v, x, grad && tets ? gc : nullptr);
+      if (!std::isfinite(q))
+        return kInf;
+      if (power == 1)
+      {
+        f += q;
+        for (int a = 0; a < 3; ++a)
+          g[a] += gc[a];
+      }
+      else
+      {
+        const double qp = std::pow(q, power - 1);
+        f += qp * q;
+        for (int a = 0; a < 3; ++a)
+          g[a] += power * qp * gc[a];
+      }
+    }
+    if (grad)
+    {
+      if (tets)
+        *grad = { g[0], g[1], g[2] };
+      else
+      {
+        const double dh = 1e-6 * local_size(v);
+        for (int a = 0; a < 3; ++a)
+        {
+          V3 xp = x, xm = x;
+          xp[size_t(a)] += dh;
+          xm[size_t(a)] -= dh;
+          (*grad)[size_t(a)] =
+            (node_objective(v, xp, nullptr) - node_objective(v, xm, nullptr)) / (2 * dh);
+        }
+      }
+    }
+    return f;
+  }
+
+  void shape_node(int64_t v)
+  {
+    V3 x = pos(v);
+    V3 g;
+    double f = node_objective(v, x, &g);
+    if (!std::isfinite(f))
+      return;
+    const double h = local_size(v);
+    bool moved = false;
+    for (int it = 0; it < 4; ++it)
+    {
+      if (state[size_t(v)] == NodeState::Slide)
+      {
+        // Only the component within the surface.
+        const V3& n = slideNormal[size_t(slot[size_t(v)])];
+        g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
+      }
+      const double gn = geom::norm(g);
+      if (!(gn > 1e-14))
+        break;
+      double t = 0.2 * h / gn;
+      bool improved = false;
+      for (int ls = 0; ls < 12; ++ls, t *= 0.5)
+      {
+        const V3 y = constrain(v, geom::sub(x, geom::mul(g, t)));
+        V3 gy;
+        const double fy = node_objective(v, y, &gy);
+        if (fy < f)
+        {
+          x = y;
+          f = fy;
+          g = gy;
+          improved = true;
+          break;
+        }
+      }
+      if (!improved)
+        break;
+      moved = true;
+    }
+    if (moved)
+      set(v, x);
+  }
+
+  double total_inverse() const
+  {
+    const int64_t n = m.cell_count();
+    const int64_t grain = 8192;
+    std::vector<double> part(size_t((n + grain - 1) / grain + 1), 0.0);
+    parallel_for(n, grain,
+      [&](int64_t b, int64_t e)
+      {
+        double s = 0;
+        for (int64_t c = b; c < e; ++c)
+        {
+          if (!active[size_t(c)])
+            continue;
+          const double q = cell_quality(c);
+          s += q > 0 ? 1.0 / q : 1e6;
+        }
+        part[size_t(b / grain)] = s;
+      });
+    return std::accumulate(part.begin(), part.end(), 0.0);
+  }
+
+  // ---- flips (tets) ---------------------------------------------------------------------
+  int64_t flip_pass()
+  {
+    if (!tets)
+      return 0;
+    const int64_t nt = m.cell_count();
+    // Faces -> tets.
+    struct FaceRec
+    {
+      std::array<int64_t, 3> k;
+      int64_t tet;
+      int apex;
+    };
+    std::vector<FaceRec> faces;
+    faces.reserve(size_t(4 * nt));
+    static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+    for (int64_t t = 0; t < nt; ++t)
+      for (int i = 0; i < 4; ++i)
+      {
+        std::array<int64_t, 3> k{ m.cells[size_t(4 * t + fv[i][0])],
+          m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])] };
+        std::sort(k.begin(), k.end());
+        faces.push_back({ k, t, i });
+      }
+    std::sort(faces.begin(), faces.end(),
+      [](const FaceRec& a, const FaceRec& b) { return a.k != b.k ? a.k < b.k : a.tet < b.tet; });
+    // Edges that exist, for the "new edge must not exist" test.
+    std::unordered_set<uint64_t> edgeSet;
+    auto ekey = [](int64_t a, int64_t b)
+    {
+      if (a > b)
+        std::swap(a, b);
+      return uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b);
+    };
+    for (int64_t t = 0; t < nt; ++t)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+          edgeSet.insert(ekey(m.cells[size_t(4 * t + i)], m.cells[size_t(4 * t + j)]));
+    std::vector<double> q(static_cast<size_t>(nt));
+    parallel_for(nt, 8192,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t t = b; t < e; ++t)
+          q[size_t(t)] = cell_quality(t);
+      });
+    std::vector<char> touched(size_t(nt), 0);
+    std::vector<std::array<int64_t, 4>> added;
+    std::vector<int32_t> addedMat;
+    std::vector<char> removed(size_t(nt), 0);
+    int64_t flips = 0;
+
+    // Edge removal around interior edges of the worst tets first.
+    std::vector<int64_t> order(static_cast<size_t>(nt));
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+      [&](int64_t a, int64_t b)
+      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
+    const int64_t worstCount = std::max<int64_t>(1, nt / 5);
+    // Tets around each vertex, for edge rings.
+    std::vector<int64_t> off(size_t(m.point_count()) + 1, 0), inc;
+    for (int64_t id : m.cells)
+      off[size_t(id) + 1]++;
+    std::partial_sum(off.begin(), off.end(), off.begin());
+    inc.resize(size_t(off.back()));
+    {
+      std::vector<int64_t> fill(off.begin(), off.end() - 1);
+      for (int64_t t = 0; t < nt; ++t)
+        for (int i = 0; i < 4; ++i)
+          inc[size_t(fill[size_t(m.cells[size_t(4 * t + i)])]++)] = t;
+    }
+    for (int64_t oi = 0; oi < worstCount; ++oi)
+    {
+      const int64_t t0 = order[size_t(oi)];
+      if (touched[size_t(t0)] || !active[size_t(t0)])
+        continue;
+      bool done = false;
+      for (int i = 0; i < 4 && !done; ++i)
+        for (int j = i + 1; j < 4 && !done; ++j)
+        {
+          const int64_t a = m.cells[size_t(4 * t0 + i)], b = m.cells[size_t(4 * t0 + j)];
+          if (!movable_edge(a, b))
+            continue;
+          done = try_edge_removal(a, b, off, inc, q, touched, removed, added, addedMat, edgeSet);
+        }
+      flips += done;
+      if (done)
+        R.edge_removals++;
+    }
+    // 2-3 face removal for faces of the worst tets.
+    for (size_t i = 0; i + 1 < faces.size(); ++i)
+    {
+      if (faces[i].k != faces[i + 1].k)
+        continue;
+      const int64_t t1 = faces[i].tet, t2 = faces[i + 1].tet;
+      ++i;
+      if (touched[size_t(t1)] || touched[size_t(t2)] || !active[size_t(t1)] || !active[size_t(t2)])
+        continue;
+      if (m.material[size_t(t1)] != m.material[size_t(t2)])
+        continue;
+      const double oldMin = std::min(q[size_t(t1)], q[size_t(t2)]);
+      if (oldMin > worstQuality)
+        continue;
+      const auto& k = faces[i].k;
+      // Apexes.
+      int64_t d = -1, e = -1;
+      for (int s = 0; s < 4; ++s)
+      {
+        const int64_t v1 = m.cells[size_t(4 * t1 + s)], v2 = m.cells[size_t(4 * t2 + s)];
+        if (v1 != k[0] && v1 != k[1] && v1 != k[2])
+          d = v1;
+        if (v2 != k[0] && v2 != k[1] && v2 != k[2])
+          e = v2;
+      }
+      if (d < 0 || e < 0 || edgeSet.count(ekey(d, e)))
+        continue;
+      std::array<std::array<int64_t, 4>, 3> nt3;
+      double newMin = kInf;
+      bool ok = true;
+      for (int s = 0; s < 3 && ok; ++s)
+      {
+        std::array<int64_t, 4> t{ k[size_t(s)], k[size_t((s + 1) % 3)], d, e };
+        double p[4][3];
+        for (int w = 0; w < 4; ++w)
+          for (int a = 0; a < 3; ++a)
+            p[w][a] = m.points[size_t(3 * t[size_t(w)] + a)];
+        if (tet_signed_volume(p[0], p[1], p[2], p[3]) < 0)
+        {
+          std::swap(t[0], t[1]);
+          for (int a = 0; a < 3; ++a)
+            std::swap(p[0][a], p[1][a]);
+        }
+        const double qq = tet_mean_ratio(p);
+        if (!(qq > 0))
+          ok = false;
+        newMin = std::min(newMin, qq);
+        nt3[size_t(s)] = t;
+      }
+      // The three new tets must fill exactly the two old ones: their volumes add up.
+      if (ok)
+      {
+        double vOld = 0, vNew = 0;
+        for (int64_t t : { t1, t2 })
+        {
+          double p[4][3];
+          load<4>(t, p);
+          vOld += tet_signed_volume(p[0], p[1], p[2], p[3]);
+        }
+        for (const auto& t : nt3)
+          vNew += tet_signed_volume(m.points.data() + 3 * t[0], m.points.data() + 3 * t[1],
+            m.points.data() + 3 * t[2], m.points.data() + 3 * t[3]);
+        ok = std::abs(vNew - vOld) <= 1e-9 * std::abs(vOld);
+      }
+      if (!ok || !(newMin > oldMin * 1.01))
+        continue;
+      touched[size_t(t1)] = touched[size_t(t2)] = 1;
+      removed[size_t(t1)] = removed[size_t(t2)] = 1;
+      for (const auto& t : nt3)
+      {
+        added.push_back(t);
+        addedMat.push_back(m.material[size_t(t1)]);
+      }
+      edgeSet.insert(ekey(d, e));
+      ++flips;
+      R.flips23++;
+    }
+    if (flips == 0)
+      return 0;
+    // Rebuild the cell list: survivors in order, then the new tets.
+    std::vector<int64_t> cells;
+    std::vector<int32_t> mats;
+    std::vector<char> act;
+    cells.reserve(m.cells.size() + 4 * added.size());
+    for (int64_t t = 0; t < nt; ++t)
+    {
+      if (removed[size_t(t)])
+        continue;
+      cells.insert(cells.end(), m.cells.begin() + 4 * t, m.cells.begin() + 4 * t + 4);
+      mats.push_back(m.material[size_t(t)]);
+      act.push_back(active[size_t(t)]);
+    }
+    for (size_t i = 0; i < added.size(); ++i)
+    {
+      cells.insert(cells.end(), added[i].begin(), added[i].end());
+      mats.push_back(addedMat[i]);
+      act.push_back(1);
+    }
+    m.cells.swap(cells);
+    m.material.swap(mats);
+    active.swap(act);
+    rebuild();
+    return flips;
+  }
+
+  // Vertex insertion (after Klingner and Shewchuk): for the worst tets that touch the
+  // boundary or an interface, insert a point a little inside from their constrained face,
+  // remove the tets whose circumsphere holds it (a cavity grown across unconstrained faces
+  // of one material only), and connect the cavity's faces to it. Accepted only when the new
+  // tets are all better than the worst tet they replace; the new node is free, so the
+  // smoothing that follows can move it further.
+  int64_t insert_pass(double threshold)
+  {
+    if (!tets)
+      return 0;
+    const int64_t nt = m.cell_count();
+    static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+    // Neighbour across each face (-1: constrained or none).
+    struct FR
+    {
+      std::array<int64_t, 3> k;
+      int64_t tet;
+      int face;
+    };
+    std::vector<FR> recs;
+    recs.reserve(size_t(4 * nt));
+    for (int64_t t = 0; t < nt; ++t)
+      for (int i = 0; i < 4; ++i)
+      {
+        std::array<int64_t, 3> k{ m.cells[size_t(4 * t + fv[i][0])],
+          m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])] };
+        std::sort(k.begin(), k.end());
+        recs.push_back({ k, t, i });
+      }
+    std::sort(recs.begin(), recs.end(),
+      [](const FR& a, const FR& b) { return a.k != b.k ? a.k < b.k : a.tet < b.tet; });
+    std::vector<int64_t> nbr(size_t(4 * nt), -1);
+    for (size_t i = 0; i + 1 < recs.size(); ++i)
+    {
+      if (recs[i].k != recs[i + 1].k)
+        continue;
+      const int64_t a = recs[i].tet, b = recs[i + 1].tet;
+      if (m.material[size_t(a)] == m.material[size_t(b)] && active[size_t(a)] && active[size_t(b)])
+      {
+        nbr[size_t(4 * a + recs[i].face)] = b;
+        nbr[size_t(4 * b + recs[i + 1].face)] = a;
+      }
+      ++i;
+    }
+    std::vector<double> q(static_cast<size_t>(nt));
+    for (int64_t t = 0; t < nt; ++t)
+      q[size_t(t)] = cell_quality(t);
+    std::vector<int64_t> order;
+    for (int64_t t = 0; t < nt; ++t)
+      if (active[size_t(t)] && q[size_t(t)] < threshold)
+        order.push_back(t);
+    std::sort(order.begin(), order.end(),
+      [&](int64_t a, int64_t b)
+      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
+    std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
+    std::vector<std::array<int64_t, 4>> added;
+    std::vector<int32_t> addedMat;
+    int64_t inserted = 0;
+    auto P3 = [&](int64_t id) { return m.points.data() + 3 * id; };
+    auto in_sphere = [&](int64_t t, const V3& p)
+    {
+      // Circumsphere test through the circumcentre.
+      const double* a = P3(m.cells[size_t(4 * t)]);
+      double A[3][3], rhs[3];
+      for (int i = 0; i < 3; ++i)
+      {
+        const double* b = P3(m.cells[size_t(4 * t + i + 1)]);
+        double n2 = 0;
+        for (int c = 0; c < 3; ++c)
+        {
+          A[i][c] = b[c] - a[c];
+          n2 += A[i][c] * A[i][c];
+        }
+        rhs[i] = 0.5 * n2;
+      }
+      const double d = det3(A);
+      if (!(std::abs(d) > 0))
+        return true;
+      double x[3];
+      for (int c = 0; c < 3; ++c)
+      {
+        double B[3][3];
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            B[i][j] = j == c ? rhs[i] : A[i][j];
+        x[c] = det3(B) / d;
+      }
+      double r2 = 0, d2 = 0;
+      for (int c = 0; c < 3; ++c)
+      {
+        r2 += x[c] * x[c];
+        const double e = p[size_t(c)] - a[c] - x[c];
+        d2 += e * e;
+      }
+      return d2 < r2 * (1 - 1e-12);
+    };
+    const size_t budget = std::min<size_t>(order.size(), 2000);
+    for (size_t oi = 0; oi < budget; ++oi)
+    {
+      const int64_t t0 = order[oi];
+      if (touched[size_t(t0)])
+        continue;
+      // A constrained face of t0, and a point a little inside from it.
+      int cf = -1;
+      for (int i = 0; i < 4; ++i)
+        if (nbr[size_t(4 * t0 + i)] < 0)
+          cf = i;
+      const int64_t* c = m.cells.data() + 4 * t0;
+      V3 p;
+      if (cf >= 0)
+      {
+        const V3 a = pos(c[fv[cf][0]]), b = pos(c[fv[cf][1]]), d = pos(c[fv[cf][2]]);
+        // fv faces are oriented outward for a positive tet: go against the normal.
+        V3 n = geom::cross(geom::sub(b, a), geom::sub(d, a));
+        const double nl = geom::norm(n);
+        if (!(nl > 0))
+          continue;
+        n = geom::mul(n, -1.0 / nl);
+        // Half way towards the opposite vertex's plane: inside the material even when the
+        // tet spans a thin region between two nearby surfaces.
+        const V3 apex = pos(c[cf]);
+        const double ht = std::abs(geom::dot(geom::sub(apex, a), n));
+        const double h = (geom::norm(geom::sub(b, a)) + geom::norm(geom::sub(d, b)) +
+                           geom::norm(geom::sub(a, d))) /
+                         3.0;
+        p = geom::add(geom::mul(geom::add(geom::add(a, b), d), 1.0 / 3.0),
+          geom::mul(n, std::min(0.5 * ht, 0.4 * h)));
+      }
+      else
+      {
+        p = geom::mul(
+          geom::add(geom::add(pos(c[0]), pos(c[1])), geom::add(pos(c[2]), pos(c[3]))), 0.25);
+      }
+      // Cavity: from t0 across unconstrained faces, tets whose circumsphere holds p.
+      std::vector<int64_t> cav{ t0 };
+      std::unordered_set<int64_t> inCav{ t0 };
+      for (size_t k = 0; k < cav.size() && cav.size() < 64; ++k)
+        for (int i = 0; i < 4; ++i)
+        {
+          const int64_t n = nbr[size_t(4 * cav[k] + i)];
+          if (n < 0 || inCav.count(n) || touched[size_t(n)])
+            continue;
+          if (in_sphere(n, p))
+          {
+            cav.push_back(n);
+            inCav.insert(n);
+          }
+        }
+      // Star-shape: every cavity face must see p; drop offending tets (not t0) and retry.
+      std::vector<std::array<int64_t, 4>> newTets;
+      bool ok = false;
+      for (int attempt = 0; attempt < 8 && !ok; ++attempt)
+      {
+        newTets.clear();
+        bool bad = false;
+        int64_t culprit = -1;
+        for (int64_t t : cav)
+          for (int i = 0; i < 4 && !bad; ++i)
+          {
+            const int64_t n = nbr[size_t(4 * t + i)];
+            if (n >= 0 && inCav.count(n))
+              continue;
+            const int64_t* cc = m.cells.data() + 4 * t;
+            std::array<int64_t, 4> nt4{ cc[fv[i][0]], cc[fv[i][2]], cc[fv[i][1]], -1 };
+            // (face reversed so that p is on its positive side) + p
+            const V3 x0 = pos(nt4[0]), x1 = pos(nt4[1]), x2 = pos(nt4[2]);
+            if (!(tet_signed_volume(x0.data(), x1.data(), x2.data(), p.data()) > 0))
+            {
+              bad = true;
+              culprit = t;
+              break;
+            }
+            newTets.push_back(nt4);
+          }
+        if (!bad)
+        {
+          ok = true;
+          break;
+        }
+        if (culprit == t0)
+          break;
+        cav.erase(std::remove(cav.begin(), cav.end(), culprit), cav.end());
+        inCav.erase(culprit);
+      }
+      if (!ok || newTets.empty())
+        continue;
+      // Quality: new tets versus the worst cavity tet.
+      double oldMin = kInf;
+      for (int64_t t : cav)
+        oldMin = std::min(oldMin, q[size_t(t)]);
+      double newMin = kInf;
+      for (auto& t : newTets)
+      {
+        double pp[4][3];
+        for (int w = 0; w < 3; ++w)
+          for (int a = 0; a < 3; ++a)
+            pp[w][a] = m.points[size_t(3 * t[size_t(w)] + a)];
+        for (int a = 0; a < 3; ++a)
+          pp[3][a] = p[size_t(a)];
+        newMin = std::min(newMin, tet_mean_ratio(pp));
+      }
+      if (!(newMin > oldMin * 1.05))
+        continue;
+      const int64_t id = m.point_count();
+      m.points.insert(m.points.end(), p.begin(), p.end());
+      state.push_back(NodeState::Free);
+      slot.push_back(-1);
+      for (auto& t : newTets)
+      {
+        t[3] = id;
+        added.push_back(t);
+        addedMat.push_back(m.material[size_t(t0)]);
+      }
+      for (int64_t t : cav)
+      {
+        touched[size_t(t)] = 1;
+        removed[size_t(t)] = 1;
+        // The cavity's neighbours must not be used by another insertion in this pass.
+        for (int i = 0; i < 4; ++i)
+          if (nbr[size_t(4 * t + i)] >= 0)
+            touched[size_t(nbr[size_t(4 * t + i)])] = 1;
+      }
+      ++inserted;
+    }
+    if (!inserted)
+      return 0;
+    std::vector<int64_t> cells;
+    std::vector<int32_t> mats;
+    std::vector<char> act;
+    for (int64_t t = 0; t < nt; ++t)
+    {
+      if (removed[size_t(t)])
+        continue;
+      cells.insert(cells.end(), m.cells.begin() + 4 * t, m.cells.begin() + 4 * t + 4);
+      mats.push_back(m.material[size_t(t)]);
+      act.push_back(active[size_t(t)]);
+    }
+    for (size_t i = 0; i < added.size(); ++i)
+    {
+      cells.insert(cells.end(), added[i].begin(), added[i].end());
+      mats.push_back(addedMat[i]);
+      act.push_back(1);
+    }
+    m.cells.swap(cells);
+    m.material.swap(mats);
+    active.swap(act);
+    R.insertions += inserted;
+    rebuild();
+    return inserted;
+  }
+
+  bool movable_edge(int64_t a, int64_t b) const
+  {
+    // Edges with both ends on the surface may lie on it: those are kept (checked exactly in
+    // try_edge_removal by the closed ring of same-material tets).
+    (void)a;
+    (void)b;
+    return true;
+  }
+
+  bool try_edge_removal(int64_t a, int64_t b, const std::vector<int64_t>& off,
+    const std::vector<int64_t>& inc, const std::vector<double>& q, std::vector<char>& touched,
+    std::vector<char>& removed, std::vector<std::array<int64_t, 4>>& added,
+    std::vector<int32_t>& addedMat, std::unordered_set<uint64_t>& edgeSet)
+  {
+    std::vector<int64_t> ring;
+    for (int64_t i = off[size_t(a)]; i < off[size_t(a + 1)]; ++i)
+    {
+      const int64_t t = inc[size_t(i)];
+      const int64_t* c = m.cells.data() + 4 * t;
+      if (c[0] == b || c[1] == b || c[2] == b || c[3] == b)
+        ring.push_back(t);
+    }
+    const size_t n = ring.size();
+    if (n < 3 || n > 7)
+      return false;
+    const int32_t mat = m.material[size_t(ring[0])];
+    double oldMin = kInf;
+    for (int64_t t : ring)
+    {
+      if (touched[size_t(t)] || !active[size_t(t)] || m.material[size_t(t)] != mat)
+        return false;
+      oldMin = std::min(oldMin, q[size_t(t)]);
+    }
+    // Chain the opposite edges into a closed polygon.
+    std::vector<std::pair<int64_t, int64_t>> opp;
+    for (int64_t t : ring)
+    {
+      int64_t o[2], k = 0;
+      for (int i = 0; i < 4; ++i)
+      {
+        const int64_t v = m.cells[size_t(4 * t + i)];
+        if (v != a && v != b)
+          o[k++] = v;
+      }
+      opp.emplace_back(o[0], o[1]);
+    }
+    std::vector<int64_t> poly{ opp[0].first, opp[0].second };
+    std::vector<char> used(n, 0);
+    used[0] = 1;
+    while (poly.size() < n)
+    {
+      bool found = false;
+      for (size_t i = 0; i < n; ++i)
+      {
+        if (used[i])
+          continue;
+        if (opp[i].first == poly.back())
+          poly.push_back(opp[i].second);
+        else if (opp[i].second == poly.back())
+          poly.push_back(opp[i].first);
+        else
+          continue;
+        used[i] = 1;
+        found = true;
+        break;
+      }
+      if (!found)
+        return false; // open ring: the edge is on the boundary or an interface
+    }
+    // The last opposite edge must close the polygon.
+    {
+      bool closes = false;
+      for (size_t i = 0; i < n; ++i)
+        if (!used[i] && ((opp[i].first == poly.back() && opp[i].second == poly.front()) ||
+                          (opp[i].second == poly.back() && opp[i].first == poly.front())))
+          closes = true;
+      if (!closes)
+        return false;
+    }
+    // Quality of triangle (i, j, k) of the polygon as two tets with a and b.
+    auto tri =
+      [&](size_t i, size_t j, size_t k, std::array<int64_t, 4>& ta, std::array<int64_t, 4>& tb)
+    {
+      ta = { poly[i], poly[j], poly[k], a };
+      tb = { poly[i], poly[k], poly[j], b };
+      double qa, qb;
+      {
+        double p[4][3];
+        for (int w = 0; w < 4; ++w)
+          for (int c = 0; c < 3; ++c)
+            p[w][c] = m.points[size_t(3 * ta[size_t(w)] + c)];
+        if (tet_signed_volume(p[0], p[1], p[2], p[3]) < 0)
+        {
+          std::swap(ta[1], ta[2]);
+          std::swap(tb[1], tb[2]);
+          for (int c = 0; c < 3; ++c)
+            std::swap(p[1][c], p[2][c]);
+        }
+        qa = tet_mean_ratio(p);
+      }
+      {
+        double p[4][3];
+        for (int w = 0; w < 4; ++w)
+          for (int c = 0; c < 3; ++c)
+            p[w][c] = m.points[size_t(3 * tb[size_t(w)] + c)];
+        qb = tet_signed_volume(p[0], p[1], p[2], p[3]) > 0 ? tet_mean_ratio(p) : -1.0;
+      }
+      return std::min(qa, qb);
+    };
+    // DP over the polygon (Klingner and Shewchuk): best[i][j] = best min quality of a
+    // triangulation of poly[i..j].
+    std::vector<std::vector<double>> best(n, std::vector<double>(n, kInf));
+    std::vector<std::vector<int>> split(n, std::vector<int>(n, -1));
+    for (size_t len = 2; len < n; ++len)
+      for (size_t i = 0; i + len < n; ++i)
+      {
+        const size_t j = i + len;
+        best[i][j] = -kInf;
+        for (size_t k = i + 1; k < j; ++k)
+        {
+          std::array<int64_t, 4> ta, tb;
+          const double v = std::min({ best[i][k], best[k][j], tri(i, k, j, ta, tb) });
+          if (v > best[i][j])
+          {
+            best[i][j] = v;
+            split[i][j] = int(k);
+          }
+        }
+      }
+    if (!(best[0][n - 1] > oldMin * 1.01) || !(best[0][n - 1] > 0))
+      return false;
+    // Collect the triangles and check the new edges are new.
+    std::vector<std::array<size_t, 3>> tris;
+    std::vector<std::pair<size_t, size_t>> stack{ { 0, n - 1 } };
+    while (!stack.empty())
+    {
+      auto [i, j] = stack.back();
+      stack.pop_back();
+      if (j - i < 2)
+        continue;
+      const size_t k = size_t(split[i][j]);
+      tris.push_back({ i, k, j });
+      stack.push_back({ i, k });
+      stack.push_back({ k, j });
+    }
+    auto ekey = [](int64_t x, int64_t y)
+    {
+      if (x > y)
+        std::swap(x, y);
+      return uint64_t(x) * 0x9E3779B97F4A7C15ull ^ uint64_t(y);
+    };
+    for (const auto& t : tris)
+      for (int e = 0; e < 3; ++e)
+      {
+        const size_t x = t[size_t(e)], y = t[size_t((e + 1) % 3)];
+        const bool polygonEdge =
+          (y == x + 1) || (x == y + 1) || (x == 0 && y == n - 1) || (y == 0 && x == n - 1);
+        if (!polygonEdge && edgeSet.count(ekey(poly[x], poly[y])))
+          return false;
+      }
+    // Volumes must match (the new tets fill the old star exactly).
+    double vOld = 0, vNew = 0;
+    for (int64_t t : ring)
+    {
+      double p[4][3];
+      load<4>(t, p);
+      vOld += tet_signed_volume(p[0], p[1], p[2], p[3]);
+    }
+    std::vector<std::array<int64_t, 4>> newTets;
+    for (const auto& t : tris)
+    {
+      std::array<int64_t, 4> ta, tb;
+      tri(t[0], t[1], t[2], ta, tb);
+      newTets.push_back(ta);
+      newTets.push_back(tb);
+      for (const auto& nt : { ta, tb })
+        vNew += tet_signed_volume(m.points.data() + 3 * nt[0], m.points.data() + 3 * nt[1],
+          m.points.data() + 3 * nt[2], m.points.data() + 3 * nt[3]);
+    }
+    if (std::abs(vNew - vOld) > 1e-9 * std::abs(vOld))
+      return false;
+    for (int64_t t : ring)
+    {
+      touched[size_t(t)] = 1;
+      removed[size_t(t)] = 1;
+    }
+    for (const auto& t : newTets)
+    {
+      added.push_back(t);
+      addedMat.push_back(mat);
+    }
+    for (const auto& t : tris)
+      for (int e = 0; e < 3; ++e)
+        edgeSet.insert(ekey(poly[t[size_t(e)]], poly[t[size_t((e + 1) % 3)]]));
+    return true;
+  }
+
+  // ---- bookkeeping ----------------------------------------------------------------------
+  void rebuild()
+  {
+    const int64_t np = m.point_count();
+    nc_off.assign(size_t(np) + 1, 0);
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      for (int i = 0; i < nvc; ++i)
+        nc_off[size_t(m.cells[size_t(nvc * c + i)]) + 1]++;
+    std::partial_sum(nc_off.begin(), nc_off.end(), nc_off.begin());
+    nc.resize(size_t(nc_off.back()));
+    std::vector<int64_t> fill(nc_off.begin(), nc_off.end() - 1);
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      for (int i = 0; i < nvc; ++i)
+      {
+        const int64_t v = m.cells[size_t(nvc * c + i)];
+        nc[size_t(fill[size_t(v)]++)] = c;
+      }
+    // Edge neighbours.
+    nb_off.assign(size_t(np) + 1, 0);
+    std::vector<std::vector<int64_t>> nbs(static_cast<size_t>(np));
+    static const int hexEdges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
+      { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+    {
+      const int64_t* v = m.cells.data() + nvc * c;
+      if (tets)
+      {
+        for (int i = 0; i < 4; ++i)
+          for (int j = 0; j < 4; ++j)
+            if (i != j)
+              nbs[size_t(v[i])].push_back(v[j]);
+      }
+      else
+      {
+        for (const auto& e : hexEdges)
+        {
+          nbs[size_t(v[e[0]])].push_back(v[e[1]]);
+          nbs[size_t(v[e[1]])].push_back(v[e[0]]);
+        }
+      }
+    }
+    nb.clear();
+    for (int64_t v = 0; v < np; ++v)
+    {
+      auto& l = nbs[size_t(v)];
+      std::sort(l.begin(), l.end());
+      l.erase(std::unique(l.begin(), l.end()), l.end());
+      nb.insert(nb.end(), l.begin(), l.end());
+      nb_off[size_t(v + 1)] = int64_t(nb.size());
+    }
+    // Greedy colouring of the movable nodes: no two nodes of a colour share a cell.
+    colors.clear();
+    std::vector<int> color(size_t(np), -1);
+    std::vector<int> mark;
+    for (int64_t v = 0; v < np; ++v)
+    {
+      if (!movable(v) || nc_off[size_t(v)] == nc_off[size_t(v + 1)])
+        continue;
+      mark.clear();
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      {
+        const int64_t c = nc[size_t(i)];
+        for (int k = 0; k < nvc; ++k)
+        {
+          const int64_t w = m.cells[size_t(nvc * c + k)];
+          if (color[size_t(w)] >= 0)
+            mark.push_back(color[size_t(w)]);
+        }
+      }
+      std::sort(mark.begin(), mark.end());
+      int col = 0;
+      for (int x : mark)
+      {
+        if (x == col)
+          ++col;
+        else if (x > col)
+          break;
+      }
+      color[size_t(v)] = col;
+      if (size_t(col) >= colors.size())
+        colors.resize(size_t(col) + 1);
+      colors[size_t(col)].push_back(v);
+    }
+  }
+
+  V3 centroid(int64_t v) const
+  {
+    V3 c{ 0, 0, 0 };
+    const int64_t b = nb_off[size_t(v)], e = nb_off[size_t(v + 1)];
+    for (int64_t i = b; i < e; ++i)
+      c = geom::add(c, pos(nb[size_t(i)]));
+    return e > b ? geom::mul(c, 1.0 / double(e - b)) : pos(v);
+  }
+
+  double local_size(int64_t v) const
+  {
+    double s = 0;
+    const int64_t b = nb_off[size_t(v)], e = nb_off[size_t(v + 1)];
+    for (int64_t i = b; i < e; ++i)
+      s += geom::norm(geom::sub(pos(nb[size_t(i)]), pos(v)));
+    return e > b ? s / double(e - b) : 1.0;
+  }
+
+  double cell_min_det(int64_t c) const
+  {
+    if (tets)
+    {
+      double p[4][3];
+      load<4>(c, p);
+      return 6.0 * tet_signed_volume(p[0], p[1], p[2], p[3]);
+    }
+    double p[8][3];
+    load<8>(c, p);
+    double d = kInf;
+    for (int k = 0; k < 8; ++k)
+      d = std::min(d, corner_det(p, k));
+    return d;
+  }
+
+  int64_t count_inverted_now() const { return count_inverted(m); }
+
+  void classify_nodes(int64_t np)
+  {
+    state.assign(size_t(np), NodeState::Free);
+    slot.assign(size_t(np), -1);
+    // Faces (sorted vertex ids) -> cells, to find boundary and interface faces.
+    const int nf = tets ? 4 : 6;
+    const int fs = tets ? 3 : 4;
+    static const int tf[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+    static const int hf[6][4] = { { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 },
+      { 2, 3, 7, 6 }, { 3, 0, 4, 7 } };
+    struct F
+    {
+      std::array<int64_t, 4> k;
+      std::array<int64_t, 4> ordered;
+      int64_t cell;
+    };
+    std::vector<F> faces;
+    faces.reserve(size_t(nf * m.cell_count()));
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      for (int f = 0; f < nf; ++f)
+      {
+        F rec;
+        rec.k = { -1, -1, -1, -1 };
+        rec.ordered = { -1, -1, -1, -1 };
+        for (int i = 0; i < fs; ++i)
+          rec.ordered[size_t(i)] = rec.k[size_t(i)] =
+            m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
+        std::sort(rec.k.begin(), rec.k.begin() + fs);
+        rec.cell = c;
+        faces.push_back(rec);
+      }
+    std::sort(faces.begin(), faces.end(),
+      [](const F& a, const F& b) { return a.k != b.k ? a.k < b.k : a.cell < b.cell; });
+    // Surface faces per node: (pair key, triangles).
+    std::vector<std::vector<std::pair<std::pair<int32_t, int32_t>, std::array<V3, 3>>>> surf(
+      static_cast<size_t>(np));
+    auto add_face = [&](const F& f, std::pair<int32_t, int32_t> pr)
+    {
+      std::vector<std::array<int64_t, 3>> tris;
+      if (fs == 3)
+        tris.push_back({ f.ordered[0], f.ordered[1], f.ordered[2] });
+      else
+      {
+        tris.push_back({ f.ordered[0], f.ordered[1], f.ordered[2] });
+        tris.push_back({ f.ordered[0], f.ordered[2], f.ordered[3] });
+      }
+      for (int i = 0; i < fs; ++i)
+      {
+        const int64_t v = f.ordered[size_t(i)];
+        for (const auto& t : tris)
+          surf[size_t(v)].push_back({ pr, { pos(t[0]), pos(t[1]), pos(t[2]) } });
+      }
+    };
+    for (size_t i = 0; i < faces.size();)
+    {
+      size_t j = i;
+      while (j < faces.size() && faces[j].k == faces[i].k)
+        ++j;
+      const int64_t c0 = faces[i].cell;
+      if (j - i == 1)
+        add_face(faces[i], { m.material[size_t(c0)], std::numeric_limits<int32_t>::min() });
+      else
+      {
+        const int64_t c1 = faces[i + 1].cell;
+        const int32_t m0 = m.material[size_t(c0)], m1 = m.material[size_t(c1)];
+        if (m0 != m1 || active[size_t(c0)] != active[size_t(c1)])
+          add_face(faces[i], { std::min(m0, m1), std::max(m0, m1) });
+      }
+      i = j;
+    }
+    // Nodes of inactive cells are fixed.
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      if (!active[size_t(c)])
+        for (int i = 0; i < nvc; ++i)
+          state[size_t(m.cells[size_t(nvc * c + i)])] = NodeState::Fixed;
+    for (int64_t id : P.pinned)
+      state[size_t(id)] = NodeState::Fixed;
+    const double cosCrease = std::cos(P.crease_angle * 3.14159265358979323846 / 180.0);
+    for (int64_t v = 0; v < np; ++v)
+    {
+      if (state[size_t(v)] == NodeState::Fixed || surf[size_t(v)].empty())
+        continue;
+      if (P.surface_nodes == SurfaceNodes::Fixed)
+      {
+        state[size_t(v)] = NodeState::Fixed;
+        continue;
+      }
+      const auto& l = surf[size_t(v)];
+      bool onePair = true;
+      V3 n{ 0, 0, 0 };
+      for (const auto& e : l)
+      {
+        onePair &= e.first == l[0].first;
+        n = geom::add(
+          n, geom::cross(geom::sub(e.second[1], e.second[0]), geom::sub(e.second[2], e.second[0])));
+      }
+      const double nl = geom::norm(n);
+      bool flat = nl > 0;
+      if (flat)
+      {
+        n = geom::mul(n, 1.0 / nl);
+        for (const auto& e : l)
+        {
+          const V3 fn =
+            geom::cross(geom::sub(e.second[1], e.second[0]), geom::sub(e.second[2], e.second[0]));
+          const double fl = geom::norm(fn);
+          if (!(fl > 0) || std::abs(geom::dot(fn, n)) < cosCrease * fl)
+            flat = false;
+        }
+      }
+      if (!onePair || !flat)
+      {
+        state[size_t(v)] = NodeState::Fixed;
+        continue;
+      }
+      state[size_t(v)] = NodeState::Slide;
+      slot[size_t(v)] = int64_t(umbrella.size());
+      Umbrella u;
+      for (const auto& e : l)
+        u.tris.push_back(e.second);
+      umbrella.push_back(std::move(u));
+      slideNormal.push_back(n);
+    }
+    for (int64_t v = 0; v < np; ++v)
+    {
+      R.free_nodes += state[size_t(v)] == NodeState::Free;
+      R.sliding_nodes += state[size_t(v)] == NodeState::Slide;
+      R.fixed_nodes += state[size_t(v)] == NodeState::Fixed;
+    }
+  }
+
+  const ImproveParams& P;
+  ImproveReport& R;
+  VolumeMesh m;
+  int nvc = 4;
+  bool tets = true;
+  double worstQuality = 0.5; // flips are tried on tets below this mean ratio
+  int power = 1;             // exponent of the shape objective
+  std::vector<char> active;
+  std::vector<NodeState> state;
+  std::vector<int64_t> slot;
+  std::vector<Umbrella> umbrella;
+  std::vector<V3> slideNormal;
+  std::vector<int64_t> nc_off, nc, nb_off, nb;
+  std::vector<std::vector<int64_t>> colors;
+};
+
+void summarize(const VolumeMesh& m, double& mn, double& mean, int64_t& inverted)
+{
+  mn = kInf;
+  double s = 0;
+  inverted = 0;
+  const int nv = m.verts_per_cell;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+  {
+    double q;
+    if (nv == 4)
+    {
+      double p[4][3];
+      for (int i = 0; i < 4; ++i)
+        for (int a = 0; a < 3; ++a)
+          p[i][a] = m.points[size_t(3 * m.cells[size_t(4 * c + i)] + a)];
+      q = tet_mean_ratio(p);
+    }
+    else
+    {
+      double p[8][3];
+      for (int i = 0; i < 8; ++i)
+        for (int a = 0; a < 3; ++a)
+          p[i][a] = m.points[size_t(3 * m.cells[size_t(8 * c + i)] + a)];
+      q = hex_mean_ratio(p);
+    }
+    mn = std::min(mn, q);
+    s += q;
+  }
+  inverted = count_inverted(m);
+  mean = m.cell_count() ? s / double(m.cell_count()) : 0;
+}
+} // namespace
+
+double tet_mean_ratio(const double p[4][3])
+{
+  double T[3][3];
+  tet_T(p, T);
+  const double d = det3(T);
+  double f2 = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      f2 += T[r][c] * T[r][c];
+  if (!(f2 > 0))
+    return 0;
+  const double q = 3.0 * std::cbrt(d * d) / f2;
+  return d > 0 ? q : (d < 0 ? -q : 0.0);
+}
+
+double hex_mean_ratio(const double p[8][3])
+{
+  double s = 0;
+  bool inverted = false;
+  for (int c = 0; c < 8; ++c)
+  {
+    const double q = corner_mean_ratio(p, c);
+    inverted |= !(q > 0);
+    s += std::abs(q);
+  }
+  return inverted ? -s / 8.0 : s / 8.0;
+}
+
+int64_t count_inverted(const VolumeMesh& m)
+{
+  int64_t n = 0;
+  const int nv = m.verts_per_cell;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+  {
+    if (nv == 4)
+    {
+      const int64_t* v = m.cells.data() + 4 * c;
+      n += !(tet_signed_volume(m.points.data() + 3 * v[0], m.points.data() + 3 * v[1],
+               m.points.data() + 3 * v[2], m.points.data() + 3 * v[3]) > 0);
+    }
+    else
+    {
+      double p[8][3];
+      for (int i = 0; i < 8; ++i)
+        for (int a = 0; a < 3; ++a)
+          p[i][a] = m.points[size_t(3 * m.cells[size_t(8 * c + i)] + a)];
+      bool bad = false;
+      for (int k = 0; k < 8; ++k)
+        bad |= !(corner_det(p, k) > 0);
+      n += bad;
+    }
+  }
+  return n;
+}
+
+VolumeMesh improve_mesh(
+  const VolumeMesh& mesh, const ImproveParams& p, ImproveReport* report, const ProgressFn& progress)
+{
+  ProgressRange prog(progress);
+  if (mesh.verts_per_cell != 4 && mesh.verts_per_cell != 8)
+    throw InvalidInputError("mesh improvement needs tetrahedra or hexahedra");
+  if (mesh.cell_count() == 0)
+    throw InvalidInputError("the mesh has no cells");
+  if (mesh.material.size() != size_t(mesh.cell_count()))
+    throw InvalidInputError("the mesh needs one material label per cell");
+  if (p.iterations < 0)
+    throw InvalidInputError("iterations must be at least 0");
+  for (int64_t id : mesh.cells)
+    if (id < 0 || id >= mesh.point_count())
+      throw InvalidInputError("a cell uses point id " + std::to_string(id) + ", out of range");
+  for (int64_t id : p.pinned)
+    if (id < 0 || id >= mesh.point_count())
+      throw InvalidInputError("pinned point id " + std::to_string(id) + " is out of range");
+  for (int64_t c : p.cells)
+    if (c < 0 || c >= mesh.cell_count())
+      throw InvalidInputError("cell id " + std::to_string(c) + " is out of range");
+  ImproveReport local;
+  ImproveReport& r = report ? *report : local;
+  r = ImproveReport();
+  summarize(mesh, r.min_quality_before, r.mean_quality_before, r.inverted_before);
+  Improver imp(mesh, p, r);
+  if (r.free_nodes + r.sliding_nodes == 0)
+    throw InvalidInputError("every node is fixed (pinned, on the boundary or outside the selected "
+                            "materials): nothing to improve");
+  prog(0.05);
+  switch (p.method)
+  {
+    case ImproveMethod::Laplacian:
+      imp.laplacian(p.iterations);
+      break;
+    case ImproveMethod::SmartLaplacian:
+      imp.smart_laplacian(p.iterations);
+      break;
+    case ImproveMethod::Untangle:
+      imp.untangle(std::max(p.iterations, 1) * 5);
+      break;
+    case ImproveMethod::Shape:
+      if (count_inverted(imp.m) > 0)
+        r.note = "shape optimisation needs an untangled mesh: inverted cells are left as they are";
+      imp.shape(p.iterations);
+      break;
+    case ImproveMethod::Full:
+    {
+      if (count_inverted(imp.m) > 0)
+        imp.untangle(std::max(p.iterations, 1) * 5);
+      const int rounds = std::max(1, p.iterations / 4);
+      imp.shape(4);
+      for (int round = 0; round < rounds; ++round)
+      {
+        int64_t changes = 0;
+        if (p.topological && imp.tets)
+        {
+          for (int k = 0; k < 3; ++k)
+          {
+            const int64_t f = imp.flip_pass();
+            changes += f;
+            if (!f)
+              break;
+          }
+          changes += imp.insert_pass(0.3);
+        }
+        // Later rounds weigh the worst cells more.
+        imp.power = round == 0 ? 1 : 4;
+        imp.shape(3);
+        prog(0.1 + 0.85 * double(round + 1) / double(rounds));
+        if (changes == 0 && round > 0)
+          break;
+      }
+      imp.power = 1;
+      break;
+    }
+  }
+  summarize(imp.m, r.min_quality_after, r.mean_quality_after, r.inverted_after);
+  prog(1.0);
+  return imp.m;
+}
+} // namespace biomesh

@@ -1,0 +1,89 @@
+#pragma once
+// Volumetric mesh improvement for tetrahedra and hexahedra, in the spirit of the Mesquite
+// toolkit (Brewer, Freitag Diachin, Knupp, Leurent, Melander, "The Mesquite Mesh Quality
+// Improvement Toolkit", IMR 2003) and, for tets, with the topological operations of Klingner
+// and Shewchuk ("Aggressive tetrahedral mesh improvement", IMR 2007).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "progress.h"
+#include "volume_mesh.h"
+
+namespace biomesh
+{
+enum class ImproveMethod
+{
+  Laplacian = 0,      ///< each free node to the average of its edge neighbours (can invert!)
+  SmartLaplacian = 1, ///< the Laplacian move only where the worst incident quality does not drop
+  Untangle = 2,       ///< remove inverted elements (Knupp's untangling function)
+  Shape = 3,          ///< minimise the inverse mean ratio (Knupp) over free nodes
+  Full = 4,           ///< untangle, then shape optimisation interleaved with flips (tets)
+};
+
+/// What may happen to nodes on the boundary and on interfaces between materials.
+enum class SurfaceNodes
+{
+  Fixed = 0, ///< never move
+  Slide = 1, ///< move within the input surface (projected onto the triangles around them);
+             ///< nodes on junction curves, creases (> `crease_angle`) and corners stay
+};
+
+/// Parameters of improve_mesh().
+struct ImproveParams
+{
+  ImproveMethod method = ImproveMethod::Full;
+  /// Sweeps over the free nodes (Laplacian, smart Laplacian, shape), or the upper bound of
+  /// sweeps for untangling. Default 20.
+  int iterations = 20;
+  /// Tets only: interleave flips (2-3 face removal, edge removal: 3-2, 4-4 and up to 7
+  /// tets around an edge) with the smoothing, keeping boundary and interface faces. Default true.
+  bool topological = true;
+  SurfaceNodes surface_nodes = SurfaceNodes::Slide;
+  /// Surface nodes whose faces turn by more than this (degrees) are fixed in Slide mode.
+  /// Default 1 (sliding stays exactly on the input surface only on near-flat patches; on a
+  /// curved patch the node is projected back onto the input triangles).
+  double crease_angle = 25.0;
+  /// Point ids that never move (e.g. electrodes).
+  std::vector<int64_t> pinned;
+  /// Restrict the improvement to cells of these materials (others and their nodes stay).
+  /// Empty (default): all.
+  std::vector<int32_t> materials;
+  /// Restrict to these cell ids (empty: all).
+  std::vector<int64_t> cells;
+  /// Stop the sweeps when the objective improves by less than this fraction. Default 1e-4.
+  double tolerance = 1e-4;
+};
+
+/// Quality figures before and after.
+struct ImproveReport
+{
+  int64_t free_nodes = 0, sliding_nodes = 0, fixed_nodes = 0;
+  int64_t inverted_before = 0, inverted_after = 0;
+  double min_quality_before = 0, min_quality_after = 0;   ///< mean ratio (1 = regular)
+  double mean_quality_before = 0, mean_quality_after = 0; ///< mean ratio
+  int sweeps = 0;
+  int64_t moves = 0, flips23 = 0, edge_removals = 0, insertions = 0;
+  std::string note;
+};
+
+/// Mean ratio of a tet (Knupp): 3 det(S)^(2/3) / |S|_F^2 with S the Jacobian relative to the
+/// regular tet; 1 for a regular tet, 0 when flat, negative when inverted.
+double tet_mean_ratio(const double p[4][3]);
+/// Mean ratio of a hex: the average of its eight corner mean ratios (relative to a cube);
+/// negative when some corner is inverted.
+double hex_mean_ratio(const double p[8][3]);
+/// Number of cells with a non-positive corner Jacobian.
+int64_t count_inverted(const VolumeMesh& mesh);
+
+/// Improves node positions (and for tets, with `topological`, the connectivity) of a tet or
+/// hex mesh. `Material` is unchanged; boundary and interface faces are kept (their nodes fixed
+/// or sliding on them); pinned nodes never move. Guarantees: smart Laplacian and shape
+/// optimisation never create an inverted element and never lower the minimum mean ratio of the
+/// cells around a moved node; shape optimisation never raises the summed inverse mean ratio;
+/// flips only replace tets by better ones. Free nodes are coloured so that nodes of one colour
+/// share no cell and move in parallel; the result does not depend on the thread count.
+/// \throw InvalidInputError empty mesh, unsupported cells, all nodes fixed, bad parameters.
+VolumeMesh improve_mesh(const VolumeMesh& mesh, const ImproveParams& params,
+  ImproveReport* report = nullptr, const ProgressFn& progress = {});
+} // namespace biomesh
