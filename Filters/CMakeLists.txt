@@ -2,7 +2,10 @@
 # wrappers in VTK/. Only the wrappers (CLASSES) are wrapped for ParaView's client-server layer.
 set(classes
   VTK/vtkBioMeshDecimate
+  VTK/vtkBioMeshEditSurface
   VTK/vtkBioMeshFair
+  VTK/vtkBioMeshFillHoles
+  VTK/vtkBioMeshImproveMesh
   VTK/vtkBioMeshPhantomSource
   VTK/vtkBioMeshQuality
   VTK/vtkBioMeshStairStepSurface
@@ -11,6 +14,7 @@ set(classes
 
 set(core_sources
   Core/fair.cxx
+  Core/hole_filling.cxx
   Core/label_volume.cxx
   Core/mesh_agreement.cxx
   Core/mesh_improvement.cxx
@@ -20,6 +24,7 @@ set(core_sources
   Core/quality.cxx
   Core/stair_step_surface.cxx
   Core/surface_check.cxx
+  Core/surface_edit.cxx
   Core/surface_features.cxx
   Core/surface_topology.cxx
   Core/tetgen_process.cxx
@@ -29,6 +34,7 @@ set(core_sources
 set(core_headers
   Core/errors.h
   Core/fair.h
+  Core/hole_filling.h
   Core/label_volume.h
   Core/mesh_agreement.h
   Core/mesh_improvement.h
@@ -39,6 +45,7 @@ set(core_headers
   Core/quality.h
   Core/stair_step_surface.h
   Core/surface_check.h
+  Core/surface_edit.h
   Core/surface_features.h
   Core/surface_mesh.h
   Core/surface_topology.h

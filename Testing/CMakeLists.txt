@@ -14,11 +14,14 @@ endfunction()
 biomesh_gtest(biomesh_core_tests
   Core/test_decimate.cxx
   Core/test_fair.cxx
+  Core/test_hole_filling.cxx
   Core/test_label_volume.cxx
+  Core/test_mesh_improvement.cxx
   Core/test_phantom.cxx
   Core/test_quality.cxx
   Core/test_stair_step.cxx
   Core/test_surface_check.cxx
+  Core/test_surface_edit.cxx
   Core/test_surface_topology.cxx
   Core/test_tetgen_process.cxx
   Core/test_tetrahedralize.cxx)
@@ -45,7 +48,7 @@ if(NOT BIOMESH_SANITIZE)
 endif()
 
 # The command line tool, each case its own test; outputs are read back with VTK's readers.
-foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quality
+foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quality improve_command
     phantom_command_writes_readable_volumes bad_inputs torso_96_end_to_end
     large_anisotropic_volume_resample_3)
   add_test(NAME cli.${case}

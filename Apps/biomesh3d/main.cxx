@@ -44,6 +44,7 @@
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshFair.h"
+#include "vtkBioMeshImproveMesh.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
@@ -61,11 +62,15 @@ const char* kUsage =
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V] [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
-  "                [--tetgen-time-limit S] [--no-agreement]\n"
+  "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
+  "                [--method M] [--iterations N] [--fixed-surface]\n"
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
   "                [--no-fair] [--fair-iterations N] [--no-decimate] [--decimate REDUCTION]\n"
   "                [--quads (with --no-fair --no-decimate)] [--report R.json]\n"
   "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
+  "  biomesh3d improve MESH.vtu -o OUT.vtu [--method "
+  "full|shape|untangle|smart-laplacian|laplacian]\n"
+  "                [--iterations N] [--fixed-surface] [--report R.json]\n"
   "  biomesh3d phantom torso|spheres|liver|balls -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ]\n"
   "                [--spacing SXxSYxSZ] [--seed N]\n"
   "common options: --threads N (SMP threads), --verbose (VTK log messages)\n"
@@ -185,7 +190,7 @@ struct Report
 {
   std::string command, input, output;
   std::vector<Stage> stages;
-  vtkSmartPointer<vtkTable> quality, histogram;
+  vtkSmartPointer<vtkTable> quality, histogram, qualityBefore;
   std::vector<std::pair<std::string, std::string>> notes;
   // per material: label -> (tet volume, surface-enclosed volume, tets)
   std::map<int, std::array<double, 3>> materials;
@@ -236,6 +241,22 @@ struct Report
     }
     if (agreement >= 0)
       j.value("label_agreement", agreement);
+    if (qualityBefore)
+    {
+      j.begin_array("quality_before_improvement");
+      for (vtkIdType r = 0; r < qualityBefore->GetNumberOfRows(); ++r)
+      {
+        j.begin_object()
+          .value("metric", qualityBefore->GetValueByName(r, "Metric").ToString())
+          .value("material", qualityBefore->GetValueByName(r, "Material").ToString())
+          .value("cells", (long long)qualityBefore->GetValueByName(r, "Cells").ToLongLong())
+          .value("minimum", qualityBefore->GetValueByName(r, "Minimum").ToDouble())
+          .value("average", qualityBefore->GetValueByName(r, "Average").ToDouble())
+          .value("maximum", qualityBefore->GetValueByName(r, "Maximum").ToDouble())
+          .end_object();
+      }
+      j.end_array();
+    }
     if (quality)
     {
       j.begin_array("quality");
@@ -515,6 +536,54 @@ void quality_stage(vtkUnstructuredGrid* mesh, const Args& a, Report& rep, const 
   rep.print_stage(rep.stages.back());
 }
 
+// The improvement stage; returns the improved mesh. Extra points (electrodes) stay where they
+// were put.
+vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
+  vtkUnstructuredGrid* mesh, const Args& a, Report& rep)
+{
+  const auto t0 = Clock::now();
+  vtkNew<vtkBioMeshImproveMesh> imp;
+  imp->SetInputData(mesh);
+  if (a.has("--extra-point"))
+  {
+    for (const auto& s : a.options.at("--extra-point"))
+    {
+      const auto p = to_list(s, "--extra-point");
+      for (vtkIdType i = mesh->GetNumberOfPoints() - 1; i >= 0; --i)
+      {
+        double x[3];
+        mesh->GetPoint(i, x);
+        if (x[0] == p[0] && x[1] == p[1] && x[2] == p[2])
+        {
+          imp->AddPinnedPoint(i);
+          break;
+        }
+      }
+    }
+  }
+  if (a.has("--method"))
+  {
+    const std::string m = a.get("--method");
+    const std::map<std::string, int> methods = { { "laplacian", 0 }, { "smart-laplacian", 1 },
+      { "untangle", 2 }, { "shape", 3 }, { "full", 4 } };
+    auto it = methods.find(m);
+    if (it == methods.end())
+      fail("--method must be laplacian, smart-laplacian, untangle, shape or full", 2);
+    imp->SetMethod(it->second);
+  }
+  if (a.has("--iterations"))
+    imp->SetNumberOfIterations(to_int(a.get("--iterations"), "--iterations"));
+  if (a.has("--fixed-surface"))
+    imp->SetSurfaceNodes(0);
+  run(imp.Get(), "improve");
+  vtkSmartPointer<vtkUnstructuredGrid> out = imp->GetOutput();
+  rep.stages.push_back({ "improve", seconds_since(t0),
+    { { "cells", double(out->GetNumberOfCells()) },
+      { "points", double(out->GetNumberOfPoints()) } } });
+  rep.print_stage(rep.stages.back());
+  return out;
+}
+
 void write_output(vtkDataObject* data, const std::string& path, Report& rep)
 {
   const auto t0 = Clock::now();
@@ -643,8 +712,15 @@ int cmd_tet(const Args& a)
     }
   }
   image = nullptr;
-  quality_stage(mesh, a, rep, "quality");
-  write_output(mesh, rep.output, rep);
+  vtkSmartPointer<vtkUnstructuredGrid> finalMesh = mesh;
+  if (!a.has("--no-improve"))
+  {
+    quality_stage(mesh, a, rep, "quality before");
+    rep.qualityBefore = rep.quality;
+    finalMesh = improve_stage(mesh, a, rep);
+  }
+  quality_stage(finalMesh, a, rep, "quality");
+  write_output(finalMesh, rep.output, rep);
 
   std::printf("\nmaterials (volume in input units cubed)\n  %-8s %10s %14s %14s %10s\n", "label",
     "tets", "tet volume", "voxel volume", "diff");
@@ -655,6 +731,12 @@ int cmd_tet(const Args& a)
   }
   if (rep.agreement >= 0)
     std::printf("\nlabel agreement at voxel centres: %.3f %%\n", 100.0 * rep.agreement);
+  if (rep.qualityBefore)
+  {
+    std::printf("\nbefore improvement:");
+    print_quality(rep.qualityBefore);
+    std::printf("\nafter improvement:");
+  }
   print_quality(rep.quality);
   std::printf("\npeak memory: %.0f MiB (this process), %.0f MiB (TetGen child)\n",
     biomesh::io::peak_memory_mb(), child_peak_memory_mb());
@@ -704,6 +786,39 @@ int cmd_quality(const Args& a)
     { "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
   rep.print_stage(rep.stages.back());
   quality_stage(mesh, a, rep, "quality");
+  print_quality(rep.quality);
+  if (a.has("--report"))
+    rep.write_json(a.get("--report"));
+  return 0;
+}
+
+int cmd_improve(const Args& a)
+{
+  if (a.positional.size() != 1)
+    fail("improve takes one MESH", 2);
+  Report rep;
+  rep.command = "improve";
+  rep.input = a.positional[0];
+  rep.output = output_of(a, ".vtu");
+  const auto t0 = Clock::now();
+  std::string error;
+  vtkSmartPointer<vtkDataObject> d = biomesh::io::read_data(rep.input, error);
+  if (!d)
+    fail(error);
+  vtkUnstructuredGrid* mesh = vtkUnstructuredGrid::SafeDownCast(d);
+  if (!mesh || mesh->GetNumberOfCells() == 0)
+    fail("'" + rep.input + "' is not a mesh with cells (a .vtu or legacy .vtk unstructured grid)");
+  rep.stages.push_back(
+    { "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
+  rep.print_stage(rep.stages.back());
+  quality_stage(mesh, a, rep, "quality before");
+  rep.qualityBefore = rep.quality;
+  vtkSmartPointer<vtkUnstructuredGrid> out = improve_stage(mesh, a, rep);
+  quality_stage(out, a, rep, "quality");
+  write_output(out, rep.output, rep);
+  std::printf("\nbefore improvement:");
+  print_quality(rep.qualityBefore);
+  std::printf("\nafter improvement:");
   print_quality(rep.quality);
   if (a.has("--report"))
     rep.write_json(a.get("--report"));
@@ -782,6 +897,13 @@ int main(int argc, char** argv)
   }
   if (cmd == "quality")
     known["--bins"] = true;
+  if (cmd == "tet" || cmd == "improve")
+  {
+    for (const char* k : { "--method", "--iterations", "--bins" })
+      known[k] = true;
+    known["--fixed-surface"] = false;
+    known["--no-improve"] = false;
+  }
   if (cmd == "phantom")
     for (const char* k : { "--dims", "--spacing", "--seed" })
       known[k] = true;
@@ -815,6 +937,8 @@ int main(int argc, char** argv)
       return cmd_quality(a);
     if (cmd == "phantom")
       return cmd_phantom(a);
+    if (cmd == "improve")
+      return cmd_improve(a);
     fail("unknown command '" + cmd + "'", 2);
   }
   catch (const Failure& f)

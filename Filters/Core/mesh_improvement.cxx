@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -395,6 +396,10 @@ public:
             for (int64_t k = b; k < e; ++k)
             {
               const int64_t v = color[size_t(k)];
+              // Only interior nodes untangle: sliding surface nodes would drag the surface's
+              // triangulation along (measured: one tet could stay inverted).
+              if (state[size_t(v)] != NodeState::Free)
+                continue;
               bool tangled = false;
               for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && !tangled; ++i)
                 tangled = cell_min_det(nc[size_t(i)]) < beta;
@@ -405,6 +410,37 @@ public:
           });
       }
       ++R.sweeps;
+    }
+  }
+
+  // Untangling with rescue: where node-by-node optimisation gets stuck (each node would have
+  // to invert a neighbour to fix its own cell), relax the free nodes within two rings of the
+  // remaining inverted cells towards their neighbours' average, then untangle again.
+  void untangle_robust(int sweeps)
+  {
+    untangle(sweeps);
+    for (int rescue = 0; rescue < 6 && count_inverted_now() > 0; ++rescue)
+    {
+      std::vector<char> mark(size_t(m.point_count()), 0);
+      for (int64_t c = 0; c < m.cell_count(); ++c)
+        if (!(cell_min_det(c) > 0))
+          for (int i = 0; i < nvc; ++i)
+            mark[size_t(m.cells[size_t(nvc * c + i)])] = 1;
+      for (int ring = 0; ring < 2; ++ring)
+      {
+        std::vector<char> grow = mark;
+        for (int64_t v = 0; v < m.point_count(); ++v)
+          if (mark[size_t(v)])
+            for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
+              grow[size_t(nb[size_t(i)])] = 1;
+        mark.swap(grow);
+      }
+      for (int it = 0; it < 3; ++it)
+        for (int64_t v = 0; v < m.point_count(); ++v)
+          if (mark[size_t(v)] && state[size_t(v)] == NodeState::Free)
+            set(v, centroid(v));
+      untangle(sweeps);
+      R.note = "untangling needed " + std::to_string(rescue + 1) + " rescue rounds";
     }
   }
 
@@ -524,7 +560,9 @@ public:
       }
       else
       {
-        const double qp = std::pow(q, power - 1);
+        double qp = q;
+        for (int k = 2; k < power; ++k)
+          qp *= q;
         f += qp * q;
         for (int a = 0; a < 3; ++a)
           g[a] += power * qp * gc[a];
@@ -552,6 +590,14 @@ public:
 
   void shape_node(int64_t v)
   {
+    // Nodes whose cells are all good gain little: skip them (most of a TetGen mesh).
+    {
+      double worst = kInf;
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+        worst = std::min(worst, cell_quality(nc[size_t(i)]));
+      if (worst > skipAbove)
+        return;
+    }
     V3 x = pos(v);
     V3 g;
     double f = node_objective(v, x, &g);
@@ -559,7 +605,7 @@ public:
       return;
     const double h = local_size(v);
     bool moved = false;
-    for (int it = 0; it < 4; ++it)
+    for (int it = 0; it < 3; ++it)
     {
       if (state[size_t(v)] == NodeState::Slide)
       {
@@ -1515,6 +1561,7 @@ public:
   bool tets = true;
   double worstQuality = 0.5; // flips are tried on tets below this mean ratio
   int power = 1;             // exponent of the shape objective
+  double skipAbove = 0.9;    // shape optimisation leaves nodes whose cells are all above this
   std::vector<char> active;
   std::vector<NodeState> state;
   std::vector<int64_t> slot;
@@ -1651,7 +1698,7 @@ VolumeMesh improve_mesh(
       imp.smart_laplacian(p.iterations);
       break;
     case ImproveMethod::Untangle:
-      imp.untangle(std::max(p.iterations, 1) * 5);
+      imp.untangle_robust(std::max(p.iterations, 1) * 5);
       break;
     case ImproveMethod::Shape:
       if (count_inverted(imp.m) > 0)
@@ -1661,26 +1708,29 @@ VolumeMesh improve_mesh(
     case ImproveMethod::Full:
     {
       if (count_inverted(imp.m) > 0)
-        imp.untangle(std::max(p.iterations, 1) * 5);
-      const int rounds = std::max(1, p.iterations / 4);
+        imp.untangle_robust(std::max(p.iterations, 1) * 5);
+      const int rounds = std::max(1, p.iterations / 6);
+      auto clock = [] { return std::chrono::steady_clock::now(); };
+      auto secs = [](std::chrono::steady_clock::time_point a)
+      { return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count(); };
+      auto t0 = clock();
       imp.shape(4);
+      r.seconds_smoothing += secs(t0);
       for (int round = 0; round < rounds; ++round)
       {
         int64_t changes = 0;
         if (p.topological && imp.tets)
         {
-          for (int k = 0; k < 3; ++k)
-          {
-            const int64_t f = imp.flip_pass();
-            changes += f;
-            if (!f)
-              break;
-          }
+          t0 = clock();
+          changes += imp.flip_pass();
           changes += imp.insert_pass(0.3);
+          r.seconds_topology += secs(t0);
         }
         // Later rounds weigh the worst cells more.
         imp.power = round == 0 ? 1 : 4;
-        imp.shape(3);
+        t0 = clock();
+        imp.shape(2);
+        r.seconds_smoothing += secs(t0);
         prog(0.1 + 0.85 * double(round + 1) / double(rounds));
         if (changes == 0 && round > 0)
           break;

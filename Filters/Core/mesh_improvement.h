@@ -64,6 +64,7 @@ struct ImproveReport
   double mean_quality_before = 0, mean_quality_after = 0; ///< mean ratio
   int sweeps = 0;
   int64_t moves = 0, flips23 = 0, edge_removals = 0, insertions = 0;
+  double seconds_smoothing = 0, seconds_topology = 0;
   std::string note;
 };
 

@@ -72,8 +72,9 @@ def test_tet_phantom_with_report():
     assert set(int(mat.GetValue(i)) for i in range(m.GetNumberOfCells())) == {1, 2, 3, 4, 5}
     r = json.load(open(rep))
     names = [s["name"] for s in r["stages"]]
-    assert names[:7] == ["read", "stair-step surface", "fair", "decimate", "surface check",
-                         "tetrahedralize", "label agreement"], names
+    assert names[:9] == ["read", "stair-step surface", "fair", "decimate", "surface check",
+                         "tetrahedralize", "label agreement", "quality before", "improve"], names
+    assert "quality_before_improvement" in r
     stages = {s["name"]: s for s in r["stages"]}
     assert stages["decimate"]["triangles"] < 0.2 * stages["stair-step surface"]["triangles"]
     assert r["smp_backend"] == "STDThread"
@@ -119,6 +120,28 @@ def test_surface_and_quality():
     p, _ = run("quality", mesh, "--report", path("q.json"))
     assert "MaxDihedralAngle" in p.stdout
     assert json.load(open(path("q.json")))["quality"][0]["cells"] == read_vtu(mesh).GetNumberOfCells()
+
+
+def test_improve_command():
+    mesh = path("raw.vtu")
+    run("tet", "phantom:torso:32", "-o", mesh, "--no-improve")
+    out = path("improved.vtu")
+    p, _ = run("improve", mesh, "-o", out, "--report", path("imp.json"))
+    r = json.load(open(path("imp.json")))
+    before = {(q["metric"], q["material"]): q for q in r["quality_before_improvement"]}
+    after = {(q["metric"], q["material"]): q for q in r["quality"]}
+    sj0, sj1 = before[("ScaledJacobian", "all")], after[("ScaledJacobian", "all")]
+    print("scaled Jacobian min %.3f -> %.3f, average %.3f -> %.3f" % (sj0["minimum"], sj1["minimum"], sj0["average"], sj1["average"]))
+    assert sj1["average"] > sj0["average"]
+    assert sj1["minimum"] > 0
+    m = read_vtu(out)
+    assert m.GetCellData().GetArray("Material") is not None
+    for method in ("laplacian", "smart-laplacian", "untangle", "shape"):
+        run("improve", mesh, "-o", path(method + ".vtu"), "--method", method, "--iterations", "3")
+    p, _ = run("improve", mesh, "-o", path("x.vtu"), "--method", "magic", expect=2)
+    one_line_error(p, "--method")
+    p, _ = run("improve", path("missing.vtu"), "-o", path("x.vtu"), expect=1)
+    one_line_error(p, "cannot read")
 
 
 def test_phantom_command_writes_readable_volumes():

@@ -22,7 +22,8 @@ def check(cond, what):
 
 # Every proxy is there.
 for name in ("BioMeshPhantom", "BioMeshStairStepSurface", "BioMeshFair", "BioMeshDecimate",
-             "BioMeshSurfaceCheck", "BioMeshTetrahedralize", "BioMeshQuality"):
+             "BioMeshSurfaceCheck", "BioMeshFillHoles", "BioMeshEditSurface", "BioMeshTetrahedralize",
+             "BioMeshImproveMesh", "BioMeshQuality"):
     check(name in globals(), "proxy %s is available from paraview.simple" % name)
 
 # The whole pipeline on a phantom, without updating in between (as a script would).
@@ -108,6 +109,15 @@ blocking = sum(summary.GetColumnByName("Count").GetValue(r) * summary.GetColumnB
                for r in range(summary.GetNumberOfRows()))
 check(blocking == 0, "the surface check finds nothing that blocks TetGen")
 check(smooth.GetDataInformation().GetNumberOfCells() > 0, "tets from the decimated surface")
+improved = BioMeshImproveMesh(Input=smooth)
+iq = BioMeshQuality(Input=improved)
+iq.UpdatePipeline()
+it = sm.Fetch(iq, idx=1)
+check(it.GetColumnByName("Minimum").GetValue(0) > 0, "improved mesh has no inverted tets")
+edited = BioMeshEditSurface(Input=decimated, DeleteCells=[0, 1])
+filled = BioMeshFillHoles(Input=edited)
+filled.UpdatePipeline()
+check(filled.GetDataInformation().GetNumberOfCells() >= dsurf.GetNumberOfCells() - 2, "edit then fill holes")
 
 # Bad input must fail cleanly, not crash: a surface without Materials.
 sph = Sphere()

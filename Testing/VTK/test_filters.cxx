@@ -27,11 +27,15 @@
 
 #include <string>
 
+#include "mesh_improvement.h"
 #include "surface_topology.h"
 #include "test_helpers.h"
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshDecimate.h"
+#include "vtkBioMeshEditSurface.h"
 #include "vtkBioMeshFair.h"
+#include "vtkBioMeshFillHoles.h"
+#include "vtkBioMeshImproveMesh.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
@@ -517,4 +521,69 @@ TEST(SurfaceCheckFilter, MarksProblemsAndSummarises)
   EXPECT_TRUE(found);
   vtkPolyData* edges = vtkPolyData::SafeDownCast(c->GetOutputDataObject(2));
   EXPECT_EQ(edges->GetNumberOfLines(), 4) << "the hole's four edges";
+}
+
+TEST(FillHolesAndEditFilters, PunchEditAndFill)
+{
+  vtkSmartPointer<vtkPolyData> pd =
+    surface_of(image_of<vtkIntArray>(biomesh::test::nested_balls(12, 5, 2)));
+  const vtkIdType n = pd->GetNumberOfCells();
+  // Delete a few faces with the edit filter, check the hole, then fill it.
+  vtkNew<vtkBioMeshEditSurface> edit;
+  edit->SetInputData(pd);
+  for (vtkIdType id : { vtkIdType(0), vtkIdType(1), vtkIdType(2), vtkIdType(3) })
+    edit->AddDeleteCell(id);
+  edit->Update();
+  EXPECT_EQ(edit->GetOutput()->GetNumberOfCells(), n - 4);
+  vtkNew<vtkBioMeshSurfaceCheck> check;
+  check->SetInputConnection(edit->GetOutputPort());
+  check->Update();
+  EXPECT_FALSE(check->GetTetGenReady());
+  vtkNew<vtkBioMeshFillHoles> fill;
+  fill->SetInputConnection(edit->GetOutputPort());
+  fill->Update();
+  EXPECT_GE(fill->GetHolesFilled(), 1);
+  EXPECT_EQ(fill->GetHolesLeft(), 0);
+  ASSERT_NE(fill->GetOutput()->GetCellData()->GetArray("Patch"), nullptr);
+  vtkNew<vtkBioMeshSurfaceCheck> again;
+  again->SetInputConnection(fill->GetOutputPort());
+  again->Update();
+  EXPECT_TRUE(again->GetTetGenReady());
+  // Adding a triangle with bad ids is an error.
+  vtkNew<vtkBioMeshEditSurface> bad;
+  Errors e(bad);
+  bad->SetInputData(pd);
+  bad->AddTriangle(0, 1, 100000, 0, 1);
+  bad->Update();
+  EXPECT_FALSE(e.text.empty());
+}
+
+TEST(ImproveMeshFilter, ImprovesAndReportsBadInput)
+{
+  const biomesh::LabelVolume v = biomesh::test::three_at_corner();
+  vtkNew<vtkBioMeshTetrahedralize> t;
+  t->SetInputData(surface_of(image_of<vtkIntArray>(v)));
+  t->SetMaxVolume(0.1);
+  vtkNew<vtkBioMeshImproveMesh> imp;
+  imp->SetInputConnection(t->GetOutputPort());
+  imp->AddPinnedPoint(0);
+  imp->Update();
+  vtkUnstructuredGrid* out = imp->GetOutput();
+  ASSERT_GT(out->GetNumberOfCells(), 0);
+  EXPECT_NE(out->GetCellData()->GetArray("Material"), nullptr);
+  biomesh::VolumeMesh before, after;
+  std::string err;
+  ASSERT_TRUE(biomesh::vtkconv::dataset_to_volume(t->GetOutput(), before, true, err));
+  ASSERT_TRUE(biomesh::vtkconv::dataset_to_volume(out, after, true, err));
+  EXPECT_EQ(biomesh::count_inverted(after), 0);
+  double a[3], b[3];
+  t->GetOutput()->GetPoint(0, a);
+  out->GetPoint(0, b);
+  EXPECT_EQ(a[0], b[0]);
+  vtkNew<vtkBioMeshImproveMesh> bad;
+  Errors e(bad);
+  vtkNew<vtkUnstructuredGrid> empty;
+  bad->SetInputData(empty);
+  bad->Update();
+  EXPECT_NE(e.text.find("no cells"), std::string::npos) << e.text;
 }

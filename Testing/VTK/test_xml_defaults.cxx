@@ -12,7 +12,10 @@
 #include <vector>
 
 #include "vtkBioMeshDecimate.h"
+#include "vtkBioMeshEditSurface.h"
 #include "vtkBioMeshFair.h"
+#include "vtkBioMeshFillHoles.h"
+#include "vtkBioMeshImproveMesh.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
@@ -193,4 +196,32 @@ TEST(XmlDefaults, SurfaceCheck)
   check({ "BioMeshSurfaceCheck.xml", "BioMeshSurfaceCheck",
     { { "CheckIntersections",
       [&] { return std::vector<double>{ double(o->GetCheckIntersections()) }; } } } });
+}
+
+TEST(XmlDefaults, FillHolesEditImprove)
+{
+  auto one = [](double v) { return std::vector<double>{ v }; };
+  vtkNew<vtkBioMeshFillHoles> f;
+  check({ "BioMeshFillHoles.xml", "BioMeshFillHoles",
+    { { "MaximumHoleEdges", [&] { return one(f->GetMaximumHoleEdges()); } },
+      { "Refine", [&] { return one(f->GetRefine()); } },
+      { "FairPatch", [&] { return one(f->GetFairPatch()); } } } });
+  vtkNew<vtkBioMeshEditSurface> e;
+  check({ "BioMeshEditSurface.xml", "BioMeshEditSurface",
+    { { "DeleteCells", [&] { return std::vector<double>(); } },
+      { "AddTriangles", [&] { return std::vector<double>(); } },
+      { "MergePoints", [&] { return one(e->GetMergePoints()); } },
+      { "MergeTolerance", [&] { return one(e->GetMergeTolerance()); } },
+      { "RemoveDegenerate", [&] { return one(e->GetRemoveDegenerate()); } },
+      { "Orient", [&] { return one(e->GetOrient()); } },
+      { "RemoveUnusedPoints", [&] { return one(e->GetRemoveUnusedPoints()); } } } });
+  vtkNew<vtkBioMeshImproveMesh> i;
+  check({ "BioMeshImproveMesh.xml", "BioMeshImproveMesh",
+    { { "Method", [&] { return one(i->GetMethod()); } },
+      { "NumberOfIterations", [&] { return one(i->GetNumberOfIterations()); } },
+      { "Topological", [&] { return one(i->GetTopological()); } },
+      { "SurfaceNodes", [&] { return one(i->GetSurfaceNodes()); } },
+      { "CreaseAngle", [&] { return one(i->GetCreaseAngle()); } },
+      { "PinnedPoints", [&] { return std::vector<double>(); } },
+      { "Materials", [&] { return std::vector<double>(); } } } });
 }

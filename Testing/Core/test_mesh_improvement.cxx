@@ -1,0 +1,316 @@
+#include <gtest/gtest.h>
+
+#include <vtkSMPTools.h>
+
+#include <cmath>
+#include <map>
+
+#include "errors.h"
+#include "mesh_improvement.h"
+#include "phantom.h"
+#include "quality.h"
+#include "stair_step_surface.h"
+#include "test_helpers.h"
+#include "tetrahedralize.h"
+#include "triangle_geometry.h"
+
+using namespace biomesh;
+using namespace biomesh::test;
+
+namespace
+{
+// Nodes on a face that only one cell has, or on a face between two materials.
+std::vector<char> surface_nodes(const VolumeMesh& m)
+{
+  std::map<std::array<int64_t, 4>, std::vector<int64_t>> faces;
+  static const int tf[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+  static const int hf[6][4] = { { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 },
+    { 2, 3, 7, 6 }, { 3, 0, 4, 7 } };
+  const bool tets = m.verts_per_cell == 4;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    for (int f = 0; f < (tets ? 4 : 6); ++f)
+    {
+      std::array<int64_t, 4> k{ -1, -1, -1, -1 };
+      for (int i = 0; i < (tets ? 3 : 4); ++i)
+        k[size_t(i)] = m.cells[size_t(m.verts_per_cell * c + (tets ? tf[f][i] : hf[f][i]))];
+      std::sort(k.begin(), k.end());
+      faces[k].push_back(c);
+    }
+  std::vector<char> s(size_t(m.point_count()), 0);
+  for (const auto& kv : faces)
+    if (kv.second.size() == 1 ||
+        m.material[size_t(kv.second[0])] != m.material[size_t(kv.second[1])])
+      for (int64_t v : kv.first)
+        if (v >= 0)
+          s[size_t(v)] = 1;
+  return s;
+}
+
+// A good tet mesh of a two-material block (stair-step surface, TetGen).
+VolumeMesh two_material_tets()
+{
+  LabelVolume v = make_volume(8, 8, 8);
+  for (int k = 1; k < 7; ++k)
+    for (int j = 1; j < 7; ++j)
+      for (int i = 1; i < 7; ++i)
+        set(v, i, j, k, i < 4 ? 1 : 2);
+  TetrahedralizeParams p;
+  p.max_volume = 0.05;
+  return tetrahedralize(stair_step_surface(v, {}), p);
+}
+
+// A regular grid of n^3 unit hexes, two materials.
+VolumeMesh hex_grid(int n)
+{
+  VolumeMesh m;
+  m.verts_per_cell = 8;
+  auto id = [&](int i, int j, int k) { return int64_t(i + (n + 1) * (j + (n + 1) * k)); };
+  for (int k = 0; k <= n; ++k)
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i)
+        m.points.insert(m.points.end(), { double(i), double(j), double(k) });
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i)
+      {
+        m.cells.insert(m.cells.end(),
+          { id(i, j, k), id(i + 1, j, k), id(i + 1, j + 1, k), id(i, j + 1, k), id(i, j, k + 1),
+            id(i + 1, j, k + 1), id(i + 1, j + 1, k + 1), id(i, j + 1, k + 1) });
+        m.material.push_back(i < n / 2 ? 1 : 2);
+      }
+  return m;
+}
+
+// Moves the interior nodes pseudo-randomly by up to `amount` times the local spacing.
+void perturb(VolumeMesh& m, double amount, uint32_t seed)
+{
+  const std::vector<char> s = surface_nodes(m);
+  uint32_t r = seed;
+  auto rnd = [&]
+  {
+    r = r * 1664525u + 1013904223u;
+    return double(r >> 8) / double(1u << 24) * 2.0 - 1.0;
+  };
+  for (int64_t v = 0; v < m.point_count(); ++v)
+  {
+    if (s[size_t(v)])
+      continue;
+    for (int a = 0; a < 3; ++a)
+      m.points[size_t(3 * v + a)] += amount * rnd();
+  }
+}
+
+double min_quality(const VolumeMesh& m)
+{
+  double q = 1e300;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+  {
+    if (m.verts_per_cell == 4)
+    {
+      double p[4][3];
+      for (int i = 0; i < 4; ++i)
+        for (int a = 0; a < 3; ++a)
+          p[i][a] = m.points[size_t(3 * m.cells[size_t(4 * c + i)] + a)];
+      q = std::min(q, tet_mean_ratio(p));
+    }
+    else
+    {
+      double p[8][3];
+      for (int i = 0; i < 8; ++i)
+        for (int a = 0; a < 3; ++a)
+          p[i][a] = m.points[size_t(3 * m.cells[size_t(8 * c + i)] + a)];
+      q = std::min(q, hex_mean_ratio(p));
+    }
+  }
+  return q;
+}
+
+std::map<int32_t, double> volumes(const VolumeMesh& m)
+{
+  std::map<int32_t, double> v;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+  {
+    const int64_t* t = m.cells.data() + 4 * c;
+    v[m.material[size_t(c)]] += tet_signed_volume(m.points.data() + 3 * t[0],
+      m.points.data() + 3 * t[1], m.points.data() + 3 * t[2], m.points.data() + 3 * t[3]);
+  }
+  return v;
+}
+} // namespace
+
+TEST(MeshQualityMeasures, MeanRatioTable)
+{
+  const double s3 = std::sqrt(3.0), s6 = std::sqrt(6.0);
+  const double regular[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0.5, s3 / 2, 0 },
+    { 0.5, s3 / 6, s6 / 3 } };
+  EXPECT_NEAR(tet_mean_ratio(regular), 1.0, 1e-12);
+  const double inverted[4][3] = { { 0, 0, 0 }, { 0.5, s3 / 2, 0 }, { 1, 0, 0 },
+    { 0.5, s3 / 6, s6 / 3 } };
+  EXPECT_NEAR(tet_mean_ratio(inverted), -1.0, 1e-12);
+  const double flat[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 1, 1, 0 } };
+  EXPECT_EQ(tet_mean_ratio(flat), 0.0);
+  const double cube[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  EXPECT_NEAR(hex_mean_ratio(cube), 1.0, 1e-12);
+}
+
+TEST(MeshImprovement, UntanglesTetsAndHexes)
+{
+  VolumeMesh t = two_material_tets();
+  perturb(t, 0.35, 7);
+  const int64_t tangled = count_inverted(t);
+  ASSERT_GT(tangled, 0) << "the perturbation must invert some tets";
+  ImproveParams p;
+  p.method = ImproveMethod::Untangle;
+  ImproveReport r;
+  const VolumeMesh u = improve_mesh(t, p, &r);
+  EXPECT_EQ(count_inverted(u), 0) << tangled << " inverted before";
+  EXPECT_EQ(r.inverted_before, tangled);
+  EXPECT_EQ(u.material, t.material);
+
+  VolumeMesh h = hex_grid(5);
+  perturb(h, 0.7, 3);
+  const int64_t hexTangled = count_inverted(h);
+  ASSERT_GT(hexTangled, 0);
+  const VolumeMesh hu = improve_mesh(h, p);
+  EXPECT_EQ(count_inverted(hu), 0) << hexTangled << " inverted hexes before";
+}
+
+TEST(MeshImprovement, SmartLaplacianAndShapeNeverInvertOrLowerTheMinimum)
+{
+  for (bool hexes : { false, true })
+  {
+    SCOPED_TRACE(hexes ? "hexes" : "tets");
+    VolumeMesh m = hexes ? hex_grid(5) : two_material_tets();
+    perturb(m, hexes ? 0.1 : 0.03, 11);
+    ASSERT_EQ(count_inverted(m), 0) << "start untangled";
+    const double before = min_quality(m);
+    for (ImproveMethod method : { ImproveMethod::SmartLaplacian, ImproveMethod::Shape })
+    {
+      ImproveParams p;
+      p.method = method;
+      ImproveReport r;
+      const VolumeMesh o = improve_mesh(m, p, &r);
+      EXPECT_EQ(count_inverted(o), 0);
+      EXPECT_GE(min_quality(o), before - 1e-12);
+      EXPECT_GE(r.mean_quality_after, r.mean_quality_before - 1e-12);
+    }
+  }
+}
+
+TEST(MeshImprovement, PlainLaplacianCanInvert)
+{
+  // A node inside a star-shaped but non-convex ring: the average of its neighbours lies outside
+  // the ring's kernel, so the Laplacian move inverts tets. Smart Laplacian refuses the move.
+  VolumeMesh m;
+  m.verts_per_cell = 4;
+  m.points = { 0, 0, 0 };
+  const double pi = 3.14159265358979323846;
+  // Counter-clockwise ring (angle in degrees, radius) with a notch at 0 degrees.
+  const std::vector<std::pair<double, double>> ring = { { -5, 10 }, { 0, 0.2 }, { 5, 10 },
+    { 90, 0.5 }, { 180, 0.5 }, { 270, 0.5 } };
+  for (const auto& pr : ring)
+    m.points.insert(m.points.end(), { pr.second * std::cos(pr.first * pi / 180),
+                                      pr.second * std::sin(pr.first * pi / 180), 0.0 });
+  const int64_t top = m.point_count(), bottom = top + 1;
+  m.points.insert(m.points.end(), { 0, 0, 0.5, 0, 0, -0.5 });
+  const int64_t n = int64_t(ring.size());
+  for (int64_t i = 0; i < n; ++i)
+  {
+    const int64_t a = 1 + i, b = 1 + (i + 1) % n;
+    m.cells.insert(m.cells.end(), { 0, a, b, top });
+    m.cells.insert(m.cells.end(), { 0, b, a, bottom });
+    m.material.insert(m.material.end(), { 1, 1 });
+  }
+  ASSERT_EQ(count_inverted(m), 0);
+  ImproveParams p;
+  p.surface_nodes = SurfaceNodes::Fixed;
+  p.method = ImproveMethod::Laplacian;
+  p.iterations = 1;
+  EXPECT_GT(count_inverted(improve_mesh(m, p)), 0) << "plain Laplacian inverts";
+  p.method = ImproveMethod::SmartLaplacian;
+  EXPECT_EQ(count_inverted(improve_mesh(m, p)), 0);
+}
+
+TEST(MeshImprovement, FullKeepsMaterialsInterfacesBoundaryAndPins)
+{
+  VolumeMesh m = two_material_tets();
+  perturb(m, 0.06, 5);
+  const std::vector<char> surf = surface_nodes(m);
+  ImproveParams p;
+  p.pinned = { 20 };
+  ImproveReport r;
+  const VolumeMesh o = improve_mesh(m, p, &r);
+  EXPECT_EQ(count_inverted(o), 0);
+  EXPECT_GE(r.min_quality_after, r.min_quality_before);
+  // The stair-step interfaces are flat: sliding keeps every material's volume exactly.
+  const auto v0 = volumes(m), v1 = volumes(o);
+  for (const auto& kv : v0)
+    EXPECT_NEAR(v1.at(kv.first), kv.second, 1e-9 * kv.second) << "material " << kv.first;
+  // Surface nodes stay on the input surface (the planes x,y,z = 0.5 or 6.5 or the x = 3.5
+  // interface).
+  for (int64_t v = 0; v < m.point_count(); ++v)
+  {
+    if (!surf[size_t(v)])
+      continue;
+    const double* a = m.points.data() + 3 * v;
+    const double* b = o.points.data() + 3 * v;
+    int onPlane = 0;
+    for (int k = 0; k < 3; ++k)
+      onPlane += (a[k] == b[k]) && (a[k] == 0.5 || a[k] == 6.5 || (k == 0 && a[k] == 3.5));
+    EXPECT_GE(onPlane, 1) << "node " << v << " left its plane";
+  }
+  for (int a = 0; a < 3; ++a)
+    EXPECT_EQ(o.points[size_t(60 + a)], m.points[size_t(60 + a)]) << "pinned node 20";
+  std::map<int32_t, int64_t> labels;
+  for (int32_t l : o.material)
+    labels[l]++;
+  EXPECT_EQ(labels.size(), 2u);
+}
+
+TEST(MeshImprovement, DeterministicAcrossThreadCounts)
+{
+  VolumeMesh m = two_material_tets();
+  perturb(m, 0.06, 9);
+  vtkSMPTools::SetBackend("STDThread");
+  vtkSMPTools::Initialize(1);
+  const VolumeMesh a = improve_mesh(m, {});
+  vtkSMPTools::Initialize(2);
+  const VolumeMesh b = improve_mesh(m, {});
+  const VolumeMesh c = improve_mesh(m, {});
+  EXPECT_EQ(a.points, b.points);
+  EXPECT_EQ(a.cells, b.cells);
+  EXPECT_EQ(b.points, c.points);
+}
+
+TEST(MeshImprovement, BadInput)
+{
+  EXPECT_THROW(improve_mesh(VolumeMesh(), {}), InvalidInputError);
+  VolumeMesh five;
+  five.verts_per_cell = 5;
+  EXPECT_THROW(improve_mesh(five, {}), InvalidInputError);
+  VolumeMesh m = two_material_tets();
+  ImproveParams all;
+  for (int64_t v = 0; v < m.point_count(); ++v)
+    all.pinned.push_back(v);
+  EXPECT_THROW(improve_mesh(m, all), InvalidInputError) << "all nodes pinned";
+  ImproveParams bad;
+  bad.pinned = { m.point_count() };
+  EXPECT_THROW(improve_mesh(m, bad), InvalidInputError);
+  VolumeMesh nomat = m;
+  nomat.material.pop_back();
+  EXPECT_THROW(improve_mesh(nomat, {}), InvalidInputError);
+  // Degenerate (flat) tets: untangling lifts them off zero volume.
+  VolumeMesh flat = m;
+  perturb(flat, 0.0, 1);
+  const std::vector<char> s = surface_nodes(flat);
+  for (int64_t v = 0; v < flat.point_count(); ++v)
+    if (!s[size_t(v)])
+    {
+      flat.points[size_t(3 * v + 2)] = 0.5; // squash an interior node onto a face plane
+      break;
+    }
+  ImproveParams u;
+  u.method = ImproveMethod::Untangle;
+  EXPECT_EQ(count_inverted(improve_mesh(flat, u)), 0);
+}
