@@ -6,6 +6,7 @@ set(classes
   VTK/vtkBioMeshFair
   VTK/vtkBioMeshFillHoles
   VTK/vtkBioMeshImproveMesh
+  VTK/vtkBioMeshMeshWriter
   VTK/vtkBioMeshPhantomSource
   VTK/vtkBioMeshQuality
   VTK/vtkBioMeshStairStepSurface
@@ -17,6 +18,7 @@ set(core_sources
   Core/hole_filling.cxx
   Core/label_volume.cxx
   Core/mesh_agreement.cxx
+  Core/mesh_export.cxx
   Core/mesh_improvement.cxx
   Core/parallel.cxx
   Core/phantom.cxx
@@ -37,6 +39,7 @@ set(core_headers
   Core/hole_filling.h
   Core/label_volume.h
   Core/mesh_agreement.h
+  Core/mesh_export.h
   Core/mesh_improvement.h
   Core/parallel.h
   Core/phantom.h

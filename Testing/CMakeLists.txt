@@ -62,3 +62,12 @@ set_tests_properties(cli.torso_96_end_to_end cli.large_anisotropic_volume_resamp
 # The plain VTK program runs its pipeline and reads its output back.
 add_test(NAME example.vtk_pipeline
   COMMAND biomesh3d_vtk_example "${CMAKE_CURRENT_BINARY_DIR}/example_torso.vtu" 32)
+
+# Export round trips with real readers (Debian's python3-meshio, gmsh -check).
+find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SYSTEM_PYTHON3)
+  add_test(NAME export.meshio_gmsh
+    COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Export/test_export.py"
+      "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/export")
+  set_tests_properties(export.meshio_gmsh PROPERTIES TIMEOUT 300)
+endif()

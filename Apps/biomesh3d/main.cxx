@@ -45,6 +45,7 @@
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshFair.h"
 #include "vtkBioMeshImproveMesh.h"
+#include "vtkBioMeshMeshWriter.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
@@ -68,6 +69,8 @@ const char* kUsage =
   "                [--no-fair] [--fair-iterations N] [--no-decimate] [--decimate REDUCTION]\n"
   "                [--quads (with --no-fair --no-decimate)] [--report R.json]\n"
   "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
+  "  biomesh3d export MESH.vtu -o OUT.msh|.inp|.mesh|.node|.exo|.stl|.off [--msh-version 2.2]\n"
+  "                [--split-interface A,B]...\n"
   "  biomesh3d improve MESH.vtu -o OUT.vtu [--method "
   "full|shape|untangle|smart-laplacian|laplacian]\n"
   "                [--iterations N] [--fixed-surface] [--report R.json]\n"
@@ -584,11 +587,34 @@ vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
   return out;
 }
 
-void write_output(vtkDataObject* data, const std::string& path, Report& rep)
+void write_output(vtkDataObject* data, const std::string& path, Report& rep, const Args* a = nullptr)
 {
   const auto t0 = Clock::now();
   std::string error;
-  if (!biomesh::io::write_data(data, path, error))
+  const int format = vtkBioMeshMeshWriter::FormatForFileName(path);
+  if (format != vtkBioMeshMeshWriter::AUTO && vtkUnstructuredGrid::SafeDownCast(data))
+  {
+    // Solver formats.
+    vtkNew<vtkBioMeshMeshWriter> w;
+    biomesh::io::MessageCapture cap;
+    cap.watch(w);
+    w->SetInputData(data);
+    w->SetFileName(path.c_str());
+    if (a && a->has("--msh-version"))
+      w->SetMshVersion(to_double(a->get("--msh-version"), "--msh-version"));
+    if (a && a->has("--split-interface"))
+      for (const auto& s : a->options.at("--split-interface"))
+      {
+        const auto pr = to_list(s, "--split-interface");
+        if (pr.size() != 2)
+          fail("--split-interface takes two labels A,B", 2);
+        w->AddSplitInterface(int(pr[0]), int(pr[1]));
+      }
+    w->Write();
+    if (!cap.errors().empty())
+      fail(cap.errors());
+  }
+  else if (!biomesh::io::write_data(data, path, error))
     fail(error);
   rep.stages.push_back({ "write", seconds_since(t0), {} });
   rep.print_stage(rep.stages.back());
@@ -610,8 +636,8 @@ int cmd_tet(const Args& a)
   rep.input = a.positional[0];
   rep.output = output_of(a, ".vtu");
   const std::string ext = biomesh::io::extension(rep.output);
-  if (ext != ".vtu" && ext != ".vtk")
-    fail("tet writes .vtu or .vtk meshes, not '" + ext + "'", 2);
+  if (ext != ".vtu" && ext != ".vtk" && vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO)
+    fail("tet writes .vtu, .vtk, .msh, .inp, .mesh, .node, .exo, .stl or .off, not '" + ext + "'", 2);
   std::printf("biomesh3d tet %s -> %s (%s, %d threads)\n", rep.input.c_str(), rep.output.c_str(),
     vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads());
   vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
@@ -720,7 +746,7 @@ int cmd_tet(const Args& a)
     finalMesh = improve_stage(mesh, a, rep);
   }
   quality_stage(finalMesh, a, rep, "quality");
-  write_output(finalMesh, rep.output, rep);
+  write_output(finalMesh, rep.output, rep, &a);
 
   std::printf("\nmaterials (volume in input units cubed)\n  %-8s %10s %14s %14s %10s\n", "label",
     "tets", "tet volume", "voxel volume", "diff");
@@ -825,6 +851,31 @@ int cmd_improve(const Args& a)
   return 0;
 }
 
+int cmd_export(const Args& a)
+{
+  if (a.positional.size() != 1)
+    fail("export takes one MESH", 2);
+  Report rep;
+  rep.command = "export";
+  rep.input = a.positional[0];
+  rep.output = output_of(a, ".msh");
+  std::string error;
+  const auto t0 = Clock::now();
+  vtkSmartPointer<vtkDataObject> d = biomesh::io::read_data(rep.input, error);
+  if (!d)
+    fail(error);
+  vtkUnstructuredGrid* mesh = vtkUnstructuredGrid::SafeDownCast(d);
+  if (!mesh)
+    fail("'" + rep.input + "' is not an unstructured grid");
+  rep.stages.push_back({ "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
+  rep.print_stage(rep.stages.back());
+  if (vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO &&
+    biomesh::io::extension(rep.output) != ".vtu" && biomesh::io::extension(rep.output) != ".vtk")
+    fail("export writes .msh, .inp, .mesh, .node, .exo, .stl, .off, .vtu or .vtk", 2);
+  write_output(mesh, rep.output, rep, &a);
+  return 0;
+}
+
 int cmd_phantom(const Args& a)
 {
   if (a.positional.size() != 1)
@@ -897,6 +948,11 @@ int main(int argc, char** argv)
   }
   if (cmd == "quality")
     known["--bins"] = true;
+  if (cmd == "tet" || cmd == "export")
+  {
+    known["--msh-version"] = true;
+    known["--split-interface"] = true;
+  }
   if (cmd == "tet" || cmd == "improve")
   {
     for (const char* k : { "--method", "--iterations", "--bins" })
@@ -939,6 +995,8 @@ int main(int argc, char** argv)
       return cmd_phantom(a);
     if (cmd == "improve")
       return cmd_improve(a);
+    if (cmd == "export")
+      return cmd_export(a);
     fail("unknown command '" + cmd + "'", 2);
   }
   catch (const Failure& f)

@@ -139,12 +139,8 @@ int vtkBioMeshTetrahedralize::RequestData(
     regionLabels->InsertNextValue(r.label);
     regionSeeds->InsertNextTuple(r.seed);
   }
-  vtkNew<vtkStringArray> switches;
-  switches->SetName("TetGenSwitches");
-  switches->InsertNextValue(report.switches);
   output->GetFieldData()->AddArray(regionLabels);
   output->GetFieldData()->AddArray(regionSeeds);
-  output->GetFieldData()->AddArray(switches);
   this->UpdateProgress(1.0);
   return 1;
 }

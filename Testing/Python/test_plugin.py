@@ -119,6 +119,23 @@ filled = BioMeshFillHoles(Input=edited)
 filled.UpdatePipeline()
 check(filled.GetDataInformation().GetNumberOfCells() >= dsurf.GetNumberOfCells() - 2, "edit then fill holes")
 
+# Save Data offers the solver formats by extension; Exodus reads back with a block per material.
+import os  # noqa: E402
+import tempfile  # noqa: E402
+tmp = tempfile.mkdtemp()
+for ext in ("msh", "inp", "mesh", "exo"):
+    f = os.path.join(tmp, "torso." + ext)
+    SaveData(f, proxy=tets)
+    check(os.path.exists(f) and os.path.getsize(f) > 1000, "SaveData writes .%s" % ext)
+exo = OpenDataFile(os.path.join(tmp, "torso.exo"))
+exo.UpdatePipeline()
+blocks = list(exo.GetProperty("ElementBlocks")) if exo.GetProperty("ElementBlocks") else []
+blocks = [b for b in blocks if isinstance(b, str) and not b.isdigit()]
+nblocks = len(set(blocks))
+check(nblocks == 5, "Exodus file read back by ParaView with %d element blocks (5 materials): %s" % (nblocks, blocks))
+check(exo.GetDataInformation().GetNumberOfCells() == tets.GetDataInformation().GetNumberOfCells(),
+      "Exodus read-back has as many elements as the mesh")
+
 # Bad input must fail cleanly, not crash: a surface without Materials.
 sph = Sphere()
 bad = BioMeshTetrahedralize(Input=sph)

@@ -1,0 +1,62 @@
+#pragma once
+// Writing tet and hex meshes for solvers: Gmsh MSH 4.1 / 2.2, Abaqus .inp, Medit .mesh, TetGen
+// .node/.ele/.face, and one closed surface per material (STL, OFF) for boundary elements.
+// Every format carries the materials (volume groups) and the boundary and interface faces.
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "surface_mesh.h"
+#include "volume_mesh.h"
+
+namespace biomesh
+{
+/// A boundary or interface face of a volume mesh. The vertices are ordered so that the face
+/// normal points out of `cell`; `lo`/`hi` are the materials on either side, smaller first, with
+/// kOutside for the outside of the mesh (outer boundary faces: lo = kOutside, hi = the
+/// cell's material). `side` is the face's index in the cell (VTK face numbering).
+struct MeshFace
+{
+  std::vector<int64_t> verts; ///< 3 (tets) or 4 (hexes)
+  int32_t lo, hi;
+  int64_t cell;
+  int side;
+};
+constexpr int32_t kOutside = -2147483647 - 1;
+
+/// The outer boundary and every interface between two materials, sorted by (lo, hi, cell).
+std::vector<MeshFace> mesh_faces(const VolumeMesh& mesh);
+
+/// Duplicates the nodes on the interfaces between the given material pairs: the cells of the
+/// larger label of each pair get their own copies, so the two sides can separate (contact,
+/// jump conditions). Returns the number of nodes added.
+int64_t split_interface_nodes(VolumeMesh& mesh, const std::vector<std::pair<int32_t, int32_t>>& pairs);
+
+/// Options shared by the writers.
+struct ExportOptions
+{
+  /// Gmsh: 4.1 (default) or 2.2.
+  double msh_version = 4.1;
+  /// Name of a material in group names: "material_<label>" unless given here.
+  std::vector<std::pair<int32_t, std::string>> names;
+};
+
+/// Writers. Each throws InvalidInputError for meshes it cannot hold (hexes in TetGen format,
+/// empty meshes) and std::runtime_error when the file cannot be written (the message names
+/// the path and the system's reason).
+void write_gmsh(const VolumeMesh& mesh, const std::string& path, const ExportOptions& o = {});
+void write_abaqus(const VolumeMesh& mesh, const std::string& path, const ExportOptions& o = {});
+void write_medit(const VolumeMesh& mesh, const std::string& path, const ExportOptions& o = {});
+/// Writes BASE.node, BASE.ele and BASE.face for `path` = BASE.node (or BASE.ele/.face/.poly).
+void write_tetgen(const VolumeMesh& mesh, const std::string& path, const ExportOptions& o = {});
+
+/// The closed, outward-oriented triangulated boundary of one material (interfaces included,
+/// quads split), with `materials` = (label, the label across) per face.
+SurfaceMesh material_surface(const VolumeMesh& mesh, int32_t label);
+/// Binary STL or ASCII OFF of a surface, chosen by the extension of `path`.
+void write_surface(const SurfaceMesh& surface, const std::string& path);
+
+/// Name of a material group ("material_3", or the given name).
+std::string material_name(int32_t label, const ExportOptions& o);
+} // namespace biomesh

@@ -1,0 +1,148 @@
+"""Export round trips with real readers: meshio (Debian's python3-meshio) and `gmsh -check`.
+
+Usage: /usr/bin/python3 test_export.py BIOMESH3D WORK_DIR
+"""
+import os
+import subprocess
+import sys
+
+import meshio
+import numpy as np
+
+exe, work = sys.argv[1], sys.argv[2]
+os.makedirs(work, exist_ok=True)
+failures = []
+
+
+def check(cond, what):
+    print(("ok   " if cond else "FAIL ") + what)
+    if not cond:
+        failures.append(what)
+
+
+def run(*args, expect=0):
+    p = subprocess.run([exe] + [str(a) for a in args], capture_output=True, text=True)
+    if p.returncode != expect:
+        print(p.stdout, p.stderr)
+        failures.append("exit %d for %s" % (p.returncode, args))
+    return p
+
+
+def path(f):
+    return os.path.join(work, f)
+
+
+def volume_cells(m):
+    n, tags = 0, []
+    for i, c in enumerate(m.cells):
+        if c.type in ("tetra", "hexahedron"):
+            n += len(c.data)
+    return n
+
+
+# A tet mesh of the torso (5 materials) and its reference counts, from the .vtu via meshio.
+run("tet", "phantom:torso:24", "-o", path("torso.vtu"), "--no-improve")
+ref = meshio.read(path("torso.vtu"))
+npts = len(ref.points)
+ntets = sum(len(c.data) for c in ref.cells if c.type == "tetra")
+mats = np.concatenate([d for c, d in zip(ref.cells, ref.cell_data["Material"]) if c.type == "tetra"])
+labels = sorted(set(int(x) for x in mats))
+print("reference: %d points, %d tets, materials %s" % (npts, ntets, labels))
+
+# A hex mesh: two materials in a 4x3x2 grid of cubes, written with meshio (ASCII VTU).
+pts, hexes, hmat = [], [], []
+nx, ny, nz = 4, 3, 2
+idx = lambda i, j, k: i + (nx + 1) * (j + (ny + 1) * k)
+for k in range(nz + 1):
+    for j in range(ny + 1):
+        for i in range(nx + 1):
+            pts.append((i, j, k))
+for k in range(nz):
+    for j in range(ny):
+        for i in range(nx):
+            hexes.append([idx(i, j, k), idx(i + 1, j, k), idx(i + 1, j + 1, k), idx(i, j + 1, k),
+                          idx(i, j, k + 1), idx(i + 1, j, k + 1), idx(i + 1, j + 1, k + 1), idx(i, j + 1, k + 1)])
+            hmat.append(7 if i < 2 else 9)
+meshio.write(path("hex.vtu"), meshio.Mesh(np.array(pts, float), [("hexahedron", np.array(hexes))],
+                                          cell_data={"Material": [np.array(hmat, np.int32)]}), binary=False)
+
+for src, nvol, vlabels, vtype in ((path("torso.vtu"), ntets, labels, "tetra"), (path("hex.vtu"), len(hexes), [7, 9], "hexahedron")):
+    base = os.path.splitext(os.path.basename(src))[0]
+    for ext, extra in (("msh", []), ("msh", ["--msh-version", "2.2"]), ("inp", []), ("mesh", []), ("node", [])):
+        if ext == "node" and vtype != "tetra":
+            p = run("export", src, "-o", path(base + ".node"), expect=1)
+            check("tetrahedra" in p.stderr, "TetGen format refuses hexes with a message")
+            continue
+        out = path("%s%s.%s" % (base, "_22" if extra else "", ext))
+        run("export", src, "-o", out, *extra)
+        m = meshio.read(out, file_format="tetgen") if ext == "node" else meshio.read(out)
+        what = "%s %s%s" % (base, ext, " 2.2" if extra else "")
+        check(len(m.points) == len(ref.points) if vtype == "tetra" else len(m.points) == len(pts), what + ": node count")
+        check(volume_cells(m) == nvol, what + ": %d volume cells" % volume_cells(m))
+        if ext == "msh":
+            names = set(m.field_data.keys())
+            check(all("material_%d" % l in names for l in vlabels), what + ": a physical volume per material")
+            check(any(n.startswith("boundary_") for n in names), what + ": boundary surfaces named")
+            if vtype == "tetra":
+                check(any(n.startswith("interface_") for n in names), what + ": interface surfaces named")
+            # physical tag of every volume cell maps to its material name
+            tag_of = {v[0]: k for k, v in m.field_data.items()}
+            got = []
+            for c, tags in zip(m.cells, m.cell_data["gmsh:physical"]):
+                if c.type == vtype:
+                    got.extend(tag_of[int(t)] for t in tags)
+            check(sorted(set(got)) == sorted("material_%d" % l for l in vlabels), what + ": volume tags")
+            g = subprocess.run(["gmsh", out, "-check"], capture_output=True, text=True)
+            check(g.returncode == 0 and "Error" not in g.stdout + g.stderr, what + ": gmsh -check accepts it")
+        if ext == "inp":
+            check(all("material_%d" % l in m.cell_sets for l in vlabels), what + ": *ELSET per material")
+            sizes = sum(len(np.concatenate(m.cell_sets["material_%d" % l])) for l in vlabels)
+            check(sizes == nvol, what + ": element sets cover every element")
+        if ext == "mesh":
+            refs = np.concatenate([d for c, d in zip(m.cells, m.cell_data["medit:ref"]) if c.type == vtype])
+            check(sorted(set(int(x) for x in refs)) == vlabels, what + ": material references")
+        if ext == "node":
+            refs = np.concatenate([d for c, d in zip(m.cells, m.cell_data["tetgen:ref"]) if c.type == vtype])
+            check(sorted(set(int(x) for x in refs)) == vlabels, what + ": region attributes")
+
+# Per-material closed surfaces.
+run("export", path("torso.vtu"), "-o", path("surf.stl"))
+for l in labels:
+    f = path("surf_material_%d.stl" % l)
+    ok = os.path.exists(f)
+    if ok:
+        s = meshio.read(f)
+        tris = s.cells[0].data
+        # closed: every edge used twice
+        edges = {}
+        for t in tris:
+            for a, b in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
+                key = (min(a, b), max(a, b))
+                edges[key] = edges.get(key, 0) + 1
+        ok = all(v % 2 == 0 for v in edges.values())
+    check(ok, "material %d: a closed STL surface" % l)
+run("export", path("torso.vtu"), "-o", path("surf.off"))
+check(os.path.exists(path("surf_material_1.off")), "OFF surfaces")
+
+# Split nodes on an interface: more nodes, same elements.
+run("export", path("torso.vtu"), "-o", path("split.msh"), "--split-interface", "2,3")
+m = meshio.read(path("split.msh"))
+check(len(m.points) > npts and volume_cells(m) == ntets, "split interface 2|3: %d -> %d nodes" % (npts, len(m.points)))
+
+# Bad inputs: no Material, triangles, empty, unwritable path.
+meshio.write(path("nomat.vtu"), meshio.Mesh(ref.points, [("tetra", np.concatenate([c.data for c in ref.cells if c.type == "tetra"]))]), binary=False)
+p = run("export", path("nomat.vtu"), "-o", path("x.msh"), expect=1)
+check("Material" in p.stderr, "no Material array: clear message")
+meshio.write(path("tris.vtu"), meshio.Mesh(np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0]], float), [("triangle", np.array([[0, 1, 2]]))],
+                                            cell_data={"Material": [np.array([1], np.int32)]}), binary=False)
+p = run("export", path("tris.vtu"), "-o", path("x.inp"), expect=1)
+check("cell type" in p.stderr, "unsupported cells: clear message")
+p = run("export", path("torso.vtu"), "-o", "/nonexistent/dir/x.msh", expect=1)
+check("cannot open" in p.stderr, "unwritable path: clear message")
+p = run("export", path("torso.vtu"), "-o", path("x.xyz"), expect=2)
+check("export writes" in p.stderr, "unknown extension: clear message")
+
+if failures:
+    print("%d FAILED" % len(failures))
+    sys.exit(1)
+print("all passed")

@@ -1,0 +1,29 @@
+<ServerManagerConfiguration>
+  <ProxyGroup name="writers">
+    <WriterProxy name="BioMeshAbaqusWriter" class="vtkBioMeshMeshWriter" label="Abaqus INP (BioMesh3D)">
+      <Documentation short_help="Abaqus input file: nodes, C3D4/C3D8 elements, an *ELSET per material, *NSET and *SURFACE per boundary part and interface.">Abaqus input file: nodes, C3D4/C3D8 elements, an *ELSET per material, *NSET and *SURFACE per boundary part and interface. Interfaces listed in Split Interfaces get separate
+      nodes on either side (for contact or jump conditions).</Documentation>
+      <InputProperty name="Input" command="SetInputConnection" panel_visibility="never">
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkUnstructuredGrid"/>
+        </DataTypeDomain>
+        <Documentation>A tet or hex mesh with the cell array Material.</Documentation>
+      </InputProperty>
+      <StringVectorProperty name="FileName" command="SetFileName" number_of_elements="1" panel_visibility="never">
+        <FileListDomain name="files"/>
+        <Documentation>The file to write.</Documentation>
+      </StringVectorProperty>
+      <IntVectorProperty name="Format" command="SetFormat" number_of_elements="1" default_values="1" panel_visibility="never">
+        <Documentation>The format this proxy writes (fixed).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="SplitInterfaces" command="AddSplitInterface" clean_command="RemoveAllSplitInterfaces"
+                         repeat_command="1" number_of_elements_per_command="2" number_of_elements="0">
+        <Documentation>Pairs of material labels whose interface nodes are duplicated, one copy
+        per side. Empty by default.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <WriterFactory extensions="inp" file_description="Abaqus INP (BioMesh3D)"/>
+      </Hints>
+    </WriterProxy>
+  </ProxyGroup>
+</ServerManagerConfiguration>
