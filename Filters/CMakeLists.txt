@@ -19,6 +19,7 @@ set(core_sources
   Core/label_volume.cxx
   Core/mesh_agreement.cxx
   Core/mesh_export.cxx
+  Core/exodus_export.cxx
   Core/mesh_improvement.cxx
   Core/parallel.cxx
   Core/phantom.cxx

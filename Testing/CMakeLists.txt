@@ -68,6 +68,6 @@ find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(SYSTEM_PYTHON3)
   add_test(NAME export.meshio_gmsh
     COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Export/test_export.py"
-      "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/export")
+      "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/export" "${PVPYTHON_EXECUTABLE}")
   set_tests_properties(export.meshio_gmsh PROPERTIES TIMEOUT 300)
 endif()

@@ -54,12 +54,6 @@ std::vector<int32_t> labels_of(const VolumeMesh& m)
   return { s.begin(), s.end() };
 }
 
-std::string pair_name(int32_t lo, int32_t hi, const ExportOptions& o)
-{
-  if (lo == kOutside)
-    return "boundary_" + material_name(hi, o);
-  return "interface_" + material_name(lo, o) + "_" + material_name(hi, o);
-}
 
 std::string base_of(const std::string& path)
 {
@@ -79,6 +73,13 @@ std::string material_name(int32_t label, const ExportOptions& o)
     if (n.first == label)
       return n.second;
   return "material_" + std::to_string(label);
+}
+
+std::string pair_name(int32_t lo, int32_t hi, const ExportOptions& o)
+{
+  if (lo == kOutside)
+    return "boundary_" + material_name(hi, o);
+  return "interface_" + material_name(lo, o) + "_" + material_name(hi, o);
 }
 
 std::vector<MeshFace> mesh_faces(const VolumeMesh& m)

@@ -59,4 +59,11 @@ void write_surface(const SurfaceMesh& surface, const std::string& path);
 
 /// Name of a material group ("material_3", or the given name).
 std::string material_name(int32_t label, const ExportOptions& o);
+/// Name of a boundary ("boundary_material_3") or interface ("interface_material_1_material_3")
+/// group, for `lo`/`hi` as in MeshFace.
+std::string pair_name(int32_t lo, int32_t hi, const ExportOptions& o);
+
+/// Exodus II (through VTK's bundled exodusII library): one named element block per material,
+/// one side set and one node set per boundary / interface group.
+void write_exodus(const VolumeMesh& mesh, const std::string& path, const ExportOptions& o = {});
 } // namespace biomesh

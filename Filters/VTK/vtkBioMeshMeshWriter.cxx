@@ -1,7 +1,6 @@
 #include "vtkBioMeshMeshWriter.h"
 
 #include <vtkCellData.h>
-#include <vtkExodusIIWriter.h>
 #include <vtkInformation.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
@@ -137,32 +136,8 @@ void vtkBioMeshMeshWriter::WriteData()
         break;
       }
       case EXODUS:
-      {
-        // One element block per material: block ids must be positive.
-        vtkNew<vtkUnstructuredGrid> ug;
-        biomesh::vtkconv::volume_to_ugrid(mesh, ug);
-        std::set<int32_t> labels(mesh.material.begin(), mesh.material.end());
-        std::map<int32_t, int> blockOf;
-        for (int32_t l : labels)
-          blockOf[l] = l > 0 ? l : int(blockOf.size()) + 1 + (labels.empty() ? 0 : std::max(0, *labels.rbegin()));
-        vtkNew<vtkIntArray> blocks;
-        blocks->SetName("ElementBlockIds");
-        blocks->SetNumberOfValues(mesh.cell_count());
-        for (int64_t c = 0; c < mesh.cell_count(); ++c)
-          blocks->SetValue(c, blockOf[mesh.material[size_t(c)]]);
-        ug->GetCellData()->AddArray(blocks);
-        vtkNew<vtkExodusIIWriter> w;
-        w->SetInputData(ug);
-        w->SetFileName(path.c_str());
-        w->SetBlockIdArrayName("ElementBlockIds");
-        w->SetWriteOutBlockIdArray(1);
-        w->SetWriteOutGlobalNodeIdArray(0);
-        w->SetWriteOutGlobalElementIdArray(0);
-        w->SetIgnoreMetaDataWarning(true);
-        if (!w->Write())
-          throw std::runtime_error("the Exodus writer failed for '" + path + "'");
+        biomesh::write_exodus(mesh, path, o);
         break;
-      }
     }
   }
   catch (const std::exception& e)

@@ -1,7 +1,8 @@
 """Export round trips with real readers: meshio (Debian's python3-meshio) and `gmsh -check`.
 
-Usage: /usr/bin/python3 test_export.py BIOMESH3D WORK_DIR
+Usage: /usr/bin/python3 test_export.py BIOMESH3D WORK_DIR PVPYTHON
 """
+import json
 import os
 import subprocess
 import sys
@@ -9,7 +10,7 @@ import sys
 import meshio
 import numpy as np
 
-exe, work = sys.argv[1], sys.argv[2]
+exe, work, pvpython = sys.argv[1], sys.argv[2], sys.argv[3]
 os.makedirs(work, exist_ok=True)
 failures = []
 
@@ -104,6 +105,40 @@ for src, nvol, vlabels, vtype in ((path("torso.vtu"), ntets, labels, "tetra"), (
         if ext == "node":
             refs = np.concatenate([d for c, d in zip(m.cells, m.cell_data["tetgen:ref"]) if c.type == vtype])
             check(sorted(set(int(x) for x in refs)) == vlabels, what + ": region attributes")
+
+# Exodus: ParaView's reader finds a named block per material and side sets whose faces are
+# exactly the mesh's boundary and interface faces (which checks the side numbering).
+def material_faces(points, cells, mat, vtype):
+    fidx = [(0, 1, 3), (1, 2, 3), (2, 0, 3), (0, 2, 1)] if vtype == "tetra" else \
+        [(0, 4, 7, 3), (1, 2, 6, 5), (0, 1, 5, 4), (3, 7, 6, 2), (0, 3, 2, 1), (4, 5, 6, 7)]
+    own = {}
+    for c, m in zip(cells, mat):
+        for f in fidx:
+            own.setdefault(tuple(sorted(int(c[i]) for i in f)), []).append(int(m))
+    key = lambda ids: tuple(sorted(tuple(round(float(v), 5) for v in points[i]) for i in ids))
+    return sorted(key(k) for k, ms in own.items() if len(ms) == 1 or ms[0] != ms[1])
+
+
+tcells = np.concatenate([c.data for c in ref.cells if c.type == "tetra"])
+for src, cells, mat, pts_, vlabels, vtype in ((path("torso.vtu"), tcells, mats, ref.points, labels, "tetra"),
+                                              (path("hex.vtu"), hexes, hmat, np.array(pts, float), [7, 9], "hexahedron")):
+    base = os.path.splitext(os.path.basename(src))[0]
+    out = path(base + ".exo")
+    run("export", src, "-o", out)
+    env = dict(os.environ)
+    p = subprocess.run([pvpython, "--force-offscreen-rendering", os.path.join(os.path.dirname(__file__), "read_exodus.py"),
+                        out, path(base + "_exo.json")], capture_output=True, text=True, env=env)
+    if p.returncode != 0:
+        print(p.stdout, p.stderr)
+    res = json.load(open(path(base + "_exo.json"))) if p.returncode == 0 else {"blocks": [], "elements": 0, "sidesets": [], "faces": []}
+    what = base + " exo"
+    check(sorted(res["blocks"]) == sorted("material_%d" % l for l in vlabels), what + ": a named block per material %s" % res["blocks"])
+    check(res["elements"] == len(cells), what + ": %d elements" % res["elements"])
+    check(any(n.startswith("boundary_") for n in res["sidesets"]) and len(res["nodesets"]) == len(res["sidesets"]),
+          what + ": side sets and node sets %s" % res["sidesets"])
+    expected = material_faces(pts_, cells, mat, vtype)
+    got = sorted(tuple(tuple(v) for v in f) for f in res["faces"])
+    check(got == expected, what + ": side sets hold exactly the %d boundary/interface faces (read %d)" % (len(expected), len(got)))
 
 # Per-material closed surfaces.
 run("export", path("torso.vtu"), "-o", path("surf.stl"))

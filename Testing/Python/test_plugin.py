@@ -135,6 +135,37 @@ nblocks = len(set(blocks))
 check(nblocks == 5, "Exodus file read back by ParaView with %d element blocks (5 materials): %s" % (nblocks, blocks))
 check(exo.GetDataInformation().GetNumberOfCells() == tets.GetDataInformation().GetNumberOfCells(),
       "Exodus read-back has as many elements as the mesh")
+# Side sets: every boundary and interface face of the mesh, with the right side numbers (the
+# faces ParaView rebuilds from (element, side) must be exactly the mesh's material faces).
+tg = sm.Fetch(tets)
+mat = tg.GetCellData().GetArray("Material")
+tp = tg.GetPoints()
+owner = {}
+for c in range(tg.GetNumberOfCells()):
+    ids = [tg.GetCell(c).GetPointId(i) for i in range(4)]
+    for f in ((0, 1, 3), (1, 2, 3), (2, 0, 3), (0, 2, 1)):
+        key = tuple(sorted(ids[i] for i in f))
+        owner.setdefault(key, []).append(int(mat.GetValue(c)))
+def pkey(x):
+    return tuple(round(v, 5) for v in x)
+expected = set()
+for key, ms in owner.items():
+    if len(ms) == 1 or ms[0] != ms[1]:
+        expected.add(tuple(sorted(pkey(tp.GetPoint(i)) for i in key)))
+sidesets = [n for n in exo.GetProperty("SideSetInfo") if not n.isdigit()]
+check(len(sidesets) > 5 and "boundary_material_1" in sidesets, "Exodus side sets named per boundary/interface: %s" % sidesets)
+exo.ElementBlocks = []
+exo.SideSets = sidesets
+exo.UpdatePipeline()
+got = set()
+ntri = 0
+sides = sm.Fetch(MergeBlocks(Input=exo))
+for c in range(sides.GetNumberOfCells()):
+    cell = sides.GetCell(c)
+    ntri += 1
+    got.add(tuple(sorted(pkey(sides.GetPoint(cell.GetPointId(i))) for i in range(cell.GetNumberOfPoints()))))
+check(ntri == len(expected) and got == expected,
+      "Exodus side sets hold exactly the %d boundary/interface faces (read %d, %d distinct)" % (len(expected), ntri, len(got)))
 
 # Bad input must fail cleanly, not crash: a surface without Materials.
 sph = Sphere()
