@@ -43,7 +43,9 @@ paraview_plugin_build(
   LIBRARY_SUBDIRECTORY "paraview-${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}/plugins"
   PLUGINS ${biomesh_plugins}
   TARGET BioMesh3D_plugins
-  AUTOLOAD BioMesh3D)
+  AUTOLOAD BioMesh3D
+  PLUGINS_FILE_NAME "BioMesh3D.plugins.xml"
+  INSTALL_HEADERS OFF)
 
 add_subdirectory(Apps)
 

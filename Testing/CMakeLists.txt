@@ -45,6 +45,12 @@ if(NOT BIOMESH_SANITIZE)
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
       "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_plugin.py" "${biomesh_plugin_file}" "${PROJECT_SOURCE_DIR}/Data")
   set_tests_properties(pvpython.plugin PROPERTIES TIMEOUT 300 ENVIRONMENT "VTK_SMP_BACKEND_IN_USE=STDThread")
+  find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  # The `biomesh3d` Python module and `pvpython -m biomesh3d` give what the CLI gives.
+  add_test(NAME pvpython.module
+    COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_module.py" "${PVPYTHON_EXECUTABLE}"
+      "$<TARGET_FILE:biomesh3d>" "${BIOMESH_PYTHON_BUILD_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/module")
+  set_tests_properties(pvpython.module PROPERTIES TIMEOUT 300)
 endif()
 
 # The command line tool, each case its own test; outputs are read back with VTK's readers.

@@ -1,6 +1,6 @@
 <ServerManagerConfiguration>
   <ProxyGroup name="writers">
-    <WriterProxy name="BioMeshExodusWriter" class="vtkBioMeshMeshWriter" label="Exodus II, block per material (BioMesh3D)">
+    <WriterProxy name="BioMeshExodusWriter" class="vtkBioMeshMeshWriter" label="Exodus II, blocks and side sets per material (BioMesh3D)">
       <Documentation short_help="Exodus II through VTK's writer, with one element block per material.">Exodus II through VTK's writer, with one element block per material. Interfaces listed in Split Interfaces get separate
       nodes on either side (for contact or jump conditions).</Documentation>
       <InputProperty name="Input" command="SetInputConnection" panel_visibility="never">

@@ -1,0 +1,272 @@
+"""BioMesh3D from pvpython / pvbatch: the whole meshing pipeline in one call.
+
+    from biomesh3d import mesh_labels
+    result = mesh_labels("seg.nrrd", kind="tet", out="mesh.msh", resample=2)
+    print(result.mesh.GetNumberOfCells())
+    for row in result.quality:          # one dict per metric and material
+        print(row["metric"], row["material"], row["minimum"], row["average"])
+
+The pipeline is the one `biomesh3d tet` runs, built from the plugin's proxies with the same
+defaults, so both give the same mesh for the same input: label volume -> stair-step surface ->
+fairing -> topology-preserving decimation -> surface check -> TetGen (surface kept as it is
+after decimation) -> mesh improvement -> Verdict quality -> writer chosen by the extension.
+
+`kind="surface"` stops after the surface check and returns the surface. `pvpython -m biomesh3d`
+is the command-line form (see `python -m biomesh3d --help`).
+
+The plugin is found from, in order: proxies already loaded (ParaView's PV_PLUGIN_PATH
+auto-loading), the BIOMESH3D_PLUGIN environment variable (path of BioMesh3D.so), and the path
+recorded when this module was built or installed.
+"""
+import collections
+import os
+
+__all__ = ["load_plugin", "open_labels", "mesh_labels", "Result", "PipelineError"]
+
+Result = collections.namedtuple("Result", "mesh quality histogram proxies")
+Result.__doc__ = """What mesh_labels returns.
+
+mesh: the final vtkUnstructuredGrid (tets with `Material` and quality arrays) or vtkPolyData
+    (surface, with `Materials`), fetched to the client.
+quality: list of dicts (metric, material, cells, minimum, average, maximum); empty for surfaces.
+histogram: dict column name -> list of values (scaled Jacobian histogram); empty for surfaces.
+proxies: the ParaView proxies of each stage, by name, to show or inspect in a view.
+"""
+
+
+class PipelineError(RuntimeError):
+    """A stage of the pipeline failed; the message carries the filter's error."""
+
+
+def _recorded_paths():
+    try:
+        from . import _paths as p
+        return p
+    except ImportError:
+        return None
+
+
+def _simple():
+    from paraview import simple
+    return simple
+
+
+def load_plugin():
+    """Makes the BioMesh3D proxies available in paraview.simple; returns the plugin path used
+    (or None when they were already loaded)."""
+    simple = _simple()
+    if hasattr(simple, "BioMeshStairStepSurface"):
+        return None
+    candidates = []
+    if os.environ.get("BIOMESH3D_PLUGIN"):
+        candidates.append(os.environ["BIOMESH3D_PLUGIN"])
+    p = _recorded_paths()
+    if p is not None:
+        candidates.extend(p.PLUGIN_CANDIDATES)
+    for d in os.environ.get("PV_PLUGIN_PATH", "").split(os.pathsep):
+        if d:
+            candidates.append(os.path.join(d, "BioMesh3D.so"))
+    for c in candidates:
+        if os.path.isfile(c):
+            simple.LoadPlugin(c)  # also adds the proxies to paraview.simple
+            if hasattr(simple, "BioMeshStairStepSurface"):
+                return c
+    raise PipelineError("cannot find the BioMesh3D plugin (looked in: %s); set BIOMESH3D_PLUGIN to "
+                        "the path of BioMesh3D.so or PV_PLUGIN_PATH to its directory" %
+                        (", ".join(candidates) or "nowhere"))
+
+
+class _Capture:
+    """Collects VTK errors and warnings while a stage runs (pvpython runs filters in-process)."""
+
+    def __enter__(self):
+        from vtkmodules.vtkCommonCore import vtkOutputWindow, vtkStringOutputWindow
+        self._old = vtkOutputWindow.GetInstance()
+        self._old.Register(None)
+        self._win = vtkStringOutputWindow()
+        vtkOutputWindow.SetInstance(self._win)
+        return self
+
+    def __exit__(self, *exc):
+        from vtkmodules.vtkCommonCore import vtkOutputWindow
+        vtkOutputWindow.SetInstance(self._old)
+        self._old.UnRegister(None)
+        return False
+
+    def errors(self):
+        lines = []
+        for block in self._win.GetOutput().split("\n\n"):
+            if "ERROR" in block:
+                # "ERROR: In file, line N\nvtkClass (0x...): message" -> the message
+                msg = block.strip().splitlines()[-1]
+                lines.append(msg.split("): ", 1)[-1])
+        return "; ".join(lines)
+
+
+def _run(proxy, stage, kind=None):
+    """Updates one stage; raises PipelineError with the filter's message when it fails."""
+    with _Capture() as cap:
+        proxy.UpdatePipeline()
+    err = cap.errors()
+    info = proxy.GetDataInformation()
+    if err or (kind is not None and info.GetNumberOfCells() == 0):
+        raise PipelineError("%s: %s" % (stage, err or "produced no %s" % kind))
+
+
+def open_labels(spec):
+    """A label-volume source: a file ParaView reads (.nrrd .nhdr .nii .mha .mhd .vti) or a
+    phantom spec 'phantom:NAME[:DIMS[:SPACING]]' (torso, spheres, liver, balls), as in the CLI."""
+    simple = _simple()
+    load_plugin()
+    if spec.startswith("phantom:"):
+        parts = spec[len("phantom:"):].split(":")
+        types = {"spheres": 0, "torso": 1, "liver": 2, "balls": 3}
+        if not parts[0] or parts[0] not in types:
+            raise PipelineError("unknown phantom '%s' (torso, spheres, liver or balls)" % parts[0])
+
+        def triple(s, what):
+            v = [float(x) for x in s.split("x")]
+            if len(v) == 1:
+                v = v * 3
+            if len(v) != 3:
+                raise PipelineError("phantom %s '%s' is not N or NXxNYxNZ" % (what, s))
+            return v
+        dims = triple(parts[1], "dimensions") if len(parts) > 1 else [64, 64, 64]
+        spacing = triple(parts[2], "spacing") if len(parts) > 2 else [1, 1, 1]
+        return simple.BioMeshPhantom(PhantomType=types[parts[0]], Dimensions=[int(d) for d in dims],
+                                           Spacing=spacing)
+    if not os.path.isfile(spec):
+        raise PipelineError("cannot read '%s': no such file" % spec)
+    reader = simple.OpenDataFile(spec)
+    if reader is None:
+        raise PipelineError("ParaView has no reader for '%s'" % spec)
+    return reader
+
+
+def _table_rows(table):
+    names = [table.GetColumnName(c) for c in range(table.GetNumberOfColumns())]
+    rows = []
+    for r in range(table.GetNumberOfRows()):
+        row = {}
+        for n in names:
+            v = table.GetValueByName(r, n)
+            k = n.lower()
+            row[k] = v.ToString() if k in ("metric", "material") else \
+                (int(v.ToLongLong()) if k == "cells" else v.ToDouble())
+        rows.append(row)
+    return rows
+
+
+def _table_columns(table):
+    return {table.GetColumnName(c): [table.GetValue(r, c).ToDouble() for r in range(table.GetNumberOfRows())]
+            for c in range(table.GetNumberOfColumns())}
+
+
+def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None, fair=True,
+                fair_iterations=None, decimate=True, reduction=None, radius_edge=None, max_volume=None,
+                min_dihedral=None, keep_boundary=None, improve=True, method=None, iterations=None,
+                bins=None, msh_version=None):
+    """Meshes a label volume; returns a Result (mesh, quality, histogram, proxies).
+
+    input: a file path or phantom spec (see open_labels) or a ParaView proxy of a label image.
+    kind: "tet" (tetrahedra through TetGen) or "surface" (the checked boundary surface).
+    out: optional output file; the format follows the extension as in `biomesh3d tet -o`
+         (.vtu .msh .inp .mesh .node .exo .stl .off for tets, .vtp for surfaces).
+    resample: majority-vote downsampling factor of the labels (1 = none).
+    keep: labels to keep (others become background); background: the outside label.
+    fair, decimate, improve: switch stages off; the other arguments are the stage parameters
+    (None = the filter's default, the same default the CLI uses).
+    """
+    if kind not in ("tet", "surface"):
+        raise ValueError("kind must be 'tet' or 'surface', not %r" % (kind,))
+    if int(resample) < 1 or int(resample) > 64:
+        raise ValueError("resample must be between 1 and 64")
+    simple = _simple()
+    load_plugin()
+    proxies = collections.OrderedDict()
+    src = open_labels(input) if isinstance(input, str) else input
+    proxies["labels"] = src
+    _run(src, "read labels")
+
+    ss = simple.BioMeshStairStepSurface(Input=src, ResampleFactor=int(resample), BackgroundLabel=int(background))
+    if keep:
+        ss.KeepLabels = [int(k) for k in keep]
+    proxies["stair-step surface"] = ss
+    _run(ss, "stair-step surface", "triangles (the volume holds a single label after resampling and label selection)")
+    surface = ss
+    if fair:
+        f = simple.BioMeshFair(Input=surface)
+        if fair_iterations is not None:
+            f.NumberOfIterations = int(fair_iterations)
+        proxies["fair"] = f
+        _run(f, "fair", "triangles")
+        surface = f
+    if decimate:
+        d = simple.BioMeshDecimate(Input=surface)
+        if reduction is not None:
+            d.TargetReduction = float(reduction)
+        proxies["decimate"] = d
+        _run(d, "decimate", "triangles")
+        surface = d
+    chk = simple.BioMeshSurfaceCheck(Input=surface)
+    proxies["surface check"] = chk
+    _run(chk, "surface check")
+    from paraview import servermanager as sm
+    summary = sm.Fetch(chk, idx=1)
+    blocking = []
+    for r in range(summary.GetNumberOfRows()):
+        if summary.GetValueByName(r, "BlocksTetGen").ToInt() and summary.GetValueByName(r, "Count").ToLongLong():
+            blocking.append("%s: %s" % (summary.GetValueByName(r, "Check").ToString(),
+                                        summary.GetValueByName(r, "Count").ToString()))
+    if blocking:
+        raise PipelineError("surface check: problems that would make TetGen fail (%s); not calling TetGen. "
+                            "Try decimate=False or fewer fair_iterations" % ", ".join(blocking))
+    if kind == "surface":
+        if out:
+            _save(simple, surface, out, None)
+        return Result(sm.Fetch(surface), [], {}, proxies)
+
+    tet = simple.BioMeshTetrahedralize(Input=surface)
+    for prop, val in (("RadiusEdgeRatio", radius_edge), ("MaxVolume", max_volume),
+                      ("MinDihedralAngle", min_dihedral), ("BackgroundLabel", background)):
+        if val is not None:
+            setattr(tet, prop, float(val) if prop != "BackgroundLabel" else int(val))
+    # As in the CLI: after decimation the surface is kept as it is (TetGen -Y).
+    tet.KeepBoundary = int(keep_boundary if keep_boundary is not None else decimate)
+    proxies["tetrahedralize"] = tet
+    _run(tet, "tetrahedralize", "tetrahedra")
+    mesh = tet
+    if improve:
+        imp = simple.BioMeshImproveMesh(Input=tet)
+        if method is not None:
+            methods = {"laplacian": 0, "smart-laplacian": 1, "untangle": 2, "shape": 3, "full": 4}
+            if method not in methods:
+                raise ValueError("method must be one of %s" % ", ".join(methods))
+            imp.Method = methods[method]
+        if iterations is not None:
+            imp.NumberOfIterations = int(iterations)
+        proxies["improve"] = imp
+        _run(imp, "improve", "cells")
+        mesh = imp
+    q = simple.BioMeshQuality(Input=mesh)
+    if bins is not None:
+        q.HistogramBins = int(bins)
+    proxies["quality"] = q
+    _run(q, "quality", "cells")
+    if out:
+        _save(simple, mesh, out, msh_version)
+    return Result(sm.Fetch(q), _table_rows(sm.Fetch(q, idx=1)), _table_columns(sm.Fetch(q, idx=2)), proxies)
+
+
+def _save(simple, proxy, out, msh_version):
+    d = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(d) or not os.access(d, os.W_OK):
+        raise PipelineError("cannot write '%s': the directory does not exist or is not writable" % out)
+    kwargs = {}
+    if msh_version is not None:
+        kwargs["MshVersion"] = float(msh_version)
+    with _Capture() as cap:
+        simple.SaveData(out, proxy=proxy, **kwargs)
+    err = cap.errors()
+    if err or not os.path.exists(out):
+        raise PipelineError("write '%s': %s" % (out, err or "no writer for this extension"))
