@@ -51,6 +51,16 @@ if(NOT BIOMESH_SANITIZE)
     COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_module.py" "${PVPYTHON_EXECUTABLE}"
       "$<TARGET_FILE:biomesh3d>" "${BIOMESH_PYTHON_BUILD_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/module")
   set_tests_properties(pvpython.module PROPERTIES TIMEOUT 300)
+  # The real ParaView GUI under Xvfb; skipped (exit 77, with the reason) where no X server starts.
+  find_program(PARAVIEW_EXECUTABLE paraview)
+  if(PARAVIEW_EXECUTABLE)
+    add_test(NAME gui.paraview_smoke
+      COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/GUI/test_gui.py" "${PARAVIEW_EXECUTABLE}"
+        "${biomesh_plugin_file}" "${CMAKE_CURRENT_BINARY_DIR}/gui")
+    set_tests_properties(gui.paraview_smoke PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+  else()
+    message(WARNING "paraview (the GUI) not found: the GUI smoke test is not registered")
+  endif()
 endif()
 
 # The command line tool, each case its own test; outputs are read back with VTK's readers.

@@ -62,6 +62,22 @@
         <Documentation>Name of a point array; points where it is non-zero are kept. Empty
         (default): none.</Documentation>
       </StringVectorProperty>
+      <PropertyGroup label="Target">
+        <Property name="TargetReduction"/>
+        <Property name="MaximumError"/>
+        <Property name="MinimumAngle"/>
+      </PropertyGroup>
+      <PropertyGroup label="Guarantees">
+        <Property name="MaximumNormalChange"/>
+        <Property name="PreserveVolume"/>
+        <Property name="PreserveBoundary"/>
+        <Property name="PreventIntersections"/>
+        <Property name="FlipEdges"/>
+      </PropertyGroup>
+      <PropertyGroup label="Fixed points">
+        <Property name="PinnedPoints"/>
+        <Property name="PinnedArrayName"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BioMesh3D"/>
       </Hints>

@@ -49,6 +49,17 @@
         <BooleanDomain name="bool"/>
         <Documentation>Drop points that no triangle uses (default on).</Documentation>
       </IntVectorProperty>
+      <PropertyGroup label="Edits">
+        <Property name="DeleteCells"/>
+        <Property name="AddTriangles"/>
+      </PropertyGroup>
+      <PropertyGroup label="Cleanup">
+        <Property name="MergePoints"/>
+        <Property name="MergeTolerance"/>
+        <Property name="RemoveDegenerate"/>
+        <Property name="Orient"/>
+        <Property name="RemoveUnusedPoints"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BioMesh3D"/>
       </Hints>

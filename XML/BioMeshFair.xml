@@ -61,6 +61,19 @@
         <Documentation>Name of a point array; points where it is non-zero never move. Empty
         (default): none.</Documentation>
       </StringVectorProperty>
+      <PropertyGroup label="Smoothing">
+        <Property name="NumberOfIterations"/>
+        <Property name="Weighting"/>
+        <Property name="Lambda"/>
+        <Property name="PassBand"/>
+        <Property name="Mu"/>
+      </PropertyGroup>
+      <PropertyGroup label="Constraints">
+        <Property name="SmoothCurves"/>
+        <Property name="PreventIntersections"/>
+        <Property name="PinnedPoints"/>
+        <Property name="PinnedArrayName"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BioMesh3D"/>
       </Hints>

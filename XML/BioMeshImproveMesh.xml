@@ -63,6 +63,18 @@
                          repeat_command="1" number_of_elements_per_command="1" number_of_elements="0" panel_visibility="advanced">
         <Documentation>Improve only cells of these materials; empty (default): all.</Documentation>
       </IntVectorProperty>
+      <PropertyGroup label="Method">
+        <Property name="Method"/>
+        <Property name="NumberOfIterations"/>
+        <Property name="Topological"/>
+      </PropertyGroup>
+      <PropertyGroup label="Boundary and fixed nodes">
+        <Property name="SurfaceNodes"/>
+        <Property name="CreaseAngle"/>
+        <Property name="PinnedPoints"/>
+        <Property name="PinnedArrayName"/>
+        <Property name="Materials"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BioMesh3D"/>
       </Hints>

@@ -32,6 +32,15 @@
       <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <Documentation>Seed of the random parts (the Liver phantom's stray voxels), default 1.</Documentation>
       </IntVectorProperty>
+      <PropertyGroup label="Phantom">
+        <Property name="PhantomType"/>
+        <Property name="Seed"/>
+      </PropertyGroup>
+      <PropertyGroup label="Grid">
+        <Property name="Dimensions"/>
+        <Property name="Spacing"/>
+        <Property name="Origin"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BioMesh3D"/>
       </Hints>

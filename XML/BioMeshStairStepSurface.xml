@@ -48,6 +48,15 @@
         <BooleanDomain name="bool"/>
         <Documentation>Output two triangles per voxel face (default) or one quad.</Documentation>
       </IntVectorProperty>
+      <PropertyGroup label="Labels">
+        <Property name="SelectInputScalars"/>
+        <Property name="BackgroundLabel"/>
+        <Property name="KeepLabels"/>
+      </PropertyGroup>
+      <PropertyGroup label="Resolution and output">
+        <Property name="ResampleFactor"/>
+        <Property name="OutputTriangles"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BioMesh3D"/>
       </Hints>

@@ -82,6 +82,22 @@
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>Memory limit of the TetGen child process in MiB; 0 (default): none.</Documentation>
       </DoubleVectorProperty>
+      <PropertyGroup label="Element size and quality">
+        <Property name="RadiusEdgeRatio"/>
+        <Property name="MinDihedralAngle"/>
+        <Property name="MaxVolume"/>
+        <Property name="MaterialMaxVolumes"/>
+      </PropertyGroup>
+      <PropertyGroup label="Boundary, background and extra points">
+        <Property name="KeepBoundary"/>
+        <Property name="BackgroundLabel"/>
+        <Property name="ExtraPoints"/>
+      </PropertyGroup>
+      <PropertyGroup label="TetGen process">
+        <Property name="RunInChildProcess"/>
+        <Property name="TimeLimit"/>
+        <Property name="MemoryLimitMB"/>
+      </PropertyGroup>
       <Hints>
         <ShowInMenu category="BioMesh3D"/>
       </Hints>

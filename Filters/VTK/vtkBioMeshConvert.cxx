@@ -209,6 +209,23 @@ void surface_to_polydata(const SurfaceMesh& s, vtkPolyData* pd)
   pd->SetPoints(pts);
   pd->SetPolys(polys);
   pd->GetCellData()->AddArray(mat);
+  // For colouring: each face's (low, high) pair as one number, the pair's rank among the
+  // surface's distinct pairs (sorted), active so that ParaView colours by it on Show.
+  std::vector<std::pair<int32_t, int32_t>> pairs;
+  pairs.reserve(static_cast<size_t>(nf));
+  for (int64_t f = 0; f < nf; ++f)
+    pairs.emplace_back(s.materials[size_t(2 * f)], s.materials[size_t(2 * f + 1)]);
+  std::vector<std::pair<int32_t, int32_t>> distinct = pairs;
+  std::sort(distinct.begin(), distinct.end());
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  vtkNew<vtkIntArray> pairId;
+  pairId->SetName("MaterialPair");
+  pairId->SetNumberOfValues(nf);
+  for (int64_t f = 0; f < nf; ++f)
+    pairId->SetValue(f,
+      int(std::lower_bound(distinct.begin(), distinct.end(), pairs[size_t(f)]) - distinct.begin()));
+  pd->GetCellData()->AddArray(pairId);
+  pd->GetCellData()->SetActiveScalars("MaterialPair");
 }
 
 bool polydata_to_surface(vtkPolyData* pd, SurfaceMesh& s, std::string& error)

@@ -165,9 +165,9 @@ int vtkBioMeshQuality::RequestData(
   const double lo = lowest < 0 ? -1.0 : 0.0, hi = 1.0;
   const int bins = this->HistogramBins;
   vtkNew<vtkDoubleArray> bStart, bEnd, bCenter;
-  bStart->SetName("BinStart");
-  bEnd->SetName("BinEnd");
-  bCenter->SetName("BinCenter");
+  bStart->SetName("bin_extents_start");
+  bEnd->SetName("bin_extents_end");
+  bCenter->SetName("bin_extents");
   for (int b = 0; b < bins; ++b)
   {
     const double s = lo + (hi - lo) * b / bins, e = lo + (hi - lo) * (b + 1) / bins;

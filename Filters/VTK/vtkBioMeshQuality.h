@@ -13,8 +13,10 @@
  * label): Metric, Material, Cells, Minimum, Average, Maximum (the form of the BioMesh3D
  * paper's quality tables).
  *
- * Output 2: a histogram of the scaled Jacobian: BinStart, BinEnd, BinCenter, All, and one
- * column per material ("Material 3"). The range is [0, 1], or [-1, 1] when cells are inverted.
+ * Output 2: a histogram of the scaled Jacobian: bin_extents (bin centres), bin_extents_start,
+ * bin_extents_end, All, and one column per material ("Material 3"). The bin columns follow
+ * ParaView's Histogram filter naming, so a bar chart view puts the centres on the x axis and
+ * shows only the counts. The range is [0, 1], or [-1, 1] when cells are inverted.
  * @sa biomesh::tet_metrics, biomesh::hex_metrics
  */
 #ifndef vtkBioMeshQuality_h

@@ -5,6 +5,7 @@
 #include <vtkXMLDataElement.h>
 #include <vtkXMLDataParser.h>
 
+#include <algorithm>
 #include <functional>
 #include <map>
 #include <sstream>
@@ -59,6 +60,7 @@ void check(const ProxyCheck& c)
   EXPECT_STREQ(proxy->GetAttribute("name"), c.proxy);
   bool inMenu = false;
   std::map<std::string, bool> seen;
+  std::vector<std::string> grouped, declared;
   for (int i = 0; i < proxy->GetNumberOfNestedElements(); ++i)
   {
     vtkXMLDataElement* e = proxy->GetNestedElement(i);
@@ -69,9 +71,16 @@ void check(const ProxyCheck& c)
       inMenu = m && std::string(m->GetAttribute("category")) == "BioMesh3D";
       continue;
     }
+    if (tag == "PropertyGroup")
+    {
+      for (int k = 0; k < e->GetNumberOfNestedElements(); ++k)
+        grouped.push_back(e->GetNestedElement(k)->GetAttribute("name"));
+      continue;
+    }
     if (tag.find("Property") == std::string::npos)
       continue;
     const std::string name = e->GetAttribute("name");
+    declared.push_back(name);
     vtkXMLDataElement* doc = e->FindNestedElementWithName("Documentation");
     EXPECT_TRUE(doc && doc->GetCharacterData() && std::string(doc->GetCharacterData()).size() > 10)
       << c.proxy << "." << name << " is undocumented";
@@ -91,6 +100,9 @@ void check(const ProxyCheck& c)
     ASSERT_NE(def, nullptr) << c.proxy << "." << name << " has no default";
     EXPECT_EQ(parse_values(def), it->second()) << c.proxy << "." << name;
   }
+  for (const std::string& g : grouped)
+    EXPECT_NE(std::find(declared.begin(), declared.end(), g), declared.end())
+      << c.proxy << ": the property group names '" << g << "', which is not a property";
   EXPECT_TRUE(inMenu) << c.proxy << " is not in the BioMesh3D menu";
   EXPECT_EQ(seen.size(), c.getters.size()) << "every checked property appears in the XML";
 }
