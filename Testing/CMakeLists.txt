@@ -51,6 +51,11 @@ if(NOT BIOMESH_SANITIZE)
     COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_module.py" "${PVPYTHON_EXECUTABLE}"
       "$<TARGET_FILE:biomesh3d>" "${BIOMESH_PYTHON_BUILD_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/module")
   set_tests_properties(pvpython.module PROPERTIES TIMEOUT 300)
+  # What `cmake --install` puts down works: CLI, plugin auto-loading, Python module.
+  add_test(NAME install.prefix
+    COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/Install/test_install.sh" "${PROJECT_BINARY_DIR}"
+      "${CMAKE_CURRENT_BINARY_DIR}/install_prefix" "${PVPYTHON_EXECUTABLE}")
+  set_tests_properties(install.prefix PROPERTIES TIMEOUT 300)
   # The real ParaView GUI under Xvfb; skipped (exit 77, with the reason) where no X server starts.
   find_program(PARAVIEW_EXECUTABLE paraview)
   if(PARAVIEW_EXECUTABLE)
@@ -58,6 +63,11 @@ if(NOT BIOMESH_SANITIZE)
       COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/GUI/test_gui.py" "${PARAVIEW_EXECUTABLE}"
         "${biomesh_plugin_file}" "${CMAKE_CURRENT_BINARY_DIR}/gui")
     set_tests_properties(gui.paraview_smoke PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+    add_test(NAME gui.readme_figures
+      COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/GUI/test_figures.sh" "${PVPYTHON_EXECUTABLE}"
+        "${PROJECT_SOURCE_DIR}/Apps/examples/readme_figures.py" "${BIOMESH_PYTHON_BUILD_DIR}"
+        "${CMAKE_CURRENT_BINARY_DIR}/figures")
+    set_tests_properties(gui.readme_figures PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
   else()
     message(WARNING "paraview (the GUI) not found: the GUI smoke test is not registered")
   endif()
