@@ -59,7 +59,7 @@ using biomesh::io::JsonWriter;
 
 const char* kUsage =
   "usage:\n"
-  "  biomesh3d tet INPUT -o OUT.vtu [--resample F] [--report R.json] [--background L]\n"
+  "  biomesh3d tet INPUT -o OUT.vtu|.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--resample F] [--report R.json] [--background L]\n"
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V] [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
@@ -69,8 +69,8 @@ const char* kUsage =
   "                [--no-fair] [--fair-iterations N] [--no-decimate] [--decimate REDUCTION]\n"
   "                [--quads (with --no-fair --no-decimate)] [--report R.json]\n"
   "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
-  "  biomesh3d export MESH.vtu -o OUT.msh|.inp|.mesh|.node|.exo|.stl|.off [--msh-version 2.2]\n"
-  "                [--split-interface A,B]...\n"
+  "  biomesh3d export MESH.vtu -o OUT.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--msh-version 2.2]\n"
+  "                [--split-interface A,B]... [--per-interface (surfaces per interface)]\n"
   "  biomesh3d improve MESH.vtu -o OUT.vtu [--method "
   "full|shape|untangle|smart-laplacian|laplacian]\n"
   "                [--iterations N] [--fixed-surface] [--report R.json]\n"
@@ -600,6 +600,8 @@ void write_output(vtkDataObject* data, const std::string& path, Report& rep, con
     cap.watch(w);
     w->SetInputData(data);
     w->SetFileName(path.c_str());
+    if (a && a->has("--per-interface"))
+      w->SetPerInterface(1);
     if (a && a->has("--msh-version"))
       w->SetMshVersion(to_double(a->get("--msh-version"), "--msh-version"));
     if (a && a->has("--split-interface"))
@@ -637,7 +639,7 @@ int cmd_tet(const Args& a)
   rep.output = output_of(a, ".vtu");
   const std::string ext = biomesh::io::extension(rep.output);
   if (ext != ".vtu" && ext != ".vtk" && vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO)
-    fail("tet writes .vtu, .vtk, .msh, .inp, .mesh, .node, .exo, .stl or .off, not '" + ext + "'", 2);
+    fail("tet writes .vtu, .vtk, .msh, .inp, .mesh, .node, .exo, .stl, .off or .vtp, not '" + ext + "'", 2);
   std::printf("biomesh3d tet %s -> %s (%s, %d threads)\n", rep.input.c_str(), rep.output.c_str(),
     vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads());
   vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
@@ -871,7 +873,7 @@ int cmd_export(const Args& a)
   rep.print_stage(rep.stages.back());
   if (vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO &&
     biomesh::io::extension(rep.output) != ".vtu" && biomesh::io::extension(rep.output) != ".vtk")
-    fail("export writes .msh, .inp, .mesh, .node, .exo, .stl, .off, .vtu or .vtk", 2);
+    fail("export writes .msh, .inp, .mesh, .node, .exo, .stl, .off, .vtp, .vtu or .vtk", 2);
   write_output(mesh, rep.output, rep, &a);
   return 0;
 }
@@ -952,6 +954,7 @@ int main(int argc, char** argv)
   {
     known["--msh-version"] = true;
     known["--split-interface"] = true;
+    known["--per-interface"] = false;
   }
   if (cmd == "tet" || cmd == "improve")
   {

@@ -486,6 +486,42 @@ SurfaceMesh material_surface(const VolumeMesh& m, int32_t label)
   return s;
 }
 
+SurfaceMesh interface_surface(const VolumeMesh& m, int32_t lo, int32_t hi)
+{
+  const std::vector<MeshFace> faces = mesh_faces(m);
+  SurfaceMesh s;
+  s.verts_per_face = 3;
+  std::map<int64_t, int64_t> remap;
+  auto id = [&](int64_t v) {
+    auto it = remap.find(v);
+    if (it != remap.end())
+      return it->second;
+    const int64_t n = int64_t(remap.size());
+    remap[v] = n;
+    s.points.insert(s.points.end(), m.points.begin() + 3 * v, m.points.begin() + 3 * v + 3);
+    return n;
+  };
+  for (const MeshFace& fc : faces)
+  {
+    if (fc.lo != lo || fc.hi != hi)
+      continue;
+    // Stored orientation: out of fc.cell. Interfaces point out of lo; boundaries out of hi.
+    const int32_t from = lo == kOutside ? hi : lo;
+    std::vector<int64_t> v = fc.verts;
+    if (m.material[size_t(fc.cell)] != from)
+      std::reverse(v.begin(), v.end());
+    for (size_t k = 1; k + 1 < v.size(); ++k)
+    {
+      s.faces.insert(s.faces.end(), { id(v[0]), id(v[k]), id(v[k + 1]) });
+      s.materials.insert(s.materials.end(), { lo, hi });
+    }
+  }
+  if (s.faces.empty())
+    throw InvalidInputError("the mesh has no faces between materials " +
+      (lo == kOutside ? std::string("outside") : std::to_string(lo)) + " and " + std::to_string(hi));
+  return s;
+}
+
 void write_surface(const SurfaceMesh& s, const std::string& path)
 {
   if (s.verts_per_face != 3)

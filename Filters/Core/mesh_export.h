@@ -54,6 +54,10 @@ void write_tetgen(const VolumeMesh& mesh, const std::string& path, const ExportO
 /// The closed, outward-oriented triangulated boundary of one material (interfaces included,
 /// quads split), with `materials` = (label, the label across) per face.
 SurfaceMesh material_surface(const VolumeMesh& mesh, int32_t label);
+/// The triangulated interface between materials lo and hi (or the outer boundary part of
+/// material hi for lo = kOutside), oriented out of lo's side (out of hi for the boundary),
+/// `materials` = (lo, hi) per face. Throws InvalidInputError when there is no such face.
+SurfaceMesh interface_surface(const VolumeMesh& mesh, int32_t lo, int32_t hi);
 /// Binary STL or ASCII OFF of a surface, chosen by the extension of `path`.
 void write_surface(const SurfaceMesh& surface, const std::string& path);
 

@@ -5,10 +5,15 @@
 #include <vtkIntArray.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkXMLPolyDataWriter.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <set>
 
 #include "mesh_export.h"
@@ -61,7 +66,7 @@ int vtkBioMeshMeshWriter::FormatForFileName(const std::string& name)
     return MEDIT;
   if (ends(".node") || ends(".ele"))
     return TETGEN;
-  if (ends(".stl") || ends(".off"))
+  if (ends(".stl") || ends(".off") || ends(".vtp"))
     return SURFACES;
   if (ends(".exo") || ends(".e") || ends(".ex2") || ends(".g"))
     return EXODUS;
@@ -88,7 +93,7 @@ void vtkBioMeshMeshWriter::WriteData()
   if (format == AUTO)
   {
     vtkErrorMacro("Mesh writer: unknown format for '" << path
-                                                      << "' (use .msh, .inp, .mesh, .node, .exo, .stl or .off)");
+                                                      << "' (use .msh, .inp, .mesh, .node, .exo, .stl, .off or .vtp)");
     this->SetErrorCode(1);
     return;
   }
@@ -128,11 +133,46 @@ void vtkBioMeshMeshWriter::WriteData()
       case SURFACES:
       {
         const size_t dot = path.find_last_of('.');
-        const std::string base = path.substr(0, dot), ext = path.substr(dot);
-        std::set<int32_t> labels(mesh.material.begin(), mesh.material.end());
-        for (int32_t l : labels)
-          biomesh::write_surface(biomesh::material_surface(mesh, l),
-            base + "_" + biomesh::material_name(l, o) + ext);
+        const std::string base = path.substr(0, dot);
+        std::string ext = path.substr(dot);
+        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+        auto write = [&](const biomesh::SurfaceMesh& s, const std::string& file) {
+          if (ext != ".vtp")
+          {
+            biomesh::write_surface(s, file);
+            return;
+          }
+          {
+            // Fail with the system's reason before VTK's writer prints its own error.
+            std::FILE* probe = std::fopen(file.c_str(), "wb");
+            if (!probe)
+              throw std::runtime_error("cannot open '" + file + "' for writing: " + std::strerror(errno));
+            std::fclose(probe);
+          }
+          vtkNew<vtkPolyData> pd;
+          biomesh::vtkconv::surface_to_polydata(s, pd);
+          vtkNew<vtkXMLPolyDataWriter> w;
+          w->SetInputData(pd);
+          w->SetFileName(file.c_str());
+          w->SetDataModeToBinary(); // appended data does not read back in this VTK
+          if (!w->Write())
+            throw std::runtime_error("cannot write '" + file + "'");
+        };
+        if (this->PerInterface)
+        {
+          std::set<std::pair<int32_t, int32_t>> groups;
+          for (const biomesh::MeshFace& f : biomesh::mesh_faces(mesh))
+            groups.emplace(f.lo, f.hi);
+          for (const auto& g : groups)
+            write(biomesh::interface_surface(mesh, g.first, g.second),
+              base + "_" + biomesh::pair_name(g.first, g.second, o) + ext);
+        }
+        else
+        {
+          std::set<int32_t> labels(mesh.material.begin(), mesh.material.end());
+          for (int32_t l : labels)
+            write(biomesh::material_surface(mesh, l), base + "_" + biomesh::material_name(l, o) + ext);
+        }
         break;
       }
       case EXODUS:
@@ -153,4 +193,5 @@ void vtkBioMeshMeshWriter::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "FileName: " << (this->FileName ? this->FileName : "(none)") << "\n";
   os << indent << "Format: " << this->Format << "\n";
   os << indent << "MshVersion: " << this->MshVersion << "\n";
+  os << indent << "PerInterface: " << this->PerInterface << "\n";
 }

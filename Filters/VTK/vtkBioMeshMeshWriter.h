@@ -8,8 +8,10 @@
  * *ELSET per material and *NSET / *SURFACE per boundary and interface; Medit .mesh with
  * material references on cells and group references on boundary faces; TetGen .node/.ele/.face
  * with region attributes and boundary markers (tets); Exodus II (through vtkExodusIIWriter)
- * with one element block per material; and one closed triangulated surface per material (STL or
- * OFF, file name BASE_material_<label>.stl) for boundary-element methods.
+ * (through VTK's bundled exodusII library) with one named element block per material and a side
+ * set and node set per boundary / interface group; and one closed triangulated surface per
+ * material (binary STL, OFF or VTP, file name BASE_material_<label>.stl), or one per interface,
+ * for boundary-element methods.
  * AUTO picks the format from the file name's extension. Interfaces listed in SplitInterfaces
  * get separate nodes on either side (contact, jump conditions).
  *
@@ -63,6 +65,15 @@ public:
   ///@}
 
   ///@{
+  /// SURFACES format: one surface per interface and per outer boundary part
+  /// (BASE_interface_material_1_material_2.stl, BASE_boundary_material_1.stl) instead of one
+  /// closed surface per material (default off).
+  vtkSetMacro(PerInterface, vtkTypeBool);
+  vtkGetMacro(PerInterface, vtkTypeBool);
+  vtkBooleanMacro(PerInterface, vtkTypeBool);
+  ///@}
+
+  ///@{
   /// Interfaces (pairs of labels) whose nodes are split.
   void AddSplitInterface(int a, int b);
   void RemoveAllSplitInterfaces();
@@ -81,6 +92,7 @@ protected:
   char* FileName = nullptr;
   int Format = AUTO;
   double MshVersion = 4.1;
+  vtkTypeBool PerInterface = 0;
   std::vector<int> SplitInterfaces;
 
 private:
@@ -132,7 +144,7 @@ protected:
   vtkBioMeshTetGenWriter() { this->Format = TETGEN; }
 };
 
-/// Per-material closed surfaces (STL or OFF by extension).
+/// Per-material closed surfaces (STL, OFF or VTP by extension), or per-interface surfaces.
 class BIOMESH3DFILTERS_EXPORT vtkBioMeshMaterialSurfacesWriter : public vtkBioMeshMeshWriter
 {
 public:
@@ -143,7 +155,7 @@ protected:
   vtkBioMeshMaterialSurfacesWriter() { this->Format = SURFACES; }
 };
 
-/// Exodus II writer with one element block per material.
+/// Exodus II writer: element blocks per material, side and node sets per boundary / interface.
 class BIOMESH3DFILTERS_EXPORT vtkBioMeshExodusWriter : public vtkBioMeshMeshWriter
 {
 public:

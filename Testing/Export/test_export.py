@@ -158,6 +158,21 @@ for l in labels:
     check(ok, "material %d: a closed STL surface" % l)
 run("export", path("torso.vtu"), "-o", path("surf.off"))
 check(os.path.exists(path("surf_material_1.off")), "OFF surfaces")
+run("export", path("torso.vtu"), "-o", path("surf.vtp"))
+check(all(os.path.exists(path("surf_material_%d.vtp" % l)) for l in labels), "VTP surfaces per material")
+# Per interface: one open surface per pair; together they hold every boundary/interface face once.
+run("export", path("torso.vtu"), "-o", path("if.stl"), "--per-interface")
+tri_count = 0
+names = sorted(f for f in os.listdir(work) if f.startswith("if_") and f.endswith(".stl"))
+for f in names:
+    tri_count += len(meshio.read(path(f)).cells[0].data)
+own = {}
+for c, mm in zip(tcells, mats):
+    for fidx in ((0, 1, 3), (1, 2, 3), (2, 0, 3), (0, 2, 1)):
+        own.setdefault(tuple(sorted(int(c[i]) for i in fidx)), []).append(int(mm))
+nif = sum(1 for ms in own.values() if len(ms) == 1 or ms[0] != ms[1])
+check(any(n.startswith("if_boundary_") for n in names) and any(n.startswith("if_interface_") for n in names)
+      and tri_count == nif, "per-interface STL surfaces: %s hold %d of %d faces" % (names, tri_count, nif))
 
 # Split nodes on an interface: more nodes, same elements.
 run("export", path("torso.vtu"), "-o", path("split.msh"), "--split-interface", "2,3")
@@ -172,8 +187,23 @@ meshio.write(path("tris.vtu"), meshio.Mesh(np.array([[0, 0, 0], [1, 0, 0], [0, 1
                                             cell_data={"Material": [np.array([1], np.int32)]}), binary=False)
 p = run("export", path("tris.vtu"), "-o", path("x.inp"), expect=1)
 check("cell type" in p.stderr, "unsupported cells: clear message")
-p = run("export", path("torso.vtu"), "-o", "/nonexistent/dir/x.msh", expect=1)
-check("cannot open" in p.stderr, "unwritable path: clear message")
+# Every writer: no Material, unsupported or mixed cell types, an empty mesh, an unwritable path.
+meshio.write(path("empty.vtu"), meshio.Mesh(np.zeros((0, 3)), [("tetra", np.zeros((0, 4), int))],
+                                            cell_data={"Material": [np.zeros(0, np.int32)]}), binary=False)
+mixed_pts = np.array([[0, 0, 0], [1, 0, 0], [1, 1, 0], [0, 1, 0], [0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1], [0, 0, 2]], float)
+meshio.write(path("mixed.vtu"), meshio.Mesh(mixed_pts, [("hexahedron", np.array([[0, 1, 2, 3, 4, 5, 6, 7]])),
+                                                        ("tetra", np.array([[4, 5, 6, 8]]))],
+                                            cell_data={"Material": [np.array([1], np.int32), np.array([2], np.int32)]}), binary=False)
+for ext in ("msh", "inp", "mesh", "node", "exo", "stl", "vtp"):
+    for src, words in (("nomat", ["Material"]), ("tris", ["cell type"]), ("empty", ["no cells", "empty"]),
+                       ("mixed", ["mixed", "cell type", "one cell type"])):
+        p = run("export", path(src + ".vtu"), "-o", path("bad_%s.%s" % (src, ext)), expect=1)
+        msg = p.stderr.strip()
+        check(any(w in msg for w in words) and len(msg.splitlines()) == 1 and "Traceback" not in msg,
+              "%s writer, %s input: %s" % (ext, src, msg))
+    p = run("export", path("torso.vtu"), "-o", "/nonexistent/dir/x." + ext, expect=1)
+    check(any(w in p.stderr for w in ("cannot open", "cannot create", "cannot write", "does not exist")),
+          "%s writer, unwritable path: %s" % (ext, p.stderr.strip()))
 p = run("export", path("torso.vtu"), "-o", path("x.xyz"), expect=2)
 check("export writes" in p.stderr, "unknown extension: clear message")
 
