@@ -140,6 +140,13 @@ for src, cells, mat, pts_, vlabels, vtype in ((path("torso.vtu"), tcells, mats, 
     got = sorted(tuple(tuple(v) for v in f) for f in res["faces"])
     check(got == expected, what + ": side sets hold exactly the %d boundary/interface faces (read %d)" % (len(expected), len(got)))
 
+# The acceptance commands: biomesh3d tet phantom:torso -o torso.msh / torso.inp.
+for ext in ("msh", "inp"):
+    out = path("accept_torso." + ext)
+    run("tet", "phantom:torso", "-o", out)
+    m = meshio.read(out)
+    check(volume_cells(m) > 1000, "biomesh3d tet phantom:torso -o torso.%s: %d tets read back" % (ext, volume_cells(m)))
+
 # Per-material closed surfaces.
 run("export", path("torso.vtu"), "-o", path("surf.stl"))
 for l in labels:
