@@ -3,8 +3,11 @@
 set(classes
   VTK/vtkBioMeshDecimate
   VTK/vtkBioMeshEditSurface
+  VTK/vtkBioMeshEllipsoidSource
   VTK/vtkBioMeshFair
   VTK/vtkBioMeshFillHoles
+  VTK/vtkBioMeshHexFromLabels
+  VTK/vtkBioMeshHexLayerInsertion
   VTK/vtkBioMeshImproveMesh
   VTK/vtkBioMeshMeshWriter
   VTK/vtkBioMeshPhantomSource
@@ -15,6 +18,7 @@ set(classes
 
 set(core_sources
   Core/fair.cxx
+  Core/hex_mesh.cxx
   Core/hole_filling.cxx
   Core/label_volume.cxx
   Core/mesh_agreement.cxx
@@ -37,6 +41,7 @@ set(core_sources
 set(core_headers
   Core/errors.h
   Core/fair.h
+  Core/hex_mesh.h
   Core/hole_filling.h
   Core/label_volume.h
   Core/mesh_agreement.h

@@ -14,6 +14,7 @@ endfunction()
 biomesh_gtest(biomesh_core_tests
   Core/test_decimate.cxx
   Core/test_fair.cxx
+  Core/test_hex_mesh.cxx
   Core/test_hole_filling.cxx
   Core/test_label_volume.cxx
   Core/test_mesh_improvement.cxx
@@ -75,7 +76,7 @@ endif()
 
 # The command line tool, each case its own test; outputs are read back with VTK's readers.
 foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quality improve_command
-    phantom_command_writes_readable_volumes bad_inputs torso_96_end_to_end
+    phantom_command_writes_readable_volumes bad_inputs hex_commands torso_96_end_to_end
     large_anisotropic_volume_resample_3)
   add_test(NAME cli.${case}
     COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering

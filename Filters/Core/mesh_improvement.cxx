@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <unordered_map>
@@ -113,6 +114,26 @@ double corner_det(const double p[8][3], int c)
 }
 
 // Mean ratio of a corner with a cube as reference: 3 det^(2/3) / |A|^2.
+// Cube root of x >= 0: a bit-level first guess (within ~3 %) and three Halley steps (cubic
+// convergence: 3e-2 -> 3e-5 -> 3e-14 -> round-off). About 3x faster than std::cbrt here, where
+// it is the inner loop of hex shape optimisation.
+inline double cbrt_nonneg(double x)
+{
+  if (!(x > 0))
+    return 0.0;
+  uint64_t i;
+  std::memcpy(&i, &x, sizeof i);
+  i = i / 3 + 0x2A9F7893782DA1CEull;
+  double y;
+  std::memcpy(&y, &i, sizeof y);
+  for (int k = 0; k < 3; ++k)
+  {
+    const double y3 = y * y * y;
+    y = y * (y3 + 2.0 * x) / (2.0 * y3 + x);
+  }
+  return y;
+}
+
 double corner_mean_ratio(const double p[8][3], int c)
 {
   const int* k = kHexCorner[c];
@@ -126,7 +147,7 @@ double corner_mean_ratio(const double p[8][3], int c)
   const double d = det3(A);
   if (!(f2 > 0))
     return 0;
-  const double m = 3.0 * std::cbrt(std::abs(d) * std::abs(d)) / f2;
+  const double m = 3.0 * cbrt_nonneg(d * d) / f2;
   return d > 0 ? m : -m;
 }
 
@@ -143,11 +164,74 @@ double hex_inverse_mean_ratio(const double p[8][3])
   return s / 8.0;
 }
 
+// Inverse mean ratio of a hex (average of its corners' f2 / (3 det^(2/3))) and its gradient
+// with respect to node `which` (added to g): d(mu)/dA = 2A / (3 det^(2/3)) - (2/3) mu A^-T.
+double hex_inverse_mean_ratio_grad(const double p[8][3], int which, double g[3], int cornerPower = 1)
+{
+  double s = 0;
+  double acc[3] = { 0, 0, 0 };
+  for (int c = 0; c < 8; ++c)
+  {
+    const int* k = kHexCorner[c];
+    double A[3][3], f2 = 0;
+    for (int r = 0; r < 3; ++r)
+      for (int j = 0; j < 3; ++j)
+      {
+        A[r][j] = p[k[j + 1]][r] - p[k[0]][r];
+        f2 += A[r][j] * A[r][j];
+      }
+    const double d = det3(A);
+    if (!(d > 0) || !(f2 > 0))
+      return kInf;
+    const double d23 = cbrt_nonneg(d * d);
+    const double mu = f2 / (3.0 * d23);
+    // With cornerPower k the corner counts as mu^k (weighing the worst corner), gradient
+    // k mu^(k-1) d(mu).
+    double muk = mu;
+    for (int e = 1; e < cornerPower; ++e)
+      muk *= mu;
+    const double dk = double(cornerPower) * muk / mu;
+    s += muk;
+    int col = -2; // which column the node is in: -1 the corner itself, 0..2 an edge end
+    if (k[0] == which)
+      col = -1;
+    for (int j = 0; j < 3; ++j)
+      if (k[j + 1] == which)
+        col = j;
+    if (col == -2)
+      continue;
+    // Cofactors: A^-T = cof(A) / det.
+    double cof[3][3];
+    cof[0][0] = A[1][1] * A[2][2] - A[1][2] * A[2][1];
+    cof[0][1] = A[1][2] * A[2][0] - A[1][0] * A[2][2];
+    cof[0][2] = A[1][0] * A[2][1] - A[1][1] * A[2][0];
+    cof[1][0] = A[0][2] * A[2][1] - A[0][1] * A[2][2];
+    cof[1][1] = A[0][0] * A[2][2] - A[0][2] * A[2][0];
+    cof[1][2] = A[0][1] * A[2][0] - A[0][0] * A[2][1];
+    cof[2][0] = A[0][1] * A[1][2] - A[0][2] * A[1][1];
+    cof[2][1] = A[0][2] * A[1][0] - A[0][0] * A[1][2];
+    cof[2][2] = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+    const double a = dk * 2.0 / (3.0 * d23), b = dk * 2.0 / 3.0 * mu / d;
+    for (int r = 0; r < 3; ++r)
+    {
+      if (col >= 0)
+        acc[r] += a * A[r][col] - b * cof[r][col];
+      else
+        for (int j = 0; j < 3; ++j)
+          acc[r] -= a * A[r][j] - b * cof[r][j];
+    }
+  }
+  for (int r = 0; r < 3; ++r)
+    g[r] += acc[r] / 8.0;
+  return s / 8.0;
+}
+
 enum class NodeState : uint8_t
 {
   Free,
   Slide,
-  Fixed
+  Fixed,
+  Project
 };
 
 struct Umbrella
@@ -207,13 +291,21 @@ public:
       return v;
     }
     double p[8][3];
+    int which = -1;
     for (int i = 0; i < 8; ++i)
     {
       const int64_t id = m.cells[size_t(8 * c + i)];
       const double* q = id == node ? x.data() : m.points.data() + 3 * id;
+      if (id == node)
+        which = i;
       p[i][0] = q[0];
       p[i][1] = q[1];
       p[i][2] = q[2];
+    }
+    if (grad || power > 1)
+    {
+      double dummy[3] = { 0, 0, 0 };
+      return hex_inverse_mean_ratio_grad(p, which, grad ? grad : dummy, power);
     }
     return hex_inverse_mean_ratio(p);
   }
@@ -287,6 +379,8 @@ public:
   // Sliding nodes stay on their original surface triangles.
   V3 constrain(int64_t v, const V3& x) const
   {
+    if (state[size_t(v)] == NodeState::Project)
+      return P.project(x, nullptr);
     if (state[size_t(v)] != NodeState::Slide)
       return x;
     const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
@@ -398,7 +492,7 @@ public:
               const int64_t v = color[size_t(k)];
               // Only interior nodes untangle: sliding surface nodes would drag the surface's
               // triangulation along (measured: one tet could stay inverted).
-              if (state[size_t(v)] != NodeState::Free)
+              if (state[size_t(v)] != NodeState::Free && state[size_t(v)] != NodeState::Project)
                 continue;
               bool tangled = false;
               for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && !tangled; ++i)
@@ -517,6 +611,9 @@ public:
   double shape(int sweeps)
   {
     double last = total_inverse();
+    // Active set: after the first sweep only nodes next to a node that moved are revisited.
+    const int64_t np = m.point_count();
+    std::vector<char> dirty(static_cast<size_t>(np), 1), moved(static_cast<size_t>(np), 0);
     for (int s = 0; s < sweeps; ++s)
     {
       for (const auto& color : colors)
@@ -525,12 +622,31 @@ public:
           [&](int64_t b, int64_t e)
           {
             for (int64_t k = b; k < e; ++k)
-              shape_node(color[size_t(k)]);
+            {
+              const int64_t v = color[size_t(k)];
+              if (dirty[size_t(v)])
+                moved[size_t(v)] = shape_node(v) ? 1 : 0;
+            }
           });
+      }
+      std::fill(dirty.begin(), dirty.end(), 0);
+      int64_t nmoved = 0;
+      for (int64_t v = 0; v < np; ++v)
+      {
+        if (!moved[size_t(v)])
+          continue;
+        ++nmoved;
+        moved[size_t(v)] = 0;
+        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+        {
+          const int64_t c = nc[size_t(i)];
+          for (int k = 0; k < nvc; ++k)
+            dirty[size_t(m.cells[size_t(nvc * c + k)])] = 1;
+        }
       }
       ++R.sweeps;
       const double now = total_inverse();
-      if (!(now < last * (1 - P.tolerance)))
+      if (nmoved == 0 || !(now < last * (1 - P.tolerance)))
       {
         last = now;
         break;
@@ -549,11 +665,12 @@ public:
     for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
     {
       double gc[3] = { 0, 0, 0 };
-      const double q = cell_inverse_quality(nc[size_t(i)], v, x, grad && tets ? gc : nullptr);
+      const double q = cell_inverse_quality(nc[size_t(i)], v, x, grad ? gc : nullptr);
       if (!std::isfinite(q))
         return kInf;
-      if (power == 1)
+      if (power == 1 || !tets)
       {
+        // Hexes weigh their worst corners inside cell_inverse_quality (corner power).
         f += q;
         for (int a = 0; a < 3; ++a)
           g[a] += gc[a];
@@ -569,26 +686,12 @@ public:
       }
     }
     if (grad)
-    {
-      if (tets)
-        *grad = { g[0], g[1], g[2] };
-      else
-      {
-        const double dh = 1e-6 * local_size(v);
-        for (int a = 0; a < 3; ++a)
-        {
-          V3 xp = x, xm = x;
-          xp[size_t(a)] += dh;
-          xm[size_t(a)] -= dh;
-          (*grad)[size_t(a)] =
-            (node_objective(v, xp, nullptr) - node_objective(v, xm, nullptr)) / (2 * dh);
-        }
-      }
-    }
+      *grad = { g[0], g[1], g[2] };
     return f;
   }
 
-  void shape_node(int64_t v)
+  // Returns true when the node moved by more than 1e-3 of its local size.
+  bool shape_node(int64_t v)
   {
     // Nodes whose cells are all good gain little: skip them (most of a TetGen mesh).
     {
@@ -596,14 +699,15 @@ public:
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
         worst = std::min(worst, cell_quality(nc[size_t(i)]));
       if (worst > skipAbove)
-        return;
+        return false;
     }
     V3 x = pos(v);
     V3 g;
     double f = node_objective(v, x, &g);
     if (!std::isfinite(f))
-      return;
+      return false;
     const double h = local_size(v);
+    const V3 x0 = x;
     bool moved = false;
     for (int it = 0; it < 3; ++it)
     {
@@ -612,6 +716,17 @@ public:
         // Only the component within the surface.
         const V3& n = slideNormal[size_t(slot[size_t(v)])];
         g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
+      }
+      else if (state[size_t(v)] == NodeState::Project)
+      {
+        V3 n{ 0, 0, 0 };
+        P.project(x, &n);
+        const double nl = geom::norm(n);
+        if (nl > 0)
+        {
+          n = geom::mul(n, 1.0 / nl);
+          g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
+        }
       }
       const double gn = geom::norm(g);
       if (!(gn > 1e-14))
@@ -638,6 +753,7 @@ public:
     }
     if (moved)
       set(v, x);
+    return moved && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
   }
 
   double total_inverse() const
@@ -1500,10 +1616,20 @@ public:
           state[size_t(m.cells[size_t(nvc * c + i)])] = NodeState::Fixed;
     for (int64_t id : P.pinned)
       state[size_t(id)] = NodeState::Fixed;
+    std::vector<char> isProjected(static_cast<size_t>(np), 0);
+    for (int64_t id : P.projected)
+      isProjected[size_t(id)] = 1;
     const double cosCrease = std::cos(P.crease_angle * 3.14159265358979323846 / 180.0);
     for (int64_t v = 0; v < np; ++v)
     {
-      if (state[size_t(v)] == NodeState::Fixed || surf[size_t(v)].empty())
+      if (state[size_t(v)] == NodeState::Fixed)
+        continue;
+      if (isProjected[size_t(v)])
+      {
+        state[size_t(v)] = NodeState::Project;
+        continue;
+      }
+      if (surf[size_t(v)].empty())
         continue;
       if (P.surface_nodes == SurfaceNodes::Fixed)
       {
@@ -1549,7 +1675,7 @@ public:
     for (int64_t v = 0; v < np; ++v)
     {
       R.free_nodes += state[size_t(v)] == NodeState::Free;
-      R.sliding_nodes += state[size_t(v)] == NodeState::Slide;
+      R.sliding_nodes += state[size_t(v)] == NodeState::Slide || state[size_t(v)] == NodeState::Project;
       R.fixed_nodes += state[size_t(v)] == NodeState::Fixed;
     }
   }
@@ -1632,6 +1758,11 @@ double hex_mean_ratio(const double p[8][3])
   return inverted ? -s / 8.0 : s / 8.0;
 }
 
+double hex_inverse_mean_ratio_and_gradient(const double p[8][3], int which, double grad[3])
+{
+  return hex_inverse_mean_ratio_grad(p, which, grad);
+}
+
 int64_t count_inverted(const VolumeMesh& m)
 {
   int64_t n = 0;
@@ -1677,6 +1808,11 @@ VolumeMesh improve_mesh(
   for (int64_t id : p.pinned)
     if (id < 0 || id >= mesh.point_count())
       throw InvalidInputError("pinned point id " + std::to_string(id) + " is out of range");
+  for (int64_t id : p.projected)
+    if (id < 0 || id >= mesh.point_count())
+      throw InvalidInputError("projected point id " + std::to_string(id) + " is out of range");
+  if (!p.projected.empty() && !p.project)
+    throw InvalidInputError("projected points need a projection function");
   for (int64_t c : p.cells)
     if (c < 0 || c >= mesh.cell_count())
       throw InvalidInputError("cell id " + std::to_string(c) + " is out of range");
@@ -1732,7 +1868,8 @@ VolumeMesh improve_mesh(
         imp.shape(2);
         r.seconds_smoothing += secs(t0);
         prog(0.1 + 0.85 * double(round + 1) / double(rounds));
-        if (changes == 0 && round > 0)
+        // Tets: stop when the flips found nothing; hexes (no flips): run every round.
+        if (imp.tets && changes == 0 && round > 0)
           break;
       }
       imp.power = 1;

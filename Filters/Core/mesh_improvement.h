@@ -3,7 +3,9 @@
 // toolkit (Brewer, Freitag Diachin, Knupp, Leurent, Melander, "The Mesquite Mesh Quality
 // Improvement Toolkit", IMR 2003) and, for tets, with the topological operations of Klingner
 // and Shewchuk ("Aggressive tetrahedral mesh improvement", IMR 2007).
+#include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -46,6 +48,15 @@ struct ImproveParams
   double crease_angle = 25.0;
   /// Point ids that never move (e.g. electrodes).
   std::vector<int64_t> pinned;
+  /// Point ids kept on an external surface (e.g. the nodes hex layer insertion put on a
+  /// triangle surface): they move like free nodes, within the surface's tangent plane, and
+  /// after every move `project` puts them back on the surface. Overrides the boundary /
+  /// interface classification for these nodes (pinned still wins).
+  std::vector<int64_t> projected;
+  /// The projection for `projected` nodes: the surface point closest to x, and the surface
+  /// normal there in *normal (may be left unset). Called from several threads at once.
+  std::function<std::array<double, 3>(const std::array<double, 3>& x, std::array<double, 3>* normal)>
+    project;
   /// Restrict the improvement to cells of these materials (others and their nodes stay).
   /// Empty (default): all.
   std::vector<int32_t> materials;
@@ -74,6 +85,10 @@ double tet_mean_ratio(const double p[4][3]);
 /// Mean ratio of a hex: the average of its eight corner mean ratios (relative to a cube);
 /// negative when some corner is inverted.
 double hex_mean_ratio(const double p[8][3]);
+/// The hex's inverse mean ratio (average over the corners of 1 / corner mean ratio; infinite
+/// when a corner is inverted) and, added to grad, its analytic gradient with respect to node
+/// `which` (0..7).
+double hex_inverse_mean_ratio_and_gradient(const double p[8][3], int which, double grad[3]);
 /// Number of cells with a non-positive corner Jacobian.
 int64_t count_inverted(const VolumeMesh& mesh);
 

@@ -33,6 +33,16 @@ struct Grid
   int64_t cell_id(int64_t i, int64_t j, int64_t k) const { return i + n[0] * (j + n[1] * k); }
 };
 
+// Grid cell of a coordinate already divided by the cell size, clamped to
+// [0, n) without converting an out-of-range or NaN double to an integer.
+int64_t cell_index(double c, int64_t n)
+{
+  if (!(c > 0))
+    return 0;
+  const double f = std::floor(c);
+  return f >= double(n - 1) ? n - 1 : int64_t(f);
+}
+
 Grid build_grid(const SurfaceMesh& s, const std::vector<char>* active)
 {
   Grid g;
@@ -59,19 +69,23 @@ Grid build_grid(const SurfaceMesh& s, const std::vector<char>* active)
   double h = edgeCount ? 1.5 * edgeSum / double(edgeCount) : 1.0;
   if (!(h > 0))
     h = 1.0;
-  // Keep the grid within ~16 M cells.
-  for (;;)
+  // Non-finite coordinates (refused by the callers' validation, but this
+  // function must not overflow on them) collapse to a one-cell grid.
+  for (int a = 0; a < 3; ++a)
+    if (!std::isfinite(g.lo[a]) || !std::isfinite(hi[a]) || hi[a] < g.lo[a])
+      g.lo[a] = hi[a] = 0;
+  // Cells along one axis, computed in double so nothing overflows.
+  auto cells = [&](int a, double step)
   {
-    int64_t total = 1;
-    for (int a = 0; a < 3; ++a)
-      total *= int64_t((hi[a] - g.lo[a]) / h) + 1;
-    if (total <= (int64_t(1) << 24))
-      break;
+    const double c = std::floor((hi[a] - g.lo[a]) / step) + 1;
+    return std::isfinite(c) ? std::min(c, 1e12) : 1.0;
+  };
+  // Keep the grid within ~16 M cells.
+  while (cells(0, h) * cells(1, h) * cells(2, h) > double(int64_t(1) << 24))
     h *= 1.5;
-  }
   g.h = h;
   for (int a = 0; a < 3; ++a)
-    g.n[a] = int64_t((hi[a] - g.lo[a]) / h) + 1;
+    g.n[a] = int64_t(cells(a, h));
   g.range.resize(size_t(nf));
   std::vector<int64_t> count(size_t(nf), 0);
   for (int64_t f = 0; f < nf; ++f)
@@ -92,10 +106,8 @@ Grid build_grid(const SurfaceMesh& s, const std::vector<char>* active)
     for (int a = 0; a < 3; ++a)
     {
       // A small margin so that touching faces land in a common cell.
-      r[size_t(2 * a)] =
-        std::clamp(int64_t(std::floor((b0[a] - g.lo[a]) / h - 1e-9)), int64_t(0), g.n[a] - 1);
-      r[size_t(2 * a + 1)] =
-        std::clamp(int64_t(std::floor((b1[a] - g.lo[a]) / h + 1e-9)), int64_t(0), g.n[a] - 1);
+      r[size_t(2 * a)] = cell_index((b0[a] - g.lo[a]) / h - 1e-9, g.n[a]);
+      r[size_t(2 * a + 1)] = cell_index((b1[a] - g.lo[a]) / h + 1e-9, g.n[a]);
     }
     count[size_t(f)] = (r[1] - r[0] + 1) * (r[3] - r[2] + 1) * (r[5] - r[4] + 1);
   }

@@ -5,6 +5,7 @@
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
+#include <vtkDataObject.h>
 #include <vtkDataSet.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
@@ -83,6 +84,35 @@ bool copy_labels(const T* src, int64_t n, int32_t* dst, std::string& error)
   return true;
 }
 } // namespace
+
+vtkDataArray* label_array(vtkImageData* image, vtkDataArray* selected, int& association)
+{
+  if (selected)
+    return selected;
+  association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* array = image->GetPointData()->GetScalars();
+  if (!array)
+  {
+    vtkDataArray* only = nullptr;
+    int candidates = 0;
+    for (int i = 0; i < image->GetPointData()->GetNumberOfArrays(); ++i)
+    {
+      vtkDataArray* a = image->GetPointData()->GetArray(i);
+      if (a && a->GetNumberOfComponents() == 1)
+      {
+        only = a;
+        ++candidates;
+      }
+    }
+    array = candidates == 1 ? only : nullptr;
+  }
+  if (!array && image->GetCellData()->GetScalars())
+  {
+    array = image->GetCellData()->GetScalars();
+    association = vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  }
+  return array;
+}
 
 bool image_is_axis_aligned(vtkImageData* image)
 {
@@ -298,6 +328,41 @@ bool polydata_to_surface(vtkPolyData* pd, SurfaceMesh& s, std::string& error)
   return true;
 }
 
+bool polydata_to_triangles(vtkPolyData* pd, SurfaceMesh& s, std::string& error)
+{
+  if (!pd || pd->GetNumberOfPoints() == 0 || pd->GetNumberOfPolys() == 0)
+  {
+    error = "the surface is empty (no points or no polygons)";
+    return false;
+  }
+  if (pd->GetNumberOfStrips() > 0)
+  {
+    error = "the surface has triangle strips; apply Triangulate first";
+    return false;
+  }
+  s = SurfaceMesh();
+  s.verts_per_face = 3;
+  const vtkIdType np = pd->GetNumberOfPoints();
+  s.points.resize(size_t(3 * np));
+  for (vtkIdType i = 0; i < np; ++i)
+    pd->GetPoint(i, s.points.data() + 3 * i);
+  vtkCellArray* polys = pd->GetPolys();
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < polys->GetNumberOfCells(); ++c)
+  {
+    polys->GetCellAtId(c, ids);
+    if (ids->GetNumberOfIds() != 3)
+    {
+      error = "surface polygon " + std::to_string(c) + " has " + std::to_string(ids->GetNumberOfIds()) +
+        " vertices: the surface must be made of triangles (apply Triangulate first)";
+      return false;
+    }
+    s.faces.insert(s.faces.end(), { ids->GetId(0), ids->GetId(1), ids->GetId(2) });
+  }
+  s.materials.assign(size_t(2 * s.face_count()), 0);
+  return true;
+}
+
 bool pinned_points(vtkPolyData* pd, const std::vector<vtkIdType>& ids, const std::string& arrayName,
   std::vector<int64_t>& out, std::string& error)
 {
@@ -379,11 +444,13 @@ bool dataset_to_volume(vtkDataSet* ds, VolumeMesh& m, bool requireMaterial, std:
     return false;
   }
   const vtkIdType nc = ds->GetNumberOfCells();
-  const int type = ds->GetCellType(0);
+  // Voxels (image cells, type 11) are hexahedra with another node order.
+  auto kind = [](int t) { return t == VTK_VOXEL ? VTK_HEXAHEDRON : t; };
+  const int type = kind(ds->GetCellType(0));
   if (type != VTK_TETRA && type != VTK_HEXAHEDRON)
   {
     error = std::string("unsupported cell type ") + std::to_string(type) +
-            " (cell 0); tetrahedra (10) and hexahedra (12) are supported";
+            " (cell 0); tetrahedra (10) and hexahedra (12, or voxels 11) are supported";
     return false;
   }
   vtkDataArray* mat = ds->GetCellData()->GetArray("Material");
@@ -403,15 +470,17 @@ bool dataset_to_volume(vtkDataSet* ds, VolumeMesh& m, bool requireMaterial, std:
   vtkNew<vtkIdList> ids;
   for (vtkIdType c = 0; c < nc; ++c)
   {
-    if (ds->GetCellType(c) != type)
+    const int ct = ds->GetCellType(c);
+    if (kind(ct) != type)
     {
       error = "the mesh mixes cell types (cell " + std::to_string(c) + " is type " +
-              std::to_string(ds->GetCellType(c)) + ", cell 0 is " + std::to_string(type) + ")";
+              std::to_string(ct) + ", cell 0 is " + std::to_string(ds->GetCellType(0)) + ")";
       return false;
     }
     ds->GetCellPoints(c, ids);
+    static const int voxelToHex[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
     for (int i = 0; i < m.verts_per_cell; ++i)
-      m.cells[size_t(c * m.verts_per_cell + i)] = ids->GetId(i);
+      m.cells[size_t(c * m.verts_per_cell + i)] = ids->GetId(ct == VTK_VOXEL ? voxelToHex[i] : i);
     if (mat)
       m.material[size_t(c)] = int32_t(std::lround(mat->GetComponent(c, 0)));
   }

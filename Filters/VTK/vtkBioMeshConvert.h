@@ -37,6 +37,12 @@ bool image_geometry(vtkImageData* image, vtkDataArray* array, bool cellData,
   std::array<int64_t, 3>& dims, std::array<double, 3>& spacing, std::array<double, 3>& origin,
   std::string& error);
 
+/// The label array of a label image: `selected` (the filter's input-array selection) if set,
+/// else the point scalars, else the only single-component point array, else the cell scalars
+/// (a pvpython script may not select one before the input has run). `association` is set to
+/// vtkDataObject::FIELD_ASSOCIATION_POINTS or _CELLS accordingly. Null when there is none.
+vtkDataArray* label_array(vtkImageData* image, vtkDataArray* selected, int& association);
+
 /// The image's direction matrix is identity (axis-aligned).
 bool image_is_axis_aligned(vtkImageData* image);
 
@@ -46,6 +52,10 @@ void surface_to_polydata(const SurfaceMesh& s, vtkPolyData* pd);
 /// Reads `pd`'s polygons (triangles and quads; quads are split) and its "Materials" cell
 /// array. Returns false with `error` set for missing/invalid arrays or other cell types.
 bool polydata_to_surface(vtkPolyData* pd, SurfaceMesh& s, std::string& error);
+
+/// Reads `pd`'s polygons as a plain triangle surface (no `Materials` needed: zeros). Returns
+/// false with `error` set when there are no triangles or other polygons, lines or strips.
+bool polydata_to_triangles(vtkPolyData* pd, SurfaceMesh& s, std::string& error);
 
 /// Point ids to pin: `ids` plus the points where the point array `arrayName` (if not empty)
 /// is non-zero. Returns false with `error` set when the array is missing or ids are out of

@@ -67,33 +67,7 @@ int vtkBioMeshStairStepSurface::RequestData(
   }
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
   vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
-  if (!array)
-  {
-    // No (valid) selection, e.g. a pvpython script that set none before the input ran: use
-    // the point scalars, else the only single-component point array, else the cell scalars.
-    association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-    array = image->GetPointData()->GetScalars();
-    if (!array)
-    {
-      vtkDataArray* only = nullptr;
-      int candidates = 0;
-      for (int i = 0; i < image->GetPointData()->GetNumberOfArrays(); ++i)
-      {
-        vtkDataArray* a = image->GetPointData()->GetArray(i);
-        if (a && a->GetNumberOfComponents() == 1)
-        {
-          only = a;
-          ++candidates;
-        }
-      }
-      array = candidates == 1 ? only : nullptr;
-    }
-    if (!array && image->GetCellData()->GetScalars())
-    {
-      array = image->GetCellData()->GetScalars();
-      association = vtkDataObject::FIELD_ASSOCIATION_CELLS;
-    }
-  }
+  array = biomesh::vtkconv::label_array(image, array, association);
   std::array<int64_t, 3> dims;
   std::array<double, 3> spacing, origin;
   std::string error;

@@ -195,6 +195,88 @@ def test_bad_inputs():
     p, _ = run(expect=2)
 
 
+def hex_conformity(g):
+    """(faces shared by more than two hexes, open boundary edges, cells that are not hexes)."""
+    faces = {}
+    fidx = ((0, 4, 7, 3), (1, 2, 6, 5), (0, 1, 5, 4), (3, 7, 6, 2), (0, 3, 2, 1), (4, 5, 6, 7))
+    nothex = 0
+    cells = []
+    for c in range(g.GetNumberOfCells()):
+        if g.GetCellType(c) != 12:
+            nothex += 1
+            continue
+        cell = g.GetCell(c)
+        ids = [cell.GetPointId(i) for i in range(8)]
+        cells.append(ids)
+        for f in fidx:
+            key = tuple(sorted(ids[i] for i in f))
+            faces[key] = faces.get(key, 0) + 1
+    over = sum(1 for v in faces.values() if v > 2)
+    edges = {}
+    for ids in cells:
+        for f in fidx:
+            key = tuple(sorted(ids[i] for i in f))
+            if faces[key] != 1:
+                continue
+            o = [ids[i] for i in f]
+            for k in range(4):
+                e = tuple(sorted((o[k], o[(k + 1) % 4])))
+                edges[e] = edges.get(e, 0) + 1
+    return over, sum(1 for v in edges.values() if v != 2), nothex
+
+
+def test_hex_commands():
+    # The grid pipeline: one hex per resampled voxel, conformal, Material kept.
+    p, _ = run("hex", "phantom:torso:48", "--resample", "2", "-o", path("grid.vtu"), "--report", path("grid.json"))
+    g = read_vtu(path("grid.vtu"))
+    assert g.GetNumberOfCells() > 500 and hex_conformity(g) == (0, 0, 0), hex_conformity(g)
+    mats = g.GetCellData().GetArray("Material")
+    found = set(int(mats.GetValue(i)) for i in range(g.GetNumberOfCells()))
+    assert len(found) >= 4 and found <= {1, 2, 3, 4, 5}, found
+    assert "ScaledJacobian" in p.stdout
+    # Layers along an image-derived surface (one material of the torso, the tet pipeline's
+    # surface stage: fair + decimate).
+    run("surface", "phantom:torso:40", "--keep", "1", "-o", path("body.vtp"))
+    p, _ = run("hex", "--surface", path("body.vtp"), "--cell-size", "2", "-o", path("body_hex.vtu"),
+               "--report", path("body_hex.json"))
+    g = read_vtu(path("body_hex.vtu"))
+    assert hex_conformity(g) == (0, 0, 0), hex_conformity(g)
+    rep = json.load(open(path("body_hex.json")))
+    sj = [q for q in rep["quality"] if q["metric"] == "ScaledJacobian" and q["material"] == "all"][0]
+    assert sj["minimum"] >= 0.2, sj
+    assert sum(rep["scaled_jacobian_histogram"]["All"]) == g.GetNumberOfCells()
+    on = g.GetPointData().GetArray("OnSurface")
+    assert on is not None and sum(on.GetValue(i) for i in range(g.GetNumberOfPoints())) > 100
+    # Volume of the kept inside against the surface's enclosed volume (2 %).
+    s = read_vtp(path("body.vtp"))
+    vol_s = 0.0
+    for c in range(s.GetNumberOfCells()):
+        pts = [s.GetPoint(s.GetCell(c).GetPointId(i)) for i in range(3)]
+        a, b, cc = pts
+        vol_s += (a[0] * (b[1] * cc[2] - b[2] * cc[1]) - a[1] * (b[0] * cc[2] - b[2] * cc[0]) + a[2] * (b[0] * cc[1] - b[1] * cc[0])) / 6.0
+    v = [q for q in rep["quality"] if q["metric"] == "Volume" and q["material"] == "all"][0]
+    vol_h = v["average"] * v["cells"]
+    assert abs(vol_h - abs(vol_s)) <= 0.02 * abs(vol_s), (vol_h, vol_s)
+    # Both layers and the sides: keep both writes Side 1 and 2.
+    run("hex", "--surface", path("body.vtp"), "--cell-size", "2", "--keep", "both", "-o", path("both.vtu"))
+    side = read_vtu(path("both.vtu")).GetCellData().GetArray("Side")
+    assert sorted(set(int(side.GetValue(i)) for i in range(side.GetNumberOfTuples()))) == [1, 2]
+    # Solver output straight away.
+    run("hex", "--surface", path("body.vtp"), "--cell-size", "2", "-o", path("body_hex.inp"))
+    # Bad input: clear one-line messages.
+    p, _ = run("hex", "--surface", path("missing.vtp"), "--cell-size", "2", "-o", path("x.vtu"), expect=1)
+    one_line_error(p, "cannot read")
+    p, _ = run("hex", "--surface", path("body.vtp"), "-o", path("x.vtu"), expect=2)
+    one_line_error(p, "--cell-size")
+    p, _ = run("hex", "--surface", path("body.vtp"), "--cell-size", "9", "-o", path("x.vtu"), expect=1)
+    one_line_error(p, "too coarse")
+    run("surface", "phantom:torso:16", "--keep", "1", "--quads", "--no-fair", "--no-decimate", "-o", path("quads.vtp"))
+    p, _ = run("hex", "--surface", path("quads.vtp"), "--cell-size", "2", "-o", path("x.vtu"), expect=1)
+    one_line_error(p, "triangles")
+    p, _ = run("hex", "-o", path("x.vtu"), expect=2)
+    one_line_error(p, "hex takes")
+
+
 def test_torso_96_end_to_end():
     # Acceptance: a 96^3 torso meshes end to end in under a minute (ctest TIMEOUT enforces it
     # loosely; the time is printed for the record).

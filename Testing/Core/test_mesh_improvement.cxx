@@ -314,3 +314,26 @@ TEST(MeshImprovement, BadInput)
   u.method = ImproveMethod::Untangle;
   EXPECT_EQ(count_inverted(improve_mesh(flat, u)), 0);
 }
+
+TEST(HexGradient, AnalyticMatchesFiniteDifferences)
+{
+  double p[8][3] = { { 0, 0, 0 }, { 1.2, 0.1, 0 }, { 1.1, 0.9, 0.2 }, { -0.1, 1, 0 }, { 0.1, 0, 1 },
+    { 1, -0.2, 1.1 }, { 1.3, 1.2, 0.9 }, { 0, 0.8, 1.2 } };
+  for (int which = 0; which < 8; ++which)
+  {
+    double g[3] = { 0, 0, 0 };
+    const double f = hex_inverse_mean_ratio_and_gradient(p, which, g);
+    ASSERT_TRUE(std::isfinite(f));
+    for (int a = 0; a < 3; ++a)
+    {
+      const double h = 1e-6, keep = p[which][a];
+      double dummy[3] = { 0, 0, 0 };
+      p[which][a] = keep + h;
+      const double fp = hex_inverse_mean_ratio_and_gradient(p, which, dummy);
+      p[which][a] = keep - h;
+      const double fm = hex_inverse_mean_ratio_and_gradient(p, which, dummy);
+      p[which][a] = keep;
+      EXPECT_NEAR(g[a], (fp - fm) / (2 * h), 1e-6) << "node " << which << " axis " << a;
+    }
+  }
+}

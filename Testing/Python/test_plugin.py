@@ -167,6 +167,21 @@ for c in range(sides.GetNumberOfCells()):
 check(ntri == len(expected) and got == expected,
       "Exodus side sets hold exactly the %d boundary/interface faces (read %d, %d distinct)" % (len(expected), ntri, len(got)))
 
+# Hexes: from labels, and layers along a bumpy ellipsoid (a skull-like surface).
+hx = BioMeshHexFromLabels(Input=BioMeshPhantom(Dimensions=[24, 24, 24]), ResampleFactor=2)
+hx.UpdatePipeline()
+check(hx.GetDataInformation().GetNumberOfCells() > 100, "BioMesh Hex From Labels: %d hexes" % hx.GetDataInformation().GetNumberOfCells())
+# The grid is a plain image (voxel cells, one material): 16 x 14 x 12 unit cells.
+skull = BioMeshEllipsoid(Radii=[5.4, 4, 3.3], BumpAmplitude=0.03, Subdivisions=3)
+grid = Wavelet(WholeExtent=[-8, 8, -7, 7, -6, 6])
+layers = BioMeshHexLayerInsertion(Input=grid, Surface=skull, Keep=1)
+lq = BioMeshQuality(Input=layers)
+lq.UpdatePipeline()
+lt = sm.Fetch(lq, idx=1)
+check(layers.GetDataInformation().GetNumberOfCells() > 200 and lt.GetValueByName(0, "Minimum").ToDouble() > 0,
+      "BioMesh Hex Layer Insertion: %d hexes, min scaled Jacobian %.3f" % (layers.GetDataInformation().GetNumberOfCells(),
+                                                                          lt.GetValueByName(0, "Minimum").ToDouble()))
+
 # Bad input must fail cleanly, not crash: a surface without Materials.
 sph = Sphere()
 bad = BioMeshTetrahedralize(Input=sph)

@@ -32,6 +32,9 @@
 #include "test_helpers.h"
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshDecimate.h"
+#include "vtkBioMeshEllipsoidSource.h"
+#include "vtkBioMeshHexFromLabels.h"
+#include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshEditSurface.h"
 #include "vtkBioMeshFair.h"
 #include "vtkBioMeshFillHoles.h"
@@ -586,4 +589,63 @@ TEST(ImproveMeshFilter, ImprovesAndReportsBadInput)
   bad->SetInputData(empty);
   bad->Update();
   EXPECT_NE(e.text.find("no cells"), std::string::npos) << e.text;
+}
+
+TEST(HexFilters, FromLabelsThenLayersAlongAnEllipsoid)
+{
+  // Hexes from a label image (cell data works too), then a smooth ellipsoid inserted.
+  biomesh::LabelVolume v = biomesh::test::make_volume(16, 14, 12, 0, { 1.5, 1.5, 1.5 }, { -12, -10.5, -9 });
+  vtkNew<vtkBioMeshHexFromLabels> hx;
+  hx->SetInputData(image_of<vtkIntArray>(v));
+  hx->IncludeBackgroundOn();
+  hx->Update();
+  ASSERT_EQ(hx->GetOutput()->GetNumberOfCells(), 16 * 14 * 12);
+  EXPECT_EQ(hx->GetOutput()->GetCellType(0), VTK_HEXAHEDRON);
+  ASSERT_NE(hx->GetOutput()->GetCellData()->GetArray("Material"), nullptr);
+  vtkNew<vtkBioMeshEllipsoidSource> e;
+  e->SetRadii(8, 6, 5);
+  e->SetSubdivisions(3);
+  vtkNew<vtkBioMeshHexLayerInsertion> ins;
+  ins->SetInputConnection(hx->GetOutputPort());
+  ins->SetSurfaceConnection(e->GetOutputPort());
+  ins->SetKeep(vtkBioMeshHexLayerInsertion::KEEP_SIDE1);
+  Errors err(ins);
+  ins->Update();
+  vtkUnstructuredGrid* out = ins->GetOutput();
+  ASSERT_GT(out->GetNumberOfCells(), 100) << err.text;
+  ASSERT_NE(out->GetCellData()->GetArray("Side"), nullptr);
+  ASSERT_NE(out->GetPointData()->GetArray("OnSurface"), nullptr);
+  biomesh::VolumeMesh m;
+  std::string msg;
+  ASSERT_TRUE(biomesh::vtkconv::dataset_to_volume(out, m, true, msg));
+  EXPECT_EQ(biomesh::count_inverted(m), 0);
+  for (int32_t l : m.material)
+    EXPECT_EQ(l, 1);
+  // An image grid works as input 0 directly (voxel cells).
+  vtkNew<vtkBioMeshHexLayerInsertion> fromImage;
+  fromImage->SetInputData(image_of<vtkIntArray>(v));
+  fromImage->SetSurfaceConnection(e->GetOutputPort());
+  fromImage->ImproveOff();
+  fromImage->Update();
+  EXPECT_GT(fromImage->GetOutput()->GetNumberOfCells(), 1000);
+  // Bad input: no surface; tets instead of hexes; quads instead of triangles.
+  vtkNew<vtkBioMeshHexLayerInsertion> noSurface;
+  Errors e1(noSurface);
+  noSurface->SetInputConnection(hx->GetOutputPort());
+  noSurface->Update();
+  EXPECT_NE(e1.text.find("no surface"), std::string::npos) << e1.text;
+  vtkNew<vtkBioMeshStairStepSurface> quads;
+  quads->SetInputData(image_of<vtkIntArray>(biomesh::test::block2()));
+  quads->OutputTrianglesOff();
+  vtkNew<vtkBioMeshHexLayerInsertion> withQuads;
+  Errors e2(withQuads);
+  withQuads->SetInputConnection(hx->GetOutputPort());
+  withQuads->SetSurfaceConnection(quads->GetOutputPort());
+  withQuads->Update();
+  EXPECT_NE(e2.text.find("triangles"), std::string::npos) << e2.text;
+  vtkNew<vtkBioMeshHexFromLabels> emptyLabels;
+  Errors e3(emptyLabels);
+  emptyLabels->SetInputData(image_of<vtkIntArray>(biomesh::test::make_volume(4, 4, 4, 0)));
+  emptyLabels->Update();
+  EXPECT_NE(e3.text.find("nothing to mesh"), std::string::npos) << e3.text;
 }

@@ -14,6 +14,9 @@
 
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshEditSurface.h"
+#include "vtkBioMeshEllipsoidSource.h"
+#include "vtkBioMeshHexFromLabels.h"
+#include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshFair.h"
 #include "vtkBioMeshFillHoles.h"
 #include "vtkBioMeshImproveMesh.h"
@@ -236,4 +239,35 @@ TEST(XmlDefaults, FillHolesEditImprove)
       { "CreaseAngle", [&] { return one(i->GetCreaseAngle()); } },
       { "PinnedPoints", [&] { return std::vector<double>(); } },
       { "Materials", [&] { return std::vector<double>(); } } } });
+}
+
+TEST(XmlDefaults, HexFiltersAndEllipsoid)
+{
+  auto one = [](double v) { return std::vector<double>{ v }; };
+  vtkNew<vtkBioMeshHexFromLabels> h;
+  check({ "BioMeshHexFromLabels.xml", "BioMeshHexFromLabels",
+    { { "ResampleFactor", [&] { return one(h->GetResampleFactor()); } },
+      { "KeepLabels", [&] { return std::vector<double>(); } },
+      { "BackgroundLabel", [&] { return one(h->GetBackgroundLabel()); } },
+      { "IncludeBackground", [&] { return one(h->GetIncludeBackground()); } } } });
+  vtkNew<vtkBioMeshHexLayerInsertion> l;
+  check({ "BioMeshHexLayerInsertion.xml", "BioMeshHexLayerInsertion",
+    { { "IntersectedSide", [&] { return one(l->GetIntersectedSide()); } },
+      { "Keep", [&] { return one(l->GetKeep()); } },
+      { "Side1Label", [&] { return one(l->GetSide1Label()); } },
+      { "Side2Label", [&] { return one(l->GetSide2Label()); } },
+      { "Offset", [&] { return one(l->GetOffset()); } },
+      { "Improve", [&] { return one(l->GetImprove()); } },
+      { "NumberOfIterations", [&] { return one(l->GetNumberOfIterations()); } },
+      { "Rings", [&] { return one(l->GetRings()); } },
+      { "CheckIntersections", [&] { return one(l->GetCheckIntersections()); } } } });
+  vtkNew<vtkBioMeshEllipsoidSource> e;
+  check({ "BioMeshEllipsoidSource.xml", "BioMeshEllipsoidSource",
+    { { "Center", [&] { return std::vector<double>(e->GetCenter(), e->GetCenter() + 3); } },
+      { "Radii", [&] { return std::vector<double>(e->GetRadii(), e->GetRadii() + 3); } },
+      { "BumpAmplitude", [&] { return one(e->GetBumpAmplitude()); } },
+      { "BumpFrequency", [&] { return one(e->GetBumpFrequency()); } },
+      { "Subdivisions", [&] { return one(e->GetSubdivisions()); } },
+      { "InsideLabel", [&] { return one(e->GetInsideLabel()); } },
+      { "OutsideLabel", [&] { return one(e->GetOutsideLabel()); } } } });
 }

@@ -1,0 +1,1400 @@
+#include "hex_mesh.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "errors.h"
+#include "parallel.h"
+#include "surface_check.h"
+#include "triangle_geometry.h"
+
+namespace biomesh
+{
+namespace
+{
+using geom::V3;
+constexpr double kPi = 3.14159265358979323846;
+// VTK hex faces, outward for positive cells.
+const int kHexFace[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 },
+  { 0, 3, 2, 1 }, { 4, 5, 6, 7 } };
+const int kHexEdge[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
+  { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
+
+std::string where(const V3& p)
+{
+  std::ostringstream s;
+  s << "(" << p[0] << ", " << p[1] << ", " << p[2] << ")";
+  return s.str();
+}
+
+V3 point(const std::vector<double>& pts, int64_t i)
+{
+  return { pts[size_t(3 * i)], pts[size_t(3 * i + 1)], pts[size_t(3 * i + 2)] };
+}
+
+// Closest point on triangle abc with the feature it lies on: 0 interior, 1/2/3 vertex a/b/c,
+// 4 edge ab, 5 edge ac, 6 edge bc (Ericson, Real-Time Collision Detection 5.1.5).
+V3 closest_on_triangle(const V3& p, const V3& a, const V3& b, const V3& c, int& feature)
+{
+  using namespace geom;
+  const V3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
+  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  if (d1 <= 0 && d2 <= 0)
+    return feature = 1, a;
+  const V3 bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3)
+    return feature = 2, b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return feature = 4, add(a, mul(ab, d1 / (d1 - d3)));
+  const V3 cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6)
+    return feature = 3, c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return feature = 5, add(a, mul(ac, d2 / (d2 - d6)));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return feature = 6, add(b, mul(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+  const double denom = 1.0 / (va + vb + vc);
+  feature = 0;
+  return add(a, add(mul(ab, vb * denom), mul(ac, vc * denom)));
+}
+
+// Does the closed segment pq touch triangle abc? Exact-sign predicates; touching counts.
+bool segment_triangle(const V3& p, const V3& q, const V3& a, const V3& b, const V3& c)
+{
+  const int sp = geom::orient3d(a, b, c, p), sq = geom::orient3d(a, b, c, q);
+  if (sp != 0 && sp == sq)
+    return false;
+  if (sp == 0 && sq == 0)
+  {
+    // Coplanar: touching if either end is inside or the segment crosses an edge (2D tests).
+    const V3 n = geom::cross(geom::sub(b, a), geom::sub(c, a));
+    int drop = 0;
+    if (std::abs(n[1]) > std::abs(n[drop]))
+      drop = 1;
+    if (std::abs(n[2]) > std::abs(n[drop]))
+      drop = 2;
+    auto inside = [&](const V3& x)
+    {
+      const int s1 = geom::orient2d(a, b, x, drop), s2 = geom::orient2d(b, c, x, drop),
+                s3 = geom::orient2d(c, a, x, drop);
+      return (s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0);
+    };
+    if (inside(p) || inside(q))
+      return true;
+    const V3* t[3] = { &a, &b, &c };
+    for (int e = 0; e < 3; ++e)
+    {
+      const V3& u = *t[e];
+      const V3& v = *t[(e + 1) % 3];
+      const int o1 = geom::orient2d(p, q, u, drop), o2 = geom::orient2d(p, q, v, drop);
+      const int o3 = geom::orient2d(u, v, p, drop), o4 = geom::orient2d(u, v, q, drop);
+      if (o1 != o2 && o3 != o4)
+        return true;
+    }
+    return false;
+  }
+  // The line through pq passes the triangle's edges on consistent sides.
+  const int s1 = geom::orient3d(p, q, a, b), s2 = geom::orient3d(p, q, b, c),
+            s3 = geom::orient3d(p, q, c, a);
+  return (s1 >= 0 && s2 >= 0 && s3 >= 0) || (s1 <= 0 && s2 <= 0 && s3 <= 0);
+}
+
+struct Face6
+{
+  std::array<int64_t, 4> key;
+  int64_t cell;
+  int face;
+};
+
+// Face neighbours of hexes: nbr[6c+f] = the cell across face f, or -1.
+std::vector<int64_t> hex_face_neighbours(const VolumeMesh& m)
+{
+  const int64_t nc = m.cell_count();
+  std::vector<Face6> f(static_cast<size_t>(6 * nc));
+  parallel_for(nc, 4096,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t c = b; c < e; ++c)
+        for (int k = 0; k < 6; ++k)
+        {
+          Face6& r = f[size_t(6 * c + k)];
+          for (int i = 0; i < 4; ++i)
+            r.key[size_t(i)] = m.cells[size_t(8 * c + kHexFace[k][i])];
+          std::sort(r.key.begin(), r.key.end());
+          r.cell = c;
+          r.face = k;
+        }
+    });
+  std::sort(f.begin(), f.end(),
+    [](const Face6& a, const Face6& b) { return a.key != b.key ? a.key < b.key : a.cell < b.cell; });
+  std::vector<int64_t> nbr(size_t(6 * nc), -1);
+  for (size_t i = 0; i < f.size();)
+  {
+    size_t j = i + 1;
+    while (j < f.size() && f[j].key == f[i].key)
+      ++j;
+    if (j - i > 2)
+      throw InvalidInputError("the hex mesh is not conformal: a face is shared by " +
+        std::to_string(j - i) + " hexes (cell " + std::to_string(f[i].cell) + ")");
+    if (j - i == 2)
+    {
+      nbr[size_t(6 * f[i].cell + f[i].face)] = f[i + 1].cell;
+      nbr[size_t(6 * f[i + 1].cell + f[i + 1].face)] = f[i].cell;
+    }
+    i = j;
+  }
+  return nbr;
+}
+
+// Node -> cells (CSR).
+void node_cells(const VolumeMesh& m, std::vector<int64_t>& off, std::vector<int64_t>& ids)
+{
+  const int nv = m.verts_per_cell;
+  off.assign(size_t(m.point_count() + 1), 0);
+  for (int64_t v : m.cells)
+    ++off[size_t(v + 1)];
+  std::partial_sum(off.begin(), off.end(), off.begin());
+  ids.resize(m.cells.size());
+  std::vector<int64_t> fill(off.begin(), off.end() - 1);
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    for (int i = 0; i < nv; ++i)
+    {
+      const int64_t v = m.cells[size_t(nv * c + i)];
+      ids[size_t(fill[size_t(v)]++)] = c;
+    }
+}
+
+void validate_hexes(const VolumeMesh& m)
+{
+  if (m.cell_count() == 0)
+    throw InvalidInputError("the hex mesh has no cells");
+  if (m.verts_per_cell != 8)
+    throw InvalidInputError("layer insertion needs a mesh of hexahedra");
+  if (m.material.size() != size_t(m.cell_count()))
+    throw InvalidInputError("the hex mesh needs one material label per cell");
+  for (int64_t v : m.cells)
+    if (v < 0 || v >= m.point_count())
+      throw InvalidInputError("a hex uses point id " + std::to_string(v) + ", out of range");
+}
+} // namespace
+
+// ---- hexes from labels ------------------------------------------------------------------
+VolumeMesh hex_from_labels(const LabelVolume& input, const HexFromLabelsParams& p,
+  HexFromLabelsReport* report, const ProgressFn& progress)
+{
+  ProgressRange prog(progress);
+  validate(input);
+  if (input.voxel_count() == 0)
+    throw InvalidInputError("the label volume is empty");
+  if (p.resample < 1 || p.resample > 64)
+    throw InvalidInputError("the resample factor must be between 1 and 64");
+  LabelVolume resampled;
+  const LabelVolume* L = &input;
+  if (p.resample > 1)
+  {
+    ResampleParams rp;
+    rp.factor = p.resample;
+    rp.background = p.background;
+    resampled = resample_majority(input, rp);
+    L = &resampled;
+  }
+  prog(0.2);
+  const auto& d = L->dims;
+  auto kept = [&](int32_t l)
+  {
+    if (!p.keep.empty())
+      return std::find(p.keep.begin(), p.keep.end(), l) != p.keep.end();
+    return p.include_background || l != p.background;
+  };
+  std::vector<char> keepVoxel(L->labels.size());
+  // The kept labels, decided once per distinct label.
+  {
+    std::map<int32_t, char> dec;
+    for (size_t i = 0; i < L->labels.size(); ++i)
+    {
+      const int32_t l = L->labels[i];
+      auto it = dec.find(l);
+      if (it == dec.end())
+        it = dec.emplace(l, kept(l) ? 1 : 0).first;
+      keepVoxel[i] = it->second;
+    }
+  }
+  // Corners used by kept voxels: one bit each, ranked per 64-bit word.
+  const int64_t cx = d[0] + 1, cy = d[1] + 1, cz = d[2] + 1;
+  const int64_t ncorner = cx * cy * cz;
+  std::vector<uint64_t> bits(size_t((ncorner + 63) / 64), 0);
+  auto cidx = [&](int64_t i, int64_t j, int64_t k) { return i + cx * (j + cy * k); };
+  int64_t nhex = 0;
+  for (int64_t k = 0; k < d[2]; ++k)
+    for (int64_t j = 0; j < d[1]; ++j)
+      for (int64_t i = 0; i < d[0]; ++i)
+      {
+        if (!keepVoxel[size_t(L->index(i, j, k))])
+          continue;
+        ++nhex;
+        for (int c = 0; c < 8; ++c)
+        {
+          const int64_t q = cidx(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1));
+          bits[size_t(q >> 6)] |= uint64_t(1) << (q & 63);
+        }
+      }
+  if (nhex == 0)
+    throw InvalidInputError("no voxel carries a kept label: nothing to mesh");
+  prog(0.5);
+  std::vector<int64_t> rank(bits.size() + 1, 0);
+  for (size_t w = 0; w < bits.size(); ++w)
+    rank[w + 1] = rank[w] + __builtin_popcountll(bits[w]);
+  auto node = [&](int64_t q)
+  {
+    const uint64_t w = bits[size_t(q >> 6)];
+    const uint64_t below = (q & 63) ? (w & ((uint64_t(1) << (q & 63)) - 1)) : 0;
+    return rank[size_t(q >> 6)] + __builtin_popcountll(below);
+  };
+  VolumeMesh m;
+  m.verts_per_cell = 8;
+  const int64_t nnode = rank.back();
+  m.points.resize(size_t(3 * nnode));
+  const std::array<double, 3> h = L->spacing;
+  parallel_for(cz, 8,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t k = b; k < e; ++k)
+        for (int64_t j = 0; j < cy; ++j)
+          for (int64_t i = 0; i < cx; ++i)
+          {
+            const int64_t q = cidx(i, j, k);
+            if (!(bits[size_t(q >> 6)] >> (q & 63) & 1))
+              continue;
+            const int64_t n = node(q);
+            m.points[size_t(3 * n)] = L->origin[0] + h[0] * double(i);
+            m.points[size_t(3 * n + 1)] = L->origin[1] + h[1] * double(j);
+            m.points[size_t(3 * n + 2)] = L->origin[2] + h[2] * double(k);
+          }
+    });
+  prog(0.7);
+  // Hexes per slab, then each slab fills its own range.
+  std::vector<int64_t> slab(size_t(d[2] + 1), 0);
+  parallel_for(d[2], 4,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t k = b; k < e; ++k)
+      {
+        int64_t n = 0;
+        for (int64_t j = 0; j < d[1]; ++j)
+          for (int64_t i = 0; i < d[0]; ++i)
+            n += keepVoxel[size_t(L->index(i, j, k))];
+        slab[size_t(k + 1)] = n;
+      }
+    });
+  std::partial_sum(slab.begin(), slab.end(), slab.begin());
+  m.cells.resize(size_t(8 * nhex));
+  m.material.resize(size_t(nhex));
+  // VTK order: (0,0,0) (1,0,0) (1,1,0) (0,1,0), then the same at k+1.
+  const int corner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  parallel_for(d[2], 4,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t k = b; k < e; ++k)
+      {
+        int64_t c = slab[size_t(k)];
+        for (int64_t j = 0; j < d[1]; ++j)
+          for (int64_t i = 0; i < d[0]; ++i)
+          {
+            const int64_t vox = L->index(i, j, k);
+            if (!keepVoxel[size_t(vox)])
+              continue;
+            for (int v = 0; v < 8; ++v)
+              m.cells[size_t(8 * c + v)] =
+                node(cidx(i + corner[v][0], j + corner[v][1], k + corner[v][2]));
+            m.material[size_t(c)] = L->labels[size_t(vox)];
+            ++c;
+          }
+      }
+    });
+  prog(1.0);
+  if (report)
+  {
+    report->hexes = nhex;
+    report->nodes = nnode;
+    report->dims = d;
+    report->spacing = h;
+  }
+  return m;
+}
+
+VolumeMesh regular_hex_grid(
+  const std::array<double, 3>& lo, const std::array<double, 3>& hi, double h, int32_t label)
+{
+  if (!(h > 0) || !std::isfinite(h))
+    throw InvalidInputError("the cell size must be positive");
+  std::array<int64_t, 3> n{};
+  std::array<double, 3> s{};
+  int64_t total = 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double len = hi[size_t(a)] - lo[size_t(a)];
+    if (!(len > 0) || !std::isfinite(len))
+      throw InvalidInputError("the grid box is empty or not finite");
+    n[size_t(a)] = std::max<int64_t>(1, int64_t(std::ceil(len / h - 1e-9)));
+    s[size_t(a)] = len / double(n[size_t(a)]);
+    total *= n[size_t(a)];
+  }
+  if (total > 200000000)
+    throw InvalidInputError("the grid would have " + std::to_string(total) +
+      " hexes (cell size too small for the box)");
+  LabelVolume v;
+  v.dims = n;
+  v.spacing = s;
+  v.origin = lo;
+  v.labels.assign(size_t(total), label);
+  HexFromLabelsParams p;
+  p.include_background = true;
+  p.background = label;
+  return hex_from_labels(v, p);
+}
+
+SurfaceMesh bumpy_ellipsoid(const std::array<double, 3>& c, const std::array<double, 3>& r,
+  double amplitude, double frequency, int subdivisions, int32_t inside, int32_t outside)
+{
+  if (subdivisions < 0 || subdivisions > 9)
+    throw InvalidInputError("subdivisions must be between 0 and 9");
+  if (!(r[0] > 0 && r[1] > 0 && r[2] > 0))
+    throw InvalidInputError("the radii must be positive");
+  if (!(std::abs(amplitude) < 0.9))
+    throw InvalidInputError("the bump amplitude must be below 0.9");
+  const double t = (1.0 + std::sqrt(5.0)) / 2.0;
+  std::vector<V3> v = { { -1, t, 0 }, { 1, t, 0 }, { -1, -t, 0 }, { 1, -t, 0 }, { 0, -1, t },
+    { 0, 1, t }, { 0, -1, -t }, { 0, 1, -t }, { t, 0, -1 }, { t, 0, 1 }, { -t, 0, -1 },
+    { -t, 0, 1 } };
+  std::vector<std::array<int64_t, 3>> f = { { 0, 11, 5 }, { 0, 5, 1 }, { 0, 1, 7 }, { 0, 7, 10 },
+    { 0, 10, 11 }, { 1, 5, 9 }, { 5, 11, 4 }, { 11, 10, 2 }, { 10, 7, 6 }, { 7, 1, 8 },
+    { 3, 9, 4 }, { 3, 4, 2 }, { 3, 2, 6 }, { 3, 6, 8 }, { 3, 8, 9 }, { 4, 9, 5 }, { 2, 4, 11 },
+    { 6, 2, 10 }, { 8, 6, 7 }, { 9, 8, 1 } };
+  for (V3& p : v)
+    p = geom::mul(p, 1.0 / geom::norm(p));
+  for (int s = 0; s < subdivisions; ++s)
+  {
+    std::map<std::pair<int64_t, int64_t>, int64_t> mid;
+    auto midpoint = [&](int64_t a, int64_t b)
+    {
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto it = mid.find(key);
+      if (it != mid.end())
+        return it->second;
+      V3 m = geom::mul(geom::add(v[size_t(a)], v[size_t(b)]), 0.5);
+      m = geom::mul(m, 1.0 / geom::norm(m));
+      v.push_back(m);
+      mid[key] = int64_t(v.size()) - 1;
+      return int64_t(v.size()) - 1;
+    };
+    std::vector<std::array<int64_t, 3>> g;
+    g.reserve(f.size() * 4);
+    for (const auto& tri : f)
+    {
+      const int64_t a = midpoint(tri[0], tri[1]), b = midpoint(tri[1], tri[2]),
+                    cc = midpoint(tri[2], tri[0]);
+      g.push_back({ tri[0], a, cc });
+      g.push_back({ tri[1], b, a });
+      g.push_back({ tri[2], cc, b });
+      g.push_back({ a, b, cc });
+    }
+    f.swap(g);
+  }
+  SurfaceMesh s;
+  s.verts_per_face = 3;
+  for (const V3& u : v)
+  {
+    const double k =
+      1.0 + amplitude * std::sin(frequency * u[0]) * std::sin(frequency * u[1]) * std::sin(frequency * u[2]);
+    for (int a = 0; a < 3; ++a)
+      s.points.push_back(c[size_t(a)] + r[size_t(a)] * k * u[size_t(a)]);
+  }
+  // Icosahedron faces above are outward; the normal points from `inside` to `outside`, so
+  // with the SurfaceMesh convention (normal from materials[0] to materials[1]) store the
+  // smaller label first and flip if needed.
+  const bool flip = inside > outside;
+  for (const auto& tri : f)
+  {
+    if (!flip)
+      s.faces.insert(s.faces.end(), { tri[0], tri[1], tri[2] });
+    else
+      s.faces.insert(s.faces.end(), { tri[0], tri[2], tri[1] });
+    s.materials.push_back(std::min(inside, outside));
+    s.materials.push_back(std::max(inside, outside));
+  }
+  return s;
+}
+
+// ---- locator ----------------------------------------------------------------------------
+TriangleLocator::TriangleLocator(const SurfaceMesh& s)
+  : S(s)
+{
+  const int64_t nf = s.face_count();
+  if (s.verts_per_face != 3 || nf == 0)
+    throw InvalidInputError("the surface must be a non-empty triangle surface");
+  Lo = { std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+    std::numeric_limits<double>::infinity() };
+  Hi = { -Lo[0], -Lo[1], -Lo[2] };
+  for (int64_t i = 0; i < s.point_count(); ++i)
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x = s.points[size_t(3 * i + a)];
+      if (!std::isfinite(x))
+        throw InvalidInputError("surface point " + std::to_string(i) + " is not finite");
+      Lo[size_t(a)] = std::min(Lo[size_t(a)], x);
+      Hi[size_t(a)] = std::max(Hi[size_t(a)], x);
+    }
+  double edge = 0;
+  for (int64_t f = 0; f < nf; ++f)
+    edge += geom::norm(geom::sub(point(s.points, s.faces[size_t(3 * f)]), point(s.points, s.faces[size_t(3 * f + 1)])));
+  edge /= double(nf);
+  const double diag = geom::norm(geom::sub(Hi, Lo));
+  Cell = std::max({ 2.0 * edge, diag / 256.0, 1e-12 * (diag + 1.0) });
+  for (int a = 0; a < 3; ++a)
+  {
+    Origin[size_t(a)] = Lo[size_t(a)] - 0.5 * Cell;
+    N[size_t(a)] = std::max<int64_t>(1, int64_t(std::ceil((Hi[size_t(a)] - Origin[size_t(a)]) / Cell)) + 1);
+  }
+  const int64_t ncell = N[0] * N[1] * N[2];
+  Off.assign(size_t(ncell + 1), 0);
+  std::vector<std::pair<int64_t, int64_t>> pairs; // (cell, face)
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    V3 lo = point(s.points, s.faces[size_t(3 * f)]), hi = lo;
+    for (int i = 1; i < 3; ++i)
+    {
+      const V3 p = point(s.points, s.faces[size_t(3 * f + i)]);
+      for (int a = 0; a < 3; ++a)
+      {
+        lo[size_t(a)] = std::min(lo[size_t(a)], p[size_t(a)]);
+        hi[size_t(a)] = std::max(hi[size_t(a)], p[size_t(a)]);
+      }
+    }
+    std::array<int64_t, 3> a, b;
+    cell_range(lo, hi, a, b);
+    for (int64_t k = a[2]; k <= b[2]; ++k)
+      for (int64_t j = a[1]; j <= b[1]; ++j)
+        for (int64_t i = a[0]; i <= b[0]; ++i)
+          pairs.emplace_back(i + N[0] * (j + N[1] * k), f);
+  }
+  std::sort(pairs.begin(), pairs.end());
+  Ids.resize(pairs.size());
+  for (size_t i = 0; i < pairs.size(); ++i)
+  {
+    ++Off[size_t(pairs[i].first + 1)];
+    Ids[i] = pairs[i].second;
+  }
+  std::partial_sum(Off.begin(), Off.end(), Off.begin());
+  // Normals: faces; angle-weighted at vertices; summed at edges.
+  FaceNormal.resize(size_t(nf));
+  VertexNormal.assign(size_t(s.point_count()), { 0, 0, 0 });
+  std::map<std::pair<int64_t, int64_t>, V3> en;
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int64_t id[3] = { s.faces[size_t(3 * f)], s.faces[size_t(3 * f + 1)], s.faces[size_t(3 * f + 2)] };
+    const V3 p[3] = { point(s.points, id[0]), point(s.points, id[1]), point(s.points, id[2]) };
+    V3 n = geom::cross(geom::sub(p[1], p[0]), geom::sub(p[2], p[0]));
+    const double l = geom::norm(n);
+    n = l > 0 ? geom::mul(n, 1.0 / l) : V3{ 0, 0, 0 };
+    FaceNormal[size_t(f)] = n;
+    for (int i = 0; i < 3; ++i)
+    {
+      const V3 u = geom::sub(p[(i + 1) % 3], p[i]), w = geom::sub(p[(i + 2) % 3], p[i]);
+      const double lu = geom::norm(u), lw = geom::norm(w);
+      const double ang = lu > 0 && lw > 0 ? std::acos(std::max(-1.0, std::min(1.0, geom::dot(u, w) / (lu * lw)))) : 0;
+      VertexNormal[size_t(id[i])] = geom::add(VertexNormal[size_t(id[i])], geom::mul(n, ang));
+      const auto key = std::make_pair(std::min(id[i], id[(i + 1) % 3]), std::max(id[i], id[(i + 1) % 3]));
+      V3& e = en[key];
+      e = geom::add(e, n);
+    }
+  }
+  EdgeNormal.assign(en.begin(), en.end());
+}
+
+void TriangleLocator::cell_range(const std::array<double, 3>& lo, const std::array<double, 3>& hi,
+  std::array<int64_t, 3>& a, std::array<int64_t, 3>& b) const
+{
+  for (int k = 0; k < 3; ++k)
+  {
+    a[size_t(k)] = std::max<int64_t>(0, std::min<int64_t>(N[size_t(k)] - 1,
+      int64_t(std::floor((lo[size_t(k)] - Origin[size_t(k)]) / Cell))));
+    b[size_t(k)] = std::max<int64_t>(0, std::min<int64_t>(N[size_t(k)] - 1,
+      int64_t(std::floor((hi[size_t(k)] - Origin[size_t(k)]) / Cell))));
+  }
+}
+
+std::array<double, 3> TriangleLocator::closest(
+  const std::array<double, 3>& x, int64_t* faceOut, std::array<double, 3>* normal) const
+{
+  std::array<int64_t, 3> s, dummy;
+  cell_range(x, x, s, dummy);
+  double best = std::numeric_limits<double>::infinity();
+  V3 bestP = x;
+  int64_t bestF = -1;
+  int bestFeature = 0;
+  const int64_t maxRing = std::max({ N[0], N[1], N[2] });
+  for (int64_t r = 0; r <= maxRing; ++r)
+  {
+    for (int64_t k = s[2] - r; k <= s[2] + r; ++k)
+    {
+      if (k < 0 || k >= N[2])
+        continue;
+      for (int64_t j = s[1] - r; j <= s[1] + r; ++j)
+      {
+        if (j < 0 || j >= N[1])
+          continue;
+        for (int64_t i = s[0] - r; i <= s[0] + r; ++i)
+        {
+          if (i < 0 || i >= N[0])
+            continue;
+          if (std::max({ std::abs(i - s[0]), std::abs(j - s[1]), std::abs(k - s[2]) }) != r)
+            continue;
+          const int64_t c = i + N[0] * (j + N[1] * k);
+          for (int64_t q = Off[size_t(c)]; q < Off[size_t(c + 1)]; ++q)
+          {
+            const int64_t f = Ids[size_t(q)];
+            int feature;
+            const V3 p = closest_on_triangle(x, point(S.points, S.faces[size_t(3 * f)]),
+              point(S.points, S.faces[size_t(3 * f + 1)]), point(S.points, S.faces[size_t(3 * f + 2)]),
+              feature);
+            const double dd = geom::norm(geom::sub(p, x));
+            if (dd < best || (dd == best && f < bestF))
+            {
+              best = dd;
+              bestP = p;
+              bestF = f;
+              bestFeature = feature;
+            }
+          }
+        }
+      }
+    }
+    // Every face not yet seen lies in a cell at Chebyshev distance > r from x's (clamped)
+    // cell, hence at least r * Cell away.
+    if (bestF >= 0 && best <= double(r) * Cell)
+      break;
+  }
+  if (faceOut)
+    *faceOut = bestF;
+  if (normal && bestF >= 0)
+  {
+    const int64_t* id = &S.faces[size_t(3 * bestF)];
+    V3 n = FaceNormal[size_t(bestF)];
+    if (bestFeature >= 1 && bestFeature <= 3)
+      n = VertexNormal[size_t(id[bestFeature - 1])];
+    else if (bestFeature >= 4)
+    {
+      const int64_t a = bestFeature == 4 ? id[0] : bestFeature == 5 ? id[0] : id[1];
+      const int64_t b = bestFeature == 4 ? id[1] : bestFeature == 5 ? id[2] : id[2];
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      auto it = std::lower_bound(EdgeNormal.begin(), EdgeNormal.end(), key,
+        [](const std::pair<std::pair<int64_t, int64_t>, V3>& e, const std::pair<int64_t, int64_t>& k)
+        { return e.first < k; });
+      if (it != EdgeNormal.end() && it->first == key)
+        n = it->second;
+    }
+    const double l = geom::norm(n);
+    *normal = l > 0 ? geom::mul(n, 1.0 / l) : FaceNormal[size_t(bestF)];
+  }
+  return bestP;
+}
+
+bool TriangleLocator::segment_hits(const std::array<double, 3>& a, const std::array<double, 3>& b) const
+{
+  V3 lo, hi;
+  for (int k = 0; k < 3; ++k)
+  {
+    lo[size_t(k)] = std::min(a[size_t(k)], b[size_t(k)]);
+    hi[size_t(k)] = std::max(a[size_t(k)], b[size_t(k)]);
+    if (hi[size_t(k)] < Lo[size_t(k)] || lo[size_t(k)] > Hi[size_t(k)])
+      return false;
+  }
+  std::array<int64_t, 3> ca, cb;
+  cell_range(lo, hi, ca, cb);
+  for (int64_t k = ca[2]; k <= cb[2]; ++k)
+    for (int64_t j = ca[1]; j <= cb[1]; ++j)
+      for (int64_t i = ca[0]; i <= cb[0]; ++i)
+      {
+        const int64_t c = i + N[0] * (j + N[1] * k);
+        for (int64_t q = Off[size_t(c)]; q < Off[size_t(c + 1)]; ++q)
+        {
+          const int64_t f = Ids[size_t(q)];
+          const V3 p0 = point(S.points, S.faces[size_t(3 * f)]), p1 = point(S.points, S.faces[size_t(3 * f + 1)]),
+                   p2 = point(S.points, S.faces[size_t(3 * f + 2)]);
+          bool out = false;
+          for (int ax = 0; ax < 3 && !out; ++ax)
+            out = std::max({ p0[size_t(ax)], p1[size_t(ax)], p2[size_t(ax)] }) < lo[size_t(ax)] ||
+              std::min({ p0[size_t(ax)], p1[size_t(ax)], p2[size_t(ax)] }) > hi[size_t(ax)];
+          if (!out && segment_triangle(a, b, p0, p1, p2))
+            return true;
+        }
+      }
+  return false;
+}
+
+bool TriangleLocator::vertex_in_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi) const
+{
+  for (int k = 0; k < 3; ++k)
+    if (hi[size_t(k)] < Lo[size_t(k)] || lo[size_t(k)] > Hi[size_t(k)])
+      return false;
+  std::array<int64_t, 3> ca, cb;
+  cell_range(lo, hi, ca, cb);
+  for (int64_t k = ca[2]; k <= cb[2]; ++k)
+    for (int64_t j = ca[1]; j <= cb[1]; ++j)
+      for (int64_t i = ca[0]; i <= cb[0]; ++i)
+      {
+        const int64_t c = i + N[0] * (j + N[1] * k);
+        for (int64_t q = Off[size_t(c)]; q < Off[size_t(c + 1)]; ++q)
+        {
+          const int64_t f = Ids[size_t(q)];
+          for (int v = 0; v < 3; ++v)
+          {
+            const V3 p = point(S.points, S.faces[size_t(3 * f + v)]);
+            if (p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] && p[2] <= hi[2])
+              return true;
+          }
+        }
+      }
+  return false;
+}
+
+double TriangleLocator::winding_number(const std::array<double, 3>& x) const
+{
+  // Van Oosterom and Strackee's solid angle per triangle.
+  long double sum = 0;
+  for (int64_t f = 0; f < S.face_count(); ++f)
+  {
+    const V3 a = geom::sub(point(S.points, S.faces[size_t(3 * f)]), x);
+    const V3 b = geom::sub(point(S.points, S.faces[size_t(3 * f + 1)]), x);
+    const V3 c = geom::sub(point(S.points, S.faces[size_t(3 * f + 2)]), x);
+    const double la = geom::norm(a), lb = geom::norm(b), lc = geom::norm(c);
+    const double num = geom::dot(a, geom::cross(b, c));
+    const double den = la * lb * lc + geom::dot(a, b) * lc + geom::dot(a, c) * lb + geom::dot(b, c) * la;
+    sum += 2.0L * std::atan2((long double)num, (long double)den);
+  }
+  return double(sum / (4.0L * kPi));
+}
+
+double hex_volume(const double p[8][3])
+{
+  const double g = 0.5 / std::sqrt(3.0);
+  const double gp[2] = { 0.5 - g, 0.5 + g };
+  double vol = 0;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c)
+      {
+        const double r = gp[a], s = gp[b], t = gp[c];
+        // Trilinear shape function derivatives in VTK order.
+        const double xi[8] = { 0, 1, 1, 0, 0, 1, 1, 0 }, et[8] = { 0, 0, 1, 1, 0, 0, 1, 1 },
+                     ze[8] = { 0, 0, 0, 0, 1, 1, 1, 1 };
+        double J[3][3] = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+        for (int n = 0; n < 8; ++n)
+        {
+          const double fr = xi[n] ? r : 1 - r, fs = et[n] ? s : 1 - s, ft = ze[n] ? t : 1 - t;
+          const double dr = (xi[n] ? 1 : -1) * fs * ft, ds = (et[n] ? 1 : -1) * fr * ft,
+                       dt = (ze[n] ? 1 : -1) * fr * fs;
+          for (int k = 0; k < 3; ++k)
+          {
+            J[k][0] += dr * p[n][k];
+            J[k][1] += ds * p[n][k];
+            J[k][2] += dt * p[n][k];
+          }
+        }
+        const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+          J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+        vol += det / 8.0;
+      }
+  return vol;
+}
+
+// ---- layer insertion ----------------------------------------------------------------------
+namespace
+{
+struct Quad
+{
+  std::array<int64_t, 4> v; // ordered outward from the side-1 hex
+  int64_t cell1, cell2;
+};
+
+// The interface quads between the two sides (faces of a side-1 hex whose neighbour is side 2).
+std::vector<Quad> interface_quads(const VolumeMesh& m, const std::vector<int64_t>& nbr, const std::vector<uint8_t>& side)
+{
+  std::vector<Quad> q;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+  {
+    if (side[size_t(c)] != 1)
+      continue;
+    for (int f = 0; f < 6; ++f)
+    {
+      const int64_t n = nbr[size_t(6 * c + f)];
+      if (n < 0 || side[size_t(n)] != 2)
+        continue;
+      Quad r;
+      for (int i = 0; i < 4; ++i)
+        r.v[size_t(i)] = m.cells[size_t(8 * c + kHexFace[f][i])];
+      r.cell1 = c;
+      r.cell2 = n;
+      q.push_back(r);
+    }
+  }
+  return q;
+}
+
+// Non-manifold interface edges and vertices; returns the nodes / edges found (for repair).
+void nonmanifold(const std::vector<Quad>& quads, std::vector<std::pair<int64_t, int64_t>>& badEdges,
+  std::vector<int64_t>& badVertices)
+{
+  badEdges.clear();
+  badVertices.clear();
+  std::vector<std::pair<std::pair<int64_t, int64_t>, int64_t>> edges; // (edge, quad)
+  edges.reserve(quads.size() * 4);
+  for (size_t i = 0; i < quads.size(); ++i)
+    for (int e = 0; e < 4; ++e)
+    {
+      const int64_t a = quads[i].v[size_t(e)], b = quads[i].v[size_t((e + 1) % 4)];
+      edges.push_back({ { std::min(a, b), std::max(a, b) }, int64_t(i) });
+    }
+  std::sort(edges.begin(), edges.end());
+  for (size_t i = 0; i < edges.size();)
+  {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j].first == edges[i].first)
+      ++j;
+    if (j - i > 2)
+      badEdges.push_back(edges[i].first);
+    i = j;
+  }
+  // Vertices: the quads around each vertex must form one fan (linked through edges at v).
+  std::vector<std::pair<int64_t, int64_t>> vq; // (vertex, quad)
+  for (size_t i = 0; i < quads.size(); ++i)
+    for (int k = 0; k < 4; ++k)
+      vq.push_back({ quads[i].v[size_t(k)], int64_t(i) });
+  std::sort(vq.begin(), vq.end());
+  for (size_t i = 0; i < vq.size();)
+  {
+    size_t j = i + 1;
+    while (j < vq.size() && vq[j].first == vq[i].first)
+      ++j;
+    const int64_t v = vq[i].first;
+    const size_t n = j - i;
+    if (n > 1)
+    {
+      // Union-find over the quads at v: two quads join when they share an edge at v.
+      std::vector<size_t> parent(n);
+      std::iota(parent.begin(), parent.end(), 0);
+      auto find = [&](size_t x)
+      {
+        while (parent[x] != x)
+          x = parent[x] = parent[parent[x]];
+        return x;
+      };
+      auto others = [&](const Quad& q, int64_t out[2])
+      {
+        for (int k = 0; k < 4; ++k)
+          if (q.v[size_t(k)] == v)
+          {
+            out[0] = q.v[size_t((k + 1) % 4)];
+            out[1] = q.v[size_t((k + 3) % 4)];
+          }
+      };
+      for (size_t a = 0; a < n; ++a)
+        for (size_t b = a + 1; b < n; ++b)
+        {
+          int64_t ea[2], eb[2];
+          others(quads[size_t(vq[i + a].second)], ea);
+          others(quads[size_t(vq[i + b].second)], eb);
+          if (ea[0] == eb[0] || ea[0] == eb[1] || ea[1] == eb[0] || ea[1] == eb[1])
+            parent[find(a)] = find(b);
+        }
+      size_t roots = 0;
+      for (size_t a = 0; a < n; ++a)
+        roots += find(a) == a;
+      if (roots > 1)
+        badVertices.push_back(v);
+    }
+    i = j;
+  }
+}
+
+struct Topo
+{
+  int64_t components = 0, euler = 0, boundary_edges = 0;
+};
+
+Topo quad_topology(const std::vector<Quad>& quads)
+{
+  Topo t;
+  std::vector<int64_t> verts;
+  std::vector<std::pair<int64_t, int64_t>> edges;
+  for (const Quad& q : quads)
+    for (int k = 0; k < 4; ++k)
+    {
+      verts.push_back(q.v[size_t(k)]);
+      const int64_t a = q.v[size_t(k)], b = q.v[size_t((k + 1) % 4)];
+      edges.push_back({ std::min(a, b), std::max(a, b) });
+    }
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::pair<int64_t, int64_t>> ue;
+  for (size_t i = 0; i < edges.size();)
+  {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i])
+      ++j;
+    if (j - i == 1)
+      ++t.boundary_edges;
+    ue.push_back(edges[i]);
+    i = j;
+  }
+  t.euler = int64_t(verts.size()) - int64_t(ue.size()) + int64_t(quads.size());
+  std::vector<int64_t> parent(verts.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto idx = [&](int64_t v) { return int64_t(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin()); };
+  auto find = [&](int64_t x)
+  {
+    while (parent[size_t(x)] != x)
+      x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+    return x;
+  };
+  for (const auto& e : ue)
+    parent[size_t(find(idx(e.first)))] = find(idx(e.second));
+  for (size_t i = 0; i < verts.size(); ++i)
+    t.components += find(int64_t(i)) == int64_t(i);
+  return t;
+}
+
+Topo triangle_topology(const SurfaceMesh& s)
+{
+  Topo t;
+  std::vector<int64_t> verts(s.faces.begin(), s.faces.end());
+  std::sort(verts.begin(), verts.end());
+  verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
+  std::vector<std::pair<int64_t, int64_t>> edges;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+    for (int k = 0; k < 3; ++k)
+    {
+      const int64_t a = s.faces[size_t(3 * f + k)], b = s.faces[size_t(3 * f + (k + 1) % 3)];
+      edges.push_back({ std::min(a, b), std::max(a, b) });
+    }
+  std::sort(edges.begin(), edges.end());
+  std::vector<std::pair<int64_t, int64_t>> ue;
+  for (size_t i = 0; i < edges.size();)
+  {
+    size_t j = i + 1;
+    while (j < edges.size() && edges[j] == edges[i])
+      ++j;
+    if (j - i == 1)
+      ++t.boundary_edges;
+    ue.push_back(edges[i]);
+    i = j;
+  }
+  t.euler = int64_t(verts.size()) - int64_t(ue.size()) + s.face_count();
+  std::vector<int64_t> parent(verts.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  auto idx = [&](int64_t v) { return int64_t(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin()); };
+  auto find = [&](int64_t x)
+  {
+    while (parent[size_t(x)] != x)
+      x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+    return x;
+  };
+  for (const auto& e : ue)
+    parent[size_t(find(idx(e.first)))] = find(idx(e.second));
+  for (size_t i = 0; i < verts.size(); ++i)
+    t.components += find(int64_t(i)) == int64_t(i);
+  return t;
+}
+} // namespace
+
+LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& surface,
+  const LayerInsertionParams& P, LayerInsertionReport* reportOut, const ProgressFn& progress)
+{
+  ProgressRange prog(progress);
+  auto clock = std::chrono::steady_clock::now();
+  auto lap = [&clock](double& into)
+  {
+    const auto now = std::chrono::steady_clock::now();
+    into = std::chrono::duration<double>(now - clock).count();
+    clock = now;
+  };
+  LayerInsertionReport localReport;
+  LayerInsertionReport& R = reportOut ? *reportOut : localReport;
+  R = LayerInsertionReport();
+  validate_hexes(in);
+  if (surface.verts_per_face != 3)
+    throw InvalidInputError("the surface must be made of triangles");
+  if (surface.face_count() == 0)
+    throw InvalidInputError("the surface has no triangles");
+  if (!(P.offset > 0 && P.offset < 0.5))
+    throw InvalidInputError("the layer offset must be between 0 and 0.5 of the hex size");
+  for (int64_t v : surface.faces)
+    if (v < 0 || v >= surface.point_count())
+      throw InvalidInputError("a surface triangle uses point id " + std::to_string(v) + ", out of range");
+  const TriangleLocator loc(surface);
+  // The surface must reach into the grid.
+  V3 glo = point(in.points, 0), ghi = glo;
+  for (int64_t i = 1; i < in.point_count(); ++i)
+    for (int a = 0; a < 3; ++a)
+    {
+      glo[size_t(a)] = std::min(glo[size_t(a)], in.points[size_t(3 * i + a)]);
+      ghi[size_t(a)] = std::max(ghi[size_t(a)], in.points[size_t(3 * i + a)]);
+    }
+  for (int a = 0; a < 3; ++a)
+    if (loc.upper()[size_t(a)] < glo[size_t(a)] || loc.lower()[size_t(a)] > ghi[size_t(a)])
+      throw InvalidInputError("the surface (box " + where(loc.lower()) + " - " + where(loc.upper()) +
+        ") lies outside the hex grid (box " + where(glo) + " - " + where(ghi) + ")");
+  if (P.check_intersections)
+  {
+    SurfaceCheckParams cp;
+    SurfaceMesh probe = surface;
+    if (probe.materials.size() != size_t(2 * probe.face_count()))
+      probe.materials.assign(size_t(2 * probe.face_count()), 0);
+    const SurfaceCheckReport cr = check_surface(probe, cp);
+    if (!cr.intersecting_pairs.empty())
+    {
+      const auto& pr = cr.intersecting_pairs.front();
+      throw InvalidInputError("the surface intersects itself: " + std::to_string(cr.intersecting_pairs.size()) +
+        " pairs of triangles, e.g. triangles " + std::to_string(pr.first) + " and " + std::to_string(pr.second) +
+        " near " + where(point(surface.points, surface.faces[size_t(3 * pr.first)])));
+    }
+  }
+  prog(0.05);
+  const Topo stopo = triangle_topology(surface);
+  lap(R.seconds_check);
+  R.closed_surface = stopo.boundary_edges == 0;
+
+  // (1) Mark the hexes the surface cuts: an edge touches a triangle, or a surface vertex
+  // lies in the hex's box.
+  const int64_t nc = in.cell_count();
+  std::vector<uint8_t> cut(size_t(nc), 0);
+  parallel_for(nc, 1024,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t c = b; c < e; ++c)
+      {
+        V3 p[8];
+        V3 lo, hi;
+        for (int i = 0; i < 8; ++i)
+          p[i] = point(in.points, in.cells[size_t(8 * c + i)]);
+        lo = hi = p[0];
+        for (int i = 1; i < 8; ++i)
+          for (int a = 0; a < 3; ++a)
+          {
+            lo[size_t(a)] = std::min(lo[size_t(a)], p[i][size_t(a)]);
+            hi[size_t(a)] = std::max(hi[size_t(a)], p[i][size_t(a)]);
+          }
+        bool hit = false;
+        bool near = true;
+        for (int a = 0; a < 3; ++a)
+          near &= !(hi[size_t(a)] < loc.lower()[size_t(a)] || lo[size_t(a)] > loc.upper()[size_t(a)]);
+        if (near)
+        {
+          for (int k = 0; k < 12 && !hit; ++k)
+            hit = loc.segment_hits(p[kHexEdge[k][0]], p[kHexEdge[k][1]]);
+          if (!hit)
+            hit = loc.vertex_in_box(lo, hi);
+        }
+        cut[size_t(c)] = hit ? 1 : 0;
+      }
+    });
+  for (uint8_t c : cut)
+    R.intersected += c;
+  if (R.intersected == 0)
+    throw InvalidInputError("the surface does not cross any hex of the grid (it lies outside "
+                            "the grid or entirely inside one hex)");
+  prog(0.15);
+  lap(R.seconds_mark);
+
+  // (2) Flood fill the uncut hexes into connected groups; each group's side from one node.
+  const std::vector<int64_t> nbr = hex_face_neighbours(in);
+  std::vector<int64_t> comp(size_t(nc), -1);
+  std::vector<uint8_t> side(size_t(nc), 0);
+  {
+    int64_t ncomp = 0;
+    std::vector<int64_t> stack;
+    for (int64_t s = 0; s < nc; ++s)
+    {
+      if (cut[size_t(s)] || comp[size_t(s)] >= 0)
+        continue;
+      stack.push_back(s);
+      comp[size_t(s)] = ncomp;
+      std::vector<int64_t> members;
+      while (!stack.empty())
+      {
+        const int64_t c = stack.back();
+        stack.pop_back();
+        members.push_back(c);
+        for (int f = 0; f < 6; ++f)
+        {
+          const int64_t n = nbr[size_t(6 * c + f)];
+          if (n >= 0 && !cut[size_t(n)] && comp[size_t(n)] < 0)
+          {
+            comp[size_t(n)] = ncomp;
+            stack.push_back(n);
+          }
+        }
+      }
+      // Side of the group: the winding number (closed surfaces, either orientation) or the
+      // side of the closest point's normal (open surfaces), at the group's first node.
+      const V3 x = point(in.points, in.cells[size_t(8 * s)]);
+      uint8_t sd;
+      if (R.closed_surface)
+        sd = std::abs(loc.winding_number(x)) > 0.5 ? 1 : 2;
+      else
+      {
+        V3 n;
+        const V3 q = loc.closest(x, nullptr, &n);
+        sd = geom::dot(geom::sub(x, q), n) < 0 ? 1 : 2;
+      }
+      for (int64_t c : members)
+        side[size_t(c)] = sd;
+      ++ncomp;
+    }
+  }
+  // (3) The cut hexes join the chosen side.
+  const uint8_t band = P.intersected == HexSide::Side1 ? 1 : 2;
+  const uint8_t other = band == 1 ? 2 : 1;
+  for (int64_t c = 0; c < nc; ++c)
+    if (cut[size_t(c)])
+      side[size_t(c)] = band;
+  auto count_side = [&](uint8_t s) { return int64_t(std::count(side.begin(), side.end(), s)); };
+  if (count_side(other) == 0)
+    throw InvalidInputError(std::string("the grid is too coarse to resolve the surface: no hex lies "
+                                        "entirely on side ") +
+      (other == 1 ? "1 (inside)" : "2 (outside)") + " of it; use smaller hexes or a larger grid");
+
+  lap(R.seconds_sides);
+  // Make the interface a manifold: where quads meet 3+ at an edge, or in several fans at a
+  // vertex, move one hex from the other side to the band side, and repeat.
+  std::vector<int64_t> ncOff, ncIds;
+  node_cells(in, ncOff, ncIds);
+  for (int round = 0; round < 1000; ++round)
+  {
+    const std::vector<Quad> quads = interface_quads(in, nbr, side);
+    std::vector<std::pair<int64_t, int64_t>> badE;
+    std::vector<int64_t> badV;
+    nonmanifold(quads, badE, badV);
+    if (badE.empty() && badV.empty())
+      break;
+    std::set<int64_t> flip;
+    for (const auto& e : badE)
+    {
+      // Hexes around the edge: cells of both nodes.
+      for (int64_t i = ncOff[size_t(e.first)]; i < ncOff[size_t(e.first + 1)]; ++i)
+      {
+        const int64_t c = ncIds[size_t(i)];
+        if (side[size_t(c)] != other)
+          continue;
+        bool has = false;
+        for (int k = 0; k < 8; ++k)
+          has |= in.cells[size_t(8 * c + k)] == e.second;
+        if (has)
+        {
+          flip.insert(c);
+          break;
+        }
+      }
+    }
+    for (int64_t v : badV)
+      for (int64_t i = ncOff[size_t(v)]; i < ncOff[size_t(v + 1)]; ++i)
+      {
+        const int64_t c = ncIds[size_t(i)];
+        if (side[size_t(c)] == other)
+        {
+          flip.insert(c);
+          break;
+        }
+      }
+    if (flip.empty())
+      break;
+    for (int64_t c : flip)
+      side[size_t(c)] = band;
+    R.manifold_fixes += int64_t(flip.size());
+    if (count_side(other) == 0)
+      throw InvalidInputError("the grid is too coarse to resolve the surface: making the hex interface a "
+                              "manifold consumed one side; use smaller hexes");
+  }
+  R.side1 = count_side(1);
+  R.side2 = count_side(2);
+  lap(R.seconds_manifold);
+  const std::vector<Quad> quads = interface_quads(in, nbr, side);
+  R.interface_quads = int64_t(quads.size());
+  if (quads.empty())
+    throw InvalidInputError("the two sides do not touch: no interface to insert layers along");
+  {
+    std::vector<std::pair<int64_t, int64_t>> badE;
+    std::vector<int64_t> badV;
+    nonmanifold(quads, badE, badV);
+    if (!badE.empty() || !badV.empty())
+      throw InvalidInputError("the grid is too coarse to resolve the surface: the hex interface stays "
+                              "non-manifold near " +
+        where(point(in.points, badE.empty() ? badV[0] : badE[0].first)));
+    const Topo qt = quad_topology(quads);
+    if (R.closed_surface && (qt.boundary_edges != 0 || qt.components != stopo.components || qt.euler != stopo.euler))
+    {
+      std::ostringstream s;
+      s << "the grid is too coarse to resolve the surface: the hex interface has " << qt.components
+        << " component(s) and Euler characteristic " << qt.euler << (qt.boundary_edges ? " (open)" : "")
+        << ", the surface " << stopo.components << " and " << stopo.euler
+        << "; use smaller hexes (thin parts or narrow gaps are lost at this size)";
+      throw InvalidInputError(s.str());
+    }
+  }
+  prog(0.3);
+
+  // (4) Pull the sides apart and build two layers. Side-2 hexes keep the original node ids,
+  // side-1 hexes get copies; a third copy goes onto the surface.
+  const int64_t np0 = in.point_count();
+  std::vector<int64_t> copy1(size_t(np0), -1), onS(size_t(np0), -1);
+  std::vector<V3> nrm(size_t(np0), V3{ 0, 0, 0 });
+  std::vector<double> edgeLen(size_t(np0), 0.0);
+  std::vector<int> edgeCount(size_t(np0), 0);
+  for (const Quad& q : quads)
+  {
+    V3 p[4];
+    for (int k = 0; k < 4; ++k)
+      p[k] = point(in.points, q.v[size_t(k)]);
+    const V3 n = geom::cross(geom::sub(p[2], p[0]), geom::sub(p[3], p[1])); // 2 x area vector
+    for (int k = 0; k < 4; ++k)
+    {
+      const int64_t v = q.v[size_t(k)];
+      nrm[size_t(v)] = geom::add(nrm[size_t(v)], n);
+      edgeLen[size_t(v)] += geom::norm(geom::sub(p[(k + 1) % 4], p[k])) + geom::norm(geom::sub(p[(k + 3) % 4], p[k]));
+      edgeCount[size_t(v)] += 2;
+    }
+  }
+  LayerInsertionResult out;
+  VolumeMesh& m = out.mesh;
+  m.verts_per_cell = 8;
+  m.points = in.points;
+  std::vector<int64_t> ifaceNodes;
+  for (int64_t v = 0; v < np0; ++v)
+    if (edgeCount[size_t(v)] > 0)
+      ifaceNodes.push_back(v);
+  const int64_t ni = int64_t(ifaceNodes.size());
+  m.points.resize(size_t(3 * (np0 + 2 * ni)));
+  std::vector<V3> projected(static_cast<size_t>(ni));
+  std::vector<double> moved(static_cast<size_t>(ni));
+  parallel_for(ni, 512,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t i = b; i < e; ++i)
+      {
+        const int64_t v = ifaceNodes[size_t(i)];
+        const V3 x = point(in.points, v);
+        projected[size_t(i)] = loc.closest(x);
+        moved[size_t(i)] = geom::norm(geom::sub(projected[size_t(i)], x)) /
+          (edgeLen[size_t(v)] / double(edgeCount[size_t(v)]));
+      }
+    });
+  for (int64_t i = 0; i < ni; ++i)
+  {
+    const int64_t v = ifaceNodes[size_t(i)];
+    R.max_projection = std::max(R.max_projection, moved[size_t(i)]);
+    const int64_t c1 = np0 + 2 * i, ps = np0 + 2 * i + 1;
+    copy1[size_t(v)] = c1;
+    onS[size_t(v)] = ps;
+    V3 n = nrm[size_t(v)];
+    const double nl = geom::norm(n);
+    n = nl > 0 ? geom::mul(n, 1.0 / nl) : V3{ 0, 0, 0 };
+    const double d = P.offset * edgeLen[size_t(v)] / double(edgeCount[size_t(v)]);
+    const V3 p = projected[size_t(i)];
+    const V3 x = point(in.points, v);
+    // Each copy sits on its own side, at least d from the surface; a copy already that far on
+    // its side stays where it was.
+    const double along = geom::dot(geom::sub(x, p), n);
+    const V3 x1 = along <= -d ? x : geom::sub(p, geom::mul(n, d));
+    const V3 x2 = along >= d ? x : geom::add(p, geom::mul(n, d));
+    for (int a = 0; a < 3; ++a)
+    {
+      m.points[size_t(3 * c1 + a)] = x1[size_t(a)];
+      m.points[size_t(3 * ps + a)] = p[size_t(a)];
+      m.points[size_t(3 * v + a)] = x2[size_t(a)];
+    }
+  }
+  R.surface_nodes = ni;
+  // Materials: relabel the sides, then the layers take their side's hex's label.
+  std::vector<int32_t> mat(in.material);
+  for (int64_t c = 0; c < nc; ++c)
+  {
+    if (side[size_t(c)] == 1 && P.side1_label >= 0)
+      mat[size_t(c)] = P.side1_label;
+    if (side[size_t(c)] == 2 && P.side2_label >= 0)
+      mat[size_t(c)] = P.side2_label;
+  }
+  m.cells = in.cells;
+  for (int64_t c = 0; c < nc; ++c)
+    if (side[size_t(c)] == 1)
+      for (int k = 0; k < 8; ++k)
+      {
+        int64_t& v = m.cells[size_t(8 * c + k)];
+        if (copy1[size_t(v)] >= 0)
+          v = copy1[size_t(v)];
+      }
+  m.material = mat;
+  out.side = side;
+  for (const Quad& q : quads)
+  {
+    // Side-1 layer: (side-1 copies, surface nodes); side-2 layer: (surface nodes, side-2 nodes).
+    for (int k = 0; k < 4; ++k)
+      m.cells.push_back(copy1[size_t(q.v[size_t(k)])]);
+    for (int k = 0; k < 4; ++k)
+      m.cells.push_back(onS[size_t(q.v[size_t(k)])]);
+    m.material.push_back(mat[size_t(q.cell1)]);
+    out.side.push_back(1);
+    for (int k = 0; k < 4; ++k)
+      m.cells.push_back(onS[size_t(q.v[size_t(k)])]);
+    for (int k = 0; k < 4; ++k)
+      m.cells.push_back(q.v[size_t(k)]);
+    m.material.push_back(mat[size_t(q.cell2)]);
+    out.side.push_back(2);
+  }
+  out.on_surface.assign(size_t(m.point_count()), 0);
+  for (int64_t i = 0; i < ni; ++i)
+    out.on_surface[size_t(np0 + 2 * i + 1)] = 1;
+  R.inverted_before_improvement = count_inverted(m);
+  prog(0.4);
+  lap(R.seconds_layers);
+
+  // (5) Improve around the new layers: untangle, then shape; the new surface nodes slide on
+  // the surface; nodes on the input's own material interfaces stay put.
+  if (P.improve)
+  {
+    ImproveParams ip;
+    ip.method = ImproveMethod::Full;
+    ip.iterations = P.iterations;
+    ip.surface_nodes = SurfaceNodes::Slide;
+    for (int64_t i = 0; i < ni; ++i)
+      ip.projected.push_back(np0 + 2 * i + 1);
+    ip.project = [&loc](const std::array<double, 3>& x, std::array<double, 3>* n)
+    {
+      int64_t f;
+      return loc.closest(x, &f, n);
+    };
+    // Earlier interfaces: nodes on faces between different input materials.
+    for (int64_t c = 0; c < nc; ++c)
+      for (int f = 0; f < 6; ++f)
+      {
+        const int64_t n = nbr[size_t(6 * c + f)];
+        if (n > c && in.material[size_t(n)] != in.material[size_t(c)])
+          for (int k = 0; k < 4; ++k)
+          {
+            const int64_t v = in.cells[size_t(8 * c + kHexFace[f][k])];
+            ip.pinned.push_back(v);
+            if (copy1[size_t(v)] >= 0)
+              ip.pinned.push_back(copy1[size_t(v)]);
+          }
+      }
+    // The cells within `rings` node-rings of the layers.
+    {
+      VolumeMesh& mm = m;
+      std::vector<int64_t> off, ids;
+      node_cells(mm, off, ids);
+      std::vector<uint8_t> inSet(static_cast<size_t>(mm.cell_count()), 0);
+      std::vector<int64_t> frontier;
+      for (int64_t c = nc; c < mm.cell_count(); ++c)
+      {
+        inSet[size_t(c)] = 1;
+        frontier.push_back(c);
+      }
+      for (int r = 0; r < P.rings; ++r)
+      {
+        std::vector<int64_t> next;
+        for (int64_t c : frontier)
+          for (int k = 0; k < 8; ++k)
+          {
+            const int64_t v = mm.cells[size_t(8 * c + k)];
+            for (int64_t i = off[size_t(v)]; i < off[size_t(v + 1)]; ++i)
+            {
+              const int64_t d = ids[size_t(i)];
+              if (!inSet[size_t(d)])
+              {
+                inSet[size_t(d)] = 1;
+                next.push_back(d);
+              }
+            }
+          }
+        frontier.swap(next);
+      }
+      for (int64_t c = 0; c < mm.cell_count(); ++c)
+        if (inSet[size_t(c)])
+          ip.cells.push_back(c);
+    }
+    m = improve_mesh(m, ip, &R.improve, prog.sub(0.4, 0.95));
+  }
+  lap(R.seconds_improve);
+  // Hexes that stay inverted mean the grid cannot follow the surface there.
+  {
+    int64_t bad = -1, count = 0;
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+    {
+      double p[8][3];
+      for (int k = 0; k < 8; ++k)
+        for (int a = 0; a < 3; ++a)
+          p[k][a] = m.points[size_t(3 * m.cells[size_t(8 * c + k)] + a)];
+      if (!(hex_mean_ratio(p) > 0))
+      {
+        ++count;
+        if (bad < 0)
+          bad = c;
+      }
+    }
+    R.inverted_after = count;
+    if (count > 0 && P.improve)
+    {
+      V3 ctr{ 0, 0, 0 };
+      for (int k = 0; k < 8; ++k)
+        ctr = geom::add(ctr, geom::mul(point(m.points, m.cells[size_t(8 * bad + k)]), 0.125));
+      throw InvalidInputError("the grid is too coarse to follow the surface: " + std::to_string(count) +
+        " hexes stay inverted after improvement, e.g. near " + where(ctr) + "; use smaller hexes");
+    }
+  }
+  // (6) Keep one side or both.
+  if (P.keep != KeepSides::Both)
+  {
+    const uint8_t want = P.keep == KeepSides::Side1 ? 1 : 2;
+    VolumeMesh k;
+    k.verts_per_cell = 8;
+    std::vector<int64_t> remap(static_cast<size_t>(m.point_count()), -1);
+    std::vector<uint8_t> side2, onS2;
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+    {
+      if (out.side[size_t(c)] != want)
+        continue;
+      for (int i = 0; i < 8; ++i)
+      {
+        const int64_t v = m.cells[size_t(8 * c + i)];
+        if (remap[size_t(v)] < 0)
+        {
+          remap[size_t(v)] = k.point_count();
+          k.points.insert(k.points.end(), m.points.begin() + 3 * v, m.points.begin() + 3 * v + 3);
+          onS2.push_back(out.on_surface[size_t(v)]);
+        }
+        k.cells.push_back(remap[size_t(v)]);
+      }
+      k.material.push_back(m.material[size_t(c)]);
+      side2.push_back(want);
+    }
+    m = std::move(k);
+    out.side.swap(side2);
+    out.on_surface.swap(onS2);
+  }
+  prog(1.0);
+  return out;
+}
+} // namespace biomesh

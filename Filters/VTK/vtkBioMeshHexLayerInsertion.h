@@ -1,0 +1,118 @@
+/**
+ * @class   vtkBioMeshHexLayerInsertion
+ * @brief   Conformal hex meshing by layer insertion: two layers of hexes along a triangle
+ *          surface, inserted into a hex mesh (Shepherd's pillowing, as in the BioMesh3D paper).
+ *
+ * Input 0: a hex mesh (vtkUnstructuredGrid of hexahedra or voxels, e.g. from BioMesh Hex From
+ * Labels, or a vtkImageData grid), with or without `Material`. Input 1: a closed or open
+ * triangle surface (vtkPolyData; `Materials` not needed). Steps: (1) mark every hex the
+ * surface cuts (hex edges against nearby triangles from a bucket grid); (2) flood fill the
+ * other hexes into groups, side 1 inside a closed surface (winding number, any orientation) or
+ * behind an open one, side 2 the rest; (3) give the cut hexes to IntersectedSide, make the
+ * quad interface between the sides a manifold, pull the sides apart, project each interface
+ * node onto the surface and build two layers of hexes from the interface quads and the
+ * projected nodes; (4) untangle and shape-optimise the hexes around the new layers with the
+ * new nodes sliding on the surface (nodes on earlier material interfaces stay, so a second
+ * surface can be inserted into the result). Output: the conformal hex mesh with cell arrays
+ * `Material` (Side1Label / Side2Label, or the input's) and `Side` (1 or 2), point array
+ * `OnSurface` (1 for nodes on the surface); optionally only one side (Keep).
+ * Bad input (not hexes, no surface, not triangles, a surface outside the grid or intersecting
+ * itself, a grid too coarse for the surface) fails with a message naming the problem.
+ * @sa biomesh::insert_hex_layers
+ */
+#ifndef vtkBioMeshHexLayerInsertion_h
+#define vtkBioMeshHexLayerInsertion_h
+
+#include "BioMesh3DFiltersModule.h"
+#include <vtkUnstructuredGridAlgorithm.h>
+
+class vtkAlgorithmOutput;
+class vtkPolyData;
+
+class BIOMESH3DFILTERS_EXPORT vtkBioMeshHexLayerInsertion : public vtkUnstructuredGridAlgorithm
+{
+public:
+  static vtkBioMeshHexLayerInsertion* New();
+  vtkTypeMacro(vtkBioMeshHexLayerInsertion, vtkUnstructuredGridAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /// The triangle surface (input port 1).
+  void SetSurfaceConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+  void SetSurfaceData(vtkPolyData* surface);
+
+  enum Keeps
+  {
+    KEEP_BOTH = 0,
+    KEEP_SIDE1 = 1,
+    KEEP_SIDE2 = 2
+  };
+
+  ///@{
+  /// Side (1 = inside / behind, 2 = outside / in front) the cut hexes join (default 1).
+  vtkSetClampMacro(IntersectedSide, int, 1, 2);
+  vtkGetMacro(IntersectedSide, int);
+  ///@}
+
+  ///@{
+  /// Material of side-1 and side-2 hexes and their layers; negative keeps the input's
+  /// `Material` (defaults 1 and -1).
+  vtkSetMacro(Side1Label, int);
+  vtkGetMacro(Side1Label, int);
+  vtkSetMacro(Side2Label, int);
+  vtkGetMacro(Side2Label, int);
+  ///@}
+
+  ///@{
+  /// Output both sides (default), only side 1 (e.g. inside a skull) or only side 2.
+  vtkSetClampMacro(Keep, int, KEEP_BOTH, KEEP_SIDE2);
+  vtkGetMacro(Keep, int);
+  ///@}
+
+  ///@{
+  /// Distance of the pulled-apart interface nodes from the surface, as a fraction of the local
+  /// hex size (default 0.35).
+  vtkSetClampMacro(Offset, double, 0.01, 0.49);
+  vtkGetMacro(Offset, double);
+  ///@}
+
+  ///@{
+  /// Untangle and shape-optimise around the new layers (default on), with this many sweeps
+  /// (default 20) over this many rings of hexes around the layers (default 3).
+  vtkSetMacro(Improve, vtkTypeBool);
+  vtkGetMacro(Improve, vtkTypeBool);
+  vtkBooleanMacro(Improve, vtkTypeBool);
+  vtkSetClampMacro(NumberOfIterations, int, 0, 1000);
+  vtkGetMacro(NumberOfIterations, int);
+  vtkSetClampMacro(Rings, int, 0, 20);
+  vtkGetMacro(Rings, int);
+  ///@}
+
+  ///@{
+  /// Refuse self-intersecting surfaces (default on).
+  vtkSetMacro(CheckIntersections, vtkTypeBool);
+  vtkGetMacro(CheckIntersections, vtkTypeBool);
+  vtkBooleanMacro(CheckIntersections, vtkTypeBool);
+  ///@}
+
+protected:
+  vtkBioMeshHexLayerInsertion();
+  ~vtkBioMeshHexLayerInsertion() override = default;
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int IntersectedSide = 1;
+  int Side1Label = 1;
+  int Side2Label = -1;
+  int Keep = KEEP_BOTH;
+  double Offset = 0.35;
+  vtkTypeBool Improve = 1;
+  int NumberOfIterations = 20;
+  int Rings = 3;
+  vtkTypeBool CheckIntersections = 1;
+
+private:
+  vtkBioMeshHexLayerInsertion(const vtkBioMeshHexLayerInsertion&) = delete;
+  void operator=(const vtkBioMeshHexLayerInsertion&) = delete;
+};
+
+#endif

@@ -1,0 +1,141 @@
+// Hex meshing: (1) hexes from labels beside vtkThreshold on the same image (the stock way to
+// get one hex per kept voxel: a vtkUnstructuredGrid of voxels), (2) layer insertion along a
+// bumpy ellipsoid in regular grids up to 1 M hexes, with the marking stage against ~100 k
+// triangles timed beside vtkCellLocator's intersection tests of the same hex edges.
+#include <vtkCellData.h>
+#include <vtkCellLocator.h>
+#include <vtkDataObject.h>
+#include <vtkDataSetAttributes.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkThreshold.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkCellArray.h>
+#include <vtkGenericCell.h>
+
+#include <cstdio>
+
+#include "bench_common.h"
+#include "hex_mesh.h"
+#include "phantom.h"
+#include "quality.h"
+
+using namespace biomesh;
+
+int main(int argc, char** argv)
+{
+  const bench::Options o = bench::init(argc, argv,
+    "BioMesh Hex From Labels vs vtkThreshold; BioMesh Hex Layer Insertion (stages; marking vs vtkCellLocator)",
+    "hex from labels O(voxels), ~92 bytes per hex + 1 bit per grid corner; layer insertion: "
+    "marking O(hexes near the surface x triangles per bucket), flood fill and sides O(hexes), "
+    "improvement O(hexes within 3 rings of the surface x sweeps); memory ~200 bytes per hex");
+  // (1) Hexes from labels.
+  std::vector<int> sizes = { 64, 128, 256 };
+  if (o.quick)
+    sizes = { 32 };
+  std::printf("\n%-14s %10s %10s %10s %10s %8s %10s\n", "torso", "hexes", "ours s", "Mhex/s", "vtkThresh s", "ratio", "peak MiB");
+  for (int n : sizes)
+  {
+    PhantomParams pp;
+    pp.dims = { n, n, n };
+    const LabelVolume v = make_phantom(pp);
+    VolumeMesh m;
+    const double t = bench::seconds([&] { m = hex_from_labels(v); }, o.reps);
+    vtkNew<vtkImageData> img;
+    img->SetDimensions(n + 1, n + 1, n + 1);
+    vtkNew<vtkIntArray> a;
+    a->SetName("labels");
+    a->SetNumberOfValues(v.voxel_count());
+    for (int64_t i = 0; i < v.voxel_count(); ++i)
+      a->SetValue(i, v.labels[size_t(i)]);
+    img->GetCellData()->SetScalars(a);
+    vtkNew<vtkThreshold> th;
+    th->SetInputData(img);
+    th->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_CELLS, "labels");
+    th->SetLowerThreshold(0.5);
+    th->SetUpperThreshold(1e9);
+    th->SetThresholdFunction(vtkThreshold::THRESHOLD_BETWEEN);
+    const double ts = bench::seconds([&] { th->Modified(); th->Update(); }, o.reps);
+    std::printf("%4d^3 %18lld %10.3f %10.2f %10.3f %8.2f %10.0f\n", n, (long long)m.cell_count(), t,
+      double(m.cell_count()) / t / 1e6, ts, t / ts, bench::peak_rss_mb());
+  }
+  // (2) Layer insertion.
+  struct Case
+  {
+    int sub;
+    double h;
+  };
+  std::vector<Case> cases = { { 5, 0.5 }, { 6, 0.25 } }; // ~20 k / 80 k triangles; 180 k / 1.4 M hexes
+  if (o.quick)
+    cases = { { 3, 1.0 } };
+  std::printf("\n%-8s %9s %9s %8s %8s %8s %8s %8s %8s %8s %9s %8s %9s\n", "tris", "hexes", "layers",
+    "check", "mark", "sides", "manif", "layers", "improve", "total", "hex/s", "minSJ", "vtkLoc mark");
+  for (const Case& c : cases)
+  {
+    const SurfaceMesh s = bumpy_ellipsoid({ 0, 0, 0 }, { 20, 16, 14 }, 0.06, 3.0, c.sub, 1, 0);
+    const VolumeMesh grid = regular_hex_grid({ -24, -20, -18 }, { 24, 20, 18 }, c.h);
+    LayerInsertionReport r;
+    LayerInsertionResult out;
+    LayerInsertionParams p;
+    const double t = bench::seconds([&] { out = insert_hex_layers(grid, s, p, &r); }, 1);
+    double minSJ = 1;
+    for (const CellMetrics& cm : mesh_quality(out.mesh))
+      minSJ = std::min(minSJ, cm.scaled_jacobian);
+    // The stock counterpart of the marking: vtkCellLocator::IntersectWithLine per hex edge.
+    vtkNew<vtkPolyData> pd;
+    vtkNew<vtkPoints> pts;
+    for (int64_t i = 0; i < s.point_count(); ++i)
+      pts->InsertNextPoint(&s.points[size_t(3 * i)]);
+    vtkNew<vtkCellArray> tris;
+    for (int64_t f = 0; f < s.face_count(); ++f)
+    {
+      const vtkIdType ids[3] = { s.faces[size_t(3 * f)], s.faces[size_t(3 * f + 1)], s.faces[size_t(3 * f + 2)] };
+      tris->InsertNextCell(3, ids);
+    }
+    pd->SetPoints(pts);
+    pd->SetPolys(tris);
+    vtkNew<vtkCellLocator> cl;
+    cl->SetDataSet(pd);
+    cl->BuildLocator();
+    const int edges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 }, { 6, 7 }, { 7, 4 },
+      { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
+    int64_t hits = 0;
+    const double tl = bench::seconds(
+      [&]
+      {
+        hits = 0;
+        double tt, x[3], pc[3];
+        int sub;
+        for (int64_t h = 0; h < grid.cell_count(); ++h)
+        {
+          bool hit = false;
+          for (int e = 0; e < 12 && !hit; ++e)
+          {
+            double a[3], b[3];
+            for (int k = 0; k < 3; ++k)
+            {
+              a[k] = grid.points[size_t(3 * grid.cells[size_t(8 * h + edges[e][0])] + k)];
+              b[k] = grid.points[size_t(3 * grid.cells[size_t(8 * h + edges[e][1])] + k)];
+            }
+            hit = cl->IntersectWithLine(a, b, 0.0, tt, x, pc, sub) != 0;
+          }
+          hits += hit;
+        }
+      },
+      1);
+    std::printf("%-8lld %9lld %9lld %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %9.0f %8.3f %8.2f (%lld vs %lld cut)\n",
+      (long long)s.face_count(), (long long)grid.cell_count(), (long long)(2 * r.interface_quads), r.seconds_check,
+      r.seconds_mark, r.seconds_sides, r.seconds_manifold, r.seconds_layers, r.seconds_improve, t,
+      double(grid.cell_count()) / t, minSJ, tl, (long long)r.intersected, (long long)hits);
+    std::printf("    improvement: %lld sweeps (%.2f s shape), %lld inverted before, %lld free + %lld sliding nodes\n",
+      (long long)r.improve.sweeps, r.improve.seconds_smoothing, (long long)r.inverted_before_improvement,
+      (long long)r.improve.free_nodes, (long long)r.improve.sliding_nodes);
+    std::printf("    marking: ours %.3f s vs vtkCellLocator %.3f s, ratio %.2f; peak %.0f MiB\n", r.seconds_mark, tl,
+      r.seconds_mark / tl, bench::peak_rss_mb());
+  }
+  return 0;
+}
