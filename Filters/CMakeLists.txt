@@ -13,6 +13,7 @@ set(classes
   VTK/vtkBioMeshPhantomSource
   VTK/vtkBioMeshQuality
   VTK/vtkBioMeshStairStepSurface
+  VTK/vtkBioMeshSurfaceNets
   VTK/vtkBioMeshSurfaceCheck
   VTK/vtkBioMeshTetrahedralize)
 
@@ -33,6 +34,7 @@ set(core_sources
   Core/surface_check.cxx
   Core/surface_edit.cxx
   Core/surface_features.cxx
+  Core/surface_nets.cxx
   Core/surface_topology.cxx
   Core/tetgen_process.cxx
   Core/tetrahedralize.cxx
@@ -56,6 +58,7 @@ set(core_headers
   Core/surface_check.h
   Core/surface_edit.h
   Core/surface_features.h
+  Core/surface_nets.h
   Core/surface_mesh.h
   Core/surface_topology.h
   Core/tetgen_process.h

@@ -23,6 +23,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_stair_step.cxx
   Core/test_surface_check.cxx
   Core/test_surface_edit.cxx
+  Core/test_surface_nets.cxx
   Core/test_surface_topology.cxx
   Core/test_tetgen_process.cxx
   Core/test_tetrahedralize.cxx)

@@ -52,6 +52,7 @@
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
+#include "vtkBioMeshSurfaceNets.h"
 #include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshTetrahedralize.h"
 
@@ -63,12 +64,14 @@ using biomesh::io::JsonWriter;
 const char* kUsage =
   "usage:\n"
   "  biomesh3d tet INPUT -o OUT.vtu|.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--resample F] [--report R.json] [--background L]\n"
+  "                [--extract stairstep|nets] [--nets-iterations N]\n"
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V] [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
   "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
   "                [--method M] [--iterations N] [--fixed-surface]\n"
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
+  "                [--extract stairstep|nets (surface nets skip fairing)] [--nets-iterations N]\n"
   "                [--no-fair] [--fair-iterations N] [--no-decimate] [--decimate REDUCTION]\n"
   "                [--quads (with --no-fair --no-decimate)] [--report R.json]\n"
   "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
@@ -415,6 +418,10 @@ vtkSmartPointer<vtkPolyData> make_surface(
   vtkImageData* image, const Args& a, Report& rep, std::map<int, double>* voxelVolumes = nullptr)
 {
   auto t0 = Clock::now();
+  const std::string extract = a.has("--extract") ? a.get("--extract") : "stairstep";
+  if (extract != "stairstep" && extract != "nets")
+    fail("--extract takes stairstep or nets, not '" + extract + "'", 2);
+  const bool nets = extract == "nets";
   vtkNew<vtkBioMeshStairStepSurface> ss;
   ss->SetInputData(image);
   if (a.has("--resample"))
@@ -429,13 +436,53 @@ vtkSmartPointer<vtkPolyData> make_surface(
   if (a.has("--keep"))
     for (double l : to_list(a.get("--keep"), "--keep"))
       ss->AddKeepLabel(int(l));
-  const bool doFair = !a.has("--no-fair");
+  // Surface nets are already smooth: no fairing unless asked for with --fair-iterations.
+  const bool doFair = !a.has("--no-fair") && (!nets || a.has("--fair-iterations"));
   const bool doDecimate = !a.has("--no-decimate");
   if (a.has("--quads") && (doFair || doDecimate))
     fail("--quads needs --no-fair and --no-decimate (fairing and decimation make triangles)", 2);
   ss->SetOutputTriangles(!a.has("--quads"));
-  run(ss.Get(), "stair-step surface");
-  vtkSmartPointer<vtkPolyData> surface = ss->GetOutput();
+  vtkSmartPointer<vtkPolyData> surface;
+  if (!nets || voxelVolumes)
+  {
+    run(ss.Get(), "stair-step surface");
+    surface = ss->GetOutput();
+  }
+  if (nets)
+  {
+    vtkNew<vtkBioMeshSurfaceNets> sn;
+    sn->SetInputData(image);
+    sn->SetResampleFactor(ss->GetResampleFactor());
+    sn->SetBackgroundLabel(ss->GetBackgroundLabel());
+    if (a.has("--keep"))
+      for (double l : to_list(a.get("--keep"), "--keep"))
+        sn->AddKeepLabel(int(l));
+    if (a.has("--nets-iterations"))
+    {
+      const int n = to_int(a.get("--nets-iterations"), "--nets-iterations");
+      if (n < 0 || n > 1000)
+        fail("--nets-iterations must be between 0 and 1000", 2);
+      sn->SetNumberOfIterations(n);
+    }
+    sn->SetOutputTriangles(!a.has("--quads"));
+    if (voxelVolumes)
+    {
+      // The stair-step surface encloses the voxel volumes exactly: measure them there.
+      biomesh::SurfaceMesh sm;
+      std::string error;
+      if (biomesh::vtkconv::polydata_to_surface(surface, sm, error))
+      {
+        const std::vector<int32_t> labels = biomesh::surface_labels(sm);
+        const auto vols = biomesh::material_volumes(sm, labels);
+        for (size_t i = 0; i < labels.size(); ++i)
+          (*voxelVolumes)[labels[i]] = vols[i];
+      }
+      voxelVolumes = nullptr;
+    }
+    t0 = Clock::now();
+    run(sn.Get(), "surface nets");
+    surface = sn->GetOutput();
+  }
   report_vanished_labels(image, surface, ss->GetResampleFactor(), ss->GetNumberOfKeepLabels() > 0,
     ss->GetBackgroundLabel());
   if (surface->GetNumberOfCells() == 0)
@@ -443,7 +490,7 @@ vtkSmartPointer<vtkPolyData> make_surface(
     fail("the surface is empty: after resampling and label selection the volume holds a single "
          "label, so there is no interface to mesh");
   }
-  rep.stages.push_back({ "stair-step surface", seconds_since(t0),
+  rep.stages.push_back({ nets ? "surface nets" : "stair-step surface", seconds_since(t0),
     { { "triangles", double(surface->GetNumberOfCells()) },
       { "points", double(surface->GetNumberOfPoints()) } } });
   rep.print_stage(rep.stages.back());
@@ -1074,7 +1121,8 @@ int main(int argc, char** argv)
   if (cmd == "tet" || cmd == "surface")
   {
     for (const char* k :
-      { "--resample", "--background", "--keep", "--fair-iterations", "--decimate" })
+      { "--resample", "--background", "--keep", "--fair-iterations", "--decimate", "--extract",
+        "--nets-iterations" })
       known[k] = true;
     for (const char* k : { "--quads", "--no-fair", "--no-decimate" })
       known[k] = false;

@@ -260,13 +260,49 @@ std::vector<std::pair<int64_t, int64_t>> find_intersections(
 {
   if (s.verts_per_face != 3)
     throw InvalidInputError("intersection tests need triangles");
-  const Grid g = build_grid(s, nullptr);
   if (query.empty())
-    return grid_pairs(s, g, nullptr);
-  std::vector<char> q(size_t(s.face_count()), 0);
+    return grid_pairs(s, build_grid(s, nullptr), nullptr);
+  // Only the faces in grid cells that a query face touches can pair with one: bin the query
+  // faces first, then build the grid of those candidates alone (cheap for small queries).
+  const int64_t nf = s.face_count();
+  std::vector<char> q(size_t(nf), 0);
   for (int64_t f : query)
-    q[size_t(f)] = 1;
-  return grid_pairs(s, g, &q);
+    if (f >= 0 && f < nf)
+      q[size_t(f)] = 1;
+  const Grid gq = build_grid(s, &q);
+  std::vector<char> candidate(q);
+  parallel_for(nf, 8192,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t f = b; f < e; ++f)
+      {
+        if (candidate[size_t(f)])
+          continue;
+        double b0[3] = { 1e300, 1e300, 1e300 }, b1[3] = { -1e300, -1e300, -1e300 };
+        for (int i = 0; i < 3; ++i)
+        {
+          const V3 p = point(s, s.faces[size_t(3 * f + i)]);
+          for (int a = 0; a < 3; ++a)
+          {
+            b0[a] = std::min(b0[a], p[size_t(a)]);
+            b1[a] = std::max(b1[a], p[size_t(a)]);
+          }
+        }
+        int64_t r[6];
+        for (int a = 0; a < 3; ++a)
+        {
+          r[2 * a] = cell_index((b0[a] - gq.lo[a]) / gq.h - 1e-9, gq.n[a]);
+          r[2 * a + 1] = cell_index((b1[a] - gq.lo[a]) / gq.h + 1e-9, gq.n[a]);
+        }
+        bool hit = false;
+        for (int64_t z = r[4]; z <= r[5] && !hit; ++z)
+          for (int64_t y = r[2]; y <= r[3] && !hit; ++y)
+            for (int64_t x = r[0]; x <= r[1] && !hit; ++x)
+              hit = std::binary_search(gq.cells.begin(), gq.cells.end(), gq.cell_id(x, y, z));
+        candidate[size_t(f)] = hit ? 1 : 0;
+      }
+    });
+  return grid_pairs(s, build_grid(s, &candidate), &q);
 }
 
 SurfaceCheckReport check_surface(

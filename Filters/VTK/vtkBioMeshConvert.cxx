@@ -126,6 +126,27 @@ bool image_is_axis_aligned(vtkImageData* image)
   return true;
 }
 
+void apply_image_direction(vtkImageData* image, vtkPolyData* pd)
+{
+  if (image_is_axis_aligned(image) || !pd->GetPoints())
+    return;
+  vtkMatrix3x3* d = image->GetDirectionMatrix();
+  double org[3];
+  image->GetOrigin(org);
+  vtkPoints* pts = pd->GetPoints();
+  for (vtkIdType i = 0; i < pts->GetNumberOfPoints(); ++i)
+  {
+    double x[3], r[3];
+    pts->GetPoint(i, x);
+    for (int a = 0; a < 3; ++a)
+      x[a] -= org[a];
+    d->MultiplyPoint(x, r);
+    for (int a = 0; a < 3; ++a)
+      r[a] += org[a];
+    pts->SetPoint(i, r);
+  }
+}
+
 bool image_geometry(vtkImageData* image, vtkDataArray* array, bool cellData,
   std::array<int64_t, 3>& dims, std::array<double, 3>& spacing, std::array<double, 3>& origin,
   std::string& error)

@@ -46,6 +46,10 @@ vtkDataArray* label_array(vtkImageData* image, vtkDataArray* selected, int& asso
 /// The image's direction matrix is identity (axis-aligned).
 bool image_is_axis_aligned(vtkImageData* image);
 
+/// Maps the points of a surface made in the image's index-aligned frame through the image's
+/// direction matrix (about its origin); nothing to do for axis-aligned images.
+void apply_image_direction(vtkImageData* image, vtkPolyData* pd);
+
 /// Writes `s` into `pd` (points, polys, cell array "Materials" with 2 int components).
 void surface_to_polydata(const SurfaceMesh& s, vtkPolyData* pd);
 

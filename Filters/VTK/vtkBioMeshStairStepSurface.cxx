@@ -147,24 +147,7 @@ int vtkBioMeshStairStepSurface::RequestData(
                     "is no interface; the output is empty");
   }
   biomesh::vtkconv::surface_to_polydata(surface, output);
-  if (!biomesh::vtkconv::image_is_axis_aligned(image))
-  {
-    vtkMatrix3x3* d = image->GetDirectionMatrix();
-    double org[3];
-    image->GetOrigin(org);
-    vtkPoints* pts = output->GetPoints();
-    for (vtkIdType i = 0; i < pts->GetNumberOfPoints(); ++i)
-    {
-      double x[3], r[3];
-      pts->GetPoint(i, x);
-      for (int a = 0; a < 3; ++a)
-        x[a] -= org[a];
-      d->MultiplyPoint(x, r);
-      for (int a = 0; a < 3; ++a)
-        r[a] += org[a];
-      pts->SetPoint(i, r);
-    }
-  }
+  biomesh::vtkconv::apply_image_direction(image, output);
   this->UpdateProgress(1.0);
   return 1;
 }

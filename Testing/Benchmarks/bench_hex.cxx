@@ -69,7 +69,7 @@ int main(int argc, char** argv)
     int sub;
     double h;
   };
-  std::vector<Case> cases = { { 5, 0.5 }, { 6, 0.25 } }; // ~20 k / 80 k triangles; 180 k / 1.4 M hexes
+  std::vector<Case> cases = { { 5, 0.5 }, { 7, 0.25 } }; // 20 k / 330 k triangles; 180 k / 1.4 M hexes
   if (o.quick)
     cases = { { 3, 1.0 } };
   std::printf("\n%-8s %9s %9s %8s %8s %8s %8s %8s %8s %8s %9s %8s %9s\n", "tris", "hexes", "layers",

@@ -11,6 +11,8 @@
 #include <vector>
 
 #include "label_volume.h"
+#include "phantom.h"
+#include "stair_step_surface.h"
 #include "surface_mesh.h"
 #include "volume_mesh.h"
 
@@ -400,6 +402,67 @@ inline double smallest_angle(const SurfaceMesh& s)
     mn = std::min(mn, geom::min_angle_deg(p[0], p[1], p[2]));
   }
   return mn;
+}
+// The Balls phantom at 80^3 with its stair-step surface and the analytic distance of a
+// vertex to the surface of the material pair it lies on.
+struct BallsFixture
+{
+  PhantomParams params;
+  BallsGeometry g;
+  LabelVolume volume;
+  SurfaceMesh surface;
+  BallsFixture()
+  {
+    params.type = PhantomType::Balls;
+    params.dims = { 80, 80, 80 };
+    g = balls_geometry(params);
+    volume = make_phantom(params);
+    surface = stair_step_surface(volume, {});
+  }
+  // Distance of point p to the analytic surface of a material pair.
+  double distance(const double* p, int32_t lo, int32_t hi) const
+  {
+    auto dist = [&](double ox)
+    {
+      const double d[3] = { p[0] - g.centre[0] - ox, p[1] - g.centre[1], p[2] - g.centre[2] };
+      return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+    };
+    if (lo == 0 && hi == 1)
+      return std::abs(dist(0) - g.outer_radius);
+    if (lo == 1 && hi == 2)
+      return std::abs(dist(-g.offset) - g.inner_radius);
+    if (lo == 1 && hi == 3)
+      return std::abs(dist(g.offset) - g.inner_radius);
+    if (lo == 2 && hi == 3)
+      return std::abs(p[0] - g.centre[0]);
+    return 1e9; // a pair the phantom does not have: fails any tolerance
+  }
+  // RMS and max over vertices of the distance to every analytic surface the vertex lies on.
+  std::pair<double, double> error(const SurfaceMesh& s) const
+  {
+    std::vector<double> err(size_t(s.point_count()), 0.0);
+    for (int64_t f = 0; f < s.face_count(); ++f)
+      for (int i = 0; i < 3; ++i)
+      {
+        const int64_t v = s.faces[size_t(3 * f + i)];
+        err[size_t(v)] =
+          std::max(err[size_t(v)], distance(s.points.data() + 3 * v, s.materials[size_t(2 * f)],
+                                     s.materials[size_t(2 * f + 1)]));
+      }
+    double sum = 0, mx = 0;
+    for (double e : err)
+    {
+      sum += e * e;
+      mx = std::max(mx, e);
+    }
+    return { std::sqrt(sum / double(err.size())), mx };
+  }
+};
+
+inline const BallsFixture& balls()
+{
+  static const BallsFixture f;
+  return f;
 }
 } // namespace test
 } // namespace biomesh

@@ -17,69 +17,6 @@
 using namespace biomesh;
 using namespace biomesh::test;
 
-namespace
-{
-struct BallsFixture
-{
-  PhantomParams params;
-  BallsGeometry g;
-  LabelVolume volume;
-  SurfaceMesh surface;
-  BallsFixture()
-  {
-    params.type = PhantomType::Balls;
-    params.dims = { 80, 80, 80 };
-    g = balls_geometry(params);
-    volume = make_phantom(params);
-    surface = stair_step_surface(volume, {});
-  }
-  // Distance of point p to the analytic surface of a material pair.
-  double distance(const double* p, int32_t lo, int32_t hi) const
-  {
-    auto dist = [&](double ox)
-    {
-      const double d[3] = { p[0] - g.centre[0] - ox, p[1] - g.centre[1], p[2] - g.centre[2] };
-      return std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-    };
-    if (lo == 0 && hi == 1)
-      return std::abs(dist(0) - g.outer_radius);
-    if (lo == 1 && hi == 2)
-      return std::abs(dist(-g.offset) - g.inner_radius);
-    if (lo == 1 && hi == 3)
-      return std::abs(dist(g.offset) - g.inner_radius);
-    if (lo == 2 && hi == 3)
-      return std::abs(p[0] - g.centre[0]);
-    ADD_FAILURE() << "unexpected pair " << lo << "|" << hi;
-    return 1e9;
-  }
-  // RMS and max over vertices of the distance to every analytic surface the vertex lies on.
-  std::pair<double, double> error(const SurfaceMesh& s) const
-  {
-    std::vector<double> err(size_t(s.point_count()), 0.0);
-    for (int64_t f = 0; f < s.face_count(); ++f)
-      for (int i = 0; i < 3; ++i)
-      {
-        const int64_t v = s.faces[size_t(3 * f + i)];
-        err[size_t(v)] =
-          std::max(err[size_t(v)], distance(s.points.data() + 3 * v, s.materials[size_t(2 * f)],
-                                     s.materials[size_t(2 * f + 1)]));
-      }
-    double sum = 0, mx = 0;
-    for (double e : err)
-    {
-      sum += e * e;
-      mx = std::max(mx, e);
-    }
-    return { std::sqrt(sum / double(err.size())), mx };
-  }
-};
-
-const BallsFixture& balls()
-{
-  static const BallsFixture f;
-  return f;
-}
-} // namespace
 
 TEST(Fair, BallsPhantomAccuracyVolumesAndNoIntersections)
 {

@@ -25,6 +25,7 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkVariant.h>
 
+#include <set>
 #include <string>
 
 #include "mesh_improvement.h"
@@ -43,6 +44,7 @@
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
 #include "vtkBioMeshSurfaceCheck.h"
+#include "vtkBioMeshSurfaceNets.h"
 #include "vtkBioMeshTetrahedralize.h"
 
 namespace
@@ -183,6 +185,62 @@ TEST(StairStepFilter, CellDataImagesDirectionAndOptions)
   s->SetResampleFactor(2);
   s->Update();
   EXPECT_GT(s->GetOutput()->GetNumberOfCells(), 0);
+}
+
+TEST(SurfaceNetsFilter, SmoothPartitionThatTetGenMeshes)
+{
+  // The torso phantom through surface nets straight into TetGen: every material present.
+  vtkNew<vtkBioMeshPhantomSource> src;
+  src->SetDimensions(32, 28, 24);
+  vtkNew<vtkBioMeshSurfaceNets> nets;
+  nets->SetInputConnection(src->GetOutputPort());
+  Errors e(nets);
+  nets->Update();
+  vtkPolyData* pd = nets->GetOutput();
+  ASSERT_GT(pd->GetNumberOfCells(), 1000) << e.text;
+  biomesh::SurfaceMesh s;
+  std::string err;
+  ASSERT_TRUE(biomesh::vtkconv::polydata_to_surface(pd, s, err)) << err;
+  EXPECT_TRUE(biomesh::surface_topology(s).closed_and_oriented());
+  vtkNew<vtkBioMeshTetrahedralize> t;
+  t->SetInputConnection(nets->GetOutputPort());
+  Errors te(t);
+  t->Update();
+  vtkUnstructuredGrid* ug = t->GetOutput();
+  ASSERT_GT(ug->GetNumberOfCells(), 1000) << te.text;
+  vtkDataArray* mat = ug->GetCellData()->GetArray("Material");
+  ASSERT_NE(mat, nullptr);
+  std::set<int> labels;
+  for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c)
+    labels.insert(int(mat->GetTuple1(c)));
+  EXPECT_EQ(labels, (std::set<int>{ 1, 2, 3, 4, 5 }));
+  // Quads, a direction matrix, and bad input.
+  vtkSmartPointer<vtkImageData> rot = image_of<vtkIntArray>(biomesh::test::block2());
+  vtkNew<vtkMatrix3x3> d;
+  d->Zero();
+  d->SetElement(1, 0, 1);
+  d->SetElement(0, 1, -1);
+  d->SetElement(2, 2, 1);
+  rot->SetDirectionMatrix(d);
+  vtkNew<vtkBioMeshSurfaceNets> q;
+  q->SetInputData(rot);
+  q->SetOutputTriangles(false);
+  q->Update();
+  EXPECT_EQ(q->GetOutput()->GetNumberOfCells(), 24);
+  double b[6];
+  q->GetOutput()->GetBounds(b);
+  EXPECT_LT(b[0], -0.5) << "rotated into negative x";
+  vtkNew<vtkBioMeshSurfaceNets> bad;
+  Errors be(bad);
+  bad->SetInputData(image_of<vtkFloatArray>(biomesh::test::block2(), 0.5));
+  bad->Update();
+  EXPECT_NE(be.text.find("non-integer"), std::string::npos) << be.text;
+  EXPECT_EQ(bad->GetOutput()->GetNumberOfCells(), 0);
+  vtkNew<vtkBioMeshSurfaceNets> empty;
+  Errors ee(empty);
+  empty->SetInputData(image_of<vtkIntArray>(biomesh::test::make_volume(4, 4, 4, 0)));
+  empty->Update();
+  EXPECT_NE(ee.text.find("single label"), std::string::npos) << ee.text;
 }
 
 TEST(StairStepFilter, BadInputsFailWithMessages)

@@ -23,6 +23,8 @@
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
+#include "vtkBioMeshSurfaceNets.h"
+#include "surface_nets.h"
 #include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshTetrahedralize.h"
 
@@ -147,6 +149,28 @@ TEST(XmlDefaults, StairStepSurface)
       { "ResampleFactor", [&] { return std::vector<double>{ double(o->GetResampleFactor()) }; } },
       { "OutputTriangles",
         [&] { return std::vector<double>{ double(o->GetOutputTriangles()) }; } } } });
+}
+
+TEST(XmlDefaults, SurfaceNets)
+{
+  vtkNew<vtkBioMeshSurfaceNets> o;
+  auto one = [](double v) { return std::vector<double>{ v }; };
+  check({ "BioMeshSurfaceNets.xml", "BioMeshSurfaceNets",
+    { { "BackgroundLabel", [&] { return one(o->GetBackgroundLabel()); } },
+      { "KeepLabels", [&] { return std::vector<double>(size_t(o->GetNumberOfKeepLabels()), 0.0); } },
+      { "ResampleFactor", [&] { return one(o->GetResampleFactor()); } },
+      { "NumberOfIterations", [&] { return one(o->GetNumberOfIterations()); } },
+      { "RelaxationFactor", [&] { return one(o->GetRelaxationFactor()); } },
+      { "Taubin", [&] { return one(o->GetTaubin()); } },
+      { "Constraint", [&] { return one(o->GetConstraint()); } },
+      { "SmoothCurves", [&] { return one(o->GetSmoothCurves()); } },
+      { "OutputTriangles", [&] { return one(o->GetOutputTriangles()); } } } });
+  // The core defaults agree with the filter's.
+  const biomesh::SurfaceNetsParams p;
+  EXPECT_EQ(p.iterations, o->GetNumberOfIterations());
+  EXPECT_EQ(p.relaxation, o->GetRelaxationFactor());
+  EXPECT_EQ(p.constraint, o->GetConstraint());
+  EXPECT_EQ(p.taubin, o->GetTaubin());
 }
 
 TEST(XmlDefaults, Tetrahedralize)
