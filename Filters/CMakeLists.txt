@@ -14,6 +14,7 @@ set(classes
   VTK/vtkBioMeshQuality
   VTK/vtkBioMeshStairStepSurface
   VTK/vtkBioMeshSurfaceNets
+  VTK/vtkBioMeshRemesh
   VTK/vtkBioMeshSurfaceCheck
   VTK/vtkBioMeshTetrahedralize)
 
@@ -35,6 +36,7 @@ set(core_sources
   Core/surface_edit.cxx
   Core/surface_features.cxx
   Core/surface_nets.cxx
+  Core/remesh.cxx
   Core/surface_topology.cxx
   Core/tetgen_process.cxx
   Core/tetrahedralize.cxx
@@ -59,6 +61,7 @@ set(core_headers
   Core/surface_edit.h
   Core/surface_features.h
   Core/surface_nets.h
+  Core/remesh.h
   Core/surface_mesh.h
   Core/surface_topology.h
   Core/tetgen_process.h

@@ -24,6 +24,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_surface_check.cxx
   Core/test_surface_edit.cxx
   Core/test_surface_nets.cxx
+  Core/test_remesh.cxx
   Core/test_surface_topology.cxx
   Core/test_tetgen_process.cxx
   Core/test_tetrahedralize.cxx)
@@ -76,7 +77,8 @@ if(NOT BIOMESH_SANITIZE)
 endif()
 
 # The command line tool, each case its own test; outputs are read back with VTK's readers.
-foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quality improve_command
+foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quality surface_nets_extraction
+    improve_command
     phantom_command_writes_readable_volumes bad_inputs hex_commands torso_96_end_to_end
     large_anisotropic_volume_resample_3)
   add_test(NAME cli.${case}

@@ -53,6 +53,7 @@
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
 #include "vtkBioMeshSurfaceNets.h"
+#include "vtkBioMeshRemesh.h"
 #include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshTetrahedralize.h"
 
@@ -64,7 +65,7 @@ using biomesh::io::JsonWriter;
 const char* kUsage =
   "usage:\n"
   "  biomesh3d tet INPUT -o OUT.vtu|.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--resample F] [--report R.json] [--background L]\n"
-  "                [--extract stairstep|nets] [--nets-iterations N]\n"
+  "                [--extract stairstep|nets] [--nets-iterations N] [--remesh EDGE_IN_VOXELS]\n"
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V] [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
@@ -128,7 +129,13 @@ Args parse(int argc, char** argv, const std::map<std::string, bool>& known)
       auto it = known.find(s);
       if (it == known.end())
         fail("unknown option '" + s + "' for '" + a.command + "'", 2);
-      if (it->second)
+      if (s == "--remesh")
+      {
+        // Optional value: the target edge in voxels (default 2).
+        const bool value = i + 1 < argc && (std::isdigit(argv[i + 1][0]) || argv[i + 1][0] == '.');
+        a.options[s].push_back(value ? argv[++i] : "");
+      }
+      else if (it->second)
       {
         if (i + 1 >= argc)
           fail("option " + s + " needs a value", 2);
@@ -438,8 +445,10 @@ vtkSmartPointer<vtkPolyData> make_surface(
       ss->AddKeepLabel(int(l));
   // Surface nets are already smooth: no fairing unless asked for with --fair-iterations.
   const bool doFair = !a.has("--no-fair") && (!nets || a.has("--fair-iterations"));
-  const bool doDecimate = !a.has("--no-decimate");
-  if (a.has("--quads") && (doFair || doDecimate))
+  // Remeshing replaces decimation (unless --decimate is given as well).
+  const bool doRemesh = a.has("--remesh");
+  const bool doDecimate = !a.has("--no-decimate") && (!doRemesh || a.has("--decimate"));
+  if (a.has("--quads") && (doFair || doDecimate || doRemesh))
     fail("--quads needs --no-fair and --no-decimate (fairing and decimation make triangles)", 2);
   ss->SetOutputTriangles(!a.has("--quads"));
   vtkSmartPointer<vtkPolyData> surface;
@@ -543,6 +552,27 @@ vtkSmartPointer<vtkPolyData> make_surface(
     rep.stages.push_back({ "decimate", seconds_since(t0),
       { { "triangles", double(surface->GetNumberOfCells()) },
         { "points", double(surface->GetNumberOfPoints()) } } });
+    rep.print_stage(rep.stages.back());
+  }
+
+  if (doRemesh)
+  {
+    t0 = Clock::now();
+    // --remesh EDGE in voxels of the (resampled) image; the smallest spacing is one voxel.
+    const std::string v = a.get("--remesh");
+    const double voxels = v.empty() ? 2.0 : to_double(v, "--remesh");
+    if (!(voxels > 0) || voxels > 1000)
+      fail("--remesh takes the target edge length in voxels, in (0, 1000]", 2);
+    double sp[3];
+    image->GetSpacing(sp);
+    const double voxel = std::min({ sp[0], sp[1], sp[2] }) * double(ss->GetResampleFactor());
+    vtkNew<vtkBioMeshRemesh> rm;
+    rm->SetInputData(surface);
+    rm->SetTargetEdgeLength(voxels * voxel);
+    run(rm.Get(), "remesh");
+    surface = rm->GetOutput();
+    rep.stages.push_back({ "remesh", seconds_since(t0),
+      { { "triangles", double(surface->GetNumberOfCells()) }, { "points", double(surface->GetNumberOfPoints()) } } });
     rep.print_stage(rep.stages.back());
   }
 
@@ -1124,6 +1154,7 @@ int main(int argc, char** argv)
       { "--resample", "--background", "--keep", "--fair-iterations", "--decimate", "--extract",
         "--nets-iterations" })
       known[k] = true;
+    known["--remesh"] = true;
     for (const char* k : { "--quads", "--no-fair", "--no-decimate" })
       known[k] = false;
   }

@@ -32,7 +32,7 @@ int main(int argc, char** argv)
     "BioMesh Hex From Labels vs vtkThreshold; BioMesh Hex Layer Insertion (stages; marking vs vtkCellLocator)",
     "hex from labels O(voxels), ~92 bytes per hex + 1 bit per grid corner; layer insertion: "
     "marking O(hexes near the surface x triangles per bucket), flood fill and sides O(hexes), "
-    "improvement O(hexes within 3 rings of the surface x sweeps); memory ~200 bytes per hex");
+    "improvement O(hexes within 3 rings of the surface x sweeps); peak memory ~1 kB per grid hex (the grid, its copy with layers, the improvement state)");
   // (1) Hexes from labels.
   std::vector<int> sizes = { 64, 128, 256 };
   if (o.quick)
@@ -69,7 +69,7 @@ int main(int argc, char** argv)
     int sub;
     double h;
   };
-  std::vector<Case> cases = { { 5, 0.5 }, { 7, 0.25 } }; // 20 k / 330 k triangles; 180 k / 1.4 M hexes
+  std::vector<Case> cases = { { 5, 0.5 }, { 7, 0.25 } }; // 20 k / 330 k triangles; 0.55 M / 4.4 M hexes
   if (o.quick)
     cases = { { 3, 1.0 } };
   std::printf("\n%-8s %9s %9s %8s %8s %8s %8s %8s %8s %8s %9s %8s %9s\n", "tris", "hexes", "layers",

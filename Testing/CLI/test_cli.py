@@ -122,6 +122,43 @@ def test_surface_and_quality():
     assert json.load(open(path("q.json")))["quality"][0]["cells"] == read_vtu(mesh).GetNumberOfCells()
 
 
+def test_surface_nets_extraction():
+    # --extract nets: a smooth partition (no fairing), every pair of the stair-step surface once.
+    st, nets = path("st.vtp"), path("nets.vtp")
+    run("surface", "phantom:torso:40", "-o", st, "--no-fair", "--no-decimate")
+    p, _ = run("surface", "phantom:torso:40", "-o", nets, "--extract", "nets", "--no-decimate",
+               "--report", path("nets.json"))
+    assert "surface nets" in p.stdout and "fair" not in p.stdout.replace("surface nets", "")
+    a, b = read_vtp(st), read_vtp(nets)
+    assert a.GetNumberOfCells() == b.GetNumberOfCells()
+    assert a.GetNumberOfPoints() == b.GetNumberOfPoints()
+
+    def pairs(s):
+        m = s.GetCellData().GetArray("Materials")
+        return {(int(m.GetComponent(i, 0)), int(m.GetComponent(i, 1))) for i in range(m.GetNumberOfTuples())}
+    assert pairs(a) == pairs(b)
+    moved = max(abs(a.GetPoint(i)[k] - b.GetPoint(i)[k]) for i in range(a.GetNumberOfPoints()) for k in range(3))
+    assert 0.05 < moved <= 0.5 + 1e-9, moved
+    stages = [x["name"] for x in json.load(open(path("nets.json")))["stages"]]
+    assert "surface nets" in stages, stages
+    # The tet route through nets, with decimation, keeps every material.
+    mesh = path("nets.vtu")
+    run("tet", "phantom:torso:40", "--extract", "nets", "-o", mesh)
+    m = read_vtu(mesh)
+    mat = m.GetCellData().GetArray("Material")
+    assert {int(mat.GetValue(i)) for i in range(mat.GetNumberOfTuples())} == {1, 2, 3, 4, 5}
+    one_line_error(run("surface", "phantom:torso:20", "-o", path("x.vtp"), "--extract", "marching", expect=2)[0],
+                   "--extract", "stairstep or nets")
+    # --remesh (target edge in voxels) after surface nets replaces decimation.
+    rm = path("remeshed.vtp")
+    p, _ = run("surface", "phantom:torso:40", "-o", rm, "--extract", "nets", "--remesh", "2")
+    assert "remesh" in p.stdout and "decimate" not in p.stdout, p.stdout
+    r = read_vtp(rm)
+    assert 0 < r.GetNumberOfCells() < b.GetNumberOfCells()
+    assert pairs(r) == pairs(b)
+    one_line_error(run("surface", "phantom:torso:20", "-o", path("x.vtp"), "--remesh", "0", expect=2)[0], "--remesh")
+
+
 def test_improve_command():
     mesh = path("raw.vtu")
     run("tet", "phantom:torso:32", "-o", mesh, "--no-improve")

@@ -167,6 +167,16 @@ for c in range(sides.GetNumberOfCells()):
 check(ntri == len(expected) and got == expected,
       "Exodus side sets hold exactly the %d boundary/interface faces (read %d, %d distinct)" % (len(expected), ntri, len(got)))
 
+# Surface nets: smooth, same faces as the stair-step surface, straight into TetGen.
+nets = BioMeshSurfaceNets(Input=BioMeshPhantom(Dimensions=[32, 28, 24]))
+nets.UpdatePipeline()
+nt = BioMeshTetrahedralize(Input=nets)
+nt.UpdatePipeline()
+check(nets.GetDataInformation().GetNumberOfCells() > 1000 and nt.GetDataInformation().GetNumberOfCells() > 1000
+      and nets.NumberOfIterations == 64,
+      "BioMesh Surface Nets: %d triangles -> %d tets" % (nets.GetDataInformation().GetNumberOfCells(),
+                                                         nt.GetDataInformation().GetNumberOfCells()))
+
 # Hexes: from labels, and layers along a bumpy ellipsoid (a skull-like surface).
 hx = BioMeshHexFromLabels(Input=BioMeshPhantom(Dimensions=[24, 24, 24]), ResampleFactor=2)
 hx.UpdatePipeline()

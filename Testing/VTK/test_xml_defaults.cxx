@@ -24,6 +24,7 @@
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
 #include "vtkBioMeshSurfaceNets.h"
+#include "vtkBioMeshRemesh.h"
 #include "surface_nets.h"
 #include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshTetrahedralize.h"
@@ -171,6 +172,19 @@ TEST(XmlDefaults, SurfaceNets)
   EXPECT_EQ(p.relaxation, o->GetRelaxationFactor());
   EXPECT_EQ(p.constraint, o->GetConstraint());
   EXPECT_EQ(p.taubin, o->GetTaubin());
+}
+
+TEST(XmlDefaults, Remesh)
+{
+  vtkNew<vtkBioMeshRemesh> o;
+  auto one = [](double v) { return std::vector<double>{ v }; };
+  check({ "BioMeshRemesh.xml", "BioMeshRemesh",
+    { { "TargetEdgeLength", [&] { return one(o->GetTargetEdgeLength()); } },
+      { "Adaptivity", [&] { return one(o->GetAdaptivity()); } },
+      { "MinimumEdgeLength", [&] { return one(o->GetMinimumEdgeLength()); } },
+      { "MaximumEdgeLength", [&] { return one(o->GetMaximumEdgeLength()); } },
+      { "NumberOfIterations", [&] { return one(o->GetNumberOfIterations()); } },
+      { "PinnedPoints", [&] { return std::vector<double>(); } } } });
 }
 
 TEST(XmlDefaults, Tetrahedralize)
