@@ -202,6 +202,10 @@ bool faces_intersect(const SurfaceMesh& s, int64_t f, int64_t g)
 {
   const int64_t* a = s.faces.data() + 3 * f;
   const int64_t* b = s.faces.data() + 3 * g;
+  // A face with a repeated vertex id is degenerate (reported as such, not as an
+  // intersection); its shared-vertex bookkeeping would not be a permutation.
+  if (a[0] == a[1] || a[1] == a[2] || a[0] == a[2] || b[0] == b[1] || b[1] == b[2] || b[0] == b[2])
+    return false;
   V3 ta[3], tb[3];
   const int ns = shared_vertices(a, b, ta, tb, s);
   return geom::triangles_intersect(ta, tb, ns);
