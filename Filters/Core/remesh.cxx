@@ -117,15 +117,62 @@ void compact(Work& w)
   w = std::move(c);
 }
 
-// Adjacency of the live faces: faces per vertex, neighbours per vertex, faces per edge.
+// Adjacency of the live faces: faces per vertex, neighbours per vertex (sorted), faces per
+// edge, all in flat CSR arrays (rebuilt every pass).
+struct Span
+{
+  const int64_t* b = nullptr;
+  const int64_t* e = nullptr;
+  const int64_t* begin() const { return b; }
+  const int64_t* end() const { return e; }
+  size_t size() const { return size_t(e - b); }
+  bool empty() const { return b == e; }
+  int64_t operator[](size_t i) const { return b[i]; }
+};
+
+struct CSR
+{
+  std::vector<int64_t> off, ids;
+  Span operator[](size_t i) const { return { ids.data() + off[i], ids.data() + off[i + 1] }; }
+};
+
+struct EdgeFaces
+{
+  std::vector<std::pair<int64_t, int64_t>> edges; // sorted, unique
+  CSR faces;
+  struct Iterator
+  {
+    const EdgeFaces* E;
+    size_t i;
+    std::pair<std::pair<int64_t, int64_t>, Span> operator*() const { return { E->edges[i], E->faces[i] }; }
+    Iterator& operator++()
+    {
+      ++i;
+      return *this;
+    }
+    bool operator!=(const Iterator& o) const { return i != o.i; }
+  };
+  Iterator begin() const { return { this, 0 }; }
+  Iterator end() const { return { this, edges.size() }; }
+  Span at(const std::pair<int64_t, int64_t>& e) const
+  {
+    const auto it = std::lower_bound(edges.begin(), edges.end(), e);
+    if (it == edges.end() || *it != e)
+      return {};
+    return faces[size_t(it - edges.begin())];
+  }
+};
+
 struct Adjacency
 {
-  std::vector<std::vector<int64_t>> vf, vv;
-  std::map<std::pair<int64_t, int64_t>, std::vector<int64_t>> ef;
+  CSR vf, vv;
+  EdgeFaces ef;
   explicit Adjacency(const Work& w)
-    : vf(w.P.size())
-    , vv(w.P.size())
   {
+    const size_t nv = w.P.size();
+    std::vector<std::array<int64_t, 3>> t; // (a, b, face), a < b
+    t.reserve(size_t(3 * w.nf()));
+    vf.off.assign(nv + 1, 0);
     for (int64_t f = 0; f < w.nf(); ++f)
     {
       if (!w.alive(f))
@@ -133,27 +180,64 @@ struct Adjacency
       for (int i = 0; i < 3; ++i)
       {
         const int64_t a = w.T[size_t(f)][size_t(i)], b = w.T[size_t(f)][size_t((i + 1) % 3)];
-        vf[size_t(a)].push_back(f);
-        ef[{ std::min(a, b), std::max(a, b) }].push_back(f);
-        vv[size_t(a)].push_back(b);
-        vv[size_t(b)].push_back(a);
+        ++vf.off[size_t(a + 1)];
+        t.push_back({ std::min(a, b), std::max(a, b), f });
       }
     }
-    for (auto& n : vv)
+    for (size_t v = 0; v < nv; ++v)
+      vf.off[v + 1] += vf.off[v];
+    vf.ids.resize(size_t(vf.off.back()));
     {
-      std::sort(n.begin(), n.end());
-      n.erase(std::unique(n.begin(), n.end()), n.end());
+      std::vector<int64_t> fill(vf.off.begin(), vf.off.end() - 1);
+      for (int64_t f = 0; f < w.nf(); ++f)
+        if (w.alive(f))
+          for (int i = 0; i < 3; ++i)
+          {
+            const int64_t a = w.T[size_t(f)][size_t(i)];
+            vf.ids[size_t(fill[size_t(a)]++)] = f;
+          }
+    }
+    std::sort(t.begin(), t.end());
+    ef.faces.off.push_back(0);
+    for (size_t i = 0; i < t.size(); ++i)
+    {
+      if (i == 0 || t[i][0] != t[i - 1][0] || t[i][1] != t[i - 1][1])
+      {
+        if (i > 0)
+          ef.faces.off.push_back(int64_t(i));
+        ef.edges.emplace_back(t[i][0], t[i][1]);
+      }
+      ef.faces.ids.push_back(t[i][2]);
+    }
+    if (!t.empty())
+      ef.faces.off.push_back(int64_t(t.size()));
+    // Neighbours: edges are sorted by (a, b), so each vertex's list comes out sorted.
+    vv.off.assign(nv + 1, 0);
+    for (const auto& e : ef.edges)
+    {
+      ++vv.off[size_t(e.first + 1)];
+      ++vv.off[size_t(e.second + 1)];
+    }
+    for (size_t v = 0; v < nv; ++v)
+      vv.off[v + 1] += vv.off[v];
+    vv.ids.resize(size_t(vv.off.back()));
+    std::vector<int64_t> fill(vv.off.begin(), vv.off.end() - 1);
+    for (const auto& e : ef.edges)
+    {
+      vv.ids[size_t(fill[size_t(e.first)]++)] = e.second;
+      vv.ids[size_t(fill[size_t(e.second)]++)] = e.first;
     }
   }
   bool has_edge(int64_t a, int64_t b) const
   {
-    const auto& n = vv[size_t(a)];
+    const Span n = vv[size_t(a)];
     return std::binary_search(n.begin(), n.end(), b);
   }
 };
 
 // A sheet edge: exactly two faces, the same pair, used in opposite directions.
-bool sheet_edge(const Work& w, const std::vector<int64_t>& faces, int64_t a, int64_t b)
+template <typename Faces>
+bool sheet_edge(const Work& w, const Faces& faces, int64_t a, int64_t b)
 {
   if (faces.size() != 2 || w.M[size_t(faces[0])] != w.M[size_t(faces[1])])
     return false;
@@ -231,7 +315,8 @@ struct Reference
   }
 };
 
-std::vector<Pair> signature(const Work& w, const std::vector<int64_t>& faces)
+template <typename Faces>
+std::vector<Pair> signature(const Work& w, const Faces& faces)
 {
   std::vector<Pair> s;
   for (int64_t f : faces)
@@ -341,7 +426,7 @@ int64_t split_pass(Work& w, const Reference& ref)
   int64_t splits = 0;
   for (const auto& [negl, a, b] : longEdges)
   {
-    const auto& faces = A.ef.at({ a, b });
+    const Span faces = A.ef.at({ a, b });
     bool free = true;
     for (int64_t f : faces)
       free &= !used[size_t(f)];
@@ -394,7 +479,7 @@ int64_t collapse_pass(Work& w, const Reference& ref)
   {
     if (touched[size_t(a)] || touched[size_t(b)] || w.frozen[size_t(a)] || w.frozen[size_t(b)])
       continue;
-    const auto& faces = A.ef.at({ a, b });
+    const Span faces = A.ef.at({ a, b });
     const bool sheetEdge = sheet_edge(w, faces, a, b);
     const VertexKind ka = I.kind[size_t(a)], kb = I.kind[size_t(b)];
     int64_t r = -1, k = -1; // removed, kept
