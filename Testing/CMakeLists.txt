@@ -19,6 +19,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_label_volume.cxx
   Core/test_mesh_improvement.cxx
   Core/test_phantom.cxx
+  Core/test_properties.cxx
   Core/test_quality.cxx
   Core/test_stair_step.cxx
   Core/test_surface_check.cxx

@@ -1097,7 +1097,10 @@ private:
       int64_t total = 1;
       for (int a = 0; a < 3; ++a)
         total *= int64_t((hi[a] - glo[a]) / gh) + 1;
-      if (total <= (int64_t(1) << 23))
+      // At most 8 M cells and a few per face: sparse surfaces (tiny components far apart)
+      // would otherwise allocate millions of empty buckets.
+      const int64_t cap = std::min<int64_t>(int64_t(1) << 23, std::max<int64_t>(4096, 4 * int64_t(faces.size())));
+      if (total <= cap)
         break;
       gh *= 1.5;
     }
