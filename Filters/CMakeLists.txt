@@ -26,6 +26,7 @@ set(core_sources
   Core/mesh_agreement.cxx
   Core/mesh_export.cxx
   Core/exodus_export.cxx
+  Core/memory_budget.cxx
   Core/mesh_improvement.cxx
   Core/parallel.cxx
   Core/phantom.cxx
@@ -50,6 +51,7 @@ set(core_headers
   Core/label_volume.h
   Core/mesh_agreement.h
   Core/mesh_export.h
+  Core/memory_budget.h
   Core/mesh_improvement.h
   Core/parallel.h
   Core/phantom.h

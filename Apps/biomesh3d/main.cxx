@@ -42,6 +42,7 @@
 #include "mesh_agreement.h"
 #include "surface_topology.h"
 #include "hex_mesh.h"
+#include "memory_budget.h"
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshFair.h"
@@ -88,7 +89,8 @@ const char* kUsage =
   "                [--iterations N] [--fixed-surface] [--report R.json]\n"
   "  biomesh3d phantom torso|spheres|liver|balls -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ]\n"
   "                [--spacing SXxSYxSZ] [--seed N]\n"
-  "common options: --threads N (SMP threads), --verbose (VTK log messages)\n"
+  "common options: --threads N (SMP threads), --memory-limit MB (refuse stages that would need\n"
+  "                more; default BIOMESH_MEMORY_LIMIT_MB or 90 % of RAM), --verbose (VTK log messages)\n"
   "INPUT: a label volume (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti) or "
   "phantom:NAME[:DIMS[:SPACING]]\n"
   "  e.g. phantom:torso, phantom:torso:96, phantom:liver:438x353x165:0.8x0.8x1.5\n";
@@ -1144,7 +1146,7 @@ int main(int argc, char** argv)
   // ParaView's VTK defaults to the Sequential SMP backend; use threads unless the user chose.
   if (!std::getenv("VTK_SMP_BACKEND_IN_USE"))
     vtkSMPTools::SetBackend("STDThread");
-  const std::map<std::string, bool> common = { { "--threads", true }, { "--verbose", false },
+  const std::map<std::string, bool> common = { { "--threads", true }, { "--memory-limit", true }, { "--verbose", false },
     { "-o", true }, { "--report", true }, { "--help", false }, { "-h", false } };
   std::map<std::string, bool> known = common;
   const std::string cmd = argc > 1 ? argv[1] : "";
@@ -1216,6 +1218,13 @@ int main(int argc, char** argv)
       if (n < 1)
         fail("--threads must be at least 1", 2);
       vtkSMPTools::Initialize(n);
+    }
+    if (a.has("--memory-limit"))
+    {
+      const double mb = to_double(a.get("--memory-limit"), "--memory-limit");
+      if (!(mb >= 1))
+        fail("--memory-limit takes megabytes, at least 1", 2);
+      biomesh::set_memory_limit_bytes(int64_t(mb * 1048576.0));
     }
     if (cmd == "tet")
       return cmd_tet(a);

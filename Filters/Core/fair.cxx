@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "parallel.h"
 #include "surface_check.h"
 #include "surface_features.h"
@@ -117,6 +118,9 @@ SurfaceMesh fair(
     throw InvalidInputError("fairing needs a triangle surface");
   if (input.materials.size() != size_t(2 * input.face_count()))
     throw InvalidInputError("the surface needs two material labels per face (`Materials`)");
+  // Positions (x3), classification and adjacency (~200 bytes per face), the output copy.
+  check_memory("fairing " + std::to_string(input.face_count()) + " triangles",
+    300.0 * double(input.face_count()) + 120.0 * double(input.point_count()));
   if (p.iterations < 0 || !(p.lambda > 0 && p.lambda < 1))
     throw InvalidInputError("fairing needs iterations >= 0 and 0 < lambda < 1");
   const double mu = p.mu != 0 ? p.mu : taubin_mu(p.lambda, p.pass_band);

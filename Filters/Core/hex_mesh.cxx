@@ -11,6 +11,7 @@
 #include <string>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "parallel.h"
 #include "surface_check.h"
 #include "triangle_geometry.h"
@@ -252,6 +253,8 @@ VolumeMesh hex_from_labels(const LabelVolume& input, const HexFromLabelsParams& 
       }
   if (nhex == 0)
     throw InvalidInputError("no voxel carries a kept label: nothing to mesh");
+  // 64 bytes of node ids, 4 of material, ~24 per node (about one node per hex).
+  check_memory("hexes from " + std::to_string(nhex) + " voxels", 92.0 * double(nhex));
   prog(0.5);
   std::vector<int64_t> rank(bits.size() + 1, 0);
   for (size_t w = 0; w < bits.size(); ++w)
@@ -936,6 +939,9 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
   LayerInsertionReport& R = reportOut ? *reportOut : localReport;
   R = LayerInsertionReport();
   validate_hexes(in);
+  // The grid's copies (sides, layers, result), neighbour tables and the improvement state:
+  // measured ~1 kB per grid hex at peak.
+  check_memory("hex layer insertion into " + std::to_string(in.cell_count()) + " hexes", 1100.0 * double(in.cell_count()));
   if (surface.verts_per_face != 3)
     throw InvalidInputError("the surface must be made of triangles");
   if (surface.face_count() == 0)

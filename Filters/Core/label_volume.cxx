@@ -7,6 +7,7 @@
 #include <unordered_set>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "parallel.h"
 
 namespace biomesh
@@ -141,6 +142,8 @@ LabelVolume resample_majority(
   {
     throw InvalidInputError("resample factor must be at least 1, got " + std::to_string(f));
   }
+  check_memory("resampling by " + std::to_string(f),
+    4.0 * double((in.dims[0] + f - 1) / f) * double((in.dims[1] + f - 1) / f) * double((in.dims[2] + f - 1) / f));
   if (f == 1)
   {
     return to_volume(in);
@@ -239,7 +242,10 @@ LabelVolume resample_majority(
 {
   validate(in);
   if (params.factor == 1)
+  {
+    check_memory("copying the label volume", 4.0 * double(in.voxel_count()));
     return in;
+  }
   return resample_majority(view_of(in), params, progress);
 }
 

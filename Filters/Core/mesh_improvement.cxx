@@ -11,6 +11,7 @@
 #include <unordered_set>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "parallel.h"
 #include "triangle_geometry.h"
 
@@ -1798,6 +1799,10 @@ VolumeMesh improve_mesh(
     throw InvalidInputError("mesh improvement needs tetrahedra or hexahedra");
   if (mesh.cell_count() == 0)
     throw InvalidInputError("the mesh has no cells");
+  // Positions (x3), node states, node-cell lists, colouring, per-cell quality: ~40 bytes per
+  // cell corner and ~150 per node.
+  check_memory("improving " + std::to_string(mesh.cell_count()) + " cells",
+    40.0 * double(mesh.cell_count()) * mesh.verts_per_cell + 150.0 * double(mesh.point_count()));
   if (mesh.material.size() != size_t(mesh.cell_count()))
     throw InvalidInputError("the mesh needs one material label per cell");
   if (p.iterations < 0)

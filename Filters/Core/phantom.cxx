@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "parallel.h"
 
 namespace biomesh
@@ -157,6 +158,7 @@ LabelVolume make_phantom(const PhantomParams& p)
   {
     throw MemoryLimitError("phantom of " + std::to_string(n) + " voxels is too large");
   }
+  check_memory("a phantom of " + std::to_string(n) + " voxels", 4.0 * double(n));
   v.labels.assign(size_t(n), 0);
   const auto c = phantom_centre(p);
   double h[3];

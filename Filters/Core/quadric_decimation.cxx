@@ -7,6 +7,7 @@
 #include <queue>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "parallel.h"
 #include "surface_features.h"
 #include "triangle_geometry.h"
@@ -1242,6 +1243,9 @@ SurfaceMesh decimate(
     throw InvalidInputError("decimation needs a triangle surface");
   if (s.materials.size() != size_t(2 * s.face_count()))
     throw InvalidInputError("the surface needs two material labels per face (`Materials`)");
+  // Faces, vertex-face lists, quadrics, heap, reference copy and grids: ~400 bytes per face.
+  check_memory("decimating " + std::to_string(s.face_count()) + " triangles",
+    400.0 * double(s.face_count()) + 200.0 * double(s.point_count()));
   if (!(p.target_reduction >= 0 && p.target_reduction < 1))
     throw InvalidInputError("target reduction must be in [0, 1)");
   if (p.min_angle < 0 || p.min_angle >= 60)

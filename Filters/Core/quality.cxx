@@ -8,6 +8,7 @@
 #include "verdict.h"
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "parallel.h"
 
 namespace biomesh
@@ -183,6 +184,7 @@ std::vector<CellMetrics> mesh_quality(const VolumeMesh& mesh)
     throw InvalidInputError("quality metrics need tetrahedra or hexahedra");
   }
   const int64_t n = mesh.cell_count();
+  check_memory("quality of " + std::to_string(n) + " cells", double(n) * double(sizeof(CellMetrics)));
   std::vector<CellMetrics> out(static_cast<size_t>(n));
   parallel_for(n, 4096,
     [&](int64_t b, int64_t e)

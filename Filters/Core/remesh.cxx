@@ -9,6 +9,7 @@
 #include <string>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "hex_mesh.h"
 #include "parallel.h"
 #include "surface_check.h"
@@ -733,6 +734,8 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
     throw InvalidInputError("remesh needs the Materials pair of every face");
   if (in.face_count() == 0)
     throw InvalidInputError("remesh: the surface has no faces");
+  // Working mesh, snapshot, adjacency, per-sheet locators: ~600 bytes per face.
+  check_memory("remeshing " + std::to_string(in.face_count()) + " triangles", 600.0 * double(in.face_count()));
   if (!(p.target_edge > 0) || !std::isfinite(p.target_edge))
     throw InvalidInputError("remesh: the target edge length must be positive");
   if (p.iterations < 0 || p.iterations > 1000)

@@ -5,6 +5,7 @@
 #include <type_traits>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "parallel.h"
 
 namespace biomesh
@@ -174,6 +175,7 @@ SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, Pro
   C.cz = nz + 1;
   C.wpr = (C.cx + 63) / 64;
   const int64_t rows = C.cy * C.cz;
+  check_memory("the stair-step point index", 16.0 * double(rows) * double(C.wpr) + 8.0 * double(rows));
   C.bits.assign(size_t(rows * C.wpr), 0);
   C.wordRank.assign(size_t(rows * C.wpr), 0);
   C.rowStart.assign(size_t(rows + 1), 0);
@@ -209,6 +211,7 @@ SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, Pro
 
   SurfaceMesh out;
   out.verts_per_face = params.triangles ? 3 : 4;
+  check_memory("the stair-step surface's " + std::to_string(npoints) + " points", 24.0 * double(npoints));
   out.points.resize(size_t(npoints * 3));
   const auto& sp = vol->spacing;
   const auto& org = vol->origin;
@@ -262,6 +265,8 @@ SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, Pro
   // A quad is written as two triangles (a,b,c), (a,c,d) with the quad's orientation.
   const int per = params.triangles ? 2 : 1;
   const int idsPerQuad = params.triangles ? 6 : 4;
+  check_memory("the stair-step surface's " + std::to_string(nquads) + " voxel faces",
+    double(nquads) * (8.0 * idsPerQuad + 8.0 * per) + 24.0 * double(npoints));
   out.faces.resize(size_t(nquads * idsPerQuad));
   out.materials.resize(size_t(nquads * per * 2));
   parallel_for(slabs, 1,

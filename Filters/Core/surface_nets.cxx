@@ -7,6 +7,7 @@
 #include <string>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "fair.h"
 #include "parallel.h"
 #include "stair_step_surface.h"
@@ -133,6 +134,9 @@ SurfaceMesh surface_nets(const LabelVolume& volume, const SurfaceNetsParams& p,
     return empty;
   }
   t0 = std::chrono::steady_clock::now();
+  // Classification (a triangulated copy), neighbour lists, three position buffers, the
+  // triangulated output and the intersection guard: ~450 bytes per quad.
+  check_memory("surface nets on " + std::to_string(nq) + " voxel faces", 450.0 * double(nq));
 
   // Vertex classes from a fixed triangulation (its diagonals are never feature edges).
   SurfaceFeatures F;

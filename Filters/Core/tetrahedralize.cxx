@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "surface_topology.h"
 #include "tetgen_process.h"
 
@@ -504,7 +505,13 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   TetGenLimits limits;
   limits.isolate = p.isolate;
   limits.seconds = p.time_limit;
+  // TetGen's child gets the process-wide budget unless a tighter limit is given (not under
+  // AddressSanitizer, whose shadow memory alone exceeds any address-space limit).
+#if defined(__SANITIZE_ADDRESS__)
   limits.memory_bytes = p.memory_limit;
+#else
+  limits.memory_bytes = p.memory_limit > 0 ? std::min(p.memory_limit, memory_limit_bytes()) : memory_limit_bytes();
+#endif
 
   // One TetGen run: the quality mesh, with every region the surface bounds numbered (-AA)
   // and the tets next to each constrained face listed (-nn) for the labelling below.

@@ -196,6 +196,11 @@ def test_phantom_command_writes_readable_volumes():
 def test_bad_inputs():
     p, _ = run("tet", path("missing.nrrd"), "-o", path("x.vtu"), expect=1)
     one_line_error(p, "cannot read")
+    # A memory limit below what a stage needs: refused before allocating, with the numbers.
+    p, _ = run("tet", "phantom:torso:64", "-o", path("x.vtu"), "--memory-limit", "1", expect=1)
+    one_line_error(p, "memory limit of 1 MiB")
+    p, _ = run("hex", "phantom:torso:64", "-o", path("x.vtu"), "--memory-limit", "1", expect=1)
+    one_line_error(p, "memory limit")
     junk = path("junk.nrrd")
     open(junk, "w").write("this is not a nrrd file\n")
     p, _ = run("tet", junk, "-o", path("x.vtu"), expect=1)

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -13,7 +14,11 @@
 #include "errors.h"
 #include "fair.h"
 #include "hex_mesh.h"
+#include "memory_budget.h"
 #include "mesh_improvement.h"
+#include "phantom.h"
+#include "quality.h"
+#include "remesh.h"
 #include "quadric_decimation.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
@@ -398,4 +403,48 @@ TEST(NamedVolumes, Checkerboard64With3Labels)
     // Allowed: a clear message (e.g. the time limit), never a crash.
     EXPECT_NE(std::string(e.what()).find("TetGen"), std::string::npos) << e.what();
   }
+}
+
+TEST(MemoryBudget, EveryStageRefusesBeforeAllocatingBeyondTheLimit)
+{
+  PhantomParams pp;
+  pp.dims = { 48, 48, 48 };
+  const LabelVolume v = make_phantom(pp);
+  const SurfaceMesh s = stair_step_surface(v, {});
+  const VolumeMesh tets = tetrahedralize(s, {});
+  const VolumeMesh hex = hex_from_labels(v);
+  set_memory_limit_bytes(64 * 1024); // 64 KiB: everything below needs more
+  auto expect_refused = [](const char* stage, const std::function<void()>& f)
+  {
+    try
+    {
+      f();
+      ADD_FAILURE() << stage << " ran despite the limit";
+    }
+    catch (const MemoryLimitError& e)
+    {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("memory limit"), std::string::npos) << m;
+      EXPECT_NE(m.find("MiB"), std::string::npos) << m;
+    }
+  };
+  expect_refused("phantom", [&] { make_phantom(pp); });
+  expect_refused("stair-step", [&] { stair_step_surface(v, {}); });
+  ResampleParams rp;
+  rp.factor = 1;
+  expect_refused("resample", [&] { resample_majority(v, rp); });
+  expect_refused("surface nets", [&] { surface_nets(v, {}); });
+  expect_refused("fair", [&] { fair(s, {}); });
+  expect_refused("decimate", [&] { decimate(s, {}); });
+  expect_refused("check", [&] { check_surface(s); });
+  RemeshParams rm;
+  rm.target_edge = 2;
+  expect_refused("remesh", [&] { remesh(s, rm); });
+  expect_refused("improve", [&] { improve_mesh(tets, {}); });
+  expect_refused("quality", [&] { mesh_quality(tets); });
+  expect_refused("hex from labels", [&] { hex_from_labels(v); });
+  expect_refused("layer insertion", [&] { insert_hex_layers(hex, bumpy_ellipsoid({ 24, 24, 24 }, { 10, 8, 7 }, 0, 3, 2, 1, 0), {}); });
+  set_memory_limit_bytes(0);
+  EXPECT_GT(memory_limit_bytes(), int64_t(1) << 30) << "the default: 90 % of RAM";
+  EXPECT_NO_THROW(stair_step_surface(v, {}));
 }
