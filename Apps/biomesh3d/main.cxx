@@ -207,6 +207,8 @@ struct Stage
   std::string name;
   double seconds;
   std::vector<std::pair<std::string, double>> counts;
+  // Peak resident memory of this process so far (MiB), taken when the stage is recorded.
+  double peak_mb = biomesh::io::peak_memory_mb();
 };
 
 struct Report
@@ -224,7 +226,7 @@ struct Report
     std::printf("  %-22s %8.3f s", s.name.c_str(), s.seconds);
     for (const auto& c : s.counts)
       std::printf("  %s %.0f", c.first.c_str(), c.second);
-    std::printf("\n");
+    std::printf("  (peak %.0f MiB)\n", s.peak_mb);
     std::fflush(stdout);
   }
 
@@ -240,7 +242,7 @@ struct Report
     j.begin_array("stages");
     for (const auto& s : stages)
     {
-      j.begin_object().value("name", s.name).value("seconds", s.seconds);
+      j.begin_object().value("name", s.name).value("seconds", s.seconds).value("peak_memory_mb", s.peak_mb);
       for (const auto& c : s.counts)
         j.value(c.first.c_str(), c.second);
       j.end_object();
