@@ -13,6 +13,7 @@ endif()
 option(BIOMESH_BUILD_TESTING "Build the GoogleTest, pipeline and pvpython tests" ON)
 option(BIOMESH_BUILD_BENCHMARKS "Build the benchmark executables" ON)
 option(BIOMESH_SANITIZE "Build the project's own code with AddressSanitizer and UBSan" OFF)
+option(BIOMESH_FUZZ "Build only the libFuzzer targets (needs clang)" OFF)
 
 include(GNUInstallDirs)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
@@ -28,6 +29,12 @@ find_package(ParaView REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
 find_library(TETGEN_LIBRARY NAMES tet REQUIRED)
+
+if(BIOMESH_FUZZ)
+  # Only the fuzz targets: the plugin and tests are built by the normal configurations.
+  add_subdirectory(Testing/Fuzz)
+  return()
+endif()
 
 # A plugin built static cannot be loaded by ParaView.
 set(BUILD_SHARED_LIBS ON)

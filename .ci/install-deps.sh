@@ -5,10 +5,11 @@ set -e
 PKGS="cmake g++ ninja-build paraview paraview-dev python3-paraview libtet1.5-dev tetgen libeigen3-dev \
  libgtest-dev libgmock-dev libbenchmark-dev xvfb xauth \
  qtbase5-dev libqt5opengl5-dev qttools5-dev libqt5svg5-dev qtxmlpatterns5-dev-tools libutfcpp-dev libqt5x11extras5-dev \
- libhdf5-mpi-dev libnetcdf-dev libdouble-conversion-dev libexpat-dev libfreetype6-dev libgdal-dev libgl2ps-dev \
+ libhdf5-mpi-dev libnetcdf-dev libdouble-conversion-dev libexpat1-dev libfreetype6-dev libgdal-dev libgl2ps-dev \
  libglew-dev libjpeg-dev libjsoncpp-dev liblz4-dev liblzma-dev libpng-dev libtiff-dev libtheora-dev libxml2-dev \
  libavcodec-dev libavformat-dev libswscale-dev mpi-default-dev libboost-dev python3-mpi4py libpython3-dev \
- libx11-dev libxt-dev libgl-dev zlib1g-dev libtbb-dev libproj-dev python3-numpy python3-meshio gmsh"
+ libx11-dev libxt-dev libgl-dev zlib1g-dev libtbb-dev libproj-dev python3-numpy python3-meshio gmsh \
+ clang libclang-rt-14-dev"
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -47,6 +47,7 @@ void write_exodus(const VolumeMesh& m, const std::string& path, const ExportOpti
 {
   if (m.cell_count() == 0)
     throw InvalidInputError("the mesh has no cells: nothing to write");
+  validate_cells(m, true);
   if (m.verts_per_cell != 4 && m.verts_per_cell != 8)
     throw InvalidInputError("only tetrahedra and hexahedra can be written");
   if (m.material.size() != size_t(m.cell_count()))

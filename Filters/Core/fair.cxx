@@ -133,6 +133,14 @@ SurfaceMesh fair(
   for (int64_t id : p.pinned)
     if (id < 0 || id >= nv)
       throw InvalidInputError("pinned point id " + std::to_string(id) + " is out of range");
+  // A face with a repeated point has an edge from a point to itself (found by fuzzing: the
+  // ear flips looked that edge up and read before the edge table).
+  for (int64_t f = 0; f < input.face_count(); ++f)
+  {
+    const int64_t* t = input.faces.data() + 3 * f;
+    if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
+      throw InvalidInputError("face " + std::to_string(f) + " repeats a point (degenerate); remove it with BioMesh Edit Surface first");
+  }
 
   // Ear flips first (connectivity only; materials and orientation kept).
   SurfaceMesh work = input;

@@ -30,6 +30,7 @@ void check_mesh(const VolumeMesh& m)
     throw InvalidInputError("only tetrahedra and hexahedra can be written");
   if (m.material.size() != size_t(m.cell_count()))
     throw InvalidInputError("the mesh needs a `Material` label per cell");
+  validate_cells(m, true); // node ids in range (found by fuzzing: the writers read past the points)
 }
 
 std::ofstream open_out(const std::string& path, bool binary = false)

@@ -1766,6 +1766,7 @@ double hex_inverse_mean_ratio_and_gradient(const double p[8][3], int which, doub
 
 int64_t count_inverted(const VolumeMesh& m)
 {
+  validate_cells(m);
   int64_t n = 0;
   const int nv = m.verts_per_cell;
   for (int64_t c = 0; c < m.cell_count(); ++c)
@@ -1799,6 +1800,33 @@ VolumeMesh improve_mesh(
     throw InvalidInputError("mesh improvement needs tetrahedra or hexahedra");
   if (mesh.cell_count() == 0)
     throw InvalidInputError("the mesh has no cells");
+  validate_cells(mesh);
+  // Cells that repeat a node, or tet faces shared by more than two tets, are not a mesh the
+  // improvement can work on (found by fuzzing: edge removal read past its ring).
+  {
+    const int nvc = mesh.verts_per_cell;
+    std::vector<std::array<int64_t, 3>> faces;
+    for (int64_t c = 0; c < mesh.cell_count(); ++c)
+    {
+      const int64_t* q = mesh.cells.data() + nvc * c;
+      for (int i = 0; i < nvc; ++i)
+        for (int j = i + 1; j < nvc; ++j)
+          if (q[i] == q[j])
+            throw InvalidInputError("cell " + std::to_string(c) + " uses node " + std::to_string(q[i]) + " twice");
+      if (nvc == 4)
+        for (int i = 0; i < 4; ++i)
+        {
+          std::array<int64_t, 3> f = { q[(i + 1) % 4], q[(i + 2) % 4], q[(i + 3) % 4] };
+          std::sort(f.begin(), f.end());
+          faces.push_back(f);
+        }
+    }
+    std::sort(faces.begin(), faces.end());
+    for (size_t i = 2; i < faces.size(); ++i)
+      if (faces[i] == faces[i - 2])
+        throw InvalidInputError("the face (" + std::to_string(faces[i][0]) + ", " + std::to_string(faces[i][1]) + ", " +
+          std::to_string(faces[i][2]) + ") is shared by more than two tets: the cells overlap");
+  }
   // Positions (x3), node states, node-cell lists, colouring, per-cell quality: ~40 bytes per
   // cell corner and ~150 per node.
   check_memory("improving " + std::to_string(mesh.cell_count()) + " cells",

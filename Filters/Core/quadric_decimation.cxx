@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <queue>
 
@@ -1093,11 +1094,18 @@ private:
         hi[a] = std::max(hi[a], p[size_t(a)]);
       }
     gh = 2.0 * medianEdge;
+    // Coincident points (found by fuzzing: a zero median edge made the cell size 0).
+    double extent = 0;
+    for (int a = 0; a < 3; ++a)
+      extent = std::max(extent, hi[a] - glo[a]);
+    if (!(gh > 0) || !std::isfinite(gh))
+      gh = extent > 0 ? extent / 16.0 : 1.0;
     for (;;)
     {
-      int64_t total = 1;
+      double totalD = 1;
       for (int a = 0; a < 3; ++a)
-        total *= int64_t((hi[a] - glo[a]) / gh) + 1;
+        totalD *= std::floor((hi[a] - glo[a]) / gh) + 1;
+      const int64_t total = totalD < 9e18 ? int64_t(totalD) : std::numeric_limits<int64_t>::max();
       // At most 8 M cells and a few per face: sparse surfaces (tiny components far apart)
       // would otherwise allocate millions of empty buckets.
       const int64_t cap = std::min<int64_t>(int64_t(1) << 23, std::max<int64_t>(4096, 4 * int64_t(faces.size())));

@@ -183,6 +183,7 @@ std::vector<CellMetrics> mesh_quality(const VolumeMesh& mesh)
   {
     throw InvalidInputError("quality metrics need tetrahedra or hexahedra");
   }
+  validate_cells(mesh);
   const int64_t n = mesh.cell_count();
   check_memory("quality of " + std::to_string(n) + " cells", double(n) * double(sizeof(CellMetrics)));
   std::vector<CellMetrics> out(static_cast<size_t>(n));

@@ -1,5 +1,7 @@
 #include "surface_features.h"
 
+#include <string>
+
 #include <algorithm>
 #include <numeric>
 
@@ -33,6 +35,11 @@ SurfaceFeatures classify_surface(const SurfaceMesh& s)
   {
     throw InvalidInputError("surface classification needs triangles");
   }
+  for (int64_t v : s.faces)
+    if (v < 0 || v >= s.point_count())
+      throw InvalidInputError("a face uses point " + std::to_string(v) + ", which does not exist");
+  if (s.materials.size() != size_t(2 * s.face_count()))
+    throw InvalidInputError("the surface needs two material labels per face (`Materials`)");
   SurfaceFeatures F;
   const int64_t nf = s.face_count(), nv = s.point_count();
 

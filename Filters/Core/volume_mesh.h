@@ -1,7 +1,10 @@
 #pragma once
 // A volume mesh of one cell type held as plain arrays.
 #include <cstdint>
+#include <string>
 #include <vector>
+
+#include "errors.h"
 
 namespace biomesh
 {
@@ -19,6 +22,24 @@ struct VolumeMesh
   int64_t point_count() const { return int64_t(points.size() / 3); }
   int64_t cell_count() const { return verts_per_cell ? int64_t(cells.size()) / verts_per_cell : 0; }
 };
+
+/// Throws InvalidInputError unless the mesh is tets or hexes with whole cells, node ids in
+/// range and (when `needMaterials`) one material per cell. Found by fuzzing: the metrics read
+/// out of bounds on ids past the end.
+inline void validate_cells(const VolumeMesh& m, bool needMaterials = false)
+{
+  if (m.verts_per_cell != 4 && m.verts_per_cell != 8)
+    throw InvalidInputError("the mesh must be made of tetrahedra or hexahedra");
+  if (m.cells.size() % size_t(m.verts_per_cell) != 0 || m.points.size() % 3 != 0)
+    throw InvalidInputError("the mesh arrays are truncated (cells or points)");
+  const int64_t np = m.point_count();
+  for (size_t i = 0; i < m.cells.size(); ++i)
+    if (m.cells[i] < 0 || m.cells[i] >= np)
+      throw InvalidInputError("cell " + std::to_string(i / size_t(m.verts_per_cell)) + " uses node " +
+        std::to_string(m.cells[i]) + ", but the mesh has " + std::to_string(np) + " nodes");
+  if (needMaterials && m.material.size() != size_t(m.cell_count()))
+    throw InvalidInputError("the mesh needs one material label per cell");
+}
 
 /// Signed volume of tetrahedron (a, b, c, d): positive for VTK's ordering.
 inline double tet_signed_volume(const double* a, const double* b, const double* c, const double* d)

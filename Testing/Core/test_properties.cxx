@@ -15,6 +15,8 @@
 #include "fair.h"
 #include "hex_mesh.h"
 #include "memory_budget.h"
+#include "mesh_export.h"
+#include "surface_features.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
 #include "quality.h"
@@ -447,4 +449,55 @@ TEST(MemoryBudget, EveryStageRefusesBeforeAllocatingBeyondTheLimit)
   set_memory_limit_bytes(0);
   EXPECT_GT(memory_limit_bytes(), int64_t(1) << 30) << "the default: 90 % of RAM";
   EXPECT_NO_THROW(stair_step_surface(v, {}));
+}
+
+// Inputs the fuzz targets found crashing (Testing/Fuzz/regressions holds the raw files); each
+// must now be refused with InvalidInputError or handled.
+TEST(FuzzRegressions, RefusedWithMessagesInsteadOfCrashing)
+{
+  // Node ids past the end: quality, inversion count, improvement and the writers read out of
+  // bounds before.
+  VolumeMesh m;
+  m.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  m.cells = { 0, 1, 2, 7 };
+  m.material = { 1 };
+  EXPECT_THROW(mesh_quality(m), InvalidInputError);
+  EXPECT_THROW(count_inverted(m), InvalidInputError);
+  EXPECT_THROW(improve_mesh(m, {}), InvalidInputError);
+  EXPECT_THROW(write_gmsh(m, "/tmp/biomesh_fuzz_regression.msh"), InvalidInputError);
+  EXPECT_THROW(write_abaqus(m, "/tmp/biomesh_fuzz_regression.inp"), InvalidInputError);
+  EXPECT_THROW(material_surface(m, 1), InvalidInputError);
+  // Overlapping tets (a face in three tets) and repeated nodes: edge removal read past its ring.
+  VolumeMesh o;
+  o.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 2, 0, 0, 3 };
+  o.cells = { 0, 1, 2, 3, 0, 1, 2, 4, 0, 1, 2, 5 };
+  o.material = { 1, 1, 1 };
+  EXPECT_THROW(improve_mesh(o, {}), InvalidInputError);
+  o.cells = { 0, 1, 1, 3 };
+  o.material = { 1 };
+  EXPECT_THROW(improve_mesh(o, {}), InvalidInputError);
+  // A triangle repeating a point: fairing's ear flips looked up an edge from a point to itself.
+  SurfaceMesh s;
+  s.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0 };
+  s.faces = { 0, 1, 1, 0, 1, 2 };
+  s.materials = { 0, 1, 0, 1 };
+  EXPECT_THROW(fair(s, {}), InvalidInputError);
+  // Ids out of range in the classification.
+  s.faces = { 0, 1, 5 };
+  s.materials = { 0, 1 };
+  EXPECT_THROW(classify_surface(s), InvalidInputError);
+  // Coincident points: the decimation grid's cell size was 0 (inf cells).
+  SurfaceMesh c;
+  c.points = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0 };
+  c.faces = { 0, 1, 2, 0, 2, 3, 0, 3, 1, 1, 3, 2 };
+  c.materials = { 0, 1, 0, 1, 0, 1, 0, 1 };
+  try
+  {
+    DecimateParams dp;
+    dp.target_reduction = 0.5;
+    (void)decimate(c, dp);
+  }
+  catch (const InvalidInputError&)
+  {
+  }
 }
