@@ -79,6 +79,7 @@ endif()
 
 # The command line tool, each case its own test; outputs are read back with VTK's readers.
 foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quality surface_nets_extraction
+    deterministic_across_threads_and_runs
     improve_command
     phantom_command_writes_readable_volumes bad_inputs hex_commands torso_96_end_to_end
     large_anisotropic_volume_resample_3)

@@ -647,6 +647,50 @@ int64_t flip_pass(Work& w)
   return flips;
 }
 
+// Flips sheet edges where that raises the smaller minimum angle of the two triangles (the
+// Delaunay criterion on the surface), with the same bend guard as the valence flips.
+int64_t angle_flip_pass(Work& w)
+{
+  const Adjacency A(w);
+  std::vector<char> touched(size_t(w.nv()), 0);
+  int64_t flips = 0;
+  for (const auto& [e, faces] : A.ef)
+  {
+    const int64_t a = e.first, b = e.second;
+    if (!sheet_edge(w, faces, a, b))
+      continue;
+    int64_t f1 = faces[0], f2 = faces[1];
+    {
+      const auto& t = w.T[size_t(f1)];
+      bool ab = false;
+      for (int i = 0; i < 3; ++i)
+        ab |= t[size_t(i)] == a && t[size_t((i + 1) % 3)] == b;
+      if (!ab)
+        std::swap(f1, f2);
+    }
+    const int64_t c = opposite(w, f1, a, b), d = opposite(w, f2, a, b);
+    if (c == d || A.has_edge(c, d) || touched[size_t(a)] || touched[size_t(b)] || touched[size_t(c)] ||
+      touched[size_t(d)] || w.frozen[size_t(a)] || w.frozen[size_t(b)] || w.frozen[size_t(c)] || w.frozen[size_t(d)])
+      continue;
+    const V3 &pa = w.P[size_t(a)], &pb = w.P[size_t(b)], &pc = w.P[size_t(c)], &pd = w.P[size_t(d)];
+    const double oldMin = std::min(min_angle_deg(pa, pb, pc), min_angle_deg(pb, pa, pd));
+    const double newMin = std::min(min_angle_deg(pc, pa, pd), min_angle_deg(pd, pb, pc));
+    if (newMin <= oldMin + 1.0)
+      continue;
+    const V3 n1 = face_normal(pa, pb, pc), n2 = face_normal(pb, pa, pd);
+    const V3 m1 = face_normal(pc, pa, pd), m2 = face_normal(pd, pb, pc);
+    const V3 navg = add(mul(n1, 1.0 / std::max(norm(n1), 1e-300)), mul(n2, 1.0 / std::max(norm(n2), 1e-300)));
+    const double nl = norm(navg);
+    if (!(nl > 0) || dot(m1, navg) < 0.8 * norm(m1) * nl || dot(m2, navg) < 0.8 * norm(m2) * nl)
+      continue;
+    w.T[size_t(f1)] = { c, a, d };
+    w.T[size_t(f2)] = { d, b, c };
+    touched[size_t(a)] = touched[size_t(b)] = touched[size_t(c)] = touched[size_t(d)] = 1;
+    ++flips;
+  }
+  return flips;
+}
+
 void relax_pass(Work& w, const Reference& ref)
 {
   const Adjacency A(w);
@@ -689,6 +733,29 @@ void relax_pass(Work& w, const Reference& ref)
         }
       }
     });
+  // Guard: a triangle whose smallest angle fell below min(20 degrees, its old smallest
+  // angle) puts its vertices back; repeated until none does (Jacobi moves have no quality
+  // control of their own: on the 128^3 torso they left a 2.3-degree triangle).
+  for (int round = 0; round < 10; ++round)
+  {
+    std::vector<int64_t> back;
+    for (int64_t f = 0; f < w.nf(); ++f)
+    {
+      if (!w.alive(f))
+        continue;
+      const auto& t = w.T[size_t(f)];
+      const double before = min_angle_deg(w.P[size_t(t[0])], w.P[size_t(t[1])], w.P[size_t(t[2])]);
+      const double after = min_angle_deg(next[size_t(t[0])], next[size_t(t[1])], next[size_t(t[2])]);
+      if (after < std::min(25.0, before) - 1e-9)
+        for (int64_t v : t)
+          if (next[size_t(v)] != w.P[size_t(v)])
+            back.push_back(v);
+    }
+    if (back.empty())
+      break;
+    for (int64_t v : back)
+      next[size_t(v)] = w.P[size_t(v)];
+  }
   w.P.swap(next);
 }
 
@@ -899,6 +966,7 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
         relax_pass(x, ref);
         return int64_t(0);
       });
+    R.flips += guarded([&](Work& x) { return angle_flip_pass(x); });
     prog(double(it + 1) / double(p.iterations));
   }
   compact(w);

@@ -159,6 +159,24 @@ def test_surface_nets_extraction():
     one_line_error(run("surface", "phantom:torso:20", "-o", path("x.vtp"), "--remesh", "0", expect=2)[0], "--remesh")
 
 
+def test_deterministic_across_threads_and_runs():
+    # The whole pipeline (surface, fair, decimate, TetGen, improvement, export) gives
+    # byte-identical files for 1 and 2 threads and for repeated runs.
+    outs = []
+    for threads in ("1", "2", "2"):
+        o = path("det_%d.msh" % len(outs))
+        run("tet", "phantom:torso:40", "-o", o, "--threads", threads)
+        outs.append(open(o, "rb").read())
+    assert outs[0] == outs[1], "1 and 2 threads differ"
+    assert outs[1] == outs[2], "two runs differ"
+    nets = []
+    for threads in ("1", "2"):
+        o = path("detn_%s.msh" % threads)
+        run("tet", "phantom:torso:32", "--extract", "nets", "--remesh", "2", "-o", o, "--threads", threads)
+        nets.append(open(o, "rb").read())
+    assert nets[0] == nets[1], "surface nets + remesh: 1 and 2 threads differ"
+
+
 def test_improve_command():
     mesh = path("raw.vtu")
     run("tet", "phantom:torso:32", "-o", mesh, "--no-improve")
