@@ -1,5 +1,7 @@
 #include "biomesh_io.h"
 
+#include "phantom.h"
+
 #include <vtkAlgorithm.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
@@ -55,32 +57,6 @@ std::string extension(const std::string& path)
 
 namespace
 {
-bool parse_triple(const std::string& s, double v[3])
-{
-  std::vector<double> parts;
-  std::stringstream in(s);
-  std::string item;
-  while (std::getline(in, item, 'x'))
-  {
-    try
-    {
-      size_t used = 0;
-      parts.push_back(std::stod(item, &used));
-      if (used != item.size())
-        return false;
-    }
-    catch (...)
-    {
-      return false;
-    }
-  }
-  if (parts.size() == 1)
-    parts = { parts[0], parts[0], parts[0] };
-  if (parts.size() != 3)
-    return false;
-  std::copy(parts.begin(), parts.end(), v);
-  return true;
-}
 
 bool file_readable(const std::string& path)
 {
@@ -165,52 +141,13 @@ vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::str
 {
   if (spec.rfind("phantom:", 0) == 0)
   {
-    std::vector<std::string> parts;
-    std::stringstream in(spec.substr(8));
-    std::string item;
-    while (std::getline(in, item, ':'))
-      parts.push_back(item);
-    if (parts.empty())
-    {
-      error = "phantom spec needs a name: phantom:torso, phantom:spheres or phantom:liver";
+    biomesh::PhantomParams pp;
+    if (!biomesh::parse_phantom_spec(spec, pp, error))
       return nullptr;
-    }
     vtkNew<vtkBioMeshPhantomSource> src;
-    const std::string& name = parts[0];
-    if (name == "torso")
-      src->SetPhantomTypeToTorso();
-    else if (name == "spheres")
-      src->SetPhantomTypeToNestedSpheres();
-    else if (name == "liver")
-      src->SetPhantomTypeToLiver();
-    else if (name == "balls")
-      src->SetPhantomTypeToBalls();
-    else
-    {
-      error = "unknown phantom '" + name + "' (torso, spheres, liver or balls)";
-      return nullptr;
-    }
-    double d[3] = { 64, 64, 64 }, s[3] = { 1, 1, 1 };
-    if (parts.size() > 1 && !parse_triple(parts[1], d))
-    {
-      error = "phantom dimensions '" + parts[1] + "' are not N or NXxNYxNZ";
-      return nullptr;
-    }
-    if (parts.size() > 2 && !parse_triple(parts[2], s))
-    {
-      error = "phantom spacing '" + parts[2] + "' is not S or SXxSYxSZ";
-      return nullptr;
-    }
-    for (int i = 0; i < 3; ++i)
-    {
-      if (d[i] < 1 || d[i] > 100000 || !(s[i] > 0))
-      {
-        error = "phantom dimensions must be 1..100000 and spacing positive";
-        return nullptr;
-      }
-    }
-    src->SetDimensions(int(d[0]), int(d[1]), int(d[2]));
-    src->SetSpacing(s);
+    src->SetPhantomType(int(pp.type));
+    src->SetDimensions(int(pp.dims[0]), int(pp.dims[1]), int(pp.dims[2]));
+    src->SetSpacing(pp.spacing[0], pp.spacing[1], pp.spacing[2]);
     MessageCapture cap;
     cap.watch(src);
     src->Update();

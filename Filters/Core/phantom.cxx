@@ -1,5 +1,13 @@
 #include "phantom.h"
 
+#include <cstdlib>
+
+#include <vector>
+
+#include <string>
+
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 
@@ -138,6 +146,91 @@ BallsGeometry balls_geometry(const PhantomParams& p)
   for (int a = 0; a < 3; ++a)
     h = std::min(h, 0.5 * p.dims[a] * p.spacing[a]);
   return { phantom_centre(p), 0.9 * h, 0.4 * h, 0.25 * h };
+}
+
+namespace
+{
+// "A" or "AxBxC" as three numbers; every part must be a whole number token.
+bool parse_triple(const std::string& s, double v[3])
+{
+  std::vector<double> parts;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, 'x'))
+  {
+    char* end = nullptr;
+    const double x = std::strtod(item.c_str(), &end);
+    if (item.empty() || end != item.c_str() + item.size())
+      return false;
+    parts.push_back(x);
+  }
+  // getline drops a trailing empty item ("10x10x10x"): count the separators too.
+  if (size_t(std::count(s.begin(), s.end(), 'x')) + 1 != parts.size())
+    return false;
+  if (parts.size() == 1)
+    parts = { parts[0], parts[0], parts[0] };
+  if (parts.size() != 3)
+    return false;
+  std::copy(parts.begin(), parts.end(), v);
+  return true;
+}
+} // namespace
+
+bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::string& error)
+{
+  if (spec.rfind("phantom:", 0) != 0)
+  {
+    error = "a phantom spec starts with 'phantom:'";
+    return false;
+  }
+  std::vector<std::string> parts;
+  std::stringstream in(spec.substr(8));
+  std::string item;
+  while (std::getline(in, item, ':'))
+    parts.push_back(item);
+  if (parts.empty() || parts.size() > 3 || size_t(std::count(spec.begin() + 8, spec.end(), ':')) + 1 != parts.size())
+  {
+    error = "phantom spec is phantom:NAME[:DIMS[:SPACING]], e.g. phantom:torso:96 or phantom:liver:438x353x165:0.8x0.8x1.5";
+    return false;
+  }
+  PhantomParams p;
+  const std::string& name = parts[0];
+  if (name == "torso")
+    p.type = PhantomType::Torso;
+  else if (name == "spheres")
+    p.type = PhantomType::NestedSpheres;
+  else if (name == "liver")
+    p.type = PhantomType::Liver;
+  else if (name == "balls")
+    p.type = PhantomType::Balls;
+  else
+  {
+    error = "unknown phantom '" + name + "' (torso, spheres, liver or balls)";
+    return false;
+  }
+  double d[3] = { 64, 64, 64 }, s[3] = { 1, 1, 1 };
+  if (parts.size() > 1 && !parse_triple(parts[1], d))
+  {
+    error = "phantom dimensions '" + parts[1] + "' are not N or NXxNYxNZ";
+    return false;
+  }
+  if (parts.size() > 2 && !parse_triple(parts[2], s))
+  {
+    error = "phantom spacing '" + parts[2] + "' is not S or SXxSYxSZ";
+    return false;
+  }
+  for (int i = 0; i < 3; ++i)
+  {
+    if (!(d[i] >= 1 && d[i] <= 100000) || d[i] != std::floor(d[i]) || !(s[i] > 0) || !std::isfinite(s[i]))
+    {
+      error = "phantom dimensions must be whole numbers 1..100000 and spacing positive and finite";
+      return false;
+    }
+    p.dims[size_t(i)] = int64_t(d[i]);
+    p.spacing[size_t(i)] = s[i];
+  }
+  params = p;
+  return true;
 }
 
 LabelVolume make_phantom(const PhantomParams& p)

@@ -1,6 +1,7 @@
 #pragma once
 // Synthetic label volumes for tests, demos and benchmarks.
 #include <array>
+#include <string>
 #include <cstdint>
 #include <vector>
 
@@ -43,6 +44,11 @@ struct PhantomParams
 /// label of the shape containing its centre (later shapes override earlier ones).
 /// Multithreaded over slices; deterministic.
 LabelVolume make_phantom(const PhantomParams& params);
+
+/// Parses a phantom spec as the command line takes it: "phantom:NAME[:DIMS[:SPACING]]" with
+/// NAME torso|spheres|liver|balls, DIMS "N" or "NXxNYxNZ" (1..100000 each), SPACING "S" or
+/// "SXxSYxSZ" (positive, finite). Returns false with a message in `error` otherwise.
+bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::string& error);
 
 /// Physical radii of the NestedSpheres phantom's spheres (labels 1, 2, 3), centred on the
 /// volume: fractions 0.85, 0.55, 0.3 of the smallest half extent.

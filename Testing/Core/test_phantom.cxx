@@ -153,3 +153,26 @@ TEST(Phantom, RejectsBadDimensions)
   p.spacing = { 1, -1, 1 };
   EXPECT_THROW(make_phantom(p), InvalidInputError);
 }
+
+TEST(Phantom, SpecParserAcceptsTheDocumentedFormsAndRefusesTheRest)
+{
+  PhantomParams p;
+  std::string err;
+  ASSERT_TRUE(parse_phantom_spec("phantom:torso", p, err)) << err;
+  EXPECT_EQ(p.type, PhantomType::Torso);
+  EXPECT_EQ(p.dims[0], 64);
+  ASSERT_TRUE(parse_phantom_spec("phantom:liver:438x353x165:0.8x0.8x1.5", p, err)) << err;
+  EXPECT_EQ(p.type, PhantomType::Liver);
+  EXPECT_EQ(p.dims[1], 353);
+  EXPECT_DOUBLE_EQ(p.spacing[2], 1.5);
+  ASSERT_TRUE(parse_phantom_spec("phantom:balls:20", p, err)) << err;
+  EXPECT_EQ(p.dims[2], 20);
+  for (const char* bad : { "torso", "phantom:", "phantom:cube", "phantom:torso:0", "phantom:torso:12x12",
+         "phantom:torso:1.5", "phantom:torso:10:0", "phantom:torso:10:inf", "phantom:torso:10:nan",
+         "phantom:torso:10:1:extra", "phantom:torso:1e9", "phantom:torso:10x10x10x" })
+  {
+    err.clear();
+    EXPECT_FALSE(parse_phantom_spec(bad, p, err)) << bad;
+    EXPECT_FALSE(err.empty()) << bad;
+  }
+}

@@ -13,7 +13,7 @@ endif()
 target_compile_options(biomesh_fuzz_core PUBLIC -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
   -fno-sanitize-recover=undefined -g -O1)
 target_link_libraries(biomesh_fuzz_core PUBLIC VTK::CommonCore VTK::verdict VTK::exodusII Eigen3::Eigen "${TETGEN_LIBRARY}")
-foreach(t label_volume surface volume_mesh)
+foreach(t label_volume surface volume_mesh phantom_spec)
   add_executable(biomesh_fuzz_${t} fuzz_${t}.cxx)
   target_link_libraries(biomesh_fuzz_${t} PRIVATE biomesh_fuzz_core)
   target_link_options(biomesh_fuzz_${t} PRIVATE -fsanitize=fuzzer,address,undefined)
