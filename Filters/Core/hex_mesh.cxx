@@ -374,6 +374,8 @@ SurfaceMesh bumpy_ellipsoid(const std::array<double, 3>& c, const std::array<dou
 {
   if (subdivisions < 0 || subdivisions > 9)
     throw InvalidInputError("subdivisions must be between 0 and 9");
+  check_memory("an ellipsoid of " + std::to_string(20.0 * std::pow(4.0, subdivisions)) + " triangles",
+    20.0 * std::pow(4.0, subdivisions) * 120.0);
   if (!(r[0] > 0 && r[1] > 0 && r[2] > 0))
     throw InvalidInputError("the radii must be positive");
   if (!(std::abs(amplitude) < 0.9))

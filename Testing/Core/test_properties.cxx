@@ -14,6 +14,8 @@
 #include "errors.h"
 #include "fair.h"
 #include "hex_mesh.h"
+#include "hole_filling.h"
+#include "surface_edit.h"
 #include "memory_budget.h"
 #include "mesh_export.h"
 #include "surface_features.h"
@@ -446,6 +448,9 @@ TEST(MemoryBudget, EveryStageRefusesBeforeAllocatingBeyondTheLimit)
   expect_refused("quality", [&] { mesh_quality(tets); });
   expect_refused("hex from labels", [&] { hex_from_labels(v); });
   expect_refused("layer insertion", [&] { insert_hex_layers(hex, bumpy_ellipsoid({ 24, 24, 24 }, { 10, 8, 7 }, 0, 3, 2, 1, 0), {}); });
+  expect_refused("fill holes", [&] { fill_holes(s, {}); });
+  expect_refused("edit", [&] { merge_duplicate_points(s, 1e-6); });
+  expect_refused("ellipsoid", [&] { bumpy_ellipsoid({ 0, 0, 0 }, { 1, 1, 1 }, 0, 3, 6); });
   set_memory_limit_bytes(0);
   EXPECT_GT(memory_limit_bytes(), int64_t(1) << 30) << "the default: 90 % of RAM";
   EXPECT_NO_THROW(stair_step_surface(v, {}));
