@@ -585,6 +585,47 @@ int64_t collapse_pass(Work& w, const Reference& ref)
   return collapses;
 }
 
+// A flippable sheet edge ab: its faces f1 (using a->b) and f2, their opposite vertices c and
+// d; false when the edge is not a sheet edge, cd exists already, or a vertex is touched or
+// frozen.
+struct FlipCandidate
+{
+  int64_t f1, f2, c, d;
+};
+
+bool flip_candidate(const Work& w, const Adjacency& A, const Span& faces, int64_t a, int64_t b,
+  const std::vector<char>& touched, FlipCandidate& k)
+{
+  if (!sheet_edge(w, faces, a, b))
+    return false;
+  k.f1 = faces[0];
+  k.f2 = faces[1];
+  const auto& t = w.T[size_t(k.f1)];
+  bool ab = false;
+  for (int i = 0; i < 3; ++i)
+    ab |= t[size_t(i)] == a && t[size_t((i + 1) % 3)] == b;
+  if (!ab)
+    std::swap(k.f1, k.f2);
+  k.c = opposite(w, k.f1, a, b);
+  k.d = opposite(w, k.f2, a, b);
+  if (k.c == k.d || A.has_edge(k.c, k.d))
+    return false;
+  for (int64_t v : { a, b, k.c, k.d })
+    if (touched[size_t(v)] || w.frozen[size_t(v)])
+      return false;
+  return true;
+}
+
+// The two new triangles (c,a,d), (d,b,c) stay within ~37 degrees of the old pair's mean normal.
+bool flip_keeps_shape(const V3& pa, const V3& pb, const V3& pc, const V3& pd)
+{
+  const V3 n1 = face_normal(pa, pb, pc), n2 = face_normal(pb, pa, pd);
+  const V3 m1 = face_normal(pc, pa, pd), m2 = face_normal(pd, pb, pc);
+  const V3 navg = add(mul(n1, 1.0 / std::max(norm(n1), 1e-300)), mul(n2, 1.0 / std::max(norm(n2), 1e-300)));
+  const double nl = norm(navg);
+  return nl > 0 && dot(m1, navg) >= 0.8 * norm(m1) * nl && dot(m2, navg) >= 0.8 * norm(m2) * nl;
+}
+
 int64_t flip_pass(Work& w)
 {
   const Adjacency A(w);
@@ -599,25 +640,10 @@ int64_t flip_pass(Work& w)
   for (const auto& [e, faces] : A.ef)
   {
     const int64_t a = e.first, b = e.second;
-    if (!sheet_edge(w, faces, a, b))
+    FlipCandidate k;
+    if (!flip_candidate(w, A, faces, a, b, touched, k))
       continue;
-    int64_t f1 = faces[0], f2 = faces[1];
-    // f1 uses a->b.
-    {
-      const auto& t = w.T[size_t(f1)];
-      bool ab = false;
-      for (int i = 0; i < 3; ++i)
-        ab |= t[size_t(i)] == a && t[size_t((i + 1) % 3)] == b;
-      if (!ab)
-        std::swap(f1, f2);
-    }
-    const int64_t c = opposite(w, f1, a, b), d = opposite(w, f2, a, b);
-    if (c == d || A.has_edge(c, d))
-      continue;
-    if (touched[size_t(a)] || touched[size_t(b)] || touched[size_t(c)] || touched[size_t(d)])
-      continue;
-    if (w.frozen[size_t(a)] || w.frozen[size_t(b)] || w.frozen[size_t(c)] || w.frozen[size_t(d)])
-      continue;
+    const int64_t f1 = k.f1, f2 = k.f2, c = k.c, d = k.d;
     const int before = dev(a, valence[size_t(a)]) + dev(b, valence[size_t(b)]) + dev(c, valence[size_t(c)]) +
       dev(d, valence[size_t(d)]);
     const int after = dev(a, valence[size_t(a)] - 1) + dev(b, valence[size_t(b)] - 1) +
@@ -625,11 +651,7 @@ int64_t flip_pass(Work& w)
     if (after >= before)
       continue;
     const V3 &pa = w.P[size_t(a)], &pb = w.P[size_t(b)], &pc = w.P[size_t(c)], &pd = w.P[size_t(d)];
-    const V3 n1 = face_normal(pa, pb, pc), n2 = face_normal(pb, pa, pd);
-    const V3 m1 = face_normal(pc, pa, pd), m2 = face_normal(pd, pb, pc);
-    const V3 navg = add(mul(n1, 1.0 / std::max(norm(n1), 1e-300)), mul(n2, 1.0 / std::max(norm(n2), 1e-300)));
-    const double nl = norm(navg);
-    if (!(nl > 0) || dot(m1, navg) < 0.8 * norm(m1) * nl || dot(m2, navg) < 0.8 * norm(m2) * nl)
+    if (!flip_keeps_shape(pa, pb, pc, pd))
       continue; // the edge bends too much: a flip would change the shape
     const double oldMin = std::min(min_angle_deg(pa, pb, pc), min_angle_deg(pb, pa, pd));
     const double newMin = std::min(min_angle_deg(pc, pa, pd), min_angle_deg(pd, pb, pc));
@@ -657,31 +679,14 @@ int64_t angle_flip_pass(Work& w)
   for (const auto& [e, faces] : A.ef)
   {
     const int64_t a = e.first, b = e.second;
-    if (!sheet_edge(w, faces, a, b))
+    FlipCandidate k;
+    if (!flip_candidate(w, A, faces, a, b, touched, k))
       continue;
-    int64_t f1 = faces[0], f2 = faces[1];
-    {
-      const auto& t = w.T[size_t(f1)];
-      bool ab = false;
-      for (int i = 0; i < 3; ++i)
-        ab |= t[size_t(i)] == a && t[size_t((i + 1) % 3)] == b;
-      if (!ab)
-        std::swap(f1, f2);
-    }
-    const int64_t c = opposite(w, f1, a, b), d = opposite(w, f2, a, b);
-    if (c == d || A.has_edge(c, d) || touched[size_t(a)] || touched[size_t(b)] || touched[size_t(c)] ||
-      touched[size_t(d)] || w.frozen[size_t(a)] || w.frozen[size_t(b)] || w.frozen[size_t(c)] || w.frozen[size_t(d)])
-      continue;
+    const int64_t f1 = k.f1, f2 = k.f2, c = k.c, d = k.d;
     const V3 &pa = w.P[size_t(a)], &pb = w.P[size_t(b)], &pc = w.P[size_t(c)], &pd = w.P[size_t(d)];
     const double oldMin = std::min(min_angle_deg(pa, pb, pc), min_angle_deg(pb, pa, pd));
     const double newMin = std::min(min_angle_deg(pc, pa, pd), min_angle_deg(pd, pb, pc));
-    if (newMin <= oldMin + 1.0)
-      continue;
-    const V3 n1 = face_normal(pa, pb, pc), n2 = face_normal(pb, pa, pd);
-    const V3 m1 = face_normal(pc, pa, pd), m2 = face_normal(pd, pb, pc);
-    const V3 navg = add(mul(n1, 1.0 / std::max(norm(n1), 1e-300)), mul(n2, 1.0 / std::max(norm(n2), 1e-300)));
-    const double nl = norm(navg);
-    if (!(nl > 0) || dot(m1, navg) < 0.8 * norm(m1) * nl || dot(m2, navg) < 0.8 * norm(m2) * nl)
+    if (newMin <= oldMin + 1.0 || !flip_keeps_shape(pa, pb, pc, pd))
       continue;
     w.T[size_t(f1)] = { c, a, d };
     w.T[size_t(f2)] = { d, b, c };

@@ -403,6 +403,15 @@ inline double smallest_angle(const SurfaceMesh& s)
   }
   return mn;
 }
+// The (lo, hi) material pairs a surface's faces carry.
+inline std::set<std::pair<int32_t, int32_t>> pairs_of(const SurfaceMesh& s)
+{
+  std::set<std::pair<int32_t, int32_t>> p;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+    p.insert({ s.materials[size_t(2 * f)], s.materials[size_t(2 * f + 1)] });
+  return p;
+}
+
 // The Balls phantom at 80^3 with its stair-step surface and the analytic distance of a
 // vertex to the surface of the material pair it lies on.
 struct BallsFixture

@@ -194,14 +194,6 @@ std::map<int32_t, double> voxel_volumes(const LabelVolume& v)
   return m;
 }
 
-std::set<std::pair<int32_t, int32_t>> pairs_of(const SurfaceMesh& s)
-{
-  std::set<std::pair<int32_t, int32_t>> p;
-  for (int64_t f = 0; f < s.face_count(); ++f)
-    p.insert({ s.materials[size_t(2 * f)], s.materials[size_t(2 * f + 1)] });
-  return p;
-}
-
 // Runs every stage on one volume; returns the number of failed checks (gtest records them).
 void check_volume(const LabelVolume& v, const std::string& tag)
 {

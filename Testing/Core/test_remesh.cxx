@@ -17,14 +17,6 @@ using namespace biomesh::test;
 
 namespace
 {
-std::set<std::pair<int32_t, int32_t>> pairs_of(const SurfaceMesh& s)
-{
-  std::set<std::pair<int32_t, int32_t>> p;
-  for (int64_t f = 0; f < s.face_count(); ++f)
-    p.insert({ s.materials[size_t(2 * f)], s.materials[size_t(2 * f + 1)] });
-  return p;
-}
-
 struct AngleStats
 {
   double min = 180, frac30 = 0, minEdgeRatio = 1e9, maxEdgeRatio = 0;

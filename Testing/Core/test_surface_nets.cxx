@@ -20,14 +20,6 @@ using namespace biomesh::test;
 
 namespace
 {
-std::set<std::pair<int32_t, int32_t>> pairs_of(const SurfaceMesh& s)
-{
-  std::set<std::pair<int32_t, int32_t>> p;
-  for (int64_t f = 0; f < s.face_count(); ++f)
-    p.insert({ s.materials[size_t(2 * f)], s.materials[size_t(2 * f + 1)] });
-  return p;
-}
-
 // Shared partition invariants of a surface-nets result against the stair-step surface of the
 // same volume: same vertices (one per voxel corner on a boundary), two triangles per voxel
 // face with its pair, closed and oriented materials, sheet Euler characteristics, volumes.
