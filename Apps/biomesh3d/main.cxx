@@ -67,6 +67,7 @@ const char* kUsage =
   "usage:\n"
   "  biomesh3d tet INPUT -o OUT.vtu|.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--resample F] [--report R.json] [--background L]\n"
   "                [--extract stairstep|nets] [--nets-iterations N] [--remesh EDGE_IN_VOXELS]\n"
+  "                [--remesh-adaptivity A] [--remesh-max-edge VOXELS]\n"
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V] [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
@@ -573,6 +574,20 @@ vtkSmartPointer<vtkPolyData> make_surface(
     vtkNew<vtkBioMeshRemesh> rm;
     rm->SetInputData(surface);
     rm->SetTargetEdgeLength(voxels * voxel);
+    if (a.has("--remesh-adaptivity"))
+    {
+      const double ad = to_double(a.get("--remesh-adaptivity"), "--remesh-adaptivity");
+      if (!(ad >= 0 && ad <= 10))
+        fail("--remesh-adaptivity takes a tolerance fraction in [0, 10]", 2);
+      rm->SetAdaptivity(ad);
+    }
+    if (a.has("--remesh-max-edge"))
+    {
+      const double mx = to_double(a.get("--remesh-max-edge"), "--remesh-max-edge");
+      if (!(mx > 0))
+        fail("--remesh-max-edge takes a length in voxels, above 0", 2);
+      rm->SetMaximumEdgeLength(mx * voxel);
+    }
     run(rm.Get(), "remesh");
     surface = rm->GetOutput();
     rep.stages.push_back({ "remesh", seconds_since(t0),
@@ -1159,6 +1174,8 @@ int main(int argc, char** argv)
         "--nets-iterations" })
       known[k] = true;
     known["--remesh"] = true;
+    known["--remesh-adaptivity"] = true;
+    known["--remesh-max-edge"] = true;
     for (const char* k : { "--quads", "--no-fair", "--no-decimate" })
       known[k] = false;
   }

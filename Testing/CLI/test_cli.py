@@ -157,6 +157,12 @@ def test_surface_nets_extraction():
     assert 0 < r.GetNumberOfCells() < b.GetNumberOfCells()
     assert pairs(r) == pairs(b)
     one_line_error(run("surface", "phantom:torso:20", "-o", path("x.vtp"), "--remesh", "0", expect=2)[0], "--remesh")
+    one_line_error(run("surface", "phantom:torso:20", "-o", path("x.vtp"), "--extract", "nets", "--remesh",
+                       "--remesh-adaptivity", "-1", expect=2)[0], "--remesh-adaptivity")
+    ad = path("adaptive.vtp")
+    run("surface", "phantom:torso:40", "-o", ad, "--extract", "nets", "--remesh", "2", "--remesh-adaptivity", "0.3",
+        "--remesh-max-edge", "6")
+    assert pairs(read_vtp(ad)) == pairs(b)
 
 
 def test_deterministic_across_threads_and_runs():
