@@ -39,6 +39,7 @@ set(core_sources
   Core/surface_nets.cxx
   Core/remesh.cxx
   Core/surface_topology.cxx
+  Core/tet_refine.cxx
   Core/tetgen_process.cxx
   Core/tetrahedralize.cxx
   Core/triangle_geometry.cxx)
@@ -66,6 +67,7 @@ set(core_headers
   Core/remesh.h
   Core/surface_mesh.h
   Core/surface_topology.h
+  Core/tet_refine.h
   Core/tetgen_process.h
   Core/tetrahedralize.h
   Core/triangle_geometry.h

@@ -28,7 +28,8 @@ biomesh_gtest(biomesh_core_tests
   Core/test_remesh.cxx
   Core/test_surface_topology.cxx
   Core/test_tetgen_process.cxx
-  Core/test_tetrahedralize.cxx)
+  Core/test_tetrahedralize.cxx
+  Core/test_tet_refine.cxx)
 
 # Acceptance runs on 128^3 phantoms (tens of seconds).
 biomesh_gtest(biomesh_acceptance_tests

@@ -1,0 +1,223 @@
+#include "tet_refine.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "errors.h"
+#include "memory_budget.h"
+
+namespace biomesh
+{
+namespace
+{
+using Edge = std::pair<int64_t, int64_t>;
+
+struct Refiner
+{
+  std::vector<double> P;
+  std::vector<std::array<int64_t, 4>> T;
+  std::vector<int32_t> M;
+  std::vector<uint8_t> alive, flag;
+  std::map<Edge, std::vector<int64_t>> edgeTets;
+  std::map<Edge, int64_t> midpoint;
+  int64_t bisections = 0;
+
+  static Edge key(int64_t a, int64_t b) { return { std::min(a, b), std::max(a, b) }; }
+
+  double len2(const Edge& e) const
+  {
+    double s = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double d = P[size_t(3 * e.first + k)] - P[size_t(3 * e.second + k)];
+      s += d * d;
+    }
+    return s;
+  }
+  // Strict total order: longer first, ties by node ids.
+  bool longer(const Edge& a, const Edge& b) const
+  {
+    const double la = len2(a), lb = len2(b);
+    if (la != lb)
+      return la > lb;
+    return a < b;
+  }
+  Edge longest_edge(int64_t t) const
+  {
+    const auto& v = T[size_t(t)];
+    Edge best = key(v[0], v[1]);
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+      {
+        const Edge e = key(v[size_t(i)], v[size_t(j)]);
+        if (longer(e, best))
+          best = e;
+      }
+    return best;
+  }
+  void add_tet(const std::array<int64_t, 4>& v, int32_t m, uint8_t f)
+  {
+    const int64_t t = int64_t(T.size());
+    T.push_back(v);
+    M.push_back(m);
+    alive.push_back(1);
+    flag.push_back(f);
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+        edgeTets[key(v[size_t(i)], v[size_t(j)])].push_back(t);
+  }
+  void remove_tet(int64_t t)
+  {
+    alive[size_t(t)] = 0;
+    const auto& v = T[size_t(t)];
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j)
+      {
+        auto it = edgeTets.find(key(v[size_t(i)], v[size_t(j)]));
+        auto& l = it->second;
+        l.erase(std::remove(l.begin(), l.end(), t), l.end());
+        if (l.empty())
+          edgeTets.erase(it);
+      }
+  }
+  // Bisects edge e after making it the longest edge of every tet around it (LEPP).
+  void bisect(const Edge& e)
+  {
+    for (;;)
+    {
+      auto it = edgeTets.find(e);
+      if (it == edgeTets.end())
+        return; // already split by a recursive call
+      bool ready = true;
+      const std::vector<int64_t> around = it->second;
+      for (int64_t t : around)
+      {
+        const Edge le = longest_edge(t);
+        if (le != e)
+        {
+          bisect(le); // strictly longer: the recursion ends
+          ready = false;
+          break;
+        }
+      }
+      if (ready)
+        break;
+    }
+    const std::vector<int64_t> around = edgeTets.at(e);
+    const int64_t m = int64_t(P.size() / 3);
+    for (int k = 0; k < 3; ++k)
+      P.push_back(0.5 * (P[size_t(3 * e.first + k)] + P[size_t(3 * e.second + k)]));
+    for (int64_t t : around)
+    {
+      const std::array<int64_t, 4> v = T[size_t(t)];
+      const int32_t mat = M[size_t(t)];
+      const uint8_t f = flag[size_t(t)];
+      remove_tet(t);
+      std::array<int64_t, 4> c1 = v, c2 = v;
+      for (int i = 0; i < 4; ++i)
+      {
+        if (v[size_t(i)] == e.first)
+          c1[size_t(i)] = m; // replacing a node by a point of its edge keeps the orientation
+        if (v[size_t(i)] == e.second)
+          c2[size_t(i)] = m;
+      }
+      add_tet(c1, mat, f);
+      add_tet(c2, mat, f);
+    }
+    ++bisections;
+  }
+};
+} // namespace
+
+VolumeMesh refine_tets(
+  const VolumeMesh& mesh, const TetRefineParams& p, TetRefineReport* report, const ProgressFn& progress)
+{
+  if (mesh.verts_per_cell != 4)
+    throw InvalidInputError("tet refinement needs tetrahedra (use BioMesh Refine Hex for hexahedra)");
+  validate_cells(mesh, true);
+  if (mesh.cell_count() == 0)
+    throw InvalidInputError("the mesh has no cells");
+  if (p.levels < 0 || p.levels > 8)
+    throw InvalidInputError("refinement levels must be between 0 and 8");
+  if (!p.marked.empty() && p.marked.size() != size_t(mesh.cell_count()))
+    throw InvalidInputError("the refinement marks need one value per cell");
+  for (const auto& s : p.near)
+    if (!(s[3] > 0) || !std::isfinite(s[0] + s[1] + s[2] + s[3]))
+      throw InvalidInputError("a refinement sphere needs a finite centre and a positive radius");
+  for (double x : mesh.points)
+    if (!std::isfinite(x))
+      throw InvalidInputError("the mesh has non-finite points");
+  const ProgressRange prog(progress);
+  Refiner R;
+  R.P = mesh.points;
+  const int64_t nc = mesh.cell_count();
+  int64_t marked = 0;
+  for (int64_t c = 0; c < nc; ++c)
+  {
+    const int64_t* q = mesh.cells.data() + 4 * c;
+    bool mark = !p.marked.empty() && p.marked[size_t(c)];
+    mark |= std::find(p.materials.begin(), p.materials.end(), mesh.material[size_t(c)]) != p.materials.end();
+    for (const auto& s : p.near)
+    {
+      if (mark)
+        break;
+      double cen[3] = { 0, 0, 0 };
+      for (int i = 0; i < 4 && !mark; ++i)
+      {
+        double d2 = 0;
+        for (int k = 0; k < 3; ++k)
+        {
+          const double x = mesh.points[size_t(3 * q[i] + k)];
+          cen[k] += 0.25 * x;
+          d2 += (x - s[size_t(k)]) * (x - s[size_t(k)]);
+        }
+        mark = d2 <= s[3] * s[3];
+      }
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k)
+        d2 += (cen[k] - s[size_t(k)]) * (cen[k] - s[size_t(k)]);
+      mark |= d2 <= s[3] * s[3];
+    }
+    marked += mark;
+    R.add_tet({ q[0], q[1], q[2], q[3] }, mesh.material[size_t(c)], mark ? 1 : 0);
+  }
+  // 8x the cells of the marked region per level, plus propagation: ~200 bytes per new tet.
+  check_memory("refining " + std::to_string(marked) + " tets " + std::to_string(p.levels) + " levels",
+    200.0 * (double(nc) + double(marked) * std::pow(8.0, p.levels) * 1.5));
+  const int rounds = 3 * p.levels;
+  for (int r = 0; r < rounds; ++r)
+  {
+    // The tets flagged now (their children inherit the flag and wait for the next round).
+    std::vector<int64_t> todo;
+    for (int64_t t = 0; t < int64_t(R.T.size()); ++t)
+      if (R.alive[size_t(t)] && R.flag[size_t(t)])
+        todo.push_back(t);
+    // Each tet flagged at the start of the round is bisected once across its longest edge,
+    // unless propagation split it already (its flagged children wait for the next round).
+    for (int64_t t : todo)
+      if (R.alive[size_t(t)])
+        R.bisect(R.longest_edge(t));
+    prog(double(r + 1) / double(std::max(rounds, 1)));
+  }
+  VolumeMesh out;
+  out.verts_per_cell = 4;
+  out.points = R.P;
+  for (int64_t t = 0; t < int64_t(R.T.size()); ++t)
+    if (R.alive[size_t(t)])
+    {
+      out.cells.insert(out.cells.end(), R.T[size_t(t)].begin(), R.T[size_t(t)].end());
+      out.material.push_back(R.M[size_t(t)]);
+    }
+  if (report)
+  {
+    report->cells_in = nc;
+    report->cells_out = out.cell_count();
+    report->points_out = out.point_count();
+    report->marked = marked;
+    report->bisections = R.bisections;
+  }
+  return out;
+}
+} // namespace biomesh

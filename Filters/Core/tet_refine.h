@@ -1,0 +1,43 @@
+#pragma once
+// Conforming refinement of marked tetrahedra by longest-edge bisection with propagation
+// (Rivara's longest-edge propagation path): a marked tet is bisected across its longest edge;
+// every tet sharing that edge is split too, after first bisecting its own longer edges, so the
+// mesh never has hanging nodes. Interfaces and the boundary stay exactly where they are (new
+// nodes are edge midpoints); children keep their parent's material.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "progress.h"
+#include "volume_mesh.h"
+
+namespace biomesh
+{
+/// Which tets to refine and how much. A tet is marked when any criterion holds.
+struct TetRefineParams
+{
+  /// Tets of these materials.
+  std::vector<int32_t> materials;
+  /// Spheres (x, y, z, radius): tets with a node or their centroid inside.
+  std::vector<std::array<double, 4>> near;
+  /// Per-cell marks of the input (non-zero = refine); empty: none.
+  std::vector<uint8_t> marked;
+  /// Levels: each level bisects every marked tet (and its marked descendants) three times,
+  /// so a marked tet's volume drops 8-fold per level. Default 1.
+  int levels = 1;
+};
+
+/// What refine_tets() did.
+struct TetRefineReport
+{
+  int64_t cells_in = 0, cells_out = 0, points_out = 0;
+  int64_t marked = 0;     ///< tets marked at the first level
+  int64_t bisections = 0; ///< edges split (each splits every tet around it)
+};
+
+/// Refines `mesh` (tets with materials). Deterministic: edges are ordered by length, ties by
+/// their node ids. Volumes per material are kept exactly (up to rounding), no tet inverts.
+/// \throw InvalidInputError non-tets, missing materials, ids out of range, bad parameters.
+VolumeMesh refine_tets(const VolumeMesh& mesh, const TetRefineParams& params, TetRefineReport* report = nullptr,
+  const ProgressFn& progress = {});
+} // namespace biomesh
