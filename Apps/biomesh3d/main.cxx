@@ -445,9 +445,9 @@ vtkSmartPointer<vtkPolyData> make_surface(
   }
   if (a.has("--background"))
     ss->SetBackgroundLabel(to_int(a.get("--background"), "--background"));
-  if (a.has("--keep"))
-    for (double l : to_list(a.get("--keep"), "--keep"))
-      ss->AddKeepLabel(int(l));
+  const std::vector<double> keep = a.has("--keep") ? to_list(a.get("--keep"), "--keep") : std::vector<double>();
+  for (double l : keep)
+    ss->AddKeepLabel(int(l));
   // Surface nets are already smooth: no fairing unless asked for with --fair-iterations.
   const bool doFair = !a.has("--no-fair") && (!nets || a.has("--fair-iterations"));
   // Remeshing replaces decimation (unless --decimate is given as well).
@@ -462,15 +462,30 @@ vtkSmartPointer<vtkPolyData> make_surface(
     run(ss.Get(), "stair-step surface");
     surface = ss->GetOutput();
   }
+  // The stair-step surface encloses the voxel volumes exactly: measure them there (for nets
+  // before the surface is replaced, outside the timed extraction).
+  auto measureVoxelVolumes = [&]()
+  {
+    if (!voxelVolumes)
+      return;
+    biomesh::SurfaceMesh sm;
+    std::string error;
+    if (biomesh::vtkconv::polydata_to_surface(surface, sm, error))
+    {
+      const std::vector<int32_t> labels = biomesh::surface_labels(sm);
+      const auto vols = biomesh::material_volumes(sm, labels);
+      for (size_t i = 0; i < labels.size(); ++i)
+        (*voxelVolumes)[labels[i]] = vols[i];
+    }
+  };
   if (nets)
   {
     vtkNew<vtkBioMeshSurfaceNets> sn;
     sn->SetInputData(image);
     sn->SetResampleFactor(ss->GetResampleFactor());
     sn->SetBackgroundLabel(ss->GetBackgroundLabel());
-    if (a.has("--keep"))
-      for (double l : to_list(a.get("--keep"), "--keep"))
-        sn->AddKeepLabel(int(l));
+    for (double l : keep)
+      sn->AddKeepLabel(int(l));
     if (a.has("--nets-iterations"))
     {
       const int n = to_int(a.get("--nets-iterations"), "--nets-iterations");
@@ -479,20 +494,7 @@ vtkSmartPointer<vtkPolyData> make_surface(
       sn->SetNumberOfIterations(n);
     }
     sn->SetOutputTriangles(!a.has("--quads"));
-    if (voxelVolumes)
-    {
-      // The stair-step surface encloses the voxel volumes exactly: measure them there.
-      biomesh::SurfaceMesh sm;
-      std::string error;
-      if (biomesh::vtkconv::polydata_to_surface(surface, sm, error))
-      {
-        const std::vector<int32_t> labels = biomesh::surface_labels(sm);
-        const auto vols = biomesh::material_volumes(sm, labels);
-        for (size_t i = 0; i < labels.size(); ++i)
-          (*voxelVolumes)[labels[i]] = vols[i];
-      }
-      voxelVolumes = nullptr;
-    }
+    measureVoxelVolumes();
     t0 = Clock::now();
     run(sn.Get(), "surface nets");
     surface = sn->GetOutput();
@@ -508,18 +510,8 @@ vtkSmartPointer<vtkPolyData> make_surface(
     { { "triangles", double(surface->GetNumberOfCells()) },
       { "points", double(surface->GetNumberOfPoints()) } } });
   rep.print_stage(rep.stages.back());
-  if (voxelVolumes)
-  {
-    biomesh::SurfaceMesh sm;
-    std::string error;
-    if (biomesh::vtkconv::polydata_to_surface(surface, sm, error))
-    {
-      const std::vector<int32_t> labels = biomesh::surface_labels(sm);
-      const auto vols = biomesh::material_volumes(sm, labels);
-      for (size_t i = 0; i < labels.size(); ++i)
-        (*voxelVolumes)[labels[i]] = vols[i];
-    }
-  }
+  if (!nets)
+    measureVoxelVolumes();
 
   if (doFair)
   {

@@ -183,11 +183,7 @@ void validate_hexes(const VolumeMesh& m)
     throw InvalidInputError("the hex mesh has no cells");
   if (m.verts_per_cell != 8)
     throw InvalidInputError("layer insertion needs a mesh of hexahedra");
-  if (m.material.size() != size_t(m.cell_count()))
-    throw InvalidInputError("the hex mesh needs one material label per cell");
-  for (int64_t v : m.cells)
-    if (v < 0 || v >= m.point_count())
-      throw InvalidInputError("a hex uses point id " + std::to_string(v) + ", out of range");
+  validate_cells(m, true);
 }
 } // namespace
 

@@ -1800,7 +1800,7 @@ VolumeMesh improve_mesh(
     throw InvalidInputError("mesh improvement needs tetrahedra or hexahedra");
   if (mesh.cell_count() == 0)
     throw InvalidInputError("the mesh has no cells");
-  validate_cells(mesh);
+  validate_cells(mesh, true); // node ids in range, one material per cell
   // Cells that repeat a node, or tet faces shared by more than two tets, are not a mesh the
   // improvement can work on (found by fuzzing: edge removal read past its ring).
   {
@@ -1831,13 +1831,8 @@ VolumeMesh improve_mesh(
   // cell corner and ~150 per node.
   check_memory("improving " + std::to_string(mesh.cell_count()) + " cells",
     40.0 * double(mesh.cell_count()) * mesh.verts_per_cell + 150.0 * double(mesh.point_count()));
-  if (mesh.material.size() != size_t(mesh.cell_count()))
-    throw InvalidInputError("the mesh needs one material label per cell");
   if (p.iterations < 0)
     throw InvalidInputError("iterations must be at least 0");
-  for (int64_t id : mesh.cells)
-    if (id < 0 || id >= mesh.point_count())
-      throw InvalidInputError("a cell uses point id " + std::to_string(id) + ", out of range");
   for (int64_t id : p.pinned)
     if (id < 0 || id >= mesh.point_count())
       throw InvalidInputError("pinned point id " + std::to_string(id) + " is out of range");

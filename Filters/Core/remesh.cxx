@@ -741,6 +741,14 @@ void relax_pass(Work& w, const Reference& ref)
   // Guard: a triangle whose smallest angle fell below min(20 degrees, its old smallest
   // angle) puts its vertices back; repeated until none does (Jacobi moves have no quality
   // control of their own: on the 128^3 torso they left a 2.3-degree triangle).
+  // The bound per face depends only on the positions before the move: compute it once.
+  std::vector<double> bound(size_t(w.nf()), 0.0);
+  for (int64_t f = 0; f < w.nf(); ++f)
+    if (w.alive(f))
+    {
+      const auto& t = w.T[size_t(f)];
+      bound[size_t(f)] = std::min(25.0, min_angle_deg(w.P[size_t(t[0])], w.P[size_t(t[1])], w.P[size_t(t[2])])) - 1e-9;
+    }
   for (int round = 0; round < 10; ++round)
   {
     std::vector<int64_t> back;
@@ -749,9 +757,8 @@ void relax_pass(Work& w, const Reference& ref)
       if (!w.alive(f))
         continue;
       const auto& t = w.T[size_t(f)];
-      const double before = min_angle_deg(w.P[size_t(t[0])], w.P[size_t(t[1])], w.P[size_t(t[2])]);
       const double after = min_angle_deg(next[size_t(t[0])], next[size_t(t[1])], next[size_t(t[2])]);
-      if (after < std::min(25.0, before) - 1e-9)
+      if (after < bound[size_t(f)])
         for (int64_t v : t)
           if (next[size_t(v)] != w.P[size_t(v)])
             back.push_back(v);
