@@ -45,6 +45,7 @@
 #include "vtkBioMeshStairStepSurface.h"
 #include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshSurfaceNets.h"
+#include "vtkBioMeshRemesh.h"
 #include "vtkBioMeshTetrahedralize.h"
 
 namespace
@@ -241,6 +242,56 @@ TEST(SurfaceNetsFilter, SmoothPartitionThatTetGenMeshes)
   empty->SetInputData(image_of<vtkIntArray>(biomesh::test::make_volume(4, 4, 4, 0)));
   empty->Update();
   EXPECT_NE(ee.text.find("single label"), std::string::npos) << ee.text;
+}
+
+TEST(RemeshFilter, RemeshesNetsKeepingThePartitionAndRefusesBadInput)
+{
+  vtkNew<vtkBioMeshPhantomSource> src;
+  src->SetDimensions(32, 28, 24);
+  vtkNew<vtkBioMeshSurfaceNets> nets;
+  nets->SetInputConnection(src->GetOutputPort());
+  vtkNew<vtkBioMeshRemesh> rm;
+  rm->SetInputConnection(nets->GetOutputPort());
+  rm->SetTargetEdgeLength(2.0);
+  Errors e(rm);
+  rm->Update();
+  vtkPolyData* out = rm->GetOutput();
+  ASSERT_GT(out->GetNumberOfCells(), 100) << e.text;
+  EXPECT_LT(out->GetNumberOfCells(), nets->GetOutput()->GetNumberOfCells());
+  ASSERT_NE(out->GetPointData()->GetArray("VertexKind"), nullptr);
+  biomesh::SurfaceMesh s;
+  std::string err;
+  ASSERT_TRUE(biomesh::vtkconv::polydata_to_surface(out, s, err)) << err;
+  EXPECT_TRUE(biomesh::surface_topology(s).closed_and_oriented());
+  // A surface without Materials: an error, an empty output, no crash.
+  vtkNew<vtkPolyData> plain;
+  vtkNew<vtkPoints> pts;
+  pts->InsertNextPoint(0, 0, 0);
+  pts->InsertNextPoint(1, 0, 0);
+  pts->InsertNextPoint(0, 1, 0);
+  vtkNew<vtkCellArray> tri;
+  const vtkIdType ids[3] = { 0, 1, 2 };
+  tri->InsertNextCell(3, ids);
+  plain->SetPoints(pts);
+  plain->SetPolys(tri);
+  vtkNew<vtkBioMeshRemesh> bad;
+  Errors be(bad);
+  bad->SetInputData(plain);
+  bad->Update();
+  EXPECT_NE(be.text.find("Remesh"), std::string::npos) << be.text;
+  EXPECT_EQ(bad->GetOutput()->GetNumberOfCells(), 0);
+  // An open surface with Materials: refused as not a partition.
+  vtkNew<vtkIntArray> m;
+  m->SetName("Materials");
+  m->SetNumberOfComponents(2);
+  m->InsertNextTuple2(0, 1);
+  plain->GetCellData()->AddArray(m);
+  vtkNew<vtkBioMeshRemesh> open;
+  Errors oe(open);
+  open->SetInputData(plain);
+  open->Update();
+  EXPECT_NE(oe.text.find("partition"), std::string::npos) << oe.text;
+  EXPECT_EQ(open->GetOutput()->GetNumberOfCells(), 0);
 }
 
 TEST(StairStepFilter, BadInputsFailWithMessages)
