@@ -67,12 +67,14 @@ if(NOT BIOMESH_SANITIZE)
     add_test(NAME gui.paraview_smoke
       COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/GUI/test_gui.py" "${PARAVIEW_EXECUTABLE}"
         "${biomesh_plugin_file}" "${CMAKE_CURRENT_BINARY_DIR}/gui")
-    set_tests_properties(gui.paraview_smoke PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+    # Both start an X server (xvfb-run -a): started together they can race for the same display
+    # ("bad X server connection"), so they never run at the same time.
+    set_tests_properties(gui.paraview_smoke PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RESOURCE_LOCK xserver)
     add_test(NAME gui.readme_figures
       COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/GUI/test_figures.sh" "${PVPYTHON_EXECUTABLE}"
         "${PROJECT_SOURCE_DIR}/Apps/examples/readme_figures.py" "${BIOMESH_PYTHON_BUILD_DIR}"
         "${CMAKE_CURRENT_BINARY_DIR}/figures")
-    set_tests_properties(gui.readme_figures PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+    set_tests_properties(gui.readme_figures PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77 RESOURCE_LOCK xserver)
   else()
     message(WARNING "paraview (the GUI) not found: the GUI smoke test is not registered")
   endif()

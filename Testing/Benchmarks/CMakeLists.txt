@@ -4,7 +4,7 @@ foreach(b phantom stair_step surface_nets remesh tetrahedralize quality fair_dec
   add_executable(biomesh_bench_${b} bench_${b}.cxx)
   target_link_libraries(biomesh_bench_${b} PRIVATE BioMesh3D::Filters VTK::CommonCore
     VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore VTK::FiltersGeneral
-    VTK::FiltersVerdict VTK::ImagingSources)
+    VTK::FiltersVerdict VTK::FiltersSources VTK::ImagingSources)
   add_test(NAME bench.smoke.${b} COMMAND biomesh_bench_${b} --quick)
 endforeach()
 target_include_directories(biomesh_bench_tetrahedralize PRIVATE "${TETGEN_INCLUDE_DIR}")

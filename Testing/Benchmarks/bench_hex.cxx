@@ -12,11 +12,13 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkSphereSource.h>
 #include <vtkThreshold.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkCellArray.h>
 #include <vtkGenericCell.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "bench_common.h"
@@ -62,6 +64,21 @@ int main(int argc, char** argv)
     const double ts = bench::seconds([&] { th->Modified(); th->Update(); }, o.reps);
     std::printf("%4d^3 %18lld %10.3f %10.2f %10.3f %8.2f %10.0f\n", n, (long long)m.cell_count(), t,
       double(m.cell_count()) / t / 1e6, ts, t / ts, bench::peak_rss_mb());
+  }
+  // (1b) The ellipsoid source beside vtkSphereSource at about the same triangle count.
+  std::printf("\n%-14s %10s %10s %12s %12s %8s\n", "ellipsoid", "triangles", "ours s", "vtkSphere s", "VTK tris", "ratio");
+  for (int sub : o.quick ? std::vector<int>{ 3 } : std::vector<int>{ 5, 7 })
+  {
+    SurfaceMesh e;
+    const double te = bench::seconds([&] { e = bumpy_ellipsoid({ 0, 0, 0 }, { 20, 16, 14 }, 0.06, 3.0, sub, 1, 0); }, o.reps);
+    // A UV sphere with n x n/2 quads split in two: about 2 n^2/2 = n^2 triangles.
+    const int res = int(std::sqrt(double(e.face_count())));
+    vtkNew<vtkSphereSource> sp;
+    sp->SetThetaResolution(res);
+    sp->SetPhiResolution(res);
+    const double tv = bench::seconds([&] { sp->Modified(); sp->Update(); }, o.reps);
+    std::printf("subdiv %-7d %10lld %10.4f %12.4f %12lld %8.2f\n", sub, (long long)e.face_count(), te, tv,
+      (long long)sp->GetOutput()->GetNumberOfCells(), te / tv);
   }
   // (2) Layer insertion.
   struct Case
