@@ -65,13 +65,13 @@ int main(int argc, char** argv)
     std::printf("%4d^3 %18lld %10.3f %10.2f %10.3f %8.2f %10.0f\n", n, (long long)m.cell_count(), t,
       double(m.cell_count()) / t / 1e6, ts, t / ts, bench::peak_rss_mb());
   }
-  // (1b) The ellipsoid source beside vtkSphereSource at about the same triangle count.
+  // (1b) The ellipsoid source beside vtkSphereSource (the VTK counterpart at a similar resolution).
   std::printf("\n%-14s %10s %10s %12s %12s %8s\n", "ellipsoid", "triangles", "ours s", "vtkSphere s", "VTK tris", "ratio");
   for (int sub : o.quick ? std::vector<int>{ 3 } : std::vector<int>{ 5, 7 })
   {
     SurfaceMesh e;
     const double te = bench::seconds([&] { e = bumpy_ellipsoid({ 0, 0, 0 }, { 20, 16, 14 }, 0.06, 3.0, sub, 1, 0); }, o.reps);
-    // A UV sphere with n x n/2 quads split in two: about 2 n^2/2 = n^2 triangles.
+    // A UV sphere of resolution sqrt(n) in both angles (about 2n triangles: twice ours).
     const int res = int(std::sqrt(double(e.face_count())));
     vtkNew<vtkSphereSource> sp;
     sp->SetThetaResolution(res);
