@@ -12,6 +12,9 @@ set(classes
   VTK/vtkBioMeshMeshWriter
   VTK/vtkBioMeshPhantomSource
   VTK/vtkBioMeshQuality
+  VTK/vtkBioMeshRefineBase
+  VTK/vtkBioMeshRefineHex
+  VTK/vtkBioMeshRefineTet
   VTK/vtkBioMeshStairStepSurface
   VTK/vtkBioMeshSurfaceNets
   VTK/vtkBioMeshRemesh
@@ -21,6 +24,8 @@ set(classes
 set(core_sources
   Core/fair.cxx
   Core/hex_mesh.cxx
+  Core/hex_refine.cxx
+  Core/hex_templates.cxx
   Core/hole_filling.cxx
   Core/label_volume.cxx
   Core/mesh_agreement.cxx
@@ -48,6 +53,8 @@ set(core_headers
   Core/errors.h
   Core/fair.h
   Core/hex_mesh.h
+  Core/hex_refine.h
+  Core/hex_templates.h
   Core/hole_filling.h
   Core/label_volume.h
   Core/mesh_agreement.h

@@ -15,6 +15,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_decimate.cxx
   Core/test_fair.cxx
   Core/test_hex_mesh.cxx
+  Core/test_hex_refine.cxx
   Core/test_hole_filling.cxx
   Core/test_label_volume.cxx
   Core/test_mesh_improvement.cxx
@@ -30,6 +31,13 @@ biomesh_gtest(biomesh_core_tests
   Core/test_tetgen_process.cxx
   Core/test_tetrahedralize.cxx
   Core/test_tet_refine.cxx)
+
+# The hex refinement templates, checked exhaustively by a dependency-free program.
+add_executable(biomesh_hex_templates_check Core/hex_templates_check.cxx)
+target_link_libraries(biomesh_hex_templates_check PRIVATE BioMesh3D::Filters)
+target_include_directories(biomesh_hex_templates_check PRIVATE "${CMAKE_SOURCE_DIR}/Filters/Core")
+add_test(NAME HexTemplates.Exhaustive COMMAND biomesh_hex_templates_check)
+set_tests_properties(HexTemplates.Exhaustive PROPERTIES TIMEOUT 120 LABELS unit)
 
 # Acceptance runs on 128^3 phantoms (tens of seconds).
 biomesh_gtest(biomesh_acceptance_tests
@@ -83,7 +91,7 @@ endif()
 # The command line tool, each case its own test; outputs are read back with VTK's readers.
 foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quality surface_nets_extraction
     deterministic_across_threads_and_runs
-    improve_command
+    improve_command refine_command tet_electrodes
     phantom_command_writes_readable_volumes bad_inputs hex_commands torso_96_end_to_end
     large_anisotropic_volume_resample_3)
   add_test(NAME cli.${case}

@@ -69,6 +69,18 @@
         <Documentation>Points (x y z) to insert as mesh nodes (TetGen -i), e.g. electrode
         positions. Empty by default.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="Electrodes" command="AddElectrode" clean_command="RemoveAllElectrodes"
+                            repeat_command="1" number_of_elements_per_command="5" number_of_elements="0">
+        <Documentation>Electrodes, five numbers each: position x y z, radius and target edge
+        length. The position becomes a mesh node; every tet with a node inside the sphere gets
+        edges no longer than the size; outside, the size grows by the gradation. Empty by
+        default.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Gradation" command="SetGradation" number_of_elements="1" default_values="1.3">
+        <DoubleRangeDomain name="range" min="1.01" max="10"/>
+        <Documentation>How fast the electrode sizes grow away from the spheres: neighbouring
+        tets differ in size by about this factor (default 1.3).</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="RunInChildProcess" command="SetRunInChildProcess" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
         <Documentation>Run TetGen in a child process (default on), so that a TetGen crash on a
@@ -92,6 +104,10 @@
         <Property name="KeepBoundary"/>
         <Property name="BackgroundLabel"/>
         <Property name="ExtraPoints"/>
+      </PropertyGroup>
+      <PropertyGroup label="Electrodes">
+        <Property name="Electrodes"/>
+        <Property name="Gradation"/>
       </PropertyGroup>
       <PropertyGroup label="TetGen process">
         <Property name="RunInChildProcess"/>

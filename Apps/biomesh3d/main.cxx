@@ -8,6 +8,7 @@
 // INPUT is a label volume file (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti) or a phantom spec
 // (phantom:torso, phantom:spheres, phantom:liver, optionally :DIMS[:SPACING]).
 #include <vtkCellData.h>
+#include <vtkCellType.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
 #include <vtkImageData.h>
@@ -52,6 +53,8 @@
 #include "vtkBioMeshMeshWriter.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
+#include "vtkBioMeshRefineHex.h"
+#include "vtkBioMeshRefineTet.h"
 #include "vtkBioMeshStairStepSurface.h"
 #include "vtkBioMeshSurfaceNets.h"
 #include "vtkBioMeshRemesh.h"
@@ -71,6 +74,7 @@ const char* kUsage =
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V] [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
+  "                [--electrode X,Y,Z,R,SIZE]... [--gradation G (1.3)]\n"
   "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
   "                [--method M] [--iterations N] [--fixed-surface]\n"
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
@@ -643,11 +647,15 @@ vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
   const auto t0 = Clock::now();
   vtkNew<vtkBioMeshImproveMesh> imp;
   imp->SetInputData(mesh);
-  if (a.has("--extra-point"))
+  std::vector<std::string> fixedPoints;
+  for (const char* opt : { "--extra-point", "--electrode" })
+    if (a.has(opt))
+      fixedPoints.insert(fixedPoints.end(), a.options.at(opt).begin(), a.options.at(opt).end());
+  if (!fixedPoints.empty())
   {
-    for (const auto& s : a.options.at("--extra-point"))
+    for (const auto& s : fixedPoints)
     {
-      const auto p = to_list(s, "--extra-point");
+      const auto p = to_list(s, "--extra-point/--electrode");
       for (vtkIdType i = mesh->GetNumberOfPoints() - 1; i >= 0; --i)
       {
         double x[3];
@@ -771,6 +779,18 @@ int cmd_tet(const Args& a)
       tet->AddExtraPoint(p[0], p[1], p[2]);
     }
   }
+  if (a.has("--electrode"))
+  {
+    for (const auto& s : a.options.at("--electrode"))
+    {
+      const auto p = to_list(s, "--electrode");
+      if (p.size() != 5)
+        fail("--electrode takes X,Y,Z,R,SIZE (position, radius, target edge length)", 2);
+      tet->AddElectrode(p[0], p[1], p[2], p[3], p[4]);
+    }
+    if (a.has("--gradation"))
+      tet->SetGradation(to_double(a.get("--gradation"), "--gradation"));
+  }
   run(tet.Get(), "tetrahedralize");
   vtkUnstructuredGrid* mesh = tet->GetOutput();
   auto* regions = vtkIntArray::SafeDownCast(mesh->GetFieldData()->GetArray("RegionLabels"));
@@ -778,6 +798,16 @@ int cmd_tet(const Args& a)
     { { "tets", double(mesh->GetNumberOfCells()) }, { "points", double(mesh->GetNumberOfPoints()) },
       { "regions", double(regions ? regions->GetNumberOfTuples() : 0) } } });
   rep.print_stage(rep.stages.back());
+  if (vtkDataArray* es = mesh->GetFieldData()->GetArray("ElectrodeSizing"))
+  {
+    rep.stages.push_back({ "electrode sizing", 0.0,
+      { { "tets_in_spheres", es->GetComponent(0, 0) }, { "max_edge_over_size_x1000", 1000 * es->GetComponent(0, 1) },
+        { "bisection_rounds", es->GetComponent(0, 2) }, { "uniform_mesh_tets", es->GetComponent(0, 3) } } });
+    rep.print_stage(rep.stages.back());
+    std::printf("  electrodes: %.0f tets in the spheres, longest edge %.3f of the size; the whole mesh has %lld tets, "
+                "a uniform mesh of the smallest size about %.0f\n",
+      es->GetComponent(0, 0), es->GetComponent(0, 1), (long long)mesh->GetNumberOfCells(), es->GetComponent(0, 3));
+  }
   if (mesh->GetNumberOfCells() == 0)
     fail("TetGen produced no tetrahedra");
 
@@ -943,6 +973,96 @@ int cmd_improve(const Args& a)
   std::printf("\nbefore improvement:");
   print_quality(rep.qualityBefore);
   std::printf("\nafter improvement:");
+  print_quality(rep.quality);
+  if (a.has("--report"))
+    rep.write_json(a.get("--report"));
+  return 0;
+}
+
+int cmd_refine(const Args& a)
+{
+  if (a.positional.size() != 1)
+    fail("refine takes one MESH", 2);
+  Report rep;
+  rep.command = "refine";
+  rep.input = a.positional[0];
+  rep.output = output_of(a, ".vtu");
+  const auto t0 = Clock::now();
+  std::string error;
+  vtkSmartPointer<vtkDataObject> d = biomesh::io::read_data(rep.input, error);
+  if (!d)
+    fail(error);
+  vtkUnstructuredGrid* mesh = vtkUnstructuredGrid::SafeDownCast(d);
+  if (!mesh || mesh->GetNumberOfCells() == 0)
+    fail("'" + rep.input + "' is not a mesh with cells (a .vtu or legacy .vtk unstructured grid)");
+  rep.stages.push_back({ "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
+  rep.print_stage(rep.stages.back());
+  const int type = mesh->GetCellType(0);
+  const bool hex = type == VTK_HEXAHEDRON || type == VTK_VOXEL;
+  if (!hex && type != VTK_TETRA)
+    fail("refine needs a tet or hex mesh (cell 0 is of VTK type " + std::to_string(type) + ")");
+  if (!a.has("--materials") && !a.has("--near") && !a.has("--mark-array"))
+    fail("refine needs --materials, --near or --mark-array to say what to refine", 2);
+  quality_stage(mesh, a, rep, "quality before");
+  rep.qualityBefore = rep.quality;
+  vtkNew<vtkBioMeshRefineTet> rt;
+  vtkNew<vtkBioMeshRefineHex> rh;
+  vtkBioMeshRefineBase* r = hex ? static_cast<vtkBioMeshRefineBase*>(rh) : rt;
+  r->SetInputData(mesh);
+  for (double m : a.has("--materials") ? to_list(a.get("--materials"), "--materials") : std::vector<double>())
+    r->AddMaterial(int(m));
+  if (a.has("--near"))
+    for (const auto& s : a.options.at("--near"))
+    {
+      const auto p = to_list(s, "--near");
+      if (p.size() != 4)
+        fail("--near takes X,Y,Z,R", 2);
+      r->AddSphere(p[0], p[1], p[2], p[3]);
+    }
+  if (a.has("--mark-array"))
+    r->SetMarkArrayName(a.get("--mark-array"));
+  if (a.has("--levels"))
+  {
+    const int n = to_int(a.get("--levels"), "--levels");
+    if (n < 1 || n > (hex ? 4 : 8))
+      fail(std::string("--levels must be between 1 and ") + (hex ? "4 for hexes" : "8 for tets"), 2);
+    r->SetNumberOfLevels(n);
+  }
+  if (a.has("--scheme") || a.has("--smooth"))
+  {
+    if (!hex)
+      fail("--scheme and --smooth apply to hex meshes; tets are refined by longest-edge bisection", 2);
+    const std::string sc = a.get("--scheme", "auto");
+    if (sc == "auto")
+      rh->SetScheme(vtkBioMeshRefineHex::AUTOMATIC);
+    else if (sc == "convex")
+      rh->SetScheme(vtkBioMeshRefineHex::CONVEX);
+    else if (sc == "node")
+      rh->SetScheme(vtkBioMeshRefineHex::NODE);
+    else
+      fail("--scheme must be auto, convex or node", 2);
+    rh->SetSmooth(a.has("--smooth"));
+  }
+  const auto t1 = Clock::now();
+  if (hex)
+    run(rh.Get(), "refine");
+  else
+    run(rt.Get(), "refine");
+  vtkSmartPointer<vtkUnstructuredGrid> out = vtkUnstructuredGrid::SafeDownCast(r->GetOutputDataObject(0));
+  Stage st{ "refine", seconds_since(t1),
+    { { "cells", double(out->GetNumberOfCells()) }, { "points", double(out->GetNumberOfPoints()) } } };
+  if (hex)
+  {
+    st.counts.push_back({ "scheme_convex", rh->GetSchemeUsed() == vtkBioMeshRefineHex::CONVEX ? 1.0 : 0.0 });
+    rep.notes.push_back({ "scheme", rh->GetSchemeUsed() == vtkBioMeshRefineHex::CONVEX ? "convex" : "node" });
+  }
+  rep.stages.push_back(st);
+  rep.print_stage(rep.stages.back());
+  quality_stage(out, a, rep, "quality");
+  write_output(out, rep.output, rep);
+  std::printf("\nbefore refinement:");
+  print_quality(rep.qualityBefore);
+  std::printf("\nafter refinement:");
   print_quality(rep.quality);
   if (a.has("--report"))
     rep.write_json(a.get("--report"));
@@ -1173,7 +1293,7 @@ int main(int argc, char** argv)
   }
   if (cmd == "tet")
   {
-    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point",
+    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point", "--electrode", "--gradation",
            "--tetgen-time-limit", "--bins" })
       known[k] = true;
     known["--keep-boundary"] = false;
@@ -1195,6 +1315,12 @@ int main(int argc, char** argv)
       known[k] = true;
     known["--fixed-surface"] = false;
     known["--no-improve"] = false;
+  }
+  if (cmd == "refine")
+  {
+    for (const char* k : { "--materials", "--near", "--mark-array", "--levels", "--scheme", "--bins" })
+      known[k] = true;
+    known["--smooth"] = false;
   }
   if (cmd == "phantom")
     for (const char* k : { "--dims", "--spacing", "--seed" })
@@ -1249,6 +1375,8 @@ int main(int argc, char** argv)
       return cmd_improve(a);
     if (cmd == "export")
       return cmd_export(a);
+    if (cmd == "refine")
+      return cmd_refine(a);
     if (cmd == "hex")
       return cmd_hex(a);
     fail("unknown command '" + cmd + "'", 2);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -19,6 +20,7 @@ struct Refiner
   std::vector<double> P;
   std::vector<std::array<int64_t, 4>> T;
   std::vector<int32_t> M;
+  std::vector<int64_t> par;
   std::vector<uint8_t> alive, flag;
   std::map<Edge, std::vector<int64_t>> edgeTets;
   std::map<Edge, int64_t> midpoint;
@@ -57,11 +59,12 @@ struct Refiner
       }
     return best;
   }
-  void add_tet(const std::array<int64_t, 4>& v, int32_t m, uint8_t f)
+  void add_tet(const std::array<int64_t, 4>& v, int32_t m, uint8_t f, int64_t parent)
   {
     const int64_t t = int64_t(T.size());
     T.push_back(v);
     M.push_back(m);
+    par.push_back(parent);
     alive.push_back(1);
     flag.push_back(f);
     for (int i = 0; i < 4; ++i)
@@ -114,6 +117,7 @@ struct Refiner
       const std::array<int64_t, 4> v = T[size_t(t)];
       const int32_t mat = M[size_t(t)];
       const uint8_t f = flag[size_t(t)];
+      const int64_t pa = par[size_t(t)];
       remove_tet(t);
       std::array<int64_t, 4> c1 = v, c2 = v;
       for (int i = 0; i < 4; ++i)
@@ -123,16 +127,57 @@ struct Refiner
         if (v[size_t(i)] == e.second)
           c2[size_t(i)] = m;
       }
-      add_tet(c1, mat, f);
-      add_tet(c2, mat, f);
+      add_tet(c1, mat, f, pa);
+      add_tet(c2, mat, f, pa);
     }
     ++bisections;
   }
 };
 } // namespace
 
+std::string describe_empty_marks(const VolumeMesh& m, const std::vector<std::array<double, 4>>& spheres,
+  const std::vector<int32_t>& materials)
+{
+  double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+  for (size_t i = 0; i + 2 < m.points.size(); i += 3)
+    for (int k = 0; k < 3; ++k)
+    {
+      lo[k] = std::min(lo[k], m.points[i + size_t(k)]);
+      hi[k] = std::max(hi[k], m.points[i + size_t(k)]);
+    }
+  std::vector<int32_t> labels(m.material);
+  std::sort(labels.begin(), labels.end());
+  labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
+  auto num = [](double x) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%g", x);
+    return std::string(b);
+  };
+  std::string r;
+  if (!spheres.empty())
+  {
+    r += "the sphere(s)";
+    for (const auto& s : spheres)
+      r += " (" + num(s[0]) + ", " + num(s[1]) + ", " + num(s[2]) + ") r " + num(s[3]);
+    r += " contain no node or cell centre of the mesh, whose bounds are (" + num(lo[0]) + ", " + num(lo[1]) +
+         ", " + num(lo[2]) + ") - (" + num(hi[0]) + ", " + num(hi[1]) + ", " + num(hi[2]) + ")";
+  }
+  if (!materials.empty())
+  {
+    r += r.empty() ? "" : "; ";
+    r += "the mesh has materials";
+    for (size_t i = 0; i < labels.size() && i < 20; ++i)
+      r += " " + std::to_string(labels[i]);
+    r += ", not the ones asked for";
+  }
+  if (r.empty())
+    r = "the cell marks are all zero";
+  return r;
+}
+
 VolumeMesh refine_tets(
-  const VolumeMesh& mesh, const TetRefineParams& p, TetRefineReport* report, const ProgressFn& progress)
+  const VolumeMesh& mesh, const TetRefineParams& p, TetRefineReport* report, const ProgressFn& progress,
+  std::vector<int64_t>* parent)
 {
   if (mesh.verts_per_cell != 4)
     throw InvalidInputError("tet refinement needs tetrahedra (use BioMesh Refine Hex for hexahedra)");
@@ -141,6 +186,8 @@ VolumeMesh refine_tets(
     throw InvalidInputError("the mesh has no cells");
   if (p.levels < 0 || p.levels > 8)
     throw InvalidInputError("refinement levels must be between 0 and 8");
+  if (p.bisections_per_level < 1 || p.bisections_per_level > 3)
+    throw InvalidInputError("bisections per level must be 1, 2 or 3");
   if (!p.marked.empty() && p.marked.size() != size_t(mesh.cell_count()))
     throw InvalidInputError("the refinement marks need one value per cell");
   for (const auto& s : p.near)
@@ -181,12 +228,14 @@ VolumeMesh refine_tets(
       mark |= d2 <= s[3] * s[3];
     }
     marked += mark;
-    R.add_tet({ q[0], q[1], q[2], q[3] }, mesh.material[size_t(c)], mark ? 1 : 0);
+    R.add_tet({ q[0], q[1], q[2], q[3] }, mesh.material[size_t(c)], mark ? 1 : 0, c);
   }
+  if (marked == 0 && p.levels > 0 && (!p.near.empty() || !p.materials.empty() || !p.marked.empty()))
+    throw InvalidInputError("no tet is marked for refinement: " + describe_empty_marks(mesh, p.near, p.materials));
   // 8x the cells of the marked region per level, plus propagation: ~200 bytes per new tet.
   check_memory("refining " + std::to_string(marked) + " tets " + std::to_string(p.levels) + " levels",
-    200.0 * (double(nc) + double(marked) * std::pow(8.0, p.levels) * 1.5));
-  const int rounds = 3 * p.levels;
+    200.0 * (double(nc) + double(marked) * std::pow(2.0, p.bisections_per_level * p.levels) * 1.5));
+  const int rounds = p.bisections_per_level * p.levels;
   for (int r = 0; r < rounds; ++r)
   {
     // The tets flagged now (their children inherit the flag and wait for the next round).
@@ -204,9 +253,13 @@ VolumeMesh refine_tets(
   VolumeMesh out;
   out.verts_per_cell = 4;
   out.points = R.P;
+  if (parent)
+    parent->clear();
   for (int64_t t = 0; t < int64_t(R.T.size()); ++t)
     if (R.alive[size_t(t)])
     {
+      if (parent)
+        parent->push_back(R.par[size_t(t)]);
       out.cells.insert(out.cells.end(), R.T[size_t(t)].begin(), R.T[size_t(t)].end());
       out.material.push_back(R.M[size_t(t)]);
     }

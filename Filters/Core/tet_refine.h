@@ -25,6 +25,9 @@ struct TetRefineParams
   /// Levels: each level bisects every marked tet (and its marked descendants) three times,
   /// so a marked tet's volume drops 8-fold per level. Default 1.
   int levels = 1;
+  /// Bisections per level (default 3: a marked tet's volume drops 8-fold per level; 1 splits
+  /// only each marked tet's longest edge).
+  int bisections_per_level = 3;
 };
 
 /// What refine_tets() did.
@@ -38,6 +41,7 @@ struct TetRefineReport
 /// Refines `mesh` (tets with materials). Deterministic: edges are ordered by length, ties by
 /// their node ids. Volumes per material are kept exactly (up to rounding), no tet inverts.
 /// \throw InvalidInputError non-tets, missing materials, ids out of range, bad parameters.
+/// `parent` (optional) receives, per output tet, the input tet it lies in.
 VolumeMesh refine_tets(const VolumeMesh& mesh, const TetRefineParams& params, TetRefineReport* report = nullptr,
-  const ProgressFn& progress = {});
+  const ProgressFn& progress = {}, std::vector<int64_t>* parent = nullptr);
 } // namespace biomesh

@@ -1,4 +1,5 @@
 #include "tetrahedralize.h"
+#include "tet_refine.h"
 
 #include <algorithm>
 #include <chrono>
@@ -460,6 +461,114 @@ std::string last_lines(const std::string& log, int n)
 }
 } // namespace
 
+// TetGen's volume bound for edge h: this many regular tets of edge h. A quality tet
+// (radius-edge <= 1.414) of that volume mostly has edges near h; the longer ones are bisected
+// afterwards. On the torso test 2 gives 68 k tets, 1 (the regular tet's volume) 80 k.
+constexpr double kElectrodeVolumeFactor = 2.0;
+
+double electrode_size_at(const TetrahedralizeParams& p, const double x[3])
+{
+  double h = HUGE_VAL;
+  for (const auto& e : p.electrodes)
+  {
+    const double d = std::sqrt((x[0] - e.x) * (x[0] - e.x) + (x[1] - e.y) * (x[1] - e.y) + (x[2] - e.z) * (x[2] - e.z));
+    h = std::min(h, e.size + (p.gradation - 1.0) * std::max(0.0, d - e.radius));
+  }
+  return h;
+}
+
+namespace
+{
+double longest_edge2(const VolumeMesh& m, int64_t t)
+{
+  const int64_t* q = m.cells.data() + 4 * t;
+  double best = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j)
+    {
+      double d = 0;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double u = m.points[size_t(3 * q[i] + k)] - m.points[size_t(3 * q[j] + k)];
+        d += u * u;
+      }
+      best = std::max(best, d);
+    }
+  return best;
+}
+
+// TetGen's volume bounds leave some tets in the spheres with edges above the size:
+// longest-edge bisection (conforming, interfaces kept) until none is left.
+void enforce_electrode_sizes(VolumeMesh& m, const TetrahedralizeParams& p, TetrahedralizeReport* report)
+{
+  // The smallest size of the electrodes whose sphere holds a node of the tet, 0 if none.
+  auto target = [&](int64_t t) {
+    double s = 0;
+    for (int i = 0; i < 4; ++i)
+    {
+      const double* x = m.points.data() + 3 * m.cells[size_t(4 * t + i)];
+      for (const auto& e : p.electrodes)
+      {
+        const double d2 = (x[0] - e.x) * (x[0] - e.x) + (x[1] - e.y) * (x[1] - e.y) + (x[2] - e.z) * (x[2] - e.z);
+        if (d2 <= e.radius * e.radius && (s == 0 || e.size < s))
+          s = e.size;
+      }
+    }
+    return s;
+  };
+  int rounds = 0;
+  for (; rounds < 60; ++rounds)
+  {
+    TetRefineParams rp;
+    rp.marked.assign(size_t(m.cell_count()), 0);
+    int64_t n = 0;
+    for (int64_t t = 0; t < m.cell_count(); ++t)
+    {
+      const double s = target(t);
+      if (s > 0 && longest_edge2(m, t) > s * s * (1 + 1e-12))
+      {
+        rp.marked[size_t(t)] = 1;
+        ++n;
+      }
+    }
+    if (n == 0)
+      break;
+    rp.levels = 1;
+    rp.bisections_per_level = 1; // only the longest edge of each tet still too long
+    m = refine_tets(m, rp);
+  }
+  if (!report)
+    return;
+  report->electrode_bisection_rounds = rounds;
+  report->electrode_tets = 0;
+  report->electrode_max_edge_ratio = 0;
+  double smallest = HUGE_VAL;
+  for (const auto& e : p.electrodes)
+    smallest = std::min(smallest, e.size);
+  double total = 0, zoneVol = 0;
+  int64_t zoneTets = 0;
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+  {
+    const int64_t* q = m.cells.data() + 4 * t;
+    const double vol = tet_signed_volume(m.points.data() + 3 * q[0], m.points.data() + 3 * q[1],
+      m.points.data() + 3 * q[2], m.points.data() + 3 * q[3]);
+    total += vol;
+    const double s = target(t);
+    if (s > 0)
+    {
+      ++report->electrode_tets;
+      report->electrode_max_edge_ratio = std::max(report->electrode_max_edge_ratio, std::sqrt(longest_edge2(m, t)) / s);
+      if (s == smallest)
+      {
+        zoneVol += vol;
+        ++zoneTets;
+      }
+    }
+  }
+  report->uniform_equivalent_tets = zoneTets > 0 ? total / (zoneVol / double(zoneTets)) : 0;
+}
+} // namespace
+
 std::string tetgen_switches(const TetrahedralizeParams& p)
 {
   std::string sw = "pzQAAnn";
@@ -500,6 +609,13 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   {
     throw InvalidInputError("extra points must be given as x,y,z triples");
   }
+  for (const auto& e : p.electrodes)
+    if (!std::isfinite(e.x + e.y + e.z + e.radius + e.size) || !(e.radius > 0) || !(e.size > 0))
+      throw InvalidInputError("an electrode needs a finite position, a positive radius and a positive size (got " +
+                              format_number(e.x) + ", " + format_number(e.y) + ", " + format_number(e.z) + ", r " +
+                              format_number(e.radius) + ", size " + format_number(e.size) + ")");
+  if (!p.electrodes.empty() && !(p.gradation > 1.0 && p.gradation <= 10.0))
+    throw InvalidInputError("the electrode size gradation must be above 1 and at most 10");
   prog(0.02);
 
   TetGenLimits limits;
@@ -520,6 +636,8 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   // Extra points become isolated vertices of the PLC: TetGen keeps every input point as a
   // mesh node. (Its -i insertion crashed on several phantoms with Debian's TetGen 1.5.)
   in.points.insert(in.points.end(), p.extra_points.begin(), p.extra_points.end());
+  for (const auto& e : p.electrodes)
+    in.points.insert(in.points.end(), { e.x, e.y, e.z });
   const std::string sw = tetgen_switches(p);
   TetGenOutput o;
   TetGenStatus st = run_tetgen(sw, in, o, limits, prog.sub(0.02, 0.85));
@@ -571,11 +689,35 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
     o.tet_attributes.resize(kept);
     o.adjacent_tets.clear();
   }
+  // Electrodes must be nodes of the kept tets.
+  if (!p.electrodes.empty())
+  {
+    std::vector<uint8_t> used(o.points.size() / 3, 0);
+    for (int id : o.tets)
+      used[size_t(id)] = 1;
+    for (size_t e = 0; e < p.electrodes.size(); ++e)
+    {
+      // By position: TetGen drops points outside the surface and renumbers the rest.
+      const auto& E0 = p.electrodes[e];
+      bool found = false;
+      for (size_t i = s.points.size() / 3; i < used.size() && !found; ++i)
+        found = used[i] && o.points[3 * i] == E0.x && o.points[3 * i + 1] == E0.y && o.points[3 * i + 2] == E0.z;
+      if (!found)
+      {
+        const auto& E = p.electrodes[e];
+        throw InvalidInputError("electrode " + std::to_string(e + 1) + " at (" + format_number(E.x) + ", " +
+                                format_number(E.y) + ", " + format_number(E.z) +
+                                ") lies outside every material: it cannot become a mesh node");
+      }
+    }
+  }
   prog(0.88);
 
   // TetGen 1.5's per-region volume bounds (-A with -a) are not always met; refine the tets
   // that exceed their material's bound with a per-tet volume list (-ra), which is.
-  if (!p.max_volume_per_material.empty())
+  // Electrode sizing is met the same way: each tet's bound is the volume of a regular tet
+  // whose edge is the sizing field's smallest value at its nodes and centroid.
+  if (!p.max_volume_per_material.empty() || !p.electrodes.empty())
   {
     auto bound_of = [&](int32_t label)
     {
@@ -584,7 +726,25 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
         return it->second;
       return p.max_volume > 0 ? p.max_volume : -1.0;
     };
-    for (int round = 0; round < 4; ++round)
+    auto electrode_bound = [&](const double* pts, const int* v)
+    {
+      double h = HUGE_VAL;
+      double c[3] = { 0, 0, 0 };
+      for (int i = 0; i < 5; ++i)
+      {
+        double x[3];
+        for (int k = 0; k < 3; ++k)
+        {
+          x[k] = i < 4 ? pts[3 * v[i] + k] : c[k];
+          if (i < 4)
+            c[k] += 0.25 * x[k];
+        }
+        h = std::min(h, electrode_size_at(p, x));
+      }
+      return std::isfinite(h) ? kElectrodeVolumeFactor * h * h * h / (6.0 * std::sqrt(2.0)) : -1.0;
+    };
+    const int rounds = p.electrodes.empty() ? 4 : 10;
+    for (int round = 0; round < rounds; ++round)
     {
       const int64_t nt2 = int64_t(o.tets.size() / 4);
       std::vector<double> bounds(static_cast<size_t>(nt2));
@@ -595,6 +755,12 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
         const double vol = std::abs(tet_signed_volume(o.points.data() + 3 * v[0],
           o.points.data() + 3 * v[1], o.points.data() + 3 * v[2], o.points.data() + 3 * v[3]));
         bounds[size_t(t)] = bound_of(int32_t(std::lround(o.tet_attributes[size_t(t)])));
+        if (!p.electrodes.empty())
+        {
+          const double eb = electrode_bound(o.points.data(), v);
+          if (eb > 0 && (bounds[size_t(t)] <= 0 || eb < bounds[size_t(t)]))
+            bounds[size_t(t)] = eb;
+        }
         violations += bounds[size_t(t)] > 0 && vol > bounds[size_t(t)];
       }
       if (violations == 0)
@@ -615,7 +781,8 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       o = TetGenOutput();
       const TetGenStatus str = run_tetgen(swr, rin, o, limits);
       if (!str.ok || o.tet_attributes.size() * 4 != o.tets.size())
-        throw SolverError(str.describe() + " while refining to the per-material volume bounds");
+        throw SolverError(str.describe() + (p.electrodes.empty() ? " while refining to the per-material volume bounds"
+                                                                  : " while refining to the electrode sizes"));
       if (report)
       {
         report->switches += " + " + swr;
@@ -664,6 +831,8 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
     std::copy(v, v + 4, m.cells.begin() + 4 * t);
     m.material[size_t(t)] = int32_t(std::lround(o.tet_attributes[size_t(t)]));
   }
+  if (!p.electrodes.empty())
+    enforce_electrode_sizes(m, p, report);
   prog(1.0);
   return m;
 }

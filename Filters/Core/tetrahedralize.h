@@ -30,6 +30,18 @@ struct TetrahedralizeParams
   /// TetGen as isolated PLC vertices. Points outside every material are dropped with the
   /// exterior.
   std::vector<double> extra_points;
+  /// Electrodes: a point that becomes a mesh node and a sphere around it (radius) whose tets
+  /// get edges no longer than `size`. Outside, the size grows linearly with the distance from
+  /// the sphere (slope gradation - 1), so neighbouring tets differ in size by about the
+  /// gradation; TetGen refines to that sizing field (per-tet volume bounds, -ra), then
+  /// longest-edge bisection enforces the edge bound inside the spheres exactly.
+  struct Electrode
+  {
+    double x, y, z, radius, size;
+  };
+  std::vector<Electrode> electrodes;
+  /// Growth of the electrode sizing field away from the spheres (> 1). Default 1.3.
+  double gradation = 1.3;
   /// Label of empty space: regions found to carry it (enclosed pockets) stay empty. Default 0.
   int32_t background = 0;
   /// Run TetGen in a child process so that its crashes, aborts and exit() calls cannot take
@@ -56,6 +68,14 @@ struct TetrahedralizeReport
   int64_t holes = 0;    ///< enclosed background regions left empty
   std::string switches; ///< TetGen switches used (and of the -ra refinement, if any)
   double seconds_mesh = 0;
+  /// Electrodes: tets with a node inside a sphere, the longest of their edges over that
+  /// electrode's size (<= 1), bisection rounds needed after TetGen, and the tets a uniform
+  /// mesh of the smallest electrode size would need (mesh volume / mean volume of the tets in
+  /// the spheres of that size).
+  int64_t electrode_tets = 0;
+  double electrode_max_edge_ratio = 0;
+  int electrode_bisection_rounds = 0;
+  double uniform_equivalent_tets = 0;
 };
 
 /// Tetrahedralizes the space enclosed by a multi-material surface: a constrained Delaunay
@@ -77,6 +97,10 @@ struct TetrahedralizeReport
 ///        intersecting faces and their location when TetGen's -d check finds them.
 VolumeMesh tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeParams& params,
   TetrahedralizeReport* report = nullptr, const ProgressFn& progress = {});
+
+/// The electrode sizing field at x: the smallest over electrodes of size + (gradation - 1) *
+/// (distance beyond the sphere); +inf without electrodes.
+double electrode_size_at(const TetrahedralizeParams& params, const double x[3]);
 
 /// TetGen switches of the meshing run.
 std::string tetgen_switches(const TetrahedralizeParams& params);

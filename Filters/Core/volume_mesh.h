@@ -1,5 +1,6 @@
 #pragma once
 // A volume mesh of one cell type held as plain arrays.
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -40,6 +41,11 @@ inline void validate_cells(const VolumeMesh& m, bool needMaterials = false)
   if (needMaterials && m.material.size() != size_t(m.cell_count()))
     throw InvalidInputError("the mesh needs one material label per cell");
 }
+
+/// Why refinement criteria select nothing, for error messages: the mesh's bounds and
+/// materials beside the spheres (x, y, z, r) and materials asked for.
+std::string describe_empty_marks(const VolumeMesh& m, const std::vector<std::array<double, 4>>& spheres,
+  const std::vector<int32_t>& materials);
 
 /// Signed volume of tetrahedron (a, b, c, d): positive for VTK's ordering.
 inline double tet_signed_volume(const double* a, const double* b, const double* c, const double* d)

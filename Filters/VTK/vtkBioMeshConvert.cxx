@@ -2,6 +2,7 @@
 
 #include <vtkAlgorithm.h>
 #include <vtkCellArray.h>
+#include <vtkAbstractArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
@@ -16,6 +17,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkSmartPointer.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
@@ -505,6 +507,39 @@ bool dataset_to_volume(vtkDataSet* ds, VolumeMesh& m, bool requireMaterial, std:
     if (mat)
       m.material[size_t(c)] = int32_t(std::lround(mat->GetComponent(c, 0)));
   }
+  return true;
+}
+
+void copy_cell_data_from_parents(
+  vtkDataSet* in, const std::vector<int64_t>& parent, vtkDataSet* out, const char* skip)
+{
+  vtkCellData* icd = in->GetCellData();
+  for (int a = 0; a < icd->GetNumberOfArrays(); ++a)
+  {
+    vtkAbstractArray* src = icd->GetAbstractArray(a);
+    if (!src || (src->GetName() && skip && std::string(src->GetName()) == skip))
+      continue;
+    vtkSmartPointer<vtkAbstractArray> dst = vtk::TakeSmartPointer(src->NewInstance());
+    dst->SetName(src->GetName());
+    dst->SetNumberOfComponents(src->GetNumberOfComponents());
+    dst->SetNumberOfTuples(vtkIdType(parent.size()));
+    for (size_t i = 0; i < parent.size(); ++i)
+      dst->SetTuple(vtkIdType(i), vtkIdType(parent[i]), src);
+    out->GetCellData()->AddArray(dst);
+  }
+}
+
+bool cell_marks(vtkDataSet* ds, const std::string& name, std::vector<uint8_t>& marks, std::string& error)
+{
+  vtkDataArray* a = ds->GetCellData()->GetArray(name.c_str());
+  if (!a)
+  {
+    error = "the mark array '" + name + "' is not a cell array of the input";
+    return false;
+  }
+  marks.assign(size_t(ds->GetNumberOfCells()), 0);
+  for (vtkIdType i = 0; i < a->GetNumberOfTuples() && i < ds->GetNumberOfCells(); ++i)
+    marks[size_t(i)] = a->GetComponent(i, 0) != 0;
   return true;
 }
 

@@ -77,6 +77,15 @@ void volume_to_ugrid(const VolumeMesh& m, vtkUnstructuredGrid* ug);
 /// `requireMaterial` is false). Returns false with `error` set otherwise.
 bool dataset_to_volume(vtkDataSet* ds, VolumeMesh& m, bool requireMaterial, std::string& error);
 
+/// Copies every cell array of `in` except `skip` to `out`, cell i taking the tuple of input
+/// cell parent[i] (refinement children carry their parent's data).
+void copy_cell_data_from_parents(
+  vtkDataSet* in, const std::vector<int64_t>& parent, vtkDataSet* out, const char* skip = "Material");
+
+/// Reads the cell array `name` of `ds` as refinement marks (non-zero = marked). Returns false
+/// with `error` set when the array is missing.
+bool cell_marks(vtkDataSet* ds, const std::string& name, std::vector<uint8_t>& marks, std::string& error);
+
 /// A ProgressFn that forwards to algo->UpdateProgress(lo + (hi-lo) f) and stops when the
 /// algorithm's AbortExecute flag is set. Only call it from the thread running RequestData.
 ProgressFn progress_of(vtkAlgorithm* algo, double lo = 0.0, double hi = 1.0);

@@ -50,6 +50,21 @@ void vtkBioMeshTetrahedralize::AddExtraPoint(double x, double y, double z)
   this->Modified();
 }
 
+void vtkBioMeshTetrahedralize::AddElectrode(double x, double y, double z, double radius, double size)
+{
+  this->Electrodes.insert(this->Electrodes.end(), { x, y, z, radius, size });
+  this->Modified();
+}
+
+void vtkBioMeshTetrahedralize::RemoveAllElectrodes()
+{
+  if (!this->Electrodes.empty())
+  {
+    this->Electrodes.clear();
+    this->Modified();
+  }
+}
+
 void vtkBioMeshTetrahedralize::RemoveAllExtraPoints()
 {
   if (!this->ExtraPoints.empty())
@@ -94,6 +109,10 @@ int vtkBioMeshTetrahedralize::RequestData(
   p.keep_boundary = this->KeepBoundary;
   p.background = this->BackgroundLabel;
   p.extra_points = this->ExtraPoints;
+  for (size_t e = 0; e + 4 < this->Electrodes.size(); e += 5)
+    p.electrodes.push_back({ this->Electrodes[e], this->Electrodes[e + 1], this->Electrodes[e + 2],
+      this->Electrodes[e + 3], this->Electrodes[e + 4] });
+  p.gradation = this->Gradation;
   if (inputVector[1]->GetNumberOfInformationObjects() > 0)
   {
     if (vtkPointSet* extra = vtkPointSet::GetData(inputVector[1], 0))
@@ -141,6 +160,22 @@ int vtkBioMeshTetrahedralize::RequestData(
   }
   output->GetFieldData()->AddArray(regionLabels);
   output->GetFieldData()->AddArray(regionSeeds);
+  if (!p.electrodes.empty())
+  {
+    // Tets with a node in an electrode sphere, their longest edge / size, bisection rounds
+    // after TetGen, tets of a uniform mesh of the smallest electrode size.
+    vtkNew<vtkDoubleArray> es;
+    es->SetName("ElectrodeSizing");
+    es->SetNumberOfComponents(4);
+    es->SetComponentName(0, "Tets");
+    es->SetComponentName(1, "MaxEdgeOverSize");
+    es->SetComponentName(2, "BisectionRounds");
+    es->SetComponentName(3, "UniformEquivalentTets");
+    const double v[4] = { double(report.electrode_tets), report.electrode_max_edge_ratio,
+      double(report.electrode_bisection_rounds), report.uniform_equivalent_tets };
+    es->InsertNextTuple(v);
+    output->GetFieldData()->AddArray(es);
+  }
   this->UpdateProgress(1.0);
   return 1;
 }
@@ -154,6 +189,8 @@ void vtkBioMeshTetrahedralize::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "KeepBoundary: " << this->KeepBoundary << "\n";
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
   os << indent << "ExtraPoints: " << this->ExtraPoints.size() / 3 << "\n";
+  os << indent << "Electrodes: " << this->Electrodes.size() / 5 << "\n";
+  os << indent << "Gradation: " << this->Gradation << "\n";
   os << indent << "RunInChildProcess: " << this->RunInChildProcess << "\n";
   os << indent << "TimeLimit: " << this->TimeLimit << "\n";
   os << indent << "MemoryLimitMB: " << this->MemoryLimitMB << "\n";

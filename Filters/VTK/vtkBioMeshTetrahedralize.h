@@ -76,6 +76,21 @@ public:
   ///@}
 
   ///@{
+  /// Electrodes: a position (inserted as a mesh node), a radius and a target edge length;
+  /// every tet with a node in the sphere gets edges no longer than the size, and the size
+  /// grows outward by Gradation.
+  void AddElectrode(double x, double y, double z, double radius, double size);
+  void RemoveAllElectrodes();
+  ///@}
+
+  ///@{
+  /// Growth of the electrode sizes away from the spheres: neighbouring tets differ in size by
+  /// about this factor (default 1.3).
+  vtkSetClampMacro(Gradation, double, 1.01, 10.0);
+  vtkGetMacro(Gradation, double);
+  ///@}
+
+  ///@{
   /// Run TetGen in a child process (default on). Off runs it in this process, where an
   /// invalid input can abort the whole application.
   vtkSetMacro(RunInChildProcess, bool);
@@ -109,6 +124,8 @@ protected:
   bool KeepBoundary = false;
   int BackgroundLabel = 0;
   std::vector<double> ExtraPoints;
+  std::vector<double> Electrodes; // 5 per electrode
+  double Gradation = 1.3;
   bool RunInChildProcess = true;
   double TimeLimit = 0.0;
   double MemoryLimitMB = 0.0;

@@ -343,6 +343,75 @@ def test_hex_commands():
     one_line_error(p, "hex takes")
 
 
+def test_refine_command():
+    # Tets: longest-edge bisection of one material, conforming, the others' tets untouched.
+    mesh = path("ref_in.vtu")
+    run("tet", "phantom:torso:32", "-o", mesh, "--no-improve")
+    m0 = read_vtu(mesh)
+    mats0 = m0.GetCellData().GetArray("Material")
+    count0 = {}
+    for i in range(m0.GetNumberOfCells()):
+        count0[int(mats0.GetValue(i))] = count0.get(int(mats0.GetValue(i)), 0) + 1
+    p, _ = run("refine", mesh, "-o", path("ref_tet.vtu"), "--materials", "3", "--report", path("ref_tet.json"))
+    m1 = read_vtu(path("ref_tet.vtu"))
+    mats1 = m1.GetCellData().GetArray("Material")
+    count1 = {}
+    for i in range(m1.GetNumberOfCells()):
+        count1[int(mats1.GetValue(i))] = count1.get(int(mats1.GetValue(i)), 0) + 1
+    assert count1[3] >= 7 * count0[3], (count0, count1)
+    assert "after refinement" in p.stdout
+    r = json.load(open(path("ref_tet.json")))
+    sj = [q for q in r["quality"] if q["metric"] == "ScaledJacobian" and q["material"] == "all"][0]
+    assert sj["minimum"] > 0, sj
+    # Hexes: both schemes and the automatic rule, conformal, Material carried.
+    run("hex", "phantom:torso:32", "--resample", "2", "-o", path("ref_hex_in.vtu"))
+    h0 = read_vtu(path("ref_hex_in.vtu"))
+    for scheme in ("convex", "node", "auto"):
+        out = path("ref_hex_%s.vtu" % scheme)
+        p, _ = run("refine", path("ref_hex_in.vtu"), "-o", out, "--near", "16,16,16,4", "--scheme", scheme,
+                   "--report", path("ref_hex_%s.json" % scheme))
+        h = read_vtu(out)
+        assert h.GetNumberOfCells() > h0.GetNumberOfCells()
+        assert hex_conformity(h) == (0, 0, 0), (scheme, hex_conformity(h))
+        assert h.GetCellData().GetArray("Material") is not None
+        notes = json.load(open(path("ref_hex_%s.json" % scheme))).get("notes", {})
+        if scheme != "auto":
+            assert notes.get("scheme") == scheme, notes
+        print(scheme, h.GetNumberOfCells(), "hexes")
+    run("refine", path("ref_hex_in.vtu"), "-o", path("ref_hex_s.vtu"), "--materials", "3", "--smooth", "--levels", "1")
+    # Bad input: one-line messages.
+    p, _ = run("refine", mesh, "-o", path("x.vtu"), "--near", "500,500,500,1", expect=1)
+    one_line_error(p, "bounds")
+    p, _ = run("refine", mesh, "-o", path("x.vtu"), expect=2)
+    one_line_error(p, "--materials")
+    p, _ = run("refine", mesh, "-o", path("x.vtu"), "--materials", "3", "--scheme", "node", expect=2)
+    one_line_error(p, "hex")
+    p, _ = run("refine", path("ref_hex_in.vtu"), "-o", path("x.vtu"), "--materials", "3", "--scheme", "best", expect=2)
+    one_line_error(p, "--scheme")
+    p, _ = run("refine", mesh, "-o", path("x.vtu"), "--near", "1,2,3", expect=2)
+    one_line_error(p, "X,Y,Z,R")
+    p, _ = run("refine", mesh, "-o", path("x.vtu"), "--mark-array", "Nope", expect=1)
+    one_line_error(p, "Nope")
+
+
+def test_tet_electrodes():
+    out = path("electrodes.vtu")
+    p, _ = run("tet", "phantom:torso:32", "-o", out, "--no-improve", "--electrode", "16.2,16.1,15.3,2.5,0.7",
+               "--electrode", "9.3,16.2,15.6,2,0.7", "--report", path("electrodes.json"))
+    assert "electrodes:" in p.stdout, p.stdout
+    m = read_vtu(out)
+    pts = [m.GetPoint(i) for i in range(m.GetNumberOfPoints())]
+    for e in ((16.2, 16.1, 15.3), (9.3, 16.2, 15.6)):
+        assert any(abs(q[0] - e[0]) < 1e-9 and abs(q[1] - e[1]) < 1e-9 and abs(q[2] - e[2]) < 1e-9 for q in pts), e
+    st = [s for s in json.load(open(path("electrodes.json")))["stages"] if s["name"] == "electrode sizing"][0]
+    assert st["tets_in_spheres"] > 50 and st["max_edge_over_size_x1000"] <= 1000.001, st
+    assert m.GetNumberOfCells() < st["uniform_mesh_tets"], (m.GetNumberOfCells(), st)
+    p, _ = run("tet", "phantom:torso:32", "-o", path("x.vtu"), "--electrode", "1,2,3", expect=2)
+    one_line_error(p, "X,Y,Z,R,SIZE")
+    p, _ = run("tet", "phantom:torso:32", "-o", path("x.vtu"), "--electrode", "-90,16,15,2,0.7", expect=1)
+    one_line_error(p, "outside every material")
+
+
 def test_torso_96_end_to_end():
     # Acceptance: a 96^3 torso meshes end to end in under a minute (ctest TIMEOUT enforces it
     # loosely; the time is printed for the record).

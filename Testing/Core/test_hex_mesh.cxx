@@ -15,74 +15,15 @@
 #include "quality.h"
 #include "stair_step_surface.h"
 #include "surface_topology.h"
+#include "hex_test_helpers.h"
 #include "test_helpers.h"
 #include "fair.h"
 
 using namespace biomesh;
+using namespace biomesh::test;
 
 namespace
 {
-const int kFace[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 },
-  { 0, 3, 2, 1 }, { 4, 5, 6, 7 } };
-
-void hex_points(const VolumeMesh& m, int64_t c, double p[8][3])
-{
-  for (int k = 0; k < 8; ++k)
-    for (int a = 0; a < 3; ++a)
-      p[k][a] = m.points[size_t(3 * m.cells[size_t(8 * c + k)] + a)];
-}
-
-// Every face is shared by at most two hexes, and no node lies in the interior of another
-// hex's face or edge (no hanging nodes): checked as "every face of every hex is either a
-// face of exactly one other hex, or on the outer boundary", with the boundary closed (every
-// boundary edge in exactly two boundary faces).
-struct Conformity
-{
-  int64_t overShared = 0, boundaryFaces = 0, openEdges = 0;
-};
-Conformity conformity(const VolumeMesh& m)
-{
-  std::map<std::array<int64_t, 4>, int> faces;
-  for (int64_t c = 0; c < m.cell_count(); ++c)
-    for (int f = 0; f < 6; ++f)
-    {
-      std::array<int64_t, 4> k;
-      for (int i = 0; i < 4; ++i)
-        k[size_t(i)] = m.cells[size_t(8 * c + kFace[f][i])];
-      std::sort(k.begin(), k.end());
-      ++faces[k];
-    }
-  Conformity r;
-  std::map<std::pair<int64_t, int64_t>, int> edges;
-  for (const auto& kv : faces)
-  {
-    if (kv.second > 2)
-      ++r.overShared;
-    if (kv.second == 1)
-      ++r.boundaryFaces;
-  }
-  // Boundary faces with their cyclic order.
-  for (int64_t c = 0; c < m.cell_count(); ++c)
-    for (int f = 0; f < 6; ++f)
-    {
-      std::array<int64_t, 4> k, o;
-      for (int i = 0; i < 4; ++i)
-        o[size_t(i)] = k[size_t(i)] = m.cells[size_t(8 * c + kFace[f][i])];
-      std::sort(k.begin(), k.end());
-      if (faces[k] != 1)
-        continue;
-      for (int i = 0; i < 4; ++i)
-      {
-        const int64_t a = o[size_t(i)], b = o[size_t((i + 1) % 4)];
-        ++edges[{ std::min(a, b), std::max(a, b) }];
-      }
-    }
-  for (const auto& kv : edges)
-    if (kv.second != 2)
-      ++r.openEdges;
-  return r;
-}
-
 double volume_of(const VolumeMesh& m, const std::vector<uint8_t>& side, int want)
 {
   double v = 0;
@@ -109,26 +50,6 @@ double enclosed_volume(const SurfaceMesh& s)
       6.0;
   }
   return std::abs(v);
-}
-
-struct Quality
-{
-  double minSJ = 1e9, minDet = 1e9;
-  int64_t inverted = 0;
-};
-Quality quality(const VolumeMesh& m)
-{
-  Quality q;
-  for (int64_t c = 0; c < m.cell_count(); ++c)
-  {
-    double p[8][3];
-    hex_points(m, c, p);
-    const CellMetrics cm = hex_metrics(p);
-    q.minSJ = std::min(q.minSJ, cm.scaled_jacobian);
-    if (!(cm.scaled_jacobian > 0))
-      ++q.inverted;
-  }
-  return q;
 }
 
 double max_surface_distance(const LayerInsertionResult& r, const SurfaceMesh& s)

@@ -126,3 +126,134 @@ TEST(RefineTet, NearPointsLevelsMarksAndBadInput)
   broken.cells[0] = broken.point_count() + 5;
   EXPECT_THROW(refine_tets(broken, {}), InvalidInputError);
 }
+
+namespace
+{
+double longest_edge(const VolumeMesh& m, int64_t t)
+{
+  double best = 0;
+  const int64_t* q = m.cells.data() + 4 * t;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j)
+    {
+      double d = 0;
+      for (int k = 0; k < 3; ++k)
+        d += std::pow(m.points[size_t(3 * q[i] + k)] - m.points[size_t(3 * q[j] + k)], 2);
+      best = std::max(best, std::sqrt(d));
+    }
+  return best;
+}
+} // namespace
+
+TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
+{
+  const Torso& T = torso();
+  const SurfaceMesh s = stair_step_surface(T.v, {});
+  TetrahedralizeParams p;
+  p.electrodes = { { 12.2, 11.1, 10.3, 2.0, 0.5 }, { 7.3, 11.2, 9.6, 1.5, 0.5 } };
+  TetrahedralizeReport rep;
+  const VolumeMesh m = tetrahedralize(s, p, &rep);
+  const VolumeMesh plain = tetrahedralize(s, {});
+  std::printf("electrodes: %lld tets (without electrodes %lld; uniform mesh of size 0.5 about %.0f), %lld tets in "
+              "the spheres, longest edge %.3f of the size, %d bisection rounds\n",
+    (long long)m.cell_count(), (long long)plain.cell_count(), rep.uniform_equivalent_tets,
+    (long long)rep.electrode_tets, rep.electrode_max_edge_ratio, rep.electrode_bisection_rounds);
+  EXPECT_GT(rep.electrode_tets, 100);
+  EXPECT_LE(rep.electrode_max_edge_ratio, 1.0 + 1e-9);
+  EXPECT_LT(double(m.cell_count()), 0.5 * rep.uniform_equivalent_tets);
+  // Every tet with a node in a sphere has edges no longer than the size (checked here, not
+  // only in the report).
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+    for (int i = 0; i < 4; ++i)
+    {
+      const double* x = m.points.data() + 3 * m.cells[size_t(4 * t + i)];
+      for (const auto& e : p.electrodes)
+        if (std::pow(x[0] - e.x, 2) + std::pow(x[1] - e.y, 2) + std::pow(x[2] - e.z, 2) <= e.radius * e.radius)
+          ASSERT_LE(longest_edge(m, t), e.size * (1 + 1e-9)) << "tet " << t;
+    }
+  // Electrode positions are nodes.
+  for (const auto& e : p.electrodes)
+  {
+    bool found = false;
+    for (int64_t i = 0; i < m.point_count() && !found; ++i)
+      found = m.points[size_t(3 * i)] == e.x && m.points[size_t(3 * i + 1)] == e.y && m.points[size_t(3 * i + 2)] == e.z;
+    EXPECT_TRUE(found) << "electrode at " << e.x << "," << e.y << "," << e.z;
+  }
+  // Conforming, labels and volumes as without electrodes.
+  const TetMeshCheck c = check_tet_mesh(m, T.v);
+  EXPECT_EQ(c.overshared_faces, 0);
+  EXPECT_EQ(c.bad_boundary_faces, 0);
+  EXPECT_EQ(count_inverted(m), 0);
+  const auto va = volumes(m), vb = volumes(plain);
+  for (const auto& kv : vb)
+    EXPECT_NEAR(va.at(kv.first), kv.second, 1e-9 * kv.second) << "material " << kv.first;
+  // Grading: the tets' size follows the sizing field, so across every face the longest edges
+  // of the two tets differ by a bounded factor, and the size far away is untouched.
+  std::map<std::array<int64_t, 3>, int64_t> faceTet;
+  double worst = 1;
+  std::vector<double> ratios;
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+    for (int f = 0; f < 4; ++f)
+    {
+      std::array<int64_t, 3> k;
+      for (int i = 0, j = 0; i < 4; ++i)
+        if (i != f)
+          k[size_t(j++)] = m.cells[size_t(4 * t + i)];
+      std::sort(k.begin(), k.end());
+      auto it = faceTet.find(k);
+      if (it == faceTet.end())
+        faceTet.emplace(k, t);
+      else
+      {
+        const double a = longest_edge(m, t), b = longest_edge(m, it->second);
+        const double r = std::max(a, b) / std::min(a, b);
+        worst = std::max(worst, r);
+        ratios.push_back(r);
+      }
+    }
+  std::sort(ratios.begin(), ratios.end());
+  const double p99 = ratios[size_t(0.99 * double(ratios.size()))];
+  double plainWorst = 1;
+  {
+    std::map<std::array<int64_t, 3>, int64_t> ft;
+    for (int64_t t = 0; t < plain.cell_count(); ++t)
+      for (int f = 0; f < 4; ++f)
+      {
+        std::array<int64_t, 3> k;
+        for (int i = 0, j = 0; i < 4; ++i)
+          if (i != f)
+            k[size_t(j++)] = plain.cells[size_t(4 * t + i)];
+        std::sort(k.begin(), k.end());
+        auto it = ft.find(k);
+        if (it == ft.end())
+          ft.emplace(k, t);
+        else
+          plainWorst = std::max(plainWorst,
+            std::max(longest_edge(plain, t), longest_edge(plain, it->second)) /
+              std::min(longest_edge(plain, t), longest_edge(plain, it->second)));
+      }
+  }
+  std::printf("neighbour longest-edge ratio: max %.2f, 99th percentile %.2f (gradation %.2f; the mesh without "
+              "electrodes: max %.2f)\n",
+    worst, p99, p.gradation, plainWorst);
+  EXPECT_LE(p99, 2.0);
+  EXPECT_LE(worst, std::max(3.0, 1.1 * plainWorst));
+  // Bad electrodes.
+  TetrahedralizeParams bad;
+  bad.electrodes = { { 12, 11, 10, -1, 0.5 } };
+  EXPECT_THROW(tetrahedralize(s, bad), InvalidInputError);
+  bad.electrodes = { { 12, 11, 10, 1, 0.5 } };
+  bad.gradation = 1.0;
+  EXPECT_THROW(tetrahedralize(s, bad), InvalidInputError);
+  bad = {};
+  bad.electrodes = { { -50, 11, 10, 1, 0.5 } };
+  try
+  {
+    tetrahedralize(s, bad);
+    ADD_FAILURE() << "an electrode outside the body was accepted";
+  }
+  catch (const InvalidInputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("outside every material"), std::string::npos) << e.what();
+  }
+}

@@ -40,6 +40,8 @@
 #include "vtkBioMeshFair.h"
 #include "vtkBioMeshFillHoles.h"
 #include "vtkBioMeshImproveMesh.h"
+#include "vtkBioMeshRefineHex.h"
+#include "vtkBioMeshRefineTet.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshStairStepSurface.h"
@@ -757,4 +759,78 @@ TEST(HexFilters, FromLabelsThenLayersAlongAnEllipsoid)
   emptyLabels->SetInputData(image_of<vtkIntArray>(biomesh::test::make_volume(4, 4, 4, 0)));
   emptyLabels->Update();
   EXPECT_NE(e3.text.find("nothing to mesh"), std::string::npos) << e3.text;
+}
+
+TEST(RefineFilters, CellDataCarriedAndBadInput)
+{
+  // Tets: a marked cell array refines, every cell array follows the children.
+  const biomesh::LabelVolume v = biomesh::test::three_at_corner();
+  vtkNew<vtkBioMeshTetrahedralize> t;
+  t->SetInputData(surface_of(image_of<vtkIntArray>(v)));
+  t->SetMaxVolume(0.1);
+  t->Update();
+  vtkNew<vtkUnstructuredGrid> tets;
+  tets->DeepCopy(t->GetOutput());
+  vtkNew<vtkIntArray> mark;
+  mark->SetName("Refine");
+  vtkNew<vtkDoubleArray> tag;
+  tag->SetName("Tag");
+  for (vtkIdType c = 0; c < tets->GetNumberOfCells(); ++c)
+  {
+    mark->InsertNextValue(c % 5 == 0);
+    tag->InsertNextValue(double(c) + 0.5);
+  }
+  tets->GetCellData()->AddArray(mark);
+  tets->GetCellData()->AddArray(tag);
+  vtkNew<vtkBioMeshRefineTet> rt;
+  rt->SetInputData(tets);
+  rt->SetMarkArrayName("Refine");
+  rt->Update();
+  vtkUnstructuredGrid* o = rt->GetOutput();
+  ASSERT_GT(o->GetNumberOfCells(), tets->GetNumberOfCells());
+  vtkDataArray* otag = o->GetCellData()->GetArray("Tag");
+  vtkDataArray* omat = o->GetCellData()->GetArray("Material");
+  ASSERT_NE(otag, nullptr);
+  ASSERT_NE(omat, nullptr);
+  vtkDataArray* imat = tets->GetCellData()->GetArray("Material");
+  for (vtkIdType c = 0; c < o->GetNumberOfCells(); ++c)
+  {
+    const vtkIdType parent = vtkIdType(otag->GetComponent(c, 0));
+    ASSERT_GE(parent, 0);
+    ASSERT_LT(parent, tets->GetNumberOfCells());
+    EXPECT_EQ(omat->GetComponent(c, 0), imat->GetComponent(parent, 0));
+  }
+  // Hexes: a sphere, the convex scheme, Material and the other arrays carried.
+  biomesh::LabelVolume hv = biomesh::test::make_volume(6, 6, 6, 1);
+  vtkNew<vtkBioMeshHexFromLabels> hx;
+  hx->SetInputData(image_of<vtkIntArray>(hv));
+  hx->Update();
+  vtkNew<vtkBioMeshRefineHex> rh;
+  rh->SetInputConnection(hx->GetOutputPort());
+  rh->AddSphere(3, 3, 3, 1.0);
+  rh->SetScheme(vtkBioMeshRefineHex::CONVEX);
+  rh->Update();
+  EXPECT_GT(rh->GetOutput()->GetNumberOfCells(), 216);
+  EXPECT_EQ(rh->GetSchemeUsed(), vtkBioMeshRefineHex::CONVEX);
+  EXPECT_EQ(rh->GetOutput()->GetCellType(0), VTK_HEXAHEDRON);
+  EXPECT_NE(rh->GetOutput()->GetCellData()->GetArray("Material"), nullptr);
+  // Bad input: a clear error, RequestData fails, nothing crashes.
+  vtkNew<vtkBioMeshRefineHex> onTets;
+  Errors e1(onTets);
+  onTets->SetInputData(tets);
+  onTets->AddMaterial(1);
+  onTets->Update();
+  EXPECT_NE(e1.text.find("hexahedra"), std::string::npos) << e1.text;
+  vtkNew<vtkBioMeshRefineTet> outside;
+  Errors e2(outside);
+  outside->SetInputData(tets);
+  outside->AddSphere(100, 100, 100, 1);
+  outside->Update();
+  EXPECT_NE(e2.text.find("bounds"), std::string::npos) << e2.text;
+  vtkNew<vtkBioMeshRefineTet> noArray;
+  Errors e3(noArray);
+  noArray->SetInputData(tets);
+  noArray->SetMarkArrayName("Missing");
+  noArray->Update();
+  EXPECT_NE(e3.text.find("Missing"), std::string::npos) << e3.text;
 }

@@ -27,6 +27,8 @@
 #include "vtkBioMeshRemesh.h"
 #include "surface_nets.h"
 #include "vtkBioMeshSurfaceCheck.h"
+#include "vtkBioMeshRefineHex.h"
+#include "vtkBioMeshRefineTet.h"
 #include "vtkBioMeshTetrahedralize.h"
 
 #ifndef BIOMESH_XML_DIR
@@ -199,6 +201,8 @@ TEST(XmlDefaults, Tetrahedralize)
       { "KeepBoundary", [&] { return one(o->GetKeepBoundary()); } },
       { "BackgroundLabel", [&] { return one(o->GetBackgroundLabel()); } },
       { "ExtraPoints", [&] { return std::vector<double>(); } },
+      { "Electrodes", [&] { return std::vector<double>(); } },
+      { "Gradation", [&] { return one(o->GetGradation()); } },
       { "RunInChildProcess", [&] { return one(o->GetRunInChildProcess()); } },
       { "TimeLimit", [&] { return one(o->GetTimeLimit()); } },
       { "MemoryLimitMB", [&] { return one(o->GetMemoryLimitMB()); } } } });
@@ -308,4 +312,20 @@ TEST(XmlDefaults, HexFiltersAndEllipsoid)
       { "Subdivisions", [&] { return one(e->GetSubdivisions()); } },
       { "InsideLabel", [&] { return one(e->GetInsideLabel()); } },
       { "OutsideLabel", [&] { return one(e->GetOutsideLabel()); } } } });
+}
+
+TEST(XmlDefaults, RefineFilters)
+{
+  auto one = [](double v) { return std::vector<double>{ v }; };
+  auto none = [] { return std::vector<double>(); };
+  vtkNew<vtkBioMeshRefineTet> t;
+  check({ "BioMeshRefineTet.xml", "BioMeshRefineTet",
+    { { "Materials", none }, { "Spheres", none },
+      { "NumberOfLevels", [&] { return one(t->GetNumberOfLevels()); } } } });
+  vtkNew<vtkBioMeshRefineHex> h;
+  check({ "BioMeshRefineHex.xml", "BioMeshRefineHex",
+    { { "Materials", none }, { "Spheres", none },
+      { "NumberOfLevels", [&] { return one(h->GetNumberOfLevels()); } },
+      { "Scheme", [&] { return one(h->GetScheme()); } },
+      { "Smooth", [&] { return one(h->GetSmooth()); } } } });
 }

@@ -1,0 +1,50 @@
+#include "vtkBioMeshRefineTet.h"
+
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkLogger.h>
+#include <vtkObjectFactory.h>
+#include <vtkUnstructuredGrid.h>
+
+#include "tet_refine.h"
+#include "vtkBioMeshConvert.h"
+
+vtkStandardNewMacro(vtkBioMeshRefineTet);
+
+int vtkBioMeshRefineTet::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
+  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
+  biomesh::VolumeMesh mesh;
+  std::string error;
+  if (!biomesh::vtkconv::dataset_to_volume(input, mesh, false, error))
+  {
+    vtkErrorMacro("Refine tet: " << error);
+    return 0;
+  }
+  biomesh::TetRefineParams p;
+  if (!this->ReadMarks(input, p.marked, "Refine tet"))
+    return 0;
+  p.materials.assign(this->Materials.begin(), this->Materials.end());
+  p.near = this->Spheres;
+  p.levels = this->NumberOfLevels;
+  biomesh::TetRefineReport rep;
+  biomesh::VolumeMesh out;
+  std::vector<int64_t> parent;
+  try
+  {
+    out = biomesh::refine_tets(mesh, p, &rep, biomesh::vtkconv::progress_of(this, 0.0, 0.95), &parent);
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Refine tet: " << e.what());
+    return 0;
+  }
+  vtkLog(INFO, "refine tet: " << rep.cells_in << " -> " << rep.cells_out << " tets, " << rep.marked
+                              << " marked, " << rep.bisections << " edge bisections");
+  biomesh::vtkconv::volume_to_ugrid(out, output);
+  biomesh::vtkconv::copy_cell_data_from_parents(input, parent, output);
+  this->UpdateProgress(1.0);
+  return 1;
+}
