@@ -40,7 +40,7 @@
       </DoubleVectorProperty>
       <IntVectorProperty name="NumberOfLevels" command="SetNumberOfLevels" number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="0" max="8"/>
-        <Documentation>Refinement levels (default 1). Each level halves the longest edge of the marked tets (three bisections).</Documentation>
+        <Documentation>Refinement levels (default 1). Each level halves the longest edge of the marked tets: their pieces are bisected until no edge is longer than half the tet's longest edge.</Documentation>
       </IntVectorProperty>
       <Hints>
         <ShowInMenu category="BioMesh3D"/>

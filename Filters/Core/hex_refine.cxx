@@ -72,15 +72,20 @@ struct Key
 };
 struct KeyHash
 {
+  static uint64_t mix(uint64_t x)
+  {
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+  }
   size_t operator()(const Key& k) const
   {
-    uint64_t h = 1469598103934665603ull;
-    for (uint64_t v : { uint64_t(k.a), uint64_t(k.b), uint64_t(k.c), uint64_t(k.d), uint64_t(uint32_t(k.s)),
-           uint64_t(uint32_t(k.t)) })
-    {
-      h ^= v + 0x9e3779b97f4a7c15ull + (h << 6) + (h >> 2);
-      h *= 1099511628211ull;
-    }
+    uint64_t h = mix(uint64_t(k.a));
+    h = mix(h ^ uint64_t(k.b));
+    h = mix(h ^ uint64_t(k.c));
+    h = mix(h ^ uint64_t(k.d));
+    h = mix(h ^ (uint64_t(uint32_t(k.s)) << 32 | uint32_t(k.t)));
     return size_t(h);
   }
 };
@@ -122,7 +127,7 @@ struct Builder
 void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks, const std::vector<int64_t>& parentIn,
   Builder& B, const ProgressRange& prog)
 {
-  B.P = in.points;
+  B.P.insert(B.P.end(), in.points.begin(), in.points.end());
   const int64_t nc = in.cell_count();
   for (int64_t c = 0; c < nc; ++c)
   {
@@ -348,7 +353,7 @@ int64_t count_convex_scheme(const VolumeMesh& in, const std::vector<uint8_t>& ma
 void refine_node(const VolumeMesh& in, const std::vector<uint8_t>& marks, const std::vector<int64_t>& parentIn,
   Builder& B, const ProgressRange& prog)
 {
-  B.P = in.points;
+  B.P.insert(B.P.end(), in.points.begin(), in.points.end());
   NodeDicer D{ marks, in.point_count(), &B };
   const int64_t nc = in.cell_count();
   for (int64_t c = 0; c < nc; ++c)
@@ -492,6 +497,8 @@ HexRefineResult refine_hexes(
     check_memory("hex refinement to " + std::to_string(outCells) + " hexes",
       double(outCells) * 76.0 + double(outCells - nc) * 72.0 + double(np) * 24.0);
     Builder B;
+    B.keyed.reserve(size_t(std::max<int64_t>(outCells - nc, 16)));
+    B.P.reserve(size_t(3 * (np + 2 * std::max<int64_t>(outCells - nc, 0))));
     B.cells.reserve(size_t(8 * outCells));
     B.mat.reserve(size_t(outCells));
     B.parent.reserve(size_t(outCells));

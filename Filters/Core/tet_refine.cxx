@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <unordered_map>
 #include <string>
 
 #include "errors.h"
@@ -22,8 +23,16 @@ struct Refiner
   std::vector<int32_t> M;
   std::vector<int64_t> par;
   std::vector<uint8_t> alive, flag;
-  std::map<Edge, std::vector<int64_t>> edgeTets;
-  std::map<Edge, int64_t> midpoint;
+  std::vector<double> target; // squared longest-edge goal of flagged tets (halving mode)
+  struct EdgeHash
+  {
+    size_t operator()(const Edge& e) const
+    {
+      return size_t(uint64_t(e.first) * 0x9E3779B97F4A7C15ull ^ (uint64_t(e.second) + 0x632BE59BD9B4E019ull));
+    }
+  };
+  // The tets around each edge (a small vector: 4-8 tets on average).
+  std::unordered_map<Edge, std::vector<int64_t>, EdgeHash> edgeTets;
   int64_t bisections = 0;
 
   static Edge key(int64_t a, int64_t b) { return { std::min(a, b), std::max(a, b) }; }
@@ -59,7 +68,7 @@ struct Refiner
       }
     return best;
   }
-  void add_tet(const std::array<int64_t, 4>& v, int32_t m, uint8_t f, int64_t parent)
+  void add_tet(const std::array<int64_t, 4>& v, int32_t m, uint8_t f, int64_t parent, double goal = 0)
   {
     const int64_t t = int64_t(T.size());
     T.push_back(v);
@@ -67,6 +76,7 @@ struct Refiner
     par.push_back(parent);
     alive.push_back(1);
     flag.push_back(f);
+    target.push_back(goal);
     for (int i = 0; i < 4; ++i)
       for (int j = i + 1; j < 4; ++j)
         edgeTets[key(v[size_t(i)], v[size_t(j)])].push_back(t);
@@ -117,6 +127,7 @@ struct Refiner
       const std::array<int64_t, 4> v = T[size_t(t)];
       const int32_t mat = M[size_t(t)];
       const uint8_t f = flag[size_t(t)];
+      const double goal = target[size_t(t)];
       const int64_t pa = par[size_t(t)];
       remove_tet(t);
       std::array<int64_t, 4> c1 = v, c2 = v;
@@ -127,8 +138,8 @@ struct Refiner
         if (v[size_t(i)] == e.second)
           c2[size_t(i)] = m;
       }
-      add_tet(c1, mat, f, pa);
-      add_tet(c2, mat, f, pa);
+      add_tet(c1, mat, f, pa, goal);
+      add_tet(c2, mat, f, pa, goal);
     }
     ++bisections;
   }
@@ -186,8 +197,8 @@ VolumeMesh refine_tets(
     throw InvalidInputError("the mesh has no cells");
   if (p.levels < 0 || p.levels > 8)
     throw InvalidInputError("refinement levels must be between 0 and 8");
-  if (p.bisections_per_level < 1 || p.bisections_per_level > 3)
-    throw InvalidInputError("bisections per level must be 1, 2 or 3");
+  if (p.bisections_per_level < 0 || p.bisections_per_level > 3)
+    throw InvalidInputError("bisections per level must be 0 (halve the longest edge), 1, 2 or 3");
   if (!p.marked.empty() && p.marked.size() != size_t(mesh.cell_count()))
     throw InvalidInputError("the refinement marks need one value per cell");
   for (const auto& s : p.near)
@@ -199,6 +210,7 @@ VolumeMesh refine_tets(
   const ProgressRange prog(progress);
   Refiner R;
   R.P = mesh.points;
+  R.edgeTets.reserve(size_t(mesh.cell_count()) * 2);
   const int64_t nc = mesh.cell_count();
   int64_t marked = 0;
   for (int64_t c = 0; c < nc; ++c)
@@ -234,21 +246,49 @@ VolumeMesh refine_tets(
     throw InvalidInputError("no tet is marked for refinement: " + describe_empty_marks(mesh, p.near, p.materials));
   // 8x the cells of the marked region per level, plus propagation: ~200 bytes per new tet.
   check_memory("refining " + std::to_string(marked) + " tets " + std::to_string(p.levels) + " levels",
-    200.0 * (double(nc) + double(marked) * std::pow(2.0, p.bisections_per_level * p.levels) * 1.5));
-  const int rounds = p.bisections_per_level * p.levels;
-  for (int r = 0; r < rounds; ++r)
+    200.0 * (double(nc) + double(marked) * std::pow(p.bisections_per_level > 0 ? std::pow(2.0, p.bisections_per_level) : 12.0, p.levels) * 1.5));
+  if (p.bisections_per_level > 0)
   {
-    // The tets flagged now (their children inherit the flag and wait for the next round).
-    std::vector<int64_t> todo;
-    for (int64_t t = 0; t < int64_t(R.T.size()); ++t)
-      if (R.alive[size_t(t)] && R.flag[size_t(t)])
-        todo.push_back(t);
-    // Each tet flagged at the start of the round is bisected once across its longest edge,
-    // unless propagation split it already (its flagged children wait for the next round).
-    for (int64_t t : todo)
-      if (R.alive[size_t(t)])
-        R.bisect(R.longest_edge(t));
-    prog(double(r + 1) / double(std::max(rounds, 1)));
+    const int rounds = p.bisections_per_level * p.levels;
+    for (int r = 0; r < rounds; ++r)
+    {
+      // The tets flagged now (their children inherit the flag and wait for the next round).
+      std::vector<int64_t> todo;
+      for (int64_t t = 0; t < int64_t(R.T.size()); ++t)
+        if (R.alive[size_t(t)] && R.flag[size_t(t)])
+          todo.push_back(t);
+      // Each tet flagged at the start of the round is bisected once across its longest edge,
+      // unless propagation split it already (its flagged children wait for the next round).
+      for (int64_t t : todo)
+        if (R.alive[size_t(t)])
+          R.bisect(R.longest_edge(t));
+      prog(double(r + 1) / double(std::max(rounds, 1)));
+    }
+  }
+  else
+  {
+    // Halving: each level, every flagged tet's descendants are bisected until their longest
+    // edge is at most half the tet's longest edge at the start of the level.
+    for (int level = 0; level < p.levels; ++level)
+    {
+      for (int64_t t = 0; t < int64_t(R.T.size()); ++t)
+        if (R.alive[size_t(t)] && R.flag[size_t(t)])
+          R.target[size_t(t)] = 0.25 * R.len2(R.longest_edge(t));
+      for (int round = 0; round < 64; ++round)
+      {
+        std::vector<int64_t> todo;
+        for (int64_t t = 0; t < int64_t(R.T.size()); ++t)
+          if (R.alive[size_t(t)] && R.flag[size_t(t)] &&
+              R.len2(R.longest_edge(t)) > R.target[size_t(t)] * (1 + 1e-12))
+            todo.push_back(t);
+        if (todo.empty())
+          break;
+        for (int64_t t : todo)
+          if (R.alive[size_t(t)])
+            R.bisect(R.longest_edge(t));
+      }
+      prog(double(level + 1) / double(std::max(p.levels, 1)));
+    }
   }
   VolumeMesh out;
   out.verts_per_cell = 4;

@@ -22,12 +22,12 @@ struct TetRefineParams
   std::vector<std::array<double, 4>> near;
   /// Per-cell marks of the input (non-zero = refine); empty: none.
   std::vector<uint8_t> marked;
-  /// Levels: each level bisects every marked tet (and its marked descendants) three times,
-  /// so a marked tet's volume drops 8-fold per level. Default 1.
+  /// Levels: each level halves the longest edge of every marked tet: its descendants are
+  /// bisected until none has an edge longer than half the tet's longest edge. Default 1.
   int levels = 1;
-  /// Bisections per level (default 3: a marked tet's volume drops 8-fold per level; 1 splits
-  /// only each marked tet's longest edge).
-  int bisections_per_level = 3;
+  /// 0 (default): levels halve the longest edge as above. 1-3: instead bisect each marked tet
+  /// (and its marked descendants) this many times per level (3: volume / 8).
+  int bisections_per_level = 0;
 };
 
 /// What refine_tets() did.

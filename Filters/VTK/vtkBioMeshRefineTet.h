@@ -3,9 +3,9 @@
  * @brief   Conforming refinement of marked tetrahedra by longest-edge bisection with
  *          propagation (Rivara): no hanging nodes, interfaces and volumes kept exactly.
  *
- * Each level bisects every marked tet (and its marked descendants) three times, so a marked
- * tet's volume drops 8-fold per level and its longest edge halves; neighbours are split as far
- * as conformity needs. New nodes are edge midpoints, so material interfaces and the boundary
+ * Each level halves the longest edge of every marked tet: its pieces are bisected across their
+ * longest edges until none is longer than half the tet's longest edge; neighbours are split as
+ * far as conformity needs. New nodes are edge midpoints, so material interfaces and the boundary
  * do not move. `Material` and every other cell array are carried to the children.
  *
  * Input: vtkUnstructuredGrid of tetrahedra with cell array `Material` (zeros when absent).

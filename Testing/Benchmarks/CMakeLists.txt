@@ -1,11 +1,12 @@
 # Side-by-side benchmarks (plain executables printing tables); see README "Benchmarks".
 # Each also runs in ctest with --quick (smallest size) so that it cannot rot.
-foreach(b phantom stair_step surface_nets remesh tetrahedralize quality fair_decimate improve hex)
+foreach(b phantom stair_step surface_nets remesh tetrahedralize quality fair_decimate improve hex refine)
   add_executable(biomesh_bench_${b} bench_${b}.cxx)
   target_link_libraries(biomesh_bench_${b} PRIVATE BioMesh3D::Filters VTK::CommonCore
     VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore VTK::FiltersGeneral
     VTK::FiltersVerdict VTK::FiltersSources VTK::ImagingSources)
   add_test(NAME bench.smoke.${b} COMMAND biomesh_bench_${b} --quick)
 endforeach()
+target_link_libraries(biomesh_bench_refine PRIVATE VTK::FiltersModeling)
 target_include_directories(biomesh_bench_tetrahedralize PRIVATE "${TETGEN_INCLUDE_DIR}")
 target_link_libraries(biomesh_bench_tetrahedralize PRIVATE "${TETGEN_LIBRARY}")

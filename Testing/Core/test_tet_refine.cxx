@@ -62,7 +62,7 @@ TEST(RefineTet, MaterialRefinedConformingVolumesAndInterfacesKept)
     before3 += l == 3;
   for (int32_t l : r.material)
     after3 += l == 3;
-  EXPECT_GE(after3, 8 * before3) << "one level: every heart tet bisected three times";
+  EXPECT_GE(after3, 8 * before3) << "one level: every heart tet split at least 8-fold";
   const TetMeshCheck c = check_tet_mesh(r, T.v);
   EXPECT_EQ(c.non_positive, 0);
   EXPECT_EQ(c.overshared_faces, 0) << "no face in three tets";
@@ -72,6 +72,32 @@ TEST(RefineTet, MaterialRefinedConformingVolumesAndInterfacesKept)
   const auto v0 = volumes(T.tets), v1 = volumes(r);
   for (const auto& kv : v0)
     EXPECT_NEAR(v1.at(kv.first), kv.second, 1e-9 * kv.second) << "material " << kv.first;
+  // One level halves the longest edge of every marked tet.
+  {
+    std::vector<int64_t> parent;
+    const VolumeMesh r2 = refine_tets(T.tets, p, nullptr, {}, &parent);
+    ASSERT_EQ(parent.size(), size_t(r2.cell_count()));
+    auto longest = [](const VolumeMesh& m, int64_t t) {
+      double best = 0;
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+        {
+          double d = 0;
+          for (int k = 0; k < 3; ++k)
+            d += std::pow(m.points[size_t(3 * m.cells[size_t(4 * t + i)] + k)] -
+                            m.points[size_t(3 * m.cells[size_t(4 * t + j)] + k)],
+              2);
+          best = std::max(best, d);
+        }
+      return std::sqrt(best);
+    };
+    double worst = 0;
+    for (int64_t t = 0; t < r2.cell_count(); ++t)
+      if (T.tets.material[size_t(parent[size_t(t)])] == 3)
+        worst = std::max(worst, longest(r2, t) / longest(T.tets, parent[size_t(t)]));
+    std::printf("heart tets: longest edge of a piece / its parent's at most %.4f\n", worst);
+    EXPECT_LE(worst, 0.5 + 1e-9);
+  }
   // Conforming: every face is in one or two tets, and a face in one tet lies on the outer
   // boundary (checked by check_tet_mesh's bad_boundary_faces); hanging nodes would leave a
   // face of one tet inside the mesh, which that check counts as a bad boundary face.
