@@ -76,10 +76,16 @@
         edges no longer than the size; outside, the size grows by the gradation. Empty by
         default.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaterialSizes" command="SetMaterialSize" clean_command="RemoveAllMaterialSizes"
+                            repeat_command="1" number_of_elements_per_command="2" number_of_elements="0">
+        <Documentation>Pairs (label, target edge length): that material's tets are refined to
+        about the size, graded into the neighbouring materials by the gradation. Empty by
+        default.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="Gradation" command="SetGradation" number_of_elements="1" default_values="1.3">
         <DoubleRangeDomain name="range" min="1.01" max="10"/>
-        <Documentation>How fast the electrode sizes grow away from the spheres: neighbouring
-        tets differ in size by about this factor (default 1.3).</Documentation>
+        <Documentation>How fast the electrode and material sizes grow away from where they are
+        set: by (gradation - 1) per unit of distance (default 1.3).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="RunInChildProcess" command="SetRunInChildProcess" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
@@ -107,6 +113,7 @@
       </PropertyGroup>
       <PropertyGroup label="Electrodes">
         <Property name="Electrodes"/>
+        <Property name="MaterialSizes"/>
         <Property name="Gradation"/>
       </PropertyGroup>
       <PropertyGroup label="TetGen process">

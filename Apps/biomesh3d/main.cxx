@@ -74,7 +74,7 @@ const char* kUsage =
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V] [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
-  "                [--electrode X,Y,Z,R,SIZE]... [--gradation G (1.3)]\n"
+  "                [--electrode X,Y,Z,R,SIZE]... [--material-size LABEL:SIZE]... [--gradation G (1.3)]\n"
   "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
   "                [--method M] [--iterations N] [--fixed-surface]\n"
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
@@ -788,9 +788,17 @@ int cmd_tet(const Args& a)
         fail("--electrode takes X,Y,Z,R,SIZE (position, radius, target edge length)", 2);
       tet->AddElectrode(p[0], p[1], p[2], p[3], p[4]);
     }
-    if (a.has("--gradation"))
-      tet->SetGradation(to_double(a.get("--gradation"), "--gradation"));
   }
+  if (a.has("--material-size"))
+    for (const auto& s : a.options.at("--material-size"))
+    {
+      const size_t c = s.find(':');
+      if (c == std::string::npos)
+        fail("--material-size takes LABEL:SIZE", 2);
+      tet->SetMaterialSize(to_int(s.substr(0, c), "--material-size"), to_double(s.substr(c + 1), "--material-size"));
+    }
+  if (a.has("--gradation"))
+    tet->SetGradation(to_double(a.get("--gradation"), "--gradation"));
   run(tet.Get(), "tetrahedralize");
   vtkUnstructuredGrid* mesh = tet->GetOutput();
   auto* regions = vtkIntArray::SafeDownCast(mesh->GetFieldData()->GetArray("RegionLabels"));
@@ -1293,7 +1301,7 @@ int main(int argc, char** argv)
   }
   if (cmd == "tet")
   {
-    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point", "--electrode", "--gradation",
+    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point", "--electrode", "--gradation", "--material-size",
            "--tetgen-time-limit", "--bins" })
       known[k] = true;
     known["--keep-boundary"] = false;

@@ -8,6 +8,7 @@
 #include <deque>
 #include <limits>
 #include <map>
+#include <queue>
 #include <sstream>
 #include <unordered_map>
 
@@ -497,6 +498,61 @@ double longest_edge2(const VolumeMesh& m, int64_t t)
   return best;
 }
 
+// Per-node sizes from the per-material sizes, graded outward over the mesh edges (Dijkstra:
+// h(i) <= h(j) + (gradation - 1) |x_i - x_j|); +inf where no material size reaches.
+std::vector<double> graded_material_sizes(const TetGenOutput& o, const TetrahedralizeParams& p)
+{
+  const size_t np = o.points.size() / 3, nt = o.tets.size() / 4;
+  std::vector<double> h(np, HUGE_VAL);
+  for (size_t t = 0; t < nt; ++t)
+  {
+    auto it = p.size_per_material.find(int32_t(std::lround(o.tet_attributes[t])));
+    if (it != p.size_per_material.end())
+      for (int i = 0; i < 4; ++i)
+        h[size_t(o.tets[4 * t + size_t(i)])] = std::min(h[size_t(o.tets[4 * t + size_t(i)])], it->second);
+  }
+  std::vector<int64_t> off(np + 1, 0);
+  for (size_t t = 0; t < nt; ++t)
+    for (int i = 0; i < 4; ++i)
+      off[size_t(o.tets[4 * t + size_t(i)]) + 1] += 3;
+  for (size_t i = 1; i <= np; ++i)
+    off[i] += off[i - 1];
+  std::vector<int> nb(static_cast<size_t>(off[np]));
+  std::vector<int64_t> pos(off.begin(), off.end() - 1);
+  for (size_t t = 0; t < nt; ++t)
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j)
+        if (i != j)
+          nb[size_t(pos[size_t(o.tets[4 * t + size_t(i)])]++)] = o.tets[4 * t + size_t(j)];
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<Item>> q;
+  for (size_t i = 0; i < np; ++i)
+    if (std::isfinite(h[i]))
+      q.push({ h[i], int(i) });
+  const double slope = p.gradation - 1.0;
+  while (!q.empty())
+  {
+    const auto [hi, i] = q.top();
+    q.pop();
+    if (hi > h[size_t(i)])
+      continue;
+    for (int64_t k = off[size_t(i)]; k < off[size_t(i) + 1]; ++k)
+    {
+      const int j = nb[size_t(k)];
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a)
+        d2 += std::pow(o.points[3 * size_t(i) + size_t(a)] - o.points[3 * size_t(j) + size_t(a)], 2);
+      const double hj = hi + slope * std::sqrt(d2);
+      if (hj < h[size_t(j)])
+      {
+        h[size_t(j)] = hj;
+        q.push({ hj, j });
+      }
+    }
+  }
+  return h;
+}
+
 // TetGen's volume bounds leave some tets in the spheres with edges above the size:
 // longest-edge bisection (conforming, interfaces kept) until none is left.
 void enforce_electrode_sizes(VolumeMesh& m, const TetrahedralizeParams& p, TetrahedralizeReport* report)
@@ -614,8 +670,11 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       throw InvalidInputError("an electrode needs a finite position, a positive radius and a positive size (got " +
                               format_number(e.x) + ", " + format_number(e.y) + ", " + format_number(e.z) + ", r " +
                               format_number(e.radius) + ", size " + format_number(e.size) + ")");
-  if (!p.electrodes.empty() && !(p.gradation > 1.0 && p.gradation <= 10.0))
-    throw InvalidInputError("the electrode size gradation must be above 1 and at most 10");
+  if ((!p.electrodes.empty() || !p.size_per_material.empty()) && !(p.gradation > 1.0 && p.gradation <= 10.0))
+    throw InvalidInputError("the size gradation must be above 1 and at most 10");
+  for (const auto& kv : p.size_per_material)
+    if (!(kv.second > 0) || !std::isfinite(kv.second))
+      throw InvalidInputError("the size of material " + std::to_string(kv.first) + " must be positive");
   prog(0.02);
 
   TetGenLimits limits;
@@ -717,7 +776,7 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   // that exceed their material's bound with a per-tet volume list (-ra), which is.
   // Electrode sizing is met the same way: each tet's bound is the volume of a regular tet
   // whose edge is the sizing field's smallest value at its nodes and centroid.
-  if (!p.max_volume_per_material.empty() || !p.electrodes.empty())
+  if (!p.max_volume_per_material.empty() || !p.electrodes.empty() || !p.size_per_material.empty())
   {
     auto bound_of = [&](int32_t label)
     {
@@ -743,11 +802,13 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       }
       return std::isfinite(h) ? kElectrodeVolumeFactor * h * h * h / (6.0 * std::sqrt(2.0)) : -1.0;
     };
-    const int rounds = p.electrodes.empty() ? 4 : 10;
+    const int rounds = p.electrodes.empty() && p.size_per_material.empty() ? 4 : 10;
     for (int round = 0; round < rounds; ++round)
     {
       const int64_t nt2 = int64_t(o.tets.size() / 4);
       std::vector<double> bounds(static_cast<size_t>(nt2));
+      const std::vector<double> nodeSize =
+        p.size_per_material.empty() ? std::vector<double>() : graded_material_sizes(o, p);
       int64_t violations = 0;
       for (int64_t t = 0; t < nt2; ++t)
       {
@@ -760,6 +821,15 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
           const double eb = electrode_bound(o.points.data(), v);
           if (eb > 0 && (bounds[size_t(t)] <= 0 || eb < bounds[size_t(t)]))
             bounds[size_t(t)] = eb;
+        }
+        if (!nodeSize.empty())
+        {
+          double h = HUGE_VAL;
+          for (int i = 0; i < 4; ++i)
+            h = std::min(h, nodeSize[size_t(v[i])]);
+          const double mb = std::isfinite(h) ? kElectrodeVolumeFactor * h * h * h / (6.0 * std::sqrt(2.0)) : -1.0;
+          if (mb > 0 && (bounds[size_t(t)] <= 0 || mb < bounds[size_t(t)]))
+            bounds[size_t(t)] = mb;
         }
         violations += bounds[size_t(t)] > 0 && vol > bounds[size_t(t)];
       }

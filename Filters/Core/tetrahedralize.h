@@ -40,7 +40,13 @@ struct TetrahedralizeParams
     double x, y, z, radius, size;
   };
   std::vector<Electrode> electrodes;
-  /// Growth of the electrode sizing field away from the spheres (> 1). Default 1.3.
+  /// Target edge length per material label: TetGen refines that material's tets to it
+  /// (volume bounds of regular tets of that edge), and the sizing field grades from it into
+  /// the neighbouring materials by the gradation (a node's size is at most a neighbour's plus
+  /// (gradation - 1) times their distance).
+  std::map<int32_t, double> size_per_material;
+  /// Growth of the electrode and material sizing fields away from where they are set (> 1).
+  /// Default 1.3.
   double gradation = 1.3;
   /// Label of empty space: regions found to carry it (enclosed pockets) stay empty. Default 0.
   int32_t background = 0;

@@ -56,6 +56,21 @@ void vtkBioMeshTetrahedralize::AddElectrode(double x, double y, double z, double
   this->Modified();
 }
 
+void vtkBioMeshTetrahedralize::SetMaterialSize(int label, double size)
+{
+  this->MaterialSizes[label] = size;
+  this->Modified();
+}
+
+void vtkBioMeshTetrahedralize::RemoveAllMaterialSizes()
+{
+  if (!this->MaterialSizes.empty())
+  {
+    this->MaterialSizes.clear();
+    this->Modified();
+  }
+}
+
 void vtkBioMeshTetrahedralize::RemoveAllElectrodes()
 {
   if (!this->Electrodes.empty())
@@ -113,6 +128,8 @@ int vtkBioMeshTetrahedralize::RequestData(
     p.electrodes.push_back({ this->Electrodes[e], this->Electrodes[e + 1], this->Electrodes[e + 2],
       this->Electrodes[e + 3], this->Electrodes[e + 4] });
   p.gradation = this->Gradation;
+  for (const auto& kv : this->MaterialSizes)
+    p.size_per_material[kv.first] = kv.second;
   if (inputVector[1]->GetNumberOfInformationObjects() > 0)
   {
     if (vtkPointSet* extra = vtkPointSet::GetData(inputVector[1], 0))

@@ -84,8 +84,14 @@ public:
   ///@}
 
   ///@{
-  /// Growth of the electrode sizes away from the spheres: neighbouring tets differ in size by
-  /// about this factor (default 1.3).
+  /// Target edge length of one material's tets (graded into its neighbours by Gradation).
+  void SetMaterialSize(int label, double size);
+  void RemoveAllMaterialSizes();
+  ///@}
+
+  ///@{
+  /// Growth of the electrode and material sizes away from where they are set: the sizing
+  /// field grows by (Gradation - 1) per unit of distance over its own size (default 1.3).
   vtkSetClampMacro(Gradation, double, 1.01, 10.0);
   vtkGetMacro(Gradation, double);
   ///@}
@@ -125,6 +131,7 @@ protected:
   int BackgroundLabel = 0;
   std::vector<double> ExtraPoints;
   std::vector<double> Electrodes; // 5 per electrode
+  std::map<int, double> MaterialSizes;
   double Gradation = 1.3;
   bool RunInChildProcess = true;
   double TimeLimit = 0.0;

@@ -410,6 +410,12 @@ def test_tet_electrodes():
     one_line_error(p, "X,Y,Z,R,SIZE")
     p, _ = run("tet", "phantom:torso:32", "-o", path("x.vtu"), "--electrode", "-90,16,15,2,0.7", expect=1)
     one_line_error(p, "outside every material")
+    # Per-material sizes: more tets than the default, bad syntax refused.
+    run("tet", "phantom:torso:32", "-o", path("plain.vtu"), "--no-improve")
+    run("tet", "phantom:torso:32", "-o", path("heart_sized.vtu"), "--no-improve", "--material-size", "3:0.8")
+    assert read_vtu(path("heart_sized.vtu")).GetNumberOfCells() > read_vtu(path("plain.vtu")).GetNumberOfCells()
+    p, _ = run("tet", "phantom:torso:32", "-o", path("x.vtu"), "--material-size", "3", expect=2)
+    one_line_error(p, "LABEL:SIZE")
 
 
 def test_torso_96_end_to_end():

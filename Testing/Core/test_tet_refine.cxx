@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <set>
 
 #include "errors.h"
 #include "mesh_improvement.h"
@@ -282,4 +283,57 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
   {
     EXPECT_NE(std::string(e.what()).find("outside every material"), std::string::npos) << e.what();
   }
+}
+
+TEST(MaterialSizes, RefinedAndGradedIntoNeighbours)
+{
+  const Torso& T = torso();
+  const SurfaceMesh s = stair_step_surface(T.v, {});
+  const VolumeMesh plain = tetrahedralize(s, {});
+  TetrahedralizeParams p;
+  p.size_per_material[3] = 0.6; // the heart
+  const VolumeMesh m = tetrahedralize(s, p);
+  // Mean longest edge per material, and of the body's tets next to the heart against the rest.
+  auto mean_edge = [](const VolumeMesh& v, int32_t label) {
+    double sum = 0;
+    int64_t n = 0;
+    for (int64_t t = 0; t < v.cell_count(); ++t)
+      if (v.material[size_t(t)] == label)
+      {
+        sum += longest_edge(v, t);
+        ++n;
+      }
+    return n ? sum / double(n) : 0.0;
+  };
+  const double heart0 = mean_edge(plain, 3), heart1 = mean_edge(m, 3);
+  std::printf("heart size 0.6: %lld -> %lld tets; heart mean longest edge %.3f -> %.3f\n", (long long)plain.cell_count(),
+    (long long)m.cell_count(), heart0, heart1);
+  EXPECT_LT(heart1, 0.7 * heart0);
+  EXPECT_LT(heart1, 1.2);
+  std::set<int64_t> heartNodes;
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+    if (m.material[size_t(t)] == 3)
+      heartNodes.insert(m.cells.begin() + 4 * t, m.cells.begin() + 4 * t + 4);
+  double nearSum = 0, farSum = 0;
+  int64_t nearN = 0, farN = 0;
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+  {
+    if (m.material[size_t(t)] == 3)
+      continue;
+    bool touches = false;
+    for (int i = 0; i < 4; ++i)
+      touches |= heartNodes.count(m.cells[size_t(4 * t + i)]) > 0;
+    (touches ? nearSum : farSum) += longest_edge(m, t);
+    (touches ? nearN : farN) += 1;
+  }
+  std::printf("other materials: tets touching the heart mean longest edge %.3f, the rest %.3f\n", nearSum / double(nearN),
+    farSum / double(farN));
+  EXPECT_LT(nearSum / double(nearN), 0.8 * farSum / double(farN)) << "the size grades into the neighbours";
+  EXPECT_EQ(check_tet_mesh(m, T.v).overshared_faces, 0);
+  const auto va = volumes(m), vb = volumes(plain);
+  for (const auto& kv : vb)
+    EXPECT_NEAR(va.at(kv.first), kv.second, 1e-9 * kv.second) << "material " << kv.first;
+  TetrahedralizeParams bad;
+  bad.size_per_material[3] = -1;
+  EXPECT_THROW(tetrahedralize(s, bad), InvalidInputError);
 }

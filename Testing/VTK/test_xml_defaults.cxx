@@ -202,6 +202,7 @@ TEST(XmlDefaults, Tetrahedralize)
       { "BackgroundLabel", [&] { return one(o->GetBackgroundLabel()); } },
       { "ExtraPoints", [&] { return std::vector<double>(); } },
       { "Electrodes", [&] { return std::vector<double>(); } },
+      { "MaterialSizes", [&] { return std::vector<double>(); } },
       { "Gradation", [&] { return one(o->GetGradation()); } },
       { "RunInChildProcess", [&] { return one(o->GetRunInChildProcess()); } },
       { "TimeLimit", [&] { return one(o->GetTimeLimit()); } },
