@@ -19,16 +19,11 @@
         <DataTypeDomain name="input_type">
           <DataType value="vtkUnstructuredGrid"/>
         </DataTypeDomain>
-        <InputArrayDomain name="input_array" attribute_type="cell" optional="1"/>
         <Documentation>A hexahedral mesh with the cell array Material, e.g. from BioMesh Hex From Labels.</Documentation>
       </InputProperty>
       <StringVectorProperty name="MarkArrayName" command="SetMarkArrayName" number_of_elements="1" default_values="">
-        <ArrayListDomain name="array_list" attribute_type="Scalars" input_domain_name="input_array">
-          <RequiredProperties>
-            <Property name="Input" function="Input"/>
-          </RequiredProperties>
-        </ArrayListDomain>
-        <Documentation>A cell array whose non-zero cells are refined (default none).</Documentation>
+        <Documentation>Name of a cell array whose non-zero cells are refined (default empty:
+        none; a plain text field, so that no array is picked by default).</Documentation>
       </StringVectorProperty>
       <IntVectorProperty name="Materials" command="AddMaterial" clean_command="RemoveAllMaterials"
                          repeat_command="1" number_of_elements_per_command="1" number_of_elements="0">

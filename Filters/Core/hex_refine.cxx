@@ -96,7 +96,38 @@ struct Builder
   std::vector<int64_t> cells;
   std::vector<int32_t> mat;
   std::vector<int64_t> parent;
-  std::unordered_map<Key, int64_t, KeyHash> keyed;
+  // Open addressing with linear probing (flat: one cache line per probe, unlike a node-based
+  // map). Grows at 70 % load.
+  struct Slot
+  {
+    Key k;
+    int64_t id = -1;
+  };
+  std::vector<Slot> table;
+  size_t used = 0;
+  void reserve_keys(size_t n)
+  {
+    size_t cap = 64;
+    while (cap * 7 < n * 10)
+      cap *= 2;
+    if (cap > table.size())
+      rehash(cap);
+  }
+  void rehash(size_t cap)
+  {
+    std::vector<Slot> old(cap);
+    old.swap(table);
+    for (const Slot& sl : old)
+      if (sl.id >= 0)
+        *probe(sl.k) = sl;
+  }
+  Slot* probe(const Key& k)
+  {
+    const size_t mask = table.size() - 1;
+    for (size_t i = KeyHash()(k) & mask;; i = (i + 1) & mask)
+      if (table[i].id < 0 || table[i].k == k)
+        return &table[i];
+  }
 
   int64_t add_point(const double x[3])
   {
@@ -106,13 +137,17 @@ struct Builder
   template <class F>
   int64_t keyed_point(const Key& k, F&& position)
   {
-    auto it = keyed.find(k);
-    if (it != keyed.end())
-      return it->second;
+    if (10 * (used + 1) > 7 * table.size())
+      rehash(std::max<size_t>(64, 2 * table.size()));
+    Slot* sl = probe(k);
+    if (sl->id >= 0)
+      return sl->id;
     double x[3];
     position(x);
     const int64_t id = add_point(x);
-    keyed.emplace(k, id);
+    sl->k = k;
+    sl->id = id;
+    ++used;
     return id;
   }
   void emit(const int64_t* h, int32_t m, int64_t par)
@@ -124,6 +159,35 @@ struct Builder
 };
 
 // ---- convex scheme: one template per hex --------------------------------------------------
+// A template's distinct points and, per sub-hex corner, the index of its point: each point of
+// a hex is then resolved (hashed) once, not once per sub-hex using it.
+struct IndexedTemplate
+{
+  std::vector<HexTemplatePoint> points;
+  std::vector<int> corners; // 8 per sub-hex
+};
+const IndexedTemplate& indexed_template(unsigned mask)
+{
+  static const std::vector<IndexedTemplate> all = [] {
+    std::vector<IndexedTemplate> t(256);
+    for (unsigned m = 1; m < 256; ++m)
+    {
+      if (!hex_template_supported(m))
+        continue;
+      for (const auto& h : hex_template(m).hexes)
+        for (const HexTemplatePoint& q : h)
+        {
+          auto it = std::find(t[m].points.begin(), t[m].points.end(), q);
+          t[m].corners.push_back(int(it - t[m].points.begin()));
+          if (it == t[m].points.end())
+            t[m].points.push_back(q);
+        }
+    }
+    return t;
+  }();
+  return all[mask];
+}
+
 void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks, const std::vector<int64_t>& parentIn,
   Builder& B, const ProgressRange& prog)
 {
@@ -146,7 +210,6 @@ void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks, cons
         X[i][k] = in.points[size_t(3 * q[i] + k)];
     // Corner of the unit cube at parametric (x, y, z) bits -> VTK index.
     auto corner = [&](int bx, int by, int bz) { return q[kBits[bx | (by << 1) | (bz << 2)]]; };
-    std::vector<std::pair<HexTemplatePoint, int64_t>> inner; // a few dozen at most
     auto node = [&](const HexTemplatePoint& p) -> int64_t {
       const int c3[3] = { p.u, p.v, p.w };
       int onB = 0;
@@ -165,15 +228,11 @@ void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks, cons
       };
       if (onB == 3)
         return corner(p.u / den, p.v / den, p.w / den);
-      if (onB == 0) // inside the hex: shared by its sub-hexes only
+      if (onB == 0) // inside the hex (each distinct point is resolved once per hex)
       {
-        for (const auto& kv : inner)
-          if (kv.first == p)
-            return kv.second;
         double x[3];
         position(x);
-        inner.emplace_back(p, B.add_point(x));
-        return inner.back().second;
+        return B.add_point(x);
       }
       if (onB == 2)
       {
@@ -228,11 +287,15 @@ void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks, cons
       }
       return B.keyed_point(Key{ bestId, n1, n2, -1, s, t }, position);
     };
-    for (const auto& h : T.hexes)
+    const IndexedTemplate& IT = indexed_template(mask);
+    int64_t pid[128];
+    for (size_t i = 0; i < IT.points.size(); ++i)
+      pid[i] = node(IT.points[i]);
+    for (size_t h = 0; h < T.hexes.size(); ++h)
     {
       int64_t ids[8];
       for (int i = 0; i < 8; ++i)
-        ids[i] = node(h[size_t(i)]);
+        ids[i] = pid[IT.corners[8 * h + size_t(i)]];
       B.emit(ids, in.material[size_t(c)], parentIn[size_t(c)]);
     }
     if ((c & 4095) == 0)
@@ -426,8 +489,8 @@ HexRefineResult refine_hexes(
       throw InvalidInputError("the mesh has non-finite points");
   const ProgressRange prog(progress);
 
-  HexRefineResult cur;
-  cur.mesh = mesh;
+  HexRefineResult cur; // the mesh of the last level (the input is not copied for the first)
+  const VolumeMesh* curMesh = &mesh;
   cur.parent.resize(size_t(mesh.cell_count()));
   for (int64_t c = 0; c < mesh.cell_count(); ++c)
     cur.parent[size_t(c)] = c;
@@ -439,7 +502,7 @@ HexRefineResult refine_hexes(
   }
   for (int level = 0; level < p.levels; ++level)
   {
-    const VolumeMesh& m = cur.mesh;
+    const VolumeMesh& m = *curMesh;
     const int64_t np = m.point_count(), nc = m.cell_count();
     std::vector<uint8_t> marks(size_t(np), 0);
     for (int64_t c = 0; c < nc; ++c)
@@ -477,7 +540,10 @@ HexRefineResult refine_hexes(
     if (level == 0 && marked == 0)
     {
       if (p.near.empty() && p.materials.empty() && p.marked.empty())
-        return cur; // nothing asked for
+      {
+        cur.mesh = mesh; // nothing asked for: unchanged
+        return cur;
+      }
       throw InvalidInputError("no hex is marked for refinement: " + describe_empty_marks(mesh, p.near, p.materials));
     }
     std::vector<uint8_t> grown = grow_hex_marks_convex(m, marks);
@@ -497,7 +563,8 @@ HexRefineResult refine_hexes(
     check_memory("hex refinement to " + std::to_string(outCells) + " hexes",
       double(outCells) * 76.0 + double(outCells - nc) * 72.0 + double(np) * 24.0);
     Builder B;
-    B.keyed.reserve(size_t(std::max<int64_t>(outCells - nc, 16)));
+    // About one keyed (edge or face) node per two new hexes.
+    B.reserve_keys(size_t(std::max<int64_t>((outCells - nc) / 2, 16)));
     B.P.reserve(size_t(3 * (np + 2 * std::max<int64_t>(outCells - nc, 0))));
     B.cells.reserve(size_t(8 * outCells));
     B.mat.reserve(size_t(outCells));
@@ -514,12 +581,15 @@ HexRefineResult refine_hexes(
     next.mesh.material = std::move(B.mat);
     next.parent = std::move(B.parent);
     cur = std::move(next);
+    curMesh = &cur.mesh;
   }
   if (report)
   {
-    report->cells_out = cur.mesh.cell_count();
-    report->points_out = cur.mesh.point_count();
+    report->cells_out = curMesh->cell_count();
+    report->points_out = curMesh->point_count();
   }
+  if (curMesh == &mesh)
+    cur.mesh = mesh; // zero levels
   return cur;
 }
 } // namespace biomesh

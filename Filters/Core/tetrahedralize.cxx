@@ -846,7 +846,11 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       if (p.radius_edge_ratio > 0)
         swr += "q" + format_number(p.radius_edge_ratio) +
                (p.min_dihedral > 0 ? "/" + format_number(p.min_dihedral) : std::string());
-      if (p.keep_boundary)
+      // Sizing rounds keep the surface as the first run left it (-Y): Debian's TetGen 1.5
+      // crashed (segmentation fault, failed assertion) refining torso meshes with -r -q when it
+      // could split boundary faces; the electrode spheres get their edge bound from the
+      // bisection afterwards either way.
+      if (p.keep_boundary || !p.electrodes.empty() || !p.size_per_material.empty())
         swr += "Y";
       o = TetGenOutput();
       const TetGenStatus str = run_tetgen(swr, rin, o, limits);

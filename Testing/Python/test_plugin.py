@@ -192,6 +192,21 @@ check(layers.GetDataInformation().GetNumberOfCells() > 200 and lt.GetValueByName
       "BioMesh Hex Layer Insertion: %d hexes, min scaled Jacobian %.3f" % (layers.GetDataInformation().GetNumberOfCells(),
                                                                           lt.GetValueByName(0, "Minimum").ToDouble()))
 
+# Refinement from pvpython: hexes around a sphere (automatic scheme), tets of one material.
+rh = BioMeshRefineHex(Input=hx, Spheres=[12, 12, 12, 3])
+rh.UpdatePipeline()
+check(hx.GetDataInformation().GetNumberOfCells() < rh.GetDataInformation().GetNumberOfCells() < 10 * hx.GetDataInformation().GetNumberOfCells()
+      and rh.Scheme == "Automatic" and rh.MarkArrayName == "",
+      "BioMesh Refine Hex: %d -> %d hexes" % (hx.GetDataInformation().GetNumberOfCells(), rh.GetDataInformation().GetNumberOfCells()))
+rt = BioMeshRefineTet(Input=nt, Materials=[3], NumberOfLevels=1)
+rt.UpdatePipeline()
+check(nt.GetDataInformation().GetNumberOfCells() < rt.GetDataInformation().GetNumberOfCells() < 4 * nt.GetDataInformation().GetNumberOfCells(),
+      "BioMesh Refine Tet: %d -> %d tets" % (nt.GetDataInformation().GetNumberOfCells(), rt.GetDataInformation().GetNumberOfCells()))
+et = BioMeshTetrahedralize(Input=nets, Electrodes=[16.2, 14.1, 12.3, 2.0, 0.8])
+et.UpdatePipeline()
+check(et.GetDataInformation().GetNumberOfCells() > nt.GetDataInformation().GetNumberOfCells(),
+      "BioMesh Tetrahedralize with an electrode: %d tets" % et.GetDataInformation().GetNumberOfCells())
+
 # Bad input must fail cleanly, not crash: a surface without Materials.
 sph = Sphere()
 bad = BioMeshTetrahedralize(Input=sph)
