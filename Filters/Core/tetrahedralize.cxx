@@ -846,17 +846,24 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       if (p.radius_edge_ratio > 0)
         swr += "q" + format_number(p.radius_edge_ratio) +
                (p.min_dihedral > 0 ? "/" + format_number(p.min_dihedral) : std::string());
-      // Sizing rounds keep the surface as the first run left it (-Y): Debian's TetGen 1.5
-      // crashed (segmentation fault, failed assertion) refining torso meshes with -r -q when it
-      // could split boundary faces; the electrode spheres get their edge bound from the
-      // bisection afterwards either way.
-      if (p.keep_boundary || !p.electrodes.empty() || !p.size_per_material.empty())
+      if (p.keep_boundary)
         swr += "Y";
+      // Debian's TetGen 1.5 sometimes crashes (segmentation fault, failed assertion) refining
+      // with -r -q when it may split boundary faces (seen on torso meshes with electrodes);
+      // then the round is redone keeping the surface as it is (-Y): the tets inside still get
+      // their sizes, and the electrode spheres their edge bound from the bisection afterwards.
       o = TetGenOutput();
-      const TetGenStatus str = run_tetgen(swr, rin, o, limits);
+      TetGenStatus str = run_tetgen(swr, rin, o, limits);
+      if ((!str.ok || o.tet_attributes.size() * 4 != o.tets.size()) && !p.keep_boundary && !str.cancelled)
+      {
+        swr += "Y";
+        o = TetGenOutput();
+        str = run_tetgen(swr, rin, o, limits);
+      }
       if (!str.ok || o.tet_attributes.size() * 4 != o.tets.size())
-        throw SolverError(str.describe() + (p.electrodes.empty() ? " while refining to the per-material volume bounds"
-                                                                  : " while refining to the electrode sizes"));
+        throw SolverError(str.describe() + (p.electrodes.empty() && p.size_per_material.empty()
+                                               ? " while refining to the per-material volume bounds"
+                                               : " while refining to the electrode and material sizes"));
       if (report)
       {
         report->switches += " + " + swr;
