@@ -265,6 +265,61 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
     worst, p99, p.gradation, plainWorst);
   EXPECT_LE(p99, 2.0);
   EXPECT_LE(worst, std::max(3.0, 1.1 * plainWorst));
+  // The local size at each node (mean length of its edges): along every edge of the graded
+  // zone (outside the spheres, within 6 sizes of them) the two ends' sizes differ by at most
+  // about as much as in TetGen's own mesh (the same statistic without electrodes: 99th
+  // percentile within 1.25x, maximum within 1.4x of it), and by at most the gradation on
+  // average.
+  auto node_size_ratios = [&](const VolumeMesh& v, bool zoneOnly) {
+    std::vector<double> sum(size_t(v.point_count()), 0.0);
+    std::vector<int> cnt(size_t(v.point_count()), 0);
+    std::set<std::pair<int64_t, int64_t>> edges;
+    for (int64_t t = 0; t < v.cell_count(); ++t)
+      for (int i = 0; i < 4; ++i)
+        for (int j = i + 1; j < 4; ++j)
+        {
+          const int64_t a = v.cells[size_t(4 * t + i)], b = v.cells[size_t(4 * t + j)];
+          edges.insert({ std::min(a, b), std::max(a, b) });
+        }
+    for (const auto& e : edges)
+    {
+      double d = 0;
+      for (int k = 0; k < 3; ++k)
+        d += std::pow(v.points[size_t(3 * e.first + k)] - v.points[size_t(3 * e.second + k)], 2);
+      d = std::sqrt(d);
+      sum[size_t(e.first)] += d;
+      sum[size_t(e.second)] += d;
+      ++cnt[size_t(e.first)];
+      ++cnt[size_t(e.second)];
+    }
+    std::vector<double> r;
+    for (const auto& e : edges)
+    {
+      const double* x = v.points.data() + 3 * e.first;
+      bool inZone = false;
+      for (const auto& el : p.electrodes)
+      {
+        const double d = std::sqrt(std::pow(x[0] - el.x, 2) + std::pow(x[1] - el.y, 2) + std::pow(x[2] - el.z, 2));
+        inZone |= d > el.radius && d < el.radius + 6 * el.size;
+      }
+      if (zoneOnly && !inZone)
+        continue;
+      const double ha = sum[size_t(e.first)] / cnt[size_t(e.first)], hb = sum[size_t(e.second)] / cnt[size_t(e.second)];
+      r.push_back(std::max(ha, hb) / std::min(ha, hb));
+    }
+    std::sort(r.begin(), r.end());
+    return r;
+  };
+  const std::vector<double> zr = node_size_ratios(m, true), pr = node_size_ratios(plain, false);
+  double zmean = 0;
+  for (double x : zr)
+    zmean += x / double(zr.size());
+  std::printf("node sizes along edges of the graded zone: mean ratio %.3f, 99th percentile %.3f, max %.3f (mesh "
+              "without electrodes: 99th percentile %.3f, max %.3f)\n",
+    zmean, zr[size_t(0.99 * double(zr.size()))], zr.back(), pr[size_t(0.99 * double(pr.size()))], pr.back());
+  EXPECT_LE(zmean, p.gradation);
+  EXPECT_LE(zr[size_t(0.99 * double(zr.size()))], 1.25 * pr[size_t(0.99 * double(pr.size()))]);
+  EXPECT_LE(zr.back(), 1.4 * pr.back());
   // Bad electrodes.
   TetrahedralizeParams bad;
   bad.electrodes = { { 12, 11, 10, -1, 0.5 } };
