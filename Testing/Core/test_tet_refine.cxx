@@ -4,6 +4,7 @@
 #include <set>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
 #include "quality.h"
@@ -152,6 +153,25 @@ TEST(RefineTet, NearPointsLevelsMarksAndBadInput)
   VolumeMesh broken = T.tets;
   broken.cells[0] = broken.point_count() + 5;
   EXPECT_THROW(refine_tets(broken, {}), InvalidInputError);
+  // Refinement that would exceed the memory budget is refused before allocating.
+  TetRefineParams big;
+  big.materials = { 1 };
+  big.levels = 8;
+  set_memory_limit_bytes(int64_t(256) << 20);
+  EXPECT_THROW(refine_tets(T.tets, big), MemoryLimitError);
+  set_memory_limit_bytes(0);
+  // A sphere outside the mesh: the message gives the mesh's bounds.
+  TetRefineParams away;
+  away.near = { { 500, 500, 500, 1 } };
+  try
+  {
+    refine_tets(T.tets, away);
+    ADD_FAILURE() << "a sphere outside the mesh was accepted";
+  }
+  catch (const InvalidInputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find("bounds"), std::string::npos) << e.what();
+  }
 }
 
 namespace
