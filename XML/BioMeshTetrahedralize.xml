@@ -49,6 +49,15 @@
         <Documentation>Maximum tet volume for every material (TetGen -a), in the surface's units
         cubed (mm^3 for a CT in mm). 0 (default): no bound.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="InteriorEdgeFactor" command="SetInteriorEdgeFactor" number_of_elements="1" default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="10"/>
+        <Documentation>When Max Volume is 0: tets are bounded by the volume of a regular tet
+        whose edge is this factor times the surface's mean edge length, so that the inside is
+        meshed at about the surface's resolution (better shapes than letting TetGen grade up to
+        organ size, for about twice the tets). Default 0 (off); 1.6 suits decimated or remeshed
+        surfaces (the command line uses it there). On a stair-step surface the mean edge is a
+        voxel, so any factor meshes the whole inside at voxel size.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MaterialMaxVolumes" command="SetMaterialMaxVolume" clean_command="RemoveAllMaterialMaxVolumes"
                             repeat_command="1" number_of_elements_per_command="2" number_of_elements="0" panel_visibility="advanced">
         <Documentation>Pairs (label, maximum tet volume) overriding Max Volume for single
@@ -104,6 +113,7 @@
         <Property name="RadiusEdgeRatio"/>
         <Property name="MinDihedralAngle"/>
         <Property name="MaxVolume"/>
+        <Property name="InteriorEdgeFactor"/>
         <Property name="MaterialMaxVolumes"/>
       </PropertyGroup>
       <PropertyGroup label="Boundary, background and extra points">

@@ -73,7 +73,9 @@ const char* kUsage =
   "                [--remesh-adaptivity A] [--remesh-max-edge VOXELS]\n"
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--radius-edge R] [--min-dihedral DEG]\n"
-  "                [--max-volume V] [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
+  "                [--max-volume V | --interior-size F (x the mean surface edge; 1.6 unless\n"
+  "                --no-decimate; 0: off)]\n"
+  "                [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
   "                [--electrode X,Y,Z,R,SIZE]... [--material-size LABEL:SIZE]... [--gradation G (1.3)]\n"
   "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
   "                [--method M] [--iterations N] [--fixed-surface]\n"
@@ -789,6 +791,19 @@ int cmd_tet(const Args& a)
       tet->AddElectrode(p[0], p[1], p[2], p[3], p[4]);
     }
   }
+  // Decimated and remeshed surfaces have triangles of several voxels: size the inside like
+  // them (average scaled Jacobian after improvement 0.57 -> 0.65 on the 128^3 torso, 2x the
+  // tets). Not on the dense stair-step / nets surfaces (--no-decimate), where it would mesh the
+  // inside at voxel size.
+  if (!a.has("--max-volume") && (!a.has("--no-decimate") || a.has("--remesh")))
+    tet->SetInteriorEdgeFactor(1.6);
+  if (a.has("--interior-size"))
+  {
+    const double f = to_double(a.get("--interior-size"), "--interior-size");
+    if (!(f >= 0))
+      fail("--interior-size takes a factor of the mean surface edge (0: off)", 2);
+    tet->SetInteriorEdgeFactor(f);
+  }
   if (a.has("--material-size"))
     for (const auto& s : a.options.at("--material-size"))
     {
@@ -1301,7 +1316,7 @@ int main(int argc, char** argv)
   }
   if (cmd == "tet")
   {
-    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point", "--electrode", "--gradation", "--material-size",
+    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point", "--electrode", "--gradation", "--material-size", "--interior-size",
            "--tetgen-time-limit", "--bins" })
       known[k] = true;
     known["--keep-boundary"] = false;

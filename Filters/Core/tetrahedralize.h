@@ -21,6 +21,11 @@ struct TetrahedralizeParams
   double min_dihedral = 0.0;
   /// Maximum tet volume for every material (-a), in the surface's units cubed; 0 = none.
   double max_volume = 0.0;
+  /// When > 0 and max_volume is 0: max_volume becomes the volume of a regular tet whose edge
+  /// is this factor times the mean edge of the input surface, so that the inside is meshed at
+  /// about the surface's resolution (better-shaped tets than Delaunay grading up to organ
+  /// size). Default 0 (off); the command line and the ParaView filter use 1.6.
+  double interior_edge_factor = 0.0;
   /// Maximum tet volume per material label, overriding max_volume for those labels.
   std::map<int32_t, double> max_volume_per_material;
   /// Keep the input surface unsplit (-Y): boundary and interface triangles are not refined,

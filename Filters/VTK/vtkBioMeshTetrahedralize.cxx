@@ -119,6 +119,7 @@ int vtkBioMeshTetrahedralize::RequestData(
   p.radius_edge_ratio = this->RadiusEdgeRatio;
   p.min_dihedral = this->MinDihedralAngle;
   p.max_volume = this->MaxVolume;
+  p.interior_edge_factor = this->InteriorEdgeFactor;
   for (const auto& kv : this->MaterialMaxVolumes)
     p.max_volume_per_material[kv.first] = kv.second;
   p.keep_boundary = this->KeepBoundary;
@@ -203,6 +204,7 @@ void vtkBioMeshTetrahedralize::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "RadiusEdgeRatio: " << this->RadiusEdgeRatio << "\n";
   os << indent << "MinDihedralAngle: " << this->MinDihedralAngle << "\n";
   os << indent << "MaxVolume: " << this->MaxVolume << "\n";
+  os << indent << "InteriorEdgeFactor: " << this->InteriorEdgeFactor << "\n";
   os << indent << "KeepBoundary: " << this->KeepBoundary << "\n";
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
   os << indent << "ExtraPoints: " << this->ExtraPoints.size() / 3 << "\n";

@@ -76,6 +76,15 @@ public:
   ///@}
 
   ///@{
+  /// When MaxVolume is 0: bound the tets' volume by a regular tet of this factor times the
+  /// surface's mean edge length, so that the inside is meshed at the surface's resolution
+  /// (default 0: TetGen grades freely; `biomesh3d tet` uses 1.6 on decimated and remeshed
+  /// surfaces, whose triangles are much larger than a voxel).
+  vtkSetClampMacro(InteriorEdgeFactor, double, 0.0, 1000.0);
+  vtkGetMacro(InteriorEdgeFactor, double);
+  ///@}
+
+  ///@{
   /// Electrodes: a position (inserted as a mesh node), a radius and a target edge length;
   /// every tet with a node in the sphere gets edges no longer than the size, and the size
   /// grows outward by Gradation.
@@ -133,6 +142,7 @@ protected:
   std::vector<double> Electrodes; // 5 per electrode
   std::map<int, double> MaterialSizes;
   double Gradation = 1.3;
+  double InteriorEdgeFactor = 0.0;
   bool RunInChildProcess = true;
   double TimeLimit = 0.0;
   double MemoryLimitMB = 0.0;

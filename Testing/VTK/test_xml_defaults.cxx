@@ -198,6 +198,7 @@ TEST(XmlDefaults, Tetrahedralize)
       { "MinDihedralAngle", [&] { return one(o->GetMinDihedralAngle()); } },
       { "MaxVolume", [&] { return one(o->GetMaxVolume()); } },
       { "MaterialMaxVolumes", [&] { return std::vector<double>(); } },
+      { "InteriorEdgeFactor", [&] { return one(o->GetInteriorEdgeFactor()); } },
       { "KeepBoundary", [&] { return one(o->GetKeepBoundary()); } },
       { "BackgroundLabel", [&] { return one(o->GetBackgroundLabel()); } },
       { "ExtraPoints", [&] { return std::vector<double>(); } },

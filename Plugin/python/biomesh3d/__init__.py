@@ -231,8 +231,11 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
                       ("MinDihedralAngle", min_dihedral), ("BackgroundLabel", background)):
         if val is not None:
             setattr(tet, prop, float(val) if prop != "BackgroundLabel" else int(val))
-    # As in the CLI: after decimation the surface is kept as it is (TetGen -Y).
+    # As in the CLI: after decimation the surface is kept as it is (TetGen -Y), and the inside is
+    # sized like the decimated surface (1.6 x its mean edge) unless a volume bound is given.
     tet.KeepBoundary = int(keep_boundary if keep_boundary is not None else decimate)
+    if decimate and max_volume is None:
+        tet.InteriorEdgeFactor = 1.6
     proxies["tetrahedralize"] = tet
     _run(tet, "tetrahedralize", "tetrahedra")
     mesh = tet
