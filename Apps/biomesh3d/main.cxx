@@ -969,12 +969,13 @@ int cmd_quality(const Args& a)
   return 0;
 }
 
-int cmd_improve(const Args& a)
+// The start of the commands that take one MESH and write OUT.vtu: reads the mesh (tets or
+// hexes with cells) and records the read stage.
+vtkSmartPointer<vtkUnstructuredGrid> read_mesh_command(const Args& a, const char* command, Report& rep)
 {
   if (a.positional.size() != 1)
-    fail("improve takes one MESH", 2);
-  Report rep;
-  rep.command = "improve";
+    fail(std::string(command) + " takes one MESH", 2);
+  rep.command = command;
   rep.input = a.positional[0];
   rep.output = output_of(a, ".vtu");
   const auto t0 = Clock::now();
@@ -982,12 +983,18 @@ int cmd_improve(const Args& a)
   vtkSmartPointer<vtkDataObject> d = biomesh::io::read_data(rep.input, error);
   if (!d)
     fail(error);
-  vtkUnstructuredGrid* mesh = vtkUnstructuredGrid::SafeDownCast(d);
+  vtkSmartPointer<vtkUnstructuredGrid> mesh = vtkUnstructuredGrid::SafeDownCast(d);
   if (!mesh || mesh->GetNumberOfCells() == 0)
     fail("'" + rep.input + "' is not a mesh with cells (a .vtu or legacy .vtk unstructured grid)");
-  rep.stages.push_back(
-    { "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
+  rep.stages.push_back({ "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
   rep.print_stage(rep.stages.back());
+  return mesh;
+}
+
+int cmd_improve(const Args& a)
+{
+  Report rep;
+  vtkSmartPointer<vtkUnstructuredGrid> mesh = read_mesh_command(a, "improve", rep);
   quality_stage(mesh, a, rep, "quality before");
   rep.qualityBefore = rep.quality;
   vtkSmartPointer<vtkUnstructuredGrid> out = improve_stage(mesh, a, rep);
@@ -1004,22 +1011,8 @@ int cmd_improve(const Args& a)
 
 int cmd_refine(const Args& a)
 {
-  if (a.positional.size() != 1)
-    fail("refine takes one MESH", 2);
   Report rep;
-  rep.command = "refine";
-  rep.input = a.positional[0];
-  rep.output = output_of(a, ".vtu");
-  const auto t0 = Clock::now();
-  std::string error;
-  vtkSmartPointer<vtkDataObject> d = biomesh::io::read_data(rep.input, error);
-  if (!d)
-    fail(error);
-  vtkUnstructuredGrid* mesh = vtkUnstructuredGrid::SafeDownCast(d);
-  if (!mesh || mesh->GetNumberOfCells() == 0)
-    fail("'" + rep.input + "' is not a mesh with cells (a .vtu or legacy .vtk unstructured grid)");
-  rep.stages.push_back({ "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
-  rep.print_stage(rep.stages.back());
+  vtkSmartPointer<vtkUnstructuredGrid> mesh = read_mesh_command(a, "refine", rep);
   const int type = mesh->GetCellType(0);
   const bool hex = type == VTK_HEXAHEDRON || type == VTK_VOXEL;
   if (!hex && type != VTK_TETRA)

@@ -472,21 +472,8 @@ std::vector<uint8_t> grow_hex_marks_convex(const VolumeMesh& mesh, std::vector<u
 HexRefineResult refine_hexes(
   const VolumeMesh& mesh, const HexRefineParams& p, HexRefineReport* report, const ProgressFn& progress)
 {
-  if (mesh.verts_per_cell != 8)
-    throw InvalidInputError("hex refinement needs hexahedra (use BioMesh Refine Tet for tetrahedra)");
-  validate_cells(mesh, true);
-  if (mesh.cell_count() == 0)
-    throw InvalidInputError("the mesh has no cells");
-  if (p.levels < 0 || p.levels > 4)
-    throw InvalidInputError("hex refinement levels must be between 0 and 4");
-  if (!p.marked.empty() && p.marked.size() != size_t(mesh.cell_count()))
-    throw InvalidInputError("the refinement marks need one value per cell");
-  for (const auto& s : p.near)
-    if (!(s[3] > 0) || !std::isfinite(s[0] + s[1] + s[2] + s[3]))
-      throw InvalidInputError("a refinement sphere needs a finite centre and a positive radius");
-  for (double x : mesh.points)
-    if (!std::isfinite(x))
-      throw InvalidInputError("the mesh has non-finite points");
+  validate_refine_input(mesh, 8, "hex refinement needs hexahedra (use BioMesh Refine Tet for tetrahedra)", p.levels,
+    4, p.marked.size(), p.near);
   const ProgressRange prog(progress);
 
   HexRefineResult cur; // the mesh of the last level (the input is not copied for the first)

@@ -1804,15 +1804,12 @@ VolumeMesh improve_mesh(
   // Cells that repeat a node, or tet faces shared by more than two tets, are not a mesh the
   // improvement can work on (found by fuzzing: edge removal read past its ring).
   {
+    validate_distinct_nodes(mesh);
     const int nvc = mesh.verts_per_cell;
     std::vector<std::array<int64_t, 3>> faces;
     for (int64_t c = 0; c < mesh.cell_count(); ++c)
     {
       const int64_t* q = mesh.cells.data() + nvc * c;
-      for (int i = 0; i < nvc; ++i)
-        for (int j = i + 1; j < nvc; ++j)
-          if (q[i] == q[j])
-            throw InvalidInputError("cell " + std::to_string(c) + " uses node " + std::to_string(q[i]) + " twice");
       if (nvc == 4)
         for (int i = 0; i < 4; ++i)
         {

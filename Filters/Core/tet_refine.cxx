@@ -146,6 +146,27 @@ struct Refiner
 };
 } // namespace
 
+void validate_refine_input(const VolumeMesh& m, int vertsPerCell, const char* wrongType, int levels,
+  int maxLevels, size_t marks, const std::vector<std::array<double, 4>>& spheres)
+{
+  if (m.verts_per_cell != vertsPerCell)
+    throw InvalidInputError(wrongType);
+  validate_cells(m, true);
+  validate_distinct_nodes(m);
+  if (m.cell_count() == 0)
+    throw InvalidInputError("the mesh has no cells");
+  if (levels < 0 || levels > maxLevels)
+    throw InvalidInputError("refinement levels must be between 0 and " + std::to_string(maxLevels));
+  if (marks != 0 && marks != size_t(m.cell_count()))
+    throw InvalidInputError("the refinement marks need one value per cell");
+  for (const auto& s : spheres)
+    if (!(s[3] > 0) || !std::isfinite(s[0] + s[1] + s[2] + s[3]))
+      throw InvalidInputError("a refinement sphere needs a finite centre and a positive radius");
+  for (double x : m.points)
+    if (!std::isfinite(x))
+      throw InvalidInputError("the mesh has non-finite points");
+}
+
 std::string describe_empty_marks(const VolumeMesh& m, const std::vector<std::array<double, 4>>& spheres,
   const std::vector<int32_t>& materials)
 {
@@ -190,23 +211,10 @@ VolumeMesh refine_tets(
   const VolumeMesh& mesh, const TetRefineParams& p, TetRefineReport* report, const ProgressFn& progress,
   std::vector<int64_t>* parent)
 {
-  if (mesh.verts_per_cell != 4)
-    throw InvalidInputError("tet refinement needs tetrahedra (use BioMesh Refine Hex for hexahedra)");
-  validate_cells(mesh, true);
-  if (mesh.cell_count() == 0)
-    throw InvalidInputError("the mesh has no cells");
-  if (p.levels < 0 || p.levels > 8)
-    throw InvalidInputError("refinement levels must be between 0 and 8");
+  validate_refine_input(mesh, 4, "tet refinement needs tetrahedra (use BioMesh Refine Hex for hexahedra)", p.levels,
+    8, p.marked.size(), p.near);
   if (p.bisections_per_level < 0 || p.bisections_per_level > 3)
     throw InvalidInputError("bisections per level must be 0 (halve the longest edge), 1, 2 or 3");
-  if (!p.marked.empty() && p.marked.size() != size_t(mesh.cell_count()))
-    throw InvalidInputError("the refinement marks need one value per cell");
-  for (const auto& s : p.near)
-    if (!(s[3] > 0) || !std::isfinite(s[0] + s[1] + s[2] + s[3]))
-      throw InvalidInputError("a refinement sphere needs a finite centre and a positive radius");
-  for (double x : mesh.points)
-    if (!std::isfinite(x))
-      throw InvalidInputError("the mesh has non-finite points");
   const ProgressRange prog(progress);
   Refiner R;
   R.P = mesh.points;

@@ -42,6 +42,28 @@ inline void validate_cells(const VolumeMesh& m, bool needMaterials = false)
     throw InvalidInputError("the mesh needs one material label per cell");
 }
 
+/// Throws InvalidInputError naming the first cell that uses a node twice (a collapsed cell:
+/// the improvement's flips and the refiners' templates assume distinct corners).
+inline void validate_distinct_nodes(const VolumeMesh& m)
+{
+  const int nvc = m.verts_per_cell;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+  {
+    const int64_t* q = m.cells.data() + nvc * c;
+    for (int i = 0; i < nvc; ++i)
+      for (int j = i + 1; j < nvc; ++j)
+        if (q[i] == q[j])
+          throw InvalidInputError("cell " + std::to_string(c) + " uses node " + std::to_string(q[i]) + " twice");
+  }
+}
+
+/// The checks both refiners make: whole cells of `vertsPerCell` nodes with ids in range and
+/// distinct, materials, at least one cell, levels in [0, maxLevels], one mark per cell (or
+/// none), spheres with finite centres and positive radii, finite points. Throws
+/// InvalidInputError naming the problem; `wrongType` is the message for the other cell type.
+void validate_refine_input(const VolumeMesh& m, int vertsPerCell, const char* wrongType, int levels,
+  int maxLevels, size_t marks, const std::vector<std::array<double, 4>>& spheres);
+
 /// Why refinement criteria select nothing, for error messages: the mesh's bounds and
 /// materials beside the spheres (x, y, z, r) and materials asked for.
 std::string describe_empty_marks(const VolumeMesh& m, const std::vector<std::array<double, 4>>& spheres,

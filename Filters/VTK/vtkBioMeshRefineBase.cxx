@@ -1,6 +1,8 @@
 #include "vtkBioMeshRefineBase.h"
 
 #include <vtkDataSet.h>
+#include <vtkInformationVector.h>
+#include <vtkUnstructuredGrid.h>
 
 #include "vtkBioMeshConvert.h"
 
@@ -34,17 +36,23 @@ void vtkBioMeshRefineBase::RemoveAllSpheres()
   }
 }
 
-bool vtkBioMeshRefineBase::ReadMarks(vtkDataSet* input, std::vector<uint8_t>& marks, const char* who)
+bool vtkBioMeshRefineBase::ReadInput(vtkInformationVector** inputVector, biomesh::VolumeMesh& mesh,
+  std::vector<uint8_t>& marks, std::vector<int32_t>& materials, const char* who)
 {
-  marks.clear();
-  if (this->MarkArrayName.empty())
-    return true;
+  vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   std::string error;
-  if (!biomesh::vtkconv::cell_marks(input, this->MarkArrayName, marks, error))
+  if (!biomesh::vtkconv::dataset_to_volume(input, mesh, false, error))
   {
     vtkErrorMacro(<< who << ": " << error);
     return false;
   }
+  marks.clear();
+  if (!this->MarkArrayName.empty() && !biomesh::vtkconv::cell_marks(input, this->MarkArrayName, marks, error))
+  {
+    vtkErrorMacro(<< who << ": " << error);
+    return false;
+  }
+  materials.assign(this->Materials.begin(), this->Materials.end());
   return true;
 }
 

@@ -20,6 +20,10 @@
 #include <vector>
 
 class vtkDataSet;
+namespace biomesh
+{
+struct VolumeMesh;
+}
 
 class BIOMESH3DFILTERS_EXPORT vtkBioMeshRefineBase : public vtkUnstructuredGridAlgorithm
 {
@@ -55,8 +59,10 @@ protected:
   vtkBioMeshRefineBase() = default;
   ~vtkBioMeshRefineBase() override = default;
 
-  /// Fills the cell marks from MarkArrayName; false (error reported) when the array is missing.
-  bool ReadMarks(vtkDataSet* input, std::vector<uint8_t>& marks, const char* who);
+  /// Reads the input mesh, the cell marks from MarkArrayName and the materials; false (error
+  /// reported, prefixed by `who`) when the input is not a tet or hex mesh or the array is missing.
+  bool ReadInput(vtkInformationVector** inputVector, biomesh::VolumeMesh& mesh, std::vector<uint8_t>& marks,
+    std::vector<int32_t>& materials, const char* who);
 
   std::string MarkArrayName;
   std::vector<int> Materials;

@@ -18,16 +18,9 @@ int vtkBioMeshRefineHex::RequestData(
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   biomesh::VolumeMesh mesh;
-  std::string error;
-  if (!biomesh::vtkconv::dataset_to_volume(input, mesh, false, error))
-  {
-    vtkErrorMacro("Refine hex: " << error);
-    return 0;
-  }
   biomesh::HexRefineParams p;
-  if (!this->ReadMarks(input, p.marked, "Refine hex"))
+  if (!this->ReadInput(inputVector, mesh, p.marked, p.materials, "Refine hex"))
     return 0;
-  p.materials.assign(this->Materials.begin(), this->Materials.end());
   p.near = this->Spheres;
   p.levels = this->NumberOfLevels;
   p.scheme = static_cast<biomesh::HexRefineScheme>(this->Scheme);

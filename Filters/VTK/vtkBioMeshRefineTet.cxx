@@ -17,16 +17,9 @@ int vtkBioMeshRefineTet::RequestData(
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   biomesh::VolumeMesh mesh;
-  std::string error;
-  if (!biomesh::vtkconv::dataset_to_volume(input, mesh, false, error))
-  {
-    vtkErrorMacro("Refine tet: " << error);
-    return 0;
-  }
   biomesh::TetRefineParams p;
-  if (!this->ReadMarks(input, p.marked, "Refine tet"))
+  if (!this->ReadInput(inputVector, mesh, p.marked, p.materials, "Refine tet"))
     return 0;
-  p.materials.assign(this->Materials.begin(), this->Materials.end());
   p.near = this->Spheres;
   p.levels = this->NumberOfLevels;
   biomesh::TetRefineReport rep;

@@ -290,6 +290,16 @@ TEST(RefineHex, DeterministicAndBadInput)
   VolumeMesh broken = g;
   broken.cells[3] = broken.point_count() + 2;
   EXPECT_THROW(refine_hexes(broken, p), InvalidInputError);
+  // Degenerate: a hex using a node twice; all points coincident (refined, nothing crashes).
+  VolumeMesh collapsed = g;
+  collapsed.cells[1] = collapsed.cells[0];
+  EXPECT_THROW(refine_hexes(collapsed, p), InvalidInputError);
+  VolumeMesh point = g;
+  for (double& x : point.points)
+    x = 0;
+  HexRefineParams all;
+  all.materials = { 1 };
+  EXPECT_NO_THROW(refine_hexes(point, all));
   // A refinement that would exceed the memory budget is refused before allocating.
   HexRefineParams big;
   big.marked.assign(size_t(g.cell_count()), 1);

@@ -153,6 +153,17 @@ TEST(RefineTet, NearPointsLevelsMarksAndBadInput)
   VolumeMesh broken = T.tets;
   broken.cells[0] = broken.point_count() + 5;
   EXPECT_THROW(refine_tets(broken, {}), InvalidInputError);
+  // Degenerate: a tet using a node twice is refused; a flat tet is refined without crashing.
+  VolumeMesh collapsed = T.tets;
+  collapsed.cells[1] = collapsed.cells[0];
+  EXPECT_THROW(refine_tets(collapsed, {}), InvalidInputError);
+  VolumeMesh flat;
+  flat.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0 };
+  flat.cells = { 0, 1, 2, 3 };
+  flat.material = { 1 };
+  TetRefineParams flatParams;
+  flatParams.materials = { 1 };
+  EXPECT_NO_THROW(refine_tets(flat, flatParams));
   // Refinement that would exceed the memory budget is refused before allocating.
   TetRefineParams big;
   big.materials = { 1 };
@@ -236,50 +247,33 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
     EXPECT_NEAR(va.at(kv.first), kv.second, 1e-9 * kv.second) << "material " << kv.first;
   // Grading: the tets' size follows the sizing field, so across every face the longest edges
   // of the two tets differ by a bounded factor, and the size far away is untouched.
-  std::map<std::array<int64_t, 3>, int64_t> faceTet;
-  double worst = 1;
-  std::vector<double> ratios;
-  for (int64_t t = 0; t < m.cell_count(); ++t)
-    for (int f = 0; f < 4; ++f)
-    {
-      std::array<int64_t, 3> k;
-      for (int i = 0, j = 0; i < 4; ++i)
-        if (i != f)
-          k[size_t(j++)] = m.cells[size_t(4 * t + i)];
-      std::sort(k.begin(), k.end());
-      auto it = faceTet.find(k);
-      if (it == faceTet.end())
-        faceTet.emplace(k, t);
-      else
-      {
-        const double a = longest_edge(m, t), b = longest_edge(m, it->second);
-        const double r = std::max(a, b) / std::min(a, b);
-        worst = std::max(worst, r);
-        ratios.push_back(r);
-      }
-    }
-  std::sort(ratios.begin(), ratios.end());
-  const double p99 = ratios[size_t(0.99 * double(ratios.size()))];
-  double plainWorst = 1;
-  {
-    std::map<std::array<int64_t, 3>, int64_t> ft;
-    for (int64_t t = 0; t < plain.cell_count(); ++t)
+  // Longest-edge ratios across every interior face, sorted.
+  auto face_ratios = [](const VolumeMesh& v) {
+    std::map<std::array<int64_t, 3>, int64_t> faceTet;
+    std::vector<double> r;
+    for (int64_t t = 0; t < v.cell_count(); ++t)
       for (int f = 0; f < 4; ++f)
       {
         std::array<int64_t, 3> k;
         for (int i = 0, j = 0; i < 4; ++i)
           if (i != f)
-            k[size_t(j++)] = plain.cells[size_t(4 * t + i)];
+            k[size_t(j++)] = v.cells[size_t(4 * t + i)];
         std::sort(k.begin(), k.end());
-        auto it = ft.find(k);
-        if (it == ft.end())
-          ft.emplace(k, t);
+        auto it = faceTet.find(k);
+        if (it == faceTet.end())
+          faceTet.emplace(k, t);
         else
-          plainWorst = std::max(plainWorst,
-            std::max(longest_edge(plain, t), longest_edge(plain, it->second)) /
-              std::min(longest_edge(plain, t), longest_edge(plain, it->second)));
+        {
+          const double a = longest_edge(v, t), b = longest_edge(v, it->second);
+          r.push_back(std::max(a, b) / std::min(a, b));
+        }
       }
-  }
+    std::sort(r.begin(), r.end());
+    return r;
+  };
+  const std::vector<double> ratios = face_ratios(m);
+  const double worst = ratios.back(), p99 = ratios[size_t(0.99 * double(ratios.size()))];
+  const double plainWorst = face_ratios(plain).back();
   std::printf("neighbour longest-edge ratio: max %.2f, 99th percentile %.2f (gradation %.2f; the mesh without "
               "electrodes: max %.2f)\n",
     worst, p99, p.gradation, plainWorst);
