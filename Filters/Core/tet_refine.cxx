@@ -291,6 +291,8 @@ VolumeMesh refine_tets(
             todo.push_back(t);
         if (todo.empty())
           break;
+        // A round at most doubles the flagged tets (plus their neighbours): stay in the budget.
+        check_memory("tet refinement round", 200.0 * (double(R.T.size()) + 4.0 * double(todo.size())));
         for (int64_t t : todo)
           if (R.alive[size_t(t)])
             R.bisect(R.longest_edge(t));

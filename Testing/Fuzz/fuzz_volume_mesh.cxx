@@ -1,5 +1,5 @@
 // Arbitrary small tet or hex meshes (any node ids, any labels, degenerate and inverted cells)
-// through quality, improvement and every writer. Bad input must be refused with an exception
+// through quality, improvement, refinement and every writer. Bad input must be refused with an exception
 // of the project's own types; files are written to a scratch directory.
 #include <cstdint>
 #include <string>
@@ -7,9 +7,12 @@
 
 #include "errors.h"
 #include "fuzz_common.h"
+#include "hex_refine.h"
+#include "memory_budget.h"
 #include "mesh_export.h"
 #include "mesh_improvement.h"
 #include "quality.h"
+#include "tet_refine.h"
 #include "volume_mesh.h"
 
 using namespace biomesh;
@@ -46,6 +49,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     catch (const SolverError&)
     {
     }
+    catch (const MemoryLimitError&)
+    {
+    }
   };
   guarded([&] { (void)mesh_quality(m); });
   guarded([&] { (void)count_inverted(m); });
@@ -54,6 +60,41 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     ImproveParams p;
     p.iterations = 2;
     guarded([&] { (void)improve_mesh(m, p); });
+  }
+  const uint8_t refine = b.next();
+  if (refine & 1)
+  {
+    // Marks from a material, a sphere around a node, or every cell; both hex schemes. A small
+    // memory budget keeps the fuzzer's inputs from asking for millions of cells.
+    static const bool budget = [] {
+      set_memory_limit_bytes(int64_t(256) << 20);
+      return true;
+    }();
+    (void)budget;
+    const int32_t label = int32_t((refine >> 1) & 3);
+    const double* x = m.points.data() + 3 * ((refine >> 3) % np);
+    const int levels = 1 + ((refine >> 5) & 1);
+    if (m.verts_per_cell == 8)
+    {
+      HexRefineParams p;
+      p.levels = levels;
+      p.scheme = static_cast<HexRefineScheme>((refine >> 6) % 3);
+      if (refine & 0x80)
+        p.near = { { x[0], x[1], x[2], 1.5 } };
+      else
+        p.materials = { label };
+      guarded([&] { (void)refine_hexes(m, p); });
+    }
+    else
+    {
+      TetRefineParams p;
+      p.levels = levels;
+      if (refine & 0x80)
+        p.near = { { x[0], x[1], x[2], 1.5 } };
+      else
+        p.marked.assign(size_t(nc), 1);
+      guarded([&] { (void)refine_tets(m, p); });
+    }
   }
   static const std::string dir = [] {
     char t[] = "/tmp/biomesh_fuzz_XXXXXX";
