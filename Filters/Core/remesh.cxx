@@ -966,12 +966,17 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
     }
   };
 
-  for (int it = 0; it < p.iterations; ++it)
+  // A collapse pass removes at most one edge per vertex neighbourhood, so coarsening a dense
+  // surface (surface nets: ~1 voxel edges) to edges of several voxels needs more passes than
+  // the given iterations: extra passes, up to 4x, while the last one still collapsed more than
+  // 1 % of the faces.
+  for (int it = 0; it < 4 * p.iterations; ++it)
   {
     compact(w);
     update_targets(w, p, lo, hi);
     R.splits += guarded([&](Work& x) { return split_pass(x, ref); });
-    R.collapses += guarded([&](Work& x) { return collapse_pass(x, ref); });
+    const int64_t collapsed = guarded([&](Work& x) { return collapse_pass(x, ref); });
+    R.collapses += collapsed;
     R.flips += guarded([&](Work& x) { return flip_pass(x); });
     guarded([&](Work& x)
       {
@@ -979,7 +984,9 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
         return int64_t(0);
       });
     R.flips += guarded([&](Work& x) { return angle_flip_pass(x); });
-    prog(double(it + 1) / double(p.iterations));
+    prog(std::min(1.0, double(it + 1) / double(p.iterations)));
+    if (it + 1 >= p.iterations && 100 * collapsed <= int64_t(w.T.size()))
+      break;
   }
   compact(w);
   R.locked_vertices = int64_t(std::count(w.frozen.begin(), w.frozen.end(), uint8_t(1)));
