@@ -78,7 +78,7 @@ const char* kUsage =
   "                [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
   "                [--electrode X,Y,Z,R,SIZE]... [--material-size LABEL:SIZE]... [--gradation G (1.3)]\n"
   "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
-  "                [--method M] [--iterations N] [--fixed-surface]\n"
+  "                [--method M] [--iterations N] [--fixed-surface] [--crease-angle DEG (25)]\n"
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
   "                [--extract stairstep|nets (surface nets skip fairing)] [--nets-iterations N]\n"
   "                [--no-fair] [--fair-iterations N] [--no-decimate] [--decimate REDUCTION]\n"
@@ -93,7 +93,7 @@ const char* kUsage =
   "                [--split-interface A,B]... [--per-interface (surfaces per interface)]\n"
   "  biomesh3d improve MESH.vtu -o OUT.vtu [--method "
   "full|shape|untangle|smart-laplacian|laplacian]\n"
-  "                [--iterations N] [--fixed-surface] [--report R.json]\n"
+  "                [--iterations N] [--fixed-surface] [--crease-angle DEG] [--report R.json]\n"
   "  biomesh3d phantom torso|spheres|liver|balls -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ]\n"
   "                [--spacing SXxSYxSZ] [--seed N]\n"
   "common options: --threads N (SMP threads), --memory-limit MB (refuse stages that would need\n"
@@ -684,6 +684,13 @@ vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
     imp->SetNumberOfIterations(to_int(a.get("--iterations"), "--iterations"));
   if (a.has("--fixed-surface"))
     imp->SetSurfaceNodes(0);
+  if (a.has("--crease-angle"))
+  {
+    const double c = to_double(a.get("--crease-angle"), "--crease-angle");
+    if (!(c >= 0 && c <= 90))
+      fail("--crease-angle takes degrees in [0, 90]", 2);
+    imp->SetCreaseAngle(c);
+  }
   run(imp.Get(), "improve");
   vtkSmartPointer<vtkUnstructuredGrid> out = imp->GetOutput();
   rep.stages.push_back({ "improve", seconds_since(t0),
@@ -1327,7 +1334,7 @@ int main(int argc, char** argv)
   }
   if (cmd == "tet" || cmd == "improve")
   {
-    for (const char* k : { "--method", "--iterations", "--bins" })
+    for (const char* k : { "--method", "--iterations", "--bins", "--crease-angle" })
       known[k] = true;
     known["--fixed-surface"] = false;
     known["--no-improve"] = false;

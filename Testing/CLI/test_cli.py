@@ -199,6 +199,9 @@ def test_improve_command():
     assert m.GetCellData().GetArray("Material") is not None
     for method in ("laplacian", "smart-laplacian", "untangle", "shape"):
         run("improve", mesh, "-o", path(method + ".vtu"), "--method", method, "--iterations", "3")
+    run("improve", mesh, "-o", path("crease.vtu"), "--crease-angle", "40", "--iterations", "3")
+    p, _ = run("improve", mesh, "-o", path("x.vtu"), "--crease-angle", "120", expect=2)
+    one_line_error(p, "--crease-angle")
     p, _ = run("improve", mesh, "-o", path("x.vtu"), "--method", "magic", expect=2)
     one_line_error(p, "--method")
     p, _ = run("improve", path("missing.vtu"), "-o", path("x.vtu"), expect=1)
