@@ -204,10 +204,10 @@ void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks, cons
     }
     const HexSubdivision& T = hex_template(mask);
     const int den = T.den;
-    double X[8][3];
+    std::array<std::array<double, 3>, 8> X;
     for (int i = 0; i < 8; ++i)
       for (int k = 0; k < 3; ++k)
-        X[i][k] = in.points[size_t(3 * q[i] + k)];
+        X[size_t(i)][size_t(k)] = in.points[size_t(3 * q[i] + k)];
     // Corner of the unit cube at parametric (x, y, z) bits -> VTK index.
     auto corner = [&](int bx, int by, int bz) { return q[kBits[bx | (by << 1) | (bz << 2)]]; };
     auto node = [&](const HexTemplatePoint& p) -> int64_t {
@@ -216,15 +216,8 @@ void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks, cons
       for (int a = 0; a < 3; ++a)
         onB += (c3[a] == 0 || c3[a] == den);
       auto position = [&](double* x) {
-        const double u = double(p.u) / den, v = double(p.v) / den, w = double(p.w) / den;
-        const double wt[8] = { (1 - u) * (1 - v) * (1 - w), u * (1 - v) * (1 - w), u * v * (1 - w),
-          (1 - u) * v * (1 - w), (1 - u) * (1 - v) * w, u * (1 - v) * w, u * v * w, (1 - u) * v * w };
-        for (int k = 0; k < 3; ++k)
-        {
-          x[k] = 0;
-          for (int i = 0; i < 8; ++i)
-            x[k] += wt[i] * X[i][k];
-        }
+        const std::array<double, 3> y = hex_template_map(X, p, den);
+        std::copy(y.begin(), y.end(), x);
       };
       if (onB == 3)
         return corner(p.u / den, p.v / den, p.w / den);
@@ -369,14 +362,13 @@ struct NodeDicer
     const int64_t ex = edge_point(p[0], p[1]), ey = edge_point(p[0], p[2]), ez = edge_point(p[0], p[4]);
     const int64_t fxy = face_point(p[0], p[1], p[2], p[3]), fxz = face_point(p[0], p[1], p[4], p[5]),
                   fyz = face_point(p[0], p[2], p[4], p[6]);
-    double xi[3] = { 0, 0, 0 };
-    for (int b = 0; b < 8; ++b)
-    {
-      const double w = ((b & 1) ? 1.0 / 3 : 2.0 / 3) * ((b & 2) ? 1.0 / 3 : 2.0 / 3) * ((b & 4) ? 1.0 / 3 : 2.0 / 3);
-      for (int k = 0; k < 3; ++k)
-        xi[k] += w * pt(p[b])[k];
-    }
-    const int64_t ii = B->add_point(xi);
+    // The interior point at (1/3, 1/3, 1/3) from the marked corner: the local frame's corners in
+    // VTK order (kBits maps both ways).
+    std::array<std::array<double, 3>, 8> local;
+    for (int i = 0; i < 8; ++i)
+      std::copy(pt(p[kBits[i]]), pt(p[kBits[i]]) + 3, local[size_t(i)].begin());
+    const std::array<double, 3> xi = hex_template_map(local, HexTemplatePoint{ 1, 1, 1 }, 3);
+    const int64_t ii = B->add_point(xi.data());
     const bool flip = __builtin_popcount(unsigned(cb)) % 2 == 1;
     auto child = [&](std::array<int64_t, 8> c) {
       if (flip)
@@ -533,8 +525,14 @@ HexRefineResult refine_hexes(
       }
       throw InvalidInputError("no hex is marked for refinement: " + describe_empty_marks(mesh, p.near, p.materials));
     }
-    std::vector<uint8_t> grown = grow_hex_marks_convex(m, marks);
-    const int64_t grownCount = std::count(grown.begin(), grown.end(), uint8_t(1));
+    // The grown marks: for the convex scheme, the automatic rule and the first level's report.
+    std::vector<uint8_t> grown;
+    int64_t grownCount = 0;
+    if (p.scheme != HexRefineScheme::Node || (report && level == 0))
+    {
+      grown = grow_hex_marks_convex(m, marks);
+      grownCount = std::count(grown.begin(), grown.end(), uint8_t(1));
+    }
     HexRefineScheme s = p.scheme;
     if (s == HexRefineScheme::Automatic)
       s = grownCount < 2 * marked ? HexRefineScheme::Convex : HexRefineScheme::Node;
