@@ -467,6 +467,15 @@ std::string last_lines(const std::string& log, int n)
 // afterwards. On the torso test 2 gives 68 k tets, 1 (the regular tet's volume) 80 k.
 constexpr double kElectrodeVolumeFactor = 2.0;
 
+namespace
+{
+// Volume of a regular tet of edge h.
+double regular_tet_volume(double h)
+{
+  return h * h * h / (6.0 * std::sqrt(2.0));
+}
+} // namespace
+
 double electrode_size_at(const TetrahedralizeParams& p, const double x[3])
 {
   double h = HUGE_VAL;
@@ -717,7 +726,7 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
         ++n;
       }
     const double h = n ? p.interior_edge_factor * sum / double(n) : 0;
-    p.max_volume = h * h * h / (6.0 * std::sqrt(2.0));
+    p.max_volume = regular_tet_volume(h);
   }
   const std::string sw = tetgen_switches(p);
   TetGenOutput o;
@@ -807,7 +816,8 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
         return it->second;
       return p.max_volume > 0 ? p.max_volume : -1.0;
     };
-    auto electrode_bound = [&](const double* pts, const int* v)
+    // The electrode field's smallest value at a tet's nodes and centroid.
+    auto electrode_size = [&](const double* pts, const int* v)
     {
       double h = HUGE_VAL;
       double c[3] = { 0, 0, 0 };
@@ -822,7 +832,7 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
         }
         h = std::min(h, electrode_size_at(p, x));
       }
-      return std::isfinite(h) ? kElectrodeVolumeFactor * h * h * h / (6.0 * std::sqrt(2.0)) : -1.0;
+      return h;
     };
     const int rounds = p.electrodes.empty() && p.size_per_material.empty() ? 4 : 10;
     for (int round = 0; round < rounds; ++round)
@@ -838,20 +848,15 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
         const double vol = std::abs(tet_signed_volume(o.points.data() + 3 * v[0],
           o.points.data() + 3 * v[1], o.points.data() + 3 * v[2], o.points.data() + 3 * v[3]));
         bounds[size_t(t)] = bound_of(int32_t(std::lround(o.tet_attributes[size_t(t)])));
-        if (!p.electrodes.empty())
+        // The sizing field at the tet (electrodes, graded material sizes) tightens the bound.
+        double h = p.electrodes.empty() ? HUGE_VAL : electrode_size(o.points.data(), v);
+        for (int i = 0; i < 4 && !nodeSize.empty(); ++i)
+          h = std::min(h, nodeSize[size_t(v[i])]);
+        if (std::isfinite(h))
         {
-          const double eb = electrode_bound(o.points.data(), v);
-          if (eb > 0 && (bounds[size_t(t)] <= 0 || eb < bounds[size_t(t)]))
-            bounds[size_t(t)] = eb;
-        }
-        if (!nodeSize.empty())
-        {
-          double h = HUGE_VAL;
-          for (int i = 0; i < 4; ++i)
-            h = std::min(h, nodeSize[size_t(v[i])]);
-          const double mb = std::isfinite(h) ? kElectrodeVolumeFactor * h * h * h / (6.0 * std::sqrt(2.0)) : -1.0;
-          if (mb > 0 && (bounds[size_t(t)] <= 0 || mb < bounds[size_t(t)]))
-            bounds[size_t(t)] = mb;
+          const double sb = kElectrodeVolumeFactor * regular_tet_volume(h);
+          if (bounds[size_t(t)] <= 0 || sb < bounds[size_t(t)])
+            bounds[size_t(t)] = sb;
         }
         violations += bounds[size_t(t)] > 0 && vol > bounds[size_t(t)];
       }
