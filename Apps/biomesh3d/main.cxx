@@ -348,6 +348,18 @@ void print_quality(vtkTable* t)
   std::fflush(stdout);
 }
 
+// The quality table, preceded by the one before `what` (improvement, refinement) when there is one.
+void print_before_after(const Report& rep, const char* what)
+{
+  if (rep.qualityBefore)
+  {
+    std::printf("\nbefore %s:", what);
+    print_quality(rep.qualityBefore);
+    std::printf("\nafter %s:", what);
+  }
+  print_quality(rep.quality);
+}
+
 template <typename Filter>
 void run(Filter* f, const char* what)
 {
@@ -915,13 +927,7 @@ int cmd_tet(const Args& a)
   }
   if (rep.agreement >= 0)
     std::printf("\nlabel agreement at voxel centres: %.3f %%\n", 100.0 * rep.agreement);
-  if (rep.qualityBefore)
-  {
-    std::printf("\nbefore improvement:");
-    print_quality(rep.qualityBefore);
-    std::printf("\nafter improvement:");
-  }
-  print_quality(rep.quality);
+  print_before_after(rep, "improvement");
   std::printf("\npeak memory: %.0f MiB (this process), %.0f MiB (TetGen child)\n",
     biomesh::io::peak_memory_mb(), child_peak_memory_mb());
   if (a.has("--report"))
@@ -1007,10 +1013,7 @@ int cmd_improve(const Args& a)
   vtkSmartPointer<vtkUnstructuredGrid> out = improve_stage(mesh, a, rep);
   quality_stage(out, a, rep, "quality");
   write_output(out, rep.output, rep);
-  std::printf("\nbefore improvement:");
-  print_quality(rep.qualityBefore);
-  std::printf("\nafter improvement:");
-  print_quality(rep.quality);
+  print_before_after(rep, "improvement");
   if (a.has("--report"))
     rep.write_json(a.get("--report"));
   return 0;
@@ -1083,10 +1086,7 @@ int cmd_refine(const Args& a)
   rep.print_stage(rep.stages.back());
   quality_stage(out, a, rep, "quality");
   write_output(out, rep.output, rep);
-  std::printf("\nbefore refinement:");
-  print_quality(rep.qualityBefore);
-  std::printf("\nafter refinement:");
-  print_quality(rep.quality);
+  print_before_after(rep, "refinement");
   if (a.has("--report"))
     rep.write_json(a.get("--report"));
   return 0;
