@@ -1,9 +1,12 @@
 #pragma once
 // Fixtures and invariant checks shared by the GoogleTest suites.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -20,6 +23,21 @@ namespace biomesh
 {
 namespace test
 {
+/// Runs `f` and expects an InvalidInputError whose message contains `needle`; `what` says what
+/// should have been refused.
+inline void expect_invalid_input(const std::function<void()>& f, const std::string& needle, const std::string& what)
+{
+  try
+  {
+    f();
+    ADD_FAILURE() << what << " was accepted";
+  }
+  catch (const InvalidInputError& e)
+  {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
 /// A volume of the given size filled with `fill`.
 inline LabelVolume make_volume(int64_t nx, int64_t ny, int64_t nz, int32_t fill = 0,
   std::array<double, 3> spacing = { 1, 1, 1 }, std::array<double, 3> origin = { 0, 0, 0 })

@@ -232,15 +232,7 @@ TEST_F(Skull, BadInputs)
   SurfaceMesh far = outer;
   for (size_t i = 0; i < far.points.size(); i += 3)
     far.points[i] += 100;
-  try
-  {
-    insert_hex_layers(grid, far);
-    ADD_FAILURE() << "no error";
-  }
-  catch (const InvalidInputError& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("outside"), std::string::npos) << e.what();
-  }
+  expect_invalid_input([&] { insert_hex_layers(grid, far); }, "outside", "a surface outside the grid");
   SurfaceMesh two = outer;
   const SurfaceMesh shifted = bumpy_ellipsoid({ 3, 0, 0 }, { 10, 8, 7 }, 0.0, 3.0, 3, 1, 0);
   const int64_t off = two.point_count();
@@ -248,25 +240,9 @@ TEST_F(Skull, BadInputs)
   for (int64_t v : shifted.faces)
     two.faces.push_back(v + off);
   two.materials.insert(two.materials.end(), shifted.materials.begin(), shifted.materials.end());
-  try
-  {
-    insert_hex_layers(grid, two);
-    ADD_FAILURE() << "no error";
-  }
-  catch (const InvalidInputError& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("intersects itself"), std::string::npos) << e.what();
-  }
+  expect_invalid_input([&] { insert_hex_layers(grid, two); }, "intersects itself", "a self-intersecting surface");
   const VolumeMesh coarse = regular_hex_grid({ -13, -11, -10 }, { 13, 11, 10 }, 9.0);
-  try
-  {
-    insert_hex_layers(coarse, outer);
-    ADD_FAILURE() << "no error";
-  }
-  catch (const InvalidInputError& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("too coarse"), std::string::npos) << e.what();
-  }
+  expect_invalid_input([&] { insert_hex_layers(coarse, outer); }, "too coarse", "a grid too coarse for the surface");
   VolumeMesh tets;
   tets.verts_per_cell = 4;
   tets.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };

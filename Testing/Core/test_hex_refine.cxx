@@ -259,15 +259,7 @@ TEST(RefineHex, DeterministicAndBadInput)
   // Marks outside the mesh: the message gives the bounds.
   HexRefineParams out;
   out.near = { { 50, 50, 50, 1 } };
-  try
-  {
-    refine_hexes(g, out);
-    ADD_FAILURE() << "a sphere outside the mesh was accepted";
-  }
-  catch (const InvalidInputError& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("bounds"), std::string::npos) << e.what();
-  }
+  expect_invalid_input([&] { refine_hexes(g, out); }, "bounds", "a sphere outside the mesh");
   HexRefineParams mat;
   mat.materials = { 7 };
   EXPECT_THROW(refine_hexes(g, mat), InvalidInputError);

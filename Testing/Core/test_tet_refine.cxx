@@ -174,15 +174,7 @@ TEST(RefineTet, NearPointsLevelsMarksAndBadInput)
   // A sphere outside the mesh: the message gives the mesh's bounds.
   TetRefineParams away;
   away.near = { { 500, 500, 500, 1 } };
-  try
-  {
-    refine_tets(T.tets, away);
-    ADD_FAILURE() << "a sphere outside the mesh was accepted";
-  }
-  catch (const InvalidInputError& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("bounds"), std::string::npos) << e.what();
-  }
+  expect_invalid_input([&] { refine_tets(T.tets, away); }, "bounds", "a sphere outside the mesh");
 }
 
 namespace
@@ -343,15 +335,7 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
   EXPECT_THROW(tetrahedralize(s, bad), InvalidInputError);
   bad = {};
   bad.electrodes = { { -50, 11, 10, 1, 0.5 } };
-  try
-  {
-    tetrahedralize(s, bad);
-    ADD_FAILURE() << "an electrode outside the body was accepted";
-  }
-  catch (const InvalidInputError& e)
-  {
-    EXPECT_NE(std::string(e.what()).find("outside every material"), std::string::npos) << e.what();
-  }
+  expect_invalid_input([&] { tetrahedralize(s, bad); }, "outside every material", "an electrode outside the body");
 }
 
 TEST(MaterialSizes, RefinedAndGradedIntoNeighbours)
