@@ -4,11 +4,8 @@
 // bisection of the tets near a point) beside vtkSubdivideTetra (uniform 12:1 of every tet, the
 // only stock tet refinement) on the same mesh; (3) electrode
 // sizing: TetGen with two electrodes beside TetGen without them on the same torso surface.
-#include <vtkCellArray.h>
-#include <vtkCellData.h>
-#include <vtkCellType.h>
 #include <vtkNew.h>
-#include <vtkPoints.h>
+#include <vtkSmartPointer.h>
 #include <vtkSubdivideTetra.h>
 #include <vtkTessellatorFilter.h>
 #include <vtkUnstructuredGrid.h>
@@ -24,31 +21,30 @@
 #include "stair_step_surface.h"
 #include "tet_refine.h"
 #include "tetrahedralize.h"
+#include "vtkBioMeshConvert.h"
 
 using namespace biomesh;
 
 namespace
 {
-vtkNew<vtkUnstructuredGrid> to_ugrid(const VolumeMesh& m, const std::vector<uint8_t>* only = nullptr)
+// The mesh, or only its cells with a non-zero `only`, as the filters hand it to VTK.
+vtkSmartPointer<vtkUnstructuredGrid> to_ugrid(const VolumeMesh& m, const std::vector<uint8_t>* only = nullptr)
 {
-  vtkNew<vtkUnstructuredGrid> ug;
-  vtkNew<vtkPoints> pts;
-  pts->SetDataTypeToDouble();
-  pts->SetNumberOfPoints(m.point_count());
-  for (int64_t i = 0; i < m.point_count(); ++i)
-    pts->SetPoint(i, m.points.data() + 3 * i);
-  ug->SetPoints(pts);
-  const int type = m.verts_per_cell == 8 ? VTK_HEXAHEDRON : VTK_TETRA;
-  ug->Allocate(m.cell_count());
-  vtkIdType ids[8];
-  for (int64_t c = 0; c < m.cell_count(); ++c)
+  VolumeMesh sub;
+  if (only)
   {
-    if (only && !(*only)[size_t(c)])
-      continue;
-    for (int i = 0; i < m.verts_per_cell; ++i)
-      ids[i] = m.cells[size_t(c * m.verts_per_cell + i)];
-    ug->InsertNextCell(type, m.verts_per_cell, ids);
+    sub.verts_per_cell = m.verts_per_cell;
+    sub.points = m.points;
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      if ((*only)[size_t(c)])
+      {
+        sub.cells.insert(sub.cells.end(), m.cells.begin() + c * m.verts_per_cell,
+          m.cells.begin() + (c + 1) * m.verts_per_cell);
+        sub.material.push_back(m.material[size_t(c)]);
+      }
   }
+  auto ug = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  biomesh::vtkconv::volume_to_ugrid(only ? sub : m, ug);
   return ug;
 }
 
@@ -97,7 +93,7 @@ int main(int argc, char** argv)
         ++children[size_t(par)];
       for (size_t c = 0; c < refined.size(); ++c)
         refined[c] = children[c] > 1;
-      vtkNew<vtkUnstructuredGrid> sub = to_ugrid(g, &refined);
+      vtkSmartPointer<vtkUnstructuredGrid> sub = to_ugrid(g, &refined);
       vtkNew<vtkTessellatorFilter> tess;
       tess->SetInputData(sub);
       tess->SetMaximumNumberOfSubdivisions(1);
@@ -138,7 +134,7 @@ int main(int argc, char** argv)
     VolumeMesh r;
     const double t = bench::seconds([&] { r = refine_tets(m, p, &rep); }, o.reps);
     // VTK has no local conforming tet refinement: vtkSubdivideTetra splits every tet 12:1.
-    vtkNew<vtkUnstructuredGrid> all = to_ugrid(m);
+    vtkSmartPointer<vtkUnstructuredGrid> all = to_ugrid(m);
     vtkNew<vtkSubdivideTetra> st;
     st->SetInputData(all);
     const double tv = bench::seconds([&] { st->Modified(); st->Update(); }, o.reps);
