@@ -34,6 +34,17 @@
         <Documentation>No collapse may create a triangle with an angle below this, in degrees
         (default 15); thin triangles left by the input are flipped or collapsed away.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="FinishAngle" command="SetFinishAngle" number_of_elements="1" default_values="22" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0" max="59"/>
+        <Documentation>A last clean-up after the relaxation: triangles with an angle below this
+        (degrees, default 22) get an edge flip or a collapse of their shortest edge, so that
+        TetGen has fewer thin triangles to stand tets on. 0 turns it off.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaximumEdge" command="SetMaximumEdge" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Longest edge a collapse may create, as a multiple of the median input
+        edge (one voxel on stair-step surfaces); 0 (default): no bound.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MaximumNormalChange" command="SetMaximumNormalChange" number_of_elements="1" default_values="60" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="1" max="180"/>
         <Documentation>Largest change of a face normal one collapse may cause, degrees (default 60).</Documentation>
@@ -66,6 +77,8 @@
         <Property name="TargetReduction"/>
         <Property name="MaximumError"/>
         <Property name="MinimumAngle"/>
+        <Property name="FinishAngle"/>
+        <Property name="MaximumEdge"/>
       </PropertyGroup>
       <PropertyGroup label="Guarantees">
         <Property name="MaximumNormalChange"/>

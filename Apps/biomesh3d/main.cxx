@@ -562,6 +562,27 @@ vtkSmartPointer<vtkPolyData> make_surface(
         fail("--decimate takes the fraction of triangles to remove, in [0, 1)", 2);
       dec->SetTargetReduction(r);
     }
+    if (a.has("--decimate-min-angle"))
+    {
+      const double d = to_double(a.get("--decimate-min-angle"), "--decimate-min-angle");
+      if (!(d >= 0 && d < 60))
+        fail("--decimate-min-angle takes degrees in [0, 60)", 2);
+      dec->SetMinimumAngle(d);
+    }
+    if (a.has("--decimate-finish-angle"))
+    {
+      const double d = to_double(a.get("--decimate-finish-angle"), "--decimate-finish-angle");
+      if (!(d >= 0 && d < 60))
+        fail("--decimate-finish-angle takes degrees in [0, 60)", 2);
+      dec->SetFinishAngle(d);
+    }
+    if (a.has("--decimate-max-edge"))
+    {
+      const double d = to_double(a.get("--decimate-max-edge"), "--decimate-max-edge");
+      if (!(d == 0 || d >= 1))
+        fail("--decimate-max-edge takes 0 (no bound) or a multiple of the voxel size >= 1", 2);
+      dec->SetMaximumEdge(d);
+    }
     run(dec.Get(), "decimate");
     surface = dec->GetOutput();
     rep.stages.push_back({ "decimate", seconds_since(t0),
@@ -1305,7 +1326,7 @@ int main(int argc, char** argv)
   if (cmd == "tet" || cmd == "surface")
   {
     for (const char* k :
-      { "--resample", "--background", "--keep", "--fair-iterations", "--decimate", "--extract",
+      { "--resample", "--background", "--keep", "--fair-iterations", "--decimate", "--decimate-min-angle", "--decimate-finish-angle", "--decimate-max-edge", "--extract",
         "--nets-iterations" })
       known[k] = true;
     known["--remesh"] = true;

@@ -1,4 +1,5 @@
 #include "quadric_decimation.h"
+#include "surface_check.h"
 
 #include <Eigen/Dense>
 
@@ -160,6 +161,7 @@ public:
     R.max_error_used = maxError;
     cosNormal = std::cos(p.max_normal_change * kPi / 180.0);
     sinMinAngle = std::sin(p.min_angle * kPi / 180.0);
+    maxEdge2 = p.max_edge > 0 ? (p.max_edge * medianEdge) * (p.max_edge * medianEdge) : 0.0;
     if (p.prevent_intersections)
       build_grid();
     for (size_t e = 0; e < F.edges.size(); ++e)
@@ -346,13 +348,19 @@ public:
   // Triangles below the angle bound (left by the input, e.g. a faired stair-step surface):
   // flip one of their edges if that helps, else collapse their shortest edge (all topology,
   // normal and intersection checks apply; the error bound does not). Returns how many remain.
-  int64_t remove_small_angles(int rounds)
+  // `gentle` (the finishing pass, for triangles that are within the bound but thin): flips
+  // only between nearly flat pairs and collapses only within the error bound, so that thin
+  // structures keep their volume.
+  int64_t remove_small_angles(int rounds, double angle, bool gentle = false)
   {
-    if (P.min_angle <= 0)
+    if (angle <= 0)
       return 0;
     const double savedAngle = maxFlipAngle, savedVolume = maxFlipVolume;
-    maxFlipAngle = 25.0;
-    maxFlipVolume = 2e-2;
+    if (!gentle)
+    {
+      maxFlipAngle = 25.0;
+      maxFlipVolume = 2e-2;
+    }
     int64_t remaining = 0;
     for (int round = 0; round < rounds; ++round)
     {
@@ -364,7 +372,7 @@ public:
           continue;
         const auto t = faces[f];
         const double ang = face_min_angle(pos[size_t(t[0])], pos[size_t(t[1])], pos[size_t(t[2])]);
-        if (ang >= P.min_angle)
+        if (ang >= angle)
           continue;
         bool done = false;
         // Flip the edge opposite the largest angle first (a sliver's long edge).
@@ -384,7 +392,8 @@ public:
           {
             const int i = order[k];
             Candidate c;
-            if (plan(t[size_t(i)], t[size_t((i + 1) % 3)], c) && try_collapse(c))
+            if (plan(t[size_t(i)], t[size_t((i + 1) % 3)], c) &&
+              !(gentle && maxError > 0 && c.cost > maxError * maxError) && try_collapse(c))
             {
               ++R.collapses;
               done = true;
@@ -400,6 +409,18 @@ public:
     maxFlipAngle = savedAngle;
     maxFlipVolume = savedVolume;
     return remaining;
+  }
+
+  int64_t count_small_angles(double angle) const
+  {
+    int64_t n = 0;
+    for (size_t f = 0; f < faces.size(); ++f)
+      if (faceAlive[f])
+      {
+        const auto& t = faces[f];
+        n += face_min_angle(pos[size_t(t[0])], pos[size_t(t[1])], pos[size_t(t[2])]) < angle;
+      }
+    return n;
   }
 
   // Tangential relaxation (after Botsch and Kobbelt's remeshing): each sheet vertex moves
@@ -674,6 +695,7 @@ private:
   int64_t aliveFaces = 0;
   double medianEdge = 1, maxError = -1, cosNormal = 0.5;
   double maxFlipAngle = 10.0, maxFlipVolume = 2e-3, sinMinAngle = 0;
+  double maxEdge2 = 0; // squared longest edge a collapse may create (0: none)
   std::vector<int64_t> scratchFuv, scratchChanged;
   std::vector<std::array<V3, 3>> scratchTri;
   std::vector<std::array<int64_t, 3>> scratchIds;
@@ -923,11 +945,11 @@ private:
     for (int64_t f : vf[size_t(u)])
       if (!inFuv(f))
         changed.push_back(f);
-    const bool vMoves = c.target != pos[size_t(v)];
-    if (vMoves)
-      for (int64_t f : vf[size_t(v)])
-        if (!inFuv(f))
-          changed.push_back(f);
+    // v's faces even when v stays: they are not changed, but the faces u hands over must be
+    // checked against them (the grid check below skips every face at v).
+    for (int64_t f : vf[size_t(v)])
+      if (!inFuv(f))
+        changed.push_back(f);
     auto newpos = [&](int64_t w) -> V3 { return (w == u || w == v) ? c.target : pos[size_t(w)]; };
     double oldMin = 1;
     for (int64_t w : { u, v })
@@ -959,6 +981,16 @@ private:
       {
         ++R.rejected_angle;
         return false;
+      }
+      if (maxEdge2 > 0)
+      {
+        const double e2 = std::max({ geom::dot(geom::sub(n1, n0), geom::sub(n1, n0)),
+          geom::dot(geom::sub(n2, n1), geom::sub(n2, n1)), geom::dot(geom::sub(n0, n2), geom::sub(n0, n2)) });
+        if (e2 > maxEdge2)
+        {
+          ++R.rejected_length;
+          return false;
+        }
       }
       newTri.push_back({ n0, n1, n2 });
       std::array<int64_t, 3> ids = t;
@@ -1258,6 +1290,10 @@ SurfaceMesh decimate(
     throw InvalidInputError("target reduction must be in [0, 1)");
   if (p.min_angle < 0 || p.min_angle >= 60)
     throw InvalidInputError("minimum angle must be in [0, 60) degrees");
+  if (!(p.finish_angle >= 0 && p.finish_angle < 60))
+    throw InvalidInputError("finish angle must be in [0, 60) degrees");
+  if (!(p.max_edge >= 0) || (p.max_edge > 0 && p.max_edge < 1))
+    throw InvalidInputError("maximum edge must be 0 (no bound) or at least 1 (x the median input edge)");
   if (!(p.max_normal_change > 0 && p.max_normal_change <= 180))
     throw InvalidInputError("maximum normal change must be in (0, 180] degrees");
   for (int64_t id : s.faces)
@@ -1278,13 +1314,33 @@ SurfaceMesh decimate(
   d.run(target, ProgressRange(prog.sub(0.1, 0.9)));
   if (p.flip_edges)
     r.flips = d.improve_by_flips(8);
-  r.small_angle_faces = d.remove_small_angles(6);
+  r.small_angle_faces = d.remove_small_angles(6, p.min_angle);
   if (p.relax_iterations > 0)
   {
     r.relaxed_moves = d.relax(p.relax_iterations);
-    r.small_angle_faces = d.remove_small_angles(3);
+    r.small_angle_faces = d.remove_small_angles(3, p.min_angle);
   }
   SurfaceMesh out = d.result();
+  if (p.finish_angle > p.min_angle)
+  {
+    d.remove_small_angles(3, p.finish_angle, true);
+    if (p.relax_iterations > 0)
+      r.relaxed_moves += d.relax(1);
+    SurfaceMesh finished = d.result();
+    // Each step checks its own faces for intersections, but where the input has distinct
+    // vertices at one position (pinches of diagonal voxel contacts) a touch can slip through
+    // (found by the random-volume tests); the finish is optional, so it is checked as a whole
+    // and dropped when it made the surface touch itself.
+    const bool keep = !p.prevent_intersections || find_intersections(finished).empty() ||
+      !find_intersections(out).empty();
+    if (keep)
+    {
+      out = std::move(finished);
+      r.small_angle_faces = d.count_small_angles(p.min_angle);
+    }
+    else
+      r.finish_dropped = true;
+  }
   r.output_faces = out.face_count();
   prog(1.0);
   return out;

@@ -24,6 +24,11 @@ struct DecimateParams
   /// No collapse may create a triangle with an angle below this (degrees), unless the
   /// triangles it replaces were already worse. Default 15.
   double min_angle = 15.0;
+  /// Longest edge a collapse may create, as a multiple of the median input edge (one voxel on
+  /// stair-step surfaces); 0 (default): no bound. Large flat regions otherwise end as a few
+  /// huge triangles, which TetGen must keep when the boundary is preserved (-Y) and which
+  /// leave badly shaped tets under them.
+  double max_edge = 0.0;
   /// Largest change of a face normal a collapse may cause, degrees (< 90 rejects flips).
   /// Default 60.
   double max_normal_change = 60.0;
@@ -43,6 +48,11 @@ struct DecimateParams
   /// between, so that triangles get rounder (what TetGen's quality refinement needs). 0 turns
   /// it off. Default 3 (more passes measured no better).
   int relax_iterations = 3;
+  /// A last clean-up after the relaxation: triangles with an angle below this (degrees) get
+  /// an edge flip, else a collapse of their shortest edge (new triangles still bounded by
+  /// min_angle), then one more relaxation pass. Fewer thin triangles for TetGen to stand
+  /// tets on (torso 128^3: triangles under 20 degrees 449 -> 51). 0 turns it off. Default 22.
+  double finish_angle = 22.0;
   /// Point ids that must stay (e.g. electrodes); they are never removed or moved.
   std::vector<int64_t> pinned;
 };
@@ -56,8 +66,12 @@ struct DecimateReport
   /// Triangles still below min_angle after the clean-up (e.g. between corners that cannot move).
   int64_t small_angle_faces = 0;
   int64_t relaxed_moves = 0; ///< vertex moves made by the relaxation
+  /// The finishing clean-up (finish_angle) was undone because it made the surface touch
+  /// itself (seen where the input has distinct vertices at one position).
+  bool finish_dropped = false;
   /// Candidate collapses refused, by reason.
   int64_t rejected_topology = 0, rejected_normal = 0, rejected_angle = 0, rejected_intersection = 0,
+    rejected_length = 0,
           rejected_error = 0;
   double max_error_used = 0;
 };

@@ -42,6 +42,8 @@ int vtkBioMeshDecimate::RequestData(
   p.target_reduction = this->TargetReduction;
   p.max_error = this->MaximumError;
   p.min_angle = this->MinimumAngle;
+  p.finish_angle = this->FinishAngle;
+  p.max_edge = this->MaximumEdge;
   p.max_normal_change = this->MaximumNormalChange;
   p.preserve_volume = this->PreserveVolume;
   p.preserve_boundary = this->PreserveBoundary;
@@ -87,6 +89,8 @@ void vtkBioMeshDecimate::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "TargetReduction: " << this->TargetReduction << "\n";
   os << indent << "MaximumError: " << this->MaximumError << "\n";
   os << indent << "MinimumAngle: " << this->MinimumAngle << "\n";
+  os << indent << "FinishAngle: " << this->FinishAngle << "\n";
+  os << indent << "MaximumEdge: " << this->MaximumEdge << "\n";
   os << indent << "MaximumNormalChange: " << this->MaximumNormalChange << "\n";
   os << indent << "PreserveVolume: " << this->PreserveVolume << "\n";
   os << indent << "PreserveBoundary: " << this->PreserveBoundary << "\n";

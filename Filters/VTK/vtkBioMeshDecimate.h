@@ -49,6 +49,20 @@ public:
   ///@}
 
   ///@{
+  /// Last clean-up: triangles with an angle below this (degrees) are flipped or collapsed
+  /// away (default 22; 0 = off).
+  vtkSetClampMacro(FinishAngle, double, 0.0, 59.0);
+  vtkGetMacro(FinishAngle, double);
+  ///@}
+
+  ///@{
+  /// Longest edge a collapse may create, as a multiple of the median input edge (one voxel on
+  /// stair-step surfaces); 0 (default) = no bound.
+  vtkSetClampMacro(MaximumEdge, double, 0.0, 1e9);
+  vtkGetMacro(MaximumEdge, double);
+  ///@}
+
+  ///@{
   /// Largest normal change of a face in one collapse, degrees (default 60).
   vtkSetClampMacro(MaximumNormalChange, double, 1.0, 180.0);
   vtkGetMacro(MaximumNormalChange, double);
@@ -103,6 +117,8 @@ protected:
   double TargetReduction = 0.9;
   double MaximumError = 0.0;
   double MinimumAngle = 15.0;
+  double FinishAngle = 22.0;
+  double MaximumEdge = 0.0;
   double MaximumNormalChange = 60.0;
   bool PreserveVolume = true;
   bool PreserveBoundary = true;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <cstdio>
 #include <set>
 
 #include "errors.h"
@@ -12,6 +14,7 @@
 #include "surface_topology.h"
 #include "test_helpers.h"
 #include "tetrahedralize.h"
+#include "triangle_geometry.h"
 
 using namespace biomesh;
 using namespace biomesh::test;
@@ -177,5 +180,73 @@ TEST(Decimate, DeterministicAndBadInput)
   bad.target_reduction = 0.5;
   bad.min_angle = 70;
   EXPECT_THROW(decimate(in, bad), InvalidInputError);
+  bad.min_angle = 15;
+  bad.finish_angle = 60;
+  EXPECT_THROW(decimate(in, bad), InvalidInputError);
+  bad.finish_angle = 22;
+  bad.max_edge = 0.5;
+  EXPECT_THROW(decimate(in, bad), InvalidInputError);
   EXPECT_EQ(decimate(SurfaceMesh(), {}).face_count(), 0);
+}
+
+namespace
+{
+int64_t triangles_below(const SurfaceMesh& s, double degrees)
+{
+  int64_t n = 0;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    const auto P = [&](int k)
+    {
+      const int64_t v = s.faces[size_t(3 * f + k)];
+      return geom::V3{ s.points[size_t(3 * v)], s.points[size_t(3 * v + 1)], s.points[size_t(3 * v + 2)] };
+    };
+    n += geom::min_angle_deg(P(0), P(1), P(2)) < degrees;
+  }
+  return n;
+}
+
+double longest_edge(const SurfaceMesh& s)
+{
+  double l = 0;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+    for (int k = 0; k < 3; ++k)
+    {
+      const int64_t a = s.faces[size_t(3 * f + k)], b = s.faces[size_t(3 * f + (k + 1) % 3)];
+      double d2 = 0;
+      for (int c = 0; c < 3; ++c)
+        d2 += (s.points[size_t(3 * a + c)] - s.points[size_t(3 * b + c)]) *
+          (s.points[size_t(3 * a + c)] - s.points[size_t(3 * b + c)]);
+      l = std::max(l, std::sqrt(d2));
+    }
+  return l;
+}
+} // namespace
+
+TEST(Decimate, FinishAngleAndMaximumEdge)
+{
+  PhantomParams pp;
+  pp.dims = { 64, 64, 64 };
+  const SurfaceMesh in = fair(stair_step_surface(make_phantom(pp), {}), {});
+  DecimateParams p;
+  p.finish_angle = 0;
+  DecimateReport r0, r1, r2;
+  const SurfaceMesh plain = decimate(in, p, &r0);
+  p.finish_angle = 22;
+  const SurfaceMesh finished = decimate(in, p, &r1);
+  std::printf("torso 64^3: triangles under 20 degrees %lld without the finish, %lld with it "
+              "(%lld -> %lld triangles); longest edge %.2f\n",
+    (long long)triangles_below(plain, 20), (long long)triangles_below(finished, 20),
+    (long long)plain.face_count(), (long long)finished.face_count(), longest_edge(finished));
+  EXPECT_LT(double(triangles_below(finished, 20)), 0.7 * double(triangles_below(plain, 20)));
+  EXPECT_LE(finished.face_count(), plain.face_count());
+  expect_decimation_invariants(in, finished, p, 1.0, 0.015, r1.small_angle_faces);
+  // An edge bound (x the median input edge, 1 voxel here): collapses stop creating longer
+  // edges; relaxation and flips may stretch a few a little further.
+  p.max_edge = 4;
+  const SurfaceMesh bounded = decimate(in, p, &r2);
+  EXPECT_GT(r2.rejected_length, 0);
+  EXPECT_LT(longest_edge(bounded), longest_edge(finished));
+  EXPECT_LE(longest_edge(bounded), 1.5 * 4);
+  expect_decimation_invariants(in, bounded, p, 1.0, 0.015, r2.small_angle_faces);
 }

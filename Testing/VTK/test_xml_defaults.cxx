@@ -241,6 +241,8 @@ TEST(XmlDefaults, Decimate)
     { { "TargetReduction", [&] { return one(o->GetTargetReduction()); } },
       { "MaximumError", [&] { return one(o->GetMaximumError()); } },
       { "MinimumAngle", [&] { return one(o->GetMinimumAngle()); } },
+      { "FinishAngle", [&] { return one(o->GetFinishAngle()); } },
+      { "MaximumEdge", [&] { return one(o->GetMaximumEdge()); } },
       { "MaximumNormalChange", [&] { return one(o->GetMaximumNormalChange()); } },
       { "PreserveVolume", [&] { return one(o->GetPreserveVolume()); } },
       { "PreserveBoundary", [&] { return one(o->GetPreserveBoundary()); } },
