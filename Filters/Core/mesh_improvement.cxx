@@ -7,12 +7,14 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <tuple>
 #include <unordered_map>
 #include <unordered_set>
 
 #include "errors.h"
 #include "memory_budget.h"
 #include "parallel.h"
+#include "quality.h"
 #include "triangle_geometry.h"
 
 namespace biomesh
@@ -230,14 +232,17 @@ double hex_inverse_mean_ratio_grad(const double p[8][3], int which, double g[3],
 enum class NodeState : uint8_t
 {
   Free,
-  Slide,
+  Slide,   // on one sheet: moves within its input surface triangles
   Fixed,
-  Project
+  Project, // onto the caller's surface
+  Curve    // on a junction curve: moves along its two input curve segments
 };
 
 struct Umbrella
 {
   std::vector<std::array<V3, 3>> tris; // the original surface triangles around a node
+  std::vector<std::pair<int32_t, int32_t>> pairs; // the material pair of each
+  std::array<V3, 3> curve{};                      // Curve nodes: neighbour, node, neighbour
 };
 
 class Improver
@@ -382,6 +387,13 @@ public:
   {
     if (state[size_t(v)] == NodeState::Project)
       return P.project(x, nullptr);
+    if (state[size_t(v)] == NodeState::Curve)
+    {
+      const auto& c = umbrella[size_t(slot[size_t(v)])].curve;
+      const V3 a = geom::closest_point_on_segment(x, c[0], c[1]);
+      const V3 b = geom::closest_point_on_segment(x, c[1], c[2]);
+      return geom::norm(geom::sub(x, a)) <= geom::norm(geom::sub(x, b)) ? a : b;
+    }
     if (state[size_t(v)] != NodeState::Slide)
       return x;
     const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
@@ -718,6 +730,12 @@ public:
         const V3& n = slideNormal[size_t(slot[size_t(v)])];
         g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
       }
+      else if (state[size_t(v)] == NodeState::Curve)
+      {
+        // Only the component along the curve (slideNormal holds its tangent).
+        const V3& t = slideNormal[size_t(slot[size_t(v)])];
+        g = geom::mul(t, geom::dot(g, t));
+      }
       else if (state[size_t(v)] == NodeState::Project)
       {
         V3 n{ 0, 0, 0 };
@@ -945,29 +963,7 @@ public:
     }
     if (flips == 0)
       return 0;
-    // Rebuild the cell list: survivors in order, then the new tets.
-    std::vector<int64_t> cells;
-    std::vector<int32_t> mats;
-    std::vector<char> act;
-    cells.reserve(m.cells.size() + 4 * added.size());
-    for (int64_t t = 0; t < nt; ++t)
-    {
-      if (removed[size_t(t)])
-        continue;
-      cells.insert(cells.end(), m.cells.begin() + 4 * t, m.cells.begin() + 4 * t + 4);
-      mats.push_back(m.material[size_t(t)]);
-      act.push_back(active[size_t(t)]);
-    }
-    for (size_t i = 0; i < added.size(); ++i)
-    {
-      cells.insert(cells.end(), added[i].begin(), added[i].end());
-      mats.push_back(addedMat[i]);
-      act.push_back(1);
-    }
-    m.cells.swap(cells);
-    m.material.swap(mats);
-    active.swap(act);
-    rebuild();
+    replace_cells(removed, added, addedMat);
     return flips;
   }
 
@@ -1197,9 +1193,435 @@ public:
     }
     if (!inserted)
       return 0;
+    R.insertions += inserted;
+    replace_cells(removed, added, addedMat);
+    return inserted;
+  }
+
+  // ---- edge splits (tets) -----------------------------------------------------------------
+  // Two kinds of bad tet resist smoothing and flips: a "cap" with all four nodes on the
+  // surface, whose two faces lie on the boundary or an interface where it bends (its nodes
+  // stay on the surface, and its surface edge is in no other tet), and a tet standing on an
+  // obtuse surface triangle. Splitting one of the bad tet's edges cuts every tet around the
+  // edge in two: an interior edge gets a free node, placed where the worst new tet is best;
+  // an edge inside one sheet of the surface gets a node on that sheet (its midpoint
+  // projected onto the input surface triangles of its ends), which then slides like the
+  // other sheet nodes. Junction-curve edges are never split. A split is kept only when the
+  // worst tet around the edge improves by 5 %.
+  int64_t split_pass(double threshold)
+  {
+    if (!tets)
+      return 0;
+    const int64_t nt = m.cell_count();
+    std::vector<double> q(static_cast<size_t>(nt));
+    for (int64_t t = 0; t < nt; ++t)
+      q[size_t(t)] = split_quality(t);
+    std::vector<int64_t> order;
+    for (int64_t t = 0; t < nt; ++t)
+      if (active[size_t(t)] && q[size_t(t)] < threshold)
+        order.push_back(t);
+    std::sort(order.begin(), order.end(),
+      [&](int64_t a, int64_t b)
+      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
+    static const int te[6][2] = { { 0, 1 }, { 0, 2 }, { 0, 3 }, { 1, 2 }, { 1, 3 }, { 2, 3 } };
+    const double cosCrease = std::cos(P.crease_angle * 3.14159265358979323846 / 180.0);
+    std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
+    std::vector<std::array<int64_t, 4>> added;
+    std::vector<int32_t> addedMat;
+    struct NewNode
+    {
+      V3 x;
+      NodeState state;
+      Umbrella u;
+      V3 normal;
+    };
+    std::vector<NewNode> newNodes;
+    const int64_t np0 = m.point_count();
+    int64_t splits = 0;
+    const size_t budget = std::min<size_t>(order.size(), 2000);
+    for (size_t oi = 0; oi < budget; ++oi)
+    {
+      const int64_t t0 = order[oi];
+      if (touched[size_t(t0)])
+        continue;
+      const int64_t* c0 = m.cells.data() + 4 * t0;
+      double bestMin = 0;
+      std::vector<int64_t> bestRing;
+      std::vector<std::array<int64_t, 4>> bestTets;
+      NewNode best;
+      for (const auto& e : te)
+      {
+        const int64_t a = c0[e[0]], b = c0[e[1]];
+        std::vector<int64_t> ring;
+        bool ok = true;
+        for (int64_t i = nc_off[size_t(a)]; i < nc_off[size_t(a + 1)] && ok; ++i)
+        {
+          const int64_t t = nc[size_t(i)];
+          const int64_t* c = m.cells.data() + 4 * t;
+          if (c[0] != b && c[1] != b && c[2] != b && c[3] != b)
+            continue;
+          ok = active[size_t(t)] && !touched[size_t(t)];
+          ring.push_back(t);
+        }
+        if (!ok)
+          continue;
+        // Faces around the edge: (link vertex, tet); a link vertex in one tet is a boundary
+        // face, in two tets of different materials an interface face.
+        std::vector<std::pair<int64_t, int64_t>> link;
+        for (int64_t t : ring)
+          for (int k = 0; k < 4; ++k)
+          {
+            const int64_t w = m.cells[size_t(4 * t + k)];
+            if (w != a && w != b)
+              link.push_back({ w, t });
+          }
+        std::sort(link.begin(), link.end());
+        std::vector<std::pair<int32_t, int32_t>> pairs;
+        for (size_t i = 0; i < link.size() && ok;)
+        {
+          size_t j = i;
+          while (j < link.size() && link[j].first == link[i].first)
+            ++j;
+          const int32_t m0 = m.material[size_t(link[i].second)];
+          if (j - i == 1)
+            pairs.push_back({ m0, std::numeric_limits<int32_t>::min() });
+          else if (j - i == 2)
+          {
+            const int32_t m1 = m.material[size_t(link[i + 1].second)];
+            if (m0 != m1)
+              pairs.push_back({ std::min(m0, m1), std::max(m0, m1) });
+          }
+          else
+            ok = false;
+          i = j;
+        }
+        const bool interior = pairs.empty();
+        if (!ok || !(interior || (pairs.size() == 2 && pairs[0] == pairs[1])))
+          continue;
+        NewNode node;
+        node.state = NodeState::Free;
+        const V3 mid = geom::mul(geom::add(pos(a), pos(b)), 0.5);
+        if (!interior)
+        {
+          // Only with sliding surfaces, and with the input triangles of the ends to project on.
+          if (P.surface_nodes == SurfaceNodes::Fixed)
+            continue;
+          // The ends' input triangles of this sheet (ends on junction curves have others).
+          for (int64_t end : { a, b })
+            if (slot[size_t(end)] >= 0 && state[size_t(end)] != NodeState::Project)
+            {
+              const Umbrella& ue = umbrella[size_t(slot[size_t(end)])];
+              for (size_t k = 0; k < ue.tris.size(); ++k)
+                if (ue.pairs[k] == pairs[0])
+                {
+                  node.u.tris.push_back(ue.tris[k]);
+                  node.u.pairs.push_back(ue.pairs[k]);
+                }
+            }
+          if (node.u.tris.empty())
+            continue;
+          double dmin = kInf;
+          for (const auto& t : node.u.tris)
+          {
+            V3 y;
+            const double d = geom::point_triangle_distance(mid, t[0], t[1], t[2], &y);
+            if (d < dmin)
+            {
+              dmin = d;
+              node.x = y;
+            }
+          }
+          node.state = flat_umbrella(node.u, cosCrease, node.normal) ? NodeState::Slide
+                                                                    : NodeState::Fixed;
+        }
+        // The new tets: each ring tet with a, then with b, replaced by the new node (-1).
+        std::vector<std::array<int64_t, 4>> nts;
+        for (int64_t t : ring)
+          for (int64_t end : { a, b })
+          {
+            std::array<int64_t, 4> n4;
+            for (int k = 0; k < 4; ++k)
+            {
+              const int64_t w = m.cells[size_t(4 * t + k)];
+              n4[size_t(k)] = w == end ? -1 : w;
+            }
+            nts.push_back(n4);
+          }
+        double oldMin = kInf;
+        for (int64_t t : ring)
+          oldMin = std::min(oldMin, q[size_t(t)]);
+        auto worst_new = [&](const V3& x)
+        {
+          double w = kInf;
+          for (const auto& n4 : nts)
+            w = std::min(w, new_tet_quality(n4, x));
+          return w;
+        };
+        double newMin;
+        if (interior)
+        {
+          const double len = geom::norm(geom::sub(pos(a), pos(b)));
+          node.x = optimise_new_point(nts, mid, len);
+          newMin = worst_new(node.x);
+          static const V3 axes[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+          compass_maximise(worst_new, node.x, newMin, axes, 0.05 * len, 1e-3 * len,
+            [](const V3& y) { return y; });
+        }
+        else
+          newMin = worst_new(node.x);
+        if (newMin > std::max(bestMin, oldMin * 1.05))
+        {
+          bestMin = newMin;
+          bestRing = ring;
+          bestTets = nts;
+          best = std::move(node);
+        }
+      }
+      if (bestRing.empty())
+        continue;
+      const int64_t id = np0 + int64_t(newNodes.size());
+      for (size_t i = 0; i < bestTets.size(); ++i)
+      {
+        auto n4 = bestTets[i];
+        for (auto& w : n4)
+          if (w < 0)
+            w = id;
+        added.push_back(n4);
+        addedMat.push_back(m.material[size_t(bestRing[i / 2])]);
+      }
+      for (int64_t t : bestRing)
+      {
+        touched[size_t(t)] = 1;
+        removed[size_t(t)] = 1;
+      }
+      newNodes.push_back(std::move(best));
+      ++splits;
+    }
+    if (!splits)
+      return 0;
+    for (NewNode& n : newNodes)
+    {
+      m.points.insert(m.points.end(), n.x.begin(), n.x.end());
+      state.push_back(n.state);
+      if (n.u.tris.empty())
+        slot.push_back(-1);
+      else
+      {
+        slot.push_back(int64_t(umbrella.size()));
+        umbrella.push_back(std::move(n.u));
+        slideNormal.push_back(n.normal);
+      }
+    }
+    replace_cells(removed, added, addedMat);
+    R.insertions += splits;
+    R.edge_splits += splits;
+    return splits;
+  }
+
+  // What the splits and the worst-cell smoothing improve: 2.5 x the scaled Jacobian or the
+  // smallest dihedral angle / 36 degrees, whichever is lower (0.5 stands for SJ 0.2 or 18
+  // degrees). Not the mean ratio: a tet on an obtuse surface triangle has a fair mean ratio
+  // but one flat corner, which is what solvers and Verdict's tables see.
+  static double split_quality(const double p[4][3])
+  {
+    double lo, hi;
+    tet_dihedral_range(p, lo, hi);
+    return std::min(2.5 * tet_scaled_jacobian(p), lo / 36.0);
+  }
+  double split_quality(int64_t t) const
+  {
+    double p[4][3];
+    load<4>(t, p);
+    return split_quality(p);
+  }
+
+  // Compass search: moves x by +-step along each axis (zero axes skipped) while f grows,
+  // halving the step when no move helps, down to minStep or 60 evaluations. `snap` maps a
+  // trial point to an allowed one. Returns whether x moved (x, fx updated).
+  template <class F, class S>
+  static bool compass_maximise(const F& f, V3& x, double& fx, const V3 (&axes)[3], double step,
+    double minStep, const S& snap)
+  {
+    bool moved = false;
+    for (int evals = 0; evals < 60 && step > minStep;)
+    {
+      bool improved = false;
+      for (const V3& d : axes)
+      {
+        if (geom::norm(d) == 0)
+          continue;
+        for (double sgn : { 1.0, -1.0 })
+        {
+          const V3 y = snap(geom::add(x, geom::mul(d, sgn * step)));
+          const double fy = f(y);
+          ++evals;
+          if (fy > fx)
+          {
+            x = y;
+            fx = fy;
+            improved = true;
+          }
+        }
+      }
+      if (!improved)
+        step *= 0.5;
+      moved |= improved;
+    }
+    return moved;
+  }
+
+  // Worst-cell smoothing (tets): the nodes of cells whose split_quality is below `threshold`
+  // move, one at a time, to where the worst cell around them is best (a compass search on the
+  // smallest of the qualities that Verdict reports, which the smooth mean-ratio objective of
+  // shape() only approximates). Sliding nodes stay on their surface. Returns the moves made.
+  int64_t maxmin_pass(double threshold)
+  {
+    if (!tets)
+      return 0;
+    std::vector<int64_t> nodes;
+    for (int64_t t = 0; t < m.cell_count(); ++t)
+      if (active[size_t(t)] && split_quality(t) < threshold)
+        for (int k = 0; k < 4; ++k)
+          nodes.push_back(m.cells[size_t(4 * t + k)]);
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    int64_t moves = 0;
+    for (int64_t v : nodes)
+    {
+      if (!movable(v))
+        continue;
+      auto worst_with = [&](const V3& x)
+      {
+        double w = kInf;
+        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+        {
+          const int64_t c = nc[size_t(i)];
+          double p[4][3];
+          load<4>(c, p, v, &x);
+          if (!(tet_signed_volume(p[0], p[1], p[2], p[3]) > 0))
+            return -kInf;
+          w = std::min(w, split_quality(p));
+        }
+        return w;
+      };
+      V3 x = pos(v);
+      double f = worst_with(x);
+      const double h = local_size(v);
+      const double step = 0.1 * h;
+      V3 axes[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+      if (state[size_t(v)] == NodeState::Slide)
+      {
+        // Two directions within the surface.
+        const V3& n = slideNormal[size_t(slot[size_t(v)])];
+        V3 a = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+        a = geom::sub(a, geom::mul(n, geom::dot(a, n)));
+        a = geom::mul(a, 1.0 / geom::norm(a));
+        axes[0] = a;
+        axes[1] = geom::cross(n, a);
+        axes[2] = { 0, 0, 0 };
+      }
+      else if (state[size_t(v)] == NodeState::Curve)
+      {
+        axes[0] = slideNormal[size_t(slot[size_t(v)])];
+        axes[1] = axes[2] = { 0, 0, 0 };
+      }
+      else if (state[size_t(v)] == NodeState::Project)
+        continue;
+      const bool moved = compass_maximise(worst_with, x, f, axes, step, 1e-3 * h,
+        [&](const V3& y) { return constrain(v, y); });
+      if (moved)
+      {
+        set(v, x);
+        ++moves;
+      }
+    }
+    R.moves += moves;
+    return moves;
+  }
+
+  // split_quality of a tet whose node -1 is at x.
+  double new_tet_quality(const std::array<int64_t, 4>& n4, const V3& x) const
+  {
+    double p[4][3];
+    for (int k = 0; k < 4; ++k)
+      for (int c = 0; c < 3; ++c)
+        p[k][c] = n4[size_t(k)] < 0 ? x[size_t(c)] : m.points[size_t(3 * n4[size_t(k)] + c)];
+    return split_quality(p);
+  }
+
+  // Position of the node -1 of the tets `nts` minimising the sum of their inverse mean ratios
+  // to the fourth power (the worst tets dominate): gradient descent with backtracking from x0,
+  // which must leave every tet positive. `h` scales the first step.
+  V3 optimise_new_point(const std::vector<std::array<int64_t, 4>>& nts, V3 x, double h) const
+  {
+    auto objective = [&](const V3& y, V3* grad)
+    {
+      double f = 0;
+      V3 g{ 0, 0, 0 };
+      for (const auto& n4 : nts)
+      {
+        double p[4][3], gr[4][3];
+        int which = 0;
+        for (int k = 0; k < 4; ++k)
+        {
+          if (n4[size_t(k)] < 0)
+            which = k;
+          for (int c = 0; c < 3; ++c)
+            p[k][c] = n4[size_t(k)] < 0 ? y[size_t(c)] : m.points[size_t(3 * n4[size_t(k)] + c)];
+        }
+        const double v = tet_inverse_mean_ratio(p, gr);
+        if (!std::isfinite(v))
+          return kInf;
+        const double v3 = v * v * v;
+        f += v3 * v;
+        for (int c = 0; c < 3; ++c)
+          g[size_t(c)] += 4 * v3 * gr[which][c];
+      }
+      if (grad)
+        *grad = g;
+      return f;
+    };
+    V3 g;
+    double f = objective(x, &g);
+    if (!std::isfinite(f))
+      return x;
+    for (int it = 0; it < 40; ++it)
+    {
+      const double gn = geom::norm(g);
+      if (!(gn > 1e-14))
+        break;
+      double t = 0.1 * h / gn;
+      bool improved = false;
+      for (int ls = 0; ls < 16; ++ls, t *= 0.5)
+      {
+        const V3 y = geom::sub(x, geom::mul(g, t));
+        V3 gy;
+        const double fy = objective(y, &gy);
+        if (fy < f)
+        {
+          x = y;
+          f = fy;
+          g = gy;
+          improved = true;
+          break;
+        }
+      }
+      if (!improved)
+        break;
+    }
+    return x;
+  }
+
+  // Drops the cells marked in `removed` (survivors keep their order), appends `added` (active),
+  // and rebuilds the adjacency.
+  void replace_cells(const std::vector<char>& removed, const std::vector<std::array<int64_t, 4>>& added,
+    const std::vector<int32_t>& addedMat)
+  {
+    const int64_t nt = m.cell_count();
     std::vector<int64_t> cells;
     std::vector<int32_t> mats;
     std::vector<char> act;
+    cells.reserve(m.cells.size() + 4 * added.size());
     for (int64_t t = 0; t < nt; ++t)
     {
       if (removed[size_t(t)])
@@ -1217,9 +1639,7 @@ public:
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
-    R.insertions += inserted;
     rebuild();
-    return inserted;
   }
 
   bool movable_edge(int64_t a, int64_t b) const
@@ -1540,6 +1960,64 @@ public:
 
   int64_t count_inverted_now() const { return count_inverted(m); }
 
+  // A node slides along its junction curve when it has exactly two curve neighbours, the
+  // curve bends there by less than the crease angle, every material pair around the node is
+  // one of its curve edges' (no sheet touches the curve at just this node), and each sheet
+  // is flat there within the crease angle. Fills the
+  // umbrella's curve (neighbour, node, neighbour) and the unit tangent t.
+  bool curve_node(int64_t v, const std::vector<int64_t>& nbr,
+    std::vector<std::pair<int32_t, int32_t>> pairs, Umbrella& u, double cosCrease, V3& t) const
+  {
+    if (nbr.size() != 2 || P.surface_nodes == SurfaceNodes::Fixed)
+      return false;
+    std::sort(pairs.begin(), pairs.end());
+    for (const auto& pr : u.pairs)
+      if (!std::binary_search(pairs.begin(), pairs.end(), pr))
+        return false;
+    // Each sheet around the node flat (no crease of a sheet runs through the node): moving
+    // along the curve then keeps every face in its plane.
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    for (const auto& pr : pairs)
+    {
+      Umbrella sheet;
+      for (size_t k = 0; k < u.tris.size(); ++k)
+        if (u.pairs[k] == pr)
+          sheet.tris.push_back(u.tris[k]);
+      V3 n;
+      if (!flat_umbrella(sheet, cosCrease, n))
+        return false;
+    }
+    const V3 a = pos(nbr[0]), x = pos(v), b = pos(nbr[1]);
+    const V3 d0 = geom::sub(x, a), d1 = geom::sub(b, x);
+    const double l0 = geom::norm(d0), l1 = geom::norm(d1);
+    if (!(l0 > 0 && l1 > 0) || geom::dot(d0, d1) < cosCrease * l0 * l1)
+      return false;
+    u.curve = { a, x, b };
+    t = geom::sub(b, a);
+    t = geom::mul(t, 1.0 / geom::norm(t));
+    return true;
+  }
+
+  // Whether the triangles around a node lie within the crease angle of their mean normal n.
+  static bool flat_umbrella(const Umbrella& u, double cosCrease, V3& n)
+  {
+    n = { 0, 0, 0 };
+    for (const auto& t : u.tris)
+      n = geom::add(n, geom::cross(geom::sub(t[1], t[0]), geom::sub(t[2], t[0])));
+    const double nl = geom::norm(n);
+    if (!(nl > 0))
+      return false;
+    n = geom::mul(n, 1.0 / nl);
+    for (const auto& t : u.tris)
+    {
+      const V3 fn = geom::cross(geom::sub(t[1], t[0]), geom::sub(t[2], t[0]));
+      const double fl = geom::norm(fn);
+      if (!(fl > 0) || std::abs(geom::dot(fn, n)) < cosCrease * fl)
+        return false;
+    }
+    return true;
+  }
+
   void classify_nodes(int64_t np)
   {
     state.assign(size_t(np), NodeState::Free);
@@ -1576,8 +2054,15 @@ public:
     // Surface faces per node: (pair key, triangles).
     std::vector<std::vector<std::pair<std::pair<int32_t, int32_t>, std::array<V3, 3>>>> surf(
       static_cast<size_t>(np));
+    // Surface edges (smaller id, larger id, pair of a face on them), for junction curves.
+    std::vector<std::tuple<int64_t, int64_t, std::pair<int32_t, int32_t>>> sedges;
     auto add_face = [&](const F& f, std::pair<int32_t, int32_t> pr)
     {
+      for (int i = 0; i < fs; ++i)
+      {
+        const int64_t a = f.ordered[size_t(i)], b = f.ordered[size_t((i + 1) % fs)];
+        sedges.emplace_back(std::min(a, b), std::max(a, b), pr);
+      }
       std::vector<std::array<int64_t, 3>> tris;
       if (fs == 3)
         tris.push_back({ f.ordered[0], f.ordered[1], f.ordered[2] });
@@ -1610,6 +2095,34 @@ public:
       }
       i = j;
     }
+    // Junction-curve edges: surface edges whose faces have more than one material pair.
+    // Each node gets its curve neighbours and the pairs of its curve edges' faces.
+    std::sort(sedges.begin(), sedges.end());
+    std::vector<std::vector<int64_t>> curveNbr(static_cast<size_t>(np));
+    std::vector<std::vector<std::pair<int32_t, int32_t>>> curvePairs(static_cast<size_t>(np));
+    for (size_t i = 0; i < sedges.size();)
+    {
+      size_t j = i;
+      bool several = false;
+      while (j < sedges.size() && std::get<0>(sedges[j]) == std::get<0>(sedges[i]) &&
+        std::get<1>(sedges[j]) == std::get<1>(sedges[i]))
+      {
+        several |= std::get<2>(sedges[j]) != std::get<2>(sedges[i]);
+        ++j;
+      }
+      if (several)
+      {
+        const int64_t a = std::get<0>(sedges[i]), b = std::get<1>(sedges[i]);
+        curveNbr[size_t(a)].push_back(b);
+        curveNbr[size_t(b)].push_back(a);
+        for (size_t k = i; k < j; ++k)
+        {
+          curvePairs[size_t(a)].push_back(std::get<2>(sedges[k]));
+          curvePairs[size_t(b)].push_back(std::get<2>(sedges[k]));
+        }
+      }
+      i = j;
+    }
     // Nodes of inactive cells are fixed.
     for (int64_t c = 0; c < m.cell_count(); ++c)
       if (!active[size_t(c)])
@@ -1639,44 +2152,29 @@ public:
       }
       const auto& l = surf[size_t(v)];
       bool onePair = true;
-      V3 n{ 0, 0, 0 };
+      Umbrella u;
       for (const auto& e : l)
       {
         onePair &= e.first == l[0].first;
-        n = geom::add(
-          n, geom::cross(geom::sub(e.second[1], e.second[0]), geom::sub(e.second[2], e.second[0])));
-      }
-      const double nl = geom::norm(n);
-      bool flat = nl > 0;
-      if (flat)
-      {
-        n = geom::mul(n, 1.0 / nl);
-        for (const auto& e : l)
-        {
-          const V3 fn =
-            geom::cross(geom::sub(e.second[1], e.second[0]), geom::sub(e.second[2], e.second[0]));
-          const double fl = geom::norm(fn);
-          if (!(fl > 0) || std::abs(geom::dot(fn, n)) < cosCrease * fl)
-            flat = false;
-        }
-      }
-      if (!onePair || !flat)
-      {
-        state[size_t(v)] = NodeState::Fixed;
-        continue;
-      }
-      state[size_t(v)] = NodeState::Slide;
-      slot[size_t(v)] = int64_t(umbrella.size());
-      Umbrella u;
-      for (const auto& e : l)
         u.tris.push_back(e.second);
+        u.pairs.push_back(e.first);
+      }
+      // Nodes on junction curves and creases are fixed but keep their surface triangles: an
+      // edge split next to them projects its new node onto those of the edge's sheet.
+      V3 n{ 0, 0, 0 };
+      state[size_t(v)] =
+        onePair && flat_umbrella(u, cosCrease, n) ? NodeState::Slide : NodeState::Fixed;
+      if (!onePair && curve_node(v, curveNbr[size_t(v)], curvePairs[size_t(v)], u, cosCrease, n))
+        state[size_t(v)] = NodeState::Curve;
+      slot[size_t(v)] = int64_t(umbrella.size());
       umbrella.push_back(std::move(u));
       slideNormal.push_back(n);
     }
     for (int64_t v = 0; v < np; ++v)
     {
       R.free_nodes += state[size_t(v)] == NodeState::Free;
-      R.sliding_nodes += state[size_t(v)] == NodeState::Slide || state[size_t(v)] == NodeState::Project;
+      R.sliding_nodes += state[size_t(v)] == NodeState::Slide ||
+        state[size_t(v)] == NodeState::Project || state[size_t(v)] == NodeState::Curve;
       R.fixed_nodes += state[size_t(v)] == NodeState::Fixed;
     }
   }
@@ -1885,6 +2383,7 @@ VolumeMesh improve_mesh(
           t0 = clock();
           changes += imp.flip_pass();
           changes += imp.insert_pass(0.3);
+          changes += imp.split_pass(0.5);
           r.seconds_topology += secs(t0);
         }
         // Later rounds weigh the worst cells more.
@@ -1898,6 +2397,22 @@ VolumeMesh improve_mesh(
           break;
       }
       imp.power = 1;
+      if (imp.tets)
+      {
+        t0 = clock();
+        // A last average-weighted smoothing, then the worst cells on the measures users see.
+        imp.shape(4);
+        for (int k = 0; k < 4; ++k)
+        {
+          int64_t changes = imp.maxmin_pass(0.6);
+          if (p.topological)
+            changes += imp.flip_pass() + imp.split_pass(0.5);
+          if (changes == 0)
+            break;
+        }
+        imp.maxmin_pass(0.6);
+        r.seconds_smoothing += secs(t0);
+      }
       break;
     }
   }

@@ -74,7 +74,9 @@ struct ImproveReport
   double min_quality_before = 0, min_quality_after = 0;   ///< mean ratio (1 = regular)
   double mean_quality_before = 0, mean_quality_after = 0; ///< mean ratio
   int sweeps = 0;
-  int64_t moves = 0, flips23 = 0, edge_removals = 0, insertions = 0;
+  int64_t moves = 0, flips23 = 0, edge_removals = 0;
+  int64_t insertions = 0;  ///< nodes inserted (cavity insertions and edge splits)
+  int64_t edge_splits = 0; ///< of which interior edges split at tets with four surface nodes
   double seconds_smoothing = 0, seconds_topology = 0;
   std::string note;
 };

@@ -84,13 +84,13 @@ double metric_value(const CellMetrics& m, int i)
   }
 }
 
-CellMetrics tet_metrics(const double p[4][3])
+double tet_scaled_jacobian(const double p[4][3])
 {
-  CellMetrics m;
-  m.scaled_jacobian = clamp_verdict(verdict::tet_scaled_jacobian(4, p));
-  m.aspect_ratio = clamp_verdict(verdict::tet_aspect_ratio(4, p));
-  m.shape = clamp_verdict(verdict::tet_shape(4, p));
-  m.volume = tet_signed_volume(p[0], p[1], p[2], p[3]);
+  return clamp_verdict(verdict::tet_scaled_jacobian(4, p));
+}
+
+void tet_dihedral_range(const double p[4][3], double& lo, double& hi)
+{
   // Outward normals of the faces opposite each vertex (for positive orientation; an inverted
   // tet gets all of them inward, which leaves every dot product and angle unchanged).
   static const int face[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
@@ -104,14 +104,13 @@ CellMetrics tet_metrics(const double p[4][3])
     cross(u, v, n[f]);
     ok &= normalize(n[f]);
   }
+  lo = 0;
+  hi = 180;
   if (!ok)
-  {
-    m.min_dihedral = 0;
-    m.max_dihedral = 180;
-    return m;
-  }
+    return;
   // Edge (i,j) lies on the faces opposite the other two vertices k, l.
-  double lo = 180, hi = 0;
+  lo = 180;
+  hi = 0;
   for (int k = 0; k < 4; ++k)
   {
     for (int l = k + 1; l < 4; ++l)
@@ -121,8 +120,16 @@ CellMetrics tet_metrics(const double p[4][3])
       hi = std::max(hi, a);
     }
   }
-  m.min_dihedral = lo;
-  m.max_dihedral = hi;
+}
+
+CellMetrics tet_metrics(const double p[4][3])
+{
+  CellMetrics m;
+  m.scaled_jacobian = tet_scaled_jacobian(p);
+  m.aspect_ratio = clamp_verdict(verdict::tet_aspect_ratio(4, p));
+  m.shape = clamp_verdict(verdict::tet_shape(4, p));
+  m.volume = tet_signed_volume(p[0], p[1], p[2], p[3]);
+  tet_dihedral_range(p, m.min_dihedral, m.max_dihedral);
   return m;
 }
 

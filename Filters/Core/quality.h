@@ -30,6 +30,11 @@ double metric_value(const CellMetrics& m, int i);
 
 /// Tetrahedron p0..p3 in VTK order.
 CellMetrics tet_metrics(const double p[4][3]);
+/// Verdict scaled Jacobian of a tet, clamped to [-1, 1].
+double tet_scaled_jacobian(const double p[4][3]);
+/// Smallest and largest dihedral angle of a tet in degrees (0 and 180 when a face is
+/// degenerate); the same for a tet and its mirror image.
+void tet_dihedral_range(const double p[4][3], double& lo, double& hi);
 /// Hexahedron p0..p7 in VTK order; dihedral angles are those between adjacent faces, measured
 /// at the 12 edges from the faces' mean planes.
 CellMetrics hex_metrics(const double p[8][3]);

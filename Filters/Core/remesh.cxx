@@ -24,30 +24,12 @@ namespace
 using V3 = std::array<double, 3>;
 using Pair = std::pair<int32_t, int32_t>;
 
-V3 sub(const V3& a, const V3& b)
-{
-  return { a[0] - b[0], a[1] - b[1], a[2] - b[2] };
-}
-V3 add(const V3& a, const V3& b)
-{
-  return { a[0] + b[0], a[1] + b[1], a[2] + b[2] };
-}
-V3 mul(const V3& a, double s)
-{
-  return { a[0] * s, a[1] * s, a[2] * s };
-}
-double dot(const V3& a, const V3& b)
-{
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-V3 cross(const V3& a, const V3& b)
-{
-  return { a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] };
-}
-double norm(const V3& a)
-{
-  return std::sqrt(dot(a, a));
-}
+using geom::add;
+using geom::cross;
+using geom::dot;
+using geom::mul;
+using geom::norm;
+using geom::sub;
 
 // The working mesh: faces die (first id -1) and vertices are appended within a pass; both are
 // compacted between passes.
@@ -300,11 +282,7 @@ struct Reference
     V3 bp = x;
     for (const auto& s : it->second)
     {
-      const V3 d = sub(s[1], s[0]);
-      const double l2 = dot(d, d);
-      double t = l2 > 0 ? dot(sub(x, s[0]), d) / l2 : 0;
-      t = std::clamp(t, 0.0, 1.0);
-      const V3 q = add(s[0], mul(d, t));
+      const V3 q = geom::closest_point_on_segment(x, s[0], s[1]);
       const double dd = dot(sub(q, x), sub(q, x));
       if (dd < best)
       {

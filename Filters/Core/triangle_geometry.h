@@ -36,6 +36,16 @@ inline double norm(const V3& a)
   return std::sqrt(dot(a, a));
 }
 
+/// The point of segment ab closest to p.
+inline V3 closest_point_on_segment(const V3& p, const V3& a, const V3& b)
+{
+  const V3 d = sub(b, a);
+  const double l2 = dot(d, d);
+  double t = l2 > 0 ? dot(sub(p, a), d) / l2 : 0;
+  t = t < 0 ? 0 : (t > 1 ? 1 : t);
+  return add(a, mul(d, t));
+}
+
 /// Sign of the volume of (a, b, c, d): > 0 when d is on the side of abc's right-hand normal.
 /// Values within a relative tolerance of zero are returned as 0 (coplanar).
 int orient3d(const V3& a, const V3& b, const V3& c, const V3& d);

@@ -3,11 +3,15 @@
 #include <vtkSMPTools.h>
 
 #include <cmath>
+#include <cstdio>
 #include <map>
+#include <set>
 
 #include "errors.h"
+#include "fair.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
+#include "quadric_decimation.h"
 #include "quality.h"
 #include "stair_step_surface.h"
 #include "test_helpers.h"
@@ -336,4 +340,110 @@ TEST(HexGradient, AnalyticMatchesFiniteDifferences)
       EXPECT_NEAR(g[a], (fp - fm) / (2 * h), 1e-6) << "node " << which << " axis " << a;
     }
   }
+}
+
+namespace
+{
+// Boundary and interface triangles of a tet mesh.
+std::vector<std::array<int64_t, 3>> surface_triangles(const VolumeMesh& m)
+{
+  static const int tf[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+  std::map<std::array<int64_t, 3>, std::vector<int64_t>> faces;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    for (const auto& f : tf)
+    {
+      std::array<int64_t, 3> k{ m.cells[size_t(4 * c + f[0])], m.cells[size_t(4 * c + f[1])],
+        m.cells[size_t(4 * c + f[2])] };
+      std::sort(k.begin(), k.end());
+      faces[k].push_back(c);
+    }
+  std::vector<std::array<int64_t, 3>> out;
+  for (const auto& kv : faces)
+  {
+    EXPECT_LE(kv.second.size(), 2u) << "a face shared by more than two tets";
+    if (kv.second.size() == 1 || m.material[size_t(kv.second[0])] != m.material[size_t(kv.second[1])])
+      out.push_back(kv.first);
+  }
+  return out;
+}
+
+geom::V3 point(const VolumeMesh& m, int64_t v)
+{
+  return { m.points[size_t(3 * v)], m.points[size_t(3 * v + 1)], m.points[size_t(3 * v + 2)] };
+}
+} // namespace
+
+// The default pipeline's mesh of two balls sharing an interface disc inside a third
+// (stair-step, fair, decimate, TetGen keeping the surface): the worst tets are caps with all
+// four nodes on the surface and tets on thin surface triangles, which only edge splits reach;
+// nodes on the junction circle slide along it. Every surface node, old or new, must stay on
+// the input surface, the interfaces stay shared, and the volumes stay.
+TEST(MeshImprovement, FullSplitsEdgesAndSlidesJunctionNodes)
+{
+  PhantomParams pp;
+  pp.type = PhantomType::Balls;
+  pp.dims = { 40, 40, 40 };
+  const SurfaceMesh s = decimate(fair(stair_step_surface(make_phantom(pp), {}), {}), {});
+  TetrahedralizeParams tp;
+  tp.keep_boundary = true;
+  tp.interior_edge_factor = 1.6;
+  const VolumeMesh m = tetrahedralize(s, tp);
+  ImproveReport r;
+  const VolumeMesh o = improve_mesh(m, {}, &r);
+  EXPECT_EQ(count_inverted(o), 0);
+  EXPECT_GT(r.edge_splits, 0) << "the caps are split";
+  const auto qm = summarize_quality(mesh_quality(m), {}), qo = summarize_quality(mesh_quality(o), {});
+  const double sjBefore = qm[0].minimum, sjAfter = qo[0].minimum;
+  const double dihBefore = qm[4].minimum, dihAfter = qo[4].minimum;
+  std::printf("balls 40^3: %lld -> %lld tets, %lld edge splits; min SJ %.3f -> %.3f, min "
+              "dihedral %.1f -> %.1f degrees\n",
+    (long long)m.cell_count(), (long long)o.cell_count(), (long long)r.edge_splits, sjBefore,
+    sjAfter, dihBefore, dihAfter);
+  EXPECT_GT(sjAfter, 0.15);
+  EXPECT_GT(dihAfter, 12.0);
+  // Surface nodes on the input surface (to 1e-9 of the bounding box).
+  const auto inTris = surface_triangles(m);
+  const auto outTris = surface_triangles(o);
+  double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+  for (int64_t v = 0; v < m.point_count(); ++v)
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min(lo[a], m.points[size_t(3 * v + a)]);
+      hi[a] = std::max(hi[a], m.points[size_t(3 * v + a)]);
+    }
+  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
+    (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  std::vector<char> onSurface(size_t(o.point_count()), 0);
+  for (const auto& t : outTris)
+    for (int64_t v : t)
+      onSurface[size_t(v)] = 1;
+  double worst = 0;
+  for (int64_t v = 0; v < o.point_count(); ++v)
+  {
+    if (!onSurface[size_t(v)])
+      continue;
+    double d = 1e300;
+    const geom::V3 x = point(o, v);
+    for (const auto& t : inTris)
+      d = std::min(d, geom::point_triangle_distance(x, point(m, t[0]), point(m, t[1]), point(m, t[2])));
+    worst = std::max(worst, d);
+  }
+  EXPECT_LE(worst, 1e-9 * diag) << "a surface node left the input surface";
+  // Nodes of three materials (the junction circle: balls 2, 3 and the outer ball 1) moved.
+  std::vector<std::set<int32_t>> mats(size_t(m.point_count()));
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    for (int k = 0; k < 4; ++k)
+      mats[size_t(m.cells[size_t(4 * c + k)])].insert(m.material[size_t(c)]);
+  int64_t junctionMoved = 0;
+  for (int64_t v = 0; v < m.point_count(); ++v)
+    junctionMoved += mats[size_t(v)].size() >= 3 && point(o, v) != point(m, v);
+  EXPECT_GT(junctionMoved, 0) << "junction-curve nodes slide along their curve";
+  // Volumes per material: sliding changes them only slightly, splits not at all.
+  const auto v0 = volumes(m), v1 = volumes(o);
+  for (const auto& kv : v0)
+    EXPECT_NEAR(v1.at(kv.first), kv.second, 0.01 * kv.second) << "material " << kv.first;
+  // Deterministic.
+  const VolumeMesh again = improve_mesh(m, {});
+  EXPECT_EQ(again.points, o.points);
+  EXPECT_EQ(again.cells, o.cells);
 }
