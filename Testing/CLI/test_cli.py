@@ -259,6 +259,10 @@ def test_bad_inputs():
     one_line_error(p, "resample")
     p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), "--decimate", "1.5", expect=2)
     one_line_error(p, "--decimate")
+    for opt, bad in (("--decimate-min-angle", "75"), ("--decimate-finish-angle", "-1"),
+                     ("--decimate-max-edge", "0.5")):
+        p, _ = run("surface", "phantom:torso:16", "-o", path("x.vtp"), opt, bad, expect=2)
+        one_line_error(p, opt)
     p, _ = run("surface", "phantom:torso:16", "-o", path("x.vtp"), "--quads", expect=2)
     one_line_error(p, "--quads")
     p, _ = run(expect=2)
