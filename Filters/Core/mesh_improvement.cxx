@@ -1213,9 +1213,7 @@ public:
     if (!tets)
       return 0;
     const int64_t nt = m.cell_count();
-    std::vector<double> q(static_cast<size_t>(nt));
-    for (int64_t t = 0; t < nt; ++t)
-      q[size_t(t)] = split_quality(t);
+    const std::vector<double> q = split_qualities();
     std::vector<int64_t> order;
     for (int64_t t = 0; t < nt; ++t)
       if (active[size_t(t)] && q[size_t(t)] < threshold)
@@ -1479,8 +1477,9 @@ public:
     if (!tets)
       return 0;
     std::vector<int64_t> nodes;
+    const std::vector<double> q = split_qualities();
     for (int64_t t = 0; t < m.cell_count(); ++t)
-      if (active[size_t(t)] && split_quality(t) < threshold)
+      if (active[size_t(t)] && q[size_t(t)] < threshold)
         for (int k = 0; k < 4; ++k)
           nodes.push_back(m.cells[size_t(4 * t + k)]);
     std::sort(nodes.begin(), nodes.end());
@@ -1537,6 +1536,19 @@ public:
     }
     R.moves += moves;
     return moves;
+  }
+
+  // split_quality of every cell (parallel).
+  std::vector<double> split_qualities() const
+  {
+    std::vector<double> q(static_cast<size_t>(m.cell_count()));
+    parallel_for(m.cell_count(), 4096,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t t = b; t < e; ++t)
+          q[size_t(t)] = split_quality(t);
+      });
+    return q;
   }
 
   // split_quality of a tet whose node -1 is at x.
@@ -2401,16 +2413,16 @@ VolumeMesh improve_mesh(
       {
         t0 = clock();
         // A last average-weighted smoothing, then the worst cells on the measures users see.
-        imp.shape(4);
+        imp.shape(2);
         for (int k = 0; k < 4; ++k)
         {
-          int64_t changes = imp.maxmin_pass(0.6);
+          int64_t changes = imp.maxmin_pass(0.5);
           if (p.topological)
-            changes += imp.flip_pass() + imp.split_pass(0.5);
+            changes += imp.split_pass(0.5);
           if (changes == 0)
             break;
         }
-        imp.maxmin_pass(0.6);
+        imp.maxmin_pass(0.5);
         r.seconds_smoothing += secs(t0);
       }
       break;

@@ -104,7 +104,8 @@ int vtkBioMeshImproveMesh::RequestData(
                  << report.mean_quality_before << " -> " << report.mean_quality_after
                  << "; inverted " << report.inverted_before << " -> " << report.inverted_after
                  << "; " << report.edge_removals << " edge removals, " << report.flips23
-                 << " 2-3 flips, " << report.insertions << " insertions");
+                 << " 2-3 flips, " << report.insertions << " insertions (" << report.edge_splits
+                 << " edge splits)");
   if (report.inverted_after > 0)
   {
     vtkWarningMacro("Improve mesh: " << report.inverted_after << " cells are still inverted");

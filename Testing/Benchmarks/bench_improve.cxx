@@ -64,9 +64,10 @@ int main(int argc, char** argv)
       const char* names[] = { "Laplacian", "Smart Laplacian", "", "Shape (inverse mean ratio)", "Full" };
       line(names[int(method)], out, t, nodes / t);
       if (method == ImproveMethod::Full)
-        std::printf("    full: %.2f s smoothing, %.2f s flips/insertion; %lld edge removals, %lld 2-3 flips, %lld insertions\n",
+        std::printf("    full: %.2f s smoothing, %.2f s flips/insertion/splits; %lld edge removals, %lld "
+                    "2-3 flips, %lld insertions of which %lld edge splits\n",
           r.seconds_smoothing, r.seconds_topology, (long long)r.edge_removals, (long long)r.flips23,
-          (long long)r.insertions);
+          (long long)r.insertions, (long long)r.edge_splits);
     }
     TetGenInput in;
     in.points = m.points;
