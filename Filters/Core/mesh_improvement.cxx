@@ -703,6 +703,73 @@ public:
     return f;
   }
 
+  // The part of gradient g (at x) along which node v may move: all of it for free nodes,
+  // within the surface for sliding and projected nodes, along the curve for curve nodes.
+  V3 tangential(int64_t v, V3 g, const V3& x) const
+  {
+    if (state[size_t(v)] == NodeState::Slide)
+    {
+      const V3& n = slideNormal[size_t(slot[size_t(v)])];
+      g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
+    }
+    else if (state[size_t(v)] == NodeState::Curve)
+    {
+      // slideNormal holds the curve's tangent.
+      const V3& t = slideNormal[size_t(slot[size_t(v)])];
+      g = geom::mul(t, geom::dot(g, t));
+    }
+    else if (state[size_t(v)] == NodeState::Project)
+    {
+      V3 n{ 0, 0, 0 };
+      P.project(x, &n);
+      const double nl = geom::norm(n);
+      if (nl > 0)
+      {
+        n = geom::mul(n, 1.0 / nl);
+        g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
+      }
+    }
+    return g;
+  }
+
+  // Gradient descent with backtracking from x (objective fx, gradient g): up to `iterations`
+  // steps, each along -tangent(g, x) of length `step` first, halved up to `searches` times
+  // until f(y, &gradient) drops below fx; `snap` maps a trial point to an allowed one.
+  // Returns whether x moved (x, fx updated).
+  template <class F, class T, class S>
+  static bool descend(const F& f, V3& x, double& fx, V3 g, double step, int iterations,
+    int searches, const T& tangent, const S& snap)
+  {
+    bool moved = false;
+    for (int it = 0; it < iterations; ++it)
+    {
+      g = tangent(g, x);
+      const double gn = geom::norm(g);
+      if (!(gn > 1e-14))
+        break;
+      double t = step / gn;
+      bool improved = false;
+      for (int ls = 0; ls < searches; ++ls, t *= 0.5)
+      {
+        const V3 y = snap(geom::sub(x, geom::mul(g, t)));
+        V3 gy;
+        const double fy = f(y, &gy);
+        if (fy < fx)
+        {
+          x = y;
+          fx = fy;
+          g = gy;
+          improved = true;
+          break;
+        }
+      }
+      if (!improved)
+        break;
+      moved = true;
+    }
+    return moved;
+  }
+
   // Returns true when the node moved by more than 1e-3 of its local size.
   bool shape_node(int64_t v)
   {
@@ -721,55 +788,9 @@ public:
       return false;
     const double h = local_size(v);
     const V3 x0 = x;
-    bool moved = false;
-    for (int it = 0; it < 3; ++it)
-    {
-      if (state[size_t(v)] == NodeState::Slide)
-      {
-        // Only the component within the surface.
-        const V3& n = slideNormal[size_t(slot[size_t(v)])];
-        g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
-      }
-      else if (state[size_t(v)] == NodeState::Curve)
-      {
-        // Only the component along the curve (slideNormal holds its tangent).
-        const V3& t = slideNormal[size_t(slot[size_t(v)])];
-        g = geom::mul(t, geom::dot(g, t));
-      }
-      else if (state[size_t(v)] == NodeState::Project)
-      {
-        V3 n{ 0, 0, 0 };
-        P.project(x, &n);
-        const double nl = geom::norm(n);
-        if (nl > 0)
-        {
-          n = geom::mul(n, 1.0 / nl);
-          g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
-        }
-      }
-      const double gn = geom::norm(g);
-      if (!(gn > 1e-14))
-        break;
-      double t = 0.2 * h / gn;
-      bool improved = false;
-      for (int ls = 0; ls < 12; ++ls, t *= 0.5)
-      {
-        const V3 y = constrain(v, geom::sub(x, geom::mul(g, t)));
-        V3 gy;
-        const double fy = node_objective(v, y, &gy);
-        if (fy < f)
-        {
-          x = y;
-          f = fy;
-          g = gy;
-          improved = true;
-          break;
-        }
-      }
-      if (!improved)
-        break;
-      moved = true;
-    }
+    const bool moved = descend([&](const V3& y, V3* gy) { return node_objective(v, y, gy); }, x, f,
+      g, 0.2 * h, 3, 12, [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
+      [&](const V3& y) { return constrain(v, y); });
     if (moved)
       set(v, x);
     return moved && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
@@ -967,6 +988,19 @@ public:
     return flips;
   }
 
+  // The active cells whose quality q is below `threshold`, worst first (ties by id).
+  std::vector<int64_t> worst_first(const std::vector<double>& q, double threshold) const
+  {
+    std::vector<int64_t> order;
+    for (int64_t t = 0; t < int64_t(q.size()); ++t)
+      if (active[size_t(t)] && q[size_t(t)] < threshold)
+        order.push_back(t);
+    std::sort(order.begin(), order.end(),
+      [&](int64_t a, int64_t b)
+      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
+    return order;
+  }
+
   // Vertex insertion (after Klingner and Shewchuk): for the worst tets that touch the
   // boundary or an interface, insert a point a little inside from their constrained face,
   // remove the tets whose circumsphere holds it (a cavity grown across unconstrained faces
@@ -1014,13 +1048,7 @@ public:
     std::vector<double> q(static_cast<size_t>(nt));
     for (int64_t t = 0; t < nt; ++t)
       q[size_t(t)] = cell_quality(t);
-    std::vector<int64_t> order;
-    for (int64_t t = 0; t < nt; ++t)
-      if (active[size_t(t)] && q[size_t(t)] < threshold)
-        order.push_back(t);
-    std::sort(order.begin(), order.end(),
-      [&](int64_t a, int64_t b)
-      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
+    const std::vector<int64_t> order = worst_first(q, threshold);
     std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
     std::vector<std::array<int64_t, 4>> added;
     std::vector<int32_t> addedMat;
@@ -1214,13 +1242,7 @@ public:
       return 0;
     const int64_t nt = m.cell_count();
     const std::vector<double> q = split_qualities();
-    std::vector<int64_t> order;
-    for (int64_t t = 0; t < nt; ++t)
-      if (active[size_t(t)] && q[size_t(t)] < threshold)
-        order.push_back(t);
-    std::sort(order.begin(), order.end(),
-      [&](int64_t a, int64_t b)
-      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
+    const std::vector<int64_t> order = worst_first(q, threshold);
     static const int te[6][2] = { { 0, 1 }, { 0, 2 }, { 0, 3 }, { 1, 2 }, { 1, 3 }, { 2, 3 } };
     const double cosCrease = std::cos(P.crease_angle * 3.14159265358979323846 / 180.0);
     std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
@@ -1597,30 +1619,8 @@ public:
     double f = objective(x, &g);
     if (!std::isfinite(f))
       return x;
-    for (int it = 0; it < 40; ++it)
-    {
-      const double gn = geom::norm(g);
-      if (!(gn > 1e-14))
-        break;
-      double t = 0.1 * h / gn;
-      bool improved = false;
-      for (int ls = 0; ls < 16; ++ls, t *= 0.5)
-      {
-        const V3 y = geom::sub(x, geom::mul(g, t));
-        V3 gy;
-        const double fy = objective(y, &gy);
-        if (fy < f)
-        {
-          x = y;
-          f = fy;
-          g = gy;
-          improved = true;
-          break;
-        }
-      }
-      if (!improved)
-        break;
-    }
+    descend(objective, x, f, g, 0.1 * h, 40, 16, [](const V3& gr, const V3&) { return gr; },
+      [](const V3& y) { return y; });
     return x;
   }
 
