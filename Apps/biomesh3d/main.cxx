@@ -30,6 +30,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <string>
@@ -180,6 +181,18 @@ double to_double(const std::string& s, const std::string& what)
   {
     fail(what + " must be a number, got '" + s + "'", 2);
   }
+}
+
+// A numeric option's value when given: "OPT takes TAKES" (exit code 2) when `ok` refuses it.
+template <class Ok>
+std::optional<double> checked_number(const Args& a, const std::string& opt, const Ok& ok, const char* takes)
+{
+  if (!a.has(opt))
+    return std::nullopt;
+  const double v = to_double(a.get(opt), opt);
+  if (!ok(v))
+    fail(opt + " takes " + takes, 2);
+  return v;
 }
 
 int to_int(const std::string& s, const std::string& what)
@@ -558,34 +571,17 @@ vtkSmartPointer<vtkPolyData> make_surface(
     t0 = Clock::now();
     vtkNew<vtkBioMeshDecimate> dec;
     dec->SetInputData(surface);
-    if (a.has("--decimate"))
-    {
-      const double r = to_double(a.get("--decimate"), "--decimate");
-      if (!(r >= 0 && r < 1))
-        fail("--decimate takes the fraction of triangles to remove, in [0, 1)", 2);
-      dec->SetTargetReduction(r);
-    }
-    if (a.has("--decimate-min-angle"))
-    {
-      const double d = to_double(a.get("--decimate-min-angle"), "--decimate-min-angle");
-      if (!(d >= 0 && d < 60))
-        fail("--decimate-min-angle takes degrees in [0, 60)", 2);
-      dec->SetMinimumAngle(d);
-    }
-    if (a.has("--decimate-finish-angle"))
-    {
-      const double d = to_double(a.get("--decimate-finish-angle"), "--decimate-finish-angle");
-      if (!(d >= 0 && d < 60))
-        fail("--decimate-finish-angle takes degrees in [0, 60)", 2);
-      dec->SetFinishAngle(d);
-    }
-    if (a.has("--decimate-max-edge"))
-    {
-      const double d = to_double(a.get("--decimate-max-edge"), "--decimate-max-edge");
-      if (!(d == 0 || d >= 1))
-        fail("--decimate-max-edge takes 0 (no bound) or a multiple of the voxel size >= 1", 2);
-      dec->SetMaximumEdge(d);
-    }
+    auto below60 = [](double d) { return d >= 0 && d < 60; };
+    if (auto r = checked_number(a, "--decimate", [](double x) { return x >= 0 && x < 1; },
+          "the fraction of triangles to remove, in [0, 1)"))
+      dec->SetTargetReduction(*r);
+    if (auto d = checked_number(a, "--decimate-min-angle", below60, "degrees in [0, 60)"))
+      dec->SetMinimumAngle(*d);
+    if (auto d = checked_number(a, "--decimate-finish-angle", below60, "degrees in [0, 60)"))
+      dec->SetFinishAngle(*d);
+    if (auto d = checked_number(a, "--decimate-max-edge", [](double x) { return x == 0 || x >= 1; },
+          "0 (no bound) or a multiple of the voxel size >= 1"))
+      dec->SetMaximumEdge(*d);
     run(dec.Get(), "decimate");
     surface = dec->GetOutput();
     rep.stages.push_back({ "decimate", seconds_since(t0),
@@ -608,20 +604,12 @@ vtkSmartPointer<vtkPolyData> make_surface(
     vtkNew<vtkBioMeshRemesh> rm;
     rm->SetInputData(surface);
     rm->SetTargetEdgeLength(voxels * voxel);
-    if (a.has("--remesh-adaptivity"))
-    {
-      const double ad = to_double(a.get("--remesh-adaptivity"), "--remesh-adaptivity");
-      if (!(ad >= 0 && ad <= 10))
-        fail("--remesh-adaptivity takes a tolerance fraction in [0, 10]", 2);
-      rm->SetAdaptivity(ad);
-    }
-    if (a.has("--remesh-max-edge"))
-    {
-      const double mx = to_double(a.get("--remesh-max-edge"), "--remesh-max-edge");
-      if (!(mx > 0))
-        fail("--remesh-max-edge takes a length in voxels, above 0", 2);
-      rm->SetMaximumEdgeLength(mx * voxel);
-    }
+    if (auto ad = checked_number(a, "--remesh-adaptivity", [](double x) { return x >= 0 && x <= 10; },
+          "a tolerance fraction in [0, 10]"))
+      rm->SetAdaptivity(*ad);
+    if (auto mx = checked_number(a, "--remesh-max-edge", [](double x) { return x > 0; },
+          "a length in voxels, above 0"))
+      rm->SetMaximumEdgeLength(*mx * voxel);
     run(rm.Get(), "remesh");
     surface = rm->GetOutput();
     rep.stages.push_back({ "remesh", seconds_since(t0),
@@ -720,13 +708,9 @@ vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
     imp->SetNumberOfIterations(to_int(a.get("--iterations"), "--iterations"));
   if (a.has("--fixed-surface"))
     imp->SetSurfaceNodes(0);
-  if (a.has("--crease-angle"))
-  {
-    const double c = to_double(a.get("--crease-angle"), "--crease-angle");
-    if (!(c >= 0 && c <= 90))
-      fail("--crease-angle takes degrees in [0, 90]", 2);
-    imp->SetCreaseAngle(c);
-  }
+  if (auto c = checked_number(a, "--crease-angle", [](double x) { return x >= 0 && x <= 90; },
+        "degrees in [0, 90]"))
+    imp->SetCreaseAngle(*c);
   run(imp.Get(), "improve");
   vtkSmartPointer<vtkUnstructuredGrid> out = imp->GetOutput();
   rep.stages.push_back({ "improve", seconds_since(t0),
@@ -840,13 +824,9 @@ int cmd_tet(const Args& a)
   // inside at voxel size.
   if (!a.has("--max-volume") && (!a.has("--no-decimate") || a.has("--remesh")))
     tet->SetInteriorEdgeFactor(1.6);
-  if (a.has("--interior-size"))
-  {
-    const double f = to_double(a.get("--interior-size"), "--interior-size");
-    if (!(f >= 0))
-      fail("--interior-size takes a factor of the mean surface edge (0: off)", 2);
-    tet->SetInteriorEdgeFactor(f);
-  }
+  if (auto f = checked_number(a, "--interior-size", [](double x) { return x >= 0; },
+        "a factor of the mean surface edge (0: off)"))
+    tet->SetInteriorEdgeFactor(*f);
   if (a.has("--material-size"))
     for (const auto& s : a.options.at("--material-size"))
     {
