@@ -405,20 +405,28 @@ inline double one_sided_hausdorff(const SurfaceMesh& a, const SurfaceMesh& b)
   return worst;
 }
 
+/// Point v of a surface.
+inline geom::V3 surface_point(const SurfaceMesh& s, int64_t v)
+{
+  return { s.points[size_t(3 * v)], s.points[size_t(3 * v + 1)], s.points[size_t(3 * v + 2)] };
+}
+
+/// Smallest angle of each triangle of a surface, degrees.
+inline std::vector<double> face_min_angles(const SurfaceMesh& s)
+{
+  std::vector<double> a(static_cast<size_t>(s.face_count()));
+  for (int64_t f = 0; f < s.face_count(); ++f)
+    a[size_t(f)] = geom::min_angle_deg(surface_point(s, s.faces[size_t(3 * f)]),
+      surface_point(s, s.faces[size_t(3 * f + 1)]), surface_point(s, s.faces[size_t(3 * f + 2)]));
+  return a;
+}
+
 /// Smallest triangle angle of a surface, degrees.
 inline double smallest_angle(const SurfaceMesh& s)
 {
   double mn = 180;
-  for (int64_t f = 0; f < s.face_count(); ++f)
-  {
-    geom::V3 p[3];
-    for (int i = 0; i < 3; ++i)
-    {
-      const int64_t v = s.faces[size_t(3 * f + i)];
-      p[i] = { s.points[size_t(3 * v)], s.points[size_t(3 * v + 1)], s.points[size_t(3 * v + 2)] };
-    }
-    mn = std::min(mn, geom::min_angle_deg(p[0], p[1], p[2]));
-  }
+  for (double a : face_min_angles(s))
+    mn = std::min(mn, a);
   return mn;
 }
 // The (lo, hi) material pairs a surface's faces carry.

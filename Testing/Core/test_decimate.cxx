@@ -1,6 +1,5 @@
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <cstdio>
 #include <set>
 
@@ -21,36 +20,23 @@ using namespace biomesh::test;
 
 namespace
 {
-std::set<std::pair<int32_t, int32_t>> sheet_pairs(const SurfaceMesh& s)
-{
-  std::set<std::pair<int32_t, int32_t>> p;
-  for (size_t i = 0; i < s.materials.size(); i += 2)
-    p.insert({ s.materials[i], s.materials[i + 1] });
-  return p;
-}
-
 // Every invariant the issue asks of a decimated multi-material surface.
 void expect_decimation_invariants(const SurfaceMesh& in, const SurfaceMesh& out,
   const DecimateParams& p, double hausdorffBound, double volumeTol, int64_t reportedSmall = 0)
 {
   EXPECT_TRUE(surface_topology(out).closed_and_oriented()) << "every material closed and oriented";
-  for (const auto& pr : sheet_pairs(in))
+  for (const auto& pr : pairs_of(in))
     EXPECT_EQ(
       euler_characteristic(out, pr.first, pr.second), euler_characteristic(in, pr.first, pr.second))
       << "sheet " << pr.first << "|" << pr.second << " keeps its Euler characteristic";
-  EXPECT_EQ(sheet_pairs(out), sheet_pairs(in)) << "no sheet vanishes or appears";
+  EXPECT_EQ(pairs_of(out), pairs_of(in)) << "no sheet vanishes or appears";
   const SurfaceCheckReport c = check_surface(out);
   EXPECT_TRUE(c.intersecting_pairs.empty()) << c.intersecting_pairs.size() << " intersecting pairs";
   EXPECT_TRUE(c.tetgen_ready());
   // Triangles below the angle bound are only those the report owns up to.
   int64_t small = 0;
-  for (int64_t f = 0; f < out.face_count(); ++f)
-  {
-    SurfaceMesh one;
-    one.points = out.points;
-    one.faces.assign(out.faces.begin() + 3 * f, out.faces.begin() + 3 * f + 3);
-    small += smallest_angle(one) < p.min_angle - 1e-9;
-  }
+  for (double a : face_min_angles(out))
+    small += a < p.min_angle - 1e-9;
   EXPECT_LE(small, reportedSmall) << "triangles below " << p.min_angle << " degrees";
   const double h = std::max(one_sided_hausdorff(in, out), one_sided_hausdorff(out, in));
   EXPECT_LE(h, hausdorffBound) << "symmetric Hausdorff distance";
@@ -194,15 +180,8 @@ namespace
 int64_t triangles_below(const SurfaceMesh& s, double degrees)
 {
   int64_t n = 0;
-  for (int64_t f = 0; f < s.face_count(); ++f)
-  {
-    const auto P = [&](int k)
-    {
-      const int64_t v = s.faces[size_t(3 * f + k)];
-      return geom::V3{ s.points[size_t(3 * v)], s.points[size_t(3 * v + 1)], s.points[size_t(3 * v + 2)] };
-    };
-    n += geom::min_angle_deg(P(0), P(1), P(2)) < degrees;
-  }
+  for (double a : face_min_angles(s))
+    n += a < degrees;
   return n;
 }
 
@@ -211,14 +190,8 @@ double longest_edge(const SurfaceMesh& s)
   double l = 0;
   for (int64_t f = 0; f < s.face_count(); ++f)
     for (int k = 0; k < 3; ++k)
-    {
-      const int64_t a = s.faces[size_t(3 * f + k)], b = s.faces[size_t(3 * f + (k + 1) % 3)];
-      double d2 = 0;
-      for (int c = 0; c < 3; ++c)
-        d2 += (s.points[size_t(3 * a + c)] - s.points[size_t(3 * b + c)]) *
-          (s.points[size_t(3 * a + c)] - s.points[size_t(3 * b + c)]);
-      l = std::max(l, std::sqrt(d2));
-    }
+      l = std::max(l, geom::norm(geom::sub(surface_point(s, s.faces[size_t(3 * f + k)]),
+                        surface_point(s, s.faces[size_t(3 * f + (k + 1) % 3)]))));
   return l;
 }
 } // namespace
