@@ -311,6 +311,7 @@ struct VertexInfo
   std::vector<Pair> pair;                         // sheet vertices
   std::vector<std::vector<Pair>> sig;             // curve vertices
   std::vector<std::array<int64_t, 2>> curveNbr;   // curve vertices
+  std::vector<int64_t> tipNbr;                    // the other end of a tip's only feature edge, else -1
 };
 
 VertexInfo classify(const Work& w, const Adjacency& A)
@@ -321,6 +322,7 @@ VertexInfo classify(const Work& w, const Adjacency& A)
   I.pair.assign(n, { 0, 0 });
   I.sig.assign(n, {});
   I.curveNbr.assign(n, { -1, -1 });
+  I.tipNbr.assign(n, -1);
   std::vector<int> features(n, 0);
   std::vector<std::vector<int64_t>> featureNbr(n);
   for (const auto& [e, faces] : A.ef)
@@ -358,7 +360,11 @@ VertexInfo classify(const Work& w, const Adjacency& A)
       I.curveNbr[v] = { featureNbr[v][0], featureNbr[v][1] };
     }
     else
+    {
       I.kind[v] = VertexKind::Corner;
+      if (features[v] == 1)
+        I.tipNbr[v] = featureNbr[v][0];
+    }
     if (w.fixed[v])
       I.kind[v] = VertexKind::Corner;
   }
@@ -499,9 +505,24 @@ int64_t collapse_pass(Work& w, const Reference& ref)
         r = a;
         k = b;
       }
+      // The tip of a junction curve (its only feature edge is this one; e.g. where two sheets
+      // touch along a voxel edge beyond the end of a third) may retract into its neighbour:
+      // a short dangling curve edge would stay as a needle of the tet mesh.
+      else if (I.tipNbr[size_t(b)] == a && !w.fixed[size_t(b)])
+      {
+        r = b;
+        k = a;
+      }
+      else if (I.tipNbr[size_t(a)] == b && !w.fixed[size_t(a)])
+      {
+        r = a;
+        k = b;
+      }
       else
         continue;
-      if (I.kind[size_t(k)] == VertexKind::Curve && !w.fixed[size_t(k)])
+      if (I.tipNbr[size_t(r)] >= 0)
+        pos = w.P[size_t(k)];
+      else if (I.kind[size_t(k)] == VertexKind::Curve && !w.fixed[size_t(k)])
         pos = ref.project_curve(I.sig[size_t(r)], mul(add(w.P[size_t(a)], w.P[size_t(b)]), 0.5));
       else
         pos = w.P[size_t(k)];
@@ -842,8 +863,9 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
   {
     const Adjacency A(w);
     const VertexInfo I = classify(w, A);
+    // Tips of junction curves are corners that may only retract along their curve (collapse).
     for (int64_t v = 0; v < w.nv(); ++v)
-      if (I.kind[size_t(v)] == VertexKind::Corner)
+      if (I.kind[size_t(v)] == VertexKind::Corner && I.tipNbr[size_t(v)] < 0)
         w.fixed[size_t(v)] = 1;
     std::map<Pair, SurfaceMesh> sheets;
     for (int64_t f = 0; f < w.nf(); ++f)

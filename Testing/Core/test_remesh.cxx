@@ -128,6 +128,61 @@ TEST(Remesh, TorsoTriangleQualityAndInvariants)
   EXPECT_EQ(again.faces, s.faces);
 }
 
+// Two blocks of labels 2 and 3 share a face for six layers; one layer further up, block 3 sits
+// diagonally beside block 2 and the two touch only along one voxel edge: in the nets surface
+// the triple curve (1|2, 1|3, 2|3) ends in a dangling one-voxel curve edge whose far end (a
+// "tip") has no other feature edge (so has the line where block 3's two parts touch). Kept as a corner it stayed a needle of the tet mesh (the
+// worst tets of the 128^3 torso, min dihedral 15 degrees); the remesher retracts it.
+TEST(Remesh, ShortDanglingCurveRetractsIntoItsCorner)
+{
+  LabelVolume v = make_volume(24, 24, 24, 1);
+  for (int k = 4; k < 18; ++k)
+    for (int j = 4; j < 20; ++j)
+      for (int i = 4; i < 20; ++i)
+      {
+        if (k < 11 && j < 12 && i < 12)
+          set(v, i, j, k, 2);
+        else if (k < 10 && j < 12 && i >= 12)
+          set(v, i, j, k, 3);
+        else if (k >= 10 && j >= 12 && i >= 12)
+          set(v, i, j, k, 3);
+      }
+  auto tips = [](const SurfaceMesh& s, double shorter)
+  {
+    const SurfaceFeatures F = classify_surface(s);
+    std::vector<int> degree(size_t(s.point_count()), 0);
+    std::vector<double> len(size_t(s.point_count()), 0);
+    for (size_t e = 0; e < F.edges.size(); ++e)
+      if (F.edge_is_feature[e])
+      {
+        const geom::V3 a = surface_point(s, F.edges[e][0]), b = surface_point(s, F.edges[e][1]);
+        for (int64_t x : F.edges[e])
+        {
+          ++degree[size_t(x)];
+          len[size_t(x)] = geom::norm(geom::sub(a, b));
+        }
+      }
+    int n = 0;
+    for (size_t x = 0; x < degree.size(); ++x)
+      n += degree[x] == 1 && len[x] < shorter;
+    return n;
+  };
+  const SurfaceMesh nets = surface_nets(v, {});
+  // Two: this one, and the end of the line where the two parts of block 3 touch each other.
+  ASSERT_EQ(tips(nets, 1.5), 2) << "the fixture should have two short dangling curve edges";
+  RemeshParams p;
+  p.target_edge = 3.0;
+  const SurfaceMesh s = remesh(nets, p);
+  EXPECT_EQ(tips(s, 0.5 * p.target_edge), 0);
+  // The rest of the partition is kept.
+  EXPECT_EQ(pairs_of(s), pairs_of(nets));
+  EXPECT_TRUE(surface_topology(s).closed_and_oriented());
+  for (const auto& pr : pairs_of(nets))
+    EXPECT_EQ(euler_characteristic(s, pr.first, pr.second), euler_characteristic(nets, pr.first, pr.second))
+      << pr.first << "|" << pr.second;
+  EXPECT_TRUE(find_intersections(s).empty());
+}
+
 TEST(Remesh, BadInput)
 {
   const SurfaceMesh nets = surface_nets(nested_balls(12, 4, 2), {});
