@@ -1,19 +1,25 @@
-// Acceptance runs of the surface-improvement issue on the torso phantom at 128^3 (about 30 s in
-// all): decimation at 90 %, and the surface route end to end against the stair-step route.
+// Acceptance runs on the torso phantom at 128^3: decimation at 90 % and the surface route end
+// to end against the stair-step route (surface improvement, about 30 s), and the surface nets +
+// remeshing route against the decimated one, both improved (smooth interfaces, about 45 s).
 #include <gtest/gtest.h>
 
 #include <vtkSMPTools.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <set>
 
 #include "fair.h"
 #include "mesh_agreement.h"
+#include "mesh_improvement.h"
 #include "phantom.h"
 #include "quadric_decimation.h"
+#include "remesh.h"
 #include "quality.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
+#include "surface_nets.h"
 #include "surface_topology.h"
 #include "test_helpers.h"
 #include "tetrahedralize.h"
@@ -110,4 +116,58 @@ TEST(SurfaceAcceptance, SurfaceRouteAgainstStairStepRouteTorso128)
   // The average scaled Jacobian is ~4 % lower (more of the tets touch the coarse boundary):
   // asserted within 5 %, not "no worse".
   EXPECT_GE(qm[0].average, 0.95 * qs[0].average);
+}
+
+// Tets from the remeshed nets surface beside the decimated stair-step route, the same TetGen
+// settings for both (-pq1.414, boundary kept, interior tets sized like a regular tet of 1.3x
+// the surface's mean edge), and the default improvement after it.
+TEST(RemeshAcceptance, RemeshedRouteAgainstDecimatedRouteTorso128)
+{
+  const Torso128& t = torso();
+  RemeshParams rp;
+  rp.target_edge = 3.3;
+  RemeshReport rr;
+  const SurfaceMesh remeshed = remesh(surface_nets(t.volume, {}), rp, &rr);
+  // Triangle quality of the remeshed surface.
+  const std::vector<double> angles = face_min_angles(remeshed);
+  const double smallest = *std::min_element(angles.begin(), angles.end());
+  const double at30 = double(std::count_if(angles.begin(), angles.end(), [](double a) { return a >= 30; })) /
+    double(angles.size());
+  std::printf("remeshed surface: %lld triangles in %.1f s, smallest angle %.1f deg, %.2f %% with all >= 30\n",
+    (long long)remeshed.face_count(), rr.seconds, smallest, 100 * at30);
+  EXPECT_GE(smallest, 15.0);
+  EXPECT_GE(at30, 0.95);
+  EXPECT_TRUE(find_intersections(remeshed).empty());
+
+  TetrahedralizeParams tp;
+  tp.keep_boundary = true;
+  tp.interior_edge_factor = 1.3;
+  auto timed = [](auto&& f, double& s)
+  {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto r = f();
+    s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return r;
+  };
+  double sd = 0, sr = 0, id = 0, ir = 0;
+  const VolumeMesh dec = timed([&] { return tetrahedralize(t.decimated, tp); }, sd);
+  const VolumeMesh rem = timed([&] { return tetrahedralize(remeshed, tp); }, sr);
+  std::printf("TetGen: decimated %.2f s, remeshed %.2f s\n", sd, sr);
+  print_quality("decimated, TetGen", dec);
+  print_quality("remeshed, TetGen", rem);
+  const auto qd = summarize_quality(mesh_quality(dec), dec.material);
+  const auto qr = summarize_quality(mesh_quality(rem), rem.material);
+  EXPECT_LT(rem.cell_count(), dec.cell_count()) << "fewer tets";
+  EXPECT_GT(qr[0].minimum, qd[0].minimum) << "better minimum scaled Jacobian before improvement";
+  EXPECT_GT(qr[4].minimum, qd[4].minimum) << "better minimum dihedral angle before improvement";
+
+  const VolumeMesh decImproved = timed([&] { return improve_mesh(dec, {}); }, id);
+  const VolumeMesh remImproved = timed([&] { return improve_mesh(rem, {}); }, ir);
+  std::printf("improvement: decimated %.1f s, remeshed %.1f s\n", id, ir);
+  print_quality("decimated, improved", decImproved);
+  print_quality("remeshed, improved", remImproved);
+  const auto q = summarize_quality(mesh_quality(remImproved), remImproved.material);
+  EXPECT_GE(q[4].minimum, 18.0) << "minimum dihedral angle after improvement";
+  EXPECT_GE(q[0].average, 0.70) << "mean scaled Jacobian after improvement";
+  EXPECT_EQ(count_inverted(remImproved), 0);
 }
