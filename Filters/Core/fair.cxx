@@ -108,6 +108,83 @@ int64_t flip_ears(SurfaceMesh& s)
   }
   return flips;
 }
+// Vertices whose Taubin moves were undone are back on the stair steps: right-angled edges that
+// decimation and TetGen keep (on the 128^3 torso, single-voxel notches of the outer surface,
+// where the negative Taubin step overshoots into a fold; the worst tets of the decimated route
+// stood on them). They are smoothed again with the plain umbrella operator, which only
+// averages (no overshoot), the rest of the surface held: 10 Jacobi steps of 0.5, then the
+// vertices of faces that intersect go back to the stair step for good, and the steps are
+// redone, up to 4 rounds; if intersections remain, all of them go back. Returns how many
+// vertices kept a smoothed place.
+int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F, const std::vector<uint8_t>& movable,
+  const std::vector<uint8_t>& reverted, const std::vector<char>& preexisting, SurfaceMesh& out)
+{
+  std::vector<int64_t> rv;
+  for (int64_t v = 0; v < in.point_count(); ++v)
+    if (reverted[size_t(v)] && movable[size_t(v)])
+      rv.push_back(v);
+  if (rv.empty())
+    return 0;
+  const std::vector<double> start = out.points; // intersection free
+  std::vector<uint8_t> held(size_t(in.point_count()), 0);
+  std::vector<int64_t> query;
+  for (int64_t v : rv)
+    for (int64_t k = F.vertex_face_offsets[size_t(v)]; k < F.vertex_face_offsets[size_t(v + 1)]; ++k)
+      query.push_back(F.vertex_faces[size_t(k)]);
+  std::sort(query.begin(), query.end());
+  query.erase(std::unique(query.begin(), query.end()), query.end());
+  std::vector<double> next;
+  for (int round = 0; round < 4; ++round)
+  {
+    out.points = start;
+    for (int it = 0; it < 10; ++it)
+    {
+      next = out.points;
+      for (int64_t v : rv)
+      {
+        if (held[size_t(v)])
+          continue;
+        double c[3] = { 0, 0, 0 };
+        if (F.kind[size_t(v)] == VertexKind::Curve)
+        {
+          const auto& cn = F.curve_neighbours[size_t(v)];
+          for (int a = 0; a < 3; ++a)
+            c[a] = 0.5 * (out.points[size_t(3 * cn[0] + a)] + out.points[size_t(3 * cn[1] + a)]);
+        }
+        else
+        {
+          const int64_t b = F.neighbour_offsets[size_t(v)], e = F.neighbour_offsets[size_t(v + 1)];
+          for (int64_t k = b; k < e; ++k)
+            for (int a = 0; a < 3; ++a)
+              c[a] += out.points[size_t(3 * F.neighbours[size_t(k)] + a)];
+          for (int a = 0; a < 3; ++a)
+            c[a] /= double(std::max<int64_t>(e - b, 1));
+        }
+        for (int a = 0; a < 3; ++a)
+          next[size_t(3 * v + a)] = out.points[size_t(3 * v + a)] + 0.5 * (c[a] - out.points[size_t(3 * v + a)]);
+      }
+      out.points.swap(next);
+    }
+    auto hits = find_intersections(out, query);
+    hits.erase(std::remove_if(hits.begin(), hits.end(),
+                 [&](const std::pair<int64_t, int64_t>& h)
+                 { return preexisting[size_t(h.first)] && preexisting[size_t(h.second)]; }),
+      hits.end());
+    if (hits.empty())
+    {
+      int64_t kept = 0;
+      for (int64_t v : rv)
+        kept += !held[size_t(v)];
+      return kept;
+    }
+    for (const auto& h : hits)
+      for (int64_t f : { h.first, h.second })
+        for (int i = 0; i < 3; ++i)
+          held[size_t(out.faces[size_t(3 * f + i)])] = 1;
+  }
+  out.points = start;
+  return 0;
+}
 } // namespace
 
 SurfaceMesh fair(
@@ -320,8 +397,12 @@ SurfaceMesh fair(
       if (report)
         report->reverted_rounds = round + 1;
     }
+    const int64_t resmoothed = resmooth_reverted(in, F, movable, reverted, preexisting, out);
     if (report)
+    {
       report->reverted_vertices = int64_t(std::count(reverted.begin(), reverted.end(), uint8_t(1)));
+      report->resmoothed_vertices = resmoothed;
+    }
   }
   prog(1.0);
   return out;

@@ -47,6 +47,7 @@ struct FairReport
   int64_t sheet_vertices = 0, curve_vertices = 0, corners = 0, pinned = 0;
   int64_t reverted_vertices = 0; ///< moves undone to avoid intersections
   int reverted_rounds = 0;
+  int64_t resmoothed_vertices = 0; ///< of those, smoothed again by plain averaging (no fold)
   int64_t ear_flips = 0; ///< chords flipped so that no triangle has two curve edges
   double mu = 0;
 };

@@ -66,10 +66,12 @@ int vtkBioMeshFair::RequestData(
   }
   vtkLog(INFO, "fair: " << report.sheet_vertices << " sheet, " << report.curve_vertices
                         << " curve, " << report.corners << " corner vertices; " << report.ear_flips
-                        << " ear flips; " << report.reverted_vertices << " moves undone");
-  if (report.reverted_vertices > 0)
+                        << " ear flips; " << report.reverted_vertices << " moves undone, "
+                        << report.resmoothed_vertices << " of them smoothed again by averaging");
+  const int64_t left = report.reverted_vertices - report.resmoothed_vertices;
+  if (left > 0)
   {
-    vtkWarningMacro("Fair: " << report.reverted_vertices
+    vtkWarningMacro("Fair: " << left
                              << " vertices were put back where they were, because moving them "
                                 "made triangles intersect (thin structures)");
   }

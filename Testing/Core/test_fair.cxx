@@ -149,6 +149,46 @@ TEST(Fair, ThinLayerDoesNotSelfIntersect)
   EXPECT_TRUE(find_intersections(s).empty());
 }
 
+// On the 64^3 torso, Taubin's negative step overshoots at single-voxel notches of the outer
+// surface and folds it; those vertices are put back on the stair steps (their moves undone),
+// which left right-angled bends for decimation and TetGen to keep (136 sheet edges bending by
+// more than 60 degrees). They are smoothed again by plain averaging: the undone vertices all
+// get a smoothed place, without intersections, and almost no sharp bend is left.
+TEST(Fair, UndoneVerticesAreSmoothedAgainWithoutFolds)
+{
+  vtkSMPTools::SetBackend("STDThread");
+  PhantomParams pp;
+  pp.dims = { 64, 64, 64 };
+  const SurfaceMesh stair = stair_step_surface(make_phantom(pp), {});
+  FairReport rep;
+  const SurfaceMesh out = fair(stair, {}, &rep);
+  EXPECT_GT(rep.reverted_vertices, 0) << "the fixture should fold somewhere";
+  EXPECT_EQ(rep.resmoothed_vertices, rep.reverted_vertices);
+  EXPECT_TRUE(find_intersections(out).empty());
+  // Bends between neighbouring faces of one sheet.
+  const SurfaceFeatures F = classify_surface(out);
+  int64_t sharp = 0;
+  for (size_t e = 0; e < F.edges.size(); ++e)
+  {
+    const int64_t b = F.edge_face_offsets[e], en = F.edge_face_offsets[e + 1];
+    if (F.edge_is_feature[e] || en - b != 2)
+      continue;
+    geom::V3 n[2];
+    for (int k = 0; k < 2; ++k)
+    {
+      const int64_t f = F.edge_faces[size_t(b + k)];
+      const geom::V3 p0 = surface_point(out, out.faces[size_t(3 * f)]),
+                     p1 = surface_point(out, out.faces[size_t(3 * f + 1)]),
+                     p2 = surface_point(out, out.faces[size_t(3 * f + 2)]);
+      n[k] = geom::cross(geom::sub(p1, p0), geom::sub(p2, p0));
+    }
+    sharp += geom::dot(n[0], n[1]) < 0.5 * geom::norm(n[0]) * geom::norm(n[1]);
+  }
+  std::printf("fair torso 64^3: %lld moves undone, %lld smoothed again; %lld sheet edges bend > 60 deg of %zu\n",
+    (long long)rep.reverted_vertices, (long long)rep.resmoothed_vertices, (long long)sharp, F.edges.size());
+  EXPECT_LE(sharp, 5);
+}
+
 TEST(Fair, BadInput)
 {
   StairStepParams quads;
