@@ -411,6 +411,49 @@ public:
     return remaining;
   }
 
+  // Sheet vertices with three faces: the tet under such a vertex has three faces on the
+  // surface, and neither TetGen nor the improvement can mend it (the worst tet of the 128^3
+  // torso after improvement). Each is removed by a half-edge collapse into one of its
+  // neighbours, which stays where it is (the other vertices do not move), within the error
+  // bound and with every check of a collapse. Returns how many were removed.
+  int64_t remove_valence3()
+  {
+    int64_t removed = 0;
+    for (size_t vi = 0; vi < pos.size(); ++vi)
+    {
+      const int64_t v = int64_t(vi);
+      if (!vertAlive[vi] || vf[vi].size() != 3 || eff_kind(v) != VertexKind::Sheet)
+        continue;
+      std::vector<int64_t> nbrs;
+      for (int64_t f : vf[vi])
+        for (int64_t w : faces[size_t(f)])
+          if (w != v)
+            nbrs.push_back(w);
+      std::sort(nbrs.begin(), nbrs.end());
+      nbrs.erase(std::unique(nbrs.begin(), nbrs.end()), nbrs.end());
+      Quadric q = Q[vi];
+      for (int64_t n : nbrs)
+      {
+        Quadric qn = q;
+        qn += Q[size_t(n)];
+        Candidate c;
+        c.u = v;
+        c.v = n;
+        c.target = pos[size_t(n)];
+        c.cost = std::max(0.0, qn.eval(c.target));
+        c.vu = version[vi];
+        c.vv = version[size_t(n)];
+        if (!(maxError > 0 && c.cost > maxError * maxError) && try_collapse(c))
+        {
+          ++R.collapses;
+          ++removed;
+          break;
+        }
+      }
+    }
+    return removed;
+  }
+
   int64_t count_small_angles(double angle) const
   {
     int64_t n = 0;
@@ -1326,6 +1369,7 @@ SurfaceMesh decimate(
     d.remove_small_angles(3, p.finish_angle, true);
     if (p.relax_iterations > 0)
       r.relaxed_moves += d.relax(1);
+    r.valence3_removed = d.remove_valence3();
     SurfaceMesh finished = d.result();
     // Each step checks its own faces for intersections, but where the input has distinct
     // vertices at one position (pinches of diagonal voxel contacts) a touch can slip through

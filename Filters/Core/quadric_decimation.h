@@ -69,6 +69,8 @@ struct DecimateReport
   /// The finishing clean-up (finish_angle) was undone because it made the surface touch
   /// itself (seen where the input has distinct vertices at one position).
   bool finish_dropped = false;
+  /// Sheet vertices with three faces removed by the finish.
+  int64_t valence3_removed = 0;
   /// Candidate collapses refused, by reason.
   int64_t rejected_topology = 0, rejected_normal = 0, rejected_angle = 0, rejected_intersection = 0,
     rejected_length = 0,

@@ -214,6 +214,21 @@ TEST(Decimate, FinishAngleAndMaximumEdge)
   EXPECT_LT(double(triangles_below(finished, 20)), 0.7 * double(triangles_below(plain, 20)));
   EXPECT_LE(finished.face_count(), plain.face_count());
   expect_decimation_invariants(in, finished, p, 1.0, 0.015, r1.small_angle_faces);
+  // Sheet vertices with three faces (a tet under one has three faces on the surface): the
+  // finish removes them where the error bound allows (64^3 torso: 4 -> 1).
+  auto valence3 = [](const SurfaceMesh& s)
+  {
+    const SurfaceFeatures F = classify_surface(s);
+    int64_t n = 0;
+    for (int64_t v = 0; v < s.point_count(); ++v)
+      n += F.kind[size_t(v)] == VertexKind::Sheet &&
+        F.vertex_face_offsets[size_t(v + 1)] - F.vertex_face_offsets[size_t(v)] == 3;
+    return n;
+  };
+  std::printf("sheet vertices with three faces: %lld without the finish, %lld with it (%lld removed)\n",
+    (long long)valence3(plain), (long long)valence3(finished), (long long)r1.valence3_removed);
+  EXPECT_GT(r1.valence3_removed, 0);
+  EXPECT_LT(valence3(finished), valence3(plain));
   // An edge bound (x the median input edge, 1 voxel here): collapses stop creating longer
   // edges; relaxation and flips may stretch a few a little further.
   p.max_edge = 4;
