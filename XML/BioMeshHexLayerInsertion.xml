@@ -63,9 +63,9 @@
         <BooleanDomain name="bool"/>
         <Documentation>Untangle and shape-optimise the hexes around the new layers (default on).</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="NumberOfIterations" command="SetNumberOfIterations" number_of_elements="1" default_values="20" panel_visibility="advanced">
+      <IntVectorProperty name="NumberOfIterations" command="SetNumberOfIterations" number_of_elements="1" default_values="30" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="1000"/>
-        <Documentation>Sweeps of the improvement (default 20).</Documentation>
+        <Documentation>Sweeps of the improvement (default 30; they stop earlier once converged).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Rings" command="SetRings" number_of_elements="1" default_values="3" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="20"/>

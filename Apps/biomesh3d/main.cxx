@@ -91,7 +91,7 @@ const char* kUsage =
   "  biomesh3d hex LABELS -o OUT.vtu [--resample F] [--keep L,...] [--background L] [--improve]\n"
   "  biomesh3d hex --surface S.vtp [--surface S2.vtp]... --cell-size H -o OUT.vtu\n"
   "                [--keep inside|outside|both] [--intersected inside|outside] [--no-improve]\n"
-  "                [--offset F (0.35)] [--rings N (3)] [--iterations N (20)]\n"
+  "                [--offset F (0.35)] [--rings N (3)] [--iterations N (30)]\n"
   "                (or LABELS and --surface: insert the layers into the label grid's hexes)\n"
   "  biomesh3d export MESH.vtu -o OUT.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--msh-version 2.2]\n"
   "                [--split-interface A,B]... [--per-interface (surfaces per interface)]\n"

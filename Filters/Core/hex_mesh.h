@@ -121,7 +121,9 @@ struct LayerInsertionParams
   /// Untangle and shape-optimise the hexes around the new layers (new surface nodes slide on
   /// the surface; nodes on earlier interfaces stay put). Default true.
   bool improve = true;
-  int iterations = 20;
+  /// Improvement sweeps. Default 30 (20 left the worst hex of a decimated body surface at SJ
+  /// 0.196, 30 at 0.213; the sweeps stop earlier once they converge).
+  int iterations = 30;
   /// The improvement covers the new layers and this many rings of hexes around them. Default 3.
   int rings = 3;
   /// Refuse self-intersecting surfaces. Default true.

@@ -106,7 +106,7 @@ protected:
   int Keep = KEEP_BOTH;
   double Offset = 0.35;
   vtkTypeBool Improve = 1;
-  int NumberOfIterations = 20;
+  int NumberOfIterations = 30;
   int Rings = 3;
   vtkTypeBool CheckIntersections = 1;
 
