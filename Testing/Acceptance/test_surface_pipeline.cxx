@@ -1,13 +1,16 @@
 // Acceptance runs on the torso phantom at 128^3: decimation at 90 % and the surface route end
 // to end against the stair-step route (surface improvement, about 30 s), and the surface nets +
-// remeshing route against the decimated one, both improved (smooth interfaces, about 45 s).
+// remeshing route against the decimated one, both improved (smooth interfaces, about 45 s), and
+// the improvement's targets on the default pipeline (volumetric improvement, about 30 s).
 #include <gtest/gtest.h>
 
 #include <vtkSMPTools.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <map>
 #include <set>
 
 #include "fair.h"
@@ -170,4 +173,96 @@ TEST(RemeshAcceptance, RemeshedRouteAgainstDecimatedRouteTorso128)
   EXPECT_GE(q[4].minimum, 18.0) << "minimum dihedral angle after improvement";
   EXPECT_GE(q[0].average, 0.70) << "mean scaled Jacobian after improvement";
   EXPECT_EQ(count_inverted(remImproved), 0);
+}
+
+// The default pipeline of `biomesh3d tet` (stair-step, fair, decimate, TetGen -pq1.414 with the
+// boundary kept and the interior sized at 1.6x the mean surface edge) and the default
+// improvement: the quality targets of the volumetric-improvement issue, labels, interfaces and
+// boundary kept.
+TEST(ImproveAcceptance, DefaultPipelineTorso128)
+{
+  const Torso128& t = torso();
+  TetrahedralizeParams tp;
+  tp.keep_boundary = true;
+  tp.interior_edge_factor = 1.6;
+  const VolumeMesh before = tetrahedralize(t.decimated, tp);
+  ImproveReport rep;
+  const auto t0 = std::chrono::steady_clock::now();
+  const VolumeMesh after = improve_mesh(before, {}, &rep);
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  print_quality("TetGen", before);
+  print_quality("improved", after);
+  std::printf("improvement %.1f s: %lld flips, %lld edge splits\n", secs, (long long)(rep.flips23 + rep.edge_removals),
+    (long long)rep.edge_splits);
+  const auto q = summarize_quality(mesh_quality(after), after.material);
+  EXPECT_GE(q[0].minimum, 0.2) << "minimum scaled Jacobian";
+  EXPECT_GE(q[0].average, 0.65) << "average scaled Jacobian";
+  EXPECT_GE(q[4].minimum, 15.0) << "minimum dihedral angle";
+  EXPECT_EQ(count_inverted(after), 0);
+  // Labels: the same materials, each with its volume within 1.5 %: sliding nodes stay on the
+  // input triangles, but where a face then spans two of them it is a chord of the curved
+  // surface (measured: -0.3 % for the tissue, -1.0 % for the blood pool, the smallest).
+  auto volumes = [](const VolumeMesh& m)
+  {
+    std::map<int32_t, double> v;
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+    {
+      const int64_t* n = m.cells.data() + 4 * c;
+      v[m.material[size_t(c)]] += tet_signed_volume(m.points.data() + 3 * n[0], m.points.data() + 3 * n[1],
+        m.points.data() + 3 * n[2], m.points.data() + 3 * n[3]);
+    }
+    return v;
+  };
+  const auto v0 = volumes(before), v1 = volumes(after);
+  ASSERT_EQ(v0.size(), v1.size());
+  for (const auto& [label, vol] : v0)
+  {
+    std::printf("material %d volume %.1f -> %.1f (%+.2f %%)\n", label, vol, v1.at(label),
+      100.0 * (v1.at(label) - vol) / vol);
+    EXPECT_NEAR(v1.at(label), vol, 1.5e-2 * vol) << "material " << label;
+  }
+  // Interfaces shared: no face in more than two tets; boundary and interface faces, and their
+  // nodes, found from the tets.
+  std::map<std::array<int64_t, 3>, std::vector<int32_t>> faces;
+  static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+  for (int64_t c = 0; c < after.cell_count(); ++c)
+    for (const auto& f : fv)
+    {
+      std::array<int64_t, 3> k{ after.cells[size_t(4 * c + f[0])], after.cells[size_t(4 * c + f[1])],
+        after.cells[size_t(4 * c + f[2])] };
+      std::sort(k.begin(), k.end());
+      faces[k].push_back(after.material[size_t(c)]);
+    }
+  int64_t overshared = 0;
+  std::set<int64_t> surfaceNodes;
+  for (const auto& [k, mats] : faces)
+  {
+    overshared += mats.size() > 2;
+    if (mats.size() == 1 || mats[0] != mats[1])
+      surfaceNodes.insert(k.begin(), k.end());
+  }
+  EXPECT_EQ(overshared, 0);
+  // Surface nodes on the input surface within 1e-6 of the bounding box diagonal (each node as
+  // a point-face, so that the sampled distance is the node's own).
+  SurfaceMesh nodes;
+  nodes.verts_per_face = 3;
+  for (int64_t v : surfaceNodes)
+  {
+    const int64_t id = nodes.point_count();
+    nodes.points.insert(nodes.points.end(), after.points.begin() + 3 * v, after.points.begin() + 3 * v + 3);
+    nodes.faces.insert(nodes.faces.end(), { id, id, id });
+  }
+  double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+  for (int64_t i = 0; i < t.decimated.point_count(); ++i)
+    for (int k = 0; k < 3; ++k)
+    {
+      lo[k] = std::min(lo[k], t.decimated.points[size_t(3 * i + k)]);
+      hi[k] = std::max(hi[k], t.decimated.points[size_t(3 * i + k)]);
+    }
+  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+    (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double off = one_sided_hausdorff(nodes, t.decimated);
+  std::printf("%zu surface nodes, farthest from the input surface %.3g (%.3g of the diagonal)\n",
+    surfaceNodes.size(), off, off / diag);
+  EXPECT_LE(off, 1e-6 * diag);
 }
