@@ -2428,7 +2428,10 @@ VolumeMesh improve_mesh(
         // cells, then (only while some are left) a flip pass, which frees nodes that the
         // smoothing had boxed in (torso 128^3: worst scaled Jacobian 0.183 -> 0.200, smallest
         // dihedral angle 16.4 -> 18.1 degrees, for 1.4x the improvement time).
-        for (int k = 0; k < 8; ++k)
+        // Rounds stop once a round leaves as many such cells as the one before (where the worst
+        // cells cannot be mended, e.g. at jagged junction curves, the flips would only cost time).
+        int64_t bad = imp.count_below(0.5);
+        for (int k = 0; k < 8 && bad > 0; ++k)
         {
           int64_t changes = imp.maxmin_pass(0.5);
           if (p.topological)
@@ -2437,8 +2440,10 @@ VolumeMesh improve_mesh(
             if (imp.count_below(0.5) > 0)
               changes += imp.flip_pass();
           }
-          if (changes == 0 || imp.count_below(0.5) == 0)
+          const int64_t left = imp.count_below(0.5);
+          if (changes == 0 || left >= bad)
             break;
+          bad = left;
         }
         imp.maxmin_pass(0.5);
         r.seconds_smoothing += secs(t0);
