@@ -2428,8 +2428,9 @@ VolumeMesh improve_mesh(
         // cells, then (only while some are left) a flip pass, which frees nodes that the
         // smoothing had boxed in (torso 128^3: worst scaled Jacobian 0.183 -> 0.200, smallest
         // dihedral angle 16.4 -> 18.1 degrees, for 1.4x the improvement time).
-        // Rounds stop once a round leaves as many such cells as the one before (where the worst
-        // cells cannot be mended, e.g. at jagged junction curves, the flips would only cost time).
+        // Rounds stop once a round mends fewer than a tenth of the cells left under the bound
+        // (where the worst cells cannot be mended, e.g. at jagged junction curves, the flips
+        // would only cost time).
         int64_t bad = imp.count_below(0.5);
         for (int k = 0; k < 8 && bad > 0; ++k)
         {
@@ -2441,7 +2442,7 @@ VolumeMesh improve_mesh(
               changes += imp.flip_pass();
           }
           const int64_t left = imp.count_below(0.5);
-          if (changes == 0 || left >= bad)
+          if (changes == 0 || 10 * left > 9 * bad)
             break;
           bad = left;
         }
