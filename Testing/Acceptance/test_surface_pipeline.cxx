@@ -202,18 +202,7 @@ TEST(ImproveAcceptance, DefaultPipelineTorso128)
   // Labels: the same materials, each with its volume within 1.5 %: sliding nodes stay on the
   // input triangles, but where a face then spans two of them it is a chord of the curved
   // surface (measured: -0.3 % for the tissue, -1.0 % for the blood pool, the smallest).
-  auto volumes = [](const VolumeMesh& m)
-  {
-    std::map<int32_t, double> v;
-    for (int64_t c = 0; c < m.cell_count(); ++c)
-    {
-      const int64_t* n = m.cells.data() + 4 * c;
-      v[m.material[size_t(c)]] += tet_signed_volume(m.points.data() + 3 * n[0], m.points.data() + 3 * n[1],
-        m.points.data() + 3 * n[2], m.points.data() + 3 * n[3]);
-    }
-    return v;
-  };
-  const auto v0 = volumes(before), v1 = volumes(after);
+  const auto v0 = material_volumes(before), v1 = material_volumes(after);
   ASSERT_EQ(v0.size(), v1.size());
   for (const auto& [label, vol] : v0)
   {

@@ -406,6 +406,19 @@ inline double one_sided_hausdorff(const SurfaceMesh& a, const SurfaceMesh& b)
 }
 
 /// Point v of a surface.
+/// Summed tet volume per material of a tet mesh.
+inline std::map<int32_t, double> material_volumes(const VolumeMesh& m)
+{
+  std::map<int32_t, double> v;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+  {
+    const int64_t* t = m.cells.data() + 4 * c;
+    v[m.material[size_t(c)]] += tet_signed_volume(m.points.data() + 3 * t[0],
+      m.points.data() + 3 * t[1], m.points.data() + 3 * t[2], m.points.data() + 3 * t[3]);
+  }
+  return v;
+}
+
 inline geom::V3 surface_point(const SurfaceMesh& s, int64_t v)
 {
   return { s.points[size_t(3 * v)], s.points[size_t(3 * v + 1)], s.points[size_t(3 * v + 2)] };

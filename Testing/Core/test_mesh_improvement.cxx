@@ -129,17 +129,6 @@ double min_quality(const VolumeMesh& m)
   return q;
 }
 
-std::map<int32_t, double> volumes(const VolumeMesh& m)
-{
-  std::map<int32_t, double> v;
-  for (int64_t c = 0; c < m.cell_count(); ++c)
-  {
-    const int64_t* t = m.cells.data() + 4 * c;
-    v[m.material[size_t(c)]] += tet_signed_volume(m.points.data() + 3 * t[0],
-      m.points.data() + 3 * t[1], m.points.data() + 3 * t[2], m.points.data() + 3 * t[3]);
-  }
-  return v;
-}
 } // namespace
 
 TEST(MeshQualityMeasures, MeanRatioTable)
@@ -248,7 +237,7 @@ TEST(MeshImprovement, FullKeepsMaterialsInterfacesBoundaryAndPins)
   EXPECT_EQ(count_inverted(o), 0);
   EXPECT_GE(r.min_quality_after, r.min_quality_before);
   // The stair-step interfaces are flat: sliding keeps every material's volume exactly.
-  const auto v0 = volumes(m), v1 = volumes(o);
+  const auto v0 = material_volumes(m), v1 = material_volumes(o);
   for (const auto& kv : v0)
     EXPECT_NEAR(v1.at(kv.first), kv.second, 1e-9 * kv.second) << "material " << kv.first;
   // Surface nodes stay on the input surface (the planes x,y,z = 0.5 or 6.5 or the x = 3.5
@@ -439,7 +428,7 @@ TEST(MeshImprovement, FullSplitsEdgesAndSlidesJunctionNodes)
     junctionMoved += mats[size_t(v)].size() >= 3 && point(o, v) != point(m, v);
   EXPECT_GT(junctionMoved, 0) << "junction-curve nodes slide along their curve";
   // Volumes per material: sliding changes them only slightly, splits not at all.
-  const auto v0 = volumes(m), v1 = volumes(o);
+  const auto v0 = material_volumes(m), v1 = material_volumes(o);
   for (const auto& kv : v0)
     EXPECT_NEAR(v1.at(kv.first), kv.second, 0.01 * kv.second) << "material " << kv.first;
   // Deterministic.
