@@ -39,9 +39,12 @@ target_include_directories(biomesh_hex_templates_check PRIVATE "${CMAKE_SOURCE_D
 add_test(NAME HexTemplates.Exhaustive COMMAND biomesh_hex_templates_check)
 set_tests_properties(HexTemplates.Exhaustive PROPERTIES TIMEOUT 120 LABELS unit)
 
-# Acceptance runs on 128^3 phantoms (tens of seconds).
-biomesh_gtest(biomesh_acceptance_tests
-  Acceptance/test_surface_pipeline.cxx)
+# Acceptance runs on 128^3 phantoms (tens of seconds; not in the sanitizer build, where the
+# smaller tests run the same stages instrumented).
+if(NOT BIOMESH_SANITIZE)
+  biomesh_gtest(biomesh_acceptance_tests
+    Acceptance/test_surface_pipeline.cxx)
+endif()
 
 biomesh_gtest(biomesh_vtk_tests
   VTK/test_filters.cxx
