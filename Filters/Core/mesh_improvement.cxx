@@ -1490,10 +1490,6 @@ public:
     return moved;
   }
 
-  // Worst-cell smoothing (tets): the nodes of cells whose split_quality is below `threshold`
-  // move, one at a time, to where the worst cell around them is best (a compass search on the
-  // smallest of the qualities that Verdict reports, which the smooth mean-ratio objective of
-  // shape() only approximates). Sliding nodes stay on their surface. Returns the moves made.
   // Active cells whose split_quality is below `threshold`.
   int64_t count_below(double threshold) const
   {
@@ -1504,6 +1500,10 @@ public:
     return n;
   }
 
+  // Worst-cell smoothing (tets): the nodes of cells whose split_quality is below `threshold`
+  // move, one at a time, to where the worst cell around them is best (a compass search on the
+  // smallest of the qualities that Verdict reports, which the smooth mean-ratio objective of
+  // shape() only approximates). Sliding nodes stay on their surface. Returns the moves made.
   int64_t maxmin_pass(double threshold)
   {
     if (!tets)
@@ -2427,7 +2427,7 @@ VolumeMesh improve_mesh(
         // Up to 8 rounds while cells below the bound remain: smoothing and splits of the worst
         // cells, then (only while some are left) a flip pass, which frees nodes that the
         // smoothing had boxed in (torso 128^3: worst scaled Jacobian 0.183 -> 0.200, smallest
-        // dihedral angle 16.4 -> 18.1 degrees, for 1.4x the improvement time).
+        // dihedral angle 16.4 -> 18.1 degrees; 1.1x the improvement time there, 1.5x on 1 M tets).
         // Rounds stop once a round mends fewer than a tenth of the cells left under the bound
         // (where the worst cells cannot be mended, e.g. at jagged junction curves, the flips
         // would only cost time).
