@@ -54,6 +54,17 @@ AngleStats angles(const SurfaceMesh& s, double target)
   a.frac30 = double(good) / double(s.face_count());
   return a;
 }
+// What remeshing must keep of the input partition: the same material pairs, every material's
+// boundary closed and oriented, each sheet's Euler characteristic, no intersections.
+void expect_partition_kept(const SurfaceMesh& in, const SurfaceMesh& out)
+{
+  EXPECT_EQ(pairs_of(out), pairs_of(in));
+  EXPECT_TRUE(surface_topology(out).closed_and_oriented());
+  for (const auto& pr : pairs_of(in))
+    EXPECT_EQ(euler_characteristic(out, pr.first, pr.second), euler_characteristic(in, pr.first, pr.second))
+      << pr.first << "|" << pr.second;
+  EXPECT_TRUE(find_intersections(out).empty());
+}
 } // namespace
 
 TEST(Remesh, BallsKeepPartitionAccuracyAndQuality)
@@ -72,11 +83,7 @@ TEST(Remesh, BallsKeepPartitionAccuracyAndQuality)
     (long long)rep.flips, (long long)rep.locked_vertices, rep.redo_passes, rep.seconds, err.first, err.second,
     a.min, 100 * a.frac30, a.minEdgeRatio, a.maxEdgeRatio);
   EXPECT_LE(err.first, 0.2);
-  EXPECT_EQ(pairs_of(s), pairs_of(nets));
-  EXPECT_TRUE(surface_topology(s).closed_and_oriented());
-  for (const auto& pr : pairs_of(nets))
-    EXPECT_EQ(euler_characteristic(s, pr.first, pr.second), euler_characteristic(nets, pr.first, pr.second));
-  EXPECT_TRUE(find_intersections(s).empty());
+  expect_partition_kept(nets, s);
   EXPECT_LT(s.face_count(), nets.face_count());
 }
 
@@ -116,12 +123,7 @@ TEST(Remesh, TorsoTriangleQualityAndInvariants)
   EXPECT_LE(double(shortFree), 1e-3 * double(F.edges.size())) << "edges below half the target away from corners";
   std::printf("edges below half the target away from corners: %lld of %lld\n", (long long)shortFree,
     (long long)F.edges.size());
-  EXPECT_EQ(pairs_of(s), pairs_of(nets));
-  EXPECT_TRUE(surface_topology(s).closed_and_oriented());
-  for (const auto& pr : pairs_of(nets))
-    EXPECT_EQ(euler_characteristic(s, pr.first, pr.second), euler_characteristic(nets, pr.first, pr.second))
-      << pr.first << "|" << pr.second;
-  EXPECT_TRUE(find_intersections(s).empty());
+  expect_partition_kept(nets, s);
   // Deterministic.
   const SurfaceMesh again = remesh(nets, p);
   EXPECT_EQ(again.points, s.points);
@@ -175,12 +177,7 @@ TEST(Remesh, ShortDanglingCurveRetractsIntoItsCorner)
   const SurfaceMesh s = remesh(nets, p);
   EXPECT_EQ(tips(s, 0.5 * p.target_edge), 0);
   // The rest of the partition is kept.
-  EXPECT_EQ(pairs_of(s), pairs_of(nets));
-  EXPECT_TRUE(surface_topology(s).closed_and_oriented());
-  for (const auto& pr : pairs_of(nets))
-    EXPECT_EQ(euler_characteristic(s, pr.first, pr.second), euler_characteristic(nets, pr.first, pr.second))
-      << pr.first << "|" << pr.second;
-  EXPECT_TRUE(find_intersections(s).empty());
+  expect_partition_kept(nets, s);
 }
 
 TEST(Remesh, BadInput)
