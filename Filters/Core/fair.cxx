@@ -108,6 +108,19 @@ int64_t flip_ears(SurfaceMesh& s)
   }
   return flips;
 }
+// Intersecting pairs among `query` (all faces if empty) that the input did not have already
+// (both faces marked in `preexisting`).
+std::vector<std::pair<int64_t, int64_t>> new_intersections(
+  const SurfaceMesh& s, const std::vector<int64_t>& query, const std::vector<char>& preexisting)
+{
+  auto hits = find_intersections(s, query);
+  hits.erase(std::remove_if(hits.begin(), hits.end(),
+               [&](const std::pair<int64_t, int64_t>& h)
+               { return preexisting[size_t(h.first)] && preexisting[size_t(h.second)]; }),
+    hits.end());
+  return hits;
+}
+
 // Vertices whose Taubin moves were undone are back on the stair steps: right-angled edges that
 // decimation and TetGen keep (on the 128^3 torso, single-voxel notches of the outer surface,
 // where the negative Taubin step overshoots into a fold; the worst tets of the decimated route
@@ -165,11 +178,7 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F, const
       }
       out.points.swap(next);
     }
-    auto hits = find_intersections(out, query);
-    hits.erase(std::remove_if(hits.begin(), hits.end(),
-                 [&](const std::pair<int64_t, int64_t>& h)
-                 { return preexisting[size_t(h.first)] && preexisting[size_t(h.second)]; }),
-      hits.end());
+    const auto hits = new_intersections(out, query, preexisting);
     if (hits.empty())
     {
       int64_t kept = 0;
@@ -362,11 +371,7 @@ SurfaceMesh fair(
       preexisting[size_t(pr.first)] = preexisting[size_t(pr.second)] = 1;
     for (int round = 0; round < 12; ++round)
     {
-      auto hits = find_intersections(out);
-      hits.erase(std::remove_if(hits.begin(), hits.end(),
-                   [&](const std::pair<int64_t, int64_t>& h)
-                   { return preexisting[size_t(h.first)] && preexisting[size_t(h.second)]; }),
-        hits.end());
+      const auto hits = new_intersections(out, {}, preexisting);
       if (hits.empty())
         break;
       std::vector<int64_t> verts;
