@@ -973,9 +973,10 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
   for (int it = 0; it < 4 * p.iterations; ++it)
   {
     compact(w);
-    // Vertices frozen against intersections stay frozen for the rest of this iteration only:
-    // frozen for good, they kept the short edges and thin triangles of the dense input around
-    // them (128^3 torso at 3.3 voxels: 97 frozen vertices, 16 triangles under 15 degrees).
+    // Vertices frozen against intersections stay frozen for the rest of this iteration only
+    // (in the extra collapse passes after the given iterations, for good): frozen for good from
+    // the start, they kept the short edges and thin triangles of the dense input around them
+    // (128^3 torso at 3.3 voxels: 97 frozen vertices, 16 triangles under 15 degrees).
     if (it + 1 < p.iterations)
       std::fill(w.frozen.begin(), w.frozen.end(), uint8_t(0));
     update_targets(w, p, lo, hi);
