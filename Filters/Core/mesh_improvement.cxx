@@ -29,6 +29,26 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 const double kWinv[3][3] = { { 1.0, -1.0 / std::sqrt(3.0), -1.0 / std::sqrt(6.0) },
   { 0.0, 2.0 / std::sqrt(3.0), -1.0 / std::sqrt(6.0) }, { 0.0, 0.0, std::sqrt(1.5) } };
 
+// Cube root of x >= 0: a bit-level first guess (within ~3 %) and three Halley steps (cubic
+// convergence: 3e-2 -> 3e-5 -> 3e-14 -> round-off). About 3x faster than std::cbrt here, where
+// it is the inner loop of shape optimisation (std::cbrt took 16 % of the liver pipeline's CPU time).
+inline double cbrt_nonneg(double x)
+{
+  if (!(x > 0))
+    return 0.0;
+  uint64_t i;
+  std::memcpy(&i, &x, sizeof i);
+  i = i / 3 + 0x2A9F7893782DA1CEull;
+  double y;
+  std::memcpy(&y, &i, sizeof y);
+  for (int k = 0; k < 3; ++k)
+  {
+    const double y3 = y * y * y;
+    y = y * (y3 + 2.0 * x) / (2.0 * y3 + x);
+  }
+  return y;
+}
+
 double det3(const double a[3][3])
 {
   return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
@@ -66,7 +86,7 @@ double tet_inverse_mean_ratio(const double p[4][3], double grad[4][3])
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c)
       f2 += T[r][c] * T[r][c];
-  const double d23 = std::cbrt(d * d);
+  const double d23 = cbrt_nonneg(d * d);
   const double mu = f2 / (3.0 * d23);
   if (grad)
   {
@@ -117,26 +137,6 @@ double corner_det(const double p[8][3], int c)
 }
 
 // Mean ratio of a corner with a cube as reference: 3 det^(2/3) / |A|^2.
-// Cube root of x >= 0: a bit-level first guess (within ~3 %) and three Halley steps (cubic
-// convergence: 3e-2 -> 3e-5 -> 3e-14 -> round-off). About 3x faster than std::cbrt here, where
-// it is the inner loop of hex shape optimisation.
-inline double cbrt_nonneg(double x)
-{
-  if (!(x > 0))
-    return 0.0;
-  uint64_t i;
-  std::memcpy(&i, &x, sizeof i);
-  i = i / 3 + 0x2A9F7893782DA1CEull;
-  double y;
-  std::memcpy(&y, &i, sizeof y);
-  for (int k = 0; k < 3; ++k)
-  {
-    const double y3 = y * y * y;
-    y = y * (y3 + 2.0 * x) / (2.0 * y3 + x);
-  }
-  return y;
-}
-
 double corner_mean_ratio(const double p[8][3], int c)
 {
   const int* k = kHexCorner[c];
@@ -2262,7 +2262,7 @@ double tet_mean_ratio(const double p[4][3])
       f2 += T[r][c] * T[r][c];
   if (!(f2 > 0))
     return 0;
-  const double q = 3.0 * std::cbrt(d * d) / f2;
+  const double q = 3.0 * cbrt_nonneg(d * d) / f2;
   return d > 0 ? q : (d < 0 ? -q : 0.0);
 }
 
