@@ -56,21 +56,18 @@ double det3(const double a[3][3])
          a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
 }
 
-// T = A * Winv where A has columns p1-p0, p2-p0, p3-p0 (A[row][col]).
-void tet_T(const double p[4][3], double T[3][3])
+// T = A * Winv where A has columns p1-p0, p2-p0, p3-p0 (A[row][col]). Winv is upper triangular
+// with a unit first entry: the products with its zeros and the one are left out (the sums are
+// the full products' bit for bit).
+inline void tet_T(const double p[4][3], double T[3][3])
 {
-  double A[3][3];
   for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      A[r][c] = p[c + 1][r] - p[0][r];
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-    {
-      double s = 0;
-      for (int k = 0; k < 3; ++k)
-        s += A[r][k] * kWinv[k][c];
-      T[r][c] = s;
-    }
+  {
+    const double a0 = p[1][r] - p[0][r], a1 = p[2][r] - p[0][r], a2 = p[3][r] - p[0][r];
+    T[r][0] = a0;
+    T[r][1] = a0 * kWinv[0][1] + a1 * kWinv[1][1];
+    T[r][2] = a0 * kWinv[0][2] + a1 * kWinv[1][2] + a2 * kWinv[2][2];
+  }
 }
 
 // Inverse mean ratio |T|^2 / (3 det(T)^(2/3)) and its gradient with respect to the 4 vertices
@@ -106,15 +103,14 @@ double tet_inverse_mean_ratio(const double p[4][3], double grad[4][3])
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c)
         G[r][c] = s * (T[r][c] - f2 / 3.0 * inv[c][r]);
-    // d mu / dA = G * Winv^T ; column c of dA is the gradient for vertex c+1.
-    for (int c = 0; c < 3; ++c)
-      for (int r = 0; r < 3; ++r)
-      {
-        double g = 0;
-        for (int k = 0; k < 3; ++k)
-          g += G[r][k] * kWinv[c][k];
-        grad[c + 1][r] = g;
-      }
+    // d mu / dA = G * Winv^T ; column c of dA is the gradient for vertex c+1 (Winv's zeros
+    // and one left out, as in tet_T).
+    for (int r = 0; r < 3; ++r)
+    {
+      grad[1][r] = G[r][0] + G[r][1] * kWinv[0][1] + G[r][2] * kWinv[0][2];
+      grad[2][r] = G[r][1] * kWinv[1][1] + G[r][2] * kWinv[1][2];
+      grad[3][r] = G[r][2] * kWinv[2][2];
+    }
     for (int r = 0; r < 3; ++r)
       grad[0][r] = -(grad[1][r] + grad[2][r] + grad[3][r]);
   }
@@ -152,19 +148,6 @@ double corner_mean_ratio(const double p[8][3], int c)
     return 0;
   const double m = 3.0 * cbrt_nonneg(d * d) / f2;
   return d > 0 ? m : -m;
-}
-
-double hex_inverse_mean_ratio(const double p[8][3])
-{
-  double s = 0;
-  for (int c = 0; c < 8; ++c)
-  {
-    const double m = corner_mean_ratio(p, c);
-    if (!(m > 0))
-      return kInf;
-    s += 1.0 / m;
-  }
-  return s / 8.0;
 }
 
 // Inverse mean ratio of a hex (average of its corners' f2 / (3 det^(2/3))) and its gradient
@@ -228,6 +211,34 @@ double hex_inverse_mean_ratio_grad(const double p[8][3], int which, double g[3],
     g[r] += acc[r] / 8.0;
   return s / 8.0;
 }
+
+// Whether an edge exists in a tet mesh during one flip pass: one in the mesh the pass started
+// from (a tet around one end holds the other) or one a flip of the pass made.
+struct EdgeOracle
+{
+  const std::vector<int64_t>& cells;
+  const std::vector<int64_t>& off;
+  const std::vector<int64_t>& inc;
+  std::unordered_set<uint64_t> made;
+
+  static uint64_t key(int64_t a, int64_t b)
+  {
+    if (a > b)
+      std::swap(a, b);
+    return uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b);
+  }
+  bool exists(int64_t a, int64_t b) const
+  {
+    for (int64_t i = off[size_t(a)]; i < off[size_t(a + 1)]; ++i)
+    {
+      const int64_t* c = cells.data() + 4 * inc[size_t(i)];
+      if (c[0] == b || c[1] == b || c[2] == b || c[3] == b)
+        return true;
+    }
+    return made.count(key(a, b)) > 0;
+  }
+  void add(int64_t a, int64_t b) { made.insert(key(a, b)); }
+};
 
 enum class NodeState : uint8_t
 {
@@ -308,12 +319,10 @@ public:
       p[i][1] = q[1];
       p[i][2] = q[2];
     }
-    if (grad || power > 1)
-    {
-      double dummy[3] = { 0, 0, 0 };
-      return hex_inverse_mean_ratio_grad(p, which, grad ? grad : dummy, power);
-    }
-    return hex_inverse_mean_ratio(p);
+    // The gradient form also without a gradient: its value, rounded as at the accepted points,
+    // is what the line search compares.
+    double dummy[3] = { 0, 0, 0 };
+    return hex_inverse_mean_ratio_grad(p, which, grad ? grad : dummy, power);
   }
 
   double cell_quality(int64_t c) const
@@ -627,6 +636,15 @@ public:
     // Active set: after the first sweep only nodes next to a node that moved are revisited.
     const int64_t np = m.point_count();
     std::vector<char> dirty(static_cast<size_t>(np), 1), moved(static_cast<size_t>(np), 0);
+    // Cell qualities for shape_node's skip test, updated as nodes move (nodes of one colour
+    // share no cell, so the updates of one colour's parallel sweep do not overlap).
+    shapeQuality.resize(size_t(m.cell_count()));
+    parallel_for(m.cell_count(), 8192,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t c = b; c < e; ++c)
+          shapeQuality[size_t(c)] = cell_quality(c);
+      });
     for (int s = 0; s < sweeps; ++s)
     {
       for (const auto& color : colors)
@@ -669,10 +687,13 @@ public:
     return last;
   }
 
-  double node_objective(int64_t v, const V3& x, V3* grad) const
+  double node_objective(int64_t v, const V3& x, V3* grad, double bound = kInf) const
   {
     // Sum of (inverse mean ratio)^power over the node's cells: power 1 optimises the
     // average, larger powers weigh the worst cell more (an approximation of max-min).
+    // Without a gradient the sum stops, returning +inf, once it reaches `bound` (the terms are
+    // positive and rounded sums of them never decrease, so whether the full sum is below the
+    // bound is decided exactly).
     double f = 0;
     double g[3] = { 0, 0, 0 };
     for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
@@ -697,6 +718,8 @@ public:
         for (int a = 0; a < 3; ++a)
           g[a] += power * qp * gc[a];
       }
+      if (!grad && f >= bound)
+        return kInf;
     }
     if (grad)
       *grad = { g[0], g[1], g[2] };
@@ -734,8 +757,10 @@ public:
 
   // Gradient descent with backtracking from x (objective fx, gradient g): up to `iterations`
   // steps, each along -tangent(g, x) of length `step` first, halved up to `searches` times
-  // until f(y, &gradient) drops below fx; `snap` maps a trial point to an allowed one.
-  // Returns whether x moved (x, fx updated).
+  // until f(y) drops below fx; `snap` maps a trial point to an allowed one. Trials are
+  // evaluated without the gradient and bounded by fx (f(y, nullptr, fx): may stop at fx), the
+  // gradient is computed at accepted points only when another step follows. Returns whether x
+  // moved (x, fx updated).
   template <class F, class T, class S>
   static bool descend(const F& f, V3& x, double& fx, V3 g, double step, int iterations,
     int searches, const T& tangent, const S& snap)
@@ -752,13 +777,13 @@ public:
       for (int ls = 0; ls < searches; ++ls, t *= 0.5)
       {
         const V3 y = snap(geom::sub(x, geom::mul(g, t)));
-        V3 gy;
-        const double fy = f(y, &gy);
+        const double fy = f(y, nullptr, fx);
         if (fy < fx)
         {
           x = y;
           fx = fy;
-          g = gy;
+          if (it + 1 < iterations)
+            f(y, &g, kInf);
           improved = true;
           break;
         }
@@ -777,7 +802,7 @@ public:
     {
       double worst = kInf;
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        worst = std::min(worst, cell_quality(nc[size_t(i)]));
+        worst = std::min(worst, shapeQuality[size_t(nc[size_t(i)])]);
       if (worst > skipAbove)
         return false;
     }
@@ -788,11 +813,15 @@ public:
       return false;
     const double h = local_size(v);
     const V3 x0 = x;
-    const bool moved = descend([&](const V3& y, V3* gy) { return node_objective(v, y, gy); }, x, f,
+    const bool moved = descend([&](const V3& y, V3* gy, double bound) { return node_objective(v, y, gy, bound); }, x, f,
       g, 0.2 * h, 3, 12, [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
       [&](const V3& y) { return constrain(v, y); });
     if (moved)
+    {
       set(v, x);
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+        shapeQuality[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
+    }
     return moved && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
   }
 
@@ -823,38 +852,6 @@ public:
     if (!tets)
       return 0;
     const int64_t nt = m.cell_count();
-    // Faces -> tets.
-    struct FaceRec
-    {
-      std::array<int64_t, 3> k;
-      int64_t tet;
-      int apex;
-    };
-    std::vector<FaceRec> faces;
-    faces.reserve(size_t(4 * nt));
-    static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
-    for (int64_t t = 0; t < nt; ++t)
-      for (int i = 0; i < 4; ++i)
-      {
-        std::array<int64_t, 3> k{ m.cells[size_t(4 * t + fv[i][0])],
-          m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])] };
-        std::sort(k.begin(), k.end());
-        faces.push_back({ k, t, i });
-      }
-    std::sort(faces.begin(), faces.end(),
-      [](const FaceRec& a, const FaceRec& b) { return a.k != b.k ? a.k < b.k : a.tet < b.tet; });
-    // Edges that exist, for the "new edge must not exist" test.
-    std::unordered_set<uint64_t> edgeSet;
-    auto ekey = [](int64_t a, int64_t b)
-    {
-      if (a > b)
-        std::swap(a, b);
-      return uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b);
-    };
-    for (int64_t t = 0; t < nt; ++t)
-      for (int i = 0; i < 4; ++i)
-        for (int j = i + 1; j < 4; ++j)
-          edgeSet.insert(ekey(m.cells[size_t(4 * t + i)], m.cells[size_t(4 * t + j)]));
     std::vector<double> q(static_cast<size_t>(nt));
     parallel_for(nt, 8192,
       [&](int64_t b, int64_t e)
@@ -867,15 +864,10 @@ public:
     std::vector<int32_t> addedMat;
     std::vector<char> removed(size_t(nt), 0);
     int64_t flips = 0;
-
-    // Edge removal around interior edges of the worst tets first.
-    std::vector<int64_t> order(static_cast<size_t>(nt));
-    std::iota(order.begin(), order.end(), 0);
-    std::sort(order.begin(), order.end(),
-      [&](int64_t a, int64_t b)
-      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
-    const int64_t worstCount = std::max<int64_t>(1, nt / 5);
-    // Tets around each vertex, for edge rings.
+    // Tets around each vertex, for edge rings, shared faces and the "new edge must not exist"
+    // test (an edge exists when a tet around one end holds the other, or a flip of this pass
+    // made it: `newEdges`). The pass used to build a sorted table of all faces and a hash set
+    // of all edges each call (~0.8 s a call on 400 k tets).
     std::vector<int64_t> off(size_t(m.point_count()) + 1, 0), inc;
     for (int64_t id : m.cells)
       off[size_t(id) + 1]++;
@@ -887,6 +879,18 @@ public:
         for (int i = 0; i < 4; ++i)
           inc[size_t(fill[size_t(m.cells[size_t(4 * t + i)])]++)] = t;
     }
+    EdgeOracle edges{ m.cells, off, inc, {} };
+
+    // Edge removal around interior edges of the worst tets first.
+    const int64_t worstCount = std::max<int64_t>(1, nt / 5);
+    std::vector<int64_t> order(static_cast<size_t>(nt));
+    std::iota(order.begin(), order.end(), 0);
+    std::partial_sort(order.begin(), order.begin() + worstCount, order.end(),
+      [&](int64_t a, int64_t b)
+      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
+    // An edge that failed once in this pass fails again (positions do not change within the
+    // pass; tets only become touched, edges only appear): each is tried once.
+    std::unordered_set<uint64_t> failed;
     for (int64_t oi = 0; oi < worstCount; ++oi)
     {
       const int64_t t0 = order[size_t(oi)];
@@ -899,19 +903,69 @@ public:
           const int64_t a = m.cells[size_t(4 * t0 + i)], b = m.cells[size_t(4 * t0 + j)];
           if (!movable_edge(a, b))
             continue;
-          done = try_edge_removal(a, b, off, inc, q, touched, removed, added, addedMat, edgeSet);
+          const uint64_t key = EdgeOracle::key(a, b);
+          if (failed.count(key))
+            continue;
+          done = try_edge_removal(a, b, off, inc, q, touched, removed, added, addedMat, edges);
+          if (!done)
+            failed.insert(key);
         }
       flips += done;
       if (done)
         R.edge_removals++;
     }
-    // 2-3 face removal for faces of the worst tets.
-    for (size_t i = 0; i + 1 < faces.size(); ++i)
+    // The faces shared by two tets of which one is below worstQuality, in the order of their
+    // sorted node triples (the order the full face table had).
+    struct FaceRec
     {
-      if (faces[i].k != faces[i + 1].k)
-        continue;
-      const int64_t t1 = faces[i].tet, t2 = faces[i + 1].tet;
-      ++i;
+      std::array<int64_t, 3> k;
+      int64_t t1, t2;
+    };
+    std::vector<FaceRec> faces;
+    {
+      static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+      for (int64_t t = 0; t < nt; ++t)
+      {
+        if (!(q[size_t(t)] <= worstQuality))
+          continue;
+        for (int i = 0; i < 4; ++i)
+        {
+          std::array<int64_t, 3> k{ m.cells[size_t(4 * t + fv[i][0])],
+            m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])] };
+          std::sort(k.begin(), k.end());
+          // The two lowest-numbered tets holding the face.
+          int64_t t1 = -1, t2 = -1;
+          for (int64_t x = off[size_t(k[0])]; x < off[size_t(k[0] + 1)]; ++x)
+          {
+            const int64_t u = inc[size_t(x)];
+            const int64_t* c = m.cells.data() + 4 * u;
+            int hits = 0;
+            for (int w = 0; w < 4; ++w)
+              hits += (c[w] == k[1]) + (c[w] == k[2]);
+            if (hits != 2)
+              continue;
+            if (t1 < 0 || u < t1)
+            {
+              t2 = t1;
+              t1 = u;
+            }
+            else if (t2 < 0 || u < t2)
+              t2 = u;
+          }
+          if (t2 >= 0)
+            faces.push_back({ k, t1, t2 });
+        }
+      }
+      std::sort(faces.begin(), faces.end(),
+        [](const FaceRec& a, const FaceRec& b) { return a.k < b.k; });
+      faces.erase(std::unique(faces.begin(), faces.end(),
+                    [](const FaceRec& a, const FaceRec& b) { return a.k == b.k; }),
+        faces.end());
+    }
+    // 2-3 face removal for faces of the worst tets.
+    for (size_t i = 0; i < faces.size(); ++i)
+    {
+      const int64_t t1 = faces[i].t1, t2 = faces[i].t2;
       if (touched[size_t(t1)] || touched[size_t(t2)] || !active[size_t(t1)] || !active[size_t(t2)])
         continue;
       if (m.material[size_t(t1)] != m.material[size_t(t2)])
@@ -930,7 +984,7 @@ public:
         if (v2 != k[0] && v2 != k[1] && v2 != k[2])
           e = v2;
       }
-      if (d < 0 || e < 0 || edgeSet.count(ekey(d, e)))
+      if (d < 0 || e < 0 || edges.exists(d, e))
         continue;
       std::array<std::array<int64_t, 4>, 3> nt3;
       double newMin = kInf;
@@ -978,7 +1032,7 @@ public:
         added.push_back(t);
         addedMat.push_back(m.material[size_t(t1)]);
       }
-      edgeSet.insert(ekey(d, e));
+      edges.add(d, e);
       ++flips;
       R.flips23++;
     }
@@ -1598,8 +1652,9 @@ public:
   // which must leave every tet positive. `h` scales the first step.
   V3 optimise_new_point(const std::vector<std::array<int64_t, 4>>& nts, V3 x, double h) const
   {
-    auto objective = [&](const V3& y, V3* grad)
+    auto objective = [&](const V3& y, V3* grad, double bound = kInf)
     {
+      (void)bound;
       double f = 0;
       V3 g{ 0, 0, 0 };
       for (const auto& n4 : nts)
@@ -1613,13 +1668,14 @@ public:
           for (int c = 0; c < 3; ++c)
             p[k][c] = n4[size_t(k)] < 0 ? y[size_t(c)] : m.points[size_t(3 * n4[size_t(k)] + c)];
         }
-        const double v = tet_inverse_mean_ratio(p, gr);
+        const double v = tet_inverse_mean_ratio(p, grad ? gr : nullptr);
         if (!std::isfinite(v))
           return kInf;
         const double v3 = v * v * v;
         f += v3 * v;
-        for (int c = 0; c < 3; ++c)
-          g[size_t(c)] += 4 * v3 * gr[which][c];
+        if (grad)
+          for (int c = 0; c < 3; ++c)
+            g[size_t(c)] += 4 * v3 * gr[which][c];
       }
       if (grad)
         *grad = g;
@@ -1676,7 +1732,7 @@ public:
   bool try_edge_removal(int64_t a, int64_t b, const std::vector<int64_t>& off,
     const std::vector<int64_t>& inc, const std::vector<double>& q, std::vector<char>& touched,
     std::vector<char>& removed, std::vector<std::array<int64_t, 4>>& added,
-    std::vector<int32_t>& addedMat, std::unordered_set<uint64_t>& edgeSet)
+    std::vector<int32_t>& addedMat, EdgeOracle& edges)
   {
     std::vector<int64_t> ring;
     for (int64_t i = off[size_t(a)]; i < off[size_t(a + 1)]; ++i)
@@ -1775,8 +1831,14 @@ public:
     };
     // DP over the polygon (Klingner and Shewchuk): best[i][j] = best min quality of a
     // triangulation of poly[i..j].
-    std::vector<std::vector<double>> best(n, std::vector<double>(n, kInf));
-    std::vector<std::vector<int>> split(n, std::vector<int>(n, -1));
+    double best[7][7];
+    int split[7][7];
+    for (size_t i = 0; i < n; ++i)
+      for (size_t j = 0; j < n; ++j)
+      {
+        best[i][j] = kInf;
+        split[i][j] = -1;
+      }
     for (size_t len = 2; len < n; ++len)
       for (size_t i = 0; i + len < n; ++i)
       {
@@ -1809,19 +1871,13 @@ public:
       stack.push_back({ i, k });
       stack.push_back({ k, j });
     }
-    auto ekey = [](int64_t x, int64_t y)
-    {
-      if (x > y)
-        std::swap(x, y);
-      return uint64_t(x) * 0x9E3779B97F4A7C15ull ^ uint64_t(y);
-    };
     for (const auto& t : tris)
       for (int e = 0; e < 3; ++e)
       {
         const size_t x = t[size_t(e)], y = t[size_t((e + 1) % 3)];
         const bool polygonEdge =
           (y == x + 1) || (x == y + 1) || (x == 0 && y == n - 1) || (y == 0 && x == n - 1);
-        if (!polygonEdge && edgeSet.count(ekey(poly[x], poly[y])))
+        if (!polygonEdge && edges.exists(poly[x], poly[y]))
           return false;
       }
     // Volumes must match (the new tets fill the old star exactly).
@@ -1857,7 +1913,7 @@ public:
     }
     for (const auto& t : tris)
       for (int e = 0; e < 3; ++e)
-        edgeSet.insert(ekey(poly[t[size_t(e)]], poly[t[size_t((e + 1) % 3)]]));
+        edges.add(poly[t[size_t(e)]], poly[t[size_t((e + 1) % 3)]]);
     return true;
   }
 
@@ -1878,34 +1934,34 @@ public:
         const int64_t v = m.cells[size_t(nvc * c + i)];
         nc[size_t(fill[size_t(v)]++)] = c;
       }
-    // Edge neighbours.
+    // Edge neighbours, gathered per node from its cells (sorted, unique).
     nb_off.assign(size_t(np) + 1, 0);
-    std::vector<std::vector<int64_t>> nbs(static_cast<size_t>(np));
+    nb.clear();
+    nb.reserve(size_t(np) * (tets ? 15 : 7));
     static const int hexEdges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
       { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
-    for (int64_t c = 0; c < m.cell_count(); ++c)
-    {
-      const int64_t* v = m.cells.data() + nvc * c;
-      if (tets)
-      {
-        for (int i = 0; i < 4; ++i)
-          for (int j = 0; j < 4; ++j)
-            if (i != j)
-              nbs[size_t(v[i])].push_back(v[j]);
-      }
-      else
-      {
-        for (const auto& e : hexEdges)
-        {
-          nbs[size_t(v[e[0]])].push_back(v[e[1]]);
-          nbs[size_t(v[e[1]])].push_back(v[e[0]]);
-        }
-      }
-    }
-    nb.clear();
+    std::vector<int64_t> l;
     for (int64_t v = 0; v < np; ++v)
     {
-      auto& l = nbs[size_t(v)];
+      l.clear();
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      {
+        const int64_t* cv = m.cells.data() + nvc * nc[size_t(i)];
+        if (tets)
+        {
+          for (int k = 0; k < 4; ++k)
+            if (cv[k] != v)
+              l.push_back(cv[k]);
+        }
+        else
+          for (const auto& e : hexEdges)
+          {
+            if (cv[e[0]] == v)
+              l.push_back(cv[e[1]]);
+            else if (cv[e[1]] == v)
+              l.push_back(cv[e[0]]);
+          }
+      }
       std::sort(l.begin(), l.end());
       l.erase(std::unique(l.begin(), l.end()), l.end());
       nb.insert(nb.end(), l.begin(), l.end());
@@ -2208,6 +2264,7 @@ public:
   bool tets = true;
   double worstQuality = 0.5; // flips are tried on tets below this mean ratio
   int power = 1;             // exponent of the shape objective
+  std::vector<double> shapeQuality; // cell qualities during shape()
   double skipAbove = 0.9;    // shape optimisation leaves nodes whose cells are all above this
   std::vector<char> active;
   std::vector<NodeState> state;
