@@ -639,6 +639,7 @@ public:
     // Cell qualities for shape_node's skip test, updated as nodes move (nodes of one colour
     // share no cell, so the updates of one colour's parallel sweep do not overlap).
     shapeQuality.resize(size_t(m.cell_count()));
+    stepMemory.resize(size_t(np), 0.0);
     parallel_for(m.cell_count(), 8192,
       [&](int64_t b, int64_t e)
       {
@@ -760,19 +761,25 @@ public:
   // until f(y) drops below fx; `snap` maps a trial point to an allowed one. Trials are
   // evaluated without the gradient and bounded by fx (f(y, nullptr, fx): may stop at fx), the
   // gradient is computed at accepted points only when another step follows. Returns whether x
-  // moved (x, fx updated).
+  // moved (x, fx updated). With `memory` (the length of the node's last accepted step, 0 for
+  // none) the first trial is at most 4x that long and later steps start at twice the last
+  // accepted one (never above `step`): trials mostly succeeded only after 4-6 halvings of the
+  // fixed first length (liver mesh: 6 evaluations a step on average).
   template <class F, class T, class S>
   static bool descend(const F& f, V3& x, double& fx, V3 g, double step, int iterations,
-    int searches, const T& tangent, const S& snap)
+    int searches, const T& tangent, const S& snap, double* memory = nullptr)
   {
     bool moved = false;
+    double length = step;
+    if (memory && *memory > 0)
+      length = std::min(step, 4.0 * *memory);
     for (int it = 0; it < iterations; ++it)
     {
       g = tangent(g, x);
       const double gn = geom::norm(g);
       if (!(gn > 1e-14))
         break;
-      double t = step / gn;
+      double t = length / gn;
       bool improved = false;
       for (int ls = 0; ls < searches; ++ls, t *= 0.5)
       {
@@ -785,6 +792,11 @@ public:
           if (it + 1 < iterations)
             f(y, &g, kInf);
           improved = true;
+          if (memory)
+          {
+            *memory = t * gn;
+            length = std::min(step, 2.0 * t * gn);
+          }
           break;
         }
       }
@@ -815,7 +827,7 @@ public:
     const V3 x0 = x;
     const bool moved = descend([&](const V3& y, V3* gy, double bound) { return node_objective(v, y, gy, bound); }, x, f,
       g, 0.2 * h, 3, 12, [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
-      [&](const V3& y) { return constrain(v, y); });
+      [&](const V3& y) { return constrain(v, y); }, &stepMemory[size_t(v)]);
     if (moved)
     {
       set(v, x);
@@ -2265,6 +2277,7 @@ public:
   double worstQuality = 0.5; // flips are tried on tets below this mean ratio
   int power = 1;             // exponent of the shape objective
   std::vector<double> shapeQuality; // cell qualities during shape()
+  std::vector<double> stepMemory;   // each node's last accepted step length in shape()
   double skipAbove = 0.9;    // shape optimisation leaves nodes whose cells are all above this
   std::vector<char> active;
   std::vector<NodeState> state;
