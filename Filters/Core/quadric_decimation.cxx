@@ -322,26 +322,8 @@ public:
   bool flip_intersects(const std::vector<std::array<V3, 3>>& tris,
     const std::vector<std::array<int64_t, 3>>& ids, int64_t f, int64_t g)
   {
-    for (size_t i = 0; i < tris.size(); ++i)
-    {
-      if (++curStamp == 0)
-      {
-        std::fill(stamp.begin(), stamp.end(), 0);
-        curStamp = 1;
-      }
-      const auto r = range_of(tris[i]);
-      for (int64_t z = r[4]; z <= r[5]; ++z)
-        for (int64_t y = r[2]; y <= r[3]; ++y)
-          for (int64_t x = r[0]; x <= r[1]; ++x)
-            for (int64_t h : cells[size_t(x + gn[0] * (y + gn[1] * z))])
-            {
-              if (stamp[size_t(h)] == curStamp || h == f || h == g || !faceAlive[size_t(h)])
-                continue;
-              stamp[size_t(h)] = curStamp;
-              if (pair_intersects(tris[i], ids[i], tri(h), faces[size_t(h)]))
-                return true;
-            }
-    }
+    if (grid_hits(tris, ids, [&](int64_t h) { return h == f || h == g || !faceAlive[size_t(h)]; }))
+      return true;
     return pair_intersects(tris[0], ids[0], tris[1], ids[1]);
   }
 
@@ -722,30 +704,12 @@ public:
       for (size_t j = i + 1; j < tris.size(); ++j)
         if (pair_intersects(tris[i], ids[i], tris[j], ids[j]))
           return true;
-    for (size_t i = 0; i < tris.size(); ++i)
-    {
-      if (++curStamp == 0)
+    return grid_hits(tris, ids,
+      [&](int64_t g)
       {
-        std::fill(stamp.begin(), stamp.end(), 0);
-        curStamp = 1;
-      }
-      const auto r = range_of(tris[i]);
-      for (int64_t z = r[4]; z <= r[5]; ++z)
-        for (int64_t y = r[2]; y <= r[3]; ++y)
-          for (int64_t x = r[0]; x <= r[1]; ++x)
-            for (int64_t g : cells[size_t(x + gn[0] * (y + gn[1] * z))])
-            {
-              if (stamp[size_t(g)] == curStamp)
-                continue;
-              stamp[size_t(g)] = curStamp;
-              const auto& t = faces[size_t(g)];
-              if (t[0] == v || t[1] == v || t[2] == v)
-                continue;
-              if (pair_intersects(tris[i], ids[i], tri(g), t))
-                return true;
-            }
-    }
-    return false;
+        const auto& t = faces[size_t(g)];
+        return t[0] == v || t[1] == v || t[2] == v;
+      });
   }
 
   SurfaceMesh result() const
@@ -803,8 +767,17 @@ private:
   // Intersection grid.
   double glo[3] = { 0, 0, 0 }, gh = 1;
   int64_t gn[3] = { 1, 1, 1 };
-  std::vector<std::vector<int64_t>> cells;
+  // Each cell lists the faces whose bounding box meets it, with that box (in floats rounded
+  // outwards): the intersection tests reject most neighbours from the list alone, without
+  // loading the face and its points (those loads were the decimation's largest cost).
+  struct GridEntry
+  {
+    int64_t f;
+    float lo[3], hi[3];
+  };
+  std::vector<std::vector<GridEntry>> cells;
   std::vector<std::array<int64_t, 6>> faceRange;
+  std::vector<std::array<double, 6>> boxScratch;
   std::vector<uint32_t> stamp;
   uint32_t curStamp = 0;
 
@@ -1268,12 +1241,83 @@ private:
 
   void grid_insert(int64_t f)
   {
-    const auto r = range_of(tri(f));
+    const auto t = tri(f);
+    const auto r = range_of(t);
     faceRange[size_t(f)] = r;
+    GridEntry e;
+    e.f = f;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double lo = std::min({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
+      const double hi = std::max({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
+      e.lo[a] = float(lo);
+      if (double(e.lo[a]) > lo)
+        e.lo[a] = std::nextafter(e.lo[a], -std::numeric_limits<float>::infinity());
+      e.hi[a] = float(hi);
+      if (double(e.hi[a]) < hi)
+        e.hi[a] = std::nextafter(e.hi[a], std::numeric_limits<float>::infinity());
+    }
     for (int64_t z = r[4]; z <= r[5]; ++z)
       for (int64_t y = r[2]; y <= r[3]; ++y)
         for (int64_t x = r[0]; x <= r[1]; ++x)
-          cells[size_t(x + gn[0] * (y + gn[1] * z))].push_back(f);
+          cells[size_t(x + gn[0] * (y + gn[1] * z))].push_back(e);
+  }
+
+  // Whether one of the triangles `tris` (node ids `ids`) intersects a face of the grid other
+  // than those `skip` names. The cells under the triangles' common bounding box are scanned
+  // once (the triangles of one collapse, flip or move share a node and mostly the same
+  // cells), and each face met is tested once against the triangles whose box it meets.
+  template <class Skip>
+  bool grid_hits(const std::vector<std::array<V3, 3>>& tris,
+    const std::vector<std::array<int64_t, 3>>& ids, const Skip& skip)
+  {
+    if (tris.empty())
+      return false;
+    if (++curStamp == 0)
+    {
+      std::fill(stamp.begin(), stamp.end(), 0);
+      curStamp = 1;
+    }
+    const size_t n = tris.size();
+    boxScratch.resize(n);
+    double all[6] = { 1e300, -1e300, 1e300, -1e300, 1e300, -1e300 };
+    for (size_t i = 0; i < n; ++i)
+      for (int a = 0; a < 3; ++a)
+      {
+        const auto& t = tris[i];
+        boxScratch[i][size_t(2 * a)] = std::min({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
+        boxScratch[i][size_t(2 * a + 1)] =
+          std::max({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
+        all[2 * a] = std::min(all[2 * a], boxScratch[i][size_t(2 * a)]);
+        all[2 * a + 1] = std::max(all[2 * a + 1], boxScratch[i][size_t(2 * a + 1)]);
+      }
+    auto apart = [](const GridEntry& e, const double* b)
+    {
+      // Boxes apart: pair_intersects would say no.
+      return double(e.hi[0]) < b[0] || double(e.lo[0]) > b[1] || double(e.hi[1]) < b[2] ||
+        double(e.lo[1]) > b[3] || double(e.hi[2]) < b[4] || double(e.lo[2]) > b[5];
+    };
+    const auto r = range_of({ V3{ all[0], all[2], all[4] }, V3{ all[1], all[3], all[5] },
+      V3{ all[0], all[2], all[4] } });
+    for (int64_t z = r[4]; z <= r[5]; ++z)
+      for (int64_t y = r[2]; y <= r[3]; ++y)
+        for (int64_t x = r[0]; x <= r[1]; ++x)
+          for (const GridEntry& e : cells[size_t(x + gn[0] * (y + gn[1] * z))])
+          {
+            if (apart(e, all))
+              continue;
+            const int64_t g = e.f;
+            if (stamp[size_t(g)] == curStamp)
+              continue;
+            stamp[size_t(g)] = curStamp;
+            if (skip(g))
+              continue;
+            const auto tg = tri(g);
+            for (size_t i = 0; i < n; ++i)
+              if (!apart(e, boxScratch[i].data()) && pair_intersects(tris[i], ids[i], tg, faces[size_t(g)]))
+                return true;
+          }
+    return false;
   }
 
   void grid_remove(int64_t f)
@@ -1286,7 +1330,8 @@ private:
         for (int64_t x = r[0]; x <= r[1]; ++x)
         {
           auto& c = cells[size_t(x + gn[0] * (y + gn[1] * z))];
-          c.erase(std::remove(c.begin(), c.end(), f), c.end());
+          c.erase(std::remove_if(c.begin(), c.end(), [f](const GridEntry& e) { return e.f == f; }),
+            c.end());
         }
   }
 
@@ -1306,31 +1351,14 @@ private:
       for (size_t j = i + 1; j < tris.size(); ++j)
         if (pair_intersects(tris[i], ids[i], tris[j], ids[j]))
           return true;
-    // Against every other face near them.
-    for (size_t i = 0; i < tris.size(); ++i)
-    {
-      if (++curStamp == 0)
+    // Against every other face near them, except those replaced or removed by this collapse
+    // or among the new faces.
+    return grid_hits(tris, ids,
+      [&](int64_t g)
       {
-        std::fill(stamp.begin(), stamp.end(), 0);
-        curStamp = 1;
-      }
-      const auto r = range_of(tris[i]);
-      for (int64_t z = r[4]; z <= r[5]; ++z)
-        for (int64_t y = r[2]; y <= r[3]; ++y)
-          for (int64_t x = r[0]; x <= r[1]; ++x)
-            for (int64_t g : cells[size_t(x + gn[0] * (y + gn[1] * z))])
-            {
-              if (stamp[size_t(g)] == curStamp)
-                continue;
-              stamp[size_t(g)] = curStamp;
-              const auto& t = faces[size_t(g)];
-              if (t[0] == u || t[1] == u || t[2] == u || t[0] == v || t[1] == v || t[2] == v)
-                continue; // replaced or removed by this collapse, or among the new faces
-              if (pair_intersects(tris[i], ids[i], tri(g), t))
-                return true;
-            }
-    }
-    return false;
+        const auto& t = faces[size_t(g)];
+        return t[0] == u || t[1] == u || t[2] == u || t[0] == v || t[1] == v || t[2] == v;
+      });
   }
 
   static bool pair_intersects(const std::array<V3, 3>& ta, const std::array<int64_t, 3>& ia,
