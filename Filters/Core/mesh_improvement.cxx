@@ -876,21 +876,12 @@ public:
     std::vector<int32_t> addedMat;
     std::vector<char> removed(size_t(nt), 0);
     int64_t flips = 0;
-    // Tets around each vertex, for edge rings, shared faces and the "new edge must not exist"
-    // test (an edge exists when a tet around one end holds the other, or a flip of this pass
-    // made it: `newEdges`). The pass used to build a sorted table of all faces and a hash set
-    // of all edges each call (~0.8 s a call on 400 k tets).
-    std::vector<int64_t> off(size_t(m.point_count()) + 1, 0), inc;
-    for (int64_t id : m.cells)
-      off[size_t(id) + 1]++;
-    std::partial_sum(off.begin(), off.end(), off.begin());
-    inc.resize(size_t(off.back()));
-    {
-      std::vector<int64_t> fill(off.begin(), off.end() - 1);
-      for (int64_t t = 0; t < nt; ++t)
-        for (int i = 0; i < 4; ++i)
-          inc[size_t(fill[size_t(m.cells[size_t(4 * t + i)])]++)] = t;
-    }
+    // Tets around each vertex (the node-cell lists), for edge rings, shared faces and the "new
+    // edge must not exist" test (an edge exists when a tet around one end holds the other, or
+    // a flip of this pass made it). The pass used to build a sorted table of all faces and a
+    // hash set of all edges each call (~0.8 s a call on 400 k tets).
+    const std::vector<int64_t>& off = nc_off;
+    const std::vector<int64_t>& inc = nc;
     EdgeOracle edges{ m.cells, off, inc, {} };
 
     // Edge removal around interior edges of the worst tets first.
@@ -1079,41 +1070,39 @@ public:
       return 0;
     const int64_t nt = m.cell_count();
     static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
-    // Neighbour across each face (-1: constrained or none).
-    struct FR
+    // Neighbour across face i of tet t: the other tet holding its three nodes, when it has
+    // the same material and both are active (-1: constrained or none). Looked up through the
+    // node-cell lists near the worst tets only (a sorted table of all faces cost ~0.5 s a call
+    // on 400 k tets).
+    auto nbr_of = [&](int64_t t, int i) -> int64_t
     {
-      std::array<int64_t, 3> k;
-      int64_t tet;
-      int face;
+      const int64_t k0 = m.cells[size_t(4 * t + fv[i][0])], k1 = m.cells[size_t(4 * t + fv[i][1])],
+                    k2 = m.cells[size_t(4 * t + fv[i][2])];
+      for (int64_t x = nc_off[size_t(k0)]; x < nc_off[size_t(k0 + 1)]; ++x)
+      {
+        const int64_t u = nc[size_t(x)];
+        if (u == t)
+          continue;
+        const int64_t* c = m.cells.data() + 4 * u;
+        int hits = 0;
+        for (int w = 0; w < 4; ++w)
+          hits += (c[w] == k1) + (c[w] == k2);
+        if (hits != 2)
+          continue;
+        return m.material[size_t(u)] == m.material[size_t(t)] && active[size_t(t)] &&
+            active[size_t(u)]
+          ? u
+          : -1;
+      }
+      return -1;
     };
-    std::vector<FR> recs;
-    recs.reserve(size_t(4 * nt));
-    for (int64_t t = 0; t < nt; ++t)
-      for (int i = 0; i < 4; ++i)
-      {
-        std::array<int64_t, 3> k{ m.cells[size_t(4 * t + fv[i][0])],
-          m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])] };
-        std::sort(k.begin(), k.end());
-        recs.push_back({ k, t, i });
-      }
-    std::sort(recs.begin(), recs.end(),
-      [](const FR& a, const FR& b) { return a.k != b.k ? a.k < b.k : a.tet < b.tet; });
-    std::vector<int64_t> nbr(size_t(4 * nt), -1);
-    for (size_t i = 0; i + 1 < recs.size(); ++i)
-    {
-      if (recs[i].k != recs[i + 1].k)
-        continue;
-      const int64_t a = recs[i].tet, b = recs[i + 1].tet;
-      if (m.material[size_t(a)] == m.material[size_t(b)] && active[size_t(a)] && active[size_t(b)])
-      {
-        nbr[size_t(4 * a + recs[i].face)] = b;
-        nbr[size_t(4 * b + recs[i + 1].face)] = a;
-      }
-      ++i;
-    }
     std::vector<double> q(static_cast<size_t>(nt));
-    for (int64_t t = 0; t < nt; ++t)
-      q[size_t(t)] = cell_quality(t);
+    parallel_for(nt, 8192,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t t = b; t < e; ++t)
+          q[size_t(t)] = cell_quality(t);
+      });
     const std::vector<int64_t> order = worst_first(q, threshold);
     std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
     std::vector<std::array<int64_t, 4>> added;
@@ -1166,7 +1155,7 @@ public:
       // A constrained face of t0, and a point a little inside from it.
       int cf = -1;
       for (int i = 0; i < 4; ++i)
-        if (nbr[size_t(4 * t0 + i)] < 0)
+        if (nbr_of(t0, i) < 0)
           cf = i;
       const int64_t* c = m.cells.data() + 4 * t0;
       V3 p;
@@ -1200,7 +1189,7 @@ public:
       for (size_t k = 0; k < cav.size() && cav.size() < 64; ++k)
         for (int i = 0; i < 4; ++i)
         {
-          const int64_t n = nbr[size_t(4 * cav[k] + i)];
+          const int64_t n = nbr_of(cav[k], i);
           if (n < 0 || inCav.count(n) || touched[size_t(n)])
             continue;
           if (in_sphere(n, p))
@@ -1220,7 +1209,7 @@ public:
         for (int64_t t : cav)
           for (int i = 0; i < 4 && !bad; ++i)
           {
-            const int64_t n = nbr[size_t(4 * t + i)];
+            const int64_t n = nbr_of(t, i);
             if (n >= 0 && inCav.count(n))
               continue;
             const int64_t* cc = m.cells.data() + 4 * t;
@@ -1280,8 +1269,8 @@ public:
         removed[size_t(t)] = 1;
         // The cavity's neighbours must not be used by another insertion in this pass.
         for (int i = 0; i < 4; ++i)
-          if (nbr[size_t(4 * t + i)] >= 0)
-            touched[size_t(nbr[size_t(4 * t + i)])] = 1;
+          if (nbr_of(t, i) >= 0)
+            touched[size_t(nbr_of(t, i))] = 1;
       }
       ++inserted;
     }
@@ -1946,14 +1935,11 @@ public:
         const int64_t v = m.cells[size_t(nvc * c + i)];
         nc[size_t(fill[size_t(v)]++)] = c;
       }
-    // Edge neighbours, gathered per node from its cells (sorted, unique).
-    nb_off.assign(size_t(np) + 1, 0);
-    nb.clear();
-    nb.reserve(size_t(np) * (tets ? 15 : 7));
+    // Edge neighbours, gathered per node from its cells (sorted, unique): counted, then
+    // filled, each in parallel over the nodes.
     static const int hexEdges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
       { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
-    std::vector<int64_t> l;
-    for (int64_t v = 0; v < np; ++v)
+    auto gather = [&](int64_t v, std::vector<int64_t>& l)
     {
       l.clear();
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
@@ -1976,37 +1962,62 @@ public:
       }
       std::sort(l.begin(), l.end());
       l.erase(std::unique(l.begin(), l.end()), l.end());
-      nb.insert(nb.end(), l.begin(), l.end());
-      nb_off[size_t(v + 1)] = int64_t(nb.size());
-    }
-    // Greedy colouring of the movable nodes: no two nodes of a colour share a cell.
+    };
+    nb_off.assign(size_t(np) + 1, 0);
+    parallel_for(np, 4096,
+      [&](int64_t b, int64_t e)
+      {
+        std::vector<int64_t> l;
+        for (int64_t v = b; v < e; ++v)
+        {
+          gather(v, l);
+          nb_off[size_t(v + 1)] = int64_t(l.size());
+        }
+      });
+    std::partial_sum(nb_off.begin(), nb_off.end(), nb_off.begin());
+    nb.resize(size_t(nb_off.back()));
+    parallel_for(np, 4096,
+      [&](int64_t b, int64_t e)
+      {
+        std::vector<int64_t> l;
+        for (int64_t v = b; v < e; ++v)
+        {
+          gather(v, l);
+          std::copy(l.begin(), l.end(), nb.begin() + nb_off[size_t(v)]);
+        }
+      });
+    // Greedy colouring of the movable nodes: no two nodes of a colour share a cell. Each node
+    // takes the smallest colour none of its already coloured cell neighbours has (`seen`
+    // stamps the colours met; for tets the cell neighbours are the edge neighbours).
     colors.clear();
     std::vector<int> color(size_t(np), -1);
-    std::vector<int> mark;
+    std::vector<int64_t> seen;
+    auto note = [&](int64_t w, int64_t v)
+    {
+      const int c = color[size_t(w)];
+      if (c < 0)
+        return;
+      if (size_t(c) >= seen.size())
+        seen.resize(size_t(c) + 1, -1);
+      seen[size_t(c)] = v;
+    };
     for (int64_t v = 0; v < np; ++v)
     {
       if (!movable(v) || nc_off[size_t(v)] == nc_off[size_t(v + 1)])
         continue;
-      mark.clear();
-      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-      {
-        const int64_t c = nc[size_t(i)];
-        for (int k = 0; k < nvc; ++k)
+      if (tets)
+        for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
+          note(nb[size_t(i)], v);
+      else
+        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
         {
-          const int64_t w = m.cells[size_t(nvc * c + k)];
-          if (color[size_t(w)] >= 0)
-            mark.push_back(color[size_t(w)]);
+          const int64_t c = nc[size_t(i)];
+          for (int k = 0; k < nvc; ++k)
+            note(m.cells[size_t(nvc * c + k)], v);
         }
-      }
-      std::sort(mark.begin(), mark.end());
       int col = 0;
-      for (int x : mark)
-      {
-        if (x == col)
-          ++col;
-        else if (x > col)
-          break;
-      }
+      while (size_t(col) < seen.size() && seen[size_t(col)] == v)
+        ++col;
       color[size_t(v)] = col;
       if (size_t(col) >= colors.size())
         colors.resize(size_t(col) + 1);
