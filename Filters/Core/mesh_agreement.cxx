@@ -9,13 +9,37 @@
 
 namespace biomesh
 {
+namespace
+{
+template <class Rank>
+LabelAgreement agreement(
+  const VolumeMesh& m, const LabelVolume& v, int32_t background, const std::vector<int32_t>& mats);
+}
+
 LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_t background)
 {
   validate(v);
   if (m.verts_per_cell != 4)
     throw InvalidInputError("label agreement needs a tetrahedral mesh");
-  const int32_t none = std::numeric_limits<int32_t>::max();
-  std::vector<int32_t> found(v.labels.size(), none);
+  // The tets' materials, in increasing order, and per voxel the rank of the smallest one found
+  // there (1 byte a voxel while there are fewer than 255 materials: 25 M voxels take 25 MB,
+  // not 100).
+  std::vector<int32_t> mats(m.material.begin(), m.material.end());
+  std::sort(mats.begin(), mats.end());
+  mats.erase(std::unique(mats.begin(), mats.end()), mats.end());
+  if (mats.size() < 255)
+    return agreement<uint8_t>(m, v, background, mats);
+  return agreement<int32_t>(m, v, background, mats);
+}
+
+namespace
+{
+template <class Rank>
+LabelAgreement agreement(
+  const VolumeMesh& m, const LabelVolume& v, int32_t background, const std::vector<int32_t>& mats)
+{
+  const Rank none = std::numeric_limits<Rank>::max();
+  std::vector<Rank> found(v.labels.size(), none);
   const int64_t nt = m.cell_count();
   for (int64_t t = 0; t < nt; ++t)
   {
@@ -44,7 +68,8 @@ LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_
       continue;
     const double tol = -1e-12 * std::abs(vol);
     const double s = vol > 0 ? 1.0 : -1.0;
-    const int32_t label = m.material[size_t(t)];
+    const Rank label =
+      Rank(std::lower_bound(mats.begin(), mats.end(), m.material[size_t(t)]) - mats.begin());
     for (int64_t k = i0[2]; k <= i1[2]; ++k)
       for (int64_t j = i0[1]; j <= i1[1]; ++j)
         for (int64_t i = i0[0]; i <= i1[0]; ++i)
@@ -56,7 +81,7 @@ LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_
               s * tet_signed_volume(p[0], p[1], x, p[3]) >= tol &&
               s * tet_signed_volume(p[0], p[1], p[2], x) >= tol)
           {
-            int32_t& f = found[size_t(v.index(i, j, k))];
+            Rank& f = found[size_t(v.index(i, j, k))];
             f = std::min(f, label);
           }
         }
@@ -66,7 +91,7 @@ LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_
   for (size_t i = 0; i < v.labels.size(); ++i)
   {
     const int32_t want = v.labels[i];
-    const int32_t got = found[i] == none ? background : found[i];
+    const int32_t got = found[i] == none ? background : mats[size_t(found[i])];
     auto& pl = r.per_label[want];
     pl.first++;
     if (got == want)
@@ -79,4 +104,5 @@ LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_
     r.voxel_volume[kv.first] = double(kv.second.first) * v.voxel_volume();
   return r;
 }
+} // namespace
 } // namespace biomesh
