@@ -599,11 +599,13 @@ public:
     for (size_t f = 0; f < refFaces.size(); ++f)
     {
       const auto& t = refFaces[f];
-      const auto r = range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
+      const std::array<V3, 3> tr{ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] };
+      const auto r = range_of(tr);
+      const GridEntry e = entry_of(int64_t(f), tr);
       for (int64_t z = r[4]; z <= r[5]; ++z)
         for (int64_t y = r[2]; y <= r[3]; ++y)
           for (int64_t x = r[0]; x <= r[1]; ++x)
-            refCells[size_t(x + gn[0] * (y + gn[1] * z))].push_back(int64_t(f));
+            refCells[size_t(x + gn[0] * (y + gn[1] * z))].push_back(e);
     }
   }
 
@@ -659,7 +661,9 @@ public:
       const int64_t order =
         (q[0] - lo[0]) + (hi[0] - lo[0] + 1) * ((q[1] - lo[1]) + (hi[1] - lo[1] + 1) * (q[2] - lo[2]));
       const auto& list = refCells[size_t(q[0] + gn[0] * (q[1] + gn[1] * q[2]))];
-      const int64_t at = int64_t(std::find(list.begin(), list.end(), f) - list.begin());
+      const int64_t at = int64_t(
+        std::find_if(list.begin(), list.end(), [f](const GridEntry& e) { return e.f == f; }) -
+        list.begin());
       return order * (int64_t(1) << 40) + at;
     };
     double best = 1e300;
@@ -670,8 +674,23 @@ public:
       // rounding; equal distances are visited for the tie rule).
       if (bestFace >= 0 && near[k].d2 > best * best * (1 + 1e-9))
         break;
-      for (int64_t f : refCells[size_t(near[k].cell)])
+      for (const GridEntry& en : refCells[size_t(near[k].cell)])
       {
+        // Faces whose box is farther than the best face cannot be nearer (or tie).
+        if (bestFace >= 0)
+        {
+          double d2 = 0;
+          for (int a = 0; a < 3; ++a)
+          {
+            const double t = p[size_t(a)] < double(en.lo[a])
+              ? double(en.lo[a]) - p[size_t(a)]
+              : (p[size_t(a)] > double(en.hi[a]) ? p[size_t(a)] - double(en.hi[a]) : 0.0);
+            d2 += t * t;
+          }
+          if (d2 > best * best * (1 + 1e-9))
+            continue;
+        }
+        const int64_t f = en.f;
         if (pairs[size_t(f)] != pr || f == bestFace)
           continue;
         const auto& t = refFaces[size_t(f)];
@@ -763,18 +782,19 @@ private:
   // The input surface, for projecting relaxed vertices back onto it.
   std::vector<V3> refPos;
   std::vector<std::array<int64_t, 3>> refFaces;
-  std::vector<std::vector<int64_t>> refCells;
-  // Intersection grid.
-  double glo[3] = { 0, 0, 0 }, gh = 1;
-  int64_t gn[3] = { 1, 1, 1 };
-  // Each cell lists the faces whose bounding box meets it, with that box (in floats rounded
-  // outwards): the intersection tests reject most neighbours from the list alone, without
-  // loading the face and its points (those loads were the decimation's largest cost).
+  // Grid cells (of the input surface and of the current one) list the faces whose bounding box
+  // meets them, with that box (in floats rounded outwards): the intersection tests and the
+  // projections reject most faces from the list alone, without loading the face and its
+  // points (those loads were the decimation's largest cost).
   struct GridEntry
   {
     int64_t f;
     float lo[3], hi[3];
   };
+  std::vector<std::vector<GridEntry>> refCells;
+  // Intersection grid.
+  double glo[3] = { 0, 0, 0 }, gh = 1;
+  int64_t gn[3] = { 1, 1, 1 };
   std::vector<std::vector<GridEntry>> cells;
   std::vector<std::array<int64_t, 6>> faceRange;
   std::vector<std::array<double, 6>> boxScratch;
@@ -1239,11 +1259,9 @@ private:
     return { pos[size_t(t[0])], pos[size_t(t[1])], pos[size_t(t[2])] };
   }
 
-  void grid_insert(int64_t f)
+  // Face f with triangle t's bounding box, rounded outwards to floats.
+  static GridEntry entry_of(int64_t f, const std::array<V3, 3>& t)
   {
-    const auto t = tri(f);
-    const auto r = range_of(t);
-    faceRange[size_t(f)] = r;
     GridEntry e;
     e.f = f;
     for (int a = 0; a < 3; ++a)
@@ -1257,6 +1275,15 @@ private:
       if (double(e.hi[a]) < hi)
         e.hi[a] = std::nextafter(e.hi[a], std::numeric_limits<float>::infinity());
     }
+    return e;
+  }
+
+  void grid_insert(int64_t f)
+  {
+    const auto t = tri(f);
+    const auto r = range_of(t);
+    faceRange[size_t(f)] = r;
+    const GridEntry e = entry_of(f, t);
     for (int64_t z = r[4]; z <= r[5]; ++z)
       for (int64_t y = r[2]; y <= r[3]; ++y)
         for (int64_t x = r[0]; x <= r[1]; ++x)
