@@ -10,3 +10,10 @@ endforeach()
 target_link_libraries(biomesh_bench_refine PRIVATE VTK::FiltersModeling)
 target_include_directories(biomesh_bench_tetrahedralize PRIVATE "${TETGEN_INCLUDE_DIR}")
 target_link_libraries(biomesh_bench_tetrahedralize PRIVATE "${TETGEN_LIBRARY}")
+# End to end (biomesh3d tet on the 25 M-voxel liver phantom, stage by stage, against the CGAL
+# figures of issue 4): a script around the command-line tool.
+find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SYSTEM_PYTHON3)
+  add_test(NAME bench.smoke.pipeline COMMAND "${SYSTEM_PYTHON3}"
+    "${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.py" --quick --cli $<TARGET_FILE:biomesh3d>)
+endif()

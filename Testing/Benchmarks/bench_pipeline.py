@@ -1,0 +1,82 @@
+#!/usr/bin/env python3
+"""End-to-end benchmark: a label volume to an improved tet mesh with `biomesh3d tet`.
+
+Runs the default pipeline (stair-step, fair, decimate, check, TetGen, improvement) on the liver
+phantom at full size (438x353x165 = 25.5 M voxels, 0.8x0.8x1.5 mm, 4 labels) and at 1/8 of the
+voxels, and prints where the time goes stage by stage (wall seconds and peak memory from the
+CLI's --report), the process's CPU time (user + system, children included: TetGen runs in a
+child), and the ratio to the CGAL Mesh_3 figures quoted in issue 4 for the same volume (21 s
+CPU, 355 MB, 624 k tets; Debian's libcgal-dev is not installed here, so CGAL is not run).
+
+    python3 Testing/Benchmarks/bench_pipeline.py [--cli build/bin/biomesh3d] [--quick]
+
+--quick meshes only the small volume (used by ctest so that the script cannot rot).
+"""
+import argparse
+import json
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+CGAL_CPU_S, CGAL_PEAK_MB, CGAL_TETS = 21.0, 355.0, 624_000
+
+
+def run(cli, dims, workdir, threads):
+    out = os.path.join(workdir, "liver_%s.vtu" % dims)
+    rep = os.path.join(workdir, "liver_%s.json" % dims)
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.monotonic()
+    p = subprocess.run([cli, "tet", "phantom:liver:%s:0.8x0.8x1.5" % dims, "-o", out, "--report", rep,
+                        "--threads", str(threads)], capture_output=True, text=True)
+    wall = time.monotonic() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        sys.exit("biomesh3d failed on %s:\n%s" % (dims, p.stderr))
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return json.load(open(rep)), wall, cpu, after.ru_maxrss / 1024.0
+
+
+def quality(r, metric):
+    for q in r.get("quality", []):
+        if q["material"] == "all" and q["metric"] == metric:
+            return q["minimum"], q["average"]
+    return float("nan"), float("nan")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--cli", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "bin", "biomesh3d"))
+    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--threads", type=int, default=2)
+    a = ap.parse_args()
+    sizes = ["219x176x82"] if a.quick else ["219x176x82", "438x353x165"]
+    rows = []
+    with tempfile.TemporaryDirectory() as d:
+        for dims in sizes:
+            r, wall, cpu, rss = run(a.cli, dims, d, a.threads)
+            voxels = r["stages"][0].get("voxels", 0)
+            tets = next((s.get("cells") for s in r["stages"] if s["name"] == "improve"), None) or \
+                next(s.get("tets") for s in r["stages"] if s["name"] == "tetrahedralize")
+            print("\nliver %s (%.1f M voxels): %d tets, wall %.1f s, CPU %.1f s, peak %.0f MB (CLI: %.0f MiB)"
+                  % (dims, voxels / 1e6, tets, wall, cpu, rss, r.get("peak_memory_mb", 0)))
+            print("  %-22s %9s %10s" % ("stage", "seconds", "peak MiB"))
+            for s in r["stages"]:
+                print("  %-22s %9.2f %10.0f" % (s["name"], s["seconds"], s.get("peak_memory_mb", 0)))
+            sj, dh = quality(r, "ScaledJacobian"), quality(r, "MinDihedralAngle")
+            print("  after improvement: scaled Jacobian min %.3f avg %.3f, min dihedral %.1f degrees"
+                  % (sj[0], sj[1], dh[0]))
+            rows.append((dims, voxels, tets, wall, cpu, rss))
+    if len(rows) == 2:
+        (_, v0, t0, w0, c0, m0), (_, v1, t1, w1, c1, m1) = rows
+        print("\ngrowth from %.1f M to %.1f M voxels (x%.1f): tets x%.1f, CPU x%.1f, peak memory x%.1f"
+              % (v0 / 1e6, v1 / 1e6, v1 / v0, t1 / t0, c1 / c0, m1 / m0))
+        print("against CGAL Mesh_3 (issue 4's figures, 25.5 M voxels): CPU %.1f / %.1f s = %.2f, "
+              "peak %.0f / %.0f MB = %.2f, tets %d / %d"
+              % (c1, CGAL_CPU_S, c1 / CGAL_CPU_S, m1, CGAL_PEAK_MB, m1 / CGAL_PEAK_MB, t1, CGAL_TETS))
+
+
+if __name__ == "__main__":
+    main()
