@@ -727,6 +727,54 @@ public:
     return f;
   }
 
+  // One tet around a node: its corners, the node's corner `which` to be replaced by the trial
+  // position.
+  struct StarTet
+  {
+    double p[4][3];
+    int which = -1;
+  };
+
+  // node_objective for tets over a copied star.
+  double star_objective(std::vector<StarTet>& star, const V3& x, V3* grad, double bound) const
+  {
+    double f = 0;
+    double g[3] = { 0, 0, 0 };
+    for (StarTet& st : star)
+    {
+      for (int a = 0; a < 3; ++a)
+        st.p[st.which][a] = x[size_t(a)];
+      double gt[4][3];
+      const double q = tet_inverse_mean_ratio(st.p, grad ? gt : nullptr);
+      if (!std::isfinite(q))
+        return kInf;
+      double gc[3] = { 0, 0, 0 };
+      if (grad)
+        for (int a = 0; a < 3; ++a)
+          gc[a] += gt[st.which][a];
+      if (power == 1)
+      {
+        f += q;
+        for (int a = 0; a < 3; ++a)
+          g[a] += gc[a];
+      }
+      else
+      {
+        double qp = q;
+        for (int k = 2; k < power; ++k)
+          qp *= q;
+        f += qp * q;
+        for (int a = 0; a < 3; ++a)
+          g[a] += power * qp * gc[a];
+      }
+      if (!grad && f >= bound)
+        return kInf;
+    }
+    if (grad)
+      *grad = { g[0], g[1], g[2] };
+    return f;
+  }
+
   // The part of gradient g (at x) along which node v may move: all of it for free nodes,
   // within the surface for sliding and projected nodes, along the curve for curve nodes.
   V3 tangential(int64_t v, V3 g, const V3& x) const
@@ -819,14 +867,38 @@ public:
         return false;
     }
     V3 x = pos(v);
+    // Tets: the node's cells with their other corners copied once (the line search evaluates
+    // them ~10 times; gathering the corners through the cell list each time cost more than the
+    // arithmetic). The same operations as node_objective, so the same values.
+    thread_local std::vector<StarTet> star;
+    auto objective = [&](const V3& y, V3* gy, double bound)
+    { return tets ? star_objective(star, y, gy, bound) : node_objective(v, y, gy, bound); };
+    if (tets)
+    {
+      star.clear();
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      {
+        StarTet st;
+        const int64_t c = nc[size_t(i)];
+        for (int k = 0; k < 4; ++k)
+        {
+          const int64_t id = m.cells[size_t(4 * c + k)];
+          if (id == v)
+            st.which = k;
+          for (int a = 0; a < 3; ++a)
+            st.p[k][a] = m.points[size_t(3 * id + a)];
+        }
+        star.push_back(st);
+      }
+    }
     V3 g;
-    double f = node_objective(v, x, &g);
+    double f = objective(x, &g, kInf);
     if (!std::isfinite(f))
       return false;
     const double h = local_size(v);
     const V3 x0 = x;
-    const bool moved = descend([&](const V3& y, V3* gy, double bound) { return node_objective(v, y, gy, bound); }, x, f,
-      g, 0.2 * h, 3, 12, [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
+    const bool moved = descend(objective, x, f, g, 0.2 * h, 3, 12,
+      [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
       [&](const V3& y) { return constrain(v, y); }, &stepMemory[size_t(v)]);
     if (moved)
     {
@@ -1735,29 +1807,37 @@ public:
     std::vector<char>& removed, std::vector<std::array<int64_t, 4>>& added,
     std::vector<int32_t>& addedMat, EdgeOracle& edges)
   {
-    std::vector<int64_t> ring;
+    // Rings of 3-7 tets, in fixed arrays (this runs for every edge of the worst fifth of the
+    // tets, and most attempts fail).
+    int64_t ring[7];
+    size_t n = 0;
     for (int64_t i = off[size_t(a)]; i < off[size_t(a + 1)]; ++i)
     {
       const int64_t t = inc[size_t(i)];
       const int64_t* c = m.cells.data() + 4 * t;
       if (c[0] == b || c[1] == b || c[2] == b || c[3] == b)
-        ring.push_back(t);
+      {
+        if (n == 7)
+          return false;
+        ring[n++] = t;
+      }
     }
-    const size_t n = ring.size();
-    if (n < 3 || n > 7)
+    if (n < 3)
       return false;
     const int32_t mat = m.material[size_t(ring[0])];
     double oldMin = kInf;
-    for (int64_t t : ring)
+    for (size_t r = 0; r < n; ++r)
     {
+      const int64_t t = ring[r];
       if (touched[size_t(t)] || !active[size_t(t)] || m.material[size_t(t)] != mat)
         return false;
       oldMin = std::min(oldMin, q[size_t(t)]);
     }
     // Chain the opposite edges into a closed polygon.
-    std::vector<std::pair<int64_t, int64_t>> opp;
-    for (int64_t t : ring)
+    std::pair<int64_t, int64_t> opp[7];
+    for (size_t r = 0; r < n; ++r)
     {
+      const int64_t t = ring[r];
       int64_t o[2], k = 0;
       for (int i = 0; i < 4; ++i)
       {
@@ -1765,10 +1845,21 @@ public:
         if (v != a && v != b)
           o[k++] = v;
       }
-      opp.emplace_back(o[0], o[1]);
+      opp[r] = { o[0], o[1] };
     }
-    std::vector<int64_t> poly{ opp[0].first, opp[0].second };
-    std::vector<char> used(n, 0);
+    struct Poly
+    {
+      int64_t v[7];
+      size_t count = 0;
+      size_t size() const { return count; }
+      int64_t back() const { return v[count - 1]; }
+      int64_t front() const { return v[0]; }
+      void push_back(int64_t x) { v[count++] = x; }
+      int64_t operator[](size_t i) const { return v[i]; }
+    } poly;
+    poly.push_back(opp[0].first);
+    poly.push_back(opp[0].second);
+    char used[7] = { 0, 0, 0, 0, 0, 0, 0 };
     used[0] = 1;
     while (poly.size() < n)
     {
@@ -1883,10 +1974,10 @@ public:
       }
     // Volumes must match (the new tets fill the old star exactly).
     double vOld = 0, vNew = 0;
-    for (int64_t t : ring)
+    for (size_t r = 0; r < n; ++r)
     {
       double p[4][3];
-      load<4>(t, p);
+      load<4>(ring[r], p);
       vOld += tet_signed_volume(p[0], p[1], p[2], p[3]);
     }
     std::vector<std::array<int64_t, 4>> newTets;
@@ -1902,10 +1993,10 @@ public:
     }
     if (std::abs(vNew - vOld) > 1e-9 * std::abs(vOld))
       return false;
-    for (int64_t t : ring)
+    for (size_t r = 0; r < n; ++r)
     {
-      touched[size_t(t)] = 1;
-      removed[size_t(t)] = 1;
+      touched[size_t(ring[r])] = 1;
+      removed[size_t(ring[r])] = 1;
     }
     for (const auto& t : newTets)
     {
