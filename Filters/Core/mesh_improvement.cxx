@@ -688,13 +688,13 @@ public:
     return last;
   }
 
+  // Hexes: the sum of the inverse mean ratios of node v's cells with v at x (the worst corners
+  // weighed inside cell_inverse_quality by the corner power); tets use star_objective. Without
+  // a gradient the sum stops, returning +inf, once it reaches `bound` (the terms are positive
+  // and rounded sums of them never decrease, so whether the full sum is below the bound is
+  // decided exactly).
   double node_objective(int64_t v, const V3& x, V3* grad, double bound = kInf) const
   {
-    // Sum of (inverse mean ratio)^power over the node's cells: power 1 optimises the
-    // average, larger powers weigh the worst cell more (an approximation of max-min).
-    // Without a gradient the sum stops, returning +inf, once it reaches `bound` (the terms are
-    // positive and rounded sums of them never decrease, so whether the full sum is below the
-    // bound is decided exactly).
     double f = 0;
     double g[3] = { 0, 0, 0 };
     for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
@@ -703,22 +703,9 @@ public:
       const double q = cell_inverse_quality(nc[size_t(i)], v, x, grad ? gc : nullptr);
       if (!std::isfinite(q))
         return kInf;
-      if (power == 1 || !tets)
-      {
-        // Hexes weigh their worst corners inside cell_inverse_quality (corner power).
-        f += q;
-        for (int a = 0; a < 3; ++a)
-          g[a] += gc[a];
-      }
-      else
-      {
-        double qp = q;
-        for (int k = 2; k < power; ++k)
-          qp *= q;
-        f += qp * q;
-        for (int a = 0; a < 3; ++a)
-          g[a] += power * qp * gc[a];
-      }
+      f += q;
+      for (int a = 0; a < 3; ++a)
+        g[a] += gc[a];
       if (!grad && f >= bound)
         return kInf;
     }
@@ -735,7 +722,9 @@ public:
     int which = -1;
   };
 
-  // node_objective for tets over a copied star.
+  // Tets: the sum of (inverse mean ratio)^power over a node's copied star with the node at x
+  // (power 1 optimises the average, larger powers weigh the worst cell more, an approximation of
+  // max-min); the bound as in node_objective.
   double star_objective(std::vector<StarTet>& star, const V3& x, V3* grad, double bound) const
   {
     double f = 0;
@@ -869,7 +858,7 @@ public:
     V3 x = pos(v);
     // Tets: the node's cells with their other corners copied once (the line search evaluates
     // them ~10 times; gathering the corners through the cell list each time cost more than the
-    // arithmetic). The same operations as node_objective, so the same values.
+    // arithmetic; the values are those of the gathered corners, bit for bit).
     thread_local std::vector<StarTet> star;
     auto objective = [&](const V3& y, V3* gy, double bound)
     { return tets ? star_objective(star, y, gy, bound) : node_objective(v, y, gy, bound); };
