@@ -13,29 +13,6 @@ namespace
 {
 template <class Rank>
 LabelAgreement agreement(
-  const VolumeMesh& m, const LabelVolume& v, int32_t background, const std::vector<int32_t>& mats);
-}
-
-LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_t background)
-{
-  validate(v);
-  if (m.verts_per_cell != 4)
-    throw InvalidInputError("label agreement needs a tetrahedral mesh");
-  // The tets' materials, in increasing order, and per voxel the rank of the smallest one found
-  // there (1 byte a voxel while there are fewer than 255 materials: 25 M voxels take 25 MB,
-  // not 100).
-  std::vector<int32_t> mats(m.material.begin(), m.material.end());
-  std::sort(mats.begin(), mats.end());
-  mats.erase(std::unique(mats.begin(), mats.end()), mats.end());
-  if (mats.size() < 255)
-    return agreement<uint8_t>(m, v, background, mats);
-  return agreement<int32_t>(m, v, background, mats);
-}
-
-namespace
-{
-template <class Rank>
-LabelAgreement agreement(
   const VolumeMesh& m, const LabelVolume& v, int32_t background, const std::vector<int32_t>& mats)
 {
   const Rank none = std::numeric_limits<Rank>::max();
@@ -105,4 +82,20 @@ LabelAgreement agreement(
   return r;
 }
 } // namespace
+
+LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_t background)
+{
+  validate(v);
+  if (m.verts_per_cell != 4)
+    throw InvalidInputError("label agreement needs a tetrahedral mesh");
+  // The tets' materials, in increasing order, and per voxel the rank of the smallest one found
+  // there (1 byte a voxel while there are fewer than 255 materials: 25 M voxels take 25 MB,
+  // not 100).
+  std::vector<int32_t> mats(m.material.begin(), m.material.end());
+  std::sort(mats.begin(), mats.end());
+  mats.erase(std::unique(mats.begin(), mats.end()), mats.end());
+  if (mats.size() < 255)
+    return agreement<uint8_t>(m, v, background, mats);
+  return agreement<int32_t>(m, v, background, mats);
+}
 } // namespace biomesh

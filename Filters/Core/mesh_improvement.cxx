@@ -737,26 +737,22 @@ public:
       const double q = tet_inverse_mean_ratio(st.p, grad ? gt : nullptr);
       if (!std::isfinite(q))
         return kInf;
-      double gc[3] = { 0, 0, 0 };
-      if (grad)
-        for (int a = 0; a < 3; ++a)
-          gc[a] += gt[st.which][a];
+      // d(q^power) = power q^(power-1) dq.
+      double w = 1;
       if (power == 1)
-      {
         f += q;
-        for (int a = 0; a < 3; ++a)
-          g[a] += gc[a];
-      }
       else
       {
         double qp = q;
         for (int k = 2; k < power; ++k)
           qp *= q;
         f += qp * q;
-        for (int a = 0; a < 3; ++a)
-          g[a] += power * qp * gc[a];
+        w = power * qp;
       }
-      if (!grad && f >= bound)
+      if (grad)
+        for (int a = 0; a < 3; ++a)
+          g[a] += w * gt[st.which][a];
+      else if (f >= bound)
         return kInf;
     }
     if (grad)
@@ -869,14 +865,10 @@ public:
       {
         StarTet st;
         const int64_t c = nc[size_t(i)];
+        load<4>(c, st.p);
         for (int k = 0; k < 4; ++k)
-        {
-          const int64_t id = m.cells[size_t(4 * c + k)];
-          if (id == v)
+          if (m.cells[size_t(4 * c + k)] == v)
             st.which = k;
-          for (int a = 0; a < 3; ++a)
-            st.p[k][a] = m.points[size_t(3 * id + a)];
-        }
         star.push_back(st);
       }
     }
@@ -941,9 +933,7 @@ public:
     // edge must not exist" test (an edge exists when a tet around one end holds the other, or
     // a flip of this pass made it). The pass used to build a sorted table of all faces and a
     // hash set of all edges each call (~0.8 s a call on 400 k tets).
-    const std::vector<int64_t>& off = nc_off;
-    const std::vector<int64_t>& inc = nc;
-    EdgeOracle edges{ m.cells, off, inc, {} };
+    EdgeOracle edges{ m.cells, nc_off, nc, {} };
 
     // Edge removal around interior edges of the worst tets first.
     const int64_t worstCount = std::max<int64_t>(1, nt / 5);
@@ -970,7 +960,7 @@ public:
           const uint64_t key = EdgeOracle::key(a, b);
           if (failed.count(key))
             continue;
-          done = try_edge_removal(a, b, off, inc, q, touched, removed, added, addedMat, edges);
+          done = try_edge_removal(a, b, q, touched, removed, added, addedMat, edges);
           if (!done)
             failed.insert(key);
         }
@@ -997,27 +987,10 @@ public:
           std::array<int64_t, 3> k{ m.cells[size_t(4 * t + fv[i][0])],
             m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])] };
           std::sort(k.begin(), k.end());
-          // The two lowest-numbered tets holding the face.
-          int64_t t1 = -1, t2 = -1;
-          for (int64_t x = off[size_t(k[0])]; x < off[size_t(k[0] + 1)]; ++x)
-          {
-            const int64_t u = inc[size_t(x)];
-            const int64_t* c = m.cells.data() + 4 * u;
-            int hits = 0;
-            for (int w = 0; w < 4; ++w)
-              hits += (c[w] == k[1]) + (c[w] == k[2]);
-            if (hits != 2)
-              continue;
-            if (t1 < 0 || u < t1)
-            {
-              t2 = t1;
-              t1 = u;
-            }
-            else if (t2 < 0 || u < t2)
-              t2 = u;
-          }
-          if (t2 >= 0)
-            faces.push_back({ k, t1, t2 });
+          // The face's two tets (the mesh was checked to have no face in three).
+          const int64_t u = face_neighbour(t, k[0], k[1], k[2]);
+          if (u >= 0)
+            faces.push_back({ k, std::min(t, u), std::max(t, u) });
         }
       }
       std::sort(faces.begin(), faces.end(),
@@ -1106,6 +1079,25 @@ public:
     return flips;
   }
 
+  // The other tet holding the face (k0, k1, k2) of tet t, found through k0's node-cell list
+  // (the lowest-numbered, were there several); -1 on the boundary.
+  int64_t face_neighbour(int64_t t, int64_t k0, int64_t k1, int64_t k2) const
+  {
+    for (int64_t x = nc_off[size_t(k0)]; x < nc_off[size_t(k0 + 1)]; ++x)
+    {
+      const int64_t u = nc[size_t(x)];
+      if (u == t)
+        continue;
+      const int64_t* c = m.cells.data() + 4 * u;
+      int hits = 0;
+      for (int w = 0; w < 4; ++w)
+        hits += (c[w] == k1) + (c[w] == k2);
+      if (hits == 2)
+        return u;
+    }
+    return -1;
+  }
+
   // The active cells whose quality q is below `threshold`, worst first (ties by id).
   std::vector<int64_t> worst_first(const std::vector<double>& q, double threshold) const
   {
@@ -1137,25 +1129,12 @@ public:
     // on 400 k tets).
     auto nbr_of = [&](int64_t t, int i) -> int64_t
     {
-      const int64_t k0 = m.cells[size_t(4 * t + fv[i][0])], k1 = m.cells[size_t(4 * t + fv[i][1])],
-                    k2 = m.cells[size_t(4 * t + fv[i][2])];
-      for (int64_t x = nc_off[size_t(k0)]; x < nc_off[size_t(k0 + 1)]; ++x)
-      {
-        const int64_t u = nc[size_t(x)];
-        if (u == t)
-          continue;
-        const int64_t* c = m.cells.data() + 4 * u;
-        int hits = 0;
-        for (int w = 0; w < 4; ++w)
-          hits += (c[w] == k1) + (c[w] == k2);
-        if (hits != 2)
-          continue;
-        return m.material[size_t(u)] == m.material[size_t(t)] && active[size_t(t)] &&
-            active[size_t(u)]
-          ? u
-          : -1;
-      }
-      return -1;
+      const int64_t u = face_neighbour(t, m.cells[size_t(4 * t + fv[i][0])],
+        m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])]);
+      return u >= 0 && m.material[size_t(u)] == m.material[size_t(t)] && active[size_t(t)] &&
+          active[size_t(u)]
+        ? u
+        : -1;
     };
     std::vector<double> q(static_cast<size_t>(nt));
     parallel_for(nt, 8192,
@@ -1791,8 +1770,7 @@ public:
     return true;
   }
 
-  bool try_edge_removal(int64_t a, int64_t b, const std::vector<int64_t>& off,
-    const std::vector<int64_t>& inc, const std::vector<double>& q, std::vector<char>& touched,
+  bool try_edge_removal(int64_t a, int64_t b, const std::vector<double>& q, std::vector<char>& touched,
     std::vector<char>& removed, std::vector<std::array<int64_t, 4>>& added,
     std::vector<int32_t>& addedMat, EdgeOracle& edges)
   {
@@ -1800,9 +1778,9 @@ public:
     // tets, and most attempts fail).
     int64_t ring[7];
     size_t n = 0;
-    for (int64_t i = off[size_t(a)]; i < off[size_t(a + 1)]; ++i)
+    for (int64_t i = nc_off[size_t(a)]; i < nc_off[size_t(a + 1)]; ++i)
     {
-      const int64_t t = inc[size_t(i)];
+      const int64_t t = nc[size_t(i)];
       const int64_t* c = m.cells.data() + 4 * t;
       if (c[0] == b || c[1] == b || c[2] == b || c[3] == b)
       {

@@ -609,6 +609,18 @@ public:
     }
   }
 
+  // Squared distance from p to the box [lo, hi] (0 inside).
+  static double box_distance2(const V3& p, const double lo[3], const double hi[3])
+  {
+    double d2 = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double t = p[size_t(a)] < lo[a] ? lo[a] - p[size_t(a)] : (p[size_t(a)] > hi[a] ? p[size_t(a)] - hi[a] : 0.0);
+      d2 += t * t;
+    }
+    return d2;
+  }
+
   // Closest point to p on the input faces of material pair pr, within two grid cells. The 27
   // cells around p are visited nearest first and those farther from p than the best face so
   // far are skipped (the relaxation's projections were 9 % of the liver pipeline's CPU time,
@@ -635,16 +647,10 @@ public:
       for (int64_t y = lo[1]; y <= hi[1]; ++y)
         for (int64_t x = lo[0]; x <= hi[0]; ++x)
         {
-          const int64_t q[3] = { x, y, z };
-          double d2 = 0;
-          for (int a = 0; a < 3; ++a)
-          {
-            const double cl = glo[a] + double(q[a]) * gh, ch = cl + gh;
-            const double t = p[size_t(a)] < cl ? cl - p[size_t(a)]
-                                               : (p[size_t(a)] > ch ? p[size_t(a)] - ch : 0.0);
-            d2 += t * t;
-          }
-          near[count] = { d2, count, x + gn[0] * (y + gn[1] * z) };
+          const double cl[3] = { glo[0] + double(x) * gh, glo[1] + double(y) * gh,
+            glo[2] + double(z) * gh };
+          const double ch[3] = { cl[0] + gh, cl[1] + gh, cl[2] + gh };
+          near[count] = { box_distance2(p, cl, ch), count, x + gn[0] * (y + gn[1] * z) };
           ++count;
         }
     std::sort(near, near + count,
@@ -679,15 +685,8 @@ public:
         // Faces whose box is farther than the best face cannot be nearer (or tie).
         if (bestFace >= 0)
         {
-          double d2 = 0;
-          for (int a = 0; a < 3; ++a)
-          {
-            const double t = p[size_t(a)] < double(en.lo[a])
-              ? double(en.lo[a]) - p[size_t(a)]
-              : (p[size_t(a)] > double(en.hi[a]) ? p[size_t(a)] - double(en.hi[a]) : 0.0);
-            d2 += t * t;
-          }
-          if (d2 > best * best * (1 + 1e-9))
+          const double lo[3] = { en.lo[0], en.lo[1], en.lo[2] }, hi[3] = { en.hi[0], en.hi[1], en.hi[2] };
+          if (box_distance2(p, lo, hi) > best * best * (1 + 1e-9))
             continue;
         }
         const int64_t f = en.f;
