@@ -476,6 +476,21 @@ double regular_tet_volume(double h)
 }
 } // namespace
 
+double interior_max_volume(const SurfaceMesh& s, double edge_factor)
+{
+  double sum = 0;
+  int64_t n = 0;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+    for (int i = 0; i < 3; ++i)
+    {
+      const double* a = s.points.data() + 3 * s.faces[size_t(3 * f + i)];
+      const double* b = s.points.data() + 3 * s.faces[size_t(3 * f + (i + 1) % 3)];
+      sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+      ++n;
+    }
+  return n && edge_factor > 0 ? regular_tet_volume(edge_factor * sum / double(n)) : 0.0;
+}
+
 double electrode_size_at(const TetrahedralizeParams& p, const double x[3])
 {
   double h = HUGE_VAL;
@@ -714,20 +729,7 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   if (p.interior_edge_factor < 0 || !std::isfinite(p.interior_edge_factor))
     throw InvalidInputError("the interior edge factor must be 0 (off) or positive");
   if (p.interior_edge_factor > 0 && p.max_volume == 0)
-  {
-    double sum = 0;
-    int64_t n = 0;
-    for (int64_t f = 0; f < s.face_count(); ++f)
-      for (int i = 0; i < 3; ++i)
-      {
-        const double* a = s.points.data() + 3 * s.faces[size_t(3 * f + i)];
-        const double* b = s.points.data() + 3 * s.faces[size_t(3 * f + (i + 1) % 3)];
-        sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
-        ++n;
-      }
-    const double h = n ? p.interior_edge_factor * sum / double(n) : 0;
-    p.max_volume = regular_tet_volume(h);
-  }
+    p.max_volume = interior_max_volume(s, p.interior_edge_factor);
   const std::string sw = tetgen_switches(p);
   TetGenOutput o;
   TetGenStatus st = run_tetgen(sw, in, o, limits, prog.sub(0.02, 0.85));

@@ -64,6 +64,10 @@ struct TetrahedralizeParams
   int64_t memory_limit = 0;
 };
 
+/// The volume bound that interior_edge_factor gives on surface s: the volume of a regular tet
+/// whose edge is edge_factor times the mean edge of s (0 for an empty surface or factor).
+double interior_max_volume(const SurfaceMesh& s, double edge_factor);
+
 /// What tetrahedralize() found and did, for reports.
 struct TetrahedralizeReport
 {

@@ -96,17 +96,25 @@ TEST(SurfaceAcceptance, DecimateNinetyPercentTorso128)
 TEST(SurfaceAcceptance, SurfaceRouteAgainstStairStepRouteTorso128)
 {
   const Torso128& t = torso();
-  // The same TetGen settings for both routes: -pq1.414 and the boundary kept (-Y), which is
-  // what `biomesh3d tet` uses after decimation.
+  // The same TetGen switches for both surfaces, those `biomesh3d tet` uses after decimation:
+  // -pq1.414, the boundary kept (-Y) and the interior volume bound from 1.6x the decimated
+  // surface's mean edge (-a; applied to the stair-step surface as the same number).
   TetrahedralizeParams tp;
   tp.keep_boundary = true;
+  tp.max_volume = interior_max_volume(t.decimated, 1.6);
   const VolumeMesh stair = tetrahedralize(t.stair, tp);
   const VolumeMesh smooth = tetrahedralize(t.decimated, tp);
-  TetrahedralizeParams split;
-  const VolumeMesh stairDefault = tetrahedralize(t.stair, split);
-  print_quality("stair-step -pq1.414", stairDefault);
-  print_quality("stair-step -pq1.414Y", stair);
-  print_quality("fair+decimate -pq1.414Y", smooth);
+  std::printf("TetGen -pq1.414Y -a%.3f on both:\n", tp.max_volume);
+  print_quality("stair-step", stair);
+  print_quality("fair+decimate", smooth);
+  // For the record, without the volume bound (not asserted: there the average scaled
+  // Jacobian of the decimated route is ~2 % lower, 0.495 against 0.506, because a fifth of
+  // the stair-step route's tets fill the grid-aligned layers between parallel sheets).
+  TetrahedralizeParams unbounded;
+  unbounded.keep_boundary = true;
+  std::printf("TetGen -pq1.414Y on both:\n");
+  print_quality("stair-step", tetrahedralize(t.stair, unbounded));
+  print_quality("fair+decimate", tetrahedralize(t.decimated, unbounded));
   EXPECT_GE(double(stair.cell_count()), 5.0 * double(smooth.cell_count()))
     << "at least 5x fewer tets";
   const LabelAgreement a = label_agreement(smooth, t.volume);
@@ -115,10 +123,9 @@ TEST(SurfaceAcceptance, SurfaceRouteAgainstStairStepRouteTorso128)
   const auto qs = summarize_quality(mesh_quality(stair), stair.material);
   const auto qm = summarize_quality(mesh_quality(smooth), smooth.material);
   EXPECT_GE(qm[0].minimum, qs[0].minimum) << "minimum scaled Jacobian no worse";
+  EXPECT_GE(qm[0].average, qs[0].average) << "average scaled Jacobian no worse";
   EXPECT_GE(qm[4].minimum, qs[4].minimum) << "minimum dihedral angle no worse";
-  // The average scaled Jacobian is ~4 % lower (more of the tets touch the coarse boundary):
-  // asserted within 5 %, not "no worse".
-  EXPECT_GE(qm[0].average, 0.95 * qs[0].average);
+  EXPECT_EQ(count_inverted(smooth), 0);
 }
 
 // Tets from the remeshed nets surface beside the decimated stair-step route, the same TetGen
