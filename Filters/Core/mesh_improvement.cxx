@@ -1994,12 +1994,27 @@ public:
         nc[size_t(fill[size_t(v)]++)] = c;
       }
     // Edge neighbours, gathered per node from its cells (sorted, unique): counted, then
-    // filled, each in parallel over the nodes.
+    // filled, each in parallel over the nodes. Duplicates are dropped as they are met (a
+    // per-thread stamp per node), so that only the ~15 distinct neighbours are sorted, not the
+    // ~65 corners of the node's tets.
     static const int hexEdges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
       { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
-    auto gather = [&](int64_t v, std::vector<int64_t>& l)
+    auto gather = [&](int64_t v, std::vector<int64_t>& l, std::vector<uint32_t>& mark, uint32_t& stamp, bool sorted)
     {
       l.clear();
+      if (++stamp == 0) // wrapped: clear the stamps of earlier nodes
+      {
+        std::fill(mark.begin(), mark.end(), 0u);
+        stamp = 1;
+      }
+      auto add = [&](int64_t w)
+      {
+        if (mark[size_t(w)] != stamp)
+        {
+          mark[size_t(w)] = stamp;
+          l.push_back(w);
+        }
+      };
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
       {
         const int64_t* cv = m.cells.data() + nvc * nc[size_t(i)];
@@ -2007,43 +2022,47 @@ public:
         {
           for (int k = 0; k < 4; ++k)
             if (cv[k] != v)
-              l.push_back(cv[k]);
+              add(cv[k]);
         }
         else
           for (const auto& e : hexEdges)
           {
             if (cv[e[0]] == v)
-              l.push_back(cv[e[1]]);
+              add(cv[e[1]]);
             else if (cv[e[1]] == v)
-              l.push_back(cv[e[0]]);
+              add(cv[e[0]]);
           }
       }
-      std::sort(l.begin(), l.end());
-      l.erase(std::unique(l.begin(), l.end()), l.end());
+      if (sorted)
+        std::sort(l.begin(), l.end());
     };
     nb_off.assign(size_t(np) + 1, 0);
-    parallel_for(np, 4096,
-      [&](int64_t b, int64_t e)
+    for (int pass = 0; pass < 2; ++pass)
+    {
+      if (pass == 1)
       {
-        std::vector<int64_t> l;
-        for (int64_t v = b; v < e; ++v)
+        std::partial_sum(nb_off.begin(), nb_off.end(), nb_off.begin());
+        nb.resize(size_t(nb_off.back()));
+      }
+      parallel_for(np, 4096,
+        [&](int64_t b, int64_t e)
         {
-          gather(v, l);
-          nb_off[size_t(v + 1)] = int64_t(l.size());
-        }
-      });
-    std::partial_sum(nb_off.begin(), nb_off.end(), nb_off.begin());
-    nb.resize(size_t(nb_off.back()));
-    parallel_for(np, 4096,
-      [&](int64_t b, int64_t e)
-      {
-        std::vector<int64_t> l;
-        for (int64_t v = b; v < e; ++v)
-        {
-          gather(v, l);
-          std::copy(l.begin(), l.end(), nb.begin() + nb_off[size_t(v)]);
-        }
-      });
+          // Stamps grow per thread across calls, so stale ones never match.
+          thread_local std::vector<uint32_t> mark;
+          thread_local uint32_t stamp = 0;
+          if (mark.size() < size_t(np))
+            mark.resize(size_t(np), 0u);
+          std::vector<int64_t> l;
+          for (int64_t v = b; v < e; ++v)
+          {
+            gather(v, l, mark, stamp, pass == 1);
+            if (pass == 0)
+              nb_off[size_t(v + 1)] = int64_t(l.size());
+            else
+              std::copy(l.begin(), l.end(), nb.begin() + nb_off[size_t(v)]);
+          }
+        });
+    }
     // Greedy colouring of the movable nodes: no two nodes of a colour share a cell. Each node
     // takes the smallest colour none of its already coloured cell neighbours has (`seen`
     // stamps the colours met; for tets the cell neighbours are the edge neighbours).
