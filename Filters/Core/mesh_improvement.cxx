@@ -24,6 +24,49 @@ namespace
 using geom::V3;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+// Morton (Z-order) keys of points in a box: 21 bits per axis, interleaved. `scale` maps the
+// box's longest side onto the 21 bits.
+struct MortonFrame
+{
+  double lo[3] = { kInf, kInf, kInf };
+  double scale = 0;
+  explicit MortonFrame(const std::vector<double>& xyz)
+  {
+    double hi[3] = { -kInf, -kInf, -kInf };
+    for (size_t i = 0; i + 2 < xyz.size(); i += 3)
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], xyz[i + size_t(k)]);
+        hi[k] = std::max(hi[k], xyz[i + size_t(k)]);
+      }
+    double side = 0;
+    for (int k = 0; k < 3; ++k)
+      side = std::max(side, hi[k] - lo[k]);
+    scale = side > 0 ? double((1 << 21) - 1) / side : 0.0;
+  }
+  // Spreads the low 21 bits of x to every third bit.
+  static uint64_t spread(uint64_t x)
+  {
+    x &= 0x1fffff;
+    x = (x | x << 32) & 0x1f00000000ffffULL;
+    x = (x | x << 16) & 0x1f0000ff0000ffULL;
+    x = (x | x << 8) & 0x100f00f00f00f00fULL;
+    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
+    x = (x | x << 2) & 0x1249249249249249ULL;
+    return x;
+  }
+  uint64_t code(const double x[3]) const
+  {
+    uint64_t c = 0;
+    for (int k = 0; k < 3; ++k)
+    {
+      const double q = (x[k] - lo[k]) * scale; // NaN-free inputs (validated)
+      c |= spread(uint64_t(std::min(std::max(q, 0.0), double((1 << 21) - 1)))) << k;
+    }
+    return c;
+  }
+};
+
 // Regular tet reference: W columns e1, (1/2, sqrt(3)/2, 0), (1/2, sqrt(3)/6, sqrt(2/3));
 // Winv is its inverse (upper triangular).
 const double kWinv[3][3] = { { 1.0, -1.0 / std::sqrt(3.0), -1.0 / std::sqrt(6.0) },
@@ -1758,6 +1801,45 @@ public:
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
+    sort_cells_spatially();
+  }
+
+  // Orders the cells along a Morton curve of their centroids and rebuilds the adjacency. A
+  // node's cells then sit close together in memory: in TetGen's order they are scattered over
+  // the whole cell array, and gathering a node's star missed the cache on almost every cell
+  // (liver mesh, 391 k tets: 64 % of the neighbour-list time was the load of a cell's first
+  // node). Only for tets with topological changes, whose passes renumber the cells anyway.
+  void sort_cells_spatially()
+  {
+    const int64_t nt = m.cell_count();
+    const MortonFrame frame(m.points);
+    std::vector<std::pair<uint64_t, int64_t>> key(static_cast<size_t>(nt));
+    parallel_for(nt, 8192,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t c = b; c < e; ++c)
+        {
+          double x[3] = { 0, 0, 0 };
+          for (int i = 0; i < nvc; ++i)
+            for (int k = 0; k < 3; ++k)
+              x[k] += m.points[size_t(3 * m.cells[size_t(nvc * c + i)] + k)] / nvc;
+          key[size_t(c)] = { frame.code(x), c };
+        }
+      });
+    std::sort(key.begin(), key.end());
+    std::vector<int64_t> cells(m.cells.size());
+    std::vector<int32_t> mats(static_cast<size_t>(nt));
+    std::vector<char> act(static_cast<size_t>(nt));
+    for (int64_t i = 0; i < nt; ++i)
+    {
+      const int64_t c = key[size_t(i)].second;
+      std::copy(m.cells.begin() + nvc * c, m.cells.begin() + nvc * (c + 1), cells.begin() + nvc * i);
+      mats[size_t(i)] = m.material[size_t(c)];
+      act[size_t(i)] = active[size_t(c)];
+    }
+    m.cells.swap(cells);
+    m.material.swap(mats);
+    active.swap(act);
     rebuild();
   }
 
@@ -2523,7 +2605,45 @@ VolumeMesh improve_mesh(
   ImproveReport& r = report ? *report : local;
   r = ImproveReport();
   summarize(mesh, r.min_quality_before, r.mean_quality_before, r.inverted_before);
-  Improver imp(mesh, p, r);
+  // Tets under the full method: the nodes are numbered along a Morton curve for the run (the
+  // cells too, inside the Improver) and put back in their order afterwards (new nodes follow).
+  // In TetGen's order neighbouring nodes are far apart in memory, and gathering a node's star
+  // missed the cache on nearly every cell and point.
+  const bool renumber = mesh.verts_per_cell == 4 && p.method == ImproveMethod::Full && p.topological;
+  const int64_t np0 = mesh.point_count();
+  std::vector<int64_t> oldOf; // run's node id -> input node id
+  ImproveParams runParams;
+  VolumeMesh sorted;
+  if (renumber)
+  {
+    const MortonFrame frame(mesh.points);
+    std::vector<std::pair<uint64_t, int64_t>> key(static_cast<size_t>(np0));
+    for (int64_t i = 0; i < np0; ++i)
+      key[size_t(i)] = { frame.code(mesh.points.data() + 3 * i), i };
+    std::sort(key.begin(), key.end());
+    oldOf.resize(size_t(np0));
+    std::vector<int64_t> newOf(static_cast<size_t>(np0));
+    sorted.verts_per_cell = 4;
+    sorted.points.resize(mesh.points.size());
+    for (int64_t k = 0; k < np0; ++k)
+    {
+      const int64_t o = key[size_t(k)].second;
+      oldOf[size_t(k)] = o;
+      newOf[size_t(o)] = k;
+      std::copy(mesh.points.begin() + 3 * o, mesh.points.begin() + 3 * o + 3, sorted.points.begin() + 3 * k);
+    }
+    sorted.cells.resize(mesh.cells.size());
+    for (size_t i = 0; i < mesh.cells.size(); ++i)
+      sorted.cells[i] = newOf[size_t(mesh.cells[i])];
+    sorted.material = mesh.material;
+    runParams = p;
+    for (int64_t& id : runParams.pinned)
+      id = newOf[size_t(id)];
+    for (int64_t& id : runParams.projected)
+      id = newOf[size_t(id)];
+  }
+  Improver imp(renumber ? sorted : mesh, renumber ? runParams : p, r);
+  sorted = VolumeMesh(); // the Improver has its copy
   if (r.free_nodes + r.sliding_nodes == 0)
     throw InvalidInputError("every node is fixed (pinned, on the boundary or outside the selected "
                             "materials): nothing to improve");
@@ -2552,6 +2672,8 @@ VolumeMesh improve_mesh(
       auto clock = [] { return std::chrono::steady_clock::now(); };
       auto secs = [](std::chrono::steady_clock::time_point a)
       { return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count(); };
+      if (p.topological && imp.tets)
+        imp.sort_cells_spatially();
       auto t0 = clock();
       imp.shape(4);
       r.seconds_smoothing += secs(t0);
@@ -2612,6 +2734,20 @@ VolumeMesh improve_mesh(
   }
   summarize(imp.m, r.min_quality_after, r.mean_quality_after, r.inverted_after);
   prog(1.0);
-  return imp.m;
+  VolumeMesh out = std::move(imp.m);
+  if (renumber)
+  {
+    std::vector<double> pts(out.points.size());
+    for (int64_t k = 0; k < out.point_count(); ++k)
+    {
+      const int64_t to = k < np0 ? oldOf[size_t(k)] : k;
+      std::copy(out.points.begin() + 3 * k, out.points.begin() + 3 * k + 3, pts.begin() + 3 * to);
+    }
+    out.points.swap(pts);
+    for (int64_t& id : out.cells)
+      if (id < np0)
+        id = oldOf[size_t(id)];
+  }
+  return out;
 }
 } // namespace biomesh
