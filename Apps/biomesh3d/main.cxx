@@ -225,6 +225,19 @@ double child_peak_memory_mb()
   return double(ru.ru_maxrss) / 1024.0;
 }
 
+// CPU seconds (user + system) of this process and its finished children (TetGen) so far.
+double cpu_seconds_so_far()
+{
+  double t = 0;
+  for (int who : { RUSAGE_SELF, RUSAGE_CHILDREN })
+  {
+    struct rusage ru;
+    getrusage(who, &ru);
+    t += double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+  }
+  return t;
+}
+
 struct Stage
 {
   std::string name;
@@ -232,6 +245,8 @@ struct Stage
   std::vector<std::pair<std::string, double>> counts;
   // Peak resident memory of this process so far (MiB), taken when the stage is recorded.
   double peak_mb = biomesh::io::peak_memory_mb();
+  // CPU time so far, when the stage is recorded.
+  double cpu_at = cpu_seconds_so_far();
 };
 
 struct Report
@@ -244,12 +259,19 @@ struct Report
   std::map<int, std::array<double, 3>> materials;
   double agreement = -1; // fraction of voxel centres in a tet of their label
 
+  // CPU seconds of stage i: since the previous stage was recorded (the first: since start).
+  double stage_cpu(size_t i) const { return stages[i].cpu_at - (i ? stages[i - 1].cpu_at : 0.0); }
+
   void print_stage(const Stage& s) const
   {
     std::printf("  %-22s %8.3f s", s.name.c_str(), s.seconds);
     for (const auto& c : s.counts)
       std::printf("  %s %.0f", c.first.c_str(), c.second);
-    std::printf("  (peak %.0f MiB)\n", s.peak_mb);
+    const size_t i = size_t(&s - stages.data());
+    if (i < stages.size())
+      std::printf("  (peak %.0f MiB, CPU %.2f s)\n", s.peak_mb, stage_cpu(i));
+    else
+      std::printf("  (peak %.0f MiB)\n", s.peak_mb);
     std::fflush(stdout);
   }
 
@@ -263,9 +285,11 @@ struct Report
     j.value("peak_memory_mb", biomesh::io::peak_memory_mb());
     j.value("tetgen_peak_memory_mb", child_peak_memory_mb());
     j.begin_array("stages");
-    for (const auto& s : stages)
+    for (size_t i = 0; i < stages.size(); ++i)
     {
+      const Stage& s = stages[i];
       j.begin_object().value("name", s.name).value("seconds", s.seconds).value("peak_memory_mb", s.peak_mb);
+      j.value("cpu_seconds", stage_cpu(i));
       for (const auto& c : s.counts)
         j.value(c.first.c_str(), c.second);
       j.end_object();

@@ -3,8 +3,8 @@
 
 Runs the default pipeline (stair-step, fair, decimate, check, TetGen, improvement) on the liver
 phantom at full size (438x353x165 = 25.5 M voxels, 0.8x0.8x1.5 mm, 4 labels) and at 1/8 of the
-voxels, and prints where the time goes stage by stage (wall seconds and peak memory from the
-CLI's --report), the process's CPU time (user + system, children included: TetGen runs in a
+voxels, and prints where the time goes stage by stage (wall and CPU seconds and peak memory from
+the CLI's --report), the process's CPU time (user + system, children included: TetGen runs in a
 child), and the ratio to the CGAL Mesh_3 figures quoted in issue 4 for the same volume (21 s
 CPU, 355 MB, 624 k tets; Debian's libcgal-dev is not installed here, so CGAL is not run).
 
@@ -62,9 +62,10 @@ def main():
                 next(s.get("tets") for s in r["stages"] if s["name"] == "tetrahedralize")
             print("\nliver %s (%.1f M voxels): %d tets, wall %.1f s, CPU %.1f s, peak %.0f MB (CLI: %.0f MiB)"
                   % (dims, voxels / 1e6, tets, wall, cpu, rss, r.get("peak_memory_mb", 0)))
-            print("  %-22s %9s %10s" % ("stage", "seconds", "peak MiB"))
+            print("  %-22s %9s %9s %10s" % ("stage", "seconds", "CPU s", "peak MiB"))
             for s in r["stages"]:
-                print("  %-22s %9.2f %10.0f" % (s["name"], s["seconds"], s.get("peak_memory_mb", 0)))
+                print("  %-22s %9.2f %9.2f %10.0f" % (s["name"], s["seconds"], s.get("cpu_seconds", float("nan")),
+                                                    s.get("peak_memory_mb", 0)))
             sj, dh = quality(r, "ScaledJacobian"), quality(r, "MinDihedralAngle")
             print("  after improvement: scaled Jacobian min %.3f avg %.3f, min dihedral %.1f degrees"
                   % (sj[0], sj[1], dh[0]))
