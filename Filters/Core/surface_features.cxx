@@ -24,9 +24,13 @@ int64_t SurfaceFeatures::find_edge(int64_t a, int64_t b) const
 {
   if (a > b)
     std::swap(a, b);
+  if (a < 0 || size_t(a) + 1 >= edge_offsets.size())
+    return -1;
+  // Within a's few edges (the whole sorted list took a binary search over every edge).
+  const auto first = edges.begin() + edge_offsets[size_t(a)], last = edges.begin() + edge_offsets[size_t(a) + 1];
   const std::array<int64_t, 2> key{ a, b };
-  auto it = std::lower_bound(edges.begin(), edges.end(), key);
-  return it != edges.end() && *it == key ? int64_t(it - edges.begin()) : -1;
+  auto it = std::lower_bound(first, last, key);
+  return it != last && *it == key ? int64_t(it - edges.begin()) : -1;
 }
 
 SurfaceFeatures classify_surface(const SurfaceMesh& s)
@@ -87,6 +91,11 @@ SurfaceFeatures classify_surface(const SurfaceMesh& s)
     F.edge_is_feature.push_back(sheet ? 0 : 1);
     i = j;
   }
+
+  F.edge_offsets.assign(size_t(nv) + 1, 0);
+  for (const auto& e : F.edges)
+    F.edge_offsets[size_t(e[0]) + 1]++;
+  std::partial_sum(F.edge_offsets.begin(), F.edge_offsets.end(), F.edge_offsets.begin());
 
   // Vertex -> faces and vertex -> neighbours.
   std::vector<int64_t> deg(size_t(nv) + 1, 0);

@@ -29,6 +29,8 @@ struct SurfaceFeatures
 {
   /// Unique undirected edges (a < b), sorted.
   std::vector<std::array<int64_t, 2>> edges;
+  /// Per vertex a, the range of `edges` starting at a: [edge_offsets[a], edge_offsets[a + 1]).
+  std::vector<int64_t> edge_offsets;
   /// CSR lists of the faces around each edge.
   std::vector<int64_t> edge_face_offsets, edge_faces;
   std::vector<uint8_t> edge_is_feature;
