@@ -110,30 +110,32 @@ bool triangles_intersect(const V3 t1[3], const V3 t2[3], int shared)
 {
   if (shared >= 3)
     return true; // a duplicate face
-  // Sides of t2's vertices against t1's plane (a shared vertex, first, is on it exactly).
+  // Sides of t2's vertices against t1's plane (a shared vertex, first, lies on it exactly).
   int o[3];
   for (int i = 0; i < 3; ++i)
     o[i] = i < shared ? 0 : orient3d(t1[0], t1[1], t1[2], t2[i]);
   const bool coplanar = o[0] == 0 && o[1] == 0 && o[2] == 0;
-  // Separated by a plane: the vertices of one triangle that are not shared all strictly on one
-  // side of the other's plane (then the triangles meet at most in what they share). Decides
-  // most pairs with three orientation tests instead of the segment tests below.
+  // Each triangle's unshared vertices strictly on one side of the other's plane: every segment
+  // test below starts with exactly these orientations and would say no, so decide here (four
+  // or six orientation tests instead of up to thirteen). Either side alone is not enough to
+  // give the same answer as the segment tests near touching configurations.
   if (!coplanar && shared < 2)
   {
     auto one_side = [shared](const int* q)
     {
       for (int i = shared + 1; i < 3; ++i)
-        if (q[i] == 0 || q[i] != q[shared])
+        if (q[i] != q[shared])
           return false;
       return q[shared] != 0;
     };
     if (one_side(o))
-      return false;
-    int p[3];
-    for (int i = 0; i < 3; ++i)
-      p[i] = i < shared ? 0 : orient3d(t2[0], t2[1], t2[2], t1[i]);
-    if (one_side(p))
-      return false;
+    {
+      int p[3];
+      for (int i = 0; i < 3; ++i)
+        p[i] = i < shared ? 0 : orient3d(t2[0], t2[1], t2[2], t1[i]);
+      if (one_side(p))
+        return false;
+    }
   }
   if (shared == 2)
   {
