@@ -60,8 +60,13 @@ struct MortonFrame
     uint64_t c = 0;
     for (int k = 0; k < 3; ++k)
     {
-      const double q = (x[k] - lo[k]) * scale; // NaN-free inputs (validated)
-      c |= spread(uint64_t(std::min(std::max(q, 0.0), double((1 << 21) - 1)))) << k;
+      // Clamped into the 21 bits; NaN (a non-finite point: not validated here) goes to 0, as
+      // converting it to an integer would be undefined.
+      double q = (x[k] - lo[k]) * scale;
+      if (!(q > 0))
+        q = 0;
+      q = std::min(q, double((1 << 21) - 1));
+      c |= spread(uint64_t(q)) << k;
     }
     return c;
   }
@@ -2561,6 +2566,9 @@ VolumeMesh improve_mesh(
   if (mesh.cell_count() == 0)
     throw InvalidInputError("the mesh has no cells");
   validate_cells(mesh, true); // node ids in range, one material per cell
+  for (size_t i = 0; i < mesh.points.size(); ++i)
+    if (!std::isfinite(mesh.points[i]))
+      throw InvalidInputError("node " + std::to_string(i / 3) + " has a non-finite coordinate");
   // Cells that repeat a node, or tet faces shared by more than two tets, are not a mesh the
   // improvement can work on (found by fuzzing: edge removal read past its ring).
   {

@@ -293,6 +293,22 @@ TEST(MeshImprovement, BadInput)
   VolumeMesh nomat = m;
   nomat.material.pop_back();
   EXPECT_THROW(improve_mesh(nomat, {}), InvalidInputError);
+  // A non-finite node is refused with its id (the full method's Morton numbering would
+  // otherwise convert NaN to an integer).
+  for (double x : { std::nan(""), HUGE_VAL })
+  {
+    VolumeMesh nan = m;
+    nan.points[size_t(3 * 7 + 1)] = x;
+    try
+    {
+      improve_mesh(nan, {});
+      ADD_FAILURE() << "no error for a non-finite node";
+    }
+    catch (const InvalidInputError& e)
+    {
+      EXPECT_NE(std::string(e.what()).find("node 7"), std::string::npos) << e.what();
+    }
+  }
   // Degenerate (flat) tets: untangling lifts them off zero volume.
   VolumeMesh flat = m;
   perturb(flat, 0.0, 1);
