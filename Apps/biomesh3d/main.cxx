@@ -262,16 +262,14 @@ struct Report
   // CPU seconds of stage i: since the previous stage was recorded (the first: since start).
   double stage_cpu(size_t i) const { return stages[i].cpu_at - (i ? stages[i - 1].cpu_at : 0.0); }
 
-  void print_stage(const Stage& s) const
+  // Prints the stage recorded last.
+  void print_last_stage() const
   {
+    const Stage& s = stages.back();
     std::printf("  %-22s %8.3f s", s.name.c_str(), s.seconds);
     for (const auto& c : s.counts)
       std::printf("  %s %.0f", c.first.c_str(), c.second);
-    const size_t i = size_t(&s - stages.data());
-    if (i < stages.size())
-      std::printf("  (peak %.0f MiB, CPU %.2f s)\n", s.peak_mb, stage_cpu(i));
-    else
-      std::printf("  (peak %.0f MiB)\n", s.peak_mb);
+    std::printf("  (peak %.0f MiB, CPU %.2f s)\n", s.peak_mb, stage_cpu(stages.size() - 1));
     std::fflush(stdout);
   }
 
@@ -446,7 +444,7 @@ vtkSmartPointer<vtkImageData> read_input(const std::string& spec, Report& rep)
   rep.stages.push_back({ "read", seconds_since(t0),
     { { "voxels", double(image->GetNumberOfPoints()) }, { "nx", double(dims[0]) },
       { "ny", double(dims[1]) }, { "nz", double(dims[2]) } } });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
   return image;
 }
 
@@ -567,7 +565,7 @@ vtkSmartPointer<vtkPolyData> make_surface(
   rep.stages.push_back({ nets ? "surface nets" : "stair-step surface", seconds_since(t0),
     { { "triangles", double(surface->GetNumberOfCells()) },
       { "points", double(surface->GetNumberOfPoints()) } } });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
   if (!nets)
     measureVoxelVolumes();
 
@@ -588,7 +586,7 @@ vtkSmartPointer<vtkPolyData> make_surface(
     rep.stages.push_back({ "fair", seconds_since(t0),
       { { "triangles", double(surface->GetNumberOfCells()) },
         { "iterations", double(fair->GetNumberOfIterations()) } } });
-    rep.print_stage(rep.stages.back());
+    rep.print_last_stage();
   }
   if (doDecimate)
   {
@@ -611,7 +609,7 @@ vtkSmartPointer<vtkPolyData> make_surface(
     rep.stages.push_back({ "decimate", seconds_since(t0),
       { { "triangles", double(surface->GetNumberOfCells()) },
         { "points", double(surface->GetNumberOfPoints()) } } });
-    rep.print_stage(rep.stages.back());
+    rep.print_last_stage();
   }
 
   if (doRemesh)
@@ -638,7 +636,7 @@ vtkSmartPointer<vtkPolyData> make_surface(
     surface = rm->GetOutput();
     rep.stages.push_back({ "remesh", seconds_since(t0),
       { { "triangles", double(surface->GetNumberOfCells()) }, { "points", double(surface->GetNumberOfPoints()) } } });
-    rep.print_stage(rep.stages.back());
+    rep.print_last_stage();
   }
 
   // The surface check: refuse to call TetGen on a surface it would fail on.
@@ -653,7 +651,7 @@ vtkSmartPointer<vtkPolyData> make_surface(
       problems += summary->GetValueByName(r, "Count").ToLongLong();
   rep.stages.push_back(
     { "surface check", seconds_since(t0), { { "problems", double(problems) } } });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
   if (!check->GetTetGenReady())
   {
     std::string list;
@@ -686,7 +684,7 @@ void quality_stage(vtkUnstructuredGrid* mesh, const Args& a, Report& rep, const 
   rep.histogram = vtkTable::SafeDownCast(q->GetOutputDataObject(2));
   rep.stages.push_back(
     { name, seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
 }
 
 // The improvement stage; returns the improved mesh. Extra points (electrodes) stay where they
@@ -740,7 +738,7 @@ vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
   rep.stages.push_back({ "improve", seconds_since(t0),
     { { "cells", double(out->GetNumberOfCells()) },
       { "points", double(out->GetNumberOfPoints()) } } });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
   return out;
 }
 
@@ -776,7 +774,7 @@ void write_output(vtkDataObject* data, const std::string& path, Report& rep, con
   else if (!biomesh::io::write_data(data, path, error))
     fail(error);
   rep.stages.push_back({ "write", seconds_since(t0), {} });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
 }
 
 std::string output_of(const Args& a, const char* needExt)
@@ -867,13 +865,13 @@ int cmd_tet(const Args& a)
   rep.stages.push_back({ "tetrahedralize", seconds_since(t0),
     { { "tets", double(mesh->GetNumberOfCells()) }, { "points", double(mesh->GetNumberOfPoints()) },
       { "regions", double(regions ? regions->GetNumberOfTuples() : 0) } } });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
   if (vtkDataArray* es = mesh->GetFieldData()->GetArray("ElectrodeSizing"))
   {
     rep.stages.push_back({ "electrode sizing", 0.0,
       { { "tets_in_spheres", es->GetComponent(0, 0) }, { "max_edge_over_size_x1000", 1000 * es->GetComponent(0, 1) },
         { "bisection_rounds", es->GetComponent(0, 2) }, { "uniform_mesh_tets", es->GetComponent(0, 3) } } });
-    rep.print_stage(rep.stages.back());
+    rep.print_last_stage();
     std::printf("  electrodes: %.0f tets in the spheres, longest edge %.3f of the size; the whole mesh has %lld tets, "
                 "a uniform mesh of the smallest size about %.0f\n",
       es->GetComponent(0, 0), es->GetComponent(0, 1), (long long)mesh->GetNumberOfCells(), es->GetComponent(0, 3));
@@ -932,7 +930,7 @@ int cmd_tet(const Args& a)
       rep.agreement = ag.fraction();
       rep.stages.push_back({ "label agreement", seconds_since(ta),
         { { "voxels", double(ag.voxels) }, { "agreeing", double(ag.agree) } } });
-      rep.print_stage(rep.stages.back());
+      rep.print_last_stage();
     }
   }
   image = nullptr;
@@ -1002,7 +1000,7 @@ int cmd_quality(const Args& a)
     fail("'" + rep.input + "' holds no cells");
   rep.stages.push_back(
     { "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
   quality_stage(mesh, a, rep, "quality");
   print_quality(rep.quality);
   if (a.has("--report"))
@@ -1028,7 +1026,7 @@ vtkSmartPointer<vtkUnstructuredGrid> read_mesh_command(const Args& a, const char
   if (!mesh || mesh->GetNumberOfCells() == 0)
     fail("'" + rep.input + "' is not a mesh with cells (a .vtu or legacy .vtk unstructured grid)");
   rep.stages.push_back({ "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
   return mesh;
 }
 
@@ -1111,7 +1109,7 @@ int cmd_refine(const Args& a)
     rep.notes.push_back({ "scheme", rh->GetSchemeUsed() == vtkBioMeshRefineHex::CONVEX ? "convex" : "node" });
   }
   rep.stages.push_back(st);
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
   quality_stage(out, a, rep, "quality");
   write_output(out, rep.output, rep);
   print_before_after(rep, "refinement");
@@ -1137,7 +1135,7 @@ int cmd_export(const Args& a)
   if (!mesh)
     fail("'" + rep.input + "' is not an unstructured grid");
   rep.stages.push_back({ "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
-  rep.print_stage(rep.stages.back());
+  rep.print_last_stage();
   if (vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO &&
     biomesh::io::extension(rep.output) != ".vtu" && biomesh::io::extension(rep.output) != ".vtk")
     fail("export writes .msh, .inp, .mesh, .node, .exo, .stl, .off, .vtp, .vtu or .vtk", 2);
@@ -1178,7 +1176,7 @@ int cmd_hex(const Args& a)
     mesh = hx->GetOutput();
     rep.stages.push_back({ "hex from labels", seconds_since(t0),
       { { "hexes", double(mesh->GetNumberOfCells()) }, { "points", double(mesh->GetNumberOfPoints()) } } });
-    rep.print_stage(rep.stages.back());
+    rep.print_last_stage();
   }
   if (surfaces)
   {
@@ -1227,7 +1225,7 @@ int cmd_hex(const Args& a)
       biomesh::vtkconv::volume_to_ugrid(grid, mesh);
       rep.stages.push_back({ "grid", seconds_since(t0),
         { { "hexes", double(mesh->GetNumberOfCells()) }, { "cell size", h } } });
-      rep.print_stage(rep.stages.back());
+      rep.print_last_stage();
     }
     const std::string keep = a.get("--keep", "inside");
     if (keep != "inside" && keep != "outside" && keep != "both")
@@ -1259,7 +1257,7 @@ int cmd_hex(const Args& a)
       mesh = ins->GetOutput();
       rep.stages.push_back({ "layers along " + files[i], seconds_since(t0),
         { { "hexes", double(mesh->GetNumberOfCells()) }, { "points", double(mesh->GetNumberOfPoints()) } } });
-      rep.print_stage(rep.stages.back());
+      rep.print_last_stage();
     }
   }
   else if (a.has("--improve"))

@@ -60,8 +60,8 @@ struct MortonFrame
     uint64_t c = 0;
     for (int k = 0; k < 3; ++k)
     {
-      // Clamped into the 21 bits; NaN (a non-finite point: not validated here) goes to 0, as
-      // converting it to an integer would be undefined.
+      // Clamped into the 21 bits; NaN goes to 0, as converting it to an integer would be
+      // undefined (improve_mesh refuses non-finite points; this keeps the key defined anyway).
       double q = (x[k] - lo[k]) * scale;
       if (!(q > 0))
         q = 0;
@@ -307,7 +307,9 @@ struct Umbrella
 class Improver
 {
 public:
-  Improver(const VolumeMesh& in, const ImproveParams& p, ImproveReport& r)
+  // With `mortonCells` the cells are ordered along a Morton curve (order_cells) after the
+  // nodes are classified, before the one adjacency build.
+  Improver(const VolumeMesh& in, const ImproveParams& p, ImproveReport& r, bool mortonCells = false)
     : P(p)
     , R(r)
     , m(in)
@@ -329,6 +331,8 @@ public:
         active[size_t(c)] = active[size_t(c)] && sel[size_t(c)];
     }
     classify_nodes(np);
+    if (mortonCells)
+      order_cells();
     rebuild();
   }
 
@@ -1806,15 +1810,16 @@ public:
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
-    sort_cells_spatially();
+    order_cells();
+    rebuild();
   }
 
-  // Orders the cells along a Morton curve of their centroids and rebuilds the adjacency. A
-  // node's cells then sit close together in memory: in TetGen's order they are scattered over
-  // the whole cell array, and gathering a node's star missed the cache on almost every cell
-  // (liver mesh, 391 k tets: 64 % of the neighbour-list time was the load of a cell's first
-  // node). Only for tets with topological changes, whose passes renumber the cells anyway.
-  void sort_cells_spatially()
+  // Orders the cells along a Morton curve of their centroids (the caller rebuilds the
+  // adjacency). A node's cells then sit close together in memory: in TetGen's order they are
+  // scattered over the whole cell array, and gathering a node's star missed the cache on almost
+  // every cell (liver mesh, 391 k tets: 64 % of the neighbour-list time was the load of a cell's
+  // first node). Only for tets with topological changes, whose passes renumber the cells anyway.
+  void order_cells()
   {
     const int64_t nt = m.cell_count();
     const MortonFrame frame(m.points);
@@ -1845,7 +1850,6 @@ public:
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
-    rebuild();
   }
 
   bool movable_edge(int64_t a, int64_t b) const
@@ -2614,7 +2618,7 @@ VolumeMesh improve_mesh(
   r = ImproveReport();
   summarize(mesh, r.min_quality_before, r.mean_quality_before, r.inverted_before);
   // Tets under the full method: the nodes are numbered along a Morton curve for the run (the
-  // cells too, inside the Improver) and put back in their order afterwards (new nodes follow).
+  // Improver orders the cells too) and put back in their order afterwards (new nodes follow).
   // In TetGen's order neighbouring nodes are far apart in memory, and gathering a node's star
   // missed the cache on nearly every cell and point.
   const bool renumber = mesh.verts_per_cell == 4 && p.method == ImproveMethod::Full && p.topological;
@@ -2650,7 +2654,7 @@ VolumeMesh improve_mesh(
     for (int64_t& id : runParams.projected)
       id = newOf[size_t(id)];
   }
-  Improver imp(renumber ? sorted : mesh, renumber ? runParams : p, r);
+  Improver imp(renumber ? sorted : mesh, renumber ? runParams : p, r, renumber);
   sorted = VolumeMesh(); // the Improver has its copy
   if (r.free_nodes + r.sliding_nodes == 0)
     throw InvalidInputError("every node is fixed (pinned, on the boundary or outside the selected "
@@ -2680,8 +2684,6 @@ VolumeMesh improve_mesh(
       auto clock = [] { return std::chrono::steady_clock::now(); };
       auto secs = [](std::chrono::steady_clock::time_point a)
       { return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count(); };
-      if (p.topological && imp.tets)
-        imp.sort_cells_spatially();
       auto t0 = clock();
       imp.shape(4);
       r.seconds_smoothing += secs(t0);
