@@ -228,6 +228,9 @@ bool write_data(vtkDataObject* data, const std::string& path, std::string& error
     w->SetInputData(data);
     w->SetFileName(path.c_str());
     w->SetDataModeToBinary();
+    // zlib level 1: the liver's 370 k tets written in 0.23 s instead of 0.49 s at VTK's
+    // default level 5, for a 5 % larger file.
+    w->SetCompressionLevel(1);
     ok = w->Write();
   }
   else if (ext == ".vtp" && vtkPolyData::SafeDownCast(data))
@@ -237,6 +240,7 @@ bool write_data(vtkDataObject* data, const std::string& path, std::string& error
     w->SetInputData(data);
     w->SetFileName(path.c_str());
     w->SetDataModeToBinary();
+    w->SetCompressionLevel(1);
     ok = w->Write();
   }
   else if (ext == ".vti" && vtkImageData::SafeDownCast(data))

@@ -174,8 +174,7 @@ public:
     int64_t steps = 0;
     while (aliveFaces > targetFaces && !heap.empty())
     {
-      const Candidate c = heap.top();
-      heap.pop();
+      const Candidate c = pop();
       if (!vertAlive[size_t(c.u)] || !vertAlive[size_t(c.v)] || version[size_t(c.u)] != c.vu ||
           version[size_t(c.v)] != c.vv)
         continue;
@@ -197,6 +196,7 @@ public:
         continue;
       }
       ++R.collapses;
+      maybe_regrid();
       if ((++steps & 4095) == 0 && start > targetFaces)
         prog(double(start - aliveFaces) / double(start - targetFaces));
     }
@@ -589,23 +589,19 @@ public:
 
   void build_reference_grid()
   {
-    refCells.assign(cells.empty() ? size_t(gn[0] * gn[1] * gn[2]) : cells.size(), {});
-    if (cells.empty())
-    {
-      // No intersection grid was built: make its frame now.
-      build_grid_frame();
-      refCells.assign(size_t(gn[0] * gn[1] * gn[2]), {});
-    }
+    // The frame of the first intersection grid, or (without one) of the surface as it is now.
+    refFrame = P.prevent_intersections ? frame0 : make_frame(2.0 * medianEdge);
+    refCells.assign(refFrame.count(), {});
     for (size_t f = 0; f < refFaces.size(); ++f)
     {
       const auto& t = refFaces[f];
       const std::array<V3, 3> tr{ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] };
-      const auto r = range_of(tr);
+      const auto r = refFrame.range_of(tr);
       const GridEntry e = entry_of(int64_t(f), tr);
       for (int64_t z = r[4]; z <= r[5]; ++z)
         for (int64_t y = r[2]; y <= r[3]; ++y)
           for (int64_t x = r[0]; x <= r[1]; ++x)
-            refCells[size_t(x + gn[0] * (y + gn[1] * z))].push_back(e);
+            refCells[refFrame.cell(x, y, z)].push_back(e);
     }
   }
 
@@ -629,12 +625,14 @@ public:
   bool project(
     const V3& p, const std::pair<int32_t, int32_t>& pr, V3& out, V3* normal = nullptr) const
   {
+    const Frame& G = refFrame;
+    const double gh = G.h;
     int64_t c[3], lo[3], hi[3];
     for (int a = 0; a < 3; ++a)
     {
-      c[a] = std::clamp(int64_t(std::floor((p[size_t(a)] - glo[a]) / gh)), int64_t(0), gn[a] - 1);
+      c[a] = std::clamp(int64_t(std::floor((p[size_t(a)] - G.lo[a]) / gh)), int64_t(0), G.n[a] - 1);
       lo[a] = std::max<int64_t>(0, c[a] - 1);
-      hi[a] = std::min(gn[a] - 1, c[a] + 1);
+      hi[a] = std::min(G.n[a] - 1, c[a] + 1);
     }
     struct Near
     {
@@ -647,10 +645,10 @@ public:
       for (int64_t y = lo[1]; y <= hi[1]; ++y)
         for (int64_t x = lo[0]; x <= hi[0]; ++x)
         {
-          const double cl[3] = { glo[0] + double(x) * gh, glo[1] + double(y) * gh,
-            glo[2] + double(z) * gh };
+          const double cl[3] = { G.lo[0] + double(x) * gh, G.lo[1] + double(y) * gh,
+            G.lo[2] + double(z) * gh };
           const double ch[3] = { cl[0] + gh, cl[1] + gh, cl[2] + gh };
-          near[count] = { box_distance2(p, cl, ch), count, x + gn[0] * (y + gn[1] * z) };
+          near[count] = { box_distance2(p, cl, ch), count, int64_t(G.cell(x, y, z)) };
           ++count;
         }
     std::sort(near, near + count,
@@ -660,13 +658,13 @@ public:
     auto scan_key = [&](int64_t f)
     {
       const auto& t = refFaces[size_t(f)];
-      const auto r = range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
+      const auto r = G.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
       int64_t q[3];
       for (int a = 0; a < 3; ++a)
         q[a] = std::max(r[size_t(2 * a)], lo[a]);
       const int64_t order =
         (q[0] - lo[0]) + (hi[0] - lo[0] + 1) * ((q[1] - lo[1]) + (hi[1] - lo[1] + 1) * (q[2] - lo[2]));
-      const auto& list = refCells[size_t(q[0] + gn[0] * (q[1] + gn[1] * q[2]))];
+      const auto& list = refCells[G.cell(q[0], q[1], q[2])];
       const int64_t at = int64_t(
         std::find_if(list.begin(), list.end(), [f](const GridEntry& e) { return e.f == f; }) -
         list.begin());
@@ -770,7 +768,65 @@ private:
   std::vector<uint32_t> version;
   // Partners of refused collapses, reconsidered when the vertex's neighbourhood changes.
   std::vector<std::vector<int64_t>> refused;
-  std::priority_queue<Candidate, std::vector<Candidate>, std::greater<Candidate>> heap;
+  // The candidates: a binary heap of small entries (cost and edge, 24 bytes) ordered as
+  // Candidate::operator> orders candidates, their targets and versions in a pool of slots.
+  // The heap holds many stale entries (1.5 M pushes for 137 k collapses on the liver) and
+  // its pops were ~20 % of the decimation with 56-byte candidates in it; the heap's moves
+  // depend only on the comparisons, so the order of the pops is the same.
+  struct HeapEntry
+  {
+    double cost;
+    uint32_t u, v, slot;
+    bool operator>(const HeapEntry& o) const
+    {
+      if (cost != o.cost)
+        return cost > o.cost;
+      if (u != o.u)
+        return u > o.u;
+      return v > o.v;
+    }
+  };
+  struct Slot
+  {
+    V3 target;
+    uint32_t vu, vv;
+  };
+  std::priority_queue<HeapEntry, std::vector<HeapEntry>, std::greater<HeapEntry>> heap;
+  std::vector<Slot> slots;
+  std::vector<uint32_t> freeSlots;
+
+  void push_candidate(const Candidate& c)
+  {
+    uint32_t k;
+    if (!freeSlots.empty())
+    {
+      k = freeSlots.back();
+      freeSlots.pop_back();
+    }
+    else
+    {
+      k = uint32_t(slots.size());
+      slots.emplace_back();
+    }
+    slots[k] = { c.target, c.vu, c.vv };
+    heap.push({ c.cost, uint32_t(c.u), uint32_t(c.v), k });
+  }
+
+  Candidate pop()
+  {
+    const HeapEntry e = heap.top();
+    heap.pop();
+    const Slot& sl = slots[e.slot];
+    Candidate c;
+    c.cost = e.cost;
+    c.u = e.u;
+    c.v = e.v;
+    c.vu = sl.vu;
+    c.vv = sl.vv;
+    c.target = sl.target;
+    freeSlots.push_back(e.slot);
+    return c;
+  }
   int64_t aliveFaces = 0;
   double medianEdge = 1, maxError = -1, cosNormal = 0.5;
   double maxFlipAngle = 10.0, maxFlipVolume = 2e-3, sinMinAngle = 0;
@@ -790,10 +846,37 @@ private:
     int64_t f;
     float lo[3], hi[3];
   };
+  // A uniform grid's placement: low corner, cell size, cells per axis.
+  struct Frame
+  {
+    double lo[3] = { 0, 0, 0 }, h = 1;
+    int64_t n[3] = { 1, 1, 1 };
+    size_t cell(int64_t x, int64_t y, int64_t z) const { return size_t(x + n[0] * (y + n[1] * z)); }
+    size_t count() const { return size_t(n[0] * n[1] * n[2]); }
+    // The cells (clamped to the grid) under triangle t's bounding box: x0 x1 y0 y1 z0 z1.
+    std::array<int64_t, 6> range_of(const std::array<V3, 3>& t) const
+    {
+      std::array<int64_t, 6> r;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double l = std::min({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
+        const double u = std::max({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
+        r[size_t(2 * a)] = std::clamp(int64_t(std::floor((l - lo[a]) / h)), int64_t(0), n[a] - 1);
+        r[size_t(2 * a + 1)] = std::clamp(int64_t(std::floor((u - lo[a]) / h)), int64_t(0), n[a] - 1);
+      }
+      return r;
+    }
+  };
+  // Reference grid (the input surface, for projections) and its frame.
+  Frame refFrame;
   std::vector<std::vector<GridEntry>> refCells;
-  // Intersection grid.
-  double glo[3] = { 0, 0, 0 }, gh = 1;
-  int64_t gn[3] = { 1, 1, 1 };
+  // Intersection grid (the current surface). Its cells start at twice the median input edge
+  // and grow with the faces: whenever the faces have halved since the grid was built it is
+  // built again with cells sqrt(2) as large (with the input's cells a collapse late in the
+  // liver's decimation scanned ~50 cells of thin faces; the tests' answers do not depend on
+  // the cell size, only the time does).
+  Frame frame0, grid;
+  int64_t gridFaces = 0; // alive faces when the intersection grid was last built
   std::vector<std::vector<GridEntry>> cells;
   std::vector<std::array<int64_t, 6>> faceRange;
   std::vector<std::array<double, 6>> boxScratch;
@@ -1004,7 +1087,7 @@ private:
   {
     Candidate c;
     if (plan(a, b, c))
-      heap.push(c);
+      push_candidate(c);
   }
 
   std::vector<int64_t> neighbours(int64_t v) const
@@ -1197,59 +1280,67 @@ private:
   // ---- intersection grid ----------------------------------------------------------------
   void build_grid()
   {
-    build_grid_frame();
-    cells.assign(size_t(gn[0] * gn[1] * gn[2]), {});
-    faceRange.resize(faces.size());
-    for (size_t f = 0; f < faces.size(); ++f)
-      grid_insert(int64_t(f));
+    frame0 = grid = make_frame(2.0 * medianEdge);
+    fill_grid();
   }
 
-  void build_grid_frame()
+  // (Re)fills the intersection grid with the alive faces.
+  void fill_grid()
   {
+    cells.assign(grid.count(), {});
+    faceRange.resize(faces.size());
+    for (size_t f = 0; f < faces.size(); ++f)
+      if (faceAlive[f])
+        grid_insert(int64_t(f));
+    gridFaces = aliveFaces;
+  }
+
+  // After collapses: a coarser intersection grid once the faces have halved.
+  void maybe_regrid()
+  {
+    if (!P.prevent_intersections || 2 * aliveFaces >= gridFaces)
+      return;
+    grid = make_frame(frame0.h * std::sqrt(double(faces.size()) / double(std::max<int64_t>(aliveFaces, 1))));
+    fill_grid();
+  }
+
+  // A frame around the current points with cells of size h (or larger: at most 8 M cells and
+  // a few per face).
+  Frame make_frame(double h) const
+  {
+    Frame G;
     double hi[3] = { -1e300, -1e300, -1e300 };
-    glo[0] = glo[1] = glo[2] = 1e300;
+    G.lo[0] = G.lo[1] = G.lo[2] = 1e300;
+    // Over every point, removed ones included (they lie within the input's box).
     for (const V3& p : pos)
       for (int a = 0; a < 3; ++a)
       {
-        glo[a] = std::min(glo[a], p[size_t(a)]);
+        G.lo[a] = std::min(G.lo[a], p[size_t(a)]);
         hi[a] = std::max(hi[a], p[size_t(a)]);
       }
-    gh = 2.0 * medianEdge;
-    // Coincident points (found by fuzzing: a zero median edge made the cell size 0).
     double extent = 0;
     for (int a = 0; a < 3; ++a)
-      extent = std::max(extent, hi[a] - glo[a]);
-    if (!(gh > 0) || !std::isfinite(gh))
-      gh = extent > 0 ? extent / 16.0 : 1.0;
+      extent = std::max(extent, hi[a] - G.lo[a]);
+    G.h = h;
+    // Coincident points (found by fuzzing: a zero median edge made the cell size 0).
+    if (!(G.h > 0) || !std::isfinite(G.h))
+      G.h = extent > 0 ? extent / 16.0 : 1.0;
     for (;;)
     {
       double totalD = 1;
       for (int a = 0; a < 3; ++a)
-        totalD *= std::floor((hi[a] - glo[a]) / gh) + 1;
+        totalD *= std::floor((hi[a] - G.lo[a]) / G.h) + 1;
       const int64_t total = totalD < 9e18 ? int64_t(totalD) : std::numeric_limits<int64_t>::max();
-      // At most 8 M cells and a few per face: sparse surfaces (tiny components far apart)
-      // would otherwise allocate millions of empty buckets.
+      // Sparse surfaces (tiny components far apart) would otherwise allocate millions of
+      // empty buckets.
       const int64_t cap = std::min<int64_t>(int64_t(1) << 23, std::max<int64_t>(4096, 4 * int64_t(faces.size())));
       if (total <= cap)
         break;
-      gh *= 1.5;
+      G.h *= 1.5;
     }
     for (int a = 0; a < 3; ++a)
-      gn[a] = int64_t((hi[a] - glo[a]) / gh) + 1;
-  }
-
-  std::array<int64_t, 6> range_of(const std::array<V3, 3>& t) const
-  {
-    std::array<int64_t, 6> r;
-    for (int a = 0; a < 3; ++a)
-    {
-      const double lo = std::min({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
-      const double hi = std::max({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
-      r[size_t(2 * a)] = std::clamp(int64_t(std::floor((lo - glo[a]) / gh)), int64_t(0), gn[a] - 1);
-      r[size_t(2 * a + 1)] =
-        std::clamp(int64_t(std::floor((hi - glo[a]) / gh)), int64_t(0), gn[a] - 1);
-    }
-    return r;
+      G.n[a] = int64_t((hi[a] - G.lo[a]) / G.h) + 1;
+    return G;
   }
 
   std::array<V3, 3> tri(int64_t f) const
@@ -1280,13 +1371,13 @@ private:
   void grid_insert(int64_t f)
   {
     const auto t = tri(f);
-    const auto r = range_of(t);
+    const auto r = grid.range_of(t);
     faceRange[size_t(f)] = r;
     const GridEntry e = entry_of(f, t);
     for (int64_t z = r[4]; z <= r[5]; ++z)
       for (int64_t y = r[2]; y <= r[3]; ++y)
         for (int64_t x = r[0]; x <= r[1]; ++x)
-          cells[size_t(x + gn[0] * (y + gn[1] * z))].push_back(e);
+          cells[grid.cell(x, y, z)].push_back(e);
   }
 
   // Whether one of the triangles `tris` (node ids `ids`) intersects a face of the grid other
@@ -1323,12 +1414,12 @@ private:
       return double(e.hi[0]) < b[0] || double(e.lo[0]) > b[1] || double(e.hi[1]) < b[2] ||
         double(e.lo[1]) > b[3] || double(e.hi[2]) < b[4] || double(e.lo[2]) > b[5];
     };
-    const auto r = range_of({ V3{ all[0], all[2], all[4] }, V3{ all[1], all[3], all[5] },
+    const auto r = grid.range_of({ V3{ all[0], all[2], all[4] }, V3{ all[1], all[3], all[5] },
       V3{ all[0], all[2], all[4] } });
     for (int64_t z = r[4]; z <= r[5]; ++z)
       for (int64_t y = r[2]; y <= r[3]; ++y)
         for (int64_t x = r[0]; x <= r[1]; ++x)
-          for (const GridEntry& e : cells[size_t(x + gn[0] * (y + gn[1] * z))])
+          for (const GridEntry& e : cells[grid.cell(x, y, z)])
           {
             if (apart(e, all))
               continue;
@@ -1355,7 +1446,7 @@ private:
       for (int64_t y = r[2]; y <= r[3]; ++y)
         for (int64_t x = r[0]; x <= r[1]; ++x)
         {
-          auto& c = cells[size_t(x + gn[0] * (y + gn[1] * z))];
+          auto& c = cells[grid.cell(x, y, z)];
           c.erase(std::remove_if(c.begin(), c.end(), [f](const GridEntry& e) { return e.f == f; }),
             c.end());
         }
@@ -1450,6 +1541,9 @@ SurfaceMesh decimate(
   for (int64_t id : s.faces)
     if (id < 0 || id >= s.point_count())
       throw InvalidInputError("a face uses point id " + std::to_string(id) + ", out of range");
+  // The candidate heap stores point ids in 32 bits (such a surface needs > 800 GB here anyway).
+  if (s.point_count() >= int64_t(std::numeric_limits<uint32_t>::max()))
+    throw InvalidInputError("decimation takes at most 4294967294 points");
   for (int64_t id : p.pinned)
     if (id < 0 || id >= s.point_count())
       throw InvalidInputError("pinned point id " + std::to_string(id) + " is out of range");
