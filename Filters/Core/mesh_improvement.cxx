@@ -684,7 +684,6 @@ public:
   // every cell valid (the inverse mean ratio is infinite for inverted cells: a barrier).
   double shape(int sweeps)
   {
-    double last = total_inverse();
     // Active set: after the first sweep only nodes next to a node that moved are revisited.
     const int64_t np = m.point_count();
     std::vector<char> dirty(static_cast<size_t>(np), 1), moved(static_cast<size_t>(np), 0);
@@ -698,6 +697,7 @@ public:
         for (int64_t c = b; c < e; ++c)
           shapeQuality[size_t(c)] = cell_quality(c);
       });
+    double last = total_inverse();
     for (int s = 0; s < sweeps; ++s)
     {
       for (const auto& color : colors)
@@ -766,29 +766,76 @@ public:
     return f;
   }
 
-  // One tet around a node: its corners, the node's corner `which` to be replaced by the trial
-  // position.
+  // One tet around a node, as a function of the node's offset y from where it was when the star
+  // was gathered: T(y) = T0 + y r^T (T = A Winv is affine in any one corner; r is Winv's row sum
+  // for corner 0, negated, or its row for corner k), so det T(y) = d0 + g.y with g = cof(T0) r,
+  // and |T(y)|^2 = c0 + 2 h.y + rr |y|^2 with h = T0 r. A trial position then costs 11
+  // multiply-adds and a cube root per tet instead of the corners' differences, the product with
+  // Winv, the determinant and the norm (the line search evaluates each star ~11 times).
   struct StarTet
   {
-    double p[4][3];
-    int which = -1;
+    double g[3], h[3], d0, c0, rr;
   };
 
-  // Tets: the sum of (inverse mean ratio)^power over a node's copied star with the node at x
-  // (power 1 optimises the average, larger powers weigh the worst cell more, an approximation of
-  // max-min); the bound as in node_objective.
-  double star_objective(std::vector<StarTet>& star, const V3& x, V3* grad, double bound) const
+  // Fills st for the tet p (corners) whose corner `which` moves.
+  static void make_star_tet(const double p[4][3], int which, StarTet& st)
+  {
+    double T[3][3];
+    tet_T(p, T);
+    // r = s^T Winv with s = (-1, -1, -1) for corner 0, the unit vector e_k for corner k.
+    double r[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      if (which == 0)
+        r[c] = -(kWinv[0][c] + kWinv[1][c] + kWinv[2][c]);
+      else
+        r[c] = kWinv[which - 1][c];
+    }
+    double cof[3][3];
+    cof[0][0] = T[1][1] * T[2][2] - T[1][2] * T[2][1];
+    cof[0][1] = T[1][2] * T[2][0] - T[1][0] * T[2][2];
+    cof[0][2] = T[1][0] * T[2][1] - T[1][1] * T[2][0];
+    cof[1][0] = T[0][2] * T[2][1] - T[0][1] * T[2][2];
+    cof[1][1] = T[0][0] * T[2][2] - T[0][2] * T[2][0];
+    cof[1][2] = T[0][1] * T[2][0] - T[0][0] * T[2][1];
+    cof[2][0] = T[0][1] * T[1][2] - T[0][2] * T[1][1];
+    cof[2][1] = T[0][2] * T[1][0] - T[0][0] * T[1][2];
+    cof[2][2] = T[0][0] * T[1][1] - T[0][1] * T[1][0];
+    st.d0 = det3(T);
+    st.c0 = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      st.g[a] = cof[a][0] * r[0] + cof[a][1] * r[1] + cof[a][2] * r[2];
+      st.h[a] = T[a][0] * r[0] + T[a][1] * r[1] + T[a][2] * r[2];
+      st.c0 += T[a][0] * T[a][0] + T[a][1] * T[a][1] + T[a][2] * T[a][2];
+    }
+    st.rr = r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+  }
+
+  // Tets: the sum of (inverse mean ratio)^power over a node's star with the node at offset y
+  // from its gathered position (power 1 optimises the average, larger powers weigh the worst
+  // cell more, an approximation of max-min); the bound as in node_objective.
+  double star_objective(const std::vector<StarTet>& star, const V3& y, V3* grad, double bound) const
   {
     double f = 0;
     double g[3] = { 0, 0, 0 };
-    for (StarTet& st : star)
+    const double yy = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+    for (const StarTet& st : star)
     {
-      for (int a = 0; a < 3; ++a)
-        st.p[st.which][a] = x[size_t(a)];
-      double gt[4][3];
-      const double q = tet_inverse_mean_ratio(st.p, grad ? gt : nullptr);
-      if (!std::isfinite(q))
+      const double d = st.d0 + st.g[0] * y[0] + st.g[1] * y[1] + st.g[2] * y[2];
+      if (!(d > 0))
         return kInf;
+      const double f2 = st.c0 + 2.0 * (st.h[0] * y[0] + st.h[1] * y[1] + st.h[2] * y[2]) + st.rr * yy;
+      const double d23 = cbrt_nonneg(d * d);
+      const double q = f2 / (3.0 * d23);
+      // dq/dy = 2 (h + rr y) / (3 d^(2/3)) - (2/3) q g / d.
+      double gt[3] = { 0, 0, 0 };
+      if (grad)
+      {
+        const double s1 = 2.0 / (3.0 * d23), s2 = 2.0 / 3.0 * q / d;
+        for (int a = 0; a < 3; ++a)
+          gt[a] = s1 * (st.h[a] + st.rr * y[size_t(a)]) - s2 * st.g[a];
+      }
       // d(q^power) = power q^(power-1) dq.
       double w = 1;
       if (power == 1)
@@ -803,7 +850,7 @@ public:
       }
       if (grad)
         for (int a = 0; a < 3; ++a)
-          g[a] += w * gt[st.which][a];
+          g[a] += w * gt[a];
       else if (f >= bound)
         return kInf;
     }
@@ -908,19 +955,26 @@ public:
     // them ~10 times; gathering the corners through the cell list each time cost more than the
     // arithmetic; the values are those of the gathered corners, bit for bit).
     thread_local std::vector<StarTet> star;
+    const V3 xs = x; // where the star was gathered
     auto objective = [&](const V3& y, V3* gy, double bound)
-    { return tets ? star_objective(star, y, gy, bound) : node_objective(v, y, gy, bound); };
+    {
+      return tets ? star_objective(star, geom::sub(y, xs), gy, bound)
+                  : node_objective(v, y, gy, bound);
+    };
     if (tets)
     {
       star.clear();
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
       {
-        StarTet st;
         const int64_t c = nc[size_t(i)];
-        load<4>(c, st.p);
+        double p[4][3];
+        load<4>(c, p);
+        int which = 0;
         for (int k = 0; k < 4; ++k)
           if (m.cells[size_t(4 * c + k)] == v)
-            st.which = k;
+            which = k;
+        StarTet st;
+        make_star_tet(p, which, st);
         star.push_back(st);
       }
     }
@@ -942,6 +996,8 @@ public:
     return moved && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
   }
 
+  // The sum of the active cells' inverse mean ratios, from shapeQuality (kept current by
+  // shape_node; computing the qualities again each sweep was 3 % of the liver's improvement).
   double total_inverse() const
   {
     const int64_t n = m.cell_count();
@@ -955,7 +1011,7 @@ public:
         {
           if (!active[size_t(c)])
             continue;
-          const double q = cell_quality(c);
+          const double q = shapeQuality[size_t(c)];
           s += q > 0 ? 1.0 / q : 1e6;
         }
         part[size_t(b / grain)] = s;
