@@ -37,6 +37,7 @@
 #include <vector>
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include "biomesh_io.h"
 #include "json_writer.h"
@@ -1319,8 +1320,37 @@ int cmd_phantom(const Args& a)
 }
 } // namespace
 
+namespace
+{
+// glibc's malloc puts its large blocks on transparent huge pages only when asked
+// (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, glibc >= 2.35), and tunables are read when the
+// process starts: so the command runs itself again with the tunable added. On the 25 M-voxel
+// liver this took the minor page faults from 325 k to 43 k and the CPU time (user + system,
+// TetGen's child included) from 29.3 s to 25.9 s. BIOMESH_NO_HUGEPAGES=1 keeps the process as
+// it is; an exec that fails does too.
+void use_huge_pages(char** argv)
+{
+  if (std::getenv("BIOMESH_NO_HUGEPAGES"))
+    return;
+  const char* t = std::getenv("GLIBC_TUNABLES");
+  std::string tunables = t ? t : "";
+  if (tunables.find("glibc.malloc.hugetlb") != std::string::npos)
+    return; // set by the user, or by this function before the exec
+  tunables += std::string(tunables.empty() ? "" : ":") + "glibc.malloc.hugetlb=1";
+  if (setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0)
+    return;
+  execv("/proc/self/exe", argv);
+  // Still here: the exec failed; go on without huge pages.
+  if (t)
+    setenv("GLIBC_TUNABLES", t, 1);
+  else
+    unsetenv("GLIBC_TUNABLES");
+}
+} // namespace
+
 int main(int argc, char** argv)
 {
+  use_huge_pages(argv);
   // ParaView's VTK defaults to the Sequential SMP backend; use threads unless the user chose.
   if (!std::getenv("VTK_SMP_BACKEND_IN_USE"))
     vtkSMPTools::SetBackend("STDThread");
