@@ -831,7 +831,9 @@ private:
   double medianEdge = 1, maxError = -1, cosNormal = 0.5;
   double maxFlipAngle = 10.0, maxFlipVolume = 2e-3, sinMinAngle = 0;
   double maxEdge2 = 0; // squared longest edge a collapse may create (0: none)
-  std::vector<int64_t> scratchFuv, scratchChanged;
+  std::vector<int64_t> scratchFuv, scratchChanged, scratchOpp, scratchNu, scratchNv, scratchCommon,
+    scratchRing, scratchAgain;
+  mutable std::vector<int64_t> scratchAround; // optimum() (const)
   std::vector<std::array<V3, 3>> scratchTri;
   std::vector<std::array<int64_t, 3>> scratchIds;
   // The input surface, for projecting relaxed vertices back onto it.
@@ -1014,7 +1016,8 @@ private:
       // Volume of the faces around u and v now, and its gradient after the collapse.
       double V0 = 0;
       Eigen::Vector3d g(0, 0, 0);
-      std::vector<int64_t> around = vf[size_t(u)];
+      std::vector<int64_t>& around = scratchAround;
+      around.assign(vf[size_t(u)].begin(), vf[size_t(u)].end());
       around.insert(around.end(), vf[size_t(v)].begin(), vf[size_t(v)].end());
       std::sort(around.begin(), around.end());
       around.erase(std::unique(around.begin(), around.end()), around.end());
@@ -1090,16 +1093,16 @@ private:
       push_candidate(c);
   }
 
-  std::vector<int64_t> neighbours(int64_t v) const
+  // The distinct neighbours of v, sorted, in n (cleared first).
+  void neighbours_into(int64_t v, std::vector<int64_t>& n) const
   {
-    std::vector<int64_t> n;
+    n.clear();
     for (int64_t f : vf[size_t(v)])
       for (int64_t w : faces[size_t(f)])
         if (w != v)
           n.push_back(w);
     std::sort(n.begin(), n.end());
     n.erase(std::unique(n.begin(), n.end()), n.end());
-    return n;
   }
 
   bool try_collapse(const Candidate& c)
@@ -1173,7 +1176,8 @@ private:
     }
 
     // Link condition: common neighbours are exactly the apexes of the faces on the edge.
-    std::vector<int64_t> opp;
+    std::vector<int64_t>& opp = scratchOpp;
+    opp.clear();
     for (int64_t f : fuv)
       for (int64_t w : faces[size_t(f)])
         if (w != u && w != v)
@@ -1184,8 +1188,10 @@ private:
       ++R.rejected_topology;
       return false;
     }
-    const std::vector<int64_t> nu = neighbours(u), nv = neighbours(v);
-    std::vector<int64_t> common;
+    std::vector<int64_t>&nu = scratchNu, &nv = scratchNv, &common = scratchCommon;
+    neighbours_into(u, nu);
+    neighbours_into(v, nv);
+    common.clear();
     std::set_intersection(nu.begin(), nu.end(), nv.begin(), nv.end(), std::back_inserter(common));
     if (common != opp)
     {
@@ -1258,14 +1264,16 @@ private:
       grid_update(f);
     // Costs changed only on the edges at v; refused collapses around v get another chance
     // since their neighbourhood changed.
-    const std::vector<int64_t> ring = neighbours(v);
+    std::vector<int64_t>& ring = scratchRing;
+    neighbours_into(v, ring);
     refused[size_t(u)].clear();
     refused[size_t(v)].clear();
     for (int64_t w : ring)
     {
       push(v, w);
-      std::vector<int64_t> again;
-      again.swap(refused[size_t(w)]);
+      std::vector<int64_t>& again = scratchAgain;
+      again.assign(refused[size_t(w)].begin(), refused[size_t(w)].end());
+      refused[size_t(w)].clear();
       for (int64_t x : again)
       {
         auto& back = refused[size_t(x)];
