@@ -65,18 +65,36 @@ LabelAgreement agreement(
   }
   LabelAgreement r;
   r.voxels = int64_t(v.labels.size());
-  for (size_t i = 0; i < v.labels.size(); ++i)
+  // Counts per label in a dense table over the labels' range (a map lookup per voxel was half
+  // of this function's time on 25 M voxels), a map when the range is wide.
+  const auto [lo, hi] = std::minmax_element(v.labels.begin(), v.labels.end());
+  const int64_t range = v.labels.empty() ? 0 : int64_t(*hi) - int64_t(*lo) + 1;
+  auto count = [&](auto&& slot)
   {
-    const int32_t want = v.labels[i];
-    const int32_t got = found[i] == none ? background : mats[size_t(found[i])];
-    auto& pl = r.per_label[want];
-    pl.first++;
-    if (got == want)
+    for (size_t i = 0; i < v.labels.size(); ++i)
     {
-      r.agree++;
-      pl.second++;
+      const int32_t want = v.labels[i];
+      const int32_t got = found[i] == none ? background : mats[size_t(found[i])];
+      auto& pl = slot(want);
+      pl.first++;
+      if (got == want)
+      {
+        r.agree++;
+        pl.second++;
+      }
     }
+  };
+  if (range > 0 && range <= (int64_t(1) << 20))
+  {
+    std::vector<std::pair<int64_t, int64_t>> table(size_t(range), { 0, 0 });
+    const int32_t base = *lo;
+    count([&](int32_t l) -> std::pair<int64_t, int64_t>& { return table[size_t(l - base)]; });
+    for (int64_t k = 0; k < range; ++k)
+      if (table[size_t(k)].first > 0)
+        r.per_label[int32_t(base + k)] = table[size_t(k)];
   }
+  else
+    count([&](int32_t l) -> std::pair<int64_t, int64_t>& { return r.per_label[l]; });
   for (const auto& kv : r.per_label)
     r.voxel_volume[kv.first] = double(kv.second.first) * v.voxel_volume();
   return r;

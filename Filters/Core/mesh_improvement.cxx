@@ -2353,11 +2353,24 @@ public:
     static const int tf[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
     static const int hf[6][4] = { { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 },
       { 2, 3, 7, 6 }, { 3, 0, 4, 7 } };
+    // A face: its sorted node ids and (cell, face in the cell) as 8 cell + face, which sorts as
+    // the cell (a valid cell has no two faces with the same nodes). The face's nodes in their
+    // cell's order are looked up again where needed: carrying them through the sort made the
+    // records 72 bytes instead of 40 (the sort of 1.6 M faces was 4 % of the liver's improvement).
     struct F
     {
       std::array<int64_t, 4> k;
-      std::array<int64_t, 4> ordered;
-      int64_t cell;
+      int64_t cellFace;
+      int64_t cell() const { return cellFace >> 3; }
+    };
+    auto ordered_of = [&](const F& rec)
+    {
+      std::array<int64_t, 4> o{ -1, -1, -1, -1 };
+      const int64_t c = rec.cell();
+      const int f = int(rec.cellFace & 7);
+      for (int i = 0; i < fs; ++i)
+        o[size_t(i)] = m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
+      return o;
     };
     std::vector<F> faces;
     faces.reserve(size_t(nf * m.cell_count()));
@@ -2366,23 +2379,25 @@ public:
       {
         F rec;
         rec.k = { -1, -1, -1, -1 };
-        rec.ordered = { -1, -1, -1, -1 };
         for (int i = 0; i < fs; ++i)
-          rec.ordered[size_t(i)] = rec.k[size_t(i)] =
-            m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
+          rec.k[size_t(i)] = m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
         std::sort(rec.k.begin(), rec.k.begin() + fs);
-        rec.cell = c;
+        rec.cellFace = 8 * c + f;
         faces.push_back(rec);
       }
     std::sort(faces.begin(), faces.end(),
-      [](const F& a, const F& b) { return a.k != b.k ? a.k < b.k : a.cell < b.cell; });
+      [](const F& a, const F& b) { return a.k != b.k ? a.k < b.k : a.cellFace < b.cellFace; });
     // Surface faces per node: (pair key, triangles).
     std::vector<std::vector<std::pair<std::pair<int32_t, int32_t>, std::array<V3, 3>>>> surf(
       static_cast<size_t>(np));
     // Surface edges (smaller id, larger id, pair of a face on them), for junction curves.
     std::vector<std::tuple<int64_t, int64_t, std::pair<int32_t, int32_t>>> sedges;
-    auto add_face = [&](const F& f, std::pair<int32_t, int32_t> pr)
+    auto add_face = [&](const F& rec, std::pair<int32_t, int32_t> pr)
     {
+      struct
+      {
+        std::array<int64_t, 4> ordered;
+      } f{ ordered_of(rec) };
       for (int i = 0; i < fs; ++i)
       {
         const int64_t a = f.ordered[size_t(i)], b = f.ordered[size_t((i + 1) % fs)];
@@ -2408,12 +2423,12 @@ public:
       size_t j = i;
       while (j < faces.size() && faces[j].k == faces[i].k)
         ++j;
-      const int64_t c0 = faces[i].cell;
+      const int64_t c0 = faces[i].cell();
       if (j - i == 1)
         add_face(faces[i], { m.material[size_t(c0)], std::numeric_limits<int32_t>::min() });
       else
       {
-        const int64_t c1 = faces[i + 1].cell;
+        const int64_t c1 = faces[i + 1].cell();
         const int32_t m0 = m.material[size_t(c0)], m1 = m.material[size_t(c1)];
         if (m0 != m1 || active[size_t(c0)] != active[size_t(c1)])
           add_face(faces[i], { std::min(m0, m1), std::max(m0, m1) });
