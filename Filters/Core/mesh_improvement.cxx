@@ -19,6 +19,7 @@
 
 namespace biomesh
 {
+double tet_mean_ratio_above(const double p[4][3], double thr);
 namespace
 {
 using geom::V3;
@@ -260,6 +261,71 @@ double hex_inverse_mean_ratio_grad(const double p[8][3], int which, double g[3],
   return s / 8.0;
 }
 
+// A set of 64-bit keys: open addressing with linear probing, grown at half full (the
+// flip pass's set of failed edges took ~900 k insertions on the liver, and std::unordered_set
+// allocated a node for each).
+class FlatKeySet
+{
+public:
+  bool contains(uint64_t k) const
+  {
+    if (k == 0)
+      return hasZero; // 0 marks an empty slot
+    if (slots.empty())
+      return false;
+    for (size_t i = index(k);; i = (i + 1) & (slots.size() - 1))
+    {
+      if (slots[i] == k)
+        return true;
+      if (slots[i] == 0)
+        return false;
+    }
+  }
+  void insert(uint64_t k)
+  {
+    if (k == 0)
+    {
+      hasZero = true;
+      return;
+    }
+    if (2 * (count + 1) > slots.size())
+      grow();
+    for (size_t i = index(k);; i = (i + 1) & (slots.size() - 1))
+    {
+      if (slots[i] == k)
+        return;
+      if (slots[i] == 0)
+      {
+        slots[i] = k;
+        ++count;
+        return;
+      }
+    }
+  }
+
+private:
+  std::vector<uint64_t> slots;
+  size_t count = 0;
+  bool hasZero = false;
+  size_t index(uint64_t k) const
+  {
+    k ^= k >> 33;
+    k *= 0xFF51AFD7ED558CCDull;
+    k ^= k >> 33;
+    return size_t(k) & (slots.size() - 1);
+  }
+  void grow()
+  {
+    std::vector<uint64_t> old;
+    old.swap(slots);
+    slots.assign(old.empty() ? 1024 : 2 * old.size(), 0);
+    count = 0;
+    for (uint64_t k : old)
+      if (k)
+        insert(k);
+  }
+};
+
 // Whether an edge exists in a tet mesh during one flip pass: one in the mesh the pass started
 // from (a tet around one end holds the other) or one a flip of the pass made.
 struct EdgeOracle
@@ -267,7 +333,7 @@ struct EdgeOracle
   const std::vector<int64_t>& cells;
   const std::vector<int64_t>& off;
   const std::vector<int64_t>& inc;
-  std::unordered_set<uint64_t> made;
+  FlatKeySet made;
 
   static uint64_t key(int64_t a, int64_t b)
   {
@@ -283,7 +349,7 @@ struct EdgeOracle
       if (c[0] == b || c[1] == b || c[2] == b || c[3] == b)
         return true;
     }
-    return made.count(key(a, b)) > 0;
+    return made.contains(key(a, b));
   }
   void add(int64_t a, int64_t b) { made.insert(key(a, b)); }
 };
@@ -1052,7 +1118,7 @@ public:
       { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
     // An edge that failed once in this pass fails again (positions do not change within the
     // pass; tets only become touched, edges only appear): each is tried once.
-    std::unordered_set<uint64_t> failed;
+    FlatKeySet failed;
     for (int64_t oi = 0; oi < worstCount; ++oi)
     {
       const int64_t t0 = order[size_t(oi)];
@@ -1066,7 +1132,7 @@ public:
           if (!movable_edge(a, b))
             continue;
           const uint64_t key = EdgeOracle::key(a, b);
-          if (failed.count(key))
+          if (failed.contains(key))
             continue;
           done = try_edge_removal(a, b, q, touched, removed, added, addedMat, edges);
           if (!done)
@@ -2005,7 +2071,12 @@ public:
       if (!closes)
         return false;
     }
-    // Quality of triangle (i, j, k) of the polygon as two tets with a and b.
+    // Quality of triangle (i, j, k) of the polygon as two tets with a and b; values that are
+    // certainly at most `thr` (the old worst quality x 1.01, which a new triangulation must
+    // beat) may come back as any value <= thr: the DP then picks the same triangulation
+    // whenever one beats thr, and none otherwise (most attempts fail, and the cube roots of
+    // their hopeless tets were a quarter of the flip pass).
+    const double thr = oldMin * 1.01;
     auto tri =
       [&](size_t i, size_t j, size_t k, std::array<int64_t, 4>& ta, std::array<int64_t, 4>& tb)
     {
@@ -2024,14 +2095,16 @@ public:
           for (int c = 0; c < 3; ++c)
             std::swap(p[1][c], p[2][c]);
         }
-        qa = tet_mean_ratio(p);
+        qa = tet_mean_ratio_above(p, thr);
+        if (!(qa > thr))
+          return qa;
       }
       {
         double p[4][3];
         for (int w = 0; w < 4; ++w)
           for (int c = 0; c < 3; ++c)
             p[w][c] = m.points[size_t(3 * tb[size_t(w)] + c)];
-        qb = tet_signed_volume(p[0], p[1], p[2], p[3]) > 0 ? tet_mean_ratio(p) : -1.0;
+        qb = tet_signed_volume(p[0], p[1], p[2], p[3]) > 0 ? tet_mean_ratio_above(p, thr) : -1.0;
       }
       return std::min(qa, qb);
     };
@@ -2061,7 +2134,7 @@ public:
           }
         }
       }
-    if (!(best[0][n - 1] > oldMin * 1.01) || !(best[0][n - 1] > 0))
+    if (!(best[0][n - 1] > thr) || !(best[0][n - 1] > 0))
       return false;
     // Collect the triangles and check the new edges are new.
     std::vector<std::array<size_t, 3>> tris;
@@ -2582,6 +2655,29 @@ double tet_mean_ratio(const double p[4][3])
       f2 += T[r][c] * T[r][c];
   if (!(f2 > 0))
     return 0;
+  const double q = 3.0 * cbrt_nonneg(d * d) / f2;
+  return d > 0 ? q : (d < 0 ? -q : 0.0);
+}
+
+// tet_mean_ratio(p) when it exceeds thr; otherwise a value <= thr (-1 when the test
+// 27 det^2 < thr^3 |T|^6, with a 1e-9 margin, shows it without the cube root).
+double tet_mean_ratio_above(const double p[4][3], double thr)
+{
+  double T[3][3];
+  tet_T(p, T);
+  const double d = det3(T);
+  double f2 = 0;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      f2 += T[r][c] * T[r][c];
+  if (!(f2 > 0))
+    return 0;
+  if (thr > 0)
+  {
+    const double rhs = thr * thr * thr * f2 * f2 * f2 * (1 - 1e-9);
+    if (std::isfinite(rhs) && 27.0 * d * d < rhs)
+      return -1.0;
+  }
   const double q = 3.0 * cbrt_nonneg(d * d) / f2;
   return d > 0 ? q : (d < 0 ? -q : 0.0);
 }
