@@ -109,17 +109,31 @@ void tet_dihedral_range(const double p[4][3], double& lo, double& hi)
   if (!ok)
     return;
   // Edge (i,j) lies on the faces opposite the other two vertices k, l.
-  lo = 180;
-  hi = 0;
+  // The angle falls as -n_k.n_l rises: two arc cosines (of the largest and smallest cosine)
+  // instead of six (the worst-cell passes of the improvement evaluate this for every tet).
+  double cmax = -2, cmin = 2;
+  int kmax = 0, lmax = 1, kmin = 0, lmin = 1;
   for (int k = 0; k < 4; ++k)
   {
     for (int l = k + 1; l < 4; ++l)
     {
-      const double a = dihedral(n[k], n[l]);
-      lo = std::min(lo, a);
-      hi = std::max(hi, a);
+      const double c = std::clamp(-dot(n[k], n[l]), -1.0, 1.0);
+      if (c > cmax)
+      {
+        cmax = c;
+        kmax = k;
+        lmax = l;
+      }
+      if (c < cmin)
+      {
+        cmin = c;
+        kmin = k;
+        lmin = l;
+      }
     }
   }
+  lo = dihedral(n[kmax], n[lmax]);
+  hi = dihedral(n[kmin], n[lmin]);
 }
 
 CellMetrics tet_metrics(const double p[4][3])
