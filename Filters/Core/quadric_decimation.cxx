@@ -466,10 +466,24 @@ public:
     const double savedAngle = maxFlipAngle, savedVolume = maxFlipVolume;
     maxFlipAngle = 5.0;
     maxFlipVolume = 1e-4;
+    // Per face, the distance of its centroid from the input sheet (NaN: not known, -1: the
+    // projection failed), kept while none of its vertices moves: each face was projected again
+    // for each of its three vertices.
+    std::vector<double> sag;
+    // Per vertex, its projection onto its sheet's input faces, kept while it does not move
+    // (flips between the iterations do not move vertices, and a sheet vertex's faces all
+    // carry one material pair).
+    struct Foot
+    {
+      char state = 0; // 0 unknown, 1 found, 2 none within reach
+      V3 at, normal;
+    };
+    std::vector<Foot> foot(pos.size());
     for (int it = 0; it < iterations; ++it)
     {
       if (P.flip_edges)
         improve_by_flips(2);
+      sag.assign(faces.size(), std::numeric_limits<double>::quiet_NaN());
       for (size_t vi = 0; vi < pos.size(); ++vi)
       {
         const int64_t v = int64_t(vi);
@@ -521,9 +535,13 @@ public:
         // them onto it would inscribe the polyhedron and shrink small structures, while a
         // plain offset vector would drift sideways from one pass to the next.
         const auto pr = pairs[size_t(vf[vi][0])];
-        V3 here, there, nHere, nThere;
-        if (!project(pos[vi], pr, here, &nHere) || !project(moved, pr, there, &nThere))
+        Foot& ft = foot[vi];
+        if (ft.state == 0)
+          ft.state = project(pos[vi], pr, ft.at, &ft.normal) ? 1 : 2;
+        V3 there, nThere;
+        if (ft.state != 1 || !project(moved, pr, there, &nThere))
           continue;
+        const V3 here = ft.at, nHere = ft.normal;
         const double offset = geom::dot(geom::sub(pos[vi], here), nHere);
         const V3 x = geom::add(there, geom::mul(nThere, offset));
         if (!(geom::norm(geom::sub(x, pos[vi])) > 1e-12 * medianEdge))
@@ -555,13 +573,18 @@ public:
           // The face must not sag away from the input: its centroid may not get further from
           // the input sheet than it was (or than a quarter edge).
           {
-            const V3 co = geom::mul(geom::add(geom::add(o[0], o[1]), o[2]), 1.0 / 3.0);
-            const V3 cn = geom::mul(geom::add(geom::add(q[0], q[1]), q[2]), 1.0 / 3.0);
-            V3 po, pn;
             const auto fp = pairs[size_t(f)];
-            if (!project(co, fp, po) || !project(cn, fp, pn) ||
-                geom::norm(geom::sub(cn, pn)) >
-                  std::max(geom::norm(geom::sub(co, po)), 0.25 * medianEdge))
+            double& so = sag[size_t(f)];
+            if (std::isnan(so))
+            {
+              const V3 co = geom::mul(geom::add(geom::add(o[0], o[1]), o[2]), 1.0 / 3.0);
+              V3 po;
+              so = project(co, fp, po) ? geom::norm(geom::sub(co, po)) : -1.0;
+            }
+            const V3 cn = geom::mul(geom::add(geom::add(q[0], q[1]), q[2]), 1.0 / 3.0);
+            V3 pn;
+            if (so < 0 || !project(cn, fp, pn) ||
+                geom::norm(geom::sub(cn, pn)) > std::max(so, 0.25 * medianEdge))
             {
               ok = false;
               break;
@@ -575,8 +598,12 @@ public:
         if (P.prevent_intersections && !cells.empty() && moved_intersects(tris, ids, v))
           continue;
         pos[vi] = x;
+        ft.state = 0;
         for (int64_t f : vf[vi])
+        {
           grid_update(f);
+          sag[size_t(f)] = std::numeric_limits<double>::quiet_NaN();
+        }
         ++moves;
       }
     }
