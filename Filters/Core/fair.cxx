@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 #include "errors.h"
 #include "memory_budget.h"
@@ -129,6 +130,91 @@ std::vector<std::pair<int64_t, int64_t>> new_intersections(
 // vertices of faces that intersect go back to the stair step for good, and the steps are
 // redone, up to 4 rounds; if intersections remain, all of them go back. Returns how many
 // vertices kept a smoothed place.
+// Closed components of one material pair with no junction curve or corner ("bubbles", e.g. a
+// stray voxel of one label inside another) that the fairing shrank to less than half their
+// volume get their input positions back, and the number of them is returned. Taubin's filter
+// removes shapes smaller than its pass band: an isolated voxel's cube ended as a flat speck
+// (the liver phantom's seven stray voxels, 6.72 mm^3, kept 5e-7 mm^3 and became seven flat
+// tets). The stair-step cube keeps the label's volume and meshes into proper tets.
+int64_t keep_small_bubbles(const SurfaceMesh& in, const SurfaceFeatures& F, SurfaceMesh& out)
+{
+  const int64_t nv = in.point_count(), nf = in.face_count();
+  // Components by union-find over the faces' vertices.
+  std::vector<int64_t> parent(static_cast<size_t>(nv));
+  std::iota(parent.begin(), parent.end(), int64_t(0));
+  auto find = [&](int64_t x)
+  {
+    while (parent[size_t(x)] != x)
+    {
+      parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
+      x = parent[size_t(x)];
+    }
+    return x;
+  };
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int64_t* t = in.faces.data() + 3 * f;
+    for (int i = 1; i < 3; ++i)
+    {
+      const int64_t a = find(t[0]), b = find(t[i]);
+      if (a != b)
+        parent[size_t(std::max(a, b))] = std::min(a, b);
+    }
+  }
+  struct Comp
+  {
+    bool bubble = true;
+    int32_t m0 = 0, m1 = 0;
+    bool seen = false;
+    double before = 0, after = 0;
+  };
+  std::vector<Comp> comp(static_cast<size_t>(nv));
+  auto vol6 = [](const double* a, const double* b, const double* c)
+  {
+    return a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+           a[2] * (b[0] * c[1] - b[1] * c[0]);
+  };
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int64_t* t = in.faces.data() + 3 * f;
+    Comp& c = comp[size_t(find(t[0]))];
+    const int32_t m0 = in.materials[size_t(2 * f)], m1 = in.materials[size_t(2 * f + 1)];
+    if (!c.seen)
+    {
+      c.seen = true;
+      c.m0 = m0;
+      c.m1 = m1;
+    }
+    if (m0 != c.m0 || m1 != c.m1)
+      c.bubble = false;
+    for (int i = 0; i < 3; ++i)
+      if (F.kind[size_t(t[i])] != VertexKind::Sheet)
+        c.bubble = false;
+    c.before += vol6(in.points.data() + 3 * t[0], in.points.data() + 3 * t[1], in.points.data() + 3 * t[2]);
+    c.after += vol6(out.points.data() + 3 * t[0], out.points.data() + 3 * t[1], out.points.data() + 3 * t[2]);
+  }
+  std::vector<char> restore(static_cast<size_t>(nv), 0);
+  int64_t kept = 0;
+  for (int64_t v = 0; v < nv; ++v)
+  {
+    Comp& c = comp[size_t(v)];
+    if (!c.seen || !c.bubble)
+      continue;
+    // Sheet edges are used in opposite directions by their two faces, so a bubble is closed and
+    // its signed volume is the enclosed volume (up to the orientation's sign).
+    if (std::abs(c.after) < 0.5 * std::abs(c.before))
+    {
+      restore[size_t(v)] = 1;
+      ++kept;
+    }
+  }
+  if (kept)
+    for (int64_t v = 0; v < nv; ++v)
+      if (restore[size_t(find(v))])
+        std::copy(in.points.begin() + 3 * v, in.points.begin() + 3 * v + 3, out.points.begin() + 3 * v);
+  return kept;
+}
+
 int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F, const std::vector<uint8_t>& movable,
   const std::vector<uint8_t>& reverted, const std::vector<char>& preexisting, SurfaceMesh& out)
 {
@@ -359,6 +445,9 @@ SurfaceMesh fair(
     prog(0.8 * double(it + 1) / double(std::max(p.iterations, 1)));
   }
   out.points = cur;
+  const int64_t kept = keep_small_bubbles(in, F, out);
+  if (report)
+    report->kept_bubbles = kept;
 
   if (p.prevent_intersections && p.iterations > 0)
   {

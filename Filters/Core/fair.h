@@ -49,6 +49,9 @@ struct FairReport
   int reverted_rounds = 0;
   int64_t resmoothed_vertices = 0; ///< of those, smoothed again by plain averaging (no fold)
   int64_t ear_flips = 0; ///< chords flipped so that no triangle has two curve edges
+  /// Closed components of one material pair without junctions (e.g. a stray voxel) that the
+  /// fairing would have shrunk to less than half their volume: kept as they were.
+  int64_t kept_bubbles = 0;
   double mu = 0;
 };
 
@@ -58,8 +61,10 @@ double taubin_mu(double lambda, double pass_band);
 /// Fairs a triangle surface with `materials`. Orientation and materials are kept; point
 /// positions change, and where a triangle has two junction-curve edges (an "ear", common at
 /// stair-step curve corners) its third edge is flipped first so that smoothing the curve cannot
-/// fold it. Parallel over vertices with double-buffered positions: the result does
-/// not depend on the thread count.
+/// fold it. Closed components of one material pair without junctions that Taubin's filter
+/// would shrink to less than half their volume (a stray voxel becomes a flat speck otherwise)
+/// keep their input shape (FairReport::kept_bubbles). Parallel over vertices with
+/// double-buffered positions: the result does not depend on the thread count.
 /// \throw InvalidInputError non-triangles, missing materials, bad parameters.
 SurfaceMesh fair(const SurfaceMesh& surface, const FairParams& params, FairReport* report = nullptr,
   const ProgressFn& progress = {});

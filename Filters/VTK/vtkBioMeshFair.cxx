@@ -67,7 +67,8 @@ int vtkBioMeshFair::RequestData(
   vtkLog(INFO, "fair: " << report.sheet_vertices << " sheet, " << report.curve_vertices
                         << " curve, " << report.corners << " corner vertices; " << report.ear_flips
                         << " ear flips; " << report.reverted_vertices << " moves undone, "
-                        << report.resmoothed_vertices << " of them smoothed again by averaging");
+                        << report.resmoothed_vertices << " of them smoothed again by averaging; "
+                        << report.kept_bubbles << " small closed components kept unfaired");
   const int64_t left = report.reverted_vertices - report.resmoothed_vertices;
   if (left > 0)
   {

@@ -209,15 +209,25 @@ def test_improve_command():
 
 
 def test_phantom_command_writes_readable_volumes():
-    counts = []
+    # Every format reads back the same labels: identical stair-step surfaces. After fairing and
+    # decimation NRRD and VTI (double spacing) still agree exactly; MetaImage and NIfTI store
+    # the spacing as float32 (0.8 -> 0.800000012), and where decimation meets exactly symmetric
+    # stair steps (the stray voxels, which fairing leaves as cubes) ties between equal costs
+    # can then fall differently: those agree within 1 %.
+    stair, default = [], []
     for ext in ("nrrd", "vti", "mha", "nii", "nii.gz"):
         f = path("liver." + ext)
         run("phantom", "liver", "--dims", "40x30x20", "--spacing", "0.8x0.8x1.5", "-o", f)
+        run("surface", f, "-o", path("liver_%s_stair.vtp" % ext), "--no-fair", "--no-decimate")
         run("surface", f, "-o", path("liver_%s.vtp" % ext))
+        s0 = read_vtp(path("liver_%s_stair.vtp" % ext))
         s = read_vtp(path("liver_%s.vtp" % ext))
         assert s.GetNumberOfCells() > 0
-        counts.append(s.GetNumberOfCells())
-    assert len(set(counts)) == 1, "every format gives the same surface: %s" % counts
+        stair.append(s0.GetNumberOfCells())
+        default.append(s.GetNumberOfCells())
+    assert len(set(stair)) == 1, "every format gives the same stair-step surface: %s" % stair
+    assert default[0] == default[1], "NRRD and VTI give the same surface: %s" % default
+    assert max(default) - min(default) <= 0.01 * default[0], "all formats within 1 %%: %s" % default
 
 
 def test_bad_inputs():

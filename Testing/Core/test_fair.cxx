@@ -149,6 +149,33 @@ TEST(Fair, ThinLayerDoesNotSelfIntersect)
   EXPECT_TRUE(find_intersections(s).empty());
 }
 
+// A single voxel of one label inside another, or alone in the background, is a closed bubble
+// that Taubin's filter flattens to nothing (the liver phantom's stray voxels kept 1e-7 of their
+// volume): it keeps its cube, while the block around it is faired.
+TEST(Fair, StrayVoxelsKeepTheirVolume)
+{
+  LabelVolume v = make_volume(14, 14, 14);
+  for (int k = 2; k < 11; ++k)
+    for (int j = 2; j < 11; ++j)
+      for (int i = 2; i < 11; ++i)
+        set(v, i, j, k, 1);
+  set(v, 6, 6, 6, 2);   // inside the block
+  set(v, 12, 12, 12, 3); // alone in the background
+  const SurfaceMesh st = stair_step_surface(v, {});
+  FairReport r;
+  const SurfaceMesh s = fair(st, FairParams(), &r);
+  EXPECT_EQ(r.kept_bubbles, 2);
+  const std::vector<int32_t> labels = { 1, 2, 3 };
+  const auto v0 = material_volumes(st, labels), v1 = material_volumes(s, labels);
+  EXPECT_DOUBLE_EQ(v0[1], 1.0);
+  EXPECT_DOUBLE_EQ(v1[1], 1.0) << "the voxel inside the block";
+  EXPECT_DOUBLE_EQ(v1[2], 1.0) << "the voxel in the background";
+  EXPECT_NEAR(v1[0], v0[0], 0.05 * v0[0]);
+  EXPECT_NE(s.points, st.points) << "the block itself is faired";
+  EXPECT_TRUE(find_intersections(s).empty());
+  EXPECT_TRUE(surface_topology(s).closed_and_oriented());
+}
+
 // On the 64^3 torso, Taubin's negative step overshoots at single-voxel notches of the outer
 // surface and folds it; those vertices are put back on the stair steps (their moves undone),
 // which left right-angled bends for decimation and TetGen to keep (136 sheet edges bending by
