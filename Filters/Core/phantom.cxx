@@ -274,6 +274,17 @@ LabelVolume make_phantom(const PhantomParams& p)
     vb[a] = c[a] + ub[a] * h[a];
     vc[a] = c[a] + uc[a] * h[a];
   }
+  // The vessel's bounding box, widened by a little more than its radius: voxels outside it are
+  // farther than the radius from both segments (the closest point of a segment lies in the
+  // segment's box), so their two distances need not be computed (they were ~60 % of the liver
+  // phantom's label computation in a profile; the labels are the same byte for byte).
+  double vlo[3], vhi[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    const double margin = 1.001 * vr + 1e-9 * (2.0 * h[a] + std::abs(c[a]));
+    vlo[a] = std::min({ va[a], vb[a], vc[a] }) - margin;
+    vhi[a] = std::max({ va[a], vb[a], vc[a] }) + margin;
+  }
   static const Ellipsoid liverA{ { -0.1, 0.0, 0.0 }, { 0.6, 0.45, 0.5 } };
   static const Ellipsoid liverB{ { 0.35, 0.1, -0.1 }, { 0.35, 0.3, 0.35 } };
 
@@ -322,7 +333,10 @@ LabelVolume make_phantom(const PhantomParams& p)
               case PhantomType::Liver:
               {
                 int32_t l = (liverA.contains(u) || liverB.contains(u)) ? 1 : 0;
-                if (std::min(segment_distance(pt, va, vb), segment_distance(pt, vb, vc)) <= vr)
+                const bool nearVessel = pt[0] >= vlo[0] && pt[0] <= vhi[0] && pt[1] >= vlo[1] &&
+                  pt[1] <= vhi[1] && pt[2] >= vlo[2] && pt[2] <= vhi[2];
+                if (nearVessel &&
+                  std::min(segment_distance(pt, va, vb), segment_distance(pt, vb, vc)) <= vr)
                 {
                   l = 2;
                 }
