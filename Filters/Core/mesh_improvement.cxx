@@ -894,6 +894,8 @@ public:
       const double f2 = st.c0 + 2.0 * (st.h[0] * y[0] + st.h[1] * y[1] + st.h[2] * y[2]) + st.rr * yy;
       const double d23 = cbrt_nonneg(d * d);
       const double q = f2 / (3.0 * d23);
+      if (!std::isfinite(q))
+        return kInf; // as tet_inverse_mean_ratio's callers did
       // dq/dy = 2 (h + rr y) / (3 d^(2/3)) - (2/3) q g / d.
       double gt[3] = { 0, 0, 0 };
       if (grad)
