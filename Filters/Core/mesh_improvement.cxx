@@ -2747,23 +2747,55 @@ VolumeMesh improve_mesh(
   {
     validate_distinct_nodes(mesh);
     const int nvc = mesh.verts_per_cell;
-    std::vector<std::array<int64_t, 3>> faces;
-    for (int64_t c = 0; c < mesh.cell_count(); ++c)
+    auto overlap = [](int64_t a, int64_t b, int64_t c)
     {
-      const int64_t* q = mesh.cells.data() + nvc * c;
-      if (nvc == 4)
+      return InvalidInputError("the face (" + std::to_string(a) + ", " + std::to_string(b) + ", " +
+        std::to_string(c) + ") is shared by more than two tets: the cells overlap");
+    };
+    // Up to 2^21 nodes a sorted face packs into one 64-bit key that sorts as the triple does
+    // (the sort of 1.6 M triples was ~0.3 s on the liver; packed keys sort ~3x faster).
+    if (nvc != 4)
+    {
+      // Hexes: no face test here.
+    }
+    else if (mesh.point_count() <= (int64_t(1) << 21))
+    {
+      std::vector<uint64_t> keys;
+      keys.reserve(size_t(4 * mesh.cell_count()));
+      for (int64_t c = 0; c < mesh.cell_count(); ++c)
+      {
+        const int64_t* q = mesh.cells.data() + 4 * c;
+        for (int i = 0; i < 4; ++i)
+        {
+          std::array<int64_t, 3> f = { q[(i + 1) % 4], q[(i + 2) % 4], q[(i + 3) % 4] };
+          std::sort(f.begin(), f.end());
+          keys.push_back(uint64_t(f[0]) << 42 | uint64_t(f[1]) << 21 | uint64_t(f[2]));
+        }
+      }
+      std::sort(keys.begin(), keys.end());
+      const uint64_t m21 = (uint64_t(1) << 21) - 1;
+      for (size_t i = 2; i < keys.size(); ++i)
+        if (keys[i] == keys[i - 2])
+          throw overlap(int64_t(keys[i] >> 42), int64_t((keys[i] >> 21) & m21), int64_t(keys[i] & m21));
+    }
+    else
+    {
+      std::vector<std::array<int64_t, 3>> faces;
+      for (int64_t c = 0; c < mesh.cell_count(); ++c)
+      {
+        const int64_t* q = mesh.cells.data() + 4 * c;
         for (int i = 0; i < 4; ++i)
         {
           std::array<int64_t, 3> f = { q[(i + 1) % 4], q[(i + 2) % 4], q[(i + 3) % 4] };
           std::sort(f.begin(), f.end());
           faces.push_back(f);
         }
+      }
+      std::sort(faces.begin(), faces.end());
+      for (size_t i = 2; i < faces.size(); ++i)
+        if (faces[i] == faces[i - 2])
+          throw overlap(faces[i][0], faces[i][1], faces[i][2]);
     }
-    std::sort(faces.begin(), faces.end());
-    for (size_t i = 2; i < faces.size(); ++i)
-      if (faces[i] == faces[i - 2])
-        throw InvalidInputError("the face (" + std::to_string(faces[i][0]) + ", " + std::to_string(faces[i][1]) + ", " +
-          std::to_string(faces[i][2]) + ") is shared by more than two tets: the cells overlap");
   }
   // Positions (x3), node states, node-cell lists, colouring, per-cell quality: ~40 bytes per
   // cell corner and ~150 per node.

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <algorithm>
+#include <array>
 #include <set>
 
 #include "errors.h"
@@ -307,6 +309,30 @@ TEST(MeshImprovement, BadInput)
     catch (const InvalidInputError& e)
     {
       EXPECT_NE(std::string(e.what()).find("node 7"), std::string::npos) << e.what();
+    }
+  }
+  // A face in three or more tets (two extra tets on one face of tet 0) is refused, naming it.
+  {
+    VolumeMesh three = m;
+    const std::array<int64_t, 3> face{ three.cells[0], three.cells[1], three.cells[2] };
+    for (double z : { -5.0, -6.0 })
+    {
+      three.cells.insert(three.cells.end(), { face[0], face[1], face[2], three.point_count() });
+      three.points.insert(three.points.end(), { 0.1, 0.1, z });
+      three.material.push_back(three.material[0]);
+    }
+    std::array<int64_t, 3> f = face;
+    std::sort(f.begin(), f.end());
+    const std::string want = "(" + std::to_string(f[0]) + ", " + std::to_string(f[1]) + ", " +
+      std::to_string(f[2]) + ") is shared by more than two tets";
+    try
+    {
+      improve_mesh(three, {});
+      ADD_FAILURE() << "no error for a face in three tets";
+    }
+    catch (const InvalidInputError& e)
+    {
+      EXPECT_NE(std::string(e.what()).find(want), std::string::npos) << e.what();
     }
   }
   // Degenerate (flat) tets: untangling lifts them off zero volume.
