@@ -98,6 +98,20 @@ inline double cbrt_nonneg(double x)
   return y;
 }
 
+// The cofactor matrix of a (cof = det(a) a^-T).
+inline void cofactors(const double a[3][3], double cof[3][3])
+{
+  cof[0][0] = a[1][1] * a[2][2] - a[1][2] * a[2][1];
+  cof[0][1] = a[1][2] * a[2][0] - a[1][0] * a[2][2];
+  cof[0][2] = a[1][0] * a[2][1] - a[1][1] * a[2][0];
+  cof[1][0] = a[0][2] * a[2][1] - a[0][1] * a[2][2];
+  cof[1][1] = a[0][0] * a[2][2] - a[0][2] * a[2][0];
+  cof[1][2] = a[0][1] * a[2][0] - a[0][0] * a[2][1];
+  cof[2][0] = a[0][1] * a[1][2] - a[0][2] * a[1][1];
+  cof[2][1] = a[0][2] * a[1][0] - a[0][0] * a[1][2];
+  cof[2][2] = a[0][0] * a[1][1] - a[0][1] * a[1][0];
+}
+
 double det3(const double a[3][3])
 {
   return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) -
@@ -237,15 +251,7 @@ double hex_inverse_mean_ratio_grad(const double p[8][3], int which, double g[3],
       continue;
     // Cofactors: A^-T = cof(A) / det.
     double cof[3][3];
-    cof[0][0] = A[1][1] * A[2][2] - A[1][2] * A[2][1];
-    cof[0][1] = A[1][2] * A[2][0] - A[1][0] * A[2][2];
-    cof[0][2] = A[1][0] * A[2][1] - A[1][1] * A[2][0];
-    cof[1][0] = A[0][2] * A[2][1] - A[0][1] * A[2][2];
-    cof[1][1] = A[0][0] * A[2][2] - A[0][2] * A[2][0];
-    cof[1][2] = A[0][1] * A[2][0] - A[0][0] * A[2][1];
-    cof[2][0] = A[0][1] * A[1][2] - A[0][2] * A[1][1];
-    cof[2][1] = A[0][2] * A[1][0] - A[0][0] * A[1][2];
-    cof[2][2] = A[0][0] * A[1][1] - A[0][1] * A[1][0];
+    cofactors(A, cof);
     const double a = dk * 2.0 / (3.0 * d23), b = dk * 2.0 / 3.0 * mu / d;
     for (int r = 0; r < 3; ++r)
     {
@@ -858,15 +864,7 @@ public:
         r[c] = kWinv[which - 1][c];
     }
     double cof[3][3];
-    cof[0][0] = T[1][1] * T[2][2] - T[1][2] * T[2][1];
-    cof[0][1] = T[1][2] * T[2][0] - T[1][0] * T[2][2];
-    cof[0][2] = T[1][0] * T[2][1] - T[1][1] * T[2][0];
-    cof[1][0] = T[0][2] * T[2][1] - T[0][1] * T[2][2];
-    cof[1][1] = T[0][0] * T[2][2] - T[0][2] * T[2][0];
-    cof[1][2] = T[0][1] * T[2][0] - T[0][0] * T[2][1];
-    cof[2][0] = T[0][1] * T[1][2] - T[0][2] * T[1][1];
-    cof[2][1] = T[0][2] * T[1][0] - T[0][0] * T[1][2];
-    cof[2][2] = T[0][0] * T[1][1] - T[0][1] * T[1][0];
+    cofactors(T, cof);
     st.d0 = det3(T);
     st.c0 = 0;
     for (int a = 0; a < 3; ++a)
@@ -2648,21 +2646,13 @@ void summarize(const VolumeMesh& m, double& mn, double& mean, int64_t& inverted)
 
 double tet_mean_ratio(const double p[4][3])
 {
-  double T[3][3];
-  tet_T(p, T);
-  const double d = det3(T);
-  double f2 = 0;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c)
-      f2 += T[r][c] * T[r][c];
-  if (!(f2 > 0))
-    return 0;
-  const double q = 3.0 * cbrt_nonneg(d * d) / f2;
-  return d > 0 ? q : (d < 0 ? -q : 0.0);
+  // No threshold: never pruned, the full mean ratio.
+  return tet_mean_ratio_above(p, 0.0);
 }
 
 // tet_mean_ratio(p) when it exceeds thr; otherwise a value <= thr (-1 when the test
-// 27 det^2 < thr^3 |T|^6, with a 1e-9 margin, shows it without the cube root).
+// 27 det^2 < thr^3 |T|^6, with a 1e-9 margin, shows it without the cube root; never for
+// thr <= 0, which gives the mean ratio itself).
 double tet_mean_ratio_above(const double p[4][3], double thr)
 {
   double T[3][3];

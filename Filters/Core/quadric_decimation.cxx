@@ -61,14 +61,6 @@ struct Candidate
   int64_t u, v; // u is removed, v kept (moved to target)
   uint32_t vu, vv;
   V3 target;
-  bool operator>(const Candidate& o) const
-  {
-    if (cost != o.cost)
-      return cost > o.cost;
-    if (u != o.u)
-      return u > o.u;
-    return v > o.v;
-  }
 };
 
 class Decimator
@@ -795,8 +787,8 @@ private:
   std::vector<uint32_t> version;
   // Partners of refused collapses, reconsidered when the vertex's neighbourhood changes.
   std::vector<std::vector<int64_t>> refused;
-  // The candidates: a binary heap of small entries (cost and edge, 24 bytes) ordered as
-  // Candidate::operator> orders candidates, their targets and versions in a pool of slots.
+  // The candidates: a binary heap of small entries (cost and edge, 24 bytes; cheapest first,
+  // ties by edge), their targets and versions in a pool of slots.
   // The heap holds many stale entries (1.5 M pushes for 137 k collapses on the liver) and
   // its pops were ~20 % of the decimation with 56-byte candidates in it; the heap's moves
   // depend only on the comparisons, so the order of the pops is the same.
