@@ -48,7 +48,9 @@ endif()
 
 biomesh_gtest(biomesh_vtk_tests
   VTK/test_filters.cxx
+  VTK/test_io.cxx
   VTK/test_xml_defaults.cxx)
+target_link_libraries(biomesh_vtk_tests PRIVATE biomesh_io)
 target_compile_definitions(biomesh_vtk_tests PRIVATE
   BIOMESH_XML_DIR="${PROJECT_SOURCE_DIR}/XML")
 

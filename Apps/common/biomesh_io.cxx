@@ -17,7 +17,13 @@
 #include <vtkNIFTIImageWriter.h>
 #include <vtkNew.h>
 #include <vtkNrrdReader.h>
+#include <vtkByteSwap.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkObjectFactory.h>
 #include <vtkPointData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkStringArray.h>
 #include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLImageDataReader.h>
@@ -137,7 +143,73 @@ bool write_nrrd(vtkImageData* image, const std::string& path, std::string& error
 }
 } // namespace
 
-vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::string& error)
+// VTK's NRRD reader reads raw data through vtkImageReader2, one row at a time with a seek
+// before each (the 25 M-voxel liver: 58 k reads and 175 k seeks, 1.1 s CPU here). For the
+// common case (raw encoding, one 3D data file, the whole extent, no transform or mask) this
+// reader allocates the output as the stock one does and reads the block in one go; anything
+// else goes to the stock code. The result is the stock reader's, value for value (tested).
+class FastRawNrrdReader : public vtkNrrdReader
+{
+public:
+  static FastRawNrrdReader* New();
+  vtkTypeMacro(FastRawNrrdReader, vtkNrrdReader);
+
+protected:
+  int RequestData(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override
+  {
+    vtkInformation* outInfo = outputVector->GetInformationObject(0);
+    int ext[6];
+    outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), ext);
+    const bool simple = this->Encoding == ENCODING_RAW && this->FileDimensionality == 3 &&
+      this->DataFiles->GetNumberOfValues() <= 1 && !this->Transform && this->FileLowerLeft &&
+      this->DataMask == static_cast<vtkTypeUInt64>(~0ULL) && this->DataVOI[0] == 0 &&
+      this->DataVOI[1] == 0 && this->DataVOI[2] == 0 && this->DataVOI[3] == 0 &&
+      this->DataVOI[4] == 0 && this->DataVOI[5] == 0 &&
+      std::equal(ext, ext + 6, this->DataExtent);
+    if (!simple)
+      return this->Superclass::RequestData(request, inputVector, outputVector);
+    const std::string file =
+      this->DataFiles->GetNumberOfValues() == 1 ? this->DataFiles->GetValue(0) : std::string(this->FileName);
+    const unsigned long header = this->DataFiles->GetNumberOfValues() == 1 ? 0 : this->GetHeaderSize(0);
+    vtkImageData* out = this->AllocateOutputData(outInfo->Get(vtkDataObject::DATA_OBJECT()), outInfo);
+    if (!out || !out->GetPointData()->GetScalars())
+    {
+      vtkErrorMacro("could not allocate the image");
+      return 0;
+    }
+    vtkDataArray* a = out->GetPointData()->GetScalars();
+    a->SetName(this->ScalarArrayName);
+    const size_t bytes = size_t(a->GetNumberOfValues()) * size_t(a->GetDataTypeSize());
+    std::FILE* f = std::fopen(file.c_str(), "rb");
+    if (!f)
+    {
+      vtkErrorMacro("cannot open " << file);
+      return 0;
+    }
+    const bool ok = std::fseek(f, long(header), SEEK_SET) == 0 &&
+      std::fread(a->GetVoidPointer(0), 1, bytes, f) == bytes;
+    std::fclose(f);
+    if (!ok)
+    {
+      vtkErrorMacro("file " << file << " ends before its " << bytes << " bytes of voxels");
+      return 0;
+    }
+    if (this->SwapBytes && a->GetDataTypeSize() > 1)
+      vtkByteSwap::SwapVoidRange(a->GetVoidPointer(0), int(a->GetNumberOfValues()), a->GetDataTypeSize());
+    return 1;
+  }
+};
+vtkStandardNewMacro(FastRawNrrdReader);
+
+vtkSmartPointer<vtkAlgorithm> make_nrrd_reader(bool fast)
+{
+  if (fast)
+    return vtkSmartPointer<FastRawNrrdReader>::New();
+  return vtkSmartPointer<vtkNrrdReader>::New();
+}
+
+vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::string& error, bool fast_nrrd)
 {
   if (spec.rfind("phantom:", 0) == 0)
   {
@@ -169,7 +241,7 @@ vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::str
   vtkSmartPointer<vtkAlgorithm> reader;
   if (ext == ".nrrd" || ext == ".nhdr")
   {
-    auto r = vtkSmartPointer<vtkNrrdReader>::New();
+    vtkSmartPointer<vtkNrrdReader> r = vtkNrrdReader::SafeDownCast(make_nrrd_reader(fast_nrrd));
     if (!r->CanReadFile(spec.c_str()))
     {
       error = "'" + spec + "' is not a NRRD file this reader understands";

@@ -17,7 +17,10 @@ namespace io
 /// Reads a label volume: `phantom:NAME[:NXxNYxNZ[:SXxSYxSZ]]` (NAME torso, spheres, liver;
 /// e.g. phantom:torso:96 or phantom:liver:438x353x165:0.8x0.8x1.5), or a file by extension:
 /// .nrrd/.nhdr, .nii/.nii.gz, .mha/.mhd, .vti. Returns null with `error` set on failure.
-vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::string& error);
+/// Raw NRRD data is read in one block (`fast_nrrd`, default) instead of vtkNrrdReader's row by
+/// row, with the same result; false uses the stock reader (for the test that compares them).
+vtkSmartPointer<vtkImageData> read_label_image(
+  const std::string& spec, std::string& error, bool fast_nrrd = true);
 
 /// Writes by extension: .vtu/.vtp/.vti (XML, inline binary: this VTK cannot read back its
 /// own appended-mode files), .vtk (legacy binary), .nrrd, .nii/.nii.gz and .mha for images.
