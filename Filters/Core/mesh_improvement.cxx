@@ -925,6 +925,136 @@ public:
     return f;
   }
 
+  // The star objective, its gradient and its Hessian at offset y (power as in star_objective;
+  // +inf when a tet is not positive). Per tet, with u = h + rr y, s1 = 2 / (3 d^(2/3)):
+  //   grad q = s1 u - (2/3) (q / d) g,
+  //   hess q = s1 rr I - (2 s1 / (3 d)) (u g^T + g u^T) + (10 q / (9 d^2)) g g^T,
+  // and for q^p: p q^(p-1) hess q + p (p-1) q^(p-2) grad q grad q^T. The inverse mean ratio is
+  // convex in one free corner where the tets are positive (Munson), so the Hessian is positive
+  // definite there and a Newton step is a descent direction.
+  double star_objective_hessian(const std::vector<StarTet>& star, const V3& y, double grad[3], double H[6]) const
+  {
+    double f = 0;
+    for (int a = 0; a < 3; ++a)
+      grad[a] = 0;
+    for (int k = 0; k < 6; ++k)
+      H[k] = 0;
+    const double yy = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
+    for (const StarTet& st : star)
+    {
+      const double d = st.d0 + st.g[0] * y[0] + st.g[1] * y[1] + st.g[2] * y[2];
+      if (!(d > 0))
+        return kInf;
+      const double f2 = st.c0 + 2.0 * (st.h[0] * y[0] + st.h[1] * y[1] + st.h[2] * y[2]) + st.rr * yy;
+      const double d23 = cbrt_nonneg(d * d);
+      const double q = f2 / (3.0 * d23);
+      if (!std::isfinite(q))
+        return kInf;
+      const double s1 = 2.0 / (3.0 * d23), s2 = 2.0 / 3.0 * q / d;
+      double u[3], gq[3];
+      for (int a = 0; a < 3; ++a)
+      {
+        u[a] = st.h[a] + st.rr * y[size_t(a)];
+        gq[a] = s1 * u[a] - s2 * st.g[a];
+      }
+      const double cI = s1 * st.rr, cUG = 2.0 * s1 / (3.0 * d), cGG = 10.0 * q / (9.0 * d * d);
+      double w = 1, w2 = 0;
+      if (power == 1)
+        f += q;
+      else
+      {
+        double qp = q;
+        for (int k = 2; k < power; ++k)
+          qp *= q; // q^(power-1)
+        f += qp * q;
+        w = power * qp;
+        w2 = power * (power - 1) * qp / q;
+      }
+      static const int ia[6] = { 0, 0, 0, 1, 1, 2 }, ib[6] = { 0, 1, 2, 1, 2, 2 };
+      for (int k = 0; k < 6; ++k)
+      {
+        const int a = ia[k], b = ib[k];
+        const double hq = (a == b ? cI : 0.0) - cUG * (u[a] * st.g[b] + st.g[a] * u[b]) +
+          cGG * st.g[a] * st.g[b];
+        H[k] += w * hq + w2 * gq[a] * gq[b];
+      }
+      for (int a = 0; a < 3; ++a)
+        grad[a] += w * gq[a];
+    }
+    return f;
+  }
+
+  // Newton's method with backtracking for a free tet node (the star gathered at xs, x the
+  // current position, fx its objective): up to `iterations` steps along -H^-1 g, each at most
+  // `maxStep` long, halved up to `searches` times until the objective drops. Returns whether x
+  // moved; false without a move also when the Hessian is not positive definite (the caller
+  // then takes gradient steps).
+  bool newton(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx, double maxStep,
+    int iterations, int searches, bool& indefinite) const
+  {
+    bool moved = false;
+    indefinite = false;
+    for (int it = 0; it < iterations; ++it)
+    {
+      double g[3], H[6];
+      const double f = star_objective_hessian(star, geom::sub(x, xs), g, H);
+      if (!std::isfinite(f))
+        break;
+      // Cholesky of [H0 H1 H2; H1 H3 H4; H2 H4 H5].
+      const double l00 = H[0];
+      if (!(l00 > 0))
+      {
+        indefinite = !moved;
+        break;
+      }
+      const double L00 = std::sqrt(l00), L10 = H[1] / L00, L20 = H[2] / L00;
+      const double l11 = H[3] - L10 * L10;
+      if (!(l11 > 0))
+      {
+        indefinite = !moved;
+        break;
+      }
+      const double L11 = std::sqrt(l11), L21 = (H[4] - L20 * L10) / L11;
+      const double l22 = H[5] - L20 * L20 - L21 * L21;
+      if (!(l22 > 0))
+      {
+        indefinite = !moved;
+        break;
+      }
+      const double L22 = std::sqrt(l22);
+      // Solve L L^T d = -g.
+      const double z0 = -g[0] / L00, z1 = (-g[1] - L10 * z0) / L11, z2 = (-g[2] - L20 * z0 - L21 * z1) / L22;
+      const double d2 = z2 / L22, d1 = (z1 - L21 * d2) / L11, d0 = (z0 - L10 * d1 - L20 * d2) / L00;
+      V3 dir{ d0, d1, d2 };
+      const double len = geom::norm(dir);
+      if (!(len > 1e-14))
+        break;
+      if (len > maxStep)
+        dir = geom::mul(dir, maxStep / len);
+      double t = 1;
+      bool improved = false;
+      for (int ls = 0; ls < searches; ++ls, t *= 0.5)
+      {
+        const V3 y = geom::add(x, geom::mul(dir, t));
+        const double fy = star_objective(star, geom::sub(y, xs), nullptr, fx);
+        if (fy < fx)
+        {
+          x = y;
+          fx = fy;
+          improved = true;
+          break;
+        }
+      }
+      if (!improved)
+        break;
+      moved = true;
+      // Converged: the step was a tiny fraction of the allowed one.
+      if (t * std::min(len, maxStep) < 1e-3 * maxStep)
+        break;
+    }
+    return moved;
+  }
+
   // The part of gradient g (at x) along which node v may move: all of it for free nodes,
   // within the surface for sliding and projected nodes, along the curve for curve nodes.
   V3 tangential(int64_t v, V3 g, const V3& x) const
@@ -1050,6 +1180,21 @@ public:
       return false;
     const double h = local_size(v);
     const V3 x0 = x;
+    if (tets && state[size_t(v)] == NodeState::Free && newtonSteps > 0)
+    {
+      bool indefinite = false;
+      const bool nm = newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite);
+      if (!indefinite)
+      {
+        if (nm)
+        {
+          set(v, x);
+          for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+            shapeQuality[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
+        }
+        return nm && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
+      }
+    }
     const bool moved = descend(objective, x, f, g, 0.2 * h, 3, 12,
       [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
       [&](const V3& y) { return constrain(v, y); }, &stepMemory[size_t(v)]);
@@ -1086,7 +1231,9 @@ public:
   }
 
   // ---- flips (tets) ---------------------------------------------------------------------
-  int64_t flip_pass()
+  // `near` (optional): only the cells it marks are candidates (the final worst-cell rounds
+  // pass the cells around the few bad ones instead of scanning the worst fifth of the mesh).
+  int64_t flip_pass(const std::vector<char>* near = nullptr)
   {
     if (!tets)
       return 0;
@@ -1110,12 +1257,25 @@ public:
     EdgeOracle edges{ m.cells, nc_off, nc, {} };
 
     // Edge removal around interior edges of the worst tets first.
-    const int64_t worstCount = std::max<int64_t>(1, nt / 5);
-    std::vector<int64_t> order(static_cast<size_t>(nt));
-    std::iota(order.begin(), order.end(), 0);
-    std::partial_sort(order.begin(), order.begin() + worstCount, order.end(),
-      [&](int64_t a, int64_t b)
-      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
+    std::vector<int64_t> order;
+    int64_t worstCount = 0;
+    auto byQuality = [&](int64_t a, int64_t b)
+    { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; };
+    if (near)
+    {
+      for (int64_t t = 0; t < nt; ++t)
+        if ((*near)[size_t(t)])
+          order.push_back(t);
+      std::sort(order.begin(), order.end(), byQuality);
+      worstCount = int64_t(order.size());
+    }
+    else
+    {
+      worstCount = std::max<int64_t>(1, nt / 5);
+      order.resize(static_cast<size_t>(nt));
+      std::iota(order.begin(), order.end(), 0);
+      std::partial_sort(order.begin(), order.begin() + worstCount, order.end(), byQuality);
+    }
     // An edge that failed once in this pass fails again (positions do not change within the
     // pass; tets only become touched, edges only appear): each is tried once.
     FlatKeySet failed;
@@ -1154,7 +1314,7 @@ public:
       static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
       for (int64_t t = 0; t < nt; ++t)
       {
-        if (!(q[size_t(t)] <= worstQuality))
+        if (!(q[size_t(t)] <= worstQuality) || (near && !(*near)[size_t(t)]))
           continue;
         for (int i = 0; i < 4; ++i)
         {
@@ -1731,12 +1891,19 @@ public:
   static bool compass_maximise(const F& f, V3& x, double& fx, const V3 (&axes)[3], double step,
     double minStep, const S& snap)
   {
+    return compass_maximise_dirs(f, x, fx, axes, 3, step, minStep, snap, 60);
+  }
+  template <class F, class S>
+  static bool compass_maximise_dirs(const F& f, V3& x, double& fx, const V3* axes, int nAxes,
+    double step, double minStep, const S& snap, int maxEvals)
+  {
     bool moved = false;
-    for (int evals = 0; evals < 60 && step > minStep;)
+    for (int evals = 0; evals < maxEvals && step > minStep;)
     {
       bool improved = false;
-      for (const V3& d : axes)
+      for (int ai = 0; ai < nAxes; ++ai)
       {
+        const V3& d = axes[ai];
         if (geom::norm(d) == 0)
           continue;
         for (double sgn : { 1.0, -1.0 })
@@ -1757,6 +1924,22 @@ public:
       moved |= improved;
     }
     return moved;
+  }
+
+  // Cells sharing a node with a cell whose split_quality is below threshold (and those).
+  std::vector<char> cells_near_below(double threshold) const
+  {
+    const std::vector<double> q = split_qualities();
+    std::vector<char> near(size_t(m.cell_count()), 0);
+    for (int64_t t = 0; t < m.cell_count(); ++t)
+      if (active[size_t(t)] && q[size_t(t)] < threshold)
+        for (int k = 0; k < 4; ++k)
+        {
+          const int64_t v = m.cells[size_t(4 * t + k)];
+          for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+            near[size_t(nc[size_t(i)])] = 1;
+        }
+    return near;
   }
 
   // Active cells whose split_quality is below `threshold`.
@@ -1827,8 +2010,28 @@ public:
       }
       else if (state[size_t(v)] == NodeState::Project)
         continue;
-      const bool moved = compass_maximise(worst_with, x, f, axes, step, 1e-3 * h,
+      bool moved = compass_maximise(worst_with, x, f, axes, step, 1e-3 * h,
         [&](const V3& y) { return constrain(v, y); });
+      {
+        // Diagonals of the axes too: where two cells are equally worst, each axis move helps
+        // one and hurts the other while a diagonal may help both.
+        V3 dirs[13];
+        int nd = 0;
+        for (int i = 0; i < 3; ++i)
+          if (geom::norm(axes[i]) > 0)
+            dirs[nd++] = axes[i];
+        const int na = nd;
+        for (int i = 0; i < na; ++i)
+          for (int j = i + 1; j < na; ++j)
+            for (double sg : { 1.0, -1.0 })
+              dirs[nd++] = geom::mul(geom::add(axes[i], geom::mul(axes[j], sg)), 1.0 / std::sqrt(2.0));
+        if (na == 3)
+          for (double s1 : { 1.0, -1.0 })
+            for (double s2 : { 1.0, -1.0 })
+              dirs[nd++] = geom::mul(geom::add(axes[0], geom::add(geom::mul(axes[1], s1), geom::mul(axes[2], s2))), 1.0 / std::sqrt(3.0));
+        moved |= compass_maximise_dirs(worst_with, x, f, dirs, nd, step, 1e-3 * h,
+          [&](const V3& y) { return constrain(v, y); }, 300);
+      }
       if (moved)
       {
         set(v, x);
@@ -2601,6 +2804,7 @@ public:
   int power = 1;             // exponent of the shape objective
   std::vector<double> shapeQuality; // cell qualities during shape()
   std::vector<double> stepMemory;   // each node's last accepted step length in shape()
+  int newtonSteps = 1;  // Newton steps per visit of a free tet node in shape() (0: gradient steps)
   double skipAbove = 0.9;    // shape optimisation leaves nodes whose cells are all above this
   std::vector<char> active;
   std::vector<NodeState> state;
@@ -2875,8 +3079,12 @@ VolumeMesh improve_mesh(
       auto clock = [] { return std::chrono::steady_clock::now(); };
       auto secs = [](std::chrono::steady_clock::time_point a)
       { return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count(); };
+      // Sweeps: 2 first, 1 per round, 1 at the end. Each visit takes one Newton step (free
+      // nodes) or up to three gradient steps, and the fewer sweeps cost little quality (torso
+      // 128^3 average scaled Jacobian 0.6598 -> 0.6581 with 4 / 2 / 2 sweeps; liver 0.708 ->
+      // 0.707) for 2.3-2.5 s less CPU on the liver's 369 k tets.
       auto t0 = clock();
-      imp.shape(4);
+      imp.shape(2);
       r.seconds_smoothing += secs(t0);
       for (int round = 0; round < rounds; ++round)
       {
@@ -2892,7 +3100,7 @@ VolumeMesh improve_mesh(
         // Later rounds weigh the worst cells more.
         imp.power = round == 0 ? 1 : 4;
         t0 = clock();
-        imp.shape(2);
+        imp.shape(1);
         r.seconds_smoothing += secs(t0);
         prog(0.1 + 0.85 * double(round + 1) / double(rounds));
         // Tets: stop when the flips found nothing; hexes (no flips): run every round.
@@ -2904,30 +3112,35 @@ VolumeMesh improve_mesh(
       {
         t0 = clock();
         // A last average-weighted smoothing, then the worst cells on the measures users see.
-        imp.shape(2);
+        imp.shape(1);
         // Up to 8 rounds while cells below the bound remain: smoothing and splits of the worst
-        // cells, then (only while some are left) a flip pass, which frees nodes that the
-        // smoothing had boxed in (torso 128^3: worst scaled Jacobian 0.183 -> 0.200, smallest
-        // dihedral angle 16.4 -> 18.1 degrees; 1.1x the improvement time there, 1.5x on 1 M tets).
-        // Rounds stop once a round mends fewer than a tenth of the cells left under the bound
-        // (where the worst cells cannot be mended, e.g. at jagged junction curves, the flips
-        // would only cost time).
-        int64_t bad = imp.count_below(0.5);
+        // cells, then (only while some are left) a flip pass over the cells around them, which
+        // frees nodes that the smoothing had boxed in. Rounds stop once a round mends fewer
+        // than a tenth of the cells left under the bound (where the worst cells cannot be
+        // mended, e.g. at jagged junction curves, the flips would only cost time). The bound,
+        // 0.52 in split_quality (scaled Jacobian 0.208, 18.7 degrees), lies a little above the
+        // figures users are promised (0.2, 18) so that cells the rounds leave just under it
+        // still meet them.
+        const double bound = 0.52;
+        int64_t bad = imp.count_below(bound);
         for (int k = 0; k < 8 && bad > 0; ++k)
         {
-          int64_t changes = imp.maxmin_pass(0.5);
+          int64_t changes = imp.maxmin_pass(bound);
           if (p.topological)
           {
-            changes += imp.split_pass(0.5);
-            if (imp.count_below(0.5) > 0)
-              changes += imp.flip_pass();
+            changes += imp.split_pass(bound);
+            if (imp.count_below(bound) > 0)
+            {
+              const std::vector<char> near = imp.cells_near_below(bound);
+              changes += imp.flip_pass(&near);
+            }
           }
-          const int64_t left = imp.count_below(0.5);
+          const int64_t left = imp.count_below(bound);
           if (changes == 0 || 10 * left > 9 * bad)
             break;
           bad = left;
         }
-        imp.maxmin_pass(0.5);
+        imp.maxmin_pass(bound);
         r.seconds_smoothing += secs(t0);
       }
       break;
