@@ -513,6 +513,11 @@ public:
     m.points[size_t(3 * v)] = x[0];
     m.points[size_t(3 * v + 1)] = x[1];
     m.points[size_t(3 * v + 2)] = x[2];
+    // The cached split qualities of v's cells are stale (parallel callers move nodes of one
+    // colour, which share no cell).
+    if (!splitCache.empty())
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+        splitCache[size_t(nc[size_t(i)])] = kStale;
   }
 
   // Sliding nodes stay on their original surface triangles.
@@ -567,6 +572,7 @@ public:
           }
         });
       m.points.swap(next);
+      splitCache.clear();
       ++R.sweeps;
     }
   }
@@ -2042,18 +2048,28 @@ public:
     return moves;
   }
 
-  // split_quality of every cell (parallel).
+  // split_quality of every cell (parallel). Kept between calls: set() marks the cells of a
+  // moved node stale, replace_cells and order_cells carry the values of the cells they keep;
+  // only stale cells are computed again (the final worst-cell rounds asked for all 369 k
+  // values of the liver mesh five times a round, 16 % of its improvement time).
   std::vector<double> split_qualities() const
   {
-    std::vector<double> q(static_cast<size_t>(m.cell_count()));
+    const size_t nt = size_t(m.cell_count());
+    if (splitCache.size() != nt)
+      splitCache.assign(nt, kStale);
     parallel_for(m.cell_count(), 4096,
       [&](int64_t b, int64_t e)
       {
         for (int64_t t = b; t < e; ++t)
-          q[size_t(t)] = split_quality(t);
+          if (is_stale(splitCache[size_t(t)]))
+            splitCache[size_t(t)] = split_quality(t);
       });
-    return q;
+    return splitCache;
   }
+  // The marker of a stale cache entry: a value split_quality cannot return (it returns at
+  // most 2.5 and may return NaN, which is then simply computed again).
+  static constexpr double kStale = 1e300;
+  static bool is_stale(double q) { return !(q < kStale); }
 
   // split_quality of a tet whose node -1 is at x.
   double new_tet_quality(const std::array<int64_t, 4>& n4, const V3& x) const
@@ -2117,6 +2133,8 @@ public:
     std::vector<int64_t> cells;
     std::vector<int32_t> mats;
     std::vector<char> act;
+    std::vector<double> cache;
+    const bool cached = splitCache.size() == size_t(nt);
     cells.reserve(m.cells.size() + 4 * added.size());
     for (int64_t t = 0; t < nt; ++t)
     {
@@ -2125,16 +2143,21 @@ public:
       cells.insert(cells.end(), m.cells.begin() + 4 * t, m.cells.begin() + 4 * t + 4);
       mats.push_back(m.material[size_t(t)]);
       act.push_back(active[size_t(t)]);
+      if (cached)
+        cache.push_back(splitCache[size_t(t)]);
     }
     for (size_t i = 0; i < added.size(); ++i)
     {
       cells.insert(cells.end(), added[i].begin(), added[i].end());
       mats.push_back(addedMat[i]);
       act.push_back(1);
+      if (cached)
+        cache.push_back(kStale);
     }
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
+    splitCache.swap(cache);
     order_cells();
     rebuild();
   }
@@ -2165,16 +2188,21 @@ public:
     std::vector<int64_t> cells(m.cells.size());
     std::vector<int32_t> mats(static_cast<size_t>(nt));
     std::vector<char> act(static_cast<size_t>(nt));
+    const bool cached = splitCache.size() == size_t(nt);
+    std::vector<double> cache(cached ? size_t(nt) : 0);
     for (int64_t i = 0; i < nt; ++i)
     {
       const int64_t c = key[size_t(i)].second;
       std::copy(m.cells.begin() + nvc * c, m.cells.begin() + nvc * (c + 1), cells.begin() + nvc * i);
       mats[size_t(i)] = m.material[size_t(c)];
       act[size_t(i)] = active[size_t(c)];
+      if (cached)
+        cache[size_t(i)] = splitCache[size_t(c)];
     }
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
+    splitCache.swap(cache);
   }
 
   bool movable_edge(int64_t a, int64_t b) const
@@ -2459,33 +2487,37 @@ public:
       if (sorted)
         std::sort(l.begin(), l.end());
     };
+    // One gathering pass into slots of 3 per node-cell incidence (a tet corner has three edge
+    // neighbours in its tet, a hex corner three), then the lists packed: gathering twice (count,
+    // then fill) was 12 % of the liver's improvement, run after every topological pass.
     nb_off.assign(size_t(np) + 1, 0);
-    for (int pass = 0; pass < 2; ++pass)
-    {
-      if (pass == 1)
+    std::vector<int64_t> wide(3 * size_t(nc_off.back()));
+    parallel_for(np, 4096,
+      [&](int64_t b, int64_t e)
       {
-        std::partial_sum(nb_off.begin(), nb_off.end(), nb_off.begin());
-        nb.resize(size_t(nb_off.back()));
-      }
-      parallel_for(np, 4096,
-        [&](int64_t b, int64_t e)
+        // Stamps grow per thread across calls, so stale ones never match.
+        thread_local std::vector<uint32_t> mark;
+        thread_local uint32_t stamp = 0;
+        if (mark.size() < size_t(np))
+          mark.resize(size_t(np), 0u);
+        std::vector<int64_t> l;
+        for (int64_t v = b; v < e; ++v)
         {
-          // Stamps grow per thread across calls, so stale ones never match.
-          thread_local std::vector<uint32_t> mark;
-          thread_local uint32_t stamp = 0;
-          if (mark.size() < size_t(np))
-            mark.resize(size_t(np), 0u);
-          std::vector<int64_t> l;
-          for (int64_t v = b; v < e; ++v)
-          {
-            gather(v, l, mark, stamp, pass == 1);
-            if (pass == 0)
-              nb_off[size_t(v + 1)] = int64_t(l.size());
-            else
-              std::copy(l.begin(), l.end(), nb.begin() + nb_off[size_t(v)]);
-          }
-        });
-    }
+          gather(v, l, mark, stamp, true);
+          nb_off[size_t(v + 1)] = int64_t(l.size());
+          std::copy(l.begin(), l.end(), wide.begin() + 3 * nc_off[size_t(v)]);
+        }
+      });
+    std::partial_sum(nb_off.begin(), nb_off.end(), nb_off.begin());
+    nb.resize(size_t(nb_off.back()));
+    parallel_for(np, 4096,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t v = b; v < e; ++v)
+          std::copy(wide.begin() + 3 * nc_off[size_t(v)],
+            wide.begin() + 3 * nc_off[size_t(v)] + (nb_off[size_t(v + 1)] - nb_off[size_t(v)]),
+            nb.begin() + nb_off[size_t(v)]);
+      });
     // Greedy colouring of the movable nodes: no two nodes of a colour share a cell. Each node
     // takes the smallest colour none of its already coloured cell neighbours has (`seen`
     // stamps the colours met; for tets the cell neighbours are the edge neighbours).
@@ -2803,6 +2835,7 @@ public:
   double worstQuality = 0.5; // flips are tried on tets below this mean ratio
   int power = 1;             // exponent of the shape objective
   std::vector<double> shapeQuality; // cell qualities during shape()
+  mutable std::vector<double> splitCache; // split_qualities() between calls (kStale: stale)
   std::vector<double> stepMemory;   // each node's last accepted step length in shape()
   int newtonSteps = 1;  // Newton steps per visit of a free tet node in shape() (0: gradient steps)
   double skipAbove = 0.9;    // shape optimisation leaves nodes whose cells are all above this
