@@ -18,6 +18,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_hex_refine.cxx
   Core/test_hole_filling.cxx
   Core/test_label_volume.cxx
+  Core/test_mesh_agreement.cxx
   Core/test_mesh_improvement.cxx
   Core/test_phantom.cxx
   Core/test_properties.cxx

@@ -47,20 +47,60 @@ LabelAgreement agreement(
     const double s = vol > 0 ? 1.0 : -1.0;
     const Rank label =
       Rank(std::lower_bound(mats.begin(), mats.end(), m.material[size_t(t)]) - mats.begin());
+    // The exact test of a voxel centre x: the four tets with x in place of one corner are not
+    // inverted (within tol). Each of those volumes is an affine function of x, so the test
+    // first evaluates the four planes (a dot product each, against the ~25 operations of a
+    // determinant: this loop was 1.6 % of the liver pipeline) and uses the determinants only
+    // where a plane's value lies within a rounding margin of tol, so that the decision is the
+    // determinants' own.
+    double pn[4][3], pc[4], scale = 0;
+    for (int m = 0; m < 4; ++m)
+    {
+      // Volume with corner m replaced by x: s * (x - a) . n / 6 for the face opposite m.
+      const double* a = p[(m + 1) % 4];
+      const double* b = p[(m + 2) % 4];
+      const double* c = p[(m + 3) % 4];
+      const double e1[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+      const double e2[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+      double n[3] = { e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
+        e1[0] * e2[1] - e1[1] * e2[0] };
+      // s times that volume is |vol| lambda_m(x) (lambda_m the barycentric coordinate), and
+      // (x - a) . n is 6 |vol| lambda_m(x) up to the sign of its value at corner m.
+      const double at = ((p[m][0] - a[0]) * n[0] + (p[m][1] - a[1]) * n[1] + (p[m][2] - a[2]) * n[2]);
+      const double sg = at >= 0 ? 1.0 : -1.0;
+      for (int k = 0; k < 3; ++k)
+        pn[m][k] = sg * n[k] / 6.0;
+      pc[m] = -(pn[m][0] * a[0] + pn[m][1] * a[1] + pn[m][2] * a[2]);
+      scale = std::max(scale, (std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2])) *
+        (hi[0] - lo[0] + hi[1] - lo[1] + hi[2] - lo[2] + std::abs(a[0]) + std::abs(a[1]) + std::abs(a[2])));
+    }
+    const double margin = 1e-9 * scale;
+    auto exact = [&](const double x[3])
+    {
+      return s * tet_signed_volume(x, p[1], p[2], p[3]) >= tol &&
+        s * tet_signed_volume(p[0], x, p[2], p[3]) >= tol &&
+        s * tet_signed_volume(p[0], p[1], x, p[3]) >= tol &&
+        s * tet_signed_volume(p[0], p[1], p[2], x) >= tol;
+    };
     for (int64_t k = i0[2]; k <= i1[2]; ++k)
       for (int64_t j = i0[1]; j <= i1[1]; ++j)
         for (int64_t i = i0[0]; i <= i1[0]; ++i)
         {
           const double x[3] = { v.origin[0] + i * v.spacing[0], v.origin[1] + j * v.spacing[1],
             v.origin[2] + k * v.spacing[2] };
-          if (s * tet_signed_volume(x, p[1], p[2], p[3]) >= tol &&
-              s * tet_signed_volume(p[0], x, p[2], p[3]) >= tol &&
-              s * tet_signed_volume(p[0], p[1], x, p[3]) >= tol &&
-              s * tet_signed_volume(p[0], p[1], p[2], x) >= tol)
+          int verdict = 1; // 1 inside, 0 outside, -1 undecided
+          for (int m = 0; m < 4 && verdict != 0; ++m)
           {
-            Rank& f = found[size_t(v.index(i, j, k))];
-            f = std::min(f, label);
+            const double g = pn[m][0] * x[0] + pn[m][1] * x[1] + pn[m][2] * x[2] + pc[m] - tol;
+            if (g < -margin)
+              verdict = 0;
+            else if (g <= margin)
+              verdict = -1;
           }
+          if (verdict == 0 || (verdict < 0 && !exact(x)))
+            continue;
+          Rank& f = found[size_t(v.index(i, j, k))];
+          f = std::min(f, label);
         }
   }
   LabelAgreement r;
