@@ -1061,6 +1061,67 @@ public:
     return moved;
   }
 
+  // One Newton step for a sliding tet node, within the tangent plane of its sheet (normal n):
+  // the Hessian and gradient reduced to the plane, the step snapped back onto the surface by
+  // `snap` and halved up to `searches` times until the objective drops. Returns whether x
+  // moved; `indefinite` when the reduced Hessian is not positive definite (the caller then
+  // takes gradient steps).
+  template <class S>
+  bool newton_slide(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx, double maxStep,
+    int searches, const V3& n, const S& snap, bool& indefinite) const
+  {
+    indefinite = false;
+    double g[3], H[6];
+    const double f = star_objective_hessian(star, geom::sub(x, xs), g, H);
+    if (!std::isfinite(f))
+      return false;
+    V3 t1 = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+    t1 = geom::sub(t1, geom::mul(n, geom::dot(t1, n)));
+    const double l1 = geom::norm(t1);
+    if (!(l1 > 0))
+    {
+      indefinite = true;
+      return false;
+    }
+    t1 = geom::mul(t1, 1.0 / l1);
+    const V3 t2 = geom::cross(n, t1);
+    auto Hv = [&](const V3& a)
+    {
+      return V3{ H[0] * a[0] + H[1] * a[1] + H[2] * a[2], H[1] * a[0] + H[3] * a[1] + H[4] * a[2],
+        H[2] * a[0] + H[4] * a[1] + H[5] * a[2] };
+    };
+    const V3 h1 = Hv(t1), h2 = Hv(t2);
+    const double a = geom::dot(t1, h1), b = geom::dot(t1, h2), c = geom::dot(t2, h2);
+    const double det = a * c - b * b;
+    if (!(a > 0) || !(det > 0))
+    {
+      indefinite = true;
+      return false;
+    }
+    const V3 gv{ g[0], g[1], g[2] };
+    const double g1 = geom::dot(t1, gv), g2 = geom::dot(t2, gv);
+    const double d1 = -(c * g1 - b * g2) / det, d2 = -(a * g2 - b * g1) / det;
+    V3 dir = geom::add(geom::mul(t1, d1), geom::mul(t2, d2));
+    const double len = geom::norm(dir);
+    if (!(len > 1e-14))
+      return false;
+    if (len > maxStep)
+      dir = geom::mul(dir, maxStep / len);
+    double t = 1;
+    for (int ls = 0; ls < searches; ++ls, t *= 0.5)
+    {
+      const V3 y = snap(geom::add(x, geom::mul(dir, t)));
+      const double fy = star_objective(star, geom::sub(y, xs), nullptr, fx);
+      if (fy < fx)
+      {
+        x = y;
+        fx = fy;
+        return true;
+      }
+    }
+    return false;
+  }
+
   // The part of gradient g (at x) along which node v may move: all of it for free nodes,
   // within the surface for sliding and projected nodes, along the curve for curve nodes.
   V3 tangential(int64_t v, V3 g, const V3& x) const
@@ -1186,10 +1247,17 @@ public:
       return false;
     const double h = local_size(v);
     const V3 x0 = x;
-    if (tets && state[size_t(v)] == NodeState::Free && newtonSteps > 0)
+    // Free and sliding tet nodes take a Newton step (sliding ones within their sheet's tangent
+    // plane, snapped back onto it): liver improvement 7.9-8.2 -> 6.2-6.9 s CPU against
+    // gradient steps for the sliding nodes, whose trials each project onto the input triangles.
+    if (tets && newtonSteps > 0 &&
+        (state[size_t(v)] == NodeState::Free || state[size_t(v)] == NodeState::Slide))
     {
       bool indefinite = false;
-      const bool nm = newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite);
+      const bool nm = state[size_t(v)] == NodeState::Free
+        ? newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite)
+        : newton_slide(star, xs, x, f, 0.2 * h, 8, slideNormal[size_t(slot[size_t(v)])],
+            [&](const V3& y) { return constrain(v, y); }, indefinite);
       if (!indefinite)
       {
         if (nm)
