@@ -469,8 +469,11 @@ public:
     {
       char state = 0; // 0 unknown, 1 found, 2 none within reach
       V3 at, normal;
+      int64_t face = -1; // the nearest input face (a hint for the next projection)
     };
     std::vector<Foot> foot(pos.size());
+    // Per face, the input face its centroid was last projected onto (a hint only).
+    std::vector<int64_t> sagFace(faces.size(), -1);
     for (int it = 0; it < iterations; ++it)
     {
       if (P.flip_edges)
@@ -529,9 +532,10 @@ public:
         const auto pr = pairs[size_t(vf[vi][0])];
         Foot& ft = foot[vi];
         if (ft.state == 0)
-          ft.state = project(pos[vi], pr, ft.at, &ft.normal) ? 1 : 2;
+          ft.state = project(pos[vi], pr, ft.at, &ft.normal, ft.face, &ft.face) ? 1 : 2;
         V3 there, nThere;
-        if (ft.state != 1 || !project(moved, pr, there, &nThere))
+        int64_t thereFace = -1;
+        if (ft.state != 1 || !project(moved, pr, there, &nThere, ft.face, &thereFace))
           continue;
         const V3 here = ft.at, nHere = ft.normal;
         const double offset = geom::dot(geom::sub(pos[vi], here), nHere);
@@ -571,11 +575,12 @@ public:
             {
               const V3 co = geom::mul(geom::add(geom::add(o[0], o[1]), o[2]), 1.0 / 3.0);
               V3 po;
-              so = project(co, fp, po) ? geom::norm(geom::sub(co, po)) : -1.0;
+              so = project(co, fp, po, nullptr, sagFace[size_t(f)], &sagFace[size_t(f)])
+                ? geom::norm(geom::sub(co, po)) : -1.0;
             }
             const V3 cn = geom::mul(geom::add(geom::add(q[0], q[1]), q[2]), 1.0 / 3.0);
             V3 pn;
-            if (so < 0 || !project(cn, fp, pn) ||
+            if (so < 0 || !project(cn, fp, pn, nullptr, sagFace[size_t(f)]) ||
                 geom::norm(geom::sub(cn, pn)) > std::max(so, 0.25 * medianEdge))
             {
               ok = false;
@@ -591,6 +596,7 @@ public:
           continue;
         pos[vi] = x;
         ft.state = 0;
+        ft.face = thereFace;
         for (int64_t f : vf[vi])
         {
           grid_update(f);
@@ -641,8 +647,13 @@ public:
   // far are skipped (the relaxation's projections were 9 % of the liver pipeline's CPU time,
   // testing ~300 faces each); ties go to the face the plain z-y-x scan meets first, so the
   // result is the scan's.
-  bool project(
-    const V3& p, const std::pair<int32_t, int32_t>& pr, V3& out, V3* normal = nullptr) const
+  //
+  // `hint` (optional): a face likely to be the nearest (where the point was projected before):
+  // when the scan would meet it, it is the first best, so that the cells and faces beyond it
+  // are pruned at once; the tie rule makes the result the scan's all the same. `face` gets the
+  // nearest face's id.
+  bool project(const V3& p, const std::pair<int32_t, int32_t>& pr, V3& out, V3* normal = nullptr,
+    int64_t hint = -1, int64_t* face = nullptr) const
   {
     const Frame& G = refFrame;
     const double gh = G.h;
@@ -670,6 +681,30 @@ public:
           near[count] = { box_distance2(p, cl, ch), count, int64_t(G.cell(x, y, z)) };
           ++count;
         }
+    double best = 1e300;
+    int64_t bestFace = -1;
+    if (hint >= 0 && pairs[size_t(hint)] == pr)
+    {
+      const auto& t = refFaces[size_t(hint)];
+      const auto r = G.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
+      if (r[0] <= hi[0] && r[1] >= lo[0] && r[2] <= hi[1] && r[3] >= lo[1] && r[4] <= hi[2] && r[5] >= lo[2])
+      {
+        V3 q;
+        best = geom::point_triangle_distance(p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])], &q);
+        bestFace = hint;
+        out = q;
+      }
+    }
+    // With a first best, cells farther than it cannot hold a nearer (or tying) face: drop
+    // them before the sort (usually all but a few of the 27).
+    if (bestFace >= 0)
+    {
+      int kept = 0;
+      for (int k = 0; k < count; ++k)
+        if (!(near[k].d2 > best * best * (1 + 1e-9)))
+          near[kept++] = near[k];
+      count = kept;
+    }
     std::sort(near, near + count,
       [](const Near& a, const Near& b) { return a.d2 < b.d2 || (a.d2 == b.d2 && a.order < b.order); });
     // Where the z-y-x scan of the block meets face f first: its first cell (the low corner of
@@ -689,8 +724,6 @@ public:
         list.begin());
       return order * (int64_t(1) << 40) + at;
     };
-    double best = 1e300;
-    int64_t bestFace = -1;
     for (int k = 0; k < count; ++k)
     {
       // A face in a cell no nearer than the best distance cannot be nearer (the margin covers
@@ -729,6 +762,8 @@ public:
       const double l = geom::norm(n);
       *normal = l > 0 ? geom::mul(n, 1.0 / l) : V3{ 0, 0, 0 };
     }
+    if (face)
+      *face = bestFace;
     return best < gh;
   }
 
