@@ -453,14 +453,24 @@ SurfaceMesh fair(
   {
     // The input has no intersections (if it has, the caller's check reports them); undo the
     // moves around intersecting faces, widening the undone ring each round.
+    // The input's own intersections are needed only to discount them, so they are looked for
+    // only when the faired surface has some (a stair-step surface has none to discount, and
+    // checking it, with its many coplanar neighbours, took 0.3 s of the liver's fairing).
     std::vector<uint8_t> reverted(size_t(nv), 0);
-    const auto before = find_intersections(in);
     std::vector<char> preexisting(size_t(in.face_count()), 0);
-    for (const auto& pr : before)
-      preexisting[size_t(pr.first)] = preexisting[size_t(pr.second)] = 1;
+    auto firstHits = find_intersections(out);
+    if (!firstHits.empty())
+    {
+      for (const auto& pr : find_intersections(in))
+        preexisting[size_t(pr.first)] = preexisting[size_t(pr.second)] = 1;
+      firstHits.erase(std::remove_if(firstHits.begin(), firstHits.end(),
+                        [&](const std::pair<int64_t, int64_t>& h)
+                        { return preexisting[size_t(h.first)] && preexisting[size_t(h.second)]; }),
+        firstHits.end());
+    }
     for (int round = 0; round < 12; ++round)
     {
-      const auto hits = new_intersections(out, {}, preexisting);
+      const auto hits = round == 0 ? firstHits : new_intersections(out, {}, preexisting);
       if (hits.empty())
         break;
       std::vector<int64_t> verts;
