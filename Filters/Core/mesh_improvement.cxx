@@ -2086,9 +2086,10 @@ public:
         continue;
       bool moved = compass_maximise(worst_with, x, f, axes, step, 1e-3 * h,
         [&](const V3& y) { return constrain(v, y); });
+      if (f < threshold)
       {
-        // Diagonals of the axes too: where two cells are equally worst, each axis move helps
-        // one and hurts the other while a diagonal may help both.
+        // Still below: the diagonals of the axes too (where two cells are equally worst, each
+        // axis move helps one and hurts the other while a diagonal may help both).
         V3 dirs[13];
         int nd = 0;
         for (int i = 0; i < 3; ++i)
