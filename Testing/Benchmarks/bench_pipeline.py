@@ -1,14 +1,17 @@
 #!/usr/bin/env python3
 """End-to-end benchmark: a label volume to an improved tet mesh with `biomesh3d tet`.
 
-Runs the default pipeline (stair-step, fair, decimate, check, TetGen, improvement) on the liver
-phantom at full size (438x353x165 = 25.5 M voxels, 0.8x0.8x1.5 mm, 4 labels) and at 1/8 of the
-voxels, and prints where the time goes stage by stage (wall and CPU seconds and peak memory from
-the CLI's --report), the process's CPU time (user + system, children included: TetGen runs in a
-child), and the ratio to the CGAL Mesh_3 figures quoted in issue 4 for the same volume (21 s
-CPU, 355 MB, 624 k tets; Debian's libcgal-dev is not installed here, so CGAL is not run).
+Runs the default pipeline (read, stair-step, fair, decimate, check, TetGen, improvement) on the
+liver phantom at full size (438x353x165 = 25.5 M voxels, 0.8x0.8x1.5 mm, 4 labels) and at 1/8 of
+the voxels, each written to a NRRD file first (untimed: the job is a label volume on disk to a
+mesh, as for CGAL), and prints where the time goes stage by stage (wall and CPU seconds and peak
+memory from the CLI's --report), the process's CPU time (user + system, children included:
+TetGen runs in a child), and the ratio to the CGAL Mesh_3 figures quoted in issue 4 for the same
+volume (21 s CPU, 355 MB, 624 k tets; Debian's libcgal-dev is not installed here, so CGAL is not
+run). This machine's timings vary by up to 25 % between identical runs: --repeat N runs the full
+size N times and prints the lowest, median and highest CPU time.
 
-    python3 Testing/Benchmarks/bench_pipeline.py [--cli build/bin/biomesh3d] [--quick]
+    python3 Testing/Benchmarks/bench_pipeline.py [--cli build/bin/biomesh3d] [--quick] [--repeat N]
 
 --quick meshes only the small volume (used by ctest so that the script cannot rot).
 """
@@ -24,12 +27,23 @@ import time
 CGAL_CPU_S, CGAL_PEAK_MB, CGAL_TETS = 21.0, 355.0, 624_000
 
 
+def volume(cli, dims, workdir):
+    path = os.path.join(workdir, "liver_%s.nrrd" % dims)
+    if not os.path.exists(path):
+        p = subprocess.run([cli, "phantom", "liver", "--dims", dims, "--spacing", "0.8x0.8x1.5", "-o", path],
+                           capture_output=True, text=True)
+        if p.returncode != 0:
+            sys.exit("biomesh3d phantom failed on %s:\n%s" % (dims, p.stderr))
+    return path
+
+
 def run(cli, dims, workdir, threads):
     out = os.path.join(workdir, "liver_%s.vtu" % dims)
     rep = os.path.join(workdir, "liver_%s.json" % dims)
+    nrrd = volume(cli, dims, workdir)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
-    p = subprocess.run([cli, "tet", "phantom:liver:%s:0.8x0.8x1.5" % dims, "-o", out, "--report", rep,
+    p = subprocess.run([cli, "tet", nrrd, "-o", out, "--report", rep,
                         "--threads", str(threads)], capture_output=True, text=True)
     wall = time.monotonic() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
@@ -51,6 +65,7 @@ def main():
     ap.add_argument("--cli", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "bin", "biomesh3d"))
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--threads", type=int, default=2)
+    ap.add_argument("--repeat", type=int, default=1)
     a = ap.parse_args()
     sizes = ["219x176x82"] if a.quick else ["219x176x82", "438x353x165"]
     rows = []
@@ -70,6 +85,13 @@ def main():
             print("  after improvement: scaled Jacobian min %.3f avg %.3f, min dihedral %.1f degrees"
                   % (sj[0], sj[1], dh[0]))
             rows.append((dims, voxels, tets, wall, cpu, rss))
+        if not a.quick and a.repeat > 1:
+            cpus = [rows[-1][4]]
+            for _ in range(a.repeat - 1):
+                cpus.append(run(a.cli, sizes[-1], d, a.threads)[2])
+            cpus.sort()
+            print("\nliver %s, %d runs: CPU lowest %.1f s, median %.1f s, highest %.1f s (CGAL %.0f s)"
+                  % (sizes[-1], len(cpus), cpus[0], cpus[len(cpus) // 2], cpus[-1], CGAL_CPU_S))
     if len(rows) == 2:
         (_, v0, t0, w0, c0, m0), (_, v1, t1, w1, c1, m1) = rows
         print("\ngrowth from %.1f M to %.1f M voxels (x%.1f): tets x%.1f, CPU x%.1f, peak memory x%.1f"
