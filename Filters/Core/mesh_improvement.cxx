@@ -936,8 +936,9 @@ public:
   //   grad q = s1 u - (2/3) (q / d) g,
   //   hess q = s1 rr I - (2 s1 / (3 d)) (u g^T + g u^T) + (10 q / (9 d^2)) g g^T,
   // and for q^p: p q^(p-1) hess q + p (p-1) q^(p-2) grad q grad q^T. The inverse mean ratio is
-  // convex in one free corner where the tets are positive (Munson), so the Hessian is positive
-  // definite there and a Newton step is a descent direction.
+  // convex in a free corner where the tets are positive (Munson 2007), so the Hessian is
+  // positive semidefinite there; where its Cholesky factorisation fails the callers take
+  // gradient steps, and a step is only ever accepted when the objective drops.
   double star_objective_hessian(const std::vector<StarTet>& star, const V3& y, double grad[3], double H[6]) const
   {
     double f = 0;
