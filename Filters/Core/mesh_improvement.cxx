@@ -941,6 +941,10 @@ public:
   // gradient steps, and a step is only ever accepted when the objective drops.
   double star_objective_hessian(const std::vector<StarTet>& star, const V3& y, double grad[3], double H[6]) const
   {
+    return star_hessian(star, y, grad, H, power);
+  }
+  static double star_hessian(const std::vector<StarTet>& star, const V3& y, double grad[3], double H[6], int power)
+  {
     double f = 0;
     for (int a = 0; a < 3; ++a)
       grad[a] = 0;
@@ -2992,6 +2996,13 @@ double hex_mean_ratio(const double p[8][3])
     s += std::abs(q);
   }
   return inverted ? -s / 8.0 : s / 8.0;
+}
+
+double tet_inverse_mean_ratio_power_hessian(const double p[4][3], int which, int power, double grad[3], double hess[6])
+{
+  std::vector<Improver::StarTet> star(1);
+  Improver::make_star_tet(p, which, star[0]);
+  return Improver::star_hessian(star, { 0, 0, 0 }, grad, hess, power);
 }
 
 double hex_inverse_mean_ratio_and_gradient(const double p[8][3], int which, double grad[3])

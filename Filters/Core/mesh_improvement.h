@@ -91,6 +91,10 @@ double hex_mean_ratio(const double p[8][3]);
 /// when a corner is inverted) and, added to grad, its analytic gradient with respect to node
 /// `which` (0..7).
 double hex_inverse_mean_ratio_and_gradient(const double p[8][3], int which, double grad[3]);
+/// The tet's inverse mean ratio raised to `power` (what shape optimisation sums), its gradient
+/// and its Hessian (upper triangle xx xy xz yy yz zz) with respect to corner `which` (0..3):
+/// the derivatives the Newton steps use. +inf when the tet is not positive.
+double tet_inverse_mean_ratio_power_hessian(const double p[4][3], int which, int power, double grad[3], double hess[6]);
 /// Number of cells with a non-positive corner Jacobian.
 int64_t count_inverted(const VolumeMesh& mesh);
 

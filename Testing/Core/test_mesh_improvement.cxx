@@ -478,3 +478,57 @@ TEST(MeshImprovement, FullSplitsEdgesAndSlidesJunctionNodes)
   EXPECT_EQ(again.points, o.points);
   EXPECT_EQ(again.cells, o.cells);
 }
+
+// The derivatives behind the Newton steps of shape optimisation: the value is the inverse mean
+// ratio to the power, the gradient and Hessian agree with central differences, for each corner
+// of a few tets (regular, flat-ish, needle-like) and for powers 1 and 4.
+TEST(MeshImprovement, NewtonDerivativesMatchFiniteDifferences)
+{
+  const double tets[3][4][3] = {
+    { { 0, 0, 0 }, { 1, 0, 0 }, { 0.5, 0.8660254, 0 }, { 0.5, 0.2886751, 0.8164966 } },
+    { { 0, 0, 0 }, { 1.2, 0.1, 0 }, { 0.3, 0.9, 0.05 }, { 0.4, 0.3, 0.15 } },
+    { { 0.1, 0, 0 }, { 0.3, 0.2, 0 }, { 0, 0.25, 0.05 }, { 0.15, 0.1, 2.0 } },
+  };
+  for (const auto& t : tets)
+    for (int which = 0; which < 4; ++which)
+      for (int power : { 1, 4 })
+      {
+        SCOPED_TRACE("corner " + std::to_string(which) + " power " + std::to_string(power));
+        double p[4][3];
+        std::copy(&t[0][0], &t[0][0] + 12, &p[0][0]);
+        double g[3], H[6];
+        const double f = tet_inverse_mean_ratio_power_hessian(p, which, power, g, H);
+        ASSERT_TRUE(std::isfinite(f));
+        EXPECT_NEAR(f, std::pow(1.0 / tet_mean_ratio(p), power), 1e-9 * f);
+        // Central differences of the value (gradient) and of the gradient (Hessian).
+        const double h = 1e-5;
+        double num_g[3], num_H[3][3];
+        for (int a = 0; a < 3; ++a)
+        {
+          double q[4][3], gp[3], gm[3], Hd[6];
+          std::copy(&p[0][0], &p[0][0] + 12, &q[0][0]);
+          q[which][a] = p[which][a] + h;
+          const double fp = tet_inverse_mean_ratio_power_hessian(q, which, power, gp, Hd);
+          q[which][a] = p[which][a] - h;
+          const double fm = tet_inverse_mean_ratio_power_hessian(q, which, power, gm, Hd);
+          num_g[a] = (fp - fm) / (2 * h);
+          for (int b = 0; b < 3; ++b)
+            num_H[a][b] = (gp[b] - gm[b]) / (2 * h);
+        }
+        double scale = 0;
+        for (int a = 0; a < 3; ++a)
+          scale = std::max(scale, std::abs(g[a]));
+        for (int a = 0; a < 3; ++a)
+          EXPECT_NEAR(g[a], num_g[a], 1e-5 * (1 + scale)) << "gradient " << a;
+        static const int ia[6] = { 0, 0, 0, 1, 1, 2 }, ib[6] = { 0, 1, 2, 1, 2, 2 };
+        double hs = 0;
+        for (double x : H)
+          hs = std::max(hs, std::abs(x));
+        for (int k = 0; k < 6; ++k)
+          EXPECT_NEAR(H[k], num_H[ia[k]][ib[k]], 1e-5 * (1 + hs)) << "hessian " << k;
+        // Convex in the corner: the Hessian is positive semidefinite (its diagonal and leading
+        // minors non-negative, within rounding).
+        EXPECT_GE(H[0], -1e-9 * hs);
+        EXPECT_GE(H[0] * H[3] - H[1] * H[1], -1e-9 * hs * hs);
+      }
+}
