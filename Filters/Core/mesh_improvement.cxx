@@ -885,6 +885,34 @@ public:
   // Tets: the sum of (inverse mean ratio)^power over a node's star with the node at offset y
   // from its gathered position (power 1 optimises the average, larger powers weigh the worst
   // cell more, an approximation of max-min); the bound as in node_objective.
+  // One star tet at offset y (yy = |y|^2): d = det T(y), d23 = d^(2/3) and q, its inverse mean
+  // ratio. False when the tet is not positive or q is not finite (the star's objective is then
+  // +inf, as tet_inverse_mean_ratio's callers had it).
+  static bool star_term(const StarTet& st, const V3& y, double yy, double& d, double& d23, double& q)
+  {
+    d = st.d0 + st.g[0] * y[0] + st.g[1] * y[1] + st.g[2] * y[2];
+    if (!(d > 0))
+      return false;
+    const double f2 = st.c0 + 2.0 * (st.h[0] * y[0] + st.h[1] * y[1] + st.h[2] * y[2]) + st.rr * yy;
+    d23 = cbrt_nonneg(d * d);
+    q = f2 / (3.0 * d23);
+    return std::isfinite(q);
+  }
+  // q^power, with w = power q^(power-1), the factor of its derivative: d(q^power) = w dq.
+  static double powered(double q, int power, double& w)
+  {
+    if (power == 1)
+    {
+      w = 1;
+      return q;
+    }
+    double qp = q;
+    for (int k = 2; k < power; ++k)
+      qp *= q;
+    w = power * qp;
+    return qp * q;
+  }
+
   double star_objective(const std::vector<StarTet>& star, const V3& y, V3* grad, double bound) const
   {
     double f = 0;
@@ -892,14 +920,9 @@ public:
     const double yy = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
     for (const StarTet& st : star)
     {
-      const double d = st.d0 + st.g[0] * y[0] + st.g[1] * y[1] + st.g[2] * y[2];
-      if (!(d > 0))
+      double d, d23, q;
+      if (!star_term(st, y, yy, d, d23, q))
         return kInf;
-      const double f2 = st.c0 + 2.0 * (st.h[0] * y[0] + st.h[1] * y[1] + st.h[2] * y[2]) + st.rr * yy;
-      const double d23 = cbrt_nonneg(d * d);
-      const double q = f2 / (3.0 * d23);
-      if (!std::isfinite(q))
-        return kInf; // as tet_inverse_mean_ratio's callers did
       // dq/dy = 2 (h + rr y) / (3 d^(2/3)) - (2/3) q g / d.
       double gt[3] = { 0, 0, 0 };
       if (grad)
@@ -908,18 +931,8 @@ public:
         for (int a = 0; a < 3; ++a)
           gt[a] = s1 * (st.h[a] + st.rr * y[size_t(a)]) - s2 * st.g[a];
       }
-      // d(q^power) = power q^(power-1) dq.
-      double w = 1;
-      if (power == 1)
-        f += q;
-      else
-      {
-        double qp = q;
-        for (int k = 2; k < power; ++k)
-          qp *= q;
-        f += qp * q;
-        w = power * qp;
-      }
+      double w;
+      f += powered(q, power, w);
       if (grad)
         for (int a = 0; a < 3; ++a)
           g[a] += w * gt[a];
@@ -939,10 +952,6 @@ public:
   // convex in a free corner where the tets are positive (Munson 2007), so the Hessian is
   // positive semidefinite there; where its Cholesky factorisation fails the callers take
   // gradient steps, and a step is only ever accepted when the objective drops.
-  double star_objective_hessian(const std::vector<StarTet>& star, const V3& y, double grad[3], double H[6]) const
-  {
-    return star_hessian(star, y, grad, H, power);
-  }
   static double star_hessian(const std::vector<StarTet>& star, const V3& y, double grad[3], double H[6], int power)
   {
     double f = 0;
@@ -953,13 +962,8 @@ public:
     const double yy = y[0] * y[0] + y[1] * y[1] + y[2] * y[2];
     for (const StarTet& st : star)
     {
-      const double d = st.d0 + st.g[0] * y[0] + st.g[1] * y[1] + st.g[2] * y[2];
-      if (!(d > 0))
-        return kInf;
-      const double f2 = st.c0 + 2.0 * (st.h[0] * y[0] + st.h[1] * y[1] + st.h[2] * y[2]) + st.rr * yy;
-      const double d23 = cbrt_nonneg(d * d);
-      const double q = f2 / (3.0 * d23);
-      if (!std::isfinite(q))
+      double d, d23, q;
+      if (!star_term(st, y, yy, d, d23, q))
         return kInf;
       const double s1 = 2.0 / (3.0 * d23), s2 = 2.0 / 3.0 * q / d;
       double u[3], gq[3];
@@ -969,18 +973,9 @@ public:
         gq[a] = s1 * u[a] - s2 * st.g[a];
       }
       const double cI = s1 * st.rr, cUG = 2.0 * s1 / (3.0 * d), cGG = 10.0 * q / (9.0 * d * d);
-      double w = 1, w2 = 0;
-      if (power == 1)
-        f += q;
-      else
-      {
-        double qp = q;
-        for (int k = 2; k < power; ++k)
-          qp *= q; // q^(power-1)
-        f += qp * q;
-        w = power * qp;
-        w2 = power * (power - 1) * qp / q;
-      }
+      double w;
+      f += powered(q, power, w);
+      const double w2 = power == 1 ? 0.0 : (power - 1) * w / q; // power (power-1) q^(power-2)
       static const int ia[6] = { 0, 0, 0, 1, 1, 2 }, ib[6] = { 0, 1, 2, 1, 2, 2 };
       for (int k = 0; k < 6; ++k)
       {
@@ -1008,7 +1003,7 @@ public:
     for (int it = 0; it < iterations; ++it)
     {
       double g[3], H[6];
-      const double f = star_objective_hessian(star, geom::sub(x, xs), g, H);
+      const double f = star_hessian(star, geom::sub(x, xs), g, H, power);
       if (!std::isfinite(f))
         break;
       // Cholesky of [H0 H1 H2; H1 H3 H4; H2 H4 H5].
@@ -1042,21 +1037,8 @@ public:
         break;
       if (len > maxStep)
         dir = geom::mul(dir, maxStep / len);
-      double t = 1;
-      bool improved = false;
-      for (int ls = 0; ls < searches; ++ls, t *= 0.5)
-      {
-        const V3 y = geom::add(x, geom::mul(dir, t));
-        const double fy = star_objective(star, geom::sub(y, xs), nullptr, fx);
-        if (fy < fx)
-        {
-          x = y;
-          fx = fy;
-          improved = true;
-          break;
-        }
-      }
-      if (!improved)
+      const double t = backtrack(star, xs, x, fx, dir, searches, [](const V3& y) { return y; });
+      if (!(t > 0))
         break;
       moved = true;
       // Converged: the step was a tiny fraction of the allowed one.
@@ -1077,7 +1059,7 @@ public:
   {
     indefinite = false;
     double g[3], H[6];
-    const double f = star_objective_hessian(star, geom::sub(x, xs), g, H);
+    const double f = star_hessian(star, geom::sub(x, xs), g, H, power);
     if (!std::isfinite(f))
       return false;
     V3 t1 = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
@@ -1112,6 +1094,16 @@ public:
       return false;
     if (len > maxStep)
       dir = geom::mul(dir, maxStep / len);
+    return backtrack(star, xs, x, fx, dir, searches, snap) > 0;
+  }
+
+  // The Newton steps' line search: trials snap(x + t dir) for t = 1, 1/2, ... (`searches` of
+  // them); the first whose star objective is below fx is taken (x, fx updated). Returns that t,
+  // 0 when none was.
+  template <class S>
+  double backtrack(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx, const V3& dir,
+    int searches, const S& snap) const
+  {
     double t = 1;
     for (int ls = 0; ls < searches; ++ls, t *= 0.5)
     {
@@ -1121,10 +1113,10 @@ public:
       {
         x = y;
         fx = fy;
-        return true;
+        return t;
       }
     }
-    return false;
+    return 0;
   }
 
   // The part of gradient g (at x) along which node v may move: all of it for free nodes,
@@ -1255,28 +1247,17 @@ public:
     // Free and sliding tet nodes take a Newton step (sliding ones within their sheet's tangent
     // plane, snapped back onto it): liver improvement 7.9-8.2 -> 6.2-6.9 s CPU against
     // gradient steps for the sliding nodes, whose trials each project onto the input triangles.
+    bool moved = false, indefinite = true;
     if (tets && newtonSteps > 0 &&
         (state[size_t(v)] == NodeState::Free || state[size_t(v)] == NodeState::Slide))
-    {
-      bool indefinite = false;
-      const bool nm = state[size_t(v)] == NodeState::Free
+      moved = state[size_t(v)] == NodeState::Free
         ? newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite)
         : newton_slide(star, xs, x, f, 0.2 * h, 8, slideNormal[size_t(slot[size_t(v)])],
             [&](const V3& y) { return constrain(v, y); }, indefinite);
-      if (!indefinite)
-      {
-        if (nm)
-        {
-          set(v, x);
-          for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-            shapeQuality[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
-        }
-        return nm && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
-      }
-    }
-    const bool moved = descend(objective, x, f, g, 0.2 * h, 3, 12,
-      [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
-      [&](const V3& y) { return constrain(v, y); }, &stepMemory[size_t(v)]);
+    if (indefinite) // no Newton step (other nodes, hexes) or no positive definite Hessian
+      moved = descend(objective, x, f, g, 0.2 * h, 3, 12,
+        [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
+        [&](const V3& y) { return constrain(v, y); }, &stepMemory[size_t(v)]);
     if (moved)
     {
       set(v, x);
