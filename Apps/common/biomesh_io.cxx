@@ -202,7 +202,7 @@ protected:
 };
 vtkStandardNewMacro(FastRawNrrdReader);
 
-vtkSmartPointer<vtkAlgorithm> make_nrrd_reader(bool fast)
+vtkSmartPointer<vtkNrrdReader> make_nrrd_reader(bool fast)
 {
   if (fast)
     return vtkSmartPointer<FastRawNrrdReader>::New();
@@ -241,7 +241,7 @@ vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::str
   vtkSmartPointer<vtkAlgorithm> reader;
   if (ext == ".nrrd" || ext == ".nhdr")
   {
-    vtkSmartPointer<vtkNrrdReader> r = vtkNrrdReader::SafeDownCast(make_nrrd_reader(fast_nrrd));
+    vtkSmartPointer<vtkNrrdReader> r = make_nrrd_reader(fast_nrrd);
     if (!r->CanReadFile(spec.c_str()))
     {
       error = "'" + spec + "' is not a NRRD file this reader understands";
