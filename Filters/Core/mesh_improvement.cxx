@@ -513,11 +513,14 @@ public:
     m.points[size_t(3 * v)] = x[0];
     m.points[size_t(3 * v + 1)] = x[1];
     m.points[size_t(3 * v + 2)] = x[2];
-    // The cached split qualities of v's cells are stale (parallel callers move nodes of one
-    // colour, which share no cell).
+    // The cached qualities of v's cells are stale (parallel callers move nodes of one colour,
+    // which share no cell).
     if (!splitCache.empty())
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
         splitCache[size_t(nc[size_t(i)])] = kStale;
+    if (!meanCache.empty())
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+        meanCache[size_t(nc[size_t(i)])] = kStale;
   }
 
   // Sliding nodes stay on their original surface triangles.
@@ -573,6 +576,7 @@ public:
         });
       m.points.swap(next);
       splitCache.clear();
+      meanCache.clear();
       ++R.sweeps;
     }
   }
@@ -767,14 +771,8 @@ public:
     std::vector<char> dirty(static_cast<size_t>(np), 1), moved(static_cast<size_t>(np), 0);
     // Cell qualities for shape_node's skip test, updated as nodes move (nodes of one colour
     // share no cell, so the updates of one colour's parallel sweep do not overlap).
-    shapeQuality.resize(size_t(m.cell_count()));
+    mean_ratios();
     stepMemory.resize(size_t(np), 0.0);
-    parallel_for(m.cell_count(), 8192,
-      [&](int64_t b, int64_t e)
-      {
-        for (int64_t c = b; c < e; ++c)
-          shapeQuality[size_t(c)] = cell_quality(c);
-      });
     double last = total_inverse();
     for (int s = 0; s < sweeps; ++s)
     {
@@ -1206,7 +1204,7 @@ public:
     {
       double worst = kInf;
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        worst = std::min(worst, shapeQuality[size_t(nc[size_t(i)])]);
+        worst = std::min(worst, meanCache[size_t(nc[size_t(i)])]);
       if (worst > skipAbove)
         return false;
     }
@@ -1262,12 +1260,12 @@ public:
     {
       set(v, x);
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        shapeQuality[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
+        meanCache[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
     }
     return moved && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
   }
 
-  // The sum of the active cells' inverse mean ratios, from shapeQuality (kept current by
+  // The sum of the active cells' inverse mean ratios, from meanCache (kept current by
   // shape_node; computing the qualities again each sweep was 3 % of the liver's improvement).
   double total_inverse() const
   {
@@ -1282,7 +1280,7 @@ public:
         {
           if (!active[size_t(c)])
             continue;
-          const double q = shapeQuality[size_t(c)];
+          const double q = meanCache[size_t(c)];
           s += q > 0 ? 1.0 / q : 1e6;
         }
         part[size_t(b / grain)] = s;
@@ -1298,13 +1296,8 @@ public:
     if (!tets)
       return 0;
     const int64_t nt = m.cell_count();
-    std::vector<double> q(static_cast<size_t>(nt));
-    parallel_for(nt, 8192,
-      [&](int64_t b, int64_t e)
-      {
-        for (int64_t t = b; t < e; ++t)
-          q[size_t(t)] = cell_quality(t);
-      });
+    // The cells' qualities (replace_cells at the end changes the cache, after its last use).
+    const std::vector<double>& q = mean_ratios();
     std::vector<char> touched(size_t(nt), 0);
     std::vector<std::array<int64_t, 4>> added;
     std::vector<int32_t> addedMat;
@@ -1334,7 +1327,9 @@ public:
       worstCount = std::max<int64_t>(1, nt / 5);
       order.resize(static_cast<size_t>(nt));
       std::iota(order.begin(), order.end(), 0);
-      std::partial_sort(order.begin(), order.begin() + worstCount, order.end(), byQuality);
+      // The worst fifth, sorted (byQuality is a total order: the same as a partial sort).
+      std::nth_element(order.begin(), order.begin() + (worstCount - 1), order.end(), byQuality);
+      std::sort(order.begin(), order.begin() + worstCount, byQuality);
     }
     // An edge that failed once in this pass fails again (positions do not change within the
     // pass; tets only become touched, edges only appear): each is tried once.
@@ -1530,13 +1525,8 @@ public:
         ? u
         : -1;
     };
-    std::vector<double> q(static_cast<size_t>(nt));
-    parallel_for(nt, 8192,
-      [&](int64_t b, int64_t e)
-      {
-        for (int64_t t = b; t < e; ++t)
-          q[size_t(t)] = cell_quality(t);
-      });
+    // The cells' qualities (replace_cells at the end changes the cache, after its last use).
+    const std::vector<double>& q = mean_ratios();
     const std::vector<int64_t> order = worst_first(q, threshold);
     std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
     std::vector<std::array<int64_t, 4>> added;
@@ -2121,8 +2111,23 @@ public:
       });
     return splitCache;
   }
-  // The marker of a stale cache entry: a value split_quality cannot return (it returns at
-  // most 2.5 and may return NaN, which is then simply computed again).
+  // cell_quality of every cell (parallel), kept between calls like the split qualities.
+  const std::vector<double>& mean_ratios() const
+  {
+    const size_t nt = size_t(m.cell_count());
+    if (meanCache.size() != nt)
+      meanCache.assign(nt, kStale);
+    parallel_for(m.cell_count(), 4096,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t t = b; t < e; ++t)
+          if (is_stale(meanCache[size_t(t)]))
+            meanCache[size_t(t)] = cell_quality(t);
+      });
+    return meanCache;
+  }
+  // The marker of a stale cache entry: a value split_quality and cell_quality cannot return
+  // (they return at most 2.5 and may return NaN, which is then simply computed again).
   static constexpr double kStale = 1e300;
   static bool is_stale(double q) { return !(q < kStale); }
 
@@ -2188,8 +2193,8 @@ public:
     std::vector<int64_t> cells;
     std::vector<int32_t> mats;
     std::vector<char> act;
-    std::vector<double> cache;
-    const bool cached = splitCache.size() == size_t(nt);
+    std::vector<double> cache, mcache;
+    const bool cached = splitCache.size() == size_t(nt), mcached = meanCache.size() == size_t(nt);
     cells.reserve(m.cells.size() + 4 * added.size());
     for (int64_t t = 0; t < nt; ++t)
     {
@@ -2200,6 +2205,8 @@ public:
       act.push_back(active[size_t(t)]);
       if (cached)
         cache.push_back(splitCache[size_t(t)]);
+      if (mcached)
+        mcache.push_back(meanCache[size_t(t)]);
     }
     for (size_t i = 0; i < added.size(); ++i)
     {
@@ -2208,11 +2215,14 @@ public:
       act.push_back(1);
       if (cached)
         cache.push_back(kStale);
+      if (mcached)
+        mcache.push_back(kStale);
     }
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
     splitCache.swap(cache);
+    meanCache.swap(mcache);
     order_cells();
     rebuild();
   }
@@ -2243,8 +2253,8 @@ public:
     std::vector<int64_t> cells(m.cells.size());
     std::vector<int32_t> mats(static_cast<size_t>(nt));
     std::vector<char> act(static_cast<size_t>(nt));
-    const bool cached = splitCache.size() == size_t(nt);
-    std::vector<double> cache(cached ? size_t(nt) : 0);
+    const bool cached = splitCache.size() == size_t(nt), mcached = meanCache.size() == size_t(nt);
+    std::vector<double> cache(cached ? size_t(nt) : 0), mcache(mcached ? size_t(nt) : 0);
     for (int64_t i = 0; i < nt; ++i)
     {
       const int64_t c = key[size_t(i)].second;
@@ -2253,11 +2263,14 @@ public:
       act[size_t(i)] = active[size_t(c)];
       if (cached)
         cache[size_t(i)] = splitCache[size_t(c)];
+      if (mcached)
+        mcache[size_t(i)] = meanCache[size_t(c)];
     }
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
     splitCache.swap(cache);
+    meanCache.swap(mcache);
   }
 
   bool movable_edge(int64_t a, int64_t b) const
@@ -2394,6 +2407,35 @@ public:
       }
       return std::min(qa, qb);
     };
+    // Each triangle's value once (i < k < j). Every triangulation of the polygon has one
+    // triangle on each polygon edge, so an edge none of whose triangles beats thr rules them
+    // all out: the edges are checked first, and most attempts end there.
+    double memo[7][7][7];
+    bool known[7][7][7] = {};
+    auto val = [&](size_t i, size_t k, size_t j)
+    {
+      if (!known[i][k][j])
+      {
+        std::array<int64_t, 4> ta, tb;
+        memo[i][k][j] = tri(i, k, j, ta, tb);
+        known[i][k][j] = true;
+      }
+      return memo[i][k][j];
+    };
+    for (size_t e = 0; e < n; ++e)
+    {
+      const size_t x = std::min(e, (e + 1) % n), y = std::max(e, (e + 1) % n);
+      bool any = false;
+      for (size_t k = 0; k < n && !any; ++k)
+      {
+        if (k == x || k == y)
+          continue;
+        // The triangle (x, y, k) with its corners in increasing order (x < y).
+        any = k < x ? val(k, x, y) > thr : (k < y ? val(x, k, y) > thr : val(x, y, k) > thr);
+      }
+      if (!any)
+        return false;
+    }
     // DP over the polygon (Klingner and Shewchuk): best[i][j] = best min quality of a
     // triangulation of poly[i..j].
     double best[7][7];
@@ -2411,8 +2453,7 @@ public:
         best[i][j] = -kInf;
         for (size_t k = i + 1; k < j; ++k)
         {
-          std::array<int64_t, 4> ta, tb;
-          const double v = std::min({ best[i][k], best[k][j], tri(i, k, j, ta, tb) });
+          const double v = std::min({ best[i][k], best[k][j], val(i, k, j) });
           if (v > best[i][j])
           {
             best[i][j] = v;
@@ -2889,7 +2930,7 @@ public:
   bool tets = true;
   double worstQuality = 0.5; // flips are tried on tets below this mean ratio
   int power = 1;             // exponent of the shape objective
-  std::vector<double> shapeQuality; // cell qualities during shape()
+  mutable std::vector<double> meanCache; // cell_quality() of each cell (kStale: stale)
   mutable std::vector<double> splitCache; // split_qualities() between calls (kStale: stale)
   std::vector<double> stepMemory;   // each node's last accepted step length in shape()
   int newtonSteps = 1;  // Newton steps per visit of a free tet node in shape() (0: gradient steps)
@@ -3179,6 +3220,7 @@ VolumeMesh improve_mesh(
       // 128^3 average scaled Jacobian 0.6598 -> 0.6581 with 4 / 2 / 2 sweeps; liver 0.708 ->
       // 0.707) for 2.3-2.5 s less CPU on the liver's 369 k tets.
       auto t0 = clock();
+
       imp.shape(2);
       r.seconds_smoothing += secs(t0);
       for (int round = 0; round < rounds; ++round)
