@@ -1326,8 +1326,12 @@ namespace
 // (GLIBC_TUNABLES=glibc.malloc.hugetlb=1, glibc >= 2.35), and tunables are read when the
 // process starts: so the command runs itself again with the tunable added. On the 25 M-voxel
 // liver this took the minor page faults from 325 k to 43 k and the CPU time (user + system,
-// TetGen's child included) from 29.3 s to 25.9 s. BIOMESH_NO_HUGEPAGES=1 keeps the process as
-// it is; an exec that fails does too.
+// TetGen's child included) from 29.3 s to 25.9 s. The same exec also keeps freed memory in
+// the process for the next allocation instead of handing it back and having the kernel zero
+// it again (blocks up to 32 MB from the heap, which is not trimmed; the passes allocate and
+// free arrays of the mesh's size many times): liver at 635 k tets, six alternating pairs,
+// median 25.2 -> 23.4 s CPU, 17 MB more peak memory. BIOMESH_NO_HUGEPAGES=1 keeps the process
+// as it is; an exec that fails does too. Tunables the user set are kept.
 void use_huge_pages(char** argv)
 {
   if (std::getenv("BIOMESH_NO_HUGEPAGES"))
@@ -1337,6 +1341,10 @@ void use_huge_pages(char** argv)
   if (tunables.find("glibc.malloc.hugetlb") != std::string::npos)
     return; // set by the user, or by this function before the exec
   tunables += std::string(tunables.empty() ? "" : ":") + "glibc.malloc.hugetlb=1";
+  for (const char* kv : { "glibc.malloc.mmap_threshold=33554432", "glibc.malloc.trim_threshold=8589934592",
+         "glibc.malloc.top_pad=67108864" })
+    if (tunables.find(std::string(kv, std::strchr(kv, '=') - kv)) == std::string::npos)
+      tunables += std::string(":") + kv;
   if (setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0)
     return;
   execv("/proc/self/exe", argv);

@@ -1324,12 +1324,21 @@ public:
     }
     else
     {
-      worstCount = std::max<int64_t>(1, nt / 5);
-      order.resize(static_cast<size_t>(nt));
-      std::iota(order.begin(), order.end(), 0);
-      // The worst fifth, sorted (byQuality is a total order: the same as a partial sort).
-      std::nth_element(order.begin(), order.begin() + (worstCount - 1), order.end(), byQuality);
-      std::sort(order.begin(), order.begin() + worstCount, byQuality);
+      // The worst fifth, sorted (byQuality is a total order: the same as a partial sort). Later
+      // passes take only cells under the first pass's cut: as the mesh improves its worst fifth
+      // holds better and better cells, whose edge removals nearly all fail (liver, 675 k tets:
+      // the second pass's cut was 0.82, and of its 35 k cells above 0.7 0.7 % gained a flip).
+      for (int64_t t = 0; t < nt; ++t)
+        if (!(q[size_t(t)] >= flipCut))
+          order.push_back(t);
+      worstCount = std::min<int64_t>(std::max<int64_t>(1, nt / 5), int64_t(order.size()));
+      if (worstCount > 0)
+      {
+        std::nth_element(order.begin(), order.begin() + (worstCount - 1), order.end(), byQuality);
+        std::sort(order.begin(), order.begin() + worstCount, byQuality);
+        if (!(flipCut < kInf))
+          flipCut = q[size_t(order[size_t(worstCount - 1)])];
+      }
     }
     // An edge that failed once in this pass fails again (positions do not change within the
     // pass; tets only become touched, edges only appear): each is tried once.
@@ -2934,6 +2943,7 @@ public:
   mutable std::vector<double> splitCache; // split_qualities() between calls (kStale: stale)
   std::vector<double> stepMemory;   // each node's last accepted step length in shape()
   int newtonSteps = 1;  // Newton steps per visit of a free tet node in shape() (0: gradient steps)
+  double flipCut = kInf;     // flip_pass: the first full pass's quality cut (later passes stay under it)
   double skipAbove = 0.9;    // shape optimisation leaves nodes whose cells are all above this
   std::vector<char> active;
   std::vector<NodeState> state;
