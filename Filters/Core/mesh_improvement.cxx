@@ -993,15 +993,21 @@ public:
   // `maxStep` long, halved up to `searches` times until the objective drops. Returns whether x
   // moved; false without a move also when the Hessian is not positive definite (the caller
   // then takes gradient steps).
+  // g0, H0: the gradient and Hessian at x when the caller has them (fx is then their value).
   bool newton(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx, double maxStep,
-    int iterations, int searches, bool& indefinite) const
+    int iterations, int searches, bool& indefinite, const double* g0 = nullptr, const double* H0 = nullptr) const
   {
     bool moved = false;
     indefinite = false;
     for (int it = 0; it < iterations; ++it)
     {
       double g[3], H[6];
-      const double f = star_hessian(star, geom::sub(x, xs), g, H, power);
+      const double f = it == 0 && g0 ? fx : star_hessian(star, geom::sub(x, xs), g, H, power);
+      if (it == 0 && g0)
+      {
+        std::copy(g0, g0 + 3, g);
+        std::copy(H0, H0 + 6, H);
+      }
       if (!std::isfinite(f))
         break;
       // Cholesky of [H0 H1 H2; H1 H3 H4; H2 H4 H5].
@@ -1053,11 +1059,17 @@ public:
   // takes gradient steps).
   template <class S>
   bool newton_slide(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx, double maxStep,
-    int searches, const V3& n, const S& snap, bool& indefinite) const
+    int searches, const V3& n, const S& snap, bool& indefinite, const double* g0 = nullptr,
+    const double* H0 = nullptr) const
   {
     indefinite = false;
     double g[3], H[6];
-    const double f = star_hessian(star, geom::sub(x, xs), g, H, power);
+    const double f = g0 ? fx : star_hessian(star, geom::sub(x, xs), g, H, power);
+    if (g0)
+    {
+      std::copy(g0, g0 + 3, g);
+      std::copy(H0, H0 + 6, H);
+    }
     if (!std::isfinite(f))
       return false;
     V3 t1 = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
@@ -1236,22 +1248,33 @@ public:
         star.push_back(st);
       }
     }
+    // Free and sliding tet nodes take a Newton step (sliding ones within their sheet's tangent
+    // plane, snapped back onto it): liver improvement 7.9-8.2 -> 6.2-6.9 s CPU against
+    // gradient steps for the sliding nodes, whose trials each project onto the input triangles.
+    // Their objective, gradient and Hessian come from one pass over the star (the objective and
+    // gradient are the star_objective's, bit for bit: the same terms summed in the same order).
+    const bool useNewton = tets && newtonSteps > 0 &&
+      (state[size_t(v)] == NodeState::Free || state[size_t(v)] == NodeState::Slide);
     V3 g;
-    double f = objective(x, &g, kInf);
+    double gH[3], H[6];
+    double f;
+    if (useNewton)
+    {
+      f = star_hessian(star, geom::sub(x, xs), gH, H, power);
+      g = { gH[0], gH[1], gH[2] };
+    }
+    else
+      f = objective(x, &g, kInf);
     if (!std::isfinite(f))
       return false;
     const double h = local_size(v);
     const V3 x0 = x;
-    // Free and sliding tet nodes take a Newton step (sliding ones within their sheet's tangent
-    // plane, snapped back onto it): liver improvement 7.9-8.2 -> 6.2-6.9 s CPU against
-    // gradient steps for the sliding nodes, whose trials each project onto the input triangles.
     bool moved = false, indefinite = true;
-    if (tets && newtonSteps > 0 &&
-        (state[size_t(v)] == NodeState::Free || state[size_t(v)] == NodeState::Slide))
+    if (useNewton)
       moved = state[size_t(v)] == NodeState::Free
-        ? newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite)
+        ? newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite, gH, H)
         : newton_slide(star, xs, x, f, 0.2 * h, 8, slideNormal[size_t(slot[size_t(v)])],
-            [&](const V3& y) { return constrain(v, y); }, indefinite);
+            [&](const V3& y) { return constrain(v, y); }, indefinite, gH, H);
     if (indefinite) // no Newton step (other nodes, hexes) or no positive definite Hessian
       moved = descend(objective, x, f, g, 0.2 * h, 3, 12,
         [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
@@ -2204,6 +2227,15 @@ public:
     std::vector<char> act;
     std::vector<double> cache, mcache;
     const bool cached = splitCache.size() == size_t(nt), mcached = meanCache.size() == size_t(nt);
+    // The nodes of removed and added cells: only their edge neighbours can change.
+    std::vector<char> changedNodes(size_t(m.point_count()), 0);
+    for (int64_t t = 0; t < nt; ++t)
+      if (removed[size_t(t)])
+        for (int i = 0; i < 4; ++i)
+          changedNodes[size_t(m.cells[size_t(4 * t + i)])] = 1;
+    for (const auto& a : added)
+      for (int64_t w : a)
+        changedNodes[size_t(w)] = 1;
     cells.reserve(m.cells.size() + 4 * added.size());
     for (int64_t t = 0; t < nt; ++t)
     {
@@ -2233,7 +2265,7 @@ public:
     splitCache.swap(cache);
     meanCache.swap(mcache);
     order_cells();
-    rebuild();
+    rebuild(&changedNodes);
   }
 
   // Orders the cells along a Morton curve of their centroids (the caller rebuilds the
@@ -2533,9 +2565,21 @@ public:
   }
 
   // ---- bookkeeping ----------------------------------------------------------------------
-  void rebuild()
+  // `changed` (optional): the nodes whose cells changed since the last rebuild; the others keep
+  // their edge neighbour lists (node ids do not change, only cell ids), which are copied
+  // instead of gathered again (after a topological pass a few percent of the nodes changed).
+  void rebuild(const std::vector<char>* changed = nullptr)
   {
     const int64_t np = m.point_count();
+    std::vector<int64_t> oldOff, oldNb;
+    const bool reuse = changed && !nb_off.empty();
+    if (reuse)
+    {
+      oldOff.swap(nb_off);
+      oldNb.swap(nb);
+    }
+    const int64_t oldNp = reuse ? int64_t(oldOff.size()) - 1 : 0;
+    auto keeps = [&](int64_t v) { return v < oldNp && v < int64_t(changed->size()) && !(*changed)[size_t(v)]; };
     nc_off.assign(size_t(np) + 1, 0);
     for (int64_t c = 0; c < m.cell_count(); ++c)
       for (int i = 0; i < nvc; ++i)
@@ -2608,6 +2652,13 @@ public:
         std::vector<int64_t> l;
         for (int64_t v = b; v < e; ++v)
         {
+          if (reuse && keeps(v))
+          {
+            const int64_t ob = oldOff[size_t(v)], oe = oldOff[size_t(v + 1)];
+            nb_off[size_t(v + 1)] = oe - ob;
+            std::copy(oldNb.begin() + ob, oldNb.begin() + oe, wide.begin() + 3 * nc_off[size_t(v)]);
+            continue;
+          }
           gather(v, l, mark, stamp, true);
           nb_off[size_t(v + 1)] = int64_t(l.size());
           std::copy(l.begin(), l.end(), wide.begin() + 3 * nc_off[size_t(v)]);
