@@ -66,6 +66,7 @@ set(core_headers
   Core/progress.h
   Core/quadric_decimation.h
   Core/quality.h
+  Core/radix_sort.h
   Core/stair_step_surface.h
   Core/surface_check.h
   Core/surface_edit.h

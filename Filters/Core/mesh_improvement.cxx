@@ -15,6 +15,7 @@
 #include "memory_budget.h"
 #include "parallel.h"
 #include "quality.h"
+#include "radix_sort.h"
 #include "triangle_geometry.h"
 
 namespace biomesh
@@ -2290,7 +2291,7 @@ public:
           key[size_t(c)] = { frame.code(x), c };
         }
       });
-    std::sort(key.begin(), key.end());
+    radix_sort_by_first(key); // the keys' second members are the cell ids, in order
     std::vector<int64_t> cells(m.cells.size());
     std::vector<int32_t> mats(static_cast<size_t>(nt));
     std::vector<char> act(static_cast<size_t>(nt));
@@ -3163,7 +3164,7 @@ VolumeMesh improve_mesh(
           keys.push_back(uint64_t(f[0]) << 42 | uint64_t(f[1]) << 21 | uint64_t(f[2]));
         }
       }
-      std::sort(keys.begin(), keys.end());
+      radix_sort(keys);
       const uint64_t m21 = (uint64_t(1) << 21) - 1;
       for (size_t i = 2; i < keys.size(); ++i)
         if (keys[i] == keys[i - 2])
@@ -3224,7 +3225,7 @@ VolumeMesh improve_mesh(
     std::vector<std::pair<uint64_t, int64_t>> key(static_cast<size_t>(np0));
     for (int64_t i = 0; i < np0; ++i)
       key[size_t(i)] = { frame.code(mesh.points.data() + 3 * i), i };
-    std::sort(key.begin(), key.end());
+    radix_sort_by_first(key); // the keys' second members are the node ids, in order
     oldOf.resize(size_t(np0));
     std::vector<int64_t> newOf(static_cast<size_t>(np0));
     sorted.verts_per_cell = 4;

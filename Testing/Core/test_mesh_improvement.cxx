@@ -7,6 +7,7 @@
 #include <map>
 #include <algorithm>
 #include <array>
+#include <random>
 #include <set>
 
 #include "errors.h"
@@ -15,6 +16,7 @@
 #include "phantom.h"
 #include "quadric_decimation.h"
 #include "quality.h"
+#include "radix_sort.h"
 #include "stair_step_surface.h"
 #include "test_helpers.h"
 #include "tetrahedralize.h"
@@ -531,4 +533,41 @@ TEST(MeshImprovement, NewtonDerivativesMatchFiniteDifferences)
         EXPECT_GE(H[0], -1e-9 * hs);
         EXPECT_GE(H[0] * H[3] - H[1] * H[1], -1e-9 * hs * hs);
       }
+}
+
+// The radix sorts give std::sort's order: plain keys (with duplicates, keys differing only in
+// high, only in low or in all digits, and digits every key shares), and (key, index) pairs.
+TEST(RadixSort, EqualsStdSort)
+{
+  std::mt19937_64 rng(7);
+  for (int shape = 0; shape < 5; ++shape)
+    for (size_t n : { size_t(0), size_t(1), size_t(2), size_t(1000), size_t(70000) })
+    {
+      std::vector<uint64_t> keys(n);
+      for (auto& k : keys)
+      {
+        const uint64_t r = rng();
+        switch (shape)
+        {
+          case 0: k = r; break;                                   // all 64 bits
+          case 1: k = r % 37; break;                              // many duplicates
+          case 2: k = (r & 0xffff000000000000ull) | 0x1234; break; // high digit only
+          case 3: k = (r & 0x7fffffffffffffffull) >> 1; break;    // 62 bits (Morton-like)
+          default: k = 0xabcdull << 32 | (r & 0xffff0000ull); break; // one middle digit
+        }
+      }
+      std::vector<uint64_t> expect = keys;
+      std::sort(expect.begin(), expect.end());
+      std::vector<uint64_t> got = keys;
+      biomesh::radix_sort(got);
+      EXPECT_EQ(got, expect) << "shape " << shape << ", n " << n;
+
+      std::vector<std::pair<uint64_t, int64_t>> pairs(n);
+      for (size_t i = 0; i < n; ++i)
+        pairs[i] = { keys[i], int64_t(i) };
+      std::vector<std::pair<uint64_t, int64_t>> expectPairs = pairs;
+      std::sort(expectPairs.begin(), expectPairs.end());
+      biomesh::radix_sort_by_first(pairs);
+      EXPECT_EQ(pairs, expectPairs) << "shape " << shape << ", n " << n;
+    }
 }
