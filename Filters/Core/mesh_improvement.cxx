@@ -2839,19 +2839,43 @@ public:
     };
     std::vector<F> faces;
     faces.reserve(size_t(nf * m.cell_count()));
-    for (int64_t c = 0; c < m.cell_count(); ++c)
-      for (int f = 0; f < nf; ++f)
-      {
-        F rec;
-        rec.k = { -1, -1, -1, -1 };
-        for (int i = 0; i < fs; ++i)
-          rec.k[size_t(i)] = m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
-        std::sort(rec.k.begin(), rec.k.begin() + fs);
-        rec.cellFace = 8 * c + f;
-        faces.push_back(rec);
-      }
-    std::sort(faces.begin(), faces.end(),
-      [](const F& a, const F& b) { return a.k != b.k ? a.k < b.k : a.cellFace < b.cellFace; });
+    if (tets && np <= (int64_t(1) << 21))
+    {
+      // Up to 2^21 nodes a tet face's sorted nodes pack into one key that sorts as they do;
+      // the faces are pushed in the order of cellFace, so a stable sort of the keys is the
+      // sort by (k, cellFace) below.
+      std::vector<std::pair<uint64_t, int64_t>> keys;
+      keys.reserve(size_t(4 * m.cell_count()));
+      for (int64_t c = 0; c < m.cell_count(); ++c)
+        for (int f = 0; f < 4; ++f)
+        {
+          std::array<int64_t, 3> k{ m.cells[size_t(4 * c + tf[f][0])], m.cells[size_t(4 * c + tf[f][1])],
+            m.cells[size_t(4 * c + tf[f][2])] };
+          std::sort(k.begin(), k.end());
+          keys.emplace_back(uint64_t(k[0]) << 42 | uint64_t(k[1]) << 21 | uint64_t(k[2]), 8 * c + f);
+        }
+      radix_sort_by_first(keys);
+      const uint64_t m21 = (uint64_t(1) << 21) - 1;
+      for (const auto& kc : keys)
+        faces.push_back({ { int64_t(kc.first >> 42), int64_t((kc.first >> 21) & m21), int64_t(kc.first & m21), -1 },
+          kc.second });
+    }
+    else
+    {
+      for (int64_t c = 0; c < m.cell_count(); ++c)
+        for (int f = 0; f < nf; ++f)
+        {
+          F rec;
+          rec.k = { -1, -1, -1, -1 };
+          for (int i = 0; i < fs; ++i)
+            rec.k[size_t(i)] = m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
+          std::sort(rec.k.begin(), rec.k.begin() + fs);
+          rec.cellFace = 8 * c + f;
+          faces.push_back(rec);
+        }
+      std::sort(faces.begin(), faces.end(),
+        [](const F& a, const F& b) { return a.k != b.k ? a.k < b.k : a.cellFace < b.cellFace; });
+    }
     // Surface faces per node: (pair key, triangles).
     std::vector<std::vector<std::pair<std::pair<int32_t, int32_t>, std::array<V3, 3>>>> surf(
       static_cast<size_t>(np));
