@@ -2291,7 +2291,7 @@ public:
           key[size_t(c)] = { frame.code(x), c };
         }
       });
-    radix_sort_by_first(key); // the keys' second members are the cell ids, in order
+    radix_sort_by_first(key, &sortScratch); // the keys' second members are the cell ids, in order
     std::vector<int64_t> cells(m.cells.size());
     std::vector<int32_t> mats(static_cast<size_t>(nt));
     std::vector<char> act(static_cast<size_t>(nt));
@@ -2641,7 +2641,12 @@ public:
     // neighbours in its tet, a hex corner three), then the lists packed: gathering twice (count,
     // then fill) was 12 % of the liver's improvement, run after every topological pass.
     nb_off.assign(size_t(np) + 1, 0);
-    std::vector<int64_t> wide(3 * size_t(nc_off.back()));
+    // Kept between rebuilds (only the slots of each node's list are read): at ~65 MB for the
+    // liver's 635 k tets it is above malloc's mmap threshold, and a fresh one each rebuild
+    // was mapped and zeroed by the kernel each time.
+    std::vector<int64_t>& wide = wideScratch;
+    if (wide.size() < 3 * size_t(nc_off.back()))
+      wide.resize(3 * size_t(nc_off.back()));
     parallel_for(np, 4096,
       [&](int64_t b, int64_t e)
       {
@@ -2828,23 +2833,23 @@ public:
       int64_t cellFace;
       int64_t cell() const { return cellFace >> 3; }
     };
-    auto ordered_of = [&](const F& rec)
+    auto ordered_of = [&](int64_t cellFace)
     {
       std::array<int64_t, 4> o{ -1, -1, -1, -1 };
-      const int64_t c = rec.cell();
-      const int f = int(rec.cellFace & 7);
+      const int64_t c = cellFace >> 3;
+      const int f = int(cellFace & 7);
       for (int i = 0; i < fs; ++i)
         o[size_t(i)] = m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
       return o;
     };
     std::vector<F> faces;
-    faces.reserve(size_t(nf * m.cell_count()));
-    if (tets && np <= (int64_t(1) << 21))
+    // Up to 2^21 nodes a tet face's sorted nodes pack into one key that sorts as they do; the
+    // faces are pushed in the order of cellFace, so a stable sort of (key, cellFace) is the
+    // sort by (k, cellFace) below, in 16 bytes a face instead of 40.
+    const bool packed = tets && np <= (int64_t(1) << 21);
+    std::vector<std::pair<uint64_t, int64_t>> keys;
+    if (packed)
     {
-      // Up to 2^21 nodes a tet face's sorted nodes pack into one key that sorts as they do;
-      // the faces are pushed in the order of cellFace, so a stable sort of the keys is the
-      // sort by (k, cellFace) below.
-      std::vector<std::pair<uint64_t, int64_t>> keys;
       keys.reserve(size_t(4 * m.cell_count()));
       for (int64_t c = 0; c < m.cell_count(); ++c)
         for (int f = 0; f < 4; ++f)
@@ -2855,13 +2860,10 @@ public:
           keys.emplace_back(uint64_t(k[0]) << 42 | uint64_t(k[1]) << 21 | uint64_t(k[2]), 8 * c + f);
         }
       radix_sort_by_first(keys);
-      const uint64_t m21 = (uint64_t(1) << 21) - 1;
-      for (const auto& kc : keys)
-        faces.push_back({ { int64_t(kc.first >> 42), int64_t((kc.first >> 21) & m21), int64_t(kc.first & m21), -1 },
-          kc.second });
     }
     else
     {
+      faces.reserve(size_t(nf * m.cell_count()));
       for (int64_t c = 0; c < m.cell_count(); ++c)
         for (int f = 0; f < nf; ++f)
         {
@@ -2881,12 +2883,12 @@ public:
       static_cast<size_t>(np));
     // Surface edges (smaller id, larger id, pair of a face on them), for junction curves.
     std::vector<std::tuple<int64_t, int64_t, std::pair<int32_t, int32_t>>> sedges;
-    auto add_face = [&](const F& rec, std::pair<int32_t, int32_t> pr)
+    auto add_face = [&](int64_t cellFace, std::pair<int32_t, int32_t> pr)
     {
       struct
       {
         std::array<int64_t, 4> ordered;
-      } f{ ordered_of(rec) };
+      } f{ ordered_of(cellFace) };
       for (int i = 0; i < fs; ++i)
       {
         const int64_t a = f.ordered[size_t(i)], b = f.ordered[size_t((i + 1) % fs)];
@@ -2907,23 +2909,34 @@ public:
           surf[size_t(v)].push_back({ pr, { pos(t[0]), pos(t[1]), pos(t[2]) } });
       }
     };
-    for (size_t i = 0; i < faces.size();)
+    // Runs of equal faces in the sorted list: boundary faces (one cell) and faces between
+    // materials or between active and inactive cells.
+    auto scan = [&](size_t n, const auto& same, const auto& cellFaceAt)
     {
-      size_t j = i;
-      while (j < faces.size() && faces[j].k == faces[i].k)
-        ++j;
-      const int64_t c0 = faces[i].cell();
-      if (j - i == 1)
-        add_face(faces[i], { m.material[size_t(c0)], std::numeric_limits<int32_t>::min() });
-      else
+      for (size_t i = 0; i < n;)
       {
-        const int64_t c1 = faces[i + 1].cell();
-        const int32_t m0 = m.material[size_t(c0)], m1 = m.material[size_t(c1)];
-        if (m0 != m1 || active[size_t(c0)] != active[size_t(c1)])
-          add_face(faces[i], { std::min(m0, m1), std::max(m0, m1) });
+        size_t j = i;
+        while (j < n && same(j, i))
+          ++j;
+        const int64_t cf0 = cellFaceAt(i), c0 = cf0 >> 3;
+        if (j - i == 1)
+          add_face(cf0, { m.material[size_t(c0)], std::numeric_limits<int32_t>::min() });
+        else
+        {
+          const int64_t c1 = cellFaceAt(i + 1) >> 3;
+          const int32_t m0 = m.material[size_t(c0)], m1 = m.material[size_t(c1)];
+          if (m0 != m1 || active[size_t(c0)] != active[size_t(c1)])
+            add_face(cf0, { std::min(m0, m1), std::max(m0, m1) });
+        }
+        i = j;
       }
-      i = j;
-    }
+    };
+    if (packed)
+      scan(keys.size(), [&](size_t a, size_t b) { return keys[a].first == keys[b].first; },
+        [&](size_t a) { return keys[a].second; });
+    else
+      scan(faces.size(), [&](size_t a, size_t b) { return faces[a].k == faces[b].k; },
+        [&](size_t a) { return faces[a].cellFace; });
     // Junction-curve edges: surface edges whose faces have more than one material pair.
     // Each node gets its curve neighbours and the pairs of its curve edges' faces.
     std::sort(sedges.begin(), sedges.end());
@@ -3027,6 +3040,8 @@ public:
   std::vector<Umbrella> umbrella;
   std::vector<V3> slideNormal;
   std::vector<int64_t> nc_off, nc, nb_off, nb;
+  std::vector<int64_t> wideScratch; // rebuild(): the neighbour lists before packing
+  std::vector<std::pair<uint64_t, int64_t>> sortScratch; // order_cells(): the radix sort's buffer
   std::vector<std::vector<int64_t>> colors;
 };
 

@@ -14,7 +14,7 @@ namespace biomesh
 namespace detail
 {
 template <class T, class Key>
-void radix_sort_by(std::vector<T>& v, Key key)
+void radix_sort_by(std::vector<T>& v, Key key, std::vector<T>* scratch)
 {
   const size_t n = v.size();
   if (n < 2)
@@ -25,7 +25,9 @@ void radix_sort_by(std::vector<T>& v, Key key)
     all_or |= key(x);
     all_and &= key(x);
   }
-  std::vector<T> tmp(n);
+  std::vector<T> own;
+  std::vector<T>& tmp = scratch ? *scratch : own;
+  tmp.resize(n);
   std::vector<size_t> count(size_t(1) << 16);
   for (int shift = 0; shift < 64; shift += 16)
   {
@@ -52,13 +54,15 @@ void radix_sort_by(std::vector<T>& v, Key key)
 /// Sorts the keys ascending (the result of std::sort).
 inline void radix_sort(std::vector<uint64_t>& keys)
 {
-  detail::radix_sort_by(keys, [](uint64_t k) { return k; });
+  detail::radix_sort_by(keys, [](uint64_t k) { return k; }, static_cast<std::vector<uint64_t>*>(nullptr));
 }
 
 /// Sorts by the first member, stably: when the second members ascend in input order (an
-/// index), the result is std::sort's by (first, second).
-inline void radix_sort_by_first(std::vector<std::pair<uint64_t, int64_t>>& v)
+/// index), the result is std::sort's by (first, second). `scratch` (optional): a buffer kept
+/// by a caller that sorts often (it may come back holding v's old contents).
+inline void radix_sort_by_first(
+  std::vector<std::pair<uint64_t, int64_t>>& v, std::vector<std::pair<uint64_t, int64_t>>* scratch = nullptr)
 {
-  detail::radix_sort_by(v, [](const std::pair<uint64_t, int64_t>& x) { return x.first; });
+  detail::radix_sort_by(v, [](const std::pair<uint64_t, int64_t>& x) { return x.first; }, scratch);
 }
 } // namespace biomesh

@@ -567,7 +567,10 @@ TEST(RadixSort, EqualsStdSort)
         pairs[i] = { keys[i], int64_t(i) };
       std::vector<std::pair<uint64_t, int64_t>> expectPairs = pairs;
       std::sort(expectPairs.begin(), expectPairs.end());
+      std::vector<std::pair<uint64_t, int64_t>> again = pairs, scratch(3, { 1, 2 });
       biomesh::radix_sort_by_first(pairs);
       EXPECT_EQ(pairs, expectPairs) << "shape " << shape << ", n " << n;
+      biomesh::radix_sort_by_first(again, &scratch); // with a caller's buffer
+      EXPECT_EQ(again, expectPairs) << "shape " << shape << ", n " << n << " (scratch)";
     }
 }
