@@ -1514,12 +1514,41 @@ private:
         }
   }
 
+  // Face f moved: its entry is rewritten in the cells of both its old and its new range,
+  // dropped from the cells it left and added to those it reached (the order of a cell's
+  // entries does not matter: grid_hits answers whether any face intersects).
   void grid_update(int64_t f)
   {
     if (!P.prevent_intersections)
       return;
-    grid_remove(f);
-    grid_insert(f);
+    const auto t = tri(f);
+    const auto rn = grid.range_of(t);
+    const auto ro = faceRange[size_t(f)];
+    const GridEntry e = entry_of(f, t);
+    auto inside = [](const std::array<int64_t, 6>& r, int64_t x, int64_t y, int64_t z)
+    { return x >= r[0] && x <= r[1] && y >= r[2] && y <= r[3] && z >= r[4] && z <= r[5]; };
+    for (int64_t z = ro[4]; z <= ro[5]; ++z)
+      for (int64_t y = ro[2]; y <= ro[3]; ++y)
+        for (int64_t x = ro[0]; x <= ro[1]; ++x)
+        {
+          auto& c = cells[grid.cell(x, y, z)];
+          auto it = std::find_if(c.begin(), c.end(), [f](const GridEntry& g) { return g.f == f; });
+          if (it == c.end())
+            continue;
+          if (inside(rn, x, y, z))
+            *it = e;
+          else
+          {
+            *it = c.back();
+            c.pop_back();
+          }
+        }
+    for (int64_t z = rn[4]; z <= rn[5]; ++z)
+      for (int64_t y = rn[2]; y <= rn[3]; ++y)
+        for (int64_t x = rn[0]; x <= rn[1]; ++x)
+          if (!inside(ro, x, y, z))
+            cells[grid.cell(x, y, z)].push_back(e);
+    faceRange[size_t(f)] = rn;
   }
 
   bool intersects(const std::vector<std::array<V3, 3>>& tris,

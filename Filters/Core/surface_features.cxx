@@ -7,6 +7,7 @@
 
 #include "errors.h"
 #include "parallel.h"
+#include "radix_sort.h"
 
 namespace biomesh
 {
@@ -66,10 +67,17 @@ SurfaceFeatures classify_surface(const SurfaceMesh& s)
       uses.push_back({ std::min(p, q), std::max(p, q), f, int8_t(p < q ? 1 : -1) });
     }
   }
-  std::sort(uses.begin(), uses.end(),
-    [](const Use& x, const Use& y) {
-      return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
-    });
+  // Uses are pushed in face order and each face has an edge once, so a stable sort by the
+  // packed (a, b) is the sort by (a, b, face) (radix: the fairing and decimation classify the
+  // 300 k-triangle liver surface five times).
+  if (nv <= (int64_t(1) << 32))
+    detail::radix_sort_by(uses, [](const Use& x) { return uint64_t(x.a) << 32 | uint64_t(x.b); },
+      static_cast<std::vector<Use>*>(nullptr));
+  else
+    std::sort(uses.begin(), uses.end(),
+      [](const Use& x, const Use& y) {
+        return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
+      });
   F.edge_face_offsets.push_back(0);
   for (size_t i = 0; i < uses.size();)
   {
