@@ -579,9 +579,11 @@ public:
                 ? geom::norm(geom::sub(co, po)) : -1.0;
             }
             const V3 cn = geom::mul(geom::add(geom::add(q[0], q[1]), q[2]), 1.0 / 3.0);
+            const double bound = std::max(so, 0.25 * medianEdge);
             V3 pn;
-            if (so < 0 || !project(cn, fp, pn, nullptr, sagFace[size_t(f)]) ||
-                geom::norm(geom::sub(cn, pn)) > std::max(so, 0.25 * medianEdge))
+            if (so < 0 ||
+              (!hint_within(cn, fp, sagFace[size_t(f)], bound) &&
+                (!project(cn, fp, pn, nullptr, sagFace[size_t(f)]) || geom::norm(geom::sub(cn, pn)) > bound)))
             {
               ok = false;
               break;
@@ -652,6 +654,26 @@ public:
   // when the scan would meet it, it is the first best, so that the cells and faces beyond it
   // are pruned at once; the tie rule makes the result the scan's all the same. `face` gets the
   // nearest face's id.
+  // Whether `hint` is a face project(p, pr, ..., hint) takes as its first best and lies within
+  // `bound` of p: then the projection would succeed and be no farther than bound (the sag test
+  // of the relaxation asks only that, and its hint usually answers it without the search).
+  bool hint_within(const V3& p, const std::pair<int32_t, int32_t>& pr, int64_t hint, double bound) const
+  {
+    if (hint < 0 || !(pairs[size_t(hint)] == pr))
+      return false;
+    const Frame& G = refFrame;
+    const auto& t = refFaces[size_t(hint)];
+    const auto r = G.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
+    for (int a = 0; a < 3; ++a)
+    {
+      const int64_t c = std::clamp(int64_t(std::floor((p[size_t(a)] - G.lo[a]) / G.h)), int64_t(0), G.n[a] - 1);
+      const int64_t lo = std::max<int64_t>(0, c - 1), hi = std::min(G.n[a] - 1, c + 1);
+      if (!(r[size_t(2 * a)] <= hi && r[size_t(2 * a + 1)] >= lo))
+        return false;
+    }
+    return geom::point_triangle_distance(p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])]) <= bound;
+  }
+
   bool project(const V3& p, const std::pair<int32_t, int32_t>& pr, V3& out, V3* normal = nullptr,
     int64_t hint = -1, int64_t* face = nullptr) const
   {
