@@ -3321,7 +3321,6 @@ VolumeMesh improve_mesh(
       // 128^3 average scaled Jacobian 0.6598 -> 0.6581 with 4 / 2 / 2 sweeps; liver 0.708 ->
       // 0.707) for 2.3-2.5 s less CPU on the liver's 369 k tets.
       auto t0 = clock();
-
       imp.shape(2);
       r.seconds_smoothing += secs(t0);
       for (int round = 0; round < rounds; ++round)

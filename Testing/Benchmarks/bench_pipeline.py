@@ -12,8 +12,11 @@ run). This machine's timings vary by up to 25 % between identical runs: --repeat
 size N times and prints the lowest, median and highest CPU time.
 
     python3 Testing/Benchmarks/bench_pipeline.py [--cli build/bin/biomesh3d] [--quick] [--repeat N]
+        [--interior-size F]
 
 --quick meshes only the small volume (used by ctest so that the script cannot rot).
+--interior-size F is passed to `biomesh3d tet` (1.3 gives a mesh of CGAL's size, ~635 k tets;
+the default, 1.6, ~370 k).
 """
 import argparse
 import json
@@ -37,14 +40,14 @@ def volume(cli, dims, workdir):
     return path
 
 
-def run(cli, dims, workdir, threads):
+def run(cli, dims, workdir, threads, extra=()):
     out = os.path.join(workdir, "liver_%s.vtu" % dims)
     rep = os.path.join(workdir, "liver_%s.json" % dims)
     nrrd = volume(cli, dims, workdir)
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.monotonic()
     p = subprocess.run([cli, "tet", nrrd, "-o", out, "--report", rep,
-                        "--threads", str(threads)], capture_output=True, text=True)
+                        "--threads", str(threads)] + list(extra), capture_output=True, text=True)
     wall = time.monotonic() - t0
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if p.returncode != 0:
@@ -66,12 +69,14 @@ def main():
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--threads", type=int, default=2)
     ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--interior-size", type=float, default=None)
     a = ap.parse_args()
+    extra = [] if a.interior_size is None else ["--interior-size", str(a.interior_size)]
     sizes = ["219x176x82"] if a.quick else ["219x176x82", "438x353x165"]
     rows = []
     with tempfile.TemporaryDirectory() as d:
         for dims in sizes:
-            r, wall, cpu, rss = run(a.cli, dims, d, a.threads)
+            r, wall, cpu, rss = run(a.cli, dims, d, a.threads, extra)
             voxels = r["stages"][0].get("voxels", 0)
             tets = next((s.get("cells") for s in r["stages"] if s["name"] == "improve"), None) or \
                 next(s.get("tets") for s in r["stages"] if s["name"] == "tetrahedralize")
@@ -88,7 +93,7 @@ def main():
         if not a.quick and a.repeat > 1:
             cpus = [rows[-1][4]]
             for _ in range(a.repeat - 1):
-                cpus.append(run(a.cli, sizes[-1], d, a.threads)[2])
+                cpus.append(run(a.cli, sizes[-1], d, a.threads, extra)[2])
             cpus.sort()
             print("\nliver %s, %d runs: CPU lowest %.1f s, median %.1f s, highest %.1f s (CGAL %.0f s)"
                   % (sizes[-1], len(cpus), cpus[0], cpus[len(cpus) // 2], cpus[-1], CGAL_CPU_S))
