@@ -2451,7 +2451,8 @@ public:
     };
     // Each triangle's value once (i < k < j). Every triangulation of the polygon has one
     // triangle on each polygon edge, so an edge none of whose triangles beats thr rules them
-    // all out: the edges are checked first, and most attempts end there.
+    // all out: the edges are checked first, which ends many failing attempts before the DP
+    // (the liver's flip passes: 1.09 / 1.10 / 1.06 -> 0.97 / 0.79 / 0.87 s).
     double memo[7][7][7];
     bool known[7][7][7] = {};
     auto val = [&](size_t i, size_t k, size_t j)
