@@ -1,5 +1,6 @@
 #include "vtkBioMeshQuality.h"
 
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
@@ -10,6 +11,7 @@
 #include <vtkInformationVector.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkPoints.h>
 #include <vtkStringArray.h>
 #include <vtkTable.h>
 #include <vtkUnstructuredGrid.h>
@@ -83,7 +85,15 @@ int vtkBioMeshQuality::RequestData(
 
   std::vector<biomesh::CellMetrics> metrics(cells.size());
   vtkPoints* pts = input->GetPoints();
-  // Reading cells and points of a vtkUnstructuredGrid is thread-safe with a per-chunk id list.
+  // Double points and 64-bit cell storage (what the BioMesh filters and the XML reader give)
+  // are read in place; anything else through the generic accessors (thread-safe with a
+  // per-chunk id list). The values are the same either way.
+  vtkDoubleArray* dpts = vtkDoubleArray::FastDownCast(pts->GetData());
+  vtkCellArray* ca = input->GetCells();
+  const bool direct = dpts && dpts->GetNumberOfComponents() == 3 && ca && ca->IsStorage64Bit();
+  const double* P = direct ? dpts->GetPointer(0) : nullptr;
+  const vtkTypeInt64* off = direct ? ca->GetOffsetsArray64()->GetPointer(0) : nullptr;
+  const vtkTypeInt64* con = direct ? ca->GetConnectivityArray64()->GetPointer(0) : nullptr;
   try
   {
     biomesh::parallel_for(int64_t(cells.size()), 8192,
@@ -93,10 +103,26 @@ int vtkBioMeshQuality::RequestData(
         double p[8][3];
         for (int64_t k = b; k < e; ++k)
         {
-          input->GetCellPoints(cells[size_t(k)], ids);
-          const vtkIdType n = ids->GetNumberOfIds();
-          for (vtkIdType i = 0; i < n && i < 8; ++i)
-            pts->GetPoint(ids->GetId(i), p[i]);
+          vtkIdType n = 0;
+          if (direct)
+          {
+            const vtkIdType c = cells[size_t(k)];
+            n = vtkIdType(off[c + 1] - off[c]);
+            for (vtkIdType i = 0; i < n && i < 8; ++i)
+            {
+              const double* x = P + 3 * con[off[c] + i];
+              p[i][0] = x[0];
+              p[i][1] = x[1];
+              p[i][2] = x[2];
+            }
+          }
+          else
+          {
+            input->GetCellPoints(cells[size_t(k)], ids);
+            n = ids->GetNumberOfIds();
+            for (vtkIdType i = 0; i < n && i < 8; ++i)
+              pts->GetPoint(ids->GetId(i), p[i]);
+          }
           metrics[size_t(k)] = n == 4 ? biomesh::tet_metrics(p) : biomesh::hex_metrics(p);
         }
       });

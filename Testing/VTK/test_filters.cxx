@@ -485,6 +485,52 @@ TEST(QualityFilter, ArraysTableAndHistogram)
   EXPECT_EQ(total, ug->GetNumberOfCells());
 }
 
+// The filter reads double points and 64-bit cell storage in place and anything else through
+// the generic accessors: the same mesh with 32-bit cell storage and with float points (whose
+// coordinates are then rounded, so only close) gives the same metrics.
+TEST(QualityFilter, DirectAndGenericAccessAgree)
+{
+  vtkNew<vtkBioMeshTetrahedralize> t;
+  t->SetInputData(surface_of(image_of<vtkIntArray>(biomesh::test::three_at_corner())));
+  t->Update();
+  vtkUnstructuredGrid* mesh = t->GetOutput();
+  ASSERT_GT(mesh->GetNumberOfCells(), 0);
+  ASSERT_TRUE(mesh->GetCells()->IsStorage64Bit());
+  ASSERT_EQ(mesh->GetPoints()->GetDataType(), VTK_DOUBLE);
+  auto metrics_of = [](vtkUnstructuredGrid* ug)
+  {
+    vtkNew<vtkBioMeshQuality> q;
+    q->SetInputData(ug);
+    q->Update();
+    vtkSmartPointer<vtkDataArray> a =
+      vtkUnstructuredGrid::SafeDownCast(q->GetOutputDataObject(0))->GetCellData()->GetArray("ScaledJacobian");
+    std::vector<double> v;
+    for (vtkIdType i = 0; a && i < a->GetNumberOfTuples(); ++i)
+      v.push_back(a->GetTuple1(i));
+    return v;
+  };
+  const std::vector<double> direct = metrics_of(mesh);
+  ASSERT_EQ(direct.size(), size_t(mesh->GetNumberOfCells()));
+
+  vtkNew<vtkUnstructuredGrid> narrow;
+  narrow->DeepCopy(mesh);
+  narrow->GetCells()->ConvertTo32BitStorage();
+  ASSERT_FALSE(narrow->GetCells()->IsStorage64Bit());
+  EXPECT_EQ(metrics_of(narrow), direct) << "32-bit cell storage";
+
+  vtkNew<vtkUnstructuredGrid> floats;
+  floats->DeepCopy(mesh);
+  vtkNew<vtkPoints> f32;
+  f32->SetDataTypeToFloat();
+  for (vtkIdType i = 0; i < mesh->GetNumberOfPoints(); ++i)
+    f32->InsertNextPoint(mesh->GetPoint(i));
+  floats->SetPoints(f32);
+  const std::vector<double> generic = metrics_of(floats);
+  ASSERT_EQ(generic.size(), direct.size());
+  for (size_t i = 0; i < direct.size(); ++i)
+    EXPECT_NEAR(generic[i], direct[i], 1e-5) << "cell " << i;
+}
+
 TEST(QualityFilter, HexesMixedCellsAndEmptyInput)
 {
   vtkNew<vtkUnstructuredGrid> ug;
