@@ -659,19 +659,35 @@ public:
   // of the relaxation asks only that, and its hint usually answers it without the search).
   bool hint_within(const V3& p, const std::pair<int32_t, int32_t>& pr, int64_t hint, double bound) const
   {
-    if (hint < 0 || !(pairs[size_t(hint)] == pr))
+    int64_t lo[3], hi[3];
+    block_around(p, lo, hi);
+    if (!hint_in_block(hint, pr, lo, hi))
       return false;
-    const Frame& G = refFrame;
     const auto& t = refFaces[size_t(hint)];
-    const auto r = G.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
+    return geom::point_triangle_distance(p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])]) <= bound;
+  }
+
+  // The reference grid's block of up to 3x3x3 cells around p's cell (clamped to the grid).
+  void block_around(const V3& p, int64_t lo[3], int64_t hi[3]) const
+  {
+    const Frame& G = refFrame;
     for (int a = 0; a < 3; ++a)
     {
       const int64_t c = std::clamp(int64_t(std::floor((p[size_t(a)] - G.lo[a]) / G.h)), int64_t(0), G.n[a] - 1);
-      const int64_t lo = std::max<int64_t>(0, c - 1), hi = std::min(G.n[a] - 1, c + 1);
-      if (!(r[size_t(2 * a)] <= hi && r[size_t(2 * a + 1)] >= lo))
-        return false;
+      lo[a] = std::max<int64_t>(0, c - 1);
+      hi[a] = std::min(G.n[a] - 1, c + 1);
     }
-    return geom::point_triangle_distance(p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])]) <= bound;
+  }
+
+  // Whether input face `hint` is one project() takes as its first best for a point with block
+  // [lo, hi]: a face of pair pr whose cell range meets the block.
+  bool hint_in_block(int64_t hint, const std::pair<int32_t, int32_t>& pr, const int64_t lo[3], const int64_t hi[3]) const
+  {
+    if (hint < 0 || !(pairs[size_t(hint)] == pr))
+      return false;
+    const auto& t = refFaces[size_t(hint)];
+    const auto r = refFrame.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
+    return r[0] <= hi[0] && r[1] >= lo[0] && r[2] <= hi[1] && r[3] >= lo[1] && r[4] <= hi[2] && r[5] >= lo[2];
   }
 
   bool project(const V3& p, const std::pair<int32_t, int32_t>& pr, V3& out, V3* normal = nullptr,
@@ -679,13 +695,8 @@ public:
   {
     const Frame& G = refFrame;
     const double gh = G.h;
-    int64_t c[3], lo[3], hi[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      c[a] = std::clamp(int64_t(std::floor((p[size_t(a)] - G.lo[a]) / gh)), int64_t(0), G.n[a] - 1);
-      lo[a] = std::max<int64_t>(0, c[a] - 1);
-      hi[a] = std::min(G.n[a] - 1, c[a] + 1);
-    }
+    int64_t lo[3], hi[3];
+    block_around(p, lo, hi);
     struct Near
     {
       double d2;
@@ -705,17 +716,13 @@ public:
         }
     double best = 1e300;
     int64_t bestFace = -1;
-    if (hint >= 0 && pairs[size_t(hint)] == pr)
+    if (hint_in_block(hint, pr, lo, hi))
     {
       const auto& t = refFaces[size_t(hint)];
-      const auto r = G.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
-      if (r[0] <= hi[0] && r[1] >= lo[0] && r[2] <= hi[1] && r[3] >= lo[1] && r[4] <= hi[2] && r[5] >= lo[2])
-      {
-        V3 q;
-        best = geom::point_triangle_distance(p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])], &q);
-        bestFace = hint;
-        out = q;
-      }
+      V3 q;
+      best = geom::point_triangle_distance(p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])], &q);
+      bestFace = hint;
+      out = q;
     }
     // With a first best, cells farther than it cannot hold a nearer (or tying) face: drop
     // them before the sort (usually all but a few of the 27).
