@@ -335,6 +335,67 @@ private:
 
 // Whether an edge exists in a tet mesh during one flip pass: one in the mesh the pass started
 // from (a tet around one end holds the other) or one a flip of the pass made.
+// Per-cell values kept between the improvement's passes (the split qualities, the mean
+// ratios). An entry at kStale is computed again by the next fill(); a cache whose size is not
+// the cell count keeps nothing. kStale is a value neither quality can return (they return at
+// most 2.5 and may return NaN, which is then simply computed again).
+struct CellCache
+{
+  static constexpr double kStale = 1e300;
+  std::vector<double> v;
+
+  // Every stale value of n cells from f (in parallel); a cache of another size starts over.
+  template <class F>
+  const std::vector<double>& fill(int64_t n, const F& f)
+  {
+    if (v.size() != size_t(n))
+      v.assign(size_t(n), kStale);
+    parallel_for(n, 4096,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t t = b; t < e; ++t)
+          if (!(v[size_t(t)] < kStale))
+            v[size_t(t)] = f(t);
+      });
+    return v;
+  }
+  void mark_stale(int64_t c)
+  {
+    if (!v.empty())
+      v[size_t(c)] = kStale;
+  }
+  // The cells marked in `removed` dropped (the others keep their order), `appended` new
+  // ones at the end.
+  void compact(const std::vector<char>& removed, size_t appended)
+  {
+    if (v.size() != removed.size())
+    {
+      v.clear();
+      return;
+    }
+    std::vector<double> out;
+    out.reserve(v.size() + appended);
+    for (size_t t = 0; t < v.size(); ++t)
+      if (!removed[t])
+        out.push_back(v[t]);
+    out.insert(out.end(), appended, kStale);
+    v.swap(out);
+  }
+  // New cell i is old cell order[i].second.
+  void permute(const std::vector<std::pair<uint64_t, int64_t>>& order)
+  {
+    if (v.size() != order.size())
+    {
+      v.clear();
+      return;
+    }
+    std::vector<double> out(v.size());
+    for (size_t i = 0; i < order.size(); ++i)
+      out[i] = v[size_t(order[i].second)];
+    v.swap(out);
+  }
+};
+
 struct EdgeOracle
 {
   const std::vector<int64_t>& cells;
@@ -516,12 +577,11 @@ public:
     m.points[size_t(3 * v + 2)] = x[2];
     // The cached qualities of v's cells are stale (parallel callers move nodes of one colour,
     // which share no cell).
-    if (!splitCache.empty())
-      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        splitCache[size_t(nc[size_t(i)])] = kStale;
-    if (!meanCache.empty())
-      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        meanCache[size_t(nc[size_t(i)])] = kStale;
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+    {
+      splitCache.mark_stale(nc[size_t(i)]);
+      meanCache.mark_stale(nc[size_t(i)]);
+    }
   }
 
   // Sliding nodes stay on their original surface triangles.
@@ -576,8 +636,8 @@ public:
           }
         });
       m.points.swap(next);
-      splitCache.clear();
-      meanCache.clear();
+      splitCache.v.clear();
+      meanCache.v.clear();
       ++R.sweeps;
     }
   }
@@ -1217,7 +1277,7 @@ public:
     {
       double worst = kInf;
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        worst = std::min(worst, meanCache[size_t(nc[size_t(i)])]);
+        worst = std::min(worst, meanCache.v[size_t(nc[size_t(i)])]);
       if (worst > skipAbove)
         return false;
     }
@@ -1284,7 +1344,7 @@ public:
     {
       set(v, x);
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        meanCache[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
+        meanCache.v[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
     }
     return moved && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
   }
@@ -1304,7 +1364,7 @@ public:
         {
           if (!active[size_t(c)])
             continue;
-          const double q = meanCache[size_t(c)];
+          const double q = meanCache.v[size_t(c)];
           s += q > 0 ? 1.0 / q : 1e6;
         }
         part[size_t(b / grain)] = s;
@@ -2132,37 +2192,13 @@ public:
   // values of the liver mesh five times a round, 16 % of its improvement time).
   std::vector<double> split_qualities() const
   {
-    const size_t nt = size_t(m.cell_count());
-    if (splitCache.size() != nt)
-      splitCache.assign(nt, kStale);
-    parallel_for(m.cell_count(), 4096,
-      [&](int64_t b, int64_t e)
-      {
-        for (int64_t t = b; t < e; ++t)
-          if (is_stale(splitCache[size_t(t)]))
-            splitCache[size_t(t)] = split_quality(t);
-      });
-    return splitCache;
+    return splitCache.fill(m.cell_count(), [&](int64_t t) { return split_quality(t); });
   }
   // cell_quality of every cell (parallel), kept between calls like the split qualities.
   const std::vector<double>& mean_ratios() const
   {
-    const size_t nt = size_t(m.cell_count());
-    if (meanCache.size() != nt)
-      meanCache.assign(nt, kStale);
-    parallel_for(m.cell_count(), 4096,
-      [&](int64_t b, int64_t e)
-      {
-        for (int64_t t = b; t < e; ++t)
-          if (is_stale(meanCache[size_t(t)]))
-            meanCache[size_t(t)] = cell_quality(t);
-      });
-    return meanCache;
+    return meanCache.fill(m.cell_count(), [&](int64_t t) { return cell_quality(t); });
   }
-  // The marker of a stale cache entry: a value split_quality and cell_quality cannot return
-  // (they return at most 2.5 and may return NaN, which is then simply computed again).
-  static constexpr double kStale = 1e300;
-  static bool is_stale(double q) { return !(q < kStale); }
 
   // split_quality of a tet whose node -1 is at x.
   double new_tet_quality(const std::array<int64_t, 4>& n4, const V3& x) const
@@ -2226,8 +2262,6 @@ public:
     std::vector<int64_t> cells;
     std::vector<int32_t> mats;
     std::vector<char> act;
-    std::vector<double> cache, mcache;
-    const bool cached = splitCache.size() == size_t(nt), mcached = meanCache.size() == size_t(nt);
     // The nodes of removed and added cells: only their edge neighbours can change.
     std::vector<char> changedNodes(size_t(m.point_count()), 0);
     for (int64_t t = 0; t < nt; ++t)
@@ -2245,26 +2279,18 @@ public:
       cells.insert(cells.end(), m.cells.begin() + 4 * t, m.cells.begin() + 4 * t + 4);
       mats.push_back(m.material[size_t(t)]);
       act.push_back(active[size_t(t)]);
-      if (cached)
-        cache.push_back(splitCache[size_t(t)]);
-      if (mcached)
-        mcache.push_back(meanCache[size_t(t)]);
     }
     for (size_t i = 0; i < added.size(); ++i)
     {
       cells.insert(cells.end(), added[i].begin(), added[i].end());
       mats.push_back(addedMat[i]);
       act.push_back(1);
-      if (cached)
-        cache.push_back(kStale);
-      if (mcached)
-        mcache.push_back(kStale);
     }
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
-    splitCache.swap(cache);
-    meanCache.swap(mcache);
+    splitCache.compact(removed, added.size());
+    meanCache.compact(removed, added.size());
     order_cells();
     rebuild(&changedNodes);
   }
@@ -2295,24 +2321,18 @@ public:
     std::vector<int64_t> cells(m.cells.size());
     std::vector<int32_t> mats(static_cast<size_t>(nt));
     std::vector<char> act(static_cast<size_t>(nt));
-    const bool cached = splitCache.size() == size_t(nt), mcached = meanCache.size() == size_t(nt);
-    std::vector<double> cache(cached ? size_t(nt) : 0), mcache(mcached ? size_t(nt) : 0);
     for (int64_t i = 0; i < nt; ++i)
     {
       const int64_t c = key[size_t(i)].second;
       std::copy(m.cells.begin() + nvc * c, m.cells.begin() + nvc * (c + 1), cells.begin() + nvc * i);
       mats[size_t(i)] = m.material[size_t(c)];
       act[size_t(i)] = active[size_t(c)];
-      if (cached)
-        cache[size_t(i)] = splitCache[size_t(c)];
-      if (mcached)
-        mcache[size_t(i)] = meanCache[size_t(c)];
     }
     m.cells.swap(cells);
     m.material.swap(mats);
     active.swap(act);
-    splitCache.swap(cache);
-    meanCache.swap(mcache);
+    splitCache.permute(key);
+    meanCache.permute(key);
   }
 
   bool movable_edge(int64_t a, int64_t b) const
@@ -3029,8 +3049,8 @@ public:
   bool tets = true;
   double worstQuality = 0.5; // flips are tried on tets below this mean ratio
   int power = 1;             // exponent of the shape objective
-  mutable std::vector<double> meanCache; // cell_quality() of each cell (kStale: stale)
-  mutable std::vector<double> splitCache; // split_qualities() between calls (kStale: stale)
+  mutable CellCache meanCache;  // cell_quality() of each cell
+  mutable CellCache splitCache; // split_qualities() between calls
   std::vector<double> stepMemory;   // each node's last accepted step length in shape()
   int newtonSteps = 1;  // Newton steps per visit of a free tet node in shape() (0: gradient steps)
   double flipCut = kInf;     // flip_pass: the first full pass's quality cut (later passes stay under it)
