@@ -10,6 +10,15 @@ endforeach()
 target_link_libraries(biomesh_bench_refine PRIVATE VTK::FiltersModeling)
 target_include_directories(biomesh_bench_tetrahedralize PRIVATE "${TETGEN_INCLUDE_DIR}")
 target_link_libraries(biomesh_bench_tetrahedralize PRIVATE "${TETGEN_LIBRARY}")
+# CGAL Mesh_3 on the same label volume, for the side-by-side end-to-end comparison
+# (bench_pipeline.py --cgal). Optional: needs Debian's libcgal-dev (GPL; header-only, so only
+# this executable is affected) and -DBIOMESH_BENCH_CGAL=ON; not built or run by .ci/run.
+option(BIOMESH_BENCH_CGAL "Build the CGAL Mesh_3 comparison benchmark (needs libcgal-dev)" OFF)
+if(BIOMESH_BENCH_CGAL)
+  find_package(CGAL REQUIRED)
+  add_executable(biomesh_bench_cgal_mesh3 bench_cgal_mesh3.cxx)
+  target_link_libraries(biomesh_bench_cgal_mesh3 PRIVATE CGAL::CGAL)
+endif()
 # End to end (biomesh3d tet on the 25 M-voxel liver phantom, stage by stage, against the CGAL
 # figures of issue 4): a script around the command-line tool.
 find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
