@@ -2852,7 +2852,6 @@ public:
     {
       std::array<int64_t, 4> k;
       int64_t cellFace;
-      int64_t cell() const { return cellFace >> 3; }
     };
     auto ordered_of = [&](int64_t cellFace)
     {

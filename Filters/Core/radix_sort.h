@@ -51,10 +51,18 @@ void radix_sort_by(std::vector<T>& v, Key key, std::vector<T>* scratch)
 }
 } // namespace detail
 
+/// Sorts v stably by key(x), an unsigned 64-bit integer. `scratch` (optional): a buffer kept
+/// by a caller that sorts often (it may come back holding v's old contents).
+template <class T, class Key>
+void stable_radix_sort_by(std::vector<T>& v, Key key, std::vector<T>* scratch = nullptr)
+{
+  detail::radix_sort_by(v, key, scratch);
+}
+
 /// Sorts the keys ascending (the result of std::sort).
 inline void radix_sort(std::vector<uint64_t>& keys)
 {
-  detail::radix_sort_by(keys, [](uint64_t k) { return k; }, static_cast<std::vector<uint64_t>*>(nullptr));
+  stable_radix_sort_by(keys, [](uint64_t k) { return k; });
 }
 
 /// Sorts by the first member, stably: when the second members ascend in input order (an
@@ -63,6 +71,6 @@ inline void radix_sort(std::vector<uint64_t>& keys)
 inline void radix_sort_by_first(
   std::vector<std::pair<uint64_t, int64_t>>& v, std::vector<std::pair<uint64_t, int64_t>>* scratch = nullptr)
 {
-  detail::radix_sort_by(v, [](const std::pair<uint64_t, int64_t>& x) { return x.first; }, scratch);
+  stable_radix_sort_by(v, [](const std::pair<uint64_t, int64_t>& x) { return x.first; }, scratch);
 }
 } // namespace biomesh

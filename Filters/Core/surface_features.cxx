@@ -71,8 +71,7 @@ SurfaceFeatures classify_surface(const SurfaceMesh& s)
   // packed (a, b) is the sort by (a, b, face) (radix: the fairing and decimation classify the
   // 300 k-triangle liver surface five times).
   if (nv <= (int64_t(1) << 32))
-    detail::radix_sort_by(uses, [](const Use& x) { return uint64_t(x.a) << 32 | uint64_t(x.b); },
-      static_cast<std::vector<Use>*>(nullptr));
+    stable_radix_sort_by(uses, [](const Use& x) { return uint64_t(x.a) << 32 | uint64_t(x.b); });
   else
     std::sort(uses.begin(), uses.end(),
       [](const Use& x, const Use& y) {

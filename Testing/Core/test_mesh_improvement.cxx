@@ -536,7 +536,8 @@ TEST(MeshImprovement, NewtonDerivativesMatchFiniteDifferences)
 }
 
 // The radix sorts give std::sort's order: plain keys (with duplicates, keys differing only in
-// high, only in low or in all digits, and digits every key shares), and (key, index) pairs.
+// high, only in low or in all digits, and digits every key shares), (key, index) pairs, and
+// std::stable_sort's for records with a key function.
 TEST(RadixSort, EqualsStdSort)
 {
   std::mt19937_64 rng(7);
@@ -572,5 +573,22 @@ TEST(RadixSort, EqualsStdSort)
       EXPECT_EQ(pairs, expectPairs) << "shape " << shape << ", n " << n;
       biomesh::radix_sort_by_first(again, &scratch); // with a caller's buffer
       EXPECT_EQ(again, expectPairs) << "shape " << shape << ", n " << n << " (scratch)";
+
+      // Records sorted by a key function, stably (as the surface classification sorts its
+      // edge uses): equal keys keep their input order.
+      struct Rec
+      {
+        uint32_t a, b;
+        int64_t at;
+        bool operator==(const Rec& o) const { return a == o.a && b == o.b && at == o.at; }
+      };
+      std::vector<Rec> recs(n);
+      for (size_t i = 0; i < n; ++i)
+        recs[i] = { uint32_t(keys[i] >> 40), uint32_t(keys[i] % 5), int64_t(i) };
+      std::vector<Rec> expectRecs = recs;
+      std::stable_sort(expectRecs.begin(), expectRecs.end(),
+        [](const Rec& x, const Rec& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; });
+      biomesh::stable_radix_sort_by(recs, [](const Rec& r) { return uint64_t(r.a) << 32 | r.b; });
+      EXPECT_TRUE(recs == expectRecs) << "shape " << shape << ", n " << n << " (records)";
     }
 }
