@@ -117,13 +117,16 @@ def main():
         big = os.path.join(d, "liver_%s.nrrd" % sizes[-1])
         if a.cgal and not a.quick:
             cgal.append(run_cgal(a.cgal, big))
+        cpus = [rows[-1][4]]
         if not a.quick and a.repeat > 1:
-            cpus = [rows[-1][4]]
             for _ in range(a.repeat - 1):
                 cpus.append(run(a.cli, sizes[-1], d, a.threads, extra)[2])
                 if a.cgal:
                     cgal.append(run_cgal(a.cgal, big))
-            cpus.sort()
+        # Ours and CGAL's run next to each other, in order (a pair shares the machine's spell).
+        pairs = list(zip(cpus, [c["process_cpu_s"] for c in cgal]))
+        cpus = sorted(cpus)
+        if not a.quick and a.repeat > 1:
             print("\nliver %s, %d runs: CPU lowest %.1f s, median %.1f s, highest %.1f s (CGAL %.0f s, issue 4)"
                   % (sizes[-1], len(cpus), cpus[0], cpus[len(cpus) // 2], cpus[-1], CGAL_CPU_S))
         if cgal:
@@ -136,9 +139,11 @@ def main():
                      c.get("peak_mb", 0), c.get("scaled_jacobian_min", float("nan")),
                      c.get("scaled_jacobian_avg", float("nan")), c.get("min_dihedral_deg", float("nan")),
                      c.get("mesh_cpu_s", 0), c.get("perturb_cpu_s", 0), c.get("exude_cpu_s", 0)))
-            ours = sorted([rows[-1][4]] if a.repeat <= 1 else cpus)
             print("ours / CGAL here, median CPU: %.1f / %.1f s = %.2f"
-                  % (ours[len(ours) // 2], cc[len(cc) // 2], ours[len(ours) // 2] / cc[len(cc) // 2]))
+                  % (cpus[len(cpus) // 2], cc[len(cc) // 2], cpus[len(cpus) // 2] / cc[len(cc) // 2]))
+            ratios = sorted(o / c for o, c in pairs)
+            print("run by run (ours / CGAL, CPU s): %s; median ratio %.2f"
+                  % (", ".join("%.1f / %.1f" % pc for pc in pairs), ratios[len(ratios) // 2]))
     if len(rows) == 2:
         (_, v0, t0, w0, c0, m0), (_, v1, t1, w1, c1, m1) = rows
         print("\ngrowth from %.1f M to %.1f M voxels (x%.1f): tets x%.1f, CPU x%.1f, peak memory x%.1f"
