@@ -333,8 +333,6 @@ private:
   }
 };
 
-// Whether an edge exists in a tet mesh during one flip pass: one in the mesh the pass started
-// from (a tet around one end holds the other) or one a flip of the pass made.
 // Per-cell values kept between the improvement's passes (the split qualities, the mean
 // ratios). An entry at kStale is computed again by the next fill(); a cache whose size is not
 // the cell count keeps nothing. kStale is a value neither quality can return (they return at
@@ -396,6 +394,8 @@ struct CellCache
   }
 };
 
+// Whether an edge exists in a tet mesh during one flip pass: one in the mesh the pass started
+// from (a tet around one end holds the other) or one a flip of the pass made.
 struct EdgeOracle
 {
   const std::vector<int64_t>& cells;

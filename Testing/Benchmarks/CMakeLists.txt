@@ -17,7 +17,7 @@ option(BIOMESH_BENCH_CGAL "Build the CGAL Mesh_3 comparison benchmark (needs lib
 if(BIOMESH_BENCH_CGAL)
   find_package(CGAL REQUIRED)
   add_executable(biomesh_bench_cgal_mesh3 bench_cgal_mesh3.cxx)
-  target_link_libraries(biomesh_bench_cgal_mesh3 PRIVATE CGAL::CGAL)
+  target_link_libraries(biomesh_bench_cgal_mesh3 PRIVATE CGAL::CGAL BioMesh3D::Filters)
 endif()
 # End to end (biomesh3d tet on the 25 M-voxel liver phantom, stage by stage, against the CGAL
 # figures of issue 4): a script around the command-line tool.

@@ -1,7 +1,8 @@
 // CGAL Mesh_3 on a label volume, for the side-by-side comparison of issue 4 (an improved mesh
 // of about 600 k tets from a 25 M-voxel volume in no more CPU than CGAL needs). Optional and
 // outside the library: built only with -DBIOMESH_BENCH_CGAL=ON and Debian's libcgal-dev
-// (header-only, GPL-3.0+: this executable is GPL, the BioMesh3D library does not use CGAL).
+// (header-only, GPL-3.0+: this executable is GPL; it links the BioMesh3D library only for its
+// quality metrics, and the library does not use CGAL).
 //
 //   biomesh_bench_cgal_mesh3 LABELS.nrrd [--cell-size H] [--facet-size H] [--facet-distance D]
 //                            [--no-perturb] [--no-exude] [--no-time-limit] [--medit OUT.mesh]
@@ -10,8 +11,8 @@
 // CGAL's labelled-image domain (facet angle 30, radius-edge 3, sizes in world units: defaults
 // chosen to give ~624 k tets on the 438x353x165 liver phantom), then sliver perturbation and
 // exudation as make_mesh_3 does by default, sequentially. Prints CPU and wall seconds per step, peak
-// memory, the number of tets and their quality (scaled Jacobian as Verdict defines it, minimum
-// dihedral angle), one `key value` per line for bench_pipeline.py --cgal.
+// memory, the number of tets and their quality (scaled Jacobian and minimum dihedral angle, by
+// the library's own metric functions), one `key value` per line for bench_pipeline.py --cgal.
 // make_mesh_3 gives the perturbation and the exudation each the refinement's time at most
 // (CGAL 5.5, refine_mesh_3.h); the steps are run here one by one with that same limit so that
 // their times can be told apart. --no-time-limit runs them to the end (the exudation then takes
@@ -26,6 +27,8 @@
 
 #include <sys/resource.h>
 
+#include "quality.h"
+
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -34,7 +37,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
-#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -129,41 +131,16 @@ struct Quality
   long tets = 0;
 };
 
-// Verdict's tet scaled Jacobian and the smallest dihedral angle (degrees).
-void add_tet(Quality& q, const std::array<K::Point_3, 4>& p)
+// The tet's scaled Jacobian and smallest dihedral angle, by the functions behind BioMesh
+// Quality (and so behind our own report's figures).
+void add_tet(Quality& q, const double p[4][3])
 {
-  auto sub = [](const K::Point_3& a, const K::Point_3& b)
-  { return std::array<double, 3>{ a.x() - b.x(), a.y() - b.y(), a.z() - b.z() }; };
-  auto cross = [](const std::array<double, 3>& a, const std::array<double, 3>& b)
-  { return std::array<double, 3>{ a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0] }; };
-  auto dot = [](const std::array<double, 3>& a, const std::array<double, 3>& b)
-  { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
-  auto len = [&](const std::array<double, 3>& a) { return std::sqrt(dot(a, a)); };
-  const auto L0 = sub(p[1], p[0]), L2 = sub(p[0], p[2]), L3 = sub(p[3], p[0]);
-  const auto L1 = sub(p[2], p[1]), L4 = sub(p[3], p[1]), L5 = sub(p[3], p[2]);
-  const double l0 = len(L0), l1 = len(L1), l2 = len(L2), l3 = len(L3), l4 = len(L4), l5 = len(L5);
-  const double jac = dot(cross(L2, L0), L3);
-  const double lam = std::max({ l0 * l2 * l3, l0 * l1 * l4, l1 * l2 * l5, l3 * l4 * l5, std::numeric_limits<double>::min() });
-  const double sj = std::clamp(jac * std::sqrt(2.0) / lam, -1.0, 1.0);
+  const double sj = biomesh::tet_scaled_jacobian(p);
+  double lo = 0, hi = 0;
+  biomesh::tet_dihedral_range(p, lo, hi);
   q.minSJ = std::min(q.minSJ, sj);
   q.sumSJ += sj;
-  // Faces opposite each vertex; the dihedral angle at edge (i, j) is between the faces
-  // opposite the two other vertices.
-  const int face[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
-  std::array<std::array<double, 3>, 4> nrm;
-  for (int f = 0; f < 4; ++f)
-  {
-    const auto a = sub(p[size_t(face[f][1])], p[size_t(face[f][0])]);
-    const auto b = sub(p[size_t(face[f][2])], p[size_t(face[f][0])]);
-    nrm[size_t(f)] = cross(a, b);
-  }
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j)
-    {
-      const double c = -dot(nrm[size_t(i)], nrm[size_t(j)]) / (len(nrm[size_t(i)]) * len(nrm[size_t(j)]));
-      const double angle = std::acos(std::clamp(c, -1.0, 1.0)) * 180.0 / 3.14159265358979323846;
-      q.minDihedral = std::min(q.minDihedral, angle);
-    }
+  q.minDihedral = std::min(q.minDihedral, lo);
   ++q.tets;
 }
 } // namespace
@@ -253,15 +230,17 @@ int main(int argc, char** argv)
   Quality q;
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
   {
-    std::array<K::Point_3, 4> p;
+    double p[4][3];
     for (int i = 0; i < 4; ++i)
     {
       const auto& wp = c->vertex(i)->point();
-      p[size_t(i)] = K::Point_3(wp.x(), wp.y(), wp.z());
+      p[i][0] = wp.x();
+      p[i][1] = wp.y();
+      p[i][2] = wp.z();
     }
     add_tet(q, p);
   }
-  const double c5 = cpu_seconds(), w5 = wall_seconds();
+  const double c5 = cpu_seconds();
   if (!medit.empty())
   {
     std::ofstream out(medit);
@@ -270,6 +249,5 @@ int main(int argc, char** argv)
   std::printf("total_cpu_s %.3f\ntotal_wall_s %.3f\npeak_mb %.1f\ntets %ld\n", c4 - c0, w4 - w0, peak_mb(), q.tets);
   std::printf("scaled_jacobian_min %.4f\nscaled_jacobian_avg %.4f\nmin_dihedral_deg %.2f\nquality_cpu_s %.3f\n",
     q.minSJ, q.tets ? q.sumSJ / double(q.tets) : 0.0, q.minDihedral, c5 - c4);
-  (void)w5;
   return 0;
 }

@@ -118,15 +118,14 @@ def main():
         if a.cgal and not a.quick:
             cgal.append(run_cgal(a.cgal, big))
         cpus = [rows[-1][4]]
-        if not a.quick and a.repeat > 1:
-            for _ in range(a.repeat - 1):
-                cpus.append(run(a.cli, sizes[-1], d, a.threads, extra)[2])
-                if a.cgal:
-                    cgal.append(run_cgal(a.cgal, big))
+        for _ in range(0 if a.quick else a.repeat - 1):
+            cpus.append(run(a.cli, sizes[-1], d, a.threads, extra)[2])
+            if a.cgal:
+                cgal.append(run_cgal(a.cgal, big))
         # Ours and CGAL's run next to each other, in order (a pair shares the machine's spell).
         pairs = list(zip(cpus, [c["process_cpu_s"] for c in cgal]))
         cpus = sorted(cpus)
-        if not a.quick and a.repeat > 1:
+        if len(cpus) > 1:
             print("\nliver %s, %d runs: CPU lowest %.1f s, median %.1f s, highest %.1f s (CGAL %.0f s, issue 4)"
                   % (sizes[-1], len(cpus), cpus[0], cpus[len(cpus) // 2], cpus[-1], CGAL_CPU_S))
         if cgal:
