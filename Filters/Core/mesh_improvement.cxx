@@ -3372,14 +3372,18 @@ VolumeMesh improve_mesh(
         imp.shape(1);
         // Up to 8 rounds while cells below the bound remain: smoothing and splits of the worst
         // cells, then (only while some are left) a flip pass over the cells around them, which
-        // frees nodes that the smoothing had boxed in. Rounds stop once a round mends fewer
-        // than a tenth of the cells left under the bound (where the worst cells cannot be
-        // mended, e.g. at jagged junction curves, the flips would only cost time). The bound,
+        // frees nodes that the smoothing had boxed in. Rounds stop once two rounds in a row
+        // mend fewer than a tenth of the cells left under the bound (where the worst cells
+        // cannot be mended, e.g. at jagged junction curves, the flips would only cost time; a
+        // single poor round is not enough: next to the flat caps of the torso seeded with the
+        // interior lattice, the first round mended 3 of 168 cells and the next ones 63, 22,
+        // 24, 26 and 15). The bound,
         // 0.52 in split_quality (scaled Jacobian 0.208, 18.7 degrees), lies a little above the
         // figures users are promised (0.2, 18) so that cells the rounds leave just under it
         // still meet them.
         const double bound = 0.52;
         int64_t bad = imp.count_below(bound);
+        bool poor = false; // the previous round mended fewer than a tenth
         for (int k = 0; k < 8 && bad > 0; ++k)
         {
           int64_t changes = imp.maxmin_pass(bound);
@@ -3393,8 +3397,10 @@ VolumeMesh improve_mesh(
             }
           }
           const int64_t left = imp.count_below(bound);
-          if (changes == 0 || 10 * left > 9 * bad)
+          const bool poorNow = 10 * left > 9 * bad;
+          if (changes == 0 || (poor && poorNow))
             break;
+          poor = poorNow;
           bad = left;
         }
         imp.maxmin_pass(bound);

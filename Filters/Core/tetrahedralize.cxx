@@ -16,6 +16,7 @@
 #include "memory_budget.h"
 #include "surface_topology.h"
 #include "tetgen_process.h"
+#include "triangle_geometry.h"
 
 namespace biomesh
 {
@@ -649,6 +650,151 @@ void enforce_electrode_sizes(VolumeMesh& m, const TetrahedralizeParams& p, Tetra
 }
 } // namespace
 
+std::vector<double> interior_lattice_points(
+  const SurfaceMesh& s, int32_t background, double a, double clearance)
+{
+  std::vector<double> out;
+  const int64_t nf = s.face_count();
+  if (nf == 0 || !(a > 0))
+    return out;
+  double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
+  for (int64_t i = 0; i < s.point_count(); ++i)
+    for (int k = 0; k < 3; ++k)
+    {
+      lo[k] = std::min(lo[k], s.points[size_t(3 * i + k)]);
+      hi[k] = std::max(hi[k], s.points[size_t(3 * i + k)]);
+    }
+  int64_t n[3];
+  for (int k = 0; k < 3; ++k)
+    n[k] = int64_t(std::floor((hi[k] - lo[k]) / a)) + 1;
+  // One byte per lattice point of the bounding box, the crossings of its rows and the output.
+  check_memory("an interior lattice of " + std::to_string(2 * n[0] * n[1] * n[2]) + " points",
+    2.0 * double(n[0] * n[1] * n[2]) * 1.2 + 24.0 * double(s.face_count()));
+  // The two cubic sublattices (corners and centres), offset from the box by (1/pi, 1/e,
+  // (sqrt 2 - 1) / 2) of a cell: no lattice plane lies on a voxel plane of a stair-step
+  // surface, and no row on the diagonal of its square faces (equal offsets put the rows with
+  // y = z there, where the inside test cannot decide).
+  const double off[2][3] = { { 0.3183098861837907, 0.3678794411714423, 0.2071067811865476 },
+    { 0.8183098861837907, 0.8678794411714423, 0.7071067811865476 } };
+  auto coord = [&](int sub, int k, int64_t i) { return lo[k] + (double(i) + off[sub][k]) * a; };
+  const int64_t rowsPerSub = n[1] * n[2];
+  const int64_t perSub = n[0] * rowsPerSub;
+  // Inside test by parity: the crossings of each lattice row (a line along x) with the faces
+  // between a material and the background, sorted along the row; points between the 1st and
+  // 2nd, 3rd and 4th, ... crossing are inside some material (interfaces between two materials
+  // do not count). A row that meets an edge or a vertex of such a face within rounding is
+  // left empty rather than decided by a tie rule.
+  std::vector<std::pair<int64_t, double>> hits; // (row id, x)
+  std::vector<char> badRow(size_t(2 * rowsPerSub), 0);
+  auto P = [&](int64_t v, int k) { return s.points[size_t(3 * v + k)]; };
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int32_t m0 = s.materials[size_t(2 * f)], m1 = s.materials[size_t(2 * f + 1)];
+    if ((m0 == background) == (m1 == background))
+      continue;
+    const int64_t A = s.faces[size_t(3 * f)], B = s.faces[size_t(3 * f + 1)], C = s.faces[size_t(3 * f + 2)];
+    const double ylo = std::min({ P(A, 1), P(B, 1), P(C, 1) }), yhi = std::max({ P(A, 1), P(B, 1), P(C, 1) });
+    const double zlo = std::min({ P(A, 2), P(B, 2), P(C, 2) }), zhi = std::max({ P(A, 2), P(B, 2), P(C, 2) });
+    // The face's normal; its projection onto the rows' (y, z) plane has (twice) the area nx.
+    const double ux = P(B, 0) - P(A, 0), uy = P(B, 1) - P(A, 1), uz = P(B, 2) - P(A, 2);
+    const double vx = P(C, 0) - P(A, 0), vy = P(C, 1) - P(A, 1), vz = P(C, 2) - P(A, 2);
+    const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
+    const double nn = std::sqrt(nx * nx + ny * ny + nz * nz);
+    const double extent = std::max({ std::abs(ux), std::abs(uy), std::abs(uz), std::abs(vx), std::abs(vy), std::abs(vz) });
+    const bool parallel = std::abs(nx) <= 1e-12 * nn;
+    for (int sub = 0; sub < 2; ++sub)
+    {
+      // The rows under the face's box, one more on each side (the test below decides).
+      const int64_t j0 = std::max<int64_t>(0, int64_t(std::ceil((ylo - lo[1]) / a - off[sub][1])) - 1);
+      const int64_t j1 = std::min<int64_t>(n[1] - 1, int64_t(std::floor((yhi - lo[1]) / a - off[sub][1])) + 1);
+      const int64_t k0 = std::max<int64_t>(0, int64_t(std::ceil((zlo - lo[2]) / a - off[sub][2])) - 1);
+      const int64_t k1 = std::min<int64_t>(n[2] - 1, int64_t(std::floor((zhi - lo[2]) / a - off[sub][2])) + 1);
+      for (int64_t k = k0; k <= k1; ++k)
+        for (int64_t j = j0; j <= j1; ++j)
+        {
+          const double y = coord(sub, 1, j), z = coord(sub, 2, k);
+          auto cr = [&](int64_t u, int64_t v)
+          { return (P(u, 1) - y) * (P(v, 2) - z) - (P(u, 2) - z) * (P(v, 1) - y); };
+          const double w0 = cr(B, C), w1 = cr(C, A), w2 = cr(A, B);
+          const double sum = w0 + w1 + w2;
+          if (parallel)
+          {
+            // A face along the rows (a voxel face of a stair-step surface normal to y or z):
+            // rows off its plane do not meet it; a row in its plane is undecided.
+            if (std::abs(ny * (y - P(A, 1)) + nz * (z - P(A, 2))) <= 1e-12 * nn * extent)
+              badRow[size_t(sub * rowsPerSub + k * n[1] + j)] = 1;
+            continue;
+          }
+          const double tol = 1e-12 * (std::abs(w0) + std::abs(w1) + std::abs(w2));
+          const int64_t row = sub * rowsPerSub + k * n[1] + j;
+          const bool pos = w0 > tol && w1 > tol && w2 > tol, neg = w0 < -tol && w1 < -tol && w2 < -tol;
+          if (pos || neg)
+            hits.push_back({ row, (w0 * P(A, 0) + w1 * P(B, 0) + w2 * P(C, 0)) / sum });
+          else if (!(w0 < -tol || w1 < -tol || w2 < -tol) || !(w0 > tol || w1 > tol || w2 > tol))
+            badRow[size_t(row)] = 1; // on an edge or vertex of the face: undecided
+        }
+    }
+  }
+  std::sort(hits.begin(), hits.end());
+  std::vector<char> keep(size_t(2 * perSub), 0);
+  for (size_t h = 0; h < hits.size();)
+  {
+    size_t e = h;
+    while (e < hits.size() && hits[e].first == hits[h].first)
+      ++e;
+    const int64_t row = hits[h].first;
+    if ((e - h) % 2 == 0 && !badRow[size_t(row)])
+    {
+      const int sub = int(row / rowsPerSub);
+      for (size_t q = h; q + 1 < e; q += 2)
+      {
+        const int64_t i0 = std::max<int64_t>(0, int64_t(std::ceil((hits[q].second - lo[0]) / a - off[sub][0])));
+        const int64_t i1 = std::min<int64_t>(n[0] - 1, int64_t(std::floor((hits[q + 1].second - lo[0]) / a - off[sub][0])));
+        for (int64_t i = i0; i <= i1; ++i)
+          keep[size_t(row * n[0] + i)] = 1;
+      }
+    }
+    h = e;
+  }
+  // Clearance: points closer than `clearance` to any face (interfaces included) are dropped,
+  // testing each face against the lattice points in its bounding box grown by the clearance.
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    geom::V3 t[3];
+    for (int c = 0; c < 3; ++c)
+      t[c] = { P(s.faces[size_t(3 * f + c)], 0), P(s.faces[size_t(3 * f + c)], 1), P(s.faces[size_t(3 * f + c)], 2) };
+    for (int sub = 0; sub < 2; ++sub)
+    {
+      int64_t r0[3], r1[3];
+      for (int k = 0; k < 3; ++k)
+      {
+        const double l = std::min({ t[0][size_t(k)], t[1][size_t(k)], t[2][size_t(k)] }) - clearance;
+        const double u = std::max({ t[0][size_t(k)], t[1][size_t(k)], t[2][size_t(k)] }) + clearance;
+        r0[k] = std::max<int64_t>(0, int64_t(std::ceil((l - lo[k]) / a - off[sub][k])) - 1);
+        r1[k] = std::min<int64_t>(n[k] - 1, int64_t(std::floor((u - lo[k]) / a - off[sub][k])) + 1);
+      }
+      for (int64_t k = r0[2]; k <= r1[2]; ++k)
+        for (int64_t j = r0[1]; j <= r1[1]; ++j)
+          for (int64_t i = r0[0]; i <= r1[0]; ++i)
+          {
+            const size_t id = size_t(sub * perSub + (k * n[1] + j) * n[0] + i);
+            if (!keep[id])
+              continue;
+            const geom::V3 x{ coord(sub, 0, i), coord(sub, 1, j), coord(sub, 2, k) };
+            if (geom::point_triangle_distance(x, t[0], t[1], t[2]) < clearance)
+              keep[id] = 0;
+          }
+    }
+  }
+  for (int sub = 0; sub < 2; ++sub)
+    for (int64_t k = 0; k < n[2]; ++k)
+      for (int64_t j = 0; j < n[1]; ++j)
+        for (int64_t i = 0; i < n[0]; ++i)
+          if (keep[size_t(sub * perSub + (k * n[1] + j) * n[0] + i)])
+            out.insert(out.end(), { coord(sub, 0, i), coord(sub, 1, j), coord(sub, 2, k) });
+  return out;
+}
+
 std::string tetgen_switches(const TetrahedralizeParams& p)
 {
   std::string sw = "pzQAAnn";
@@ -730,6 +876,53 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
     throw InvalidInputError("the interior edge factor must be 0 (off) or positive");
   if (p.interior_edge_factor > 0 && p.max_volume == 0)
     p.max_volume = interior_max_volume(s, p.interior_edge_factor);
+  // The interior lattice: where one global bound sets the size, points of a body-centred cubic
+  // lattice seed the inside, so that TetGen's refinement works only in the layer along the
+  // surface (liver, 609 k tets: TetGen and the improvement then take 3.2-4.5 and 3.4-4.6 s
+  // CPU instead of 3.6-5.0 and 6.8-7.4 s, and the average scaled Jacobian after improvement is
+  // 0.87 instead of 0.72). Not with per-material sizes or bounds (the lattice would be too
+  // coarse for the finer materials); where the electrode sizing field asks for less than the
+  // spacing, and near extra points, the lattice leaves the room to TetGen.
+  if (!(p.lattice_spacing > 0 && p.lattice_spacing <= 10) || !(p.lattice_clearance >= 0.25 && p.lattice_clearance <= 10))
+    throw InvalidInputError("the lattice spacing must be in (0, 10] and its clearance in [0.25, 10] (got " +
+                            format_number(p.lattice_spacing) + ", " + format_number(p.lattice_clearance) + ")");
+  int64_t latticePoints = 0;
+  double latticeSpacing = 0;
+  if (p.interior_lattice && p.max_volume > 0 && p.max_volume_per_material.empty() &&
+      p.size_per_material.empty())
+  {
+    // Cube edge: lattice_spacing x the edge of the regular tet of the volume bound (its BCC
+    // tets then have 0.6 of the bound's volume at the default 0.95: TetGen leaves them whole).
+    latticeSpacing = p.lattice_spacing * std::cbrt(p.max_volume * 6.0 * std::sqrt(2.0));
+    const double clearance = p.lattice_clearance * latticeSpacing;
+    std::vector<double> lattice = interior_lattice_points(s, p.background, latticeSpacing, clearance);
+    const size_t fixedEnd = in.points.size();
+    size_t kept = fixedEnd;
+    in.points.resize(fixedEnd + lattice.size());
+    for (size_t i = 0; i + 2 < lattice.size(); i += 3)
+    {
+      const double* x = lattice.data() + i;
+      bool ok = p.electrodes.empty() || electrode_size_at(p, x) >= latticeSpacing;
+      for (size_t e = size_t(s.point_count()) * 3; ok && e < fixedEnd; e += 3)
+      {
+        const double d2 = (x[0] - in.points[e]) * (x[0] - in.points[e]) +
+          (x[1] - in.points[e + 1]) * (x[1] - in.points[e + 1]) + (x[2] - in.points[e + 2]) * (x[2] - in.points[e + 2]);
+        ok = d2 >= clearance * clearance;
+      }
+      if (ok)
+      {
+        std::copy(x, x + 3, in.points.begin() + std::ptrdiff_t(kept));
+        kept += 3;
+      }
+    }
+    in.points.resize(kept);
+    latticePoints = int64_t((kept - fixedEnd) / 3);
+  }
+  if (report)
+  {
+    report->lattice_points = latticePoints;
+    report->lattice_spacing = latticeSpacing;
+  }
   const std::string sw = tetgen_switches(p);
   TetGenOutput o;
   TetGenStatus st = run_tetgen(sw, in, o, limits, prog.sub(0.02, 0.85));

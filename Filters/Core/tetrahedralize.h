@@ -26,6 +26,20 @@ struct TetrahedralizeParams
   /// about the surface's resolution (better-shaped tets than Delaunay grading up to organ
   /// size). Default 0 (off); the command line and the ParaView filter use 1.6.
   double interior_edge_factor = 0.0;
+  /// Seed the inside with a body-centred cubic (BCC) lattice of points wherever one global
+  /// bound sets the size (max_volume, or the one interior_edge_factor gives) and no
+  /// per-material sizes or bounds are set: the points (isolated PLC vertices, at least
+  /// lattice_clearance x spacing from every face) give well-shaped tets (BCC tets: dihedral
+  /// angles 60 and 90 degrees), and TetGen's Delaunay refinement works only in the layer along
+  /// the surface. Dropped where the electrode sizing field is finer than the spacing and near
+  /// extra points. Default true.
+  bool interior_lattice = true;
+  /// Lattice cube edge as a multiple of the edge of the regular tet whose volume is the bound
+  /// (default 0.95: the lattice's tets have 0.6 of the bound's volume).
+  double lattice_spacing = 0.95;
+  /// Lattice points closer than this multiple of the spacing to a face are dropped (default
+  /// 0.9). Valid range [0.25, 10].
+  double lattice_clearance = 0.9;
   /// Maximum tet volume per material label, overriding max_volume for those labels.
   std::map<int32_t, double> max_volume_per_material;
   /// Keep the input surface unsplit (-Y): boundary and interface triangles are not refined,
@@ -68,6 +82,16 @@ struct TetrahedralizeParams
 /// whose edge is edge_factor times the mean edge of s (0 for an empty surface or factor).
 double interior_max_volume(const SurfaceMesh& s, double edge_factor);
 
+/// Points of a body-centred cubic lattice (cube edge `spacing`: the cube corners and centres,
+/// the corners offset from the low corner of s's bounding box by (1/pi, 1/e, (sqrt 2 - 1) / 2)
+/// of a cell, up to its high corner) that lie inside some material of s
+/// other than `background` (by the parity of the crossings of each lattice row with the faces
+/// between a material and the background; rows that meet such a face's edge or vertex within
+/// rounding stay empty) and at least `clearance` from every face. x,y,z triples, ordered by
+/// sublattice, then z, y, x: deterministic.
+std::vector<double> interior_lattice_points(
+  const SurfaceMesh& s, int32_t background, double spacing, double clearance);
+
 /// What tetrahedralize() found and did, for reports.
 struct TetrahedralizeReport
 {
@@ -81,6 +105,8 @@ struct TetrahedralizeReport
   };
   std::vector<Region> regions;
   int64_t holes = 0;    ///< enclosed background regions left empty
+  int64_t lattice_points = 0; ///< interior lattice points given to TetGen (0: none)
+  double lattice_spacing = 0; ///< their cube edge (0: no lattice)
   std::string switches; ///< TetGen switches used (and of the -ra refinement, if any)
   double seconds_mesh = 0;
   /// Electrodes: tets with a node inside a sphere, the longest of their edges over that
