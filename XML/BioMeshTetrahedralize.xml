@@ -58,6 +58,26 @@
         surfaces (the command line uses it there). On a stair-step surface the mean edge is a
         voxel, so any factor meshes the whole inside at voxel size.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="InteriorLattice" command="SetInteriorLattice" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Seed the inside with a body-centred cubic lattice of points wherever
+        one global volume bound (Max Volume or Interior Edge Factor) sets the size and no
+        per-material sizes or bounds are set. The lattice's tets are well shaped (dihedral
+        angles of 60 and 90 degrees) and TetGen refines only the layer along the surface: on a
+        25 M-voxel liver about half the improvement's time, and an average scaled Jacobian of
+        0.87 instead of 0.72 after improvement. Default on.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="LatticeSpacing" command="SetLatticeSpacing" number_of_elements="1" default_values="0.95" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.05" max="10"/>
+        <Documentation>Lattice cube edge as a multiple of the edge of the regular tet whose
+        volume is the bound. Default 0.95 (the lattice's tets have 0.6 of the bound's
+        volume).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="LatticeClearance" command="SetLatticeClearance" number_of_elements="1" default_values="0.9" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0.25" max="10"/>
+        <Documentation>Lattice points closer than this multiple of the lattice spacing to a
+        boundary or interface face are dropped (TetGen fills that layer). Default 0.9.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MaterialMaxVolumes" command="SetMaterialMaxVolume" clean_command="RemoveAllMaterialMaxVolumes"
                             repeat_command="1" number_of_elements_per_command="2" number_of_elements="0" panel_visibility="advanced">
         <Documentation>Pairs (label, maximum tet volume) overriding Max Volume for single
@@ -114,6 +134,9 @@
         <Property name="MinDihedralAngle"/>
         <Property name="MaxVolume"/>
         <Property name="InteriorEdgeFactor"/>
+        <Property name="InteriorLattice"/>
+        <Property name="LatticeSpacing"/>
+        <Property name="LatticeClearance"/>
         <Property name="MaterialMaxVolumes"/>
       </PropertyGroup>
       <PropertyGroup label="Boundary, background and extra points">

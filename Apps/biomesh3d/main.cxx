@@ -78,7 +78,8 @@ const char* kUsage =
   "                [--decimate-finish-angle DEG (22)] [--decimate-max-edge VOXELS (0: none)]\n"
   "                [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V | --interior-size F (x the mean surface edge; 1.6 unless\n"
-  "                --no-decimate; 0: off)]\n"
+  "                --no-decimate; 0: off)] [--no-lattice] [--lattice-spacing F (0.95)]\n"
+  "                [--lattice-clearance F (0.9)]\n"
   "                [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
   "                [--electrode X,Y,Z,R,SIZE]... [--material-size LABEL:SIZE]... [--gradation G (1.3)]\n"
   "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
@@ -850,6 +851,13 @@ int cmd_tet(const Args& a)
   if (auto f = checked_number(a, "--interior-size", [](double x) { return x >= 0; },
         "a factor of the mean surface edge (0: off)"))
     tet->SetInteriorEdgeFactor(*f);
+  tet->SetInteriorLattice(!a.has("--no-lattice"));
+  if (auto f = checked_number(a, "--lattice-spacing", [](double x) { return x >= 0.05 && x <= 10; },
+        "a factor in [0.05, 10] of the edge of the volume bound's regular tet"))
+    tet->SetLatticeSpacing(*f);
+  if (auto f = checked_number(a, "--lattice-clearance", [](double x) { return x >= 0.25 && x <= 10; },
+        "a factor in [0.25, 10] of the lattice spacing"))
+    tet->SetLatticeClearance(*f);
   if (a.has("--material-size"))
     for (const auto& s : a.options.at("--material-size"))
     {
@@ -863,9 +871,11 @@ int cmd_tet(const Args& a)
   run(tet.Get(), "tetrahedralize");
   vtkUnstructuredGrid* mesh = tet->GetOutput();
   auto* regions = vtkIntArray::SafeDownCast(mesh->GetFieldData()->GetArray("RegionLabels"));
+  vtkDataArray* lattice = mesh->GetFieldData()->GetArray("InteriorLattice");
   rep.stages.push_back({ "tetrahedralize", seconds_since(t0),
     { { "tets", double(mesh->GetNumberOfCells()) }, { "points", double(mesh->GetNumberOfPoints()) },
-      { "regions", double(regions ? regions->GetNumberOfTuples() : 0) } } });
+      { "regions", double(regions ? regions->GetNumberOfTuples() : 0) },
+      { "lattice_points", lattice ? lattice->GetComponent(0, 0) : 0.0 } } });
   rep.print_last_stage();
   if (vtkDataArray* es = mesh->GetFieldData()->GetArray("ElectrodeSizing"))
   {
@@ -1381,11 +1391,12 @@ int main(int argc, char** argv)
   if (cmd == "tet")
   {
     for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point", "--electrode", "--gradation", "--material-size", "--interior-size",
-           "--tetgen-time-limit", "--bins" })
+           "--tetgen-time-limit", "--bins", "--lattice-spacing", "--lattice-clearance" })
       known[k] = true;
     known["--keep-boundary"] = false;
     known["--split-boundary"] = false;
     known["--no-agreement"] = false;
+    known["--no-lattice"] = false;
     known.erase("--quads");
   }
   if (cmd == "quality")

@@ -120,6 +120,9 @@ int vtkBioMeshTetrahedralize::RequestData(
   p.min_dihedral = this->MinDihedralAngle;
   p.max_volume = this->MaxVolume;
   p.interior_edge_factor = this->InteriorEdgeFactor;
+  p.interior_lattice = this->InteriorLattice;
+  p.lattice_spacing = this->LatticeSpacing;
+  p.lattice_clearance = this->LatticeClearance;
   for (const auto& kv : this->MaterialMaxVolumes)
     p.max_volume_per_material[kv.first] = kv.second;
   p.keep_boundary = this->KeepBoundary;
@@ -161,7 +164,8 @@ int vtkBioMeshTetrahedralize::RequestData(
   }
   vtkLog(INFO, "tetrahedralize: " << surface.face_count() << " triangles, " << report.regions.size()
                                   << " regions, " << report.holes << " holes -> "
-                                  << mesh.cell_count() << " tets (TetGen -" << report.switches
+                                  << mesh.cell_count() << " tets (" << report.lattice_points
+                                  << " interior lattice points; TetGen -" << report.switches
                                   << ", " << report.seconds_mesh << " s)");
   biomesh::vtkconv::volume_to_ugrid(mesh, output);
 
@@ -178,6 +182,15 @@ int vtkBioMeshTetrahedralize::RequestData(
   }
   output->GetFieldData()->AddArray(regionLabels);
   output->GetFieldData()->AddArray(regionSeeds);
+  // The interior lattice: points given to TetGen and their cube edge (0 0: none).
+  vtkNew<vtkDoubleArray> lattice;
+  lattice->SetName("InteriorLattice");
+  lattice->SetNumberOfComponents(2);
+  lattice->SetComponentName(0, "Points");
+  lattice->SetComponentName(1, "Spacing");
+  const double lv[2] = { double(report.lattice_points), report.lattice_spacing };
+  lattice->InsertNextTuple(lv);
+  output->GetFieldData()->AddArray(lattice);
   if (!p.electrodes.empty())
   {
     // Tets with a node in an electrode sphere, their longest edge / size, bisection rounds
@@ -205,6 +218,9 @@ void vtkBioMeshTetrahedralize::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MinDihedralAngle: " << this->MinDihedralAngle << "\n";
   os << indent << "MaxVolume: " << this->MaxVolume << "\n";
   os << indent << "InteriorEdgeFactor: " << this->InteriorEdgeFactor << "\n";
+  os << indent << "InteriorLattice: " << this->InteriorLattice << "\n";
+  os << indent << "LatticeSpacing: " << this->LatticeSpacing << "\n";
+  os << indent << "LatticeClearance: " << this->LatticeClearance << "\n";
   os << indent << "KeepBoundary: " << this->KeepBoundary << "\n";
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
   os << indent << "ExtraPoints: " << this->ExtraPoints.size() / 3 << "\n";

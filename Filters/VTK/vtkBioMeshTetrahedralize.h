@@ -85,6 +85,26 @@ public:
   ///@}
 
   ///@{
+  /// Seed the inside with a body-centred cubic lattice of points wherever one global volume
+  /// bound (MaxVolume or the one InteriorEdgeFactor gives) sets the size and no per-material
+  /// sizes or bounds are set (default on): TetGen then refines only the layer along the
+  /// surface; faster, and better-shaped tets (see biomesh::TetrahedralizeParams).
+  vtkSetMacro(InteriorLattice, bool);
+  vtkGetMacro(InteriorLattice, bool);
+  vtkBooleanMacro(InteriorLattice, bool);
+  ///@}
+
+  ///@{
+  /// Lattice cube edge as a multiple of the edge of the regular tet of the volume bound
+  /// (default 0.95), and the distance kept from every face as a multiple of that edge
+  /// (default 0.9).
+  vtkSetClampMacro(LatticeSpacing, double, 0.05, 10.0);
+  vtkGetMacro(LatticeSpacing, double);
+  vtkSetClampMacro(LatticeClearance, double, 0.25, 10.0);
+  vtkGetMacro(LatticeClearance, double);
+  ///@}
+
+  ///@{
   /// Electrodes: a position (inserted as a mesh node), a radius and a target edge length;
   /// every tet with a node in the sphere gets edges no longer than the size, and the size
   /// grows outward by Gradation.
@@ -143,6 +163,9 @@ protected:
   std::map<int, double> MaterialSizes;
   double Gradation = 1.3;
   double InteriorEdgeFactor = 0.0;
+  bool InteriorLattice = true;
+  double LatticeSpacing = 0.95;
+  double LatticeClearance = 0.9;
   bool RunInChildProcess = true;
   double TimeLimit = 0.0;
   double MemoryLimitMB = 0.0;

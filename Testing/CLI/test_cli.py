@@ -84,6 +84,12 @@ def test_tet_phantom_with_report():
         assert abs(mm["relative_difference"]) < 0.05, mm
     assert r["label_agreement"] > 0.97, r["label_agreement"]
     assert len(r["scaled_jacobian_histogram"]["All"]) == 20
+    # The interior lattice seeds the inside by default; --no-lattice leaves it to TetGen.
+    assert stages["tetrahedralize"]["lattice_points"] > 0, stages["tetrahedralize"]
+    run("tet", "phantom:torso:40", "-o", path("nolattice.vtu"), "--no-lattice", "--no-improve",
+        "--report", path("nolattice.json"))
+    nl = {s["name"]: s for s in json.load(open(path("nolattice.json")))["stages"]}
+    assert nl["tetrahedralize"]["lattice_points"] == 0, nl["tetrahedralize"]
     # The stair-step route keeps volumes exactly.
     run("tet", "phantom:torso:32", "-o", path("exact.vtu"), "--no-fair", "--no-decimate",
         "--report", path("exact.json"))
@@ -269,6 +275,9 @@ def test_bad_inputs():
     one_line_error(p, "resample")
     p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), "--decimate", "1.5", expect=2)
     one_line_error(p, "--decimate")
+    for opt, bad in (("--lattice-spacing", "0"), ("--lattice-clearance", "0.1")):
+        p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), opt, bad, expect=2)
+        one_line_error(p, opt)
     for opt, bad in (("--decimate-min-angle", "75"), ("--decimate-finish-angle", "-1"),
                      ("--decimate-max-edge", "0.5")):
         p, _ = run("surface", "phantom:torso:16", "-o", path("x.vtp"), opt, bad, expect=2)

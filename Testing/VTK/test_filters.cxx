@@ -1,5 +1,6 @@
 // Pipeline tests of the VTK wrappers: output types, array names, counts, invariants and the
 // failure of RequestData (with a message) on bad input. No rendering.
+#include <cmath>
 #include <gtest/gtest.h>
 
 #include <vtkCallbackCommand.h>
@@ -397,6 +398,44 @@ TEST(TetrahedralizeFilter, ExtraPointsPortAndPerMaterialVolume)
     found |= x[0] == 2.25 && x[1] == 2.25 && x[2] == 2.25;
   }
   EXPECT_TRUE(found);
+}
+
+// The interior lattice through the filter: on by default with a volume bound, reported in the
+// InteriorLattice field array, off on request; both meshes keep the invariants.
+TEST(TetrahedralizeFilter, InteriorLatticeFieldDataAndSwitch)
+{
+  const biomesh::LabelVolume v = biomesh::test::nested_balls(24, 11, 5, 1, 2);
+  vtkSmartPointer<vtkPolyData> pd = surface_of(image_of<vtkUnsignedCharArray>(v));
+  for (const bool lattice : { true, false })
+  {
+    vtkNew<vtkBioMeshTetrahedralize> t;
+    t->SetInputData(pd);
+    t->SetMaxVolume(1.5);
+    t->SetInteriorLattice(lattice);
+    t->Update();
+    vtkUnstructuredGrid* ug = t->GetOutput();
+    vtkDataArray* la = ug->GetFieldData()->GetArray("InteriorLattice");
+    ASSERT_NE(la, nullptr);
+    ASSERT_EQ(la->GetNumberOfComponents(), 2);
+    if (lattice)
+    {
+      EXPECT_GT(la->GetComponent(0, 0), 10);
+      EXPECT_NEAR(la->GetComponent(0, 1), 0.95 * std::cbrt(1.5 * 6 * std::sqrt(2.0)), 1e-12);
+    }
+    else
+    {
+      EXPECT_EQ(la->GetComponent(0, 0), 0);
+      EXPECT_EQ(la->GetComponent(0, 1), 0);
+    }
+    biomesh::VolumeMesh m;
+    std::string err;
+    ASSERT_TRUE(biomesh::vtkconv::dataset_to_volume(ug, m, true, err)) << err;
+    const auto c = biomesh::test::check_tet_mesh(m, v);
+    EXPECT_EQ(c.non_positive, 0);
+    EXPECT_EQ(c.overshared_faces, 0);
+    EXPECT_EQ(c.bad_interface_faces, 0);
+    EXPECT_EQ(c.bad_boundary_faces, 0);
+  }
 }
 
 TEST(TetrahedralizeFilter, BadInputsFailWithMessages)
