@@ -5,6 +5,8 @@
 #define TETLIBRARY
 #include <tetgen.h>
 
+#include <vtkBioMeshDecimate.h>
+#include <vtkBioMeshFair.h>
 #include <vtkBioMeshPhantomSource.h>
 #include <vtkBioMeshStairStepSurface.h>
 #include <vtkBioMeshTetrahedralize.h>
@@ -12,13 +14,20 @@
 #include <vtkIdList.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
 #include <vtkUnstructuredGrid.h>
+
+#include <string>
+#include <vector>
+
+#include "tetrahedralize.h"
 
 #include "bench_common.h"
 
 namespace
 {
-int direct_tetgen(vtkPolyData* pd)
+int direct_tetgen(vtkPolyData* pd, const std::string& switches = "pzQq1.414")
 {
   tetgenio in, out;
   in.firstnumber = 0;
@@ -43,8 +52,9 @@ int direct_tetgen(vtkPolyData* pd)
     for (int i = 0; i < 3; ++i)
       fc.polygonlist[0].vertexlist[i] = int(ids->GetId(i));
   }
-  char sw[] = "pzQq1.414";
-  tetrahedralize(sw, &in, &out);
+  std::vector<char> sw(switches.begin(), switches.end());
+  sw.push_back('\0');
+  tetrahedralize(sw.data(), &in, &out);
   return out.numberoftetrahedra;
 }
 } // namespace
@@ -89,5 +99,68 @@ int main(int argc, char** argv)
       tDirect, direct, tOurs / tDirect, bench::peak_rss_mb(), bench::child_peak_rss_mb());
   }
   std::printf("# ratio = ours / direct TetGen (the price of materials and crash safety)\n");
+
+  // The pipeline's case: faired, decimated surfaces kept as they are (-Y), the inside bounded
+  // by the volume of a regular tet of 1.6 x the mean surface edge. Ours with the interior
+  // lattice (default), ours without, and the direct call with the same switches and bound.
+  std::printf("\n%-10s %10s %10s %10s %10s %10s %10s %10s %10s %9s %9s\n", "decimated", "triangles",
+    "lattice", "s", "tets", "no-lat s", "tets", "direct s", "tets", "lat/dir", "lat/nolat");
+  for (int n : sizes)
+  {
+    vtkNew<vtkBioMeshPhantomSource> src;
+    src->SetDimensions(n, n, n);
+    vtkNew<vtkBioMeshStairStepSurface> ss;
+    ss->SetInputConnection(src->GetOutputPort());
+    vtkNew<vtkBioMeshFair> fair;
+    fair->SetInputConnection(ss->GetOutputPort());
+    vtkNew<vtkBioMeshDecimate> dec;
+    dec->SetInputConnection(fair->GetOutputPort());
+    dec->Update();
+    vtkPolyData* pd = dec->GetOutput();
+    double sec[2] = { 0, 0 };
+    vtkIdType tets[2] = { 0, 0 };
+    double points = 0;
+    for (int lattice = 1; lattice >= 0; --lattice)
+    {
+      vtkNew<vtkBioMeshTetrahedralize> tet;
+      tet->SetInputData(pd);
+      tet->SetKeepBoundary(true);
+      tet->SetInteriorEdgeFactor(1.6);
+      tet->SetInteriorLattice(lattice != 0);
+      sec[lattice] = bench::seconds(
+        [&]
+        {
+          tet->Modified();
+          tet->Update();
+          tets[lattice] = tet->GetOutput()->GetNumberOfCells();
+        },
+        reps);
+      if (lattice)
+        points = tet->GetOutput()->GetFieldData()->GetArray("InteriorLattice")->GetComponent(0, 0);
+    }
+    biomesh::SurfaceMesh sm;
+    sm.verts_per_face = 3;
+    for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
+    {
+      double x[3];
+      pd->GetPoint(i, x);
+      sm.points.insert(sm.points.end(), x, x + 3);
+    }
+    vtkNew<vtkIdList> ids;
+    for (vtkIdType f = 0; f < pd->GetNumberOfPolys(); ++f)
+    {
+      pd->GetPolys()->GetCellAtId(f, ids);
+      for (int i = 0; i < 3; ++i)
+        sm.faces.push_back(ids->GetId(i));
+    }
+    const std::string sw = "pzQq1.414Ya" + std::to_string(biomesh::interior_max_volume(sm, 1.6));
+    int direct = 0;
+    const double tDirect = bench::seconds([&] { direct = direct_tetgen(pd, sw); }, reps);
+    std::printf("%-10d %10lld %10.0f %10.3f %10lld %10.3f %10lld %10.3f %10d %9.2f %9.2f\n", n,
+      (long long)pd->GetNumberOfPolys(), points, sec[1], (long long)tets[1], sec[0], (long long)tets[0],
+      tDirect, direct, sec[1] / tDirect, sec[1] / sec[0]);
+  }
+  std::printf("# lat/dir = ours with the interior lattice / the direct TetGen call with the same bound "
+              "(no lattice, no materials); lat/nolat = with / without the lattice\n");
   return 0;
 }
