@@ -73,10 +73,10 @@
         volume is the bound. Default 0.95 (the lattice's tets have 0.6 of the bound's
         volume).</Documentation>
       </DoubleVectorProperty>
-      <DoubleVectorProperty name="LatticeClearance" command="SetLatticeClearance" number_of_elements="1" default_values="0.9" panel_visibility="advanced">
+      <DoubleVectorProperty name="LatticeClearance" command="SetLatticeClearance" number_of_elements="1" default_values="0.8" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.25" max="10"/>
         <Documentation>Lattice points closer than this multiple of the lattice spacing to a
-        boundary or interface face are dropped (TetGen fills that layer). Default 0.9.</Documentation>
+        boundary or interface face are dropped (TetGen fills that layer). Default 0.8.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MaterialMaxVolumes" command="SetMaterialMaxVolume" clean_command="RemoveAllMaterialMaxVolumes"
                             repeat_command="1" number_of_elements_per_command="2" number_of_elements="0" panel_visibility="advanced">

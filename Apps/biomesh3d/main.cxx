@@ -23,6 +23,8 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkVariant.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +36,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <sys/resource.h>
@@ -79,7 +82,7 @@ const char* kUsage =
   "                [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V | --interior-size F (x the mean surface edge; 1.6 unless\n"
   "                --no-decimate; 0: off)] [--no-lattice] [--lattice-spacing F (0.95)]\n"
-  "                [--lattice-clearance F (0.9)]\n"
+  "                [--lattice-clearance F (0.8)]\n"
   "                [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
   "                [--electrode X,Y,Z,R,SIZE]... [--material-size LABEL:SIZE]... [--gradation G (1.3)]\n"
   "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
@@ -412,6 +415,54 @@ void run(Filter* f, const char* what)
     std::fprintf(stderr, "biomesh3d: warning: %s: %s\n", what, cap.warnings().c_str());
 }
 
+// Calls f(view) with a LabelView of the image's point labels where they are, for int8, uint8,
+// int16, uint16 and int32 labels; other types are converted to int32 first (false when that
+// fails). Saves the int32 copy of a uint8 scan (100 MB for 25 M voxels) in the range check,
+// the label histogram and the label agreement.
+template <class F>
+bool with_labels(vtkImageData* image, vtkDataArray* a, F&& f)
+{
+  std::array<int64_t, 3> dims;
+  std::array<double, 3> spacing, origin;
+  std::string error;
+  if (!a || !biomesh::vtkconv::image_geometry(image, a, false, dims, spacing, origin, error))
+    return false;
+  auto go = [&](auto* typed)
+  {
+    using T = std::remove_const_t<std::remove_pointer_t<decltype(typed)>>;
+    biomesh::LabelView<T> view;
+    view.labels = typed;
+    view.dims = dims;
+    view.spacing = spacing;
+    view.origin = origin;
+    f(view);
+    return true;
+  };
+  void* raw = a->GetVoidPointer(0);
+  switch (a->GetDataType())
+  {
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+      return go(static_cast<const int8_t*>(raw));
+    case VTK_UNSIGNED_CHAR:
+      return go(static_cast<const uint8_t*>(raw));
+    case VTK_SHORT:
+      return go(static_cast<const int16_t*>(raw));
+    case VTK_UNSIGNED_SHORT:
+      return go(static_cast<const uint16_t*>(raw));
+    case VTK_INT:
+      return go(static_cast<const int32_t*>(raw));
+    default:
+    {
+      biomesh::LabelVolume v;
+      if (!biomesh::vtkconv::image_to_labels(image, a, false, v, error))
+        return false;
+      f(biomesh::view_of(v));
+      return true;
+    }
+  }
+}
+
 vtkSmartPointer<vtkImageData> read_input(const std::string& spec, Report& rep)
 {
   const auto t0 = Clock::now();
@@ -428,14 +479,23 @@ vtkSmartPointer<vtkImageData> read_input(const std::string& spec, Report& rep)
   if (dt == VTK_FLOAT || dt == VTK_DOUBLE)
   {
     // Accepted only when every value is whole (checked by the filter); say so up front.
-    double r[2];
-    a->GetRange(r);
     std::fprintf(stderr,
       "biomesh3d: note: '%s' has floating-point voxels; they must be whole numbers\n",
       spec.c_str());
   }
-  double range[2];
-  a->GetRange(range);
+  // The range of integer labels by a plain scan (vtkDataArray::GetRange took 0.37 s on two
+  // threads for the 25 M-voxel uint8 liver; this takes a few ms).
+  double range[2] = { 0, 0 };
+  const bool integer = dt != VTK_FLOAT && dt != VTK_DOUBLE;
+  if (!integer || a->GetNumberOfComponents() != 1 ||
+      !with_labels(image, a,
+        [&](const auto& v)
+        {
+          const auto mm = std::minmax_element(v.labels, v.labels + v.voxel_count());
+          range[0] = double(*mm.first);
+          range[1] = double(*mm.second);
+        }))
+    a->GetRange(range);
   if (range[0] == range[1])
   {
     fail("the volume holds a single label (" + std::to_string((long long)range[0]) +
@@ -456,11 +516,9 @@ void report_vanished_labels(
   vtkImageData* image, vtkPolyData* surface, int resample, bool filtered, int background)
 {
   vtkDataArray* a = image->GetPointData()->GetScalars();
-  biomesh::LabelVolume v;
-  std::string error;
-  if (!a || !biomesh::vtkconv::image_to_labels(image, a, false, v, error))
+  std::vector<biomesh::LabelCount> hist;
+  if (!with_labels(image, a, [&](const auto& v) { hist = biomesh::label_histogram(v); }))
     return;
-  const auto hist = biomesh::label_histogram(v);
   std::set<int> present;
   if (vtkDataArray* m = surface->GetCellData()->GetArray("Materials"))
   {
@@ -919,10 +977,22 @@ int cmd_tet(const Args& a)
     std::string error;
     vtkDataArray* arr = image->GetPointData()->GetScalars();
     biomesh::VolumeMesh vm;
-    if (arr && biomesh::vtkconv::image_to_labels(image, arr, false, labels, error) &&
-        biomesh::vtkconv::dataset_to_volume(mesh, vm, true, error))
+    const int bg = a.has("--background") ? to_int(a.get("--background"), "--background") : 0;
+    // The labels as read, unless --keep or --resample change them (then an int32 copy).
+    std::optional<biomesh::LabelAgreement> direct;
+    const bool asRead = !a.has("--keep") && !a.has("--resample");
+    if (asRead && biomesh::vtkconv::dataset_to_volume(mesh, vm, true, error))
+      with_labels(image, arr, [&](const auto& v) { direct = biomesh::label_agreement(vm, v, bg); });
+    if (direct)
     {
-      const int bg = a.has("--background") ? to_int(a.get("--background"), "--background") : 0;
+      rep.agreement = direct->fraction();
+      rep.stages.push_back({ "label agreement", seconds_since(ta),
+        { { "voxels", double(direct->voxels) }, { "agreeing", double(direct->agree) } } });
+      rep.print_last_stage();
+    }
+    else if (arr && biomesh::vtkconv::image_to_labels(image, arr, false, labels, error) &&
+        (!vm.cells.empty() || biomesh::vtkconv::dataset_to_volume(mesh, vm, true, error)))
+    {
       if (a.has("--keep"))
       {
         std::vector<int32_t> keep;

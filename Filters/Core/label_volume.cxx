@@ -66,7 +66,8 @@ LabelVolume to_volume(const LabelView<T>& v)
   return out;
 }
 
-std::vector<LabelCount> label_histogram(const LabelVolume& v)
+template <typename T>
+std::vector<LabelCount> label_histogram(const LabelView<T>& v)
 {
   const int64_t n = v.voxel_count();
   const int64_t grain = 1 << 20;
@@ -76,11 +77,11 @@ std::vector<LabelCount> label_histogram(const LabelVolume& v)
     [&](int64_t b, int64_t e)
     {
       auto& m = partial[size_t(b / grain)];
-      int32_t last = v.labels[size_t(b)];
+      int32_t last = int32_t(v.labels[size_t(b)]);
       int64_t run = 0;
       for (int64_t i = b; i < e; ++i)
       {
-        const int32_t l = v.labels[size_t(i)];
+        const int32_t l = int32_t(v.labels[size_t(i)]);
         if (l == last)
         {
           ++run;
@@ -108,6 +109,11 @@ std::vector<LabelCount> label_histogram(const LabelVolume& v)
     out.push_back({ kv.first, kv.second });
   }
   return out;
+}
+
+std::vector<LabelCount> label_histogram(const LabelVolume& v)
+{
+  return label_histogram(view_of(v));
 }
 
 void keep_labels(LabelVolume& v, const std::vector<int32_t>& keep, int32_t background)
@@ -251,6 +257,7 @@ LabelVolume resample_majority(
 
 #define BIOMESH_INSTANTIATE(T)                                                                     \
   template LabelVolume to_volume<T>(const LabelView<T>&);                                          \
+  template std::vector<LabelCount> label_histogram<T>(const LabelView<T>&);                        \
   template LabelVolume resample_majority<T>(                                                       \
     const LabelView<T>&, const ResampleParams&, const ProgressFn&);
 BIOMESH_INSTANTIATE(int8_t)

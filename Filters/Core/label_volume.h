@@ -67,6 +67,9 @@ struct LabelCount
   int64_t voxels;
 };
 std::vector<LabelCount> label_histogram(const LabelVolume& volume);
+/// The same on labels of any integer type read where they are (int8 ... int32).
+template <typename T>
+std::vector<LabelCount> label_histogram(const LabelView<T>& volume);
 
 /// Replaces every label not in `keep` by `background` (keep empty: nothing changes).
 void keep_labels(LabelVolume& volume, const std::vector<int32_t>& keep, int32_t background);

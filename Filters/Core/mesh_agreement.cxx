@@ -11,12 +11,13 @@ namespace biomesh
 {
 namespace
 {
-template <class Rank>
+template <class Rank, class T>
 LabelAgreement agreement(
-  const VolumeMesh& m, const LabelVolume& v, int32_t background, const std::vector<int32_t>& mats)
+  const VolumeMesh& m, const LabelView<T>& v, int32_t background, const std::vector<int32_t>& mats)
 {
   const Rank none = std::numeric_limits<Rank>::max();
-  std::vector<Rank> found(v.labels.size(), none);
+  const size_t nvox = size_t(v.voxel_count());
+  std::vector<Rank> found(nvox, none);
   const int64_t nt = m.cell_count();
   for (int64_t t = 0; t < nt; ++t)
   {
@@ -99,21 +100,21 @@ LabelAgreement agreement(
           }
           if (verdict == 0 || (verdict < 0 && !exact(x)))
             continue;
-          Rank& f = found[size_t(v.index(i, j, k))];
+          Rank& f = found[size_t(i + v.dims[0] * (j + v.dims[1] * k))];
           f = std::min(f, label);
         }
   }
   LabelAgreement r;
-  r.voxels = int64_t(v.labels.size());
+  r.voxels = int64_t(nvox);
   // Counts per label in a dense table over the labels' range (a map lookup per voxel was half
   // of this function's time on 25 M voxels), a map when the range is wide.
-  const auto [lo, hi] = std::minmax_element(v.labels.begin(), v.labels.end());
-  const int64_t range = v.labels.empty() ? 0 : int64_t(*hi) - int64_t(*lo) + 1;
+  const auto [lo, hi] = std::minmax_element(v.labels, v.labels + nvox);
+  const int64_t range = nvox == 0 ? 0 : int64_t(*hi) - int64_t(*lo) + 1;
   auto count = [&](auto&& slot)
   {
-    for (size_t i = 0; i < v.labels.size(); ++i)
+    for (size_t i = 0; i < nvox; ++i)
     {
-      const int32_t want = v.labels[i];
+      const int32_t want = int32_t(v.labels[i]);
       const int32_t got = found[i] == none ? background : mats[size_t(found[i])];
       auto& pl = slot(want);
       pl.first++;
@@ -127,7 +128,7 @@ LabelAgreement agreement(
   if (range > 0 && range <= (int64_t(1) << 20))
   {
     std::vector<std::pair<int64_t, int64_t>> table(size_t(range), { 0, 0 });
-    const int32_t base = *lo;
+    const int32_t base = int32_t(*lo);
     count([&](int32_t l) -> std::pair<int64_t, int64_t>& { return table[size_t(l - base)]; });
     for (int64_t k = 0; k < range; ++k)
       if (table[size_t(k)].first > 0)
@@ -136,14 +137,17 @@ LabelAgreement agreement(
   else
     count([&](int32_t l) -> std::pair<int64_t, int64_t>& { return r.per_label[l]; });
   for (const auto& kv : r.per_label)
-    r.voxel_volume[kv.first] = double(kv.second.first) * v.voxel_volume();
+    r.voxel_volume[kv.first] = double(kv.second.first) * v.spacing[0] * v.spacing[1] * v.spacing[2];
   return r;
 }
 } // namespace
 
-LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_t background)
+template <typename T>
+LabelAgreement label_agreement(const VolumeMesh& m, const LabelView<T>& v, int32_t background)
 {
-  validate(v);
+  validate_geometry(v.dims, v.spacing, v.origin);
+  if (!v.labels)
+    throw InvalidInputError("label agreement needs the volume's labels");
   if (m.verts_per_cell != 4)
     throw InvalidInputError("label agreement needs a tetrahedral mesh");
   // The tets' materials, in increasing order, and per voxel the rank of the smallest one found
@@ -156,4 +160,16 @@ LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_
     return agreement<uint8_t>(m, v, background, mats);
   return agreement<int32_t>(m, v, background, mats);
 }
+
+LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_t background)
+{
+  validate(v);
+  return label_agreement(m, view_of(v), background);
+}
+
+template LabelAgreement label_agreement<int8_t>(const VolumeMesh&, const LabelView<int8_t>&, int32_t);
+template LabelAgreement label_agreement<uint8_t>(const VolumeMesh&, const LabelView<uint8_t>&, int32_t);
+template LabelAgreement label_agreement<int16_t>(const VolumeMesh&, const LabelView<int16_t>&, int32_t);
+template LabelAgreement label_agreement<uint16_t>(const VolumeMesh&, const LabelView<uint16_t>&, int32_t);
+template LabelAgreement label_agreement<int32_t>(const VolumeMesh&, const LabelView<int32_t>&, int32_t);
 } // namespace biomesh

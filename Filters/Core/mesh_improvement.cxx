@@ -3384,7 +3384,7 @@ VolumeMesh improve_mesh(
         const double bound = 0.52;
         int64_t bad = imp.count_below(bound);
         bool poor = false; // the previous round mended fewer than a tenth
-        for (int k = 0; k < 8 && bad > 0; ++k)
+        for (int k = 0; k < 16 && bad > 0; ++k)
         {
           int64_t changes = imp.maxmin_pass(bound);
           if (p.topological)

@@ -4,6 +4,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <initializer_list>
 #include <limits>
 #include <cmath>
 #include <queue>
@@ -803,12 +804,14 @@ public:
       for (size_t j = i + 1; j < tris.size(); ++j)
         if (pair_intersects(tris[i], ids[i], tris[j], ids[j]))
           return true;
-    return grid_hits(tris, ids,
+    return grid_hits(
+      tris, ids,
       [&](int64_t g)
       {
         const auto& t = faces[size_t(g)];
         return t[0] == v || t[1] == v || t[2] == v;
-      });
+      },
+      { &vf[size_t(v)] });
   }
 
   SurfaceMesh result() const
@@ -1477,7 +1480,8 @@ private:
   // cells), and each face met is tested once against the triangles whose box it meets.
   template <class Skip>
   bool grid_hits(const std::vector<std::array<V3, 3>>& tris,
-    const std::vector<std::array<int64_t, 3>>& ids, const Skip& skip)
+    const std::vector<std::array<int64_t, 3>>& ids, const Skip& skip,
+    std::initializer_list<const std::vector<int64_t>*> skipped = {})
   {
     if (tris.empty())
       return false;
@@ -1486,6 +1490,11 @@ private:
       std::fill(stamp.begin(), stamp.end(), 0);
       curStamp = 1;
     }
+    // Faces `skip` would refuse, known up front (the faces around the collapsed edge): marked
+    // as seen, so that the scan does not load their records to learn it.
+    for (const std::vector<int64_t>* l : skipped)
+      for (int64_t f : *l)
+        stamp[size_t(f)] = curStamp;
     const size_t n = tris.size();
     boxScratch.resize(n);
     double all[6] = { 1e300, -1e300, 1e300, -1e300, 1e300, -1e300 };
@@ -1513,6 +1522,13 @@ private:
           for (const GridEntry& e : cells[grid.cell(x, y, z)])
           {
             if (apart(e, all))
+              continue;
+            // An entry whose box meets the union of the new faces' boxes but none of them
+            // cannot intersect: decided from the entry alone, before loading the face.
+            bool near = false;
+            for (size_t i = 0; i < n && !near; ++i)
+              near = !apart(e, boxScratch[i].data());
+            if (!near)
               continue;
             const int64_t g = e.f;
             if (stamp[size_t(g)] == curStamp)
@@ -1590,12 +1606,14 @@ private:
           return true;
     // Against every other face near them, except those replaced or removed by this collapse
     // or among the new faces.
-    return grid_hits(tris, ids,
+    return grid_hits(
+      tris, ids,
       [&](int64_t g)
       {
         const auto& t = faces[size_t(g)];
         return t[0] == u || t[1] == u || t[2] == u || t[0] == v || t[1] == v || t[2] == v;
-      });
+      },
+      { &vf[size_t(u)], &vf[size_t(v)] });
   }
 
   static bool pair_intersects(const std::array<V3, 3>& ta, const std::array<int64_t, 3>& ia,

@@ -38,8 +38,8 @@ struct TetrahedralizeParams
   /// (default 0.95: the lattice's tets have 0.6 of the bound's volume).
   double lattice_spacing = 0.95;
   /// Lattice points closer than this multiple of the spacing to a face are dropped (default
-  /// 0.9). Valid range [0.25, 10].
-  double lattice_clearance = 0.9;
+  /// 0.8). Valid range [0.25, 10].
+  double lattice_clearance = 0.8;
   /// Maximum tet volume per material label, overriding max_volume for those labels.
   std::map<int32_t, double> max_volume_per_material;
   /// Keep the input surface unsplit (-Y): boundary and interface triangles are not refined,

@@ -97,7 +97,7 @@ public:
   ///@{
   /// Lattice cube edge as a multiple of the edge of the regular tet of the volume bound
   /// (default 0.95), and the distance kept from every face as a multiple of that edge
-  /// (default 0.9).
+  /// (default 0.8).
   vtkSetClampMacro(LatticeSpacing, double, 0.05, 10.0);
   vtkGetMacro(LatticeSpacing, double);
   vtkSetClampMacro(LatticeClearance, double, 0.25, 10.0);
@@ -165,7 +165,7 @@ protected:
   double InteriorEdgeFactor = 0.0;
   bool InteriorLattice = true;
   double LatticeSpacing = 0.95;
-  double LatticeClearance = 0.9;
+  double LatticeClearance = 0.8;
   bool RunInChildProcess = true;
   double TimeLimit = 0.0;
   double MemoryLimitMB = 0.0;

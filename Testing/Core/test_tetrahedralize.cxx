@@ -344,7 +344,7 @@ TEST(Tetrahedralize, InteriorLatticeSeedsTheInside)
   expect_good_mesh(m, v, 1e-9);
   ASSERT_GT(r.lattice_points, 50);
   EXPECT_NEAR(r.lattice_spacing, 0.95 * std::cbrt(4.0 * 6.0 * std::sqrt(2.0)), 1e-12);
-  const std::vector<double> lattice = interior_lattice_points(s, 0, r.lattice_spacing, 0.9 * r.lattice_spacing);
+  const std::vector<double> lattice = interior_lattice_points(s, 0, r.lattice_spacing, p.lattice_clearance * r.lattice_spacing);
   EXPECT_EQ(int64_t(lattice.size() / 3), r.lattice_points);
   // The lattice points follow the input points, unchanged.
   for (size_t i = 0; i < lattice.size(); ++i)
@@ -407,7 +407,7 @@ TEST(Tetrahedralize, InteriorLatticeSeedsTheInside)
   {
     const double* x = me.points.data() + 3 * i;
     EXPECT_GE(electrode_size_at(e, x), re.lattice_spacing);
-    EXPECT_GE(std::hypot(x[0] - 20.0, x[1] - 15.5, x[2] - 15.5), 0.9 * re.lattice_spacing);
+    EXPECT_GE(std::hypot(x[0] - 20.0, x[1] - 15.5, x[2] - 15.5), e.lattice_clearance * re.lattice_spacing);
   }
 
   // Per-material bounds: no lattice. Bad lattice parameters: refused.
