@@ -667,9 +667,11 @@ std::vector<double> interior_lattice_points(
   int64_t n[3];
   for (int k = 0; k < 3; ++k)
     n[k] = int64_t(std::floor((hi[k] - lo[k]) / a)) + 1;
-  // One byte per lattice point of the bounding box, the crossings of its rows and the output.
-  check_memory("an interior lattice of " + std::to_string(2 * n[0] * n[1] * n[2]) + " points",
-    2.0 * double(n[0] * n[1] * n[2]) * 1.2 + 24.0 * double(s.face_count()));
+  // One byte per lattice point of the bounding box, the crossings of its rows and the output
+  // (counted in doubles: a tiny spacing must be refused, not overflow).
+  const double boxPoints = 2.0 * double(n[0]) * double(n[1]) * double(n[2]);
+  check_memory("an interior lattice of " + format_number(boxPoints) + " points",
+    1.2 * boxPoints + 24.0 * double(s.face_count()));
   // The two cubic sublattices (corners and centres), offset from the box by (1/pi, 1/e,
   // (sqrt 2 - 1) / 2) of a cell: no lattice plane lies on a voxel plane of a stair-step
   // surface, and no row on the diagonal of its square faces (equal offsets put the rows with
@@ -878,9 +880,9 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
     p.max_volume = interior_max_volume(s, p.interior_edge_factor);
   // The interior lattice: where one global bound sets the size, points of a body-centred cubic
   // lattice seed the inside, so that TetGen's refinement works only in the layer along the
-  // surface (liver, 609 k tets: TetGen and the improvement then take 3.2-4.5 and 3.4-4.6 s
+  // surface (liver, 608 k tets: TetGen and the improvement then take 3.7-4.6 and 3.0-5.0 s
   // CPU instead of 3.6-5.0 and 6.8-7.4 s, and the average scaled Jacobian after improvement is
-  // 0.87 instead of 0.72). Not with per-material sizes or bounds (the lattice would be too
+  // 0.878 instead of 0.718). Not with per-material sizes or bounds (the lattice would be too
   // coarse for the finer materials); where the electrode sizing field asks for less than the
   // spacing, and near extra points, the lattice leaves the room to TetGen.
   if (!(p.lattice_spacing > 0 && p.lattice_spacing <= 10) || !(p.lattice_clearance >= 0.25 && p.lattice_clearance <= 10))

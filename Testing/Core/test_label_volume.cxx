@@ -28,6 +28,20 @@ TEST(LabelVolume, HistogramCountsEveryVoxel)
   ASSERT_EQ(h.size(), expect.size());
   for (const auto& c : h)
     EXPECT_EQ(c.voxels, expect.at(c.label));
+  // The same on uint8 labels read where they are.
+  std::vector<uint8_t> u8(v.labels.begin(), v.labels.end());
+  LabelView<uint8_t> w;
+  w.labels = u8.data();
+  w.dims = v.dims;
+  w.spacing = v.spacing;
+  w.origin = v.origin;
+  const auto h8 = label_histogram(w);
+  ASSERT_EQ(h8.size(), h.size());
+  for (size_t i = 0; i < h.size(); ++i)
+  {
+    EXPECT_EQ(h8[i].label, h[i].label);
+    EXPECT_EQ(h8[i].voxels, h[i].voxels);
+  }
 }
 
 TEST(LabelVolume, KeepLabelsMergesOthersIntoBackground)
