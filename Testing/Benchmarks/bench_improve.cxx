@@ -49,6 +49,10 @@ int main(int argc, char** argv)
     TetrahedralizeParams tp;
     tp.keep_boundary = true;
     tp.max_volume = sz.maxVolume;
+    // TetGen's own refinement inside, not the interior lattice (whose well-shaped tets leave
+    // the improvement less to do): the harder input, comparable with the figures measured
+    // before the lattice existed.
+    tp.interior_lattice = false;
     const VolumeMesh m = tetrahedralize(s, tp);
     std::printf("torso %d^3: %lld tets, %lld points\n", sz.n, (long long)m.cell_count(), (long long)m.point_count());
     line("input", m, 0, 0);
