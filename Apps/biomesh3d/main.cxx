@@ -24,7 +24,6 @@
 #include <vtkVariant.h>
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -36,7 +35,7 @@
 #include <set>
 #include <sstream>
 #include <string>
-#include <type_traits>
+#include <utility>
 #include <vector>
 
 #include <sys/resource.h>
@@ -415,52 +414,12 @@ void run(Filter* f, const char* what)
     std::fprintf(stderr, "biomesh3d: warning: %s: %s\n", what, cap.warnings().c_str());
 }
 
-// Calls f(view) with a LabelView of the image's point labels where they are, for int8, uint8,
-// int16, uint16 and int32 labels; other types are converted to int32 first (false when that
-// fails). Saves the int32 copy of a uint8 scan (100 MB for 25 M voxels) in the range check,
-// the label histogram and the label agreement.
+// Point labels read where they are (no int32 copy of a uint8 scan); false when refused.
 template <class F>
 bool with_labels(vtkImageData* image, vtkDataArray* a, F&& f)
 {
-  std::array<int64_t, 3> dims;
-  std::array<double, 3> spacing, origin;
   std::string error;
-  if (!a || !biomesh::vtkconv::image_geometry(image, a, false, dims, spacing, origin, error))
-    return false;
-  auto go = [&](auto* typed)
-  {
-    using T = std::remove_const_t<std::remove_pointer_t<decltype(typed)>>;
-    biomesh::LabelView<T> view;
-    view.labels = typed;
-    view.dims = dims;
-    view.spacing = spacing;
-    view.origin = origin;
-    f(view);
-    return true;
-  };
-  void* raw = a->GetVoidPointer(0);
-  switch (a->GetDataType())
-  {
-    case VTK_CHAR:
-    case VTK_SIGNED_CHAR:
-      return go(static_cast<const int8_t*>(raw));
-    case VTK_UNSIGNED_CHAR:
-      return go(static_cast<const uint8_t*>(raw));
-    case VTK_SHORT:
-      return go(static_cast<const int16_t*>(raw));
-    case VTK_UNSIGNED_SHORT:
-      return go(static_cast<const uint16_t*>(raw));
-    case VTK_INT:
-      return go(static_cast<const int32_t*>(raw));
-    default:
-    {
-      biomesh::LabelVolume v;
-      if (!biomesh::vtkconv::image_to_labels(image, a, false, v, error))
-        return false;
-      f(biomesh::view_of(v));
-      return true;
-    }
-  }
+  return biomesh::vtkconv::with_label_view(image, a, false, std::forward<F>(f), error);
 }
 
 vtkSmartPointer<vtkImageData> read_input(const std::string& spec, Report& rep)
@@ -973,44 +932,40 @@ int cmd_tet(const Args& a)
   if (!a.has("--no-agreement"))
   {
     const auto ta = Clock::now();
-    biomesh::LabelVolume labels;
     std::string error;
     vtkDataArray* arr = image->GetPointData()->GetScalars();
     biomesh::VolumeMesh vm;
     const int bg = a.has("--background") ? to_int(a.get("--background"), "--background") : 0;
     // The labels as read, unless --keep or --resample change them (then an int32 copy).
-    std::optional<biomesh::LabelAgreement> direct;
-    const bool asRead = !a.has("--keep") && !a.has("--resample");
-    if (asRead && biomesh::vtkconv::dataset_to_volume(mesh, vm, true, error))
-      with_labels(image, arr, [&](const auto& v) { direct = biomesh::label_agreement(vm, v, bg); });
-    if (direct)
+    std::optional<biomesh::LabelAgreement> ag;
+    if (biomesh::vtkconv::dataset_to_volume(mesh, vm, true, error))
     {
-      rep.agreement = direct->fraction();
-      rep.stages.push_back({ "label agreement", seconds_since(ta),
-        { { "voxels", double(direct->voxels) }, { "agreeing", double(direct->agree) } } });
-      rep.print_last_stage();
+      if (!a.has("--keep") && !a.has("--resample"))
+        with_labels(image, arr, [&](const auto& v) { ag = biomesh::label_agreement(vm, v, bg); });
+      else if (biomesh::LabelVolume labels; arr && biomesh::vtkconv::image_to_labels(image, arr, false, labels, error))
+      {
+        if (a.has("--keep"))
+        {
+          std::vector<int32_t> keep;
+          for (double l : to_list(a.get("--keep"), "--keep"))
+            keep.push_back(int32_t(l));
+          biomesh::keep_labels(labels, keep, bg);
+        }
+        if (a.has("--resample"))
+        {
+          biomesh::ResampleParams rp;
+          rp.factor = to_int(a.get("--resample"), "--resample");
+          rp.background = bg;
+          labels = biomesh::resample_majority(labels, rp);
+        }
+        ag = biomesh::label_agreement(vm, labels, bg);
+      }
     }
-    else if (arr && biomesh::vtkconv::image_to_labels(image, arr, false, labels, error) &&
-        (!vm.cells.empty() || biomesh::vtkconv::dataset_to_volume(mesh, vm, true, error)))
+    if (ag)
     {
-      if (a.has("--keep"))
-      {
-        std::vector<int32_t> keep;
-        for (double l : to_list(a.get("--keep"), "--keep"))
-          keep.push_back(int32_t(l));
-        biomesh::keep_labels(labels, keep, bg);
-      }
-      if (a.has("--resample"))
-      {
-        biomesh::ResampleParams rp;
-        rp.factor = to_int(a.get("--resample"), "--resample");
-        rp.background = bg;
-        labels = biomesh::resample_majority(labels, rp);
-      }
-      const biomesh::LabelAgreement ag = biomesh::label_agreement(vm, labels, bg);
-      rep.agreement = ag.fraction();
+      rep.agreement = ag->fraction();
       rep.stages.push_back({ "label agreement", seconds_since(ta),
-        { { "voxels", double(ag.voxels) }, { "agreeing", double(ag.agree) } } });
+        { { "voxels", double(ag->voxels) }, { "agreeing", double(ag->agree) } } });
       rep.print_last_stage();
     }
   }

@@ -3370,7 +3370,7 @@ VolumeMesh improve_mesh(
         t0 = clock();
         // A last average-weighted smoothing, then the worst cells on the measures users see.
         imp.shape(1);
-        // Up to 8 rounds while cells below the bound remain: smoothing and splits of the worst
+        // Up to 16 rounds while cells below the bound remain: smoothing and splits of the worst
         // cells, then (only while some are left) a flip pass over the cells around them, which
         // frees nodes that the smoothing had boxed in. Rounds stop once two rounds in a row
         // mend fewer than a tenth of the cells left under the bound (where the worst cells

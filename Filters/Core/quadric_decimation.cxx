@@ -4,7 +4,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <initializer_list>
+#include <array>
 #include <limits>
 #include <cmath>
 #include <queue>
@@ -315,7 +315,8 @@ public:
   bool flip_intersects(const std::vector<std::array<V3, 3>>& tris,
     const std::vector<std::array<int64_t, 3>>& ids, int64_t f, int64_t g)
   {
-    if (grid_hits(tris, ids, [&](int64_t h) { return h == f || h == g || !faceAlive[size_t(h)]; }))
+    // (Dead faces are never in the grid: the collapse that kills a face removes it.)
+    if (grid_hits(tris, ids, std::array<int64_t, 2>{ f, g }))
       return true;
     return pair_intersects(tris[0], ids[0], tris[1], ids[1]);
   }
@@ -804,14 +805,7 @@ public:
       for (size_t j = i + 1; j < tris.size(); ++j)
         if (pair_intersects(tris[i], ids[i], tris[j], ids[j]))
           return true;
-    return grid_hits(
-      tris, ids,
-      [&](int64_t g)
-      {
-        const auto& t = faces[size_t(g)];
-        return t[0] == v || t[1] == v || t[2] == v;
-      },
-      { &vf[size_t(v)] });
+    return grid_hits(tris, ids, vf[size_t(v)]);
   }
 
   SurfaceMesh result() const
@@ -1475,13 +1469,14 @@ private:
   }
 
   // Whether one of the triangles `tris` (node ids `ids`) intersects a face of the grid other
-  // than those `skip` names. The cells under the triangles' common bounding box are scanned
-  // once (the triangles of one collapse, flip or move share a node and mostly the same
-  // cells), and each face met is tested once against the triangles whose box it meets.
-  template <class Skip>
+  // than those in the `skipped` ranges of face ids (the faces the change replaces or that
+  // share its nodes; marked as seen before the scan, so that it never loads their records).
+  // The cells under the triangles' common bounding box are scanned once (the triangles of one
+  // collapse, flip or move share a node and mostly the same cells), and each face met is
+  // tested once against the triangles whose box it meets.
+  template <class... Skipped>
   bool grid_hits(const std::vector<std::array<V3, 3>>& tris,
-    const std::vector<std::array<int64_t, 3>>& ids, const Skip& skip,
-    std::initializer_list<const std::vector<int64_t>*> skipped = {})
+    const std::vector<std::array<int64_t, 3>>& ids, const Skipped&... skipped)
   {
     if (tris.empty())
       return false;
@@ -1490,11 +1485,12 @@ private:
       std::fill(stamp.begin(), stamp.end(), 0);
       curStamp = 1;
     }
-    // Faces `skip` would refuse, known up front (the faces around the collapsed edge): marked
-    // as seen, so that the scan does not load their records to learn it.
-    for (const std::vector<int64_t>* l : skipped)
-      for (int64_t f : *l)
+    auto mark = [&](const auto& faceIds)
+    {
+      for (int64_t f : faceIds)
         stamp[size_t(f)] = curStamp;
+    };
+    (mark(skipped), ...);
     const size_t n = tris.size();
     boxScratch.resize(n);
     double all[6] = { 1e300, -1e300, 1e300, -1e300, 1e300, -1e300 };
@@ -1534,8 +1530,6 @@ private:
             if (stamp[size_t(g)] == curStamp)
               continue;
             stamp[size_t(g)] = curStamp;
-            if (skip(g))
-              continue;
             const auto tg = tri(g);
             for (size_t i = 0; i < n; ++i)
               if (!apart(e, boxScratch[i].data()) && pair_intersects(tris[i], ids[i], tg, faces[size_t(g)]))
@@ -1606,14 +1600,7 @@ private:
           return true;
     // Against every other face near them, except those replaced or removed by this collapse
     // or among the new faces.
-    return grid_hits(
-      tris, ids,
-      [&](int64_t g)
-      {
-        const auto& t = faces[size_t(g)];
-        return t[0] == u || t[1] == u || t[2] == u || t[0] == v || t[1] == v || t[2] == v;
-      },
-      { &vf[size_t(u)], &vf[size_t(v)] });
+    return grid_hits(tris, ids, vf[size_t(u)], vf[size_t(v)]);
   }
 
   static bool pair_intersects(const std::array<V3, 3>& ta, const std::array<int64_t, 3>& ia,

@@ -4,8 +4,10 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include <vtkDataArray.h>
 #include <vtkType.h>
 
 #include "label_volume.h"
@@ -14,7 +16,6 @@
 #include "volume_mesh.h"
 
 class vtkAlgorithm;
-class vtkDataArray;
 class vtkDataSet;
 class vtkImageData;
 class vtkPolyData;
@@ -36,6 +37,54 @@ bool image_to_labels(
 bool image_geometry(vtkImageData* image, vtkDataArray* array, bool cellData,
   std::array<int64_t, 3>& dims, std::array<double, 3>& spacing, std::array<double, 3>& origin,
   std::string& error);
+
+/// Calls f(view) with a LabelView of `array`'s labels on `image`'s voxel grid (see
+/// image_to_labels): int8, uint8, int16, uint16 and int32 labels are read where they are (a
+/// 25 M-voxel uint8 scan is not copied to int32 first), other types are converted to int32.
+/// Returns false with `error` set when the grid or the conversion is refused; exceptions from
+/// f pass through.
+template <class F>
+bool with_label_view(vtkImageData* image, vtkDataArray* array, bool cellData, F&& f, std::string& error)
+{
+  std::array<int64_t, 3> dims;
+  std::array<double, 3> spacing, origin;
+  if (!image_geometry(image, array, cellData, dims, spacing, origin, error))
+    return false;
+  auto inPlace = [&](auto* typed)
+  {
+    using T = std::remove_const_t<std::remove_pointer_t<decltype(typed)>>;
+    LabelView<T> view;
+    view.labels = typed;
+    view.dims = dims;
+    view.spacing = spacing;
+    view.origin = origin;
+    f(view);
+    return true;
+  };
+  void* raw = array->GetVoidPointer(0);
+  switch (array->GetDataType())
+  {
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+      return inPlace(static_cast<const int8_t*>(raw));
+    case VTK_UNSIGNED_CHAR:
+      return inPlace(static_cast<const uint8_t*>(raw));
+    case VTK_SHORT:
+      return inPlace(static_cast<const int16_t*>(raw));
+    case VTK_UNSIGNED_SHORT:
+      return inPlace(static_cast<const uint16_t*>(raw));
+    case VTK_INT:
+      return inPlace(static_cast<const int32_t*>(raw));
+    default:
+    {
+      LabelVolume volume;
+      if (!image_to_labels(image, array, cellData, volume, error))
+        return false;
+      f(view_of(volume));
+      return true;
+    }
+  }
+}
 
 /// The label array of a label image: `selected` (the filter's input-array selection) if set,
 /// else the point scalars, else the only single-component point array, else the cell scalars

@@ -68,15 +68,8 @@ int vtkBioMeshStairStepSurface::RequestData(
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
   vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
   array = biomesh::vtkconv::label_array(image, array, association);
-  std::array<int64_t, 3> dims;
-  std::array<double, 3> spacing, origin;
   std::string error;
   const bool cellData = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
-  if (!biomesh::vtkconv::image_geometry(image, array, cellData, dims, spacing, origin, error))
-  {
-    vtkErrorMacro("Stair-step surface: " << error);
-    return 0;
-  }
   biomesh::StairStepParams p;
   p.background = this->BackgroundLabel;
   p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
@@ -84,54 +77,25 @@ int vtkBioMeshStairStepSurface::RequestData(
   p.triangles = this->OutputTriangles;
   biomesh::SurfaceMesh surface;
   const biomesh::ProgressFn progress = biomesh::vtkconv::progress_of(this, 0, 0.9);
-  // Labels of up to 32 bits are read where they are; other types are converted first.
-  auto inPlace = [&](auto* typed)
-  {
-    using T = std::remove_const_t<std::remove_pointer_t<decltype(typed)>>;
-    biomesh::LabelView<T> view;
-    view.labels = typed;
-    view.dims = dims;
-    view.spacing = spacing;
-    view.origin = origin;
-    surface = biomesh::stair_step_surface(view, p, progress);
-  };
   try
   {
     vtkNew<vtkTimerLog> timer;
     timer->StartTimer();
-    void* raw = array->GetVoidPointer(0);
-    switch (array->GetDataType())
+    // Labels of up to 32 bits are read where they are; other types are converted first.
+    int64_t voxels = 0;
+    if (!biomesh::vtkconv::with_label_view(image, array, cellData,
+          [&](const auto& view)
+          {
+            voxels = view.voxel_count();
+            surface = biomesh::stair_step_surface(view, p, progress);
+          },
+          error))
     {
-      case VTK_CHAR:
-      case VTK_SIGNED_CHAR:
-        inPlace(static_cast<const int8_t*>(raw));
-        break;
-      case VTK_UNSIGNED_CHAR:
-        inPlace(static_cast<const uint8_t*>(raw));
-        break;
-      case VTK_SHORT:
-        inPlace(static_cast<const int16_t*>(raw));
-        break;
-      case VTK_UNSIGNED_SHORT:
-        inPlace(static_cast<const uint16_t*>(raw));
-        break;
-      case VTK_INT:
-        inPlace(static_cast<const int32_t*>(raw));
-        break;
-      default:
-      {
-        biomesh::LabelVolume volume;
-        if (!biomesh::vtkconv::image_to_labels(image, array, cellData, volume, error))
-        {
-          vtkErrorMacro("Stair-step surface: " << error);
-          return 0;
-        }
-        surface = biomesh::stair_step_surface(volume, p, progress);
-      }
+      vtkErrorMacro("Stair-step surface: " << error);
+      return 0;
     }
     timer->StopTimer();
-    vtkLog(INFO, "stair-step surface: " << dims[0] * dims[1] * dims[2] << " voxels -> "
-                                        << surface.face_count() << " faces, "
+    vtkLog(INFO, "stair-step surface: " << voxels << " voxels -> " << surface.face_count() << " faces, "
                                         << surface.point_count() << " points in "
                                         << timer->GetElapsedTime() << " s");
   }

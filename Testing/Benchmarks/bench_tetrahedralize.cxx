@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "tetrahedralize.h"
+#include "vtkBioMeshConvert.h"
 
 #include "bench_common.h"
 
@@ -139,19 +140,11 @@ int main(int argc, char** argv)
         points = tet->GetOutput()->GetFieldData()->GetArray("InteriorLattice")->GetComponent(0, 0);
     }
     biomesh::SurfaceMesh sm;
-    sm.verts_per_face = 3;
-    for (vtkIdType i = 0; i < pd->GetNumberOfPoints(); ++i)
+    std::string error;
+    if (!biomesh::vtkconv::polydata_to_surface(pd, sm, error))
     {
-      double x[3];
-      pd->GetPoint(i, x);
-      sm.points.insert(sm.points.end(), x, x + 3);
-    }
-    vtkNew<vtkIdList> ids;
-    for (vtkIdType f = 0; f < pd->GetNumberOfPolys(); ++f)
-    {
-      pd->GetPolys()->GetCellAtId(f, ids);
-      for (int i = 0; i < 3; ++i)
-        sm.faces.push_back(ids->GetId(i));
+      std::fprintf(stderr, "decimated surface: %s\n", error.c_str());
+      return 1;
     }
     const std::string sw = "pzQq1.414Ya" + std::to_string(biomesh::interior_max_volume(sm, 1.6));
     int direct = 0;

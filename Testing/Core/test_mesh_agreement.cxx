@@ -115,37 +115,23 @@ TEST(LabelAgreement, EqualsTheDeterminantTestEverywhere)
     seen.erase(std::unique(seen.begin(), seen.end()), seen.end());
     EXPECT_EQ(seen.size(), 9u);
     // The same figures on the labels as uint8 and int16, read where they are (LabelView).
-    for (const bool narrow : { true, false })
+    const LabelAgreement c = label_agreement(m, v, 0);
+    auto check = [&](auto narrowed)
     {
-      std::vector<uint8_t> u8(v.labels.begin(), v.labels.end());
-      std::vector<int16_t> i16(v.labels.begin(), v.labels.end());
-      auto check = [&](const auto& view)
-      {
-        const LabelAgreement b = label_agreement(m, view, 0);
-        const LabelAgreement c = label_agreement(m, v, 0);
-        EXPECT_EQ(b.voxels, c.voxels);
-        EXPECT_EQ(b.agree, c.agree);
-        EXPECT_EQ(b.per_label, c.per_label);
-        EXPECT_EQ(b.voxel_volume, c.voxel_volume);
-      };
-      if (narrow)
-      {
-        LabelView<uint8_t> w;
-        w.labels = u8.data();
-        w.dims = v.dims;
-        w.spacing = v.spacing;
-        w.origin = v.origin;
-        check(w);
-      }
-      else
-      {
-        LabelView<int16_t> w;
-        w.labels = i16.data();
-        w.dims = v.dims;
-        w.spacing = v.spacing;
-        w.origin = v.origin;
-        check(w);
-      }
-    }
+      using T = typename decltype(narrowed)::value_type;
+      narrowed.assign(v.labels.begin(), v.labels.end());
+      LabelView<T> w;
+      w.labels = narrowed.data();
+      w.dims = v.dims;
+      w.spacing = v.spacing;
+      w.origin = v.origin;
+      const LabelAgreement b = label_agreement(m, w, 0);
+      EXPECT_EQ(b.voxels, c.voxels);
+      EXPECT_EQ(b.agree, c.agree);
+      EXPECT_EQ(b.per_label, c.per_label);
+      EXPECT_EQ(b.voxel_volume, c.voxel_volume);
+    };
+    check(std::vector<uint8_t>());
+    check(std::vector<int16_t>());
   }
 }
