@@ -42,12 +42,12 @@
 #include <unistd.h>
 
 #include "biomesh_io.h"
+#include "hex_mesh.h"
 #include "json_writer.h"
 #include "label_volume.h"
+#include "memory_budget.h"
 #include "mesh_agreement.h"
 #include "surface_topology.h"
-#include "hex_mesh.h"
-#include "memory_budget.h"
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshFair.h"
@@ -59,10 +59,10 @@
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshRefineHex.h"
 #include "vtkBioMeshRefineTet.h"
-#include "vtkBioMeshStairStepSurface.h"
-#include "vtkBioMeshSurfaceNets.h"
 #include "vtkBioMeshRemesh.h"
+#include "vtkBioMeshStairStepSurface.h"
 #include "vtkBioMeshSurfaceCheck.h"
+#include "vtkBioMeshSurfaceNets.h"
 #include "vtkBioMeshTetrahedralize.h"
 
 namespace
@@ -72,7 +72,8 @@ using biomesh::io::JsonWriter;
 
 const char* kUsage =
   "usage:\n"
-  "  biomesh3d tet INPUT -o OUT.vtu|.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--resample F] [--report R.json] [--background L]\n"
+  "  biomesh3d tet INPUT -o OUT.vtu|.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--resample F] "
+  "[--report R.json] [--background L]\n"
   "                [--extract stairstep|nets] [--nets-iterations N] [--remesh EDGE_IN_VOXELS]\n"
   "                [--remesh-adaptivity A] [--remesh-max-edge VOXELS]\n"
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
@@ -83,13 +84,15 @@ const char* kUsage =
   "                --no-decimate; 0: off)] [--no-lattice] [--lattice-spacing F (0.95)]\n"
   "                [--lattice-clearance F (0.8)]\n"
   "                [--keep-boundary | --split-boundary] [--extra-point X,Y,Z]...\n"
-  "                [--electrode X,Y,Z,R,SIZE]... [--material-size LABEL:SIZE]... [--gradation G (1.3)]\n"
+  "                [--electrode X,Y,Z,R,SIZE]... [--material-size LABEL:SIZE]... [--gradation G "
+  "(1.3)]\n"
   "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
   "                [--method M] [--iterations N] [--fixed-surface] [--crease-angle DEG (25)]\n"
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
   "                [--extract stairstep|nets (surface nets skip fairing)] [--nets-iterations N]\n"
   "                [--no-fair] [--fair-iterations N] [--no-decimate] [--decimate REDUCTION]\n"
-  "                [--decimate-min-angle DEG] [--decimate-finish-angle DEG] [--decimate-max-edge VOXELS]\n"
+  "                [--decimate-min-angle DEG] [--decimate-finish-angle DEG] [--decimate-max-edge "
+  "VOXELS]\n"
   "                [--quads (with --no-fair --no-decimate)] [--report R.json]\n"
   "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
   "  biomesh3d hex LABELS -o OUT.vtu [--resample F] [--keep L,...] [--background L] [--improve]\n"
@@ -97,7 +100,8 @@ const char* kUsage =
   "                [--keep inside|outside|both] [--intersected inside|outside] [--no-improve]\n"
   "                [--offset F (0.35)] [--rings N (3)] [--iterations N (30)]\n"
   "                (or LABELS and --surface: insert the layers into the label grid's hexes)\n"
-  "  biomesh3d export MESH.vtu -o OUT.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--msh-version 2.2]\n"
+  "  biomesh3d export MESH.vtu -o OUT.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp [--msh-version "
+  "2.2]\n"
   "                [--split-interface A,B]... [--per-interface (surfaces per interface)]\n"
   "  biomesh3d improve MESH.vtu -o OUT.vtu [--method "
   "full|shape|untangle|smart-laplacian|laplacian]\n"
@@ -105,7 +109,8 @@ const char* kUsage =
   "  biomesh3d phantom torso|spheres|liver|balls -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ]\n"
   "                [--spacing SXxSYxSZ] [--seed N]\n"
   "common options: --threads N (SMP threads), --memory-limit MB (refuse stages that would need\n"
-  "                more; default BIOMESH_MEMORY_LIMIT_MB or 90 % of RAM), --verbose (VTK log messages)\n"
+  "                more; default BIOMESH_MEMORY_LIMIT_MB or 90 % of RAM), --verbose (VTK log "
+  "messages)\n"
   "INPUT: a label volume (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti) or "
   "phantom:NAME[:DIMS[:SPACING]]\n"
   "  e.g. phantom:torso, phantom:torso:96, phantom:liver:438x353x165:0.8x0.8x1.5\n";
@@ -189,7 +194,8 @@ double to_double(const std::string& s, const std::string& what)
 
 // A numeric option's value when given: "OPT takes TAKES" (exit code 2) when `ok` refuses it.
 template <class Ok>
-std::optional<double> checked_number(const Args& a, const std::string& opt, const Ok& ok, const char* takes)
+std::optional<double> checked_number(
+  const Args& a, const std::string& opt, const Ok& ok, const char* takes)
 {
   if (!a.has(opt))
     return std::nullopt;
@@ -237,7 +243,8 @@ double cpu_seconds_so_far()
   {
     struct rusage ru;
     getrusage(who, &ru);
-    t += double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) + 1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
+    t += double(ru.ru_utime.tv_sec + ru.ru_stime.tv_sec) +
+         1e-6 * double(ru.ru_utime.tv_usec + ru.ru_stime.tv_usec);
   }
   return t;
 }
@@ -290,7 +297,10 @@ struct Report
     for (size_t i = 0; i < stages.size(); ++i)
     {
       const Stage& s = stages[i];
-      j.begin_object().value("name", s.name).value("seconds", s.seconds).value("peak_memory_mb", s.peak_mb);
+      j.begin_object()
+        .value("name", s.name)
+        .value("seconds", s.seconds)
+        .value("peak_memory_mb", s.peak_mb);
       j.value("cpu_seconds", stage_cpu(i));
       for (const auto& c : s.counts)
         j.value(c.first.c_str(), c.second);
@@ -520,7 +530,8 @@ vtkSmartPointer<vtkPolyData> make_surface(
   }
   if (a.has("--background"))
     ss->SetBackgroundLabel(to_int(a.get("--background"), "--background"));
-  const std::vector<double> keep = a.has("--keep") ? to_list(a.get("--keep"), "--keep") : std::vector<double>();
+  const std::vector<double> keep =
+    a.has("--keep") ? to_list(a.get("--keep"), "--keep") : std::vector<double>();
   for (double l : keep)
     ss->AddKeepLabel(int(l));
   // Surface nets are already smooth: no fairing unless asked for with --fair-iterations.
@@ -613,14 +624,16 @@ vtkSmartPointer<vtkPolyData> make_surface(
     vtkNew<vtkBioMeshDecimate> dec;
     dec->SetInputData(surface);
     auto below60 = [](double d) { return d >= 0 && d < 60; };
-    if (auto r = checked_number(a, "--decimate", [](double x) { return x >= 0 && x < 1; },
+    if (auto r = checked_number(
+          a, "--decimate", [](double x) { return x >= 0 && x < 1; },
           "the fraction of triangles to remove, in [0, 1)"))
       dec->SetTargetReduction(*r);
     if (auto d = checked_number(a, "--decimate-min-angle", below60, "degrees in [0, 60)"))
       dec->SetMinimumAngle(*d);
     if (auto d = checked_number(a, "--decimate-finish-angle", below60, "degrees in [0, 60)"))
       dec->SetFinishAngle(*d);
-    if (auto d = checked_number(a, "--decimate-max-edge", [](double x) { return x == 0 || x >= 1; },
+    if (auto d = checked_number(
+          a, "--decimate-max-edge", [](double x) { return x == 0 || x >= 1; },
           "0 (no bound) or a multiple of the voxel size >= 1"))
       dec->SetMaximumEdge(*d);
     run(dec.Get(), "decimate");
@@ -645,16 +658,18 @@ vtkSmartPointer<vtkPolyData> make_surface(
     vtkNew<vtkBioMeshRemesh> rm;
     rm->SetInputData(surface);
     rm->SetTargetEdgeLength(voxels * voxel);
-    if (auto ad = checked_number(a, "--remesh-adaptivity", [](double x) { return x >= 0 && x <= 10; },
+    if (auto ad = checked_number(
+          a, "--remesh-adaptivity", [](double x) { return x >= 0 && x <= 10; },
           "a tolerance fraction in [0, 10]"))
       rm->SetAdaptivity(*ad);
-    if (auto mx = checked_number(a, "--remesh-max-edge", [](double x) { return x > 0; },
-          "a length in voxels, above 0"))
+    if (auto mx = checked_number(
+          a, "--remesh-max-edge", [](double x) { return x > 0; }, "a length in voxels, above 0"))
       rm->SetMaximumEdgeLength(*mx * voxel);
     run(rm.Get(), "remesh");
     surface = rm->GetOutput();
     rep.stages.push_back({ "remesh", seconds_since(t0),
-      { { "triangles", double(surface->GetNumberOfCells()) }, { "points", double(surface->GetNumberOfPoints()) } } });
+      { { "triangles", double(surface->GetNumberOfCells()) },
+        { "points", double(surface->GetNumberOfPoints()) } } });
     rep.print_last_stage();
   }
 
@@ -749,8 +764,8 @@ vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
     imp->SetNumberOfIterations(to_int(a.get("--iterations"), "--iterations"));
   if (a.has("--fixed-surface"))
     imp->SetSurfaceNodes(0);
-  if (auto c = checked_number(a, "--crease-angle", [](double x) { return x >= 0 && x <= 90; },
-        "degrees in [0, 90]"))
+  if (auto c = checked_number(
+        a, "--crease-angle", [](double x) { return x >= 0 && x <= 90; }, "degrees in [0, 90]"))
     imp->SetCreaseAngle(*c);
   run(imp.Get(), "improve");
   vtkSmartPointer<vtkUnstructuredGrid> out = imp->GetOutput();
@@ -761,7 +776,8 @@ vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
   return out;
 }
 
-void write_output(vtkDataObject* data, const std::string& path, Report& rep, const Args* a = nullptr)
+void write_output(
+  vtkDataObject* data, const std::string& path, Report& rep, const Args* a = nullptr)
 {
   const auto t0 = Clock::now();
   std::string error;
@@ -812,8 +828,11 @@ int cmd_tet(const Args& a)
   rep.input = a.positional[0];
   rep.output = output_of(a, ".vtu");
   const std::string ext = biomesh::io::extension(rep.output);
-  if (ext != ".vtu" && ext != ".vtk" && vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO)
-    fail("tet writes .vtu, .vtk, .msh, .inp, .mesh, .node, .exo, .stl, .off or .vtp, not '" + ext + "'", 2);
+  if (ext != ".vtu" && ext != ".vtk" &&
+      vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO)
+    fail("tet writes .vtu, .vtk, .msh, .inp, .mesh, .node, .exo, .stl, .off or .vtp, not '" + ext +
+           "'",
+      2);
   std::printf("biomesh3d tet %s -> %s (%s, %d threads)\n", rep.input.c_str(), rep.output.c_str(),
     vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads());
   vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
@@ -865,14 +884,17 @@ int cmd_tet(const Args& a)
   // inside at voxel size.
   if (!a.has("--max-volume") && (!a.has("--no-decimate") || a.has("--remesh")))
     tet->SetInteriorEdgeFactor(1.6);
-  if (auto f = checked_number(a, "--interior-size", [](double x) { return x >= 0; },
+  if (auto f = checked_number(
+        a, "--interior-size", [](double x) { return x >= 0; },
         "a factor of the mean surface edge (0: off)"))
     tet->SetInteriorEdgeFactor(*f);
   tet->SetInteriorLattice(!a.has("--no-lattice"));
-  if (auto f = checked_number(a, "--lattice-spacing", [](double x) { return x >= 0.05 && x <= 10; },
+  if (auto f = checked_number(
+        a, "--lattice-spacing", [](double x) { return x >= 0.05 && x <= 10; },
         "a factor in [0.05, 10] of the edge of the volume bound's regular tet"))
     tet->SetLatticeSpacing(*f);
-  if (auto f = checked_number(a, "--lattice-clearance", [](double x) { return x >= 0.25 && x <= 10; },
+  if (auto f = checked_number(
+        a, "--lattice-clearance", [](double x) { return x >= 0.25 && x <= 10; },
         "a factor in [0.25, 10] of the lattice spacing"))
     tet->SetLatticeClearance(*f);
   if (a.has("--material-size"))
@@ -881,7 +903,8 @@ int cmd_tet(const Args& a)
       const size_t c = s.find(':');
       if (c == std::string::npos)
         fail("--material-size takes LABEL:SIZE", 2);
-      tet->SetMaterialSize(to_int(s.substr(0, c), "--material-size"), to_double(s.substr(c + 1), "--material-size"));
+      tet->SetMaterialSize(
+        to_int(s.substr(0, c), "--material-size"), to_double(s.substr(c + 1), "--material-size"));
     }
   if (a.has("--gradation"))
     tet->SetGradation(to_double(a.get("--gradation"), "--gradation"));
@@ -897,12 +920,16 @@ int cmd_tet(const Args& a)
   if (vtkDataArray* es = mesh->GetFieldData()->GetArray("ElectrodeSizing"))
   {
     rep.stages.push_back({ "electrode sizing", 0.0,
-      { { "tets_in_spheres", es->GetComponent(0, 0) }, { "max_edge_over_size_x1000", 1000 * es->GetComponent(0, 1) },
-        { "bisection_rounds", es->GetComponent(0, 2) }, { "uniform_mesh_tets", es->GetComponent(0, 3) } } });
+      { { "tets_in_spheres", es->GetComponent(0, 0) },
+        { "max_edge_over_size_x1000", 1000 * es->GetComponent(0, 1) },
+        { "bisection_rounds", es->GetComponent(0, 2) },
+        { "uniform_mesh_tets", es->GetComponent(0, 3) } } });
     rep.print_last_stage();
-    std::printf("  electrodes: %.0f tets in the spheres, longest edge %.3f of the size; the whole mesh has %lld tets, "
+    std::printf("  electrodes: %.0f tets in the spheres, longest edge %.3f of the size; the whole "
+                "mesh has %lld tets, "
                 "a uniform mesh of the smallest size about %.0f\n",
-      es->GetComponent(0, 0), es->GetComponent(0, 1), (long long)mesh->GetNumberOfCells(), es->GetComponent(0, 3));
+      es->GetComponent(0, 0), es->GetComponent(0, 1), (long long)mesh->GetNumberOfCells(),
+      es->GetComponent(0, 3));
   }
   if (mesh->GetNumberOfCells() == 0)
     fail("TetGen produced no tetrahedra");
@@ -942,7 +969,8 @@ int cmd_tet(const Args& a)
     {
       if (!a.has("--keep") && !a.has("--resample"))
         with_labels(image, arr, [&](const auto& v) { ag = biomesh::label_agreement(vm, v, bg); });
-      else if (biomesh::LabelVolume labels; arr && biomesh::vtkconv::image_to_labels(image, arr, false, labels, error))
+      else if (biomesh::LabelVolume labels;
+               arr && biomesh::vtkconv::image_to_labels(image, arr, false, labels, error))
       {
         if (a.has("--keep"))
         {
@@ -1046,7 +1074,8 @@ int cmd_quality(const Args& a)
 
 // The start of the commands that take one MESH and write OUT.vtu: reads the mesh (tets or
 // hexes with cells) and records the read stage.
-vtkSmartPointer<vtkUnstructuredGrid> read_mesh_command(const Args& a, const char* command, Report& rep)
+vtkSmartPointer<vtkUnstructuredGrid> read_mesh_command(
+  const Args& a, const char* command, Report& rep)
 {
   if (a.positional.size() != 1)
     fail(std::string(command) + " takes one MESH", 2);
@@ -1061,7 +1090,8 @@ vtkSmartPointer<vtkUnstructuredGrid> read_mesh_command(const Args& a, const char
   vtkSmartPointer<vtkUnstructuredGrid> mesh = vtkUnstructuredGrid::SafeDownCast(d);
   if (!mesh || mesh->GetNumberOfCells() == 0)
     fail("'" + rep.input + "' is not a mesh with cells (a .vtu or legacy .vtk unstructured grid)");
-  rep.stages.push_back({ "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
+  rep.stages.push_back(
+    { "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
   rep.print_last_stage();
   return mesh;
 }
@@ -1097,7 +1127,8 @@ int cmd_refine(const Args& a)
   vtkNew<vtkBioMeshRefineHex> rh;
   vtkBioMeshRefineBase* r = hex ? static_cast<vtkBioMeshRefineBase*>(rh) : rt;
   r->SetInputData(mesh);
-  for (double m : a.has("--materials") ? to_list(a.get("--materials"), "--materials") : std::vector<double>())
+  for (double m :
+    a.has("--materials") ? to_list(a.get("--materials"), "--materials") : std::vector<double>())
     r->AddMaterial(int(m));
   if (a.has("--near"))
     for (const auto& s : a.options.at("--near"))
@@ -1113,13 +1144,15 @@ int cmd_refine(const Args& a)
   {
     const int n = to_int(a.get("--levels"), "--levels");
     if (n < 1 || n > (hex ? 4 : 8))
-      fail(std::string("--levels must be between 1 and ") + (hex ? "4 for hexes" : "8 for tets"), 2);
+      fail(
+        std::string("--levels must be between 1 and ") + (hex ? "4 for hexes" : "8 for tets"), 2);
     r->SetNumberOfLevels(n);
   }
   if (a.has("--scheme") || a.has("--smooth"))
   {
     if (!hex)
-      fail("--scheme and --smooth apply to hex meshes; tets are refined by longest-edge bisection", 2);
+      fail(
+        "--scheme and --smooth apply to hex meshes; tets are refined by longest-edge bisection", 2);
     const std::string sc = a.get("--scheme", "auto");
     if (sc == "auto")
       rh->SetScheme(vtkBioMeshRefineHex::AUTOMATIC);
@@ -1136,13 +1169,17 @@ int cmd_refine(const Args& a)
     run(rh.Get(), "refine");
   else
     run(rt.Get(), "refine");
-  vtkSmartPointer<vtkUnstructuredGrid> out = vtkUnstructuredGrid::SafeDownCast(r->GetOutputDataObject(0));
+  vtkSmartPointer<vtkUnstructuredGrid> out =
+    vtkUnstructuredGrid::SafeDownCast(r->GetOutputDataObject(0));
   Stage st{ "refine", seconds_since(t1),
-    { { "cells", double(out->GetNumberOfCells()) }, { "points", double(out->GetNumberOfPoints()) } } };
+    { { "cells", double(out->GetNumberOfCells()) },
+      { "points", double(out->GetNumberOfPoints()) } } };
   if (hex)
   {
-    st.counts.push_back({ "scheme_convex", rh->GetSchemeUsed() == vtkBioMeshRefineHex::CONVEX ? 1.0 : 0.0 });
-    rep.notes.push_back({ "scheme", rh->GetSchemeUsed() == vtkBioMeshRefineHex::CONVEX ? "convex" : "node" });
+    st.counts.push_back(
+      { "scheme_convex", rh->GetSchemeUsed() == vtkBioMeshRefineHex::CONVEX ? 1.0 : 0.0 });
+    rep.notes.push_back(
+      { "scheme", rh->GetSchemeUsed() == vtkBioMeshRefineHex::CONVEX ? "convex" : "node" });
   }
   rep.stages.push_back(st);
   rep.print_last_stage();
@@ -1170,10 +1207,11 @@ int cmd_export(const Args& a)
   vtkUnstructuredGrid* mesh = vtkUnstructuredGrid::SafeDownCast(d);
   if (!mesh)
     fail("'" + rep.input + "' is not an unstructured grid");
-  rep.stages.push_back({ "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
+  rep.stages.push_back(
+    { "read", seconds_since(t0), { { "cells", double(mesh->GetNumberOfCells()) } } });
   rep.print_last_stage();
   if (vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO &&
-    biomesh::io::extension(rep.output) != ".vtu" && biomesh::io::extension(rep.output) != ".vtk")
+      biomesh::io::extension(rep.output) != ".vtu" && biomesh::io::extension(rep.output) != ".vtk")
     fail("export writes .msh, .inp, .mesh, .node, .exo, .stl, .off, .vtp, .vtu or .vtk", 2);
   write_output(mesh, rep.output, rep, &a);
   return 0;
@@ -1189,8 +1227,10 @@ int cmd_hex(const Args& a)
   if (a.positional.size() > 1 || (a.positional.empty() && !surfaces))
     fail("hex takes one LABELS volume, or --surface S.vtp with --cell-size H", 2);
   const std::string ext = biomesh::io::extension(rep.output);
-  if (ext != ".vtu" && ext != ".vtk" && vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO)
-    fail("hex writes .vtu, .vtk, .msh, .inp, .mesh, .exo, .stl, .off or .vtp, not '" + ext + "'", 2);
+  if (ext != ".vtu" && ext != ".vtk" &&
+      vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO)
+    fail(
+      "hex writes .vtu, .vtk, .msh, .inp, .mesh, .exo, .stl, .off or .vtp, not '" + ext + "'", 2);
   vtkSmartPointer<vtkUnstructuredGrid> mesh;
   if (!a.positional.empty())
   {
@@ -1211,7 +1251,8 @@ int cmd_hex(const Args& a)
     run(hx.Get(), "hex from labels");
     mesh = hx->GetOutput();
     rep.stages.push_back({ "hex from labels", seconds_since(t0),
-      { { "hexes", double(mesh->GetNumberOfCells()) }, { "points", double(mesh->GetNumberOfPoints()) } } });
+      { { "hexes", double(mesh->GetNumberOfCells()) },
+        { "points", double(mesh->GetNumberOfPoints()) } } });
     rep.print_last_stage();
   }
   if (surfaces)
@@ -1280,7 +1321,8 @@ int cmd_hex(const Args& a)
       ins->SetSide1Label(int(i) + 1);
       ins->SetSide2Label(i == 0 ? 0 : -1);
       if (i == 0 && keep != "both")
-        ins->SetKeep(keep == "inside" ? vtkBioMeshHexLayerInsertion::KEEP_SIDE1 : vtkBioMeshHexLayerInsertion::KEEP_SIDE2);
+        ins->SetKeep(keep == "inside" ? vtkBioMeshHexLayerInsertion::KEEP_SIDE1
+                                      : vtkBioMeshHexLayerInsertion::KEEP_SIDE2);
       if (a.has("--no-improve"))
         ins->ImproveOff();
       if (a.has("--offset"))
@@ -1292,7 +1334,8 @@ int cmd_hex(const Args& a)
       run(ins.Get(), "hex layer insertion");
       mesh = ins->GetOutput();
       rep.stages.push_back({ "layers along " + files[i], seconds_since(t0),
-        { { "hexes", double(mesh->GetNumberOfCells()) }, { "points", double(mesh->GetNumberOfPoints()) } } });
+        { { "hexes", double(mesh->GetNumberOfCells()) },
+          { "points", double(mesh->GetNumberOfPoints()) } } });
       rep.print_last_stage();
     }
   }
@@ -1376,8 +1419,8 @@ void use_huge_pages(char** argv)
   if (tunables.find("glibc.malloc.hugetlb") != std::string::npos)
     return; // set by the user, or by this function before the exec
   tunables += std::string(tunables.empty() ? "" : ":") + "glibc.malloc.hugetlb=1";
-  for (const char* kv : { "glibc.malloc.mmap_threshold=33554432", "glibc.malloc.trim_threshold=8589934592",
-         "glibc.malloc.top_pad=67108864" })
+  for (const char* kv : { "glibc.malloc.mmap_threshold=33554432",
+         "glibc.malloc.trim_threshold=8589934592", "glibc.malloc.top_pad=67108864" })
     if (tunables.find(std::string(kv, std::strchr(kv, '=') - kv)) == std::string::npos)
       tunables += std::string(":") + kv;
   if (setenv("GLIBC_TUNABLES", tunables.c_str(), 1) != 0)
@@ -1397,15 +1440,16 @@ int main(int argc, char** argv)
   // ParaView's VTK defaults to the Sequential SMP backend; use threads unless the user chose.
   if (!std::getenv("VTK_SMP_BACKEND_IN_USE"))
     vtkSMPTools::SetBackend("STDThread");
-  const std::map<std::string, bool> common = { { "--threads", true }, { "--memory-limit", true }, { "--verbose", false },
-    { "-o", true }, { "--report", true }, { "--help", false }, { "-h", false } };
+  const std::map<std::string, bool> common = { { "--threads", true }, { "--memory-limit", true },
+    { "--verbose", false }, { "-o", true }, { "--report", true }, { "--help", false },
+    { "-h", false } };
   std::map<std::string, bool> known = common;
   const std::string cmd = argc > 1 ? argv[1] : "";
   if (cmd == "tet" || cmd == "surface")
   {
-    for (const char* k :
-      { "--resample", "--background", "--keep", "--fair-iterations", "--decimate", "--decimate-min-angle", "--decimate-finish-angle", "--decimate-max-edge", "--extract",
-        "--nets-iterations" })
+    for (const char* k : { "--resample", "--background", "--keep", "--fair-iterations",
+           "--decimate", "--decimate-min-angle", "--decimate-finish-angle", "--decimate-max-edge",
+           "--extract", "--nets-iterations" })
       known[k] = true;
     known["--remesh"] = true;
     known["--remesh-adaptivity"] = true;
@@ -1415,7 +1459,8 @@ int main(int argc, char** argv)
   }
   if (cmd == "tet")
   {
-    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point", "--electrode", "--gradation", "--material-size", "--interior-size",
+    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point",
+           "--electrode", "--gradation", "--material-size", "--interior-size",
            "--tetgen-time-limit", "--bins", "--lattice-spacing", "--lattice-clearance" })
       known[k] = true;
     known["--keep-boundary"] = false;
@@ -1441,7 +1486,8 @@ int main(int argc, char** argv)
   }
   if (cmd == "refine")
   {
-    for (const char* k : { "--materials", "--near", "--mark-array", "--levels", "--scheme", "--bins" })
+    for (const char* k :
+      { "--materials", "--near", "--mark-array", "--levels", "--scheme", "--bins" })
       known[k] = true;
     known["--smooth"] = false;
   }
@@ -1451,8 +1497,8 @@ int main(int argc, char** argv)
   if (cmd == "hex")
   {
     for (const char* k : { "--resample", "--background", "--keep", "--surface", "--cell-size",
-           "--intersected", "--bins", "--method", "--iterations", "--msh-version", "--split-interface",
-           "--offset", "--rings" })
+           "--intersected", "--bins", "--method", "--iterations", "--msh-version",
+           "--split-interface", "--offset", "--rings" })
       known[k] = true;
     for (const char* k : { "--improve", "--no-improve", "--fixed-surface", "--per-interface" })
       known[k] = false;

@@ -3,6 +3,7 @@
 #include "phantom.h"
 
 #include <vtkAlgorithm.h>
+#include <vtkByteSwap.h>
 #include <vtkCallbackCommand.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
@@ -11,20 +12,19 @@
 #include <vtkDataSetWriter.h>
 #include <vtkExecutive.h>
 #include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
 #include <vtkMetaImageReader.h>
 #include <vtkMetaImageWriter.h>
 #include <vtkNIFTIImageReader.h>
 #include <vtkNIFTIImageWriter.h>
 #include <vtkNew.h>
 #include <vtkNrrdReader.h>
-#include <vtkByteSwap.h>
-#include <vtkInformation.h>
-#include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
+#include <vtkPolyData.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
-#include <vtkPolyData.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLImageDataReader.h>
 #include <vtkXMLImageDataWriter.h>
@@ -161,18 +161,21 @@ protected:
     vtkInformation* outInfo = outputVector->GetInformationObject(0);
     int ext[6];
     outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), ext);
-    const bool simple = this->Encoding == ENCODING_RAW && this->FileDimensionality == 3 &&
+    const bool simple =
+      this->Encoding == ENCODING_RAW && this->FileDimensionality == 3 &&
       this->DataFiles->GetNumberOfValues() <= 1 && !this->Transform && this->FileLowerLeft &&
       this->DataMask == static_cast<vtkTypeUInt64>(~0ULL) && this->DataVOI[0] == 0 &&
       this->DataVOI[1] == 0 && this->DataVOI[2] == 0 && this->DataVOI[3] == 0 &&
-      this->DataVOI[4] == 0 && this->DataVOI[5] == 0 &&
-      std::equal(ext, ext + 6, this->DataExtent);
+      this->DataVOI[4] == 0 && this->DataVOI[5] == 0 && std::equal(ext, ext + 6, this->DataExtent);
     if (!simple)
       return this->Superclass::RequestData(request, inputVector, outputVector);
-    const std::string file =
-      this->DataFiles->GetNumberOfValues() == 1 ? this->DataFiles->GetValue(0) : std::string(this->FileName);
-    const unsigned long header = this->DataFiles->GetNumberOfValues() == 1 ? 0 : this->GetHeaderSize(0);
-    vtkImageData* out = this->AllocateOutputData(outInfo->Get(vtkDataObject::DATA_OBJECT()), outInfo);
+    const std::string file = this->DataFiles->GetNumberOfValues() == 1
+                               ? this->DataFiles->GetValue(0)
+                               : std::string(this->FileName);
+    const unsigned long header =
+      this->DataFiles->GetNumberOfValues() == 1 ? 0 : this->GetHeaderSize(0);
+    vtkImageData* out =
+      this->AllocateOutputData(outInfo->Get(vtkDataObject::DATA_OBJECT()), outInfo);
     if (!out || !out->GetPointData()->GetScalars())
     {
       vtkErrorMacro("could not allocate the image");
@@ -188,7 +191,7 @@ protected:
       return 0;
     }
     const bool ok = std::fseek(f, long(header), SEEK_SET) == 0 &&
-      std::fread(a->GetVoidPointer(0), 1, bytes, f) == bytes;
+                    std::fread(a->GetVoidPointer(0), 1, bytes, f) == bytes;
     std::fclose(f);
     if (!ok)
     {
@@ -196,7 +199,8 @@ protected:
       return 0;
     }
     if (this->SwapBytes && a->GetDataTypeSize() > 1)
-      vtkByteSwap::SwapVoidRange(a->GetVoidPointer(0), int(a->GetNumberOfValues()), a->GetDataTypeSize());
+      vtkByteSwap::SwapVoidRange(
+        a->GetVoidPointer(0), int(a->GetNumberOfValues()), a->GetDataTypeSize());
     return 1;
   }
 };
@@ -209,7 +213,8 @@ vtkSmartPointer<vtkNrrdReader> make_nrrd_reader(bool fast)
   return vtkSmartPointer<vtkNrrdReader>::New();
 }
 
-vtkSmartPointer<vtkImageData> read_label_image(const std::string& spec, std::string& error, bool fast_nrrd)
+vtkSmartPointer<vtkImageData> read_label_image(
+  const std::string& spec, std::string& error, bool fast_nrrd)
 {
   if (spec.rfind("phantom:", 0) == 0)
   {

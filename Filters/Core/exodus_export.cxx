@@ -37,7 +37,7 @@ struct ExodusFile
       int err = 0;
       ex_get_err(&msg, &func, &err);
       throw std::runtime_error("writing the Exodus file '" + path + "' failed at " + what + ": " +
-        (msg && *msg ? msg : "unknown error"));
+                               (msg && *msg ? msg : "unknown error"));
     }
   }
 };
@@ -106,8 +106,8 @@ void write_exodus(const VolumeMesh& m, const std::string& path, const ExportOpti
   for (const auto& b : blocks)
   {
     const int64_t id = blockId[b.first];
-    f.check(ex_put_block(f.id, EX_ELEM_BLOCK, id, tets ? "TETRA4" : "HEX8", int64_t(b.second.size()),
-              nv, 0, 0, 0),
+    f.check(ex_put_block(f.id, EX_ELEM_BLOCK, id, tets ? "TETRA4" : "HEX8",
+              int64_t(b.second.size()), nv, 0, 0, 0),
       "ex_put_block");
     // Exodus TETRA4 and HEX8 use VTK's node order.
     std::vector<int64_t> conn;
@@ -118,7 +118,8 @@ void write_exodus(const VolumeMesh& m, const std::string& path, const ExportOpti
     f.check(ex_put_conn(f.id, EX_ELEM_BLOCK, id, conn.data(), nullptr, nullptr), "ex_put_conn");
     names.push_back(material_name(b.first, o));
   }
-  auto put_names = [&](ex_entity_type type, const char* what) {
+  auto put_names = [&](ex_entity_type type, const char* what)
+  {
     std::vector<char*> p;
     for (std::string& n : names)
       p.push_back(&n[0]);
@@ -141,8 +142,10 @@ void write_exodus(const VolumeMesh& m, const std::string& path, const ExportOpti
       for (int64_t v : fc->verts)
         nodes.push_back(v + 1);
     }
-    f.check(ex_put_set_param(f.id, EX_SIDE_SET, setId, int64_t(elems.size()), 0), "ex_put_set_param (side set)");
-    f.check(ex_put_set(f.id, EX_SIDE_SET, setId, elems.data(), sides.data()), "ex_put_set (side set)");
+    f.check(ex_put_set_param(f.id, EX_SIDE_SET, setId, int64_t(elems.size()), 0),
+      "ex_put_set_param (side set)");
+    f.check(
+      ex_put_set(f.id, EX_SIDE_SET, setId, elems.data(), sides.data()), "ex_put_set (side set)");
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
     nodeSets.push_back(std::move(nodes));
@@ -154,7 +157,8 @@ void write_exodus(const VolumeMesh& m, const std::string& path, const ExportOpti
   setId = 1;
   for (const auto& nodes : nodeSets)
   {
-    f.check(ex_put_set_param(f.id, EX_NODE_SET, setId, int64_t(nodes.size()), 0), "ex_put_set_param (node set)");
+    f.check(ex_put_set_param(f.id, EX_NODE_SET, setId, int64_t(nodes.size()), 0),
+      "ex_put_set_param (node set)");
     f.check(ex_put_set(f.id, EX_NODE_SET, setId, nodes.data(), nullptr), "ex_put_set (node set)");
     ++setId;
   }

@@ -190,8 +190,10 @@ int64_t keep_small_bubbles(const SurfaceMesh& in, const SurfaceFeatures& F, Surf
     for (int i = 0; i < 3; ++i)
       if (F.kind[size_t(t[i])] != VertexKind::Sheet)
         c.bubble = false;
-    c.before += vol6(in.points.data() + 3 * t[0], in.points.data() + 3 * t[1], in.points.data() + 3 * t[2]);
-    c.after += vol6(out.points.data() + 3 * t[0], out.points.data() + 3 * t[1], out.points.data() + 3 * t[2]);
+    c.before +=
+      vol6(in.points.data() + 3 * t[0], in.points.data() + 3 * t[1], in.points.data() + 3 * t[2]);
+    c.after += vol6(
+      out.points.data() + 3 * t[0], out.points.data() + 3 * t[1], out.points.data() + 3 * t[2]);
   }
   std::vector<char> restore(static_cast<size_t>(nv), 0);
   int64_t kept = 0;
@@ -211,12 +213,14 @@ int64_t keep_small_bubbles(const SurfaceMesh& in, const SurfaceFeatures& F, Surf
   if (kept)
     for (int64_t v = 0; v < nv; ++v)
       if (restore[size_t(find(v))])
-        std::copy(in.points.begin() + 3 * v, in.points.begin() + 3 * v + 3, out.points.begin() + 3 * v);
+        std::copy(
+          in.points.begin() + 3 * v, in.points.begin() + 3 * v + 3, out.points.begin() + 3 * v);
   return kept;
 }
 
-int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F, const std::vector<uint8_t>& movable,
-  const std::vector<uint8_t>& reverted, const std::vector<char>& preexisting, SurfaceMesh& out)
+int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
+  const std::vector<uint8_t>& movable, const std::vector<uint8_t>& reverted,
+  const std::vector<char>& preexisting, SurfaceMesh& out)
 {
   std::vector<int64_t> rv;
   for (int64_t v = 0; v < in.point_count(); ++v)
@@ -228,7 +232,8 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F, const
   std::vector<uint8_t> held(size_t(in.point_count()), 0);
   std::vector<int64_t> query;
   for (int64_t v : rv)
-    for (int64_t k = F.vertex_face_offsets[size_t(v)]; k < F.vertex_face_offsets[size_t(v + 1)]; ++k)
+    for (int64_t k = F.vertex_face_offsets[size_t(v)]; k < F.vertex_face_offsets[size_t(v + 1)];
+         ++k)
       query.push_back(F.vertex_faces[size_t(k)]);
   std::sort(query.begin(), query.end());
   query.erase(std::unique(query.begin(), query.end()), query.end());
@@ -260,7 +265,8 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F, const
             c[a] /= double(std::max<int64_t>(e - b, 1));
         }
         for (int a = 0; a < 3; ++a)
-          next[size_t(3 * v + a)] = out.points[size_t(3 * v + a)] + 0.5 * (c[a] - out.points[size_t(3 * v + a)]);
+          next[size_t(3 * v + a)] =
+            out.points[size_t(3 * v + a)] + 0.5 * (c[a] - out.points[size_t(3 * v + a)]);
       }
       out.points.swap(next);
     }
@@ -311,7 +317,9 @@ SurfaceMesh fair(
   {
     const int64_t* t = input.faces.data() + 3 * f;
     if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2])
-      throw InvalidInputError("face " + std::to_string(f) + " repeats a point (degenerate); remove it with BioMesh Edit Surface first");
+      throw InvalidInputError(
+        "face " + std::to_string(f) +
+        " repeats a point (degenerate); remove it with BioMesh Edit Surface first");
   }
 
   // Ear flips first (connectivity only; materials and orientation kept).

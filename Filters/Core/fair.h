@@ -48,7 +48,7 @@ struct FairReport
   int64_t reverted_vertices = 0; ///< moves undone to avoid intersections
   int reverted_rounds = 0;
   int64_t resmoothed_vertices = 0; ///< of those, smoothed again by plain averaging (no fold)
-  int64_t ear_flips = 0; ///< chords flipped so that no triangle has two curve edges
+  int64_t ear_flips = 0;           ///< chords flipped so that no triangle has two curve edges
   /// Closed components of one material pair without junctions (e.g. a stray voxel) that the
   /// fairing would have shrunk to less than half their volume: kept as they were.
   int64_t kept_bubbles = 0;

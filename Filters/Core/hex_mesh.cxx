@@ -25,8 +25,8 @@ constexpr double kPi = 3.14159265358979323846;
 // VTK hex faces, outward for positive cells.
 const int kHexFace[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 },
   { 0, 3, 2, 1 }, { 4, 5, 6, 7 } };
-const int kHexEdge[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
-  { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
+const int kHexEdge[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 }, { 6, 7 },
+  { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
 
 std::string where(const V3& p)
 {
@@ -139,7 +139,8 @@ std::vector<int64_t> hex_face_neighbours(const VolumeMesh& m)
         }
     });
   std::sort(f.begin(), f.end(),
-    [](const Face6& a, const Face6& b) { return a.key != b.key ? a.key < b.key : a.cell < b.cell; });
+    [](const Face6& a, const Face6& b)
+    { return a.key != b.key ? a.key < b.key : a.cell < b.cell; });
   std::vector<int64_t> nbr(size_t(6 * nc), -1);
   for (size_t i = 0; i < f.size();)
   {
@@ -148,7 +149,8 @@ std::vector<int64_t> hex_face_neighbours(const VolumeMesh& m)
       ++j;
     if (j - i > 2)
       throw InvalidInputError("the hex mesh is not conformal: a face is shared by " +
-        std::to_string(j - i) + " hexes (cell " + std::to_string(f[i].cell) + ")");
+                              std::to_string(j - i) + " hexes (cell " + std::to_string(f[i].cell) +
+                              ")");
     if (j - i == 2)
     {
       nbr[size_t(6 * f[i].cell + f[i].face)] = f[i + 1].cell;
@@ -352,8 +354,8 @@ VolumeMesh regular_hex_grid(
     total *= n[size_t(a)];
   }
   if (total > 200000000)
-    throw InvalidInputError("the grid would have " + std::to_string(total) +
-      " hexes (cell size too small for the box)");
+    throw InvalidInputError(
+      "the grid would have " + std::to_string(total) + " hexes (cell size too small for the box)");
   LabelVolume v;
   v.dims = n;
   v.spacing = s;
@@ -370,7 +372,8 @@ SurfaceMesh bumpy_ellipsoid(const std::array<double, 3>& c, const std::array<dou
 {
   if (subdivisions < 0 || subdivisions > 9)
     throw InvalidInputError("subdivisions must be between 0 and 9");
-  check_memory("an ellipsoid of " + std::to_string(20.0 * std::pow(4.0, subdivisions)) + " triangles",
+  check_memory(
+    "an ellipsoid of " + std::to_string(20.0 * std::pow(4.0, subdivisions)) + " triangles",
     20.0 * std::pow(4.0, subdivisions) * 120.0);
   if (!(r[0] > 0 && r[1] > 0 && r[2] > 0))
     throw InvalidInputError("the radii must be positive");
@@ -381,9 +384,9 @@ SurfaceMesh bumpy_ellipsoid(const std::array<double, 3>& c, const std::array<dou
     { 0, 1, t }, { 0, -1, -t }, { 0, 1, -t }, { t, 0, -1 }, { t, 0, 1 }, { -t, 0, -1 },
     { -t, 0, 1 } };
   std::vector<std::array<int64_t, 3>> f = { { 0, 11, 5 }, { 0, 5, 1 }, { 0, 1, 7 }, { 0, 7, 10 },
-    { 0, 10, 11 }, { 1, 5, 9 }, { 5, 11, 4 }, { 11, 10, 2 }, { 10, 7, 6 }, { 7, 1, 8 },
-    { 3, 9, 4 }, { 3, 4, 2 }, { 3, 2, 6 }, { 3, 6, 8 }, { 3, 8, 9 }, { 4, 9, 5 }, { 2, 4, 11 },
-    { 6, 2, 10 }, { 8, 6, 7 }, { 9, 8, 1 } };
+    { 0, 10, 11 }, { 1, 5, 9 }, { 5, 11, 4 }, { 11, 10, 2 }, { 10, 7, 6 }, { 7, 1, 8 }, { 3, 9, 4 },
+    { 3, 4, 2 }, { 3, 2, 6 }, { 3, 6, 8 }, { 3, 8, 9 }, { 4, 9, 5 }, { 2, 4, 11 }, { 6, 2, 10 },
+    { 8, 6, 7 }, { 9, 8, 1 } };
   for (V3& p : v)
     p = geom::mul(p, 1.0 / geom::norm(p));
   for (int s = 0; s < subdivisions; ++s)
@@ -418,8 +421,8 @@ SurfaceMesh bumpy_ellipsoid(const std::array<double, 3>& c, const std::array<dou
   s.verts_per_face = 3;
   for (const V3& u : v)
   {
-    const double k =
-      1.0 + amplitude * std::sin(frequency * u[0]) * std::sin(frequency * u[1]) * std::sin(frequency * u[2]);
+    const double k = 1.0 + amplitude * std::sin(frequency * u[0]) * std::sin(frequency * u[1]) *
+                             std::sin(frequency * u[2]);
     for (int a = 0; a < 3; ++a)
       s.points.push_back(c[size_t(a)] + r[size_t(a)] * k * u[size_t(a)]);
   }
@@ -460,14 +463,16 @@ TriangleLocator::TriangleLocator(const SurfaceMesh& s)
     }
   double edge = 0;
   for (int64_t f = 0; f < nf; ++f)
-    edge += geom::norm(geom::sub(point(s.points, s.faces[size_t(3 * f)]), point(s.points, s.faces[size_t(3 * f + 1)])));
+    edge += geom::norm(geom::sub(
+      point(s.points, s.faces[size_t(3 * f)]), point(s.points, s.faces[size_t(3 * f + 1)])));
   edge /= double(nf);
   const double diag = geom::norm(geom::sub(Hi, Lo));
   Cell = std::max({ 2.0 * edge, diag / 256.0, 1e-12 * (diag + 1.0) });
   for (int a = 0; a < 3; ++a)
   {
     Origin[size_t(a)] = Lo[size_t(a)] - 0.5 * Cell;
-    N[size_t(a)] = std::max<int64_t>(1, int64_t(std::ceil((Hi[size_t(a)] - Origin[size_t(a)]) / Cell)) + 1);
+    N[size_t(a)] =
+      std::max<int64_t>(1, int64_t(std::ceil((Hi[size_t(a)] - Origin[size_t(a)]) / Cell)) + 1);
   }
   const int64_t ncell = N[0] * N[1] * N[2];
   Off.assign(size_t(ncell + 1), 0);
@@ -505,7 +510,8 @@ TriangleLocator::TriangleLocator(const SurfaceMesh& s)
   std::map<std::pair<int64_t, int64_t>, V3> en;
   for (int64_t f = 0; f < nf; ++f)
   {
-    const int64_t id[3] = { s.faces[size_t(3 * f)], s.faces[size_t(3 * f + 1)], s.faces[size_t(3 * f + 2)] };
+    const int64_t id[3] = { s.faces[size_t(3 * f)], s.faces[size_t(3 * f + 1)],
+      s.faces[size_t(3 * f + 2)] };
     const V3 p[3] = { point(s.points, id[0]), point(s.points, id[1]), point(s.points, id[2]) };
     V3 n = geom::cross(geom::sub(p[1], p[0]), geom::sub(p[2], p[0]));
     const double l = geom::norm(n);
@@ -515,9 +521,12 @@ TriangleLocator::TriangleLocator(const SurfaceMesh& s)
     {
       const V3 u = geom::sub(p[(i + 1) % 3], p[i]), w = geom::sub(p[(i + 2) % 3], p[i]);
       const double lu = geom::norm(u), lw = geom::norm(w);
-      const double ang = lu > 0 && lw > 0 ? std::acos(std::max(-1.0, std::min(1.0, geom::dot(u, w) / (lu * lw)))) : 0;
+      const double ang = lu > 0 && lw > 0
+                           ? std::acos(std::max(-1.0, std::min(1.0, geom::dot(u, w) / (lu * lw))))
+                           : 0;
       VertexNormal[size_t(id[i])] = geom::add(VertexNormal[size_t(id[i])], geom::mul(n, ang));
-      const auto key = std::make_pair(std::min(id[i], id[(i + 1) % 3]), std::max(id[i], id[(i + 1) % 3]));
+      const auto key =
+        std::make_pair(std::min(id[i], id[(i + 1) % 3]), std::max(id[i], id[(i + 1) % 3]));
       V3& e = en[key];
       e = geom::add(e, n);
     }
@@ -530,10 +539,12 @@ void TriangleLocator::cell_range(const std::array<double, 3>& lo, const std::arr
 {
   for (int k = 0; k < 3; ++k)
   {
-    a[size_t(k)] = std::max<int64_t>(0, std::min<int64_t>(N[size_t(k)] - 1,
-      int64_t(std::floor((lo[size_t(k)] - Origin[size_t(k)]) / Cell))));
-    b[size_t(k)] = std::max<int64_t>(0, std::min<int64_t>(N[size_t(k)] - 1,
-      int64_t(std::floor((hi[size_t(k)] - Origin[size_t(k)]) / Cell))));
+    a[size_t(k)] =
+      std::max<int64_t>(0, std::min<int64_t>(N[size_t(k)] - 1,
+                             int64_t(std::floor((lo[size_t(k)] - Origin[size_t(k)]) / Cell))));
+    b[size_t(k)] =
+      std::max<int64_t>(0, std::min<int64_t>(N[size_t(k)] - 1,
+                             int64_t(std::floor((hi[size_t(k)] - Origin[size_t(k)]) / Cell))));
   }
 }
 
@@ -569,8 +580,8 @@ std::array<double, 3> TriangleLocator::closest(
             const int64_t f = Ids[size_t(q)];
             int feature;
             const V3 p = closest_on_triangle(x, point(S.points, S.faces[size_t(3 * f)]),
-              point(S.points, S.faces[size_t(3 * f + 1)]), point(S.points, S.faces[size_t(3 * f + 2)]),
-              feature);
+              point(S.points, S.faces[size_t(3 * f + 1)]),
+              point(S.points, S.faces[size_t(3 * f + 2)]), feature);
             const double dd = geom::norm(geom::sub(p, x));
             if (dd < best || (dd == best && f < bestF))
             {
@@ -602,8 +613,8 @@ std::array<double, 3> TriangleLocator::closest(
       const int64_t b = bestFeature == 4 ? id[1] : bestFeature == 5 ? id[2] : id[2];
       const auto key = std::make_pair(std::min(a, b), std::max(a, b));
       auto it = std::lower_bound(EdgeNormal.begin(), EdgeNormal.end(), key,
-        [](const std::pair<std::pair<int64_t, int64_t>, V3>& e, const std::pair<int64_t, int64_t>& k)
-        { return e.first < k; });
+        [](const std::pair<std::pair<int64_t, int64_t>, V3>& e,
+          const std::pair<int64_t, int64_t>& k) { return e.first < k; });
       if (it != EdgeNormal.end() && it->first == key)
         n = it->second;
     }
@@ -613,7 +624,8 @@ std::array<double, 3> TriangleLocator::closest(
   return bestP;
 }
 
-bool TriangleLocator::segment_hits(const std::array<double, 3>& a, const std::array<double, 3>& b) const
+bool TriangleLocator::segment_hits(
+  const std::array<double, 3>& a, const std::array<double, 3>& b) const
 {
   V3 lo, hi;
   for (int k = 0; k < 3; ++k)
@@ -633,12 +645,13 @@ bool TriangleLocator::segment_hits(const std::array<double, 3>& a, const std::ar
         for (int64_t q = Off[size_t(c)]; q < Off[size_t(c + 1)]; ++q)
         {
           const int64_t f = Ids[size_t(q)];
-          const V3 p0 = point(S.points, S.faces[size_t(3 * f)]), p1 = point(S.points, S.faces[size_t(3 * f + 1)]),
+          const V3 p0 = point(S.points, S.faces[size_t(3 * f)]),
+                   p1 = point(S.points, S.faces[size_t(3 * f + 1)]),
                    p2 = point(S.points, S.faces[size_t(3 * f + 2)]);
           bool out = false;
           for (int ax = 0; ax < 3 && !out; ++ax)
             out = std::max({ p0[size_t(ax)], p1[size_t(ax)], p2[size_t(ax)] }) < lo[size_t(ax)] ||
-              std::min({ p0[size_t(ax)], p1[size_t(ax)], p2[size_t(ax)] }) > hi[size_t(ax)];
+                  std::min({ p0[size_t(ax)], p1[size_t(ax)], p2[size_t(ax)] }) > hi[size_t(ax)];
           if (!out && segment_triangle(a, b, p0, p1, p2))
             return true;
         }
@@ -646,7 +659,8 @@ bool TriangleLocator::segment_hits(const std::array<double, 3>& a, const std::ar
   return false;
 }
 
-bool TriangleLocator::vertex_in_box(const std::array<double, 3>& lo, const std::array<double, 3>& hi) const
+bool TriangleLocator::vertex_in_box(
+  const std::array<double, 3>& lo, const std::array<double, 3>& hi) const
 {
   for (int k = 0; k < 3; ++k)
     if (hi[size_t(k)] < Lo[size_t(k)] || lo[size_t(k)] > Hi[size_t(k)])
@@ -664,7 +678,8 @@ bool TriangleLocator::vertex_in_box(const std::array<double, 3>& lo, const std::
           for (int v = 0; v < 3; ++v)
           {
             const V3 p = point(S.points, S.faces[size_t(3 * f + v)]);
-            if (p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] && p[2] <= hi[2])
+            if (p[0] >= lo[0] && p[0] <= hi[0] && p[1] >= lo[1] && p[1] <= hi[1] && p[2] >= lo[2] &&
+                p[2] <= hi[2])
               return true;
           }
         }
@@ -683,7 +698,8 @@ double TriangleLocator::winding_number(const std::array<double, 3>& x) const
     const V3 c = geom::sub(point(S.points, S.faces[size_t(3 * f + 2)]), x);
     const double la = geom::norm(a), lb = geom::norm(b), lc = geom::norm(c);
     const double num = geom::dot(a, geom::cross(b, c));
-    const double den = la * lb * lc + geom::dot(a, b) * lc + geom::dot(a, c) * lb + geom::dot(b, c) * la;
+    const double den =
+      la * lb * lc + geom::dot(a, b) * lc + geom::dot(a, c) * lb + geom::dot(b, c) * la;
     sum += 2.0L * std::atan2((long double)num, (long double)den);
   }
   return double(sum / (4.0L * kPi));
@@ -716,7 +732,8 @@ double hex_volume(const double p[8][3])
           }
         }
         const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
-          J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) + J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+                           J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+                           J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
         vol += det / 8.0;
       }
   return vol;
@@ -732,7 +749,8 @@ struct Quad
 };
 
 // The interface quads between the two sides (faces of a side-1 hex whose neighbour is side 2).
-std::vector<Quad> interface_quads(const VolumeMesh& m, const std::vector<int64_t>& nbr, const std::vector<uint8_t>& side)
+std::vector<Quad> interface_quads(
+  const VolumeMesh& m, const std::vector<int64_t>& nbr, const std::vector<uint8_t>& side)
 {
   std::vector<Quad> q;
   for (int64_t c = 0; c < m.cell_count(); ++c)
@@ -865,7 +883,8 @@ Topo quad_topology(const std::vector<Quad>& quads)
   t.euler = int64_t(verts.size()) - int64_t(ue.size()) + int64_t(quads.size());
   std::vector<int64_t> parent(verts.size());
   std::iota(parent.begin(), parent.end(), 0);
-  auto idx = [&](int64_t v) { return int64_t(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin()); };
+  auto idx = [&](int64_t v)
+  { return int64_t(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin()); };
   auto find = [&](int64_t x)
   {
     while (parent[size_t(x)] != x)
@@ -907,7 +926,8 @@ Topo triangle_topology(const SurfaceMesh& s)
   t.euler = int64_t(verts.size()) - int64_t(ue.size()) + s.face_count();
   std::vector<int64_t> parent(verts.size());
   std::iota(parent.begin(), parent.end(), 0);
-  auto idx = [&](int64_t v) { return int64_t(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin()); };
+  auto idx = [&](int64_t v)
+  { return int64_t(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin()); };
   auto find = [&](int64_t x)
   {
     while (parent[size_t(x)] != x)
@@ -939,7 +959,8 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
   validate_hexes(in);
   // The grid's copies (sides, layers, result), neighbour tables and the improvement state:
   // measured ~1 kB per grid hex at peak.
-  check_memory("hex layer insertion into " + std::to_string(in.cell_count()) + " hexes", 1100.0 * double(in.cell_count()));
+  check_memory("hex layer insertion into " + std::to_string(in.cell_count()) + " hexes",
+    1100.0 * double(in.cell_count()));
   if (surface.verts_per_face != 3)
     throw InvalidInputError("the surface must be made of triangles");
   if (surface.face_count() == 0)
@@ -948,7 +969,8 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     throw InvalidInputError("the layer offset must be between 0 and 0.5 of the hex size");
   for (int64_t v : surface.faces)
     if (v < 0 || v >= surface.point_count())
-      throw InvalidInputError("a surface triangle uses point id " + std::to_string(v) + ", out of range");
+      throw InvalidInputError(
+        "a surface triangle uses point id " + std::to_string(v) + ", out of range");
   const TriangleLocator loc(surface);
   // The surface must reach into the grid.
   V3 glo = point(in.points, 0), ghi = glo;
@@ -960,8 +982,9 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     }
   for (int a = 0; a < 3; ++a)
     if (loc.upper()[size_t(a)] < glo[size_t(a)] || loc.lower()[size_t(a)] > ghi[size_t(a)])
-      throw InvalidInputError("the surface (box " + where(loc.lower()) + " - " + where(loc.upper()) +
-        ") lies outside the hex grid (box " + where(glo) + " - " + where(ghi) + ")");
+      throw InvalidInputError("the surface (box " + where(loc.lower()) + " - " +
+                              where(loc.upper()) + ") lies outside the hex grid (box " +
+                              where(glo) + " - " + where(ghi) + ")");
   if (P.check_intersections)
   {
     SurfaceCheckParams cp;
@@ -972,9 +995,11 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     if (!cr.intersecting_pairs.empty())
     {
       const auto& pr = cr.intersecting_pairs.front();
-      throw InvalidInputError("the surface intersects itself: " + std::to_string(cr.intersecting_pairs.size()) +
-        " pairs of triangles, e.g. triangles " + std::to_string(pr.first) + " and " + std::to_string(pr.second) +
-        " near " + where(point(surface.points, surface.faces[size_t(3 * pr.first)])));
+      throw InvalidInputError(
+        "the surface intersects itself: " + std::to_string(cr.intersecting_pairs.size()) +
+        " pairs of triangles, e.g. triangles " + std::to_string(pr.first) + " and " +
+        std::to_string(pr.second) + " near " +
+        where(point(surface.points, surface.faces[size_t(3 * pr.first)])));
     }
   }
   prog(0.05);
@@ -1005,7 +1030,8 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
         bool hit = false;
         bool near = true;
         for (int a = 0; a < 3; ++a)
-          near &= !(hi[size_t(a)] < loc.lower()[size_t(a)] || lo[size_t(a)] > loc.upper()[size_t(a)]);
+          near &=
+            !(hi[size_t(a)] < loc.lower()[size_t(a)] || lo[size_t(a)] > loc.upper()[size_t(a)]);
         if (near)
         {
           for (int k = 0; k < 12 && !hit; ++k)
@@ -1078,8 +1104,9 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
       side[size_t(c)] = band;
   auto count_side = [&](uint8_t s) { return int64_t(std::count(side.begin(), side.end(), s)); };
   if (count_side(other) == 0)
-    throw InvalidInputError(std::string("the grid is too coarse to resolve the surface: no hex lies "
-                                        "entirely on side ") +
+    throw InvalidInputError(
+      std::string("the grid is too coarse to resolve the surface: no hex lies "
+                  "entirely on side ") +
       (other == 1 ? "1 (inside)" : "2 (outside)") + " of it; use smaller hexes or a larger grid");
 
   lap(R.seconds_sides);
@@ -1130,8 +1157,9 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
       side[size_t(c)] = band;
     R.manifold_fixes += int64_t(flip.size());
     if (count_side(other) == 0)
-      throw InvalidInputError("the grid is too coarse to resolve the surface: making the hex interface a "
-                              "manifold consumed one side; use smaller hexes");
+      throw InvalidInputError(
+        "the grid is too coarse to resolve the surface: making the hex interface a "
+        "manifold consumed one side; use smaller hexes");
   }
   R.side1 = count_side(1);
   R.side2 = count_side(2);
@@ -1145,17 +1173,19 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     std::vector<int64_t> badV;
     nonmanifold(quads, badE, badV);
     if (!badE.empty() || !badV.empty())
-      throw InvalidInputError("the grid is too coarse to resolve the surface: the hex interface stays "
-                              "non-manifold near " +
+      throw InvalidInputError(
+        "the grid is too coarse to resolve the surface: the hex interface stays "
+        "non-manifold near " +
         where(point(in.points, badE.empty() ? badV[0] : badE[0].first)));
     const Topo qt = quad_topology(quads);
-    if (R.closed_surface && (qt.boundary_edges != 0 || qt.components != stopo.components || qt.euler != stopo.euler))
+    if (R.closed_surface &&
+        (qt.boundary_edges != 0 || qt.components != stopo.components || qt.euler != stopo.euler))
     {
       std::ostringstream s;
       s << "the grid is too coarse to resolve the surface: the hex interface has " << qt.components
-        << " component(s) and Euler characteristic " << qt.euler << (qt.boundary_edges ? " (open)" : "")
-        << ", the surface " << stopo.components << " and " << stopo.euler
-        << "; use smaller hexes (thin parts or narrow gaps are lost at this size)";
+        << " component(s) and Euler characteristic " << qt.euler
+        << (qt.boundary_edges ? " (open)" : "") << ", the surface " << stopo.components << " and "
+        << stopo.euler << "; use smaller hexes (thin parts or narrow gaps are lost at this size)";
       throw InvalidInputError(s.str());
     }
   }
@@ -1178,7 +1208,8 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     {
       const int64_t v = q.v[size_t(k)];
       nrm[size_t(v)] = geom::add(nrm[size_t(v)], n);
-      edgeLen[size_t(v)] += geom::norm(geom::sub(p[(k + 1) % 4], p[k])) + geom::norm(geom::sub(p[(k + 3) % 4], p[k]));
+      edgeLen[size_t(v)] +=
+        geom::norm(geom::sub(p[(k + 1) % 4], p[k])) + geom::norm(geom::sub(p[(k + 3) % 4], p[k]));
       edgeCount[size_t(v)] += 2;
     }
   }
@@ -1203,7 +1234,7 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
         const V3 x = point(in.points, v);
         projected[size_t(i)] = loc.closest(x);
         moved[size_t(i)] = geom::norm(geom::sub(projected[size_t(i)], x)) /
-          (edgeLen[size_t(v)] / double(edgeCount[size_t(v)]));
+                           (edgeLen[size_t(v)] / double(edgeCount[size_t(v)]));
       }
     });
   for (int64_t i = 0; i < ni; ++i)
@@ -1364,7 +1395,8 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
       V3 ctr{ 0, 0, 0 };
       for (int k = 0; k < 8; ++k)
         ctr = geom::add(ctr, geom::mul(point(m.points, m.cells[size_t(8 * bad + k)]), 0.125));
-      throw InvalidInputError("the grid is too coarse to follow the surface: " + std::to_string(count) +
+      throw InvalidInputError(
+        "the grid is too coarse to follow the surface: " + std::to_string(count) +
         " hexes stay inverted after improvement, e.g. near " + where(ctr) + "; use smaller hexes");
     }
   }

@@ -132,12 +132,13 @@ struct LayerInsertionParams
 
 struct LayerInsertionReport
 {
-  int64_t intersected = 0;          ///< hexes the surface cuts
-  int64_t side1 = 0, side2 = 0;     ///< input hexes on each side after assignment
-  int64_t manifold_fixes = 0;       ///< hexes moved to the intersected side to make the interface manifold
-  int64_t interface_quads = 0;      ///< = new hexes per layer
-  int64_t surface_nodes = 0;        ///< nodes put on the surface
-  double max_projection = 0;        ///< largest interface-node move onto the surface / local edge length
+  int64_t intersected = 0;      ///< hexes the surface cuts
+  int64_t side1 = 0, side2 = 0; ///< input hexes on each side after assignment
+  int64_t manifold_fixes =
+    0; ///< hexes moved to the intersected side to make the interface manifold
+  int64_t interface_quads = 0; ///< = new hexes per layer
+  int64_t surface_nodes = 0;   ///< nodes put on the surface
+  double max_projection = 0;   ///< largest interface-node move onto the surface / local edge length
   bool closed_surface = false;
   int64_t inverted_before_improvement = 0;
   int64_t inverted_after = 0; ///< without improvement (with it, any is an error)
@@ -151,7 +152,7 @@ struct LayerInsertionReport
 struct LayerInsertionResult
 {
   VolumeMesh mesh;
-  std::vector<uint8_t> side;      ///< per cell: 1 or 2
+  std::vector<uint8_t> side;       ///< per cell: 1 or 2
   std::vector<uint8_t> on_surface; ///< per point: 1 for the nodes on the surface
 };
 

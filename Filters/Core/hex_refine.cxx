@@ -13,7 +13,8 @@ namespace biomesh
 {
 namespace
 {
-// VTK corner index <-> (x, y, z) bits (x = bit 0, y = bit 1, z = bit 2); the map is its own inverse.
+// VTK corner index <-> (x, y, z) bits (x = bit 0, y = bit 1, z = bit 2); the map is its own
+// inverse.
 constexpr int kBits[8] = { 0, 1, 3, 2, 4, 5, 7, 6 };
 // The six faces of a VTK hex as corner masks.
 constexpr unsigned kFaceMask[6] = { 0x0F, 0xF0, 0x33, 0xCC, 0x99, 0x66 };
@@ -168,7 +169,8 @@ struct IndexedTemplate
 };
 const IndexedTemplate& indexed_template(unsigned mask)
 {
-  static const std::vector<IndexedTemplate> all = [] {
+  static const std::vector<IndexedTemplate> all = []
+  {
     std::vector<IndexedTemplate> t(256);
     for (unsigned m = 1; m < 256; ++m)
     {
@@ -188,8 +190,8 @@ const IndexedTemplate& indexed_template(unsigned mask)
   return all[mask];
 }
 
-void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks, const std::vector<int64_t>& parentIn,
-  Builder& B, const ProgressRange& prog)
+void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks,
+  const std::vector<int64_t>& parentIn, Builder& B, const ProgressRange& prog)
 {
   B.P.insert(B.P.end(), in.points.begin(), in.points.end());
   const int64_t nc = in.cell_count();
@@ -210,12 +212,14 @@ void refine_convex(const VolumeMesh& in, const std::vector<uint8_t>& marks, cons
         X[size_t(i)][size_t(k)] = in.points[size_t(3 * q[i] + k)];
     // Corner of the unit cube at parametric (x, y, z) bits -> VTK index.
     auto corner = [&](int bx, int by, int bz) { return q[kBits[bx | (by << 1) | (bz << 2)]]; };
-    auto node = [&](const HexTemplatePoint& p) -> int64_t {
+    auto node = [&](const HexTemplatePoint& p) -> int64_t
+    {
       const int c3[3] = { p.u, p.v, p.w };
       int onB = 0;
       for (int a = 0; a < 3; ++a)
         onB += (c3[a] == 0 || c3[a] == den);
-      auto position = [&](double* x) {
+      auto position = [&](double* x)
+      {
         const std::array<double, 3> y = hex_template_map(X, p, den);
         std::copy(y.begin(), y.end(), x);
       };
@@ -301,7 +305,7 @@ struct NodeDicer
 {
   const std::vector<uint8_t>& marks; // on the input nodes
   int64_t nInput;
-  Builder* B;           // null: count only
+  Builder* B; // null: count only
   int64_t counted = 0;
   int32_t material = 0;
   int64_t par = 0;
@@ -311,20 +315,24 @@ struct NodeDicer
 
   int64_t edge_point(int64_t x, int64_t y)
   {
-    return B->keyed_point(Key{ x, y, -1, -1, -2, 0 }, [&](double* o) {
-      for (int k = 0; k < 3; ++k)
-        o[k] = (2.0 * pt(x)[k] + pt(y)[k]) / 3.0;
-    });
+    return B->keyed_point(Key{ x, y, -1, -1, -2, 0 },
+      [&](double* o)
+      {
+        for (int k = 0; k < 3; ++k)
+          o[k] = (2.0 * pt(x)[k] + pt(y)[k]) / 3.0;
+      });
   }
   // The point at (1/3, 1/3) from corner x of face (x, a, z, b) (a and b x's face neighbours).
   int64_t face_point(int64_t x, int64_t a, int64_t b, int64_t z)
   {
     int64_t s[3] = { a, b, z };
     std::sort(s, s + 3);
-    return B->keyed_point(Key{ x, s[0], s[1], s[2], -3, 0 }, [&](double* o) {
-      for (int k = 0; k < 3; ++k)
-        o[k] = (4.0 * pt(x)[k] + 2.0 * pt(a)[k] + 2.0 * pt(b)[k] + pt(z)[k]) / 9.0;
-    });
+    return B->keyed_point(Key{ x, s[0], s[1], s[2], -3, 0 },
+      [&](double* o)
+      {
+        for (int k = 0; k < 3; ++k)
+          o[k] = (4.0 * pt(x)[k] + 2.0 * pt(a)[k] + 2.0 * pt(b)[k] + pt(z)[k]) / 9.0;
+      });
   }
 
   void dice(const std::array<int64_t, 8>& h)
@@ -359,8 +367,10 @@ struct NodeDicer
     int64_t p[8]; // by local bits, the marked corner at local (0, 0, 0)
     for (int b = 0; b < 8; ++b)
       p[b] = h[size_t(kBits[b ^ cb])];
-    const int64_t ex = edge_point(p[0], p[1]), ey = edge_point(p[0], p[2]), ez = edge_point(p[0], p[4]);
-    const int64_t fxy = face_point(p[0], p[1], p[2], p[3]), fxz = face_point(p[0], p[1], p[4], p[5]),
+    const int64_t ex = edge_point(p[0], p[1]), ey = edge_point(p[0], p[2]),
+                  ez = edge_point(p[0], p[4]);
+    const int64_t fxy = face_point(p[0], p[1], p[2], p[3]),
+                  fxz = face_point(p[0], p[1], p[4], p[5]),
                   fyz = face_point(p[0], p[2], p[4], p[6]);
     // The interior point at (1/3, 1/3, 1/3) from the marked corner: the local frame's corners in
     // VTK order (kBits maps both ways).
@@ -370,7 +380,8 @@ struct NodeDicer
     const std::array<double, 3> xi = hex_template_map(local, HexTemplatePoint{ 1, 1, 1 }, 3);
     const int64_t ii = B->add_point(xi.data());
     const bool flip = __builtin_popcount(unsigned(cb)) % 2 == 1;
-    auto child = [&](std::array<int64_t, 8> c) {
+    auto child = [&](std::array<int64_t, 8> c)
+    {
       if (flip)
         c = { c[0], c[3], c[2], c[1], c[4], c[7], c[6], c[5] };
       return c;
@@ -405,8 +416,8 @@ int64_t count_convex_scheme(const VolumeMesh& in, const std::vector<uint8_t>& ma
   return n;
 }
 
-void refine_node(const VolumeMesh& in, const std::vector<uint8_t>& marks, const std::vector<int64_t>& parentIn,
-  Builder& B, const ProgressRange& prog)
+void refine_node(const VolumeMesh& in, const std::vector<uint8_t>& marks,
+  const std::vector<int64_t>& parentIn, Builder& B, const ProgressRange& prog)
 {
   B.P.insert(B.P.end(), in.points.begin(), in.points.end());
   NodeDicer D{ marks, in.point_count(), &B };
@@ -461,11 +472,12 @@ std::vector<uint8_t> grow_hex_marks_convex(const VolumeMesh& mesh, std::vector<u
   return marks;
 }
 
-HexRefineResult refine_hexes(
-  const VolumeMesh& mesh, const HexRefineParams& p, HexRefineReport* report, const ProgressFn& progress)
+HexRefineResult refine_hexes(const VolumeMesh& mesh, const HexRefineParams& p,
+  HexRefineReport* report, const ProgressFn& progress)
 {
-  validate_refine_input(mesh, 8, "hex refinement needs hexahedra (use BioMesh Refine Tet for tetrahedra)", p.levels,
-    4, p.marked.size(), p.near);
+  validate_refine_input(mesh, 8,
+    "hex refinement needs hexahedra (use BioMesh Refine Tet for tetrahedra)", p.levels, 4,
+    p.marked.size(), p.near);
   const ProgressRange prog(progress);
 
   HexRefineResult cur; // the mesh of the last level (the input is not copied for the first)
@@ -488,7 +500,8 @@ HexRefineResult refine_hexes(
     {
       const int64_t* q = m.cells.data() + 8 * c;
       bool mark = !cellMark.empty() && cellMark[size_t(cur.parent[size_t(c)])];
-      mark |= std::find(p.materials.begin(), p.materials.end(), m.material[size_t(c)]) != p.materials.end();
+      mark |= std::find(p.materials.begin(), p.materials.end(), m.material[size_t(c)]) !=
+              p.materials.end();
       if (!mark && !p.near.empty())
       {
         double cen[3] = { 0, 0, 0 };
@@ -510,8 +523,8 @@ HexRefineResult refine_hexes(
       for (const auto& s : p.near)
       {
         const double* x = m.points.data() + 3 * i;
-        const double d2 =
-          (x[0] - s[0]) * (x[0] - s[0]) + (x[1] - s[1]) * (x[1] - s[1]) + (x[2] - s[2]) * (x[2] - s[2]);
+        const double d2 = (x[0] - s[0]) * (x[0] - s[0]) + (x[1] - s[1]) * (x[1] - s[1]) +
+                          (x[2] - s[2]) * (x[2] - s[2]);
         if (d2 <= s[3] * s[3])
           marks[size_t(i)] = 1;
       }
@@ -523,7 +536,8 @@ HexRefineResult refine_hexes(
         cur.mesh = mesh; // nothing asked for: unchanged
         return cur;
       }
-      throw InvalidInputError("no hex is marked for refinement: " + describe_empty_marks(mesh, p.near, p.materials));
+      throw InvalidInputError(
+        "no hex is marked for refinement: " + describe_empty_marks(mesh, p.near, p.materials));
     }
     // The grown marks: for the convex scheme, the automatic rule and the first level's report.
     std::vector<uint8_t> grown;
@@ -542,7 +556,8 @@ HexRefineResult refine_hexes(
       report->grown_nodes = grownCount;
       report->used = s;
     }
-    const int64_t outCells = s == HexRefineScheme::Convex ? count_convex_scheme(m, grown) : count_node_scheme(m, marks);
+    const int64_t outCells =
+      s == HexRefineScheme::Convex ? count_convex_scheme(m, grown) : count_node_scheme(m, marks);
     // 64 bytes of connectivity, 4 of label, 8 of parent per hex; about one new node (24 bytes +
     // ~48 of key map) per new hex.
     check_memory("hex refinement to " + std::to_string(outCells) + " hexes",

@@ -32,10 +32,11 @@ enum class HexRefineScheme
 /// refinement marks nodes: every node of a marked hex, and every node inside a sphere.
 struct HexRefineParams
 {
-  std::vector<int32_t> materials;            ///< hexes of these materials
-  std::vector<std::array<double, 4>> near;   ///< spheres (x, y, z, radius): nodes inside, hexes whose centre is inside
-  std::vector<uint8_t> marked;               ///< per input cell, non-zero = refine; empty: none
-  int levels = 1;                            ///< repeat; children inherit their parent's cell mark
+  std::vector<int32_t> materials; ///< hexes of these materials
+  std::vector<std::array<double, 4>>
+    near; ///< spheres (x, y, z, radius): nodes inside, hexes whose centre is inside
+  std::vector<uint8_t> marked; ///< per input cell, non-zero = refine; empty: none
+  int levels = 1;              ///< repeat; children inherit their parent's cell mark
   HexRefineScheme scheme = HexRefineScheme::Automatic;
 };
 

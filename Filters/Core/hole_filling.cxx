@@ -604,7 +604,8 @@ SurfaceMesh fill_holes(const SurfaceMesh& s, const FillHolesParams& p, FillHoles
     throw InvalidInputError("fill_holes: the surface needs three point ids and two material "
                             "labels per face");
   // Edge maps, boundary loops, the output copy and the fairing system: ~350 bytes per face.
-  check_memory("filling holes in " + std::to_string(nf) + " triangles", 350.0 * double(nf) + 100.0 * double(s.point_count()));
+  check_memory("filling holes in " + std::to_string(nf) + " triangles",
+    350.0 * double(nf) + 100.0 * double(s.point_count()));
   if (p.max_hole_edges < 0 || !(p.density > 0) || !std::isfinite(p.density) ||
       p.fair_iterations < 0)
     throw InvalidInputError(

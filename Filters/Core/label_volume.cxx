@@ -148,8 +148,9 @@ LabelVolume resample_majority(
   {
     throw InvalidInputError("resample factor must be at least 1, got " + std::to_string(f));
   }
-  check_memory("resampling by " + std::to_string(f),
-    4.0 * double((in.dims[0] + f - 1) / f) * double((in.dims[1] + f - 1) / f) * double((in.dims[2] + f - 1) / f));
+  check_memory("resampling by " + std::to_string(f), 4.0 * double((in.dims[0] + f - 1) / f) *
+                                                       double((in.dims[1] + f - 1) / f) *
+                                                       double((in.dims[2] + f - 1) / f));
   if (f == 1)
   {
     return to_volume(in);

@@ -67,21 +67,23 @@ LabelAgreement agreement(
         e1[0] * e2[1] - e1[1] * e2[0] };
       // s times that volume is |vol| lambda_m(x) (lambda_m the barycentric coordinate), and
       // (x - a) . n is 6 |vol| lambda_m(x) up to the sign of its value at corner m.
-      const double at = ((p[m][0] - a[0]) * n[0] + (p[m][1] - a[1]) * n[1] + (p[m][2] - a[2]) * n[2]);
+      const double at =
+        ((p[m][0] - a[0]) * n[0] + (p[m][1] - a[1]) * n[1] + (p[m][2] - a[2]) * n[2]);
       const double sg = at >= 0 ? 1.0 : -1.0;
       for (int k = 0; k < 3; ++k)
         pn[m][k] = sg * n[k] / 6.0;
       pc[m] = -(pn[m][0] * a[0] + pn[m][1] * a[1] + pn[m][2] * a[2]);
       scale = std::max(scale, (std::abs(n[0]) + std::abs(n[1]) + std::abs(n[2])) *
-        (hi[0] - lo[0] + hi[1] - lo[1] + hi[2] - lo[2] + std::abs(a[0]) + std::abs(a[1]) + std::abs(a[2])));
+                                (hi[0] - lo[0] + hi[1] - lo[1] + hi[2] - lo[2] + std::abs(a[0]) +
+                                  std::abs(a[1]) + std::abs(a[2])));
     }
     const double margin = 1e-9 * scale;
     auto exact = [&](const double x[3])
     {
       return s * tet_signed_volume(x, p[1], p[2], p[3]) >= tol &&
-        s * tet_signed_volume(p[0], x, p[2], p[3]) >= tol &&
-        s * tet_signed_volume(p[0], p[1], x, p[3]) >= tol &&
-        s * tet_signed_volume(p[0], p[1], p[2], x) >= tol;
+             s * tet_signed_volume(p[0], x, p[2], p[3]) >= tol &&
+             s * tet_signed_volume(p[0], p[1], x, p[3]) >= tol &&
+             s * tet_signed_volume(p[0], p[1], p[2], x) >= tol;
     };
     for (int64_t k = i0[2]; k <= i1[2]; ++k)
       for (int64_t j = i0[1]; j <= i1[1]; ++j)
@@ -167,9 +169,14 @@ LabelAgreement label_agreement(const VolumeMesh& m, const LabelVolume& v, int32_
   return label_agreement(m, view_of(v), background);
 }
 
-template LabelAgreement label_agreement<int8_t>(const VolumeMesh&, const LabelView<int8_t>&, int32_t);
-template LabelAgreement label_agreement<uint8_t>(const VolumeMesh&, const LabelView<uint8_t>&, int32_t);
-template LabelAgreement label_agreement<int16_t>(const VolumeMesh&, const LabelView<int16_t>&, int32_t);
-template LabelAgreement label_agreement<uint16_t>(const VolumeMesh&, const LabelView<uint16_t>&, int32_t);
-template LabelAgreement label_agreement<int32_t>(const VolumeMesh&, const LabelView<int32_t>&, int32_t);
+template LabelAgreement label_agreement<int8_t>(
+  const VolumeMesh&, const LabelView<int8_t>&, int32_t);
+template LabelAgreement label_agreement<uint8_t>(
+  const VolumeMesh&, const LabelView<uint8_t>&, int32_t);
+template LabelAgreement label_agreement<int16_t>(
+  const VolumeMesh&, const LabelView<int16_t>&, int32_t);
+template LabelAgreement label_agreement<uint16_t>(
+  const VolumeMesh&, const LabelView<uint16_t>&, int32_t);
+template LabelAgreement label_agreement<int32_t>(
+  const VolumeMesh&, const LabelView<int32_t>&, int32_t);
 } // namespace biomesh

@@ -31,5 +31,6 @@ LabelAgreement label_agreement(
 /// The same on labels of any integer type read where they are (int8, uint8, int16, uint16,
 /// int32): a 25 M-voxel uint8 scan need not be copied to int32 first.
 template <typename T>
-LabelAgreement label_agreement(const VolumeMesh& mesh, const LabelView<T>& volume, int32_t background = 0);
+LabelAgreement label_agreement(
+  const VolumeMesh& mesh, const LabelView<T>& volume, int32_t background = 0);
 } // namespace biomesh

@@ -55,7 +55,6 @@ std::vector<int32_t> labels_of(const VolumeMesh& m)
   return { s.begin(), s.end() };
 }
 
-
 std::string base_of(const std::string& path)
 {
   for (const char* ext : { ".node", ".ele", ".face", ".poly" })
@@ -101,22 +100,24 @@ std::vector<MeshFace> mesh_faces(const VolumeMesh& m)
     {
       Rec r{ { -1, -1, -1, -1 }, c, f };
       for (int i = 0; i < fs; ++i)
-        r.key[size_t(i)] = m.cells[size_t(m.verts_per_cell * c + (tets ? kTetFaces[f][i] : kHexFaces[f][i]))];
+        r.key[size_t(i)] =
+          m.cells[size_t(m.verts_per_cell * c + (tets ? kTetFaces[f][i] : kHexFaces[f][i]))];
       std::sort(r.key.begin(), r.key.begin() + fs);
       recs.push_back(r);
     }
-  std::sort(recs.begin(), recs.end(), [](const Rec& a, const Rec& b) {
-    return a.key != b.key ? a.key < b.key : a.cell < b.cell;
-  });
+  std::sort(recs.begin(), recs.end(),
+    [](const Rec& a, const Rec& b) { return a.key != b.key ? a.key < b.key : a.cell < b.cell; });
   std::vector<MeshFace> out;
-  auto face_of = [&](const Rec& r, int32_t lo, int32_t hi) {
+  auto face_of = [&](const Rec& r, int32_t lo, int32_t hi)
+  {
     MeshFace f;
     f.cell = r.cell;
     f.side = r.side;
     f.lo = lo;
     f.hi = hi;
     for (int i = 0; i < fs; ++i)
-      f.verts.push_back(m.cells[size_t(m.verts_per_cell * r.cell + (tets ? kTetFaces[r.side][i] : kHexFaces[r.side][i]))]);
+      f.verts.push_back(m.cells[size_t(
+        m.verts_per_cell * r.cell + (tets ? kTetFaces[r.side][i] : kHexFaces[r.side][i]))]);
     return f;
   };
   for (size_t i = 0; i < recs.size();)
@@ -139,9 +140,10 @@ std::vector<MeshFace> mesh_faces(const VolumeMesh& m)
     }
     i = j;
   }
-  std::stable_sort(out.begin(), out.end(), [](const MeshFace& a, const MeshFace& b) {
-    return a.lo != b.lo ? a.lo < b.lo : a.hi != b.hi ? a.hi < b.hi : a.cell < b.cell;
-  });
+  std::stable_sort(out.begin(), out.end(),
+    [](const MeshFace& a, const MeshFace& b) {
+      return a.lo != b.lo ? a.lo < b.lo : a.hi != b.hi ? a.hi < b.hi : a.cell < b.cell;
+    });
   return out;
 }
 
@@ -169,7 +171,8 @@ int64_t split_interface_nodes(VolumeMesh& m, const std::vector<std::pair<int32_t
     for (int32_t mat : kv.second)
     {
       copy[{ kv.first, mat }] = m.point_count();
-      m.points.insert(m.points.end(), m.points.begin() + 3 * kv.first, m.points.begin() + 3 * kv.first + 3);
+      m.points.insert(
+        m.points.end(), m.points.begin() + 3 * kv.first, m.points.begin() + 3 * kv.first + 3);
       ++added;
     }
   for (int64_t c = 0; c < m.cell_count(); ++c)
@@ -273,7 +276,8 @@ void write_gmsh(const VolumeMesh& m, const std::string& path, const ExportOption
     for (int64_t i : kv.second)
       f << i + 1 << "\n";
     for (int64_t i : kv.second)
-      f << m.points[size_t(3 * i)] << " " << m.points[size_t(3 * i + 1)] << " " << m.points[size_t(3 * i + 2)] << "\n";
+      f << m.points[size_t(3 * i)] << " " << m.points[size_t(3 * i + 1)] << " "
+        << m.points[size_t(3 * i + 2)] << "\n";
   }
   f << "$EndNodes\n";
   std::map<int, std::vector<int64_t>> cellsByVol;
@@ -282,7 +286,8 @@ void write_gmsh(const VolumeMesh& m, const std::string& path, const ExportOption
   std::map<int, std::vector<const MeshFace*>> facesBySurf;
   for (const MeshFace& fc : faces)
     facesBySurf[surfTag[{ fc.lo, fc.hi }]].push_back(&fc);
-  f << "$Elements\n" << cellsByVol.size() + facesBySurf.size() << " " << faces.size() + size_t(m.cell_count())
+  f << "$Elements\n"
+    << cellsByVol.size() + facesBySurf.size() << " " << faces.size() + size_t(m.cell_count())
     << " 1 " << faces.size() + size_t(m.cell_count()) << "\n";
   int64_t id = 1;
   for (const auto& kv : facesBySurf)
@@ -317,7 +322,8 @@ void write_abaqus(const VolumeMesh& m, const std::string& path, const ExportOpti
   const bool tets = m.verts_per_cell == 4;
   const std::vector<MeshFace> faces = mesh_faces(m);
   std::ofstream f = open_out(path);
-  f << "*HEADING\nBioMesh3D mesh: " << m.cell_count() << (tets ? " tetrahedra" : " hexahedra") << "\n";
+  f << "*HEADING\nBioMesh3D mesh: " << m.cell_count() << (tets ? " tetrahedra" : " hexahedra")
+    << "\n";
   f << "*NODE\n";
   for (int64_t i = 0; i < m.point_count(); ++i)
     f << i + 1 << ", " << m.points[size_t(3 * i)] << ", " << m.points[size_t(3 * i + 1)] << ", "
@@ -330,7 +336,8 @@ void write_abaqus(const VolumeMesh& m, const std::string& path, const ExportOpti
       f << ", " << m.cells[size_t(m.verts_per_cell * c + i)] + 1;
     f << "\n";
   }
-  auto write_ids = [&](const std::vector<int64_t>& ids) {
+  auto write_ids = [&](const std::vector<int64_t>& ids)
+  {
     for (size_t i = 0; i < ids.size(); ++i)
       f << ids[i] + 1 << ((i + 1) % 16 == 0 || i + 1 == ids.size() ? "\n" : ", ");
   };
@@ -382,7 +389,8 @@ void write_medit(const VolumeMesh& m, const std::string& path, const ExportOptio
   std::ofstream f = open_out(path);
   f << "MeshVersionFormatted 2\nDimension 3\nVertices\n" << m.point_count() << "\n";
   for (int64_t i = 0; i < m.point_count(); ++i)
-    f << m.points[size_t(3 * i)] << " " << m.points[size_t(3 * i + 1)] << " " << m.points[size_t(3 * i + 2)] << " 0\n";
+    f << m.points[size_t(3 * i)] << " " << m.points[size_t(3 * i + 1)] << " "
+      << m.points[size_t(3 * i + 2)] << " 0\n";
   // Face references: 1 + index of the (lo, hi) group.
   std::map<std::pair<int32_t, int32_t>, int> ref;
   for (const MeshFace& fc : faces)
@@ -445,8 +453,8 @@ void write_tetgen(const VolumeMesh& m, const std::string& path, const ExportOpti
     std::ofstream f = open_out(base + ".face");
     f << faces.size() << " 1\n";
     for (size_t i = 0; i < faces.size(); ++i)
-      f << i << " " << faces[i].verts[0] << " " << faces[i].verts[1] << " " << faces[i].verts[2] << " "
-        << ref[{ faces[i].lo, faces[i].hi }] << "\n";
+      f << i << " " << faces[i].verts[0] << " " << faces[i].verts[1] << " " << faces[i].verts[2]
+        << " " << ref[{ faces[i].lo, faces[i].hi }] << "\n";
     finish(f, base + ".face");
   }
 }
@@ -457,7 +465,8 @@ SurfaceMesh material_surface(const VolumeMesh& m, int32_t label)
   SurfaceMesh s;
   s.verts_per_face = 3;
   std::map<int64_t, int64_t> remap;
-  auto id = [&](int64_t v) {
+  auto id = [&](int64_t v)
+  {
     auto it = remap.find(v);
     if (it != remap.end())
       return it->second;
@@ -493,7 +502,8 @@ SurfaceMesh interface_surface(const VolumeMesh& m, int32_t lo, int32_t hi)
   SurfaceMesh s;
   s.verts_per_face = 3;
   std::map<int64_t, int64_t> remap;
-  auto id = [&](int64_t v) {
+  auto id = [&](int64_t v)
+  {
     auto it = remap.find(v);
     if (it != remap.end())
       return it->second;
@@ -519,7 +529,8 @@ SurfaceMesh interface_surface(const VolumeMesh& m, int32_t lo, int32_t hi)
   }
   if (s.faces.empty())
     throw InvalidInputError("the mesh has no faces between materials " +
-      (lo == kOutside ? std::string("outside") : std::to_string(lo)) + " and " + std::to_string(hi));
+                            (lo == kOutside ? std::string("outside") : std::to_string(lo)) +
+                            " and " + std::to_string(hi));
   return s;
 }
 
@@ -528,7 +539,8 @@ void write_surface(const SurfaceMesh& s, const std::string& path)
   if (s.verts_per_face != 3)
     throw InvalidInputError("surface export needs triangles");
   std::string ext = path.size() > 4 ? path.substr(path.size() - 4) : "";
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  std::transform(
+    ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
   if (ext == ".stl")
   {
     std::ofstream f = open_out(path, true);
@@ -544,7 +556,8 @@ void write_surface(const SurfaceMesh& s, const std::string& path)
         p[i] = s.points.data() + 3 * s.faces[size_t(3 * t + i)];
       const double u[3] = { p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2] };
       const double v[3] = { p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2] };
-      double nrm[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+      double nrm[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0] };
       const double l = std::sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
       for (int a = 0; a < 3; ++a)
         rec[a] = float(l > 0 ? nrm[a] / l : 0);
@@ -562,9 +575,11 @@ void write_surface(const SurfaceMesh& s, const std::string& path)
     std::ofstream f = open_out(path);
     f << "OFF\n" << s.point_count() << " " << s.face_count() << " 0\n";
     for (int64_t i = 0; i < s.point_count(); ++i)
-      f << s.points[size_t(3 * i)] << " " << s.points[size_t(3 * i + 1)] << " " << s.points[size_t(3 * i + 2)] << "\n";
+      f << s.points[size_t(3 * i)] << " " << s.points[size_t(3 * i + 1)] << " "
+        << s.points[size_t(3 * i + 2)] << "\n";
     for (int64_t t = 0; t < s.face_count(); ++t)
-      f << "3 " << s.faces[size_t(3 * t)] << " " << s.faces[size_t(3 * t + 1)] << " " << s.faces[size_t(3 * t + 2)] << "\n";
+      f << "3 " << s.faces[size_t(3 * t)] << " " << s.faces[size_t(3 * t + 1)] << " "
+        << s.faces[size_t(3 * t + 2)] << "\n";
     finish(f, path);
   }
   else

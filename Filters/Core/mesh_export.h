@@ -31,7 +31,8 @@ std::vector<MeshFace> mesh_faces(const VolumeMesh& mesh);
 /// Duplicates the nodes on the interfaces between the given material pairs: the cells of the
 /// larger label of each pair get their own copies, so the two sides can separate (contact,
 /// jump conditions). Returns the number of nodes added.
-int64_t split_interface_nodes(VolumeMesh& mesh, const std::vector<std::pair<int32_t, int32_t>>& pairs);
+int64_t split_interface_nodes(
+  VolumeMesh& mesh, const std::vector<std::pair<int32_t, int32_t>>& pairs);
 
 /// Options shared by the writers.
 struct ExportOptions

@@ -81,7 +81,8 @@ const double kWinv[3][3] = { { 1.0, -1.0 / std::sqrt(3.0), -1.0 / std::sqrt(6.0)
 
 // Cube root of x >= 0: a bit-level first guess (within ~3 %) and three Halley steps (cubic
 // convergence: 3e-2 -> 3e-5 -> 3e-14 -> round-off). About 3x faster than std::cbrt here, where
-// it is the inner loop of shape optimisation (std::cbrt took 16 % of the liver pipeline's CPU time).
+// it is the inner loop of shape optimisation (std::cbrt took 16 % of the liver pipeline's CPU
+// time).
 inline double cbrt_nonneg(double x)
 {
   if (!(x > 0))
@@ -216,7 +217,8 @@ double corner_mean_ratio(const double p[8][3], int c)
 
 // Inverse mean ratio of a hex (average of its corners' f2 / (3 det^(2/3))) and its gradient
 // with respect to node `which` (added to g): d(mu)/dA = 2A / (3 det^(2/3)) - (2/3) mu A^-T.
-double hex_inverse_mean_ratio_grad(const double p[8][3], int which, double g[3], int cornerPower = 1)
+double hex_inverse_mean_ratio_grad(
+  const double p[8][3], int which, double g[3], int cornerPower = 1)
 {
   double s = 0;
   double acc[3] = { 0, 0, 0 };
@@ -425,7 +427,7 @@ struct EdgeOracle
 enum class NodeState : uint8_t
 {
   Free,
-  Slide,   // on one sheet: moves within its input surface triangles
+  Slide, // on one sheet: moves within its input surface triangles
   Fixed,
   Project, // onto the caller's surface
   Curve    // on a junction curve: moves along its two input curve segments
@@ -433,7 +435,7 @@ enum class NodeState : uint8_t
 
 struct Umbrella
 {
-  std::vector<std::array<V3, 3>> tris; // the original surface triangles around a node
+  std::vector<std::array<V3, 3>> tris;            // the original surface triangles around a node
   std::vector<std::pair<int32_t, int32_t>> pairs; // the material pair of each
   std::array<V3, 3> curve{};                      // Curve nodes: neighbour, node, neighbour
 };
@@ -947,7 +949,8 @@ public:
   // One star tet at offset y (yy = |y|^2): d = det T(y), d23 = d^(2/3) and q, its inverse mean
   // ratio. False when the tet is not positive or q is not finite (the star's objective is then
   // +inf, as tet_inverse_mean_ratio's callers had it).
-  static bool star_term(const StarTet& st, const V3& y, double yy, double& d, double& d23, double& q)
+  static bool star_term(
+    const StarTet& st, const V3& y, double yy, double& d, double& d23, double& q)
   {
     d = st.d0 + st.g[0] * y[0] + st.g[1] * y[1] + st.g[2] * y[2];
     if (!(d > 0))
@@ -1011,7 +1014,8 @@ public:
   // convex in a free corner where the tets are positive (Munson 2007), so the Hessian is
   // positive semidefinite there; where its Cholesky factorisation fails the callers take
   // gradient steps, and a step is only ever accepted when the objective drops.
-  static double star_hessian(const std::vector<StarTet>& star, const V3& y, double grad[3], double H[6], int power)
+  static double star_hessian(
+    const std::vector<StarTet>& star, const V3& y, double grad[3], double H[6], int power)
   {
     double f = 0;
     for (int a = 0; a < 3; ++a)
@@ -1039,8 +1043,8 @@ public:
       for (int k = 0; k < 6; ++k)
       {
         const int a = ia[k], b = ib[k];
-        const double hq = (a == b ? cI : 0.0) - cUG * (u[a] * st.g[b] + st.g[a] * u[b]) +
-          cGG * st.g[a] * st.g[b];
+        const double hq =
+          (a == b ? cI : 0.0) - cUG * (u[a] * st.g[b] + st.g[a] * u[b]) + cGG * st.g[a] * st.g[b];
         H[k] += w * hq + w2 * gq[a] * gq[b];
       }
       for (int a = 0; a < 3; ++a)
@@ -1056,7 +1060,8 @@ public:
   // then takes gradient steps).
   // g0, H0: the gradient and Hessian at x when the caller has them (fx is then their value).
   bool newton(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx, double maxStep,
-    int iterations, int searches, bool& indefinite, const double* g0 = nullptr, const double* H0 = nullptr) const
+    int iterations, int searches, bool& indefinite, const double* g0 = nullptr,
+    const double* H0 = nullptr) const
   {
     bool moved = false;
     indefinite = false;
@@ -1094,7 +1099,8 @@ public:
       }
       const double L22 = std::sqrt(l22);
       // Solve L L^T d = -g.
-      const double z0 = -g[0] / L00, z1 = (-g[1] - L10 * z0) / L11, z2 = (-g[2] - L20 * z0 - L21 * z1) / L22;
+      const double z0 = -g[0] / L00, z1 = (-g[1] - L10 * z0) / L11,
+                   z2 = (-g[2] - L20 * z0 - L21 * z1) / L22;
       const double d2 = z2 / L22, d1 = (z1 - L21 * d2) / L11, d0 = (z0 - L10 * d1 - L20 * d2) / L00;
       V3 dir{ d0, d1, d2 };
       const double len = geom::norm(dir);
@@ -1119,9 +1125,9 @@ public:
   // moved; `indefinite` when the reduced Hessian is not positive definite (the caller then
   // takes gradient steps).
   template <class S>
-  bool newton_slide(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx, double maxStep,
-    int searches, const V3& n, const S& snap, bool& indefinite, const double* g0 = nullptr,
-    const double* H0 = nullptr) const
+  bool newton_slide(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx,
+    double maxStep, int searches, const V3& n, const S& snap, bool& indefinite,
+    const double* g0 = nullptr, const double* H0 = nullptr) const
   {
     indefinite = false;
     double g[3], H[6];
@@ -1314,7 +1320,8 @@ public:
     // gradient steps for the sliding nodes, whose trials each project onto the input triangles.
     // Their objective, gradient and Hessian come from one pass over the star (the objective and
     // gradient are the star_objective's, bit for bit: the same terms summed in the same order).
-    const bool useNewton = tets && newtonSteps > 0 &&
+    const bool useNewton =
+      tets && newtonSteps > 0 &&
       (state[size_t(v)] == NodeState::Free || state[size_t(v)] == NodeState::Slide);
     V3 g;
     double gH[3], H[6];
@@ -1333,11 +1340,13 @@ public:
     bool moved = false, indefinite = true;
     if (useNewton)
       moved = state[size_t(v)] == NodeState::Free
-        ? newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite, gH, H)
-        : newton_slide(star, xs, x, f, 0.2 * h, 8, slideNormal[size_t(slot[size_t(v)])],
-            [&](const V3& y) { return constrain(v, y); }, indefinite, gH, H);
+                ? newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite, gH, H)
+                : newton_slide(
+                    star, xs, x, f, 0.2 * h, 8, slideNormal[size_t(slot[size_t(v)])],
+                    [&](const V3& y) { return constrain(v, y); }, indefinite, gH, H);
     if (indefinite) // no Newton step (other nodes, hexes) or no positive definite Hessian
-      moved = descend(objective, x, f, g, 0.2 * h, 3, 12,
+      moved = descend(
+        objective, x, f, g, 0.2 * h, 3, 12,
         [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
         [&](const V3& y) { return constrain(v, y); }, &stepMemory[size_t(v)]);
     if (moved)
@@ -1475,8 +1484,8 @@ public:
             faces.push_back({ k, std::min(t, u), std::max(t, u) });
         }
       }
-      std::sort(faces.begin(), faces.end(),
-        [](const FaceRec& a, const FaceRec& b) { return a.k < b.k; });
+      std::sort(
+        faces.begin(), faces.end(), [](const FaceRec& a, const FaceRec& b) { return a.k < b.k; });
       faces.erase(std::unique(faces.begin(), faces.end(),
                     [](const FaceRec& a, const FaceRec& b) { return a.k == b.k; }),
         faces.end());
@@ -1614,9 +1623,9 @@ public:
       const int64_t u = face_neighbour(t, m.cells[size_t(4 * t + fv[i][0])],
         m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])]);
       return u >= 0 && m.material[size_t(u)] == m.material[size_t(t)] && active[size_t(t)] &&
-          active[size_t(u)]
-        ? u
-        : -1;
+                 active[size_t(u)]
+               ? u
+               : -1;
     };
     // The cells' qualities (replace_cells at the end changes the cache, after its last use).
     const std::vector<double>& q = mean_ratios();
@@ -1923,8 +1932,8 @@ public:
               node.x = y;
             }
           }
-          node.state = flat_umbrella(node.u, cosCrease, node.normal) ? NodeState::Slide
-                                                                    : NodeState::Fixed;
+          node.state =
+            flat_umbrella(node.u, cosCrease, node.normal) ? NodeState::Slide : NodeState::Fixed;
         }
         // The new tets: each ring tet with a, then with b, replaced by the new node (-1).
         std::vector<std::array<int64_t, 4>> nts;
@@ -1956,8 +1965,8 @@ public:
           node.x = optimise_new_point(nts, mid, len);
           newMin = worst_new(node.x);
           static const V3 axes[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
-          compass_maximise(worst_new, node.x, newMin, axes, 0.05 * len, 1e-3 * len,
-            [](const V3& y) { return y; });
+          compass_maximise(
+            worst_new, node.x, newMin, axes, 0.05 * len, 1e-3 * len, [](const V3& y) { return y; });
         }
         else
           newMin = worst_new(node.x);
@@ -2031,8 +2040,8 @@ public:
   // halving the step when no move helps, down to minStep or 60 evaluations. `snap` maps a
   // trial point to an allowed one. Returns whether x moved (x, fx updated).
   template <class F, class S>
-  static bool compass_maximise(const F& f, V3& x, double& fx, const V3 (&axes)[3], double step,
-    double minStep, const S& snap)
+  static bool compass_maximise(
+    const F& f, V3& x, double& fx, const V3 (&axes)[3], double step, double minStep, const S& snap)
   {
     return compass_maximise_dirs(f, x, fx, axes, 3, step, minStep, snap, 60);
   }
@@ -2153,8 +2162,8 @@ public:
       }
       else if (state[size_t(v)] == NodeState::Project)
         continue;
-      bool moved = compass_maximise(worst_with, x, f, axes, step, 1e-3 * h,
-        [&](const V3& y) { return constrain(v, y); });
+      bool moved = compass_maximise(
+        worst_with, x, f, axes, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); });
       if (f < threshold)
       {
         // Still below: the diagonals of the axes too (where two cells are equally worst, each
@@ -2168,13 +2177,17 @@ public:
         for (int i = 0; i < na; ++i)
           for (int j = i + 1; j < na; ++j)
             for (double sg : { 1.0, -1.0 })
-              dirs[nd++] = geom::mul(geom::add(axes[i], geom::mul(axes[j], sg)), 1.0 / std::sqrt(2.0));
+              dirs[nd++] =
+                geom::mul(geom::add(axes[i], geom::mul(axes[j], sg)), 1.0 / std::sqrt(2.0));
         if (na == 3)
           for (double s1 : { 1.0, -1.0 })
             for (double s2 : { 1.0, -1.0 })
-              dirs[nd++] = geom::mul(geom::add(axes[0], geom::add(geom::mul(axes[1], s1), geom::mul(axes[2], s2))), 1.0 / std::sqrt(3.0));
-        moved |= compass_maximise_dirs(worst_with, x, f, dirs, nd, step, 1e-3 * h,
-          [&](const V3& y) { return constrain(v, y); }, 300);
+              dirs[nd++] = geom::mul(
+                geom::add(axes[0], geom::add(geom::mul(axes[1], s1), geom::mul(axes[2], s2))),
+                1.0 / std::sqrt(3.0));
+        moved |= compass_maximise_dirs(
+          worst_with, x, f, dirs, nd, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); },
+          300);
       }
       if (moved)
       {
@@ -2248,15 +2261,16 @@ public:
     double f = objective(x, &g);
     if (!std::isfinite(f))
       return x;
-    descend(objective, x, f, g, 0.1 * h, 40, 16, [](const V3& gr, const V3&) { return gr; },
+    descend(
+      objective, x, f, g, 0.1 * h, 40, 16, [](const V3& gr, const V3&) { return gr; },
       [](const V3& y) { return y; });
     return x;
   }
 
   // Drops the cells marked in `removed` (survivors keep their order), appends `added` (active),
   // and rebuilds the adjacency.
-  void replace_cells(const std::vector<char>& removed, const std::vector<std::array<int64_t, 4>>& added,
-    const std::vector<int32_t>& addedMat)
+  void replace_cells(const std::vector<char>& removed,
+    const std::vector<std::array<int64_t, 4>>& added, const std::vector<int32_t>& addedMat)
   {
     const int64_t nt = m.cell_count();
     std::vector<int64_t> cells;
@@ -2324,7 +2338,8 @@ public:
     for (int64_t i = 0; i < nt; ++i)
     {
       const int64_t c = key[size_t(i)].second;
-      std::copy(m.cells.begin() + nvc * c, m.cells.begin() + nvc * (c + 1), cells.begin() + nvc * i);
+      std::copy(
+        m.cells.begin() + nvc * c, m.cells.begin() + nvc * (c + 1), cells.begin() + nvc * i);
       mats[size_t(i)] = m.material[size_t(c)];
       act[size_t(i)] = active[size_t(c)];
     }
@@ -2344,9 +2359,9 @@ public:
     return true;
   }
 
-  bool try_edge_removal(int64_t a, int64_t b, const std::vector<double>& q, std::vector<char>& touched,
-    std::vector<char>& removed, std::vector<std::array<int64_t, 4>>& added,
-    std::vector<int32_t>& addedMat, EdgeOracle& edges)
+  bool try_edge_removal(int64_t a, int64_t b, const std::vector<double>& q,
+    std::vector<char>& touched, std::vector<char>& removed,
+    std::vector<std::array<int64_t, 4>>& added, std::vector<int32_t>& addedMat, EdgeOracle& edges)
   {
     // Rings of 3-7 tets, in fixed arrays (this runs for every edge of the worst fifth of the
     // tets, and most attempts fail).
@@ -2601,7 +2616,8 @@ public:
       oldNb.swap(nb);
     }
     const int64_t oldNp = reuse ? int64_t(oldOff.size()) - 1 : 0;
-    auto keeps = [&](int64_t v) { return v < oldNp && v < int64_t(changed->size()) && !(*changed)[size_t(v)]; };
+    auto keeps = [&](int64_t v)
+    { return v < oldNp && v < int64_t(changed->size()) && !(*changed)[size_t(v)]; };
     nc_off.assign(size_t(np) + 1, 0);
     for (int64_t c = 0; c < m.cell_count(); ++c)
       for (int i = 0; i < nvc; ++i)
@@ -2621,7 +2637,8 @@ public:
     // ~65 corners of the node's tets.
     static const int hexEdges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
       { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
-    auto gather = [&](int64_t v, std::vector<int64_t>& l, std::vector<uint32_t>& mark, uint32_t& stamp, bool sorted)
+    auto gather = [&](int64_t v, std::vector<int64_t>& l, std::vector<uint32_t>& mark,
+                    uint32_t& stamp, bool sorted)
     {
       l.clear();
       if (++stamp == 0) // wrapped: clear the stamps of earlier nodes
@@ -2874,10 +2891,11 @@ public:
       for (int64_t c = 0; c < m.cell_count(); ++c)
         for (int f = 0; f < 4; ++f)
         {
-          std::array<int64_t, 3> k{ m.cells[size_t(4 * c + tf[f][0])], m.cells[size_t(4 * c + tf[f][1])],
-            m.cells[size_t(4 * c + tf[f][2])] };
+          std::array<int64_t, 3> k{ m.cells[size_t(4 * c + tf[f][0])],
+            m.cells[size_t(4 * c + tf[f][1])], m.cells[size_t(4 * c + tf[f][2])] };
           std::sort(k.begin(), k.end());
-          keys.emplace_back(uint64_t(k[0]) << 42 | uint64_t(k[1]) << 21 | uint64_t(k[2]), 8 * c + f);
+          keys.emplace_back(
+            uint64_t(k[0]) << 42 | uint64_t(k[1]) << 21 | uint64_t(k[2]), 8 * c + f);
         }
       radix_sort_by_first(keys);
     }
@@ -2952,10 +2970,12 @@ public:
       }
     };
     if (packed)
-      scan(keys.size(), [&](size_t a, size_t b) { return keys[a].first == keys[b].first; },
+      scan(
+        keys.size(), [&](size_t a, size_t b) { return keys[a].first == keys[b].first; },
         [&](size_t a) { return keys[a].second; });
     else
-      scan(faces.size(), [&](size_t a, size_t b) { return faces[a].k == faces[b].k; },
+      scan(
+        faces.size(), [&](size_t a, size_t b) { return faces[a].k == faces[b].k; },
         [&](size_t a) { return faces[a].cellFace; });
     // Junction-curve edges: surface edges whose faces have more than one material pair.
     // Each node gets its curve neighbours and the pairs of its curve edges' faces.
@@ -2967,7 +2987,7 @@ public:
       size_t j = i;
       bool several = false;
       while (j < sedges.size() && std::get<0>(sedges[j]) == std::get<0>(sedges[i]) &&
-        std::get<1>(sedges[j]) == std::get<1>(sedges[i]))
+             std::get<1>(sedges[j]) == std::get<1>(sedges[i]))
       {
         several |= std::get<2>(sedges[j]) != std::get<2>(sedges[i]);
         ++j;
@@ -3036,7 +3056,8 @@ public:
     {
       R.free_nodes += state[size_t(v)] == NodeState::Free;
       R.sliding_nodes += state[size_t(v)] == NodeState::Slide ||
-        state[size_t(v)] == NodeState::Project || state[size_t(v)] == NodeState::Curve;
+                         state[size_t(v)] == NodeState::Project ||
+                         state[size_t(v)] == NodeState::Curve;
       R.fixed_nodes += state[size_t(v)] == NodeState::Fixed;
     }
   }
@@ -3046,14 +3067,15 @@ public:
   VolumeMesh m;
   int nvc = 4;
   bool tets = true;
-  double worstQuality = 0.5; // flips are tried on tets below this mean ratio
-  int power = 1;             // exponent of the shape objective
-  mutable CellCache meanCache;  // cell_quality() of each cell
-  mutable CellCache splitCache; // split_qualities() between calls
-  std::vector<double> stepMemory;   // each node's last accepted step length in shape()
-  int newtonSteps = 1;  // Newton steps per visit of a free tet node in shape() (0: gradient steps)
-  double flipCut = kInf;     // flip_pass: the first full pass's quality cut (later passes stay under it)
-  double skipAbove = 0.9;    // shape optimisation leaves nodes whose cells are all above this
+  double worstQuality = 0.5;      // flips are tried on tets below this mean ratio
+  int power = 1;                  // exponent of the shape objective
+  mutable CellCache meanCache;    // cell_quality() of each cell
+  mutable CellCache splitCache;   // split_qualities() between calls
+  std::vector<double> stepMemory; // each node's last accepted step length in shape()
+  int newtonSteps = 1; // Newton steps per visit of a free tet node in shape() (0: gradient steps)
+  double flipCut =
+    kInf; // flip_pass: the first full pass's quality cut (later passes stay under it)
+  double skipAbove = 0.9; // shape optimisation leaves nodes whose cells are all above this
   std::vector<char> active;
   std::vector<NodeState> state;
   std::vector<int64_t> slot;
@@ -3141,7 +3163,8 @@ double hex_mean_ratio(const double p[8][3])
   return inverted ? -s / 8.0 : s / 8.0;
 }
 
-double tet_inverse_mean_ratio_power_hessian(const double p[4][3], int which, int power, double grad[3], double hess[6])
+double tet_inverse_mean_ratio_power_hessian(
+  const double p[4][3], int which, int power, double grad[3], double hess[6])
 {
   std::vector<Improver::StarTet> star(1);
   Improver::make_star_tet(p, which, star[0]);
@@ -3201,7 +3224,8 @@ VolumeMesh improve_mesh(
     auto overlap = [](int64_t a, int64_t b, int64_t c)
     {
       return InvalidInputError("the face (" + std::to_string(a) + ", " + std::to_string(b) + ", " +
-        std::to_string(c) + ") is shared by more than two tets: the cells overlap");
+                               std::to_string(c) +
+                               ") is shared by more than two tets: the cells overlap");
     };
     // Up to 2^21 nodes a sorted face packs into one 64-bit key that sorts as the triple does
     // (the sort of 1.6 M triples was ~0.3 s on the liver; packed keys sort ~3x faster).
@@ -3227,7 +3251,8 @@ VolumeMesh improve_mesh(
       const uint64_t m21 = (uint64_t(1) << 21) - 1;
       for (size_t i = 2; i < keys.size(); ++i)
         if (keys[i] == keys[i - 2])
-          throw overlap(int64_t(keys[i] >> 42), int64_t((keys[i] >> 21) & m21), int64_t(keys[i] & m21));
+          throw overlap(
+            int64_t(keys[i] >> 42), int64_t((keys[i] >> 21) & m21), int64_t(keys[i] & m21));
     }
     else
     {
@@ -3273,7 +3298,8 @@ VolumeMesh improve_mesh(
   // Improver orders the cells too) and put back in their order afterwards (new nodes follow).
   // In TetGen's order neighbouring nodes are far apart in memory, and gathering a node's star
   // missed the cache on nearly every cell and point.
-  const bool renumber = mesh.verts_per_cell == 4 && p.method == ImproveMethod::Full && p.topological;
+  const bool renumber =
+    mesh.verts_per_cell == 4 && p.method == ImproveMethod::Full && p.topological;
   const int64_t np0 = mesh.point_count();
   std::vector<int64_t> oldOf; // run's node id -> input node id
   ImproveParams runParams;
@@ -3294,7 +3320,8 @@ VolumeMesh improve_mesh(
       const int64_t o = key[size_t(k)].second;
       oldOf[size_t(k)] = o;
       newOf[size_t(o)] = k;
-      std::copy(mesh.points.begin() + 3 * o, mesh.points.begin() + 3 * o + 3, sorted.points.begin() + 3 * k);
+      std::copy(mesh.points.begin() + 3 * o, mesh.points.begin() + 3 * o + 3,
+        sorted.points.begin() + 3 * k);
     }
     sorted.cells.resize(mesh.cells.size());
     for (size_t i = 0; i < mesh.cells.size(); ++i)

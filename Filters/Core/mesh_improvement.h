@@ -55,7 +55,8 @@ struct ImproveParams
   std::vector<int64_t> projected;
   /// The projection for `projected` nodes: the surface point closest to x, and the surface
   /// normal there in *normal (may be left unset). Called from several threads at once.
-  std::function<std::array<double, 3>(const std::array<double, 3>& x, std::array<double, 3>* normal)>
+  std::function<std::array<double, 3>(
+    const std::array<double, 3>& x, std::array<double, 3>* normal)>
     project;
   /// Restrict the improvement to cells of these materials (others and their nodes stay).
   /// Empty (default): all.
@@ -94,7 +95,8 @@ double hex_inverse_mean_ratio_and_gradient(const double p[8][3], int which, doub
 /// The tet's inverse mean ratio raised to `power` (what shape optimisation sums), its gradient
 /// and its Hessian (upper triangle xx xy xz yy yz zz) with respect to corner `which` (0..3):
 /// the derivatives the Newton steps use. +inf when the tet is not positive.
-double tet_inverse_mean_ratio_power_hessian(const double p[4][3], int which, int power, double grad[3], double hess[6]);
+double tet_inverse_mean_ratio_power_hessian(
+  const double p[4][3], int which, int power, double grad[3], double hess[6]);
 /// Number of cells with a non-positive corner Jacobian.
 int64_t count_inverted(const VolumeMesh& mesh);
 

@@ -188,9 +188,11 @@ bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::str
   std::string item;
   while (std::getline(in, item, ':'))
     parts.push_back(item);
-  if (parts.empty() || parts.size() > 3 || size_t(std::count(spec.begin() + 8, spec.end(), ':')) + 1 != parts.size())
+  if (parts.empty() || parts.size() > 3 ||
+      size_t(std::count(spec.begin() + 8, spec.end(), ':')) + 1 != parts.size())
   {
-    error = "phantom spec is phantom:NAME[:DIMS[:SPACING]], e.g. phantom:torso:96 or phantom:liver:438x353x165:0.8x0.8x1.5";
+    error = "phantom spec is phantom:NAME[:DIMS[:SPACING]], e.g. phantom:torso:96 or "
+            "phantom:liver:438x353x165:0.8x0.8x1.5";
     return false;
   }
   PhantomParams p;
@@ -221,7 +223,8 @@ bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::str
   }
   for (int i = 0; i < 3; ++i)
   {
-    if (!(d[i] >= 1 && d[i] <= 100000) || d[i] != std::floor(d[i]) || !(s[i] > 0) || !std::isfinite(s[i]))
+    if (!(d[i] >= 1 && d[i] <= 100000) || d[i] != std::floor(d[i]) || !(s[i] > 0) ||
+        !std::isfinite(s[i]))
     {
       error = "phantom dimensions must be whole numbers 1..100000 and spacing positive and finite";
       return false;
@@ -334,9 +337,9 @@ LabelVolume make_phantom(const PhantomParams& p)
               {
                 int32_t l = (liverA.contains(u) || liverB.contains(u)) ? 1 : 0;
                 const bool nearVessel = pt[0] >= vlo[0] && pt[0] <= vhi[0] && pt[1] >= vlo[1] &&
-                  pt[1] <= vhi[1] && pt[2] >= vlo[2] && pt[2] <= vhi[2];
+                                        pt[1] <= vhi[1] && pt[2] >= vlo[2] && pt[2] <= vhi[2];
                 if (nearVessel &&
-                  std::min(segment_distance(pt, va, vb), segment_distance(pt, vb, vc)) <= vr)
+                    std::min(segment_distance(pt, va, vb), segment_distance(pt, vb, vc)) <= vr)
                 {
                   l = 2;
                 }

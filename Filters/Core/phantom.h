@@ -1,8 +1,8 @@
 #pragma once
 // Synthetic label volumes for tests, demos and benchmarks.
 #include <array>
-#include <string>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "label_volume.h"

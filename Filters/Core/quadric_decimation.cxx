@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <queue>
 
 #include "errors.h"
@@ -369,7 +369,7 @@ public:
             const int i = order[k];
             Candidate c;
             if (plan(t[size_t(i)], t[size_t((i + 1) % 3)], c) &&
-              !(gentle && maxError > 0 && c.cost > maxError * maxError) && try_collapse(c))
+                !(gentle && maxError > 0 && c.cost > maxError * maxError) && try_collapse(c))
             {
               ++R.collapses;
               done = true;
@@ -578,14 +578,15 @@ public:
               const V3 co = geom::mul(geom::add(geom::add(o[0], o[1]), o[2]), 1.0 / 3.0);
               V3 po;
               so = project(co, fp, po, nullptr, sagFace[size_t(f)], &sagFace[size_t(f)])
-                ? geom::norm(geom::sub(co, po)) : -1.0;
+                     ? geom::norm(geom::sub(co, po))
+                     : -1.0;
             }
             const V3 cn = geom::mul(geom::add(geom::add(q[0], q[1]), q[2]), 1.0 / 3.0);
             const double bound = std::max(so, 0.25 * medianEdge);
             V3 pn;
-            if (so < 0 ||
-              (!hint_within(cn, fp, sagFace[size_t(f)], bound) &&
-                (!project(cn, fp, pn, nullptr, sagFace[size_t(f)]) || geom::norm(geom::sub(cn, pn)) > bound)))
+            if (so < 0 || (!hint_within(cn, fp, sagFace[size_t(f)], bound) &&
+                            (!project(cn, fp, pn, nullptr, sagFace[size_t(f)]) ||
+                              geom::norm(geom::sub(cn, pn)) > bound)))
             {
               ok = false;
               break;
@@ -624,7 +625,8 @@ public:
     for (size_t f = 0; f < refFaces.size(); ++f)
     {
       const auto& t = refFaces[f];
-      const std::array<V3, 3> tr{ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] };
+      const std::array<V3, 3> tr{ refPos[size_t(t[0])], refPos[size_t(t[1])],
+        refPos[size_t(t[2])] };
       const auto r = refFrame.range_of(tr);
       const GridEntry e = entry_of(int64_t(f), tr);
       for (int64_t z = r[4]; z <= r[5]; ++z)
@@ -640,7 +642,8 @@ public:
     double d2 = 0;
     for (int a = 0; a < 3; ++a)
     {
-      const double t = p[size_t(a)] < lo[a] ? lo[a] - p[size_t(a)] : (p[size_t(a)] > hi[a] ? p[size_t(a)] - hi[a] : 0.0);
+      const double t = p[size_t(a)] < lo[a] ? lo[a] - p[size_t(a)]
+                                            : (p[size_t(a)] > hi[a] ? p[size_t(a)] - hi[a] : 0.0);
       d2 += t * t;
     }
     return d2;
@@ -659,14 +662,16 @@ public:
   // Whether `hint` is a face project(p, pr, ..., hint) takes as its first best and lies within
   // `bound` of p: then the projection would succeed and be no farther than bound (the sag test
   // of the relaxation asks only that, and its hint usually answers it without the search).
-  bool hint_within(const V3& p, const std::pair<int32_t, int32_t>& pr, int64_t hint, double bound) const
+  bool hint_within(
+    const V3& p, const std::pair<int32_t, int32_t>& pr, int64_t hint, double bound) const
   {
     int64_t lo[3], hi[3];
     block_around(p, lo, hi);
     if (!hint_in_block(hint, pr, lo, hi))
       return false;
     const auto& t = refFaces[size_t(hint)];
-    return geom::point_triangle_distance(p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])]) <= bound;
+    return geom::point_triangle_distance(
+             p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])]) <= bound;
   }
 
   // The reference grid's block of up to 3x3x3 cells around p's cell (clamped to the grid).
@@ -675,7 +680,8 @@ public:
     const Frame& G = refFrame;
     for (int a = 0; a < 3; ++a)
     {
-      const int64_t c = std::clamp(int64_t(std::floor((p[size_t(a)] - G.lo[a]) / G.h)), int64_t(0), G.n[a] - 1);
+      const int64_t c =
+        std::clamp(int64_t(std::floor((p[size_t(a)] - G.lo[a]) / G.h)), int64_t(0), G.n[a] - 1);
       lo[a] = std::max<int64_t>(0, c - 1);
       hi[a] = std::min(G.n[a] - 1, c + 1);
     }
@@ -683,13 +689,16 @@ public:
 
   // Whether input face `hint` is one project() takes as its first best for a point with block
   // [lo, hi]: a face of pair pr whose cell range meets the block.
-  bool hint_in_block(int64_t hint, const std::pair<int32_t, int32_t>& pr, const int64_t lo[3], const int64_t hi[3]) const
+  bool hint_in_block(int64_t hint, const std::pair<int32_t, int32_t>& pr, const int64_t lo[3],
+    const int64_t hi[3]) const
   {
     if (hint < 0 || !(pairs[size_t(hint)] == pr))
       return false;
     const auto& t = refFaces[size_t(hint)];
-    const auto r = refFrame.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
-    return r[0] <= hi[0] && r[1] >= lo[0] && r[2] <= hi[1] && r[3] >= lo[1] && r[4] <= hi[2] && r[5] >= lo[2];
+    const auto r =
+      refFrame.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
+    return r[0] <= hi[0] && r[1] >= lo[0] && r[2] <= hi[1] && r[3] >= lo[1] && r[4] <= hi[2] &&
+           r[5] >= lo[2];
   }
 
   bool project(const V3& p, const std::pair<int32_t, int32_t>& pr, V3& out, V3* normal = nullptr,
@@ -722,7 +731,8 @@ public:
     {
       const auto& t = refFaces[size_t(hint)];
       V3 q;
-      best = geom::point_triangle_distance(p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])], &q);
+      best = geom::point_triangle_distance(
+        p, refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])], &q);
       bestFace = hint;
       out = q;
     }
@@ -737,18 +747,21 @@ public:
       count = kept;
     }
     std::sort(near, near + count,
-      [](const Near& a, const Near& b) { return a.d2 < b.d2 || (a.d2 == b.d2 && a.order < b.order); });
+      [](const Near& a, const Near& b)
+      { return a.d2 < b.d2 || (a.d2 == b.d2 && a.order < b.order); });
     // Where the z-y-x scan of the block meets face f first: its first cell (the low corner of
     // the face's cell range within the block) and its place in that cell's list.
     auto scan_key = [&](int64_t f)
     {
       const auto& t = refFaces[size_t(f)];
-      const auto r = G.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
+      const auto r =
+        G.range_of({ refPos[size_t(t[0])], refPos[size_t(t[1])], refPos[size_t(t[2])] });
       int64_t q[3];
       for (int a = 0; a < 3; ++a)
         q[a] = std::max(r[size_t(2 * a)], lo[a]);
       const int64_t order =
-        (q[0] - lo[0]) + (hi[0] - lo[0] + 1) * ((q[1] - lo[1]) + (hi[1] - lo[1] + 1) * (q[2] - lo[2]));
+        (q[0] - lo[0]) +
+        (hi[0] - lo[0] + 1) * ((q[1] - lo[1]) + (hi[1] - lo[1] + 1) * (q[2] - lo[2]));
       const auto& list = refCells[G.cell(q[0], q[1], q[2])];
       const int64_t at = int64_t(
         std::find_if(list.begin(), list.end(), [f](const GridEntry& e) { return e.f == f; }) -
@@ -766,7 +779,8 @@ public:
         // Faces whose box is farther than the best face cannot be nearer (or tie).
         if (bestFace >= 0)
         {
-          const double lo[3] = { en.lo[0], en.lo[1], en.lo[2] }, hi[3] = { en.hi[0], en.hi[1], en.hi[2] };
+          const double lo[3] = { en.lo[0], en.lo[1], en.lo[2] },
+                       hi[3] = { en.hi[0], en.hi[1], en.hi[2] };
           if (box_distance2(p, lo, hi) > best * best * (1 + 1e-9))
             continue;
         }
@@ -944,7 +958,8 @@ private:
         const double l = std::min({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
         const double u = std::max({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
         r[size_t(2 * a)] = std::clamp(int64_t(std::floor((l - lo[a]) / h)), int64_t(0), n[a] - 1);
-        r[size_t(2 * a + 1)] = std::clamp(int64_t(std::floor((u - lo[a]) / h)), int64_t(0), n[a] - 1);
+        r[size_t(2 * a + 1)] =
+          std::clamp(int64_t(std::floor((u - lo[a]) / h)), int64_t(0), n[a] - 1);
       }
       return r;
     }
@@ -1240,7 +1255,8 @@ private:
       if (maxEdge2 > 0)
       {
         const double e2 = std::max({ geom::dot(geom::sub(n1, n0), geom::sub(n1, n0)),
-          geom::dot(geom::sub(n2, n1), geom::sub(n2, n1)), geom::dot(geom::sub(n0, n2), geom::sub(n0, n2)) });
+          geom::dot(geom::sub(n2, n1), geom::sub(n2, n1)),
+          geom::dot(geom::sub(n0, n2), geom::sub(n0, n2)) });
         if (e2 > maxEdge2)
         {
           ++R.rejected_length;
@@ -1388,7 +1404,8 @@ private:
   {
     if (!P.prevent_intersections || 2 * aliveFaces >= gridFaces)
       return;
-    grid = make_frame(frame0.h * std::sqrt(double(faces.size()) / double(std::max<int64_t>(aliveFaces, 1))));
+    grid = make_frame(
+      frame0.h * std::sqrt(double(faces.size()) / double(std::max<int64_t>(aliveFaces, 1))));
     fill_grid();
   }
 
@@ -1421,7 +1438,8 @@ private:
       const int64_t total = totalD < 9e18 ? int64_t(totalD) : std::numeric_limits<int64_t>::max();
       // Sparse surfaces (tiny components far apart) would otherwise allocate millions of
       // empty buckets.
-      const int64_t cap = std::min<int64_t>(int64_t(1) << 23, std::max<int64_t>(4096, 4 * int64_t(faces.size())));
+      const int64_t cap =
+        std::min<int64_t>(int64_t(1) << 23, std::max<int64_t>(4096, 4 * int64_t(faces.size())));
       if (total <= cap)
         break;
       G.h *= 1.5;
@@ -1498,7 +1516,8 @@ private:
       for (int a = 0; a < 3; ++a)
       {
         const auto& t = tris[i];
-        boxScratch[i][size_t(2 * a)] = std::min({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
+        boxScratch[i][size_t(2 * a)] =
+          std::min({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
         boxScratch[i][size_t(2 * a + 1)] =
           std::max({ t[0][size_t(a)], t[1][size_t(a)], t[2][size_t(a)] });
         all[2 * a] = std::min(all[2 * a], boxScratch[i][size_t(2 * a)]);
@@ -1508,10 +1527,10 @@ private:
     {
       // Boxes apart: pair_intersects would say no.
       return double(e.hi[0]) < b[0] || double(e.lo[0]) > b[1] || double(e.hi[1]) < b[2] ||
-        double(e.lo[1]) > b[3] || double(e.hi[2]) < b[4] || double(e.lo[2]) > b[5];
+             double(e.lo[1]) > b[3] || double(e.hi[2]) < b[4] || double(e.lo[2]) > b[5];
     };
-    const auto r = grid.range_of({ V3{ all[0], all[2], all[4] }, V3{ all[1], all[3], all[5] },
-      V3{ all[0], all[2], all[4] } });
+    const auto r = grid.range_of(
+      { V3{ all[0], all[2], all[4] }, V3{ all[1], all[3], all[5] }, V3{ all[0], all[2], all[4] } });
     for (int64_t z = r[4]; z <= r[5]; ++z)
       for (int64_t y = r[2]; y <= r[3]; ++y)
         for (int64_t x = r[0]; x <= r[1]; ++x)
@@ -1532,7 +1551,8 @@ private:
             stamp[size_t(g)] = curStamp;
             const auto tg = tri(g);
             for (size_t i = 0; i < n; ++i)
-              if (!apart(e, boxScratch[i].data()) && pair_intersects(tris[i], ids[i], tg, faces[size_t(g)]))
+              if (!apart(e, boxScratch[i].data()) &&
+                  pair_intersects(tris[i], ids[i], tg, faces[size_t(g)]))
                 return true;
           }
     return false;
@@ -1660,7 +1680,8 @@ SurfaceMesh decimate(
   if (!(p.finish_angle >= 0 && p.finish_angle < 60))
     throw InvalidInputError("finish angle must be in [0, 60) degrees");
   if (!(p.max_edge >= 0) || (p.max_edge > 0 && p.max_edge < 1))
-    throw InvalidInputError("maximum edge must be 0 (no bound) or at least 1 (x the median input edge)");
+    throw InvalidInputError(
+      "maximum edge must be 0 (no bound) or at least 1 (x the median input edge)");
   if (!(p.max_normal_change > 0 && p.max_normal_change <= 180))
     throw InvalidInputError("maximum normal change must be in (0, 180] degrees");
   for (int64_t id : s.faces)
@@ -1703,7 +1724,7 @@ SurfaceMesh decimate(
     // (found by the random-volume tests); the finish is optional, so it is checked as a whole
     // and dropped when it made the surface touch itself.
     const bool keep = !p.prevent_intersections || find_intersections(finished).empty() ||
-      !find_intersections(out).empty();
+                      !find_intersections(out).empty();
     if (keep)
     {
       out = std::move(finished);

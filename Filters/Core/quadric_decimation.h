@@ -73,8 +73,7 @@ struct DecimateReport
   int64_t valence3_removed = 0;
   /// Candidate collapses refused, by reason.
   int64_t rejected_topology = 0, rejected_normal = 0, rejected_angle = 0, rejected_intersection = 0,
-    rejected_length = 0,
-          rejected_error = 0;
+          rejected_length = 0, rejected_error = 0;
   double max_error_used = 0;
 };
 

@@ -206,7 +206,8 @@ std::vector<CellMetrics> mesh_quality(const VolumeMesh& mesh)
   }
   validate_cells(mesh);
   const int64_t n = mesh.cell_count();
-  check_memory("quality of " + std::to_string(n) + " cells", double(n) * double(sizeof(CellMetrics)));
+  check_memory(
+    "quality of " + std::to_string(n) + " cells", double(n) * double(sizeof(CellMetrics)));
   std::vector<CellMetrics> out(static_cast<size_t>(n));
   parallel_for(n, 4096,
     [&](int64_t b, int64_t e)

@@ -68,9 +68,10 @@ inline void radix_sort(std::vector<uint64_t>& keys)
 /// Sorts by the first member, stably: when the second members ascend in input order (an
 /// index), the result is std::sort's by (first, second). `scratch` (optional): a buffer kept
 /// by a caller that sorts often (it may come back holding v's old contents).
-inline void radix_sort_by_first(
-  std::vector<std::pair<uint64_t, int64_t>>& v, std::vector<std::pair<uint64_t, int64_t>>* scratch = nullptr)
+inline void radix_sort_by_first(std::vector<std::pair<uint64_t, int64_t>>& v,
+  std::vector<std::pair<uint64_t, int64_t>>* scratch = nullptr)
 {
-  stable_radix_sort_by(v, [](const std::pair<uint64_t, int64_t>& x) { return x.first; }, scratch);
+  stable_radix_sort_by(
+    v, [](const std::pair<uint64_t, int64_t>& x) { return x.first; }, scratch);
 }
 } // namespace biomesh

@@ -9,8 +9,8 @@
 #include <string>
 
 #include "errors.h"
-#include "memory_budget.h"
 #include "hex_mesh.h"
+#include "memory_budget.h"
 #include "parallel.h"
 #include "surface_check.h"
 #include "surface_features.h"
@@ -127,7 +127,10 @@ struct EdgeFaces
   {
     const EdgeFaces* E;
     size_t i;
-    std::pair<std::pair<int64_t, int64_t>, Span> operator*() const { return { E->edges[i], E->faces[i] }; }
+    std::pair<std::pair<int64_t, int64_t>, Span> operator*() const
+    {
+      return { E->edges[i], E->faces[i] };
+    }
     Iterator& operator++()
     {
       ++i;
@@ -308,10 +311,10 @@ std::vector<Pair> signature(const Work& w, const Faces& faces)
 struct VertexInfo
 {
   std::vector<VertexKind> kind;
-  std::vector<Pair> pair;                         // sheet vertices
-  std::vector<std::vector<Pair>> sig;             // curve vertices
-  std::vector<std::array<int64_t, 2>> curveNbr;   // curve vertices
-  std::vector<int64_t> tipNbr;                    // the other end of a tip's only feature edge, else -1
+  std::vector<Pair> pair;                       // sheet vertices
+  std::vector<std::vector<Pair>> sig;           // curve vertices
+  std::vector<std::array<int64_t, 2>> curveNbr; // curve vertices
+  std::vector<int64_t> tipNbr; // the other end of a tip's only feature edge, else -1
 };
 
 VertexInfo classify(const Work& w, const Adjacency& A)
@@ -432,7 +435,8 @@ int64_t split_pass(Work& w, const Reference& ref)
     {
       auto t = w.T[size_t(f)];
       int i = 0;
-      while (!((t[size_t(i)] == a && t[size_t((i + 1) % 3)] == b) || (t[size_t(i)] == b && t[size_t((i + 1) % 3)] == a)))
+      while (!((t[size_t(i)] == a && t[size_t((i + 1) % 3)] == b) ||
+               (t[size_t(i)] == b && t[size_t((i + 1) % 3)] == a)))
         ++i;
       const int64_t u = t[size_t(i)], x = t[size_t((i + 1) % 3)], c = t[size_t((i + 2) % 3)];
       w.T[size_t(f)] = { u, mv, c };
@@ -495,12 +499,14 @@ int64_t collapse_pass(Work& w, const Reference& ref)
     else
     {
       // Along a junction curve: the removed vertex must be a curve vertex of this edge.
-      if (kb == VertexKind::Curve && (I.curveNbr[size_t(b)][0] == a || I.curveNbr[size_t(b)][1] == a))
+      if (kb == VertexKind::Curve &&
+          (I.curveNbr[size_t(b)][0] == a || I.curveNbr[size_t(b)][1] == a))
       {
         r = b;
         k = a;
       }
-      else if (ka == VertexKind::Curve && (I.curveNbr[size_t(a)][0] == b || I.curveNbr[size_t(a)][1] == b))
+      else if (ka == VertexKind::Curve &&
+               (I.curveNbr[size_t(a)][0] == b || I.curveNbr[size_t(a)][1] == b))
       {
         r = a;
         k = b;
@@ -620,7 +626,8 @@ bool flip_keeps_shape(const V3& pa, const V3& pb, const V3& pc, const V3& pd)
 {
   const V3 n1 = face_normal(pa, pb, pc), n2 = face_normal(pb, pa, pd);
   const V3 m1 = face_normal(pc, pa, pd), m2 = face_normal(pd, pb, pc);
-  const V3 navg = add(mul(n1, 1.0 / std::max(norm(n1), 1e-300)), mul(n2, 1.0 / std::max(norm(n2), 1e-300)));
+  const V3 navg =
+    add(mul(n1, 1.0 / std::max(norm(n1), 1e-300)), mul(n2, 1.0 / std::max(norm(n2), 1e-300)));
   const double nl = norm(navg);
   return nl > 0 && dot(m1, navg) >= 0.8 * norm(m1) * nl && dot(m2, navg) >= 0.8 * norm(m2) * nl;
 }
@@ -643,10 +650,10 @@ int64_t flip_pass(Work& w)
     if (!flip_candidate(w, A, faces, a, b, touched, k))
       continue;
     const int64_t f1 = k.f1, f2 = k.f2, c = k.c, d = k.d;
-    const int before = dev(a, valence[size_t(a)]) + dev(b, valence[size_t(b)]) + dev(c, valence[size_t(c)]) +
-      dev(d, valence[size_t(d)]);
+    const int before = dev(a, valence[size_t(a)]) + dev(b, valence[size_t(b)]) +
+                       dev(c, valence[size_t(c)]) + dev(d, valence[size_t(d)]);
     const int after = dev(a, valence[size_t(a)] - 1) + dev(b, valence[size_t(b)] - 1) +
-      dev(c, valence[size_t(c)] + 1) + dev(d, valence[size_t(d)] + 1);
+                      dev(c, valence[size_t(c)] + 1) + dev(d, valence[size_t(d)] + 1);
     if (after >= before)
       continue;
     const V3 &pa = w.P[size_t(a)], &pb = w.P[size_t(b)], &pc = w.P[size_t(c)], &pd = w.P[size_t(d)];
@@ -746,7 +753,9 @@ void relax_pass(Work& w, const Reference& ref)
     if (w.alive(f))
     {
       const auto& t = w.T[size_t(f)];
-      bound[size_t(f)] = std::min(25.0, min_angle_deg(w.P[size_t(t[0])], w.P[size_t(t[1])], w.P[size_t(t[2])])) - 1e-9;
+      bound[size_t(f)] =
+        std::min(25.0, min_angle_deg(w.P[size_t(t[0])], w.P[size_t(t[1])], w.P[size_t(t[2])])) -
+        1e-9;
     }
   for (int round = 0; round < 10; ++round)
   {
@@ -756,7 +765,8 @@ void relax_pass(Work& w, const Reference& ref)
       if (!w.alive(f))
         continue;
       const auto& t = w.T[size_t(f)];
-      const double after = min_angle_deg(next[size_t(t[0])], next[size_t(t[1])], next[size_t(t[2])]);
+      const double after =
+        min_angle_deg(next[size_t(t[0])], next[size_t(t[1])], next[size_t(t[2])]);
       if (after < bound[size_t(f)])
         for (int64_t v : t)
           if (next[size_t(v)] != w.P[size_t(v)])
@@ -804,7 +814,8 @@ void update_targets(Work& w, const RemeshParams& p, double lo, double hi)
 }
 } // namespace
 
-SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* report, const ProgressFn& progress)
+SurfaceMesh remesh(
+  const SurfaceMesh& in, const RemeshParams& p, RemeshReport* report, const ProgressFn& progress)
 {
   if (in.verts_per_face != 3)
     throw InvalidInputError("remesh needs a triangle surface");
@@ -813,7 +824,8 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
   if (in.face_count() == 0)
     throw InvalidInputError("remesh: the surface has no faces");
   // Working mesh, snapshot, adjacency, per-sheet locators: ~600 bytes per face.
-  check_memory("remeshing " + std::to_string(in.face_count()) + " triangles", 600.0 * double(in.face_count()));
+  check_memory(
+    "remeshing " + std::to_string(in.face_count()) + " triangles", 600.0 * double(in.face_count()));
   if (!(p.target_edge > 0) || !std::isfinite(p.target_edge))
     throw InvalidInputError("remesh: the target edge length must be positive");
   if (p.iterations < 0 || p.iterations > 1000)
@@ -825,15 +837,17 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
       throw InvalidInputError("remesh: the surface has non-finite points");
   for (int64_t v : in.faces)
     if (v < 0 || v >= in.point_count())
-      throw InvalidInputError("remesh: a face refers to point " + std::to_string(v) + ", which does not exist");
+      throw InvalidInputError(
+        "remesh: a face refers to point " + std::to_string(v) + ", which does not exist");
   const double lo = p.min_edge > 0 ? p.min_edge : 0.25 * p.target_edge;
   const double hi = p.max_edge > 0 ? p.max_edge : 4.0 * p.target_edge;
   if (!(lo <= hi))
     throw InvalidInputError("remesh: the minimum edge length exceeds the maximum");
   const SurfaceTopology topo = surface_topology(in);
   if (!topo.closed_and_oriented() || topo.duplicate_faces || topo.bad_material_pairs)
-    throw InvalidInputError("remesh: the input is not a partition (open or misoriented material boundaries, "
-                            "duplicate faces or bad Materials pairs); repair it with BioMesh Surface Check first");
+    throw InvalidInputError(
+      "remesh: the input is not a partition (open or misoriented material boundaries, "
+      "duplicate faces or bad Materials pairs); repair it with BioMesh Surface Check first");
   const ProgressRange prog(progress);
   const auto t0 = std::chrono::steady_clock::now();
   RemeshReport R;
@@ -842,14 +856,16 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
   Work w;
   w.P.resize(size_t(in.point_count()));
   for (int64_t i = 0; i < in.point_count(); ++i)
-    w.P[size_t(i)] = { in.points[size_t(3 * i)], in.points[size_t(3 * i + 1)], in.points[size_t(3 * i + 2)] };
+    w.P[size_t(i)] = { in.points[size_t(3 * i)], in.points[size_t(3 * i + 1)],
+      in.points[size_t(3 * i + 2)] };
   w.fixed.assign(w.P.size(), 0);
   w.frozen.assign(w.P.size(), 0);
   w.target.assign(w.P.size(), p.target_edge);
   w.parent.assign(w.P.size(), { -1, -1 });
   for (int64_t f = 0; f < in.face_count(); ++f)
   {
-    w.T.push_back({ in.faces[size_t(3 * f)], in.faces[size_t(3 * f + 1)], in.faces[size_t(3 * f + 2)] });
+    w.T.push_back(
+      { in.faces[size_t(3 * f)], in.faces[size_t(3 * f + 1)], in.faces[size_t(3 * f + 2)] });
     w.M.push_back({ in.materials[size_t(2 * f)], in.materials[size_t(2 * f + 1)] });
   }
   for (int64_t v : p.pinned)
@@ -984,7 +1000,8 @@ SurfaceMesh remesh(const SurfaceMesh& in, const RemeshParams& p, RemeshReport* r
     const int64_t collapsed = guarded([&](Work& x) { return collapse_pass(x, ref); });
     R.collapses += collapsed;
     R.flips += guarded([&](Work& x) { return flip_pass(x); });
-    guarded([&](Work& x)
+    guarded(
+      [&](Work& x)
       {
         relax_pass(x, ref);
         return int64_t(0);

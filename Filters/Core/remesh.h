@@ -33,7 +33,8 @@ struct RemeshParams
 struct RemeshReport
 {
   int64_t splits = 0, collapses = 0, flips = 0;
-  int64_t locked_vertices = 0; ///< vertices frozen because an operation there made triangles intersect
+  int64_t locked_vertices =
+    0; ///< vertices frozen because an operation there made triangles intersect
   int redo_passes = 0;
   int64_t faces_in = 0, faces_out = 0;
   double seconds = 0;
@@ -48,6 +49,6 @@ struct RemeshReport
 /// frozen and the pass is redone from its start, so the output is intersection free whenever
 /// the input is. Deterministic (passes are sequential; checks are parallel and ordered).
 /// \throw InvalidInputError non-triangles, missing materials, bad parameters.
-SurfaceMesh remesh(const SurfaceMesh& surface, const RemeshParams& params, RemeshReport* report = nullptr,
-  const ProgressFn& progress = {});
+SurfaceMesh remesh(const SurfaceMesh& surface, const RemeshParams& params,
+  RemeshReport* report = nullptr, const ProgressFn& progress = {});
 } // namespace biomesh

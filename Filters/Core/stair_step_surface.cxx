@@ -175,7 +175,8 @@ SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, Pro
   C.cz = nz + 1;
   C.wpr = (C.cx + 63) / 64;
   const int64_t rows = C.cy * C.cz;
-  check_memory("the stair-step point index", 16.0 * double(rows) * double(C.wpr) + 8.0 * double(rows));
+  check_memory(
+    "the stair-step point index", 16.0 * double(rows) * double(C.wpr) + 8.0 * double(rows));
   C.bits.assign(size_t(rows * C.wpr), 0);
   C.wordRank.assign(size_t(rows * C.wpr), 0);
   C.rowStart.assign(size_t(rows + 1), 0);
@@ -211,7 +212,8 @@ SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, Pro
 
   SurfaceMesh out;
   out.verts_per_face = params.triangles ? 3 : 4;
-  check_memory("the stair-step surface's " + std::to_string(npoints) + " points", 24.0 * double(npoints));
+  check_memory(
+    "the stair-step surface's " + std::to_string(npoints) + " points", 24.0 * double(npoints));
   out.points.resize(size_t(npoints * 3));
   const auto& sp = vol->spacing;
   const auto& org = vol->origin;

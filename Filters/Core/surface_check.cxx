@@ -319,7 +319,8 @@ SurfaceCheckReport check_surface(
   if (s.materials.size() != size_t(2 * s.face_count()))
     throw InvalidInputError("the surface needs two material labels per face (`Materials`)");
   // Edge lists and the intersection grid (cell/face pairs): ~250 bytes per face.
-  check_memory("checking " + std::to_string(s.face_count()) + " triangles", 250.0 * double(s.face_count()));
+  check_memory(
+    "checking " + std::to_string(s.face_count()) + " triangles", 250.0 * double(s.face_count()));
   for (int64_t id : s.faces)
     if (id < 0 || id >= s.point_count())
       throw InvalidInputError("a face uses point id " + std::to_string(id) + ", out of range");

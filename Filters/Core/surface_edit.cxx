@@ -113,7 +113,8 @@ struct CellHash
 
 SurfaceMesh delete_faces(const SurfaceMesh& s, const std::vector<int64_t>& ids, EditReport* report)
 {
-  check_memory("editing " + std::to_string(s.face_count()) + " faces", 200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
+  check_memory("editing " + std::to_string(s.face_count()) + " faces",
+    200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
   validate(s, "delete_faces");
   const int64_t nf = s.face_count();
   std::vector<char> keep(size_t(nf), 1);
@@ -135,7 +136,8 @@ SurfaceMesh delete_faces(const SurfaceMesh& s, const std::vector<int64_t>& ids, 
 SurfaceMesh remove_unused_points(
   const SurfaceMesh& s, EditReport* report, std::vector<int64_t>* old_to_new)
 {
-  check_memory("editing " + std::to_string(s.face_count()) + " faces", 200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
+  check_memory("editing " + std::to_string(s.face_count()) + " faces",
+    200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
   validate(s, "remove_unused_points");
   const int64_t np = s.point_count();
   std::vector<int64_t> map(size_t(np), -1);
@@ -165,7 +167,8 @@ SurfaceMesh remove_unused_points(
 SurfaceMesh add_triangles(const SurfaceMesh& s, const std::vector<int64_t>& triples,
   const std::vector<int32_t>& material_pairs, EditReport* report)
 {
-  check_memory("editing " + std::to_string(s.face_count()) + " faces", 200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
+  check_memory("editing " + std::to_string(s.face_count()) + " faces",
+    200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
   validate(s, "add_triangles");
   if (s.face_count() > 0 && s.verts_per_face != 3)
     throw InvalidInputError("add_triangles: the surface has quads; triangulate() it first");
@@ -219,7 +222,8 @@ SurfaceMesh add_triangles(const SurfaceMesh& s, const std::vector<int64_t>& trip
 SurfaceMesh merge_duplicate_points(
   const SurfaceMesh& s, double tolerance, EditReport* report, std::vector<int64_t>* old_to_new)
 {
-  check_memory("editing " + std::to_string(s.face_count()) + " faces", 200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
+  check_memory("editing " + std::to_string(s.face_count()) + " faces",
+    200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
   validate(s, "merge_duplicate_points");
   if (!(tolerance >= 0) || !std::isfinite(tolerance))
     throw InvalidInputError("merge_duplicate_points: the tolerance must be finite and >= 0");
@@ -322,7 +326,8 @@ SurfaceMesh merge_duplicate_points(
 
 SurfaceMesh remove_degenerate_faces(const SurfaceMesh& s, double area_ratio, EditReport* report)
 {
-  check_memory("editing " + std::to_string(s.face_count()) + " faces", 200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
+  check_memory("editing " + std::to_string(s.face_count()) + " faces",
+    200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
   validate(s, "remove_degenerate_faces");
   if (!(area_ratio >= 0) || !std::isfinite(area_ratio))
     throw InvalidInputError("remove_degenerate_faces: the area ratio must be finite and >= 0");
@@ -503,7 +508,8 @@ int crossing_parity(const SurfaceMesh& s, const RayGrid& g, int64_t skip,
 
 SurfaceMesh orient_consistently(const SurfaceMesh& s, EditReport* report)
 {
-  check_memory("editing " + std::to_string(s.face_count()) + " faces", 200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
+  check_memory("editing " + std::to_string(s.face_count()) + " faces",
+    200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
   validate(s, "orient_consistently");
   SurfaceMesh out = s;
   const int n = s.verts_per_face;

@@ -28,7 +28,8 @@ int64_t SurfaceFeatures::find_edge(int64_t a, int64_t b) const
   if (a < 0 || size_t(a) + 1 >= edge_offsets.size())
     return -1;
   // Within a's few edges (the whole sorted list took a binary search over every edge).
-  const auto first = edges.begin() + edge_offsets[size_t(a)], last = edges.begin() + edge_offsets[size_t(a) + 1];
+  const auto first = edges.begin() + edge_offsets[size_t(a)],
+             last = edges.begin() + edge_offsets[size_t(a) + 1];
   const std::array<int64_t, 2> key{ a, b };
   auto it = std::lower_bound(first, last, key);
   return it != last && *it == key ? int64_t(it - edges.begin()) : -1;

@@ -7,8 +7,8 @@
 #include <string>
 
 #include "errors.h"
-#include "memory_budget.h"
 #include "fair.h"
+#include "memory_budget.h"
 #include "parallel.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
@@ -94,7 +94,8 @@ SurfaceMesh triangulate_quads(const SurfaceMesh& q)
         for (int k = 0; k < 2; ++k)
         {
           t.materials[size_t(4 * f + 2 * k)] = hasMaterials ? q.materials[size_t(2 * f)] : 0;
-          t.materials[size_t(4 * f + 2 * k + 1)] = hasMaterials ? q.materials[size_t(2 * f + 1)] : 0;
+          t.materials[size_t(4 * f + 2 * k + 1)] =
+            hasMaterials ? q.materials[size_t(2 * f + 1)] : 0;
         }
       }
     });
@@ -105,11 +106,13 @@ SurfaceMesh surface_nets(const LabelVolume& volume, const SurfaceNetsParams& p,
   SurfaceNetsReport* report, const ProgressFn& progress)
 {
   if (p.iterations < 0 || p.iterations > 100000)
-    throw InvalidInputError("surface nets: iterations must be in [0, 100000], not " + std::to_string(p.iterations));
+    throw InvalidInputError(
+      "surface nets: iterations must be in [0, 100000], not " + std::to_string(p.iterations));
   if (!(p.relaxation > 0 && p.relaxation <= 1))
     throw InvalidInputError("surface nets: the relaxation factor must be in (0, 1]");
   if (!(p.constraint >= 0 && p.constraint <= 0.5))
-    throw InvalidInputError("surface nets: the constraint must be in [0, 0.5] voxels (a vertex stays in its cell)");
+    throw InvalidInputError(
+      "surface nets: the constraint must be in [0, 0.5] voxels (a vertex stays in its cell)");
   if (p.resample < 1)
     throw InvalidInputError("surface nets: the resample factor must be at least 1");
   const ProgressRange prog(progress);
@@ -289,7 +292,8 @@ SurfaceMesh surface_nets(const LabelVolume& volume, const SurfaceNetsParams& p,
     {
       std::vector<int64_t> q;
       for (int64_t v : verts)
-        for (int64_t k = F.vertex_face_offsets[size_t(v)]; k < F.vertex_face_offsets[size_t(v + 1)]; ++k)
+        for (int64_t k = F.vertex_face_offsets[size_t(v)]; k < F.vertex_face_offsets[size_t(v + 1)];
+             ++k)
         {
           const int64_t quad = F.vertex_faces[size_t(k)] / 2;
           q.push_back(2 * quad);

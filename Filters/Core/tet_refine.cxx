@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <unordered_map>
 #include <string>
+#include <unordered_map>
 
 #include "errors.h"
 #include "memory_budget.h"
@@ -28,7 +28,8 @@ struct Refiner
   {
     size_t operator()(const Edge& e) const
     {
-      return size_t(uint64_t(e.first) * 0x9E3779B97F4A7C15ull ^ (uint64_t(e.second) + 0x632BE59BD9B4E019ull));
+      return size_t(
+        uint64_t(e.first) * 0x9E3779B97F4A7C15ull ^ (uint64_t(e.second) + 0x632BE59BD9B4E019ull));
     }
   };
   // The tets around each edge (a small vector: 4-8 tets on average).
@@ -68,7 +69,8 @@ struct Refiner
       }
     return best;
   }
-  void add_tet(const std::array<int64_t, 4>& v, int32_t m, uint8_t f, int64_t parent, double goal = 0)
+  void add_tet(
+    const std::array<int64_t, 4>& v, int32_t m, uint8_t f, int64_t parent, double goal = 0)
   {
     const int64_t t = int64_t(T.size());
     T.push_back(v);
@@ -167,8 +169,8 @@ void validate_refine_input(const VolumeMesh& m, int vertsPerCell, const char* wr
       throw InvalidInputError("the mesh has non-finite points");
 }
 
-std::string describe_empty_marks(const VolumeMesh& m, const std::vector<std::array<double, 4>>& spheres,
-  const std::vector<int32_t>& materials)
+std::string describe_empty_marks(const VolumeMesh& m,
+  const std::vector<std::array<double, 4>>& spheres, const std::vector<int32_t>& materials)
 {
   double lo[3] = { HUGE_VAL, HUGE_VAL, HUGE_VAL }, hi[3] = { -HUGE_VAL, -HUGE_VAL, -HUGE_VAL };
   for (size_t i = 0; i + 2 < m.points.size(); i += 3)
@@ -180,7 +182,8 @@ std::string describe_empty_marks(const VolumeMesh& m, const std::vector<std::arr
   std::vector<int32_t> labels(m.material);
   std::sort(labels.begin(), labels.end());
   labels.erase(std::unique(labels.begin(), labels.end()), labels.end());
-  auto num = [](double x) {
+  auto num = [](double x)
+  {
     char b[32];
     std::snprintf(b, sizeof b, "%g", x);
     return std::string(b);
@@ -191,8 +194,9 @@ std::string describe_empty_marks(const VolumeMesh& m, const std::vector<std::arr
     r += "the sphere(s)";
     for (const auto& s : spheres)
       r += " (" + num(s[0]) + ", " + num(s[1]) + ", " + num(s[2]) + ") r " + num(s[3]);
-    r += " contain no node or cell centre of the mesh, whose bounds are (" + num(lo[0]) + ", " + num(lo[1]) +
-         ", " + num(lo[2]) + ") - (" + num(hi[0]) + ", " + num(hi[1]) + ", " + num(hi[2]) + ")";
+    r += " contain no node or cell centre of the mesh, whose bounds are (" + num(lo[0]) + ", " +
+         num(lo[1]) + ", " + num(lo[2]) + ") - (" + num(hi[0]) + ", " + num(hi[1]) + ", " +
+         num(hi[2]) + ")";
   }
   if (!materials.empty())
   {
@@ -207,12 +211,12 @@ std::string describe_empty_marks(const VolumeMesh& m, const std::vector<std::arr
   return r;
 }
 
-VolumeMesh refine_tets(
-  const VolumeMesh& mesh, const TetRefineParams& p, TetRefineReport* report, const ProgressFn& progress,
-  std::vector<int64_t>* parent)
+VolumeMesh refine_tets(const VolumeMesh& mesh, const TetRefineParams& p, TetRefineReport* report,
+  const ProgressFn& progress, std::vector<int64_t>* parent)
 {
-  validate_refine_input(mesh, 4, "tet refinement needs tetrahedra (use BioMesh Refine Hex for hexahedra)", p.levels,
-    8, p.marked.size(), p.near);
+  validate_refine_input(mesh, 4,
+    "tet refinement needs tetrahedra (use BioMesh Refine Hex for hexahedra)", p.levels, 8,
+    p.marked.size(), p.near);
   if (p.bisections_per_level < 0 || p.bisections_per_level > 3)
     throw InvalidInputError("bisections per level must be 0 (halve the longest edge), 1, 2 or 3");
   const ProgressRange prog(progress);
@@ -225,7 +229,8 @@ VolumeMesh refine_tets(
   {
     const int64_t* q = mesh.cells.data() + 4 * c;
     bool mark = !p.marked.empty() && p.marked[size_t(c)];
-    mark |= std::find(p.materials.begin(), p.materials.end(), mesh.material[size_t(c)]) != p.materials.end();
+    mark |= std::find(p.materials.begin(), p.materials.end(), mesh.material[size_t(c)]) !=
+            p.materials.end();
     for (const auto& s : p.near)
     {
       if (mark)
@@ -251,10 +256,16 @@ VolumeMesh refine_tets(
     R.add_tet({ q[0], q[1], q[2], q[3] }, mesh.material[size_t(c)], mark ? 1 : 0, c);
   }
   if (marked == 0 && p.levels > 0 && (!p.near.empty() || !p.materials.empty() || !p.marked.empty()))
-    throw InvalidInputError("no tet is marked for refinement: " + describe_empty_marks(mesh, p.near, p.materials));
+    throw InvalidInputError(
+      "no tet is marked for refinement: " + describe_empty_marks(mesh, p.near, p.materials));
   // 8x the cells of the marked region per level, plus propagation: ~200 bytes per new tet.
-  check_memory("refining " + std::to_string(marked) + " tets " + std::to_string(p.levels) + " levels",
-    200.0 * (double(nc) + double(marked) * std::pow(p.bisections_per_level > 0 ? std::pow(2.0, p.bisections_per_level) : 12.0, p.levels) * 1.5));
+  check_memory(
+    "refining " + std::to_string(marked) + " tets " + std::to_string(p.levels) + " levels",
+    200.0 * (double(nc) +
+              double(marked) *
+                std::pow(p.bisections_per_level > 0 ? std::pow(2.0, p.bisections_per_level) : 12.0,
+                  p.levels) *
+                1.5));
   if (p.bisections_per_level > 0)
   {
     const int rounds = p.bisections_per_level * p.levels;
@@ -292,7 +303,8 @@ VolumeMesh refine_tets(
         if (todo.empty())
           break;
         // A round at most doubles the flagged tets (plus their neighbours): stay in the budget.
-        check_memory("tet refinement round", 200.0 * (double(R.T.size()) + 4.0 * double(todo.size())));
+        check_memory(
+          "tet refinement round", 200.0 * (double(R.T.size()) + 4.0 * double(todo.size())));
         for (int64_t t : todo)
           if (R.alive[size_t(t)])
             R.bisect(R.longest_edge(t));

@@ -42,6 +42,7 @@ struct TetRefineReport
 /// their node ids. Volumes per material are kept exactly (up to rounding), no tet inverts.
 /// \throw InvalidInputError non-tets, missing materials, ids out of range, bad parameters.
 /// `parent` (optional) receives, per output tet, the input tet it lies in.
-VolumeMesh refine_tets(const VolumeMesh& mesh, const TetRefineParams& params, TetRefineReport* report = nullptr,
-  const ProgressFn& progress = {}, std::vector<int64_t>* parent = nullptr);
+VolumeMesh refine_tets(const VolumeMesh& mesh, const TetRefineParams& params,
+  TetRefineReport* report = nullptr, const ProgressFn& progress = {},
+  std::vector<int64_t>* parent = nullptr);
 } // namespace biomesh

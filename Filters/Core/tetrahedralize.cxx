@@ -486,7 +486,8 @@ double interior_max_volume(const SurfaceMesh& s, double edge_factor)
     {
       const double* a = s.points.data() + 3 * s.faces[size_t(3 * f + i)];
       const double* b = s.points.data() + 3 * s.faces[size_t(3 * f + (i + 1) % 3)];
-      sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+      sum += std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) +
+                       (a[2] - b[2]) * (a[2] - b[2]));
       ++n;
     }
   return n && edge_factor > 0 ? regular_tet_volume(edge_factor * sum / double(n)) : 0.0;
@@ -497,7 +498,8 @@ double electrode_size_at(const TetrahedralizeParams& p, const double x[3])
   double h = HUGE_VAL;
   for (const auto& e : p.electrodes)
   {
-    const double d = std::sqrt((x[0] - e.x) * (x[0] - e.x) + (x[1] - e.y) * (x[1] - e.y) + (x[2] - e.z) * (x[2] - e.z));
+    const double d = std::sqrt(
+      (x[0] - e.x) * (x[0] - e.x) + (x[1] - e.y) * (x[1] - e.y) + (x[2] - e.z) * (x[2] - e.z));
     h = std::min(h, e.size + (p.gradation - 1.0) * std::max(0.0, d - e.radius));
   }
   return h;
@@ -534,7 +536,8 @@ std::vector<double> graded_material_sizes(const TetGenOutput& o, const Tetrahedr
     auto it = p.size_per_material.find(int32_t(std::lround(o.tet_attributes[t])));
     if (it != p.size_per_material.end())
       for (int i = 0; i < 4; ++i)
-        h[size_t(o.tets[4 * t + size_t(i)])] = std::min(h[size_t(o.tets[4 * t + size_t(i)])], it->second);
+        h[size_t(o.tets[4 * t + size_t(i)])] =
+          std::min(h[size_t(o.tets[4 * t + size_t(i)])], it->second);
   }
   std::vector<int64_t> off(np + 1, 0);
   for (size_t t = 0; t < nt; ++t)
@@ -566,7 +569,8 @@ std::vector<double> graded_material_sizes(const TetGenOutput& o, const Tetrahedr
       const int j = nb[size_t(k)];
       double d2 = 0;
       for (int a = 0; a < 3; ++a)
-        d2 += std::pow(o.points[3 * size_t(i) + size_t(a)] - o.points[3 * size_t(j) + size_t(a)], 2);
+        d2 +=
+          std::pow(o.points[3 * size_t(i) + size_t(a)] - o.points[3 * size_t(j) + size_t(a)], 2);
       const double hj = hi + slope * std::sqrt(d2);
       if (hj < h[size_t(j)])
       {
@@ -580,17 +584,20 @@ std::vector<double> graded_material_sizes(const TetGenOutput& o, const Tetrahedr
 
 // TetGen's volume bounds leave some tets in the spheres with edges above the size:
 // longest-edge bisection (conforming, interfaces kept) until none is left.
-void enforce_electrode_sizes(VolumeMesh& m, const TetrahedralizeParams& p, TetrahedralizeReport* report)
+void enforce_electrode_sizes(
+  VolumeMesh& m, const TetrahedralizeParams& p, TetrahedralizeReport* report)
 {
   // The smallest size of the electrodes whose sphere holds a node of the tet, 0 if none.
-  auto target = [&](int64_t t) {
+  auto target = [&](int64_t t)
+  {
     double s = 0;
     for (int i = 0; i < 4; ++i)
     {
       const double* x = m.points.data() + 3 * m.cells[size_t(4 * t + i)];
       for (const auto& e : p.electrodes)
       {
-        const double d2 = (x[0] - e.x) * (x[0] - e.x) + (x[1] - e.y) * (x[1] - e.y) + (x[2] - e.z) * (x[2] - e.z);
+        const double d2 =
+          (x[0] - e.x) * (x[0] - e.x) + (x[1] - e.y) * (x[1] - e.y) + (x[2] - e.z) * (x[2] - e.z);
         if (d2 <= e.radius * e.radius && (s == 0 || e.size < s))
           s = e.size;
       }
@@ -638,7 +645,8 @@ void enforce_electrode_sizes(VolumeMesh& m, const TetrahedralizeParams& p, Tetra
     if (s > 0)
     {
       ++report->electrode_tets;
-      report->electrode_max_edge_ratio = std::max(report->electrode_max_edge_ratio, std::sqrt(longest_edge2(m, t)) / s);
+      report->electrode_max_edge_ratio =
+        std::max(report->electrode_max_edge_ratio, std::sqrt(longest_edge2(m, t)) / s);
       if (s == smallest)
       {
         zoneVol += vol;
@@ -694,23 +702,31 @@ std::vector<double> interior_lattice_points(
     const int32_t m0 = s.materials[size_t(2 * f)], m1 = s.materials[size_t(2 * f + 1)];
     if ((m0 == background) == (m1 == background))
       continue;
-    const int64_t A = s.faces[size_t(3 * f)], B = s.faces[size_t(3 * f + 1)], C = s.faces[size_t(3 * f + 2)];
-    const double ylo = std::min({ P(A, 1), P(B, 1), P(C, 1) }), yhi = std::max({ P(A, 1), P(B, 1), P(C, 1) });
-    const double zlo = std::min({ P(A, 2), P(B, 2), P(C, 2) }), zhi = std::max({ P(A, 2), P(B, 2), P(C, 2) });
+    const int64_t A = s.faces[size_t(3 * f)], B = s.faces[size_t(3 * f + 1)],
+                  C = s.faces[size_t(3 * f + 2)];
+    const double ylo = std::min({ P(A, 1), P(B, 1), P(C, 1) }),
+                 yhi = std::max({ P(A, 1), P(B, 1), P(C, 1) });
+    const double zlo = std::min({ P(A, 2), P(B, 2), P(C, 2) }),
+                 zhi = std::max({ P(A, 2), P(B, 2), P(C, 2) });
     // The face's normal; its projection onto the rows' (y, z) plane has (twice) the area nx.
     const double ux = P(B, 0) - P(A, 0), uy = P(B, 1) - P(A, 1), uz = P(B, 2) - P(A, 2);
     const double vx = P(C, 0) - P(A, 0), vy = P(C, 1) - P(A, 1), vz = P(C, 2) - P(A, 2);
     const double nx = uy * vz - uz * vy, ny = uz * vx - ux * vz, nz = ux * vy - uy * vx;
     const double nn = std::sqrt(nx * nx + ny * ny + nz * nz);
-    const double extent = std::max({ std::abs(ux), std::abs(uy), std::abs(uz), std::abs(vx), std::abs(vy), std::abs(vz) });
+    const double extent = std::max(
+      { std::abs(ux), std::abs(uy), std::abs(uz), std::abs(vx), std::abs(vy), std::abs(vz) });
     const bool parallel = std::abs(nx) <= 1e-12 * nn;
     for (int sub = 0; sub < 2; ++sub)
     {
       // The rows under the face's box, one more on each side (the test below decides).
-      const int64_t j0 = std::max<int64_t>(0, int64_t(std::ceil((ylo - lo[1]) / a - off[sub][1])) - 1);
-      const int64_t j1 = std::min<int64_t>(n[1] - 1, int64_t(std::floor((yhi - lo[1]) / a - off[sub][1])) + 1);
-      const int64_t k0 = std::max<int64_t>(0, int64_t(std::ceil((zlo - lo[2]) / a - off[sub][2])) - 1);
-      const int64_t k1 = std::min<int64_t>(n[2] - 1, int64_t(std::floor((zhi - lo[2]) / a - off[sub][2])) + 1);
+      const int64_t j0 =
+        std::max<int64_t>(0, int64_t(std::ceil((ylo - lo[1]) / a - off[sub][1])) - 1);
+      const int64_t j1 =
+        std::min<int64_t>(n[1] - 1, int64_t(std::floor((yhi - lo[1]) / a - off[sub][1])) + 1);
+      const int64_t k0 =
+        std::max<int64_t>(0, int64_t(std::ceil((zlo - lo[2]) / a - off[sub][2])) - 1);
+      const int64_t k1 =
+        std::min<int64_t>(n[2] - 1, int64_t(std::floor((zhi - lo[2]) / a - off[sub][2])) + 1);
       for (int64_t k = k0; k <= k1; ++k)
         for (int64_t j = j0; j <= j1; ++j)
         {
@@ -729,7 +745,8 @@ std::vector<double> interior_lattice_points(
           }
           const double tol = 1e-12 * (std::abs(w0) + std::abs(w1) + std::abs(w2));
           const int64_t row = sub * rowsPerSub + k * n[1] + j;
-          const bool pos = w0 > tol && w1 > tol && w2 > tol, neg = w0 < -tol && w1 < -tol && w2 < -tol;
+          const bool pos = w0 > tol && w1 > tol && w2 > tol,
+                     neg = w0 < -tol && w1 < -tol && w2 < -tol;
           if (pos || neg)
             hits.push_back({ row, (w0 * P(A, 0) + w1 * P(B, 0) + w2 * P(C, 0)) / sum });
           else if (!(w0 < -tol || w1 < -tol || w2 < -tol) || !(w0 > tol || w1 > tol || w2 > tol))
@@ -750,8 +767,10 @@ std::vector<double> interior_lattice_points(
       const int sub = int(row / rowsPerSub);
       for (size_t q = h; q + 1 < e; q += 2)
       {
-        const int64_t i0 = std::max<int64_t>(0, int64_t(std::ceil((hits[q].second - lo[0]) / a - off[sub][0])));
-        const int64_t i1 = std::min<int64_t>(n[0] - 1, int64_t(std::floor((hits[q + 1].second - lo[0]) / a - off[sub][0])));
+        const int64_t i0 =
+          std::max<int64_t>(0, int64_t(std::ceil((hits[q].second - lo[0]) / a - off[sub][0])));
+        const int64_t i1 = std::min<int64_t>(
+          n[0] - 1, int64_t(std::floor((hits[q + 1].second - lo[0]) / a - off[sub][0])));
         for (int64_t i = i0; i <= i1; ++i)
           keep[size_t(row * n[0] + i)] = 1;
       }
@@ -764,14 +783,17 @@ std::vector<double> interior_lattice_points(
   {
     geom::V3 t[3];
     for (int c = 0; c < 3; ++c)
-      t[c] = { P(s.faces[size_t(3 * f + c)], 0), P(s.faces[size_t(3 * f + c)], 1), P(s.faces[size_t(3 * f + c)], 2) };
+      t[c] = { P(s.faces[size_t(3 * f + c)], 0), P(s.faces[size_t(3 * f + c)], 1),
+        P(s.faces[size_t(3 * f + c)], 2) };
     for (int sub = 0; sub < 2; ++sub)
     {
       int64_t r0[3], r1[3];
       for (int k = 0; k < 3; ++k)
       {
-        const double l = std::min({ t[0][size_t(k)], t[1][size_t(k)], t[2][size_t(k)] }) - clearance;
-        const double u = std::max({ t[0][size_t(k)], t[1][size_t(k)], t[2][size_t(k)] }) + clearance;
+        const double l =
+          std::min({ t[0][size_t(k)], t[1][size_t(k)], t[2][size_t(k)] }) - clearance;
+        const double u =
+          std::max({ t[0][size_t(k)], t[1][size_t(k)], t[2][size_t(k)] }) + clearance;
         r0[k] = std::max<int64_t>(0, int64_t(std::ceil((l - lo[k]) / a - off[sub][k])) - 1);
         r1[k] = std::min<int64_t>(n[k] - 1, int64_t(std::floor((u - lo[k]) / a - off[sub][k])) + 1);
       }
@@ -840,14 +862,17 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   }
   for (const auto& e : p.electrodes)
     if (!std::isfinite(e.x + e.y + e.z + e.radius + e.size) || !(e.radius > 0) || !(e.size > 0))
-      throw InvalidInputError("an electrode needs a finite position, a positive radius and a positive size (got " +
-                              format_number(e.x) + ", " + format_number(e.y) + ", " + format_number(e.z) + ", r " +
-                              format_number(e.radius) + ", size " + format_number(e.size) + ")");
-  if ((!p.electrodes.empty() || !p.size_per_material.empty()) && !(p.gradation > 1.0 && p.gradation <= 10.0))
+      throw InvalidInputError(
+        "an electrode needs a finite position, a positive radius and a positive size (got " +
+        format_number(e.x) + ", " + format_number(e.y) + ", " + format_number(e.z) + ", r " +
+        format_number(e.radius) + ", size " + format_number(e.size) + ")");
+  if ((!p.electrodes.empty() || !p.size_per_material.empty()) &&
+      !(p.gradation > 1.0 && p.gradation <= 10.0))
     throw InvalidInputError("the size gradation must be above 1 and at most 10");
   for (const auto& kv : p.size_per_material)
     if (!(kv.second > 0) || !std::isfinite(kv.second))
-      throw InvalidInputError("the size of material " + std::to_string(kv.first) + " must be positive");
+      throw InvalidInputError(
+        "the size of material " + std::to_string(kv.first) + " must be positive");
   prog(0.02);
 
   TetGenLimits limits;
@@ -858,7 +883,8 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
 #if defined(__SANITIZE_ADDRESS__)
   limits.memory_bytes = p.memory_limit;
 #else
-  limits.memory_bytes = p.memory_limit > 0 ? std::min(p.memory_limit, memory_limit_bytes()) : memory_limit_bytes();
+  limits.memory_bytes =
+    p.memory_limit > 0 ? std::min(p.memory_limit, memory_limit_bytes()) : memory_limit_bytes();
 #endif
 
   // One TetGen run: the quality mesh, with every region the surface bounds numbered (-AA)
@@ -885,9 +911,11 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
   // 0.878 instead of 0.718). Not with per-material sizes or bounds (the lattice would be too
   // coarse for the finer materials); where the electrode sizing field asks for less than the
   // spacing, and near extra points, the lattice leaves the room to TetGen.
-  if (!(p.lattice_spacing > 0 && p.lattice_spacing <= 10) || !(p.lattice_clearance >= 0.25 && p.lattice_clearance <= 10))
-    throw InvalidInputError("the lattice spacing must be in (0, 10] and its clearance in [0.25, 10] (got " +
-                            format_number(p.lattice_spacing) + ", " + format_number(p.lattice_clearance) + ")");
+  if (!(p.lattice_spacing > 0 && p.lattice_spacing <= 10) ||
+      !(p.lattice_clearance >= 0.25 && p.lattice_clearance <= 10))
+    throw InvalidInputError(
+      "the lattice spacing must be in (0, 10] and its clearance in [0.25, 10] (got " +
+      format_number(p.lattice_spacing) + ", " + format_number(p.lattice_clearance) + ")");
   int64_t latticePoints = 0;
   double latticeSpacing = 0;
   if (p.interior_lattice && p.max_volume > 0 && p.max_volume_per_material.empty() &&
@@ -897,7 +925,8 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
     // tets then have 0.6 of the bound's volume at the default 0.95: TetGen leaves them whole).
     latticeSpacing = p.lattice_spacing * std::cbrt(p.max_volume * 6.0 * std::sqrt(2.0));
     const double clearance = p.lattice_clearance * latticeSpacing;
-    std::vector<double> lattice = interior_lattice_points(s, p.background, latticeSpacing, clearance);
+    std::vector<double> lattice =
+      interior_lattice_points(s, p.background, latticeSpacing, clearance);
     const size_t fixedEnd = in.points.size();
     size_t kept = fixedEnd;
     in.points.resize(fixedEnd + lattice.size());
@@ -908,7 +937,8 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       for (size_t e = size_t(s.point_count()) * 3; ok && e < fixedEnd; e += 3)
       {
         const double d2 = (x[0] - in.points[e]) * (x[0] - in.points[e]) +
-          (x[1] - in.points[e + 1]) * (x[1] - in.points[e + 1]) + (x[2] - in.points[e + 2]) * (x[2] - in.points[e + 2]);
+                          (x[1] - in.points[e + 1]) * (x[1] - in.points[e + 1]) +
+                          (x[2] - in.points[e + 2]) * (x[2] - in.points[e + 2]);
         ok = d2 >= clearance * clearance;
       }
       if (ok)
@@ -988,12 +1018,14 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       const auto& E0 = p.electrodes[e];
       bool found = false;
       for (size_t i = s.points.size() / 3; i < used.size() && !found; ++i)
-        found = used[i] && o.points[3 * i] == E0.x && o.points[3 * i + 1] == E0.y && o.points[3 * i + 2] == E0.z;
+        found = used[i] && o.points[3 * i] == E0.x && o.points[3 * i + 1] == E0.y &&
+                o.points[3 * i + 2] == E0.z;
       if (!found)
       {
         const auto& E = p.electrodes[e];
-        throw InvalidInputError("electrode " + std::to_string(e + 1) + " at (" + format_number(E.x) + ", " +
-                                format_number(E.y) + ", " + format_number(E.z) +
+        throw InvalidInputError("electrode " + std::to_string(e + 1) + " at (" +
+                                format_number(E.x) + ", " + format_number(E.y) + ", " +
+                                format_number(E.z) +
                                 ") lies outside every material: it cannot become a mesh node");
       }
     }
@@ -1078,16 +1110,18 @@ VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& 
       // their sizes, and the electrode spheres their edge bound from the bisection afterwards.
       o = TetGenOutput();
       TetGenStatus str = run_tetgen(swr, rin, o, limits);
-      if ((!str.ok || o.tet_attributes.size() * 4 != o.tets.size()) && !p.keep_boundary && !str.cancelled)
+      if ((!str.ok || o.tet_attributes.size() * 4 != o.tets.size()) && !p.keep_boundary &&
+          !str.cancelled)
       {
         swr += "Y";
         o = TetGenOutput();
         str = run_tetgen(swr, rin, o, limits);
       }
       if (!str.ok || o.tet_attributes.size() * 4 != o.tets.size())
-        throw SolverError(str.describe() + (p.electrodes.empty() && p.size_per_material.empty()
-                                               ? " while refining to the per-material volume bounds"
-                                               : " while refining to the electrode and material sizes"));
+        throw SolverError(
+          str.describe() + (p.electrodes.empty() && p.size_per_material.empty()
+                               ? " while refining to the per-material volume bounds"
+                               : " while refining to the electrode and material sizes"));
       if (report)
       {
         report->switches += " + " + swr;

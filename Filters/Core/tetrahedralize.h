@@ -104,10 +104,10 @@ struct TetrahedralizeReport
     double volume; ///< volume of the region
   };
   std::vector<Region> regions;
-  int64_t holes = 0;    ///< enclosed background regions left empty
+  int64_t holes = 0;          ///< enclosed background regions left empty
   int64_t lattice_points = 0; ///< interior lattice points given to TetGen (0: none)
   double lattice_spacing = 0; ///< their cube edge (0: no lattice)
-  std::string switches; ///< TetGen switches used (and of the -ra refinement, if any)
+  std::string switches;       ///< TetGen switches used (and of the -ra refinement, if any)
   double seconds_mesh = 0;
   /// Electrodes: tets with a node inside a sphere, the longest of their edges over that
   /// electrode's size (<= 1), bisection rounds needed after TetGen, and the tets a uniform

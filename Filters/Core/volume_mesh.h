@@ -36,8 +36,9 @@ inline void validate_cells(const VolumeMesh& m, bool needMaterials = false)
   const int64_t np = m.point_count();
   for (size_t i = 0; i < m.cells.size(); ++i)
     if (m.cells[i] < 0 || m.cells[i] >= np)
-      throw InvalidInputError("cell " + std::to_string(i / size_t(m.verts_per_cell)) + " uses node " +
-        std::to_string(m.cells[i]) + ", but the mesh has " + std::to_string(np) + " nodes");
+      throw InvalidInputError("cell " + std::to_string(i / size_t(m.verts_per_cell)) +
+                              " uses node " + std::to_string(m.cells[i]) + ", but the mesh has " +
+                              std::to_string(np) + " nodes");
   if (needMaterials && m.material.size() != size_t(m.cell_count()))
     throw InvalidInputError("the mesh needs one material label per cell");
 }
@@ -53,7 +54,8 @@ inline void validate_distinct_nodes(const VolumeMesh& m)
     for (int i = 0; i < nvc; ++i)
       for (int j = i + 1; j < nvc; ++j)
         if (q[i] == q[j])
-          throw InvalidInputError("cell " + std::to_string(c) + " uses node " + std::to_string(q[i]) + " twice");
+          throw InvalidInputError(
+            "cell " + std::to_string(c) + " uses node " + std::to_string(q[i]) + " twice");
   }
 }
 
@@ -66,8 +68,8 @@ void validate_refine_input(const VolumeMesh& m, int vertsPerCell, const char* wr
 
 /// Why refinement criteria select nothing, for error messages: the mesh's bounds and
 /// materials beside the spheres (x, y, z, r) and materials asked for.
-std::string describe_empty_marks(const VolumeMesh& m, const std::vector<std::array<double, 4>>& spheres,
-  const std::vector<int32_t>& materials);
+std::string describe_empty_marks(const VolumeMesh& m,
+  const std::vector<std::array<double, 4>>& spheres, const std::vector<int32_t>& materials);
 
 /// Signed volume of tetrahedron (a, b, c, d): positive for VTK's ordering.
 inline double tet_signed_volume(const double* a, const double* b, const double* c, const double* d)

@@ -1,8 +1,8 @@
 #include "vtkBioMeshConvert.h"
 
+#include <vtkAbstractArray.h>
 #include <vtkAlgorithm.h>
 #include <vtkCellArray.h>
-#include <vtkAbstractArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
@@ -376,8 +376,9 @@ bool polydata_to_triangles(vtkPolyData* pd, SurfaceMesh& s, std::string& error)
     polys->GetCellAtId(c, ids);
     if (ids->GetNumberOfIds() != 3)
     {
-      error = "surface polygon " + std::to_string(c) + " has " + std::to_string(ids->GetNumberOfIds()) +
-        " vertices: the surface must be made of triangles (apply Triangulate first)";
+      error = "surface polygon " + std::to_string(c) + " has " +
+              std::to_string(ids->GetNumberOfIds()) +
+              " vertices: the surface must be made of triangles (apply Triangulate first)";
       return false;
     }
     s.faces.insert(s.faces.end(), { ids->GetId(0), ids->GetId(1), ids->GetId(2) });
@@ -529,7 +530,8 @@ void copy_cell_data_from_parents(
   }
 }
 
-bool cell_marks(vtkDataSet* ds, const std::string& name, std::vector<uint8_t>& marks, std::string& error)
+bool cell_marks(
+  vtkDataSet* ds, const std::string& name, std::vector<uint8_t>& marks, std::string& error)
 {
   vtkDataArray* a = ds->GetCellData()->GetArray(name.c_str());
   if (!a)

@@ -44,7 +44,8 @@ bool image_geometry(vtkImageData* image, vtkDataArray* array, bool cellData,
 /// Returns false with `error` set when the grid or the conversion is refused; exceptions from
 /// f pass through.
 template <class F>
-bool with_label_view(vtkImageData* image, vtkDataArray* array, bool cellData, F&& f, std::string& error)
+bool with_label_view(
+  vtkImageData* image, vtkDataArray* array, bool cellData, F&& f, std::string& error)
 {
   std::array<int64_t, 3> dims;
   std::array<double, 3> spacing, origin;
@@ -128,12 +129,13 @@ bool dataset_to_volume(vtkDataSet* ds, VolumeMesh& m, bool requireMaterial, std:
 
 /// Copies every cell array of `in` except `skip` to `out`, cell i taking the tuple of input
 /// cell parent[i] (refinement children carry their parent's data).
-void copy_cell_data_from_parents(
-  vtkDataSet* in, const std::vector<int64_t>& parent, vtkDataSet* out, const char* skip = "Material");
+void copy_cell_data_from_parents(vtkDataSet* in, const std::vector<int64_t>& parent,
+  vtkDataSet* out, const char* skip = "Material");
 
 /// Reads the cell array `name` of `ds` as refinement marks (non-zero = marked). Returns false
 /// with `error` set when the array is missing.
-bool cell_marks(vtkDataSet* ds, const std::string& name, std::vector<uint8_t>& marks, std::string& error);
+bool cell_marks(
+  vtkDataSet* ds, const std::string& name, std::vector<uint8_t>& marks, std::string& error);
 
 /// A ProgressFn that forwards to algo->UpdateProgress(lo + (hi-lo) f) and stops when the
 /// algorithm's AbortExecute flag is set. Only call it from the thread running RequestData.

@@ -26,9 +26,10 @@ int vtkBioMeshEllipsoidSource::RequestData(
   }
   try
   {
-    const biomesh::SurfaceMesh s = biomesh::bumpy_ellipsoid(
-      { this->Center[0], this->Center[1], this->Center[2] }, { this->Radii[0], this->Radii[1], this->Radii[2] },
-      this->BumpAmplitude, this->BumpFrequency, this->Subdivisions, this->InsideLabel, this->OutsideLabel);
+    const biomesh::SurfaceMesh s =
+      biomesh::bumpy_ellipsoid({ this->Center[0], this->Center[1], this->Center[2] },
+        { this->Radii[0], this->Radii[1], this->Radii[2] }, this->BumpAmplitude,
+        this->BumpFrequency, this->Subdivisions, this->InsideLabel, this->OutsideLabel);
     biomesh::vtkconv::surface_to_polydata(s, output);
   }
   catch (const std::exception& e)
@@ -42,8 +43,10 @@ int vtkBioMeshEllipsoidSource::RequestData(
 void vtkBioMeshEllipsoidSource::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "Center: " << this->Center[0] << " " << this->Center[1] << " " << this->Center[2] << "\n";
-  os << indent << "Radii: " << this->Radii[0] << " " << this->Radii[1] << " " << this->Radii[2] << "\n";
+  os << indent << "Center: " << this->Center[0] << " " << this->Center[1] << " " << this->Center[2]
+     << "\n";
+  os << indent << "Radii: " << this->Radii[0] << " " << this->Radii[1] << " " << this->Radii[2]
+     << "\n";
   os << indent << "BumpAmplitude: " << this->BumpAmplitude << "\n";
   os << indent << "BumpFrequency: " << this->BumpFrequency << "\n";
   os << indent << "Subdivisions: " << this->Subdivisions << "\n";

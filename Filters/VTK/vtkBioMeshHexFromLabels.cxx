@@ -59,7 +59,8 @@ int vtkBioMeshHexFromLabels::RequestData(
   }
   if (!biomesh::vtkconv::image_is_axis_aligned(image))
   {
-    vtkErrorMacro("Hex from labels: the image has a rotated direction matrix; resample it to axis-aligned first");
+    vtkErrorMacro("Hex from labels: the image has a rotated direction matrix; resample it to "
+                  "axis-aligned first");
     return 0;
   }
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;

@@ -81,7 +81,8 @@ int vtkBioMeshHexLayerInsertion::RequestData(
   biomesh::LayerInsertionResult r;
   try
   {
-    r = biomesh::insert_hex_layers(hexes, tris, p, &rep, biomesh::vtkconv::progress_of(this, 0.0, 0.95));
+    r = biomesh::insert_hex_layers(
+      hexes, tris, p, &rep, biomesh::vtkconv::progress_of(this, 0.0, 0.95));
   }
   catch (const std::exception& e)
   {
@@ -102,15 +103,16 @@ int vtkBioMeshHexLayerInsertion::RequestData(
     on->SetValue(vtkIdType(i), r.on_surface[i]);
   output->GetPointData()->AddArray(on);
   vtkLog(INFO, "hex layer insertion: " << rep.intersected << " hexes cut, " << rep.manifold_fixes
-                                       << " moved for a manifold interface, "
-                                       << rep.interface_quads << " interface quads -> "
-                                       << 2 * rep.interface_quads << " new hexes; "
-                                       << rep.inverted_before_improvement
+                                       << " moved for a manifold interface, " << rep.interface_quads
+                                       << " interface quads -> " << 2 * rep.interface_quads
+                                       << " new hexes; " << rep.inverted_before_improvement
                                        << " inverted before improvement, mean ratio min "
                                        << rep.improve.min_quality_after);
   if (rep.inverted_after > 0)
-    vtkWarningMacro("Hex layer insertion: " << rep.inverted_after
-                                            << " hexes are inverted (improvement is off; turn it on or apply BioMesh Improve Mesh)");
+    vtkWarningMacro(
+      "Hex layer insertion: "
+      << rep.inverted_after
+      << " hexes are inverted (improvement is off; turn it on or apply BioMesh Improve Mesh)");
   this->UpdateProgress(1.0);
   return 1;
 }

@@ -53,8 +53,10 @@ void vtkBioMeshMeshWriter::RemoveAllSplitInterfaces()
 int vtkBioMeshMeshWriter::FormatForFileName(const std::string& name)
 {
   std::string lower(name);
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  auto ends = [&](const char* e) {
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+    [](unsigned char c) { return char(std::tolower(c)); });
+  auto ends = [&](const char* e)
+  {
     const std::string s(e);
     return lower.size() >= s.size() && lower.compare(lower.size() - s.size(), s.size(), s) == 0;
   };
@@ -92,8 +94,8 @@ void vtkBioMeshMeshWriter::WriteData()
   const int format = this->Format == AUTO ? FormatForFileName(path) : this->Format;
   if (format == AUTO)
   {
-    vtkErrorMacro("Mesh writer: unknown format for '" << path
-                                                      << "' (use .msh, .inp, .mesh, .node, .exo, .stl, .off or .vtp)");
+    vtkErrorMacro("Mesh writer: unknown format for '"
+                  << path << "' (use .msh, .inp, .mesh, .node, .exo, .stl, .off or .vtp)");
     this->SetErrorCode(1);
     return;
   }
@@ -135,8 +137,10 @@ void vtkBioMeshMeshWriter::WriteData()
         const size_t dot = path.find_last_of('.');
         const std::string base = path.substr(0, dot);
         std::string ext = path.substr(dot);
-        std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-        auto write = [&](const biomesh::SurfaceMesh& s, const std::string& file) {
+        std::transform(ext.begin(), ext.end(), ext.begin(),
+          [](unsigned char c) { return char(std::tolower(c)); });
+        auto write = [&](const biomesh::SurfaceMesh& s, const std::string& file)
+        {
           if (ext != ".vtp")
           {
             biomesh::write_surface(s, file);
@@ -146,7 +150,8 @@ void vtkBioMeshMeshWriter::WriteData()
             // Fail with the system's reason before VTK's writer prints its own error.
             std::FILE* probe = std::fopen(file.c_str(), "wb");
             if (!probe)
-              throw std::runtime_error("cannot open '" + file + "' for writing: " + std::strerror(errno));
+              throw std::runtime_error(
+                "cannot open '" + file + "' for writing: " + std::strerror(errno));
             std::fclose(probe);
           }
           vtkNew<vtkPolyData> pd;
@@ -171,7 +176,8 @@ void vtkBioMeshMeshWriter::WriteData()
         {
           std::set<int32_t> labels(mesh.material.begin(), mesh.material.end());
           for (int32_t l : labels)
-            write(biomesh::material_surface(mesh, l), base + "_" + biomesh::material_name(l, o) + ext);
+            write(
+              biomesh::material_surface(mesh, l), base + "_" + biomesh::material_name(l, o) + ext);
         }
         break;
       }

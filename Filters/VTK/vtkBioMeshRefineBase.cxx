@@ -47,7 +47,8 @@ bool vtkBioMeshRefineBase::ReadInput(vtkInformationVector** inputVector, biomesh
     return false;
   }
   marks.clear();
-  if (!this->MarkArrayName.empty() && !biomesh::vtkconv::cell_marks(input, this->MarkArrayName, marks, error))
+  if (!this->MarkArrayName.empty() &&
+      !biomesh::vtkconv::cell_marks(input, this->MarkArrayName, marks, error))
   {
     vtkErrorMacro(<< who << ": " << error);
     return false;

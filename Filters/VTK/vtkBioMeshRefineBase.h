@@ -61,8 +61,8 @@ protected:
 
   /// Reads the input mesh, the cell marks from MarkArrayName and the materials; false (error
   /// reported, prefixed by `who`) when the input is not a tet or hex mesh or the array is missing.
-  bool ReadInput(vtkInformationVector** inputVector, biomesh::VolumeMesh& mesh, std::vector<uint8_t>& marks,
-    std::vector<int32_t>& materials, const char* who);
+  bool ReadInput(vtkInformationVector** inputVector, biomesh::VolumeMesh& mesh,
+    std::vector<uint8_t>& marks, std::vector<int32_t>& materials, const char* who);
 
   std::string MarkArrayName;
   std::vector<int> Materials;

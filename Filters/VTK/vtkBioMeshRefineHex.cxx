@@ -35,9 +35,11 @@ int vtkBioMeshRefineHex::RequestData(
       biomesh::ImproveParams ip;
       ip.topological = false;
       biomesh::ImproveReport ir;
-      res.mesh = biomesh::improve_mesh(res.mesh, ip, &ir, biomesh::vtkconv::progress_of(this, 0.5, 0.95));
+      res.mesh =
+        biomesh::improve_mesh(res.mesh, ip, &ir, biomesh::vtkconv::progress_of(this, 0.5, 0.95));
       if (ir.inverted_after > 0)
-        vtkWarningMacro("Refine hex: " << ir.inverted_after << " hexes are inverted after smoothing");
+        vtkWarningMacro(
+          "Refine hex: " << ir.inverted_after << " hexes are inverted after smoothing");
     }
   }
   catch (const std::exception& e)
@@ -46,10 +48,10 @@ int vtkBioMeshRefineHex::RequestData(
     return 0;
   }
   this->SchemeUsed = int(rep.used);
-  vtkLog(INFO, "refine hex: " << rep.cells_in << " -> " << rep.cells_out << " hexes, "
-                              << rep.marked_nodes << " marked nodes (" << rep.grown_nodes
-                              << " after convex growth), scheme "
-                              << (rep.used == biomesh::HexRefineScheme::Convex ? "convex" : "node"));
+  vtkLog(INFO,
+    "refine hex: " << rep.cells_in << " -> " << rep.cells_out << " hexes, " << rep.marked_nodes
+                   << " marked nodes (" << rep.grown_nodes << " after convex growth), scheme "
+                   << (rep.used == biomesh::HexRefineScheme::Convex ? "convex" : "node"));
   biomesh::vtkconv::volume_to_ugrid(res.mesh, output);
   biomesh::vtkconv::copy_cell_data_from_parents(input, res.parent, output);
   this->UpdateProgress(1.0);

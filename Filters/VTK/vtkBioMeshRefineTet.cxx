@@ -27,7 +27,8 @@ int vtkBioMeshRefineTet::RequestData(
   std::vector<int64_t> parent;
   try
   {
-    out = biomesh::refine_tets(mesh, p, &rep, biomesh::vtkconv::progress_of(this, 0.0, 0.95), &parent);
+    out =
+      biomesh::refine_tets(mesh, p, &rep, biomesh::vtkconv::progress_of(this, 0.0, 0.95), &parent);
   }
   catch (const std::exception& e)
   {

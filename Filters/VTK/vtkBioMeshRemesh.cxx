@@ -44,7 +44,8 @@ int vtkBioMeshRemesh::RequestData(
   p.min_edge = this->MinimumEdgeLength;
   p.max_edge = this->MaximumEdgeLength;
   p.iterations = this->NumberOfIterations;
-  if (!biomesh::vtkconv::pinned_points(input, this->PinnedPoints, this->PinnedArrayName, p.pinned, error))
+  if (!biomesh::vtkconv::pinned_points(
+        input, this->PinnedPoints, this->PinnedArrayName, p.pinned, error))
   {
     vtkErrorMacro("Remesh: " << error);
     return 0;
@@ -60,8 +61,9 @@ int vtkBioMeshRemesh::RequestData(
     vtkErrorMacro("Remesh: " << e.what());
     return 0;
   }
-  vtkLog(INFO, "remesh: " << rep.faces_in << " -> " << rep.faces_out << " triangles (" << rep.splits << " splits, "
-                          << rep.collapses << " collapses, " << rep.flips << " flips; " << rep.locked_vertices
+  vtkLog(INFO, "remesh: " << rep.faces_in << " -> " << rep.faces_out << " triangles (" << rep.splits
+                          << " splits, " << rep.collapses << " collapses, " << rep.flips
+                          << " flips; " << rep.locked_vertices
                           << " vertices frozen against intersections) in " << rep.seconds << " s");
   biomesh::vtkconv::surface_to_polydata(out, output);
   biomesh::vtkconv::add_vertex_kinds(out, output);

@@ -83,7 +83,8 @@ int vtkBioMeshStairStepSurface::RequestData(
     timer->StartTimer();
     // Labels of up to 32 bits are read where they are; other types are converted first.
     int64_t voxels = 0;
-    if (!biomesh::vtkconv::with_label_view(image, array, cellData,
+    if (!biomesh::vtkconv::with_label_view(
+          image, array, cellData,
           [&](const auto& view)
           {
             voxels = view.voxel_count();
@@ -95,8 +96,8 @@ int vtkBioMeshStairStepSurface::RequestData(
       return 0;
     }
     timer->StopTimer();
-    vtkLog(INFO, "stair-step surface: " << voxels << " voxels -> " << surface.face_count() << " faces, "
-                                        << surface.point_count() << " points in "
+    vtkLog(INFO, "stair-step surface: " << voxels << " voxels -> " << surface.face_count()
+                                        << " faces, " << surface.point_count() << " points in "
                                         << timer->GetElapsedTime() << " s");
   }
   catch (const std::exception& e)

@@ -50,7 +50,8 @@ void vtkBioMeshTetrahedralize::AddExtraPoint(double x, double y, double z)
   this->Modified();
 }
 
-void vtkBioMeshTetrahedralize::AddElectrode(double x, double y, double z, double radius, double size)
+void vtkBioMeshTetrahedralize::AddElectrode(
+  double x, double y, double z, double radius, double size)
 {
   this->Electrodes.insert(this->Electrodes.end(), { x, y, z, radius, size });
   this->Modified();
@@ -165,8 +166,8 @@ int vtkBioMeshTetrahedralize::RequestData(
   vtkLog(INFO, "tetrahedralize: " << surface.face_count() << " triangles, " << report.regions.size()
                                   << " regions, " << report.holes << " holes -> "
                                   << mesh.cell_count() << " tets (" << report.lattice_points
-                                  << " interior lattice points; TetGen -" << report.switches
-                                  << ", " << report.seconds_mesh << " s)");
+                                  << " interior lattice points; TetGen -" << report.switches << ", "
+                                  << report.seconds_mesh << " s)");
   biomesh::vtkconv::volume_to_ugrid(mesh, output);
 
   // The regions TetGen was given, for users who want to see where the seeds went.

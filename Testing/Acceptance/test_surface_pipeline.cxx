@@ -18,8 +18,8 @@
 #include "mesh_improvement.h"
 #include "phantom.h"
 #include "quadric_decimation.h"
-#include "remesh.h"
 #include "quality.h"
+#include "remesh.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
 #include "surface_nets.h"
@@ -141,9 +141,11 @@ TEST(RemeshAcceptance, RemeshedRouteAgainstDecimatedRouteTorso128)
   // Triangle quality of the remeshed surface.
   const std::vector<double> angles = face_min_angles(remeshed);
   const double smallest = *std::min_element(angles.begin(), angles.end());
-  const double at30 = double(std::count_if(angles.begin(), angles.end(), [](double a) { return a >= 30; })) /
+  const double at30 =
+    double(std::count_if(angles.begin(), angles.end(), [](double a) { return a >= 30; })) /
     double(angles.size());
-  std::printf("remeshed surface: %lld triangles in %.1f s, smallest angle %.1f deg, %.2f %% with all >= 30\n",
+  std::printf(
+    "remeshed surface: %lld triangles in %.1f s, smallest angle %.1f deg, %.2f %% with all >= 30\n",
     (long long)remeshed.face_count(), rr.seconds, smallest, 100 * at30);
   EXPECT_GE(smallest, 15.0);
   EXPECT_GE(at30, 0.95);
@@ -199,8 +201,8 @@ TEST(ImproveAcceptance, DefaultPipelineTorso128)
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   print_quality("TetGen", before);
   print_quality("improved", after);
-  std::printf("improvement %.1f s: %lld flips, %lld edge splits\n", secs, (long long)(rep.flips23 + rep.edge_removals),
-    (long long)rep.edge_splits);
+  std::printf("improvement %.1f s: %lld flips, %lld edge splits\n", secs,
+    (long long)(rep.flips23 + rep.edge_removals), (long long)rep.edge_splits);
   const auto q = summarize_quality(mesh_quality(after), after.material);
   EXPECT_GE(q[0].minimum, 0.2) << "minimum scaled Jacobian";
   EXPECT_GE(q[0].average, 0.65) << "average scaled Jacobian";
@@ -224,8 +226,8 @@ TEST(ImproveAcceptance, DefaultPipelineTorso128)
   for (int64_t c = 0; c < after.cell_count(); ++c)
     for (const auto& f : fv)
     {
-      std::array<int64_t, 3> k{ after.cells[size_t(4 * c + f[0])], after.cells[size_t(4 * c + f[1])],
-        after.cells[size_t(4 * c + f[2])] };
+      std::array<int64_t, 3> k{ after.cells[size_t(4 * c + f[0])],
+        after.cells[size_t(4 * c + f[1])], after.cells[size_t(4 * c + f[2])] };
       std::sort(k.begin(), k.end());
       faces[k].push_back(after.material[size_t(c)]);
     }
@@ -245,7 +247,8 @@ TEST(ImproveAcceptance, DefaultPipelineTorso128)
   for (int64_t v : surfaceNodes)
   {
     const int64_t id = nodes.point_count();
-    nodes.points.insert(nodes.points.end(), after.points.begin() + 3 * v, after.points.begin() + 3 * v + 3);
+    nodes.points.insert(
+      nodes.points.end(), after.points.begin() + 3 * v, after.points.begin() + 3 * v + 3);
     nodes.faces.insert(nodes.faces.end(), { id, id, id });
   }
   double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
@@ -255,8 +258,9 @@ TEST(ImproveAcceptance, DefaultPipelineTorso128)
       lo[k] = std::min(lo[k], t.decimated.points[size_t(3 * i + k)]);
       hi[k] = std::max(hi[k], t.decimated.points[size_t(3 * i + k)]);
     }
-  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
-    (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double diag =
+    std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+              (hi[2] - lo[2]) * (hi[2] - lo[2]));
   const double off = one_sided_hausdorff(nodes, t.decimated);
   std::printf("%zu surface nodes, farthest from the input surface %.3g (%.3g of the diagonal)\n",
     surfaceNodes.size(), off, off / diag);

@@ -10,8 +10,8 @@
 // Reads a raw uint8 NRRD (what `biomesh3d phantom` writes), meshes every nonzero label with
 // CGAL's labelled-image domain (facet angle 30, radius-edge 3, sizes in world units: defaults
 // chosen to give ~624 k tets on the 438x353x165 liver phantom), then sliver perturbation and
-// exudation as make_mesh_3 does by default, sequentially. Prints CPU and wall seconds per step, peak
-// memory, the number of tets and their quality (scaled Jacobian and minimum dihedral angle, by
+// exudation as make_mesh_3 does by default, sequentially. Prints CPU and wall seconds per step,
+// peak memory, the number of tets and their quality (scaled Jacobian and minimum dihedral angle, by
 // the library's own metric functions), one `key value` per line for bench_pipeline.py --cgal.
 // make_mesh_3 gives the perturbation and the exudation each the refinement's time at most
 // (CGAL 5.5, refine_mesh_3.h); the steps are run here one by one with that same limit so that
@@ -54,7 +54,8 @@ double cpu_seconds()
 {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
-  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
 double peak_mb()
@@ -70,8 +71,8 @@ double wall_seconds()
 }
 
 // A raw uint8 NRRD: sizes, spacing from "spacings" or the diagonal of "space directions".
-bool read_nrrd(const std::string& path, std::array<int, 3>& n, std::array<double, 3>& h, std::vector<unsigned char>& data,
-  std::string& error)
+bool read_nrrd(const std::string& path, std::array<int, 3>& n, std::array<double, 3>& h,
+  std::vector<unsigned char>& data, std::string& error)
 {
   std::ifstream in(path, std::ios::binary);
   if (!in)
@@ -115,7 +116,9 @@ bool read_nrrd(const std::string& path, std::array<int, 3>& n, std::array<double
     }
   }
   if ((type != "uint8" && type != "unsigned char" && type != "uchar") || encoding != "raw")
-    return error = path + ": only raw uint8 NRRD is read here (type '" + type + "', encoding '" + encoding + "')", false;
+    return error = path + ": only raw uint8 NRRD is read here (type '" + type + "', encoding '" +
+                   encoding + "')",
+           false;
   if (n[0] <= 0 || n[1] <= 0 || n[2] <= 0)
     return error = path + ": no sizes", false;
   data.resize(size_t(n[0]) * size_t(n[1]) * size_t(n[2]));
@@ -200,8 +203,8 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "%s\n", error.c_str());
     return 1;
   }
-  _image* im = _createImage(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2]), 1, float(h[0]), float(h[1]),
-    float(h[2]), 1, WK_FIXED, SGN_UNSIGNED);
+  _image* im = _createImage(std::size_t(n[0]), std::size_t(n[1]), std::size_t(n[2]), 1, float(h[0]),
+    float(h[1]), float(h[2]), 1, WK_FIXED, SGN_UNSIGNED);
   std::memcpy(im->data, labels.data(), labels.size());
   labels = std::vector<unsigned char>();
   CGAL::Image_3 image(im);
@@ -210,7 +213,8 @@ int main(int argc, char** argv)
 
   Domain domain = Domain::create_labeled_image_mesh_domain(image);
   Criteria criteria(params::facet_angle = 30, params::facet_size = facetSize,
-    params::facet_distance = facetDistance, params::cell_radius_edge_ratio = 3, params::cell_size = cellSize);
+    params::facet_distance = facetDistance, params::cell_radius_edge_ratio = 3,
+    params::cell_size = cellSize);
   C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(domain, criteria, params::no_perturb(), params::no_exude());
   const double c2 = cpu_seconds(), w2 = wall_seconds();
   std::printf("mesh_cpu_s %.3f\nmesh_wall_s %.3f\nmesh_tets %zu\n", c2 - c1, w2 - w1,
@@ -224,8 +228,8 @@ int main(int argc, char** argv)
   if (exude)
     CGAL::exude_mesh_3(c3t3, params::time_limit = limit);
   const double c4 = cpu_seconds(), w4 = wall_seconds();
-  std::printf("perturb_cpu_s %.3f\nperturb_wall_s %.3f\nexude_cpu_s %.3f\nexude_wall_s %.3f\n", c3 - c2, w3 - w2,
-    c4 - c3, w4 - w3);
+  std::printf("perturb_cpu_s %.3f\nperturb_wall_s %.3f\nexude_cpu_s %.3f\nexude_wall_s %.3f\n",
+    c3 - c2, w3 - w2, c4 - c3, w4 - w3);
 
   Quality q;
   for (auto c = c3t3.cells_in_complex_begin(); c != c3t3.cells_in_complex_end(); ++c)
@@ -246,8 +250,10 @@ int main(int argc, char** argv)
     std::ofstream out(medit);
     c3t3.output_to_medit(out);
   }
-  std::printf("total_cpu_s %.3f\ntotal_wall_s %.3f\npeak_mb %.1f\ntets %ld\n", c4 - c0, w4 - w0, peak_mb(), q.tets);
-  std::printf("scaled_jacobian_min %.4f\nscaled_jacobian_avg %.4f\nmin_dihedral_deg %.2f\nquality_cpu_s %.3f\n",
+  std::printf("total_cpu_s %.3f\ntotal_wall_s %.3f\npeak_mb %.1f\ntets %ld\n", c4 - c0, w4 - w0,
+    peak_mb(), q.tets);
+  std::printf("scaled_jacobian_min %.4f\nscaled_jacobian_avg %.4f\nmin_dihedral_deg "
+              "%.2f\nquality_cpu_s %.3f\n",
     q.minSJ, q.tets ? q.sumSJ / double(q.tets) : 0.0, q.minDihedral, c5 - c4);
   return 0;
 }

@@ -2,10 +2,12 @@
 // get one hex per kept voxel: a vtkUnstructuredGrid of voxels), (2) layer insertion along a
 // bumpy ellipsoid in regular grids up to 1 M hexes, with the marking stage against ~100 k
 // triangles timed beside vtkCellLocator's intersection tests of the same hex edges.
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellLocator.h>
 #include <vtkDataObject.h>
 #include <vtkDataSetAttributes.h>
+#include <vtkGenericCell.h>
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkNew.h>
@@ -15,8 +17,6 @@
 #include <vtkSphereSource.h>
 #include <vtkThreshold.h>
 #include <vtkUnstructuredGrid.h>
-#include <vtkCellArray.h>
-#include <vtkGenericCell.h>
 
 #include <cmath>
 #include <cstdio>
@@ -31,15 +31,18 @@ using namespace biomesh;
 int main(int argc, char** argv)
 {
   const bench::Options o = bench::init(argc, argv,
-    "BioMesh Hex From Labels vs vtkThreshold; BioMesh Hex Layer Insertion (stages; marking vs vtkCellLocator)",
+    "BioMesh Hex From Labels vs vtkThreshold; BioMesh Hex Layer Insertion (stages; marking vs "
+    "vtkCellLocator)",
     "hex from labels O(voxels), ~92 bytes per hex + 1 bit per grid corner; layer insertion: "
     "marking O(hexes near the surface x triangles per bucket), flood fill and sides O(hexes), "
-    "improvement O(hexes within 3 rings of the surface x sweeps); peak memory ~1 kB per grid hex (the grid, its copy with layers, the improvement state)");
+    "improvement O(hexes within 3 rings of the surface x sweeps); peak memory ~1 kB per grid hex "
+    "(the grid, its copy with layers, the improvement state)");
   // (1) Hexes from labels.
   std::vector<int> sizes = { 64, 128, 256 };
   if (o.quick)
     sizes = { 32 };
-  std::printf("\n%-14s %10s %10s %10s %10s %8s %10s\n", "torso", "hexes", "ours s", "Mhex/s", "vtkThresh s", "ratio", "peak MiB");
+  std::printf("\n%-14s %10s %10s %10s %10s %8s %10s\n", "torso", "hexes", "ours s", "Mhex/s",
+    "vtkThresh s", "ratio", "peak MiB");
   for (int n : sizes)
   {
     PhantomParams pp;
@@ -61,24 +64,41 @@ int main(int argc, char** argv)
     th->SetLowerThreshold(0.5);
     th->SetUpperThreshold(1e9);
     th->SetThresholdFunction(vtkThreshold::THRESHOLD_BETWEEN);
-    const double ts = bench::seconds([&] { th->Modified(); th->Update(); }, o.reps);
+    const double ts = bench::seconds(
+      [&]
+      {
+        th->Modified();
+        th->Update();
+      },
+      o.reps);
     std::printf("%4d^3 %18lld %10.3f %10.2f %10.3f %8.2f %10.0f\n", n, (long long)m.cell_count(), t,
       double(m.cell_count()) / t / 1e6, ts, t / ts, bench::peak_rss_mb());
   }
   // (1b) The ellipsoid source beside vtkSphereSource (the VTK counterpart at a similar resolution).
-  std::printf("\n%-14s %10s %10s %12s %12s %8s\n", "ellipsoid", "triangles", "ours s", "vtkSphere s", "VTK tris", "ratio");
+  std::printf("\n%-14s %10s %10s %12s %12s %8s\n", "ellipsoid", "triangles", "ours s",
+    "vtkSphere s", "VTK tris", "ratio");
   for (int sub : o.quick ? std::vector<int>{ 3 } : std::vector<int>{ 5, 7 })
   {
     SurfaceMesh e;
-    const double te = bench::seconds([&] { e = bumpy_ellipsoid({ 0, 0, 0 }, { 20, 16, 14 }, 0.06, 3.0, sub, 1, 0); }, o.reps);
+    const double te = bench::seconds(
+      [&] {
+        e = bumpy_ellipsoid({ 0, 0, 0 }, { 20, 16, 14 }, 0.06, 3.0, sub, 1, 0);
+      },
+      o.reps);
     // A UV sphere of resolution sqrt(n) in both angles (about 2n triangles: twice ours).
     const int res = int(std::sqrt(double(e.face_count())));
     vtkNew<vtkSphereSource> sp;
     sp->SetThetaResolution(res);
     sp->SetPhiResolution(res);
-    const double tv = bench::seconds([&] { sp->Modified(); sp->Update(); }, o.reps);
-    std::printf("subdiv %-7d %10lld %10.4f %12.4f %12lld %8.2f\n", sub, (long long)e.face_count(), te, tv,
-      (long long)sp->GetOutput()->GetNumberOfCells(), te / tv);
+    const double tv = bench::seconds(
+      [&]
+      {
+        sp->Modified();
+        sp->Update();
+      },
+      o.reps);
+    std::printf("subdiv %-7d %10lld %10.4f %12.4f %12lld %8.2f\n", sub, (long long)e.face_count(),
+      te, tv, (long long)sp->GetOutput()->GetNumberOfCells(), te / tv);
   }
   // (2) Layer insertion.
   struct Case
@@ -86,11 +106,13 @@ int main(int argc, char** argv)
     int sub;
     double h;
   };
-  std::vector<Case> cases = { { 5, 0.5 }, { 7, 0.25 } }; // 20 k / 330 k triangles; 0.55 M / 4.4 M hexes
+  std::vector<Case> cases = { { 5, 0.5 },
+    { 7, 0.25 } }; // 20 k / 330 k triangles; 0.55 M / 4.4 M hexes
   if (o.quick)
     cases = { { 3, 1.0 } };
   std::printf("\n%-8s %9s %9s %8s %8s %8s %8s %8s %8s %8s %9s %8s %9s\n", "tris", "hexes", "layers",
-    "check", "mark", "sides", "manif", "layers", "improve", "total", "hex/s", "minSJ", "vtkLoc mark");
+    "check", "mark", "sides", "manif", "layers", "improve", "total", "hex/s", "minSJ",
+    "vtkLoc mark");
   for (const Case& c : cases)
   {
     const SurfaceMesh s = bumpy_ellipsoid({ 0, 0, 0 }, { 20, 16, 14 }, 0.06, 3.0, c.sub, 1, 0);
@@ -110,7 +132,8 @@ int main(int argc, char** argv)
     vtkNew<vtkCellArray> tris;
     for (int64_t f = 0; f < s.face_count(); ++f)
     {
-      const vtkIdType ids[3] = { s.faces[size_t(3 * f)], s.faces[size_t(3 * f + 1)], s.faces[size_t(3 * f + 2)] };
+      const vtkIdType ids[3] = { s.faces[size_t(3 * f)], s.faces[size_t(3 * f + 1)],
+        s.faces[size_t(3 * f + 2)] };
       tris->InsertNextCell(3, ids);
     }
     pd->SetPoints(pts);
@@ -118,8 +141,8 @@ int main(int argc, char** argv)
     vtkNew<vtkCellLocator> cl;
     cl->SetDataSet(pd);
     cl->BuildLocator();
-    const int edges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 }, { 6, 7 }, { 7, 4 },
-      { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
+    const int edges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 }, { 6, 7 },
+      { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
     int64_t hits = 0;
     const double tl = bench::seconds(
       [&]
@@ -144,15 +167,19 @@ int main(int argc, char** argv)
         }
       },
       1);
-    std::printf("%-8lld %9lld %9lld %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %9.0f %8.3f %8.2f (%lld vs %lld cut)\n",
-      (long long)s.face_count(), (long long)grid.cell_count(), (long long)(2 * r.interface_quads), r.seconds_check,
-      r.seconds_mark, r.seconds_sides, r.seconds_manifold, r.seconds_layers, r.seconds_improve, t,
-      double(grid.cell_count()) / t, minSJ, tl, (long long)r.intersected, (long long)hits);
-    std::printf("    improvement: %lld sweeps (%.2f s shape), %lld inverted before, %lld free + %lld sliding nodes\n",
-      (long long)r.improve.sweeps, r.improve.seconds_smoothing, (long long)r.inverted_before_improvement,
-      (long long)r.improve.free_nodes, (long long)r.improve.sliding_nodes);
-    std::printf("    marking: ours %.3f s vs vtkCellLocator %.3f s, ratio %.2f; peak %.0f MiB\n", r.seconds_mark, tl,
-      r.seconds_mark / tl, bench::peak_rss_mb());
+    std::printf("%-8lld %9lld %9lld %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %8.2f %9.0f %8.3f %8.2f "
+                "(%lld vs %lld cut)\n",
+      (long long)s.face_count(), (long long)grid.cell_count(), (long long)(2 * r.interface_quads),
+      r.seconds_check, r.seconds_mark, r.seconds_sides, r.seconds_manifold, r.seconds_layers,
+      r.seconds_improve, t, double(grid.cell_count()) / t, minSJ, tl, (long long)r.intersected,
+      (long long)hits);
+    std::printf("    improvement: %lld sweeps (%.2f s shape), %lld inverted before, %lld free + "
+                "%lld sliding nodes\n",
+      (long long)r.improve.sweeps, r.improve.seconds_smoothing,
+      (long long)r.inverted_before_improvement, (long long)r.improve.free_nodes,
+      (long long)r.improve.sliding_nodes);
+    std::printf("    marking: ours %.3f s vs vtkCellLocator %.3f s, ratio %.2f; peak %.0f MiB\n",
+      r.seconds_mark, tl, r.seconds_mark / tl, bench::peak_rss_mb());
   }
   return 0;
 }

@@ -22,8 +22,9 @@ namespace
 void line(const char* what, const VolumeMesh& m, double seconds, double nodesPerSecond)
 {
   const auto q = summarize_quality(mesh_quality(m), m.material);
-  std::printf("  %-28s %9lld tets  %8.2f s  %10.0f nodes/s  SJ min %.3f avg %.3f  min dihedral %5.2f\n",
-    what, (long long)m.cell_count(), seconds, nodesPerSecond, q[0].minimum, q[0].average, q[4].minimum);
+  std::printf(
+    "  %-28s %9lld tets  %8.2f s  %10.0f nodes/s  SJ min %.3f avg %.3f  min dihedral %5.2f\n", what,
+    (long long)m.cell_count(), seconds, nodesPerSecond, q[0].minimum, q[0].average, q[4].minimum);
 }
 } // namespace
 
@@ -54,7 +55,8 @@ int main(int argc, char** argv)
     // before the lattice existed.
     tp.interior_lattice = false;
     const VolumeMesh m = tetrahedralize(s, tp);
-    std::printf("torso %d^3: %lld tets, %lld points\n", sz.n, (long long)m.cell_count(), (long long)m.point_count());
+    std::printf("torso %d^3: %lld tets, %lld points\n", sz.n, (long long)m.cell_count(),
+      (long long)m.point_count());
     line("input", m, 0, 0);
     for (ImproveMethod method : { ImproveMethod::Laplacian, ImproveMethod::SmartLaplacian,
            ImproveMethod::Shape, ImproveMethod::Full })
@@ -65,11 +67,13 @@ int main(int argc, char** argv)
       VolumeMesh out;
       const double t = bench::seconds([&] { out = improve_mesh(m, p, &r); }, 1);
       const double nodes = double(r.free_nodes + r.sliding_nodes) * std::max(r.sweeps, 1);
-      const char* names[] = { "Laplacian", "Smart Laplacian", "", "Shape (inverse mean ratio)", "Full" };
+      const char* names[] = { "Laplacian", "Smart Laplacian", "", "Shape (inverse mean ratio)",
+        "Full" };
       line(names[int(method)], out, t, nodes / t);
       if (method == ImproveMethod::Full)
-        std::printf("    full: %.2f s smoothing, %.2f s flips/insertion/splits; %lld edge removals, %lld "
-                    "2-3 flips, %lld insertions of which %lld edge splits\n",
+        std::printf(
+          "    full: %.2f s smoothing, %.2f s flips/insertion/splits; %lld edge removals, %lld "
+          "2-3 flips, %lld insertions of which %lld edge splits\n",
           r.seconds_smoothing, r.seconds_topology, (long long)r.edge_removals, (long long)r.flips23,
           (long long)r.insertions, (long long)r.edge_splits);
     }
@@ -90,8 +94,8 @@ int main(int argc, char** argv)
       r.material.assign(tg.tets.size() / 4, 1);
       line("TetGen -rYq1.414/15O/7", r, t, 0);
     }
-    std::printf("  peak memory %.0f MiB (this process), %.0f MiB (TetGen children)\n", bench::peak_rss_mb(),
-      bench::child_peak_rss_mb());
+    std::printf("  peak memory %.0f MiB (this process), %.0f MiB (TetGen children)\n",
+      bench::peak_rss_mb(), bench::child_peak_rss_mb());
   }
   return 0;
 }

@@ -28,7 +28,8 @@ using namespace biomesh;
 namespace
 {
 // The mesh, or only its cells with a non-zero `only`, as the filters hand it to VTK.
-vtkSmartPointer<vtkUnstructuredGrid> to_ugrid(const VolumeMesh& m, const std::vector<uint8_t>* only = nullptr)
+vtkSmartPointer<vtkUnstructuredGrid> to_ugrid(
+  const VolumeMesh& m, const std::vector<uint8_t>* only = nullptr)
 {
   VolumeMesh sub;
   if (only)
@@ -60,18 +61,22 @@ double min_sj(const VolumeMesh& m)
 int main(int argc, char** argv)
 {
   const bench::Options o = bench::init(argc, argv,
-    "BioMesh Refine Hex (convex, node) vs vtkTessellatorFilter on the refined hexes; BioMesh Refine Tet (local) vs vtkSubdivideTetra (uniform); electrode sizing vs plain TetGen",
-    "hex refinement O(hexes) for both schemes (one pass: marks, convex growth by a work list, one template or "
-    "recursive dicing per hex), memory ~150 bytes per output hex; tet bisection O(marked tets log tets) (edge map), "
-    "~200 bytes per tet; electrode sizing: TetGen -ra rounds O(tets) each, bisection O(tets in the spheres)");
+    "BioMesh Refine Hex (convex, node) vs vtkTessellatorFilter on the refined hexes; BioMesh "
+    "Refine Tet (local) vs vtkSubdivideTetra (uniform); electrode sizing vs plain TetGen",
+    "hex refinement O(hexes) for both schemes (one pass: marks, convex growth by a work list, one "
+    "template or "
+    "recursive dicing per hex), memory ~150 bytes per output hex; tet bisection O(marked tets log "
+    "tets) (edge map), "
+    "~200 bytes per tet; electrode sizing: TetGen -ra rounds O(tets) each, bisection O(tets in the "
+    "spheres)");
 
   // (1) Hexes: a ball of marked hexes (about 4 % of the grid) and a wire (a diagonal line of
   // node spheres).
   std::vector<int> sizes = { 46, 100 }; // 97 k, 1 M hexes
   if (o.quick)
     sizes = { 20 };
-  std::printf("\n%-8s %9s %-6s %9s %10s %9s %8s %10s %8s %9s\n", "grid", "hexes", "mark", "scheme", "out hexes",
-    "ours s", "Mhex/s", "vtkTess s", "ratio", "peak MiB");
+  std::printf("\n%-8s %9s %-6s %9s %10s %9s %8s %10s %8s %9s\n", "grid", "hexes", "mark", "scheme",
+    "out hexes", "ours s", "Mhex/s", "vtkTess s", "ratio", "peak MiB");
   for (int n : sizes)
   {
     const VolumeMesh g = regular_hex_grid({ 0, 0, 0 }, { double(n), double(n), double(n) }, 1.0, 1);
@@ -98,7 +103,13 @@ int main(int argc, char** argv)
       tess->SetInputData(sub);
       tess->SetMaximumNumberOfSubdivisions(1);
       tess->MergePointsOff();
-      const double tv = bench::seconds([&] { tess->Modified(); tess->Update(); }, o.reps);
+      const double tv = bench::seconds(
+        [&]
+        {
+          tess->Modified();
+          tess->Update();
+        },
+        o.reps);
       for (HexRefineScheme s : { HexRefineScheme::Convex, HexRefineScheme::Node })
       {
         p.scheme = s;
@@ -110,8 +121,9 @@ int main(int argc, char** argv)
           s == HexRefineScheme::Convex ? "convex" : "node", (long long)rep.cells_out, t,
           double(rep.cells_out) / t * 1e-6, tv, t / tv, bench::peak_rss_mb(), min_sj(r.mesh));
       }
-      std::printf("%-8s marked nodes %lld, after convex growth %lld: automatic picks %s\n", "", (long long)rr.marked_nodes,
-        (long long)rr.grown_nodes, rr.grown_nodes < 2 * rr.marked_nodes ? "convex" : "node");
+      std::printf("%-8s marked nodes %lld, after convex growth %lld: automatic picks %s\n", "",
+        (long long)rr.marked_nodes, (long long)rr.grown_nodes,
+        rr.grown_nodes < 2 * rr.marked_nodes ? "convex" : "node");
     }
   }
 
@@ -119,8 +131,8 @@ int main(int argc, char** argv)
   std::vector<int> tsizes = { 48, 96 };
   if (o.quick)
     tsizes = { 24 };
-  std::printf("\n%-8s %9s %9s %10s %9s %12s %8s %9s\n", "torso", "tets", "marked", "out tets", "ours s", "vtkSubTet s",
-    "ratio", "peak MiB");
+  std::printf("\n%-8s %9s %9s %10s %9s %12s %8s %9s\n", "torso", "tets", "marked", "out tets",
+    "ours s", "vtkSubTet s", "ratio", "peak MiB");
   for (int n : tsizes)
   {
     PhantomParams pp;
@@ -137,13 +149,20 @@ int main(int argc, char** argv)
     vtkSmartPointer<vtkUnstructuredGrid> all = to_ugrid(m);
     vtkNew<vtkSubdivideTetra> st;
     st->SetInputData(all);
-    const double tv = bench::seconds([&] { st->Modified(); st->Update(); }, o.reps);
-    std::printf("%-8s %9lld %9lld %10lld %9.3f %12.3f %8.2f %9.0f   ours %.2f M out tets/s, vtkSubdivideTetra %lld tets, %.2f M/s; "
+    const double tv = bench::seconds(
+      [&]
+      {
+        st->Modified();
+        st->Update();
+      },
+      o.reps);
+    std::printf("%-8s %9lld %9lld %10lld %9.3f %12.3f %8.2f %9.0f   ours %.2f M out tets/s, "
+                "vtkSubdivideTetra %lld tets, %.2f M/s; "
                 "min SJ %.3f -> %.3f\n",
-      (std::to_string(n) + "^3").c_str(), (long long)m.cell_count(), (long long)rep.marked, (long long)rep.cells_out,
-      t, tv, t / tv, bench::peak_rss_mb(), 1e-6 * double(rep.cells_out) / t,
-      (long long)st->GetOutput()->GetNumberOfCells(), 1e-6 * double(st->GetOutput()->GetNumberOfCells()) / tv,
-      min_sj(m), min_sj(r));
+      (std::to_string(n) + "^3").c_str(), (long long)m.cell_count(), (long long)rep.marked,
+      (long long)rep.cells_out, t, tv, t / tv, bench::peak_rss_mb(),
+      1e-6 * double(rep.cells_out) / t, (long long)st->GetOutput()->GetNumberOfCells(),
+      1e-6 * double(st->GetOutput()->GetNumberOfCells()) / tv, min_sj(m), min_sj(r));
   }
 
   // (3) Electrodes on the torso surface.
@@ -162,14 +181,18 @@ int main(int argc, char** argv)
       { 0.3 * en + 0.3, 0.5 * en + 0.2, 0.4 * en, 0.06 * en, h } };
     TetrahedralizeReport rep;
     const double t1 = bench::seconds([&] { b = tetrahedralize(s, ep, &rep); }, 1);
-    std::printf("\nelectrodes on the torso %d^3 (size %.2f voxels, radius %.1f and %.1f):\n", en, h, 0.08 * en, 0.06 * en);
-    std::printf("  TetGen alone %.3f s, %lld tets; with electrodes %.3f s (ratio %.2f), %lld tets, %lld in the spheres, "
-                "longest edge there %.3f of the size, %d bisection rounds; a uniform mesh of the electrode size: about "
+    std::printf("\nelectrodes on the torso %d^3 (size %.2f voxels, radius %.1f and %.1f):\n", en, h,
+      0.08 * en, 0.06 * en);
+    std::printf("  TetGen alone %.3f s, %lld tets; with electrodes %.3f s (ratio %.2f), %lld tets, "
+                "%lld in the spheres, "
+                "longest edge there %.3f of the size, %d bisection rounds; a uniform mesh of the "
+                "electrode size: about "
                 "%.0f tets (%.0fx more)\n",
-      t0, (long long)a.cell_count(), t1, t1 / t0, (long long)b.cell_count(), (long long)rep.electrode_tets,
-      rep.electrode_max_edge_ratio, rep.electrode_bisection_rounds, rep.uniform_equivalent_tets,
-      rep.uniform_equivalent_tets / double(b.cell_count()));
-    std::printf("  peak %.0f MiB (this process), %.0f MiB (TetGen child)\n", bench::peak_rss_mb(), bench::child_peak_rss_mb());
+      t0, (long long)a.cell_count(), t1, t1 / t0, (long long)b.cell_count(),
+      (long long)rep.electrode_tets, rep.electrode_max_edge_ratio, rep.electrode_bisection_rounds,
+      rep.uniform_equivalent_tets, rep.uniform_equivalent_tets / double(b.cell_count()));
+    std::printf("  peak %.0f MiB (this process), %.0f MiB (TetGen child)\n", bench::peak_rss_mb(),
+      bench::child_peak_rss_mb());
   }
   return 0;
 }

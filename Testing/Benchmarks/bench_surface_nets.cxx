@@ -33,8 +33,9 @@ int main(int argc, char** argv)
     { 1, 256, 256, 256, 1, 1, 1 }, { 2, 438, 353, 165, 0.8, 0.8, 1.5 } };
   if (o.quick)
     sizes.resize(1);
-  std::printf("%-18s %10s %8s %8s %8s %8s %8s %10s %9s %10s %8s %8s\n", "volume", "voxels", "ours s",
-    "extract", "relax", "tri", "check", "Mvox/s", "tris", "DFE+WS s", "ratio", "peak MiB");
+  std::printf("%-18s %10s %8s %8s %8s %8s %8s %10s %9s %10s %8s %8s\n", "volume", "voxels",
+    "ours s", "extract", "relax", "tri", "check", "Mvox/s", "tris", "DFE+WS s", "ratio",
+    "peak MiB");
   for (const Size& s : sizes)
   {
     vtkNew<vtkBioMeshPhantomSource> src;
@@ -49,8 +50,7 @@ int main(int argc, char** argv)
     biomesh::vtkconv::image_to_labels(img, img->GetPointData()->GetScalars(), false, v, err);
     biomesh::SurfaceNetsReport rep;
     biomesh::SurfaceMesh out;
-    const double tOurs =
-      bench::seconds([&] { out = biomesh::surface_nets(v, {}, &rep); }, o.reps);
+    const double tOurs = bench::seconds([&] { out = biomesh::surface_nets(v, {}, &rep); }, o.reps);
 
     vtkNew<vtkDiscreteFlyingEdges3D> dfe;
     dfe->SetInputData(img);
@@ -71,12 +71,15 @@ int main(int argc, char** argv)
       },
       o.reps);
     char name[64];
-    std::snprintf(name, sizeof name, "%s %dx%dx%d", s.type == 1 ? "torso" : "liver", s.nx, s.ny, s.nz);
-    std::printf("%-18s %10.0f %8.3f %8.3f %8.3f %8.3f %8.3f %10.1f %9lld %10.3f %8.2f %8.0f\n", name,
-      voxels, tOurs, rep.seconds_extract, rep.seconds_relax, rep.seconds_triangulate, rep.seconds_check,
-      voxels / tOurs / 1e6, (long long)out.face_count(), tVtk, tOurs / tVtk, bench::peak_rss_mb());
-    std::printf("    %lld vertices (%lld on junction curves, %lld corners), %lld relaxations undone; "
-                "VTK: %lld triangles (interfaces twice)\n",
+    std::snprintf(
+      name, sizeof name, "%s %dx%dx%d", s.type == 1 ? "torso" : "liver", s.nx, s.ny, s.nz);
+    std::printf("%-18s %10.0f %8.3f %8.3f %8.3f %8.3f %8.3f %10.1f %9lld %10.3f %8.2f %8.0f\n",
+      name, voxels, tOurs, rep.seconds_extract, rep.seconds_relax, rep.seconds_triangulate,
+      rep.seconds_check, voxels / tOurs / 1e6, (long long)out.face_count(), tVtk, tOurs / tVtk,
+      bench::peak_rss_mb());
+    std::printf(
+      "    %lld vertices (%lld on junction curves, %lld corners), %lld relaxations undone; "
+      "VTK: %lld triangles (interfaces twice)\n",
       (long long)rep.vertices, (long long)rep.curve_vertices, (long long)rep.corners,
       (long long)rep.reverted_vertices, (long long)ws->GetOutput()->GetNumberOfCells());
   }

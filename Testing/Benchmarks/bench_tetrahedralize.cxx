@@ -11,11 +11,11 @@
 #include <vtkBioMeshStairStepSurface.h>
 #include <vtkBioMeshTetrahedralize.h>
 #include <vtkCellArray.h>
+#include <vtkDataArray.h>
+#include <vtkFieldData.h>
 #include <vtkIdList.h>
 #include <vtkNew.h>
 #include <vtkPolyData.h>
-#include <vtkDataArray.h>
-#include <vtkFieldData.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <string>
@@ -150,10 +150,11 @@ int main(int argc, char** argv)
     int direct = 0;
     const double tDirect = bench::seconds([&] { direct = direct_tetgen(pd, sw); }, reps);
     std::printf("%-10d %10lld %10.0f %10.3f %10lld %10.3f %10lld %10.3f %10d %9.2f %9.2f\n", n,
-      (long long)pd->GetNumberOfPolys(), points, sec[1], (long long)tets[1], sec[0], (long long)tets[0],
-      tDirect, direct, sec[1] / tDirect, sec[1] / sec[0]);
+      (long long)pd->GetNumberOfPolys(), points, sec[1], (long long)tets[1], sec[0],
+      (long long)tets[0], tDirect, direct, sec[1] / tDirect, sec[1] / sec[0]);
   }
-  std::printf("# lat/dir = ours with the interior lattice / the direct TetGen call with the same bound "
-              "(no lattice, no materials); lat/nolat = with / without the lattice\n");
+  std::printf(
+    "# lat/dir = ours with the interior lattice / the direct TetGen call with the same bound "
+    "(no lattice, no materials); lat/nolat = with / without the lattice\n");
   return 0;
 }

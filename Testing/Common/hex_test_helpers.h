@@ -68,8 +68,10 @@ inline Conformity conformity(const VolumeMesh& m)
         const double* a = m.points.data() + 3 * o[0];
         const double* b = m.points.data() + 3 * o[size_t(1 + t)];
         const double* d = m.points.data() + 3 * o[size_t(2 + t)];
-        const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] }, w[3] = { d[0] - a[0], d[1] - a[1], d[2] - a[2] };
-        const double n[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0] };
+        const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] },
+                     w[3] = { d[0] - a[0], d[1] - a[1], d[2] - a[2] };
+        const double n[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+          u[0] * w[1] - u[1] * w[0] };
         r.boundaryArea += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
       }
       for (int i = 0; i < 4; ++i)

@@ -25,7 +25,8 @@ namespace test
 {
 /// Runs `f` and expects an InvalidInputError whose message contains `needle`; `what` says what
 /// should have been refused.
-inline void expect_invalid_input(const std::function<void()>& f, const std::string& needle, const std::string& what)
+inline void expect_invalid_input(
+  const std::function<void()>& f, const std::string& needle, const std::string& what)
 {
   try
   {

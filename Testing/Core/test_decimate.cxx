@@ -222,10 +222,11 @@ TEST(Decimate, FinishAngleAndMaximumEdge)
     int64_t n = 0;
     for (int64_t v = 0; v < s.point_count(); ++v)
       n += F.kind[size_t(v)] == VertexKind::Sheet &&
-        F.vertex_face_offsets[size_t(v + 1)] - F.vertex_face_offsets[size_t(v)] == 3;
+           F.vertex_face_offsets[size_t(v + 1)] - F.vertex_face_offsets[size_t(v)] == 3;
     return n;
   };
-  std::printf("sheet vertices with three faces: %lld without the finish, %lld with it (%lld removed)\n",
+  std::printf(
+    "sheet vertices with three faces: %lld without the finish, %lld with it (%lld removed)\n",
     (long long)valence3(plain), (long long)valence3(finished), (long long)r1.valence3_removed);
   EXPECT_GT(r1.valence3_removed, 0);
   EXPECT_LT(valence3(finished), valence3(plain));

@@ -17,7 +17,6 @@
 using namespace biomesh;
 using namespace biomesh::test;
 
-
 TEST(Fair, BallsPhantomAccuracyVolumesAndNoIntersections)
 {
   const BallsFixture& B = balls();
@@ -159,7 +158,7 @@ TEST(Fair, StrayVoxelsKeepTheirVolume)
     for (int j = 2; j < 11; ++j)
       for (int i = 2; i < 11; ++i)
         set(v, i, j, k, 1);
-  set(v, 6, 6, 6, 2);   // inside the block
+  set(v, 6, 6, 6, 2);    // inside the block
   set(v, 12, 12, 12, 3); // alone in the background
   const SurfaceMesh st = stair_step_surface(v, {});
   FairReport r;
@@ -211,8 +210,10 @@ TEST(Fair, UndoneVerticesAreSmoothedAgainWithoutFolds)
     }
     sharp += geom::dot(n[0], n[1]) < 0.5 * geom::norm(n[0]) * geom::norm(n[1]);
   }
-  std::printf("fair torso 64^3: %lld moves undone, %lld smoothed again; %lld sheet edges bend > 60 deg of %zu\n",
-    (long long)rep.reverted_vertices, (long long)rep.resmoothed_vertices, (long long)sharp, F.edges.size());
+  std::printf("fair torso 64^3: %lld moves undone, %lld smoothed again; %lld sheet edges bend > 60 "
+              "deg of %zu\n",
+    (long long)rep.reverted_vertices, (long long)rep.resmoothed_vertices, (long long)sharp,
+    F.edges.size());
   EXPECT_LE(sharp, 5);
 }
 

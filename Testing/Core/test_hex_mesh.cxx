@@ -10,14 +10,14 @@
 #include <vector>
 
 #include "errors.h"
+#include "fair.h"
 #include "hex_mesh.h"
+#include "hex_test_helpers.h"
 #include "phantom.h"
 #include "quality.h"
 #include "stair_step_surface.h"
 #include "surface_topology.h"
-#include "hex_test_helpers.h"
 #include "test_helpers.h"
-#include "fair.h"
 
 using namespace biomesh;
 using namespace biomesh::test;
@@ -47,7 +47,7 @@ double enclosed_volume(const SurfaceMesh& s)
     const double* c = &s.points[size_t(3 * s.faces[size_t(3 * f + 2)])];
     v += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
            a[2] * (b[0] * c[1] - b[1] * c[0])) /
-      6.0;
+         6.0;
   }
   return std::abs(v);
 }
@@ -59,11 +59,12 @@ double max_surface_distance(const LayerInsertionResult& r, const SurfaceMesh& s)
   for (int64_t v = 0; v < r.mesh.point_count(); ++v)
     if (r.on_surface[size_t(v)])
     {
-      const std::array<double, 3> x = { r.mesh.points[size_t(3 * v)], r.mesh.points[size_t(3 * v + 1)],
-        r.mesh.points[size_t(3 * v + 2)] };
+      const std::array<double, 3> x = { r.mesh.points[size_t(3 * v)],
+        r.mesh.points[size_t(3 * v + 1)], r.mesh.points[size_t(3 * v + 2)] };
       const auto q = loc.closest(x);
-      worst = std::max(worst, std::sqrt((q[0] - x[0]) * (q[0] - x[0]) + (q[1] - x[1]) * (q[1] - x[1]) +
-                                (q[2] - x[2]) * (q[2] - x[2])));
+      worst =
+        std::max(worst, std::sqrt((q[0] - x[0]) * (q[0] - x[0]) + (q[1] - x[1]) * (q[1] - x[1]) +
+                                  (q[2] - x[2]) * (q[2] - x[2])));
     }
   return worst;
 }
@@ -100,7 +101,8 @@ TEST(HexFromLabels, OneHexPerVoxelSharedNodes)
   // Nodes shared across materials: no duplicate positions.
   std::set<std::array<double, 3>> pos;
   for (int64_t i = 0; i < m.point_count(); ++i)
-    pos.insert({ m.points[size_t(3 * i)], m.points[size_t(3 * i + 1)], m.points[size_t(3 * i + 2)] });
+    pos.insert(
+      { m.points[size_t(3 * i)], m.points[size_t(3 * i + 1)], m.points[size_t(3 * i + 2)] });
   EXPECT_EQ(int64_t(pos.size()), m.point_count());
 }
 
@@ -174,7 +176,8 @@ TEST_F(Skull, BothSidesConformalOnSurfaceGoodQualityVolumes)
     EXPECT_LE(max_surface_distance(r, outer), 1e-6 * 26.0);
     const Quality q = quality(r.mesh);
     EXPECT_EQ(q.inverted, 0);
-    EXPECT_GE(q.minSJ, 0.2) << "interface quads " << rep.interface_quads << " manifold fixes " << rep.manifold_fixes;
+    EXPECT_GE(q.minSJ, 0.2) << "interface quads " << rep.interface_quads << " manifold fixes "
+                            << rep.manifold_fixes;
     const double want = enclosed_volume(outer);
     const double got = volume_of(r.mesh, r.side, 1);
     EXPECT_NEAR(got, want, 0.02 * want);
@@ -232,7 +235,8 @@ TEST_F(Skull, BadInputs)
   SurfaceMesh far = outer;
   for (size_t i = 0; i < far.points.size(); i += 3)
     far.points[i] += 100;
-  expect_invalid_input([&] { insert_hex_layers(grid, far); }, "outside", "a surface outside the grid");
+  expect_invalid_input(
+    [&] { insert_hex_layers(grid, far); }, "outside", "a surface outside the grid");
   SurfaceMesh two = outer;
   const SurfaceMesh shifted = bumpy_ellipsoid({ 3, 0, 0 }, { 10, 8, 7 }, 0.0, 3.0, 3, 1, 0);
   const int64_t off = two.point_count();
@@ -240,9 +244,11 @@ TEST_F(Skull, BadInputs)
   for (int64_t v : shifted.faces)
     two.faces.push_back(v + off);
   two.materials.insert(two.materials.end(), shifted.materials.begin(), shifted.materials.end());
-  expect_invalid_input([&] { insert_hex_layers(grid, two); }, "intersects itself", "a self-intersecting surface");
+  expect_invalid_input(
+    [&] { insert_hex_layers(grid, two); }, "intersects itself", "a self-intersecting surface");
   const VolumeMesh coarse = regular_hex_grid({ -13, -11, -10 }, { 13, 11, 10 }, 9.0);
-  expect_invalid_input([&] { insert_hex_layers(coarse, outer); }, "too coarse", "a grid too coarse for the surface");
+  expect_invalid_input(
+    [&] { insert_hex_layers(coarse, outer); }, "too coarse", "a grid too coarse for the surface");
   VolumeMesh tets;
   tets.verts_per_cell = 4;
   tets.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
@@ -263,8 +269,9 @@ TEST(LayerInsertion, ImageDerivedSurface)
   FairParams fp;
   s = fair(s, fp);
   TriangleLocator loc(s);
-  const VolumeMesh grid = regular_hex_grid(
-    { loc.lower()[0] - 2, loc.lower()[1] - 2, loc.lower()[2] - 2 }, { loc.upper()[0] + 2, loc.upper()[1] + 2, loc.upper()[2] + 2 }, 2.0);
+  const VolumeMesh grid =
+    regular_hex_grid({ loc.lower()[0] - 2, loc.lower()[1] - 2, loc.lower()[2] - 2 },
+      { loc.upper()[0] + 2, loc.upper()[1] + 2, loc.upper()[2] + 2 }, 2.0);
   LayerInsertionParams p;
   p.keep = KeepSides::Side1;
   LayerInsertionReport rep;

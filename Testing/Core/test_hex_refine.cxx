@@ -45,7 +45,8 @@ void expect_conformal_refinement(const VolumeMesh& in, const VolumeMesh& out, co
   EXPECT_EQ(quality(out).inverted, 0) << what;
 }
 
-std::vector<uint8_t> box_marks(const VolumeMesh& m, const std::array<double, 3>& lo, const std::array<double, 3>& hi)
+std::vector<uint8_t> box_marks(
+  const VolumeMesh& m, const std::array<double, 3>& lo, const std::array<double, 3>& hi)
 {
   std::vector<uint8_t> mk(size_t(m.cell_count()), 0);
   for (int64_t c = 0; c < m.cell_count(); ++c)
@@ -56,8 +57,8 @@ std::vector<uint8_t> box_marks(const VolumeMesh& m, const std::array<double, 3>&
     for (int i = 0; i < 8; ++i)
       for (int k = 0; k < 3; ++k)
         cen[k] += p[i][k] / 8;
-    mk[size_t(c)] = cen[0] > lo[0] && cen[0] < hi[0] && cen[1] > lo[1] && cen[1] < hi[1] && cen[2] > lo[2] &&
-                    cen[2] < hi[2];
+    mk[size_t(c)] = cen[0] > lo[0] && cen[0] < hi[0] && cen[1] > lo[1] && cen[1] < hi[1] &&
+                    cen[2] > lo[2] && cen[2] < hi[2];
   }
   return mk;
 }
@@ -66,13 +67,13 @@ std::vector<uint8_t> box_marks(const VolumeMesh& m, const std::array<double, 3>&
 TEST(HexTemplates, SupportedConfigurations)
 {
   EXPECT_TRUE(hex_template_supported(0));
-  EXPECT_TRUE(hex_template_supported(0x01));       // a corner
-  EXPECT_TRUE(hex_template_supported(0x03));       // edge 0-1
-  EXPECT_TRUE(hex_template_supported(0x0F));       // face 0-1-2-3
-  EXPECT_TRUE(hex_template_supported(0xFF));       // all
-  EXPECT_FALSE(hex_template_supported(0x05));      // diagonal of a face
-  EXPECT_FALSE(hex_template_supported(0x07));      // three of a face
-  EXPECT_FALSE(hex_template_supported(0x41));      // opposite corners
+  EXPECT_TRUE(hex_template_supported(0x01));  // a corner
+  EXPECT_TRUE(hex_template_supported(0x03));  // edge 0-1
+  EXPECT_TRUE(hex_template_supported(0x0F));  // face 0-1-2-3
+  EXPECT_TRUE(hex_template_supported(0xFF));  // all
+  EXPECT_FALSE(hex_template_supported(0x05)); // diagonal of a face
+  EXPECT_FALSE(hex_template_supported(0x07)); // three of a face
+  EXPECT_FALSE(hex_template_supported(0x41)); // opposite corners
   EXPECT_EQ(hex_template(0xFF).hexes.size(), 27u);
   EXPECT_THROW(hex_template(0x05), std::invalid_argument);
 }
@@ -85,8 +86,9 @@ TEST(RefineHex, ConvexScheme27To1OnMarkedHexesConformal)
   p.marked = box_marks(g, { 2, 2, 2 }, { 4, 4, 4 }); // a 2x2x2 block
   HexRefineReport rep;
   const HexRefineResult r = refine_hexes(g, p, &rep);
-  std::printf("convex: %lld -> %lld hexes, marked nodes %lld, grown %lld\n", (long long)rep.cells_in,
-    (long long)rep.cells_out, (long long)rep.marked_nodes, (long long)rep.grown_nodes);
+  std::printf("convex: %lld -> %lld hexes, marked nodes %lld, grown %lld\n",
+    (long long)rep.cells_in, (long long)rep.cells_out, (long long)rep.marked_nodes,
+    (long long)rep.grown_nodes);
   expect_conformal_refinement(g, r.mesh, "convex block");
   // Each marked hex splits 27:1 (its children are exactly a third of its size).
   std::map<int64_t, int> children;
@@ -145,9 +147,10 @@ TEST(RefineHex, NodeSchemeConformalAndSparseOnAWire)
   HexRefineReport convex;
   const HexRefineResult rc = refine_hexes(g, p, &convex);
   expect_conformal_refinement(g, rc.mesh, "convex wire");
-  std::printf("wire: node scheme %lld hexes, convex scheme %lld hexes (input %lld); marked nodes %lld, grown %lld\n",
-    (long long)node.cells_out, (long long)convex.cells_out, (long long)g.cell_count(), (long long)node.marked_nodes,
-    (long long)node.grown_nodes);
+  std::printf("wire: node scheme %lld hexes, convex scheme %lld hexes (input %lld); marked nodes "
+              "%lld, grown %lld\n",
+    (long long)node.cells_out, (long long)convex.cells_out, (long long)g.cell_count(),
+    (long long)node.marked_nodes, (long long)node.grown_nodes);
   EXPECT_LT(node.cells_out - g.cell_count(), (convex.cells_out - g.cell_count()) / 2);
   const Quality qn = quality(rn.mesh), qc = quality(rc.mesh);
   std::printf("wire: min scaled Jacobian node %.3f, convex %.3f\n", qn.minSJ, qc.minSJ);
@@ -202,7 +205,8 @@ TEST(RefineHex, HexPipelineMeshesAndMaterials)
     p.scheme = s;
     p.materials = { 3 }; // the heart
     const HexRefineResult r = refine_hexes(h, p);
-    expect_conformal_refinement(h, r.mesh, s == HexRefineScheme::Convex ? "torso convex" : "torso node");
+    expect_conformal_refinement(
+      h, r.mesh, s == HexRefineScheme::Convex ? "torso convex" : "torso node");
     std::map<int32_t, double> before, after;
     for (int64_t c = 0; c < h.cell_count(); ++c)
     {
@@ -222,7 +226,8 @@ TEST(RefineHex, HexPipelineMeshesAndMaterials)
   }
   // A mesh from layer insertion (curved, non-box hexes).
   const VolumeMesh grid = regular_hex_grid({ -1.3, -1.3, -1.3 }, { 1.3, 1.3, 1.3 }, 0.26, 0);
-  const LayerInsertionResult li = insert_hex_layers(grid, bumpy_ellipsoid({ 0, 0, 0 }, { 0.9, 0.8, 0.7 }, 0, 3, 3));
+  const LayerInsertionResult li =
+    insert_hex_layers(grid, bumpy_ellipsoid({ 0, 0, 0 }, { 0.9, 0.8, 0.7 }, 0, 3, 3));
   const Quality q0 = quality(li.mesh);
   for (HexRefineScheme s : { HexRefineScheme::Convex, HexRefineScheme::Node })
   {
@@ -236,7 +241,8 @@ TEST(RefineHex, HexPipelineMeshesAndMaterials)
     ip.topological = false;
     const VolumeMesh smoothed = improve_mesh(r.mesh, ip);
     const Quality qs = quality(smoothed);
-    std::printf("layer-insertion mesh, %s scheme: min scaled Jacobian %.3f -> %.3f (%.3f after smoothing)\n",
+    std::printf(
+      "layer-insertion mesh, %s scheme: min scaled Jacobian %.3f -> %.3f (%.3f after smoothing)\n",
       s == HexRefineScheme::Convex ? "convex" : "node", q0.minSJ, q.minSJ, qs.minSJ);
     // The stated bounds (README): the convex templates keep at least 0.3 of the input's
     // minimum scaled Jacobian, the node template at least 0.1 (0.43 and 0.24 on cubes).

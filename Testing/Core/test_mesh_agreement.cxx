@@ -34,7 +34,8 @@ VolumeMesh kuhn_grid(int n, double jitter, unsigned seed)
         m.points.push_back(j + (inner ? u(rng) : 0.0));
         m.points.push_back(k + (inner ? u(rng) : 0.0));
       }
-  static const int perm[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 } };
+  static const int perm[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
+    { 2, 1, 0 } };
   for (int k = 0; k < n; ++k)
     for (int j = 0; j < n; ++j)
       for (int i = 0; i < n; ++i)

@@ -2,11 +2,11 @@
 
 #include <vtkSMPTools.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <algorithm>
-#include <array>
 #include <random>
 #include <set>
 
@@ -326,7 +326,7 @@ TEST(MeshImprovement, BadInput)
     std::array<int64_t, 3> f = face;
     std::sort(f.begin(), f.end());
     const std::string want = "(" + std::to_string(f[0]) + ", " + std::to_string(f[1]) + ", " +
-      std::to_string(f[2]) + ") is shared by more than two tets";
+                             std::to_string(f[2]) + ") is shared by more than two tets";
     try
     {
       improve_mesh(three, {});
@@ -394,7 +394,8 @@ std::vector<std::array<int64_t, 3>> surface_triangles(const VolumeMesh& m)
   for (const auto& kv : faces)
   {
     EXPECT_LE(kv.second.size(), 2u) << "a face shared by more than two tets";
-    if (kv.second.size() == 1 || m.material[size_t(kv.second[0])] != m.material[size_t(kv.second[1])])
+    if (kv.second.size() == 1 ||
+        m.material[size_t(kv.second[0])] != m.material[size_t(kv.second[1])])
       out.push_back(kv.first);
   }
   return out;
@@ -425,7 +426,8 @@ TEST(MeshImprovement, FullSplitsEdgesAndSlidesJunctionNodes)
   const VolumeMesh o = improve_mesh(m, {}, &r);
   EXPECT_EQ(count_inverted(o), 0);
   EXPECT_GT(r.edge_splits, 0) << "the caps are split";
-  const auto qm = summarize_quality(mesh_quality(m), {}), qo = summarize_quality(mesh_quality(o), {});
+  const auto qm = summarize_quality(mesh_quality(m), {}),
+             qo = summarize_quality(mesh_quality(o), {});
   const double sjBefore = qm[0].minimum, sjAfter = qo[0].minimum;
   const double dihBefore = qm[4].minimum, dihAfter = qo[4].minimum;
   std::printf("balls 40^3: %lld -> %lld tets, %lld edge splits; min SJ %.3f -> %.3f, min "
@@ -444,8 +446,9 @@ TEST(MeshImprovement, FullSplitsEdgesAndSlidesJunctionNodes)
       lo[a] = std::min(lo[a], m.points[size_t(3 * v + a)]);
       hi[a] = std::max(hi[a], m.points[size_t(3 * v + a)]);
     }
-  const double diag = std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) +
-    (hi[1] - lo[1]) * (hi[1] - lo[1]) + (hi[2] - lo[2]) * (hi[2] - lo[2]));
+  const double diag =
+    std::sqrt((hi[0] - lo[0]) * (hi[0] - lo[0]) + (hi[1] - lo[1]) * (hi[1] - lo[1]) +
+              (hi[2] - lo[2]) * (hi[2] - lo[2]));
   std::vector<char> onSurface(size_t(o.point_count()), 0);
   for (const auto& t : outTris)
     for (int64_t v : t)
@@ -458,7 +461,8 @@ TEST(MeshImprovement, FullSplitsEdgesAndSlidesJunctionNodes)
     double d = 1e300;
     const geom::V3 x = point(o, v);
     for (const auto& t : inTris)
-      d = std::min(d, geom::point_triangle_distance(x, point(m, t[0]), point(m, t[1]), point(m, t[2])));
+      d = std::min(
+        d, geom::point_triangle_distance(x, point(m, t[0]), point(m, t[1]), point(m, t[2])));
     worst = std::max(worst, d);
   }
   EXPECT_LE(worst, 1e-9 * diag) << "a surface node left the input surface";
@@ -550,11 +554,21 @@ TEST(RadixSort, EqualsStdSort)
         const uint64_t r = rng();
         switch (shape)
         {
-          case 0: k = r; break;                                   // all 64 bits
-          case 1: k = r % 37; break;                              // many duplicates
-          case 2: k = (r & 0xffff000000000000ull) | 0x1234; break; // high digit only
-          case 3: k = (r & 0x7fffffffffffffffull) >> 1; break;    // 62 bits (Morton-like)
-          default: k = 0xabcdull << 32 | (r & 0xffff0000ull); break; // one middle digit
+          case 0:
+            k = r;
+            break; // all 64 bits
+          case 1:
+            k = r % 37;
+            break; // many duplicates
+          case 2:
+            k = (r & 0xffff000000000000ull) | 0x1234;
+            break; // high digit only
+          case 3:
+            k = (r & 0x7fffffffffffffffull) >> 1;
+            break; // 62 bits (Morton-like)
+          default:
+            k = 0xabcdull << 32 | (r & 0xffff0000ull);
+            break; // one middle digit
         }
       }
       std::vector<uint64_t> expect = keys;

@@ -167,9 +167,10 @@ TEST(Phantom, SpecParserAcceptsTheDocumentedFormsAndRefusesTheRest)
   EXPECT_DOUBLE_EQ(p.spacing[2], 1.5);
   ASSERT_TRUE(parse_phantom_spec("phantom:balls:20", p, err)) << err;
   EXPECT_EQ(p.dims[2], 20);
-  for (const char* bad : { "torso", "phantom:", "phantom:cube", "phantom:torso:0", "phantom:torso:12x12",
-         "phantom:torso:1.5", "phantom:torso:10:0", "phantom:torso:10:inf", "phantom:torso:10:nan",
-         "phantom:torso:10:1:extra", "phantom:torso:1e9", "phantom:torso:10x10x10x" })
+  for (const char* bad :
+    { "torso", "phantom:", "phantom:cube", "phantom:torso:0", "phantom:torso:12x12",
+      "phantom:torso:1.5", "phantom:torso:10:0", "phantom:torso:10:inf", "phantom:torso:10:nan",
+      "phantom:torso:10:1:extra", "phantom:torso:1e9", "phantom:torso:10x10x10x" })
   {
     err.clear();
     EXPECT_FALSE(parse_phantom_spec(bad, p, err)) << bad;

@@ -15,21 +15,21 @@
 #include "fair.h"
 #include "hex_mesh.h"
 #include "hole_filling.h"
-#include "surface_edit.h"
 #include "memory_budget.h"
 #include "mesh_export.h"
-#include "surface_features.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
+#include "quadric_decimation.h"
 #include "quality.h"
 #include "remesh.h"
-#include "quadric_decimation.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
+#include "surface_edit.h"
+#include "surface_features.h"
 #include "surface_nets.h"
 #include "surface_topology.h"
-#include "tetrahedralize.h"
 #include "test_helpers.h"
+#include "tetrahedralize.h"
 
 using namespace biomesh;
 using namespace biomesh::test;
@@ -68,8 +68,8 @@ enum Kind
 
 const char* kind_name(int k)
 {
-  static const char* n[] = { "blobs", "thin tubes and sheets", "isolated voxels", "diagonal contacts",
-    "checkerboard", "many labels", "border labels", "anisotropic spacing" };
+  static const char* n[] = { "blobs", "thin tubes and sheets", "isolated voxels",
+    "diagonal contacts", "checkerboard", "many labels", "border labels", "anisotropic spacing" };
   return n[k];
 }
 
@@ -89,7 +89,8 @@ LabelVolume generate(int kind, uint32_t seed)
       const int balls = r.range(1, 5);
       for (int b = 0; b < balls; ++b)
       {
-        const double cx = r.range(0, int(nx) - 1), cy = r.range(0, int(ny) - 1), cz = r.range(0, int(nz) - 1);
+        const double cx = r.range(0, int(nx) - 1), cy = r.range(0, int(ny) - 1),
+                     cz = r.range(0, int(nz) - 1);
         const double rad = 1.0 + r.range(0, 30) / 10.0;
         const int32_t l = r.range(1, 4);
         for (int64_t k = 0; k < nz; ++k)
@@ -109,7 +110,8 @@ LabelVolume generate(int kind, uint32_t seed)
       {
         const int32_t l = r.range(1, 3);
         const int axis = r.range(0, 2);
-        const int64_t a = r.range(0, int(nx) - 1), b = r.range(0, int(ny) - 1), z = r.range(0, int(nz) - 1);
+        const int64_t a = r.range(0, int(nx) - 1), b = r.range(0, int(ny) - 1),
+                      z = r.range(0, int(nz) - 1);
         const bool sheet = r.range(0, 1) == 1;
         for (int64_t k = 0; k < nz; ++k)
           for (int64_t j = 0; j < ny; ++j)
@@ -128,7 +130,8 @@ LabelVolume generate(int kind, uint32_t seed)
     {
       const int count = r.range(1, 12);
       for (int c = 0; c < count; ++c)
-        at(r.range(0, int(nx) - 1), r.range(0, int(ny) - 1), r.range(0, int(nz) - 1)) = r.range(1, 3);
+        at(r.range(0, int(nx) - 1), r.range(0, int(ny) - 1), r.range(0, int(nz) - 1)) =
+          r.range(1, 3);
       break;
     }
     case DiagonalContacts:
@@ -136,7 +139,8 @@ LabelVolume generate(int kind, uint32_t seed)
       const int count = r.range(1, 6);
       for (int c = 0; c < count; ++c)
       {
-        const int64_t i = r.range(0, int(nx) - 2), j = r.range(0, int(ny) - 2), k = r.range(0, int(nz) - 2);
+        const int64_t i = r.range(0, int(nx) - 2), j = r.range(0, int(ny) - 2),
+                      k = r.range(0, int(nz) - 2);
         const int32_t l = r.range(1, 2);
         at(i, j, k) = l;
         if (r.range(0, 1))
@@ -220,7 +224,8 @@ void check_volume(const LabelVolume& v, const std::string& tag)
       labels.push_back(kv.first);
     const auto vols = material_volumes(stairs, labels);
     for (size_t i = 0; i < labels.size(); ++i)
-      EXPECT_NEAR(vols[i], want.at(labels[i]), 1e-9 * want.at(labels[i])) << "stair-step volume of " << labels[i];
+      EXPECT_NEAR(vols[i], want.at(labels[i]), 1e-9 * want.at(labels[i]))
+        << "stair-step volume of " << labels[i];
   }
   // Surface nets: a partition without intersections, same pairs.
   {
@@ -242,7 +247,8 @@ void check_volume(const LabelVolume& v, const std::string& tag)
     EXPECT_TRUE(surface_topology(decimated).closed_and_oriented()) << "decimate";
     EXPECT_TRUE(find_intersections(decimated).empty()) << "decimate made intersections";
     for (const auto& pr : pairs_of(faired))
-      EXPECT_EQ(euler_characteristic(decimated, pr.first, pr.second), euler_characteristic(faired, pr.first, pr.second))
+      EXPECT_EQ(euler_characteristic(decimated, pr.first, pr.second),
+        euler_characteristic(faired, pr.first, pr.second))
         << "sheet " << pr.first << "|" << pr.second;
     EXPECT_TRUE(check_surface(decimated).tetgen_ready());
   }
@@ -282,11 +288,12 @@ void check_volume(const LabelVolume& v, const std::string& tag)
     for (int64_t t = 0; t < imp.cell_count(); ++t)
     {
       const int64_t* q = imp.cells.data() + 4 * t;
-      vol[imp.material[size_t(t)]] += tet_signed_volume(imp.points.data() + 3 * q[0], imp.points.data() + 3 * q[1],
-        imp.points.data() + 3 * q[2], imp.points.data() + 3 * q[3]);
+      vol[imp.material[size_t(t)]] += tet_signed_volume(imp.points.data() + 3 * q[0],
+        imp.points.data() + 3 * q[1], imp.points.data() + 3 * q[2], imp.points.data() + 3 * q[3]);
     }
     for (const auto& kv : want)
-      EXPECT_NEAR(vol[kv.first], kv.second, 1e-6 * kv.second) << "improved volume of label " << kv.first;
+      EXPECT_NEAR(vol[kv.first], kv.second, 1e-6 * kv.second)
+        << "improved volume of label " << kv.first;
   }
   catch (const InvalidInputError& e)
   {
@@ -310,8 +317,10 @@ void run_kind(int kind)
   {
     const LabelVolume v = generate(kind, uint32_t(s));
     const std::string tag = std::string(kind_name(kind)) + " seed " + std::to_string(s) + " (" +
-      std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" + std::to_string(v.dims[2]) +
-      "; replay: BIOMESH_PROPERTY_FIRST_SEED=" + std::to_string(s) + " BIOMESH_PROPERTY_SEEDS=1)";
+                            std::to_string(v.dims[0]) + "x" + std::to_string(v.dims[1]) + "x" +
+                            std::to_string(v.dims[2]) +
+                            "; replay: BIOMESH_PROPERTY_FIRST_SEED=" + std::to_string(s) +
+                            " BIOMESH_PROPERTY_SEEDS=1)";
     check_volume(v, tag);
     if (::testing::Test::HasFatalFailure())
       return;
@@ -319,14 +328,38 @@ void run_kind(int kind)
 }
 } // namespace
 
-TEST(Properties, Blobs) { run_kind(Blobs); }
-TEST(Properties, ThinTubesAndSheets) { run_kind(ThinTubesAndSheets); }
-TEST(Properties, IsolatedVoxels) { run_kind(IsolatedVoxels); }
-TEST(Properties, DiagonalContacts) { run_kind(DiagonalContacts); }
-TEST(Properties, Checkerboard) { run_kind(Checkerboard); }
-TEST(Properties, ManyLabels) { run_kind(ManyLabels); }
-TEST(Properties, BorderLabels) { run_kind(BorderLabels); }
-TEST(Properties, Anisotropic) { run_kind(Anisotropic); }
+TEST(Properties, Blobs)
+{
+  run_kind(Blobs);
+}
+TEST(Properties, ThinTubesAndSheets)
+{
+  run_kind(ThinTubesAndSheets);
+}
+TEST(Properties, IsolatedVoxels)
+{
+  run_kind(IsolatedVoxels);
+}
+TEST(Properties, DiagonalContacts)
+{
+  run_kind(DiagonalContacts);
+}
+TEST(Properties, Checkerboard)
+{
+  run_kind(Checkerboard);
+}
+TEST(Properties, ManyLabels)
+{
+  run_kind(ManyLabels);
+}
+TEST(Properties, BorderLabels)
+{
+  run_kind(BorderLabels);
+}
+TEST(Properties, Anisotropic)
+{
+  run_kind(Anisotropic);
+}
 
 // The three named volumes of the issue: each meshes with the invariants intact (check_volume
 // runs every stage) or fails with a clear message.
@@ -352,13 +385,20 @@ TEST(NamedVolumes, EveryLabelTouchesTheBorder)
       for (int64_t i = 0; i < 16; ++i)
       {
         int32_t& x = v.labels[size_t(i + 16 * (j + 14 * k))];
-        if (i == 0) x = 1;
-        else if (i == 15) x = 2;
-        else if (j == 0) x = 3;
-        else if (j == 13) x = 4;
-        else if (k == 0) x = 5;
-        else if (k == 11) x = 6;
-        else if (std::abs(double(i) / 15 - double(k) / 11) < 0.1) x = 7;
+        if (i == 0)
+          x = 1;
+        else if (i == 15)
+          x = 2;
+        else if (j == 0)
+          x = 3;
+        else if (j == 13)
+          x = 4;
+        else if (k == 0)
+          x = 5;
+        else if (k == 11)
+          x = 6;
+        else if (std::abs(double(i) / 15 - double(k) / 11) < 0.1)
+          x = 7;
       }
   check_volume(v, "labels on the border");
 }
@@ -391,8 +431,10 @@ TEST(NamedVolumes, Checkerboard64With3Labels)
     EXPECT_EQ(c.bad_interface_faces, 0);
     EXPECT_EQ(c.voxels_agree, c.voxels_checked);
     const double vv = 1.0;
-    EXPECT_NEAR(c.volume.at(1), double(std::count(v.labels.begin(), v.labels.end(), 1)) * vv, 1e-6 * 87381);
-    EXPECT_NEAR(c.volume.at(2), double(std::count(v.labels.begin(), v.labels.end(), 2)) * vv, 1e-6 * 87381);
+    EXPECT_NEAR(
+      c.volume.at(1), double(std::count(v.labels.begin(), v.labels.end(), 1)) * vv, 1e-6 * 87381);
+    EXPECT_NEAR(
+      c.volume.at(2), double(std::count(v.labels.begin(), v.labels.end(), 2)) * vv, 1e-6 * 87381);
   }
   catch (const SolverError& e)
   {
@@ -439,7 +481,10 @@ TEST(MemoryBudget, EveryStageRefusesBeforeAllocatingBeyondTheLimit)
   expect_refused("improve", [&] { improve_mesh(tets, {}); });
   expect_refused("quality", [&] { mesh_quality(tets); });
   expect_refused("hex from labels", [&] { hex_from_labels(v); });
-  expect_refused("layer insertion", [&] { insert_hex_layers(hex, bumpy_ellipsoid({ 24, 24, 24 }, { 10, 8, 7 }, 0, 3, 2, 1, 0), {}); });
+  expect_refused("layer insertion",
+    [&] {
+      insert_hex_layers(hex, bumpy_ellipsoid({ 24, 24, 24 }, { 10, 8, 7 }, 0, 3, 2, 1, 0), {});
+    });
   expect_refused("fill holes", [&] { fill_holes(s, {}); });
   expect_refused("edit", [&] { merge_duplicate_points(s, 1e-6); });
   expect_refused("ellipsoid", [&] { bumpy_ellipsoid({ 0, 0, 0 }, { 1, 1, 1 }, 0, 3, 6); });

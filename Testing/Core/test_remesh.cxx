@@ -40,9 +40,11 @@ AngleStats angles(const SurfaceMesh& s, double target)
         u[k] = q[k] - p[k];
         v[k] = r[k] - p[k];
       }
-      const double c[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0] };
+      const double c[3] = { u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2],
+        u[0] * v[1] - u[1] * v[0] };
       const double ang = std::atan2(std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]),
-                           u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) * 180 / M_PI;
+                           u[0] * v[0] + u[1] * v[1] + u[2] * v[2]) *
+                         180 / M_PI;
       m = std::min(m, ang);
       const double l = std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]) / target;
       a.minEdgeRatio = std::min(a.minEdgeRatio, l);
@@ -61,7 +63,8 @@ void expect_partition_kept(const SurfaceMesh& in, const SurfaceMesh& out)
   EXPECT_EQ(pairs_of(out), pairs_of(in));
   EXPECT_TRUE(surface_topology(out).closed_and_oriented());
   for (const auto& pr : pairs_of(in))
-    EXPECT_EQ(euler_characteristic(out, pr.first, pr.second), euler_characteristic(in, pr.first, pr.second))
+    EXPECT_EQ(
+      euler_characteristic(out, pr.first, pr.second), euler_characteristic(in, pr.first, pr.second))
       << pr.first << "|" << pr.second;
   EXPECT_TRUE(find_intersections(out).empty());
 }
@@ -77,11 +80,13 @@ TEST(Remesh, BallsKeepPartitionAccuracyAndQuality)
   const SurfaceMesh s = remesh(nets, p, &rep);
   const auto err = B.error(s);
   const AngleStats a = angles(s, p.target_edge);
-  std::printf("remesh balls: %lld -> %lld faces, %lld splits %lld collapses %lld flips, %lld locked, %d redos, "
-              "%.2f s; RMS %.3f max %.3f; min angle %.1f, %.1f %% >= 30, edges %.2f-%.2f x target\n",
-    (long long)rep.faces_in, (long long)rep.faces_out, (long long)rep.splits, (long long)rep.collapses,
-    (long long)rep.flips, (long long)rep.locked_vertices, rep.redo_passes, rep.seconds, err.first, err.second,
-    a.min, 100 * a.frac30, a.minEdgeRatio, a.maxEdgeRatio);
+  std::printf(
+    "remesh balls: %lld -> %lld faces, %lld splits %lld collapses %lld flips, %lld locked, %d "
+    "redos, "
+    "%.2f s; RMS %.3f max %.3f; min angle %.1f, %.1f %% >= 30, edges %.2f-%.2f x target\n",
+    (long long)rep.faces_in, (long long)rep.faces_out, (long long)rep.splits,
+    (long long)rep.collapses, (long long)rep.flips, (long long)rep.locked_vertices, rep.redo_passes,
+    rep.seconds, err.first, err.second, a.min, 100 * a.frac30, a.minEdgeRatio, a.maxEdgeRatio);
   EXPECT_LE(err.first, 0.2);
   expect_partition_kept(nets, s);
   EXPECT_LT(s.face_count(), nets.face_count());
@@ -98,10 +103,11 @@ TEST(Remesh, TorsoTriangleQualityAndInvariants)
   RemeshReport rep;
   const SurfaceMesh s = remesh(nets, p, &rep);
   const AngleStats a = angles(s, p.target_edge);
-  std::printf("remesh torso 64^3: %lld -> %lld faces, %lld locked, %d redos, %.2f s; min angle %.1f, %.2f %% "
-              ">= 30, edges %.2f-%.2f x target\n",
-    (long long)rep.faces_in, (long long)rep.faces_out, (long long)rep.locked_vertices, rep.redo_passes,
-    rep.seconds, a.min, 100 * a.frac30, a.minEdgeRatio, a.maxEdgeRatio);
+  std::printf(
+    "remesh torso 64^3: %lld -> %lld faces, %lld locked, %d redos, %.2f s; min angle %.1f, %.2f %% "
+    ">= 30, edges %.2f-%.2f x target\n",
+    (long long)rep.faces_in, (long long)rep.faces_out, (long long)rep.locked_vertices,
+    rep.redo_passes, rep.seconds, a.min, 100 * a.frac30, a.minEdgeRatio, a.maxEdgeRatio);
   EXPECT_GE(a.min, 15.0);
   EXPECT_GE(a.frac30, 0.95);
   EXPECT_LE(a.maxEdgeRatio, 2.0);
@@ -113,14 +119,16 @@ TEST(Remesh, TorsoTriangleQualityAndInvariants)
   {
     const double* x = s.points.data() + 3 * e[0];
     const double* y = s.points.data() + 3 * e[1];
-    const double l = std::sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) + (x[2] - y[2]) * (x[2] - y[2]));
+    const double l = std::sqrt((x[0] - y[0]) * (x[0] - y[0]) + (x[1] - y[1]) * (x[1] - y[1]) +
+                               (x[2] - y[2]) * (x[2] - y[2]));
     if (l < 0.5 * p.target_edge &&
-      !(F.kind[size_t(e[0])] == VertexKind::Corner || F.kind[size_t(e[1])] == VertexKind::Corner))
+        !(F.kind[size_t(e[0])] == VertexKind::Corner || F.kind[size_t(e[1])] == VertexKind::Corner))
       ++shortFree;
   }
   // A few chords between two nearby junction curves cannot be collapsed without pinching a
   // sheet (7 of ~20 k edges at 64^3): at most 0.1 %.
-  EXPECT_LE(double(shortFree), 1e-3 * double(F.edges.size())) << "edges below half the target away from corners";
+  EXPECT_LE(double(shortFree), 1e-3 * double(F.edges.size()))
+    << "edges below half the target away from corners";
   std::printf("edges below half the target away from corners: %lld of %lld\n", (long long)shortFree,
     (long long)F.edges.size());
   expect_partition_kept(nets, s);
@@ -133,8 +141,9 @@ TEST(Remesh, TorsoTriangleQualityAndInvariants)
 // Two blocks of labels 2 and 3 share a face for six layers; one layer further up, block 3 sits
 // diagonally beside block 2 and the two touch only along one voxel edge: in the nets surface
 // the triple curve (1|2, 1|3, 2|3) ends in a dangling one-voxel curve edge whose far end (a
-// "tip") has no other feature edge (so has the line where block 3's two parts touch). Kept as a corner it stayed a needle of the tet mesh (the
-// worst tets of the 128^3 torso, min dihedral 15 degrees); the remesher retracts it.
+// "tip") has no other feature edge (so has the line where block 3's two parts touch). Kept as a
+// corner it stayed a needle of the tet mesh (the worst tets of the 128^3 torso, min dihedral 15
+// degrees); the remesher retracts it.
 TEST(Remesh, ShortDanglingCurveRetractsIntoItsCorner)
 {
   LabelVolume v = make_volume(24, 24, 24, 1);
@@ -205,7 +214,8 @@ TEST(Remesh, BadInput)
   const SurfaceMesh pinned = remesh(nets, p);
   bool found = false;
   for (int64_t i = 0; i < pinned.point_count(); ++i)
-    found |= pinned.points[size_t(3 * i)] == nets.points[0] && pinned.points[size_t(3 * i + 1)] == nets.points[1] &&
-      pinned.points[size_t(3 * i + 2)] == nets.points[2];
+    found |= pinned.points[size_t(3 * i)] == nets.points[0] &&
+             pinned.points[size_t(3 * i + 1)] == nets.points[1] &&
+             pinned.points[size_t(3 * i + 2)] == nets.points[2];
   EXPECT_TRUE(found) << "a pinned point survives unmoved";
 }

@@ -27,7 +27,8 @@ void expect_partition(const SurfaceMesh& nets, const SurfaceMesh& stairs, double
 {
   ASSERT_EQ(nets.verts_per_face, 3);
   EXPECT_EQ(nets.point_count(), stairs.point_count());
-  EXPECT_EQ(nets.face_count(), stairs.face_count()) << "stairs are triangles too: one per half voxel face";
+  EXPECT_EQ(nets.face_count(), stairs.face_count())
+    << "stairs are triangles too: one per half voxel face";
   EXPECT_EQ(pairs_of(nets), pairs_of(stairs));
   const SurfaceTopology t = surface_topology(nets);
   EXPECT_TRUE(t.closed_and_oriented());
@@ -60,8 +61,9 @@ TEST(SurfaceNets, BallsPhantomIsAccurateAndAPartition)
   const SurfaceMesh s = surface_nets(B.volume, {}, &rep);
   const auto err = B.error(s);
   const auto before = B.error(B.surface);
-  std::printf("surface nets: RMS %.3f max %.3f voxel (stair-step RMS %.3f max %.3f); sheet %lld curve "
-              "%lld corners %lld, reverted %lld in %d rounds\n",
+  std::printf(
+    "surface nets: RMS %.3f max %.3f voxel (stair-step RMS %.3f max %.3f); sheet %lld curve "
+    "%lld corners %lld, reverted %lld in %d rounds\n",
     err.first, err.second, before.first, before.second, (long long)rep.sheet_vertices,
     (long long)rep.curve_vertices, (long long)rep.corners, (long long)rep.reverted_vertices,
     rep.reverted_rounds);
@@ -92,7 +94,7 @@ TEST(SurfaceNets, NestedSpheresWithinHalfAVoxel)
     {
       const double* p = s.points.data() + 3 * s.faces[size_t(3 * f + i)];
       const double r = std::sqrt((p[0] - c[0]) * (p[0] - c[0]) + (p[1] - c[1]) * (p[1] - c[1]) +
-        (p[2] - c[2]) * (p[2] - c[2]));
+                                 (p[2] - c[2]) * (p[2] - c[2]));
       err[size_t(s.faces[size_t(3 * f + i)])] = std::abs(r - radii[size_t(hi - 1)]);
     }
   }
@@ -153,8 +155,8 @@ TEST(SurfaceNets, JunctionCircleIsOneLoopAndCornersStay)
 
 TEST(SurfaceNets, HardFixturesStayPartitionsWithoutIntersections)
 {
-  for (const LabelVolume& v : { single_voxel(), block2(), three_at_corner(), diagonal_edge_contact(),
-         random_volume(12, 4, 7), random_volume(10, 3, 99) })
+  for (const LabelVolume& v : { single_voxel(), block2(), three_at_corner(),
+         diagonal_edge_contact(), random_volume(12, 4, 7), random_volume(10, 3, 99) })
   {
     SurfaceNetsReport rep;
     const SurfaceMesh s = surface_nets(v, {}, &rep);
@@ -164,7 +166,8 @@ TEST(SurfaceNets, HardFixturesStayPartitionsWithoutIntersections)
     // Every vertex within its cell of the dual grid (half a voxel around its corner).
     const SurfaceMesh st = stair_step_surface(v, {});
     for (int64_t i = 0; i < 3 * s.point_count(); ++i)
-      EXPECT_LE(std::abs(s.points[size_t(i)] - st.points[size_t(i)]), 0.5 * v.spacing[size_t(i % 3)] + 1e-12);
+      EXPECT_LE(std::abs(s.points[size_t(i)] - st.points[size_t(i)]),
+        0.5 * v.spacing[size_t(i % 3)] + 1e-12);
   }
 }
 
@@ -182,7 +185,8 @@ TEST(SurfaceNets, QuadsAnisotropicSpacingAndResample)
   EXPECT_EQ(q.face_count(), st.face_count());
   EXPECT_EQ(q.materials, st.materials);
   for (int64_t i = 0; i < 3 * q.point_count(); ++i)
-    EXPECT_LE(std::abs(q.points[size_t(i)] - st.points[size_t(i)]), 0.5 * v.spacing[size_t(i % 3)] + 1e-12);
+    EXPECT_LE(
+      std::abs(q.points[size_t(i)] - st.points[size_t(i)]), 0.5 * v.spacing[size_t(i % 3)] + 1e-12);
   p.triangles = true;
   p.resample = 2;
   StairStepParams sp2;
@@ -234,4 +238,3 @@ TEST(SurfaceNets, BadInputAndEmptyVolumes)
   const SurfaceMesh z = surface_nets(v, p);
   EXPECT_EQ(z.points, stair_step_surface(v, sp).points);
 }
-

@@ -9,9 +9,9 @@
 #include "phantom.h"
 #include "quality.h"
 #include "stair_step_surface.h"
+#include "test_helpers.h"
 #include "tet_refine.h"
 #include "tetrahedralize.h"
-#include "test_helpers.h"
 
 using namespace biomesh;
 using namespace biomesh::test;
@@ -42,8 +42,8 @@ std::map<int32_t, double> volumes(const VolumeMesh& m)
   for (int64_t t = 0; t < m.cell_count(); ++t)
   {
     const int64_t* q = m.cells.data() + 4 * t;
-    r[m.material[size_t(t)]] += tet_signed_volume(m.points.data() + 3 * q[0], m.points.data() + 3 * q[1],
-      m.points.data() + 3 * q[2], m.points.data() + 3 * q[3]);
+    r[m.material[size_t(t)]] += tet_signed_volume(m.points.data() + 3 * q[0],
+      m.points.data() + 3 * q[1], m.points.data() + 3 * q[2], m.points.data() + 3 * q[3]);
   }
   return r;
 }
@@ -56,8 +56,9 @@ TEST(RefineTet, MaterialRefinedConformingVolumesAndInterfacesKept)
   p.materials = { 3 }; // the heart
   TetRefineReport rep;
   const VolumeMesh r = refine_tets(T.tets, p, &rep);
-  std::printf("refine heart: %lld -> %lld tets, %lld marked, %lld bisections\n", (long long)rep.cells_in,
-    (long long)rep.cells_out, (long long)rep.marked, (long long)rep.bisections);
+  std::printf("refine heart: %lld -> %lld tets, %lld marked, %lld bisections\n",
+    (long long)rep.cells_in, (long long)rep.cells_out, (long long)rep.marked,
+    (long long)rep.bisections);
   EXPECT_GT(rep.marked, 0);
   int64_t before3 = 0, after3 = 0;
   for (int32_t l : T.tets.material)
@@ -79,7 +80,8 @@ TEST(RefineTet, MaterialRefinedConformingVolumesAndInterfacesKept)
     std::vector<int64_t> parent;
     const VolumeMesh r2 = refine_tets(T.tets, p, nullptr, {}, &parent);
     ASSERT_EQ(parent.size(), size_t(r2.cell_count()));
-    auto longest = [](const VolumeMesh& m, int64_t t) {
+    auto longest = [](const VolumeMesh& m, int64_t t)
+    {
       double best = 0;
       for (int i = 0; i < 4; ++i)
         for (int j = i + 1; j < 4; ++j)
@@ -204,7 +206,8 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
   TetrahedralizeReport rep;
   const VolumeMesh m = tetrahedralize(s, p, &rep);
   const VolumeMesh plain = tetrahedralize(s, {});
-  std::printf("electrodes: %lld tets (without electrodes %lld; uniform mesh of size 0.5 about %.0f), %lld tets in "
+  std::printf("electrodes: %lld tets (without electrodes %lld; uniform mesh of size 0.5 about "
+              "%.0f), %lld tets in "
               "the spheres, longest edge %.3f of the size, %d bisection rounds\n",
     (long long)m.cell_count(), (long long)plain.cell_count(), rep.uniform_equivalent_tets,
     (long long)rep.electrode_tets, rep.electrode_max_edge_ratio, rep.electrode_bisection_rounds);
@@ -218,7 +221,8 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
     {
       const double* x = m.points.data() + 3 * m.cells[size_t(4 * t + i)];
       for (const auto& e : p.electrodes)
-        if (std::pow(x[0] - e.x, 2) + std::pow(x[1] - e.y, 2) + std::pow(x[2] - e.z, 2) <= e.radius * e.radius)
+        if (std::pow(x[0] - e.x, 2) + std::pow(x[1] - e.y, 2) + std::pow(x[2] - e.z, 2) <=
+            e.radius * e.radius)
           ASSERT_LE(longest_edge(m, t), e.size * (1 + 1e-9)) << "tet " << t;
     }
   // Electrode positions are nodes.
@@ -226,7 +230,8 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
   {
     bool found = false;
     for (int64_t i = 0; i < m.point_count() && !found; ++i)
-      found = m.points[size_t(3 * i)] == e.x && m.points[size_t(3 * i + 1)] == e.y && m.points[size_t(3 * i + 2)] == e.z;
+      found = m.points[size_t(3 * i)] == e.x && m.points[size_t(3 * i + 1)] == e.y &&
+              m.points[size_t(3 * i + 2)] == e.z;
     EXPECT_TRUE(found) << "electrode at " << e.x << "," << e.y << "," << e.z;
   }
   // Conforming, labels and volumes as without electrodes.
@@ -240,7 +245,8 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
   // Grading: the tets' size follows the sizing field, so across every face the longest edges
   // of the two tets differ by a bounded factor, and the size far away is untouched.
   // Longest-edge ratios across every interior face, sorted.
-  auto face_ratios = [](const VolumeMesh& v) {
+  auto face_ratios = [](const VolumeMesh& v)
+  {
     std::map<std::array<int64_t, 3>, int64_t> faceTet;
     std::vector<double> r;
     for (int64_t t = 0; t < v.cell_count(); ++t)
@@ -266,7 +272,8 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
   const std::vector<double> ratios = face_ratios(m);
   const double worst = ratios.back(), p99 = ratios[size_t(0.99 * double(ratios.size()))];
   const double plainWorst = face_ratios(plain).back();
-  std::printf("neighbour longest-edge ratio: max %.2f, 99th percentile %.2f (gradation %.2f; the mesh without "
+  std::printf("neighbour longest-edge ratio: max %.2f, 99th percentile %.2f (gradation %.2f; the "
+              "mesh without "
               "electrodes: max %.2f)\n",
     worst, p99, p.gradation, plainWorst);
   EXPECT_LE(p99, 2.0);
@@ -276,7 +283,8 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
   // about as much as in TetGen's own mesh (the same statistic without electrodes: 99th
   // percentile within 1.25x, maximum within 1.4x of it), and by at most the gradation on
   // average.
-  auto node_size_ratios = [&](const VolumeMesh& v, bool zoneOnly) {
+  auto node_size_ratios = [&](const VolumeMesh& v, bool zoneOnly)
+  {
     std::vector<double> sum(size_t(v.point_count()), 0.0);
     std::vector<int> cnt(size_t(v.point_count()), 0);
     std::set<std::pair<int64_t, int64_t>> edges;
@@ -305,12 +313,14 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
       bool inZone = false;
       for (const auto& el : p.electrodes)
       {
-        const double d = std::sqrt(std::pow(x[0] - el.x, 2) + std::pow(x[1] - el.y, 2) + std::pow(x[2] - el.z, 2));
+        const double d =
+          std::sqrt(std::pow(x[0] - el.x, 2) + std::pow(x[1] - el.y, 2) + std::pow(x[2] - el.z, 2));
         inZone |= d > el.radius && d < el.radius + 6 * el.size;
       }
       if (zoneOnly && !inZone)
         continue;
-      const double ha = sum[size_t(e.first)] / cnt[size_t(e.first)], hb = sum[size_t(e.second)] / cnt[size_t(e.second)];
+      const double ha = sum[size_t(e.first)] / cnt[size_t(e.first)],
+                   hb = sum[size_t(e.second)] / cnt[size_t(e.second)];
       r.push_back(std::max(ha, hb) / std::min(ha, hb));
     }
     std::sort(r.begin(), r.end());
@@ -320,9 +330,11 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
   double zmean = 0;
   for (double x : zr)
     zmean += x / double(zr.size());
-  std::printf("node sizes along edges of the graded zone: mean ratio %.3f, 99th percentile %.3f, max %.3f (mesh "
+  std::printf("node sizes along edges of the graded zone: mean ratio %.3f, 99th percentile %.3f, "
+              "max %.3f (mesh "
               "without electrodes: 99th percentile %.3f, max %.3f)\n",
-    zmean, zr[size_t(0.99 * double(zr.size()))], zr.back(), pr[size_t(0.99 * double(pr.size()))], pr.back());
+    zmean, zr[size_t(0.99 * double(zr.size()))], zr.back(), pr[size_t(0.99 * double(pr.size()))],
+    pr.back());
   EXPECT_LE(zmean, p.gradation);
   EXPECT_LE(zr[size_t(0.99 * double(zr.size()))], 1.25 * pr[size_t(0.99 * double(pr.size()))]);
   EXPECT_LE(zr.back(), 1.4 * pr.back());
@@ -335,7 +347,8 @@ TEST(Electrodes, SizeInSpheresGradedNodesAndCount)
   EXPECT_THROW(tetrahedralize(s, bad), InvalidInputError);
   bad = {};
   bad.electrodes = { { -50, 11, 10, 1, 0.5 } };
-  expect_invalid_input([&] { tetrahedralize(s, bad); }, "outside every material", "an electrode outside the body");
+  expect_invalid_input(
+    [&] { tetrahedralize(s, bad); }, "outside every material", "an electrode outside the body");
 }
 
 TEST(MaterialSizes, RefinedAndGradedIntoNeighbours)
@@ -347,7 +360,8 @@ TEST(MaterialSizes, RefinedAndGradedIntoNeighbours)
   p.size_per_material[3] = 0.6; // the heart
   const VolumeMesh m = tetrahedralize(s, p);
   // Mean longest edge per material, and of the body's tets next to the heart against the rest.
-  auto mean_edge = [](const VolumeMesh& v, int32_t label) {
+  auto mean_edge = [](const VolumeMesh& v, int32_t label)
+  {
     double sum = 0;
     int64_t n = 0;
     for (int64_t t = 0; t < v.cell_count(); ++t)
@@ -359,8 +373,8 @@ TEST(MaterialSizes, RefinedAndGradedIntoNeighbours)
     return n ? sum / double(n) : 0.0;
   };
   const double heart0 = mean_edge(plain, 3), heart1 = mean_edge(m, 3);
-  std::printf("heart size 0.6: %lld -> %lld tets; heart mean longest edge %.3f -> %.3f\n", (long long)plain.cell_count(),
-    (long long)m.cell_count(), heart0, heart1);
+  std::printf("heart size 0.6: %lld -> %lld tets; heart mean longest edge %.3f -> %.3f\n",
+    (long long)plain.cell_count(), (long long)m.cell_count(), heart0, heart1);
   EXPECT_LT(heart1, 0.7 * heart0);
   EXPECT_LT(heart1, 1.2);
   std::set<int64_t> heartNodes;
@@ -379,9 +393,10 @@ TEST(MaterialSizes, RefinedAndGradedIntoNeighbours)
     (touches ? nearSum : farSum) += longest_edge(m, t);
     (touches ? nearN : farN) += 1;
   }
-  std::printf("other materials: tets touching the heart mean longest edge %.3f, the rest %.3f\n", nearSum / double(nearN),
-    farSum / double(farN));
-  EXPECT_LT(nearSum / double(nearN), 0.8 * farSum / double(farN)) << "the size grades into the neighbours";
+  std::printf("other materials: tets touching the heart mean longest edge %.3f, the rest %.3f\n",
+    nearSum / double(nearN), farSum / double(farN));
+  EXPECT_LT(nearSum / double(nearN), 0.8 * farSum / double(farN))
+    << "the size grades into the neighbours";
   EXPECT_EQ(check_tet_mesh(m, T.v).overshared_faces, 0);
   const auto va = volumes(m), vb = volumes(plain);
   for (const auto& kv : vb)

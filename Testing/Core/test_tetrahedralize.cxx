@@ -1,8 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <cmath>
 #include <iterator>
 #include <set>
 #include <string>
@@ -266,7 +266,8 @@ TEST(Tetrahedralize, SelfIntersectingSurfaceIsReportedWithLocation)
 
 std::string format_point(const std::array<double, 3>& p)
 {
-  return "(" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) + ")";
+  return "(" + std::to_string(p[0]) + ", " + std::to_string(p[1]) + ", " + std::to_string(p[2]) +
+         ")";
 }
 
 // The lattice points against a brute-force enumeration of the same BCC lattice: each point of
@@ -275,7 +276,8 @@ std::string format_point(const std::array<double, 3>& p)
 // for the clearance).
 TEST(Tetrahedralize, InteriorLatticeMatchesBruteForce)
 {
-  for (const LabelVolume& v : { nested_balls(14, 6, 3, 1, 0), nested_balls(16, 7, 4, 1, 2), three_at_corner() })
+  for (const LabelVolume& v :
+    { nested_balls(14, 6, 3, 1, 0), nested_balls(16, 7, 4, 1, 2), three_at_corner() })
   {
     const SurfaceMesh s = stair_step_surface(v, {});
     for (const double a : { 0.7, 1.3 })
@@ -295,19 +297,22 @@ TEST(Tetrahedralize, InteriorLatticeMatchesBruteForce)
       for (const double half : { 0.0, 0.5 })
       {
         // 1/pi, 1/e, (sqrt 2 - 1) / 2 as the library writes them (the same rounding).
-        const double off[3] = { 0.3183098861837907 + half, 0.3678794411714423 + half, 0.2071067811865476 + half };
+        const double off[3] = { 0.3183098861837907 + half, 0.3678794411714423 + half,
+          0.2071067811865476 + half };
         for (int64_t k = 0; lo[2] + (double(k) + off[2]) * a <= hi[2]; ++k)
           for (int64_t j = 0; lo[1] + (double(j) + off[1]) * a <= hi[1]; ++j)
             for (int64_t i = 0; lo[0] + (double(i) + off[0]) * a <= hi[0]; ++i)
             {
-              const double p[3] = { lo[0] + (double(i) + off[0]) * a, lo[1] + (double(j) + off[1]) * a,
-                lo[2] + (double(k) + off[2]) * a };
+              const double p[3] = { lo[0] + (double(i) + off[0]) * a,
+                lo[1] + (double(j) + off[1]) * a, lo[2] + (double(k) + off[2]) * a };
               if (label_at(v, p) == 0)
                 continue;
               bool clear = true;
               for (int64_t f = 0; clear && f < s.face_count(); ++f)
-                clear = geom::point_triangle_distance({ p[0], p[1], p[2] }, surface_point(s, s.faces[size_t(3 * f)]),
-                          surface_point(s, s.faces[size_t(3 * f + 1)]), surface_point(s, s.faces[size_t(3 * f + 2)])) >= c;
+                clear = geom::point_triangle_distance({ p[0], p[1], p[2] },
+                          surface_point(s, s.faces[size_t(3 * f)]),
+                          surface_point(s, s.faces[size_t(3 * f + 1)]),
+                          surface_point(s, s.faces[size_t(3 * f + 2)])) >= c;
               if (clear)
                 want.insert({ p[0], p[1], p[2] });
             }
@@ -319,8 +324,10 @@ TEST(Tetrahedralize, InteriorLatticeMatchesBruteForce)
         have.insert({ got[i], got[i + 1], got[i + 2] });
       EXPECT_EQ(have.size(), got.size() / 3) << "no point twice";
       std::vector<std::array<double, 3>> missing, extra;
-      std::set_difference(want.begin(), want.end(), have.begin(), have.end(), std::back_inserter(missing));
-      std::set_difference(have.begin(), have.end(), want.begin(), want.end(), std::back_inserter(extra));
+      std::set_difference(
+        want.begin(), want.end(), have.begin(), have.end(), std::back_inserter(missing));
+      std::set_difference(
+        have.begin(), have.end(), want.begin(), want.end(), std::back_inserter(extra));
       EXPECT_TRUE(missing.empty() && extra.empty())
         << "spacing " << a << ": " << missing.size() << " points missing, e.g. "
         << (missing.empty() ? std::string("-") : format_point(missing[0])) << "; " << extra.size()
@@ -344,7 +351,8 @@ TEST(Tetrahedralize, InteriorLatticeSeedsTheInside)
   expect_good_mesh(m, v, 1e-9);
   ASSERT_GT(r.lattice_points, 50);
   EXPECT_NEAR(r.lattice_spacing, 0.95 * std::cbrt(4.0 * 6.0 * std::sqrt(2.0)), 1e-12);
-  const std::vector<double> lattice = interior_lattice_points(s, 0, r.lattice_spacing, p.lattice_clearance * r.lattice_spacing);
+  const std::vector<double> lattice =
+    interior_lattice_points(s, 0, r.lattice_spacing, p.lattice_clearance * r.lattice_spacing);
   EXPECT_EQ(int64_t(lattice.size() / 3), r.lattice_points);
   // The lattice points follow the input points, unchanged.
   for (size_t i = 0; i < lattice.size(); ++i)
@@ -385,7 +393,8 @@ TEST(Tetrahedralize, InteriorLatticeSeedsTheInside)
     return sum / double(t.cell_count());
   };
   const double sjl = mean_sj(ml), sjo = mean_sj(mo);
-  std::printf("torso 64^3 decimated: lattice %lld points, %lld tets, mean SJ %.4f; without %lld tets, %.4f\n",
+  std::printf(
+    "torso 64^3 decimated: lattice %lld points, %lld tets, mean SJ %.4f; without %lld tets, %.4f\n",
     (long long)rl.lattice_points, (long long)ml.cell_count(), sjl, (long long)mo.cell_count(), sjo);
   EXPECT_GT(sjl, sjo + 0.015) << "lattice tets are better shaped (measured: 0.551 against 0.524)";
   const auto vl = material_volumes(ml), vo = material_volumes(mo);
@@ -407,7 +416,8 @@ TEST(Tetrahedralize, InteriorLatticeSeedsTheInside)
   {
     const double* x = me.points.data() + 3 * i;
     EXPECT_GE(electrode_size_at(e, x), re.lattice_spacing);
-    EXPECT_GE(std::hypot(x[0] - 20.0, x[1] - 15.5, x[2] - 15.5), e.lattice_clearance * re.lattice_spacing);
+    EXPECT_GE(
+      std::hypot(x[0] - 20.0, x[1] - 15.5, x[2] - 15.5), e.lattice_clearance * re.lattice_spacing);
   }
 
   // Per-material bounds: no lattice. Bad lattice parameters: refused.

@@ -1,6 +1,6 @@
 // Arbitrary small tet or hex meshes (any node ids, any labels, degenerate and inverted cells)
-// through quality, improvement, refinement and every writer. Bad input must be refused with an exception
-// of the project's own types; files are written to a scratch directory.
+// through quality, improvement, refinement and every writer. Bad input must be refused with an
+// exception of the project's own types; files are written to a scratch directory.
 #include <cstdint>
 #include <string>
 #include <unistd.h>
@@ -66,7 +66,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   {
     // Marks from a material, a sphere around a node, or every cell; both hex schemes. A small
     // memory budget keeps the fuzzer's inputs from asking for millions of cells.
-    static const bool budget = [] {
+    static const bool budget = []
+    {
       set_memory_limit_bytes(int64_t(256) << 20);
       return true;
     }();
@@ -96,7 +97,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
       guarded([&] { (void)refine_tets(m, p); });
     }
   }
-  static const std::string dir = [] {
+  static const std::string dir = []
+  {
     char t[] = "/tmp/biomesh_fuzz_XXXXXX";
     const char* d = mkdtemp(t);
     return std::string(d ? d : "/tmp");

@@ -34,21 +34,21 @@
 #include "test_helpers.h"
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshDecimate.h"
-#include "vtkBioMeshEllipsoidSource.h"
-#include "vtkBioMeshHexFromLabels.h"
-#include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshEditSurface.h"
+#include "vtkBioMeshEllipsoidSource.h"
 #include "vtkBioMeshFair.h"
 #include "vtkBioMeshFillHoles.h"
+#include "vtkBioMeshHexFromLabels.h"
+#include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshImproveMesh.h"
-#include "vtkBioMeshRefineHex.h"
-#include "vtkBioMeshRefineTet.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
+#include "vtkBioMeshRefineHex.h"
+#include "vtkBioMeshRefineTet.h"
+#include "vtkBioMeshRemesh.h"
 #include "vtkBioMeshStairStepSurface.h"
 #include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshSurfaceNets.h"
-#include "vtkBioMeshRemesh.h"
 #include "vtkBioMeshTetrahedralize.h"
 
 namespace
@@ -541,8 +541,9 @@ TEST(QualityFilter, DirectAndGenericAccessAgree)
     vtkNew<vtkBioMeshQuality> q;
     q->SetInputData(ug);
     q->Update();
-    vtkSmartPointer<vtkDataArray> a =
-      vtkUnstructuredGrid::SafeDownCast(q->GetOutputDataObject(0))->GetCellData()->GetArray("ScaledJacobian");
+    vtkSmartPointer<vtkDataArray> a = vtkUnstructuredGrid::SafeDownCast(q->GetOutputDataObject(0))
+                                        ->GetCellData()
+                                        ->GetArray("ScaledJacobian");
     std::vector<double> v;
     for (vtkIdType i = 0; a && i < a->GetNumberOfTuples(); ++i)
       v.push_back(a->GetTuple1(i));
@@ -790,7 +791,8 @@ TEST(ImproveMeshFilter, ImprovesAndReportsBadInput)
 TEST(HexFilters, FromLabelsThenLayersAlongAnEllipsoid)
 {
   // Hexes from a label image (cell data works too), then a smooth ellipsoid inserted.
-  biomesh::LabelVolume v = biomesh::test::make_volume(16, 14, 12, 0, { 1.5, 1.5, 1.5 }, { -12, -10.5, -9 });
+  biomesh::LabelVolume v =
+    biomesh::test::make_volume(16, 14, 12, 0, { 1.5, 1.5, 1.5 }, { -12, -10.5, -9 });
   vtkNew<vtkBioMeshHexFromLabels> hx;
   hx->SetInputData(image_of<vtkIntArray>(v));
   hx->IncludeBackgroundOn();

@@ -28,7 +28,8 @@ std::string temp_path(const std::string& name)
 std::string header(const std::string& type, const std::string& endian, const std::string& encoding,
   const std::string& dataFile = "")
 {
-  std::string h = "NRRD0004\ntype: " + type + "\ndimension: 3\nspace: left-posterior-superior\n" +
+  std::string h =
+    "NRRD0004\ntype: " + type + "\ndimension: 3\nspace: left-posterior-superior\n" +
     "sizes: 11 7 5\nspace directions: (0.5,0,0) (0,0.75,0) (0,0,2)\nspace origin: (1,-2,3)\n" +
     "kinds: domain domain domain\nendian: " + endian + "\nencoding: " + encoding + "\n";
   if (!dataFile.empty())
@@ -82,7 +83,8 @@ void expect_same(const std::string& path)
   vtkDataArray* b = stock->GetPointData()->GetScalars();
   ASSERT_TRUE(a && b);
   EXPECT_EQ(a->GetDataType(), b->GetDataType());
-  EXPECT_EQ(std::string(a->GetName() ? a->GetName() : ""), std::string(b->GetName() ? b->GetName() : ""));
+  EXPECT_EQ(
+    std::string(a->GetName() ? a->GetName() : ""), std::string(b->GetName() ? b->GetName() : ""));
   ASSERT_EQ(a->GetNumberOfValues(), b->GetNumberOfValues());
   EXPECT_EQ(a->GetNumberOfValues(), 11 * 7 * 5);
   int64_t differ = 0;

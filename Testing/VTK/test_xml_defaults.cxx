@@ -12,23 +12,23 @@
 #include <string>
 #include <vector>
 
+#include "surface_nets.h"
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshEditSurface.h"
 #include "vtkBioMeshEllipsoidSource.h"
-#include "vtkBioMeshHexFromLabels.h"
-#include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshFair.h"
 #include "vtkBioMeshFillHoles.h"
+#include "vtkBioMeshHexFromLabels.h"
+#include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshImproveMesh.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
-#include "vtkBioMeshStairStepSurface.h"
-#include "vtkBioMeshSurfaceNets.h"
-#include "vtkBioMeshRemesh.h"
-#include "surface_nets.h"
-#include "vtkBioMeshSurfaceCheck.h"
 #include "vtkBioMeshRefineHex.h"
 #include "vtkBioMeshRefineTet.h"
+#include "vtkBioMeshRemesh.h"
+#include "vtkBioMeshStairStepSurface.h"
+#include "vtkBioMeshSurfaceCheck.h"
+#include "vtkBioMeshSurfaceNets.h"
 #include "vtkBioMeshTetrahedralize.h"
 
 #ifndef BIOMESH_XML_DIR
@@ -160,7 +160,8 @@ TEST(XmlDefaults, SurfaceNets)
   auto one = [](double v) { return std::vector<double>{ v }; };
   check({ "BioMeshSurfaceNets.xml", "BioMeshSurfaceNets",
     { { "BackgroundLabel", [&] { return one(o->GetBackgroundLabel()); } },
-      { "KeepLabels", [&] { return std::vector<double>(size_t(o->GetNumberOfKeepLabels()), 0.0); } },
+      { "KeepLabels",
+        [&] { return std::vector<double>(size_t(o->GetNumberOfKeepLabels()), 0.0); } },
       { "ResampleFactor", [&] { return one(o->GetResampleFactor()); } },
       { "NumberOfIterations", [&] { return one(o->GetNumberOfIterations()); } },
       { "RelaxationFactor", [&] { return one(o->GetRelaxationFactor()); } },
