@@ -38,6 +38,7 @@ set(core_sources
   Core/quadric_decimation.cxx
   Core/quality.cxx
   Core/stair_step_surface.cxx
+  Core/surface_wedges.cxx
   Core/surface_check.cxx
   Core/surface_edit.cxx
   Core/surface_features.cxx

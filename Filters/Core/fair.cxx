@@ -218,9 +218,31 @@ int64_t keep_small_bubbles(const SurfaceMesh& in, const SurfaceFeatures& F, Surf
   return kept;
 }
 
+// Faces at edges of `out` whose wedges are below the floor and thinner than in the input
+// (`inRatio`, the input's ratios on the same edges).
+std::vector<int64_t> thin_wedge_faces(const EdgeFans& fans, const SurfaceMesh& out,
+  const std::vector<double>& inRatio, const WedgeFloor& floor, int64_t* edges = nullptr)
+{
+  const std::vector<double> r = fans.ratios(out, out.points.data(), floor);
+  std::vector<int64_t> faces;
+  int64_t n = 0;
+  for (int64_t e = 0; e < fans.edge_count(); ++e)
+    if (r[size_t(e)] < 1.0 && r[size_t(e)] < inRatio[size_t(e)])
+    {
+      ++n;
+      faces.insert(faces.end(), fans.faces_begin(e), fans.faces_end(e));
+    }
+  if (edges)
+    *edges = n;
+  std::sort(faces.begin(), faces.end());
+  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+  return faces;
+}
+
 int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
   const std::vector<uint8_t>& movable, const std::vector<uint8_t>& reverted,
-  const std::vector<char>& preexisting, SurfaceMesh& out)
+  const std::vector<char>& preexisting, const EdgeFans& fans, const std::vector<double>& inRatio,
+  const WedgeFloor& floor, SurfaceMesh& out)
 {
   std::vector<int64_t> rv;
   for (int64_t v = 0; v < in.point_count(); ++v)
@@ -271,7 +293,8 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
       out.points.swap(next);
     }
     const auto hits = new_intersections(out, query, preexisting);
-    if (hits.empty())
+    const auto thin = thin_wedge_faces(fans, out, inRatio, floor);
+    if (hits.empty() && thin.empty())
     {
       int64_t kept = 0;
       for (int64_t v : rv)
@@ -282,6 +305,9 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
       for (int64_t f : { h.first, h.second })
         for (int i = 0; i < 3; ++i)
           held[size_t(out.faces[size_t(3 * f + i)])] = 1;
+    for (int64_t f : thin)
+      for (int i = 0; i < 3; ++i)
+        held[size_t(out.faces[size_t(3 * f + i)])] = 1;
   }
   out.points = start;
   return 0;
@@ -476,16 +502,27 @@ SurfaceMesh fair(
                         { return preexisting[size_t(h.first)] && preexisting[size_t(h.second)]; }),
         firstHits.end());
     }
+    // Material wedges: the input's own ratios discount what it already had (a stair-step
+    // surface has 90 degrees or more everywhere).
+    const EdgeFans fans(out);
+    const std::vector<double> inRatio = fans.ratios(out, in.points.data(), p.wedge);
     for (int round = 0; round < 12; ++round)
     {
       const auto hits = round == 0 ? firstHits : new_intersections(out, {}, preexisting);
-      if (hits.empty())
+      int64_t thinEdges = 0;
+      const auto thin = thin_wedge_faces(fans, out, inRatio, p.wedge, &thinEdges);
+      if (round == 0 && report)
+        report->thin_wedge_edges = thinEdges;
+      if (hits.empty() && thin.empty())
         break;
       std::vector<int64_t> verts;
       for (const auto& h : hits)
         for (int64_t f : { h.first, h.second })
           for (int i = 0; i < 3; ++i)
             verts.push_back(out.faces[size_t(3 * f + i)]);
+      for (int64_t f : thin)
+        for (int i = 0; i < 3; ++i)
+          verts.push_back(out.faces[size_t(3 * f + i)]);
       std::sort(verts.begin(), verts.end());
       verts.erase(std::unique(verts.begin(), verts.end()), verts.end());
       if (round > 0)
@@ -509,7 +546,8 @@ SurfaceMesh fair(
       if (report)
         report->reverted_rounds = round + 1;
     }
-    const int64_t resmoothed = resmooth_reverted(in, F, movable, reverted, preexisting, out);
+    const int64_t resmoothed =
+      resmooth_reverted(in, F, movable, reverted, preexisting, fans, inRatio, p.wedge, out);
     if (report)
     {
       report->reverted_vertices = int64_t(std::count(reverted.begin(), reverted.end(), uint8_t(1)));

@@ -10,6 +10,7 @@
 
 #include "progress.h"
 #include "surface_mesh.h"
+#include "surface_wedges.h"
 
 namespace biomesh
 {
@@ -39,13 +40,21 @@ struct FairParams
   /// After smoothing, undo the moves of vertices whose triangles intersect others (growing the
   /// undone region until the surface is intersection free). Default true.
   bool prevent_intersections = true;
+  /// With prevent_intersections: the same undoing for vertices at edges where a material's
+  /// wedge (the angle of its sector between two faces, see surface_wedges.h) ends below
+  /// `wedge.material_deg` (a background sector below `wedge.background_deg`), unless the input
+  /// was already that thin there. Smoothing flattens 1-2 voxel structures into folds that TetGen
+  /// fails on (the real liver's 2-voxel label 84 ended at 0.66 degrees), and a material wedge
+  /// bounds the dihedral angles of the tets in it. Default: WedgeFloor's 20 / 1 degrees.
+  WedgeFloor wedge;
 };
 
 /// What fair() did.
 struct FairReport
 {
   int64_t sheet_vertices = 0, curve_vertices = 0, corners = 0, pinned = 0;
-  int64_t reverted_vertices = 0; ///< moves undone to avoid intersections
+  int64_t reverted_vertices = 0; ///< moves undone to avoid intersections and thin wedges
+  int64_t thin_wedge_edges = 0; ///< edges whose wedges the smoothing made too thin (before undoing)
   int reverted_rounds = 0;
   int64_t resmoothed_vertices = 0; ///< of those, smoothed again by plain averaging (no fold)
   int64_t ear_flips = 0;           ///< chords flipped so that no triangle has two curve edges

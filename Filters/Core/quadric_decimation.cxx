@@ -283,6 +283,9 @@ public:
       return false;
     // The orientation of f is a -> b -> c, so the new faces are (a, d, c) and (d, b, c).
     const std::array<int64_t, 3> nf0{ a, d, c }, nf1{ d, b, c };
+    if (!wedges_allow({ f, g }, { nf0, nf1 }, { pairs[size_t(f)], pairs[size_t(g)] },
+          [&](int64_t w) { return pos[size_t(w)]; }))
+      return false;
     if (P.prevent_intersections)
     {
       const std::vector<std::array<V3, 3>> tris = { { pa, pd, pc }, { pd, pb, pc } };
@@ -597,6 +600,15 @@ public:
         }
         if (!ok || (newMin < oldMin && newMin < sinMinAngle))
           continue;
+        {
+          std::vector<std::pair<int32_t, int32_t>>& movedPairs = scratchPairs;
+          movedPairs.clear();
+          for (int64_t f : vf[vi])
+            movedPairs.push_back(pairs[size_t(f)]);
+          if (!wedges_allow(
+                vf[vi], ids, movedPairs, [&](int64_t w) { return w == v ? x : pos[size_t(w)]; }))
+            continue;
+        }
         if (P.prevent_intersections && !cells.empty() && moved_intersects(tris, ids, v))
           continue;
         pos[vi] = x;
@@ -928,6 +940,11 @@ private:
   std::vector<int64_t> scratchFuv, scratchChanged, scratchOpp, scratchNu, scratchNv, scratchCommon,
     scratchRing, scratchAgain;
   mutable std::vector<int64_t> scratchAround; // optimum() (const)
+  std::vector<int64_t> scratchGone;
+  std::vector<FanFace> scratchFan;
+  std::vector<std::array<int64_t, 2>> scratchEdges;
+  std::vector<std::array<int64_t, 3>> scratchOld;
+  std::vector<std::pair<int32_t, int32_t>> scratchPairs;
   std::vector<std::array<V3, 3>> scratchTri;
   std::vector<std::array<int64_t, 3>> scratchIds;
   // The input surface, for projecting relaxed vertices back onto it.
@@ -1200,6 +1217,93 @@ private:
     n.erase(std::unique(n.begin(), n.end()), n.end());
   }
 
+  // ---- material wedges (surface_wedges.h) ------------------------------------------------
+  // The edges of `tris` (vertex ids), each once.
+  static void edges_of(
+    const std::vector<std::array<int64_t, 3>>& tris, std::vector<std::array<int64_t, 2>>& edges)
+  {
+    edges.clear();
+    for (const auto& t : tris)
+      for (int i = 0; i < 3; ++i)
+        edges.push_back({ std::min(t[size_t(i)], t[size_t((i + 1) % 3)]),
+          std::max(t[size_t(i)], t[size_t((i + 1) % 3)]) });
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  }
+
+  // The smallest wedge ratio (fan_wedge_ratio) over `edges` in the mesh after a tentative
+  // change: the live faces holding each edge, less `gone` (faces removed or replaced), plus
+  // those of `added` (vertex ids, labels `addedPairs`) holding it; points at at(id).
+  template <class At>
+  double wedge_ratio(const std::vector<std::array<int64_t, 2>>& edges,
+    const std::vector<int64_t>& gone, const std::vector<std::array<int64_t, 3>>& added,
+    const std::vector<std::pair<int32_t, int32_t>>& addedPairs, const At& at)
+  {
+    double r = std::numeric_limits<double>::infinity();
+    std::vector<FanFace>& fan = scratchFan;
+    auto push = [&](const std::array<int64_t, 3>& t, const std::pair<int32_t, int32_t>& pr,
+                  int64_t x, int64_t y)
+    {
+      const V3 p0 = at(t[0]), p1 = at(t[1]), p2 = at(t[2]);
+      const V3 n = geom::cross(geom::sub(p1, p0), geom::sub(p2, p0));
+      const int64_t apex = t[0] != x && t[0] != y ? t[0] : t[1] != x && t[1] != y ? t[1] : t[2];
+      const V3 q = at(apex);
+      fan.push_back({ { q[0], q[1], q[2] }, { n[0], n[1], n[2] }, pr.first, pr.second });
+    };
+    for (const auto& e : edges)
+    {
+      const int64_t x = e[0], y = e[1];
+      fan.clear();
+      for (int64_t f : vf[size_t(x)])
+      {
+        if (!faceAlive[size_t(f)] || std::find(gone.begin(), gone.end(), f) != gone.end())
+          continue;
+        const auto& t = faces[size_t(f)];
+        if (t[0] == y || t[1] == y || t[2] == y)
+          push(t, pairs[size_t(f)], x, y);
+      }
+      for (size_t k = 0; k < added.size(); ++k)
+      {
+        const auto& t = added[k];
+        const bool hx = t[0] == x || t[1] == x || t[2] == x;
+        const bool hy = t[0] == y || t[1] == y || t[2] == y;
+        if (hx && hy)
+          push(t, addedPairs[k], x, y);
+      }
+      const V3 a = at(x), b = at(y);
+      r = std::min(r, fan_wedge_ratio(a.data(), b.data(), fan.data(), int(fan.size()), P.wedge));
+      if (r == 0)
+        break;
+    }
+    return r;
+  }
+
+  // Whether a change may be made as far as wedges go: the new smallest ratio over the edges of
+  // the `added` faces is at least 1 or no worse than the old one over the edges of the faces
+  // it replaces (`gone`).
+  template <class At>
+  bool wedges_allow(const std::vector<int64_t>& gone,
+    const std::vector<std::array<int64_t, 3>>& added,
+    const std::vector<std::pair<int32_t, int32_t>>& addedPairs, const At& at)
+  {
+    std::vector<std::array<int64_t, 2>>& edges = scratchEdges;
+    edges_of(added, edges);
+    const double after = wedge_ratio(edges, gone, added, addedPairs, at);
+    if (after >= 1.0)
+      return true;
+    std::vector<std::array<int64_t, 3>>& old = scratchOld;
+    old.clear();
+    for (int64_t f : gone)
+      old.push_back(faces[size_t(f)]);
+    edges_of(old, edges);
+    static const std::vector<int64_t> none;
+    static const std::vector<std::array<int64_t, 3>> noFaces;
+    static const std::vector<std::pair<int32_t, int32_t>> noPairs;
+    const double before =
+      wedge_ratio(edges, none, noFaces, noPairs, [&](int64_t w) { return pos[size_t(w)]; });
+    return after >= before;
+  }
+
   bool try_collapse(const Candidate& c)
   {
     const int64_t u = c.u, v = c.v;
@@ -1323,6 +1427,21 @@ private:
           ++R.rejected_topology;
           return false;
         }
+      }
+    }
+    {
+      // Wedges: the changed faces (u renamed v) and the faces on the edge replace the old ones.
+      std::vector<int64_t>& gone = scratchGone;
+      gone.assign(changed.begin(), changed.end());
+      gone.insert(gone.end(), fuv.begin(), fuv.end());
+      std::vector<std::pair<int32_t, int32_t>>& newPairs = scratchPairs;
+      newPairs.clear();
+      for (int64_t f : changed)
+        newPairs.push_back(pairs[size_t(f)]);
+      if (!wedges_allow(gone, newIds, newPairs, newpos))
+      {
+        ++R.rejected_wedge;
+        return false;
       }
     }
     if (P.prevent_intersections && intersects(newTri, newIds, u, v))

@@ -7,6 +7,7 @@
 
 #include "progress.h"
 #include "surface_mesh.h"
+#include "surface_wedges.h"
 
 namespace biomesh
 {
@@ -55,6 +56,14 @@ struct DecimateParams
   double finish_angle = 22.0;
   /// Point ids that must stay (e.g. electrodes); they are never removed or moved.
   std::vector<int64_t> pinned;
+  /// No collapse, flip or relaxation move may leave a material wedge (the angle of a
+  /// material's sector between two faces around an edge, see surface_wedges.h) below
+  /// `wedge.material_deg`, or a background sector below `wedge.background_deg`, unless the
+  /// edges it changes were already thinner. Collapses otherwise fold 1-2 voxel structures flat
+  /// (the real liver's label 84 and a vessel's exit ended at 0 degrees: TetGen then fails), and
+  /// a material wedge bounds the dihedral angles of the tets in it. Default: WedgeFloor's
+  /// 20 / 1 degrees.
+  WedgeFloor wedge;
 };
 
 /// What decimate() did.
@@ -74,6 +83,7 @@ struct DecimateReport
   /// Candidate collapses refused, by reason.
   int64_t rejected_topology = 0, rejected_normal = 0, rejected_angle = 0, rejected_intersection = 0,
           rejected_length = 0, rejected_error = 0;
+  int64_t rejected_wedge = 0; ///< collapses refused for a material wedge below the floor
   double max_error_used = 0;
 };
 

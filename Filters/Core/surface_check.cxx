@@ -8,6 +8,7 @@
 #include "errors.h"
 #include "memory_budget.h"
 #include "parallel.h"
+#include "surface_wedges.h"
 #include "triangle_geometry.h"
 
 namespace biomesh
@@ -448,6 +449,20 @@ SurfaceCheckReport check_surface(
       r.boundary_loops += find(int64_t(i)) == int64_t(i);
   }
   report(0.3);
+
+  // Folds: sectors thinner than the fold angle around an edge (only on a surface without
+  // degenerate faces, which make every wedge at them 0 and are reported already).
+  if (r.degenerate_faces.empty() && nf > 0)
+  {
+    const EdgeFans fans(s);
+    WedgeFloor fold;
+    fold.material_deg = fold.background_deg = params.fold_angle;
+    fold.background = params.background;
+    for (int64_t e : fans.thin_edges(s, s.points.data(), fold))
+      r.folded_edges.push_back({ fans.edges()[size_t(e)][0], fans.edges()[size_t(e)][1] });
+    r.smallest_material_wedge = fans.smallest_material_wedge(s, s.points.data(), params.background);
+  }
+  report(0.35);
 
   if (params.intersections && nf > 1)
   {

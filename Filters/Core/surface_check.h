@@ -1,6 +1,6 @@
 #pragma once
 // Finds what makes TetGen fail before TetGen runs: intersecting triangles, holes, bad
-// non-manifold edges, degenerate and duplicate triangles.
+// non-manifold edges, degenerate and duplicate triangles, folds.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -18,6 +18,12 @@ struct SurfaceCheckParams
   double degenerate_area_ratio = 1e-12;
   /// Look for intersecting triangles (the expensive part). Default true.
   bool intersections = true;
+  /// An edge where two consecutive faces around it are closer than this angle (degrees) is a
+  /// fold: a material (or the background) squeezed to nothing there. TetGen fails on folds
+  /// ("two facets nearly overlap") or meshes regions that would need two labels. Default 1.
+  double fold_angle = 1.0;
+  /// The label of empty space (for the smallest material wedge). Default 0.
+  int32_t background = 0;
 };
 
 /// What check_surface() found. Face and edge lists are sorted.
@@ -38,6 +44,12 @@ struct SurfaceCheckReport
   /// Edges with more than two faces where some material is open (odd) as well: broken
   /// junctions. Also in open_edges.
   std::vector<std::pair<int64_t, int64_t>> bad_nonmanifold_edges;
+  /// Edges where a sector between two consecutive faces is thinner than the fold angle.
+  std::vector<std::pair<int64_t, int64_t>> folded_edges;
+  /// The smallest angle of a material's sector around any edge, degrees (360: none; not
+  /// computed when there are degenerate faces): an upper bound on the smallest dihedral angle
+  /// of a tet mesh that keeps this surface.
+  double smallest_material_wedge = 360.0;
   int64_t junction_edges = 0; ///< valid junction curve edges (three or more materials)
   int64_t boundary_loops = 0; ///< connected loops of edges with a single face (holes)
   int64_t boundary_edges = 0; ///< edges with a single face
@@ -46,7 +58,7 @@ struct SurfaceCheckReport
   bool tetgen_ready() const
   {
     return intersecting_pairs.empty() && degenerate_faces.empty() && duplicate_faces.empty() &&
-           open_edges.empty();
+           open_edges.empty() && folded_edges.empty();
   }
 };
 

@@ -99,9 +99,12 @@ int vtkBioMeshSurfaceCheck::RequestData(
     edgeKind[e] = 2;
   for (const auto& e : r.diagonal_edges)
     edgeKind.emplace(e, 3);
+  for (const auto& e : r.folded_edges)
+    edgeKind.emplace(e, 4);
   auto* open = flags("OpenEdge");
   auto* bad = flags("BadNonManifold");
   auto* diag = flags("DiagonalContact");
+  auto* folded = flags("Folded");
   for (int64_t f = 0; f < nf; ++f)
   {
     for (int i = 0; i < 3; ++i)
@@ -112,7 +115,11 @@ int vtkBioMeshSurfaceCheck::RequestData(
       auto it = edgeKind.find({ a, b });
       if (it == edgeKind.end())
         continue;
-      (it->second == 1 ? open : it->second == 2 ? bad : diag)->SetValue(f, 1);
+      (it->second == 1    ? open
+        : it->second == 2 ? bad
+        : it->second == 3 ? diag
+                          : folded)
+        ->SetValue(f, 1);
       if (it->second == 2)
         open->SetValue(f, 1);
     }
@@ -120,7 +127,8 @@ int vtkBioMeshSurfaceCheck::RequestData(
   auto* problem = flags("Problem");
   for (int64_t f = 0; f < nf; ++f)
     problem->SetValue(f, inter->GetValue(f) > 0 || degenerate->GetValue(f) ||
-                           duplicate->GetValue(f) || open->GetValue(f) || bad->GetValue(f));
+                           duplicate->GetValue(f) || open->GetValue(f) || bad->GetValue(f) ||
+                           folded->GetValue(f));
   output->GetCellData()->SetActiveScalars("Problem");
 
   // Summary table.
@@ -142,6 +150,7 @@ int vtkBioMeshSurfaceCheck::RequestData(
   row("Open material edges (holes)", int64_t(r.open_edges.size()), true);
   row("Boundary loops", r.boundary_loops, true);
   row("Bad non-manifold edges", int64_t(r.bad_nonmanifold_edges.size()), true);
+  row("Folded edges (sectors under 1 degree)", int64_t(r.folded_edges.size()), true);
   row("Diagonal-contact edges", int64_t(r.diagonal_edges.size()), false);
   row("Junction-curve edges", r.junction_edges, false);
   table->Initialize();
@@ -166,8 +175,10 @@ int vtkBioMeshSurfaceCheck::RequestData(
   vtkLog(
     INFO, "surface check: " << r.intersecting_pairs.size() << " intersecting pairs, "
                             << r.open_edges.size() << " open edges, " << r.degenerate_faces.size()
-                            << " degenerate, " << r.duplicate_faces.size()
-                            << " duplicate; TetGen-ready: " << (this->TetGenReady ? "yes" : "no"));
+                            << " degenerate, " << r.duplicate_faces.size() << " duplicate, "
+                            << r.folded_edges.size() << " folded edges; smallest material wedge "
+                            << r.smallest_material_wedge
+                            << " degrees; TetGen-ready: " << (this->TetGenReady ? "yes" : "no"));
   this->UpdateProgress(1.0);
   return 1;
 }

@@ -6,11 +6,13 @@
  * Output 0: the surface with cell arrays Intersections (number of other triangles each one
  * intersects), Degenerate, Duplicate, OpenEdge (touches an edge where a material's boundary
  * is open: a hole), BadNonManifold (touches a non-manifold edge that is not a valid junction),
- * DiagonalContact (touches an edge where a material meets itself diagonally; TetGen copes)
- * and Problem (any of the blocking ones), all 0/1 except Intersections.
+ * DiagonalContact (touches an edge where a material meets itself diagonally; TetGen copes),
+ * Folded (touches an edge where two consecutive faces around it are less than 1 degree apart:
+ * a material or the background squeezed flat, which TetGen fails on) and Problem (any of the
+ * blocking ones), all 0/1 except Intersections.
  * Output 1: a summary table: Check, Count, BlocksTetGen.
  * Output 2: the problem edges as lines with cell array EdgeProblem (1 open, 2 bad
- * non-manifold, 3 diagonal contact), to show them over the surface.
+ * non-manifold, 3 diagonal contact, 4 folded), to show them over the surface.
  * @sa biomesh::check_surface
  */
 #ifndef vtkBioMeshSurfaceCheck_h
