@@ -1,8 +1,9 @@
 # Command line tools and examples. They link the filter library and VTK:: targets only.
 add_library(biomesh_io STATIC common/biomesh_io.cxx)
 target_include_directories(biomesh_io PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}/common")
+find_package(ZLIB REQUIRED) # .inr.gz volumes
 target_link_libraries(biomesh_io PUBLIC BioMesh3D::Filters VTK::CommonCore VTK::CommonDataModel
-  VTK::CommonExecutionModel VTK::IOImage VTK::IOXML VTK::IOLegacy)
+  VTK::CommonExecutionModel VTK::IOImage VTK::IOXML VTK::IOLegacy ZLIB::ZLIB)
 
 add_executable(biomesh3d biomesh3d/main.cxx)
 target_link_libraries(biomesh3d PRIVATE biomesh_io BioMesh3D::Filters VTK::CommonCore)

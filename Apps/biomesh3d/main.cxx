@@ -5,8 +5,8 @@
 //   biomesh3d quality MESH.vtu [--report REPORT.json]
 //   biomesh3d phantom NAME -o OUT.nrrd [--dims NXxNYxNZ] [--spacing SXxSYxSZ]
 //
-// INPUT is a label volume file (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti) or a phantom spec
-// (phantom:torso, phantom:spheres, phantom:liver, optionally :DIMS[:SPACING]).
+// INPUT is a label volume file (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti .inr .inr.gz) or a phantom
+// spec (phantom:torso, phantom:spheres, phantom:liver, optionally :DIMS[:SPACING]).
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
@@ -111,7 +111,7 @@ const char* kUsage =
   "common options: --threads N (SMP threads), --memory-limit MB (refuse stages that would need\n"
   "                more; default BIOMESH_MEMORY_LIMIT_MB or 90 % of RAM), --verbose (VTK log "
   "messages)\n"
-  "INPUT: a label volume (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti) or "
+  "INPUT: a label volume (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti .inr .inr.gz) or "
   "phantom:NAME[:DIMS[:SPACING]]\n"
   "  e.g. phantom:torso, phantom:torso:96, phantom:liver:438x353x165:0.8x0.8x1.5\n";
 

@@ -35,12 +35,15 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <sys/resource.h>
 #include <sys/stat.h>
 #include <vector>
+#include <zlib.h>
 
 #include "vtkBioMeshPhantomSource.h"
 
@@ -55,8 +58,9 @@ std::string extension(const std::string& path)
     [](unsigned char c) { return char(std::tolower(c)); });
   const size_t slash = lower.find_last_of('/');
   const std::string name = slash == std::string::npos ? lower : lower.substr(slash + 1);
-  if (name.size() > 7 && name.compare(name.size() - 7, 7, ".nii.gz") == 0)
-    return ".nii.gz";
+  for (const char* two : { ".nii.gz", ".inr.gz" })
+    if (name.size() > 7 && name.compare(name.size() - 7, 7, two) == 0)
+      return two;
   const size_t dot = name.find_last_of('.');
   return dot == std::string::npos ? "" : name.substr(dot);
 }
@@ -213,6 +217,137 @@ vtkSmartPointer<vtkNrrdReader> make_nrrd_reader(bool fast)
   return vtkSmartPointer<vtkNrrdReader>::New();
 }
 
+namespace
+{
+// INRimage-4 (the format of CGAL's and Inria's sample volumes, e.g. Debian libcgal-demo's
+// liver.inr.gz and skull_2.9.inr): a text header of 256-byte blocks from "#INRIMAGE-4#{" to
+// "##}\n" with XDIM= YDIM= ZDIM= VDIM= TYPE= PIXSIZE= CPU= VX= VY= VZ= lines, then the raw
+// voxels, x fastest. gzip-compressed files (.inr.gz) are read through zlib, which reads plain
+// files as they are too.
+vtkSmartPointer<vtkImageData> read_inr(const std::string& path, std::string& error)
+{
+  gzFile in = gzopen(path.c_str(), "rb");
+  if (!in)
+  {
+    error = "cannot open '" + path + "'";
+    return nullptr;
+  }
+  struct Closer
+  {
+    gzFile f;
+    ~Closer() { gzclose(f); }
+  } closer{ in };
+  std::string header;
+  char block[256];
+  while (header.find("##}") == std::string::npos)
+  {
+    if (gzread(in, block, sizeof block) != int(sizeof block) || header.size() > 64 * 256)
+    {
+      error = "'" + path + "' is not an INRimage-4 file (no complete header)";
+      return nullptr;
+    }
+    header.append(block, sizeof block);
+  }
+  if (header.rfind("#INRIMAGE-4#{", 0) != 0)
+  {
+    error = "'" + path + "' is not an INRimage-4 file (it does not start with #INRIMAGE-4#{)";
+    return nullptr;
+  }
+  std::map<std::string, std::string> kv;
+  std::istringstream lines(header);
+  for (std::string line; std::getline(lines, line);)
+  {
+    const size_t eq = line.find('=');
+    if (eq != std::string::npos)
+      kv[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  auto num = [&](const char* key, double def) -> double
+  {
+    auto it = kv.find(key);
+    if (it == kv.end())
+      return def;
+    try
+    {
+      return std::stod(it->second);
+    }
+    catch (...)
+    {
+      return std::nan("");
+    }
+  };
+  const double nx = num("XDIM", -1), ny = num("YDIM", -1), nz = num("ZDIM", 1), nv = num("VDIM", 1);
+  const double sx = num("VX", 1), sy = num("VY", 1), sz = num("VZ", 1);
+  const std::string type = kv.count("TYPE") ? kv["TYPE"] : "";
+  const int bits = int(num("PIXSIZE", 8));
+  const std::string cpu = kv.count("CPU") ? kv["CPU"] : "decm";
+  if (!(nx >= 1 && ny >= 1 && nz >= 1) || nx > 1e5 || ny > 1e5 || nz > 1e5)
+  {
+    error = "'" + path + "': bad XDIM/YDIM/ZDIM in the INR header";
+    return nullptr;
+  }
+  if (nv != 1)
+  {
+    error = "'" + path + "' has " + std::to_string(int(nv)) +
+            " values per voxel (VDIM); a label volume has one";
+    return nullptr;
+  }
+  if (!(sx > 0 && sy > 0 && sz > 0) || !std::isfinite(sx + sy + sz))
+  {
+    error = "'" + path + "': bad VX/VY/VZ (voxel size) in the INR header";
+    return nullptr;
+  }
+  int vtkType = -1;
+  if (type == "unsigned fixed")
+    vtkType = bits == 8    ? VTK_UNSIGNED_CHAR
+              : bits == 16 ? VTK_UNSIGNED_SHORT
+              : bits == 32 ? VTK_UNSIGNED_INT
+                           : -1;
+  else if (type == "signed fixed")
+    vtkType = bits == 8 ? VTK_SIGNED_CHAR : bits == 16 ? VTK_SHORT : bits == 32 ? VTK_INT : -1;
+  else if (type == "float")
+    vtkType = bits == 32 ? VTK_FLOAT : bits == 64 ? VTK_DOUBLE : -1;
+  if (vtkType < 0)
+  {
+    error = "'" + path + "': INR voxel type '" + type + "' with PIXSIZE " + std::to_string(bits) +
+            " bits is not supported";
+    return nullptr;
+  }
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(int(nx), int(ny), int(nz));
+  image->SetSpacing(sx, sy, sz);
+  image->SetOrigin(0, 0, 0);
+  image->AllocateScalars(vtkType, 1);
+  vtkDataArray* a = image->GetPointData()->GetScalars();
+  a->SetName("labels");
+  const int64_t bytes = int64_t(nx) * int64_t(ny) * int64_t(nz) * (bits / 8);
+  char* dst = static_cast<char*>(a->GetVoidPointer(0));
+  for (int64_t done = 0; done < bytes;)
+  {
+    const unsigned chunk = unsigned(std::min<int64_t>(bytes - done, int64_t(1) << 30));
+    const int got = gzread(in, dst + done, chunk);
+    if (got <= 0)
+    {
+      error = "'" + path + "' ends after " + std::to_string(done) + " of " + std::to_string(bytes) +
+              " voxel bytes";
+      return nullptr;
+    }
+    done += got;
+  }
+  // CPU=decm / pc / alpha: little endian; sun / sgi: big endian.
+  const bool big = cpu.find("sun") != std::string::npos || cpu.find("sgi") != std::string::npos;
+  if (big && bits > 8)
+  {
+    if (bits == 16)
+      vtkByteSwap::Swap2BERange(dst, size_t(bytes / 2));
+    else if (bits == 32)
+      vtkByteSwap::Swap4BERange(dst, size_t(bytes / 4));
+    else
+      vtkByteSwap::Swap8BERange(dst, size_t(bytes / 8));
+  }
+  return image;
+}
+} // namespace
+
 vtkSmartPointer<vtkImageData> read_label_image(
   const std::string& spec, std::string& error, bool fast_nrrd)
 {
@@ -243,6 +378,8 @@ vtkSmartPointer<vtkImageData> read_label_image(
     return nullptr;
   }
   const std::string ext = extension(spec);
+  if (ext == ".inr" || ext == ".inr.gz")
+    return read_inr(spec, error);
   vtkSmartPointer<vtkAlgorithm> reader;
   if (ext == ".nrrd" || ext == ".nhdr")
   {
@@ -276,7 +413,7 @@ vtkSmartPointer<vtkImageData> read_label_image(
   else
   {
     error = "unknown label volume format '" + ext +
-            "' (use .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd or .vti)";
+            "' (use .nrrd, .nhdr, .nii, .nii.gz, .mha, .mhd, .vti, .inr or .inr.gz)";
     return nullptr;
   }
   MessageCapture cap;

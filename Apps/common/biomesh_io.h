@@ -16,7 +16,8 @@ namespace io
 {
 /// Reads a label volume: `phantom:NAME[:NXxNYxNZ[:SXxSYxSZ]]` (NAME torso, spheres, liver;
 /// e.g. phantom:torso:96 or phantom:liver:438x353x165:0.8x0.8x1.5), or a file by extension:
-/// .nrrd/.nhdr, .nii/.nii.gz, .mha/.mhd, .vti. Returns null with `error` set on failure.
+/// .nrrd/.nhdr, .nii/.nii.gz, .mha/.mhd, .vti, .inr/.inr.gz (INRimage-4, as CGAL ships its
+/// sample volumes). Returns null with `error` set on failure.
 /// Raw NRRD data is read in one block (`fast_nrrd`, default) instead of vtkNrrdReader's row by
 /// row, with the same result; false uses the stock reader (for the test that compares them).
 vtkSmartPointer<vtkImageData> read_label_image(

@@ -147,3 +147,72 @@ TEST(LabelIO, TruncatedRawNrrdIsAnError)
   EXPECT_FALSE(img);
   EXPECT_NE(e.find("short.nrrd"), std::string::npos) << e;
 }
+
+namespace
+{
+// An INRimage-4 file: the header padded to 256 bytes, then `data`.
+std::string inr_file(const std::string& fields, const std::string& data)
+{
+  std::string h = "#INRIMAGE-4#{\n" + fields;
+  const std::string end = "##}\n";
+  h.append(256 - (h.size() + end.size()) % 256, '\n');
+  return h + end + data;
+}
+} // namespace
+
+TEST(LabelIO, InrPlainAndGzip)
+{
+  // 3 x 2 x 2 uint8 and big-endian int16 volumes, plain and gzipped.
+  std::string u8;
+  for (int i = 0; i < 12; ++i)
+    u8.push_back(char(i * 20));
+  std::string be16;
+  for (int i = 0; i < 12; ++i)
+  {
+    const int v = 300 * i - 1000;
+    be16.push_back(char((v >> 8) & 0xff));
+    be16.push_back(char(v & 0xff));
+  }
+  const std::string geom = "XDIM=3\nYDIM=2\nZDIM=2\nVDIM=1\nVX=0.5\nVY=0.25\nVZ=2\n";
+  const std::string a =
+    inr_file(geom + "TYPE=unsigned fixed\nPIXSIZE=8 bits\nSCALE=2**0\nCPU=decm\n", u8);
+  const std::string b = inr_file(geom + "TYPE=signed fixed\nPIXSIZE=16 bits\nCPU=sun\n", be16);
+  for (const auto& [name, content] : { std::make_pair("a.inr", a), std::make_pair("b.inr", b) })
+  {
+    const std::string plain = temp_path(name);
+    std::ofstream(plain, std::ios::binary) << content;
+    const std::string gz = plain + ".gz";
+    ASSERT_EQ(std::system(("gzip -c '" + plain + "' > '" + gz + "'").c_str()), 0);
+    for (const std::string& path : { plain, gz })
+    {
+      SCOPED_TRACE(path);
+      std::string error;
+      vtkSmartPointer<vtkImageData> im = biomesh::io::read_label_image(path, error);
+      ASSERT_TRUE(im) << error;
+      int dims[3];
+      im->GetDimensions(dims);
+      EXPECT_EQ(dims[0], 3);
+      EXPECT_EQ(dims[1], 2);
+      EXPECT_EQ(dims[2], 2);
+      double sp[3];
+      im->GetSpacing(sp);
+      EXPECT_DOUBLE_EQ(sp[0], 0.5);
+      EXPECT_DOUBLE_EQ(sp[1], 0.25);
+      EXPECT_DOUBLE_EQ(sp[2], 2.0);
+      vtkDataArray* s = im->GetPointData()->GetScalars();
+      ASSERT_TRUE(s);
+      for (int i = 0; i < 12; ++i)
+        EXPECT_EQ(s->GetComponent(i, 0), name[0] == 'a' ? i * 20 : 300 * i - 1000) << i;
+    }
+  }
+  // Truncated data and a non-INR file are errors with a message.
+  const std::string cut = temp_path("cut.inr");
+  std::ofstream(cut, std::ios::binary) << a.substr(0, a.size() - 3);
+  std::string error;
+  EXPECT_FALSE(biomesh::io::read_label_image(cut, error));
+  EXPECT_NE(error.find("ends after"), std::string::npos) << error;
+  const std::string junk = temp_path("junk.inr");
+  std::ofstream(junk, std::ios::binary) << std::string(300, 'x');
+  EXPECT_FALSE(biomesh::io::read_label_image(junk, error));
+  EXPECT_NE(error.find("INRimage-4"), std::string::npos) << error;
+}
