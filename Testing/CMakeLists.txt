@@ -109,6 +109,14 @@ foreach(case tet_phantom_with_report tet_nrrd_file_and_options surface_and_quali
 endforeach()
 set_tests_properties(cli.torso_96_end_to_end cli.large_anisotropic_volume_resample_3 PROPERTIES RUN_SERIAL TRUE)
 
+# Real scans (Debian's libcgal-demo, installed by .ci/install-deps.sh): the real liver CT meshed
+# end to end with the defaults (~45 s).
+find_program(SYSTEM_PYTHON3_REAL python3 PATHS /usr/bin NO_DEFAULT_PATH)
+add_test(NAME real.liver_default_tet
+  COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/RealData/test_real_scans.py"
+    "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/real")
+set_tests_properties(real.liver_default_tet PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+
 # The plain VTK program runs its pipeline and reads its output back.
 add_test(NAME example.vtk_pipeline
   COMMAND biomesh3d_vtk_example "${CMAKE_CURRENT_BINARY_DIR}/example_torso.vtu" 32)
