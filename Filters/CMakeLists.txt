@@ -9,6 +9,7 @@ set(classes
   VTK/vtkBioMeshHexFromLabels
   VTK/vtkBioMeshHexLayerInsertion
   VTK/vtkBioMeshImproveMesh
+  VTK/vtkBioMeshLabelsToTets
   VTK/vtkBioMeshMeshWriter
   VTK/vtkBioMeshPhantomSource
   VTK/vtkBioMeshQuality
@@ -47,6 +48,7 @@ set(core_sources
   Core/surface_topology.cxx
   Core/tet_refine.cxx
   Core/tetgen_process.cxx
+  Core/tet_pipeline.cxx
   Core/tetrahedralize.cxx
   Core/triangle_geometry.cxx)
 
@@ -69,6 +71,7 @@ set(core_headers
   Core/quality.h
   Core/radix_sort.h
   Core/stair_step_surface.h
+  Core/surface_wedges.h
   Core/surface_check.h
   Core/surface_edit.h
   Core/surface_features.h
@@ -78,6 +81,7 @@ set(core_headers
   Core/surface_topology.h
   Core/tet_refine.h
   Core/tetgen_process.h
+  Core/tet_pipeline.h
   Core/tetrahedralize.h
   Core/triangle_geometry.h
   Core/volume_mesh.h)

@@ -48,12 +48,14 @@
 #include "memory_budget.h"
 #include "mesh_agreement.h"
 #include "surface_topology.h"
+#include "tet_pipeline.h"
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshFair.h"
 #include "vtkBioMeshHexFromLabels.h"
 #include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshImproveMesh.h"
+#include "vtkBioMeshLabelsToTets.h"
 #include "vtkBioMeshMeshWriter.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
@@ -79,6 +81,7 @@ const char* kUsage =
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--decimate-min-angle DEG (15)]\n"
   "                [--decimate-finish-angle DEG (22)] [--decimate-max-edge VOXELS (0: none)]\n"
+  "                [--min-wedge DEG (20: smallest material wedge fairing and decimation leave)]\n"
   "                [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V | --interior-size F (x the mean surface edge; 1.6 unless\n"
   "                --no-decimate; 0: off)] [--no-lattice] [--lattice-spacing F (0.95)]\n"
@@ -479,231 +482,221 @@ vtkSmartPointer<vtkImageData> read_input(const std::string& spec, Report& rep)
   return image;
 }
 
-// Labels of the input that have no face in the surface (e.g. stray voxels removed by the
-// majority vote) are worth a warning: the user may not expect them to vanish.
-void report_vanished_labels(
-  vtkImageData* image, vtkPolyData* surface, int resample, bool filtered, int background)
+// The recipe's parameters from the options (biomesh::TetPipelineParams holds the defaults and
+// the policy; the options only change them). Values are checked here with the option's name.
+biomesh::TetPipelineParams pipeline_params(const Args& a)
 {
-  vtkDataArray* a = image->GetPointData()->GetScalars();
-  std::vector<biomesh::LabelCount> hist;
-  if (!with_labels(image, a, [&](const auto& v) { hist = biomesh::label_histogram(v); }))
-    return;
-  std::set<int> present;
-  if (vtkDataArray* m = surface->GetCellData()->GetArray("Materials"))
-  {
-    for (vtkIdType c = 0; c < m->GetNumberOfTuples(); ++c)
-    {
-      present.insert(int(m->GetComponent(c, 0)));
-      present.insert(int(m->GetComponent(c, 1)));
-    }
-  }
-  for (const auto& h : hist)
-  {
-    if (h.label == background || present.count(h.label))
-      continue;
-    std::fprintf(stderr, "biomesh3d: warning: label %d (%lld voxels) is not in the surface: %s\n",
-      h.label, (long long)h.voxels,
-      filtered       ? "it was not among the labels kept"
-      : resample > 1 ? "it vanished in the majority vote of the resampling"
-                     : "it has no interface");
-  }
-}
-
-// Surface stages: stair-step, fair, decimate, check. `voxelVolumes` gets the volume of each
-// label in the (resampled) voxel grid: the stair-step surface encloses exactly that.
-vtkSmartPointer<vtkPolyData> make_surface(
-  vtkImageData* image, const Args& a, Report& rep, std::map<int, double>* voxelVolumes = nullptr)
-{
-  auto t0 = Clock::now();
+  biomesh::TetPipelineParams p;
   const std::string extract = a.has("--extract") ? a.get("--extract") : "stairstep";
   if (extract != "stairstep" && extract != "nets")
     fail("--extract takes stairstep or nets, not '" + extract + "'", 2);
-  const bool nets = extract == "nets";
-  vtkNew<vtkBioMeshStairStepSurface> ss;
-  ss->SetInputData(image);
-  if (a.has("--resample"))
-  {
-    const int f = to_int(a.get("--resample"), "--resample");
-    if (f < 1 || f > 64)
-      fail("--resample must be between 1 and 64", 2);
-    ss->SetResampleFactor(f);
-  }
+  p.extraction = extract == "nets" ? biomesh::SurfaceExtraction::SurfaceNets
+                                   : biomesh::SurfaceExtraction::StairStep;
+  if (auto f = checked_number(
+        a, "--resample", [](double x) { return x >= 1 && x <= 64; }, "a whole factor in [1, 64]"))
+    p.resample = to_int(a.get("--resample"), "--resample");
   if (a.has("--background"))
-    ss->SetBackgroundLabel(to_int(a.get("--background"), "--background"));
-  const std::vector<double> keep =
-    a.has("--keep") ? to_list(a.get("--keep"), "--keep") : std::vector<double>();
-  for (double l : keep)
-    ss->AddKeepLabel(int(l));
+    p.background = to_int(a.get("--background"), "--background");
+  if (a.has("--keep"))
+    for (double l : to_list(a.get("--keep"), "--keep"))
+      p.keep.push_back(int32_t(l));
+  if (a.has("--nets-iterations"))
+  {
+    const int n = to_int(a.get("--nets-iterations"), "--nets-iterations");
+    if (n < 0 || n > 1000)
+      fail("--nets-iterations must be between 0 and 1000", 2);
+    p.nets_iterations = n;
+  }
   // Surface nets are already smooth: no fairing unless asked for with --fair-iterations.
-  const bool doFair = !a.has("--no-fair") && (!nets || a.has("--fair-iterations"));
+  if (a.has("--no-fair"))
+    p.fair = biomesh::Toggle::Off;
+  else if (a.has("--fair-iterations"))
+    p.fair = biomesh::Toggle::On;
+  if (a.has("--fair-iterations"))
+  {
+    const int n = to_int(a.get("--fair-iterations"), "--fair-iterations");
+    if (n < 0)
+      fail("--fair-iterations must be at least 0", 2);
+    p.fair_params.iterations = n;
+  }
   // Remeshing replaces decimation (unless --decimate is given as well).
-  const bool doRemesh = a.has("--remesh");
-  const bool doDecimate = !a.has("--no-decimate") && (!doRemesh || a.has("--decimate"));
-  if (a.has("--quads") && (doFair || doDecimate || doRemesh))
-    fail("--quads needs --no-fair and --no-decimate (fairing and decimation make triangles)", 2);
-  ss->SetOutputTriangles(!a.has("--quads"));
-  vtkSmartPointer<vtkPolyData> surface;
-  if (!nets || voxelVolumes)
+  p.remesh = a.has("--remesh");
+  if (a.has("--no-decimate"))
+    p.decimate = biomesh::Toggle::Off;
+  else if (a.has("--decimate"))
+    p.decimate = biomesh::Toggle::On;
+  auto below60 = [](double d) { return d >= 0 && d < 60; };
+  if (auto r = checked_number(
+        a, "--decimate", [](double x) { return x >= 0 && x < 1; },
+        "the fraction of triangles to remove, in [0, 1)"))
+    p.decimate_params.target_reduction = *r;
+  if (auto d = checked_number(a, "--decimate-min-angle", below60, "degrees in [0, 60)"))
+    p.decimate_params.min_angle = *d;
+  if (auto d = checked_number(a, "--decimate-finish-angle", below60, "degrees in [0, 60)"))
+    p.decimate_params.finish_angle = *d;
+  if (auto d = checked_number(
+        a, "--decimate-max-edge", [](double x) { return x == 0 || x >= 1; },
+        "0 (no bound) or a multiple of the voxel size >= 1"))
+    p.decimate_params.max_edge = *d;
+  if (auto w = checked_number(
+        a, "--min-wedge", [](double x) { return x >= 0 && x < 120; }, "degrees in [0, 120)"))
+    p.fair_params.wedge.material_deg = p.decimate_params.wedge.material_deg = *w;
+  if (p.remesh)
   {
-    run(ss.Get(), "stair-step surface");
-    surface = ss->GetOutput();
-  }
-  // The stair-step surface encloses the voxel volumes exactly: measure them there (for nets
-  // before the surface is replaced, outside the timed extraction).
-  auto measureVoxelVolumes = [&]()
-  {
-    if (!voxelVolumes)
-      return;
-    biomesh::SurfaceMesh sm;
-    std::string error;
-    if (biomesh::vtkconv::polydata_to_surface(surface, sm, error))
-    {
-      const std::vector<int32_t> labels = biomesh::surface_labels(sm);
-      const auto vols = biomesh::material_volumes(sm, labels);
-      for (size_t i = 0; i < labels.size(); ++i)
-        (*voxelVolumes)[labels[i]] = vols[i];
-    }
-  };
-  if (nets)
-  {
-    vtkNew<vtkBioMeshSurfaceNets> sn;
-    sn->SetInputData(image);
-    sn->SetResampleFactor(ss->GetResampleFactor());
-    sn->SetBackgroundLabel(ss->GetBackgroundLabel());
-    for (double l : keep)
-      sn->AddKeepLabel(int(l));
-    if (a.has("--nets-iterations"))
-    {
-      const int n = to_int(a.get("--nets-iterations"), "--nets-iterations");
-      if (n < 0 || n > 1000)
-        fail("--nets-iterations must be between 0 and 1000", 2);
-      sn->SetNumberOfIterations(n);
-    }
-    sn->SetOutputTriangles(!a.has("--quads"));
-    measureVoxelVolumes();
-    t0 = Clock::now();
-    run(sn.Get(), "surface nets");
-    surface = sn->GetOutput();
-  }
-  report_vanished_labels(image, surface, ss->GetResampleFactor(), ss->GetNumberOfKeepLabels() > 0,
-    ss->GetBackgroundLabel());
-  if (surface->GetNumberOfCells() == 0)
-  {
-    fail("the surface is empty: after resampling and label selection the volume holds a single "
-         "label, so there is no interface to mesh");
-  }
-  rep.stages.push_back({ nets ? "surface nets" : "stair-step surface", seconds_since(t0),
-    { { "triangles", double(surface->GetNumberOfCells()) },
-      { "points", double(surface->GetNumberOfPoints()) } } });
-  rep.print_last_stage();
-  if (!nets)
-    measureVoxelVolumes();
-
-  if (doFair)
-  {
-    t0 = Clock::now();
-    vtkNew<vtkBioMeshFair> fair;
-    fair->SetInputData(surface);
-    if (a.has("--fair-iterations"))
-    {
-      const int n = to_int(a.get("--fair-iterations"), "--fair-iterations");
-      if (n < 0)
-        fail("--fair-iterations must be at least 0", 2);
-      fair->SetNumberOfIterations(n);
-    }
-    run(fair.Get(), "fair");
-    surface = fair->GetOutput();
-    rep.stages.push_back({ "fair", seconds_since(t0),
-      { { "triangles", double(surface->GetNumberOfCells()) },
-        { "iterations", double(fair->GetNumberOfIterations()) } } });
-    rep.print_last_stage();
-  }
-  if (doDecimate)
-  {
-    t0 = Clock::now();
-    vtkNew<vtkBioMeshDecimate> dec;
-    dec->SetInputData(surface);
-    auto below60 = [](double d) { return d >= 0 && d < 60; };
-    if (auto r = checked_number(
-          a, "--decimate", [](double x) { return x >= 0 && x < 1; },
-          "the fraction of triangles to remove, in [0, 1)"))
-      dec->SetTargetReduction(*r);
-    if (auto d = checked_number(a, "--decimate-min-angle", below60, "degrees in [0, 60)"))
-      dec->SetMinimumAngle(*d);
-    if (auto d = checked_number(a, "--decimate-finish-angle", below60, "degrees in [0, 60)"))
-      dec->SetFinishAngle(*d);
-    if (auto d = checked_number(
-          a, "--decimate-max-edge", [](double x) { return x == 0 || x >= 1; },
-          "0 (no bound) or a multiple of the voxel size >= 1"))
-      dec->SetMaximumEdge(*d);
-    run(dec.Get(), "decimate");
-    surface = dec->GetOutput();
-    rep.stages.push_back({ "decimate", seconds_since(t0),
-      { { "triangles", double(surface->GetNumberOfCells()) },
-        { "points", double(surface->GetNumberOfPoints()) } } });
-    rep.print_last_stage();
-  }
-
-  if (doRemesh)
-  {
-    t0 = Clock::now();
     // --remesh EDGE in voxels of the (resampled) image; the smallest spacing is one voxel.
     const std::string v = a.get("--remesh");
     const double voxels = v.empty() ? 2.0 : to_double(v, "--remesh");
     if (!(voxels > 0) || voxels > 1000)
       fail("--remesh takes the target edge length in voxels, in (0, 1000]", 2);
-    double sp[3];
-    image->GetSpacing(sp);
-    const double voxel = std::min({ sp[0], sp[1], sp[2] }) * double(ss->GetResampleFactor());
-    vtkNew<vtkBioMeshRemesh> rm;
-    rm->SetInputData(surface);
-    rm->SetTargetEdgeLength(voxels * voxel);
-    if (auto ad = checked_number(
-          a, "--remesh-adaptivity", [](double x) { return x >= 0 && x <= 10; },
-          "a tolerance fraction in [0, 10]"))
-      rm->SetAdaptivity(*ad);
-    if (auto mx = checked_number(
-          a, "--remesh-max-edge", [](double x) { return x > 0; }, "a length in voxels, above 0"))
-      rm->SetMaximumEdgeLength(*mx * voxel);
-    run(rm.Get(), "remesh");
-    surface = rm->GetOutput();
-    rep.stages.push_back({ "remesh", seconds_since(t0),
-      { { "triangles", double(surface->GetNumberOfCells()) },
-        { "points", double(surface->GetNumberOfPoints()) } } });
-    rep.print_last_stage();
+    p.remesh_edge = voxels;
   }
+  if (auto ad = checked_number(
+        a, "--remesh-adaptivity", [](double x) { return x >= 0 && x <= 10; },
+        "a tolerance fraction in [0, 10]"))
+    p.remesh_adaptivity = *ad;
+  if (auto mx = checked_number(
+        a, "--remesh-max-edge", [](double x) { return x > 0; }, "a length in voxels, above 0"))
+    p.remesh_max_edge = *mx;
+  p.triangles = !a.has("--quads");
+  const biomesh::TetPipelinePolicy policy = biomesh::resolve_policy(p);
+  if (!p.triangles && (policy.fair || policy.decimate || p.remesh))
+    fail("--quads needs --no-fair and --no-decimate (fairing and decimation make triangles)", 2);
 
-  // The surface check: refuse to call TetGen on a surface it would fail on.
-  t0 = Clock::now();
-  vtkNew<vtkBioMeshSurfaceCheck> check;
-  check->SetInputData(surface);
-  run(check.Get(), "surface check");
-  vtkTable* summary = vtkTable::SafeDownCast(check->GetOutputDataObject(1));
-  int64_t problems = 0;
-  for (vtkIdType r = 0; r < summary->GetNumberOfRows(); ++r)
-    if (summary->GetValueByName(r, "BlocksTetGen").ToInt())
-      problems += summary->GetValueByName(r, "Count").ToLongLong();
-  rep.stages.push_back(
-    { "surface check", seconds_since(t0), { { "problems", double(problems) } } });
-  rep.print_last_stage();
-  if (!check->GetTetGenReady())
+  // TetGen.
+  biomesh::TetrahedralizeParams& t = p.tet;
+  if (auto r = checked_number(
+        a, "--radius-edge", [](double x) { return x >= 0 && x <= 100; },
+        "a ratio bound in [0, 100] (0: no quality refinement)"))
+    t.radius_edge_ratio = *r;
+  if (auto d = checked_number(
+        a, "--min-dihedral", [](double x) { return x >= 0 && x < 70; }, "degrees in [0, 70)"))
+    t.min_dihedral = *d;
+  if (auto v = checked_number(
+        a, "--max-volume", [](double x) { return x >= 0; }, "a volume >= 0 (0: none)"))
+    t.max_volume = *v;
+  if (a.has("--keep-boundary"))
+    p.keep_boundary = biomesh::Toggle::On;
+  else if (a.has("--split-boundary"))
+    p.keep_boundary = biomesh::Toggle::Off;
+  if (auto l = checked_number(
+        a, "--tetgen-time-limit", [](double x) { return x >= 0; }, "seconds >= 0 (0: none)"))
+    t.time_limit = *l;
+  if (a.has("--extra-point"))
+    for (const auto& s : a.options.at("--extra-point"))
+    {
+      const auto pt = to_list(s, "--extra-point");
+      if (pt.size() != 3)
+        fail("--extra-point takes X,Y,Z", 2);
+      t.extra_points.insert(t.extra_points.end(), pt.begin(), pt.end());
+    }
+  if (a.has("--electrode"))
+    for (const auto& s : a.options.at("--electrode"))
+    {
+      const auto e = to_list(s, "--electrode");
+      if (e.size() != 5)
+        fail("--electrode takes X,Y,Z,R,SIZE (position, radius, target edge length)", 2);
+      if (!(e[3] > 0 && e[4] > 0))
+        fail("--electrode's radius and size must be above 0", 2);
+      t.electrodes.push_back({ e[0], e[1], e[2], e[3], e[4] });
+    }
+  if (auto f = checked_number(
+        a, "--interior-size", [](double x) { return x >= 0 && x <= 1000; },
+        "a factor of the mean surface edge in [0, 1000] (0: off)"))
+    p.interior_edge_factor = *f;
+  t.interior_lattice = !a.has("--no-lattice");
+  if (auto f = checked_number(
+        a, "--lattice-spacing", [](double x) { return x >= 0.05 && x <= 10; },
+        "a factor in [0.05, 10] of the edge of the volume bound's regular tet"))
+    t.lattice_spacing = *f;
+  if (auto f = checked_number(
+        a, "--lattice-clearance", [](double x) { return x >= 0.25 && x <= 10; },
+        "a factor in [0.25, 10] of the lattice spacing"))
+    t.lattice_clearance = *f;
+  if (a.has("--material-size"))
+    for (const auto& s : a.options.at("--material-size"))
+    {
+      const size_t c = s.find(':');
+      if (c == std::string::npos)
+        fail("--material-size takes LABEL:SIZE", 2);
+      const double size = to_double(s.substr(c + 1), "--material-size");
+      if (!(size > 0))
+        fail("--material-size takes LABEL:SIZE with SIZE above 0", 2);
+      t.size_per_material[to_int(s.substr(0, c), "--material-size")] = size;
+    }
+  if (auto g = checked_number(
+        a, "--gradation", [](double x) { return x > 1 && x <= 10; }, "a growth factor in (1, 10]"))
+    t.gradation = *g;
+
+  // Checks and improvement.
+  p.agreement = !a.has("--no-agreement");
+  p.improve = !a.has("--no-improve");
+  if (a.has("--method"))
   {
-    std::string list;
-    for (vtkIdType r = 0; r < summary->GetNumberOfRows(); ++r)
-      if (summary->GetValueByName(r, "BlocksTetGen").ToInt())
-        list += (list.empty() ? "" : ", ") + summary->GetValueByName(r, "Check").ToString() + ": " +
-                summary->GetValueByName(r, "Count").ToString();
-    std::printf("\nsurface check\n");
-    for (vtkIdType r = 0; r < summary->GetNumberOfRows(); ++r)
-      std::printf("  %-32s %10s%s\n", summary->GetValueByName(r, "Check").ToString().c_str(),
-        summary->GetValueByName(r, "Count").ToString().c_str(),
-        summary->GetValueByName(r, "BlocksTetGen").ToInt() ? "  (blocks TetGen)" : "");
-    fail(
-      "the surface check found problems that would make TetGen fail (" + list +
-      "); not calling TetGen. Try --no-decimate or fewer --fair-iterations, or inspect the surface "
-      "with BioMesh Surface Check in ParaView");
+    const std::string m = a.get("--method");
+    const std::map<std::string, biomesh::ImproveMethod> methods = {
+      { "laplacian", biomesh::ImproveMethod::Laplacian },
+      { "smart-laplacian", biomesh::ImproveMethod::SmartLaplacian },
+      { "untangle", biomesh::ImproveMethod::Untangle }, { "shape", biomesh::ImproveMethod::Shape },
+      { "full", biomesh::ImproveMethod::Full }
+    };
+    auto it = methods.find(m);
+    if (it == methods.end())
+      fail("--method must be laplacian, smart-laplacian, untangle, shape or full", 2);
+    p.improve_params.method = it->second;
   }
-  return surface;
+  if (a.has("--iterations"))
+  {
+    const int n = to_int(a.get("--iterations"), "--iterations");
+    if (n < 0 || n > 100000)
+      fail("--iterations must be between 0 and 100000", 2);
+    p.improve_params.iterations = n;
+  }
+  if (a.has("--fixed-surface"))
+    p.improve_params.surface_nodes = biomesh::SurfaceNodes::Fixed;
+  if (auto c = checked_number(
+        a, "--crease-angle", [](double x) { return x >= 0 && x <= 90; }, "degrees in [0, 90]"))
+    p.improve_params.crease_angle = *c;
+  try
+  {
+    p.validate();
+  }
+  catch (const std::exception& e)
+  {
+    fail(e.what(), 2);
+  }
+  return p;
+}
+
+// The surface check's table (what would make TetGen fail), as the filter's summary lists it.
+void print_surface_check(const biomesh::SurfaceCheckReport& c)
+{
+  std::printf("\nsurface check\n");
+  const std::pair<const char*, size_t> rows[] = {
+    { "Intersecting triangle pairs", c.intersecting_pairs.size() },
+    { "Degenerate triangles", c.degenerate_faces.size() },
+    { "Duplicate triangles", c.duplicate_faces.size() },
+    { "Open material edges (holes)", c.open_edges.size() },
+    { "Bad non-manifold edges", c.bad_nonmanifold_edges.size() },
+    { "Folded edges (sectors under 1 degree)", c.folded_edges.size() },
+  };
+  for (const auto& row : rows)
+    std::printf("  %-40s %10zu%s\n", row.first, row.second, row.second ? "  (blocks TetGen)" : "");
+}
+
+// The pipeline's stages as the report records and prints them.
+biomesh::StageFn stage_printer(Report& rep)
+{
+  return [&rep](const biomesh::PipelineStage& s)
+  {
+    rep.stages.push_back({ s.name, s.seconds, s.counts });
+    rep.print_last_stage();
+  };
+}
+
+void print_warnings(const biomesh::TetPipelineReport& r)
+{
+  for (const std::string& w : r.warnings)
+    std::fprintf(stderr, "biomesh3d: warning: %s\n", w.c_str());
 }
 
 void quality_stage(vtkUnstructuredGrid* mesh, const Args& a, Report& rep, const char* name)
@@ -833,179 +826,50 @@ int cmd_tet(const Args& a)
     fail("tet writes .vtu, .vtk, .msh, .inp, .mesh, .node, .exo, .stl, .off or .vtp, not '" + ext +
            "'",
       2);
+  const biomesh::TetPipelineParams params = pipeline_params(a);
   std::printf("biomesh3d tet %s -> %s (%s, %d threads)\n", rep.input.c_str(), rep.output.c_str(),
     vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads());
   vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
-  std::map<int, double> voxelVolumes;
-  vtkSmartPointer<vtkPolyData> surface = make_surface(image, a, rep, &voxelVolumes);
 
-  const auto t0 = Clock::now();
-  vtkNew<vtkBioMeshTetrahedralize> tet;
-  tet->SetInputData(surface);
-  if (a.has("--radius-edge"))
-    tet->SetRadiusEdgeRatio(to_double(a.get("--radius-edge"), "--radius-edge"));
-  if (a.has("--min-dihedral"))
-    tet->SetMinDihedralAngle(to_double(a.get("--min-dihedral"), "--min-dihedral"));
-  if (a.has("--max-volume"))
-    tet->SetMaxVolume(to_double(a.get("--max-volume"), "--max-volume"));
-  if (a.has("--background"))
-    tet->SetBackgroundLabel(to_int(a.get("--background"), "--background"));
-  // After decimation the surface is kept as it is (TetGen -Y): TetGen's Delaunay refinement
-  // otherwise splits the large decimated triangles that interior points encroach (torso 128^3:
-  // 19 k triangles grow back to 103 k and the mesh to 440 k tets; with -Y: 71 k tets), and the
-  // mesh boundary is then exactly the surface the check passed.
-  const bool decimated = !a.has("--no-decimate");
-  tet->SetKeepBoundary(a.has("--keep-boundary") || (decimated && !a.has("--split-boundary")));
-  if (a.has("--tetgen-time-limit"))
-    tet->SetTimeLimit(to_double(a.get("--tetgen-time-limit"), "--tetgen-time-limit"));
-  if (a.has("--extra-point"))
+  // The one recipe (biomesh::mesh_labels), run by the filter the ParaView GUI runs.
+  vtkNew<vtkBioMeshLabelsToTets> tets;
+  tets->SetParams(params);
+  tets->QualityArraysOff(); // the solver formats and the .vtu carry Material only
+  if (a.has("--bins"))
+    tets->SetHistogramBins(to_int(a.get("--bins"), "--bins"));
+  const biomesh::StageFn print = stage_printer(rep);
+  tets->SetStageCallback(
+    [&](const std::string& name, double seconds,
+      const std::vector<std::pair<std::string, double>>& counts) {
+      print({ name, seconds, counts });
+    });
+  tets->SetInputData(image);
   {
-    for (const auto& s : a.options.at("--extra-point"))
+    biomesh::io::MessageCapture cap;
+    cap.watch(tets);
+    tets->Update();
+    print_warnings(tets->GetReport());
+    if (!cap.errors().empty())
     {
-      const auto p = to_list(s, "--extra-point");
-      if (p.size() != 3)
-        fail("--extra-point takes X,Y,Z", 2);
-      tet->AddExtraPoint(p[0], p[1], p[2]);
-    }
-  }
-  if (a.has("--electrode"))
-  {
-    for (const auto& s : a.options.at("--electrode"))
-    {
-      const auto p = to_list(s, "--electrode");
-      if (p.size() != 5)
-        fail("--electrode takes X,Y,Z,R,SIZE (position, radius, target edge length)", 2);
-      tet->AddElectrode(p[0], p[1], p[2], p[3], p[4]);
-    }
-  }
-  // Decimated and remeshed surfaces have triangles of several voxels: size the inside like
-  // them (average scaled Jacobian after improvement 0.57 -> 0.65 on the 128^3 torso, 2x the
-  // tets). Not on the dense stair-step / nets surfaces (--no-decimate), where it would mesh the
-  // inside at voxel size.
-  if (!a.has("--max-volume") && (!a.has("--no-decimate") || a.has("--remesh")))
-    tet->SetInteriorEdgeFactor(1.6);
-  if (auto f = checked_number(
-        a, "--interior-size", [](double x) { return x >= 0; },
-        "a factor of the mean surface edge (0: off)"))
-    tet->SetInteriorEdgeFactor(*f);
-  tet->SetInteriorLattice(!a.has("--no-lattice"));
-  if (auto f = checked_number(
-        a, "--lattice-spacing", [](double x) { return x >= 0.05 && x <= 10; },
-        "a factor in [0.05, 10] of the edge of the volume bound's regular tet"))
-    tet->SetLatticeSpacing(*f);
-  if (auto f = checked_number(
-        a, "--lattice-clearance", [](double x) { return x >= 0.25 && x <= 10; },
-        "a factor in [0.25, 10] of the lattice spacing"))
-    tet->SetLatticeClearance(*f);
-  if (a.has("--material-size"))
-    for (const auto& s : a.options.at("--material-size"))
-    {
-      const size_t c = s.find(':');
-      if (c == std::string::npos)
-        fail("--material-size takes LABEL:SIZE", 2);
-      tet->SetMaterialSize(
-        to_int(s.substr(0, c), "--material-size"), to_double(s.substr(c + 1), "--material-size"));
-    }
-  if (a.has("--gradation"))
-    tet->SetGradation(to_double(a.get("--gradation"), "--gradation"));
-  run(tet.Get(), "tetrahedralize");
-  vtkUnstructuredGrid* mesh = tet->GetOutput();
-  auto* regions = vtkIntArray::SafeDownCast(mesh->GetFieldData()->GetArray("RegionLabels"));
-  vtkDataArray* lattice = mesh->GetFieldData()->GetArray("InteriorLattice");
-  rep.stages.push_back({ "tetrahedralize", seconds_since(t0),
-    { { "tets", double(mesh->GetNumberOfCells()) }, { "points", double(mesh->GetNumberOfPoints()) },
-      { "regions", double(regions ? regions->GetNumberOfTuples() : 0) },
-      { "lattice_points", lattice ? lattice->GetComponent(0, 0) : 0.0 } } });
-  rep.print_last_stage();
-  if (vtkDataArray* es = mesh->GetFieldData()->GetArray("ElectrodeSizing"))
-  {
-    rep.stages.push_back({ "electrode sizing", 0.0,
-      { { "tets_in_spheres", es->GetComponent(0, 0) },
-        { "max_edge_over_size_x1000", 1000 * es->GetComponent(0, 1) },
-        { "bisection_rounds", es->GetComponent(0, 2) },
-        { "uniform_mesh_tets", es->GetComponent(0, 3) } } });
-    rep.print_last_stage();
-    std::printf("  electrodes: %.0f tets in the spheres, longest edge %.3f of the size; the whole "
-                "mesh has %lld tets, "
-                "a uniform mesh of the smallest size about %.0f\n",
-      es->GetComponent(0, 0), es->GetComponent(0, 1), (long long)mesh->GetNumberOfCells(),
-      es->GetComponent(0, 3));
-  }
-  if (mesh->GetNumberOfCells() == 0)
-    fail("TetGen produced no tetrahedra");
-
-  // Volumes per material: tets versus the voxels (the stair-step surface encloses exactly
-  // the voxel volume).
-  {
-    for (const auto& kv : voxelVolumes)
-      rep.materials[kv.first] = { 0.0, kv.second, 0.0 };
-    vtkDataArray* mat = mesh->GetCellData()->GetArray("Material");
-    for (vtkIdType c = 0; c < mesh->GetNumberOfCells(); ++c)
-    {
-      vtkIdType npts;
-      const vtkIdType* ids;
-      mesh->GetCellPoints(c, npts, ids);
-      double p[4][3];
-      for (int i = 0; i < 4; ++i)
-        mesh->GetPoint(ids[i], p[i]);
-      auto& m = rep.materials[int(mat->GetComponent(c, 0))];
-      m[0] += biomesh::tet_signed_volume(p[0], p[1], p[2], p[3]);
-      m[2] += 1;
-    }
-    rep.materials.erase(tet->GetBackgroundLabel());
-  }
-
-  // Label agreement at voxel centres, on the grid that was meshed (after resampling).
-  if (!a.has("--no-agreement"))
-  {
-    const auto ta = Clock::now();
-    std::string error;
-    vtkDataArray* arr = image->GetPointData()->GetScalars();
-    biomesh::VolumeMesh vm;
-    const int bg = a.has("--background") ? to_int(a.get("--background"), "--background") : 0;
-    // The labels as read, unless --keep or --resample change them (then an int32 copy).
-    std::optional<biomesh::LabelAgreement> ag;
-    if (biomesh::vtkconv::dataset_to_volume(mesh, vm, true, error))
-    {
-      if (!a.has("--keep") && !a.has("--resample"))
-        with_labels(image, arr, [&](const auto& v) { ag = biomesh::label_agreement(vm, v, bg); });
-      else if (biomesh::LabelVolume labels;
-               arr && biomesh::vtkconv::image_to_labels(image, arr, false, labels, error))
-      {
-        if (a.has("--keep"))
-        {
-          std::vector<int32_t> keep;
-          for (double l : to_list(a.get("--keep"), "--keep"))
-            keep.push_back(int32_t(l));
-          biomesh::keep_labels(labels, keep, bg);
-        }
-        if (a.has("--resample"))
-        {
-          biomesh::ResampleParams rp;
-          rp.factor = to_int(a.get("--resample"), "--resample");
-          rp.background = bg;
-          labels = biomesh::resample_majority(labels, rp);
-        }
-        ag = biomesh::label_agreement(vm, labels, bg);
-      }
-    }
-    if (ag)
-    {
-      rep.agreement = ag->fraction();
-      rep.stages.push_back({ "label agreement", seconds_since(ta),
-        { { "voxels", double(ag->voxels) }, { "agreeing", double(ag->agree) } } });
-      rep.print_last_stage();
+      const biomesh::TetPipelineReport& r = tets->GetReport();
+      if (r.surface_triangles > 0 && !r.surface_check.tetgen_ready())
+        print_surface_check(r.surface_check);
+      fail(cap.errors());
     }
   }
   image = nullptr;
-  vtkSmartPointer<vtkUnstructuredGrid> finalMesh = mesh;
-  if (!a.has("--no-improve"))
-  {
-    quality_stage(mesh, a, rep, "quality before");
-    rep.qualityBefore = rep.quality;
-    finalMesh = improve_stage(mesh, a, rep);
-  }
-  quality_stage(finalMesh, a, rep, "quality");
+  const biomesh::TetPipelineReport& r = tets->GetReport();
+  for (const auto& kv : r.materials)
+    rep.materials[kv.first] = { kv.second.tet_volume, kv.second.voxel_volume,
+      double(kv.second.tets) };
+  if (r.has_agreement)
+    rep.agreement = r.agreement.fraction();
+  if (vtkTable* before = vtkTable::SafeDownCast(tets->GetOutputDataObject(4));
+      before && before->GetNumberOfRows() > 0)
+    rep.qualityBefore = before;
+  rep.quality = vtkTable::SafeDownCast(tets->GetOutputDataObject(1));
+  rep.histogram = vtkTable::SafeDownCast(tets->GetOutputDataObject(2));
+  vtkUnstructuredGrid* finalMesh = tets->GetOutput();
   write_output(finalMesh, rep.output, rep, &a);
 
   std::printf("\nmaterials (volume in input units cubed)\n  %-8s %10s %14s %14s %10s\n", "label",
@@ -1017,6 +881,11 @@ int cmd_tet(const Args& a)
   }
   if (rep.agreement >= 0)
     std::printf("\nlabel agreement at voxel centres: %.3f %%\n", 100.0 * rep.agreement);
+  if (params.tet.electrodes.size())
+    std::printf("  electrodes: %lld tets in the spheres, longest edge %.3f of the size; the whole "
+                "mesh has %lld tets, a uniform mesh of the smallest size about %.0f\n",
+      (long long)r.tetrahedralize.electrode_tets, r.tetrahedralize.electrode_max_edge_ratio,
+      (long long)finalMesh->GetNumberOfCells(), r.tetrahedralize.uniform_equivalent_tets);
   print_before_after(rep, "improvement");
   std::printf("\npeak memory: %.0f MiB (this process), %.0f MiB (TetGen child)\n",
     biomesh::io::peak_memory_mb(), child_peak_memory_mb());
@@ -1036,10 +905,39 @@ int cmd_surface(const Args& a)
   const std::string ext = biomesh::io::extension(rep.output);
   if (ext != ".vtp" && ext != ".vtk")
     fail("surface writes .vtp or .vtk, not '" + ext + "'", 2);
+  biomesh::TetPipelineParams params = pipeline_params(a);
   std::printf("biomesh3d surface %s -> %s\n", rep.input.c_str(), rep.output.c_str());
   vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
-  vtkSmartPointer<vtkPolyData> surface = make_surface(image, a, rep);
-  write_output(surface, rep.output, rep);
+  biomesh::vtkconv::image_direction(image, params.direction);
+  biomesh::SurfaceMesh surface;
+  biomesh::TetPipelineReport r;
+  std::string error;
+  vtkDataArray* labels = image->GetPointData()->GetScalars();
+  try
+  {
+    if (!with_labels(image, labels,
+          [&](const auto& v)
+          { surface = biomesh::surface_from_labels(v, params, &r, stage_printer(rep)); }))
+      fail("the labels cannot be read: " + error);
+  }
+  catch (const biomesh::TopologyError& e)
+  {
+    print_warnings(r);
+    print_surface_check(r.surface_check);
+    fail(e.what());
+  }
+  catch (const std::exception& e)
+  {
+    print_warnings(r);
+    fail(e.what());
+  }
+  print_warnings(r);
+  vtkNew<vtkPolyData> out;
+  biomesh::vtkconv::surface_to_polydata(surface, out);
+  const biomesh::TetPipelinePolicy policy = biomesh::resolve_policy(params);
+  if (policy.fair || policy.decimate || params.remesh) // as the fairing and decimation filters
+    biomesh::vtkconv::add_vertex_kinds(surface, out);
+  write_output(out, rep.output, rep);
   if (a.has("--report"))
     rep.write_json(a.get("--report"));
   return 0;
@@ -1449,7 +1347,7 @@ int main(int argc, char** argv)
   {
     for (const char* k : { "--resample", "--background", "--keep", "--fair-iterations",
            "--decimate", "--decimate-min-angle", "--decimate-finish-angle", "--decimate-max-edge",
-           "--extract", "--nets-iterations" })
+           "--extract", "--nets-iterations", "--min-wedge" })
       known[k] = true;
     known["--remesh"] = true;
     known["--remesh-adaptivity"] = true;

@@ -94,7 +94,7 @@ SaveScreenshot(os.path.join(out, "stair_step_surface.png"), v, ImageResolution=[
 
 # 2. Crinkle cut-away of the improved tet mesh, coloured by material, with the element edges.
 v = render_view()
-cut = Clip(Input=P["quality"])
+cut = Clip(Input=P["labels to tets"])
 cut.ClipType = "Plane"
 cut.ClipType.Origin = c
 cut.ClipType.Normal = [0, -1, 0]
@@ -119,7 +119,7 @@ chart.ViewSize = [900, 500]
 chart.LeftAxisTitle = "tetrahedra"
 chart.BottomAxisTitle = "scaled Jacobian"
 chart.ChartTitle = "Torso phantom %d^3: %d tets" % (dims, r.mesh.GetNumberOfCells())
-hb = Show(OutputPort(P["quality"], 2), chart)
+hb = Show(OutputPort(P["labels to tets"], 2), chart)
 series = ["Material %d" % m for m in labels]
 hb.SeriesVisibility = series
 hb.SeriesLabel = sum([[s, names.get(int(s.split()[1]), s)] for s in series], [])

@@ -128,6 +128,15 @@ bool image_is_axis_aligned(vtkImageData* image)
   return true;
 }
 
+void image_direction(vtkImageData* image, std::array<double, 9>& d)
+{
+  d = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+  if (vtkMatrix3x3* m = image->GetDirectionMatrix())
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        d[size_t(3 * i + j)] = m->GetElement(i, j);
+}
+
 void apply_image_direction(vtkImageData* image, vtkPolyData* pd)
 {
   if (image_is_axis_aligned(image) || !pd->GetPoints())

@@ -96,6 +96,9 @@ vtkDataArray* label_array(vtkImageData* image, vtkDataArray* selected, int& asso
 /// The image's direction matrix is identity (axis-aligned).
 bool image_is_axis_aligned(vtkImageData* image);
 
+/// The image's direction matrix, row major (identity when it has none).
+void image_direction(vtkImageData* image, std::array<double, 9>& d);
+
 /// Maps the points of a surface made in the image's index-aligned frame through the image's
 /// direction matrix (about its origin); nothing to do for axis-aligned images.
 void apply_image_direction(vtkImageData* image, vtkPolyData* pd);

@@ -267,6 +267,16 @@ def test_bad_inputs():
     one_line_error(p, "unknown option")
     p, _ = run("tet", "phantom:torso:16", expect=2)
     one_line_error(p, "-o")
+    # Out-of-range values are refused with the option's name and range, never clamped (a
+    # clamped --radius-edge -1 used to turn quality refinement off without a word).
+    for opt, val, says in (("--radius-edge", "-1", "[0, 100]"), ("--min-dihedral", "80", "[0, 70)"),
+                           ("--gradation", "0.5", "(1, 10]"), ("--resample", "0", "[1, 64]"),
+                           ("--interior-size", "-2", "[0, 1000]"), ("--min-wedge", "200", "[0, 120)"),
+                           ("--iterations", "-3", "between"), ("--max-volume", "-1", ">= 0"),
+                           ("--decimate", "1.5", "[0, 1)"), ("--electrode", "1,2,3,-1,1", "above 0")):
+        p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), opt, val, expect=2)
+        one_line_error(p, opt)
+        assert says in p.stderr, (opt, p.stderr)
     p, _ = run("quality", path("missing.vtu"), expect=1)
     one_line_error(p, "cannot read")
     p, _ = run("tet", "phantom:torso:16", "-o", "/nonexistent/dir/x.vtu", expect=1)

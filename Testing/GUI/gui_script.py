@@ -47,6 +47,17 @@ try:
     shot = os.environ["BIOMESH_GUI_SCREENSHOT"]
     SaveScreenshot(shot, view, ImageResolution=[640, 480])
     result["cells"] = tets.GetDataInformation().GetNumberOfCells()
+    # The one-click recipe: listed in the BioMesh3D menu (the GUI builds its Filters menu from
+    # the proxy's ShowInMenu hint), applied with its defaults, coloured by Material on its own.
+    pxm = servermanager.ProxyManager()
+    hints = pxm.GetPrototypeProxy("filters", "BioMeshLabelsToTets").GetHints()
+    menu = hints.FindNestedElementByName("ShowInMenu") if hints else None
+    result["oneclick_menu"] = menu.GetAttribute("category") if menu else None
+    oneclick = BioMeshLabelsToTets(Input=src)
+    od = Show(oneclick, view)
+    result["oneclick_colouring"] = [str(x) for x in od.ColorArrayName]
+    Hide(oneclick, view)
+    result["oneclick_cells"] = oneclick.GetDataInformation().GetNumberOfCells()
     # What is on the picture: non-background pixels and distinct colours.
     from vtkmodules.vtkIOImage import vtkPNGReader
     r = vtkPNGReader()

@@ -58,6 +58,10 @@ else:
     if r["histogram_x"] != "bin_extents" or "All" not in r["histogram_series"] or \
             any(s.startswith("bin_") for s in r["histogram_series"]):
         fails.append("the histogram bar chart: x %s, series %s" % (r["histogram_x"], r["histogram_series"]))
+    if r["oneclick_menu"] != "BioMesh3D" or r["oneclick_cells"] < 1000:
+        fails.append("BioMesh Labels To Tets: menu %s, %d tets" % (r["oneclick_menu"], r["oneclick_cells"]))
+    if r["oneclick_colouring"] != ["CELLS", "Material"]:
+        fails.append("BioMesh Labels To Tets not coloured by Material by default: %s" % r["oneclick_colouring"])
 if p.returncode != 0:
     fails.append("paraview exited with status %d" % p.returncode)
 for f in fails:

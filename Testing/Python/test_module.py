@@ -69,6 +69,38 @@ for name, inp, extra in (("phantom", "phantom:torso:24", []), ("nrrd", path("tor
     check(same_file, "%s: pvpython -m biomesh3d and the CLI write byte-identical .msh files" % name)
     check(same_quality(a["quality"], b["quality"]), "%s: same quality table (%d rows)" % (name, len(a["quality"])))
 
+# 1b. The one-click filter BioMesh Labels To Tets with every default, as a GUI user applies it:
+# the same .msh file and the same quality table as the CLI.
+oneclick = path("oneclick.py")
+with open(oneclick, "w") as f:
+    f.write(r'''
+import json, sys
+from paraview import simple
+from paraview import servermanager as sm
+import biomesh3d
+biomesh3d.load_plugin()
+src = simple.BioMeshPhantom(PhantomType=1, Dimensions=[24, 24, 24], Spacing=[1, 1, 1])
+tets = simple.BioMeshLabelsToTets(Input=src)
+simple.SaveData(sys.argv[1], proxy=tets)
+t = sm.Fetch(tets, idx=1)
+rows = []
+for r in range(t.GetNumberOfRows()):
+    rows.append({"metric": t.GetValueByName(r, "Metric").ToString(), "material": t.GetValueByName(r, "Material").ToString(),
+                 "cells": int(t.GetValueByName(r, "Cells").ToLongLong()), "minimum": t.GetValueByName(r, "Minimum").ToDouble(),
+                 "average": t.GetValueByName(r, "Average").ToDouble(), "maximum": t.GetValueByName(r, "Maximum").ToDouble()})
+json.dump({"quality": rows}, open(sys.argv[2], "w"))
+''')
+pv(oneclick, path("oneclick.msh"), path("oneclick.json"))
+try:
+    same_file = open(path("oneclick.msh"), "rb").read() == open(path("phantom_cli.msh"), "rb").read()
+    a = json.load(open(path("oneclick.json")))["quality"]
+    b = json.load(open(path("phantom_cli.json")))["quality"]
+except OSError as e:
+    same_file, a, b = False, [], [1]
+    print(e)
+check(same_file, "one-click BioMesh Labels To Tets with its defaults writes the CLI's .msh byte for byte")
+check(same_quality(a, b), "one-click filter: the CLI's quality table (%d rows)" % len(a))
+
 # 2. The module API from a pvpython script: result, formats, errors.
 script = path("api.py")
 with open(script, "w") as f:
@@ -90,7 +122,7 @@ check(len(allsj) == 1 and allsj[0]["cells"] == r.mesh.GetNumberOfCells() and all
       "quality table: scaled Jacobian over all cells, none inverted")
 check(sum(r.histogram["All"]) == r.mesh.GetNumberOfCells(), "histogram counts every cell")
 check(os.path.getsize(os.path.join(work, "spheres.inp")) > 1000, "out= writes the Abaqus file")
-check(set(r.proxies) >= {"stair-step surface", "tetrahedralize", "quality"}, "stage proxies returned")
+check(set(r.proxies) >= {"stair-step surface", "labels to tets"}, "stage proxies returned")
 s = mesh_labels("phantom:torso:20", kind="surface", out=os.path.join(work, "torso.vtp"))
 check(s.mesh.GetCellData().GetArray("Materials") is not None and s.mesh.GetNumberOfCells() > 100, "kind='surface'")
 def raises(f, exc, text, what):

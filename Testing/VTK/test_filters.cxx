@@ -1,6 +1,7 @@
 // Pipeline tests of the VTK wrappers: output types, array names, counts, invariants and the
 // failure of RequestData (with a message) on bad input. No rendering.
 #include <cmath>
+#include <functional>
 #include <gtest/gtest.h>
 
 #include <vtkCallbackCommand.h>
@@ -32,6 +33,7 @@
 #include "mesh_improvement.h"
 #include "surface_topology.h"
 #include "test_helpers.h"
+#include "tet_pipeline.h"
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshEditSurface.h"
@@ -41,6 +43,7 @@
 #include "vtkBioMeshHexFromLabels.h"
 #include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshImproveMesh.h"
+#include "vtkBioMeshLabelsToTets.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshRefineHex.h"
@@ -493,6 +496,108 @@ TEST(TetrahedralizeFilter, BadInputsFailWithMessages)
     t->Update();
     EXPECT_NE(e.text.find("5 vertices"), std::string::npos) << e.text;
   }
+}
+
+TEST(LabelsToTetsFilter, TheRecipeInOneFilter)
+{
+  // Three materials meeting at a corner plus the random property volume: tets with Material,
+  // every voxel volume kept, quality and report tables, field data; deterministic.
+  for (const biomesh::LabelVolume& v :
+    { biomesh::test::nested_balls(20, 7.0, 4.0), biomesh::test::random_volume(12, 4, 3) })
+  {
+    vtkSmartPointer<vtkImageData> img = image_of<vtkUnsignedCharArray>(v);
+    vtkNew<vtkBioMeshLabelsToTets> f;
+    Errors e(f);
+    f->SetInputData(img);
+    f->Update();
+    vtkUnstructuredGrid* out = f->GetOutput();
+    ASSERT_GT(out->GetNumberOfCells(), 0) << e.text;
+    ASSERT_TRUE(out->GetCellData()->GetArray("Material"));
+    EXPECT_TRUE(out->GetCellData()->GetArray("ScaledJacobian"));
+    auto* ag = vtkDoubleArray::SafeDownCast(out->GetFieldData()->GetArray("LabelAgreement"));
+    ASSERT_TRUE(ag);
+    auto* tv = vtkDoubleArray::SafeDownCast(out->GetFieldData()->GetArray("MaterialTetVolume"));
+    auto* vv = vtkDoubleArray::SafeDownCast(out->GetFieldData()->GetArray("MaterialVoxelVolume"));
+    ASSERT_TRUE(tv && vv);
+    double tet = 0, vox = 0;
+    for (vtkIdType i = 0; i < tv->GetNumberOfTuples(); ++i)
+    {
+      tet += tv->GetValue(i);
+      vox += vv->GetValue(i);
+    }
+    // Volumes: within 2 % on the balls (radii 7 and 4 voxels: fairing and decimation gain 1.4 %
+    // on balls this small; issue 23's 1 % is for materials of 1000+ voxels). The random volume
+    // (labels changing from voxel to voxel, every structure one voxel thin) loses 15 % of its
+    // volume and 9 % of its voxel agreement to fairing and decimation today (issue 23); only its
+    // mesh validity is asserted here.
+    if (v.dims[0] == 20)
+    {
+      EXPECT_NEAR(tet, vox, 0.02 * vox);
+      EXPECT_GT(ag->GetValue(0), 0.98);
+    }
+    auto* quality = vtkTable::SafeDownCast(f->GetOutputDataObject(1));
+    auto* report = vtkTable::SafeDownCast(f->GetOutputDataObject(3));
+    auto* before = vtkTable::SafeDownCast(f->GetOutputDataObject(4));
+    ASSERT_TRUE(quality && report && before);
+    EXPECT_GT(quality->GetNumberOfRows(), 0);
+    EXPECT_EQ(before->GetNumberOfRows(), quality->GetNumberOfRows());
+    EXPECT_EQ(report->GetValueByName(0, "Stage").ToString(), "stair-step surface");
+    EXPECT_EQ(report->GetValueByName(report->GetNumberOfRows() - 1, "Stage").ToString(), "improve");
+    const auto& r = f->GetReport();
+    EXPECT_EQ(r.improve.inverted_after, 0);
+    // Off: the quality arrays; the mesh is the same.
+    vtkNew<vtkBioMeshLabelsToTets> g;
+    g->SetInputData(img);
+    g->QualityArraysOff();
+    g->Update();
+    EXPECT_FALSE(g->GetOutput()->GetCellData()->GetArray("ScaledJacobian"));
+    ASSERT_EQ(g->GetOutput()->GetNumberOfCells(), out->GetNumberOfCells());
+    for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+    {
+      double a[3], b[3];
+      out->GetPoint(i, a);
+      g->GetOutput()->GetPoint(i, b);
+      ASSERT_TRUE(a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) << "point " << i;
+    }
+  }
+}
+
+TEST(LabelsToTetsFilter, OutOfRangeValuesAreRefusedNotClamped)
+{
+  vtkSmartPointer<vtkImageData> img = image_of<vtkIntArray>(biomesh::test::block2());
+  struct Case
+  {
+    const char* what;
+    std::function<void(vtkBioMeshLabelsToTets*)> set;
+  };
+  const Case cases[] = {
+    { "resampling factor", [](vtkBioMeshLabelsToTets* f) { f->SetResampleFactor(0); } },
+    { "radius-edge", [](vtkBioMeshLabelsToTets* f) { f->SetRadiusEdgeRatio(-1); } },
+    { "dihedral", [](vtkBioMeshLabelsToTets* f) { f->SetMinDihedralAngle(80); } },
+    { "decimation reduction", [](vtkBioMeshLabelsToTets* f) { f->SetTargetReduction(1.5); } },
+    { "gradation", [](vtkBioMeshLabelsToTets* f) { f->SetGradation(0.5); } },
+    { "wedge", [](vtkBioMeshLabelsToTets* f) { f->SetMinimumWedgeAngle(-3); } },
+    { "interior size", [](vtkBioMeshLabelsToTets* f) { f->SetInteriorEdgeFactor(5000); } },
+  };
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkBioMeshLabelsToTets> f;
+    Errors e(f);
+    c.set(f);
+    f->SetInputData(img);
+    f->Update();
+    EXPECT_EQ(f->GetOutput()->GetNumberOfCells(), 0) << c.what;
+    EXPECT_NE(e.text.find(c.what), std::string::npos) << c.what << ": " << e.text;
+    EXPECT_NE(e.text.find("must be"), std::string::npos) << e.text;
+  }
+  // Nothing but background: a message about the input, no mesh.
+  biomesh::LabelVolume one = biomesh::test::make_volume(4, 4, 4, 0);
+  vtkNew<vtkBioMeshLabelsToTets> f;
+  Errors e(f);
+  f->SetInputData(image_of<vtkIntArray>(one));
+  f->Update();
+  EXPECT_EQ(f->GetOutput()->GetNumberOfCells(), 0);
+  EXPECT_FALSE(e.text.empty());
 }
 
 TEST(QualityFilter, ArraysTableAndHistogram)

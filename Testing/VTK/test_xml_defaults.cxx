@@ -21,6 +21,7 @@
 #include "vtkBioMeshHexFromLabels.h"
 #include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshImproveMesh.h"
+#include "vtkBioMeshLabelsToTets.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshRefineHex.h"
@@ -212,6 +213,50 @@ TEST(XmlDefaults, Tetrahedralize)
       { "RunInChildProcess", [&] { return one(o->GetRunInChildProcess()); } },
       { "TimeLimit", [&] { return one(o->GetTimeLimit()); } },
       { "MemoryLimitMB", [&] { return one(o->GetMemoryLimitMB()); } } } });
+}
+
+TEST(XmlDefaults, LabelsToTets)
+{
+  // The one-click recipe: its C++ defaults come from biomesh::TetPipelineParams, the CLI's.
+  vtkNew<vtkBioMeshLabelsToTets> o;
+  auto one = [](double v) { return std::vector<double>{ v }; };
+  auto none = [] { return std::vector<double>(); };
+  check({ "BioMeshLabelsToTets.xml", "BioMeshLabelsToTets",
+    { { "BackgroundLabel", [&] { return one(o->GetBackgroundLabel()); } }, { "KeepLabels", none },
+      { "ResampleFactor", [&] { return one(o->GetResampleFactor()); } },
+      { "Extraction", [&] { return one(o->GetExtraction()); } },
+      { "NetsIterations", [&] { return one(o->GetNetsIterations()); } },
+      { "Fair", [&] { return one(o->GetFair()); } },
+      { "FairIterations", [&] { return one(o->GetFairIterations()); } },
+      { "Remesh", [&] { return one(o->GetRemesh()); } },
+      { "RemeshEdge", [&] { return one(o->GetRemeshEdge()); } },
+      { "RemeshMaxEdge", [&] { return one(o->GetRemeshMaxEdge()); } },
+      { "RemeshAdaptivity", [&] { return one(o->GetRemeshAdaptivity()); } },
+      { "Decimate", [&] { return one(o->GetDecimate()); } },
+      { "TargetReduction", [&] { return one(o->GetTargetReduction()); } },
+      { "DecimateMinimumAngle", [&] { return one(o->GetDecimateMinimumAngle()); } },
+      { "DecimateFinishAngle", [&] { return one(o->GetDecimateFinishAngle()); } },
+      { "DecimateMaximumEdge", [&] { return one(o->GetDecimateMaximumEdge()); } },
+      { "MinimumWedgeAngle", [&] { return one(o->GetMinimumWedgeAngle()); } },
+      { "RadiusEdgeRatio", [&] { return one(o->GetRadiusEdgeRatio()); } },
+      { "MinDihedralAngle", [&] { return one(o->GetMinDihedralAngle()); } },
+      { "MaxVolume", [&] { return one(o->GetMaxVolume()); } },
+      { "KeepBoundary", [&] { return one(o->GetKeepBoundary()); } },
+      { "InteriorEdgeFactor", [&] { return one(o->GetInteriorEdgeFactor()); } },
+      { "InteriorLattice", [&] { return one(o->GetInteriorLattice()); } },
+      { "LatticeSpacing", [&] { return one(o->GetLatticeSpacing()); } },
+      { "LatticeClearance", [&] { return one(o->GetLatticeClearance()); } },
+      { "ExtraPoints", none }, { "Electrodes", none }, { "MaterialSizes", none },
+      { "Gradation", [&] { return one(o->GetGradation()); } },
+      { "TimeLimit", [&] { return one(o->GetTimeLimit()); } },
+      { "LabelAgreement", [&] { return one(o->GetLabelAgreement()); } },
+      { "Improve", [&] { return one(o->GetImprove()); } },
+      { "ImproveMethod", [&] { return one(o->GetImproveMethod()); } },
+      { "ImproveIterations", [&] { return one(o->GetImproveIterations()); } },
+      { "SlideSurfaceNodes", [&] { return one(o->GetSlideSurfaceNodes()); } },
+      { "CreaseAngle", [&] { return one(o->GetCreaseAngle()); } },
+      { "QualityArrays", [&] { return one(o->GetQualityArrays()); } },
+      { "HistogramBins", [&] { return one(o->GetHistogramBins()); } } } });
 }
 
 TEST(XmlDefaults, Quality)

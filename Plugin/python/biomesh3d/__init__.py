@@ -6,12 +6,14 @@
     for row in result.quality:          # one dict per metric and material
         print(row["metric"], row["material"], row["minimum"], row["average"])
 
-The pipeline is the one `biomesh3d tet` runs, built from the plugin's proxies with the same
-defaults, so both give the same mesh for the same input: label volume -> stair-step surface ->
-fairing -> topology-preserving decimation -> surface check -> TetGen (surface kept as it is
-after decimation) -> mesh improvement -> Verdict quality -> writer chosen by the extension.
+The tet pipeline is the one `biomesh3d tet` runs: the plugin's BioMesh Labels To Tets filter,
+which runs the recipe (biomesh::mesh_labels) with the same defaults, so all three give the
+same mesh for the same input: label volume -> stair-step surface -> fairing -> topology-
+preserving decimation -> surface check -> TetGen (surface kept as it is after decimation) ->
+mesh improvement -> Verdict quality -> writer chosen by the extension.
 
-`kind="surface"` stops after the surface check and returns the surface. `pvpython -m biomesh3d`
+`kind="surface"` runs the step-by-step surface filters (stair-step, fair, decimate, check) and
+returns the surface. `pvpython -m biomesh3d`
 is the command-line form (see `python -m biomesh3d --help`).
 
 The plugin is found from, in order: proxies already loaded (ParaView's PV_PLUGIN_PATH
@@ -187,6 +189,49 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
     src = open_labels(input) if isinstance(input, str) else input
     proxies["labels"] = src
     _run(src, "read labels")
+    from paraview import servermanager as sm
+    if kind == "tet":
+        # The one recipe (biomesh::mesh_labels), as `biomesh3d tet` and the one-click filter run it:
+        # only what the caller asks for differs from its defaults.
+        tet = simple.BioMeshLabelsToTets(Input=src, ResampleFactor=int(resample), BackgroundLabel=int(background))
+        if keep:
+            tet.KeepLabels = [int(k) for k in keep]
+        if not fair:
+            tet.Fair = 0
+        elif fair_iterations is not None:
+            tet.FairIterations = int(fair_iterations)
+        if not decimate:
+            tet.Decimate = 0
+        if reduction is not None:
+            tet.TargetReduction = float(reduction)
+        for prop, val in (("RadiusEdgeRatio", radius_edge), ("MaxVolume", max_volume),
+                          ("MinDihedralAngle", min_dihedral)):
+            if val is not None:
+                setattr(tet, prop, float(val))
+        if keep_boundary is not None:
+            tet.KeepBoundary = int(bool(keep_boundary))
+        if not improve:
+            tet.Improve = 0
+        if method is not None:
+            methods = {"laplacian": 0, "smart-laplacian": 1, "untangle": 2, "shape": 3, "full": 4}
+            if method not in methods:
+                raise ValueError("method must be one of %s" % ", ".join(methods))
+            tet.ImproveMethod = methods[method]
+        if iterations is not None:
+            tet.ImproveIterations = int(iterations)
+        if bins is not None:
+            tet.HistogramBins = int(bins)
+        proxies["labels to tets"] = tet
+        # The recipe's first stage as a proxy of its own, for looking at (not run unless shown).
+        ss = simple.BioMeshStairStepSurface(Input=src, ResampleFactor=int(resample), BackgroundLabel=int(background))
+        if keep:
+            ss.KeepLabels = [int(k) for k in keep]
+        proxies["stair-step surface"] = ss
+        _run(tet, "labels to tets", "tetrahedra")
+        if out:
+            _save(simple, tet, out, msh_version)
+        return Result(sm.Fetch(tet), _table_rows(sm.Fetch(tet, idx=1)), _table_columns(sm.Fetch(tet, idx=2)),
+                      proxies)
 
     ss = simple.BioMeshStairStepSurface(Input=src, ResampleFactor=int(resample), BackgroundLabel=int(background))
     if keep:
@@ -221,45 +266,9 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
     if blocking:
         raise PipelineError("surface check: problems that would make TetGen fail (%s); not calling TetGen. "
                             "Try decimate=False or fewer fair_iterations" % ", ".join(blocking))
-    if kind == "surface":
-        if out:
-            _save(simple, surface, out, None)
-        return Result(sm.Fetch(surface), [], {}, proxies)
-
-    tet = simple.BioMeshTetrahedralize(Input=surface)
-    for prop, val in (("RadiusEdgeRatio", radius_edge), ("MaxVolume", max_volume),
-                      ("MinDihedralAngle", min_dihedral), ("BackgroundLabel", background)):
-        if val is not None:
-            setattr(tet, prop, float(val) if prop != "BackgroundLabel" else int(val))
-    # As in the CLI: after decimation the surface is kept as it is (TetGen -Y), and the inside is
-    # sized like the decimated surface (1.6 x its mean edge) unless a volume bound is given.
-    tet.KeepBoundary = int(keep_boundary if keep_boundary is not None else decimate)
-    if decimate and max_volume is None:
-        tet.InteriorEdgeFactor = 1.6
-    proxies["tetrahedralize"] = tet
-    _run(tet, "tetrahedralize", "tetrahedra")
-    mesh = tet
-    if improve:
-        imp = simple.BioMeshImproveMesh(Input=tet)
-        if method is not None:
-            methods = {"laplacian": 0, "smart-laplacian": 1, "untangle": 2, "shape": 3, "full": 4}
-            if method not in methods:
-                raise ValueError("method must be one of %s" % ", ".join(methods))
-            imp.Method = methods[method]
-        if iterations is not None:
-            imp.NumberOfIterations = int(iterations)
-        proxies["improve"] = imp
-        _run(imp, "improve", "cells")
-        mesh = imp
-    q = simple.BioMeshQuality(Input=mesh)
-    if bins is not None:
-        q.HistogramBins = int(bins)
-    proxies["quality"] = q
-    _run(q, "quality", "cells")
     if out:
-        _save(simple, mesh, out, msh_version)
-    return Result(sm.Fetch(q), _table_rows(sm.Fetch(q, idx=1)), _table_columns(sm.Fetch(q, idx=2)), proxies)
-
+        _save(simple, surface, out, None)
+    return Result(sm.Fetch(surface), [], {}, proxies)
 
 def _save(simple, proxy, out, msh_version):
     d = os.path.dirname(os.path.abspath(out))

@@ -1,0 +1,428 @@
+#include "tet_pipeline.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <set>
+
+#include "errors.h"
+#include "stair_step_surface.h"
+#include "surface_topology.h"
+
+namespace biomesh
+{
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0)
+{
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void range_check(bool ok, const std::string& field, const std::string& range)
+{
+  if (!ok)
+    throw InvalidInputError(field + " must be " + range);
+}
+
+// Records a stage in the report and tells the caller.
+struct Stages
+{
+  TetPipelineReport* report;
+  const StageFn& on_stage;
+  void add(
+    const std::string& name, double seconds, std::vector<std::pair<std::string, double>> counts)
+  {
+    PipelineStage s{ name, seconds, std::move(counts) };
+    if (on_stage)
+      on_stage(s);
+    if (report)
+      report->stages.push_back(std::move(s));
+  }
+  void warn(const std::string& w)
+  {
+    if (report)
+      report->warnings.push_back(w);
+  }
+};
+
+bool is_identity(const std::array<double, 9>& d)
+{
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j)
+      if (std::abs(d[size_t(3 * i + j)] - (i == j ? 1.0 : 0.0)) > 1e-12)
+        return false;
+  return true;
+}
+
+// The image's direction about its origin, as vtkBioMeshConvert's apply_image_direction.
+void apply_direction(
+  SurfaceMesh& s, const std::array<double, 9>& d, const std::array<double, 3>& origin)
+{
+  if (is_identity(d))
+    return;
+  for (int64_t p = 0; p < s.point_count(); ++p)
+  {
+    double x[3];
+    for (int a = 0; a < 3; ++a)
+      x[a] = s.points[size_t(3 * p + a)] - origin[size_t(a)];
+    for (int a = 0; a < 3; ++a)
+      s.points[size_t(3 * p + a)] = d[size_t(3 * a)] * x[0] + d[size_t(3 * a + 1)] * x[1] +
+                                    d[size_t(3 * a + 2)] * x[2] + origin[size_t(a)];
+  }
+}
+
+// Labels of the input that have no face in the surface (stray voxels removed by the majority
+// vote, labels not kept): worth a warning, the user may not expect them to vanish.
+template <typename T>
+void warn_vanished_labels(const LabelView<T>& labels, const SurfaceMesh& surface,
+  const TetPipelineParams& p, Stages& stages)
+{
+  const std::vector<int32_t> present = surface_labels(surface);
+  for (const LabelCount& h : label_histogram(labels))
+  {
+    if (h.label == p.background || std::binary_search(present.begin(), present.end(), h.label))
+      continue;
+    stages.warn("label " + std::to_string(h.label) + " (" + std::to_string(h.voxels) +
+                " voxels) is not in the surface: " +
+                (!p.keep.empty()   ? "it was not among the labels kept"
+                  : p.resample > 1 ? "it vanished in the majority vote of the resampling"
+                                   : "it has no interface"));
+  }
+}
+
+// The surface check's problems that make TetGen fail, by name, as the surface check filter
+// lists them.
+std::vector<std::pair<std::string, int64_t>> blocking_problems(const SurfaceCheckReport& r)
+{
+  return { { "Intersecting triangle pairs", int64_t(r.intersecting_pairs.size()) },
+    { "Degenerate triangles", int64_t(r.degenerate_faces.size()) },
+    { "Duplicate triangles", int64_t(r.duplicate_faces.size()) },
+    { "Open material edges (holes)", int64_t(r.open_edges.size()) },
+    { "Boundary loops", r.boundary_loops },
+    { "Bad non-manifold edges", int64_t(r.bad_nonmanifold_edges.size()) },
+    { "Folded edges (sectors under 1 degree)", int64_t(r.folded_edges.size()) } };
+}
+
+// The labels as meshed: the view itself, or a copy when labels are kept or resampled.
+template <typename T, class F>
+auto with_meshed_labels(const LabelView<T>& labels, const TetPipelineParams& p, F&& f)
+{
+  if (p.keep.empty() && p.resample == 1)
+    return f(labels);
+  LabelVolume v = to_volume(labels);
+  if (!p.keep.empty())
+    keep_labels(v, p.keep, p.background);
+  if (p.resample > 1)
+  {
+    ResampleParams rp;
+    rp.factor = p.resample;
+    rp.background = p.background;
+    v = resample_majority(v, rp);
+  }
+  return f(view_of(v));
+}
+} // namespace
+
+void TetPipelineParams::validate() const
+{
+  range_check(resample >= 1 && resample <= 64, "the resampling factor", "between 1 and 64");
+  range_check(nets_iterations >= 0 && nets_iterations <= 1000, "the surface-nets iterations",
+    "between 0 and 1000");
+  range_check(fair_params.iterations >= 0, "the fairing iterations", "at least 0");
+  range_check(
+    remesh_edge > 0 && remesh_edge <= 1000, "the remeshing target edge", "in (0, 1000] voxels");
+  range_check(remesh_max_edge >= 0, "the remeshing longest edge", "0 (default) or above 0");
+  range_check(remesh_adaptivity >= 0 && remesh_adaptivity <= 10, "the remeshing adaptivity",
+    "a tolerance fraction in [0, 10]");
+  const DecimateParams& d = decimate_params;
+  range_check(d.target_reduction >= 0 && d.target_reduction < 1, "the decimation reduction",
+    "the fraction of triangles to remove, in [0, 1)");
+  range_check(
+    d.min_angle >= 0 && d.min_angle < 60, "the decimation minimum angle", "degrees in [0, 60)");
+  range_check(d.finish_angle >= 0 && d.finish_angle < 60, "the decimation finish angle",
+    "degrees in [0, 60)");
+  range_check(d.max_edge == 0 || d.max_edge >= 1, "the decimation longest edge",
+    "0 (no bound) or a multiple of the voxel size >= 1");
+  for (const WedgeFloor* w : { &fair_params.wedge, &decimate_params.wedge })
+    range_check(w->material_deg >= 0 && w->material_deg < 120 && w->background_deg >= 0 &&
+                  w->background_deg < 120,
+      "the material wedge floor", "degrees in [0, 120)");
+  range_check(tet.radius_edge_ratio >= 0 && tet.radius_edge_ratio <= 100,
+    "the radius-edge ratio bound", "in [0, 100] (0: no quality refinement)");
+  range_check(tet.min_dihedral >= 0 && tet.min_dihedral < 70, "the TetGen dihedral bound",
+    "degrees in [0, 70)");
+  range_check(tet.max_volume >= 0, "the maximum tet volume", "0 (none) or above 0");
+  range_check(interior_edge_factor < 0 || interior_edge_factor <= 1000, "the interior size",
+    "a factor of the mean surface edge in [0, 1000] (negative: the recipe's choice)");
+  range_check(tet.lattice_spacing >= 0.05 && tet.lattice_spacing <= 10, "the lattice spacing",
+    "a factor in [0.05, 10] of the edge of the volume bound's regular tet");
+  range_check(tet.lattice_clearance >= 0.25 && tet.lattice_clearance <= 10, "the lattice clearance",
+    "a factor in [0.25, 10] of the lattice spacing");
+  range_check(tet.gradation > 1 && tet.gradation <= 10, "the size gradation", "in (1, 10]");
+  range_check(tet.time_limit >= 0, "the TetGen time limit", "0 (none) or above 0 seconds");
+  for (const auto& e : tet.electrodes)
+    range_check(e.radius > 0 && e.size > 0, "an electrode's radius and size", "above 0");
+  for (const auto& kv : tet.size_per_material)
+    range_check(kv.second > 0, "a material size", "above 0");
+  range_check(improve_params.iterations >= 0, "the improvement iterations", "at least 0");
+  range_check(improve_params.crease_angle >= 0 && improve_params.crease_angle <= 90,
+    "the crease angle", "degrees in [0, 90]");
+}
+
+TetPipelinePolicy resolve_policy(const TetPipelineParams& p)
+{
+  TetPipelinePolicy r;
+  const bool nets = p.extraction == SurfaceExtraction::SurfaceNets;
+  r.fair = p.fair == Toggle::Auto ? !nets : p.fair == Toggle::On;
+  r.decimate = p.decimate == Toggle::Auto ? !p.remesh : p.decimate == Toggle::On;
+  r.keep_boundary =
+    p.keep_boundary == Toggle::Auto ? r.decimate || p.remesh : p.keep_boundary == Toggle::On;
+  if (p.interior_edge_factor >= 0)
+    r.interior_edge_factor = p.interior_edge_factor;
+  else
+    r.interior_edge_factor = p.tet.max_volume == 0 && (r.decimate || p.remesh) ? 1.6 : 0.0;
+  return r;
+}
+
+template <typename T>
+SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelineParams& p,
+  TetPipelineReport* report, const StageFn& on_stage, std::map<int32_t, double>* voxel_volumes,
+  const ProgressFn& progress)
+{
+  p.validate();
+  ProgressRange prog(progress);
+  Stages stages{ report, on_stage };
+  const TetPipelinePolicy policy = resolve_policy(p);
+  const bool nets = p.extraction == SurfaceExtraction::SurfaceNets;
+  auto t0 = Clock::now();
+  SurfaceMesh surface;
+  // The stair-step surface encloses the voxel volumes exactly: measure them there (for nets
+  // before the surface is replaced, outside the timed extraction).
+  auto measure = [&]()
+  {
+    if (!voxel_volumes)
+      return;
+    const std::vector<int32_t> ls = surface_labels(surface);
+    const std::vector<double> vols = material_volumes(surface, ls);
+    for (size_t i = 0; i < ls.size(); ++i)
+      (*voxel_volumes)[ls[i]] = vols[i];
+  };
+  StairStepParams sp;
+  sp.background = p.background;
+  sp.keep = p.keep;
+  sp.resample = p.resample;
+  sp.triangles = p.triangles;
+  if (!nets || voxel_volumes)
+    surface = stair_step_surface(labels, sp, prog.sub(0.0, 0.05));
+  if (nets)
+  {
+    measure();
+    SurfaceNetsParams np;
+    np.background = p.background;
+    np.keep = p.keep;
+    np.resample = p.resample;
+    np.iterations = p.nets_iterations;
+    np.triangles = p.triangles;
+    t0 = Clock::now();
+    surface = surface_nets(to_volume(labels), np, nullptr, prog.sub(0.0, 0.1));
+  }
+  apply_direction(surface, p.direction, labels.origin);
+  warn_vanished_labels(labels, surface, p, stages);
+  if (surface.face_count() == 0)
+    throw InvalidInputError("the surface is empty: after resampling and label selection the "
+                            "volume holds a single label, so there is no interface to mesh");
+  stages.add(nets ? "surface nets" : "stair-step surface", seconds_since(t0),
+    { { "triangles", double(surface.face_count()) }, { "points", double(surface.point_count()) } });
+  if (!nets)
+    measure();
+
+  if (policy.fair)
+  {
+    t0 = Clock::now();
+    FairParams fp = p.fair_params;
+    fp.wedge.background = p.background;
+    FairReport fr;
+    surface = fair(surface, fp, &fr, prog.sub(0.1, 0.3));
+    const int64_t left = fr.reverted_vertices - fr.resmoothed_vertices;
+    if (left > 0)
+      stages.warn("fair: " + std::to_string(left) +
+                  " vertices were put back where they were, because moving them made triangles "
+                  "intersect or wedges too thin (thin structures)");
+    stages.add("fair", seconds_since(t0),
+      { { "triangles", double(surface.face_count()) }, { "iterations", double(fp.iterations) } });
+  }
+  if (policy.decimate)
+  {
+    t0 = Clock::now();
+    DecimateParams dp = p.decimate_params;
+    dp.wedge.background = p.background;
+    DecimateReport dr;
+    surface = decimate(surface, dp, &dr, prog.sub(0.3, 0.6));
+    if (dr.small_angle_faces > 0)
+      stages.warn("decimate: " + std::to_string(dr.small_angle_faces) + " triangles remain below " +
+                  std::to_string(int(dp.min_angle)) +
+                  " degrees (between vertices that cannot move)");
+    stages.add("decimate", seconds_since(t0),
+      { { "triangles", double(surface.face_count()) },
+        { "points", double(surface.point_count()) } });
+  }
+  if (p.remesh)
+  {
+    t0 = Clock::now();
+    // The target edge in voxels of the (resampled) image; the smallest spacing is one voxel.
+    const double voxel =
+      std::min({ labels.spacing[0], labels.spacing[1], labels.spacing[2] }) * double(p.resample);
+    RemeshParams rp;
+    rp.target_edge = p.remesh_edge * voxel;
+    rp.adaptivity = p.remesh_adaptivity;
+    if (p.remesh_max_edge > 0)
+      rp.max_edge = p.remesh_max_edge * voxel;
+    surface = remesh(surface, rp, nullptr, prog.sub(0.3, 0.6));
+    stages.add("remesh", seconds_since(t0),
+      { { "triangles", double(surface.face_count()) },
+        { "points", double(surface.point_count()) } });
+  }
+
+  if (!p.triangles)
+    return surface; // quads: for looking at, not for TetGen (the check needs triangles)
+  // The surface check: refuse to call TetGen on a surface it would fail on.
+  t0 = Clock::now();
+  SurfaceCheckParams cp;
+  cp.intersections = p.check_intersections;
+  cp.background = p.background;
+  SurfaceCheckReport check = check_surface(surface, cp, prog.sub(0.6, 0.65));
+  int64_t problems = 0;
+  std::string list;
+  for (const auto& [name, n] : blocking_problems(check))
+  {
+    problems += n;
+    if (n > 0)
+      list += (list.empty() ? "" : ", ") + name + ": " + std::to_string(n);
+  }
+  stages.add("surface check", seconds_since(t0), { { "problems", double(problems) } });
+  if (report)
+  {
+    report->surface_triangles = surface.face_count();
+    report->surface_points = surface.point_count();
+    report->surface_check = check;
+  }
+  if (!check.tetgen_ready())
+    throw TopologyError("the surface check found problems that would make TetGen fail (" + list +
+                        "); not calling TetGen. Try without decimation or with fewer fairing "
+                        "iterations, or inspect the surface with BioMesh Surface Check");
+  return surface;
+}
+
+template <typename T>
+VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
+  TetPipelineReport* report, const StageFn& on_stage, const ProgressFn& progress)
+{
+  if (!p.triangles)
+    throw InvalidInputError("tets need a triangle surface (quads are for looking at)");
+  TetPipelineReport local;
+  TetPipelineReport& rep = report ? *report : local;
+  ProgressRange prog(progress);
+  Stages stages{ &rep, on_stage };
+  std::map<int32_t, double> voxelVolumes;
+  const SurfaceMesh surface =
+    surface_from_labels(labels, p, &rep, on_stage, &voxelVolumes, prog.sub(0.0, 0.45));
+  const TetPipelinePolicy policy = resolve_policy(p);
+
+  auto t0 = Clock::now();
+  TetrahedralizeParams tp = p.tet;
+  tp.background = p.background;
+  tp.keep_boundary = policy.keep_boundary;
+  tp.interior_edge_factor = policy.interior_edge_factor;
+  VolumeMesh mesh = tetrahedralize(surface, tp, &rep.tetrahedralize, prog.sub(0.45, 0.7));
+  const TetrahedralizeReport& tr = rep.tetrahedralize;
+  stages.add("tetrahedralize", seconds_since(t0),
+    { { "tets", double(mesh.cell_count()) }, { "points", double(mesh.point_count()) },
+      { "regions", double(tr.regions.size()) }, { "lattice_points", double(tr.lattice_points) } });
+  if (!tp.electrodes.empty())
+    stages.add("electrode sizing", 0.0,
+      { { "tets_in_spheres", double(tr.electrode_tets) },
+        { "max_edge_over_size_x1000", 1000 * tr.electrode_max_edge_ratio },
+        { "bisection_rounds", double(tr.electrode_bisection_rounds) },
+        { "uniform_mesh_tets", tr.uniform_equivalent_tets } });
+  if (mesh.cell_count() == 0)
+    throw SolverError("TetGen produced no tetrahedra");
+
+  // Volumes per material: tets against the voxels (the stair-step surface encloses exactly the
+  // voxel volume).
+  rep.materials.clear();
+  for (const auto& kv : voxelVolumes)
+    rep.materials[kv.first].voxel_volume = kv.second;
+  for (int64_t c = 0; c < mesh.cell_count(); ++c)
+  {
+    const int64_t* t = mesh.cells.data() + 4 * c;
+    const double* q[4];
+    for (int i = 0; i < 4; ++i)
+      q[i] = mesh.points.data() + 3 * t[i];
+    auto& m = rep.materials[mesh.material[size_t(c)]];
+    m.tet_volume += tet_signed_volume(q[0], q[1], q[2], q[3]);
+    m.tets += 1;
+  }
+  rep.materials.erase(p.background);
+
+  // Label agreement at voxel centres, on the grid that was meshed (after resampling).
+  rep.has_agreement = false;
+  if (p.agreement)
+  {
+    t0 = Clock::now();
+    rep.agreement = with_meshed_labels(
+      labels, p, [&](const auto& v) { return label_agreement(mesh, v, p.background); });
+    rep.has_agreement = true;
+    stages.add("label agreement", seconds_since(t0),
+      { { "voxels", double(rep.agreement.voxels) }, { "agreeing", double(rep.agreement.agree) } });
+  }
+  prog(0.75);
+
+  if (p.improve)
+  {
+    t0 = Clock::now();
+    rep.quality_before = summarize_quality(mesh_quality(mesh), mesh.material);
+    stages.add("quality before", seconds_since(t0), { { "cells", double(mesh.cell_count()) } });
+    t0 = Clock::now();
+    // Extra points and electrode centres stay where they were put.
+    ImproveParams ip = p.improve_params;
+    std::vector<std::array<double, 3>> fixed;
+    for (size_t i = 0; i + 2 < tp.extra_points.size(); i += 3)
+      fixed.push_back({ tp.extra_points[i], tp.extra_points[i + 1], tp.extra_points[i + 2] });
+    for (const auto& e : tp.electrodes)
+      fixed.push_back({ e.x, e.y, e.z });
+    for (const auto& x : fixed)
+      for (int64_t i = mesh.point_count() - 1; i >= 0; --i)
+        if (mesh.points[size_t(3 * i)] == x[0] && mesh.points[size_t(3 * i + 1)] == x[1] &&
+            mesh.points[size_t(3 * i + 2)] == x[2])
+        {
+          ip.pinned.push_back(i);
+          break;
+        }
+    rep.pinned_nodes = ip.pinned;
+    mesh = improve_mesh(mesh, ip, &rep.improve, prog.sub(0.75, 1.0));
+    if (rep.improve.inverted_after > 0)
+      stages.warn(
+        "improve: " + std::to_string(rep.improve.inverted_after) + " cells are still inverted");
+    stages.add("improve", seconds_since(t0),
+      { { "cells", double(mesh.cell_count()) }, { "points", double(mesh.point_count()) } });
+  }
+  prog(1.0);
+  return mesh;
+}
+
+#define BIOMESH_TET_PIPELINE(T)                                                                    \
+  template SurfaceMesh surface_from_labels<T>(const LabelView<T>&, const TetPipelineParams&,       \
+    TetPipelineReport*, const StageFn&, std::map<int32_t, double>*, const ProgressFn&);            \
+  template VolumeMesh mesh_labels<T>(const LabelView<T>&, const TetPipelineParams&,                \
+    TetPipelineReport*, const StageFn&, const ProgressFn&);
+BIOMESH_TET_PIPELINE(int8_t)
+BIOMESH_TET_PIPELINE(uint8_t)
+BIOMESH_TET_PIPELINE(int16_t)
+BIOMESH_TET_PIPELINE(uint16_t)
+BIOMESH_TET_PIPELINE(int32_t)
+#undef BIOMESH_TET_PIPELINE
+
+} // namespace biomesh

@@ -1,0 +1,177 @@
+#pragma once
+// The default tet recipe, written once: label volume -> surface (stair-step or surface nets) ->
+// fairing -> topology-preserving decimation (or remeshing) -> surface check -> TetGen ->
+// volumes and voxel agreement -> mesh improvement. `biomesh3d tet`, the ParaView filter BioMesh
+// Labels To Tets (vtkBioMeshLabelsToTets) and pvpython's biomesh3d.mesh_labels all run
+// mesh_labels() with these parameters, so they give the same mesh for the same input.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "fair.h"
+#include "label_volume.h"
+#include "mesh_agreement.h"
+#include "mesh_improvement.h"
+#include "progress.h"
+#include "quadric_decimation.h"
+#include "quality.h"
+#include "remesh.h"
+#include "surface_check.h"
+#include "surface_mesh.h"
+#include "surface_nets.h"
+#include "tetrahedralize.h"
+#include "volume_mesh.h"
+
+namespace biomesh
+{
+
+/// A switch whose default depends on the rest of the recipe.
+enum class Toggle
+{
+  Auto = -1, ///< the recipe decides (see each field)
+  Off = 0,
+  On = 1
+};
+
+/// How the surface is taken from the labels.
+enum class SurfaceExtraction
+{
+  StairStep = 0,  ///< every voxel face between two labels (exact voxel volumes), then faired
+  SurfaceNets = 1 ///< Frisken's constrained surface nets: already smooth, not faired by default
+};
+
+/// Everything mesh_labels() does, with the recipe's defaults. Each stage's own parameter struct
+/// keeps its documented defaults; the fields here are the policy that joins them.
+struct TetPipelineParams
+{
+  /// Label treated as empty space (not meshed), also assumed outside the volume. Default 0.
+  int32_t background = 0;
+  /// Labels to keep; others merge into the background. Empty (default): all.
+  std::vector<int32_t> keep;
+  /// Majority-vote resampling factor, 1-64. Default 1 (the voxels as they are).
+  int resample = 1;
+  /// Direction matrix of the image (row major), applied to the surface about the labels'
+  /// origin; identity (default) for axis-aligned images.
+  std::array<double, 9> direction = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+
+  /// Triangles (default) or, for surface_from_labels() without fairing and decimation, the
+  /// voxel faces as quads.
+  bool triangles = true;
+  /// Surface extraction. Default StairStep.
+  SurfaceExtraction extraction = SurfaceExtraction::StairStep;
+  /// Surface-nets relaxation sweeps (SurfaceNets only). Default: SurfaceNetsParams' 64.
+  int nets_iterations = SurfaceNetsParams().iterations;
+  /// Fairing. Auto (default): on for stair-step surfaces, off for surface nets.
+  Toggle fair = Toggle::Auto;
+  FairParams fair_params;
+  /// Remeshing to `remesh_edge` voxels (of the resampled grid's smallest spacing) instead of
+  /// decimation. Default false.
+  bool remesh = false;
+  double remesh_edge = 2.0;     ///< target edge in voxels, (0, 1000]. Default 2.
+  double remesh_max_edge = 0.0; ///< longest edge in voxels, 0 = RemeshParams' default.
+  double remesh_adaptivity = RemeshParams().adaptivity; ///< curvature tolerance, [0, 10]
+  /// Decimation. Auto (default): on unless remeshing.
+  Toggle decimate = Toggle::Auto;
+  DecimateParams decimate_params;
+  /// Intersection check of the surface before TetGen (TetGen fails or crashes on intersecting
+  /// triangles). Default true.
+  bool check_intersections = true;
+
+  /// TetGen. Two fields are the recipe's:
+  /// - keep_boundary (-Y): `keep_boundary` below;
+  /// - interior_edge_factor: `interior_edge_factor` below.
+  TetrahedralizeParams tet;
+  /// Keep the surface as it is in TetGen (-Y). Auto (default): on when the surface was decimated
+  /// or remeshed
+  /// (TetGen's refinement otherwise splits the large decimated triangles that interior points
+  /// encroach: torso 128^3, 19 k triangles grow back to 103 k and the mesh to 440 k tets; with
+  /// -Y 71 k tets, and the boundary is exactly the surface the check passed).
+  Toggle keep_boundary = Toggle::Auto;
+  /// Interior volume bound as a factor of the mean surface edge. Negative (default): 1.6 when the
+  /// surface was decimated or remeshed and no max volume is set (average scaled Jacobian after
+  /// improvement 0.57 -> 0.65 on the 128^3 torso), 0 otherwise (the dense stair-step or nets
+  /// surface would mesh the inside at voxel size); 0: off; > 0: that factor.
+  double interior_edge_factor = -1.0;
+
+  /// Voxel-centre label agreement of the tets (before improvement, on the grid that was meshed).
+  /// Default true.
+  bool agreement = true;
+  /// Mesh improvement; the tet extra points and electrode centres stay where they are. Default
+  /// true.
+  bool improve = true;
+  ImproveParams improve_params;
+
+  /// Throws InvalidInputError naming the field and its range for any value out of range.
+  void validate() const;
+};
+
+/// The recipe's defaults for `params`' Auto fields, resolved.
+struct TetPipelinePolicy
+{
+  bool fair = false, decimate = false, keep_boundary = false;
+  double interior_edge_factor = 0;
+};
+TetPipelinePolicy resolve_policy(const TetPipelineParams& params);
+
+/// One stage as it finished: name, wall seconds and the counts worth printing.
+struct PipelineStage
+{
+  std::string name;
+  double seconds = 0;
+  std::vector<std::pair<std::string, double>> counts;
+};
+
+/// What mesh_labels() measured.
+struct TetPipelineReport
+{
+  std::vector<PipelineStage> stages;
+  /// Warnings a user should see (vanished labels, vertices put back by fairing, ...).
+  std::vector<std::string> warnings;
+  /// Per material label: tet volume, voxel volume (what the stair-step surface encloses), tets.
+  struct Material
+  {
+    double tet_volume = 0, voxel_volume = 0;
+    int64_t tets = 0;
+  };
+  std::map<int32_t, Material> materials;
+  bool has_agreement = false;
+  LabelAgreement agreement;
+  SurfaceCheckReport surface_check;
+  TetrahedralizeReport tetrahedralize;
+  ImproveReport improve;
+  /// Quality summaries of the tets before improvement (empty without improvement).
+  std::vector<MetricSummary> quality_before;
+  /// The surface TetGen was given.
+  int64_t surface_triangles = 0, surface_points = 0;
+  /// Nodes of the final mesh that are extra points or electrode centres (kept in place).
+  std::vector<int64_t> pinned_nodes;
+};
+
+/// Called after each stage with what it did (for printing progress as it happens).
+using StageFn = std::function<void(const PipelineStage&)>;
+
+/// The surface stages alone (extraction, fairing, decimation or remeshing, surface check):
+/// the surface that mesh_labels() gives TetGen. Records stages and warnings in `report`;
+/// `voxel_volumes`, when given, gets the volume of every label in the (resampled) voxel grid.
+/// \throw InvalidInputError the labels are not meshable (a single label after selection), the
+///        surface check refuses the surface (the message lists what would make TetGen fail)
+template <typename T>
+SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelineParams& params,
+  TetPipelineReport* report = nullptr, const StageFn& on_stage = {},
+  std::map<int32_t, double>* voxel_volumes = nullptr, const ProgressFn& progress = {});
+
+/// The whole recipe: conforming multi-material tets with `material` = the labels as they are.
+/// Labels are read where they are (int8 to int32, no copy unless keep / resample / nets need
+/// one). Time and memory are those of the stages (see each stage's header).
+/// \throw InvalidInputError, TopologyError, SolverError, MemoryLimitError, CancelledError as
+///        the stages do; the message names the stage.
+template <typename T>
+VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& params,
+  TetPipelineReport* report = nullptr, const StageFn& on_stage = {},
+  const ProgressFn& progress = {});
+
+} // namespace biomesh

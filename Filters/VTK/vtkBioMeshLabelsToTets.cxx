@@ -1,0 +1,365 @@
+#include "vtkBioMeshLabelsToTets.h"
+
+#include "tet_pipeline.h"
+#include "vtkBioMeshConvert.h"
+#include "vtkBioMeshQuality.h"
+
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkDataObject.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkIntArray.h>
+#include <vtkLogger.h>
+#include <vtkMatrix3x3.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPointData.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <sstream>
+
+vtkStandardNewMacro(vtkBioMeshLabelsToTets);
+
+vtkBioMeshLabelsToTets::vtkBioMeshLabelsToTets()
+  : Report(new biomesh::TetPipelineReport)
+{
+  this->SetNumberOfInputPorts(1);
+  this->SetNumberOfOutputPorts(5);
+  // Every default comes from the recipe's one home, biomesh::TetPipelineParams.
+  this->SetParams(biomesh::TetPipelineParams());
+  this->QualityArrays = true;
+  this->HistogramBins = 20;
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+vtkBioMeshLabelsToTets::~vtkBioMeshLabelsToTets() = default;
+
+void vtkBioMeshLabelsToTets::AddKeepLabel(int label)
+{
+  this->KeepLabels.push_back(label);
+  this->Modified();
+}
+
+void vtkBioMeshLabelsToTets::RemoveAllKeepLabels()
+{
+  this->KeepLabels.clear();
+  this->Modified();
+}
+
+void vtkBioMeshLabelsToTets::AddExtraPoint(double x, double y, double z)
+{
+  this->ExtraPoints.insert(this->ExtraPoints.end(), { x, y, z });
+  this->Modified();
+}
+
+void vtkBioMeshLabelsToTets::RemoveAllExtraPoints()
+{
+  this->ExtraPoints.clear();
+  this->Modified();
+}
+
+void vtkBioMeshLabelsToTets::AddElectrode(double x, double y, double z, double radius, double size)
+{
+  this->Electrodes.insert(this->Electrodes.end(), { x, y, z, radius, size });
+  this->Modified();
+}
+
+void vtkBioMeshLabelsToTets::RemoveAllElectrodes()
+{
+  this->Electrodes.clear();
+  this->Modified();
+}
+
+void vtkBioMeshLabelsToTets::SetMaterialSize(int label, double size)
+{
+  this->MaterialSizes[label] = size;
+  this->Modified();
+}
+
+void vtkBioMeshLabelsToTets::RemoveAllMaterialSizes()
+{
+  this->MaterialSizes.clear();
+  this->Modified();
+}
+
+const biomesh::TetPipelineReport& vtkBioMeshLabelsToTets::GetReport() const
+{
+  return *this->Report;
+}
+
+void vtkBioMeshLabelsToTets::SetParams(const biomesh::TetPipelineParams& p)
+{
+  this->KeepLabels.assign(p.keep.begin(), p.keep.end());
+  this->BackgroundLabel = p.background;
+  this->ResampleFactor = p.resample;
+  this->Extraction = int(p.extraction);
+  this->NetsIterations = p.nets_iterations;
+  this->Fair = int(p.fair);
+  this->FairIterations = p.fair_params.iterations;
+  this->Remesh = p.remesh;
+  this->RemeshEdge = p.remesh_edge;
+  this->RemeshMaxEdge = p.remesh_max_edge;
+  this->RemeshAdaptivity = p.remesh_adaptivity;
+  this->Decimate = int(p.decimate);
+  this->TargetReduction = p.decimate_params.target_reduction;
+  this->DecimateMinimumAngle = p.decimate_params.min_angle;
+  this->DecimateFinishAngle = p.decimate_params.finish_angle;
+  this->DecimateMaximumEdge = p.decimate_params.max_edge;
+  this->MinimumWedgeAngle = p.decimate_params.wedge.material_deg;
+  this->RadiusEdgeRatio = p.tet.radius_edge_ratio;
+  this->MinDihedralAngle = p.tet.min_dihedral;
+  this->MaxVolume = p.tet.max_volume;
+  this->KeepBoundary = int(p.keep_boundary);
+  this->InteriorEdgeFactor = p.interior_edge_factor;
+  this->InteriorLattice = p.tet.interior_lattice;
+  this->LatticeSpacing = p.tet.lattice_spacing;
+  this->LatticeClearance = p.tet.lattice_clearance;
+  this->TimeLimit = p.tet.time_limit;
+  this->Gradation = p.tet.gradation;
+  this->LabelAgreement = p.agreement;
+  this->Improve = p.improve;
+  this->ImproveMethod = int(p.improve_params.method);
+  this->ImproveIterations = p.improve_params.iterations;
+  this->SlideSurfaceNodes = p.improve_params.surface_nodes == biomesh::SurfaceNodes::Slide;
+  this->CreaseAngle = p.improve_params.crease_angle;
+  this->ExtraPoints = p.tet.extra_points;
+  this->Electrodes.clear();
+  for (const auto& e : p.tet.electrodes)
+    this->Electrodes.insert(this->Electrodes.end(), { e.x, e.y, e.z, e.radius, e.size });
+  this->MaterialSizes.clear();
+  for (const auto& kv : p.tet.size_per_material)
+    this->MaterialSizes[kv.first] = kv.second;
+  this->Modified();
+}
+
+biomesh::TetPipelineParams vtkBioMeshLabelsToTets::MakeParams() const
+{
+  biomesh::TetPipelineParams p;
+  p.background = this->BackgroundLabel;
+  p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
+  p.resample = this->ResampleFactor;
+  p.extraction = static_cast<biomesh::SurfaceExtraction>(this->Extraction);
+  p.nets_iterations = this->NetsIterations;
+  p.fair = static_cast<biomesh::Toggle>(this->Fair);
+  p.fair_params.iterations = this->FairIterations;
+  p.remesh = this->Remesh;
+  p.remesh_edge = this->RemeshEdge;
+  p.remesh_max_edge = this->RemeshMaxEdge;
+  p.remesh_adaptivity = this->RemeshAdaptivity;
+  p.decimate = static_cast<biomesh::Toggle>(this->Decimate);
+  p.decimate_params.target_reduction = this->TargetReduction;
+  p.decimate_params.min_angle = this->DecimateMinimumAngle;
+  p.decimate_params.finish_angle = this->DecimateFinishAngle;
+  p.decimate_params.max_edge = this->DecimateMaximumEdge;
+  p.fair_params.wedge.material_deg = this->MinimumWedgeAngle;
+  p.decimate_params.wedge.material_deg = this->MinimumWedgeAngle;
+  p.tet.radius_edge_ratio = this->RadiusEdgeRatio;
+  p.tet.min_dihedral = this->MinDihedralAngle;
+  p.tet.max_volume = this->MaxVolume;
+  p.keep_boundary = static_cast<biomesh::Toggle>(this->KeepBoundary);
+  p.interior_edge_factor = this->InteriorEdgeFactor;
+  p.tet.interior_lattice = this->InteriorLattice;
+  p.tet.lattice_spacing = this->LatticeSpacing;
+  p.tet.lattice_clearance = this->LatticeClearance;
+  p.tet.time_limit = this->TimeLimit;
+  p.tet.extra_points = this->ExtraPoints;
+  for (size_t e = 0; e + 4 < this->Electrodes.size(); e += 5)
+    p.tet.electrodes.push_back({ this->Electrodes[e], this->Electrodes[e + 1],
+      this->Electrodes[e + 2], this->Electrodes[e + 3], this->Electrodes[e + 4] });
+  for (const auto& kv : this->MaterialSizes)
+    p.tet.size_per_material[kv.first] = kv.second;
+  p.tet.gradation = this->Gradation;
+  p.agreement = this->LabelAgreement;
+  p.improve = this->Improve;
+  p.improve_params.method = static_cast<biomesh::ImproveMethod>(this->ImproveMethod);
+  p.improve_params.iterations = this->ImproveIterations;
+  p.improve_params.surface_nodes =
+    this->SlideSurfaceNodes ? biomesh::SurfaceNodes::Slide : biomesh::SurfaceNodes::Fixed;
+  p.improve_params.crease_angle = this->CreaseAngle;
+  return p;
+}
+
+int vtkBioMeshLabelsToTets::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+  return 1;
+}
+
+int vtkBioMeshLabelsToTets::FillOutputPortInformation(int port, vtkInformation* info)
+{
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), port == 0 ? "vtkUnstructuredGrid" : "vtkTable");
+  return 1;
+}
+
+namespace
+{
+// The quality summaries as vtkBioMeshQuality's table.
+void summary_table(const std::vector<biomesh::MetricSummary>& summary, vtkTable* table)
+{
+  vtkNew<vtkStringArray> metric, material;
+  metric->SetName("Metric");
+  material->SetName("Material");
+  vtkNew<vtkIdTypeArray> cells;
+  cells->SetName("Cells");
+  vtkNew<vtkDoubleArray> lo, avg, hi;
+  lo->SetName("Minimum");
+  avg->SetName("Average");
+  hi->SetName("Maximum");
+  for (const auto& s : summary)
+  {
+    metric->InsertNextValue(s.metric);
+    material->InsertNextValue(s.all ? std::string("all") : std::to_string(s.material));
+    cells->InsertNextValue(s.cells);
+    lo->InsertNextValue(s.minimum);
+    avg->InsertNextValue(s.average);
+    hi->InsertNextValue(s.maximum);
+  }
+  table->Initialize();
+  if (summary.empty())
+    return;
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
+         metric.Get(), material.Get(), cells.Get(), lo.Get(), avg.Get(), hi.Get() })
+    table->AddColumn(a);
+}
+} // namespace
+
+int vtkBioMeshLabelsToTets::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
+  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
+  vtkTable* quality = vtkTable::GetData(outputVector, 1);
+  vtkTable* histogram = vtkTable::GetData(outputVector, 2);
+  vtkTable* report = vtkTable::GetData(outputVector, 3);
+  vtkTable* before = vtkTable::GetData(outputVector, 4);
+  *this->Report = biomesh::TetPipelineReport();
+  if (!image)
+  {
+    vtkErrorMacro("Labels to tets: the input is not an image");
+    return 0;
+  }
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+  array = biomesh::vtkconv::label_array(image, array, association);
+  const bool cellData = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  biomesh::TetPipelineParams p = this->MakeParams();
+  biomesh::vtkconv::image_direction(image, p.direction);
+  const biomesh::StageFn onStage = [this](const biomesh::PipelineStage& s)
+  {
+    std::ostringstream line;
+    for (const auto& c : s.counts)
+      line << " " << c.first << " " << c.second;
+    vtkLog(INFO, "labels to tets: " << s.name << " " << s.seconds << " s" << line.str());
+    if (this->OnStage)
+      this->OnStage(s.name, s.seconds, s.counts);
+  };
+  biomesh::VolumeMesh mesh;
+  std::string error;
+  try
+  {
+    if (!biomesh::vtkconv::with_label_view(
+          image, array, cellData,
+          [&](const auto& view)
+          {
+            mesh = biomesh::mesh_labels(
+              view, p, this->Report.get(), onStage, biomesh::vtkconv::progress_of(this, 0.0, 0.95));
+          },
+          error))
+    {
+      vtkErrorMacro("Labels to tets: " << error);
+      return 0;
+    }
+  }
+  catch (const std::exception& e)
+  {
+    vtkErrorMacro("Labels to tets: " << e.what());
+    return 0;
+  }
+  for (const std::string& w : this->Report->warnings)
+    vtkWarningMacro("Labels to tets: " << w);
+
+  vtkNew<vtkUnstructuredGrid> grid;
+  biomesh::vtkconv::volume_to_ugrid(mesh, grid);
+  // The quality tables (and per-cell metrics) as BioMesh Quality makes them.
+  vtkNew<vtkBioMeshQuality> q;
+  q->SetInputData(grid);
+  q->SetHistogramBins(this->HistogramBins);
+  q->Update();
+  output->ShallowCopy(this->QualityArrays ? q->GetOutput() : grid.Get());
+  quality->ShallowCopy(vtkTable::SafeDownCast(q->GetOutputDataObject(1)));
+  histogram->ShallowCopy(vtkTable::SafeDownCast(q->GetOutputDataObject(2)));
+  summary_table(this->Report->quality_before, before);
+
+  // Field data: agreement, volumes per material, the regions TetGen was given.
+  const biomesh::TetPipelineReport& r = *this->Report;
+  vtkFieldData* fd = output->GetFieldData();
+  if (r.has_agreement)
+  {
+    vtkNew<vtkDoubleArray> ag;
+    ag->SetName("LabelAgreement");
+    ag->InsertNextValue(r.agreement.fraction());
+    fd->AddArray(ag);
+  }
+  vtkNew<vtkIntArray> labels;
+  labels->SetName("MaterialLabels");
+  vtkNew<vtkDoubleArray> tetVolume, voxelVolume;
+  tetVolume->SetName("MaterialTetVolume");
+  voxelVolume->SetName("MaterialVoxelVolume");
+  for (const auto& kv : r.materials)
+  {
+    labels->InsertNextValue(kv.first);
+    tetVolume->InsertNextValue(kv.second.tet_volume);
+    voxelVolume->InsertNextValue(kv.second.voxel_volume);
+  }
+  fd->AddArray(labels);
+  fd->AddArray(tetVolume);
+  fd->AddArray(voxelVolume);
+  vtkNew<vtkIntArray> regions;
+  regions->SetName("RegionLabels");
+  for (const auto& reg : r.tetrahedralize.regions)
+    regions->InsertNextValue(reg.label);
+  fd->AddArray(regions);
+
+  // The report: one row per stage.
+  vtkNew<vtkStringArray> stage, counts;
+  stage->SetName("Stage");
+  counts->SetName("Counts");
+  vtkNew<vtkDoubleArray> seconds;
+  seconds->SetName("Seconds");
+  for (const auto& s : r.stages)
+  {
+    stage->InsertNextValue(s.name);
+    seconds->InsertNextValue(s.seconds);
+    std::ostringstream c;
+    for (const auto& kv : s.counts)
+      c << (c.tellp() > 0 ? ", " : "") << kv.first << " " << kv.second;
+    counts->InsertNextValue(c.str());
+  }
+  report->Initialize();
+  report->AddColumn(stage);
+  report->AddColumn(seconds);
+  report->AddColumn(counts);
+  this->UpdateProgress(1.0);
+  return 1;
+}
+
+void vtkBioMeshLabelsToTets::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
+  os << indent << "ResampleFactor: " << this->ResampleFactor << "\n";
+  os << indent << "Extraction: " << this->Extraction << "\n";
+  os << indent << "Fair: " << this->Fair << "\n";
+  os << indent << "Decimate: " << this->Decimate << "\n";
+  os << indent << "Remesh: " << this->Remesh << "\n";
+  os << indent << "KeepBoundary: " << this->KeepBoundary << "\n";
+  os << indent << "InteriorEdgeFactor: " << this->InteriorEdgeFactor << "\n";
+  os << indent << "Improve: " << this->Improve << "\n";
+}
