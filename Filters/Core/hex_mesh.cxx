@@ -190,26 +190,13 @@ void validate_hexes(const VolumeMesh& m)
 } // namespace
 
 // ---- hexes from labels ------------------------------------------------------------------
-VolumeMesh hex_from_labels(const LabelVolume& input, const HexFromLabelsParams& p,
-  HexFromLabelsReport* report, const ProgressFn& progress)
+namespace
 {
-  ProgressRange prog(progress);
-  validate(input);
-  if (input.voxel_count() == 0)
-    throw InvalidInputError("the label volume is empty");
-  if (p.resample < 1 || p.resample > 64)
-    throw InvalidInputError("the resample factor must be between 1 and 64");
-  LabelVolume resampled;
-  const LabelVolume* L = &input;
-  if (p.resample > 1)
-  {
-    ResampleParams rp;
-    rp.factor = p.resample;
-    rp.background = p.background;
-    resampled = resample_majority(input, rp);
-    L = &resampled;
-  }
-  prog(0.2);
+// One hex per kept voxel of L, grid corner (i, j, k) at low + (i, j, k) * L.spacing.
+VolumeMesh hexes_on_grid(const LabelVolume& grid, const std::array<double, 3>& low,
+  const HexFromLabelsParams& p, HexFromLabelsReport* report, const ProgressRange& prog)
+{
+  const LabelVolume* L = &grid;
   const auto& d = L->dims;
   auto kept = [&](int32_t l)
   {
@@ -279,9 +266,9 @@ VolumeMesh hex_from_labels(const LabelVolume& input, const HexFromLabelsParams& 
             if (!(bits[size_t(q >> 6)] >> (q & 63) & 1))
               continue;
             const int64_t n = node(q);
-            m.points[size_t(3 * n)] = L->origin[0] + h[0] * double(i);
-            m.points[size_t(3 * n + 1)] = L->origin[1] + h[1] * double(j);
-            m.points[size_t(3 * n + 2)] = L->origin[2] + h[2] * double(k);
+            m.points[size_t(3 * n)] = low[0] + h[0] * double(i);
+            m.points[size_t(3 * n + 1)] = low[1] + h[1] * double(j);
+            m.points[size_t(3 * n + 2)] = low[2] + h[2] * double(k);
           }
     });
   prog(0.7);
@@ -335,6 +322,39 @@ VolumeMesh hex_from_labels(const LabelVolume& input, const HexFromLabelsParams& 
   }
   return m;
 }
+} // namespace
+
+VolumeMesh hex_from_labels(const LabelVolume& input, const HexFromLabelsParams& p,
+  HexFromLabelsReport* report, const ProgressFn& progress)
+{
+  ProgressRange prog(progress);
+  validate(input);
+  if (input.voxel_count() == 0)
+    throw InvalidInputError("the label volume is empty");
+  if (p.resample < 1 || p.resample > 64)
+    throw InvalidInputError("the resample factor must be between 1 and 64");
+  LabelVolume resampled;
+  const LabelVolume* L = &input;
+  if (p.resample > 1)
+  {
+    ResampleParams rp;
+    rp.factor = p.resample;
+    rp.background = p.background;
+    resampled = resample_majority(input, rp);
+    L = &resampled;
+  }
+  prog(0.2);
+  // A voxel is the box of its spacing around its centre origin + index * spacing (LabelVolume),
+  // so the grid's corner 0 lies half a voxel below the centre of voxel 0. For a resampled grid
+  // (centre of block I at input origin + (F*I + (F-1)/2) * spacing, spacing F * spacing) that
+  // puts block I on input origin + (F*I - 1/2) * spacing to + (F*I + F - 1/2) * spacing: exactly
+  // the input voxels [F*I, F*I + F) it was voted from; the last, partial block is a full block
+  // like resample_majority's voxel there (and the stair-step surface of the tet route).
+  std::array<double, 3> low;
+  for (size_t a = 0; a < 3; ++a)
+    low[a] = L->origin[a] - 0.5 * L->spacing[a];
+  return hexes_on_grid(*L, low, p, report, prog);
+}
 
 VolumeMesh regular_hex_grid(
   const std::array<double, 3>& lo, const std::array<double, 3>& hi, double h, int32_t label)
@@ -359,12 +379,13 @@ VolumeMesh regular_hex_grid(
   LabelVolume v;
   v.dims = n;
   v.spacing = s;
-  v.origin = lo;
+  for (size_t a = 0; a < 3; ++a)
+    v.origin[a] = lo[a] + 0.5 * s[a]; // voxel centres; the corners start exactly at lo
   v.labels.assign(size_t(total), label);
   HexFromLabelsParams p;
   p.include_background = true;
   p.background = label;
-  return hex_from_labels(v, p);
+  return hexes_on_grid(v, lo, p, nullptr, ProgressRange(ProgressFn()));
 }
 
 SurfaceMesh bumpy_ellipsoid(const std::array<double, 3>& c, const std::array<double, 3>& r,

@@ -39,6 +39,10 @@ struct HexFromLabelsReport
 
 /// One hexahedron per (resampled) voxel of the kept labels, in VTK order, with nodes shared by
 /// every hex that touches them (conformal across materials), `material` = the voxel's label.
+/// Each hex is its voxel's box (spacing wide around the centre origin + index * spacing); with
+/// resampling by F, the hex of block I spans origin + (F*I - 1/2) * spacing to origin +
+/// (F*I + F - 1/2) * spacing per axis, exactly the input voxels it was voted from (the last,
+/// partial block at an upper border is a full block, as resample_majority places it).
 /// Memory: 64 bytes of connectivity + 4 of label per hex + 24 per node (about one node per
 /// hex in solid regions), plus one bit per grid corner while building.
 /// \throw InvalidInputError empty volume, nothing left to mesh, bad factor.

@@ -7,6 +7,9 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <sstream>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "errors.h"
@@ -130,6 +133,360 @@ TEST(HexFromLabels, ResampleKeepAndErrors)
   EXPECT_THROW(hex_from_labels(test::make_volume(4, 4, 4, 0)), InvalidInputError);
   // Deterministic.
   EXPECT_EQ(hex_from_labels(v, p).cells, m.cells);
+}
+
+// ---- placement of the (resampled) hexes ----------------------------------------------------
+// Voxel (i,j,k) of a LabelVolume is the box of size `spacing` around origin + (i,j,k)*spacing.
+// With resample factor F, block b along an axis is voted from input voxels [F*b, F*b + F) and
+// covers origin + (F*b - 1/2)*spacing to origin + (F*b + F - 1/2)*spacing: a full F-voxel
+// block at the upper border too, where it was voted from fewer voxels (resample_majority puts
+// that block's centre and spacing there, and the stair-step surface of the tet route uses it).
+namespace
+{
+struct Box
+{
+  std::array<double, 3> lo, hi;
+};
+
+Box vote_block(const LabelVolume& v, int f, const std::array<int64_t, 3>& b)
+{
+  Box r;
+  for (size_t a = 0; a < 3; ++a)
+  {
+    r.lo[a] = v.origin[a] + (double(f * b[a]) - 0.5) * v.spacing[a];
+    r.hi[a] = v.origin[a] + (double(f * b[a] + f) - 0.5) * v.spacing[a];
+  }
+  return r;
+}
+
+std::string box_text(const Box& b)
+{
+  std::ostringstream s;
+  s << "[" << b.lo[0] << ", " << b.hi[0] << "] x [" << b.lo[1] << ", " << b.hi[1] << "] x ["
+    << b.lo[2] << ", " << b.hi[2] << "]";
+  return s.str();
+}
+
+bool close_to(double a, double b)
+{
+  return std::abs(a - b) <= 1e-9 * (1.0 + std::abs(a) + std::abs(b));
+}
+
+// Hexes of hex_from_labels(v) at factor f against the majority vote: every hex is exactly the
+// box of one block (its 8 corners in VTK order) and carries resample_majority's label of that
+// block, and every block with a kept label has exactly one hex. So the union of the hexes of
+// each label is exactly the union of that label's vote blocks.
+void expect_hexes_are_vote_blocks(
+  const LabelVolume& v, int f, bool includeBackground, const std::string& what)
+{
+  SCOPED_TRACE(what + ", factor " + std::to_string(f) +
+               (includeBackground ? ", background meshed" : ", background not meshed"));
+  HexFromLabelsParams p;
+  p.resample = f;
+  p.include_background = includeBackground;
+  HexFromLabelsReport rep;
+  const VolumeMesh m = hex_from_labels(v, p, &rep);
+  ResampleParams rp;
+  rp.factor = f;
+  rp.background = p.background;
+  const LabelVolume R = resample_majority(v, rp);
+  ASSERT_GT(m.cell_count(), 0);
+  for (size_t a = 0; a < 3; ++a)
+  {
+    ASSERT_EQ(R.dims[a], (v.dims[a] + f - 1) / f);
+    EXPECT_EQ(rep.dims[a], R.dims[a]);
+    EXPECT_DOUBLE_EQ(rep.spacing[a], f * v.spacing[a]);
+    // resample_majority's own geometry says the same: block 0 is centred in its box.
+    const Box b0 = vote_block(v, f, { 0, 0, 0 });
+    EXPECT_NEAR(R.origin[a], 0.5 * (b0.lo[a] + b0.hi[a]), 1e-12 * (1 + std::abs(R.origin[a])));
+  }
+  const int corner[8][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 1, 1, 0 }, { 0, 1, 0 }, { 0, 0, 1 },
+    { 1, 0, 1 }, { 1, 1, 1 }, { 0, 1, 1 } };
+  std::vector<int64_t> hexOfBlock(size_t(R.voxel_count()), -1);
+  int64_t notBox = 0, misplaced = 0, wrongLabel = 0, twice = 0, missing = 0;
+  std::string first;
+  auto note = [&](const std::string& s)
+  {
+    if (first.empty())
+      first = s;
+  };
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+  {
+    double q[8][3];
+    hex_points(m, c, q);
+    Box h{ { q[0][0], q[0][1], q[0][2] }, { q[6][0], q[6][1], q[6][2] } };
+    bool box = true;
+    for (int k = 0; k < 8; ++k)
+      for (size_t a = 0; a < 3; ++a)
+        box = box && q[k][a] == (corner[k][a] ? h.hi[a] : h.lo[a]);
+    if (!box)
+    {
+      ++notBox;
+      note("hex " + std::to_string(c) + " is not an axis-aligned box in VTK order");
+      continue;
+    }
+    // The block whose centre is nearest the hex's centre.
+    std::array<int64_t, 3> b{};
+    bool inside = true;
+    for (size_t a = 0; a < 3; ++a)
+    {
+      const double centre = 0.5 * (h.lo[a] + h.hi[a]);
+      b[a] = int64_t(std::floor(((centre - v.origin[a]) / v.spacing[a] + 0.5) / f));
+      inside = inside && b[a] >= 0 && b[a] < R.dims[a];
+    }
+    const Box want = vote_block(v, f, b);
+    bool placed = inside;
+    for (size_t a = 0; a < 3; ++a)
+      placed = placed && close_to(h.lo[a], want.lo[a]) && close_to(h.hi[a], want.hi[a]);
+    if (!placed)
+    {
+      ++misplaced;
+      note("hex " + std::to_string(c) + " (label " + std::to_string(m.material[size_t(c)]) +
+           ") covers " + box_text(h) + ", nearest vote block (" + std::to_string(b[0]) + ", " +
+           std::to_string(b[1]) + ", " + std::to_string(b[2]) + ") covers " + box_text(want));
+      continue;
+    }
+    const int64_t idx = R.index(b[0], b[1], b[2]);
+    if (hexOfBlock[size_t(idx)] >= 0)
+    {
+      ++twice;
+      note("two hexes on vote block " + std::to_string(idx));
+      continue;
+    }
+    hexOfBlock[size_t(idx)] = c;
+    if (m.material[size_t(c)] != R.labels[size_t(idx)])
+    {
+      ++wrongLabel;
+      note("hex " + std::to_string(c) + " on " + box_text(h) + " has label " +
+           std::to_string(m.material[size_t(c)]) + ", the majority vote " +
+           std::to_string(R.labels[size_t(idx)]));
+    }
+  }
+  for (int64_t i = 0; i < R.voxel_count(); ++i)
+    if (hexOfBlock[size_t(i)] < 0 && (includeBackground || R.labels[size_t(i)] != p.background))
+    {
+      ++missing;
+      note("vote block " + std::to_string(i) + " of label " + std::to_string(R.labels[size_t(i)]) +
+           " has no hex");
+    }
+  EXPECT_EQ(notBox, 0) << first;
+  EXPECT_EQ(misplaced, 0) << misplaced << " of " << m.cell_count() << " hexes; first: " << first;
+  EXPECT_EQ(wrongLabel, 0) << first;
+  EXPECT_EQ(twice, 0) << first;
+  EXPECT_EQ(missing, 0) << first;
+}
+
+// Faces between two labels (unmeshed space counts as the background) as (centre, low label,
+// high label): of the hexes, and of the stair-step surface (quads) of the tet route.
+using FaceSet = std::multiset<std::tuple<double, double, double, int32_t, int32_t>>;
+FaceSet hex_interfaces(const VolumeMesh& m, int32_t bg)
+{
+  std::map<std::array<int64_t, 4>, std::vector<int64_t>> faces;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    for (int f = 0; f < 6; ++f)
+    {
+      std::array<int64_t, 4> k;
+      for (int i = 0; i < 4; ++i)
+        k[size_t(i)] = m.cells[size_t(8 * c + kFace[f][i])];
+      std::sort(k.begin(), k.end());
+      faces[k].push_back(c);
+    }
+  FaceSet out;
+  for (const auto& kv : faces)
+  {
+    const int32_t a = m.material[size_t(kv.second[0])];
+    const int32_t b = kv.second.size() > 1 ? m.material[size_t(kv.second[1])] : bg;
+    if (a == b)
+      continue;
+    double x[3] = { 0, 0, 0 };
+    for (int64_t n : kv.first)
+      for (int d = 0; d < 3; ++d)
+        x[d] += 0.25 * m.points[size_t(3 * n + d)];
+    out.emplace(quantize(x[0]), quantize(x[1]), quantize(x[2]), std::min(a, b), std::max(a, b));
+  }
+  return out;
+}
+
+FaceSet surface_faces(const SurfaceMesh& s)
+{
+  FaceSet out;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    double x[3] = { 0, 0, 0 };
+    for (int i = 0; i < s.verts_per_face; ++i)
+      for (int d = 0; d < 3; ++d)
+        x[d] +=
+          s.points[size_t(3 * s.faces[size_t(s.verts_per_face * f + i)] + d)] / s.verts_per_face;
+    out.emplace(quantize(x[0]), quantize(x[1]), quantize(x[2]), s.materials[size_t(2 * f)],
+      s.materials[size_t(2 * f + 1)]);
+  }
+  return out;
+}
+
+void expect_hexes_match_stair_step(const LabelVolume& v, int f, const std::string& what)
+{
+  SCOPED_TRACE(what + ", factor " + std::to_string(f));
+  HexFromLabelsParams p;
+  p.resample = f;
+  StairStepParams sp;
+  sp.resample = f;
+  sp.triangles = false;
+  const FaceSet hex = hex_interfaces(hex_from_labels(v, p), p.background);
+  const FaceSet tet = surface_faces(stair_step_surface(v, sp));
+  EXPECT_GT(tet.size(), 0u);
+  int64_t common = 0;
+  for (const auto& t : tet)
+    common += int64_t(hex.count(t) > 0);
+  EXPECT_EQ(hex.size(), tet.size());
+  EXPECT_EQ(common, int64_t(tet.size())) << "interface faces of the hexes that the stair-step "
+                                            "surface of the same vote has too";
+  EXPECT_TRUE(hex == tet);
+}
+
+// 17 x 19 x 13 voxels (a partial block at every upper border for factors 2 and 3), spacing
+// (0.7, 1.3, 2.1), origin (-3.2, 5.1, 0.4): label 1 on the 3 x 5 x 2 voxels [5,8) x [3,8) x
+// [7,9), label 2 on [14,17) x [16,19) x [12,13) (it reaches the last, partial blocks).
+LabelVolume asymmetric_boxes()
+{
+  LabelVolume v = make_volume(17, 19, 13, 0, { 0.7, 1.3, 2.1 }, { -3.2, 5.1, 0.4 });
+  for (int k = 7; k < 9; ++k)
+    for (int j = 3; j < 8; ++j)
+      for (int i = 5; i < 8; ++i)
+        set(v, i, j, k, 1);
+  for (int k = 12; k < 13; ++k)
+    for (int j = 16; j < 19; ++j)
+      for (int i = 14; i < 17; ++i)
+        set(v, i, j, k, 2);
+  return v;
+}
+
+// Random labels 0..3 on 14 x 11 x 9 voxels with anisotropic spacing and an origin off zero.
+LabelVolume random_anisotropic(uint32_t seed)
+{
+  LabelVolume v = make_volume(14, 11, 9, 0, { 0.7, 1.3, 2.1 }, { -3.2, 5.1, 0.4 });
+  uint32_t s = seed * 2654435761u + 1u;
+  for (auto& l : v.labels)
+  {
+    s = s * 1664525u + 1013904223u;
+    l = int32_t((s >> 16) % 4u);
+  }
+  return v;
+}
+
+// Bounds of the hexes of one label.
+Box label_bounds(const VolumeMesh& m, int32_t label)
+{
+  Box b{ { 1e300, 1e300, 1e300 }, { -1e300, -1e300, -1e300 } };
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    if (m.material[size_t(c)] == label)
+      for (int k = 0; k < 8; ++k)
+        for (size_t a = 0; a < 3; ++a)
+        {
+          const double x = m.points[size_t(3 * m.cells[size_t(8 * c + k)] + a)];
+          b.lo[a] = std::min(b.lo[a], x);
+          b.hi[a] = std::max(b.hi[a], x);
+        }
+  return b;
+}
+} // namespace
+
+TEST(HexFromLabels, Issue24TwoVoxelCubeAtResampleTwo)
+{
+  // Label 1 on voxels 10-11 of a 24^3 volume (origin 0, spacing 1) spans 9.5 to 11.5 on every
+  // axis; at factor 2 it is one vote block and one hex, at factor 1 eight hexes.
+  LabelVolume v = make_volume(24, 24, 24);
+  for (int k = 10; k < 12; ++k)
+    for (int j = 10; j < 12; ++j)
+      for (int i = 10; i < 12; ++i)
+        set(v, i, j, k, 1);
+  for (int f : { 1, 2 })
+  {
+    HexFromLabelsParams p;
+    p.resample = f;
+    const VolumeMesh m = hex_from_labels(v, p);
+    EXPECT_EQ(m.cell_count(), f == 1 ? 8 : 1);
+    const Box b = label_bounds(m, 1);
+    for (size_t a = 0; a < 3; ++a)
+    {
+      EXPECT_DOUBLE_EQ(b.lo[a], 9.5) << "factor " << f << " axis " << a;
+      EXPECT_DOUBLE_EQ(b.hi[a], 11.5) << "factor " << f << " axis " << a;
+    }
+  }
+}
+
+TEST(HexFromLabels, ResampledHexesAreTheVoteBlocksOfAsymmetricBoxes)
+{
+  const LabelVolume v = asymmetric_boxes();
+  for (int f : { 2, 3 })
+    for (bool bg : { false, true })
+      expect_hexes_are_vote_blocks(v, f, bg, "3x5x2 box at an odd offset, anisotropic");
+  // By hand at factor 2: label 1 fills half of the blocks x 3, y 2-3, z 3-4 (a tie, which the
+  // label wins over the background) and less of any other block.
+  HexFromLabelsParams p;
+  p.resample = 2;
+  const VolumeMesh m = hex_from_labels(v, p);
+  const Box b = label_bounds(m, 1);
+  const Box want{ { -3.2 + 5.5 * 0.7, 5.1 + 3.5 * 1.3, 0.4 + 5.5 * 2.1 },
+    { -3.2 + 7.5 * 0.7, 5.1 + 7.5 * 1.3, 0.4 + 9.5 * 2.1 } };
+  for (size_t a = 0; a < 3; ++a)
+  {
+    EXPECT_NEAR(b.lo[a], want.lo[a], 1e-12) << "axis " << a;
+    EXPECT_NEAR(b.hi[a], want.hi[a], 1e-12) << "axis " << a;
+  }
+  int64_t ones = 0;
+  for (int32_t l : m.material)
+    ones += l == 1;
+  EXPECT_EQ(ones, 1 * 2 * 2);
+  // Label 2 ends in the last, partial blocks (x 8, y 9, z 6: one voxel each), which cover a
+  // full block like resample_majority's voxel there.
+  const Box b2 = label_bounds(m, 2);
+  EXPECT_NEAR(b2.lo[0], -3.2 + 13.5 * 0.7, 1e-12);
+  EXPECT_NEAR(b2.hi[0], -3.2 + 17.5 * 0.7, 1e-12);
+  EXPECT_NEAR(b2.hi[1], 5.1 + 19.5 * 1.3, 1e-12);
+  EXPECT_NEAR(b2.hi[2], 0.4 + 13.5 * 2.1, 1e-12);
+}
+
+TEST(HexFromLabels, ResampledHexesAreTheVoteBlocksOfRandomLabels)
+{
+  for (uint32_t seed : { 1u, 2u, 3u })
+    for (int f : { 2, 3 })
+      for (bool bg : { false, true })
+        expect_hexes_are_vote_blocks(
+          random_anisotropic(seed), f, bg, "random labels, seed " + std::to_string(seed));
+  // A cubic random volume with unit spacing and a partial block of one voxel at factor 3.
+  expect_hexes_are_vote_blocks(test::random_volume(13, 3, 7), 3, false, "random 13^3");
+}
+
+TEST(HexFromLabels, FactorOneIsOneHexPerVoxelOnTheVoxelsBox)
+{
+  // Factor 1: no vote, one hex per kept voxel on exactly that voxel's box, its own label.
+  expect_hexes_are_vote_blocks(asymmetric_boxes(), 1, false, "3x5x2 box at an odd offset");
+  expect_hexes_are_vote_blocks(random_anisotropic(4), 1, false, "random labels");
+  expect_hexes_are_vote_blocks(random_anisotropic(5), 1, true, "random labels");
+}
+
+TEST(HexFromLabels, HexInterfacesAreTheStairStepSurfaceOfTheSameVote)
+{
+  // The tet route meshes the stair-step surface of the same majority vote: the faces between
+  // labels of the hexes must be exactly its faces, at every factor.
+  for (int f : { 1, 2, 3 })
+  {
+    expect_hexes_match_stair_step(asymmetric_boxes(), f, "3x5x2 box at an odd offset");
+    expect_hexes_match_stair_step(random_anisotropic(7), f, "random labels");
+  }
+}
+
+TEST(RegularHexGrid, SpansTheBoxExactly)
+{
+  const VolumeMesh g = regular_hex_grid({ -1.3, 2.0, 0.25 }, { 2.1, 5.5, 1.0 }, 0.4, 3);
+  const Box b = label_bounds(g, 3);
+  const Box want{ { -1.3, 2.0, 0.25 }, { 2.1, 5.5, 1.0 } };
+  for (size_t a = 0; a < 3; ++a)
+  {
+    EXPECT_NEAR(b.lo[a], want.lo[a], 1e-12);
+    EXPECT_NEAR(b.hi[a], want.hi[a], 1e-12);
+  }
+  EXPECT_EQ(g.cell_count(), 9 * 9 * 2);
 }
 
 TEST(HexVolume, ExactForTrilinear)
