@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "errors.h"
@@ -218,31 +219,84 @@ int64_t keep_small_bubbles(const SurfaceMesh& in, const SurfaceFeatures& F, Surf
   return kept;
 }
 
-// Faces at edges of `out` whose wedges are below the floor and thinner than in the input
-// (`inRatio`, the input's ratios on the same edges).
-std::vector<int64_t> thin_wedge_faces(const EdgeFans& fans, const SurfaceMesh& out,
-  const std::vector<double>& inRatio, const WedgeFloor& floor, int64_t* edges = nullptr)
+// The material wedges of `out` while its vertices are put back or smoothed again: every edge's
+// ratio (fan_wedge_ratio) is computed once, then only at the edges of faces around the vertices
+// that moved. An edge counts as thin when its ratio is below 1 and below the input's there
+// (`inPoints`: what the input already had is not the fairing's doing).
+class WedgeWatch
 {
-  const std::vector<double> r = fans.ratios(out, out.points.data(), floor);
-  std::vector<int64_t> faces;
-  int64_t n = 0;
-  for (int64_t e = 0; e < fans.edge_count(); ++e)
-    if (r[size_t(e)] < 1.0 && r[size_t(e)] < inRatio[size_t(e)])
+public:
+  WedgeWatch(const SurfaceMesh& out, const double* inPoints, const SurfaceFeatures& F,
+    const WedgeFloor& floor)
+    : Fans(out)
+    , Out(out)
+    , In(inPoints)
+    , F(F)
+    , Floor(floor)
+  {
+    Ratio = Fans.ratios(out, out.points.data(), floor);
+    InRatio.assign(Ratio.size(), std::numeric_limits<double>::quiet_NaN());
+    FaceEdges.assign(size_t(3 * out.face_count()), -1);
+    std::vector<int> used(size_t(out.face_count()), 0);
+    for (int64_t e = 0; e < Fans.edge_count(); ++e)
+      for (const int64_t* f = Fans.faces_begin(e); f != Fans.faces_end(e); ++f)
+        FaceEdges[size_t(3 * *f + used[size_t(*f)]++)] = e;
+  }
+
+  // The vertices in `moved` changed place: their faces' edges are measured again.
+  void moved(const std::vector<int64_t>& verts)
+  {
+    std::vector<int64_t> edges;
+    for (int64_t v : verts)
+      for (int64_t k = F.vertex_face_offsets[size_t(v)]; k < F.vertex_face_offsets[size_t(v + 1)];
+           ++k)
+        for (int i = 0; i < 3; ++i)
+          edges.push_back(FaceEdges[size_t(3 * F.vertex_faces[size_t(k)] + i)]);
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (int64_t e : edges)
+      if (e >= 0)
+        Ratio[size_t(e)] = Fans.ratio(e, Out, Out.points.data(), Floor);
+  }
+
+  // Faces at thin edges (sorted, unique); `edges` gets how many edges are thin.
+  std::vector<int64_t> thin_faces(int64_t* edges = nullptr)
+  {
+    std::vector<int64_t> faces;
+    int64_t n = 0;
+    for (int64_t e = 0; e < Fans.edge_count(); ++e)
     {
-      ++n;
-      faces.insert(faces.end(), fans.faces_begin(e), fans.faces_end(e));
+      if (!(Ratio[size_t(e)] < 1.0))
+        continue;
+      double& in = InRatio[size_t(e)];
+      if (std::isnan(in))
+        in = Fans.ratio(e, Out, In, Floor);
+      if (Ratio[size_t(e)] < in)
+      {
+        ++n;
+        faces.insert(faces.end(), Fans.faces_begin(e), Fans.faces_end(e));
+      }
     }
-  if (edges)
-    *edges = n;
-  std::sort(faces.begin(), faces.end());
-  faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
-  return faces;
-}
+    if (edges)
+      *edges = n;
+    std::sort(faces.begin(), faces.end());
+    faces.erase(std::unique(faces.begin(), faces.end()), faces.end());
+    return faces;
+  }
+
+private:
+  EdgeFans Fans;
+  const SurfaceMesh& Out;
+  const double* In;
+  const SurfaceFeatures& F;
+  WedgeFloor Floor;
+  std::vector<double> Ratio, InRatio;
+  std::vector<int64_t> FaceEdges;
+};
 
 int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
   const std::vector<uint8_t>& movable, const std::vector<uint8_t>& reverted,
-  const std::vector<char>& preexisting, const EdgeFans& fans, const std::vector<double>& inRatio,
-  const WedgeFloor& floor, SurfaceMesh& out)
+  const std::vector<char>& preexisting, WedgeWatch& wedges, SurfaceMesh& out)
 {
   std::vector<int64_t> rv;
   for (int64_t v = 0; v < in.point_count(); ++v)
@@ -293,7 +347,8 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
       out.points.swap(next);
     }
     const auto hits = new_intersections(out, query, preexisting);
-    const auto thin = thin_wedge_faces(fans, out, inRatio, floor);
+    wedges.moved(rv);
+    const auto thin = wedges.thin_faces();
     if (hits.empty() && thin.empty())
     {
       int64_t kept = 0;
@@ -504,13 +559,12 @@ SurfaceMesh fair(
     }
     // Material wedges: the input's own ratios discount what it already had (a stair-step
     // surface has 90 degrees or more everywhere).
-    const EdgeFans fans(out);
-    const std::vector<double> inRatio = fans.ratios(out, in.points.data(), p.wedge);
+    WedgeWatch wedges(out, in.points.data(), F, p.wedge);
     for (int round = 0; round < 12; ++round)
     {
       const auto hits = round == 0 ? firstHits : new_intersections(out, {}, preexisting);
       int64_t thinEdges = 0;
-      const auto thin = thin_wedge_faces(fans, out, inRatio, p.wedge, &thinEdges);
+      const auto thin = wedges.thin_faces(&thinEdges);
       if (round == 0 && report)
         report->thin_wedge_edges = thinEdges;
       if (hits.empty() && thin.empty())
@@ -543,11 +597,12 @@ SurfaceMesh fair(
           in.points.begin() + 3 * v, in.points.begin() + 3 * v + 3, out.points.begin() + 3 * v);
         reverted[size_t(v)] = 1;
       }
+      wedges.moved(verts);
       if (report)
         report->reverted_rounds = round + 1;
     }
     const int64_t resmoothed =
-      resmooth_reverted(in, F, movable, reverted, preexisting, fans, inRatio, p.wedge, out);
+      resmooth_reverted(in, F, movable, reverted, preexisting, wedges, out);
     if (report)
     {
       report->reverted_vertices = int64_t(std::count(reverted.begin(), reverted.end(), uint8_t(1)));
