@@ -227,13 +227,33 @@ class WedgeWatch
 {
 public:
   WedgeWatch(const SurfaceMesh& out, const double* inPoints, const SurfaceFeatures& F,
-    const WedgeFloor& floor)
-    : Fans(out)
+    const WedgeFloor& floor, double minChord)
+    : Fans(F.edges, F.edge_face_offsets, F.edge_faces)
     , Out(out)
     , In(inPoints)
     , F(F)
     , Floor(floor)
   {
+    // Chords: sheet edges between two feature vertices (a narrow strip of sheet between two
+    // junction curves, a curve's end at a corner). Decimation cannot remove them (they would
+    // merge two curves), so fairing must not squeeze them: on the real liver two 0|127|255
+    // curves along the vessel's exit came within 3e-4 voxel of each other, and the needles
+    // between them were the mesh's worst tets (0.05 degrees).
+    for (int64_t e = 0; e < int64_t(F.edges.size()); ++e)
+    {
+      const int64_t a = F.edges[size_t(e)][0], b = F.edges[size_t(e)][1];
+      if (F.edge_is_feature[size_t(e)] || F.kind[size_t(a)] == VertexKind::Sheet ||
+          F.kind[size_t(b)] == VertexKind::Sheet)
+        continue;
+      double l2 = 0;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double d = inPoints[3 * a + k] - inPoints[3 * b + k];
+        l2 += d * d;
+      }
+      Chords.push_back({ a, b });
+      ChordMin2.push_back(minChord * minChord * l2);
+    }
     Ratio = Fans.ratios(out, out.points.data(), floor);
     InRatio.assign(Ratio.size(), std::numeric_limits<double>::quiet_NaN());
     FaceEdges.assign(size_t(3 * out.face_count()), -1);
@@ -284,8 +304,29 @@ public:
     return faces;
   }
 
+  // Endpoints of chords shorter than the minimum fraction of their input length.
+  std::vector<int64_t> short_chord_vertices() const
+  {
+    std::vector<int64_t> v;
+    for (size_t c = 0; c < Chords.size(); ++c)
+    {
+      const int64_t a = Chords[c][0], b = Chords[c][1];
+      double l2 = 0;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double d = Out.points[size_t(3 * a + k)] - Out.points[size_t(3 * b + k)];
+        l2 += d * d;
+      }
+      if (l2 < ChordMin2[c])
+        v.insert(v.end(), { a, b });
+    }
+    return v;
+  }
+
 private:
   EdgeFans Fans;
+  std::vector<std::array<int64_t, 2>> Chords;
+  std::vector<double> ChordMin2;
   const SurfaceMesh& Out;
   const double* In;
   const SurfaceFeatures& F;
@@ -349,7 +390,10 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
     const auto hits = new_intersections(out, query, preexisting);
     wedges.moved(rv);
     const auto thin = wedges.thin_faces();
-    if (hits.empty() && thin.empty())
+    const auto chords = wedges.short_chord_vertices();
+    for (int64_t v : chords)
+      held[size_t(v)] = 1;
+    if (hits.empty() && thin.empty() && chords.empty())
     {
       int64_t kept = 0;
       for (int64_t v : rv)
@@ -559,17 +603,20 @@ SurfaceMesh fair(
     }
     // Material wedges: the input's own ratios discount what it already had (a stair-step
     // surface has 90 degrees or more everywhere).
-    WedgeWatch wedges(out, in.points.data(), F, p.wedge);
+    WedgeWatch wedges(out, in.points.data(), F, p.wedge, p.min_chord);
     for (int round = 0; round < 12; ++round)
     {
       const auto hits = round == 0 ? firstHits : new_intersections(out, {}, preexisting);
       int64_t thinEdges = 0;
       const auto thin = wedges.thin_faces(&thinEdges);
+      std::vector<int64_t> verts = wedges.short_chord_vertices();
       if (round == 0 && report)
+      {
         report->thin_wedge_edges = thinEdges;
-      if (hits.empty() && thin.empty())
+        report->short_chords = int64_t(verts.size() / 2);
+      }
+      if (hits.empty() && thin.empty() && verts.empty())
         break;
-      std::vector<int64_t> verts;
       for (const auto& h : hits)
         for (int64_t f : { h.first, h.second })
           for (int i = 0; i < 3; ++i)

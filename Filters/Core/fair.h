@@ -47,6 +47,11 @@ struct FairParams
   /// fails on (the real liver's 2-voxel label 84 ended at 0.66 degrees), and a material wedge
   /// bounds the dihedral angles of the tets in it. Default: WedgeFloor's 20 / 1 degrees.
   WedgeFloor wedge;
+  /// With prevent_intersections: the same undoing for the ends of chords (sheet edges between
+  /// two junction-curve or corner vertices, which decimation cannot remove) that smoothing
+  /// shortened below this fraction of their input length. Two junction curves one voxel apart
+  /// otherwise slide together into needles (the real liver: 3e-4 voxel). Default 0.25.
+  double min_chord = 0.25;
 };
 
 /// What fair() did.
@@ -55,6 +60,7 @@ struct FairReport
   int64_t sheet_vertices = 0, curve_vertices = 0, corners = 0, pinned = 0;
   int64_t reverted_vertices = 0; ///< moves undone to avoid intersections and thin wedges
   int64_t thin_wedge_edges = 0; ///< edges whose wedges the smoothing made too thin (before undoing)
+  int64_t short_chords = 0;     ///< chords it squeezed below min_chord (before undoing)
   int reverted_rounds = 0;
   int64_t resmoothed_vertices = 0; ///< of those, smoothed again by plain averaging (no fold)
   int64_t ear_flips = 0;           ///< chords flipped so that no triangle has two curve edges

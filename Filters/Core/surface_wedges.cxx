@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "errors.h"
 #include "parallel.h"
@@ -158,6 +159,16 @@ EdgeFans::EdgeFans(const SurfaceMesh& s)
   }
   if (!uses.empty())
     Offsets.push_back(int64_t(Faces.size()));
+}
+
+EdgeFans::EdgeFans(std::vector<std::array<int64_t, 2>> edges, std::vector<int64_t> offsets,
+  std::vector<int64_t> faces)
+  : Edges(std::move(edges))
+  , Offsets(std::move(offsets))
+  , Faces(std::move(faces))
+{
+  if (Offsets.size() != Edges.size() + 1)
+    throw InvalidInputError("edge fans: one offset per edge and one more are needed");
 }
 
 int EdgeFans::fill(

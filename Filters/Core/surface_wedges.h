@@ -57,6 +57,9 @@ class EdgeFans
 {
 public:
   explicit EdgeFans(const SurfaceMesh& s);
+  /// From edges (a < b, sorted) with their faces in CSR form, e.g. SurfaceFeatures' own.
+  EdgeFans(std::vector<std::array<int64_t, 2>> edges, std::vector<int64_t> offsets,
+    std::vector<int64_t> faces);
 
   int64_t edge_count() const { return int64_t(Edges.size()); }
   const std::vector<std::array<int64_t, 2>>& edges() const { return Edges; }

@@ -11,6 +11,7 @@
 #include "quadric_decimation.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
+#include "surface_features.h"
 #include "surface_wedges.h"
 #include "test_helpers.h"
 
@@ -71,6 +72,24 @@ LabelVolume thin_layer(int thick, int height)
         test::set(v, i, j, k, l);
       }
   return v;
+}
+// The shortest chord (sheet edge between two feature vertices) of `out` as a fraction of its
+// length in `in` (same connectivity).
+double shortest_chord_fraction(const SurfaceMesh& in, const SurfaceMesh& out)
+{
+  const SurfaceFeatures F = classify_surface(out);
+  double worst = 1e300;
+  for (size_t e = 0; e < F.edges.size(); ++e)
+  {
+    const int64_t a = F.edges[e][0], b = F.edges[e][1];
+    if (F.edge_is_feature[e] || F.kind[size_t(a)] == VertexKind::Sheet ||
+        F.kind[size_t(b)] == VertexKind::Sheet)
+      continue;
+    auto len = [&](const SurfaceMesh& s)
+    { return geom::norm(geom::sub(test::surface_point(s, a), test::surface_point(s, b))); };
+    worst = std::min(worst, len(out) / len(in));
+  }
+  return worst;
 }
 } // namespace
 
@@ -168,6 +187,7 @@ TEST(SurfaceWedges, FairingAndDecimationKeepTheFloorOnThinLayers)
       EXPECT_GE(fans.smallest_material_wedge(faired, faired.points.data(), 0),
         fp.wedge.material_deg - 1e-9);
       EXPECT_TRUE(check_surface(faired).tetgen_ready());
+      EXPECT_GE(shortest_chord_fraction(s, faired), fp.min_chord - 1e-12);
       DecimateParams dp;
       dp.target_reduction = 0.8;
       DecimateReport dr;
@@ -184,7 +204,7 @@ TEST(SurfaceWedges, FairingKeepsSmallBlobsAtInterfacesOpen)
 {
   // Without the floor, fairing folds the smallest blobs; with it, no wedge ends below the floor
   // and the surface stays TetGen-ready, for every blob size.
-  int folded = 0;
+  int folded = 0, squeezed = 0;
   for (const auto& d : std::vector<std::array<int, 3>>{
          { 1, 1, 1 }, { 1, 2, 1 }, { 2, 1, 1 }, { 1, 1, 3 }, { 2, 2, 2 } })
   {
@@ -198,12 +218,17 @@ TEST(SurfaceWedges, FairingKeepsSmallBlobsAtInterfacesOpen)
     EXPECT_GE(
       fans.smallest_material_wedge(faired, faired.points.data(), 0), fp.wedge.material_deg - 1e-9);
     EXPECT_TRUE(check_surface(faired).tetgen_ready());
+    // Junction curves one voxel apart do not slide together.
+    EXPECT_GE(shortest_chord_fraction(s, faired), fp.min_chord - 1e-12);
     FairParams loose;
     loose.wedge.material_deg = 0;
     loose.wedge.background_deg = 0;
+    loose.min_chord = 0;
     const SurfaceMesh f2 = fair(s, loose);
     const EdgeFans f2fans(f2);
     folded += f2fans.smallest_material_wedge(f2, f2.points.data(), 0) < fp.wedge.material_deg;
+    squeezed += shortest_chord_fraction(s, f2) < fp.min_chord;
   }
   EXPECT_GT(folded, 0) << "no blob came below the floor without it: the fixture tests nothing";
+  EXPECT_GT(squeezed, 0) << "no chord was squeezed without the bound: the fixture tests nothing";
 }
