@@ -271,7 +271,8 @@ struct Report
   std::vector<std::pair<std::string, std::string>> notes;
   // per material: label -> (tet volume, surface-enclosed volume, tets)
   std::map<int, std::array<double, 3>> materials;
-  double agreement = -1; // fraction of voxel centres in a tet of their label
+  std::map<int, int64_t> materialVoxels; // per label: voxels of the (resampled) grid, when known
+  double agreement = -1;                 // fraction of voxel centres in a tet of their label
 
   // CPU seconds of stage i: since the previous stage was recorded (the first: since start).
   double stage_cpu(size_t i) const { return stages[i].cpu_at - (i ? stages[i - 1].cpu_at : 0.0); }
@@ -320,6 +321,8 @@ struct Report
           .value("tets", (long long)m.second[2])
           .value("tet_volume", m.second[0])
           .value("voxel_volume", m.second[1])
+          .value(
+            "voxels", (long long)(materialVoxels.count(m.first) ? materialVoxels.at(m.first) : -1))
           .value("relative_difference",
             m.second[1] != 0 ? (m.second[0] - m.second[1]) / m.second[1] : 0.0)
           .end_object();
@@ -863,7 +866,11 @@ int cmd_tet(const Args& a)
     rep.materials[kv.first] = { kv.second.tet_volume, kv.second.voxel_volume,
       double(kv.second.tets) };
   if (r.has_agreement)
+  {
     rep.agreement = r.agreement.fraction();
+    for (const auto& kv : r.agreement.per_label)
+      rep.materialVoxels[kv.first] = kv.second.first;
+  }
   if (vtkTable* before = vtkTable::SafeDownCast(tets->GetOutputDataObject(4));
       before && before->GetNumberOfRows() > 0)
     rep.qualityBefore = before;

@@ -403,6 +403,16 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
         }
     rep.pinned_nodes = ip.pinned;
     mesh = improve_mesh(mesh, ip, &rep.improve, prog.sub(0.75, 1.0));
+    // Improvement moves nodes and flips edges: the electrode bounds are enforced again on the
+    // improved mesh (edges had ended up to 18 % above the size inside the spheres).
+    if (!tp.electrodes.empty())
+    {
+      enforce_electrode_sizes(mesh, tp, &rep.tetrahedralize);
+      stages.add("electrode sizing after improvement", 0.0,
+        { { "tets_in_spheres", double(tr.electrode_tets) },
+          { "max_edge_over_size_x1000", 1000 * tr.electrode_max_edge_ratio },
+          { "bisection_rounds", double(tr.electrode_bisection_rounds) } });
+    }
     if (rep.improve.inverted_after > 0)
       stages.warn(
         "improve: " + std::to_string(rep.improve.inverted_after) + " cells are still inverted");

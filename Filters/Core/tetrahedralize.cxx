@@ -582,6 +582,8 @@ std::vector<double> graded_material_sizes(const TetGenOutput& o, const Tetrahedr
   return h;
 }
 
+} // namespace
+
 // TetGen's volume bounds leave some tets in the spheres with edges above the size:
 // longest-edge bisection (conforming, interfaces kept) until none is left.
 void enforce_electrode_sizes(
@@ -656,7 +658,6 @@ void enforce_electrode_sizes(
   }
   report->uniform_equivalent_tets = zoneTets > 0 ? total / (zoneVol / double(zoneTets)) : 0;
 }
-} // namespace
 
 std::vector<double> interior_lattice_points(
   const SurfaceMesh& s, int32_t background, double a, double clearance)

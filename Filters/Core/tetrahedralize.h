@@ -139,6 +139,14 @@ struct TetrahedralizeReport
 VolumeMesh tetrahedralize(const SurfaceMesh& surface, const TetrahedralizeParams& params,
   TetrahedralizeReport* report = nullptr, const ProgressFn& progress = {});
 
+/// Conforming longest-edge bisection (refine_tets) of every tet with a node in an electrode's
+/// sphere whose longest edge exceeds that electrode's size, in rounds until none does (at most
+/// 60). tetrahedralize() runs it on TetGen's mesh; run it again after anything that moves nodes
+/// or flips edges (mesh improvement can lengthen edges inside the spheres). Bisection only adds
+/// nodes: electrode nodes stay nodes. Fills the report's electrode fields.
+void enforce_electrode_sizes(
+  VolumeMesh& m, const TetrahedralizeParams& p, TetrahedralizeReport* report = nullptr);
+
 /// The electrode sizing field at x: the smallest over electrodes of size + (gradation - 1) *
 /// (distance beyond the sphere); +inf without electrodes.
 double electrode_size_at(const TetrahedralizeParams& params, const double x[3]);

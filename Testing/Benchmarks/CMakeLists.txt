@@ -25,4 +25,8 @@ find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(SYSTEM_PYTHON3)
   add_test(NAME bench.smoke.pipeline COMMAND "${SYSTEM_PYTHON3}"
     "${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.py" --quick --cli $<TARGET_FILE:biomesh3d>)
+  # The quality corpus (issue 23): --quick keeps the script working; the full run is a benchmark.
+  add_test(NAME bench.smoke.corpus COMMAND "${SYSTEM_PYTHON3}"
+    "${CMAKE_CURRENT_SOURCE_DIR}/bench_corpus.py" --quick --cli $<TARGET_FILE:biomesh3d>
+    --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_quick")
 endif()

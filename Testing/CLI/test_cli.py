@@ -442,6 +442,25 @@ def test_tet_electrodes():
     st = [s for s in json.load(open(path("electrodes.json")))["stages"] if s["name"] == "electrode sizing"][0]
     assert st["tets_in_spheres"] > 50 and st["max_edge_over_size_x1000"] <= 1000.001, st
     assert m.GetNumberOfCells() < st["uniform_mesh_tets"], (m.GetNumberOfCells(), st)
+    # With improvement (the default): the bounds hold on the final mesh, electrode nodes stay.
+    imp = path("electrodes_improved.vtu")
+    electrodes = ((16.2, 16.1, 15.3, 2.5, 0.7), (9.3, 16.2, 15.6, 2.0, 0.7))
+    run("tet", "phantom:torso:32", "-o", imp, *sum((["--electrode", ",".join(map(str, e))] for e in electrodes), []))
+    m = read_vtu(imp)
+    pts = [m.GetPoint(i) for i in range(m.GetNumberOfPoints())]
+    for e in electrodes:
+        assert any(abs(q[0] - e[0]) < 1e-9 and abs(q[1] - e[1]) < 1e-9 and abs(q[2] - e[2]) < 1e-9 for q in pts), e
+    worst, inside = 0.0, 0
+    for c in range(m.GetNumberOfCells()):
+        ids = m.GetCell(c).GetPointIds()
+        x = [pts[ids.GetId(i)] for i in range(4)]
+        size = min([e[4] for e in electrodes for q in x
+                    if sum((q[k] - e[k]) ** 2 for k in range(3)) <= e[3] ** 2] or [0])
+        if size:
+            inside += 1
+            longest = max(sum((x[i][k] - x[j][k]) ** 2 for k in range(3)) ** 0.5 for i in range(4) for j in range(i))
+            worst = max(worst, longest / size)
+    assert inside > 50 and worst <= 1 + 1e-9, (inside, worst)
     p, _ = run("tet", "phantom:torso:32", "-o", path("x.vtu"), "--electrode", "1,2,3", expect=2)
     one_line_error(p, "X,Y,Z,R,SIZE")
     p, _ = run("tet", "phantom:torso:32", "-o", path("x.vtu"), "--electrode", "-90,16,15,2,0.7", expect=1)
