@@ -84,6 +84,7 @@ set(core_headers
   Core/tet_pipeline.h
   Core/tetrahedralize.h
   Core/triangle_geometry.h
+  Core/union_find.h
   Core/volume_mesh.h)
 
 vtk_module_add_module(BioMesh3D::Filters

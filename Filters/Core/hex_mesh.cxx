@@ -15,6 +15,7 @@
 #include "parallel.h"
 #include "surface_check.h"
 #include "triangle_geometry.h"
+#include "union_find.h"
 
 namespace biomesh
 {
@@ -834,14 +835,7 @@ void nonmanifold(const std::vector<Quad>& quads, std::vector<std::pair<int64_t, 
     if (n > 1)
     {
       // Union-find over the quads at v: two quads join when they share an edge at v.
-      std::vector<size_t> parent(n);
-      std::iota(parent.begin(), parent.end(), 0);
-      auto find = [&](size_t x)
-      {
-        while (parent[x] != x)
-          x = parent[x] = parent[parent[x]];
-        return x;
-      };
+      UnionFind fans(static_cast<int64_t>(n));
       auto others = [&](const Quad& q, int64_t out[2])
       {
         for (int k = 0; k < 4; ++k)
@@ -858,12 +852,9 @@ void nonmanifold(const std::vector<Quad>& quads, std::vector<std::pair<int64_t, 
           others(quads[size_t(vq[i + a].second)], ea);
           others(quads[size_t(vq[i + b].second)], eb);
           if (ea[0] == eb[0] || ea[0] == eb[1] || ea[1] == eb[0] || ea[1] == eb[1])
-            parent[find(a)] = find(b);
+            fans.unite(int64_t(a), int64_t(b));
         }
-      size_t roots = 0;
-      for (size_t a = 0; a < n; ++a)
-        roots += find(a) == a;
-      if (roots > 1)
+      if (fans.count() > 1)
         badVertices.push_back(v);
     }
     i = j;
@@ -902,20 +893,12 @@ Topo quad_topology(const std::vector<Quad>& quads)
     i = j;
   }
   t.euler = int64_t(verts.size()) - int64_t(ue.size()) + int64_t(quads.size());
-  std::vector<int64_t> parent(verts.size());
-  std::iota(parent.begin(), parent.end(), 0);
   auto idx = [&](int64_t v)
   { return int64_t(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin()); };
-  auto find = [&](int64_t x)
-  {
-    while (parent[size_t(x)] != x)
-      x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-    return x;
-  };
+  UnionFind uf(int64_t(verts.size()));
   for (const auto& e : ue)
-    parent[size_t(find(idx(e.first)))] = find(idx(e.second));
-  for (size_t i = 0; i < verts.size(); ++i)
-    t.components += find(int64_t(i)) == int64_t(i);
+    uf.unite(idx(e.first), idx(e.second));
+  t.components = uf.count();
   return t;
 }
 
@@ -945,20 +928,12 @@ Topo triangle_topology(const SurfaceMesh& s)
     i = j;
   }
   t.euler = int64_t(verts.size()) - int64_t(ue.size()) + s.face_count();
-  std::vector<int64_t> parent(verts.size());
-  std::iota(parent.begin(), parent.end(), 0);
   auto idx = [&](int64_t v)
   { return int64_t(std::lower_bound(verts.begin(), verts.end(), v) - verts.begin()); };
-  auto find = [&](int64_t x)
-  {
-    while (parent[size_t(x)] != x)
-      x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-    return x;
-  };
+  UnionFind uf(int64_t(verts.size()));
   for (const auto& e : ue)
-    parent[size_t(find(idx(e.first)))] = find(idx(e.second));
-  for (size_t i = 0; i < verts.size(); ++i)
-    t.components += find(int64_t(i)) == int64_t(i);
+    uf.unite(idx(e.first), idx(e.second));
+  t.components = uf.count();
   return t;
 }
 } // namespace
