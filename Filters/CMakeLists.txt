@@ -29,6 +29,7 @@ set(core_sources
   Core/hex_templates.cxx
   Core/hole_filling.cxx
   Core/label_volume.cxx
+  Core/mesh_adjacency.cxx
   Core/mesh_agreement.cxx
   Core/mesh_export.cxx
   Core/exodus_export.cxx
@@ -60,6 +61,7 @@ set(core_headers
   Core/hex_templates.h
   Core/hole_filling.h
   Core/label_volume.h
+  Core/mesh_adjacency.h
   Core/mesh_agreement.h
   Core/mesh_export.h
   Core/memory_budget.h

@@ -12,6 +12,7 @@
 
 #include "errors.h"
 #include "memory_budget.h"
+#include "mesh_adjacency.h"
 #include "parallel.h"
 #include "surface_check.h"
 #include "triangle_geometry.h"
@@ -160,24 +161,6 @@ std::vector<int64_t> hex_face_neighbours(const VolumeMesh& m)
     i = j;
   }
   return nbr;
-}
-
-// Node -> cells (CSR).
-void node_cells(const VolumeMesh& m, std::vector<int64_t>& off, std::vector<int64_t>& ids)
-{
-  const int nv = m.verts_per_cell;
-  off.assign(size_t(m.point_count() + 1), 0);
-  for (int64_t v : m.cells)
-    ++off[size_t(v + 1)];
-  std::partial_sum(off.begin(), off.end(), off.begin());
-  ids.resize(m.cells.size());
-  std::vector<int64_t> fill(off.begin(), off.end() - 1);
-  for (int64_t c = 0; c < m.cell_count(); ++c)
-    for (int i = 0; i < nv; ++i)
-    {
-      const int64_t v = m.cells[size_t(nv * c + i)];
-      ids[size_t(fill[size_t(v)]++)] = c;
-    }
 }
 
 void validate_hexes(const VolumeMesh& m)
@@ -1108,8 +1091,9 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
   lap(R.seconds_sides);
   // Make the interface a manifold: where quads meet 3+ at an edge, or in several fans at a
   // vertex, move one hex from the other side to the band side, and repeat.
-  std::vector<int64_t> ncOff, ncIds;
-  node_cells(in, ncOff, ncIds);
+  const NodeCells inCells = node_cells(in);
+  const std::vector<int64_t>& ncOff = inCells.off;
+  const std::vector<int64_t>& ncIds = inCells.ids;
   for (int round = 0; round < 1000; ++round)
   {
     const std::vector<Quad> quads = interface_quads(in, nbr, side);
@@ -1334,8 +1318,9 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     // The cells within `rings` node-rings of the layers.
     {
       VolumeMesh& mm = m;
-      std::vector<int64_t> off, ids;
-      node_cells(mm, off, ids);
+      const NodeCells around = node_cells(mm);
+      const std::vector<int64_t>& off = around.off;
+      const std::vector<int64_t>& ids = around.ids;
       std::vector<uint8_t> inSet(static_cast<size_t>(mm.cell_count()), 0);
       std::vector<int64_t> frontier;
       for (int64_t c = nc; c < mm.cell_count(); ++c)

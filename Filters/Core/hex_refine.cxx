@@ -8,6 +8,7 @@
 #include "errors.h"
 #include "hex_templates.h"
 #include "memory_budget.h"
+#include "mesh_adjacency.h"
 
 namespace biomesh
 {
@@ -38,26 +39,6 @@ unsigned grow_mask(unsigned m)
     if ((m & ~f) == 0)
       return f;
   return 0xFF;
-}
-
-struct Csr
-{
-  std::vector<int64_t> off, ids;
-};
-Csr node_cells(const VolumeMesh& m)
-{
-  Csr r;
-  r.off.assign(size_t(m.point_count() + 1), 0);
-  for (int64_t id : m.cells)
-    ++r.off[size_t(id + 1)];
-  for (size_t i = 1; i < r.off.size(); ++i)
-    r.off[i] += r.off[i - 1];
-  r.ids.resize(m.cells.size());
-  std::vector<int64_t> pos(r.off.begin(), r.off.end() - 1);
-  for (int64_t c = 0; c < m.cell_count(); ++c)
-    for (int i = 0; i < 8; ++i)
-      r.ids[size_t(pos[size_t(m.cells[size_t(8 * c + i)])]++)] = c;
-  return r;
 }
 
 // Keys of new nodes derived from existing ones (so both hexes sharing an edge or a face make
@@ -439,7 +420,7 @@ std::vector<uint8_t> grow_hex_marks_convex(const VolumeMesh& mesh, std::vector<u
 {
   if (marks.size() != size_t(mesh.point_count()))
     throw InvalidInputError("the node marks need one value per node");
-  const Csr nc = node_cells(mesh);
+  const NodeCells nc = node_cells(mesh);
   std::vector<int64_t> work;
   std::vector<uint8_t> queued(size_t(mesh.cell_count()), 1);
   for (int64_t c = mesh.cell_count() - 1; c >= 0; --c)
