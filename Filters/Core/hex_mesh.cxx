@@ -42,37 +42,6 @@ V3 point(const std::vector<double>& pts, int64_t i)
   return { pts[size_t(3 * i)], pts[size_t(3 * i + 1)], pts[size_t(3 * i + 2)] };
 }
 
-// Closest point on triangle abc with the feature it lies on: 0 interior, 1/2/3 vertex a/b/c,
-// 4 edge ab, 5 edge ac, 6 edge bc (Ericson, Real-Time Collision Detection 5.1.5).
-V3 closest_on_triangle(const V3& p, const V3& a, const V3& b, const V3& c, int& feature)
-{
-  using namespace geom;
-  const V3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  if (d1 <= 0 && d2 <= 0)
-    return feature = 1, a;
-  const V3 bp = sub(p, b);
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  if (d3 >= 0 && d4 <= d3)
-    return feature = 2, b;
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0)
-    return feature = 4, add(a, mul(ab, d1 / (d1 - d3)));
-  const V3 cp = sub(p, c);
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-  if (d6 >= 0 && d5 <= d6)
-    return feature = 3, c;
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0)
-    return feature = 5, add(a, mul(ac, d2 / (d2 - d6)));
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-    return feature = 6, add(b, mul(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
-  const double denom = 1.0 / (va + vb + vc);
-  feature = 0;
-  return add(a, add(mul(ab, vb * denom), mul(ac, vc * denom)));
-}
-
 // Does the closed segment pq touch triangle abc? Exact-sign predicates; touching counts.
 bool segment_triangle(const V3& p, const V3& q, const V3& a, const V3& b, const V3& c)
 {
@@ -584,9 +553,9 @@ std::array<double, 3> TriangleLocator::closest(
           {
             const int64_t f = Ids[size_t(q)];
             int feature;
-            const V3 p = closest_on_triangle(x, point(S.points, S.faces[size_t(3 * f)]),
+            const V3 p = geom::closest_point_on_triangle(x, point(S.points, S.faces[size_t(3 * f)]),
               point(S.points, S.faces[size_t(3 * f + 1)]),
-              point(S.points, S.faces[size_t(3 * f + 2)]), feature);
+              point(S.points, S.faces[size_t(3 * f + 2)]), &feature);
             const double dd = geom::norm(geom::sub(p, x));
             if (dd < best || (dd == best && f < bestF))
             {

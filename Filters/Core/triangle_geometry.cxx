@@ -213,51 +213,39 @@ double min_angle_deg(const V3& a, const V3& b, const V3& c)
   return std::asin(std::min(1.0, s)) * 180.0 / 3.14159265358979323846;
 }
 
-double point_triangle_distance(const V3& p, const V3& a, const V3& b, const V3& c, V3* closest)
+V3 closest_point_on_triangle(const V3& p, const V3& a, const V3& b, const V3& c, int* feature)
 {
-  // Ericson, Real-Time Collision Detection, 5.1.5.
+  int unused;
+  int& f = feature ? *feature : unused;
   const V3 ab = sub(b, a), ac = sub(c, a), ap = sub(p, a);
   const double d1 = dot(ab, ap), d2 = dot(ac, ap);
-  V3 q;
   if (d1 <= 0 && d2 <= 0)
-    q = a;
-  else
-  {
-    const V3 bp = sub(p, b);
-    const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-    if (d3 >= 0 && d4 <= d3)
-      q = b;
-    else
-    {
-      const double vc = d1 * d4 - d3 * d2;
-      if (vc <= 0 && d1 >= 0 && d3 <= 0)
-        q = add(a, mul(ab, d1 / (d1 - d3)));
-      else
-      {
-        const V3 cp = sub(p, c);
-        const double d5 = dot(ab, cp), d6 = dot(ac, cp);
-        if (d6 >= 0 && d5 <= d6)
-          q = c;
-        else
-        {
-          const double vb = d5 * d2 - d1 * d6;
-          if (vb <= 0 && d2 >= 0 && d6 <= 0)
-            q = add(a, mul(ac, d2 / (d2 - d6)));
-          else
-          {
-            const double va = d3 * d6 - d5 * d4;
-            if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
-              q = add(b, mul(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
-            else
-            {
-              const double denom = 1.0 / (va + vb + vc);
-              q = add(a, add(mul(ab, vb * denom), mul(ac, vc * denom)));
-            }
-          }
-        }
-      }
-    }
-  }
+    return f = 1, a;
+  const V3 bp = sub(p, b);
+  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
+  if (d3 >= 0 && d4 <= d3)
+    return f = 2, b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return f = 4, add(a, mul(ab, d1 / (d1 - d3)));
+  const V3 cp = sub(p, c);
+  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  if (d6 >= 0 && d5 <= d6)
+    return f = 3, c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return f = 5, add(a, mul(ac, d2 / (d2 - d6)));
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return f = 6, add(b, mul(sub(c, b), (d4 - d3) / ((d4 - d3) + (d5 - d6))));
+  const double denom = 1.0 / (va + vb + vc);
+  f = 0;
+  return add(a, add(mul(ab, vb * denom), mul(ac, vc * denom)));
+}
+
+double point_triangle_distance(const V3& p, const V3& a, const V3& b, const V3& c, V3* closest)
+{
+  const V3 q = closest_point_on_triangle(p, a, b, c);
   if (closest)
     *closest = q;
   return norm(sub(p, q));

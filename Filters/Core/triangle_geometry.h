@@ -69,7 +69,13 @@ inline double double_area(const V3& a, const V3& b, const V3& c)
   return norm(cross(sub(b, a), sub(c, a)));
 }
 
-/// Distance from p to triangle abc, and the closest point.
+/// The point of triangle abc closest to p (Ericson, Real-Time Collision Detection 5.1.5) and, when
+/// `feature` is given, the feature it lies on: 0 interior, 1/2/3 vertex a/b/c, 4 edge ab, 5 edge
+/// ac, 6 edge bc.
+V3 closest_point_on_triangle(
+  const V3& p, const V3& a, const V3& b, const V3& c, int* feature = nullptr);
+
+/// Distance from p to triangle abc, and the closest point (closest_point_on_triangle).
 double point_triangle_distance(
   const V3& p, const V3& a, const V3& b, const V3& c, V3* closest = nullptr);
 } // namespace geom
