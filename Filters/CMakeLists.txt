@@ -24,7 +24,9 @@ set(classes
 
 set(core_sources
   Core/fair.cxx
-  Core/hex_mesh.cxx
+  Core/ellipsoid.cxx
+  Core/hex_from_labels.cxx
+  Core/hex_layer_insertion.cxx
   Core/hex_refine.cxx
   Core/hex_templates.cxx
   Core/hole_filling.cxx
@@ -51,11 +53,15 @@ set(core_sources
   Core/tetgen_process.cxx
   Core/tet_pipeline.cxx
   Core/tetrahedralize.cxx
-  Core/triangle_geometry.cxx)
+  Core/triangle_geometry.cxx
+  Core/triangle_locator.cxx)
 
 set(core_headers
   Core/errors.h
   Core/fair.h
+  Core/ellipsoid.h
+  Core/hex_from_labels.h
+  Core/hex_layer_insertion.h
   Core/hex_mesh.h
   Core/hex_refine.h
   Core/hex_templates.h
@@ -86,6 +92,7 @@ set(core_headers
   Core/tet_pipeline.h
   Core/tetrahedralize.h
   Core/triangle_geometry.h
+  Core/triangle_locator.h
   Core/union_find.h
   Core/volume_mesh.h)
 

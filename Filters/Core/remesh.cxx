@@ -9,13 +9,13 @@
 #include <string>
 
 #include "errors.h"
-#include "hex_mesh.h"
 #include "memory_budget.h"
 #include "parallel.h"
 #include "surface_check.h"
 #include "surface_features.h"
 #include "surface_topology.h"
 #include "triangle_geometry.h"
+#include "triangle_locator.h"
 
 namespace biomesh
 {

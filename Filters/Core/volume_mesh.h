@@ -1,6 +1,7 @@
 #pragma once
 // A volume mesh of one cell type held as plain arrays.
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -80,5 +81,42 @@ inline double tet_signed_volume(const double* a, const double* b, const double* 
   return (u[0] * (v[1] * w[2] - v[2] * w[1]) - u[1] * (v[0] * w[2] - v[2] * w[0]) +
            u[2] * (v[0] * w[1] - v[1] * w[0])) /
          6.0;
+}
+
+/// Volume of a (possibly non-planar) hexahedron in VTK order: the integral of the trilinear
+/// map's Jacobian determinant, exact with 2x2x2 Gauss points (the determinant is of degree at
+/// most 2 in each parameter).
+inline double hex_volume(const double p[8][3])
+{
+  const double g = 0.5 / std::sqrt(3.0);
+  const double gp[2] = { 0.5 - g, 0.5 + g };
+  double vol = 0;
+  for (int a = 0; a < 2; ++a)
+    for (int b = 0; b < 2; ++b)
+      for (int c = 0; c < 2; ++c)
+      {
+        const double r = gp[a], s = gp[b], t = gp[c];
+        // Trilinear shape function derivatives in VTK order.
+        const double xi[8] = { 0, 1, 1, 0, 0, 1, 1, 0 }, et[8] = { 0, 0, 1, 1, 0, 0, 1, 1 },
+                     ze[8] = { 0, 0, 0, 0, 1, 1, 1, 1 };
+        double J[3][3] = { { 0, 0, 0 }, { 0, 0, 0 }, { 0, 0, 0 } };
+        for (int n = 0; n < 8; ++n)
+        {
+          const double fr = xi[n] ? r : 1 - r, fs = et[n] ? s : 1 - s, ft = ze[n] ? t : 1 - t;
+          const double dr = (xi[n] ? 1 : -1) * fs * ft, ds = (et[n] ? 1 : -1) * fr * ft,
+                       dt = (ze[n] ? 1 : -1) * fr * fs;
+          for (int k = 0; k < 3; ++k)
+          {
+            J[k][0] += dr * p[n][k];
+            J[k][1] += ds * p[n][k];
+            J[k][2] += dt * p[n][k];
+          }
+        }
+        const double det = J[0][0] * (J[1][1] * J[2][2] - J[1][2] * J[2][1]) -
+                           J[0][1] * (J[1][0] * J[2][2] - J[1][2] * J[2][0]) +
+                           J[0][2] * (J[1][0] * J[2][1] - J[1][1] * J[2][0]);
+        vol += det / 8.0;
+      }
+  return vol;
 }
 } // namespace biomesh

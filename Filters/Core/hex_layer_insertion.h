@@ -1,0 +1,93 @@
+#pragma once
+// Conformal hex meshes by inserting layers of hexes along a triangle surface into an existing
+// hex mesh (after S. Shepherd's pillowing approach as used by the BioMesh3D paper: mark the
+// hexes the surface cuts, flood fill the rest into two sides, give the cut hexes to one side,
+// pull the sides apart along their quad interface, project the interface onto the surface and
+// fill the gap with two layers of hexes).
+#include <cstdint>
+#include <vector>
+
+#include "mesh_improvement.h"
+#include "progress.h"
+#include "surface_mesh.h"
+#include "volume_mesh.h"
+
+namespace biomesh
+{
+/// Side 1 is the inside of a closed surface (by winding number, whatever its orientation) or,
+/// for an open surface, the side its normals point away from; side 2 the other.
+enum class HexSide
+{
+  Side1 = 1,
+  Side2 = 2
+};
+enum class KeepSides
+{
+  Both = 0,
+  Side1 = 1,
+  Side2 = 2
+};
+
+struct LayerInsertionParams
+{
+  /// Side the hexes cut by the surface join. Default Side1.
+  HexSide intersected = HexSide::Side1;
+  /// Material of side-1 / side-2 hexes (and of their new layer); negative: keep the input's
+  /// `material`. Defaults: side 1 becomes 1, side 2 keeps its material.
+  int32_t side1_label = 1;
+  int32_t side2_label = -1;
+  /// Which hexes the output keeps. Default both.
+  KeepSides keep = KeepSides::Both;
+  /// Distance of each pulled-apart interface node from the surface, as a fraction of the local
+  /// hex edge length. Default 0.35.
+  double offset = 0.35;
+  /// Untangle and shape-optimise the hexes around the new layers (new surface nodes slide on
+  /// the surface; nodes on earlier interfaces stay put). Default true.
+  bool improve = true;
+  /// Improvement sweeps. Default 30 (20 left the worst hex of a decimated body surface at SJ
+  /// 0.196, 30 at 0.213; the sweeps stop earlier once they converge).
+  int iterations = 30;
+  /// The improvement covers the new layers and this many rings of hexes around them. Default 3.
+  int rings = 3;
+  /// Refuse self-intersecting surfaces. Default true.
+  bool check_intersections = true;
+};
+
+struct LayerInsertionReport
+{
+  int64_t intersected = 0;      ///< hexes the surface cuts
+  int64_t side1 = 0, side2 = 0; ///< input hexes on each side after assignment
+  int64_t manifold_fixes =
+    0; ///< hexes moved to the intersected side to make the interface manifold
+  int64_t interface_quads = 0; ///< = new hexes per layer
+  int64_t surface_nodes = 0;   ///< nodes put on the surface
+  double max_projection = 0;   ///< largest interface-node move onto the surface / local edge length
+  bool closed_surface = false;
+  int64_t inverted_before_improvement = 0;
+  int64_t inverted_after = 0; ///< without improvement (with it, any is an error)
+  ImproveReport improve;
+  /// Wall time of the stages: checks, marking, sides (flood fill), manifold repair, layers,
+  /// improvement.
+  double seconds_check = 0, seconds_mark = 0, seconds_sides = 0, seconds_manifold = 0,
+         seconds_layers = 0, seconds_improve = 0;
+};
+
+struct LayerInsertionResult
+{
+  VolumeMesh mesh;
+  std::vector<uint8_t> side;       ///< per cell: 1 or 2
+  std::vector<uint8_t> on_surface; ///< per point: 1 for the nodes on the surface
+};
+
+/// Inserts two layers of hexes along `surface` (triangles) into the hex mesh `hexes` and
+/// returns the conformal result (every interior quad shared by two hexes, no hanging nodes).
+/// Repeatable: nodes on interfaces between materials of the input stay where they are.
+/// \throw InvalidInputError not hexes / not triangles, empty inputs, a surface outside the
+/// grid, a self-intersecting surface (the faces named), a grid too coarse to resolve the
+/// surface (the topology of the hex interface differs from the surface's, or hexes stay
+/// inverted after improvement; the place named). Without improvement inverted hexes are only
+/// counted (report->inverted_after).
+LayerInsertionResult insert_hex_layers(const VolumeMesh& hexes, const SurfaceMesh& surface,
+  const LayerInsertionParams& params = {}, LayerInsertionReport* report = nullptr,
+  const ProgressFn& progress = {});
+} // namespace biomesh
