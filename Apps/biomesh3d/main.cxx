@@ -42,7 +42,7 @@
 #include <unistd.h>
 
 #include "biomesh_io.h"
-#include "hex_mesh.h"
+#include "hex_from_labels.h"
 #include "json_writer.h"
 #include "label_volume.h"
 #include "memory_budget.h"

@@ -5,7 +5,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
-#include "hex_mesh.h"
+#include "ellipsoid.h"
 #include "vtkBioMeshConvert.h"
 
 vtkStandardNewMacro(vtkBioMeshEllipsoidSource);

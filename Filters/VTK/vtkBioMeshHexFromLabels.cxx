@@ -12,7 +12,7 @@
 
 #include <algorithm>
 
-#include "hex_mesh.h"
+#include "hex_from_labels.h"
 #include "vtkBioMeshConvert.h"
 
 vtkStandardNewMacro(vtkBioMeshHexFromLabels);

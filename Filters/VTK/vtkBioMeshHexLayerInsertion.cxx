@@ -11,7 +11,7 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
-#include "hex_mesh.h"
+#include "hex_layer_insertion.h"
 #include "vtkBioMeshConvert.h"
 
 vtkStandardNewMacro(vtkBioMeshHexLayerInsertion);

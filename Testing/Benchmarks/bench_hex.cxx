@@ -22,7 +22,9 @@
 #include <cstdio>
 
 #include "bench_common.h"
-#include "hex_mesh.h"
+#include "ellipsoid.h"
+#include "hex_from_labels.h"
+#include "hex_layer_insertion.h"
 #include "phantom.h"
 #include "quality.h"
 

@@ -14,7 +14,7 @@
 #include <cstdio>
 
 #include "bench_common.h"
-#include "hex_mesh.h"
+#include "hex_from_labels.h"
 #include "hex_refine.h"
 #include "phantom.h"
 #include "quality.h"

@@ -12,15 +12,18 @@
 #include <tuple>
 #include <vector>
 
+#include "ellipsoid.h"
 #include "errors.h"
 #include "fair.h"
-#include "hex_mesh.h"
+#include "hex_from_labels.h"
+#include "hex_layer_insertion.h"
 #include "hex_test_helpers.h"
 #include "phantom.h"
 #include "quality.h"
 #include "stair_step_surface.h"
 #include "surface_topology.h"
 #include "test_helpers.h"
+#include "triangle_locator.h"
 
 using namespace biomesh;
 using namespace biomesh::test;

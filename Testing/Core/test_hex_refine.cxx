@@ -6,8 +6,10 @@
 #include <cstdio>
 #include <map>
 
+#include "ellipsoid.h"
 #include "errors.h"
-#include "hex_mesh.h"
+#include "hex_from_labels.h"
+#include "hex_layer_insertion.h"
 #include "hex_refine.h"
 #include "hex_templates.h"
 #include "hex_test_helpers.h"

@@ -11,9 +11,11 @@
 #include <set>
 #include <string>
 
+#include "ellipsoid.h"
 #include "errors.h"
 #include "fair.h"
-#include "hex_mesh.h"
+#include "hex_from_labels.h"
+#include "hex_layer_insertion.h"
 #include "hole_filling.h"
 #include "memory_budget.h"
 #include "mesh_export.h"

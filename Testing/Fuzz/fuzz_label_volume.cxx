@@ -7,7 +7,7 @@
 #include "errors.h"
 #include "fair.h"
 #include "fuzz_common.h"
-#include "hex_mesh.h"
+#include "hex_from_labels.h"
 #include "label_volume.h"
 #include "parallel.h"
 #include "quadric_decimation.h"
