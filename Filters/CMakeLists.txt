@@ -24,12 +24,12 @@ set(classes
 
 set(core_sources
   Core/fair.cxx
+  Core/fill_holes.cxx
   Core/ellipsoid.cxx
   Core/hex_from_labels.cxx
   Core/hex_layer_insertion.cxx
   Core/hex_refine.cxx
   Core/hex_templates.cxx
-  Core/hole_filling.cxx
   Core/label_volume.cxx
   Core/mesh_adjacency.cxx
   Core/mesh_agreement.cxx
@@ -59,13 +59,13 @@ set(core_sources
 set(core_headers
   Core/errors.h
   Core/fair.h
+  Core/fill_holes.h
   Core/ellipsoid.h
   Core/hex_from_labels.h
   Core/hex_layer_insertion.h
   Core/hex_mesh.h
   Core/hex_refine.h
   Core/hex_templates.h
-  Core/hole_filling.h
   Core/label_volume.h
   Core/mesh_adjacency.h
   Core/mesh_agreement.h

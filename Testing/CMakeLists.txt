@@ -14,9 +14,9 @@ endfunction()
 biomesh_gtest(biomesh_core_tests
   Core/test_decimate.cxx
   Core/test_fair.cxx
+  Core/test_fill_holes.cxx
   Core/test_hex_mesh.cxx
   Core/test_hex_refine.cxx
-  Core/test_hole_filling.cxx
   Core/test_label_volume.cxx
   Core/test_mesh_agreement.cxx
   Core/test_mesh_improvement.cxx

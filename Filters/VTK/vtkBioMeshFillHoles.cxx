@@ -9,7 +9,7 @@
 #include <vtkPolyData.h>
 #include <vtkUnsignedCharArray.h>
 
-#include "hole_filling.h"
+#include "fill_holes.h"
 #include "vtkBioMeshConvert.h"
 
 vtkStandardNewMacro(vtkBioMeshFillHoles);

@@ -5,8 +5,8 @@
 
 #include "errors.h"
 #include "fair.h"
+#include "fill_holes.h"
 #include "fuzz_common.h"
-#include "hole_filling.h"
 #include "quadric_decimation.h"
 #include "remesh.h"
 #include "surface_check.h"

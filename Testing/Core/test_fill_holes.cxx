@@ -9,7 +9,7 @@
 
 #include "errors.h"
 #include "fair.h"
-#include "hole_filling.h"
+#include "fill_holes.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
 #include "surface_edit.h"

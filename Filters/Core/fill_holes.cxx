@@ -1,4 +1,4 @@
-#include "hole_filling.h"
+#include "fill_holes.h"
 
 #include <Eigen/Sparse>
 #include <Eigen/SparseLU>
