@@ -32,7 +32,8 @@ biomesh_gtest(biomesh_core_tests
   Core/test_surface_wedges.cxx
   Core/test_tetgen_process.cxx
   Core/test_tetrahedralize.cxx
-  Core/test_tet_refine.cxx)
+  Core/test_tet_refine.cxx
+  Core/test_union_find.cxx)
 
 # The hex refinement templates, checked exhaustively by a dependency-free program.
 add_executable(biomesh_hex_templates_check Core/hex_templates_check.cxx)
