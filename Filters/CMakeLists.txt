@@ -23,6 +23,7 @@ set(classes
   VTK/vtkBioMeshTetrahedralize)
 
 set(core_sources
+  Core/cell_metrics.cxx
   Core/fair.cxx
   Core/fill_holes.cxx
   Core/ellipsoid.cxx
@@ -57,6 +58,8 @@ set(core_sources
   Core/triangle_locator.cxx)
 
 set(core_headers
+  Core/cell_metrics.h
+  Core/cell_metrics_kernels.h
   Core/errors.h
   Core/fair.h
   Core/fill_holes.h

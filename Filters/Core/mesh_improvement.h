@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "cell_metrics.h" // tet_mean_ratio, hex_mean_ratio, count_inverted, ...
 #include "progress.h"
 #include "volume_mesh.h"
 
@@ -81,24 +82,6 @@ struct ImproveReport
   double seconds_smoothing = 0, seconds_topology = 0;
   std::string note;
 };
-
-/// Mean ratio of a tet (Knupp): 3 det(S)^(2/3) / |S|_F^2 with S the Jacobian relative to the
-/// regular tet; 1 for a regular tet, 0 when flat, negative when inverted.
-double tet_mean_ratio(const double p[4][3]);
-/// Mean ratio of a hex: the average of its eight corner mean ratios (relative to a cube);
-/// negative when some corner is inverted.
-double hex_mean_ratio(const double p[8][3]);
-/// The hex's inverse mean ratio (average over the corners of 1 / corner mean ratio; infinite
-/// when a corner is inverted) and, added to grad, its analytic gradient with respect to node
-/// `which` (0..7).
-double hex_inverse_mean_ratio_and_gradient(const double p[8][3], int which, double grad[3]);
-/// The tet's inverse mean ratio raised to `power` (what shape optimisation sums), its gradient
-/// and its Hessian (upper triangle xx xy xz yy yz zz) with respect to corner `which` (0..3):
-/// the derivatives the Newton steps use. +inf when the tet is not positive.
-double tet_inverse_mean_ratio_power_hessian(
-  const double p[4][3], int which, int power, double grad[3], double hess[6]);
-/// Number of cells with a non-positive corner Jacobian.
-int64_t count_inverted(const VolumeMesh& mesh);
 
 /// Improves node positions (and for tets, with `topological`, the connectivity) of a tet or
 /// hex mesh. `Material` is unchanged; boundary and interface faces are kept (their nodes fixed

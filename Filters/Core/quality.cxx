@@ -286,12 +286,4 @@ std::vector<int64_t> histogram(const std::vector<double>& values, int bins, doub
   }
   return h;
 }
-
-int64_t inverted_cells(const std::vector<CellMetrics>& metrics)
-{
-  int64_t n = 0;
-  for (const auto& m : metrics)
-    n += !(m.volume > 0);
-  return n;
-}
 } // namespace biomesh

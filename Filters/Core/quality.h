@@ -59,7 +59,4 @@ std::vector<MetricSummary> summarize_quality(
 
 /// Histogram with `bins` equal bins over [lo, hi]; values outside are counted in the end bins.
 std::vector<int64_t> histogram(const std::vector<double>& values, int bins, double lo, double hi);
-
-/// Number of cells with non-positive volume.
-int64_t inverted_cells(const std::vector<CellMetrics>& metrics);
 } // namespace biomesh

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "cell_metrics.h"
 #include "quality.h"
 
 using namespace biomesh;
@@ -153,7 +154,7 @@ TEST(Quality, SummariesPerMaterialAndHistogram)
   m.material = { 5, 5, 9, 9 };
   const auto q = mesh_quality(m);
   ASSERT_EQ(q.size(), 4u);
-  EXPECT_EQ(inverted_cells(q), 2) << "the inverted and the flat tet";
+  EXPECT_EQ(count_inverted(m), 2) << "the inverted and the flat tet";
   const auto s = summarize_quality(q, m.material);
   ASSERT_EQ(s.size(), 3 * metric_names().size());
   EXPECT_TRUE(s[0].all);
