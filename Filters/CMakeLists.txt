@@ -69,6 +69,7 @@ set(core_headers
   Core/hex_mesh.h
   Core/hex_refine.h
   Core/hex_templates.h
+  Core/improve/improver.h
   Core/label_volume.h
   Core/mesh_adjacency.h
   Core/mesh_agreement.h

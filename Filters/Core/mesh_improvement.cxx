@@ -4,305 +4,306 @@
 #include <array>
 #include <chrono>
 #include <cmath>
-#include <cstring>
+#include <cstdint>
 #include <limits>
 #include <numeric>
+#include <string>
 #include <tuple>
-#include <unordered_map>
 #include <unordered_set>
+#include <utility>
+#include <vector>
 
-#include "cell_metrics_kernels.h"
 #include "errors.h"
+#include "improve/improver.h"
 #include "memory_budget.h"
-#include "parallel.h"
 #include "quality.h"
 #include "radix_sort.h"
-#include "triangle_geometry.h"
 
 namespace biomesh
 {
-namespace
+namespace improve
 {
-using namespace metrics; // kInf, V3, the mean-ratio kernels and the star terms
-
-// Morton (Z-order) keys of points in a box: 21 bits per axis, interleaved. `scale` maps the
-// box's longest side onto the 21 bits.
-struct MortonFrame
+// ---- classification of the nodes
+// A node slides along its junction curve when it has exactly two curve neighbours, the
+// curve bends there by less than the crease angle, every material pair around the node is
+// one of its curve edges' (no sheet touches the curve at just this node), and each sheet
+// is flat there within the crease angle. Fills the
+// umbrella's curve (neighbour, node, neighbour) and the unit tangent t.
+bool Improver::curve_node(int64_t v, const std::vector<int64_t>& nbr,
+  std::vector<std::pair<int32_t, int32_t>> pairs, Umbrella& u, double cosCrease, V3& t) const
 {
-  double lo[3] = { kInf, kInf, kInf };
-  double scale = 0;
-  explicit MortonFrame(const std::vector<double>& xyz)
-  {
-    double hi[3] = { -kInf, -kInf, -kInf };
-    for (size_t i = 0; i + 2 < xyz.size(); i += 3)
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], xyz[i + size_t(k)]);
-        hi[k] = std::max(hi[k], xyz[i + size_t(k)]);
-      }
-    double side = 0;
-    for (int k = 0; k < 3; ++k)
-      side = std::max(side, hi[k] - lo[k]);
-    scale = side > 0 ? double((1 << 21) - 1) / side : 0.0;
-  }
-  // Spreads the low 21 bits of x to every third bit.
-  static uint64_t spread(uint64_t x)
-  {
-    x &= 0x1fffff;
-    x = (x | x << 32) & 0x1f00000000ffffULL;
-    x = (x | x << 16) & 0x1f0000ff0000ffULL;
-    x = (x | x << 8) & 0x100f00f00f00f00fULL;
-    x = (x | x << 4) & 0x10c30c30c30c30c3ULL;
-    x = (x | x << 2) & 0x1249249249249249ULL;
-    return x;
-  }
-  uint64_t code(const double x[3]) const
-  {
-    uint64_t c = 0;
-    for (int k = 0; k < 3; ++k)
-    {
-      // Clamped into the 21 bits; NaN goes to 0, as converting it to an integer would be
-      // undefined (improve_mesh refuses non-finite points; this keeps the key defined anyway).
-      double q = (x[k] - lo[k]) * scale;
-      if (!(q > 0))
-        q = 0;
-      q = std::min(q, double((1 << 21) - 1));
-      c |= spread(uint64_t(q)) << k;
-    }
-    return c;
-  }
-};
-
-// A set of 64-bit keys: open addressing with linear probing, grown at half full (the
-// flip pass's set of failed edges took ~900 k insertions on the liver, and std::unordered_set
-// allocated a node for each).
-class FlatKeySet
-{
-public:
-  bool contains(uint64_t k) const
-  {
-    if (k == 0)
-      return hasZero; // 0 marks an empty slot
-    if (slots.empty())
+  if (nbr.size() != 2 || P.surface_nodes == SurfaceNodes::Fixed)
+    return false;
+  std::sort(pairs.begin(), pairs.end());
+  for (const auto& pr : u.pairs)
+    if (!std::binary_search(pairs.begin(), pairs.end(), pr))
       return false;
-    for (size_t i = index(k);; i = (i + 1) & (slots.size() - 1))
-    {
-      if (slots[i] == k)
-        return true;
-      if (slots[i] == 0)
-        return false;
-    }
-  }
-  void insert(uint64_t k)
+  // Each sheet around the node flat (no crease of a sheet runs through the node): moving
+  // along the curve then keeps every face in its plane.
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  for (const auto& pr : pairs)
   {
-    if (k == 0)
-    {
-      hasZero = true;
-      return;
-    }
-    if (2 * (count + 1) > slots.size())
-      grow();
-    for (size_t i = index(k);; i = (i + 1) & (slots.size() - 1))
-    {
-      if (slots[i] == k)
-        return;
-      if (slots[i] == 0)
+    Umbrella sheet;
+    for (size_t k = 0; k < u.tris.size(); ++k)
+      if (u.pairs[k] == pr)
+        sheet.tris.push_back(u.tris[k]);
+    V3 n;
+    if (!flat_umbrella(sheet, cosCrease, n))
+      return false;
+  }
+  const V3 a = pos(nbr[0]), x = pos(v), b = pos(nbr[1]);
+  const V3 d0 = geom::sub(x, a), d1 = geom::sub(b, x);
+  const double l0 = geom::norm(d0), l1 = geom::norm(d1);
+  if (!(l0 > 0 && l1 > 0) || geom::dot(d0, d1) < cosCrease * l0 * l1)
+    return false;
+  u.curve = { a, x, b };
+  t = geom::sub(b, a);
+  t = geom::mul(t, 1.0 / geom::norm(t));
+  return true;
+}
+
+// Whether the triangles around a node lie within the crease angle of their mean normal n.
+bool Improver::flat_umbrella(const Umbrella& u, double cosCrease, V3& n)
+{
+  n = { 0, 0, 0 };
+  for (const auto& t : u.tris)
+    n = geom::add(n, geom::cross(geom::sub(t[1], t[0]), geom::sub(t[2], t[0])));
+  const double nl = geom::norm(n);
+  if (!(nl > 0))
+    return false;
+  n = geom::mul(n, 1.0 / nl);
+  for (const auto& t : u.tris)
+  {
+    const V3 fn = geom::cross(geom::sub(t[1], t[0]), geom::sub(t[2], t[0]));
+    const double fl = geom::norm(fn);
+    if (!(fl > 0) || std::abs(geom::dot(fn, n)) < cosCrease * fl)
+      return false;
+  }
+  return true;
+}
+
+void Improver::classify_nodes(int64_t np)
+{
+  state.assign(size_t(np), NodeState::Free);
+  slot.assign(size_t(np), -1);
+  // Faces (sorted vertex ids) -> cells, to find boundary and interface faces.
+  const int nf = tets ? 4 : 6;
+  const int fs = tets ? 3 : 4;
+  static const int tf[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+  static const int hf[6][4] = { { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 },
+    { 2, 3, 7, 6 }, { 3, 0, 4, 7 } };
+  // A face: its sorted node ids and (cell, face in the cell) as 8 cell + face, which sorts as
+  // the cell (a valid cell has no two faces with the same nodes). The face's nodes in their
+  // cell's order are looked up again where needed: carrying them through the sort made the
+  // records 72 bytes instead of 40 (the sort of 1.6 M faces was 4 % of the liver's improvement).
+  struct F
+  {
+    std::array<int64_t, 4> k;
+    int64_t cellFace;
+  };
+  auto ordered_of = [&](int64_t cellFace)
+  {
+    std::array<int64_t, 4> o{ -1, -1, -1, -1 };
+    const int64_t c = cellFace >> 3;
+    const int f = int(cellFace & 7);
+    for (int i = 0; i < fs; ++i)
+      o[size_t(i)] = m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
+    return o;
+  };
+  std::vector<F> faces;
+  // Up to 2^21 nodes a tet face's sorted nodes pack into one key that sorts as they do; the
+  // faces are pushed in the order of cellFace, so a stable sort of (key, cellFace) is the
+  // sort by (k, cellFace) below, in 16 bytes a face instead of 40.
+  const bool packed = tets && np <= (int64_t(1) << 21);
+  std::vector<std::pair<uint64_t, int64_t>> keys;
+  if (packed)
+  {
+    keys.reserve(size_t(4 * m.cell_count()));
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      for (int f = 0; f < 4; ++f)
       {
-        slots[i] = k;
-        ++count;
-        return;
+        std::array<int64_t, 3> k{ m.cells[size_t(4 * c + tf[f][0])],
+          m.cells[size_t(4 * c + tf[f][1])], m.cells[size_t(4 * c + tf[f][2])] };
+        std::sort(k.begin(), k.end());
+        keys.emplace_back(uint64_t(k[0]) << 42 | uint64_t(k[1]) << 21 | uint64_t(k[2]), 8 * c + f);
+      }
+    radix_sort_by_first(keys);
+  }
+  else
+  {
+    faces.reserve(size_t(nf * m.cell_count()));
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      for (int f = 0; f < nf; ++f)
+      {
+        F rec;
+        rec.k = { -1, -1, -1, -1 };
+        for (int i = 0; i < fs; ++i)
+          rec.k[size_t(i)] = m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
+        std::sort(rec.k.begin(), rec.k.begin() + fs);
+        rec.cellFace = 8 * c + f;
+        faces.push_back(rec);
+      }
+    std::sort(faces.begin(), faces.end(),
+      [](const F& a, const F& b) { return a.k != b.k ? a.k < b.k : a.cellFace < b.cellFace; });
+  }
+  // Surface faces per node: (pair key, triangles).
+  std::vector<std::vector<std::pair<std::pair<int32_t, int32_t>, std::array<V3, 3>>>> surf(
+    static_cast<size_t>(np));
+  // Surface edges (smaller id, larger id, pair of a face on them), for junction curves.
+  std::vector<std::tuple<int64_t, int64_t, std::pair<int32_t, int32_t>>> sedges;
+  auto add_face = [&](int64_t cellFace, std::pair<int32_t, int32_t> pr)
+  {
+    struct
+    {
+      std::array<int64_t, 4> ordered;
+    } f{ ordered_of(cellFace) };
+    for (int i = 0; i < fs; ++i)
+    {
+      const int64_t a = f.ordered[size_t(i)], b = f.ordered[size_t((i + 1) % fs)];
+      sedges.emplace_back(std::min(a, b), std::max(a, b), pr);
+    }
+    std::vector<std::array<int64_t, 3>> tris;
+    if (fs == 3)
+      tris.push_back({ f.ordered[0], f.ordered[1], f.ordered[2] });
+    else
+    {
+      tris.push_back({ f.ordered[0], f.ordered[1], f.ordered[2] });
+      tris.push_back({ f.ordered[0], f.ordered[2], f.ordered[3] });
+    }
+    for (int i = 0; i < fs; ++i)
+    {
+      const int64_t v = f.ordered[size_t(i)];
+      for (const auto& t : tris)
+        surf[size_t(v)].push_back({ pr, { pos(t[0]), pos(t[1]), pos(t[2]) } });
+    }
+  };
+  // Runs of equal faces in the sorted list: boundary faces (one cell) and faces between
+  // materials or between active and inactive cells.
+  auto scan = [&](size_t n, const auto& same, const auto& cellFaceAt)
+  {
+    for (size_t i = 0; i < n;)
+    {
+      size_t j = i;
+      while (j < n && same(j, i))
+        ++j;
+      const int64_t cf0 = cellFaceAt(i), c0 = cf0 >> 3;
+      if (j - i == 1)
+        add_face(cf0, { m.material[size_t(c0)], std::numeric_limits<int32_t>::min() });
+      else
+      {
+        const int64_t c1 = cellFaceAt(i + 1) >> 3;
+        const int32_t m0 = m.material[size_t(c0)], m1 = m.material[size_t(c1)];
+        if (m0 != m1 || active[size_t(c0)] != active[size_t(c1)])
+          add_face(cf0, { std::min(m0, m1), std::max(m0, m1) });
+      }
+      i = j;
+    }
+  };
+  if (packed)
+    scan(
+      keys.size(), [&](size_t a, size_t b) { return keys[a].first == keys[b].first; },
+      [&](size_t a) { return keys[a].second; });
+  else
+    scan(
+      faces.size(), [&](size_t a, size_t b) { return faces[a].k == faces[b].k; },
+      [&](size_t a) { return faces[a].cellFace; });
+  // Junction-curve edges: surface edges whose faces have more than one material pair.
+  // Each node gets its curve neighbours and the pairs of its curve edges' faces.
+  std::sort(sedges.begin(), sedges.end());
+  std::vector<std::vector<int64_t>> curveNbr(static_cast<size_t>(np));
+  std::vector<std::vector<std::pair<int32_t, int32_t>>> curvePairs(static_cast<size_t>(np));
+  for (size_t i = 0; i < sedges.size();)
+  {
+    size_t j = i;
+    bool several = false;
+    while (j < sedges.size() && std::get<0>(sedges[j]) == std::get<0>(sedges[i]) &&
+           std::get<1>(sedges[j]) == std::get<1>(sedges[i]))
+    {
+      several |= std::get<2>(sedges[j]) != std::get<2>(sedges[i]);
+      ++j;
+    }
+    if (several)
+    {
+      const int64_t a = std::get<0>(sedges[i]), b = std::get<1>(sedges[i]);
+      curveNbr[size_t(a)].push_back(b);
+      curveNbr[size_t(b)].push_back(a);
+      for (size_t k = i; k < j; ++k)
+      {
+        curvePairs[size_t(a)].push_back(std::get<2>(sedges[k]));
+        curvePairs[size_t(b)].push_back(std::get<2>(sedges[k]));
       }
     }
+    i = j;
   }
-
-private:
-  std::vector<uint64_t> slots;
-  size_t count = 0;
-  bool hasZero = false;
-  size_t index(uint64_t k) const
+  // Nodes of inactive cells are fixed.
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    if (!active[size_t(c)])
+      for (int i = 0; i < nvc; ++i)
+        state[size_t(m.cells[size_t(nvc * c + i)])] = NodeState::Fixed;
+  for (int64_t id : P.pinned)
+    state[size_t(id)] = NodeState::Fixed;
+  std::vector<char> isProjected(static_cast<size_t>(np), 0);
+  for (int64_t id : P.projected)
+    isProjected[size_t(id)] = 1;
+  const double cosCrease = std::cos(P.crease_angle * 3.14159265358979323846 / 180.0);
+  for (int64_t v = 0; v < np; ++v)
   {
-    k ^= k >> 33;
-    k *= 0xFF51AFD7ED558CCDull;
-    k ^= k >> 33;
-    return size_t(k) & (slots.size() - 1);
-  }
-  void grow()
-  {
-    std::vector<uint64_t> old;
-    old.swap(slots);
-    slots.assign(old.empty() ? 1024 : 2 * old.size(), 0);
-    count = 0;
-    for (uint64_t k : old)
-      if (k)
-        insert(k);
-  }
-};
-
-// Per-cell values kept between the improvement's passes (the split qualities, the mean
-// ratios). An entry at kStale is computed again by the next fill(); a cache whose size is not
-// the cell count keeps nothing. kStale is a value neither quality can return (they return at
-// most 2.5 and may return NaN, which is then simply computed again).
-struct CellCache
-{
-  static constexpr double kStale = 1e300;
-  std::vector<double> v;
-
-  // Every stale value of n cells from f (in parallel); a cache of another size starts over.
-  template <class F>
-  const std::vector<double>& fill(int64_t n, const F& f)
-  {
-    if (v.size() != size_t(n))
-      v.assign(size_t(n), kStale);
-    parallel_for(n, 4096,
-      [&](int64_t b, int64_t e)
-      {
-        for (int64_t t = b; t < e; ++t)
-          if (!(v[size_t(t)] < kStale))
-            v[size_t(t)] = f(t);
-      });
-    return v;
-  }
-  void mark_stale(int64_t c)
-  {
-    if (!v.empty())
-      v[size_t(c)] = kStale;
-  }
-  // The cells marked in `removed` dropped (the others keep their order), `appended` new
-  // ones at the end.
-  void compact(const std::vector<char>& removed, size_t appended)
-  {
-    if (v.size() != removed.size())
+    if (state[size_t(v)] == NodeState::Fixed)
+      continue;
+    if (isProjected[size_t(v)])
     {
-      v.clear();
-      return;
+      state[size_t(v)] = NodeState::Project;
+      continue;
     }
-    std::vector<double> out;
-    out.reserve(v.size() + appended);
-    for (size_t t = 0; t < v.size(); ++t)
-      if (!removed[t])
-        out.push_back(v[t]);
-    out.insert(out.end(), appended, kStale);
-    v.swap(out);
-  }
-  // New cell i is old cell order[i].second.
-  void permute(const std::vector<std::pair<uint64_t, int64_t>>& order)
-  {
-    if (v.size() != order.size())
+    if (surf[size_t(v)].empty())
+      continue;
+    if (P.surface_nodes == SurfaceNodes::Fixed)
     {
-      v.clear();
-      return;
+      state[size_t(v)] = NodeState::Fixed;
+      continue;
     }
-    std::vector<double> out(v.size());
-    for (size_t i = 0; i < order.size(); ++i)
-      out[i] = v[size_t(order[i].second)];
-    v.swap(out);
-  }
-};
-
-// Whether an edge exists in a tet mesh during one flip pass: one in the mesh the pass started
-// from (a tet around one end holds the other) or one a flip of the pass made.
-struct EdgeOracle
-{
-  const std::vector<int64_t>& cells;
-  const std::vector<int64_t>& off;
-  const std::vector<int64_t>& inc;
-  FlatKeySet made;
-
-  static uint64_t key(int64_t a, int64_t b)
-  {
-    if (a > b)
-      std::swap(a, b);
-    return uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b);
-  }
-  bool exists(int64_t a, int64_t b) const
-  {
-    for (int64_t i = off[size_t(a)]; i < off[size_t(a + 1)]; ++i)
+    const auto& l = surf[size_t(v)];
+    bool onePair = true;
+    Umbrella u;
+    for (const auto& e : l)
     {
-      const int64_t* c = cells.data() + 4 * inc[size_t(i)];
-      if (c[0] == b || c[1] == b || c[2] == b || c[3] == b)
-        return true;
+      onePair &= e.first == l[0].first;
+      u.tris.push_back(e.second);
+      u.pairs.push_back(e.first);
     }
-    return made.contains(key(a, b));
+    // Nodes on junction curves and creases are fixed but keep their surface triangles: an
+    // edge split next to them projects its new node onto those of the edge's sheet.
+    V3 n{ 0, 0, 0 };
+    state[size_t(v)] =
+      onePair && flat_umbrella(u, cosCrease, n) ? NodeState::Slide : NodeState::Fixed;
+    if (!onePair && curve_node(v, curveNbr[size_t(v)], curvePairs[size_t(v)], u, cosCrease, n))
+      state[size_t(v)] = NodeState::Curve;
+    slot[size_t(v)] = int64_t(umbrella.size());
+    umbrella.push_back(std::move(u));
+    slideNormal.push_back(n);
   }
-  void add(int64_t a, int64_t b) { made.insert(key(a, b)); }
-};
-
-enum class NodeState : uint8_t
-{
-  Free,
-  Slide, // on one sheet: moves within its input surface triangles
-  Fixed,
-  Project, // onto the caller's surface
-  Curve    // on a junction curve: moves along its two input curve segments
-};
-
-struct Umbrella
-{
-  std::vector<std::array<V3, 3>> tris;            // the original surface triangles around a node
-  std::vector<std::pair<int32_t, int32_t>> pairs; // the material pair of each
-  std::array<V3, 3> curve{};                      // Curve nodes: neighbour, node, neighbour
-};
-
-class Improver
-{
-public:
-  // With `mortonCells` the cells are ordered along a Morton curve (order_cells) after the
-  // nodes are classified, before the one adjacency build.
-  Improver(const VolumeMesh& in, const ImproveParams& p, ImproveReport& r, bool mortonCells = false)
-    : P(p)
-    , R(r)
-    , m(in)
+  for (int64_t v = 0; v < np; ++v)
   {
-    nvc = m.verts_per_cell;
-    tets = nvc == 4;
-    const int64_t np = m.point_count();
-    active.assign(size_t(m.cell_count()), 1);
-    if (!p.materials.empty())
-      for (int64_t c = 0; c < m.cell_count(); ++c)
-        active[size_t(c)] = std::find(p.materials.begin(), p.materials.end(),
-                              m.material[size_t(c)]) != p.materials.end();
-    if (!p.cells.empty())
-    {
-      std::vector<char> sel(size_t(m.cell_count()), 0);
-      for (int64_t c : p.cells)
-        sel[size_t(c)] = 1;
-      for (int64_t c = 0; c < m.cell_count(); ++c)
-        active[size_t(c)] = active[size_t(c)] && sel[size_t(c)];
-    }
-    classify_nodes(np);
-    if (mortonCells)
-      order_cells();
-    rebuild();
+    R.free_nodes += state[size_t(v)] == NodeState::Free;
+    R.sliding_nodes += state[size_t(v)] == NodeState::Slide ||
+                       state[size_t(v)] == NodeState::Project ||
+                       state[size_t(v)] == NodeState::Curve;
+    R.fixed_nodes += state[size_t(v)] == NodeState::Fixed;
   }
+}
 
-  double cell_inverse_quality(int64_t c, int64_t node, const V3& x, double grad[3]) const
+// ---- smoothing: Laplacian, smart Laplacian, untangling, shape optimisation (Newton and gradient
+// steps), worst-cell smoothing
+double Improver::cell_inverse_quality(int64_t c, int64_t node, const V3& x, double grad[3]) const
+{
+  // Inverse mean ratio of cell c with node `node` at x; gradient wrt that node (tets).
+  if (tets)
   {
-    // Inverse mean ratio of cell c with node `node` at x; gradient wrt that node (tets).
-    if (tets)
-    {
-      double p[4][3], g[4][3];
-      int which = -1;
-      for (int i = 0; i < 4; ++i)
-      {
-        const int64_t id = m.cells[size_t(4 * c + i)];
-        const double* q = id == node ? x.data() : m.points.data() + 3 * id;
-        if (id == node)
-          which = i;
-        p[i][0] = q[0];
-        p[i][1] = q[1];
-        p[i][2] = q[2];
-      }
-      const double v = tet_inverse_mean_ratio(p, grad ? g : nullptr);
-      if (grad && which >= 0 && std::isfinite(v))
-        for (int a = 0; a < 3; ++a)
-          grad[a] += g[which][a];
-      return v;
-    }
-    double p[8][3];
+    double p[4][3], g[4][3];
     int which = -1;
-    for (int i = 0; i < 8; ++i)
+    for (int i = 0; i < 4; ++i)
     {
-      const int64_t id = m.cells[size_t(8 * c + i)];
+      const int64_t id = m.cells[size_t(4 * c + i)];
       const double* q = id == node ? x.data() : m.points.data() + 3 * id;
       if (id == node)
         which = i;
@@ -310,2437 +311,2040 @@ public:
       p[i][1] = q[1];
       p[i][2] = q[2];
     }
-    // The gradient form also without a gradient: its value, rounded as at the accepted points,
-    // is what the line search compares.
-    double dummy[3] = { 0, 0, 0 };
-    return hex_inverse_mean_ratio_grad(p, which, grad ? grad : dummy, power);
+    const double v = tet_inverse_mean_ratio(p, grad ? g : nullptr);
+    if (grad && which >= 0 && std::isfinite(v))
+      for (int a = 0; a < 3; ++a)
+        grad[a] += g[which][a];
+    return v;
   }
+  double p[8][3];
+  int which = -1;
+  for (int i = 0; i < 8; ++i)
+  {
+    const int64_t id = m.cells[size_t(8 * c + i)];
+    const double* q = id == node ? x.data() : m.points.data() + 3 * id;
+    if (id == node)
+      which = i;
+    p[i][0] = q[0];
+    p[i][1] = q[1];
+    p[i][2] = q[2];
+  }
+  // The gradient form also without a gradient: its value, rounded as at the accepted points,
+  // is what the line search compares.
+  double dummy[3] = { 0, 0, 0 };
+  return hex_inverse_mean_ratio_grad(p, which, grad ? grad : dummy, power);
+}
 
-  double cell_quality(int64_t c) const
+bool Improver::cell_valid_with(int64_t c, int64_t node, const V3& x) const
+{
+  if (tets)
   {
-    if (tets)
-    {
-      double p[4][3];
-      load<4>(c, p);
-      return tet_mean_ratio(p);
-    }
-    double p[8][3];
-    load<8>(c, p);
-    return hex_mean_ratio(p);
+    double p[4][3];
+    load<4>(c, p, node, &x);
+    return tet_signed_volume(p[0], p[1], p[2], p[3]) > 0;
   }
+  double p[8][3];
+  load<8>(c, p, node, &x);
+  for (int k = 0; k < 8; ++k)
+    if (!(corner_det(p, k) > 0))
+      return false;
+  return true;
+}
 
-  bool cell_valid_with(int64_t c, int64_t node, const V3& x) const
+double Improver::cell_quality_with(int64_t c, int64_t node, const V3& x) const
+{
+  if (tets)
   {
-    if (tets)
-    {
-      double p[4][3];
-      load<4>(c, p, node, &x);
-      return tet_signed_volume(p[0], p[1], p[2], p[3]) > 0;
-    }
-    double p[8][3];
-    load<8>(c, p, node, &x);
-    for (int k = 0; k < 8; ++k)
-      if (!(corner_det(p, k) > 0))
-        return false;
-    return true;
+    double p[4][3];
+    load<4>(c, p, node, &x);
+    return tet_mean_ratio(p);
   }
+  double p[8][3];
+  load<8>(c, p, node, &x);
+  return hex_mean_ratio(p);
+}
 
-  double cell_quality_with(int64_t c, int64_t node, const V3& x) const
+// Sliding nodes stay on their original surface triangles.
+V3 Improver::constrain(int64_t v, const V3& x) const
+{
+  if (state[size_t(v)] == NodeState::Project)
+    return P.project(x, nullptr);
+  if (state[size_t(v)] == NodeState::Curve)
   {
-    if (tets)
-    {
-      double p[4][3];
-      load<4>(c, p, node, &x);
-      return tet_mean_ratio(p);
-    }
-    double p[8][3];
-    load<8>(c, p, node, &x);
-    return hex_mean_ratio(p);
+    const auto& c = umbrella[size_t(slot[size_t(v)])].curve;
+    const V3 a = geom::closest_point_on_segment(x, c[0], c[1]);
+    const V3 b = geom::closest_point_on_segment(x, c[1], c[2]);
+    return geom::norm(geom::sub(x, a)) <= geom::norm(geom::sub(x, b)) ? a : b;
   }
+  if (state[size_t(v)] != NodeState::Slide)
+    return x;
+  const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
+  double best = kInf;
+  V3 out = x;
+  for (const auto& t : u.tris)
+  {
+    V3 q;
+    const double d = geom::point_triangle_distance(x, t[0], t[1], t[2], &q);
+    if (d < best)
+    {
+      best = d;
+      out = q;
+    }
+  }
+  return out;
+}
 
-  template <int N>
-  void load(int64_t c, double p[N][3], int64_t node = -1, const V3* x = nullptr) const
+void Improver::laplacian(int iterations)
+{
+  for (int it = 0; it < iterations; ++it)
   {
-    for (int i = 0; i < N; ++i)
-    {
-      const int64_t id = m.cells[size_t(N * c + i)];
-      const double* q = (id == node && x) ? x->data() : m.points.data() + 3 * id;
-      p[i][0] = q[0];
-      p[i][1] = q[1];
-      p[i][2] = q[2];
-    }
-  }
-
-  V3 pos(int64_t v) const
-  {
-    return { m.points[size_t(3 * v)], m.points[size_t(3 * v + 1)], m.points[size_t(3 * v + 2)] };
-  }
-  void set(int64_t v, const V3& x)
-  {
-    m.points[size_t(3 * v)] = x[0];
-    m.points[size_t(3 * v + 1)] = x[1];
-    m.points[size_t(3 * v + 2)] = x[2];
-    // The cached qualities of v's cells are stale (parallel callers move nodes of one colour,
-    // which share no cell).
-    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-    {
-      splitCache.mark_stale(nc[size_t(i)]);
-      meanCache.mark_stale(nc[size_t(i)]);
-    }
-  }
-
-  // Sliding nodes stay on their original surface triangles.
-  V3 constrain(int64_t v, const V3& x) const
-  {
-    if (state[size_t(v)] == NodeState::Project)
-      return P.project(x, nullptr);
-    if (state[size_t(v)] == NodeState::Curve)
-    {
-      const auto& c = umbrella[size_t(slot[size_t(v)])].curve;
-      const V3 a = geom::closest_point_on_segment(x, c[0], c[1]);
-      const V3 b = geom::closest_point_on_segment(x, c[1], c[2]);
-      return geom::norm(geom::sub(x, a)) <= geom::norm(geom::sub(x, b)) ? a : b;
-    }
-    if (state[size_t(v)] != NodeState::Slide)
-      return x;
-    const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
-    double best = kInf;
-    V3 out = x;
-    for (const auto& t : u.tris)
-    {
-      V3 q;
-      const double d = geom::point_triangle_distance(x, t[0], t[1], t[2], &q);
-      if (d < best)
+    std::vector<double> next = m.points;
+    parallel_for(m.point_count(), 4096,
+      [&](int64_t b, int64_t e)
       {
-        best = d;
-        out = q;
-      }
-    }
-    return out;
+        for (int64_t v = b; v < e; ++v)
+        {
+          if (!movable(v))
+            continue;
+          const V3 x = constrain(v, centroid(v));
+          next[size_t(3 * v)] = x[0];
+          next[size_t(3 * v + 1)] = x[1];
+          next[size_t(3 * v + 2)] = x[2];
+        }
+      });
+    m.points.swap(next);
+    splitCache.v.clear();
+    meanCache.v.clear();
+    ++R.sweeps;
   }
+}
 
-  bool movable(int64_t v) const { return state[size_t(v)] != NodeState::Fixed; }
-
-  // ---- methods ------------------------------------------------------------------------
-  void laplacian(int iterations)
+void Improver::smart_laplacian(int iterations)
+{
+  for (int it = 0; it < iterations; ++it)
   {
-    for (int it = 0; it < iterations; ++it)
+    int64_t moved = 0;
+    for (const auto& color : colors)
     {
-      std::vector<double> next = m.points;
-      parallel_for(m.point_count(), 4096,
+      std::vector<char> did(color.size(), 0);
+      parallel_for(int64_t(color.size()), 256,
         [&](int64_t b, int64_t e)
         {
-          for (int64_t v = b; v < e; ++v)
+          for (int64_t k = b; k < e; ++k)
           {
-            if (!movable(v))
-              continue;
+            const int64_t v = color[size_t(k)];
             const V3 x = constrain(v, centroid(v));
-            next[size_t(3 * v)] = x[0];
-            next[size_t(3 * v + 1)] = x[1];
-            next[size_t(3 * v + 2)] = x[2];
+            double oldMin = kInf, newMin = kInf;
+            bool ok = true;
+            for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && ok; ++i)
+            {
+              const int64_t c = nc[size_t(i)];
+              oldMin = std::min(oldMin, cell_quality(c));
+              if (!cell_valid_with(c, v, x))
+                ok = false;
+              else
+                newMin = std::min(newMin, cell_quality_with(c, v, x));
+            }
+            if (ok && newMin >= oldMin && geom::norm(geom::sub(x, pos(v))) > 0)
+            {
+              set(v, x);
+              did[size_t(k)] = 1;
+            }
           }
         });
-      m.points.swap(next);
-      splitCache.v.clear();
-      meanCache.v.clear();
-      ++R.sweeps;
+      moved += std::count(did.begin(), did.end(), 1);
     }
+    R.moves += moved;
+    ++R.sweeps;
+    if (moved == 0)
+      break;
   }
+}
 
-  void smart_laplacian(int iterations)
+// Knupp's untangling: minimise sum(|a - beta| - (a - beta)) over the corner determinants a
+// around each node (smoothed by eps), which is zero once every a >= beta.
+void Improver::untangle(int sweeps)
+{
+  // Scale: median |det| of the corners.
+  std::vector<double> dets;
+  for (int64_t c = 0; c < m.cell_count(); c += std::max<int64_t>(1, m.cell_count() / 20000))
+    dets.push_back(std::abs(cell_min_det(c)));
+  std::nth_element(dets.begin(), dets.begin() + long(dets.size() / 2), dets.end());
+  const double scale = dets.empty() ? 1.0 : std::max(dets[dets.size() / 2], 1e-300);
+  const double beta = 0.02 * scale, eps = 1e-3 * scale;
+  for (int s = 0; s < sweeps; ++s)
   {
-    for (int it = 0; it < iterations; ++it)
+    if (count_inverted_now() == 0)
+      break;
+    for (const auto& color : colors)
     {
-      int64_t moved = 0;
-      for (const auto& color : colors)
-      {
-        std::vector<char> did(color.size(), 0);
-        parallel_for(int64_t(color.size()), 256,
-          [&](int64_t b, int64_t e)
+      parallel_for(int64_t(color.size()), 256,
+        [&](int64_t b, int64_t e)
+        {
+          for (int64_t k = b; k < e; ++k)
           {
-            for (int64_t k = b; k < e; ++k)
-            {
-              const int64_t v = color[size_t(k)];
-              const V3 x = constrain(v, centroid(v));
-              double oldMin = kInf, newMin = kInf;
-              bool ok = true;
-              for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && ok; ++i)
-              {
-                const int64_t c = nc[size_t(i)];
-                oldMin = std::min(oldMin, cell_quality(c));
-                if (!cell_valid_with(c, v, x))
-                  ok = false;
-                else
-                  newMin = std::min(newMin, cell_quality_with(c, v, x));
-              }
-              if (ok && newMin >= oldMin && geom::norm(geom::sub(x, pos(v))) > 0)
-              {
-                set(v, x);
-                did[size_t(k)] = 1;
-              }
-            }
-          });
-        moved += std::count(did.begin(), did.end(), 1);
-      }
-      R.moves += moved;
-      ++R.sweeps;
-      if (moved == 0)
-        break;
+            const int64_t v = color[size_t(k)];
+            // Only interior nodes untangle: sliding surface nodes would drag the surface's
+            // triangulation along (measured: one tet could stay inverted).
+            if (state[size_t(v)] != NodeState::Free && state[size_t(v)] != NodeState::Project)
+              continue;
+            bool tangled = false;
+            for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && !tangled; ++i)
+              tangled = cell_min_det(nc[size_t(i)]) < beta;
+            if (!tangled)
+              continue;
+            untangle_node(v, beta, eps);
+          }
+        });
     }
+    ++R.sweeps;
   }
+}
 
-  // Knupp's untangling: minimise sum(|a - beta| - (a - beta)) over the corner determinants a
-  // around each node (smoothed by eps), which is zero once every a >= beta.
-  void untangle(int sweeps)
+// Untangling with rescue: where node-by-node optimisation gets stuck (each node would have
+// to invert a neighbour to fix its own cell), relax the free nodes within two rings of the
+// remaining inverted cells towards their neighbours' average, then untangle again.
+void Improver::untangle_robust(int sweeps)
+{
+  untangle(sweeps);
+  for (int rescue = 0; rescue < 6 && count_inverted_now() > 0; ++rescue)
   {
-    // Scale: median |det| of the corners.
-    std::vector<double> dets;
-    for (int64_t c = 0; c < m.cell_count(); c += std::max<int64_t>(1, m.cell_count() / 20000))
-      dets.push_back(std::abs(cell_min_det(c)));
-    std::nth_element(dets.begin(), dets.begin() + long(dets.size() / 2), dets.end());
-    const double scale = dets.empty() ? 1.0 : std::max(dets[dets.size() / 2], 1e-300);
-    const double beta = 0.02 * scale, eps = 1e-3 * scale;
-    for (int s = 0; s < sweeps; ++s)
+    std::vector<char> mark(size_t(m.point_count()), 0);
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      if (!(cell_min_det(c) > 0))
+        for (int i = 0; i < nvc; ++i)
+          mark[size_t(m.cells[size_t(nvc * c + i)])] = 1;
+    for (int ring = 0; ring < 2; ++ring)
     {
-      if (count_inverted_now() == 0)
-        break;
-      for (const auto& color : colors)
-      {
-        parallel_for(int64_t(color.size()), 256,
-          [&](int64_t b, int64_t e)
-          {
-            for (int64_t k = b; k < e; ++k)
-            {
-              const int64_t v = color[size_t(k)];
-              // Only interior nodes untangle: sliding surface nodes would drag the surface's
-              // triangulation along (measured: one tet could stay inverted).
-              if (state[size_t(v)] != NodeState::Free && state[size_t(v)] != NodeState::Project)
-                continue;
-              bool tangled = false;
-              for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && !tangled; ++i)
-                tangled = cell_min_det(nc[size_t(i)]) < beta;
-              if (!tangled)
-                continue;
-              untangle_node(v, beta, eps);
-            }
-          });
-      }
-      ++R.sweeps;
+      std::vector<char> grow = mark;
+      for (int64_t v = 0; v < m.point_count(); ++v)
+        if (mark[size_t(v)])
+          for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
+            grow[size_t(nb[size_t(i)])] = 1;
+      mark.swap(grow);
     }
-  }
-
-  // Untangling with rescue: where node-by-node optimisation gets stuck (each node would have
-  // to invert a neighbour to fix its own cell), relax the free nodes within two rings of the
-  // remaining inverted cells towards their neighbours' average, then untangle again.
-  void untangle_robust(int sweeps)
-  {
+    for (int it = 0; it < 3; ++it)
+      for (int64_t v = 0; v < m.point_count(); ++v)
+        if (mark[size_t(v)] && state[size_t(v)] == NodeState::Free)
+          set(v, centroid(v));
     untangle(sweeps);
-    for (int rescue = 0; rescue < 6 && count_inverted_now() > 0; ++rescue)
-    {
-      std::vector<char> mark(size_t(m.point_count()), 0);
-      for (int64_t c = 0; c < m.cell_count(); ++c)
-        if (!(cell_min_det(c) > 0))
-          for (int i = 0; i < nvc; ++i)
-            mark[size_t(m.cells[size_t(nvc * c + i)])] = 1;
-      for (int ring = 0; ring < 2; ++ring)
-      {
-        std::vector<char> grow = mark;
-        for (int64_t v = 0; v < m.point_count(); ++v)
-          if (mark[size_t(v)])
-            for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
-              grow[size_t(nb[size_t(i)])] = 1;
-        mark.swap(grow);
-      }
-      for (int it = 0; it < 3; ++it)
-        for (int64_t v = 0; v < m.point_count(); ++v)
-          if (mark[size_t(v)] && state[size_t(v)] == NodeState::Free)
-            set(v, centroid(v));
-      untangle(sweeps);
-      R.note = "untangling needed " + std::to_string(rescue + 1) + " rescue rounds";
-    }
+    R.note = "untangling needed " + std::to_string(rescue + 1) + " rescue rounds";
   }
+}
 
-  double untangle_objective(int64_t v, const V3& x, double beta, double eps) const
+double Improver::untangle_objective(int64_t v, const V3& x, double beta, double eps) const
+{
+  double f = 0;
+  for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
   {
-    double f = 0;
-    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+    const int64_t c = nc[size_t(i)];
+    if (tets)
     {
-      const int64_t c = nc[size_t(i)];
-      if (tets)
+      double p[4][3];
+      load<4>(c, p, v, &x);
+      const double a = 6.0 * tet_signed_volume(p[0], p[1], p[2], p[3]) - beta;
+      f += std::sqrt(a * a + eps * eps) - a;
+    }
+    else
+    {
+      double p[8][3];
+      load<8>(c, p, v, &x);
+      for (int k = 0; k < 8; ++k)
       {
-        double p[4][3];
-        load<4>(c, p, v, &x);
-        const double a = 6.0 * tet_signed_volume(p[0], p[1], p[2], p[3]) - beta;
+        const double a = corner_det(p, k) - beta;
         f += std::sqrt(a * a + eps * eps) - a;
       }
-      else
+    }
+  }
+  return f;
+}
+
+void Improver::untangle_node(int64_t v, double beta, double eps)
+{
+  V3 x = pos(v);
+  const double h = local_size(v);
+  double f = untangle_objective(v, x, beta, eps);
+  for (int it = 0; it < 20; ++it)
+  {
+    V3 g;
+    const double dh = 1e-6 * h;
+    for (int a = 0; a < 3; ++a)
+    {
+      V3 xp = x, xm = x;
+      xp[size_t(a)] += dh;
+      xm[size_t(a)] -= dh;
+      g[size_t(a)] =
+        (untangle_objective(v, xp, beta, eps) - untangle_objective(v, xm, beta, eps)) / (2 * dh);
+    }
+    const double gn = geom::norm(g);
+    if (!(gn > 0))
+      break;
+    double t = 0.5 * h / gn;
+    bool improved = false;
+    for (int ls = 0; ls < 20; ++ls, t *= 0.5)
+    {
+      const V3 y = constrain(v, geom::sub(x, geom::mul(g, t)));
+      const double fy = untangle_objective(v, y, beta, eps);
+      if (fy < f)
       {
-        double p[8][3];
-        load<8>(c, p, v, &x);
-        for (int k = 0; k < 8; ++k)
-        {
-          const double a = corner_det(p, k) - beta;
-          f += std::sqrt(a * a + eps * eps) - a;
-        }
+        x = y;
+        f = fy;
+        improved = true;
+        break;
       }
     }
-    return f;
+    if (!improved || f <= 1e-12 * (eps + beta))
+      break;
   }
+  set(v, x);
+}
 
-  void untangle_node(int64_t v, double beta, double eps)
+double Improver::cell_min_det(int64_t c) const
+{
+  if (tets)
   {
-    V3 x = pos(v);
-    const double h = local_size(v);
-    double f = untangle_objective(v, x, beta, eps);
-    for (int it = 0; it < 20; ++it)
+    double p[4][3];
+    load<4>(c, p);
+    return 6.0 * tet_signed_volume(p[0], p[1], p[2], p[3]);
+  }
+  double p[8][3];
+  load<8>(c, p);
+  double d = kInf;
+  for (int k = 0; k < 8; ++k)
+    d = std::min(d, corner_det(p, k));
+  return d;
+}
+
+// Shape optimisation: per node, minimise the summed inverse mean ratio of its cells by
+// gradient steps with backtracking; a step is taken only if it lowers the sum and keeps
+// every cell valid (the inverse mean ratio is infinite for inverted cells: a barrier).
+double Improver::shape(int sweeps)
+{
+  // Active set: after the first sweep only nodes next to a node that moved are revisited.
+  const int64_t np = m.point_count();
+  std::vector<char> dirty(static_cast<size_t>(np), 1), moved(static_cast<size_t>(np), 0);
+  // Cell qualities for shape_node's skip test, updated as nodes move (nodes of one colour
+  // share no cell, so the updates of one colour's parallel sweep do not overlap).
+  mean_ratios();
+  stepMemory.resize(size_t(np), 0.0);
+  double last = total_inverse();
+  for (int s = 0; s < sweeps; ++s)
+  {
+    for (const auto& color : colors)
     {
-      V3 g;
-      const double dh = 1e-6 * h;
-      for (int a = 0; a < 3; ++a)
-      {
-        V3 xp = x, xm = x;
-        xp[size_t(a)] += dh;
-        xm[size_t(a)] -= dh;
-        g[size_t(a)] =
-          (untangle_objective(v, xp, beta, eps) - untangle_objective(v, xm, beta, eps)) / (2 * dh);
-      }
-      const double gn = geom::norm(g);
-      if (!(gn > 0))
-        break;
-      double t = 0.5 * h / gn;
-      bool improved = false;
-      for (int ls = 0; ls < 20; ++ls, t *= 0.5)
-      {
-        const V3 y = constrain(v, geom::sub(x, geom::mul(g, t)));
-        const double fy = untangle_objective(v, y, beta, eps);
-        if (fy < f)
+      parallel_for(int64_t(color.size()), 128,
+        [&](int64_t b, int64_t e)
         {
-          x = y;
-          f = fy;
-          improved = true;
-          break;
-        }
-      }
-      if (!improved || f <= 1e-12 * (eps + beta))
-        break;
-    }
-    set(v, x);
-  }
-
-  // Shape optimisation: per node, minimise the summed inverse mean ratio of its cells by
-  // gradient steps with backtracking; a step is taken only if it lowers the sum and keeps
-  // every cell valid (the inverse mean ratio is infinite for inverted cells: a barrier).
-  double shape(int sweeps)
-  {
-    // Active set: after the first sweep only nodes next to a node that moved are revisited.
-    const int64_t np = m.point_count();
-    std::vector<char> dirty(static_cast<size_t>(np), 1), moved(static_cast<size_t>(np), 0);
-    // Cell qualities for shape_node's skip test, updated as nodes move (nodes of one colour
-    // share no cell, so the updates of one colour's parallel sweep do not overlap).
-    mean_ratios();
-    stepMemory.resize(size_t(np), 0.0);
-    double last = total_inverse();
-    for (int s = 0; s < sweeps; ++s)
-    {
-      for (const auto& color : colors)
-      {
-        parallel_for(int64_t(color.size()), 128,
-          [&](int64_t b, int64_t e)
+          for (int64_t k = b; k < e; ++k)
           {
-            for (int64_t k = b; k < e; ++k)
-            {
-              const int64_t v = color[size_t(k)];
-              if (dirty[size_t(v)])
-                moved[size_t(v)] = shape_node(v) ? 1 : 0;
-            }
-          });
-      }
-      std::fill(dirty.begin(), dirty.end(), 0);
-      int64_t nmoved = 0;
-      for (int64_t v = 0; v < np; ++v)
+            const int64_t v = color[size_t(k)];
+            if (dirty[size_t(v)])
+              moved[size_t(v)] = shape_node(v) ? 1 : 0;
+          }
+        });
+    }
+    std::fill(dirty.begin(), dirty.end(), 0);
+    int64_t nmoved = 0;
+    for (int64_t v = 0; v < np; ++v)
+    {
+      if (!moved[size_t(v)])
+        continue;
+      ++nmoved;
+      moved[size_t(v)] = 0;
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
       {
-        if (!moved[size_t(v)])
-          continue;
-        ++nmoved;
-        moved[size_t(v)] = 0;
-        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        {
-          const int64_t c = nc[size_t(i)];
-          for (int k = 0; k < nvc; ++k)
-            dirty[size_t(m.cells[size_t(nvc * c + k)])] = 1;
-        }
+        const int64_t c = nc[size_t(i)];
+        for (int k = 0; k < nvc; ++k)
+          dirty[size_t(m.cells[size_t(nvc * c + k)])] = 1;
       }
-      ++R.sweeps;
-      const double now = total_inverse();
-      if (nmoved == 0 || !(now < last * (1 - P.tolerance)))
-      {
-        last = now;
-        break;
-      }
+    }
+    ++R.sweeps;
+    const double now = total_inverse();
+    if (nmoved == 0 || !(now < last * (1 - P.tolerance)))
+    {
       last = now;
+      break;
     }
-    return last;
+    last = now;
   }
+  return last;
+}
 
-  // Hexes: the sum of the inverse mean ratios of node v's cells with v at x (the worst corners
-  // weighed inside cell_inverse_quality by the corner power); tets use star_objective. Without
-  // a gradient the sum stops, returning +inf, once it reaches `bound` (the terms are positive
-  // and rounded sums of them never decrease, so whether the full sum is below the bound is
-  // decided exactly).
-  double node_objective(int64_t v, const V3& x, V3* grad, double bound = kInf) const
+// Hexes: the sum of the inverse mean ratios of node v's cells with v at x (the worst corners
+// weighed inside cell_inverse_quality by the corner power); tets use star_objective. Without
+// a gradient the sum stops, returning +inf, once it reaches `bound` (the terms are positive
+// and rounded sums of them never decrease, so whether the full sum is below the bound is
+// decided exactly).
+double Improver::node_objective(int64_t v, const V3& x, V3* grad, double bound) const
+{
+  double f = 0;
+  double g[3] = { 0, 0, 0 };
+  for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
   {
-    double f = 0;
-    double g[3] = { 0, 0, 0 };
-    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+    double gc[3] = { 0, 0, 0 };
+    const double q = cell_inverse_quality(nc[size_t(i)], v, x, grad ? gc : nullptr);
+    if (!std::isfinite(q))
+      return kInf;
+    f += q;
+    for (int a = 0; a < 3; ++a)
+      g[a] += gc[a];
+    if (!grad && f >= bound)
+      return kInf;
+  }
+  if (grad)
+    *grad = { g[0], g[1], g[2] };
+  return f;
+}
+
+// The Newton steps' line search: trials snap(x + t dir) for t = 1, 1/2, ... (`searches` of
+// them); the first whose star objective is below fx is taken (x, fx updated). Returns that t,
+// 0 when none was.
+template <class S>
+double Improver::backtrack(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx,
+  const V3& dir, int searches, const S& snap) const
+{
+  double t = 1;
+  for (int ls = 0; ls < searches; ++ls, t *= 0.5)
+  {
+    const V3 y = snap(geom::add(x, geom::mul(dir, t)));
+    const double fy = star_objective(star, geom::sub(y, xs), nullptr, fx, power);
+    if (fy < fx)
     {
-      double gc[3] = { 0, 0, 0 };
-      const double q = cell_inverse_quality(nc[size_t(i)], v, x, grad ? gc : nullptr);
-      if (!std::isfinite(q))
-        return kInf;
-      f += q;
-      for (int a = 0; a < 3; ++a)
-        g[a] += gc[a];
-      if (!grad && f >= bound)
-        return kInf;
+      x = y;
+      fx = fy;
+      return t;
     }
-    if (grad)
-      *grad = { g[0], g[1], g[2] };
-    return f;
   }
+  return 0;
+}
 
-  // Newton's method with backtracking for a free tet node (the star gathered at xs, x the
-  // current position, fx its objective): up to `iterations` steps along -H^-1 g, each at most
-  // `maxStep` long, halved up to `searches` times until the objective drops. Returns whether x
-  // moved; false without a move also when the Hessian is not positive definite (the caller
-  // then takes gradient steps).
-  // g0, H0: the gradient and Hessian at x when the caller has them (fx is then their value).
-  bool newton(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx, double maxStep,
-    int iterations, int searches, bool& indefinite, const double* g0 = nullptr,
-    const double* H0 = nullptr) const
+// Newton's method with backtracking for a free tet node (the star gathered at xs, x the
+// current position, fx its objective): up to `iterations` steps along -H^-1 g, each at most
+// `maxStep` long, halved up to `searches` times until the objective drops. Returns whether x
+// moved; false without a move also when the Hessian is not positive definite (the caller
+// then takes gradient steps).
+// g0, H0: the gradient and Hessian at x when the caller has them (fx is then their value).
+bool Improver::newton(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx,
+  double maxStep, int iterations, int searches, bool& indefinite, const double* g0,
+  const double* H0) const
+{
+  bool moved = false;
+  indefinite = false;
+  for (int it = 0; it < iterations; ++it)
   {
-    bool moved = false;
-    indefinite = false;
-    for (int it = 0; it < iterations; ++it)
-    {
-      double g[3], H[6];
-      const double f = it == 0 && g0 ? fx : star_hessian(star, geom::sub(x, xs), g, H, power);
-      if (it == 0 && g0)
-      {
-        std::copy(g0, g0 + 3, g);
-        std::copy(H0, H0 + 6, H);
-      }
-      if (!std::isfinite(f))
-        break;
-      // Cholesky of [H0 H1 H2; H1 H3 H4; H2 H4 H5].
-      const double l00 = H[0];
-      if (!(l00 > 0))
-      {
-        indefinite = !moved;
-        break;
-      }
-      const double L00 = std::sqrt(l00), L10 = H[1] / L00, L20 = H[2] / L00;
-      const double l11 = H[3] - L10 * L10;
-      if (!(l11 > 0))
-      {
-        indefinite = !moved;
-        break;
-      }
-      const double L11 = std::sqrt(l11), L21 = (H[4] - L20 * L10) / L11;
-      const double l22 = H[5] - L20 * L20 - L21 * L21;
-      if (!(l22 > 0))
-      {
-        indefinite = !moved;
-        break;
-      }
-      const double L22 = std::sqrt(l22);
-      // Solve L L^T d = -g.
-      const double z0 = -g[0] / L00, z1 = (-g[1] - L10 * z0) / L11,
-                   z2 = (-g[2] - L20 * z0 - L21 * z1) / L22;
-      const double d2 = z2 / L22, d1 = (z1 - L21 * d2) / L11, d0 = (z0 - L10 * d1 - L20 * d2) / L00;
-      V3 dir{ d0, d1, d2 };
-      const double len = geom::norm(dir);
-      if (!(len > 1e-14))
-        break;
-      if (len > maxStep)
-        dir = geom::mul(dir, maxStep / len);
-      const double t = backtrack(star, xs, x, fx, dir, searches, [](const V3& y) { return y; });
-      if (!(t > 0))
-        break;
-      moved = true;
-      // Converged: the step was a tiny fraction of the allowed one.
-      if (t * std::min(len, maxStep) < 1e-3 * maxStep)
-        break;
-    }
-    return moved;
-  }
-
-  // One Newton step for a sliding tet node, within the tangent plane of its sheet (normal n):
-  // the Hessian and gradient reduced to the plane, the step snapped back onto the surface by
-  // `snap` and halved up to `searches` times until the objective drops. Returns whether x
-  // moved; `indefinite` when the reduced Hessian is not positive definite (the caller then
-  // takes gradient steps).
-  template <class S>
-  bool newton_slide(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx,
-    double maxStep, int searches, const V3& n, const S& snap, bool& indefinite,
-    const double* g0 = nullptr, const double* H0 = nullptr) const
-  {
-    indefinite = false;
     double g[3], H[6];
-    const double f = g0 ? fx : star_hessian(star, geom::sub(x, xs), g, H, power);
-    if (g0)
+    const double f = it == 0 && g0 ? fx : star_hessian(star, geom::sub(x, xs), g, H, power);
+    if (it == 0 && g0)
     {
       std::copy(g0, g0 + 3, g);
       std::copy(H0, H0 + 6, H);
     }
     if (!std::isfinite(f))
-      return false;
-    V3 t1 = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
-    t1 = geom::sub(t1, geom::mul(n, geom::dot(t1, n)));
-    const double l1 = geom::norm(t1);
-    if (!(l1 > 0))
+      break;
+    // Cholesky of [H0 H1 H2; H1 H3 H4; H2 H4 H5].
+    const double l00 = H[0];
+    if (!(l00 > 0))
     {
-      indefinite = true;
-      return false;
+      indefinite = !moved;
+      break;
     }
-    t1 = geom::mul(t1, 1.0 / l1);
-    const V3 t2 = geom::cross(n, t1);
-    auto Hv = [&](const V3& a)
+    const double L00 = std::sqrt(l00), L10 = H[1] / L00, L20 = H[2] / L00;
+    const double l11 = H[3] - L10 * L10;
+    if (!(l11 > 0))
     {
-      return V3{ H[0] * a[0] + H[1] * a[1] + H[2] * a[2], H[1] * a[0] + H[3] * a[1] + H[4] * a[2],
-        H[2] * a[0] + H[4] * a[1] + H[5] * a[2] };
-    };
-    const V3 h1 = Hv(t1), h2 = Hv(t2);
-    const double a = geom::dot(t1, h1), b = geom::dot(t1, h2), c = geom::dot(t2, h2);
-    const double det = a * c - b * b;
-    if (!(a > 0) || !(det > 0))
-    {
-      indefinite = true;
-      return false;
+      indefinite = !moved;
+      break;
     }
-    const V3 gv{ g[0], g[1], g[2] };
-    const double g1 = geom::dot(t1, gv), g2 = geom::dot(t2, gv);
-    const double d1 = -(c * g1 - b * g2) / det, d2 = -(a * g2 - b * g1) / det;
-    V3 dir = geom::add(geom::mul(t1, d1), geom::mul(t2, d2));
+    const double L11 = std::sqrt(l11), L21 = (H[4] - L20 * L10) / L11;
+    const double l22 = H[5] - L20 * L20 - L21 * L21;
+    if (!(l22 > 0))
+    {
+      indefinite = !moved;
+      break;
+    }
+    const double L22 = std::sqrt(l22);
+    // Solve L L^T d = -g.
+    const double z0 = -g[0] / L00, z1 = (-g[1] - L10 * z0) / L11,
+                 z2 = (-g[2] - L20 * z0 - L21 * z1) / L22;
+    const double d2 = z2 / L22, d1 = (z1 - L21 * d2) / L11, d0 = (z0 - L10 * d1 - L20 * d2) / L00;
+    V3 dir{ d0, d1, d2 };
     const double len = geom::norm(dir);
     if (!(len > 1e-14))
-      return false;
+      break;
     if (len > maxStep)
       dir = geom::mul(dir, maxStep / len);
-    return backtrack(star, xs, x, fx, dir, searches, snap) > 0;
+    const double t = backtrack(star, xs, x, fx, dir, searches, [](const V3& y) { return y; });
+    if (!(t > 0))
+      break;
+    moved = true;
+    // Converged: the step was a tiny fraction of the allowed one.
+    if (t * std::min(len, maxStep) < 1e-3 * maxStep)
+      break;
   }
+  return moved;
+}
 
-  // The Newton steps' line search: trials snap(x + t dir) for t = 1, 1/2, ... (`searches` of
-  // them); the first whose star objective is below fx is taken (x, fx updated). Returns that t,
-  // 0 when none was.
-  template <class S>
-  double backtrack(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx, const V3& dir,
-    int searches, const S& snap) const
+// One Newton step for a sliding tet node, within the tangent plane of its sheet (normal n):
+// the Hessian and gradient reduced to the plane, the step snapped back onto the surface by
+// `snap` and halved up to `searches` times until the objective drops. Returns whether x
+// moved; `indefinite` when the reduced Hessian is not positive definite (the caller then
+// takes gradient steps).
+template <class S>
+bool Improver::newton_slide(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx,
+  double maxStep, int searches, const V3& n, const S& snap, bool& indefinite, const double* g0,
+  const double* H0) const
+{
+  indefinite = false;
+  double g[3], H[6];
+  const double f = g0 ? fx : star_hessian(star, geom::sub(x, xs), g, H, power);
+  if (g0)
   {
-    double t = 1;
-    for (int ls = 0; ls < searches; ++ls, t *= 0.5)
-    {
-      const V3 y = snap(geom::add(x, geom::mul(dir, t)));
-      const double fy = star_objective(star, geom::sub(y, xs), nullptr, fx, power);
-      if (fy < fx)
-      {
-        x = y;
-        fx = fy;
-        return t;
-      }
-    }
-    return 0;
+    std::copy(g0, g0 + 3, g);
+    std::copy(H0, H0 + 6, H);
   }
-
-  // The part of gradient g (at x) along which node v may move: all of it for free nodes,
-  // within the surface for sliding and projected nodes, along the curve for curve nodes.
-  V3 tangential(int64_t v, V3 g, const V3& x) const
+  if (!std::isfinite(f))
+    return false;
+  V3 t1 = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+  t1 = geom::sub(t1, geom::mul(n, geom::dot(t1, n)));
+  const double l1 = geom::norm(t1);
+  if (!(l1 > 0))
   {
-    if (state[size_t(v)] == NodeState::Slide)
+    indefinite = true;
+    return false;
+  }
+  t1 = geom::mul(t1, 1.0 / l1);
+  const V3 t2 = geom::cross(n, t1);
+  auto Hv = [&](const V3& a)
+  {
+    return V3{ H[0] * a[0] + H[1] * a[1] + H[2] * a[2], H[1] * a[0] + H[3] * a[1] + H[4] * a[2],
+      H[2] * a[0] + H[4] * a[1] + H[5] * a[2] };
+  };
+  const V3 h1 = Hv(t1), h2 = Hv(t2);
+  const double a = geom::dot(t1, h1), b = geom::dot(t1, h2), c = geom::dot(t2, h2);
+  const double det = a * c - b * b;
+  if (!(a > 0) || !(det > 0))
+  {
+    indefinite = true;
+    return false;
+  }
+  const V3 gv{ g[0], g[1], g[2] };
+  const double g1 = geom::dot(t1, gv), g2 = geom::dot(t2, gv);
+  const double d1 = -(c * g1 - b * g2) / det, d2 = -(a * g2 - b * g1) / det;
+  V3 dir = geom::add(geom::mul(t1, d1), geom::mul(t2, d2));
+  const double len = geom::norm(dir);
+  if (!(len > 1e-14))
+    return false;
+  if (len > maxStep)
+    dir = geom::mul(dir, maxStep / len);
+  return backtrack(star, xs, x, fx, dir, searches, snap) > 0;
+}
+
+// The part of gradient g (at x) along which node v may move: all of it for free nodes,
+// within the surface for sliding and projected nodes, along the curve for curve nodes.
+V3 Improver::tangential(int64_t v, V3 g, const V3& x) const
+{
+  if (state[size_t(v)] == NodeState::Slide)
+  {
+    const V3& n = slideNormal[size_t(slot[size_t(v)])];
+    g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
+  }
+  else if (state[size_t(v)] == NodeState::Curve)
+  {
+    // slideNormal holds the curve's tangent.
+    const V3& t = slideNormal[size_t(slot[size_t(v)])];
+    g = geom::mul(t, geom::dot(g, t));
+  }
+  else if (state[size_t(v)] == NodeState::Project)
+  {
+    V3 n{ 0, 0, 0 };
+    P.project(x, &n);
+    const double nl = geom::norm(n);
+    if (nl > 0)
     {
-      const V3& n = slideNormal[size_t(slot[size_t(v)])];
+      n = geom::mul(n, 1.0 / nl);
       g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
     }
-    else if (state[size_t(v)] == NodeState::Curve)
-    {
-      // slideNormal holds the curve's tangent.
-      const V3& t = slideNormal[size_t(slot[size_t(v)])];
-      g = geom::mul(t, geom::dot(g, t));
-    }
-    else if (state[size_t(v)] == NodeState::Project)
-    {
-      V3 n{ 0, 0, 0 };
-      P.project(x, &n);
-      const double nl = geom::norm(n);
-      if (nl > 0)
-      {
-        n = geom::mul(n, 1.0 / nl);
-        g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
-      }
-    }
-    return g;
   }
+  return g;
+}
 
-  // Gradient descent with backtracking from x (objective fx, gradient g): up to `iterations`
-  // steps, each along -tangent(g, x) of length `step` first, halved up to `searches` times
-  // until f(y) drops below fx; `snap` maps a trial point to an allowed one. Trials are
-  // evaluated without the gradient and bounded by fx (f(y, nullptr, fx): may stop at fx), the
-  // gradient is computed at accepted points only when another step follows. Returns whether x
-  // moved (x, fx updated). With `memory` (the length of the node's last accepted step, 0 for
-  // none) the first trial is at most 4x that long and later steps start at twice the last
-  // accepted one (never above `step`): trials mostly succeeded only after 4-6 halvings of the
-  // fixed first length (liver mesh: 6 evaluations a step on average).
-  template <class F, class T, class S>
-  static bool descend(const F& f, V3& x, double& fx, V3 g, double step, int iterations,
-    int searches, const T& tangent, const S& snap, double* memory = nullptr)
+// Returns true when the node moved by more than 1e-3 of its local size.
+bool Improver::shape_node(int64_t v)
+{
+  // Nodes whose cells are all good gain little: skip them (most of a TetGen mesh).
   {
-    bool moved = false;
-    double length = step;
-    if (memory && *memory > 0)
-      length = std::min(step, 4.0 * *memory);
-    for (int it = 0; it < iterations; ++it)
-    {
-      g = tangent(g, x);
-      const double gn = geom::norm(g);
-      if (!(gn > 1e-14))
-        break;
-      double t = length / gn;
-      bool improved = false;
-      for (int ls = 0; ls < searches; ++ls, t *= 0.5)
-      {
-        const V3 y = snap(geom::sub(x, geom::mul(g, t)));
-        const double fy = f(y, nullptr, fx);
-        if (fy < fx)
-        {
-          x = y;
-          fx = fy;
-          if (it + 1 < iterations)
-            f(y, &g, kInf);
-          improved = true;
-          if (memory)
-          {
-            *memory = t * gn;
-            length = std::min(step, 2.0 * t * gn);
-          }
-          break;
-        }
-      }
-      if (!improved)
-        break;
-      moved = true;
-    }
-    return moved;
+    double worst = kInf;
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      worst = std::min(worst, meanCache.v[size_t(nc[size_t(i)])]);
+    if (worst > skipAbove)
+      return false;
   }
-
-  // Returns true when the node moved by more than 1e-3 of its local size.
-  bool shape_node(int64_t v)
+  V3 x = pos(v);
+  // Tets: the node's cells with their other corners copied once (the line search evaluates
+  // them ~10 times; gathering the corners through the cell list each time cost more than the
+  // arithmetic; the values are those of the gathered corners, bit for bit).
+  thread_local std::vector<StarTet> star;
+  const V3 xs = x; // where the star was gathered
+  auto objective = [&](const V3& y, V3* gy, double bound)
   {
-    // Nodes whose cells are all good gain little: skip them (most of a TetGen mesh).
+    return tets ? star_objective(star, geom::sub(y, xs), gy, bound, power)
+                : node_objective(v, y, gy, bound);
+  };
+  if (tets)
+  {
+    star.clear();
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
     {
-      double worst = kInf;
-      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        worst = std::min(worst, meanCache.v[size_t(nc[size_t(i)])]);
-      if (worst > skipAbove)
-        return false;
+      const int64_t c = nc[size_t(i)];
+      double p[4][3];
+      load<4>(c, p);
+      int which = 0;
+      for (int k = 0; k < 4; ++k)
+        if (m.cells[size_t(4 * c + k)] == v)
+          which = k;
+      StarTet st;
+      make_star_tet(p, which, st);
+      star.push_back(st);
     }
-    V3 x = pos(v);
-    // Tets: the node's cells with their other corners copied once (the line search evaluates
-    // them ~10 times; gathering the corners through the cell list each time cost more than the
-    // arithmetic; the values are those of the gathered corners, bit for bit).
-    thread_local std::vector<StarTet> star;
-    const V3 xs = x; // where the star was gathered
-    auto objective = [&](const V3& y, V3* gy, double bound)
+  }
+  // Free and sliding tet nodes take a Newton step (sliding ones within their sheet's tangent
+  // plane, snapped back onto it): liver improvement 7.9-8.2 -> 6.2-6.9 s CPU against
+  // gradient steps for the sliding nodes, whose trials each project onto the input triangles.
+  // Their objective, gradient and Hessian come from one pass over the star (the objective and
+  // gradient are the star_objective's, bit for bit: the same terms summed in the same order).
+  const bool useNewton =
+    tets && newtonSteps > 0 &&
+    (state[size_t(v)] == NodeState::Free || state[size_t(v)] == NodeState::Slide);
+  V3 g;
+  double gH[3], H[6];
+  double f;
+  if (useNewton)
+  {
+    f = star_hessian(star, geom::sub(x, xs), gH, H, power);
+    g = { gH[0], gH[1], gH[2] };
+  }
+  else
+    f = objective(x, &g, kInf);
+  if (!std::isfinite(f))
+    return false;
+  const double h = local_size(v);
+  const V3 x0 = x;
+  bool moved = false, indefinite = true;
+  if (useNewton)
+    moved = state[size_t(v)] == NodeState::Free
+              ? newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite, gH, H)
+              : newton_slide(
+                  star, xs, x, f, 0.2 * h, 8, slideNormal[size_t(slot[size_t(v)])],
+                  [&](const V3& y) { return constrain(v, y); }, indefinite, gH, H);
+  if (indefinite) // no Newton step (other nodes, hexes) or no positive definite Hessian
+    moved = descend(
+      objective, x, f, g, 0.2 * h, 3, 12,
+      [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
+      [&](const V3& y) { return constrain(v, y); }, &stepMemory[size_t(v)]);
+  if (moved)
+  {
+    set(v, x);
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      meanCache.v[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
+  }
+  return moved && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
+}
+
+// The sum of the active cells' inverse mean ratios, from meanCache (kept current by
+// shape_node; computing the qualities again each sweep was 3 % of the liver's improvement).
+double Improver::total_inverse() const
+{
+  const int64_t n = m.cell_count();
+  const int64_t grain = 8192;
+  std::vector<double> part(size_t((n + grain - 1) / grain + 1), 0.0);
+  parallel_for(n, grain,
+    [&](int64_t b, int64_t e)
     {
-      return tets ? star_objective(star, geom::sub(y, xs), gy, bound, power)
-                  : node_objective(v, y, gy, bound);
-    };
-    if (tets)
+      double s = 0;
+      for (int64_t c = b; c < e; ++c)
+      {
+        if (!active[size_t(c)])
+          continue;
+        const double q = meanCache.v[size_t(c)];
+        s += q > 0 ? 1.0 / q : 1e6;
+      }
+      part[size_t(b / grain)] = s;
+    });
+  return std::accumulate(part.begin(), part.end(), 0.0);
+}
+
+// Worst-cell smoothing (tets): the nodes of cells whose split_quality is below `threshold`
+// move, one at a time, to where the worst cell around them is best (a compass search on the
+// smallest of the qualities that Verdict reports, which the smooth mean-ratio objective of
+// shape() only approximates). Sliding nodes stay on their surface. Returns the moves made.
+int64_t Improver::maxmin_pass(double threshold)
+{
+  if (!tets)
+    return 0;
+  std::vector<int64_t> nodes;
+  const std::vector<double> q = split_qualities();
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+    if (active[size_t(t)] && q[size_t(t)] < threshold)
+      for (int k = 0; k < 4; ++k)
+        nodes.push_back(m.cells[size_t(4 * t + k)]);
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  int64_t moves = 0;
+  for (int64_t v : nodes)
+  {
+    if (!movable(v))
+      continue;
+    auto worst_with = [&](const V3& x)
     {
-      star.clear();
+      double w = kInf;
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
       {
         const int64_t c = nc[size_t(i)];
         double p[4][3];
-        load<4>(c, p);
-        int which = 0;
-        for (int k = 0; k < 4; ++k)
-          if (m.cells[size_t(4 * c + k)] == v)
-            which = k;
-        StarTet st;
-        make_star_tet(p, which, st);
-        star.push_back(st);
+        load<4>(c, p, v, &x);
+        if (!(tet_signed_volume(p[0], p[1], p[2], p[3]) > 0))
+          return -kInf;
+        w = std::min(w, split_quality(p));
       }
-    }
-    // Free and sliding tet nodes take a Newton step (sliding ones within their sheet's tangent
-    // plane, snapped back onto it): liver improvement 7.9-8.2 -> 6.2-6.9 s CPU against
-    // gradient steps for the sliding nodes, whose trials each project onto the input triangles.
-    // Their objective, gradient and Hessian come from one pass over the star (the objective and
-    // gradient are the star_objective's, bit for bit: the same terms summed in the same order).
-    const bool useNewton =
-      tets && newtonSteps > 0 &&
-      (state[size_t(v)] == NodeState::Free || state[size_t(v)] == NodeState::Slide);
-    V3 g;
-    double gH[3], H[6];
-    double f;
-    if (useNewton)
-    {
-      f = star_hessian(star, geom::sub(x, xs), gH, H, power);
-      g = { gH[0], gH[1], gH[2] };
-    }
-    else
-      f = objective(x, &g, kInf);
-    if (!std::isfinite(f))
-      return false;
+      return w;
+    };
+    V3 x = pos(v);
+    double f = worst_with(x);
     const double h = local_size(v);
-    const V3 x0 = x;
-    bool moved = false, indefinite = true;
-    if (useNewton)
-      moved = state[size_t(v)] == NodeState::Free
-                ? newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite, gH, H)
-                : newton_slide(
-                    star, xs, x, f, 0.2 * h, 8, slideNormal[size_t(slot[size_t(v)])],
-                    [&](const V3& y) { return constrain(v, y); }, indefinite, gH, H);
-    if (indefinite) // no Newton step (other nodes, hexes) or no positive definite Hessian
-      moved = descend(
-        objective, x, f, g, 0.2 * h, 3, 12,
-        [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
-        [&](const V3& y) { return constrain(v, y); }, &stepMemory[size_t(v)]);
+    const double step = 0.1 * h;
+    V3 axes[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+    if (state[size_t(v)] == NodeState::Slide)
+    {
+      // Two directions within the surface.
+      const V3& n = slideNormal[size_t(slot[size_t(v)])];
+      V3 a = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+      a = geom::sub(a, geom::mul(n, geom::dot(a, n)));
+      a = geom::mul(a, 1.0 / geom::norm(a));
+      axes[0] = a;
+      axes[1] = geom::cross(n, a);
+      axes[2] = { 0, 0, 0 };
+    }
+    else if (state[size_t(v)] == NodeState::Curve)
+    {
+      axes[0] = slideNormal[size_t(slot[size_t(v)])];
+      axes[1] = axes[2] = { 0, 0, 0 };
+    }
+    else if (state[size_t(v)] == NodeState::Project)
+      continue;
+    bool moved = compass_maximise(
+      worst_with, x, f, axes, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); });
+    if (f < threshold)
+    {
+      // Still below: the diagonals of the axes too (where two cells are equally worst, each
+      // axis move helps one and hurts the other while a diagonal may help both).
+      V3 dirs[13];
+      int nd = 0;
+      for (int i = 0; i < 3; ++i)
+        if (geom::norm(axes[i]) > 0)
+          dirs[nd++] = axes[i];
+      const int na = nd;
+      for (int i = 0; i < na; ++i)
+        for (int j = i + 1; j < na; ++j)
+          for (double sg : { 1.0, -1.0 })
+            dirs[nd++] =
+              geom::mul(geom::add(axes[i], geom::mul(axes[j], sg)), 1.0 / std::sqrt(2.0));
+      if (na == 3)
+        for (double s1 : { 1.0, -1.0 })
+          for (double s2 : { 1.0, -1.0 })
+            dirs[nd++] = geom::mul(
+              geom::add(axes[0], geom::add(geom::mul(axes[1], s1), geom::mul(axes[2], s2))),
+              1.0 / std::sqrt(3.0));
+      moved |= compass_maximise_dirs(
+        worst_with, x, f, dirs, nd, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); },
+        300);
+    }
     if (moved)
     {
       set(v, x);
-      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        meanCache.v[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
+      ++moves;
     }
-    return moved && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
   }
+  R.moves += moves;
+  return moves;
+}
 
-  // The sum of the active cells' inverse mean ratios, from meanCache (kept current by
-  // shape_node; computing the qualities again each sweep was 3 % of the liver's improvement).
-  double total_inverse() const
+// ---- flips (tets): 2-3 face removal and edge removal
+// `near` (optional): only the cells it marks are candidates (the final worst-cell rounds
+// pass the cells around the few bad ones instead of scanning the worst fifth of the mesh).
+int64_t Improver::flip_pass(const std::vector<char>* near)
+{
+  if (!tets)
+    return 0;
+  const int64_t nt = m.cell_count();
+  // The cells' qualities (replace_cells at the end changes the cache, after its last use).
+  const std::vector<double>& q = mean_ratios();
+  std::vector<char> touched(size_t(nt), 0);
+  std::vector<std::array<int64_t, 4>> added;
+  std::vector<int32_t> addedMat;
+  std::vector<char> removed(size_t(nt), 0);
+  int64_t flips = 0;
+  // Tets around each vertex (the node-cell lists), for edge rings, shared faces and the "new
+  // edge must not exist" test (an edge exists when a tet around one end holds the other, or
+  // a flip of this pass made it). The pass used to build a sorted table of all faces and a
+  // hash set of all edges each call (~0.8 s a call on 400 k tets).
+  EdgeOracle edges{ m.cells, nc_off, nc, {} };
+
+  // Edge removal around interior edges of the worst tets first.
+  std::vector<int64_t> order;
+  int64_t worstCount = 0;
+  auto byQuality = [&](int64_t a, int64_t b)
+  { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; };
+  if (near)
   {
-    const int64_t n = m.cell_count();
-    const int64_t grain = 8192;
-    std::vector<double> part(size_t((n + grain - 1) / grain + 1), 0.0);
-    parallel_for(n, grain,
-      [&](int64_t b, int64_t e)
-      {
-        double s = 0;
-        for (int64_t c = b; c < e; ++c)
-        {
-          if (!active[size_t(c)])
-            continue;
-          const double q = meanCache.v[size_t(c)];
-          s += q > 0 ? 1.0 / q : 1e6;
-        }
-        part[size_t(b / grain)] = s;
-      });
-    return std::accumulate(part.begin(), part.end(), 0.0);
+    for (int64_t t = 0; t < nt; ++t)
+      if ((*near)[size_t(t)])
+        order.push_back(t);
+    std::sort(order.begin(), order.end(), byQuality);
+    worstCount = int64_t(order.size());
   }
-
-  // ---- flips (tets) ---------------------------------------------------------------------
-  // `near` (optional): only the cells it marks are candidates (the final worst-cell rounds
-  // pass the cells around the few bad ones instead of scanning the worst fifth of the mesh).
-  int64_t flip_pass(const std::vector<char>* near = nullptr)
+  else
   {
-    if (!tets)
-      return 0;
-    const int64_t nt = m.cell_count();
-    // The cells' qualities (replace_cells at the end changes the cache, after its last use).
-    const std::vector<double>& q = mean_ratios();
-    std::vector<char> touched(size_t(nt), 0);
-    std::vector<std::array<int64_t, 4>> added;
-    std::vector<int32_t> addedMat;
-    std::vector<char> removed(size_t(nt), 0);
-    int64_t flips = 0;
-    // Tets around each vertex (the node-cell lists), for edge rings, shared faces and the "new
-    // edge must not exist" test (an edge exists when a tet around one end holds the other, or
-    // a flip of this pass made it). The pass used to build a sorted table of all faces and a
-    // hash set of all edges each call (~0.8 s a call on 400 k tets).
-    EdgeOracle edges{ m.cells, nc_off, nc, {} };
-
-    // Edge removal around interior edges of the worst tets first.
-    std::vector<int64_t> order;
-    int64_t worstCount = 0;
-    auto byQuality = [&](int64_t a, int64_t b)
-    { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; };
-    if (near)
+    // The worst fifth, sorted (byQuality is a total order: the same as a partial sort). Later
+    // passes take only cells under the first pass's cut: as the mesh improves its worst fifth
+    // holds better and better cells, whose edge removals nearly all fail (liver, 675 k tets:
+    // the second pass's cut was 0.82, and of its 35 k cells above 0.7 0.7 % gained a flip).
+    for (int64_t t = 0; t < nt; ++t)
+      if (!(q[size_t(t)] >= flipCut))
+        order.push_back(t);
+    worstCount = std::min<int64_t>(std::max<int64_t>(1, nt / 5), int64_t(order.size()));
+    if (worstCount > 0)
     {
-      for (int64_t t = 0; t < nt; ++t)
-        if ((*near)[size_t(t)])
-          order.push_back(t);
-      std::sort(order.begin(), order.end(), byQuality);
-      worstCount = int64_t(order.size());
+      std::nth_element(order.begin(), order.begin() + (worstCount - 1), order.end(), byQuality);
+      std::sort(order.begin(), order.begin() + worstCount, byQuality);
+      if (!(flipCut < kInf))
+        flipCut = q[size_t(order[size_t(worstCount - 1)])];
+    }
+  }
+  // An edge that failed once in this pass fails again (positions do not change within the
+  // pass; tets only become touched, edges only appear): each is tried once.
+  FlatKeySet failed;
+  for (int64_t oi = 0; oi < worstCount; ++oi)
+  {
+    const int64_t t0 = order[size_t(oi)];
+    if (touched[size_t(t0)] || !active[size_t(t0)])
+      continue;
+    bool done = false;
+    for (int i = 0; i < 4 && !done; ++i)
+      for (int j = i + 1; j < 4 && !done; ++j)
+      {
+        const int64_t a = m.cells[size_t(4 * t0 + i)], b = m.cells[size_t(4 * t0 + j)];
+        if (!movable_edge(a, b))
+          continue;
+        const uint64_t key = EdgeOracle::key(a, b);
+        if (failed.contains(key))
+          continue;
+        done = try_edge_removal(a, b, q, touched, removed, added, addedMat, edges);
+        if (!done)
+          failed.insert(key);
+      }
+    flips += done;
+    if (done)
+      R.edge_removals++;
+  }
+  // The faces shared by two tets of which one is below worstQuality, in the order of their
+  // sorted node triples (the order the full face table had).
+  struct FaceRec
+  {
+    std::array<int64_t, 3> k;
+    int64_t t1, t2;
+  };
+  std::vector<FaceRec> faces;
+  {
+    static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+    for (int64_t t = 0; t < nt; ++t)
+    {
+      if (!(q[size_t(t)] <= worstQuality) || (near && !(*near)[size_t(t)]))
+        continue;
+      for (int i = 0; i < 4; ++i)
+      {
+        std::array<int64_t, 3> k{ m.cells[size_t(4 * t + fv[i][0])],
+          m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])] };
+        std::sort(k.begin(), k.end());
+        // The face's two tets (the mesh was checked to have no face in three).
+        const int64_t u = face_neighbour(t, k[0], k[1], k[2]);
+        if (u >= 0)
+          faces.push_back({ k, std::min(t, u), std::max(t, u) });
+      }
+    }
+    std::sort(
+      faces.begin(), faces.end(), [](const FaceRec& a, const FaceRec& b) { return a.k < b.k; });
+    faces.erase(std::unique(faces.begin(), faces.end(),
+                  [](const FaceRec& a, const FaceRec& b) { return a.k == b.k; }),
+      faces.end());
+  }
+  // 2-3 face removal for faces of the worst tets.
+  for (size_t i = 0; i < faces.size(); ++i)
+  {
+    const int64_t t1 = faces[i].t1, t2 = faces[i].t2;
+    if (touched[size_t(t1)] || touched[size_t(t2)] || !active[size_t(t1)] || !active[size_t(t2)])
+      continue;
+    if (m.material[size_t(t1)] != m.material[size_t(t2)])
+      continue;
+    const double oldMin = std::min(q[size_t(t1)], q[size_t(t2)]);
+    if (oldMin > worstQuality)
+      continue;
+    const auto& k = faces[i].k;
+    // Apexes.
+    int64_t d = -1, e = -1;
+    for (int s = 0; s < 4; ++s)
+    {
+      const int64_t v1 = m.cells[size_t(4 * t1 + s)], v2 = m.cells[size_t(4 * t2 + s)];
+      if (v1 != k[0] && v1 != k[1] && v1 != k[2])
+        d = v1;
+      if (v2 != k[0] && v2 != k[1] && v2 != k[2])
+        e = v2;
+    }
+    if (d < 0 || e < 0 || edges.exists(d, e))
+      continue;
+    std::array<std::array<int64_t, 4>, 3> nt3;
+    double newMin = kInf;
+    bool ok = true;
+    for (int s = 0; s < 3 && ok; ++s)
+    {
+      std::array<int64_t, 4> t{ k[size_t(s)], k[size_t((s + 1) % 3)], d, e };
+      double p[4][3];
+      for (int w = 0; w < 4; ++w)
+        for (int a = 0; a < 3; ++a)
+          p[w][a] = m.points[size_t(3 * t[size_t(w)] + a)];
+      if (tet_signed_volume(p[0], p[1], p[2], p[3]) < 0)
+      {
+        std::swap(t[0], t[1]);
+        for (int a = 0; a < 3; ++a)
+          std::swap(p[0][a], p[1][a]);
+      }
+      const double qq = tet_mean_ratio(p);
+      if (!(qq > 0))
+        ok = false;
+      newMin = std::min(newMin, qq);
+      nt3[size_t(s)] = t;
+    }
+    // The three new tets must fill exactly the two old ones: their volumes add up.
+    if (ok)
+    {
+      double vOld = 0, vNew = 0;
+      for (int64_t t : { t1, t2 })
+      {
+        double p[4][3];
+        load<4>(t, p);
+        vOld += tet_signed_volume(p[0], p[1], p[2], p[3]);
+      }
+      for (const auto& t : nt3)
+        vNew += tet_signed_volume(m.points.data() + 3 * t[0], m.points.data() + 3 * t[1],
+          m.points.data() + 3 * t[2], m.points.data() + 3 * t[3]);
+      ok = std::abs(vNew - vOld) <= 1e-9 * std::abs(vOld);
+    }
+    if (!ok || !(newMin > oldMin * 1.01))
+      continue;
+    touched[size_t(t1)] = touched[size_t(t2)] = 1;
+    removed[size_t(t1)] = removed[size_t(t2)] = 1;
+    for (const auto& t : nt3)
+    {
+      added.push_back(t);
+      addedMat.push_back(m.material[size_t(t1)]);
+    }
+    edges.add(d, e);
+    ++flips;
+    R.flips23++;
+  }
+  if (flips == 0)
+    return 0;
+  replace_cells(removed, added, addedMat);
+  return flips;
+}
+
+// The other tet holding the face (k0, k1, k2) of tet t, found through k0's node-cell list
+// (the lowest-numbered, were there several); -1 on the boundary.
+int64_t Improver::face_neighbour(int64_t t, int64_t k0, int64_t k1, int64_t k2) const
+{
+  for (int64_t x = nc_off[size_t(k0)]; x < nc_off[size_t(k0 + 1)]; ++x)
+  {
+    const int64_t u = nc[size_t(x)];
+    if (u == t)
+      continue;
+    const int64_t* c = m.cells.data() + 4 * u;
+    int hits = 0;
+    for (int w = 0; w < 4; ++w)
+      hits += (c[w] == k1) + (c[w] == k2);
+    if (hits == 2)
+      return u;
+  }
+  return -1;
+}
+
+bool Improver::movable_edge(int64_t a, int64_t b) const
+{
+  // Edges with both ends on the surface may lie on it: those are kept (checked exactly in
+  // try_edge_removal by the closed ring of same-material tets).
+  (void)a;
+  (void)b;
+  return true;
+}
+
+bool Improver::try_edge_removal(int64_t a, int64_t b, const std::vector<double>& q,
+  std::vector<char>& touched, std::vector<char>& removed,
+  std::vector<std::array<int64_t, 4>>& added, std::vector<int32_t>& addedMat, EdgeOracle& edges)
+{
+  // Rings of 3-7 tets, in fixed arrays (this runs for every edge of the worst fifth of the
+  // tets, and most attempts fail).
+  int64_t ring[7];
+  size_t n = 0;
+  for (int64_t i = nc_off[size_t(a)]; i < nc_off[size_t(a + 1)]; ++i)
+  {
+    const int64_t t = nc[size_t(i)];
+    const int64_t* c = m.cells.data() + 4 * t;
+    if (c[0] == b || c[1] == b || c[2] == b || c[3] == b)
+    {
+      if (n == 7)
+        return false;
+      ring[n++] = t;
+    }
+  }
+  if (n < 3)
+    return false;
+  const int32_t mat = m.material[size_t(ring[0])];
+  double oldMin = kInf;
+  for (size_t r = 0; r < n; ++r)
+  {
+    const int64_t t = ring[r];
+    if (touched[size_t(t)] || !active[size_t(t)] || m.material[size_t(t)] != mat)
+      return false;
+    oldMin = std::min(oldMin, q[size_t(t)]);
+  }
+  // Chain the opposite edges into a closed polygon.
+  std::pair<int64_t, int64_t> opp[7];
+  for (size_t r = 0; r < n; ++r)
+  {
+    const int64_t t = ring[r];
+    int64_t o[2], k = 0;
+    for (int i = 0; i < 4; ++i)
+    {
+      const int64_t v = m.cells[size_t(4 * t + i)];
+      if (v != a && v != b)
+        o[k++] = v;
+    }
+    opp[r] = { o[0], o[1] };
+  }
+  struct Poly
+  {
+    int64_t v[7];
+    size_t count = 0;
+    size_t size() const { return count; }
+    int64_t back() const { return v[count - 1]; }
+    int64_t front() const { return v[0]; }
+    void push_back(int64_t x) { v[count++] = x; }
+    int64_t operator[](size_t i) const { return v[i]; }
+  } poly;
+  poly.push_back(opp[0].first);
+  poly.push_back(opp[0].second);
+  char used[7] = { 0, 0, 0, 0, 0, 0, 0 };
+  used[0] = 1;
+  while (poly.size() < n)
+  {
+    bool found = false;
+    for (size_t i = 0; i < n; ++i)
+    {
+      if (used[i])
+        continue;
+      if (opp[i].first == poly.back())
+        poly.push_back(opp[i].second);
+      else if (opp[i].second == poly.back())
+        poly.push_back(opp[i].first);
+      else
+        continue;
+      used[i] = 1;
+      found = true;
+      break;
+    }
+    if (!found)
+      return false; // open ring: the edge is on the boundary or an interface
+  }
+  // The last opposite edge must close the polygon.
+  {
+    bool closes = false;
+    for (size_t i = 0; i < n; ++i)
+      if (!used[i] && ((opp[i].first == poly.back() && opp[i].second == poly.front()) ||
+                        (opp[i].second == poly.back() && opp[i].first == poly.front())))
+        closes = true;
+    if (!closes)
+      return false;
+  }
+  // Quality of triangle (i, j, k) of the polygon as two tets with a and b; values that are
+  // certainly at most `thr` (the old worst quality x 1.01, which a new triangulation must
+  // beat) may come back as any value <= thr: the DP then picks the same triangulation
+  // whenever one beats thr, and none otherwise (most attempts fail, and the cube roots of
+  // their hopeless tets were a quarter of the flip pass).
+  const double thr = oldMin * 1.01;
+  auto tri = [&](
+               size_t i, size_t j, size_t k, std::array<int64_t, 4>& ta, std::array<int64_t, 4>& tb)
+  {
+    ta = { poly[i], poly[j], poly[k], a };
+    tb = { poly[i], poly[k], poly[j], b };
+    double qa, qb;
+    {
+      double p[4][3];
+      for (int w = 0; w < 4; ++w)
+        for (int c = 0; c < 3; ++c)
+          p[w][c] = m.points[size_t(3 * ta[size_t(w)] + c)];
+      if (tet_signed_volume(p[0], p[1], p[2], p[3]) < 0)
+      {
+        std::swap(ta[1], ta[2]);
+        std::swap(tb[1], tb[2]);
+        for (int c = 0; c < 3; ++c)
+          std::swap(p[1][c], p[2][c]);
+      }
+      qa = tet_mean_ratio_above(p, thr);
+      if (!(qa > thr))
+        return qa;
+    }
+    {
+      double p[4][3];
+      for (int w = 0; w < 4; ++w)
+        for (int c = 0; c < 3; ++c)
+          p[w][c] = m.points[size_t(3 * tb[size_t(w)] + c)];
+      qb = tet_signed_volume(p[0], p[1], p[2], p[3]) > 0 ? tet_mean_ratio_above(p, thr) : -1.0;
+    }
+    return std::min(qa, qb);
+  };
+  // Each triangle's value once (i < k < j). Every triangulation of the polygon has one
+  // triangle on each polygon edge, so an edge none of whose triangles beats thr rules them
+  // all out: the edges are checked first, which ends many failing attempts before the DP
+  // (the liver's flip passes: 1.09 / 1.10 / 1.06 -> 0.97 / 0.79 / 0.87 s).
+  double memo[7][7][7];
+  bool known[7][7][7] = {};
+  auto val = [&](size_t i, size_t k, size_t j)
+  {
+    if (!known[i][k][j])
+    {
+      std::array<int64_t, 4> ta, tb;
+      memo[i][k][j] = tri(i, k, j, ta, tb);
+      known[i][k][j] = true;
+    }
+    return memo[i][k][j];
+  };
+  for (size_t e = 0; e < n; ++e)
+  {
+    const size_t x = std::min(e, (e + 1) % n), y = std::max(e, (e + 1) % n);
+    bool any = false;
+    for (size_t k = 0; k < n && !any; ++k)
+    {
+      if (k == x || k == y)
+        continue;
+      // The triangle (x, y, k) with its corners in increasing order (x < y).
+      any = k < x ? val(k, x, y) > thr : (k < y ? val(x, k, y) > thr : val(x, y, k) > thr);
+    }
+    if (!any)
+      return false;
+  }
+  // DP over the polygon (Klingner and Shewchuk): best[i][j] = best min quality of a
+  // triangulation of poly[i..j].
+  double best[7][7];
+  int split[7][7];
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = 0; j < n; ++j)
+    {
+      best[i][j] = kInf;
+      split[i][j] = -1;
+    }
+  for (size_t len = 2; len < n; ++len)
+    for (size_t i = 0; i + len < n; ++i)
+    {
+      const size_t j = i + len;
+      best[i][j] = -kInf;
+      for (size_t k = i + 1; k < j; ++k)
+      {
+        const double v = std::min({ best[i][k], best[k][j], val(i, k, j) });
+        if (v > best[i][j])
+        {
+          best[i][j] = v;
+          split[i][j] = int(k);
+        }
+      }
+    }
+  if (!(best[0][n - 1] > thr) || !(best[0][n - 1] > 0))
+    return false;
+  // Collect the triangles and check the new edges are new.
+  std::vector<std::array<size_t, 3>> tris;
+  std::vector<std::pair<size_t, size_t>> stack{ { 0, n - 1 } };
+  while (!stack.empty())
+  {
+    auto [i, j] = stack.back();
+    stack.pop_back();
+    if (j - i < 2)
+      continue;
+    const size_t k = size_t(split[i][j]);
+    tris.push_back({ i, k, j });
+    stack.push_back({ i, k });
+    stack.push_back({ k, j });
+  }
+  for (const auto& t : tris)
+    for (int e = 0; e < 3; ++e)
+    {
+      const size_t x = t[size_t(e)], y = t[size_t((e + 1) % 3)];
+      const bool polygonEdge =
+        (y == x + 1) || (x == y + 1) || (x == 0 && y == n - 1) || (y == 0 && x == n - 1);
+      if (!polygonEdge && edges.exists(poly[x], poly[y]))
+        return false;
+    }
+  // Volumes must match (the new tets fill the old star exactly).
+  double vOld = 0, vNew = 0;
+  for (size_t r = 0; r < n; ++r)
+  {
+    double p[4][3];
+    load<4>(ring[r], p);
+    vOld += tet_signed_volume(p[0], p[1], p[2], p[3]);
+  }
+  std::vector<std::array<int64_t, 4>> newTets;
+  for (const auto& t : tris)
+  {
+    std::array<int64_t, 4> ta, tb;
+    tri(t[0], t[1], t[2], ta, tb);
+    newTets.push_back(ta);
+    newTets.push_back(tb);
+    for (const auto& nt : { ta, tb })
+      vNew += tet_signed_volume(m.points.data() + 3 * nt[0], m.points.data() + 3 * nt[1],
+        m.points.data() + 3 * nt[2], m.points.data() + 3 * nt[3]);
+  }
+  if (std::abs(vNew - vOld) > 1e-9 * std::abs(vOld))
+    return false;
+  for (size_t r = 0; r < n; ++r)
+  {
+    touched[size_t(ring[r])] = 1;
+    removed[size_t(ring[r])] = 1;
+  }
+  for (const auto& t : newTets)
+  {
+    added.push_back(t);
+    addedMat.push_back(mat);
+  }
+  for (const auto& t : tris)
+    for (int e = 0; e < 3; ++e)
+      edges.add(poly[t[size_t(e)]], poly[t[size_t((e + 1) % 3)]]);
+  return true;
+}
+
+// ---- vertex insertion and edge splits (tets)
+// Vertex insertion (after Klingner and Shewchuk): for the worst tets that touch the
+// boundary or an interface, insert a point a little inside from their constrained face,
+// remove the tets whose circumsphere holds it (a cavity grown across unconstrained faces
+// of one material only), and connect the cavity's faces to it. Accepted only when the new
+// tets are all better than the worst tet they replace; the new node is free, so the
+// smoothing that follows can move it further.
+int64_t Improver::insert_pass(double threshold)
+{
+  if (!tets)
+    return 0;
+  const int64_t nt = m.cell_count();
+  static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+  // Neighbour across face i of tet t: the other tet holding its three nodes, when it has
+  // the same material and both are active (-1: constrained or none). Looked up through the
+  // node-cell lists near the worst tets only (a sorted table of all faces cost ~0.5 s a call
+  // on 400 k tets).
+  auto nbr_of = [&](int64_t t, int i) -> int64_t
+  {
+    const int64_t u = face_neighbour(t, m.cells[size_t(4 * t + fv[i][0])],
+      m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])]);
+    return u >= 0 && m.material[size_t(u)] == m.material[size_t(t)] && active[size_t(t)] &&
+               active[size_t(u)]
+             ? u
+             : -1;
+  };
+  // The cells' qualities (replace_cells at the end changes the cache, after its last use).
+  const std::vector<double>& q = mean_ratios();
+  const std::vector<int64_t> order = worst_first(q, threshold);
+  std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
+  std::vector<std::array<int64_t, 4>> added;
+  std::vector<int32_t> addedMat;
+  int64_t inserted = 0;
+  auto P3 = [&](int64_t id) { return m.points.data() + 3 * id; };
+  auto in_sphere = [&](int64_t t, const V3& p)
+  {
+    // Circumsphere test through the circumcentre.
+    const double* a = P3(m.cells[size_t(4 * t)]);
+    double A[3][3], rhs[3];
+    for (int i = 0; i < 3; ++i)
+    {
+      const double* b = P3(m.cells[size_t(4 * t + i + 1)]);
+      double n2 = 0;
+      for (int c = 0; c < 3; ++c)
+      {
+        A[i][c] = b[c] - a[c];
+        n2 += A[i][c] * A[i][c];
+      }
+      rhs[i] = 0.5 * n2;
+    }
+    const double d = det3(A);
+    if (!(std::abs(d) > 0))
+      return true;
+    double x[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      double B[3][3];
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          B[i][j] = j == c ? rhs[i] : A[i][j];
+      x[c] = det3(B) / d;
+    }
+    double r2 = 0, d2 = 0;
+    for (int c = 0; c < 3; ++c)
+    {
+      r2 += x[c] * x[c];
+      const double e = p[size_t(c)] - a[c] - x[c];
+      d2 += e * e;
+    }
+    return d2 < r2 * (1 - 1e-12);
+  };
+  const size_t budget = std::min<size_t>(order.size(), 2000);
+  for (size_t oi = 0; oi < budget; ++oi)
+  {
+    const int64_t t0 = order[oi];
+    if (touched[size_t(t0)])
+      continue;
+    // A constrained face of t0, and a point a little inside from it.
+    int cf = -1;
+    for (int i = 0; i < 4; ++i)
+      if (nbr_of(t0, i) < 0)
+        cf = i;
+    const int64_t* c = m.cells.data() + 4 * t0;
+    V3 p;
+    if (cf >= 0)
+    {
+      const V3 a = pos(c[fv[cf][0]]), b = pos(c[fv[cf][1]]), d = pos(c[fv[cf][2]]);
+      // fv faces are oriented outward for a positive tet: go against the normal.
+      V3 n = geom::cross(geom::sub(b, a), geom::sub(d, a));
+      const double nl = geom::norm(n);
+      if (!(nl > 0))
+        continue;
+      n = geom::mul(n, -1.0 / nl);
+      // Half way towards the opposite vertex's plane: inside the material even when the
+      // tet spans a thin region between two nearby surfaces.
+      const V3 apex = pos(c[cf]);
+      const double ht = std::abs(geom::dot(geom::sub(apex, a), n));
+      const double h =
+        (geom::norm(geom::sub(b, a)) + geom::norm(geom::sub(d, b)) + geom::norm(geom::sub(a, d))) /
+        3.0;
+      p = geom::add(geom::mul(geom::add(geom::add(a, b), d), 1.0 / 3.0),
+        geom::mul(n, std::min(0.5 * ht, 0.4 * h)));
     }
     else
     {
-      // The worst fifth, sorted (byQuality is a total order: the same as a partial sort). Later
-      // passes take only cells under the first pass's cut: as the mesh improves its worst fifth
-      // holds better and better cells, whose edge removals nearly all fail (liver, 675 k tets:
-      // the second pass's cut was 0.82, and of its 35 k cells above 0.7 0.7 % gained a flip).
-      for (int64_t t = 0; t < nt; ++t)
-        if (!(q[size_t(t)] >= flipCut))
-          order.push_back(t);
-      worstCount = std::min<int64_t>(std::max<int64_t>(1, nt / 5), int64_t(order.size()));
-      if (worstCount > 0)
-      {
-        std::nth_element(order.begin(), order.begin() + (worstCount - 1), order.end(), byQuality);
-        std::sort(order.begin(), order.begin() + worstCount, byQuality);
-        if (!(flipCut < kInf))
-          flipCut = q[size_t(order[size_t(worstCount - 1)])];
-      }
+      p = geom::mul(
+        geom::add(geom::add(pos(c[0]), pos(c[1])), geom::add(pos(c[2]), pos(c[3]))), 0.25);
     }
-    // An edge that failed once in this pass fails again (positions do not change within the
-    // pass; tets only become touched, edges only appear): each is tried once.
-    FlatKeySet failed;
-    for (int64_t oi = 0; oi < worstCount; ++oi)
-    {
-      const int64_t t0 = order[size_t(oi)];
-      if (touched[size_t(t0)] || !active[size_t(t0)])
-        continue;
-      bool done = false;
-      for (int i = 0; i < 4 && !done; ++i)
-        for (int j = i + 1; j < 4 && !done; ++j)
-        {
-          const int64_t a = m.cells[size_t(4 * t0 + i)], b = m.cells[size_t(4 * t0 + j)];
-          if (!movable_edge(a, b))
-            continue;
-          const uint64_t key = EdgeOracle::key(a, b);
-          if (failed.contains(key))
-            continue;
-          done = try_edge_removal(a, b, q, touched, removed, added, addedMat, edges);
-          if (!done)
-            failed.insert(key);
-        }
-      flips += done;
-      if (done)
-        R.edge_removals++;
-    }
-    // The faces shared by two tets of which one is below worstQuality, in the order of their
-    // sorted node triples (the order the full face table had).
-    struct FaceRec
-    {
-      std::array<int64_t, 3> k;
-      int64_t t1, t2;
-    };
-    std::vector<FaceRec> faces;
-    {
-      static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
-      for (int64_t t = 0; t < nt; ++t)
-      {
-        if (!(q[size_t(t)] <= worstQuality) || (near && !(*near)[size_t(t)]))
-          continue;
-        for (int i = 0; i < 4; ++i)
-        {
-          std::array<int64_t, 3> k{ m.cells[size_t(4 * t + fv[i][0])],
-            m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])] };
-          std::sort(k.begin(), k.end());
-          // The face's two tets (the mesh was checked to have no face in three).
-          const int64_t u = face_neighbour(t, k[0], k[1], k[2]);
-          if (u >= 0)
-            faces.push_back({ k, std::min(t, u), std::max(t, u) });
-        }
-      }
-      std::sort(
-        faces.begin(), faces.end(), [](const FaceRec& a, const FaceRec& b) { return a.k < b.k; });
-      faces.erase(std::unique(faces.begin(), faces.end(),
-                    [](const FaceRec& a, const FaceRec& b) { return a.k == b.k; }),
-        faces.end());
-    }
-    // 2-3 face removal for faces of the worst tets.
-    for (size_t i = 0; i < faces.size(); ++i)
-    {
-      const int64_t t1 = faces[i].t1, t2 = faces[i].t2;
-      if (touched[size_t(t1)] || touched[size_t(t2)] || !active[size_t(t1)] || !active[size_t(t2)])
-        continue;
-      if (m.material[size_t(t1)] != m.material[size_t(t2)])
-        continue;
-      const double oldMin = std::min(q[size_t(t1)], q[size_t(t2)]);
-      if (oldMin > worstQuality)
-        continue;
-      const auto& k = faces[i].k;
-      // Apexes.
-      int64_t d = -1, e = -1;
-      for (int s = 0; s < 4; ++s)
-      {
-        const int64_t v1 = m.cells[size_t(4 * t1 + s)], v2 = m.cells[size_t(4 * t2 + s)];
-        if (v1 != k[0] && v1 != k[1] && v1 != k[2])
-          d = v1;
-        if (v2 != k[0] && v2 != k[1] && v2 != k[2])
-          e = v2;
-      }
-      if (d < 0 || e < 0 || edges.exists(d, e))
-        continue;
-      std::array<std::array<int64_t, 4>, 3> nt3;
-      double newMin = kInf;
-      bool ok = true;
-      for (int s = 0; s < 3 && ok; ++s)
-      {
-        std::array<int64_t, 4> t{ k[size_t(s)], k[size_t((s + 1) % 3)], d, e };
-        double p[4][3];
-        for (int w = 0; w < 4; ++w)
-          for (int a = 0; a < 3; ++a)
-            p[w][a] = m.points[size_t(3 * t[size_t(w)] + a)];
-        if (tet_signed_volume(p[0], p[1], p[2], p[3]) < 0)
-        {
-          std::swap(t[0], t[1]);
-          for (int a = 0; a < 3; ++a)
-            std::swap(p[0][a], p[1][a]);
-        }
-        const double qq = tet_mean_ratio(p);
-        if (!(qq > 0))
-          ok = false;
-        newMin = std::min(newMin, qq);
-        nt3[size_t(s)] = t;
-      }
-      // The three new tets must fill exactly the two old ones: their volumes add up.
-      if (ok)
-      {
-        double vOld = 0, vNew = 0;
-        for (int64_t t : { t1, t2 })
-        {
-          double p[4][3];
-          load<4>(t, p);
-          vOld += tet_signed_volume(p[0], p[1], p[2], p[3]);
-        }
-        for (const auto& t : nt3)
-          vNew += tet_signed_volume(m.points.data() + 3 * t[0], m.points.data() + 3 * t[1],
-            m.points.data() + 3 * t[2], m.points.data() + 3 * t[3]);
-        ok = std::abs(vNew - vOld) <= 1e-9 * std::abs(vOld);
-      }
-      if (!ok || !(newMin > oldMin * 1.01))
-        continue;
-      touched[size_t(t1)] = touched[size_t(t2)] = 1;
-      removed[size_t(t1)] = removed[size_t(t2)] = 1;
-      for (const auto& t : nt3)
-      {
-        added.push_back(t);
-        addedMat.push_back(m.material[size_t(t1)]);
-      }
-      edges.add(d, e);
-      ++flips;
-      R.flips23++;
-    }
-    if (flips == 0)
-      return 0;
-    replace_cells(removed, added, addedMat);
-    return flips;
-  }
-
-  // The other tet holding the face (k0, k1, k2) of tet t, found through k0's node-cell list
-  // (the lowest-numbered, were there several); -1 on the boundary.
-  int64_t face_neighbour(int64_t t, int64_t k0, int64_t k1, int64_t k2) const
-  {
-    for (int64_t x = nc_off[size_t(k0)]; x < nc_off[size_t(k0 + 1)]; ++x)
-    {
-      const int64_t u = nc[size_t(x)];
-      if (u == t)
-        continue;
-      const int64_t* c = m.cells.data() + 4 * u;
-      int hits = 0;
-      for (int w = 0; w < 4; ++w)
-        hits += (c[w] == k1) + (c[w] == k2);
-      if (hits == 2)
-        return u;
-    }
-    return -1;
-  }
-
-  // The active cells whose quality q is below `threshold`, worst first (ties by id).
-  std::vector<int64_t> worst_first(const std::vector<double>& q, double threshold) const
-  {
-    std::vector<int64_t> order;
-    for (int64_t t = 0; t < int64_t(q.size()); ++t)
-      if (active[size_t(t)] && q[size_t(t)] < threshold)
-        order.push_back(t);
-    std::sort(order.begin(), order.end(),
-      [&](int64_t a, int64_t b)
-      { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
-    return order;
-  }
-
-  // Vertex insertion (after Klingner and Shewchuk): for the worst tets that touch the
-  // boundary or an interface, insert a point a little inside from their constrained face,
-  // remove the tets whose circumsphere holds it (a cavity grown across unconstrained faces
-  // of one material only), and connect the cavity's faces to it. Accepted only when the new
-  // tets are all better than the worst tet they replace; the new node is free, so the
-  // smoothing that follows can move it further.
-  int64_t insert_pass(double threshold)
-  {
-    if (!tets)
-      return 0;
-    const int64_t nt = m.cell_count();
-    static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
-    // Neighbour across face i of tet t: the other tet holding its three nodes, when it has
-    // the same material and both are active (-1: constrained or none). Looked up through the
-    // node-cell lists near the worst tets only (a sorted table of all faces cost ~0.5 s a call
-    // on 400 k tets).
-    auto nbr_of = [&](int64_t t, int i) -> int64_t
-    {
-      const int64_t u = face_neighbour(t, m.cells[size_t(4 * t + fv[i][0])],
-        m.cells[size_t(4 * t + fv[i][1])], m.cells[size_t(4 * t + fv[i][2])]);
-      return u >= 0 && m.material[size_t(u)] == m.material[size_t(t)] && active[size_t(t)] &&
-                 active[size_t(u)]
-               ? u
-               : -1;
-    };
-    // The cells' qualities (replace_cells at the end changes the cache, after its last use).
-    const std::vector<double>& q = mean_ratios();
-    const std::vector<int64_t> order = worst_first(q, threshold);
-    std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
-    std::vector<std::array<int64_t, 4>> added;
-    std::vector<int32_t> addedMat;
-    int64_t inserted = 0;
-    auto P3 = [&](int64_t id) { return m.points.data() + 3 * id; };
-    auto in_sphere = [&](int64_t t, const V3& p)
-    {
-      // Circumsphere test through the circumcentre.
-      const double* a = P3(m.cells[size_t(4 * t)]);
-      double A[3][3], rhs[3];
-      for (int i = 0; i < 3; ++i)
-      {
-        const double* b = P3(m.cells[size_t(4 * t + i + 1)]);
-        double n2 = 0;
-        for (int c = 0; c < 3; ++c)
-        {
-          A[i][c] = b[c] - a[c];
-          n2 += A[i][c] * A[i][c];
-        }
-        rhs[i] = 0.5 * n2;
-      }
-      const double d = det3(A);
-      if (!(std::abs(d) > 0))
-        return true;
-      double x[3];
-      for (int c = 0; c < 3; ++c)
-      {
-        double B[3][3];
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j)
-            B[i][j] = j == c ? rhs[i] : A[i][j];
-        x[c] = det3(B) / d;
-      }
-      double r2 = 0, d2 = 0;
-      for (int c = 0; c < 3; ++c)
-      {
-        r2 += x[c] * x[c];
-        const double e = p[size_t(c)] - a[c] - x[c];
-        d2 += e * e;
-      }
-      return d2 < r2 * (1 - 1e-12);
-    };
-    const size_t budget = std::min<size_t>(order.size(), 2000);
-    for (size_t oi = 0; oi < budget; ++oi)
-    {
-      const int64_t t0 = order[oi];
-      if (touched[size_t(t0)])
-        continue;
-      // A constrained face of t0, and a point a little inside from it.
-      int cf = -1;
+    // Cavity: from t0 across unconstrained faces, tets whose circumsphere holds p.
+    std::vector<int64_t> cav{ t0 };
+    std::unordered_set<int64_t> inCav{ t0 };
+    for (size_t k = 0; k < cav.size() && cav.size() < 64; ++k)
       for (int i = 0; i < 4; ++i)
-        if (nbr_of(t0, i) < 0)
-          cf = i;
-      const int64_t* c = m.cells.data() + 4 * t0;
-      V3 p;
-      if (cf >= 0)
       {
-        const V3 a = pos(c[fv[cf][0]]), b = pos(c[fv[cf][1]]), d = pos(c[fv[cf][2]]);
-        // fv faces are oriented outward for a positive tet: go against the normal.
-        V3 n = geom::cross(geom::sub(b, a), geom::sub(d, a));
-        const double nl = geom::norm(n);
-        if (!(nl > 0))
+        const int64_t n = nbr_of(cav[k], i);
+        if (n < 0 || inCav.count(n) || touched[size_t(n)])
           continue;
-        n = geom::mul(n, -1.0 / nl);
-        // Half way towards the opposite vertex's plane: inside the material even when the
-        // tet spans a thin region between two nearby surfaces.
-        const V3 apex = pos(c[cf]);
-        const double ht = std::abs(geom::dot(geom::sub(apex, a), n));
-        const double h = (geom::norm(geom::sub(b, a)) + geom::norm(geom::sub(d, b)) +
-                           geom::norm(geom::sub(a, d))) /
-                         3.0;
-        p = geom::add(geom::mul(geom::add(geom::add(a, b), d), 1.0 / 3.0),
-          geom::mul(n, std::min(0.5 * ht, 0.4 * h)));
-      }
-      else
-      {
-        p = geom::mul(
-          geom::add(geom::add(pos(c[0]), pos(c[1])), geom::add(pos(c[2]), pos(c[3]))), 0.25);
-      }
-      // Cavity: from t0 across unconstrained faces, tets whose circumsphere holds p.
-      std::vector<int64_t> cav{ t0 };
-      std::unordered_set<int64_t> inCav{ t0 };
-      for (size_t k = 0; k < cav.size() && cav.size() < 64; ++k)
-        for (int i = 0; i < 4; ++i)
+        if (in_sphere(n, p))
         {
-          const int64_t n = nbr_of(cav[k], i);
-          if (n < 0 || inCav.count(n) || touched[size_t(n)])
+          cav.push_back(n);
+          inCav.insert(n);
+        }
+      }
+    // Star-shape: every cavity face must see p; drop offending tets (not t0) and retry.
+    std::vector<std::array<int64_t, 4>> newTets;
+    bool ok = false;
+    for (int attempt = 0; attempt < 8 && !ok; ++attempt)
+    {
+      newTets.clear();
+      bool bad = false;
+      int64_t culprit = -1;
+      for (int64_t t : cav)
+        for (int i = 0; i < 4 && !bad; ++i)
+        {
+          const int64_t n = nbr_of(t, i);
+          if (n >= 0 && inCav.count(n))
             continue;
-          if (in_sphere(n, p))
+          const int64_t* cc = m.cells.data() + 4 * t;
+          std::array<int64_t, 4> nt4{ cc[fv[i][0]], cc[fv[i][2]], cc[fv[i][1]], -1 };
+          // (face reversed so that p is on its positive side) + p
+          const V3 x0 = pos(nt4[0]), x1 = pos(nt4[1]), x2 = pos(nt4[2]);
+          if (!(tet_signed_volume(x0.data(), x1.data(), x2.data(), p.data()) > 0))
           {
-            cav.push_back(n);
-            inCav.insert(n);
+            bad = true;
+            culprit = t;
+            break;
           }
+          newTets.push_back(nt4);
         }
-      // Star-shape: every cavity face must see p; drop offending tets (not t0) and retry.
-      std::vector<std::array<int64_t, 4>> newTets;
-      bool ok = false;
-      for (int attempt = 0; attempt < 8 && !ok; ++attempt)
+      if (!bad)
       {
-        newTets.clear();
-        bool bad = false;
-        int64_t culprit = -1;
-        for (int64_t t : cav)
-          for (int i = 0; i < 4 && !bad; ++i)
-          {
-            const int64_t n = nbr_of(t, i);
-            if (n >= 0 && inCav.count(n))
-              continue;
-            const int64_t* cc = m.cells.data() + 4 * t;
-            std::array<int64_t, 4> nt4{ cc[fv[i][0]], cc[fv[i][2]], cc[fv[i][1]], -1 };
-            // (face reversed so that p is on its positive side) + p
-            const V3 x0 = pos(nt4[0]), x1 = pos(nt4[1]), x2 = pos(nt4[2]);
-            if (!(tet_signed_volume(x0.data(), x1.data(), x2.data(), p.data()) > 0))
-            {
-              bad = true;
-              culprit = t;
-              break;
-            }
-            newTets.push_back(nt4);
-          }
-        if (!bad)
-        {
-          ok = true;
-          break;
-        }
-        if (culprit == t0)
-          break;
-        cav.erase(std::remove(cav.begin(), cav.end(), culprit), cav.end());
-        inCav.erase(culprit);
+        ok = true;
+        break;
       }
-      if (!ok || newTets.empty())
-        continue;
-      // Quality: new tets versus the worst cavity tet.
-      double oldMin = kInf;
-      for (int64_t t : cav)
-        oldMin = std::min(oldMin, q[size_t(t)]);
-      double newMin = kInf;
-      for (auto& t : newTets)
-      {
-        double pp[4][3];
-        for (int w = 0; w < 3; ++w)
-          for (int a = 0; a < 3; ++a)
-            pp[w][a] = m.points[size_t(3 * t[size_t(w)] + a)];
-        for (int a = 0; a < 3; ++a)
-          pp[3][a] = p[size_t(a)];
-        newMin = std::min(newMin, tet_mean_ratio(pp));
-      }
-      if (!(newMin > oldMin * 1.05))
-        continue;
-      const int64_t id = m.point_count();
-      m.points.insert(m.points.end(), p.begin(), p.end());
-      state.push_back(NodeState::Free);
-      slot.push_back(-1);
-      for (auto& t : newTets)
-      {
-        t[3] = id;
-        added.push_back(t);
-        addedMat.push_back(m.material[size_t(t0)]);
-      }
-      for (int64_t t : cav)
-      {
-        touched[size_t(t)] = 1;
-        removed[size_t(t)] = 1;
-        // The cavity's neighbours must not be used by another insertion in this pass.
-        for (int i = 0; i < 4; ++i)
-          if (nbr_of(t, i) >= 0)
-            touched[size_t(nbr_of(t, i))] = 1;
-      }
-      ++inserted;
+      if (culprit == t0)
+        break;
+      cav.erase(std::remove(cav.begin(), cav.end(), culprit), cav.end());
+      inCav.erase(culprit);
     }
-    if (!inserted)
-      return 0;
-    R.insertions += inserted;
-    replace_cells(removed, added, addedMat);
-    return inserted;
+    if (!ok || newTets.empty())
+      continue;
+    // Quality: new tets versus the worst cavity tet.
+    double oldMin = kInf;
+    for (int64_t t : cav)
+      oldMin = std::min(oldMin, q[size_t(t)]);
+    double newMin = kInf;
+    for (auto& t : newTets)
+    {
+      double pp[4][3];
+      for (int w = 0; w < 3; ++w)
+        for (int a = 0; a < 3; ++a)
+          pp[w][a] = m.points[size_t(3 * t[size_t(w)] + a)];
+      for (int a = 0; a < 3; ++a)
+        pp[3][a] = p[size_t(a)];
+      newMin = std::min(newMin, tet_mean_ratio(pp));
+    }
+    if (!(newMin > oldMin * 1.05))
+      continue;
+    const int64_t id = m.point_count();
+    m.points.insert(m.points.end(), p.begin(), p.end());
+    state.push_back(NodeState::Free);
+    slot.push_back(-1);
+    for (auto& t : newTets)
+    {
+      t[3] = id;
+      added.push_back(t);
+      addedMat.push_back(m.material[size_t(t0)]);
+    }
+    for (int64_t t : cav)
+    {
+      touched[size_t(t)] = 1;
+      removed[size_t(t)] = 1;
+      // The cavity's neighbours must not be used by another insertion in this pass.
+      for (int i = 0; i < 4; ++i)
+        if (nbr_of(t, i) >= 0)
+          touched[size_t(nbr_of(t, i))] = 1;
+    }
+    ++inserted;
   }
+  if (!inserted)
+    return 0;
+  R.insertions += inserted;
+  replace_cells(removed, added, addedMat);
+  return inserted;
+}
 
-  // ---- edge splits (tets) -----------------------------------------------------------------
-  // Two kinds of bad tet resist smoothing and flips: a "cap" with all four nodes on the
-  // surface, whose two faces lie on the boundary or an interface where it bends (its nodes
-  // stay on the surface, and its surface edge is in no other tet), and a tet standing on an
-  // obtuse surface triangle. Splitting one of the bad tet's edges cuts every tet around the
-  // edge in two: an interior edge gets a free node, placed where the worst new tet is best;
-  // an edge inside one sheet of the surface gets a node on that sheet (its midpoint
-  // projected onto the input surface triangles of its ends), which then slides like the
-  // other sheet nodes. Junction-curve edges are never split. A split is kept only when the
-  // worst tet around the edge improves by 5 %.
-  int64_t split_pass(double threshold)
+// Two kinds of bad tet resist smoothing and flips: a "cap" with all four nodes on the
+// surface, whose two faces lie on the boundary or an interface where it bends (its nodes
+// stay on the surface, and its surface edge is in no other tet), and a tet standing on an
+// obtuse surface triangle. Splitting one of the bad tet's edges cuts every tet around the
+// edge in two: an interior edge gets a free node, placed where the worst new tet is best;
+// an edge inside one sheet of the surface gets a node on that sheet (its midpoint
+// projected onto the input surface triangles of its ends), which then slides like the
+// other sheet nodes. Junction-curve edges are never split. A split is kept only when the
+// worst tet around the edge improves by 5 %.
+int64_t Improver::split_pass(double threshold)
+{
+  if (!tets)
+    return 0;
+  const int64_t nt = m.cell_count();
+  const std::vector<double> q = split_qualities();
+  const std::vector<int64_t> order = worst_first(q, threshold);
+  static const int te[6][2] = { { 0, 1 }, { 0, 2 }, { 0, 3 }, { 1, 2 }, { 1, 3 }, { 2, 3 } };
+  const double cosCrease = std::cos(P.crease_angle * 3.14159265358979323846 / 180.0);
+  std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
+  std::vector<std::array<int64_t, 4>> added;
+  std::vector<int32_t> addedMat;
+  struct NewNode
   {
-    if (!tets)
-      return 0;
-    const int64_t nt = m.cell_count();
-    const std::vector<double> q = split_qualities();
-    const std::vector<int64_t> order = worst_first(q, threshold);
-    static const int te[6][2] = { { 0, 1 }, { 0, 2 }, { 0, 3 }, { 1, 2 }, { 1, 3 }, { 2, 3 } };
-    const double cosCrease = std::cos(P.crease_angle * 3.14159265358979323846 / 180.0);
-    std::vector<char> touched(static_cast<size_t>(nt), 0), removed(static_cast<size_t>(nt), 0);
-    std::vector<std::array<int64_t, 4>> added;
-    std::vector<int32_t> addedMat;
-    struct NewNode
+    V3 x;
+    NodeState state;
+    Umbrella u;
+    V3 normal;
+  };
+  std::vector<NewNode> newNodes;
+  const int64_t np0 = m.point_count();
+  int64_t splits = 0;
+  const size_t budget = std::min<size_t>(order.size(), 2000);
+  for (size_t oi = 0; oi < budget; ++oi)
+  {
+    const int64_t t0 = order[oi];
+    if (touched[size_t(t0)])
+      continue;
+    const int64_t* c0 = m.cells.data() + 4 * t0;
+    double bestMin = 0;
+    std::vector<int64_t> bestRing;
+    std::vector<std::array<int64_t, 4>> bestTets;
+    NewNode best;
+    for (const auto& e : te)
     {
-      V3 x;
-      NodeState state;
-      Umbrella u;
-      V3 normal;
-    };
-    std::vector<NewNode> newNodes;
-    const int64_t np0 = m.point_count();
-    int64_t splits = 0;
-    const size_t budget = std::min<size_t>(order.size(), 2000);
-    for (size_t oi = 0; oi < budget; ++oi)
-    {
-      const int64_t t0 = order[oi];
-      if (touched[size_t(t0)])
-        continue;
-      const int64_t* c0 = m.cells.data() + 4 * t0;
-      double bestMin = 0;
-      std::vector<int64_t> bestRing;
-      std::vector<std::array<int64_t, 4>> bestTets;
-      NewNode best;
-      for (const auto& e : te)
+      const int64_t a = c0[e[0]], b = c0[e[1]];
+      std::vector<int64_t> ring;
+      bool ok = true;
+      for (int64_t i = nc_off[size_t(a)]; i < nc_off[size_t(a + 1)] && ok; ++i)
       {
-        const int64_t a = c0[e[0]], b = c0[e[1]];
-        std::vector<int64_t> ring;
-        bool ok = true;
-        for (int64_t i = nc_off[size_t(a)]; i < nc_off[size_t(a + 1)] && ok; ++i)
-        {
-          const int64_t t = nc[size_t(i)];
-          const int64_t* c = m.cells.data() + 4 * t;
-          if (c[0] != b && c[1] != b && c[2] != b && c[3] != b)
-            continue;
-          ok = active[size_t(t)] && !touched[size_t(t)];
-          ring.push_back(t);
-        }
-        if (!ok)
+        const int64_t t = nc[size_t(i)];
+        const int64_t* c = m.cells.data() + 4 * t;
+        if (c[0] != b && c[1] != b && c[2] != b && c[3] != b)
           continue;
-        // Faces around the edge: (link vertex, tet); a link vertex in one tet is a boundary
-        // face, in two tets of different materials an interface face.
-        std::vector<std::pair<int64_t, int64_t>> link;
-        for (int64_t t : ring)
+        ok = active[size_t(t)] && !touched[size_t(t)];
+        ring.push_back(t);
+      }
+      if (!ok)
+        continue;
+      // Faces around the edge: (link vertex, tet); a link vertex in one tet is a boundary
+      // face, in two tets of different materials an interface face.
+      std::vector<std::pair<int64_t, int64_t>> link;
+      for (int64_t t : ring)
+        for (int k = 0; k < 4; ++k)
+        {
+          const int64_t w = m.cells[size_t(4 * t + k)];
+          if (w != a && w != b)
+            link.push_back({ w, t });
+        }
+      std::sort(link.begin(), link.end());
+      std::vector<std::pair<int32_t, int32_t>> pairs;
+      for (size_t i = 0; i < link.size() && ok;)
+      {
+        size_t j = i;
+        while (j < link.size() && link[j].first == link[i].first)
+          ++j;
+        const int32_t m0 = m.material[size_t(link[i].second)];
+        if (j - i == 1)
+          pairs.push_back({ m0, std::numeric_limits<int32_t>::min() });
+        else if (j - i == 2)
+        {
+          const int32_t m1 = m.material[size_t(link[i + 1].second)];
+          if (m0 != m1)
+            pairs.push_back({ std::min(m0, m1), std::max(m0, m1) });
+        }
+        else
+          ok = false;
+        i = j;
+      }
+      const bool interior = pairs.empty();
+      if (!ok || !(interior || (pairs.size() == 2 && pairs[0] == pairs[1])))
+        continue;
+      NewNode node;
+      node.state = NodeState::Free;
+      const V3 mid = geom::mul(geom::add(pos(a), pos(b)), 0.5);
+      if (!interior)
+      {
+        // Only with sliding surfaces, and with the input triangles of the ends to project on.
+        if (P.surface_nodes == SurfaceNodes::Fixed)
+          continue;
+        // The ends' input triangles of this sheet (ends on junction curves have others).
+        for (int64_t end : { a, b })
+          if (slot[size_t(end)] >= 0 && state[size_t(end)] != NodeState::Project)
+          {
+            const Umbrella& ue = umbrella[size_t(slot[size_t(end)])];
+            for (size_t k = 0; k < ue.tris.size(); ++k)
+              if (ue.pairs[k] == pairs[0])
+              {
+                node.u.tris.push_back(ue.tris[k]);
+                node.u.pairs.push_back(ue.pairs[k]);
+              }
+          }
+        if (node.u.tris.empty())
+          continue;
+        double dmin = kInf;
+        for (const auto& t : node.u.tris)
+        {
+          V3 y;
+          const double d = geom::point_triangle_distance(mid, t[0], t[1], t[2], &y);
+          if (d < dmin)
+          {
+            dmin = d;
+            node.x = y;
+          }
+        }
+        node.state =
+          flat_umbrella(node.u, cosCrease, node.normal) ? NodeState::Slide : NodeState::Fixed;
+      }
+      // The new tets: each ring tet with a, then with b, replaced by the new node (-1).
+      std::vector<std::array<int64_t, 4>> nts;
+      for (int64_t t : ring)
+        for (int64_t end : { a, b })
+        {
+          std::array<int64_t, 4> n4;
           for (int k = 0; k < 4; ++k)
           {
             const int64_t w = m.cells[size_t(4 * t + k)];
-            if (w != a && w != b)
-              link.push_back({ w, t });
+            n4[size_t(k)] = w == end ? -1 : w;
           }
-        std::sort(link.begin(), link.end());
-        std::vector<std::pair<int32_t, int32_t>> pairs;
-        for (size_t i = 0; i < link.size() && ok;)
-        {
-          size_t j = i;
-          while (j < link.size() && link[j].first == link[i].first)
-            ++j;
-          const int32_t m0 = m.material[size_t(link[i].second)];
-          if (j - i == 1)
-            pairs.push_back({ m0, std::numeric_limits<int32_t>::min() });
-          else if (j - i == 2)
-          {
-            const int32_t m1 = m.material[size_t(link[i + 1].second)];
-            if (m0 != m1)
-              pairs.push_back({ std::min(m0, m1), std::max(m0, m1) });
-          }
-          else
-            ok = false;
-          i = j;
+          nts.push_back(n4);
         }
-        const bool interior = pairs.empty();
-        if (!ok || !(interior || (pairs.size() == 2 && pairs[0] == pairs[1])))
-          continue;
-        NewNode node;
-        node.state = NodeState::Free;
-        const V3 mid = geom::mul(geom::add(pos(a), pos(b)), 0.5);
-        if (!interior)
-        {
-          // Only with sliding surfaces, and with the input triangles of the ends to project on.
-          if (P.surface_nodes == SurfaceNodes::Fixed)
-            continue;
-          // The ends' input triangles of this sheet (ends on junction curves have others).
-          for (int64_t end : { a, b })
-            if (slot[size_t(end)] >= 0 && state[size_t(end)] != NodeState::Project)
-            {
-              const Umbrella& ue = umbrella[size_t(slot[size_t(end)])];
-              for (size_t k = 0; k < ue.tris.size(); ++k)
-                if (ue.pairs[k] == pairs[0])
-                {
-                  node.u.tris.push_back(ue.tris[k]);
-                  node.u.pairs.push_back(ue.pairs[k]);
-                }
-            }
-          if (node.u.tris.empty())
-            continue;
-          double dmin = kInf;
-          for (const auto& t : node.u.tris)
-          {
-            V3 y;
-            const double d = geom::point_triangle_distance(mid, t[0], t[1], t[2], &y);
-            if (d < dmin)
-            {
-              dmin = d;
-              node.x = y;
-            }
-          }
-          node.state =
-            flat_umbrella(node.u, cosCrease, node.normal) ? NodeState::Slide : NodeState::Fixed;
-        }
-        // The new tets: each ring tet with a, then with b, replaced by the new node (-1).
-        std::vector<std::array<int64_t, 4>> nts;
-        for (int64_t t : ring)
-          for (int64_t end : { a, b })
-          {
-            std::array<int64_t, 4> n4;
-            for (int k = 0; k < 4; ++k)
-            {
-              const int64_t w = m.cells[size_t(4 * t + k)];
-              n4[size_t(k)] = w == end ? -1 : w;
-            }
-            nts.push_back(n4);
-          }
-        double oldMin = kInf;
-        for (int64_t t : ring)
-          oldMin = std::min(oldMin, q[size_t(t)]);
-        auto worst_new = [&](const V3& x)
-        {
-          double w = kInf;
-          for (const auto& n4 : nts)
-            w = std::min(w, new_tet_quality(n4, x));
-          return w;
-        };
-        double newMin;
-        if (interior)
-        {
-          const double len = geom::norm(geom::sub(pos(a), pos(b)));
-          node.x = optimise_new_point(nts, mid, len);
-          newMin = worst_new(node.x);
-          static const V3 axes[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
-          compass_maximise(
-            worst_new, node.x, newMin, axes, 0.05 * len, 1e-3 * len, [](const V3& y) { return y; });
-        }
-        else
-          newMin = worst_new(node.x);
-        if (newMin > std::max(bestMin, oldMin * 1.05))
-        {
-          bestMin = newMin;
-          bestRing = ring;
-          bestTets = nts;
-          best = std::move(node);
-        }
-      }
-      if (bestRing.empty())
-        continue;
-      const int64_t id = np0 + int64_t(newNodes.size());
-      for (size_t i = 0; i < bestTets.size(); ++i)
-      {
-        auto n4 = bestTets[i];
-        for (auto& w : n4)
-          if (w < 0)
-            w = id;
-        added.push_back(n4);
-        addedMat.push_back(m.material[size_t(bestRing[i / 2])]);
-      }
-      for (int64_t t : bestRing)
-      {
-        touched[size_t(t)] = 1;
-        removed[size_t(t)] = 1;
-      }
-      newNodes.push_back(std::move(best));
-      ++splits;
-    }
-    if (!splits)
-      return 0;
-    for (NewNode& n : newNodes)
-    {
-      m.points.insert(m.points.end(), n.x.begin(), n.x.end());
-      state.push_back(n.state);
-      if (n.u.tris.empty())
-        slot.push_back(-1);
-      else
-      {
-        slot.push_back(int64_t(umbrella.size()));
-        umbrella.push_back(std::move(n.u));
-        slideNormal.push_back(n.normal);
-      }
-    }
-    replace_cells(removed, added, addedMat);
-    R.insertions += splits;
-    R.edge_splits += splits;
-    return splits;
-  }
-
-  // What the splits and the worst-cell smoothing improve: 2.5 x the scaled Jacobian or the
-  // smallest dihedral angle / 36 degrees, whichever is lower (0.5 stands for SJ 0.2 or 18
-  // degrees). Not the mean ratio: a tet on an obtuse surface triangle has a fair mean ratio
-  // but one flat corner, which is what solvers and Verdict's tables see.
-  static double split_quality(const double p[4][3])
-  {
-    double lo, hi;
-    tet_dihedral_range(p, lo, hi);
-    return std::min(2.5 * tet_scaled_jacobian(p), lo / 36.0);
-  }
-  double split_quality(int64_t t) const
-  {
-    double p[4][3];
-    load<4>(t, p);
-    return split_quality(p);
-  }
-
-  // Compass search: moves x by +-step along each axis (zero axes skipped) while f grows,
-  // halving the step when no move helps, down to minStep or 60 evaluations. `snap` maps a
-  // trial point to an allowed one. Returns whether x moved (x, fx updated).
-  template <class F, class S>
-  static bool compass_maximise(
-    const F& f, V3& x, double& fx, const V3 (&axes)[3], double step, double minStep, const S& snap)
-  {
-    return compass_maximise_dirs(f, x, fx, axes, 3, step, minStep, snap, 60);
-  }
-  template <class F, class S>
-  static bool compass_maximise_dirs(const F& f, V3& x, double& fx, const V3* axes, int nAxes,
-    double step, double minStep, const S& snap, int maxEvals)
-  {
-    bool moved = false;
-    for (int evals = 0; evals < maxEvals && step > minStep;)
-    {
-      bool improved = false;
-      for (int ai = 0; ai < nAxes; ++ai)
-      {
-        const V3& d = axes[ai];
-        if (geom::norm(d) == 0)
-          continue;
-        for (double sgn : { 1.0, -1.0 })
-        {
-          const V3 y = snap(geom::add(x, geom::mul(d, sgn * step)));
-          const double fy = f(y);
-          ++evals;
-          if (fy > fx)
-          {
-            x = y;
-            fx = fy;
-            improved = true;
-          }
-        }
-      }
-      if (!improved)
-        step *= 0.5;
-      moved |= improved;
-    }
-    return moved;
-  }
-
-  // Cells sharing a node with a cell whose split_quality is below threshold (and those).
-  std::vector<char> cells_near_below(double threshold) const
-  {
-    const std::vector<double> q = split_qualities();
-    std::vector<char> near(size_t(m.cell_count()), 0);
-    for (int64_t t = 0; t < m.cell_count(); ++t)
-      if (active[size_t(t)] && q[size_t(t)] < threshold)
-        for (int k = 0; k < 4; ++k)
-        {
-          const int64_t v = m.cells[size_t(4 * t + k)];
-          for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-            near[size_t(nc[size_t(i)])] = 1;
-        }
-    return near;
-  }
-
-  // Active cells whose split_quality is below `threshold`.
-  int64_t count_below(double threshold) const
-  {
-    const std::vector<double> q = split_qualities();
-    int64_t n = 0;
-    for (int64_t t = 0; t < m.cell_count(); ++t)
-      n += active[size_t(t)] && q[size_t(t)] < threshold;
-    return n;
-  }
-
-  // Worst-cell smoothing (tets): the nodes of cells whose split_quality is below `threshold`
-  // move, one at a time, to where the worst cell around them is best (a compass search on the
-  // smallest of the qualities that Verdict reports, which the smooth mean-ratio objective of
-  // shape() only approximates). Sliding nodes stay on their surface. Returns the moves made.
-  int64_t maxmin_pass(double threshold)
-  {
-    if (!tets)
-      return 0;
-    std::vector<int64_t> nodes;
-    const std::vector<double> q = split_qualities();
-    for (int64_t t = 0; t < m.cell_count(); ++t)
-      if (active[size_t(t)] && q[size_t(t)] < threshold)
-        for (int k = 0; k < 4; ++k)
-          nodes.push_back(m.cells[size_t(4 * t + k)]);
-    std::sort(nodes.begin(), nodes.end());
-    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-    int64_t moves = 0;
-    for (int64_t v : nodes)
-    {
-      if (!movable(v))
-        continue;
-      auto worst_with = [&](const V3& x)
+      double oldMin = kInf;
+      for (int64_t t : ring)
+        oldMin = std::min(oldMin, q[size_t(t)]);
+      auto worst_new = [&](const V3& x)
       {
         double w = kInf;
-        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        {
-          const int64_t c = nc[size_t(i)];
-          double p[4][3];
-          load<4>(c, p, v, &x);
-          if (!(tet_signed_volume(p[0], p[1], p[2], p[3]) > 0))
-            return -kInf;
-          w = std::min(w, split_quality(p));
-        }
+        for (const auto& n4 : nts)
+          w = std::min(w, new_tet_quality(n4, x));
         return w;
       };
-      V3 x = pos(v);
-      double f = worst_with(x);
-      const double h = local_size(v);
-      const double step = 0.1 * h;
-      V3 axes[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
-      if (state[size_t(v)] == NodeState::Slide)
+      double newMin;
+      if (interior)
       {
-        // Two directions within the surface.
-        const V3& n = slideNormal[size_t(slot[size_t(v)])];
-        V3 a = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
-        a = geom::sub(a, geom::mul(n, geom::dot(a, n)));
-        a = geom::mul(a, 1.0 / geom::norm(a));
-        axes[0] = a;
-        axes[1] = geom::cross(n, a);
-        axes[2] = { 0, 0, 0 };
+        const double len = geom::norm(geom::sub(pos(a), pos(b)));
+        node.x = optimise_new_point(nts, mid, len);
+        newMin = worst_new(node.x);
+        static const V3 axes[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+        compass_maximise(
+          worst_new, node.x, newMin, axes, 0.05 * len, 1e-3 * len, [](const V3& y) { return y; });
       }
-      else if (state[size_t(v)] == NodeState::Curve)
+      else
+        newMin = worst_new(node.x);
+      if (newMin > std::max(bestMin, oldMin * 1.05))
       {
-        axes[0] = slideNormal[size_t(slot[size_t(v)])];
-        axes[1] = axes[2] = { 0, 0, 0 };
-      }
-      else if (state[size_t(v)] == NodeState::Project)
-        continue;
-      bool moved = compass_maximise(
-        worst_with, x, f, axes, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); });
-      if (f < threshold)
-      {
-        // Still below: the diagonals of the axes too (where two cells are equally worst, each
-        // axis move helps one and hurts the other while a diagonal may help both).
-        V3 dirs[13];
-        int nd = 0;
-        for (int i = 0; i < 3; ++i)
-          if (geom::norm(axes[i]) > 0)
-            dirs[nd++] = axes[i];
-        const int na = nd;
-        for (int i = 0; i < na; ++i)
-          for (int j = i + 1; j < na; ++j)
-            for (double sg : { 1.0, -1.0 })
-              dirs[nd++] =
-                geom::mul(geom::add(axes[i], geom::mul(axes[j], sg)), 1.0 / std::sqrt(2.0));
-        if (na == 3)
-          for (double s1 : { 1.0, -1.0 })
-            for (double s2 : { 1.0, -1.0 })
-              dirs[nd++] = geom::mul(
-                geom::add(axes[0], geom::add(geom::mul(axes[1], s1), geom::mul(axes[2], s2))),
-                1.0 / std::sqrt(3.0));
-        moved |= compass_maximise_dirs(
-          worst_with, x, f, dirs, nd, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); },
-          300);
-      }
-      if (moved)
-      {
-        set(v, x);
-        ++moves;
+        bestMin = newMin;
+        bestRing = ring;
+        bestTets = nts;
+        best = std::move(node);
       }
     }
-    R.moves += moves;
-    return moves;
-  }
-
-  // split_quality of every cell (parallel). Kept between calls: set() marks the cells of a
-  // moved node stale, replace_cells and order_cells carry the values of the cells they keep;
-  // only stale cells are computed again (the final worst-cell rounds asked for all 369 k
-  // values of the liver mesh five times a round, 16 % of its improvement time).
-  std::vector<double> split_qualities() const
-  {
-    return splitCache.fill(m.cell_count(), [&](int64_t t) { return split_quality(t); });
-  }
-  // cell_quality of every cell (parallel), kept between calls like the split qualities.
-  const std::vector<double>& mean_ratios() const
-  {
-    return meanCache.fill(m.cell_count(), [&](int64_t t) { return cell_quality(t); });
-  }
-
-  // split_quality of a tet whose node -1 is at x.
-  double new_tet_quality(const std::array<int64_t, 4>& n4, const V3& x) const
-  {
-    double p[4][3];
-    for (int k = 0; k < 4; ++k)
-      for (int c = 0; c < 3; ++c)
-        p[k][c] = n4[size_t(k)] < 0 ? x[size_t(c)] : m.points[size_t(3 * n4[size_t(k)] + c)];
-    return split_quality(p);
-  }
-
-  // Position of the node -1 of the tets `nts` minimising the sum of their inverse mean ratios
-  // to the fourth power (the worst tets dominate): gradient descent with backtracking from x0,
-  // which must leave every tet positive. `h` scales the first step.
-  V3 optimise_new_point(const std::vector<std::array<int64_t, 4>>& nts, V3 x, double h) const
-  {
-    auto objective = [&](const V3& y, V3* grad, double bound = kInf)
+    if (bestRing.empty())
+      continue;
+    const int64_t id = np0 + int64_t(newNodes.size());
+    for (size_t i = 0; i < bestTets.size(); ++i)
     {
-      (void)bound;
-      double f = 0;
-      V3 g{ 0, 0, 0 };
-      for (const auto& n4 : nts)
+      auto n4 = bestTets[i];
+      for (auto& w : n4)
+        if (w < 0)
+          w = id;
+      added.push_back(n4);
+      addedMat.push_back(m.material[size_t(bestRing[i / 2])]);
+    }
+    for (int64_t t : bestRing)
+    {
+      touched[size_t(t)] = 1;
+      removed[size_t(t)] = 1;
+    }
+    newNodes.push_back(std::move(best));
+    ++splits;
+  }
+  if (!splits)
+    return 0;
+  for (NewNode& n : newNodes)
+  {
+    m.points.insert(m.points.end(), n.x.begin(), n.x.end());
+    state.push_back(n.state);
+    if (n.u.tris.empty())
+      slot.push_back(-1);
+    else
+    {
+      slot.push_back(int64_t(umbrella.size()));
+      umbrella.push_back(std::move(n.u));
+      slideNormal.push_back(n.normal);
+    }
+  }
+  replace_cells(removed, added, addedMat);
+  R.insertions += splits;
+  R.edge_splits += splits;
+  return splits;
+}
+
+// split_quality of a tet whose node -1 is at x.
+double Improver::new_tet_quality(const std::array<int64_t, 4>& n4, const V3& x) const
+{
+  double p[4][3];
+  for (int k = 0; k < 4; ++k)
+    for (int c = 0; c < 3; ++c)
+      p[k][c] = n4[size_t(k)] < 0 ? x[size_t(c)] : m.points[size_t(3 * n4[size_t(k)] + c)];
+  return split_quality(p);
+}
+
+// Position of the node -1 of the tets `nts` minimising the sum of their inverse mean ratios
+// to the fourth power (the worst tets dominate): gradient descent with backtracking from x0,
+// which must leave every tet positive. `h` scales the first step.
+V3 Improver::optimise_new_point(
+  const std::vector<std::array<int64_t, 4>>& nts, V3 x, double h) const
+{
+  auto objective = [&](const V3& y, V3* grad, double bound = kInf)
+  {
+    (void)bound;
+    double f = 0;
+    V3 g{ 0, 0, 0 };
+    for (const auto& n4 : nts)
+    {
+      double p[4][3], gr[4][3];
+      int which = 0;
+      for (int k = 0; k < 4; ++k)
       {
-        double p[4][3], gr[4][3];
-        int which = 0;
-        for (int k = 0; k < 4; ++k)
-        {
-          if (n4[size_t(k)] < 0)
-            which = k;
-          for (int c = 0; c < 3; ++c)
-            p[k][c] = n4[size_t(k)] < 0 ? y[size_t(c)] : m.points[size_t(3 * n4[size_t(k)] + c)];
-        }
-        const double v = tet_inverse_mean_ratio(p, grad ? gr : nullptr);
-        if (!std::isfinite(v))
-          return kInf;
-        const double v3 = v * v * v;
-        f += v3 * v;
-        if (grad)
-          for (int c = 0; c < 3; ++c)
-            g[size_t(c)] += 4 * v3 * gr[which][c];
+        if (n4[size_t(k)] < 0)
+          which = k;
+        for (int c = 0; c < 3; ++c)
+          p[k][c] = n4[size_t(k)] < 0 ? y[size_t(c)] : m.points[size_t(3 * n4[size_t(k)] + c)];
       }
+      const double v = tet_inverse_mean_ratio(p, grad ? gr : nullptr);
+      if (!std::isfinite(v))
+        return kInf;
+      const double v3 = v * v * v;
+      f += v3 * v;
       if (grad)
-        *grad = g;
-      return f;
-    };
-    V3 g;
-    double f = objective(x, &g);
-    if (!std::isfinite(f))
-      return x;
-    descend(
-      objective, x, f, g, 0.1 * h, 40, 16, [](const V3& gr, const V3&) { return gr; },
-      [](const V3& y) { return y; });
+        for (int c = 0; c < 3; ++c)
+          g[size_t(c)] += 4 * v3 * gr[which][c];
+    }
+    if (grad)
+      *grad = g;
+    return f;
+  };
+  V3 g;
+  double f = objective(x, &g);
+  if (!std::isfinite(f))
     return x;
-  }
+  descend(
+    objective, x, f, g, 0.1 * h, 40, 16, [](const V3& gr, const V3&) { return gr; },
+    [](const V3& y) { return y; });
+  return x;
+}
 
-  // Drops the cells marked in `removed` (survivors keep their order), appends `added` (active),
-  // and rebuilds the adjacency.
-  void replace_cells(const std::vector<char>& removed,
-    const std::vector<std::array<int64_t, 4>>& added, const std::vector<int32_t>& addedMat)
+// ---- construction, adjacency, colouring, cell order and the per-cell caches
+// With `mortonCells` the cells are ordered along a Morton curve (order_cells) after the
+// nodes are classified, before the one adjacency build.
+Improver::Improver(const VolumeMesh& in, const ImproveParams& p, ImproveReport& r, bool mortonCells)
+  : P(p)
+  , R(r)
+  , m(in)
+{
+  nvc = m.verts_per_cell;
+  tets = nvc == 4;
+  const int64_t np = m.point_count();
+  active.assign(size_t(m.cell_count()), 1);
+  if (!p.materials.empty())
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      active[size_t(c)] = std::find(p.materials.begin(), p.materials.end(),
+                            m.material[size_t(c)]) != p.materials.end();
+  if (!p.cells.empty())
   {
-    const int64_t nt = m.cell_count();
-    std::vector<int64_t> cells;
-    std::vector<int32_t> mats;
-    std::vector<char> act;
-    // The nodes of removed and added cells: only their edge neighbours can change.
-    std::vector<char> changedNodes(size_t(m.point_count()), 0);
-    for (int64_t t = 0; t < nt; ++t)
-      if (removed[size_t(t)])
-        for (int i = 0; i < 4; ++i)
-          changedNodes[size_t(m.cells[size_t(4 * t + i)])] = 1;
-    for (const auto& a : added)
-      for (int64_t w : a)
-        changedNodes[size_t(w)] = 1;
-    cells.reserve(m.cells.size() + 4 * added.size());
-    for (int64_t t = 0; t < nt; ++t)
-    {
-      if (removed[size_t(t)])
-        continue;
-      cells.insert(cells.end(), m.cells.begin() + 4 * t, m.cells.begin() + 4 * t + 4);
-      mats.push_back(m.material[size_t(t)]);
-      act.push_back(active[size_t(t)]);
-    }
-    for (size_t i = 0; i < added.size(); ++i)
-    {
-      cells.insert(cells.end(), added[i].begin(), added[i].end());
-      mats.push_back(addedMat[i]);
-      act.push_back(1);
-    }
-    m.cells.swap(cells);
-    m.material.swap(mats);
-    active.swap(act);
-    splitCache.compact(removed, added.size());
-    meanCache.compact(removed, added.size());
+    std::vector<char> sel(size_t(m.cell_count()), 0);
+    for (int64_t c : p.cells)
+      sel[size_t(c)] = 1;
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      active[size_t(c)] = active[size_t(c)] && sel[size_t(c)];
+  }
+  classify_nodes(np);
+  if (mortonCells)
     order_cells();
-    rebuild(&changedNodes);
-  }
+  rebuild();
+}
 
-  // Orders the cells along a Morton curve of their centroids (the caller rebuilds the
-  // adjacency). A node's cells then sit close together in memory: in TetGen's order they are
-  // scattered over the whole cell array, and gathering a node's star missed the cache on almost
-  // every cell (liver mesh, 391 k tets: 64 % of the neighbour-list time was the load of a cell's
-  // first node). Only for tets with topological changes, whose passes renumber the cells anyway.
-  void order_cells()
+// `changed` (optional): the nodes whose cells changed since the last rebuild; the others keep
+// their edge neighbour lists (node ids do not change, only cell ids), which are copied
+// instead of gathered again (after a topological pass a few percent of the nodes changed).
+void Improver::rebuild(const std::vector<char>* changed)
+{
+  const int64_t np = m.point_count();
+  std::vector<int64_t> oldOff, oldNb;
+  const bool reuse = changed && !nb_off.empty();
+  if (reuse)
   {
-    const int64_t nt = m.cell_count();
-    const MortonFrame frame(m.points);
-    std::vector<std::pair<uint64_t, int64_t>> key(static_cast<size_t>(nt));
-    parallel_for(nt, 8192,
-      [&](int64_t b, int64_t e)
-      {
-        for (int64_t c = b; c < e; ++c)
-        {
-          double x[3] = { 0, 0, 0 };
-          for (int i = 0; i < nvc; ++i)
-            for (int k = 0; k < 3; ++k)
-              x[k] += m.points[size_t(3 * m.cells[size_t(nvc * c + i)] + k)] / nvc;
-          key[size_t(c)] = { frame.code(x), c };
-        }
-      });
-    radix_sort_by_first(key, &sortScratch); // the keys' second members are the cell ids, in order
-    std::vector<int64_t> cells(m.cells.size());
-    std::vector<int32_t> mats(static_cast<size_t>(nt));
-    std::vector<char> act(static_cast<size_t>(nt));
-    for (int64_t i = 0; i < nt; ++i)
-    {
-      const int64_t c = key[size_t(i)].second;
-      std::copy(
-        m.cells.begin() + nvc * c, m.cells.begin() + nvc * (c + 1), cells.begin() + nvc * i);
-      mats[size_t(i)] = m.material[size_t(c)];
-      act[size_t(i)] = active[size_t(c)];
-    }
-    m.cells.swap(cells);
-    m.material.swap(mats);
-    active.swap(act);
-    splitCache.permute(key);
-    meanCache.permute(key);
+    oldOff.swap(nb_off);
+    oldNb.swap(nb);
   }
-
-  bool movable_edge(int64_t a, int64_t b) const
+  const int64_t oldNp = reuse ? int64_t(oldOff.size()) - 1 : 0;
+  auto keeps = [&](int64_t v)
+  { return v < oldNp && v < int64_t(changed->size()) && !(*changed)[size_t(v)]; };
+  nc_off.assign(size_t(np) + 1, 0);
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    for (int i = 0; i < nvc; ++i)
+      nc_off[size_t(m.cells[size_t(nvc * c + i)]) + 1]++;
+  std::partial_sum(nc_off.begin(), nc_off.end(), nc_off.begin());
+  nc.resize(size_t(nc_off.back()));
+  std::vector<int64_t> fill(nc_off.begin(), nc_off.end() - 1);
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    for (int i = 0; i < nvc; ++i)
+    {
+      const int64_t v = m.cells[size_t(nvc * c + i)];
+      nc[size_t(fill[size_t(v)]++)] = c;
+    }
+  // Edge neighbours, gathered per node from its cells (sorted, unique): counted, then
+  // filled, each in parallel over the nodes. Duplicates are dropped as they are met (a
+  // per-thread stamp per node), so that only the ~15 distinct neighbours are sorted, not the
+  // ~65 corners of the node's tets.
+  static const int hexEdges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
+    { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
+  auto gather = [&](int64_t v, std::vector<int64_t>& l, std::vector<uint32_t>& mark,
+                  uint32_t& stamp, bool sorted)
   {
-    // Edges with both ends on the surface may lie on it: those are kept (checked exactly in
-    // try_edge_removal by the closed ring of same-material tets).
-    (void)a;
-    (void)b;
-    return true;
-  }
-
-  bool try_edge_removal(int64_t a, int64_t b, const std::vector<double>& q,
-    std::vector<char>& touched, std::vector<char>& removed,
-    std::vector<std::array<int64_t, 4>>& added, std::vector<int32_t>& addedMat, EdgeOracle& edges)
-  {
-    // Rings of 3-7 tets, in fixed arrays (this runs for every edge of the worst fifth of the
-    // tets, and most attempts fail).
-    int64_t ring[7];
-    size_t n = 0;
-    for (int64_t i = nc_off[size_t(a)]; i < nc_off[size_t(a + 1)]; ++i)
+    l.clear();
+    if (++stamp == 0) // wrapped: clear the stamps of earlier nodes
     {
-      const int64_t t = nc[size_t(i)];
-      const int64_t* c = m.cells.data() + 4 * t;
-      if (c[0] == b || c[1] == b || c[2] == b || c[3] == b)
-      {
-        if (n == 7)
-          return false;
-        ring[n++] = t;
-      }
+      std::fill(mark.begin(), mark.end(), 0u);
+      stamp = 1;
     }
-    if (n < 3)
-      return false;
-    const int32_t mat = m.material[size_t(ring[0])];
-    double oldMin = kInf;
-    for (size_t r = 0; r < n; ++r)
+    auto add = [&](int64_t w)
     {
-      const int64_t t = ring[r];
-      if (touched[size_t(t)] || !active[size_t(t)] || m.material[size_t(t)] != mat)
-        return false;
-      oldMin = std::min(oldMin, q[size_t(t)]);
-    }
-    // Chain the opposite edges into a closed polygon.
-    std::pair<int64_t, int64_t> opp[7];
-    for (size_t r = 0; r < n; ++r)
-    {
-      const int64_t t = ring[r];
-      int64_t o[2], k = 0;
-      for (int i = 0; i < 4; ++i)
+      if (mark[size_t(w)] != stamp)
       {
-        const int64_t v = m.cells[size_t(4 * t + i)];
-        if (v != a && v != b)
-          o[k++] = v;
+        mark[size_t(w)] = stamp;
+        l.push_back(w);
       }
-      opp[r] = { o[0], o[1] };
-    }
-    struct Poly
-    {
-      int64_t v[7];
-      size_t count = 0;
-      size_t size() const { return count; }
-      int64_t back() const { return v[count - 1]; }
-      int64_t front() const { return v[0]; }
-      void push_back(int64_t x) { v[count++] = x; }
-      int64_t operator[](size_t i) const { return v[i]; }
-    } poly;
-    poly.push_back(opp[0].first);
-    poly.push_back(opp[0].second);
-    char used[7] = { 0, 0, 0, 0, 0, 0, 0 };
-    used[0] = 1;
-    while (poly.size() < n)
-    {
-      bool found = false;
-      for (size_t i = 0; i < n; ++i)
-      {
-        if (used[i])
-          continue;
-        if (opp[i].first == poly.back())
-          poly.push_back(opp[i].second);
-        else if (opp[i].second == poly.back())
-          poly.push_back(opp[i].first);
-        else
-          continue;
-        used[i] = 1;
-        found = true;
-        break;
-      }
-      if (!found)
-        return false; // open ring: the edge is on the boundary or an interface
-    }
-    // The last opposite edge must close the polygon.
-    {
-      bool closes = false;
-      for (size_t i = 0; i < n; ++i)
-        if (!used[i] && ((opp[i].first == poly.back() && opp[i].second == poly.front()) ||
-                          (opp[i].second == poly.back() && opp[i].first == poly.front())))
-          closes = true;
-      if (!closes)
-        return false;
-    }
-    // Quality of triangle (i, j, k) of the polygon as two tets with a and b; values that are
-    // certainly at most `thr` (the old worst quality x 1.01, which a new triangulation must
-    // beat) may come back as any value <= thr: the DP then picks the same triangulation
-    // whenever one beats thr, and none otherwise (most attempts fail, and the cube roots of
-    // their hopeless tets were a quarter of the flip pass).
-    const double thr = oldMin * 1.01;
-    auto tri =
-      [&](size_t i, size_t j, size_t k, std::array<int64_t, 4>& ta, std::array<int64_t, 4>& tb)
-    {
-      ta = { poly[i], poly[j], poly[k], a };
-      tb = { poly[i], poly[k], poly[j], b };
-      double qa, qb;
-      {
-        double p[4][3];
-        for (int w = 0; w < 4; ++w)
-          for (int c = 0; c < 3; ++c)
-            p[w][c] = m.points[size_t(3 * ta[size_t(w)] + c)];
-        if (tet_signed_volume(p[0], p[1], p[2], p[3]) < 0)
-        {
-          std::swap(ta[1], ta[2]);
-          std::swap(tb[1], tb[2]);
-          for (int c = 0; c < 3; ++c)
-            std::swap(p[1][c], p[2][c]);
-        }
-        qa = tet_mean_ratio_above(p, thr);
-        if (!(qa > thr))
-          return qa;
-      }
-      {
-        double p[4][3];
-        for (int w = 0; w < 4; ++w)
-          for (int c = 0; c < 3; ++c)
-            p[w][c] = m.points[size_t(3 * tb[size_t(w)] + c)];
-        qb = tet_signed_volume(p[0], p[1], p[2], p[3]) > 0 ? tet_mean_ratio_above(p, thr) : -1.0;
-      }
-      return std::min(qa, qb);
     };
-    // Each triangle's value once (i < k < j). Every triangulation of the polygon has one
-    // triangle on each polygon edge, so an edge none of whose triangles beats thr rules them
-    // all out: the edges are checked first, which ends many failing attempts before the DP
-    // (the liver's flip passes: 1.09 / 1.10 / 1.06 -> 0.97 / 0.79 / 0.87 s).
-    double memo[7][7][7];
-    bool known[7][7][7] = {};
-    auto val = [&](size_t i, size_t k, size_t j)
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
     {
-      if (!known[i][k][j])
+      const int64_t* cv = m.cells.data() + nvc * nc[size_t(i)];
+      if (tets)
       {
-        std::array<int64_t, 4> ta, tb;
-        memo[i][k][j] = tri(i, k, j, ta, tb);
-        known[i][k][j] = true;
+        for (int k = 0; k < 4; ++k)
+          if (cv[k] != v)
+            add(cv[k]);
       }
-      return memo[i][k][j];
-    };
-    for (size_t e = 0; e < n; ++e)
+      else
+        for (const auto& e : hexEdges)
+        {
+          if (cv[e[0]] == v)
+            add(cv[e[1]]);
+          else if (cv[e[1]] == v)
+            add(cv[e[0]]);
+        }
+    }
+    if (sorted)
+      std::sort(l.begin(), l.end());
+  };
+  // One gathering pass into slots of 3 per node-cell incidence (a tet corner has three edge
+  // neighbours in its tet, a hex corner three), then the lists packed: gathering twice (count,
+  // then fill) was 12 % of the liver's improvement, run after every topological pass.
+  nb_off.assign(size_t(np) + 1, 0);
+  // Kept between rebuilds (only the slots of each node's list are read): at ~65 MB for the
+  // liver's 635 k tets it is above malloc's mmap threshold, and a fresh one each rebuild
+  // was mapped and zeroed by the kernel each time.
+  std::vector<int64_t>& wide = wideScratch;
+  if (wide.size() < 3 * size_t(nc_off.back()))
+    wide.resize(3 * size_t(nc_off.back()));
+  parallel_for(np, 4096,
+    [&](int64_t b, int64_t e)
     {
-      const size_t x = std::min(e, (e + 1) % n), y = std::max(e, (e + 1) % n);
-      bool any = false;
-      for (size_t k = 0; k < n && !any; ++k)
+      // Stamps grow per thread across calls, so stale ones never match.
+      thread_local std::vector<uint32_t> mark;
+      thread_local uint32_t stamp = 0;
+      if (mark.size() < size_t(np))
+        mark.resize(size_t(np), 0u);
+      std::vector<int64_t> l;
+      for (int64_t v = b; v < e; ++v)
       {
-        if (k == x || k == y)
+        if (reuse && keeps(v))
+        {
+          const int64_t ob = oldOff[size_t(v)], oe = oldOff[size_t(v + 1)];
+          nb_off[size_t(v + 1)] = oe - ob;
+          std::copy(oldNb.begin() + ob, oldNb.begin() + oe, wide.begin() + 3 * nc_off[size_t(v)]);
           continue;
-        // The triangle (x, y, k) with its corners in increasing order (x < y).
-        any = k < x ? val(k, x, y) > thr : (k < y ? val(x, k, y) > thr : val(x, y, k) > thr);
-      }
-      if (!any)
-        return false;
-    }
-    // DP over the polygon (Klingner and Shewchuk): best[i][j] = best min quality of a
-    // triangulation of poly[i..j].
-    double best[7][7];
-    int split[7][7];
-    for (size_t i = 0; i < n; ++i)
-      for (size_t j = 0; j < n; ++j)
-      {
-        best[i][j] = kInf;
-        split[i][j] = -1;
-      }
-    for (size_t len = 2; len < n; ++len)
-      for (size_t i = 0; i + len < n; ++i)
-      {
-        const size_t j = i + len;
-        best[i][j] = -kInf;
-        for (size_t k = i + 1; k < j; ++k)
-        {
-          const double v = std::min({ best[i][k], best[k][j], val(i, k, j) });
-          if (v > best[i][j])
-          {
-            best[i][j] = v;
-            split[i][j] = int(k);
-          }
         }
+        gather(v, l, mark, stamp, true);
+        nb_off[size_t(v + 1)] = int64_t(l.size());
+        std::copy(l.begin(), l.end(), wide.begin() + 3 * nc_off[size_t(v)]);
       }
-    if (!(best[0][n - 1] > thr) || !(best[0][n - 1] > 0))
-      return false;
-    // Collect the triangles and check the new edges are new.
-    std::vector<std::array<size_t, 3>> tris;
-    std::vector<std::pair<size_t, size_t>> stack{ { 0, n - 1 } };
-    while (!stack.empty())
+    });
+  std::partial_sum(nb_off.begin(), nb_off.end(), nb_off.begin());
+  nb.resize(size_t(nb_off.back()));
+  parallel_for(np, 4096,
+    [&](int64_t b, int64_t e)
     {
-      auto [i, j] = stack.back();
-      stack.pop_back();
-      if (j - i < 2)
-        continue;
-      const size_t k = size_t(split[i][j]);
-      tris.push_back({ i, k, j });
-      stack.push_back({ i, k });
-      stack.push_back({ k, j });
-    }
-    for (const auto& t : tris)
-      for (int e = 0; e < 3; ++e)
-      {
-        const size_t x = t[size_t(e)], y = t[size_t((e + 1) % 3)];
-        const bool polygonEdge =
-          (y == x + 1) || (x == y + 1) || (x == 0 && y == n - 1) || (y == 0 && x == n - 1);
-        if (!polygonEdge && edges.exists(poly[x], poly[y]))
-          return false;
-      }
-    // Volumes must match (the new tets fill the old star exactly).
-    double vOld = 0, vNew = 0;
-    for (size_t r = 0; r < n; ++r)
-    {
-      double p[4][3];
-      load<4>(ring[r], p);
-      vOld += tet_signed_volume(p[0], p[1], p[2], p[3]);
-    }
-    std::vector<std::array<int64_t, 4>> newTets;
-    for (const auto& t : tris)
-    {
-      std::array<int64_t, 4> ta, tb;
-      tri(t[0], t[1], t[2], ta, tb);
-      newTets.push_back(ta);
-      newTets.push_back(tb);
-      for (const auto& nt : { ta, tb })
-        vNew += tet_signed_volume(m.points.data() + 3 * nt[0], m.points.data() + 3 * nt[1],
-          m.points.data() + 3 * nt[2], m.points.data() + 3 * nt[3]);
-    }
-    if (std::abs(vNew - vOld) > 1e-9 * std::abs(vOld))
-      return false;
-    for (size_t r = 0; r < n; ++r)
-    {
-      touched[size_t(ring[r])] = 1;
-      removed[size_t(ring[r])] = 1;
-    }
-    for (const auto& t : newTets)
-    {
-      added.push_back(t);
-      addedMat.push_back(mat);
-    }
-    for (const auto& t : tris)
-      for (int e = 0; e < 3; ++e)
-        edges.add(poly[t[size_t(e)]], poly[t[size_t((e + 1) % 3)]]);
-    return true;
-  }
-
-  // ---- bookkeeping ----------------------------------------------------------------------
-  // `changed` (optional): the nodes whose cells changed since the last rebuild; the others keep
-  // their edge neighbour lists (node ids do not change, only cell ids), which are copied
-  // instead of gathered again (after a topological pass a few percent of the nodes changed).
-  void rebuild(const std::vector<char>* changed = nullptr)
+      for (int64_t v = b; v < e; ++v)
+        std::copy(wide.begin() + 3 * nc_off[size_t(v)],
+          wide.begin() + 3 * nc_off[size_t(v)] + (nb_off[size_t(v + 1)] - nb_off[size_t(v)]),
+          nb.begin() + nb_off[size_t(v)]);
+    });
+  // Greedy colouring of the movable nodes: no two nodes of a colour share a cell. Each node
+  // takes the smallest colour none of its already coloured cell neighbours has (`seen`
+  // stamps the colours met; for tets the cell neighbours are the edge neighbours).
+  colors.clear();
+  std::vector<int> color(size_t(np), -1);
+  std::vector<int64_t> seen;
+  auto note = [&](int64_t w, int64_t v)
   {
-    const int64_t np = m.point_count();
-    std::vector<int64_t> oldOff, oldNb;
-    const bool reuse = changed && !nb_off.empty();
-    if (reuse)
-    {
-      oldOff.swap(nb_off);
-      oldNb.swap(nb);
-    }
-    const int64_t oldNp = reuse ? int64_t(oldOff.size()) - 1 : 0;
-    auto keeps = [&](int64_t v)
-    { return v < oldNp && v < int64_t(changed->size()) && !(*changed)[size_t(v)]; };
-    nc_off.assign(size_t(np) + 1, 0);
-    for (int64_t c = 0; c < m.cell_count(); ++c)
-      for (int i = 0; i < nvc; ++i)
-        nc_off[size_t(m.cells[size_t(nvc * c + i)]) + 1]++;
-    std::partial_sum(nc_off.begin(), nc_off.end(), nc_off.begin());
-    nc.resize(size_t(nc_off.back()));
-    std::vector<int64_t> fill(nc_off.begin(), nc_off.end() - 1);
-    for (int64_t c = 0; c < m.cell_count(); ++c)
-      for (int i = 0; i < nvc; ++i)
-      {
-        const int64_t v = m.cells[size_t(nvc * c + i)];
-        nc[size_t(fill[size_t(v)]++)] = c;
-      }
-    // Edge neighbours, gathered per node from its cells (sorted, unique): counted, then
-    // filled, each in parallel over the nodes. Duplicates are dropped as they are met (a
-    // per-thread stamp per node), so that only the ~15 distinct neighbours are sorted, not the
-    // ~65 corners of the node's tets.
-    static const int hexEdges[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
-      { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
-    auto gather = [&](int64_t v, std::vector<int64_t>& l, std::vector<uint32_t>& mark,
-                    uint32_t& stamp, bool sorted)
-    {
-      l.clear();
-      if (++stamp == 0) // wrapped: clear the stamps of earlier nodes
-      {
-        std::fill(mark.begin(), mark.end(), 0u);
-        stamp = 1;
-      }
-      auto add = [&](int64_t w)
-      {
-        if (mark[size_t(w)] != stamp)
-        {
-          mark[size_t(w)] = stamp;
-          l.push_back(w);
-        }
-      };
+    const int c = color[size_t(w)];
+    if (c < 0)
+      return;
+    if (size_t(c) >= seen.size())
+      seen.resize(size_t(c) + 1, -1);
+    seen[size_t(c)] = v;
+  };
+  for (int64_t v = 0; v < np; ++v)
+  {
+    if (!movable(v) || nc_off[size_t(v)] == nc_off[size_t(v + 1)])
+      continue;
+    if (tets)
+      for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
+        note(nb[size_t(i)], v);
+    else
       for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
       {
-        const int64_t* cv = m.cells.data() + nvc * nc[size_t(i)];
-        if (tets)
-        {
-          for (int k = 0; k < 4; ++k)
-            if (cv[k] != v)
-              add(cv[k]);
-        }
-        else
-          for (const auto& e : hexEdges)
-          {
-            if (cv[e[0]] == v)
-              add(cv[e[1]]);
-            else if (cv[e[1]] == v)
-              add(cv[e[0]]);
-          }
+        const int64_t c = nc[size_t(i)];
+        for (int k = 0; k < nvc; ++k)
+          note(m.cells[size_t(nvc * c + k)], v);
       }
-      if (sorted)
-        std::sort(l.begin(), l.end());
-    };
-    // One gathering pass into slots of 3 per node-cell incidence (a tet corner has three edge
-    // neighbours in its tet, a hex corner three), then the lists packed: gathering twice (count,
-    // then fill) was 12 % of the liver's improvement, run after every topological pass.
-    nb_off.assign(size_t(np) + 1, 0);
-    // Kept between rebuilds (only the slots of each node's list are read): at ~65 MB for the
-    // liver's 635 k tets it is above malloc's mmap threshold, and a fresh one each rebuild
-    // was mapped and zeroed by the kernel each time.
-    std::vector<int64_t>& wide = wideScratch;
-    if (wide.size() < 3 * size_t(nc_off.back()))
-      wide.resize(3 * size_t(nc_off.back()));
-    parallel_for(np, 4096,
-      [&](int64_t b, int64_t e)
-      {
-        // Stamps grow per thread across calls, so stale ones never match.
-        thread_local std::vector<uint32_t> mark;
-        thread_local uint32_t stamp = 0;
-        if (mark.size() < size_t(np))
-          mark.resize(size_t(np), 0u);
-        std::vector<int64_t> l;
-        for (int64_t v = b; v < e; ++v)
-        {
-          if (reuse && keeps(v))
-          {
-            const int64_t ob = oldOff[size_t(v)], oe = oldOff[size_t(v + 1)];
-            nb_off[size_t(v + 1)] = oe - ob;
-            std::copy(oldNb.begin() + ob, oldNb.begin() + oe, wide.begin() + 3 * nc_off[size_t(v)]);
-            continue;
-          }
-          gather(v, l, mark, stamp, true);
-          nb_off[size_t(v + 1)] = int64_t(l.size());
-          std::copy(l.begin(), l.end(), wide.begin() + 3 * nc_off[size_t(v)]);
-        }
-      });
-    std::partial_sum(nb_off.begin(), nb_off.end(), nb_off.begin());
-    nb.resize(size_t(nb_off.back()));
-    parallel_for(np, 4096,
-      [&](int64_t b, int64_t e)
-      {
-        for (int64_t v = b; v < e; ++v)
-          std::copy(wide.begin() + 3 * nc_off[size_t(v)],
-            wide.begin() + 3 * nc_off[size_t(v)] + (nb_off[size_t(v + 1)] - nb_off[size_t(v)]),
-            nb.begin() + nb_off[size_t(v)]);
-      });
-    // Greedy colouring of the movable nodes: no two nodes of a colour share a cell. Each node
-    // takes the smallest colour none of its already coloured cell neighbours has (`seen`
-    // stamps the colours met; for tets the cell neighbours are the edge neighbours).
-    colors.clear();
-    std::vector<int> color(size_t(np), -1);
-    std::vector<int64_t> seen;
-    auto note = [&](int64_t w, int64_t v)
-    {
-      const int c = color[size_t(w)];
-      if (c < 0)
-        return;
-      if (size_t(c) >= seen.size())
-        seen.resize(size_t(c) + 1, -1);
-      seen[size_t(c)] = v;
-    };
-    for (int64_t v = 0; v < np; ++v)
-    {
-      if (!movable(v) || nc_off[size_t(v)] == nc_off[size_t(v + 1)])
-        continue;
-      if (tets)
-        for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
-          note(nb[size_t(i)], v);
-      else
-        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-        {
-          const int64_t c = nc[size_t(i)];
-          for (int k = 0; k < nvc; ++k)
-            note(m.cells[size_t(nvc * c + k)], v);
-        }
-      int col = 0;
-      while (size_t(col) < seen.size() && seen[size_t(col)] == v)
-        ++col;
-      color[size_t(v)] = col;
-      if (size_t(col) >= colors.size())
-        colors.resize(size_t(col) + 1);
-      colors[size_t(col)].push_back(v);
-    }
+    int col = 0;
+    while (size_t(col) < seen.size() && seen[size_t(col)] == v)
+      ++col;
+    color[size_t(v)] = col;
+    if (size_t(col) >= colors.size())
+      colors.resize(size_t(col) + 1);
+    colors[size_t(col)].push_back(v);
   }
+}
 
-  V3 centroid(int64_t v) const
+// Drops the cells marked in `removed` (survivors keep their order), appends `added` (active),
+// and rebuilds the adjacency.
+void Improver::replace_cells(const std::vector<char>& removed,
+  const std::vector<std::array<int64_t, 4>>& added, const std::vector<int32_t>& addedMat)
+{
+  const int64_t nt = m.cell_count();
+  std::vector<int64_t> cells;
+  std::vector<int32_t> mats;
+  std::vector<char> act;
+  // The nodes of removed and added cells: only their edge neighbours can change.
+  std::vector<char> changedNodes(size_t(m.point_count()), 0);
+  for (int64_t t = 0; t < nt; ++t)
+    if (removed[size_t(t)])
+      for (int i = 0; i < 4; ++i)
+        changedNodes[size_t(m.cells[size_t(4 * t + i)])] = 1;
+  for (const auto& a : added)
+    for (int64_t w : a)
+      changedNodes[size_t(w)] = 1;
+  cells.reserve(m.cells.size() + 4 * added.size());
+  for (int64_t t = 0; t < nt; ++t)
   {
-    V3 c{ 0, 0, 0 };
-    const int64_t b = nb_off[size_t(v)], e = nb_off[size_t(v + 1)];
-    for (int64_t i = b; i < e; ++i)
-      c = geom::add(c, pos(nb[size_t(i)]));
-    return e > b ? geom::mul(c, 1.0 / double(e - b)) : pos(v);
+    if (removed[size_t(t)])
+      continue;
+    cells.insert(cells.end(), m.cells.begin() + 4 * t, m.cells.begin() + 4 * t + 4);
+    mats.push_back(m.material[size_t(t)]);
+    act.push_back(active[size_t(t)]);
   }
-
-  double local_size(int64_t v) const
+  for (size_t i = 0; i < added.size(); ++i)
   {
-    double s = 0;
-    const int64_t b = nb_off[size_t(v)], e = nb_off[size_t(v + 1)];
-    for (int64_t i = b; i < e; ++i)
-      s += geom::norm(geom::sub(pos(nb[size_t(i)]), pos(v)));
-    return e > b ? s / double(e - b) : 1.0;
+    cells.insert(cells.end(), added[i].begin(), added[i].end());
+    mats.push_back(addedMat[i]);
+    act.push_back(1);
   }
+  m.cells.swap(cells);
+  m.material.swap(mats);
+  active.swap(act);
+  splitCache.compact(removed, added.size());
+  meanCache.compact(removed, added.size());
+  order_cells();
+  rebuild(&changedNodes);
+}
 
-  double cell_min_det(int64_t c) const
-  {
-    if (tets)
+// Orders the cells along a Morton curve of their centroids (the caller rebuilds the
+// adjacency). A node's cells then sit close together in memory: in TetGen's order they are
+// scattered over the whole cell array, and gathering a node's star missed the cache on almost
+// every cell (liver mesh, 391 k tets: 64 % of the neighbour-list time was the load of a cell's
+// first node). Only for tets with topological changes, whose passes renumber the cells anyway.
+void Improver::order_cells()
+{
+  const int64_t nt = m.cell_count();
+  const MortonFrame frame(m.points);
+  std::vector<std::pair<uint64_t, int64_t>> key(static_cast<size_t>(nt));
+  parallel_for(nt, 8192,
+    [&](int64_t b, int64_t e)
     {
-      double p[4][3];
-      load<4>(c, p);
-      return 6.0 * tet_signed_volume(p[0], p[1], p[2], p[3]);
-    }
-    double p[8][3];
-    load<8>(c, p);
-    double d = kInf;
-    for (int k = 0; k < 8; ++k)
-      d = std::min(d, corner_det(p, k));
-    return d;
-  }
-
-  int64_t count_inverted_now() const { return count_inverted(m); }
-
-  // A node slides along its junction curve when it has exactly two curve neighbours, the
-  // curve bends there by less than the crease angle, every material pair around the node is
-  // one of its curve edges' (no sheet touches the curve at just this node), and each sheet
-  // is flat there within the crease angle. Fills the
-  // umbrella's curve (neighbour, node, neighbour) and the unit tangent t.
-  bool curve_node(int64_t v, const std::vector<int64_t>& nbr,
-    std::vector<std::pair<int32_t, int32_t>> pairs, Umbrella& u, double cosCrease, V3& t) const
-  {
-    if (nbr.size() != 2 || P.surface_nodes == SurfaceNodes::Fixed)
-      return false;
-    std::sort(pairs.begin(), pairs.end());
-    for (const auto& pr : u.pairs)
-      if (!std::binary_search(pairs.begin(), pairs.end(), pr))
-        return false;
-    // Each sheet around the node flat (no crease of a sheet runs through the node): moving
-    // along the curve then keeps every face in its plane.
-    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-    for (const auto& pr : pairs)
-    {
-      Umbrella sheet;
-      for (size_t k = 0; k < u.tris.size(); ++k)
-        if (u.pairs[k] == pr)
-          sheet.tris.push_back(u.tris[k]);
-      V3 n;
-      if (!flat_umbrella(sheet, cosCrease, n))
-        return false;
-    }
-    const V3 a = pos(nbr[0]), x = pos(v), b = pos(nbr[1]);
-    const V3 d0 = geom::sub(x, a), d1 = geom::sub(b, x);
-    const double l0 = geom::norm(d0), l1 = geom::norm(d1);
-    if (!(l0 > 0 && l1 > 0) || geom::dot(d0, d1) < cosCrease * l0 * l1)
-      return false;
-    u.curve = { a, x, b };
-    t = geom::sub(b, a);
-    t = geom::mul(t, 1.0 / geom::norm(t));
-    return true;
-  }
-
-  // Whether the triangles around a node lie within the crease angle of their mean normal n.
-  static bool flat_umbrella(const Umbrella& u, double cosCrease, V3& n)
-  {
-    n = { 0, 0, 0 };
-    for (const auto& t : u.tris)
-      n = geom::add(n, geom::cross(geom::sub(t[1], t[0]), geom::sub(t[2], t[0])));
-    const double nl = geom::norm(n);
-    if (!(nl > 0))
-      return false;
-    n = geom::mul(n, 1.0 / nl);
-    for (const auto& t : u.tris)
-    {
-      const V3 fn = geom::cross(geom::sub(t[1], t[0]), geom::sub(t[2], t[0]));
-      const double fl = geom::norm(fn);
-      if (!(fl > 0) || std::abs(geom::dot(fn, n)) < cosCrease * fl)
-        return false;
-    }
-    return true;
-  }
-
-  void classify_nodes(int64_t np)
-  {
-    state.assign(size_t(np), NodeState::Free);
-    slot.assign(size_t(np), -1);
-    // Faces (sorted vertex ids) -> cells, to find boundary and interface faces.
-    const int nf = tets ? 4 : 6;
-    const int fs = tets ? 3 : 4;
-    static const int tf[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
-    static const int hf[6][4] = { { 0, 3, 2, 1 }, { 4, 5, 6, 7 }, { 0, 1, 5, 4 }, { 1, 2, 6, 5 },
-      { 2, 3, 7, 6 }, { 3, 0, 4, 7 } };
-    // A face: its sorted node ids and (cell, face in the cell) as 8 cell + face, which sorts as
-    // the cell (a valid cell has no two faces with the same nodes). The face's nodes in their
-    // cell's order are looked up again where needed: carrying them through the sort made the
-    // records 72 bytes instead of 40 (the sort of 1.6 M faces was 4 % of the liver's improvement).
-    struct F
-    {
-      std::array<int64_t, 4> k;
-      int64_t cellFace;
-    };
-    auto ordered_of = [&](int64_t cellFace)
-    {
-      std::array<int64_t, 4> o{ -1, -1, -1, -1 };
-      const int64_t c = cellFace >> 3;
-      const int f = int(cellFace & 7);
-      for (int i = 0; i < fs; ++i)
-        o[size_t(i)] = m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
-      return o;
-    };
-    std::vector<F> faces;
-    // Up to 2^21 nodes a tet face's sorted nodes pack into one key that sorts as they do; the
-    // faces are pushed in the order of cellFace, so a stable sort of (key, cellFace) is the
-    // sort by (k, cellFace) below, in 16 bytes a face instead of 40.
-    const bool packed = tets && np <= (int64_t(1) << 21);
-    std::vector<std::pair<uint64_t, int64_t>> keys;
-    if (packed)
-    {
-      keys.reserve(size_t(4 * m.cell_count()));
-      for (int64_t c = 0; c < m.cell_count(); ++c)
-        for (int f = 0; f < 4; ++f)
-        {
-          std::array<int64_t, 3> k{ m.cells[size_t(4 * c + tf[f][0])],
-            m.cells[size_t(4 * c + tf[f][1])], m.cells[size_t(4 * c + tf[f][2])] };
-          std::sort(k.begin(), k.end());
-          keys.emplace_back(
-            uint64_t(k[0]) << 42 | uint64_t(k[1]) << 21 | uint64_t(k[2]), 8 * c + f);
-        }
-      radix_sort_by_first(keys);
-    }
-    else
-    {
-      faces.reserve(size_t(nf * m.cell_count()));
-      for (int64_t c = 0; c < m.cell_count(); ++c)
-        for (int f = 0; f < nf; ++f)
-        {
-          F rec;
-          rec.k = { -1, -1, -1, -1 };
-          for (int i = 0; i < fs; ++i)
-            rec.k[size_t(i)] = m.cells[size_t(nvc * c + (tets ? tf[f][i] : hf[f][i]))];
-          std::sort(rec.k.begin(), rec.k.begin() + fs);
-          rec.cellFace = 8 * c + f;
-          faces.push_back(rec);
-        }
-      std::sort(faces.begin(), faces.end(),
-        [](const F& a, const F& b) { return a.k != b.k ? a.k < b.k : a.cellFace < b.cellFace; });
-    }
-    // Surface faces per node: (pair key, triangles).
-    std::vector<std::vector<std::pair<std::pair<int32_t, int32_t>, std::array<V3, 3>>>> surf(
-      static_cast<size_t>(np));
-    // Surface edges (smaller id, larger id, pair of a face on them), for junction curves.
-    std::vector<std::tuple<int64_t, int64_t, std::pair<int32_t, int32_t>>> sedges;
-    auto add_face = [&](int64_t cellFace, std::pair<int32_t, int32_t> pr)
-    {
-      struct
+      for (int64_t c = b; c < e; ++c)
       {
-        std::array<int64_t, 4> ordered;
-      } f{ ordered_of(cellFace) };
-      for (int i = 0; i < fs; ++i)
-      {
-        const int64_t a = f.ordered[size_t(i)], b = f.ordered[size_t((i + 1) % fs)];
-        sedges.emplace_back(std::min(a, b), std::max(a, b), pr);
-      }
-      std::vector<std::array<int64_t, 3>> tris;
-      if (fs == 3)
-        tris.push_back({ f.ordered[0], f.ordered[1], f.ordered[2] });
-      else
-      {
-        tris.push_back({ f.ordered[0], f.ordered[1], f.ordered[2] });
-        tris.push_back({ f.ordered[0], f.ordered[2], f.ordered[3] });
-      }
-      for (int i = 0; i < fs; ++i)
-      {
-        const int64_t v = f.ordered[size_t(i)];
-        for (const auto& t : tris)
-          surf[size_t(v)].push_back({ pr, { pos(t[0]), pos(t[1]), pos(t[2]) } });
-      }
-    };
-    // Runs of equal faces in the sorted list: boundary faces (one cell) and faces between
-    // materials or between active and inactive cells.
-    auto scan = [&](size_t n, const auto& same, const auto& cellFaceAt)
-    {
-      for (size_t i = 0; i < n;)
-      {
-        size_t j = i;
-        while (j < n && same(j, i))
-          ++j;
-        const int64_t cf0 = cellFaceAt(i), c0 = cf0 >> 3;
-        if (j - i == 1)
-          add_face(cf0, { m.material[size_t(c0)], std::numeric_limits<int32_t>::min() });
-        else
-        {
-          const int64_t c1 = cellFaceAt(i + 1) >> 3;
-          const int32_t m0 = m.material[size_t(c0)], m1 = m.material[size_t(c1)];
-          if (m0 != m1 || active[size_t(c0)] != active[size_t(c1)])
-            add_face(cf0, { std::min(m0, m1), std::max(m0, m1) });
-        }
-        i = j;
-      }
-    };
-    if (packed)
-      scan(
-        keys.size(), [&](size_t a, size_t b) { return keys[a].first == keys[b].first; },
-        [&](size_t a) { return keys[a].second; });
-    else
-      scan(
-        faces.size(), [&](size_t a, size_t b) { return faces[a].k == faces[b].k; },
-        [&](size_t a) { return faces[a].cellFace; });
-    // Junction-curve edges: surface edges whose faces have more than one material pair.
-    // Each node gets its curve neighbours and the pairs of its curve edges' faces.
-    std::sort(sedges.begin(), sedges.end());
-    std::vector<std::vector<int64_t>> curveNbr(static_cast<size_t>(np));
-    std::vector<std::vector<std::pair<int32_t, int32_t>>> curvePairs(static_cast<size_t>(np));
-    for (size_t i = 0; i < sedges.size();)
-    {
-      size_t j = i;
-      bool several = false;
-      while (j < sedges.size() && std::get<0>(sedges[j]) == std::get<0>(sedges[i]) &&
-             std::get<1>(sedges[j]) == std::get<1>(sedges[i]))
-      {
-        several |= std::get<2>(sedges[j]) != std::get<2>(sedges[i]);
-        ++j;
-      }
-      if (several)
-      {
-        const int64_t a = std::get<0>(sedges[i]), b = std::get<1>(sedges[i]);
-        curveNbr[size_t(a)].push_back(b);
-        curveNbr[size_t(b)].push_back(a);
-        for (size_t k = i; k < j; ++k)
-        {
-          curvePairs[size_t(a)].push_back(std::get<2>(sedges[k]));
-          curvePairs[size_t(b)].push_back(std::get<2>(sedges[k]));
-        }
-      }
-      i = j;
-    }
-    // Nodes of inactive cells are fixed.
-    for (int64_t c = 0; c < m.cell_count(); ++c)
-      if (!active[size_t(c)])
+        double x[3] = { 0, 0, 0 };
         for (int i = 0; i < nvc; ++i)
-          state[size_t(m.cells[size_t(nvc * c + i)])] = NodeState::Fixed;
-    for (int64_t id : P.pinned)
-      state[size_t(id)] = NodeState::Fixed;
-    std::vector<char> isProjected(static_cast<size_t>(np), 0);
-    for (int64_t id : P.projected)
-      isProjected[size_t(id)] = 1;
-    const double cosCrease = std::cos(P.crease_angle * 3.14159265358979323846 / 180.0);
-    for (int64_t v = 0; v < np; ++v)
-    {
-      if (state[size_t(v)] == NodeState::Fixed)
-        continue;
-      if (isProjected[size_t(v)])
-      {
-        state[size_t(v)] = NodeState::Project;
-        continue;
+          for (int k = 0; k < 3; ++k)
+            x[k] += m.points[size_t(3 * m.cells[size_t(nvc * c + i)] + k)] / nvc;
+        key[size_t(c)] = { frame.code(x), c };
       }
-      if (surf[size_t(v)].empty())
-        continue;
-      if (P.surface_nodes == SurfaceNodes::Fixed)
-      {
-        state[size_t(v)] = NodeState::Fixed;
-        continue;
-      }
-      const auto& l = surf[size_t(v)];
-      bool onePair = true;
-      Umbrella u;
-      for (const auto& e : l)
-      {
-        onePair &= e.first == l[0].first;
-        u.tris.push_back(e.second);
-        u.pairs.push_back(e.first);
-      }
-      // Nodes on junction curves and creases are fixed but keep their surface triangles: an
-      // edge split next to them projects its new node onto those of the edge's sheet.
-      V3 n{ 0, 0, 0 };
-      state[size_t(v)] =
-        onePair && flat_umbrella(u, cosCrease, n) ? NodeState::Slide : NodeState::Fixed;
-      if (!onePair && curve_node(v, curveNbr[size_t(v)], curvePairs[size_t(v)], u, cosCrease, n))
-        state[size_t(v)] = NodeState::Curve;
-      slot[size_t(v)] = int64_t(umbrella.size());
-      umbrella.push_back(std::move(u));
-      slideNormal.push_back(n);
-    }
-    for (int64_t v = 0; v < np; ++v)
-    {
-      R.free_nodes += state[size_t(v)] == NodeState::Free;
-      R.sliding_nodes += state[size_t(v)] == NodeState::Slide ||
-                         state[size_t(v)] == NodeState::Project ||
-                         state[size_t(v)] == NodeState::Curve;
-      R.fixed_nodes += state[size_t(v)] == NodeState::Fixed;
-    }
+    });
+  radix_sort_by_first(key, &sortScratch); // the keys' second members are the cell ids, in order
+  std::vector<int64_t> cells(m.cells.size());
+  std::vector<int32_t> mats(static_cast<size_t>(nt));
+  std::vector<char> act(static_cast<size_t>(nt));
+  for (int64_t i = 0; i < nt; ++i)
+  {
+    const int64_t c = key[size_t(i)].second;
+    std::copy(m.cells.begin() + nvc * c, m.cells.begin() + nvc * (c + 1), cells.begin() + nvc * i);
+    mats[size_t(i)] = m.material[size_t(c)];
+    act[size_t(i)] = active[size_t(c)];
   }
+  m.cells.swap(cells);
+  m.material.swap(mats);
+  active.swap(act);
+  splitCache.permute(key);
+  meanCache.permute(key);
+}
 
-  const ImproveParams& P;
-  ImproveReport& R;
-  VolumeMesh m;
-  int nvc = 4;
-  bool tets = true;
-  double worstQuality = 0.5;      // flips are tried on tets below this mean ratio
-  int power = 1;                  // exponent of the shape objective
-  mutable CellCache meanCache;    // cell_quality() of each cell
-  mutable CellCache splitCache;   // split_qualities() between calls
-  std::vector<double> stepMemory; // each node's last accepted step length in shape()
-  int newtonSteps = 1; // Newton steps per visit of a free tet node in shape() (0: gradient steps)
-  double flipCut =
-    kInf; // flip_pass: the first full pass's quality cut (later passes stay under it)
-  double skipAbove = 0.9; // shape optimisation leaves nodes whose cells are all above this
-  std::vector<char> active;
-  std::vector<NodeState> state;
-  std::vector<int64_t> slot;
-  std::vector<Umbrella> umbrella;
-  std::vector<V3> slideNormal;
-  std::vector<int64_t> nc_off, nc, nb_off, nb;
-  std::vector<int64_t> wideScratch; // rebuild(): the neighbour lists before packing
-  std::vector<std::pair<uint64_t, int64_t>> sortScratch; // order_cells(): the radix sort's buffer
-  std::vector<std::vector<int64_t>> colors;
-};
+// What the splits and the worst-cell smoothing improve: 2.5 x the scaled Jacobian or the
+// smallest dihedral angle / 36 degrees, whichever is lower (0.5 stands for SJ 0.2 or 18
+// degrees). Not the mean ratio: a tet on an obtuse surface triangle has a fair mean ratio
+// but one flat corner, which is what solvers and Verdict's tables see.
+double Improver::split_quality(const double p[4][3])
+{
+  double lo, hi;
+  tet_dihedral_range(p, lo, hi);
+  return std::min(2.5 * tet_scaled_jacobian(p), lo / 36.0);
+}
+
+double Improver::split_quality(int64_t t) const
+{
+  double p[4][3];
+  load<4>(t, p);
+  return split_quality(p);
+}
+
+// split_quality of every cell (parallel). Kept between calls: set() marks the cells of a
+// moved node stale, replace_cells and order_cells carry the values of the cells they keep;
+// only stale cells are computed again (the final worst-cell rounds asked for all 369 k
+// values of the liver mesh five times a round, 16 % of its improvement time).
+std::vector<double> Improver::split_qualities() const
+{
+  return splitCache.fill(m.cell_count(), [&](int64_t t) { return split_quality(t); });
+}
+
+// cell_quality of every cell (parallel), kept between calls like the split qualities.
+const std::vector<double>& Improver::mean_ratios() const
+{
+  return meanCache.fill(m.cell_count(), [&](int64_t t) { return cell_quality(t); });
+}
+
+// Cells sharing a node with a cell whose split_quality is below threshold (and those).
+std::vector<char> Improver::cells_near_below(double threshold) const
+{
+  const std::vector<double> q = split_qualities();
+  std::vector<char> near(size_t(m.cell_count()), 0);
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+    if (active[size_t(t)] && q[size_t(t)] < threshold)
+      for (int k = 0; k < 4; ++k)
+      {
+        const int64_t v = m.cells[size_t(4 * t + k)];
+        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+          near[size_t(nc[size_t(i)])] = 1;
+      }
+  return near;
+}
+
+// Active cells whose split_quality is below `threshold`.
+int64_t Improver::count_below(double threshold) const
+{
+  const std::vector<double> q = split_qualities();
+  int64_t n = 0;
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+    n += active[size_t(t)] && q[size_t(t)] < threshold;
+  return n;
+}
+
+// The active cells whose quality q is below `threshold`, worst first (ties by id).
+std::vector<int64_t> Improver::worst_first(const std::vector<double>& q, double threshold) const
+{
+  std::vector<int64_t> order;
+  for (int64_t t = 0; t < int64_t(q.size()); ++t)
+    if (active[size_t(t)] && q[size_t(t)] < threshold)
+      order.push_back(t);
+  std::sort(order.begin(), order.end(),
+    [&](int64_t a, int64_t b)
+    { return q[size_t(a)] != q[size_t(b)] ? q[size_t(a)] < q[size_t(b)] : a < b; });
+  return order;
+}
+
+} // namespace improve
+
+namespace
+{
+using improve::Improver;
+using improve::MortonFrame;
+using metrics::kInf;
 
 void summarize(const VolumeMesh& m, double& mn, double& mean, int64_t& inverted)
 {
