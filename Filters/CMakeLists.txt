@@ -31,6 +31,7 @@ set(core_sources
   Core/hex_layer_insertion.cxx
   Core/hex_refine.cxx
   Core/hex_templates.cxx
+  Core/improve/classify.cxx
   Core/label_volume.cxx
   Core/mesh_adjacency.cxx
   Core/mesh_agreement.cxx

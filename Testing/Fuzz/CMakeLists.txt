@@ -3,7 +3,8 @@
 # The Core algorithms are compiled into each target with ASan + UBSan + fuzzer coverage;
 # VTK (for vtkSMPTools and the exodusII library) and TetGen are linked as they are.
 # .ci/fuzz builds them and runs each for a short time; README "Tests" gives the long run.
-file(GLOB biomesh_core_sources "${PROJECT_SOURCE_DIR}/Filters/Core/*.cxx")
+file(GLOB biomesh_core_sources "${PROJECT_SOURCE_DIR}/Filters/Core/*.cxx"
+  "${PROJECT_SOURCE_DIR}/Filters/Core/improve/*.cxx")
 add_library(biomesh_fuzz_core STATIC ${biomesh_core_sources})
 target_include_directories(biomesh_fuzz_core PUBLIC "${PROJECT_SOURCE_DIR}/Filters/Core" "${TETGEN_INCLUDE_DIR}")
 find_file(BIOMESH_FUZZ_VERDICT_CONFIG verdict_config.h PATHS ${VTK_PREFIX_PATH}/include PATH_SUFFIXES paraview-5.11 vtk-9.2 NO_CACHE)

@@ -409,7 +409,7 @@ public:
 
   int64_t count_inverted_now() const { return count_inverted(m); }
 
-  // ---- node classification (mesh_improvement.cxx) -----------------------------------------------
+  // ---- node classification (improve/classify.cxx) -----------------------------------------------
   bool curve_node(int64_t v, const std::vector<int64_t>& nbr,
     std::vector<std::pair<int32_t, int32_t>> pairs, Umbrella& u, double cosCrease, V3& t) const;
   static bool flat_umbrella(const Umbrella& u, double cosCrease, V3& n);
