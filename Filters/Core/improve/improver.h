@@ -415,7 +415,7 @@ public:
   static bool flat_umbrella(const Umbrella& u, double cosCrease, V3& n);
   void classify_nodes(int64_t np);
 
-  // ---- smoothing: Laplacian, untangling, shape (Newton), worst cells (mesh_improvement.cxx) -----
+  // ---- smoothing: Laplacian, untangling, shape (Newton), worst cells (improve/smoothing.cxx) ----
   double cell_inverse_quality(int64_t c, int64_t node, const V3& x, double grad[3]) const;
   bool cell_valid_with(int64_t c, int64_t node, const V3& x) const;
   double cell_quality_with(int64_t c, int64_t node, const V3& x) const;

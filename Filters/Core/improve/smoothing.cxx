@@ -1,0 +1,791 @@
+// Smoothing passes of the improver: Laplacian and smart Laplacian, Knupp's untangling,
+// shape optimisation of the inverse mean ratio (Newton steps for tet nodes, gradient steps
+// otherwise) and the worst-cell compass search.
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <string>
+#include <vector>
+
+#include "improver.h"
+
+namespace biomesh
+{
+namespace improve
+{
+double Improver::cell_inverse_quality(int64_t c, int64_t node, const V3& x, double grad[3]) const
+{
+  // Inverse mean ratio of cell c with node `node` at x; gradient wrt that node (tets).
+  if (tets)
+  {
+    double p[4][3], g[4][3];
+    int which = -1;
+    for (int i = 0; i < 4; ++i)
+    {
+      const int64_t id = m.cells[size_t(4 * c + i)];
+      const double* q = id == node ? x.data() : m.points.data() + 3 * id;
+      if (id == node)
+        which = i;
+      p[i][0] = q[0];
+      p[i][1] = q[1];
+      p[i][2] = q[2];
+    }
+    const double v = tet_inverse_mean_ratio(p, grad ? g : nullptr);
+    if (grad && which >= 0 && std::isfinite(v))
+      for (int a = 0; a < 3; ++a)
+        grad[a] += g[which][a];
+    return v;
+  }
+  double p[8][3];
+  int which = -1;
+  for (int i = 0; i < 8; ++i)
+  {
+    const int64_t id = m.cells[size_t(8 * c + i)];
+    const double* q = id == node ? x.data() : m.points.data() + 3 * id;
+    if (id == node)
+      which = i;
+    p[i][0] = q[0];
+    p[i][1] = q[1];
+    p[i][2] = q[2];
+  }
+  // The gradient form also without a gradient: its value, rounded as at the accepted points,
+  // is what the line search compares.
+  double dummy[3] = { 0, 0, 0 };
+  return hex_inverse_mean_ratio_grad(p, which, grad ? grad : dummy, power);
+}
+
+bool Improver::cell_valid_with(int64_t c, int64_t node, const V3& x) const
+{
+  if (tets)
+  {
+    double p[4][3];
+    load<4>(c, p, node, &x);
+    return tet_signed_volume(p[0], p[1], p[2], p[3]) > 0;
+  }
+  double p[8][3];
+  load<8>(c, p, node, &x);
+  for (int k = 0; k < 8; ++k)
+    if (!(corner_det(p, k) > 0))
+      return false;
+  return true;
+}
+
+double Improver::cell_quality_with(int64_t c, int64_t node, const V3& x) const
+{
+  if (tets)
+  {
+    double p[4][3];
+    load<4>(c, p, node, &x);
+    return tet_mean_ratio(p);
+  }
+  double p[8][3];
+  load<8>(c, p, node, &x);
+  return hex_mean_ratio(p);
+}
+
+// Sliding nodes stay on their original surface triangles.
+V3 Improver::constrain(int64_t v, const V3& x) const
+{
+  if (state[size_t(v)] == NodeState::Project)
+    return P.project(x, nullptr);
+  if (state[size_t(v)] == NodeState::Curve)
+  {
+    const auto& c = umbrella[size_t(slot[size_t(v)])].curve;
+    const V3 a = geom::closest_point_on_segment(x, c[0], c[1]);
+    const V3 b = geom::closest_point_on_segment(x, c[1], c[2]);
+    return geom::norm(geom::sub(x, a)) <= geom::norm(geom::sub(x, b)) ? a : b;
+  }
+  if (state[size_t(v)] != NodeState::Slide)
+    return x;
+  const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
+  double best = kInf;
+  V3 out = x;
+  for (const auto& t : u.tris)
+  {
+    V3 q;
+    const double d = geom::point_triangle_distance(x, t[0], t[1], t[2], &q);
+    if (d < best)
+    {
+      best = d;
+      out = q;
+    }
+  }
+  return out;
+}
+
+void Improver::laplacian(int iterations)
+{
+  for (int it = 0; it < iterations; ++it)
+  {
+    std::vector<double> next = m.points;
+    parallel_for(m.point_count(), 4096,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t v = b; v < e; ++v)
+        {
+          if (!movable(v))
+            continue;
+          const V3 x = constrain(v, centroid(v));
+          next[size_t(3 * v)] = x[0];
+          next[size_t(3 * v + 1)] = x[1];
+          next[size_t(3 * v + 2)] = x[2];
+        }
+      });
+    m.points.swap(next);
+    splitCache.v.clear();
+    meanCache.v.clear();
+    ++R.sweeps;
+  }
+}
+
+void Improver::smart_laplacian(int iterations)
+{
+  for (int it = 0; it < iterations; ++it)
+  {
+    int64_t moved = 0;
+    for (const auto& color : colors)
+    {
+      std::vector<char> did(color.size(), 0);
+      parallel_for(int64_t(color.size()), 256,
+        [&](int64_t b, int64_t e)
+        {
+          for (int64_t k = b; k < e; ++k)
+          {
+            const int64_t v = color[size_t(k)];
+            const V3 x = constrain(v, centroid(v));
+            double oldMin = kInf, newMin = kInf;
+            bool ok = true;
+            for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && ok; ++i)
+            {
+              const int64_t c = nc[size_t(i)];
+              oldMin = std::min(oldMin, cell_quality(c));
+              if (!cell_valid_with(c, v, x))
+                ok = false;
+              else
+                newMin = std::min(newMin, cell_quality_with(c, v, x));
+            }
+            if (ok && newMin >= oldMin && geom::norm(geom::sub(x, pos(v))) > 0)
+            {
+              set(v, x);
+              did[size_t(k)] = 1;
+            }
+          }
+        });
+      moved += std::count(did.begin(), did.end(), 1);
+    }
+    R.moves += moved;
+    ++R.sweeps;
+    if (moved == 0)
+      break;
+  }
+}
+
+// Knupp's untangling: minimise sum(|a - beta| - (a - beta)) over the corner determinants a
+// around each node (smoothed by eps), which is zero once every a >= beta.
+void Improver::untangle(int sweeps)
+{
+  // Scale: median |det| of the corners.
+  std::vector<double> dets;
+  for (int64_t c = 0; c < m.cell_count(); c += std::max<int64_t>(1, m.cell_count() / 20000))
+    dets.push_back(std::abs(cell_min_det(c)));
+  std::nth_element(dets.begin(), dets.begin() + long(dets.size() / 2), dets.end());
+  const double scale = dets.empty() ? 1.0 : std::max(dets[dets.size() / 2], 1e-300);
+  const double beta = 0.02 * scale, eps = 1e-3 * scale;
+  for (int s = 0; s < sweeps; ++s)
+  {
+    if (count_inverted_now() == 0)
+      break;
+    for (const auto& color : colors)
+    {
+      parallel_for(int64_t(color.size()), 256,
+        [&](int64_t b, int64_t e)
+        {
+          for (int64_t k = b; k < e; ++k)
+          {
+            const int64_t v = color[size_t(k)];
+            // Only interior nodes untangle: sliding surface nodes would drag the surface's
+            // triangulation along (measured: one tet could stay inverted).
+            if (state[size_t(v)] != NodeState::Free && state[size_t(v)] != NodeState::Project)
+              continue;
+            bool tangled = false;
+            for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && !tangled; ++i)
+              tangled = cell_min_det(nc[size_t(i)]) < beta;
+            if (!tangled)
+              continue;
+            untangle_node(v, beta, eps);
+          }
+        });
+    }
+    ++R.sweeps;
+  }
+}
+
+// Untangling with rescue: where node-by-node optimisation gets stuck (each node would have
+// to invert a neighbour to fix its own cell), relax the free nodes within two rings of the
+// remaining inverted cells towards their neighbours' average, then untangle again.
+void Improver::untangle_robust(int sweeps)
+{
+  untangle(sweeps);
+  for (int rescue = 0; rescue < 6 && count_inverted_now() > 0; ++rescue)
+  {
+    std::vector<char> mark(size_t(m.point_count()), 0);
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      if (!(cell_min_det(c) > 0))
+        for (int i = 0; i < nvc; ++i)
+          mark[size_t(m.cells[size_t(nvc * c + i)])] = 1;
+    for (int ring = 0; ring < 2; ++ring)
+    {
+      std::vector<char> grow = mark;
+      for (int64_t v = 0; v < m.point_count(); ++v)
+        if (mark[size_t(v)])
+          for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
+            grow[size_t(nb[size_t(i)])] = 1;
+      mark.swap(grow);
+    }
+    for (int it = 0; it < 3; ++it)
+      for (int64_t v = 0; v < m.point_count(); ++v)
+        if (mark[size_t(v)] && state[size_t(v)] == NodeState::Free)
+          set(v, centroid(v));
+    untangle(sweeps);
+    R.note = "untangling needed " + std::to_string(rescue + 1) + " rescue rounds";
+  }
+}
+
+double Improver::untangle_objective(int64_t v, const V3& x, double beta, double eps) const
+{
+  double f = 0;
+  for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+  {
+    const int64_t c = nc[size_t(i)];
+    if (tets)
+    {
+      double p[4][3];
+      load<4>(c, p, v, &x);
+      const double a = 6.0 * tet_signed_volume(p[0], p[1], p[2], p[3]) - beta;
+      f += std::sqrt(a * a + eps * eps) - a;
+    }
+    else
+    {
+      double p[8][3];
+      load<8>(c, p, v, &x);
+      for (int k = 0; k < 8; ++k)
+      {
+        const double a = corner_det(p, k) - beta;
+        f += std::sqrt(a * a + eps * eps) - a;
+      }
+    }
+  }
+  return f;
+}
+
+void Improver::untangle_node(int64_t v, double beta, double eps)
+{
+  V3 x = pos(v);
+  const double h = local_size(v);
+  double f = untangle_objective(v, x, beta, eps);
+  for (int it = 0; it < 20; ++it)
+  {
+    V3 g;
+    const double dh = 1e-6 * h;
+    for (int a = 0; a < 3; ++a)
+    {
+      V3 xp = x, xm = x;
+      xp[size_t(a)] += dh;
+      xm[size_t(a)] -= dh;
+      g[size_t(a)] =
+        (untangle_objective(v, xp, beta, eps) - untangle_objective(v, xm, beta, eps)) / (2 * dh);
+    }
+    const double gn = geom::norm(g);
+    if (!(gn > 0))
+      break;
+    double t = 0.5 * h / gn;
+    bool improved = false;
+    for (int ls = 0; ls < 20; ++ls, t *= 0.5)
+    {
+      const V3 y = constrain(v, geom::sub(x, geom::mul(g, t)));
+      const double fy = untangle_objective(v, y, beta, eps);
+      if (fy < f)
+      {
+        x = y;
+        f = fy;
+        improved = true;
+        break;
+      }
+    }
+    if (!improved || f <= 1e-12 * (eps + beta))
+      break;
+  }
+  set(v, x);
+}
+
+double Improver::cell_min_det(int64_t c) const
+{
+  if (tets)
+  {
+    double p[4][3];
+    load<4>(c, p);
+    return 6.0 * tet_signed_volume(p[0], p[1], p[2], p[3]);
+  }
+  double p[8][3];
+  load<8>(c, p);
+  double d = kInf;
+  for (int k = 0; k < 8; ++k)
+    d = std::min(d, corner_det(p, k));
+  return d;
+}
+
+// Shape optimisation: per node, minimise the summed inverse mean ratio of its cells by
+// gradient steps with backtracking; a step is taken only if it lowers the sum and keeps
+// every cell valid (the inverse mean ratio is infinite for inverted cells: a barrier).
+double Improver::shape(int sweeps)
+{
+  // Active set: after the first sweep only nodes next to a node that moved are revisited.
+  const int64_t np = m.point_count();
+  std::vector<char> dirty(static_cast<size_t>(np), 1), moved(static_cast<size_t>(np), 0);
+  // Cell qualities for shape_node's skip test, updated as nodes move (nodes of one colour
+  // share no cell, so the updates of one colour's parallel sweep do not overlap).
+  mean_ratios();
+  stepMemory.resize(size_t(np), 0.0);
+  double last = total_inverse();
+  for (int s = 0; s < sweeps; ++s)
+  {
+    for (const auto& color : colors)
+    {
+      parallel_for(int64_t(color.size()), 128,
+        [&](int64_t b, int64_t e)
+        {
+          for (int64_t k = b; k < e; ++k)
+          {
+            const int64_t v = color[size_t(k)];
+            if (dirty[size_t(v)])
+              moved[size_t(v)] = shape_node(v) ? 1 : 0;
+          }
+        });
+    }
+    std::fill(dirty.begin(), dirty.end(), 0);
+    int64_t nmoved = 0;
+    for (int64_t v = 0; v < np; ++v)
+    {
+      if (!moved[size_t(v)])
+        continue;
+      ++nmoved;
+      moved[size_t(v)] = 0;
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      {
+        const int64_t c = nc[size_t(i)];
+        for (int k = 0; k < nvc; ++k)
+          dirty[size_t(m.cells[size_t(nvc * c + k)])] = 1;
+      }
+    }
+    ++R.sweeps;
+    const double now = total_inverse();
+    if (nmoved == 0 || !(now < last * (1 - P.tolerance)))
+    {
+      last = now;
+      break;
+    }
+    last = now;
+  }
+  return last;
+}
+
+// Hexes: the sum of the inverse mean ratios of node v's cells with v at x (the worst corners
+// weighed inside cell_inverse_quality by the corner power); tets use star_objective. Without
+// a gradient the sum stops, returning +inf, once it reaches `bound` (the terms are positive
+// and rounded sums of them never decrease, so whether the full sum is below the bound is
+// decided exactly).
+double Improver::node_objective(int64_t v, const V3& x, V3* grad, double bound) const
+{
+  double f = 0;
+  double g[3] = { 0, 0, 0 };
+  for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+  {
+    double gc[3] = { 0, 0, 0 };
+    const double q = cell_inverse_quality(nc[size_t(i)], v, x, grad ? gc : nullptr);
+    if (!std::isfinite(q))
+      return kInf;
+    f += q;
+    for (int a = 0; a < 3; ++a)
+      g[a] += gc[a];
+    if (!grad && f >= bound)
+      return kInf;
+  }
+  if (grad)
+    *grad = { g[0], g[1], g[2] };
+  return f;
+}
+
+// The Newton steps' line search: trials snap(x + t dir) for t = 1, 1/2, ... (`searches` of
+// them); the first whose star objective is below fx is taken (x, fx updated). Returns that t,
+// 0 when none was.
+template <class S>
+double Improver::backtrack(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx,
+  const V3& dir, int searches, const S& snap) const
+{
+  double t = 1;
+  for (int ls = 0; ls < searches; ++ls, t *= 0.5)
+  {
+    const V3 y = snap(geom::add(x, geom::mul(dir, t)));
+    const double fy = star_objective(star, geom::sub(y, xs), nullptr, fx, power);
+    if (fy < fx)
+    {
+      x = y;
+      fx = fy;
+      return t;
+    }
+  }
+  return 0;
+}
+
+// Newton's method with backtracking for a free tet node (the star gathered at xs, x the
+// current position, fx its objective): up to `iterations` steps along -H^-1 g, each at most
+// `maxStep` long, halved up to `searches` times until the objective drops. Returns whether x
+// moved; false without a move also when the Hessian is not positive definite (the caller
+// then takes gradient steps).
+// g0, H0: the gradient and Hessian at x when the caller has them (fx is then their value).
+bool Improver::newton(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx,
+  double maxStep, int iterations, int searches, bool& indefinite, const double* g0,
+  const double* H0) const
+{
+  bool moved = false;
+  indefinite = false;
+  for (int it = 0; it < iterations; ++it)
+  {
+    double g[3], H[6];
+    const double f = it == 0 && g0 ? fx : star_hessian(star, geom::sub(x, xs), g, H, power);
+    if (it == 0 && g0)
+    {
+      std::copy(g0, g0 + 3, g);
+      std::copy(H0, H0 + 6, H);
+    }
+    if (!std::isfinite(f))
+      break;
+    // Cholesky of [H0 H1 H2; H1 H3 H4; H2 H4 H5].
+    const double l00 = H[0];
+    if (!(l00 > 0))
+    {
+      indefinite = !moved;
+      break;
+    }
+    const double L00 = std::sqrt(l00), L10 = H[1] / L00, L20 = H[2] / L00;
+    const double l11 = H[3] - L10 * L10;
+    if (!(l11 > 0))
+    {
+      indefinite = !moved;
+      break;
+    }
+    const double L11 = std::sqrt(l11), L21 = (H[4] - L20 * L10) / L11;
+    const double l22 = H[5] - L20 * L20 - L21 * L21;
+    if (!(l22 > 0))
+    {
+      indefinite = !moved;
+      break;
+    }
+    const double L22 = std::sqrt(l22);
+    // Solve L L^T d = -g.
+    const double z0 = -g[0] / L00, z1 = (-g[1] - L10 * z0) / L11,
+                 z2 = (-g[2] - L20 * z0 - L21 * z1) / L22;
+    const double d2 = z2 / L22, d1 = (z1 - L21 * d2) / L11, d0 = (z0 - L10 * d1 - L20 * d2) / L00;
+    V3 dir{ d0, d1, d2 };
+    const double len = geom::norm(dir);
+    if (!(len > 1e-14))
+      break;
+    if (len > maxStep)
+      dir = geom::mul(dir, maxStep / len);
+    const double t = backtrack(star, xs, x, fx, dir, searches, [](const V3& y) { return y; });
+    if (!(t > 0))
+      break;
+    moved = true;
+    // Converged: the step was a tiny fraction of the allowed one.
+    if (t * std::min(len, maxStep) < 1e-3 * maxStep)
+      break;
+  }
+  return moved;
+}
+
+// One Newton step for a sliding tet node, within the tangent plane of its sheet (normal n):
+// the Hessian and gradient reduced to the plane, the step snapped back onto the surface by
+// `snap` and halved up to `searches` times until the objective drops. Returns whether x
+// moved; `indefinite` when the reduced Hessian is not positive definite (the caller then
+// takes gradient steps).
+template <class S>
+bool Improver::newton_slide(const std::vector<StarTet>& star, const V3& xs, V3& x, double& fx,
+  double maxStep, int searches, const V3& n, const S& snap, bool& indefinite, const double* g0,
+  const double* H0) const
+{
+  indefinite = false;
+  double g[3], H[6];
+  const double f = g0 ? fx : star_hessian(star, geom::sub(x, xs), g, H, power);
+  if (g0)
+  {
+    std::copy(g0, g0 + 3, g);
+    std::copy(H0, H0 + 6, H);
+  }
+  if (!std::isfinite(f))
+    return false;
+  V3 t1 = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+  t1 = geom::sub(t1, geom::mul(n, geom::dot(t1, n)));
+  const double l1 = geom::norm(t1);
+  if (!(l1 > 0))
+  {
+    indefinite = true;
+    return false;
+  }
+  t1 = geom::mul(t1, 1.0 / l1);
+  const V3 t2 = geom::cross(n, t1);
+  auto Hv = [&](const V3& a)
+  {
+    return V3{ H[0] * a[0] + H[1] * a[1] + H[2] * a[2], H[1] * a[0] + H[3] * a[1] + H[4] * a[2],
+      H[2] * a[0] + H[4] * a[1] + H[5] * a[2] };
+  };
+  const V3 h1 = Hv(t1), h2 = Hv(t2);
+  const double a = geom::dot(t1, h1), b = geom::dot(t1, h2), c = geom::dot(t2, h2);
+  const double det = a * c - b * b;
+  if (!(a > 0) || !(det > 0))
+  {
+    indefinite = true;
+    return false;
+  }
+  const V3 gv{ g[0], g[1], g[2] };
+  const double g1 = geom::dot(t1, gv), g2 = geom::dot(t2, gv);
+  const double d1 = -(c * g1 - b * g2) / det, d2 = -(a * g2 - b * g1) / det;
+  V3 dir = geom::add(geom::mul(t1, d1), geom::mul(t2, d2));
+  const double len = geom::norm(dir);
+  if (!(len > 1e-14))
+    return false;
+  if (len > maxStep)
+    dir = geom::mul(dir, maxStep / len);
+  return backtrack(star, xs, x, fx, dir, searches, snap) > 0;
+}
+
+// The part of gradient g (at x) along which node v may move: all of it for free nodes,
+// within the surface for sliding and projected nodes, along the curve for curve nodes.
+V3 Improver::tangential(int64_t v, V3 g, const V3& x) const
+{
+  if (state[size_t(v)] == NodeState::Slide)
+  {
+    const V3& n = slideNormal[size_t(slot[size_t(v)])];
+    g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
+  }
+  else if (state[size_t(v)] == NodeState::Curve)
+  {
+    // slideNormal holds the curve's tangent.
+    const V3& t = slideNormal[size_t(slot[size_t(v)])];
+    g = geom::mul(t, geom::dot(g, t));
+  }
+  else if (state[size_t(v)] == NodeState::Project)
+  {
+    V3 n{ 0, 0, 0 };
+    P.project(x, &n);
+    const double nl = geom::norm(n);
+    if (nl > 0)
+    {
+      n = geom::mul(n, 1.0 / nl);
+      g = geom::sub(g, geom::mul(n, geom::dot(g, n)));
+    }
+  }
+  return g;
+}
+
+// Returns true when the node moved by more than 1e-3 of its local size.
+bool Improver::shape_node(int64_t v)
+{
+  // Nodes whose cells are all good gain little: skip them (most of a TetGen mesh).
+  {
+    double worst = kInf;
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      worst = std::min(worst, meanCache.v[size_t(nc[size_t(i)])]);
+    if (worst > skipAbove)
+      return false;
+  }
+  V3 x = pos(v);
+  // Tets: the node's cells with their other corners copied once (the line search evaluates
+  // them ~10 times; gathering the corners through the cell list each time cost more than the
+  // arithmetic; the values are those of the gathered corners, bit for bit).
+  thread_local std::vector<StarTet> star;
+  const V3 xs = x; // where the star was gathered
+  auto objective = [&](const V3& y, V3* gy, double bound)
+  {
+    return tets ? star_objective(star, geom::sub(y, xs), gy, bound, power)
+                : node_objective(v, y, gy, bound);
+  };
+  if (tets)
+  {
+    star.clear();
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+    {
+      const int64_t c = nc[size_t(i)];
+      double p[4][3];
+      load<4>(c, p);
+      int which = 0;
+      for (int k = 0; k < 4; ++k)
+        if (m.cells[size_t(4 * c + k)] == v)
+          which = k;
+      StarTet st;
+      make_star_tet(p, which, st);
+      star.push_back(st);
+    }
+  }
+  // Free and sliding tet nodes take a Newton step (sliding ones within their sheet's tangent
+  // plane, snapped back onto it): liver improvement 7.9-8.2 -> 6.2-6.9 s CPU against
+  // gradient steps for the sliding nodes, whose trials each project onto the input triangles.
+  // Their objective, gradient and Hessian come from one pass over the star (the objective and
+  // gradient are the star_objective's, bit for bit: the same terms summed in the same order).
+  const bool useNewton =
+    tets && newtonSteps > 0 &&
+    (state[size_t(v)] == NodeState::Free || state[size_t(v)] == NodeState::Slide);
+  V3 g;
+  double gH[3], H[6];
+  double f;
+  if (useNewton)
+  {
+    f = star_hessian(star, geom::sub(x, xs), gH, H, power);
+    g = { gH[0], gH[1], gH[2] };
+  }
+  else
+    f = objective(x, &g, kInf);
+  if (!std::isfinite(f))
+    return false;
+  const double h = local_size(v);
+  const V3 x0 = x;
+  bool moved = false, indefinite = true;
+  if (useNewton)
+    moved = state[size_t(v)] == NodeState::Free
+              ? newton(star, xs, x, f, 0.2 * h, newtonSteps, 8, indefinite, gH, H)
+              : newton_slide(
+                  star, xs, x, f, 0.2 * h, 8, slideNormal[size_t(slot[size_t(v)])],
+                  [&](const V3& y) { return constrain(v, y); }, indefinite, gH, H);
+  if (indefinite) // no Newton step (other nodes, hexes) or no positive definite Hessian
+    moved = descend(
+      objective, x, f, g, 0.2 * h, 3, 12,
+      [&](const V3& gr, const V3& at) { return tangential(v, gr, at); },
+      [&](const V3& y) { return constrain(v, y); }, &stepMemory[size_t(v)]);
+  if (moved)
+  {
+    set(v, x);
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      meanCache.v[size_t(nc[size_t(i)])] = cell_quality(nc[size_t(i)]);
+  }
+  return moved && geom::norm(geom::sub(x, x0)) > 1e-3 * h;
+}
+
+// The sum of the active cells' inverse mean ratios, from meanCache (kept current by
+// shape_node; computing the qualities again each sweep was 3 % of the liver's improvement).
+double Improver::total_inverse() const
+{
+  const int64_t n = m.cell_count();
+  const int64_t grain = 8192;
+  std::vector<double> part(size_t((n + grain - 1) / grain + 1), 0.0);
+  parallel_for(n, grain,
+    [&](int64_t b, int64_t e)
+    {
+      double s = 0;
+      for (int64_t c = b; c < e; ++c)
+      {
+        if (!active[size_t(c)])
+          continue;
+        const double q = meanCache.v[size_t(c)];
+        s += q > 0 ? 1.0 / q : 1e6;
+      }
+      part[size_t(b / grain)] = s;
+    });
+  return std::accumulate(part.begin(), part.end(), 0.0);
+}
+
+// Worst-cell smoothing (tets): the nodes of cells whose split_quality is below `threshold`
+// move, one at a time, to where the worst cell around them is best (a compass search on the
+// smallest of the qualities that Verdict reports, which the smooth mean-ratio objective of
+// shape() only approximates). Sliding nodes stay on their surface. Returns the moves made.
+int64_t Improver::maxmin_pass(double threshold)
+{
+  if (!tets)
+    return 0;
+  std::vector<int64_t> nodes;
+  const std::vector<double> q = split_qualities();
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+    if (active[size_t(t)] && q[size_t(t)] < threshold)
+      for (int k = 0; k < 4; ++k)
+        nodes.push_back(m.cells[size_t(4 * t + k)]);
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  int64_t moves = 0;
+  for (int64_t v : nodes)
+  {
+    if (!movable(v))
+      continue;
+    auto worst_with = [&](const V3& x)
+    {
+      double w = kInf;
+      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      {
+        const int64_t c = nc[size_t(i)];
+        double p[4][3];
+        load<4>(c, p, v, &x);
+        if (!(tet_signed_volume(p[0], p[1], p[2], p[3]) > 0))
+          return -kInf;
+        w = std::min(w, split_quality(p));
+      }
+      return w;
+    };
+    V3 x = pos(v);
+    double f = worst_with(x);
+    const double h = local_size(v);
+    const double step = 0.1 * h;
+    V3 axes[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+    if (state[size_t(v)] == NodeState::Slide)
+    {
+      // Two directions within the surface.
+      const V3& n = slideNormal[size_t(slot[size_t(v)])];
+      V3 a = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+      a = geom::sub(a, geom::mul(n, geom::dot(a, n)));
+      a = geom::mul(a, 1.0 / geom::norm(a));
+      axes[0] = a;
+      axes[1] = geom::cross(n, a);
+      axes[2] = { 0, 0, 0 };
+    }
+    else if (state[size_t(v)] == NodeState::Curve)
+    {
+      axes[0] = slideNormal[size_t(slot[size_t(v)])];
+      axes[1] = axes[2] = { 0, 0, 0 };
+    }
+    else if (state[size_t(v)] == NodeState::Project)
+      continue;
+    bool moved = compass_maximise(
+      worst_with, x, f, axes, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); });
+    if (f < threshold)
+    {
+      // Still below: the diagonals of the axes too (where two cells are equally worst, each
+      // axis move helps one and hurts the other while a diagonal may help both).
+      V3 dirs[13];
+      int nd = 0;
+      for (int i = 0; i < 3; ++i)
+        if (geom::norm(axes[i]) > 0)
+          dirs[nd++] = axes[i];
+      const int na = nd;
+      for (int i = 0; i < na; ++i)
+        for (int j = i + 1; j < na; ++j)
+          for (double sg : { 1.0, -1.0 })
+            dirs[nd++] =
+              geom::mul(geom::add(axes[i], geom::mul(axes[j], sg)), 1.0 / std::sqrt(2.0));
+      if (na == 3)
+        for (double s1 : { 1.0, -1.0 })
+          for (double s2 : { 1.0, -1.0 })
+            dirs[nd++] = geom::mul(
+              geom::add(axes[0], geom::add(geom::mul(axes[1], s1), geom::mul(axes[2], s2))),
+              1.0 / std::sqrt(3.0));
+      moved |= compass_maximise_dirs(
+        worst_with, x, f, dirs, nd, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); },
+        300);
+    }
+    if (moved)
+    {
+      set(v, x);
+      ++moves;
+    }
+  }
+  R.moves += moves;
+  return moves;
+}
+
+} // namespace improve
+} // namespace biomesh
