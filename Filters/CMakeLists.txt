@@ -32,6 +32,8 @@ set(core_sources
   Core/hex_refine.cxx
   Core/hex_templates.cxx
   Core/improve/classify.cxx
+  Core/improve/flips.cxx
+  Core/improve/insertion.cxx
   Core/improve/smoothing.cxx
   Core/label_volume.cxx
   Core/mesh_adjacency.cxx

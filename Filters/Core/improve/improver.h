@@ -133,98 +133,8 @@ struct CellCache
   }
 };
 
-// A set of 64-bit keys: open addressing with linear probing, grown at half full (the
-// flip pass's set of failed edges took ~900 k insertions on the liver, and std::unordered_set
-// allocated a node for each).
-class FlatKeySet
-{
-public:
-  bool contains(uint64_t k) const
-  {
-    if (k == 0)
-      return hasZero; // 0 marks an empty slot
-    if (slots.empty())
-      return false;
-    for (size_t i = index(k);; i = (i + 1) & (slots.size() - 1))
-    {
-      if (slots[i] == k)
-        return true;
-      if (slots[i] == 0)
-        return false;
-    }
-  }
-  void insert(uint64_t k)
-  {
-    if (k == 0)
-    {
-      hasZero = true;
-      return;
-    }
-    if (2 * (count + 1) > slots.size())
-      grow();
-    for (size_t i = index(k);; i = (i + 1) & (slots.size() - 1))
-    {
-      if (slots[i] == k)
-        return;
-      if (slots[i] == 0)
-      {
-        slots[i] = k;
-        ++count;
-        return;
-      }
-    }
-  }
-
-private:
-  std::vector<uint64_t> slots;
-  size_t count = 0;
-  bool hasZero = false;
-  size_t index(uint64_t k) const
-  {
-    k ^= k >> 33;
-    k *= 0xFF51AFD7ED558CCDull;
-    k ^= k >> 33;
-    return size_t(k) & (slots.size() - 1);
-  }
-  void grow()
-  {
-    std::vector<uint64_t> old;
-    old.swap(slots);
-    slots.assign(old.empty() ? 1024 : 2 * old.size(), 0);
-    count = 0;
-    for (uint64_t k : old)
-      if (k)
-        insert(k);
-  }
-};
-
-// Whether an edge exists in a tet mesh during one flip pass: one in the mesh the pass started
-// from (a tet around one end holds the other) or one a flip of the pass made.
-struct EdgeOracle
-{
-  const std::vector<int64_t>& cells;
-  const std::vector<int64_t>& off;
-  const std::vector<int64_t>& inc;
-  FlatKeySet made;
-
-  static uint64_t key(int64_t a, int64_t b)
-  {
-    if (a > b)
-      std::swap(a, b);
-    return uint64_t(a) * 0x9E3779B97F4A7C15ull ^ uint64_t(b);
-  }
-  bool exists(int64_t a, int64_t b) const
-  {
-    for (int64_t i = off[size_t(a)]; i < off[size_t(a + 1)]; ++i)
-    {
-      const int64_t* c = cells.data() + 4 * inc[size_t(i)];
-      if (c[0] == b || c[1] == b || c[2] == b || c[3] == b)
-        return true;
-    }
-    return made.contains(key(a, b));
-  }
-  void add(int64_t a, int64_t b) { made.insert(key(a, b)); }
-};
+// Edges of a tet mesh during one flip pass (flips.cxx).
+struct EdgeOracle;
 
 enum class NodeState : uint8_t
 {
@@ -444,7 +354,7 @@ public:
   double total_inverse() const;
   int64_t maxmin_pass(double threshold);
 
-  // ---- flips (tets): 2-3 face removal, edge removal (mesh_improvement.cxx) ----------------------
+  // ---- flips (tets): 2-3 face removal, edge removal (improve/flips.cxx) -------------------------
   int64_t flip_pass(const std::vector<char>* near = nullptr);
   int64_t face_neighbour(int64_t t, int64_t k0, int64_t k1, int64_t k2) const;
   bool movable_edge(int64_t a, int64_t b) const;
@@ -452,7 +362,7 @@ public:
     std::vector<char>& touched, std::vector<char>& removed,
     std::vector<std::array<int64_t, 4>>& added, std::vector<int32_t>& addedMat, EdgeOracle& edges);
 
-  // ---- vertex insertion and edge splits (tets) (mesh_improvement.cxx) ---------------------------
+  // ---- vertex insertion and edge splits (tets) (improve/insertion.cxx) --------------------------
   int64_t insert_pass(double threshold);
   int64_t split_pass(double threshold);
   double new_tet_quality(const std::array<int64_t, 4>& n4, const V3& x) const;
