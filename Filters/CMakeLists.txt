@@ -34,6 +34,7 @@ set(core_sources
   Core/improve/classify.cxx
   Core/improve/flips.cxx
   Core/improve/insertion.cxx
+  Core/improve/rebuild.cxx
   Core/improve/smoothing.cxx
   Core/label_volume.cxx
   Core/mesh_adjacency.cxx

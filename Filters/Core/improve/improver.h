@@ -368,7 +368,7 @@ public:
   double new_tet_quality(const std::array<int64_t, 4>& n4, const V3& x) const;
   V3 optimise_new_point(const std::vector<std::array<int64_t, 4>>& nts, V3 x, double h) const;
 
-  // ---- adjacency, colouring, cell order, per-cell caches (mesh_improvement.cxx) -----------------
+  // ---- adjacency, colouring, cell order, per-cell caches (improve/rebuild.cxx) ------------------
   void rebuild(const std::vector<char>* changed = nullptr);
   void replace_cells(const std::vector<char>& removed,
     const std::vector<std::array<int64_t, 4>>& added, const std::vector<int32_t>& addedMat);
