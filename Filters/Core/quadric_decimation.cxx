@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <queue>
 
 #include "errors.h"
@@ -857,6 +858,16 @@ public:
       out.materials.push_back(pairs[f].second);
     }
     return out;
+  }
+
+  // The input ids of result()'s points, in its order.
+  std::vector<int64_t> result_sources() const
+  {
+    std::vector<int64_t> src;
+    for (size_t v = 0; v < pos.size(); ++v)
+      if (vertAlive[v] && !vf[v].empty())
+        src.push_back(int64_t(v));
+    return src;
   }
 
   int64_t alive_faces() const { return aliveFaces; }
@@ -1818,19 +1829,64 @@ SurfaceMesh decimate(
   r.input_faces = s.face_count();
   if (s.face_count() == 0)
     return s;
-  Decimator d(s, p, r);
-  prog(0.1);
+  // Each step checks its own faces for intersections, but where the input has distinct vertices
+  // at (nearly) one position (pinches of diagonal voxel contacts) a touch can slip through
+  // (found by the random-volume tests: two coplanar faces of a border sheet, 6e-4 voxel apart).
+  // The result is checked as a whole; where it touches itself, the decimation is redone from
+  // the input with the vertices there and their input neighbours pinned (undone locally), up to
+  // three times.
+  std::vector<std::vector<int64_t>> inputRing;
+  DecimateParams q = p;
   const int64_t target = int64_t(std::ceil(double(s.face_count()) * (1.0 - p.target_reduction)));
-  d.run(target, ProgressRange(prog.sub(0.1, 0.9)));
-  if (p.flip_edges)
-    r.flips = d.improve_by_flips(8);
-  r.small_angle_faces = d.remove_small_angles(6, p.min_angle);
-  if (p.relax_iterations > 0)
+  std::unique_ptr<Decimator> dp;
+  SurfaceMesh out;
+  bool outClean = !p.prevent_intersections;
+  int64_t redone = 0;
+  for (int attempt = 0;; ++attempt)
   {
-    r.relaxed_moves = d.relax(p.relax_iterations);
-    r.small_angle_faces = d.remove_small_angles(3, p.min_angle);
+    r = DecimateReport();
+    r.input_faces = s.face_count();
+    dp = std::make_unique<Decimator>(s, q, r);
+    Decimator& d = *dp;
+    prog(0.1);
+    d.run(target, ProgressRange(prog.sub(0.1, 0.9)));
+    if (p.flip_edges)
+      r.flips = d.improve_by_flips(8);
+    r.small_angle_faces = d.remove_small_angles(6, p.min_angle);
+    if (p.relax_iterations > 0)
+    {
+      r.relaxed_moves = d.relax(p.relax_iterations);
+      r.small_angle_faces = d.remove_small_angles(3, p.min_angle);
+    }
+    out = d.result();
+    if (!p.prevent_intersections)
+      break;
+    const auto hits = find_intersections(out);
+    outClean = hits.empty();
+    if (outClean || attempt == 3)
+      break;
+    if (inputRing.empty())
+    {
+      inputRing.resize(size_t(s.point_count()));
+      for (int64_t f = 0; f < s.face_count(); ++f)
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            inputRing[size_t(s.faces[size_t(3 * f + i)])].push_back(s.faces[size_t(3 * f + j)]);
+    }
+    const std::vector<int64_t> src = d.result_sources();
+    for (const auto& h : hits)
+      for (int64_t f : { h.first, h.second })
+        for (int i = 0; i < 3; ++i)
+        {
+          const int64_t v = src[size_t(out.faces[size_t(3 * f + i)])];
+          q.pinned.insert(q.pinned.end(), inputRing[size_t(v)].begin(), inputRing[size_t(v)].end());
+        }
+    std::sort(q.pinned.begin(), q.pinned.end());
+    q.pinned.erase(std::unique(q.pinned.begin(), q.pinned.end()), q.pinned.end());
+    redone += int64_t(hits.size());
   }
-  SurfaceMesh out = d.result();
+  r.redone_intersections = redone;
+  Decimator& d = *dp;
   if (p.finish_angle > p.min_angle)
   {
     d.remove_small_angles(3, p.finish_angle, true);
@@ -1838,12 +1894,9 @@ SurfaceMesh decimate(
       r.relaxed_moves += d.relax(1);
     r.valence3_removed = d.remove_valence3();
     SurfaceMesh finished = d.result();
-    // Each step checks its own faces for intersections, but where the input has distinct
-    // vertices at one position (pinches of diagonal voxel contacts) a touch can slip through
-    // (found by the random-volume tests); the finish is optional, so it is checked as a whole
-    // and dropped when it made the surface touch itself.
-    const bool keep = !p.prevent_intersections || find_intersections(finished).empty() ||
-                      !find_intersections(out).empty();
+    // The finish is optional, so it too is checked as a whole and dropped when it made the
+    // surface touch itself.
+    const bool keep = !p.prevent_intersections || find_intersections(finished).empty() || !outClean;
     if (keep)
     {
       out = std::move(finished);

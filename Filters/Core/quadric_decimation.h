@@ -84,6 +84,9 @@ struct DecimateReport
   int64_t rejected_topology = 0, rejected_normal = 0, rejected_angle = 0, rejected_intersection = 0,
           rejected_length = 0, rejected_error = 0;
   int64_t rejected_wedge = 0; ///< collapses refused for a material wedge below the floor
+  /// Intersections found in the result as a whole, each undone by redoing the decimation with
+  /// the vertices there pinned (0 on nearly every input).
+  int64_t redone_intersections = 0;
   double max_error_used = 0;
 };
 
