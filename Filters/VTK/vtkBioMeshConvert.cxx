@@ -8,6 +8,7 @@
 #include <vtkDataArray.h>
 #include <vtkDataObject.h>
 #include <vtkDataSet.h>
+#include <vtkDoubleArray.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
@@ -18,6 +19,8 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkStringArray.h>
+#include <vtkTable.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
@@ -562,5 +565,33 @@ ProgressFn progress_of(vtkAlgorithm* algo, double lo, double hi)
     return !algo->GetAbortExecute();
   };
 }
+void quality_table(const std::vector<biomesh::MetricSummary>& summary, vtkTable* table)
+{
+  vtkNew<vtkStringArray> metric, material;
+  metric->SetName("Metric");
+  material->SetName("Material");
+  vtkNew<vtkIdTypeArray> cells;
+  cells->SetName("Cells");
+  vtkNew<vtkDoubleArray> lo, avg, hi;
+  lo->SetName("Minimum");
+  avg->SetName("Average");
+  hi->SetName("Maximum");
+  for (const auto& s : summary)
+  {
+    metric->InsertNextValue(s.metric);
+    material->InsertNextValue(s.all ? std::string("all") : std::to_string(s.material));
+    cells->InsertNextValue(s.cells);
+    lo->InsertNextValue(s.minimum);
+    avg->InsertNextValue(s.average);
+    hi->InsertNextValue(s.maximum);
+  }
+  table->Initialize();
+  if (summary.empty())
+    return;
+  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
+         metric.Get(), material.Get(), cells.Get(), lo.Get(), avg.Get(), hi.Get() })
+    table->AddColumn(a);
+}
+
 } // namespace vtkconv
 } // namespace biomesh

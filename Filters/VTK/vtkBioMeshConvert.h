@@ -12,6 +12,7 @@
 
 #include "label_volume.h"
 #include "progress.h"
+#include "quality.h"
 #include "surface_mesh.h"
 #include "volume_mesh.h"
 
@@ -19,6 +20,7 @@ class vtkAlgorithm;
 class vtkDataSet;
 class vtkImageData;
 class vtkPolyData;
+class vtkTable;
 class vtkUnstructuredGrid;
 
 namespace biomesh
@@ -125,6 +127,10 @@ void add_vertex_kinds(const SurfaceMesh& s, vtkPolyData* pd);
 
 /// Writes `m` into `ug` with cell array "Material" (int).
 void volume_to_ugrid(const VolumeMesh& m, vtkUnstructuredGrid* ug);
+
+/// Quality summaries as a table (Metric, Material, Cells, Minimum, Average, Maximum): BioMesh
+/// Quality's output 1. Empty summaries give an empty table.
+void quality_table(const std::vector<MetricSummary>& summary, vtkTable* table);
 
 /// Reads tets or hexes (one type only) and the "Material" cell array (zeros when absent and
 /// `requireMaterial` is false). Returns false with `error` set otherwise.

@@ -198,38 +198,6 @@ int vtkBioMeshLabelsToTets::FillOutputPortInformation(int port, vtkInformation* 
   return 1;
 }
 
-namespace
-{
-// The quality summaries as vtkBioMeshQuality's table.
-void summary_table(const std::vector<biomesh::MetricSummary>& summary, vtkTable* table)
-{
-  vtkNew<vtkStringArray> metric, material;
-  metric->SetName("Metric");
-  material->SetName("Material");
-  vtkNew<vtkIdTypeArray> cells;
-  cells->SetName("Cells");
-  vtkNew<vtkDoubleArray> lo, avg, hi;
-  lo->SetName("Minimum");
-  avg->SetName("Average");
-  hi->SetName("Maximum");
-  for (const auto& s : summary)
-  {
-    metric->InsertNextValue(s.metric);
-    material->InsertNextValue(s.all ? std::string("all") : std::to_string(s.material));
-    cells->InsertNextValue(s.cells);
-    lo->InsertNextValue(s.minimum);
-    avg->InsertNextValue(s.average);
-    hi->InsertNextValue(s.maximum);
-  }
-  table->Initialize();
-  if (summary.empty())
-    return;
-  for (vtkAbstractArray* a : std::initializer_list<vtkAbstractArray*>{
-         metric.Get(), material.Get(), cells.Get(), lo.Get(), avg.Get(), hi.Get() })
-    table->AddColumn(a);
-}
-} // namespace
-
 int vtkBioMeshLabelsToTets::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
@@ -295,7 +263,7 @@ int vtkBioMeshLabelsToTets::RequestData(
   output->ShallowCopy(this->QualityArrays ? q->GetOutput() : grid.Get());
   quality->ShallowCopy(vtkTable::SafeDownCast(q->GetOutputDataObject(1)));
   histogram->ShallowCopy(vtkTable::SafeDownCast(q->GetOutputDataObject(2)));
-  summary_table(this->Report->quality_before, before);
+  biomesh::vtkconv::quality_table(this->Report->quality_before, before);
 
   // Field data: agreement, volumes per material, the regions TetGen was given.
   const biomesh::TetPipelineReport& r = *this->Report;

@@ -154,31 +154,7 @@ int vtkBioMeshQuality::RequestData(
       material[k] = int32_t(std::lround(matArray->GetComponent(cells[k], 0)));
   }
   const auto summary = biomesh::summarize_quality(metrics, material);
-  vtkNew<vtkStringArray> cMetric, cMaterial;
-  cMetric->SetName("Metric");
-  cMaterial->SetName("Material");
-  vtkNew<vtkIdTypeArray> cCells;
-  cCells->SetName("Cells");
-  vtkNew<vtkDoubleArray> cMin, cAvg, cMax;
-  cMin->SetName("Minimum");
-  cAvg->SetName("Average");
-  cMax->SetName("Maximum");
-  for (const auto& s : summary)
-  {
-    cMetric->InsertNextValue(s.metric);
-    cMaterial->InsertNextValue(s.all ? std::string("all") : std::to_string(s.material));
-    cCells->InsertNextValue(s.cells);
-    cMin->InsertNextValue(s.minimum);
-    cAvg->InsertNextValue(s.average);
-    cMax->InsertNextValue(s.maximum);
-  }
-  table->Initialize();
-  table->AddColumn(cMetric);
-  table->AddColumn(cMaterial);
-  table->AddColumn(cCells);
-  table->AddColumn(cMin);
-  table->AddColumn(cAvg);
-  table->AddColumn(cMax);
+  biomesh::vtkconv::quality_table(summary, table);
 
   // Scaled-Jacobian histogram, overall and per material.
   std::vector<double> sj(metrics.size());
