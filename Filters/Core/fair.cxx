@@ -10,6 +10,7 @@
 #include "parallel.h"
 #include "surface_check.h"
 #include "surface_features.h"
+#include "union_find.h"
 
 namespace biomesh
 {
@@ -140,27 +141,14 @@ std::vector<std::pair<int64_t, int64_t>> new_intersections(
 int64_t keep_small_bubbles(const SurfaceMesh& in, const SurfaceFeatures& F, SurfaceMesh& out)
 {
   const int64_t nv = in.point_count(), nf = in.face_count();
-  // Components by union-find over the faces' vertices.
-  std::vector<int64_t> parent(static_cast<size_t>(nv));
-  std::iota(parent.begin(), parent.end(), int64_t(0));
-  auto find = [&](int64_t x)
-  {
-    while (parent[size_t(x)] != x)
-    {
-      parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-      x = parent[size_t(x)];
-    }
-    return x;
-  };
+  // Components by union-find over the faces' vertices (each set's root its smallest vertex).
+  UnionFind components(nv);
+  auto find = [&](int64_t x) { return components.find(x); };
   for (int64_t f = 0; f < nf; ++f)
   {
     const int64_t* t = in.faces.data() + 3 * f;
     for (int i = 1; i < 3; ++i)
-    {
-      const int64_t a = find(t[0]), b = find(t[i]);
-      if (a != b)
-        parent[size_t(std::max(a, b))] = std::min(a, b);
-    }
+      components.unite(t[0], t[i]);
   }
   struct Comp
   {

@@ -10,6 +10,7 @@
 #include "parallel.h"
 #include "surface_wedges.h"
 #include "triangle_geometry.h"
+#include "union_find.h"
 
 namespace biomesh
 {
@@ -429,24 +430,12 @@ SurfaceCheckReport check_surface(
     }
     std::sort(pts.begin(), pts.end());
     pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
-    std::vector<int64_t> parent(pts.size());
-    std::iota(parent.begin(), parent.end(), 0);
-    auto find = [&](int64_t x)
-    {
-      while (parent[size_t(x)] != x)
-        x = parent[size_t(x)] = parent[size_t(parent[size_t(x)])];
-      return x;
-    };
+    UnionFind loops(int64_t(pts.size()));
     auto idx = [&](int64_t p)
     { return int64_t(std::lower_bound(pts.begin(), pts.end(), p) - pts.begin()); };
     for (const auto& e : boundary)
-    {
-      const int64_t a = find(idx(e.first)), b = find(idx(e.second));
-      if (a != b)
-        parent[size_t(a)] = b;
-    }
-    for (size_t i = 0; i < pts.size(); ++i)
-      r.boundary_loops += find(int64_t(i)) == int64_t(i);
+      loops.unite(idx(e.first), idx(e.second));
+    r.boundary_loops = loops.count();
   }
   report(0.3);
 
