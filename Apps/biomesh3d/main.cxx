@@ -495,7 +495,7 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
     fail("--extract takes stairstep or nets, not '" + extract + "'", 2);
   p.extraction = extract == "nets" ? biomesh::SurfaceExtraction::SurfaceNets
                                    : biomesh::SurfaceExtraction::StairStep;
-  if (auto f = checked_number(
+  if (checked_number(
         a, "--resample", [](double x) { return x >= 1 && x <= 64; }, "a whole factor in [1, 64]"))
     p.resample = to_int(a.get("--resample"), "--resample");
   if (a.has("--background"))
@@ -674,16 +674,9 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
 void print_surface_check(const biomesh::SurfaceCheckReport& c)
 {
   std::printf("\nsurface check\n");
-  const std::pair<const char*, size_t> rows[] = {
-    { "Intersecting triangle pairs", c.intersecting_pairs.size() },
-    { "Degenerate triangles", c.degenerate_faces.size() },
-    { "Duplicate triangles", c.duplicate_faces.size() },
-    { "Open material edges (holes)", c.open_edges.size() },
-    { "Bad non-manifold edges", c.bad_nonmanifold_edges.size() },
-    { "Folded edges (sectors under 1 degree)", c.folded_edges.size() },
-  };
-  for (const auto& row : rows)
-    std::printf("  %-40s %10zu%s\n", row.first, row.second, row.second ? "  (blocks TetGen)" : "");
+  for (const biomesh::SurfaceCheckRow& row : biomesh::summary_rows(c))
+    std::printf("  %-40s %10lld%s\n", row.check, (long long)row.count,
+      row.blocks_tetgen ? "  (blocks TetGen)" : "");
 }
 
 // The pipeline's stages as the report records and prints them.
@@ -918,14 +911,16 @@ int cmd_surface(const Args& a)
   biomesh::vtkconv::image_direction(image, params.direction);
   biomesh::SurfaceMesh surface;
   biomesh::TetPipelineReport r;
-  std::string error;
   vtkDataArray* labels = image->GetPointData()->GetScalars();
   try
   {
-    if (!with_labels(image, labels,
+    std::string error;
+    if (!biomesh::vtkconv::with_label_view(
+          image, labels, false,
           [&](const auto& v)
-          { surface = biomesh::surface_from_labels(v, params, &r, stage_printer(rep)); }))
-      fail("the labels cannot be read: " + error);
+          { surface = biomesh::surface_from_labels(v, params, &r, stage_printer(rep)); },
+          error))
+      fail(error);
   }
   catch (const biomesh::TopologyError& e)
   {

@@ -312,6 +312,25 @@ std::vector<std::pair<int64_t, int64_t>> find_intersections(
   return grid_pairs(s, build_grid(s, &candidate), &q);
 }
 
+std::vector<SurfaceCheckRow> summary_rows(const SurfaceCheckReport& r)
+{
+  const std::pair<const char*, int64_t> blocking[] = {
+    { "Intersecting triangle pairs", int64_t(r.intersecting_pairs.size()) },
+    { "Degenerate triangles", int64_t(r.degenerate_faces.size()) },
+    { "Duplicate triangles", int64_t(r.duplicate_faces.size()) },
+    { "Open material edges (holes)", int64_t(r.open_edges.size()) },
+    { "Boundary loops", r.boundary_loops },
+    { "Bad non-manifold edges", int64_t(r.bad_nonmanifold_edges.size()) },
+    { "Folded edges (sectors under 1 degree)", int64_t(r.folded_edges.size()) },
+  };
+  std::vector<SurfaceCheckRow> rows;
+  for (const auto& b : blocking)
+    rows.push_back({ b.first, b.second, b.second > 0 });
+  rows.push_back({ "Diagonal-contact edges", int64_t(r.diagonal_edges.size()), false });
+  rows.push_back({ "Junction-curve edges", r.junction_edges, false });
+  return rows;
+}
+
 SurfaceCheckReport check_surface(
   const SurfaceMesh& s, const SurfaceCheckParams& params, const ProgressFn& progress)
 {

@@ -62,6 +62,18 @@ struct SurfaceCheckReport
   }
 };
 
+/// One row of the surface check's summary: what, how many, whether it makes TetGen fail.
+struct SurfaceCheckRow
+{
+  const char* check;
+  int64_t count;
+  bool blocks_tetgen; ///< the kind of problem makes TetGen fail (and count > 0)
+};
+
+/// The summary rows in the order BioMesh Surface Check's table shows them: the blocking
+/// problems first, then the edges listed for information (diagonal contacts, junctions).
+std::vector<SurfaceCheckRow> summary_rows(const SurfaceCheckReport& r);
+
 /// Checks a triangle surface with `materials`. Intersections: uniform grid broad phase (cell
 /// size 1.5 mean edge lengths), exact-ish predicates in long double; parallel over grid
 /// cells, deterministic. Time ~O(F) for well-shaped surfaces.

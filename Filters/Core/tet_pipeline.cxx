@@ -93,19 +93,6 @@ void warn_vanished_labels(const LabelView<T>& labels, const SurfaceMesh& surface
   }
 }
 
-// The surface check's problems that make TetGen fail, by name, as the surface check filter
-// lists them.
-std::vector<std::pair<std::string, int64_t>> blocking_problems(const SurfaceCheckReport& r)
-{
-  return { { "Intersecting triangle pairs", int64_t(r.intersecting_pairs.size()) },
-    { "Degenerate triangles", int64_t(r.degenerate_faces.size()) },
-    { "Duplicate triangles", int64_t(r.duplicate_faces.size()) },
-    { "Open material edges (holes)", int64_t(r.open_edges.size()) },
-    { "Boundary loops", r.boundary_loops },
-    { "Bad non-manifold edges", int64_t(r.bad_nonmanifold_edges.size()) },
-    { "Folded edges (sectors under 1 degree)", int64_t(r.folded_edges.size()) } };
-}
-
 // The labels as meshed: the view itself, or a copy when labels are kept or resampled.
 template <typename T, class F>
 auto with_meshed_labels(const LabelView<T>& labels, const TetPipelineParams& p, F&& f)
@@ -296,12 +283,13 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
   SurfaceCheckReport check = check_surface(surface, cp, prog.sub(0.6, 0.65));
   int64_t problems = 0;
   std::string list;
-  for (const auto& [name, n] : blocking_problems(check))
-  {
-    problems += n;
-    if (n > 0)
-      list += (list.empty() ? "" : ", ") + name + ": " + std::to_string(n);
-  }
+  for (const SurfaceCheckRow& row : summary_rows(check))
+    if (row.blocks_tetgen)
+    {
+      problems += row.count;
+      list +=
+        (list.empty() ? "" : ", ") + std::string(row.check) + ": " + std::to_string(row.count);
+    }
   stages.add("surface check", seconds_since(t0), { { "problems", double(problems) } });
   if (report)
   {

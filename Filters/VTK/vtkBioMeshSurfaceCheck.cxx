@@ -138,21 +138,12 @@ int vtkBioMeshSurfaceCheck::RequestData(
   count->SetName("Count");
   vtkNew<vtkUnsignedCharArray> blocks;
   blocks->SetName("BlocksTetGen");
-  auto row = [&](const char* name, int64_t n, bool b)
+  for (const biomesh::SurfaceCheckRow& row : biomesh::summary_rows(r))
   {
-    check->InsertNextValue(name);
-    count->InsertNextValue(n);
-    blocks->InsertNextValue(b && n > 0 ? 1 : 0);
-  };
-  row("Intersecting triangle pairs", int64_t(r.intersecting_pairs.size()), true);
-  row("Degenerate triangles", int64_t(r.degenerate_faces.size()), true);
-  row("Duplicate triangles", int64_t(r.duplicate_faces.size()), true);
-  row("Open material edges (holes)", int64_t(r.open_edges.size()), true);
-  row("Boundary loops", r.boundary_loops, true);
-  row("Bad non-manifold edges", int64_t(r.bad_nonmanifold_edges.size()), true);
-  row("Folded edges (sectors under 1 degree)", int64_t(r.folded_edges.size()), true);
-  row("Diagonal-contact edges", int64_t(r.diagonal_edges.size()), false);
-  row("Junction-curve edges", r.junction_edges, false);
+    check->InsertNextValue(row.check);
+    count->InsertNextValue(row.count);
+    blocks->InsertNextValue(row.blocks_tetgen ? 1 : 0);
+  }
   table->Initialize();
   table->AddColumn(check);
   table->AddColumn(count);
