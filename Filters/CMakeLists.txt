@@ -48,6 +48,7 @@ set(core_sources
   Core/quadric_decimation.cxx
   Core/quality.cxx
   Core/stair_step_surface.cxx
+  Core/surface_thickness.cxx
   Core/surface_wedges.cxx
   Core/surface_check.cxx
   Core/surface_edit.cxx
@@ -88,6 +89,7 @@ set(core_headers
   Core/quality.h
   Core/radix_sort.h
   Core/stair_step_surface.h
+  Core/surface_thickness.h
   Core/surface_wedges.h
   Core/surface_check.h
   Core/surface_edit.h

@@ -29,6 +29,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_surface_nets.cxx
   Core/test_remesh.cxx
   Core/test_surface_topology.cxx
+  Core/test_surface_thickness.cxx
   Core/test_surface_wedges.cxx
   Core/test_tetgen_process.cxx
   Core/test_tetrahedralize.cxx

@@ -45,6 +45,13 @@
         <Documentation>Longest edge a collapse may create, as a multiple of the median input
         edge (one voxel on stair-step surfaces); 0 (default): no bound.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="ThicknessFactor" command="SetThicknessFactor" number_of_elements="1" default_values="2" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Thickness sizing: no collapse may lengthen an edge beyond this multiple
+        of the local thickness of the material layer, the distance across it to the nearest
+        facing sheet, so that thin layers keep triangles no larger than about twice their
+        thickness (tets across them are otherwise flat). 0 turns it off. Default 2.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MaximumNormalChange" command="SetMaximumNormalChange" number_of_elements="1" default_values="60" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="1" max="180"/>
         <Documentation>Largest change of a face normal one collapse may cause, degrees (default 60).</Documentation>
@@ -79,6 +86,7 @@
         <Property name="MinimumAngle"/>
         <Property name="FinishAngle"/>
         <Property name="MaximumEdge"/>
+        <Property name="ThicknessFactor"/>
       </PropertyGroup>
       <PropertyGroup label="Guarantees">
         <Property name="MaximumNormalChange"/>

@@ -118,6 +118,12 @@
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>Longest edge a collapse may make, in voxels (0: none, else at least 1). Default 0.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="DecimateThicknessFactor" command="SetDecimateThicknessFactor" number_of_elements="1" default_values="2">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Thickness sizing of the decimation: no edge grows beyond this multiple of
+        the local thickness of its material layer (the distance to the nearest facing sheet), so
+        that thin layers are not bridged by flat tets (0 off). Default 2.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="MinimumWedgeAngle" command="SetMinimumWedgeAngle" number_of_elements="1" default_values="20">
         <DoubleRangeDomain name="range" min="0" max="119"/>
         <Documentation>The smallest angle of a material's sector around a surface edge that
@@ -252,6 +258,7 @@
         <Property name="DecimateMinimumAngle"/>
         <Property name="DecimateFinishAngle"/>
         <Property name="DecimateMaximumEdge"/>
+        <Property name="DecimateThicknessFactor"/>
         <Property name="MinimumWedgeAngle"/>
       </PropertyGroup>
       <PropertyGroup label="TetGen">

@@ -81,6 +81,7 @@ const char* kUsage =
   "                [--keep L,L,...] [--no-fair] [--fair-iterations N] [--no-decimate]\n"
   "                [--decimate REDUCTION] [--decimate-min-angle DEG (15)]\n"
   "                [--decimate-finish-angle DEG (22)] [--decimate-max-edge VOXELS (0: none)]\n"
+  "                [--decimate-thickness F (2: edges <= F x the local layer thickness; 0: off)]\n"
   "                [--min-wedge DEG (20: smallest material wedge fairing and decimation leave)]\n"
   "                [--radius-edge R] [--min-dihedral DEG]\n"
   "                [--max-volume V | --interior-size F (x the mean surface edge; 1.6 unless\n"
@@ -96,6 +97,7 @@ const char* kUsage =
   "                [--no-fair] [--fair-iterations N] [--no-decimate] [--decimate REDUCTION]\n"
   "                [--decimate-min-angle DEG] [--decimate-finish-angle DEG] [--decimate-max-edge "
   "VOXELS]\n"
+  "                [--decimate-thickness F]\n"
   "                [--quads (with --no-fair --no-decimate)] [--report R.json]\n"
   "  biomesh3d quality MESH.vtu [--report R.json] [--bins N]\n"
   "  biomesh3d hex LABELS -o OUT.vtu [--resample F] [--keep L,...] [--background L] [--improve]\n"
@@ -541,6 +543,10 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
         a, "--decimate-max-edge", [](double x) { return x == 0 || x >= 1; },
         "0 (no bound) or a multiple of the voxel size >= 1"))
     p.decimate_params.max_edge = *d;
+  if (auto d = checked_number(
+        a, "--decimate-thickness", [](double x) { return x == 0 || (x >= 0.5 && x <= 1e6); },
+        "0 (off) or a multiple of the local layer thickness in [0.5, 1e6]"))
+    p.decimate_params.thickness_factor = *d;
   if (auto w = checked_number(
         a, "--min-wedge", [](double x) { return x >= 0 && x < 120; }, "degrees in [0, 120)"))
     p.fair_params.wedge.material_deg = p.decimate_params.wedge.material_deg = *w;
@@ -1349,7 +1355,7 @@ int main(int argc, char** argv)
   {
     for (const char* k : { "--resample", "--background", "--keep", "--fair-iterations",
            "--decimate", "--decimate-min-angle", "--decimate-finish-angle", "--decimate-max-edge",
-           "--extract", "--nets-iterations", "--min-wedge" })
+           "--decimate-thickness", "--extract", "--nets-iterations", "--min-wedge" })
       known[k] = true;
     known["--remesh"] = true;
     known["--remesh-adaptivity"] = true;

@@ -1,5 +1,6 @@
 #include "quadric_decimation.h"
 #include "surface_check.h"
+#include "surface_thickness.h"
 
 #include <Eigen/Dense>
 
@@ -156,6 +157,20 @@ public:
     cosNormal = std::cos(p.max_normal_change * kPi / 180.0);
     sinMinAngle = std::sin(p.min_angle * kPi / 180.0);
     maxEdge2 = p.max_edge > 0 ? (p.max_edge * medianEdge) * (p.max_edge * medianEdge) : 0.0;
+    if (p.thickness_factor > 0)
+    {
+      // Per vertex, the squared longest edge the thickness sizing allows (rays reach 32
+      // median edges: thicker layers bound nothing the error bound does not).
+      ThicknessParams tp;
+      tp.max_distance = 32.0 * medianEdge;
+      const std::vector<double> t = point_thickness(s, face_thickness(s, tp));
+      limit2.resize(t.size());
+      for (size_t i = 0; i < t.size(); ++i)
+      {
+        const double l = p.thickness_factor * t[i];
+        limit2[i] = std::isfinite(l) ? l * l : std::numeric_limits<double>::infinity();
+      }
+    }
     if (p.prevent_intersections)
       build_grid();
     for (size_t e = 0; e < F.edges.size(); ++e)
@@ -260,19 +275,28 @@ public:
     const double after = std::min(face_min_angle(pa, pd, pc), face_min_angle(pd, pb, pc));
     if (!(after > before + 1e-6))
       return false;
-    // Keep the surface: the two old and two new normals within a small angle of each other.
+    // Keep the surface: the old pair nearly flat and the new faces close to it. Each old
+    // face's normal counts by its area, so that a degenerate face (a cap between three
+    // nearly collinear vertices, whose normal says nothing about the surface) neither blocks
+    // nor allows the flip; for two faces of equal area this is the plain test (the pair
+    // within maxFlipAngle, each new face within it of both).
     const V3 n0 = geom::cross(geom::sub(pb, pa), geom::sub(pc, pa));
     const V3 n1 = geom::cross(geom::sub(pa, pb), geom::sub(pd, pb));
     const V3 m0 = geom::cross(geom::sub(pd, pa), geom::sub(pc, pa));
     const V3 m1 = geom::cross(geom::sub(pb, pd), geom::sub(pc, pd));
+    const double w0 = geom::norm(n0), w1 = geom::norm(n1);
+    if (!(w0 + w1 > 0) || !(geom::norm(m0) > 0) || !(geom::norm(m1) > 0))
+      return false;
     auto cosang = [](const V3& x, const V3& y)
     {
       const double l = geom::norm(x) * geom::norm(y);
       return l > 0 ? geom::dot(x, y) / l : -1.0;
     };
+    auto weighted = [&](const V3& x)
+    { return (w0 * cosang(x, n0) + w1 * cosang(x, n1)) / (w0 + w1); };
     const double flat = std::cos(maxFlipAngle * kPi / 180.0);
-    if (cosang(n0, n1) < flat || cosang(m0, n0) < flat || cosang(m1, n0) < flat ||
-        cosang(m0, n1) < flat || cosang(m1, n1) < flat)
+    const double halfFlat = std::cos(0.5 * maxFlipAngle * kPi / 180.0);
+    if (weighted(geom::add(n0, n1)) < halfFlat || weighted(m0) < flat || weighted(m1) < flat)
       return false;
     // A flip moves the volume of the tetrahedron abcd from one side of the sheet to the
     // other; keep that tiny next to the edge's own scale.
@@ -947,7 +971,8 @@ private:
   int64_t aliveFaces = 0;
   double medianEdge = 1, maxError = -1, cosNormal = 0.5;
   double maxFlipAngle = 10.0, maxFlipVolume = 2e-3, sinMinAngle = 0;
-  double maxEdge2 = 0; // squared longest edge a collapse may create (0: none)
+  double maxEdge2 = 0;        // squared longest edge a collapse may create (0: none)
+  std::vector<double> limit2; // per vertex: squared longest edge of the thickness sizing
   std::vector<int64_t> scratchFuv, scratchChanged, scratchOpp, scratchNu, scratchNv, scratchCommon,
     scratchRing, scratchAgain;
   mutable std::vector<int64_t> scratchAround; // optimum() (const)
@@ -1367,6 +1392,28 @@ private:
         ++R.rejected_angle;
         return false;
       }
+      if (!limit2.empty())
+      {
+        // The thickness sizing: no edge at the merged vertex may grow beyond the smaller
+        // limit of its two ends.
+        const double lm = std::min(limit2[size_t(u)], limit2[size_t(v)]);
+        const V3 on[3] = { n0, n1, n2 }, oo[3] = { o0, o1, o2 };
+        for (int i = 0; i < 3; ++i)
+        {
+          const int64_t a = t[size_t(i)], b = t[size_t((i + 1) % 3)];
+          const bool ma = a == u || a == v, mb = b == u || b == v;
+          if (!ma && !mb)
+            continue;
+          const double l = std::min(ma ? lm : limit2[size_t(a)], mb ? lm : limit2[size_t(b)]);
+          const V3 dn = geom::sub(on[(i + 1) % 3], on[i]), dold = geom::sub(oo[(i + 1) % 3], oo[i]);
+          const double e2 = geom::dot(dn, dn);
+          if (e2 > l && e2 > geom::dot(dold, dold))
+          {
+            ++R.rejected_thickness;
+            return false;
+          }
+        }
+      }
       if (maxEdge2 > 0)
       {
         const double e2 = std::max({ geom::dot(geom::sub(n1, n0), geom::sub(n1, n0)),
@@ -1484,6 +1531,8 @@ private:
     vertAlive[size_t(u)] = 0;
     pos[size_t(v)] = c.target;
     Q[size_t(v)] += Q[size_t(u)];
+    if (!limit2.empty())
+      limit2[size_t(v)] = std::min(limit2[size_t(v)], limit2[size_t(u)]);
     version[size_t(u)]++;
     version[size_t(v)]++;
     for (int64_t f : changed)
@@ -1812,6 +1861,8 @@ SurfaceMesh decimate(
   if (!(p.max_edge >= 0) || (p.max_edge > 0 && p.max_edge < 1))
     throw InvalidInputError(
       "maximum edge must be 0 (no bound) or at least 1 (x the median input edge)");
+  if (!(p.thickness_factor == 0 || (p.thickness_factor >= 0.5 && p.thickness_factor <= 1e6)))
+    throw InvalidInputError("the thickness factor must be 0 (off) or in [0.5, 1e6]");
   if (!(p.max_normal_change > 0 && p.max_normal_change <= 180))
     throw InvalidInputError("maximum normal change must be in (0, 180] degrees");
   for (int64_t id : s.faces)

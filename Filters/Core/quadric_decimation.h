@@ -30,6 +30,13 @@ struct DecimateParams
   /// huge triangles, which TetGen must keep when the boundary is preserved (-Y) and which
   /// leave badly shaped tets under them.
   double max_edge = 0.0;
+  /// Thickness sizing: no collapse may lengthen an edge beyond this multiple of the local
+  /// thickness at its ends, the distance across the material layer to the nearest facing
+  /// sheet (face_thickness(), surface_thickness.h; a vertex takes the thinnest of its input
+  /// faces). A layer thinner than the triangles around it is otherwise bridged by flat tets:
+  /// the tissue between the 160^3 torso's lungs and its top (slivers of 6 degrees that no
+  /// improvement mends). 0 turns it off. Default 2.
+  double thickness_factor = 2.0;
   /// Largest change of a face normal a collapse may cause, degrees (< 90 rejects flips).
   /// Default 60.
   double max_normal_change = 60.0;
@@ -71,6 +78,7 @@ struct DecimateReport
 {
   int64_t input_faces = 0, output_faces = 0;
   int64_t collapses = 0;
+  int64_t rejected_thickness = 0; ///< collapses refused by the thickness sizing
   int64_t flips = 0;
   /// Triangles still below min_angle after the clean-up (e.g. between corners that cannot move).
   int64_t small_angle_faces = 0;

@@ -133,6 +133,8 @@ void TetPipelineParams::validate() const
     "degrees in [0, 60)");
   range_check(d.max_edge == 0 || d.max_edge >= 1, "the decimation longest edge",
     "0 (no bound) or a multiple of the voxel size >= 1");
+  range_check(d.thickness_factor == 0 || (d.thickness_factor >= 0.5 && d.thickness_factor <= 1e6),
+    "the decimation thickness factor", "0 (off) or in [0.5, 1e6]");
   for (const WedgeFloor* w : { &fair_params.wedge, &decimate_params.wedge })
     range_check(w->material_deg >= 0 && w->material_deg < 120 && w->background_deg >= 0 &&
                   w->background_deg < 120,

@@ -44,6 +44,7 @@ int vtkBioMeshDecimate::RequestData(
   p.min_angle = this->MinimumAngle;
   p.finish_angle = this->FinishAngle;
   p.max_edge = this->MaximumEdge;
+  p.thickness_factor = this->ThicknessFactor;
   p.max_normal_change = this->MaximumNormalChange;
   p.preserve_volume = this->PreserveVolume;
   p.preserve_boundary = this->PreserveBoundary;
@@ -91,6 +92,7 @@ void vtkBioMeshDecimate::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MinimumAngle: " << this->MinimumAngle << "\n";
   os << indent << "FinishAngle: " << this->FinishAngle << "\n";
   os << indent << "MaximumEdge: " << this->MaximumEdge << "\n";
+  os << indent << "ThicknessFactor: " << this->ThicknessFactor << "\n";
   os << indent << "MaximumNormalChange: " << this->MaximumNormalChange << "\n";
   os << indent << "PreserveVolume: " << this->PreserveVolume << "\n";
   os << indent << "PreserveBoundary: " << this->PreserveBoundary << "\n";

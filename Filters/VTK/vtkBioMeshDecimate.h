@@ -60,6 +60,10 @@ public:
   /// stair-step surfaces); 0 (default) = no bound.
   vtkSetClampMacro(MaximumEdge, double, 0.0, 1e9);
   vtkGetMacro(MaximumEdge, double);
+  /// Thickness sizing: no collapse lengthens an edge beyond this multiple of the local
+  /// thickness of the layer (the distance to the nearest facing sheet); 0 off. Default 2.
+  vtkSetClampMacro(ThicknessFactor, double, 0.0, 1e9);
+  vtkGetMacro(ThicknessFactor, double);
   ///@}
 
   ///@{
@@ -119,6 +123,7 @@ protected:
   double MinimumAngle = 15.0;
   double FinishAngle = 22.0;
   double MaximumEdge = 0.0;
+  double ThicknessFactor = 2.0;
   double MaximumNormalChange = 60.0;
   bool PreserveVolume = true;
   bool PreserveBoundary = true;

@@ -112,6 +112,7 @@ void vtkBioMeshLabelsToTets::SetParams(const biomesh::TetPipelineParams& p)
   this->DecimateMinimumAngle = p.decimate_params.min_angle;
   this->DecimateFinishAngle = p.decimate_params.finish_angle;
   this->DecimateMaximumEdge = p.decimate_params.max_edge;
+  this->DecimateThicknessFactor = p.decimate_params.thickness_factor;
   this->MinimumWedgeAngle = p.decimate_params.wedge.material_deg;
   this->RadiusEdgeRatio = p.tet.radius_edge_ratio;
   this->MinDihedralAngle = p.tet.min_dihedral;
@@ -158,6 +159,7 @@ biomesh::TetPipelineParams vtkBioMeshLabelsToTets::MakeParams() const
   p.decimate_params.min_angle = this->DecimateMinimumAngle;
   p.decimate_params.finish_angle = this->DecimateFinishAngle;
   p.decimate_params.max_edge = this->DecimateMaximumEdge;
+  p.decimate_params.thickness_factor = this->DecimateThicknessFactor;
   p.fair_params.wedge.material_deg = this->MinimumWedgeAngle;
   p.decimate_params.wedge.material_deg = this->MinimumWedgeAngle;
   p.tet.radius_edge_ratio = this->RadiusEdgeRatio;

@@ -69,8 +69,9 @@ public:
   /// Surface: Extraction 0 stair-step (default), 1 surface nets; NetsIterations; Fair and
   /// Decimate -1 (the recipe: fair stair-step surfaces, decimate unless remeshing), 0 off, 1 on;
   /// FairIterations; Remesh with RemeshEdge / RemeshMaxEdge (voxels) and RemeshAdaptivity;
-  /// TargetReduction, DecimateMinimumAngle, DecimateFinishAngle, DecimateMaximumEdge (voxels);
-  /// MinimumWedgeAngle: the smallest material wedge fairing and decimation may leave (degrees).
+  /// TargetReduction, DecimateMinimumAngle, DecimateFinishAngle, DecimateMaximumEdge (voxels),
+  /// DecimateThicknessFactor; MinimumWedgeAngle: the smallest material wedge fairing and decimation
+  /// may leave (degrees).
   vtkSetMacro(Extraction, int);
   vtkGetMacro(Extraction, int);
   vtkSetMacro(NetsIterations, int);
@@ -98,6 +99,8 @@ public:
   vtkGetMacro(DecimateFinishAngle, double);
   vtkSetMacro(DecimateMaximumEdge, double);
   vtkGetMacro(DecimateMaximumEdge, double);
+  vtkSetMacro(DecimateThicknessFactor, double);
+  vtkGetMacro(DecimateThicknessFactor, double);
   vtkSetMacro(MinimumWedgeAngle, double);
   vtkGetMacro(MinimumWedgeAngle, double);
   ///@}
@@ -206,6 +209,7 @@ protected:
   double RemeshEdge, RemeshMaxEdge, RemeshAdaptivity;
   int Decimate;
   double TargetReduction, DecimateMinimumAngle, DecimateFinishAngle, DecimateMaximumEdge;
+  double DecimateThicknessFactor;
   double MinimumWedgeAngle;
   double RadiusEdgeRatio, MinDihedralAngle, MaxVolume;
   int KeepBoundary;
