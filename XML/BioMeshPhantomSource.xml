@@ -7,7 +7,10 @@
         background 0 and concentric spheres 1, 2, 3. Torso: air 0, soft tissue 1, two lungs 2,
         a heart 3 touching both lungs, spine bone 4, blood pool 5 inside the heart. Liver: an
         organ 1 with a vessel 2 and a few stray single voxels 3. Balls: two overlapping balls 2
-        and 3 sharing an interface disc inside a ball 1. Shapes scale with the volume.
+        and 3 sharing an interface disc inside a ball 1. Thin: sheets and tubes 1, 2 and 3 voxels
+        thick (labels 2-7) in a tissue 1. Contacts: materials touching only along edges or at
+        corners. Junctions: eight and four labels meeting at points. Random, Random Fine: seeded
+        smooth random blobs. Shapes scale with the volume.
       </Documentation>
       <IntVectorProperty name="PhantomType" command="SetPhantomType" number_of_elements="1" default_values="1">
         <EnumerationDomain name="enum">
@@ -15,6 +18,11 @@
           <Entry value="1" text="Torso"/>
           <Entry value="2" text="Liver"/>
           <Entry value="3" text="Balls"/>
+          <Entry value="4" text="Thin"/>
+          <Entry value="5" text="Contacts"/>
+          <Entry value="6" text="Junctions"/>
+          <Entry value="7" text="Random"/>
+          <Entry value="8" text="Random Fine"/>
         </EnumerationDomain>
         <Documentation>Which phantom to make (default Torso).</Documentation>
       </IntVectorProperty>
@@ -30,7 +38,7 @@
         <Documentation>Position of the centre of voxel (0,0,0) (default 0 0 0).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1" default_values="1" panel_visibility="advanced">
-        <Documentation>Seed of the random parts (the Liver phantom's stray voxels), default 1.</Documentation>
+        <Documentation>Seed of the random parts (the Liver phantom's stray voxels, the Random phantoms), default 1.</Documentation>
       </IntVectorProperty>
       <PropertyGroup label="Phantom">
         <Property name="PhantomType"/>

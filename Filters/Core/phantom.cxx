@@ -118,6 +118,300 @@ uint32_t lcg(uint32_t& s)
   s = s * 1664525u + 1013904223u;
   return s >> 8;
 }
+
+// Uniform in [lo, hi) from the generator.
+double uniform(uint32_t& s, double lo, double hi)
+{
+  return lo + (hi - lo) * double(lcg(s)) / double(1u << 24);
+}
+
+// Index fraction of voxel i on an axis of n voxels: its centre's position in (0, 1).
+double frac(int64_t i, int64_t n)
+{
+  return (double(i) + 0.5) / double(n);
+}
+
+bool in_range(double f, double lo, double hi)
+{
+  return f >= lo && f <= hi;
+}
+
+// The first voxel index at fraction f of an axis of n voxels.
+int64_t at_frac(double f, int64_t n)
+{
+  return int64_t(std::floor(f * double(n)));
+}
+
+// Voxel index (i, j, k) on a grid of dims n, for the phantoms defined on voxel indices.
+struct VoxelContext
+{
+  int64_t n[3];
+  int64_t nmin;
+};
+
+bool in_tissue_box(const VoxelContext& c, const int64_t x[3], double lo, double hi)
+{
+  for (int a = 0; a < 3; ++a)
+    if (!in_range(frac(x[a], c.n[a]), lo, hi))
+      return false;
+  return true;
+}
+
+// Height of the Thin phantom's dome (label 2) over column (i, j); -1 outside its disc.
+int64_t thin_dome_height(const VoxelContext& c, int64_t i, int64_t j)
+{
+  const double dx = frac(i, c.n[0]) - 0.5, dy = frac(j, c.n[1]) - 0.5;
+  const double r2 = (dx * dx + dy * dy) / (0.35 * 0.35);
+  if (r2 > 1)
+    return -1;
+  return int64_t(std::floor(double(c.n[2]) * (0.72 + 0.08 * r2)));
+}
+
+int32_t thin_label(const VoxelContext& c, const int64_t x[3])
+{
+  if (!in_tissue_box(c, x, 0.06, 0.94))
+    return 0;
+  const int64_t i = x[0], j = x[1], k = x[2];
+  const double fx = frac(i, c.n[0]), fy = frac(j, c.n[1]), fz = frac(k, c.n[2]);
+  // 2: the dome, filled up to the highest 4-neighbour column so that it is 6-connected.
+  if (const int64_t h = thin_dome_height(c, i, j); h >= 0 && k >= h)
+  {
+    int64_t top = h;
+    const int64_t nb[4][2] = { { i - 1, j }, { i + 1, j }, { i, j - 1 }, { i, j + 1 } };
+    for (const auto& q : nb)
+      top = std::max(top, thin_dome_height(c, q[0], q[1]));
+    if (k <= top)
+      return 2;
+  }
+  const bool zBand = in_range(fz, 0.12, 0.62);
+  // 3: two voxels thick across x.
+  const int64_t i3 = at_frac(0.25, c.n[0]);
+  if (zBand && (i == i3 || i == i3 + 1) && in_range(fy, 0.2, 0.8))
+    return 3;
+  // 4: three voxels thick across y.
+  const int64_t j4 = at_frac(0.7, c.n[1]);
+  if (zBand && j >= j4 && j <= j4 + 2 && in_range(fx, 0.4, 0.85))
+    return 4;
+  // 5 and 6: tubes along z, one voxel and 2x2 voxels across.
+  const int64_t jt = at_frac(0.3, c.n[1]);
+  if (zBand && i == at_frac(0.55, c.n[0]) && j == jt)
+    return 5;
+  const int64_t i6 = at_frac(0.75, c.n[0]);
+  if (zBand && (i == i6 || i == i6 + 1) && (j == jt || j == jt + 1))
+    return 6;
+  // 7: a tube three voxels across along a diagonal of the x-z plane.
+  const double a[3] = { 0.4 * double(c.n[0]), double(at_frac(0.48, c.n[1])),
+    0.15 * double(c.n[2]) };
+  const double b[3] = { 0.85 * double(c.n[0]), a[1], 0.6 * double(c.n[2]) };
+  const double p[3] = { double(i), double(j), double(k) };
+  if (segment_distance(p, a, b) <= 1.5)
+    return 7;
+  return 1;
+}
+
+// Octant (0..7: bit 0 x, bit 1 y, bit 2 z) of voxel x about the voxel corner `centre` if x lies
+// in the box [centre - size, centre + size) on every axis, else -1.
+int octant_in_box(const int64_t x[3], const int64_t centre[3], const int64_t size[3])
+{
+  int o = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const int64_t d = x[a] - centre[a];
+    if (d < -size[a] || d >= size[a])
+      return -1;
+    if (d >= 0)
+      o |= 1 << a;
+  }
+  return o;
+}
+
+int32_t contacts_label(const VoxelContext& c, const int64_t x[3])
+{
+  if (!in_tissue_box(c, x, 0.06, 0.94))
+    return 0;
+  const int64_t s = std::max<int64_t>(2, std::llround(0.14 * double(c.nmin)));
+  auto centre = [&](double fx, double fy, double fz, int64_t out[3])
+  {
+    out[0] = at_frac(fx, c.n[0]);
+    out[1] = at_frac(fy, c.n[1]);
+    out[2] = at_frac(fz, c.n[2]);
+  };
+  int64_t m[3];
+  // 2: quadrants (-,-) and (+,+) of a 2s x 2s box, s high: one label, an edge contact.
+  {
+    centre(0.3, 0.3, 0.5, m);
+    const int64_t size[3] = { s, s, (s + 1) / 2 };
+    const int o = octant_in_box(x, m, size);
+    if (o >= 0 && ((o & 3) == 0 || (o & 3) == 3))
+      return 2;
+  }
+  // 3 and 4: the same with two labels.
+  {
+    centre(0.7, 0.3, 0.5, m);
+    const int64_t size[3] = { s, s, (s + 1) / 2 };
+    const int o = octant_in_box(x, m, size);
+    if (o >= 0 && (o & 3) == 0)
+      return 3;
+    if (o >= 0 && (o & 3) == 3)
+      return 4;
+  }
+  // 5 and 6: octants (-,-,-) and (+,+,+): a corner contact.
+  {
+    centre(0.3, 0.7, 0.5, m);
+    const int64_t size[3] = { s, s, s };
+    const int o = octant_in_box(x, m, size);
+    if (o == 0)
+      return 5;
+    if (o == 7)
+      return 6;
+  }
+  // 7: a 3x3x3 checkerboard of cubes of side cs, the even cells 7.
+  {
+    const int64_t cs = std::max<int64_t>(2, std::llround(0.06 * double(c.nmin)));
+    centre(0.7, 0.7, 0.5, m);
+    int64_t sum = 0;
+    bool inside = true;
+    for (int a = 0; a < 3 && inside; ++a)
+    {
+      const int64_t d = x[a] - (m[a] - (3 * cs) / 2);
+      if (d < 0 || d >= 3 * cs)
+        inside = false;
+      else
+        sum += d / cs;
+    }
+    if (inside)
+      return sum % 2 == 0 ? 7 : 1;
+  }
+  // 8: two cubes of one label meeting at a corner.
+  {
+    const int64_t s8 = std::max<int64_t>(2, std::llround(0.1 * double(c.nmin)));
+    centre(0.5, 0.5, 0.82, m);
+    const int64_t size[3] = { s8, s8, s8 };
+    const int o = octant_in_box(x, m, size);
+    if (o == 0 || o == 7)
+      return 8;
+  }
+  return 1;
+}
+
+int32_t junctions_label(const VoxelContext& c, const int64_t x[3])
+{
+  if (!in_tissue_box(c, x, 0.04, 0.96))
+    return 0;
+  const double p[3] = { double(x[0]), double(x[1]), double(x[2]) };
+  // 2..9: the octants of a ball about the centre of the voxel at fractions (0.28, 0.5, 0.5).
+  {
+    const double r = 0.19 * double(c.nmin);
+    const double m[3] = { double(at_frac(0.28, c.n[0])), double(at_frac(0.5, c.n[1])),
+      double(at_frac(0.5, c.n[2])) };
+    double d2 = 0;
+    int o = 0;
+    for (int a = 0; a < 3; ++a)
+    {
+      d2 += (p[a] - m[a]) * (p[a] - m[a]);
+      // Voxels from index m on go to the upper side: the eight parts meet at the lower corner
+      // of voxel m.
+      if (p[a] >= m[a])
+        o |= 1 << a;
+    }
+    if (d2 <= r * r)
+      return 2 + o;
+  }
+  // 10..13: a ball shared among four tetrahedral sites, nearest site after a smooth warp.
+  {
+    const double r = 0.2 * double(c.nmin);
+    const double m[3] = { 0.72 * double(c.n[0]), 0.5 * double(c.n[1]), 0.5 * double(c.n[2]) };
+    double d2 = 0;
+    double q[3];
+    for (int a = 0; a < 3; ++a)
+      d2 += (p[a] - m[a]) * (p[a] - m[a]);
+    if (d2 <= r * r)
+    {
+      const double pi = 3.14159265358979323846;
+      for (int a = 0; a < 3; ++a)
+      {
+        const int b = (a + 1) % 3;
+        q[a] = (p[a] - m[a]) / r + 0.06 * std::sin(pi * (p[b] - m[b]) / r);
+      }
+      static const double sites[4][3] = { { 1, 1, 1 }, { 1, -1, -1 }, { -1, 1, -1 },
+        { -1, -1, 1 } };
+      int best = 0;
+      double bestD = 1e300;
+      for (int t = 0; t < 4; ++t)
+      {
+        double e = 0;
+        for (int a = 0; a < 3; ++a)
+          e += (q[a] - 0.5 * sites[t][a]) * (q[a] - 0.5 * sites[t][a]);
+        if (e < bestD)
+        {
+          bestD = e;
+          best = t;
+        }
+      }
+      return 10 + best;
+    }
+  }
+  return 1;
+}
+
+// One Gaussian bump of a Random phantom's field, in voxel index units.
+struct Bump
+{
+  double c[3];
+  double inv2r2; // 1 / (2 r^2)
+  double w;
+};
+
+// The bumps of each label of a Random phantom (labels 1..size()).
+std::vector<std::vector<Bump>> random_bumps(const VoxelContext& c, uint32_t seed, bool fine)
+{
+  uint32_t s = seed ? seed : 1u;
+  for (int warm = 0; warm < 4; ++warm)
+    lcg(s);
+  const int labels = fine ? 6 : 4 + int(s % 3u);
+  const int perLabel = fine ? 24 : 6;
+  const double rlo = fine ? 0.04 : 0.12, rhi = fine ? 0.1 : 0.3;
+  std::vector<std::vector<Bump>> out(static_cast<size_t>(labels));
+  for (auto& bumps : out)
+    for (int b = 0; b < perLabel; ++b)
+    {
+      Bump u;
+      for (int a = 0; a < 3; ++a)
+        u.c[a] = uniform(s, 0.0, double(c.n[a]));
+      const double r = uniform(s, rlo, rhi) * double(c.nmin);
+      u.inv2r2 = 1.0 / (2.0 * r * r);
+      u.w = uniform(s, 0.6, 1.0);
+      bumps.push_back(u);
+    }
+  return out;
+}
+
+int32_t random_label(
+  const std::vector<std::vector<Bump>>& bumps, const int64_t x[3], double threshold)
+{
+  const double p[3] = { double(x[0]), double(x[1]), double(x[2]) };
+  int32_t best = 0;
+  double bestF = threshold;
+  for (size_t l = 0; l < bumps.size(); ++l)
+  {
+    double f = 0;
+    for (const Bump& b : bumps[l])
+    {
+      double d2 = 0;
+      for (int a = 0; a < 3; ++a)
+        d2 += (p[a] - b.c[a]) * (p[a] - b.c[a]);
+      const double e = d2 * b.inv2r2;
+      if (e < 30)
+        f += b.w * std::exp(-e);
+    }
+    if (f >= bestF)
+    {
+      bestF = f;
+      best = int32_t(l + 1);
+    }
+  }
+  return best;
+}
 } // namespace
 
 std::array<double, 3> phantom_centre(const PhantomParams& p)
@@ -205,12 +499,24 @@ bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::str
     p.type = PhantomType::Liver;
   else if (name == "balls")
     p.type = PhantomType::Balls;
+  else if (name == "thin")
+    p.type = PhantomType::Thin;
+  else if (name == "contacts")
+    p.type = PhantomType::Contacts;
+  else if (name == "junctions")
+    p.type = PhantomType::Junctions;
+  else if (name == "random")
+    p.type = PhantomType::Random;
+  else if (name == "random_fine")
+    p.type = PhantomType::RandomFine;
   else
   {
-    error = "unknown phantom '" + name + "' (torso, spheres, liver or balls)";
+    error = "unknown phantom '" + name +
+            "' (torso, spheres, liver, balls, thin, contacts, junctions, random or random_fine)";
     return false;
   }
-  double d[3] = { 64, 64, 64 }, s[3] = { 1, 1, 1 };
+  const double n0 = int(p.type) >= int(PhantomType::Thin) ? 48 : 64;
+  double d[3] = { n0, n0, n0 }, s[3] = { 1, 1, 1 };
   if (parts.size() > 1 && !parse_triple(parts[1], d))
   {
     error = "phantom dimensions '" + parts[1] + "' are not N or NXxNYxNZ";
@@ -292,6 +598,12 @@ LabelVolume make_phantom(const PhantomParams& p)
   static const Ellipsoid liverB{ { 0.35, 0.1, -0.1 }, { 0.35, 0.3, 0.35 } };
 
   const int64_t nx = p.dims[0], ny = p.dims[1], nz = p.dims[2];
+  // The phantoms defined on voxel indices (Thin, Contacts, Junctions, Random*).
+  const VoxelContext grid{ { nx, ny, nz }, std::min({ nx, ny, nz }) };
+  std::vector<std::vector<Bump>> bumps;
+  if (p.type == PhantomType::Random || p.type == PhantomType::RandomFine)
+    bumps = random_bumps(grid, p.seed, p.type == PhantomType::RandomFine);
+  const double bumpThreshold = p.type == PhantomType::RandomFine ? 0.3 : 0.35;
   parallel_for(nz, 1,
     [&](int64_t k0, int64_t k1)
     {
@@ -346,6 +658,19 @@ LabelVolume make_phantom(const PhantomParams& p)
                 row[i] = l;
                 break;
               }
+              case PhantomType::Thin:
+              case PhantomType::Contacts:
+              case PhantomType::Junctions:
+              case PhantomType::Random:
+              case PhantomType::RandomFine:
+              {
+                const int64_t x[3] = { i, j, k };
+                row[i] = p.type == PhantomType::Thin        ? thin_label(grid, x)
+                         : p.type == PhantomType::Contacts  ? contacts_label(grid, x)
+                         : p.type == PhantomType::Junctions ? junctions_label(grid, x)
+                                                            : random_label(bumps, x, bumpThreshold);
+                break;
+              }
             }
           }
         }
@@ -385,5 +710,44 @@ LabelVolume make_phantom(const PhantomParams& p)
     }
   }
   return v;
+}
+
+std::vector<int32_t> phantom_thin_labels(PhantomType type)
+{
+  switch (type)
+  {
+    case PhantomType::Thin:
+      return { 2, 3, 4, 5, 6, 7 };
+    case PhantomType::Liver:
+      return { 3 };
+    default:
+      return {};
+  }
+}
+
+int32_t phantom_max_label(PhantomType type)
+{
+  switch (type)
+  {
+    case PhantomType::NestedSpheres:
+      return 3;
+    case PhantomType::Torso:
+      return 5;
+    case PhantomType::Liver:
+      return 3;
+    case PhantomType::Balls:
+      return 3;
+    case PhantomType::Thin:
+      return 7;
+    case PhantomType::Contacts:
+      return 8;
+    case PhantomType::Junctions:
+      return 13;
+    case PhantomType::Random:
+      return 6;
+    case PhantomType::RandomFine:
+      return 6;
+  }
+  return 0;
 }
 } // namespace biomesh

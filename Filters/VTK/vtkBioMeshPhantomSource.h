@@ -31,12 +31,17 @@ public:
     NESTED_SPHERES = 0,
     TORSO = 1,
     LIVER = 2,
-    BALLS = 3
+    BALLS = 3,
+    THIN = 4,
+    CONTACTS = 5,
+    JUNCTIONS = 6,
+    RANDOM = 7,
+    RANDOM_FINE = 8
   };
 
   ///@{
   /// Which phantom (default TORSO).
-  vtkSetClampMacro(PhantomType, int, NESTED_SPHERES, BALLS);
+  vtkSetClampMacro(PhantomType, int, NESTED_SPHERES, RANDOM_FINE);
   vtkGetMacro(PhantomType, int);
   void SetPhantomTypeToNestedSpheres() { this->SetPhantomType(NESTED_SPHERES); }
   void SetPhantomTypeToTorso() { this->SetPhantomType(TORSO); }

@@ -177,3 +177,265 @@ TEST(Phantom, SpecParserAcceptsTheDocumentedFormsAndRefusesTheRest)
     EXPECT_FALSE(err.empty()) << bad;
   }
 }
+
+namespace
+{
+// Per voxel: the shortest run of its own label through it along x, y or z (its thickness).
+std::vector<int64_t> min_axis_runs(const LabelVolume& v)
+{
+  std::vector<int64_t> out(v.labels.size(), INT64_MAX);
+  const int64_t strides[3] = { 1, v.dims[0], v.dims[0] * v.dims[1] };
+  for (int a = 0; a < 3; ++a)
+    for (int64_t k = 0; k < v.dims[2]; ++k)
+      for (int64_t j = 0; j < v.dims[1]; ++j)
+        for (int64_t i = 0; i < v.dims[0]; ++i)
+        {
+          const int64_t x[3] = { i, j, k };
+          const int64_t id = v.index(i, j, k);
+          int64_t run = 1;
+          for (int64_t t = x[a] - 1;
+               t >= 0 && v.labels[size_t(id - (x[a] - t) * strides[a])] == v.labels[size_t(id)];
+               --t)
+            ++run;
+          for (int64_t t = x[a] + 1;
+               t < v.dims[a] &&
+               v.labels[size_t(id + (t - x[a]) * strides[a])] == v.labels[size_t(id)];
+               ++t)
+            ++run;
+          out[size_t(id)] = std::min(out[size_t(id)], run);
+        }
+  return out;
+}
+
+// Histogram of the thickness (min_axis_runs) of the voxels of `label`.
+std::map<int64_t, int64_t> thickness_histogram(const LabelVolume& v, int32_t label)
+{
+  const auto runs = min_axis_runs(v);
+  std::map<int64_t, int64_t> h;
+  for (size_t i = 0; i < v.labels.size(); ++i)
+    if (v.labels[i] == label)
+      ++h[runs[i]];
+  return h;
+}
+
+PhantomParams params_of(PhantomType t, std::array<int64_t, 3> dims)
+{
+  PhantomParams p;
+  p.type = t;
+  p.dims = dims;
+  return p;
+}
+
+// Labels of voxel pairs at offset (di, dj, dk) (either order), over the whole volume.
+std::set<std::pair<int32_t, int32_t>> pairs_at(const LabelVolume& v, int di, int dj, int dk)
+{
+  std::set<std::pair<int32_t, int32_t>> s;
+  for (int64_t k = 0; k < v.dims[2]; ++k)
+    for (int64_t j = 0; j < v.dims[1]; ++j)
+      for (int64_t i = 0; i < v.dims[0]; ++i)
+      {
+        const int64_t a = i + di, b = j + dj, c = k + dk;
+        if (a < 0 || b < 0 || c < 0 || a >= v.dims[0] || b >= v.dims[1] || c >= v.dims[2])
+          continue;
+        const int32_t x = v.at(i, j, k), y = v.at(a, b, c);
+        s.insert({ std::min(x, y), std::max(x, y) });
+      }
+  return s;
+}
+
+// Pairs of labels whose voxels touch through a face, an edge or a corner (26-neighbours).
+std::set<std::pair<int32_t, int32_t>> touching(const LabelVolume& v, int minNonZeroOffsets)
+{
+  std::set<std::pair<int32_t, int32_t>> s;
+  for (int dk = -1; dk <= 1; ++dk)
+    for (int dj = -1; dj <= 1; ++dj)
+      for (int di = -1; di <= 1; ++di)
+        if ((di != 0) + (dj != 0) + (dk != 0) >= minNonZeroOffsets)
+        {
+          const auto p = pairs_at(v, di, dj, dk);
+          s.insert(p.begin(), p.end());
+        }
+  return s;
+}
+} // namespace
+
+TEST(Phantom, ThinHasSheetsAndTubesOneToThreeVoxelsThick)
+{
+  // Thicknesses are in voxels whatever the size: the default and an uneven one.
+  for (const auto& dims : { std::array<int64_t, 3>{ 48, 48, 48 }, { 80, 64, 72 } })
+  {
+    SCOPED_TRACE(dims[0]);
+    const LabelVolume v = make_phantom(params_of(PhantomType::Thin, dims));
+    const auto counts = voxel_counts(v);
+    for (int32_t l = 0; l <= 7; ++l)
+      EXPECT_GT(counts.count(l) ? counts.at(l) : 0, 0) << "label " << l;
+    EXPECT_EQ(counts.size(), 8u);
+    EXPECT_EQ(phantom_thin_labels(PhantomType::Thin), (std::vector<int32_t>{ 2, 3, 4, 5, 6, 7 }));
+    for (int32_t l : phantom_thin_labels(PhantomType::Thin))
+      EXPECT_EQ(components(v, l), 1) << "label " << l;
+    // The curved sheet: one voxel per column, two at the steps of the dome; at most two thick.
+    const auto h2 = thickness_histogram(v, 2);
+    EXPECT_EQ(h2.rbegin()->first, 2);
+    std::map<int64_t, int64_t> columns; // voxels of label 2 per (i, j) column -> columns
+    for (int64_t j = 0; j < v.dims[1]; ++j)
+      for (int64_t i = 0; i < v.dims[0]; ++i)
+      {
+        int64_t n = 0;
+        for (int64_t k = 0; k < v.dims[2]; ++k)
+          n += v.at(i, j, k) == 2;
+        if (n)
+          ++columns[n];
+      }
+    EXPECT_EQ(columns.rbegin()->first, 2);
+    EXPECT_GT(columns.at(1), columns.at(2)) << "mostly one voxel thick";
+    EXPECT_GT(columns.at(2), 0) << "curved: it has steps";
+    // Flat sheets and straight tubes: exactly their thickness everywhere.
+    for (const auto& lt : { std::pair<int32_t, int64_t>{ 3, 2 }, { 4, 3 }, { 5, 1 }, { 6, 2 } })
+    {
+      const auto h = thickness_histogram(v, lt.first);
+      EXPECT_EQ(h.size(), 1u) << "label " << lt.first;
+      EXPECT_EQ(h.begin()->first, lt.second) << "label " << lt.first;
+    }
+    // The diagonal tube: three voxels across its axis (fewer at its rims), never more.
+    const auto h7 = thickness_histogram(v, 7);
+    EXPECT_EQ(h7.rbegin()->first, 3);
+    EXPECT_GT(h7.at(3), counts.at(7) / 2);
+    // The thin structures touch the tissue only, not each other or the background.
+    for (const auto& pr : touching(v, 1))
+      if (pr.first != pr.second)
+        EXPECT_TRUE(pr.first == 0 ? pr.second == 1 : pr.first == 1)
+          << pr.first << " touches " << pr.second;
+  }
+}
+
+TEST(Phantom, ContactsTouchOnlyAlongEdgesAndAtCorners)
+{
+  const LabelVolume v = make_phantom(params_of(PhantomType::Contacts, { 48, 48, 48 }));
+  const auto counts = voxel_counts(v);
+  for (int32_t l = 0; l <= 8; ++l)
+    EXPECT_GT(counts.count(l) ? counts.at(l) : 0, 0) << "label " << l;
+  EXPECT_EQ(components(v, 2), 2) << "two blocks meeting at an edge";
+  EXPECT_EQ(components(v, 8), 2) << "two cubes meeting at a corner";
+  EXPECT_EQ(components(v, 7), 14) << "the checkerboard's cubes";
+  EXPECT_EQ(components(v, 1), 2) << "the tissue cell enclosed by the checkerboard";
+  const auto face = contacts(v);
+  EXPECT_FALSE(face.count({ 3, 4 }) || face.count({ 5, 6 })) << "no face contact";
+  EXPECT_TRUE(face.count({ 1, 7 }) && face.count({ 1, 2 }));
+  // Diagonal neighbours: 3|4 across an edge, 5|6 across a corner only.
+  bool edge34 = false;
+  for (const auto& o : { std::array<int, 3>{ 1, 1, 0 }, { 1, -1, 0 } })
+    edge34 = edge34 || pairs_at(v, o[0], o[1], o[2]).count({ 3, 4 });
+  EXPECT_TRUE(edge34);
+  EXPECT_TRUE(pairs_at(v, 1, 1, 1).count({ 5, 6 }));
+  for (const auto& o : { std::array<int, 3>{ 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 }, { 1, 1, 0 },
+         { 1, -1, 0 }, { 1, 0, 1 }, { 1, 0, -1 }, { 0, 1, 1 }, { 0, 1, -1 } })
+    EXPECT_FALSE(pairs_at(v, o[0], o[1], o[2]).count({ 5, 6 })) << "5|6 at a corner only";
+  // The checkerboard's cubes of 7 touch one another along edges: 7 at (i, j) and (i+1, j+1)
+  // with tissue at (i+1, j) and (i, j+1).
+  int edges77 = 0;
+  for (int64_t k = 0; k < 48; ++k)
+    for (int64_t j = 0; j + 1 < 48; ++j)
+      for (int64_t i = 0; i + 1 < 48; ++i)
+        edges77 += v.at(i, j, k) == 7 && v.at(i + 1, j + 1, k) == 7 && v.at(i + 1, j, k) == 1 &&
+                   v.at(i, j + 1, k) == 1;
+  EXPECT_GT(edges77, 0);
+}
+
+TEST(Phantom, JunctionsMeetEightAndFourLabelsAtPoints)
+{
+  const LabelVolume v = make_phantom(params_of(PhantomType::Junctions, { 48, 48, 48 }));
+  const auto counts = voxel_counts(v);
+  for (int32_t l = 0; l <= 13; ++l)
+    EXPECT_GT(counts.count(l) ? counts.at(l) : 0, 0) << "label " << l;
+  EXPECT_EQ(phantom_max_label(PhantomType::Junctions), 13);
+  // 2x2x2 blocks of voxels: the labels around their common corner.
+  int eight = 0, fourOfBall2 = 0, fourOfBall3 = 0, quadCurves = 0;
+  for (int64_t k = 0; k + 1 < v.dims[2]; ++k)
+    for (int64_t j = 0; j + 1 < v.dims[1]; ++j)
+      for (int64_t i = 0; i + 1 < v.dims[0]; ++i)
+      {
+        std::set<int32_t> s;
+        for (int c = 0; c < 8; ++c)
+          s.insert(v.at(i + (c & 1), j + ((c >> 1) & 1), k + ((c >> 2) & 1)));
+        int inBall2 = 0, inBall3 = 0;
+        for (int32_t l : s)
+        {
+          inBall2 += l >= 2 && l <= 9;
+          inBall3 += l >= 10 && l <= 13;
+        }
+        eight += inBall2 == 8;
+        fourOfBall2 += inBall2 == 4 && s.size() == 4;
+        fourOfBall3 += inBall3 == 4;
+        quadCurves += inBall3 == 3;
+      }
+  EXPECT_EQ(eight, 1) << "eight labels meet at one point";
+  EXPECT_GT(fourOfBall2, 10) << "four labels along the axes";
+  EXPECT_GE(fourOfBall3, 1) << "four labels meet at a point";
+  EXPECT_GT(quadCurves, 10) << "three labels along the junction curves";
+  for (int32_t l = 2; l <= 13; ++l)
+    EXPECT_EQ(components(v, l), 1) << "label " << l;
+}
+
+TEST(Phantom, RandomIsASmoothDeterministicSegmentation)
+{
+  std::set<std::vector<int32_t>> seen;
+  for (uint32_t seed = 1; seed <= 6; ++seed)
+  {
+    SCOPED_TRACE(seed);
+    PhantomParams p = params_of(PhantomType::Random, { 48, 48, 48 });
+    p.seed = seed;
+    const LabelVolume a = make_phantom(p), b = make_phantom(p);
+    EXPECT_EQ(a.labels, b.labels) << "deterministic";
+    seen.insert(a.labels);
+    const auto counts = voxel_counts(a);
+    // 4 to 6 foreground labels, all present, and some background.
+    EXPECT_GE(counts.size(), 5u);
+    EXPECT_LE(counts.size(), 7u);
+    EXPECT_LE(counts.rbegin()->first, phantom_max_label(PhantomType::Random));
+    EXPECT_GT(counts.count(0) ? counts.at(0) : 0, 0);
+    for (int32_t l = 1; l < int32_t(counts.size()); ++l)
+      EXPECT_GT(counts.count(l) ? counts.at(l) : 0, 500) << "label " << l;
+    // Blobs, not noise: few voxel faces separate two labels.
+    int64_t faces = 0, differ = 0;
+    for (int64_t k = 0; k < 48; ++k)
+      for (int64_t j = 0; j < 48; ++j)
+        for (int64_t i = 0; i + 1 < 48; ++i, ++faces)
+          differ += a.at(i, j, k) != a.at(i + 1, j, k);
+    EXPECT_LT(differ, faces / 10) << "white noise would differ at most faces";
+  }
+  EXPECT_EQ(seen.size(), 6u) << "each seed its own volume";
+  // The fine one: six labels and several times more interface.
+  PhantomParams f = params_of(PhantomType::RandomFine, { 48, 48, 48 });
+  const LabelVolume fine = make_phantom(f);
+  EXPECT_EQ(fine.labels, make_phantom(f).labels);
+  EXPECT_EQ(voxel_counts(fine).size(), 7u);
+  const LabelVolume coarse = make_phantom(params_of(PhantomType::Random, { 48, 48, 48 }));
+  EXPECT_GT(contacts(fine).size(), contacts(coarse).size());
+}
+
+TEST(Phantom, NewPhantomsParseWithTheirDefaultSize)
+{
+  const std::pair<const char*, PhantomType> names[] = { { "thin", PhantomType::Thin },
+    { "contacts", PhantomType::Contacts }, { "junctions", PhantomType::Junctions },
+    { "random", PhantomType::Random }, { "random_fine", PhantomType::RandomFine } };
+  for (const auto& n : names)
+  {
+    PhantomParams p;
+    std::string err;
+    ASSERT_TRUE(parse_phantom_spec(std::string("phantom:") + n.first, p, err)) << err;
+    EXPECT_EQ(p.type, n.second);
+    EXPECT_EQ(p.dims, (std::array<int64_t, 3>{ 48, 48, 48 }));
+    ASSERT_TRUE(parse_phantom_spec(std::string("phantom:") + n.first + ":20x24x28:0.5", p, err));
+    EXPECT_EQ(p.dims[2], 28);
+    EXPECT_DOUBLE_EQ(p.spacing[1], 0.5);
+    // Tiny volumes are made too, within the advertised labels, deterministically.
+    for (int64_t d : { 1, 2, 5 })
+    {
+      p.dims = { d, d + 1, d };
+      const LabelVolume v = make_phantom(p);
+      for (int32_t l : v.labels)
+        EXPECT_TRUE(l >= 0 && l <= phantom_max_label(p.type)) << n.first;
+      EXPECT_EQ(v.labels, make_phantom(p).labels);
+    }
+  }
+}

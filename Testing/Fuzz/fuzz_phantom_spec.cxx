@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     {
       const LabelVolume v = make_phantom(p);
       for (int32_t l : v.labels)
-        if (l < 0 || l > 5)
+        if (l < 0 || l > phantom_max_label(p.type))
           fuzz::broken("a phantom label out of range");
     }
     catch (const InvalidInputError&)

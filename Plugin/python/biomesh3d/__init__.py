@@ -117,14 +117,16 @@ def _run(proxy, stage, kind=None):
 
 def open_labels(spec):
     """A label-volume source: a file ParaView reads (.nrrd .nhdr .nii .mha .mhd .vti) or a
-    phantom spec 'phantom:NAME[:DIMS[:SPACING]]' (torso, spheres, liver, balls), as in the CLI."""
+    phantom spec 'phantom:NAME[:DIMS[:SPACING]]' (torso, spheres, liver, balls, thin, contacts,
+    junctions, random, random_fine), as in the CLI."""
     simple = _simple()
     load_plugin()
     if spec.startswith("phantom:"):
         parts = spec[len("phantom:"):].split(":")
-        types = {"spheres": 0, "torso": 1, "liver": 2, "balls": 3}
+        types = {"spheres": 0, "torso": 1, "liver": 2, "balls": 3, "thin": 4, "contacts": 5,
+                 "junctions": 6, "random": 7, "random_fine": 8}
         if not parts[0] or parts[0] not in types:
-            raise PipelineError("unknown phantom '%s' (torso, spheres, liver or balls)" % parts[0])
+            raise PipelineError("unknown phantom '%s' (%s)" % (parts[0], ", ".join(types)))
 
         def triple(s, what):
             v = [float(x) for x in s.split("x")]
@@ -133,7 +135,8 @@ def open_labels(spec):
             if len(v) != 3:
                 raise PipelineError("phantom %s '%s' is not N or NXxNYxNZ" % (what, s))
             return v
-        dims = triple(parts[1], "dimensions") if len(parts) > 1 else [64, 64, 64]
+        n0 = 48 if types[parts[0]] >= 4 else 64
+        dims = triple(parts[1], "dimensions") if len(parts) > 1 else [n0, n0, n0]
         spacing = triple(parts[2], "spacing") if len(parts) > 2 else [1, 1, 1]
         return simple.BioMeshPhantom(PhantomType=types[parts[0]], Dimensions=[int(d) for d in dims],
                                            Spacing=spacing)
