@@ -6,11 +6,13 @@
 //   biomesh3d phantom NAME -o OUT.nrrd [--dims NXxNYxNZ] [--spacing SXxSYxSZ]
 //
 // INPUT is a label volume file (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti .inr .inr.gz) or a phantom
-// spec (phantom:torso, phantom:spheres, phantom:liver, optionally :DIMS[:SPACING]).
+// spec (phantom:torso, phantom:spheres, phantom:liver, phantom:thin, ..., optionally
+// :DIMS[:SPACING]).
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
+#include <vtkIdList.h>
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkLogger.h>
@@ -47,8 +49,10 @@
 #include "label_volume.h"
 #include "memory_budget.h"
 #include "mesh_agreement.h"
+#include "phantom.h"
 #include "surface_topology.h"
 #include "tet_pipeline.h"
+#include "union_find.h"
 #include "vtkBioMeshConvert.h"
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshFair.h"
@@ -111,8 +115,8 @@ const char* kUsage =
   "  biomesh3d improve MESH.vtu -o OUT.vtu [--method "
   "full|shape|untangle|smart-laplacian|laplacian]\n"
   "                [--iterations N] [--fixed-surface] [--crease-angle DEG] [--report R.json]\n"
-  "  biomesh3d phantom torso|spheres|liver|balls -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ]\n"
-  "                [--spacing SXxSYxSZ] [--seed N]\n"
+  "  biomesh3d phantom torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine\n"
+  "                -o OUT.nrrd|.nii|.vti|.mha [--dims NXxNYxNZ] [--spacing SXxSYxSZ] [--seed N]\n"
   "common options: --threads N (SMP threads), --memory-limit MB (refuse stages that would need\n"
   "                more; default BIOMESH_MEMORY_LIMIT_MB or 90 % of RAM), --verbose (VTK log "
   "messages)\n"
@@ -275,6 +279,10 @@ struct Report
   std::map<int, std::array<double, 3>> materials;
   std::map<int, int64_t> materialVoxels; // per label: voxels of the (resampled) grid, when known
   double agreement = -1;                 // fraction of voxel centres in a tet of their label
+  // per input label (with --report): voxels, 6-connected components, thickness (see LabelStats)
+  std::map<int, std::array<int64_t, 3>> inputLabels;
+  std::map<int, int64_t> meshComponents; // per material: components by tet face adjacency
+  double componentSeconds = 0;           // time taken by the two above (not a pipeline stage)
 
   // CPU seconds of stage i: since the previous stage was recorded (the first: since start).
   double stage_cpu(size_t i) const { return stages[i].cpu_at - (i ? stages[i - 1].cpu_at : 0.0); }
@@ -326,13 +334,31 @@ struct Report
           .value(
             "voxels", (long long)(materialVoxels.count(m.first) ? materialVoxels.at(m.first) : -1))
           .value("relative_difference",
-            m.second[1] != 0 ? (m.second[0] - m.second[1]) / m.second[1] : 0.0)
-          .end_object();
+            m.second[1] != 0 ? (m.second[0] - m.second[1]) / m.second[1] : 0.0);
+        if (meshComponents.count(m.first))
+          j.value("components", (long long)meshComponents.at(m.first));
+        if (inputLabels.count(m.first))
+          j.value("voxel_components", (long long)inputLabels.at(m.first)[1])
+            .value("thickness_voxels", (long long)inputLabels.at(m.first)[2]);
+        j.end_object();
       }
       j.end_array();
     }
     if (agreement >= 0)
       j.value("label_agreement", agreement);
+    if (!inputLabels.empty())
+    {
+      j.value("components_seconds", componentSeconds);
+      j.begin_array("input_labels");
+      for (const auto& l : inputLabels)
+        j.begin_object()
+          .value("label", l.first)
+          .value("voxels", (long long)l.second[0])
+          .value("components", (long long)l.second[1])
+          .value("thickness_voxels", (long long)l.second[2])
+          .end_object();
+      j.end_array();
+    }
     if (qualityBefore)
     {
       j.begin_array("quality_before_improvement");
@@ -814,6 +840,142 @@ std::string output_of(const Args& a, const char* needExt)
   return a.get("-o");
 }
 
+// Per label of a label volume: voxels, 6-connected components and thickness: the largest,
+// over the label's voxels, of the shortest run of that label through the voxel along x, y or
+// z (1 for a one-voxel sheet or tube, 3 for a three-voxel one; a label whose thickness is at
+// most 3 is a thin structure everywhere). Components are unions of row runs (x) that overlap
+// a run of the same label in the previous row or slice.
+template <class View>
+std::map<int, std::array<int64_t, 3>> label_stats(const View& v)
+{
+  const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
+  struct Run
+  {
+    int64_t x0, x1;
+    int32_t label;
+  };
+  std::vector<Run> runs;
+  std::vector<int64_t> rowStart(size_t(ny * nz + 1), 0);
+  std::vector<uint16_t> minRun(size_t(v.voxel_count()));
+  for (int64_t r = 0; r < ny * nz; ++r)
+  {
+    rowStart[size_t(r)] = int64_t(runs.size());
+    const auto* row = v.labels + r * nx;
+    for (int64_t x = 0; x < nx;)
+    {
+      int64_t e = x + 1;
+      while (e < nx && row[e] == row[x])
+        ++e;
+      runs.push_back({ x, e, int32_t(row[x]) });
+      std::fill(minRun.begin() + r * nx + x, minRun.begin() + r * nx + e,
+        uint16_t(std::min<int64_t>(e - x, 65535)));
+      x = e;
+    }
+  }
+  rowStart[size_t(ny * nz)] = int64_t(runs.size());
+  biomesh::UnionFind uf(int64_t(runs.size()));
+  auto join = [&](int64_t ra, int64_t rb)
+  {
+    int64_t a = rowStart[size_t(ra)], b = rowStart[size_t(rb)];
+    const int64_t ae = rowStart[size_t(ra + 1)], be = rowStart[size_t(rb + 1)];
+    while (a < ae && b < be)
+    {
+      const Run &p = runs[size_t(a)], &q = runs[size_t(b)];
+      if (p.label == q.label && p.x0 < q.x1 && q.x0 < p.x1)
+        uf.unite(a, b);
+      if (p.x1 < q.x1)
+        ++a;
+      else
+        ++b;
+    }
+  };
+  for (int64_t k = 0; k < nz; ++k)
+    for (int64_t j = 0; j < ny; ++j)
+    {
+      const int64_t r = j + ny * k;
+      if (j > 0)
+        join(r, r - 1);
+      if (k > 0)
+        join(r, r - ny);
+    }
+  // Runs along y and z.
+  const int64_t strides[2] = { nx, nx * ny }, lengths[2] = { ny, nz };
+  for (int axis = 0; axis < 2; ++axis)
+  {
+    const int64_t st = strides[axis], len = lengths[axis];
+    for (int64_t base = 0; base < v.voxel_count(); ++base)
+    {
+      // base runs over the voxels with index 0 along this axis.
+      if ((base / st) % len != 0)
+        continue;
+      for (int64_t t = 0; t < len;)
+      {
+        int64_t e = t + 1;
+        while (e < len && v.labels[base + e * st] == v.labels[base + t * st])
+          ++e;
+        const uint16_t l = uint16_t(std::min<int64_t>(e - t, 65535));
+        for (int64_t u = t; u < e; ++u)
+          minRun[size_t(base + u * st)] = std::min(minRun[size_t(base + u * st)], l);
+        t = e;
+      }
+    }
+  }
+  std::map<int, std::array<int64_t, 3>> out;
+  for (int64_t i = 0; i < v.voxel_count(); ++i)
+  {
+    auto& s = out[int(v.labels[i])];
+    ++s[0];
+    s[2] = std::max<int64_t>(s[2], minRun[size_t(i)]);
+  }
+  for (int64_t r = 0; r < int64_t(runs.size()); ++r)
+    if (uf.find(r) == r)
+      ++out[runs[size_t(r)].label][1];
+  return out;
+}
+
+// Connected components of each material of a tet mesh (cell array Material): tets joined
+// through shared faces of tets of the same material.
+std::map<int, int64_t> mesh_components(vtkUnstructuredGrid* mesh)
+{
+  std::map<int, int64_t> out;
+  vtkDataArray* mat = mesh->GetCellData()->GetArray("Material");
+  if (!mat)
+    return out;
+  const vtkIdType n = mesh->GetNumberOfCells();
+  std::vector<std::array<vtkIdType, 4>> faces; // sorted face nodes, then the tet
+  faces.reserve(size_t(4 * n));
+  vtkNew<vtkIdList> ids;
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    mesh->GetCellPoints(c, ids);
+    if (mesh->GetCellType(c) != VTK_TETRA || ids->GetNumberOfIds() != 4)
+      continue;
+    for (int f = 0; f < 4; ++f)
+    {
+      std::array<vtkIdType, 4> t{};
+      for (int q = 0, w = 0; q < 4; ++q)
+        if (q != f)
+          t[size_t(w++)] = ids->GetId(q);
+      std::sort(t.begin(), t.begin() + 3);
+      t[3] = c;
+      faces.push_back(t);
+    }
+  }
+  std::sort(faces.begin(), faces.end());
+  biomesh::UnionFind uf(n);
+  for (size_t f = 1; f < faces.size(); ++f)
+  {
+    const auto &a = faces[f - 1], &b = faces[f];
+    if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2] &&
+        mat->GetTuple1(a[3]) == mat->GetTuple1(b[3]))
+      uf.unite(a[3], b[3]);
+  }
+  for (vtkIdType c = 0; c < n; ++c)
+    if (uf.find(c) == c)
+      ++out[int(mat->GetTuple1(c))];
+  return out;
+}
+
 int cmd_tet(const Args& a)
 {
   if (a.positional.size() != 1)
@@ -832,6 +994,17 @@ int cmd_tet(const Args& a)
   std::printf("biomesh3d tet %s -> %s (%s, %d threads)\n", rep.input.c_str(), rep.output.c_str(),
     vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads());
   vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
+  if (a.has("--report"))
+  {
+    // The input's components and thickness per label, for the report's fidelity columns.
+    const auto t0 = Clock::now();
+    vtkDataArray* labels = image->GetPointData()->GetScalars();
+    if (!labels && image->GetPointData()->GetNumberOfArrays() > 0)
+      labels = image->GetPointData()->GetArray(0);
+    if (labels)
+      with_labels(image, labels, [&](const auto& v) { rep.inputLabels = label_stats(v); });
+    rep.componentSeconds += seconds_since(t0);
+  }
 
   // The one recipe (biomesh::mesh_labels), run by the filter the ParaView GUI runs.
   vtkNew<vtkBioMeshLabelsToTets> tets;
@@ -876,6 +1049,12 @@ int cmd_tet(const Args& a)
   rep.quality = vtkTable::SafeDownCast(tets->GetOutputDataObject(1));
   rep.histogram = vtkTable::SafeDownCast(tets->GetOutputDataObject(2));
   vtkUnstructuredGrid* finalMesh = tets->GetOutput();
+  if (a.has("--report"))
+  {
+    const auto t0 = Clock::now();
+    rep.meshComponents = mesh_components(finalMesh);
+    rep.componentSeconds += seconds_since(t0);
+  }
   write_output(finalMesh, rep.output, rep, &a);
 
   std::printf("\nmaterials (volume in input units cubed)\n  %-8s %10s %14s %14s %10s\n", "label",
@@ -1264,11 +1443,18 @@ int cmd_hex(const Args& a)
 int cmd_phantom(const Args& a)
 {
   if (a.positional.size() != 1)
-    fail(std::string("phantom takes one NAME (torso, spheres, liver)"), 2);
+    fail(std::string("phantom takes one NAME (torso, spheres, liver, balls, thin, contacts, "
+                     "junctions, random, random_fine)"),
+      2);
   const std::string out = output_of(a, ".nrrd");
-  std::string spec =
-    "phantom:" + a.positional[0] + ":" + a.get("--dims", "64") + ":" + a.get("--spacing", "1");
+  // The phantom's own default size unless --dims is given.
   std::string error;
+  biomesh::PhantomParams defaults;
+  if (!biomesh::parse_phantom_spec("phantom:" + a.positional[0], defaults, error))
+    fail(error);
+  const std::string dims0 = std::to_string(defaults.dims[0]);
+  std::string spec =
+    "phantom:" + a.positional[0] + ":" + a.get("--dims", dims0) + ":" + a.get("--spacing", "1");
   vtkSmartPointer<vtkImageData> image;
   if (a.has("--seed"))
   {
@@ -1279,10 +1465,7 @@ int cmd_phantom(const Args& a)
       fail(error);
     int dims[3];
     image->GetDimensions(dims);
-    src->SetPhantomType(a.positional[0] == "spheres" ? 0
-                        : a.positional[0] == "torso" ? 1
-                        : a.positional[0] == "liver" ? 2
-                                                     : 3);
+    src->SetPhantomType(int(defaults.type));
     src->SetDimensions(dims);
     src->SetSpacing(image->GetSpacing());
     src->SetSeed(to_int(a.get("--seed"), "--seed"));

@@ -84,6 +84,16 @@ def test_tet_phantom_with_report():
         assert abs(mm["relative_difference"]) < 0.05, mm
     assert r["label_agreement"] > 0.97, r["label_agreement"]
     assert len(r["scaled_jacobian_histogram"]["All"]) == 20
+    # Components and thickness per label: the lungs are one label in two components, in the
+    # labels and in the mesh; the torso's organs are all thicker than 3 voxels at 40^3.
+    ins = {x["label"]: x for x in r["input_labels"]}
+    assert sorted(ins) == [0, 1, 2, 3, 4, 5], ins
+    assert sum(x["voxels"] for x in ins.values()) == 40 ** 3
+    assert ins[2]["components"] == 2 and ins[3]["components"] == 1, ins
+    for mm in r["materials"]:
+        assert mm["voxel_components"] == ins[mm["label"]]["components"], mm
+        assert mm["thickness_voxels"] > 3, mm
+    assert {mm["label"]: mm["components"] for mm in r["materials"]}[2] == 2, r["materials"]
     # The interior lattice seeds the inside by default; --no-lattice leaves it to TetGen.
     assert stages["tetrahedralize"]["lattice_points"] > 0, stages["tetrahedralize"]
     run("tet", "phantom:torso:40", "-o", path("nolattice.vtu"), "--no-lattice", "--no-improve",
@@ -234,6 +244,19 @@ def test_phantom_command_writes_readable_volumes():
     assert len(set(stair)) == 1, "every format gives the same stair-step surface: %s" % stair
     assert default[0] == default[1], "NRRD and VTI give the same surface: %s" % default
     assert max(default) - min(default) <= 0.01 * default[0], "all formats within 1 %%: %s" % default
+    # The seeded phantoms: --seed changes the random volume, the same seed gives the same file; the
+    # synthetic phantoms default to 48^3. Thickness is in voxels: the thin phantom's 1-voxel tube
+    # (label 5) and 3-voxel sheet (label 4) as the report measures them.
+    for seed, name in (("1", "a"), ("1", "b"), ("2", "c")):
+        run("phantom", "random", "--seed", seed, "--dims", "24", "-o", path("random_%s.nrrd" % name))
+    data = [open(path("random_%s.nrrd" % n), "rb").read() for n in "abc"]
+    assert data[0] == data[1] and data[0] != data[2]
+    p, _ = run("phantom", "thin", "-o", path("thin.nrrd"))
+    assert "48 x 48 x 48" in p.stdout, p.stdout
+    run("tet", path("thin.nrrd"), "-o", path("thin.vtu"), "--no-fair", "--no-decimate", "--no-improve",
+        "--report", path("thin.json"))
+    thick = {x["label"]: x["thickness_voxels"] for x in json.load(open(path("thin.json")))["input_labels"]}
+    assert thick[5] == 1 and thick[6] == 2 and thick[4] == 3 and thick[1] > 3, thick
 
 
 def test_bad_inputs():
