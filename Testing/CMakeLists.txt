@@ -119,6 +119,17 @@ add_test(NAME real.liver_default_tet
     "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/real")
 set_tests_properties(real.liver_default_tet PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
+# The synthetic corpus of issue 23 (Filters/Core/phantom.h: thin sheets and tubes, diagonal
+# contacts, junctions, random blobs; 48^3) through `biomesh3d tet` with the defaults. Asserted:
+# a mesh for each, none inverted, voxel agreement >= 0.99, volumes of materials of 1000+ voxels
+# within 1 %, every component of every material kept. Printed per row, not asserted (they miss
+# today): min dihedral >= 15 degrees, scaled Jacobian >= 0.2, thin materials within 3 %.
+add_test(NAME corpus.synthetic_default_tet
+  COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
+    --synthetic-only --assert mesh,inverted,agreement,volume,components --cli "$<TARGET_FILE:biomesh3d>"
+    --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_synthetic")
+set_tests_properties(corpus.synthetic_default_tet PROPERTIES TIMEOUT 600)
+
 # The plain VTK program runs its pipeline and reads its output back.
 add_test(NAME example.vtk_pipeline
   COMMAND biomesh3d_vtk_example "${CMAKE_CURRENT_BINARY_DIR}/example_torso.vtu" 32)
