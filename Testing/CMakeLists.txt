@@ -123,11 +123,12 @@ set_tests_properties(real.liver_default_tet PROPERTIES TIMEOUT 600 SKIP_RETURN_C
 # contacts, junctions, random blobs; 48^3) through `biomesh3d tet` with the defaults. Asserted:
 # a mesh for each, none inverted, voxel agreement >= 0.99, volumes of materials of 1000+ voxels
 # within 1 %, every component of every material kept. Printed per row, not asserted (they miss
-# today): min dihedral >= 15 degrees, scaled Jacobian >= 0.2, thin materials within 3 %.
+# today): min dihedral >= 15 degrees, scaled Jacobian >= 0.2, thin materials within 3 %, and
+# where the three worst tets of each input sit.
 add_test(NAME corpus.synthetic_default_tet
   COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
     --synthetic-only --assert mesh,inverted,agreement,volume,components --cli "$<TARGET_FILE:biomesh3d>"
-    --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_synthetic")
+    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_synthetic")
 set_tests_properties(corpus.synthetic_default_tet PROPERTIES TIMEOUT 600)
 
 # The plain VTK program runs its pipeline and reads its output back.

@@ -21,8 +21,10 @@ is 1 when a row misses one of the floors named by --assert (default: all of them
 
     python3 Testing/Benchmarks/bench_corpus.py [--cli build/bin/biomesh3d] [--quick]
         [--sizes 64,72,...] [--only torso,thin,...] [--synthetic-dims 48,96] [--assert all|F,F,...]
-        [--out DIR]
+        [--worst N] [--out DIR]
 
+--worst N prints, for each row that misses an angle floor, its N worst tets (worst_tets.py
+under pvpython: scaled Jacobian, dihedral, centroid, material, the materials around).
 --quick runs the two smallest inputs only (ctest keeps the script working with it, without
 asserting the floors). --synthetic-only runs the synthetic phantoms only (the ctest
 corpus.synthetic_default_tet, with --assert mesh,inverted,agreement,volume,components: what
@@ -85,15 +87,18 @@ def run(cli, name, spec, workdir):
     sj = quality(r, "ScaledJacobian")
     inputs = {x["label"]: x for x in r.get("input_labels", [])}
     worst, thin = 0.0, 0.0
+    worst_label = thin_label = None
     comps = []  # (label, voxel components, mesh components) where they differ
     meshed = set()
     for m in r["materials"]:
         meshed.add(m["label"])
         err = abs(m["relative_difference"])
         if m.get("thickness_voxels", THIN_VOXELS + 1) <= THIN_VOXELS:
-            thin = max(thin, err)
+            if err >= thin:
+                thin, thin_label = err, (m["label"], m["relative_difference"])
         elif m.get("voxels", -1) >= 1000:  # the 1 % floor is for materials of 1000+ voxels
-            worst = max(worst, err)
+            if err >= worst:
+                worst, worst_label = err, (m["label"], m["relative_difference"])
         if m.get("voxel_components") != m.get("components"):
             comps.append((m["label"], m.get("voxel_components"), m.get("components")))
     for label, x in inputs.items():  # labels that left no tet at all (the background aside)
@@ -104,7 +109,7 @@ def run(cli, name, spec, workdir):
             "agreement": r.get("label_agreement", float("nan")), "volume": worst, "thin": thin,
             "thin_labels": sorted(m["label"] for m in r["materials"]
                                   if m.get("thickness_voxels", THIN_VOXELS + 1) <= THIN_VOXELS),
-            "components": comps, "wall": wall}
+            "worst_label": worst_label, "thin_label": thin_label, "components": comps, "wall": wall}
 
 
 def inverted(r):
@@ -135,6 +140,9 @@ def main():
     ap.add_argument("--only", default=None, help="comma-separated row name prefixes to keep")
     ap.add_argument("--assert", dest="checks", default="all",
                     help="floors that decide the exit status: all or a list of " + ",".join(ALL_CHECKS))
+    ap.add_argument("--worst", type=int, default=0,
+                    help="print where the N worst tets of each row missing an angle floor sit (pvpython)")
+    ap.add_argument("--pvpython", default="pvpython")
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     checks = ALL_CHECKS if a.checks == "all" else a.checks.split(",")
@@ -187,10 +195,23 @@ def main():
         if r["components"]:
             notes.append("%s: components (label: labels -> mesh) %s" % (r["name"], ", ".join(
                 "%d: %s -> %s" % c for c in r["components"])))
+        if r["worst_label"] and r["volume"] > FLOORS["volume"]:
+            notes.append("%s: worst volume error: material %d %+.2f %%" % (
+                r["name"], r["worst_label"][0], 100 * r["worst_label"][1]))
         if r["thin_labels"]:
-            notes.append("%s: thin materials (<= %d voxels) %s" % (r["name"], THIN_VOXELS, r["thin_labels"]))
+            notes.append("%s: thin materials (<= %d voxels) %s, worst %d %+.2f %%" % (
+                r["name"], THIN_VOXELS, r["thin_labels"], r["thin_label"][0], 100 * r["thin_label"][1]))
     for n in notes:
         print("  " + n)
+    if a.worst:
+        script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "worst_tets.py")
+        for r in rows:
+            if "failed" in r or not {"dihedral", "SJ"} & set(misses(r)):
+                continue
+            p = subprocess.run([a.pvpython, script, os.path.join(work, r["name"] + ".vtu"), str(a.worst)],
+                               capture_output=True, text=True)
+            print("\n%s: the %d worst tets (coordinates in the input's units)\n%s" % (
+                r["name"], a.worst, p.stdout.rstrip() or p.stderr.strip()))
     print("\n%d of %d inputs miss a floor (min dihedral %.0f deg, SJ %.1f, none inverted, agreement %.2f, "
           "volumes %.0f %%, thin %.0f %%, every component)" % (
               missed, len(rows), FLOORS["dihedral"], FLOORS["sj"], FLOORS["agreement"], 100 * FLOORS["volume"],
