@@ -282,7 +282,7 @@ struct Report
   // per input label (with --report): voxels, 6-connected components, thickness (see LabelStats)
   std::map<int, std::array<int64_t, 3>> inputLabels;
   std::map<int, int64_t> meshComponents; // per material: components by tet face adjacency
-  double componentSeconds = 0;           // time taken by the two above (not a pipeline stage)
+  double componentSeconds[2] = { 0, 0 }; // time taken by the two above (not pipeline stages)
 
   // CPU seconds of stage i: since the previous stage was recorded (the first: since start).
   double stage_cpu(size_t i) const { return stages[i].cpu_at - (i ? stages[i - 1].cpu_at : 0.0); }
@@ -348,7 +348,8 @@ struct Report
       j.value("label_agreement", agreement);
     if (!inputLabels.empty())
     {
-      j.value("components_seconds", componentSeconds);
+      j.value("input_components_seconds", componentSeconds[0]);
+      j.value("mesh_components_seconds", componentSeconds[1]);
       j.begin_array("input_labels");
       for (const auto& l : inputLabels)
         j.begin_object()
@@ -843,12 +844,12 @@ std::string output_of(const Args& a, const char* needExt)
 // Per label of a label volume: voxels, 6-connected components and thickness: the largest,
 // over the label's voxels, of the shortest run of that label through the voxel along x, y or
 // z (1 for a one-voxel sheet or tube, 3 for a three-voxel one; a label whose thickness is at
-// most 3 is a thin structure everywhere). Components are unions of row runs (x) that overlap
-// a run of the same label in the previous row or slice.
+// most 3 is a thin structure everywhere; runs are counted up to 255). Components are unions of
+// row runs (x) that overlap a run of the same label in the previous row or slice.
 template <class View>
 std::map<int, std::array<int64_t, 3>> label_stats(const View& v)
 {
-  const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2];
+  const int64_t nx = v.dims[0], ny = v.dims[1], nz = v.dims[2], n = v.voxel_count();
   struct Run
   {
     int64_t x0, x1;
@@ -856,7 +857,7 @@ std::map<int, std::array<int64_t, 3>> label_stats(const View& v)
   };
   std::vector<Run> runs;
   std::vector<int64_t> rowStart(size_t(ny * nz + 1), 0);
-  std::vector<uint16_t> minRun(size_t(v.voxel_count()));
+  std::vector<uint8_t> minRun(static_cast<size_t>(n)), run(static_cast<size_t>(n));
   for (int64_t r = 0; r < ny * nz; ++r)
   {
     rowStart[size_t(r)] = int64_t(runs.size());
@@ -868,7 +869,7 @@ std::map<int, std::array<int64_t, 3>> label_stats(const View& v)
         ++e;
       runs.push_back({ x, e, int32_t(row[x]) });
       std::fill(minRun.begin() + r * nx + x, minRun.begin() + r * nx + e,
-        uint16_t(std::min<int64_t>(e - x, 65535)));
+        uint8_t(std::min<int64_t>(e - x, 255)));
       x = e;
     }
   }
@@ -898,38 +899,54 @@ std::map<int, std::array<int64_t, 3>> label_stats(const View& v)
       if (k > 0)
         join(r, r - ny);
     }
-  // Runs along y and z.
-  const int64_t strides[2] = { nx, nx * ny }, lengths[2] = { ny, nz };
-  for (int axis = 0; axis < 2; ++axis)
+  // Runs along y and z, row by row in memory order: counts up the axis, then the run's
+  // length (its last voxel's count) carried back down.
+  const auto* L = v.labels;
+  for (int axis = 1; axis < 3; ++axis)
   {
-    const int64_t st = strides[axis], len = lengths[axis];
-    for (int64_t base = 0; base < v.voxel_count(); ++base)
+    const int64_t st = axis == 1 ? nx : nx * ny;
+    // Row r = j + ny k starts at r nx; it has a predecessor along the axis when j > 0 (y) or
+    // k > 0 (z).
+    auto hasPrev = [&](int64_t r) { return axis == 1 ? r % ny > 0 : r >= ny; };
+    auto hasNext = [&](int64_t r) { return axis == 1 ? r % ny < ny - 1 : r < ny * (nz - 1); };
+    for (int64_t r = 0; r < ny * nz; ++r)
     {
-      // base runs over the voxels with index 0 along this axis.
-      if ((base / st) % len != 0)
-        continue;
-      for (int64_t t = 0; t < len;)
-      {
-        int64_t e = t + 1;
-        while (e < len && v.labels[base + e * st] == v.labels[base + t * st])
-          ++e;
-        const uint16_t l = uint16_t(std::min<int64_t>(e - t, 65535));
-        for (int64_t u = t; u < e; ++u)
-          minRun[size_t(base + u * st)] = std::min(minRun[size_t(base + u * st)], l);
-        t = e;
-      }
+      const int64_t o = r * nx;
+      if (!hasPrev(r))
+        std::fill(run.begin() + o, run.begin() + o + nx, uint8_t(1));
+      else
+        for (int64_t i = o; i < o + nx; ++i)
+          run[size_t(i)] = L[i] == L[i - st] ? uint8_t(std::min(run[size_t(i - st)] + 1, 255)) : 1;
+    }
+    for (int64_t r = ny * nz - 1; r >= 0; --r)
+    {
+      const int64_t o = r * nx;
+      if (hasNext(r))
+        for (int64_t i = o; i < o + nx; ++i)
+          if (L[i] == L[i + st])
+            run[size_t(i)] = run[size_t(i + st)];
+      for (int64_t i = o; i < o + nx; ++i)
+        minRun[size_t(i)] = std::min(minRun[size_t(i)], run[size_t(i)]);
     }
   }
   std::map<int, std::array<int64_t, 3>> out;
-  for (int64_t i = 0; i < v.voxel_count(); ++i)
-  {
-    auto& s = out[int(v.labels[i])];
-    ++s[0];
-    s[2] = std::max<int64_t>(s[2], minRun[size_t(i)]);
-  }
-  for (int64_t r = 0; r < int64_t(runs.size()); ++r)
-    if (uf.find(r) == r)
-      ++out[runs[size_t(r)].label][1];
+  std::array<int64_t, 3>* last = nullptr;
+  int lastLabel = 0;
+  for (int64_t r = 0; r < ny * nz; ++r)
+    for (int64_t q = rowStart[size_t(r)]; q < rowStart[size_t(r + 1)]; ++q)
+    {
+      const Run& u = runs[size_t(q)];
+      if (!last || u.label != lastLabel)
+      {
+        last = &out[u.label];
+        lastLabel = u.label;
+      }
+      (*last)[0] += u.x1 - u.x0;
+      const auto* m = minRun.data() + r * nx;
+      (*last)[2] = std::max<int64_t>((*last)[2], *std::max_element(m + u.x0, m + u.x1));
+      if (uf.find(q) == q)
+        ++(*last)[1];
+    }
   return out;
 }
 
@@ -938,41 +955,66 @@ std::map<int, std::array<int64_t, 3>> label_stats(const View& v)
 std::map<int, int64_t> mesh_components(vtkUnstructuredGrid* mesh)
 {
   std::map<int, int64_t> out;
-  vtkDataArray* mat = mesh->GetCellData()->GetArray("Material");
-  if (!mat)
+  vtkDataArray* matArray = mesh->GetCellData()->GetArray("Material");
+  if (!matArray)
     return out;
   const vtkIdType n = mesh->GetNumberOfCells();
-  std::vector<std::array<vtkIdType, 4>> faces; // sorted face nodes, then the tet
-  faces.reserve(size_t(4 * n));
-  vtkNew<vtkIdList> ids;
+  std::vector<int> mat(static_cast<size_t>(n));
+  for (vtkIdType c = 0; c < n; ++c)
+    mat[size_t(c)] = int(matArray->GetTuple1(c));
+  // Faces as (sorted node ids packed in 63 bits, tet) when the ids fit in 21 bits each, else
+  // (three ids, tet); equal keys are the two sides of one face.
+  const bool packed = mesh->GetNumberOfPoints() < (vtkIdType(1) << 21);
+  std::vector<std::pair<uint64_t, vtkIdType>> keys;
+  std::vector<std::array<vtkIdType, 4>> faces;
+  if (packed)
+    keys.reserve(size_t(4 * n));
+  else
+    faces.reserve(size_t(4 * n));
   for (vtkIdType c = 0; c < n; ++c)
   {
-    mesh->GetCellPoints(c, ids);
-    if (mesh->GetCellType(c) != VTK_TETRA || ids->GetNumberOfIds() != 4)
+    vtkIdType npts = 0;
+    const vtkIdType* pts = nullptr;
+    mesh->GetCellPoints(c, npts, pts);
+    if (mesh->GetCellType(c) != VTK_TETRA || npts != 4)
       continue;
     for (int f = 0; f < 4; ++f)
     {
       std::array<vtkIdType, 4> t{};
       for (int q = 0, w = 0; q < 4; ++q)
         if (q != f)
-          t[size_t(w++)] = ids->GetId(q);
+          t[size_t(w++)] = pts[q];
       std::sort(t.begin(), t.begin() + 3);
       t[3] = c;
-      faces.push_back(t);
+      if (packed)
+        keys.emplace_back((uint64_t(t[0]) << 42) | (uint64_t(t[1]) << 21) | uint64_t(t[2]), c);
+      else
+        faces.push_back(t);
     }
   }
-  std::sort(faces.begin(), faces.end());
   biomesh::UnionFind uf(n);
-  for (size_t f = 1; f < faces.size(); ++f)
+  auto join = [&](vtkIdType a, vtkIdType b)
   {
-    const auto &a = faces[f - 1], &b = faces[f];
-    if (a[0] == b[0] && a[1] == b[1] && a[2] == b[2] &&
-        mat->GetTuple1(a[3]) == mat->GetTuple1(b[3]))
-      uf.unite(a[3], b[3]);
+    if (mat[size_t(a)] == mat[size_t(b)])
+      uf.unite(a, b);
+  };
+  if (packed)
+  {
+    std::sort(keys.begin(), keys.end());
+    for (size_t f = 1; f < keys.size(); ++f)
+      if (keys[f - 1].first == keys[f].first)
+        join(keys[f - 1].second, keys[f].second);
+  }
+  else
+  {
+    std::sort(faces.begin(), faces.end());
+    for (size_t f = 1; f < faces.size(); ++f)
+      if (std::equal(faces[f - 1].begin(), faces[f - 1].begin() + 3, faces[f].begin()))
+        join(faces[f - 1][3], faces[f][3]);
   }
   for (vtkIdType c = 0; c < n; ++c)
     if (uf.find(c) == c)
-      ++out[int(mat->GetTuple1(c))];
+      ++out[mat[size_t(c)]];
   return out;
 }
 
@@ -1003,7 +1045,7 @@ int cmd_tet(const Args& a)
       labels = image->GetPointData()->GetArray(0);
     if (labels)
       with_labels(image, labels, [&](const auto& v) { rep.inputLabels = label_stats(v); });
-    rep.componentSeconds += seconds_since(t0);
+    rep.componentSeconds[0] = seconds_since(t0);
   }
 
   // The one recipe (biomesh::mesh_labels), run by the filter the ParaView GUI runs.
@@ -1053,7 +1095,7 @@ int cmd_tet(const Args& a)
   {
     const auto t0 = Clock::now();
     rep.meshComponents = mesh_components(finalMesh);
-    rep.componentSeconds += seconds_since(t0);
+    rep.componentSeconds[1] = seconds_since(t0);
   }
   write_output(finalMesh, rep.output, rep, &a);
 
