@@ -188,9 +188,10 @@ def main():
         if "failed" in r:
             print("%-26s FAILED: %s" % (r["name"], r["failed"]))
             continue
-        print("%-26s %9d %8.2f %7.4f %7.3f %5d %9.3f%% %7.3f%% %7.3f%% %6s %7.1f  %s" % (
+        print("%-26s %9d %8.2f %7.4f %7.3f %5d %9.3f%% %7.3f%% %8s %6s %7.1f  %s" % (
             r["name"], r["tets"], r["dihedral"], r["sj"], r["sj_avg"], r["inverted"], 100 * r["agreement"],
-            100 * r["volume"], 100 * r["thin"], "ok" if not r["components"] else "%d diff" % len(r["components"]),
+            100 * r["volume"], "%.3f%%" % (100 * r["thin"]) if r["thin_labels"] else "-",
+            "ok" if not r["components"] else "%d diff" % len(r["components"]),
             r["wall"], "ok" if not miss else "misses " + ", ".join(miss)))
         if r["components"]:
             notes.append("%s: components (label: labels -> mesh) %s" % (r["name"], ", ".join(
