@@ -52,11 +52,6 @@ struct FairParams
   /// shortened below this fraction of their input length. Two junction curves one voxel apart
   /// otherwise slide together into needles (the real liver: 3e-4 voxel). Default 0.25.
   double min_chord = 0.25;
-  /// After smoothing, give every material back its volume: each material pair's sheet moves
-  /// by one common offset along its normals (the minimum-norm offsets that balance all the
-  /// materials' volumes at once). Taubin's filter is not volume-preserving: it inflated the
-  /// 64^3 torso's 1080-voxel spine by 3.5 %. Default true.
-  bool preserve_volumes = true;
 };
 
 /// What fair() did.
@@ -73,8 +68,6 @@ struct FairReport
   /// fairing would have shrunk to less than half their volume: kept as they were.
   int64_t kept_bubbles = 0;
   double mu = 0;
-  /// The largest sheet offset preserve_volumes applied (surface units).
-  double volume_offset = 0;
 };
 
 /// mu for a given lambda and pass band.

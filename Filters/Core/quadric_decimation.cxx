@@ -366,7 +366,6 @@ public:
       maxFlipVolume = 2e-2;
     }
     int64_t remaining = 0;
-    cleaningUp = true;
     for (int round = 0; round < rounds; ++round)
     {
       remaining = 0;
@@ -413,7 +412,6 @@ public:
     }
     maxFlipAngle = savedAngle;
     maxFlipVolume = savedVolume;
-    cleaningUp = false;
     return remaining;
   }
 
@@ -975,11 +973,6 @@ private:
   double maxFlipAngle = 10.0, maxFlipVolume = 2e-3, sinMinAngle = 0;
   double maxEdge2 = 0;        // squared longest edge a collapse may create (0: none)
   std::vector<double> limit2; // per vertex: squared longest edge of the thickness sizing
-  // remove_small_angles() is running: its collapses of a thin triangle's shortest edge do not
-  // answer to the thickness sizing (next to a junction curve whose sheets meet at a sharp
-  // wedge, the facing sheet is near and the sizing refused the very collapses that mend
-  // needles there).
-  bool cleaningUp = false;
   std::vector<int64_t> scratchFuv, scratchChanged, scratchOpp, scratchNu, scratchNv, scratchCommon,
     scratchRing, scratchAgain;
   mutable std::vector<int64_t> scratchAround; // optimum() (const)
@@ -1399,7 +1392,7 @@ private:
         ++R.rejected_angle;
         return false;
       }
-      if (!limit2.empty() && !cleaningUp)
+      if (!limit2.empty())
       {
         // The thickness sizing: no edge at the merged vertex may grow beyond the smaller
         // limit of its two ends.
