@@ -22,6 +22,7 @@
 #include <vtkSMPTools.h>
 #include <vtkSmartPointer.h>
 #include <vtkTable.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkVariant.h>
 
@@ -122,6 +123,8 @@ const char* kUsage =
   "messages)\n"
   "INPUT: a label volume (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti .inr .inr.gz) or "
   "phantom:NAME[:DIMS[:SPACING]]\n"
+  "  --threshold T (tet, surface, hex LABELS): voxels >= T become label 1, the rest 0 (for\n"
+  "  intensity images such as CT, of any voxel type)\n"
   "  e.g. phantom:torso, phantom:torso:96, phantom:liver:438x353x165:0.8x0.8x1.5\n";
 
 struct Failure
@@ -467,7 +470,52 @@ bool with_labels(vtkImageData* image, vtkDataArray* a, F&& f)
   return biomesh::vtkconv::with_label_view(image, a, false, std::forward<F>(f), error);
 }
 
-vtkSmartPointer<vtkImageData> read_input(const std::string& spec, Report& rep)
+// --threshold T: the value a voxel needs to be label 1 (the rest become 0); checked here.
+std::optional<double> threshold_of(const Args& a)
+{
+  if (!a.has("--threshold"))
+    return std::nullopt;
+  return to_double(a.get("--threshold"), "--threshold");
+}
+
+// Replaces the voxel values of `a` (one component, any numeric type) by uint8 labels:
+// 1 where value >= t, else 0 (NaN: 0). Fails when one of the two labels would be empty.
+vtkDataArray* apply_threshold(
+  vtkImageData* image, vtkDataArray* a, double t, const std::string& spec)
+{
+  if (a->GetNumberOfComponents() != 1)
+    fail("--threshold needs one value per voxel; '" + spec + "' has " +
+         std::to_string(a->GetNumberOfComponents()));
+  const vtkIdType n = a->GetNumberOfTuples();
+  vtkNew<vtkUnsignedCharArray> out;
+  out->SetName(a->GetName() ? a->GetName() : "labels");
+  out->SetNumberOfTuples(n);
+  vtkIdType above = 0;
+  unsigned char* o = out->GetPointer(0);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    const bool in = a->GetComponent(i, 0) >= t;
+    o[i] = in ? 1 : 0;
+    above += in ? 1 : 0;
+  }
+  if (above == 0 || above == n)
+  {
+    double range[2];
+    a->GetRange(range);
+    std::ostringstream s;
+    s << "--threshold " << t << " puts " << (above == 0 ? "no" : "every") << " voxel of '" << spec
+      << "' at or above it (values " << range[0] << " to " << range[1]
+      << "): there is nothing to mesh";
+    fail(s.str());
+  }
+  image->GetPointData()->SetScalars(out);
+  std::printf("threshold %g: %lld of %lld voxels become label 1, the rest 0\n", t, (long long)above,
+    (long long)n);
+  return image->GetPointData()->GetScalars();
+}
+
+vtkSmartPointer<vtkImageData> read_input(
+  const std::string& spec, Report& rep, std::optional<double> threshold = std::nullopt)
 {
   const auto t0 = Clock::now();
   std::string error;
@@ -479,12 +527,15 @@ vtkSmartPointer<vtkImageData> read_input(const std::string& spec, Report& rep)
     a = image->GetPointData()->GetArray(0);
   if (!a)
     fail("'" + spec + "' holds no voxel values");
+  if (threshold)
+    a = apply_threshold(image, a, *threshold, spec);
   const int dt = a->GetDataType();
   if (dt == VTK_FLOAT || dt == VTK_DOUBLE)
   {
     // Accepted only when every value is whole (checked by the filter); say so up front.
     std::fprintf(stderr,
-      "biomesh3d: note: '%s' has floating-point voxels; they must be whole numbers\n",
+      "biomesh3d: note: '%s' has floating-point voxels; they must be whole numbers (or give "
+      "--threshold T)\n",
       spec.c_str());
   }
   // The range of integer labels by a plain scan (vtkDataArray::GetRange took 0.37 s on two
@@ -1035,7 +1086,7 @@ int cmd_tet(const Args& a)
   const biomesh::TetPipelineParams params = pipeline_params(a);
   std::printf("biomesh3d tet %s -> %s (%s, %d threads)\n", rep.input.c_str(), rep.output.c_str(),
     vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads());
-  vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
+  vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep, threshold_of(a));
   if (a.has("--report"))
   {
     // The input's components and thickness per label, for the report's fidelity columns.
@@ -1134,7 +1185,7 @@ int cmd_surface(const Args& a)
     fail("surface writes .vtp or .vtk, not '" + ext + "'", 2);
   biomesh::TetPipelineParams params = pipeline_params(a);
   std::printf("biomesh3d surface %s -> %s\n", rep.input.c_str(), rep.output.c_str());
-  vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
+  vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep, threshold_of(a));
   biomesh::vtkconv::image_direction(image, params.direction);
   biomesh::SurfaceMesh surface;
   biomesh::TetPipelineReport r;
@@ -1358,11 +1409,13 @@ int cmd_hex(const Args& a)
       vtkBioMeshMeshWriter::FormatForFileName(rep.output) == vtkBioMeshMeshWriter::AUTO)
     fail(
       "hex writes .vtu, .vtk, .msh, .inp, .mesh, .exo, .stl, .off or .vtp, not '" + ext + "'", 2);
+  if (a.positional.empty() && a.has("--threshold"))
+    fail("--threshold applies to a LABELS volume; hex --surface alone reads none", 2);
   vtkSmartPointer<vtkUnstructuredGrid> mesh;
   if (!a.positional.empty())
   {
     rep.input = a.positional[0];
-    vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep);
+    vtkSmartPointer<vtkImageData> image = read_input(rep.input, rep, threshold_of(a));
     const auto t0 = Clock::now();
     vtkNew<vtkBioMeshHexFromLabels> hx;
     hx->SetInputData(image);
@@ -1579,8 +1632,9 @@ int main(int argc, char** argv)
   if (cmd == "tet" || cmd == "surface")
   {
     for (const char* k : { "--resample", "--background", "--keep", "--fair-iterations",
-           "--decimate", "--decimate-min-angle", "--decimate-finish-angle", "--decimate-max-edge",
-           "--decimate-thickness", "--extract", "--nets-iterations", "--min-wedge" })
+           "--threshold", "--decimate", "--decimate-min-angle", "--decimate-finish-angle",
+           "--decimate-max-edge", "--decimate-thickness", "--extract", "--nets-iterations",
+           "--min-wedge" })
       known[k] = true;
     known["--remesh"] = true;
     known["--remesh-adaptivity"] = true;
@@ -1628,7 +1682,7 @@ int main(int argc, char** argv)
   if (cmd == "hex")
   {
     for (const char* k : { "--resample", "--background", "--keep", "--surface", "--cell-size",
-           "--intersected", "--bins", "--method", "--iterations", "--msh-version",
+           "--threshold", "--intersected", "--bins", "--method", "--iterations", "--msh-version",
            "--split-interface", "--offset", "--rings" })
       known[k] = true;
     for (const char* k : { "--improve", "--no-improve", "--fixed-surface", "--per-interface" })

@@ -276,6 +276,22 @@ def test_bad_inputs():
     write_nrrd(flt, (12, 12, 12), [0.5 * (i % 3) for i in range(12 ** 3)], "float", "f")
     p, _ = run("tet", flt, "-o", path("x.vtu"), expect=1)
     one_line_error(p, "non-integer")
+    # --threshold makes labels of an intensity image: values >= T are 1, the rest 0 (the float
+    # volume holds 0, 0.5 and 1.0 in turn: a third of it is >= 0.75, two thirds >= 0.25).
+    for t, ones in (("0.75", 12 ** 3 // 3), ("0.25", 2 * 12 ** 3 // 3)):
+        p, _ = run("hex", flt, "--threshold", t, "-o", path("thr.vtu"))
+        assert "%d of %d voxels become label 1" % (ones, 12 ** 3) in p.stdout, p.stdout
+        g = read_vtu(path("thr.vtu"))
+        assert g.GetNumberOfCells() == ones, (t, g.GetNumberOfCells())
+    p, _ = run("surface", flt, "--threshold", "2", "-o", path("x.vtp"), expect=1)
+    one_line_error(p, "--threshold 2 puts no voxel", "values 0 to 1")
+    p, _ = run("surface", flt, "--threshold", "-1", "-o", path("x.vtp"), expect=1)
+    one_line_error(p, "puts every voxel")
+    p, _ = run("surface", flt, "--threshold", "half", "-o", path("x.vtp"), expect=2)
+    one_line_error(p, "--threshold must be a number")
+    p, _ = run("hex", "--surface", path("x.vtp"), "--threshold", "1", "--cell-size", "1",
+               "-o", path("x.vtu"), expect=2)
+    one_line_error(p, "--threshold applies to a LABELS volume")
     single = path("single.nrrd")
     write_nrrd(single, (12, 12, 12), [3] * 12 ** 3)
     p, _ = run("tet", single, "-o", path("x.vtu"), expect=1)
