@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <sstream>
 #include <string>
@@ -11,6 +12,7 @@
 #include "memory_budget.h"
 #include "mesh_adjacency.h"
 #include "parallel.h"
+#include "quality.h"
 #include "surface_check.h"
 #include "triangle_geometry.h"
 #include "triangle_locator.h"
@@ -21,6 +23,7 @@ namespace biomesh
 namespace
 {
 using geom::V3;
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // VTK hex faces, outward for positive cells.
 const int kHexFace[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4 }, { 3, 7, 6, 2 },
   { 0, 3, 2, 1 }, { 4, 5, 6, 7 } };
@@ -272,6 +275,481 @@ Topo triangle_topology(const SurfaceMesh& s)
   t.components = uf.count();
   return t;
 }
+
+// Solid angle / 4 pi of the triangles `faces` of s seen from x (generalised winding number).
+double winding_of(const SurfaceMesh& s, const std::vector<int64_t>& faces, const V3& x)
+{
+  long double sum = 0;
+  for (int64_t f : faces)
+  {
+    const V3 a = geom::sub(point(s.points, s.faces[size_t(3 * f)]), x);
+    const V3 b = geom::sub(point(s.points, s.faces[size_t(3 * f + 1)]), x);
+    const V3 c = geom::sub(point(s.points, s.faces[size_t(3 * f + 2)]), x);
+    const double la = geom::norm(a), lb = geom::norm(b), lc = geom::norm(c);
+    const double num = geom::dot(a, geom::cross(b, c));
+    const double den =
+      la * lb * lc + geom::dot(a, b) * lc + geom::dot(a, c) * lb + geom::dot(b, c) * la;
+    sum += 2.0L * std::atan2((long double)num, (long double)den);
+  }
+  return double(sum / (4.0L * 3.14159265358979323846L));
+}
+
+// The topology of a closed surface with non-manifold edges (2k triangles) and vertices (several
+// fans), as the hex interface sees it: the interface bounds the band side (the side the cut
+// hexes join), so at a non-manifold place the band side stays connected and the other side's
+// pieces are separated. Each vertex is split into one copy per loop of its link that bounds
+// one region of the other side (corners joined across manifold edges, and across a
+// non-manifold edge where the wedge between two neighbouring triangles is on the other side);
+// where several loops bound the same other-side region (two cones meeting at their apex with
+// the other side around both), the surface there is that region (a sphere with r holes, Euler
+// characteristic 2 - r) instead of r cones: Euler characteristic 2 - 2r more, the copies one
+// component. `sites` gets the number of non-manifold vertices. False when an edge has an odd
+// number of triangles (no volume is bounded; the plain topology applies).
+bool resolved_topology(const SurfaceMesh& s, bool bandInside, Topo& t, int64_t& sites)
+{
+  const int64_t nf = s.face_count();
+  sites = 0;
+  double vol = 0;
+  std::vector<V3> fn(static_cast<size_t>(nf));
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const V3 a = point(s.points, s.faces[size_t(3 * f)]),
+             b = point(s.points, s.faces[size_t(3 * f + 1)]),
+             c = point(s.points, s.faces[size_t(3 * f + 2)]);
+    vol += geom::dot(a, geom::cross(b, c));
+    const V3 n = geom::cross(geom::sub(b, a), geom::sub(c, a));
+    const double l = geom::norm(n);
+    fn[size_t(f)] = l > 0 ? geom::mul(n, 1.0 / l) : V3{ 0, 0, 0 };
+  }
+  // The other side is the normals' side when they point out of the band side.
+  const bool otherIsNormalSide = bandInside == (vol > 0);
+  auto corner = [&](int64_t f, int64_t v)
+  {
+    for (int k = 0; k < 3; ++k)
+      if (s.faces[size_t(3 * f + k)] == v)
+        return 3 * f + k;
+    return int64_t(-1);
+  };
+  UnionFind corners(3 * nf);
+  struct EF
+  {
+    int64_t a, b, f;
+    bool operator<(const EF& o) const { return a != o.a ? a < o.a : b != o.b ? b < o.b : f < o.f; }
+  };
+  std::vector<EF> ef;
+  ef.reserve(size_t(3 * nf));
+  for (int64_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k)
+    {
+      const int64_t a = s.faces[size_t(3 * f + k)], b = s.faces[size_t(3 * f + (k + 1) % 3)];
+      ef.push_back({ std::min(a, b), std::max(a, b), f });
+    }
+  std::sort(ef.begin(), ef.end());
+  // Edge slots (face, edge k from corner k): joined where two triangles meet across an edge
+  // of the resolved surface (a non-manifold edge becomes one edge per other-side wedge).
+  UnionFind slots(3 * nf);
+  auto slot = [&](int64_t f, int64_t a, int64_t b)
+  {
+    for (int k = 0; k < 3; ++k)
+    {
+      const int64_t u = s.faces[size_t(3 * f + k)], w = s.faces[size_t(3 * f + (k + 1) % 3)];
+      if ((u == a && w == b) || (u == b && w == a))
+        return 3 * f + k;
+    }
+    return int64_t(-1);
+  };
+  auto join = [&](int64_t f, int64_t g, int64_t a, int64_t b)
+  {
+    corners.unite(corner(f, a), corner(g, a));
+    corners.unite(corner(f, b), corner(g, b));
+    slots.unite(slot(f, a, b), slot(g, a, b));
+  };
+  for (size_t i = 0; i < ef.size();)
+  {
+    size_t j = i + 1;
+    while (j < ef.size() && ef[j].a == ef[i].a && ef[j].b == ef[i].b)
+      ++j;
+    const size_t n = j - i;
+    const int64_t a = ef[i].a, b = ef[i].b;
+    if (n % 2 == 1)
+      return false;
+    if (n == 2)
+      join(ef[i].f, ef[i + 1].f, a, b);
+    else
+    {
+      // Triangles around the edge by angle; the wedge between neighbours f, g is on the side
+      // f's normal points into when dot(n_f, e x u_f) > 0.
+      const V3 pa = point(s.points, a);
+      V3 e = geom::sub(point(s.points, b), pa);
+      e = geom::mul(e, 1.0 / std::max(1e-300, geom::norm(e)));
+      const V3 ref = std::abs(e[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+      V3 b1 = geom::cross(e, ref);
+      b1 = geom::mul(b1, 1.0 / geom::norm(b1));
+      const V3 b2 = geom::cross(e, b1);
+      std::vector<std::pair<double, int64_t>> around;
+      for (size_t k = i; k < j; ++k)
+      {
+        const int64_t f = ef[k].f;
+        int64_t o = -1;
+        for (int q = 0; q < 3; ++q)
+        {
+          const int64_t v = s.faces[size_t(3 * f + q)];
+          if (v != a && v != b)
+            o = v;
+        }
+        const V3 u = geom::sub(point(s.points, o), pa);
+        around.push_back({ std::atan2(geom::dot(u, b2), geom::dot(u, b1)), f });
+      }
+      std::sort(around.begin(), around.end());
+      for (size_t k = 0; k < n; ++k)
+      {
+        const int64_t f = around[k].second, g = around[(k + 1) % n].second;
+        const double ang = around[k].first;
+        const V3 u = geom::add(geom::mul(b1, std::cos(ang)), geom::mul(b2, std::sin(ang)));
+        const bool intoNext = geom::dot(fn[size_t(f)], geom::cross(e, u)) > 0;
+        if (intoNext == otherIsNormalSide)
+          join(f, g, a, b);
+      }
+    }
+    i = j;
+  }
+  // Vertex copies: one per corner root.
+  std::vector<int64_t> copyOf(size_t(3 * nf), -1);
+  int64_t nv = 0;
+  for (int64_t c = 0; c < 3 * nf; ++c)
+  {
+    const int64_t r = corners.find(c);
+    if (copyOf[size_t(r)] < 0)
+      copyOf[size_t(r)] = nv++;
+    copyOf[size_t(c)] = copyOf[size_t(r)];
+  }
+  UnionFind comps(nv);
+  for (int64_t f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k)
+      comps.unite(copyOf[size_t(3 * f + k)], copyOf[size_t(3 * f + (k + 1) % 3)]);
+  int64_t euler = nv - slots.count() + nf;
+  // Vertices with several copies: which loops bound the same other-side region.
+  std::vector<std::pair<int64_t, int64_t>> vc; // (vertex, corner)
+  for (int64_t c = 0; c < 3 * nf; ++c)
+    vc.push_back({ s.faces[size_t(c)], c });
+  std::sort(vc.begin(), vc.end());
+  for (size_t i = 0; i < vc.size();)
+  {
+    size_t j = i + 1;
+    while (j < vc.size() && vc[j].first == vc[i].first)
+      ++j;
+    const int64_t v = vc[i].first;
+    std::vector<int64_t> ids;
+    for (size_t k = i; k < j; ++k)
+      ids.push_back(copyOf[size_t(vc[k].second)]);
+    std::sort(ids.begin(), ids.end());
+    ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    const size_t m = ids.size();
+    if (m > 1)
+    {
+      ++sites;
+      // Each loop's triangles, one triangle's direction from v, the shortest edge at v.
+      std::vector<std::vector<int64_t>> loopFaces(m);
+      double shortest = std::numeric_limits<double>::infinity();
+      const V3 pv = point(s.points, v);
+      for (size_t k = i; k < j; ++k)
+      {
+        const int64_t f = vc[k].second / 3;
+        const size_t l = size_t(
+          std::lower_bound(ids.begin(), ids.end(), copyOf[size_t(vc[k].second)]) - ids.begin());
+        loopFaces[l].push_back(f);
+        for (int q = 0; q < 3; ++q)
+        {
+          const double d = geom::norm(geom::sub(point(s.points, s.faces[size_t(3 * f + q)]), pv));
+          if (d > 0)
+            shortest = std::min(shortest, d);
+        }
+      }
+      const double tt = 1e-4 * shortest;
+      auto dir = [&](int64_t f)
+      {
+        V3 c{ 0, 0, 0 };
+        for (int q = 0; q < 3; ++q)
+          c = geom::add(c, geom::mul(point(s.points, s.faces[size_t(3 * f + q)]), 1.0 / 3));
+        const V3 d = geom::sub(c, pv);
+        return geom::add(pv, geom::mul(d, tt / std::max(1e-300, geom::norm(d))));
+      };
+      // other[k][l]: loop l lies on loop k's other side (winding number of loop k's cone near v
+      // compared with points just off one of its own triangles).
+      std::vector<std::vector<uint8_t>> other(m, std::vector<uint8_t>(m, 0));
+      for (size_t k = 0; k < m; ++k)
+      {
+        const int64_t f = loopFaces[k][0];
+        const V3 y = dir(f);
+        const double wn =
+          winding_of(s, loopFaces[k], geom::add(y, geom::mul(fn[size_t(f)], 1e-2 * tt)));
+        const double wa =
+          winding_of(s, loopFaces[k], geom::sub(y, geom::mul(fn[size_t(f)], 1e-2 * tt)));
+        for (size_t l = 0; l < m; ++l)
+        {
+          if (l == k)
+            continue;
+          const double w = winding_of(s, loopFaces[k], dir(loopFaces[l][0]));
+          const bool normalSide = std::abs(w - wn) < std::abs(w - wa);
+          other[k][l] = normalSide == otherIsNormalSide;
+        }
+      }
+      UnionFind regions(static_cast<int64_t>(m));
+      for (size_t k = 0; k < m; ++k)
+        for (size_t l = k + 1; l < m; ++l)
+        {
+          bool same = other[k][l] && other[l][k];
+          for (size_t q = 0; q < m && same; ++q)
+            if (q != k && q != l)
+              same = other[q][k] == other[q][l];
+          if (same)
+            regions.unite(int64_t(k), int64_t(l));
+        }
+      std::vector<int64_t> size(m, 0);
+      for (size_t k = 0; k < m; ++k)
+      {
+        ++size[size_t(regions.find(int64_t(k)))];
+        comps.unite(ids[k], ids[size_t(regions.find(int64_t(k)))]);
+      }
+      for (size_t k = 0; k < m; ++k)
+        if (size[k] > 1)
+          euler += 2 - 2 * size[k];
+    }
+    i = j;
+  }
+  t.components = comps.count();
+  t.euler = euler;
+  t.boundary_edges = 0;
+  return true;
+}
+
+// The surface vertex farthest from the interface nodes' closest surface points: where a grid
+// too coarse for the surface loses a thin part or closes a narrow gap.
+V3 least_covered_point(const VolumeMesh& in, const std::vector<Quad>& quads,
+  const SurfaceMesh& surface, const TriangleLocator& loc)
+{
+  std::vector<int64_t> nodes;
+  double len = 0;
+  for (const Quad& q : quads)
+  {
+    for (int k = 0; k < 4; ++k)
+      nodes.push_back(q.v[size_t(k)]);
+    len += geom::norm(geom::sub(point(in.points, q.v[0]), point(in.points, q.v[1])));
+  }
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  const double h = std::max(1e-12, len / double(std::max<size_t>(1, quads.size())));
+  std::vector<V3> proj(nodes.size());
+  parallel_for(int64_t(nodes.size()), 256,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t i = b; i < e; ++i)
+        proj[size_t(i)] = loc.closest(point(in.points, nodes[size_t(i)]));
+    });
+  using Key = std::array<int64_t, 3>;
+  auto key = [h](const V3& x)
+  {
+    return Key{ int64_t(std::floor(x[0] / h)), int64_t(std::floor(x[1] / h)),
+      int64_t(std::floor(x[2] / h)) };
+  };
+  std::vector<std::pair<Key, size_t>> cells;
+  for (size_t i = 0; i < proj.size(); ++i)
+    cells.push_back({ key(proj[i]), i });
+  std::sort(cells.begin(), cells.end());
+  double worst = -1;
+  V3 at = point(surface.points, surface.faces[0]);
+  const int reach = 4;
+  for (int64_t v = 0; v < surface.point_count(); ++v)
+  {
+    const V3 x = point(surface.points, v);
+    const Key c = key(x);
+    double best = (reach + 1) * h;
+    for (int64_t dz = -reach; dz <= reach; ++dz)
+      for (int64_t dy = -reach; dy <= reach; ++dy)
+        for (int64_t dx = -reach; dx <= reach; ++dx)
+        {
+          const Key k{ c[0] + dx, c[1] + dy, c[2] + dz };
+          auto it = std::lower_bound(cells.begin(), cells.end(), std::make_pair(k, size_t(0)));
+          for (; it != cells.end() && it->first == k; ++it)
+            best = std::min(best, geom::norm(geom::sub(proj[it->second], x)));
+        }
+    if (best > worst)
+    {
+      worst = best;
+      at = x;
+    }
+  }
+  return at;
+}
+
+// Worst-cell pass on hexes (the improvement minimises the summed inverse mean ratio, which
+// leaves a few hexes with a poor scaled Jacobian where the surface turns sharply against the
+// grid): the nodes of the covered cells whose scaled Jacobian is below `target` are moved one at
+// a time by a compass search (steps from a fifth of their shortest edge down to 1/1000 of it,
+// along the axes and their diagonals; surface nodes within the surface's tangent plane and
+// projected back) to where the smallest scaled Jacobian of their hexes is largest; a move is
+// taken only when that smallest value rises, so no hex gets worse than the worst around the
+// node was. Pinned nodes and nodes on the grid's boundary stay. Rounds until nothing moves
+// (at most 8). Returns the smallest scaled Jacobian of the covered cells.
+double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
+  const std::vector<int64_t>& pinned, const std::vector<uint8_t>& onSurface,
+  const TriangleLocator& loc, double target, int64_t& moves)
+{
+  const int64_t np = m.point_count();
+  auto sj = [&](int64_t c, int64_t node, const V3* at)
+  {
+    double p[8][3];
+    for (int k = 0; k < 8; ++k)
+    {
+      const int64_t v = m.cells[size_t(8 * c + k)];
+      for (int a = 0; a < 3; ++a)
+        p[k][a] = v == node && at ? (*at)[size_t(a)] : m.points[size_t(3 * v + a)];
+    }
+    // Verdict answers +DBL_MAX for a hex with a collapsed edge; such a hex counts as inverted,
+    // as does one inverted at a corner (the check after the improvement).
+    const double q = hex_scaled_jacobian(p);
+    return q <= 1 && hex_mean_ratio(p) > 0 ? q : -1.0;
+  };
+  auto covered_min = [&]()
+  {
+    double w = 1;
+    for (int64_t c : cells)
+      w = std::min(w, sj(c, -1, nullptr));
+    return w;
+  };
+  if (!(target > 0) || cells.empty())
+    return covered_min();
+  std::vector<uint8_t> fixed(size_t(np), 0);
+  for (int64_t v : pinned)
+    fixed[size_t(v)] = 1;
+  {
+    // Nodes of boundary faces (faces of one hex) stay.
+    const std::vector<int64_t> nbr = hex_face_neighbours(m);
+    for (int64_t c = 0; c < m.cell_count(); ++c)
+      for (int f = 0; f < 6; ++f)
+        if (nbr[size_t(6 * c + f)] < 0)
+          for (int k = 0; k < 4; ++k)
+            fixed[size_t(m.cells[size_t(8 * c + kHexFace[f][k])])] = 1;
+  }
+  const NodeCells around = node_cells(m);
+  std::vector<uint8_t> inSet(size_t(m.cell_count()), 0);
+  for (int64_t c : cells)
+    inSet[size_t(c)] = 1;
+  // A node is tried again only after a node sharing a hex with it moved.
+  std::vector<uint8_t> dirty(size_t(np), 1);
+  for (int round = 0; round < 8; ++round)
+  {
+    std::vector<int64_t> nodes;
+    for (int64_t c : cells)
+      if (sj(c, -1, nullptr) < target)
+        for (int k = 0; k < 8; ++k)
+          nodes.push_back(m.cells[size_t(8 * c + k)]);
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    int64_t moved = 0;
+    for (int64_t v : nodes)
+    {
+      if (fixed[size_t(v)] || !dirty[size_t(v)])
+        continue;
+      dirty[size_t(v)] = 0;
+      bool all = true;
+      for (int64_t i = around.off[size_t(v)]; i < around.off[size_t(v + 1)]; ++i)
+        all &= inSet[size_t(around.ids[size_t(i)])] != 0;
+      if (!all)
+        continue;
+      // The smallest scaled Jacobian around v with v at x (stops at the first one <= bound).
+      auto worst_with = [&](const V3& x, double bound)
+      {
+        double w = kInfinity;
+        for (int64_t i = around.off[size_t(v)]; i < around.off[size_t(v + 1)] && w > bound; ++i)
+          w = std::min(w, sj(around.ids[size_t(i)], v, &x));
+        return w;
+      };
+      V3 x = point(m.points, v);
+      double h = kInfinity;
+      for (int64_t i = around.off[size_t(v)]; i < around.off[size_t(v + 1)]; ++i)
+      {
+        const int64_t c = around.ids[size_t(i)];
+        for (int e = 0; e < 12; ++e)
+        {
+          const int64_t a = m.cells[size_t(8 * c + kHexEdge[e][0])],
+                        b = m.cells[size_t(8 * c + kHexEdge[e][1])];
+          if (a == v || b == v)
+            h = std::min(h, geom::norm(geom::sub(point(m.points, a), point(m.points, b))));
+        }
+      }
+      const bool surf = onSurface[size_t(v)] != 0;
+      std::vector<V3> dirs;
+      if (surf)
+      {
+        V3 n;
+        loc.closest(x, nullptr, &n);
+        V3 a = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+        a = geom::sub(a, geom::mul(n, geom::dot(a, n)));
+        a = geom::mul(a, 1.0 / geom::norm(a));
+        const V3 b = geom::cross(n, a);
+        for (double s1 : { -1.0, 0.0, 1.0 })
+          for (double s2 : { -1.0, 0.0, 1.0 })
+            if (s1 != 0 || s2 != 0)
+            {
+              const V3 d = geom::add(geom::mul(a, s1), geom::mul(b, s2));
+              dirs.push_back(geom::mul(d, 1.0 / geom::norm(d)));
+            }
+      }
+      else
+        for (int dx = -1; dx <= 1; ++dx)
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dz = -1; dz <= 1; ++dz)
+              if (dx || dy || dz)
+              {
+                const V3 d{ double(dx), double(dy), double(dz) };
+                dirs.push_back(geom::mul(d, 1.0 / geom::norm(d)));
+              }
+      double f = worst_with(x, -kInfinity);
+      const double f0 = f;
+      // Compass search: the best of the directions at this step, or half the step.
+      double step = 0.2 * h;
+      for (int evals = 0; step > 1e-3 * h && evals < 300;)
+      {
+        V3 best = x;
+        double fb = f;
+        for (const V3& d : dirs)
+        {
+          V3 y = geom::add(x, geom::mul(d, step));
+          if (surf)
+            y = loc.closest(y);
+          const double fy = worst_with(y, fb);
+          ++evals;
+          if (fy > fb)
+          {
+            fb = fy;
+            best = y;
+          }
+        }
+        if (fb > f)
+        {
+          f = fb;
+          x = best;
+        }
+        else
+          step *= 0.5;
+      }
+      if (f > f0 + 1e-6)
+      {
+        for (int a = 0; a < 3; ++a)
+          m.points[size_t(3 * v + a)] = x[size_t(a)];
+        ++moved;
+        for (int64_t i = around.off[size_t(v)]; i < around.off[size_t(v + 1)]; ++i)
+          for (int k = 0; k < 8; ++k)
+            dirty[size_t(m.cells[size_t(8 * around.ids[size_t(i)] + k)])] = 1;
+      }
+    }
+    moves += moved;
+    if (moved == 0)
+      break;
+  }
+  return covered_min();
+}
 } // namespace
 
 LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& surface,
@@ -335,9 +813,19 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     }
   }
   prog(0.05);
-  const Topo stopo = triangle_topology(surface);
+  Topo stopo = triangle_topology(surface);
   lap(R.seconds_check);
   R.closed_surface = stopo.boundary_edges == 0;
+  // A closed surface with non-manifold edges or vertices (a stair-step surface where voxels
+  // touch along an edge or at a corner): compare the interface with the surface resolved the
+  // way the interface resolves it.
+  int64_t nonmanifoldSites = 0;
+  if (R.closed_surface)
+  {
+    Topo resolved;
+    if (resolved_topology(surface, P.intersected == HexSide::Side1, resolved, nonmanifoldSites))
+      stopo = resolved;
+  }
 
   // (1) Mark the hexes the surface cuts: an edge touches a triangle, or a surface vertex
   // lies in the hex's box.
@@ -518,7 +1006,13 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
       s << "the grid is too coarse to resolve the surface: the hex interface has " << qt.components
         << " component(s) and Euler characteristic " << qt.euler
         << (qt.boundary_edges ? " (open)" : "") << ", the surface " << stopo.components << " and "
-        << stopo.euler << "; use smaller hexes (thin parts or narrow gaps are lost at this size)";
+        << stopo.euler;
+      if (nonmanifoldSites > 0)
+        s << " (its " << nonmanifoldSites
+          << " non-manifold vertices resolved as the interface resolves them)";
+      s << "; the surface is farthest from the interface near "
+        << where(least_covered_point(in, quads, surface, loc))
+        << "; use smaller hexes (thin parts or narrow gaps are lost at this size)";
       throw InvalidInputError(s.str());
     }
   }
@@ -705,8 +1199,11 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
           ip.cells.push_back(c);
     }
     m = improve_mesh(m, ip, &R.improve, prog.sub(0.4, 0.95));
+    lap(R.seconds_improve);
+    R.min_scaled_jacobian = worst_cell_pass(
+      m, ip.cells, ip.pinned, out.on_surface, loc, P.target_scaled_jacobian, R.worst_cell_moves);
+    lap(R.seconds_worst_cells);
   }
-  lap(R.seconds_improve);
   // Hexes that stay inverted mean the grid cannot follow the surface there.
   {
     int64_t bad = -1, count = 0;

@@ -47,6 +47,10 @@ struct LayerInsertionParams
   /// Improvement sweeps. Default 30 (20 left the worst hex of a decimated body surface at SJ
   /// 0.196, 30 at 0.213; the sweeps stop earlier once they converge).
   int iterations = 30;
+  /// Worst-cell pass after the improvement: the nodes of hexes whose scaled Jacobian is below
+  /// this move, one at a time (surface nodes on the surface), to where the smallest scaled
+  /// Jacobian of their hexes is largest. Default 0.4; 0: off.
+  double target_scaled_jacobian = 0.4;
   /// The improvement covers the new layers and this many rings of hexes around them. Default 3.
   int rings = 3;
   /// Refuse self-intersecting surfaces. Default true.
@@ -66,10 +70,12 @@ struct LayerInsertionReport
   int64_t inverted_before_improvement = 0;
   int64_t inverted_after = 0; ///< without improvement (with it, any is an error)
   ImproveReport improve;
+  int64_t worst_cell_moves = 0;   ///< node moves of the worst-cell pass
+  double min_scaled_jacobian = 0; ///< over the hexes the improvement covered, at the end
   /// Wall time of the stages: checks, marking, sides (flood fill), manifold repair, layers,
-  /// improvement.
+  /// improvement, worst-cell pass.
   double seconds_check = 0, seconds_mark = 0, seconds_sides = 0, seconds_manifold = 0,
-         seconds_layers = 0, seconds_improve = 0;
+         seconds_layers = 0, seconds_improve = 0, seconds_worst_cells = 0;
 };
 
 struct LayerInsertionResult

@@ -89,6 +89,11 @@ double tet_scaled_jacobian(const double p[4][3])
   return clamp_verdict(verdict::tet_scaled_jacobian(4, p));
 }
 
+double hex_scaled_jacobian(const double p[8][3])
+{
+  return clamp_verdict(verdict::hex_scaled_jacobian(8, p));
+}
+
 void tet_dihedral_range(const double p[4][3], double& lo, double& hi)
 {
   // Outward normals of the faces opposite each vertex (for positive orientation; an inverted

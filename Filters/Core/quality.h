@@ -32,6 +32,8 @@ double metric_value(const CellMetrics& m, int i);
 CellMetrics tet_metrics(const double p[4][3]);
 /// Verdict scaled Jacobian of a tet, clamped to [-1, 1].
 double tet_scaled_jacobian(const double p[4][3]);
+/// Verdict scaled Jacobian of a hex (corners and centre), clamped to [-1, 1].
+double hex_scaled_jacobian(const double p[8][3]);
 /// Smallest and largest dihedral angle of a tet in degrees (0 and 180 when a face is
 /// degenerate); the same for a tet and its mirror image.
 void tet_dihedral_range(const double p[4][3], double& lo, double& hi);

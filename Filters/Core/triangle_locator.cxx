@@ -215,10 +215,23 @@ std::array<double, 3> TriangleLocator::closest(
         }
       }
     }
-    // Every face not yet seen lies in a cell at Chebyshev distance > r from x's (clamped)
-    // cell, hence at least r * Cell away.
-    if (bestF >= 0 && best <= double(r) * Cell)
+    // Every face not yet seen lies in a cell outside the block of cells within Chebyshev
+    // distance r of x's (clamped) cell, hence at least as far from x as the block's nearest
+    // side that has cells beyond it (strictly less: a tie in a farther cell is still seen).
+    double bound = std::numeric_limits<double>::infinity();
+    for (int a = 0; a < 3; ++a)
+    {
+      if (s[size_t(a)] - r > 0)
+        bound =
+          std::min(bound, x[size_t(a)] - (Origin[size_t(a)] + double(s[size_t(a)] - r) * Cell));
+      if (s[size_t(a)] + r < N[size_t(a)] - 1)
+        bound =
+          std::min(bound, Origin[size_t(a)] + double(s[size_t(a)] + r + 1) * Cell - x[size_t(a)]);
+    }
+    if (bestF >= 0 && best < bound)
       break;
+    if (bound == std::numeric_limits<double>::infinity())
+      break; // every cell seen
   }
   if (faceOut)
     *faceOut = bestF;

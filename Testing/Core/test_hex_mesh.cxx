@@ -609,6 +609,10 @@ TEST_F(Skull, BadInputs)
   const VolumeMesh coarse = regular_hex_grid({ -13, -11, -10 }, { 13, 11, 10 }, 9.0);
   expect_invalid_input(
     [&] { insert_hex_layers(coarse, outer); }, "too coarse", "a grid too coarse for the surface");
+  // Where the interface's topology differs from the surface's, the message names a place.
+  const VolumeMesh coarser = regular_hex_grid({ -13, -11, -10 }, { 13, 11, 10 }, 4.5);
+  expect_invalid_input([&] { insert_hex_layers(coarser, outer); },
+    "farthest from the interface near (", "a grid too coarse for the surface");
   VolumeMesh tets;
   tets.verts_per_cell = 4;
   tets.points = { 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1 };
@@ -645,4 +649,61 @@ TEST(LayerInsertion, ImageDerivedSurface)
   EXPECT_GE(q.minSJ, 0.2);
   const double want = enclosed_volume(s);
   EXPECT_NEAR(volume_of(r.mesh, r.side, 1), want, 0.02 * want);
+}
+
+namespace
+{
+// Two 3^3 blocks of label 1 that touch along an edge (`edge`) or only at a corner; `hollow`
+// swaps the labels inside a 10^3 block of label 1, so that the two blocks are empty space in
+// the material.
+LabelVolume touching_blocks(bool edge, bool hollow)
+{
+  LabelVolume v = make_volume(12, 12, 12, 0);
+  auto put = [&](int64_t x0, int64_t y0, int64_t z0, int32_t l)
+  {
+    for (int64_t k = z0; k < z0 + 3; ++k)
+      for (int64_t j = y0; j < y0 + 3; ++j)
+        for (int64_t i = x0; i < x0 + 3; ++i)
+          v.labels[size_t(v.index(i, j, k))] = l;
+  };
+  if (hollow)
+    for (int64_t k = 1; k < 11; ++k)
+      for (int64_t j = 1; j < 11; ++j)
+        for (int64_t i = 1; i < 11; ++i)
+          v.labels[size_t(v.index(i, j, k))] = 1;
+  const int32_t l = hollow ? 0 : 1;
+  put(3, 3, 3, l);
+  put(6, 6, edge ? 3 : 6, l);
+  return v;
+}
+} // namespace
+
+TEST(LayerInsertion, NonManifoldStairStepSurfaces)
+{
+  // Stair-step surfaces of voxels that touch along an edge or at a corner have non-manifold
+  // edges and vertices; the hex interface keeps the band side (here the inside) connected
+  // there: two solid blocks become one piece, two empty blocks in a solid stay two holes. Its
+  // topology used to be compared with the non-manifold surface's and refused at every cell
+  // size (the real CT skull of issue 24).
+  for (bool edge : { true, false })
+    for (bool hollow : { false, true })
+    {
+      SCOPED_TRACE(std::string(edge ? "edge" : "corner") + (hollow ? ", hollow" : ", solid"));
+      const SurfaceMesh s = stair_step_surface(touching_blocks(edge, hollow), StairStepParams());
+      const VolumeMesh grid = regular_hex_grid({ -1.13, -1.07, -1.11 }, { 12.2, 12.3, 12.1 }, 0.5);
+      LayerInsertionParams p;
+      p.check_intersections = false; // the touching blocks' triangles meet at the contact
+      p.iterations = 5;
+      LayerInsertionReport rep;
+      LayerInsertionResult r;
+      ASSERT_NO_THROW(r = insert_hex_layers(grid, s, p, &rep));
+      const Conformity c = conformity(r.mesh);
+      EXPECT_EQ(c.overShared, 0);
+      EXPECT_EQ(c.openEdges, 0);
+      EXPECT_LE(max_surface_distance(r, s), 1e-6 * 16.0);
+      EXPECT_GT(rep.surface_nodes, 0);
+      EXPECT_EQ(quality(r.mesh).inverted, 0);
+      const double want = enclosed_volume(s);
+      EXPECT_NEAR(volume_of(r.mesh, r.side, 1), want, 0.02 * want);
+    }
 }
