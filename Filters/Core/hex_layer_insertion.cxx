@@ -899,18 +899,32 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
           }
         }
       }
-      // Side of the group: the winding number (closed surfaces, either orientation) or the
-      // side of the closest point's normal (open surfaces), at the group's first node.
-      const V3 x = point(in.points, in.cells[size_t(8 * s)]);
-      uint8_t sd;
-      if (R.closed_surface)
-        sd = std::abs(loc.winding_number(x)) > 0.5 ? 1 : 2;
-      else
+      // Side of the group: a majority over up to five of its hexes (spread over the group) of
+      // the winding number at the hex's centre (closed surfaces, either orientation; also
+      // right for non-manifold ones) or of the side of the closest point's pseudo-normal (open
+      // surfaces). One sample used to decide; a node next to a hole or a sliver could tip it.
+      int votes1 = 0, votes = 0;
+      const size_t nm = members.size();
+      for (size_t k = 0; k < 5 && k < nm; ++k)
       {
-        V3 n;
-        const V3 q = loc.closest(x, nullptr, &n);
-        sd = geom::dot(geom::sub(x, q), n) < 0 ? 1 : 2;
+        const size_t idx = nm <= 5 ? k : (k * (nm - 1)) / 4;
+        const int64_t c = members[idx];
+        V3 x{ 0, 0, 0 };
+        for (int q = 0; q < 8; ++q)
+          x = geom::add(x, geom::mul(point(in.points, in.cells[size_t(8 * c + q)]), 0.125));
+        bool inside;
+        if (R.closed_surface)
+          inside = std::abs(loc.winding_number(x)) > 0.5;
+        else
+        {
+          V3 n;
+          const V3 q = loc.closest(x, nullptr, &n);
+          inside = geom::dot(geom::sub(x, q), n) < 0;
+        }
+        votes1 += inside ? 1 : 0;
+        ++votes;
       }
+      const uint8_t sd = 2 * votes1 > votes ? 1 : 2;
       for (int64_t c : members)
         side[size_t(c)] = sd;
       ++ncomp;
