@@ -118,6 +118,14 @@ add_test(NAME real.liver_default_tet
   COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/RealData/test_real_scans.py"
     "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/real")
 set_tests_properties(real.liver_default_tet PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+# The real CT skull (same package), thresholded and meshed by hex layer insertion at 4 mm cells
+# (issue 24's acceptance: conformal, surface nodes on the surface, min scaled Jacobian >= 0.3,
+# bone volume within 2 %).
+add_test(NAME real.skull_hex_layers
+  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/RealData/test_real_skull_hex.py"
+    "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/real_skull" 4)
+set_tests_properties(real.skull_hex_layers PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 
 # The synthetic corpus of issue 23 (Filters/Core/phantom.h: thin sheets and tubes, diagonal
 # contacts, junctions, random blobs; 48^3) through `biomesh3d tet` with the defaults. Asserted:
