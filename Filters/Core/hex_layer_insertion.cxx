@@ -605,10 +605,11 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
       for (int a = 0; a < 3; ++a)
         p[k][a] = v == node && at ? (*at)[size_t(a)] : m.points[size_t(3 * v + a)];
     }
-    // Verdict answers +DBL_MAX for a hex with a collapsed edge; such a hex counts as inverted,
-    // as does one inverted at a corner (the check after the improvement).
+    // Verdict answers +DBL_MAX for a hex with a collapsed edge; such a hex counts as inverted.
+    // (A positive value means every corner's edge triple, the corner tet of the inversion
+    // check after the improvement, has a positive determinant.)
     const double q = hex_scaled_jacobian(p);
-    return q <= 1 && hex_mean_ratio(p) > 0 ? q : -1.0;
+    return q <= 1 ? q : -1.0;
   };
   auto covered_min = [&]()
   {
