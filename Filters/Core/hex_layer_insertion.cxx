@@ -638,7 +638,7 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
     inSet[size_t(c)] = 1;
   // A node is tried again only after a node sharing a hex with it moved.
   std::vector<uint8_t> dirty(size_t(np), 1);
-  for (int round = 0; round < 8; ++round)
+  for (int round = 0; round < 5; ++round)
   {
     std::vector<int64_t> nodes;
     for (int64_t c : cells)
@@ -710,7 +710,7 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
       const double f0 = f;
       // Compass search: the best of the directions at this step, or half the step.
       double step = 0.2 * h;
-      for (int evals = 0; step > 1e-3 * h && evals < 300;)
+      for (int evals = 0; step > 1e-3 * h && evals < 200;)
       {
         V3 best = x;
         double fb = f;

@@ -106,14 +106,15 @@ int vtkBioMeshHexLayerInsertion::RequestData(
                  << rep.intersected << " hexes cut, " << rep.manifold_fixes
                  << " moved for a manifold interface, " << rep.interface_quads
                  << " interface quads -> " << 2 * rep.interface_quads << " new hexes; "
-                 << rep.inverted_before_improvement
-                 << " inverted before improvement, mean ratio min " << rep.improve.min_quality_after
-                 << ", scaled Jacobian min " << rep.min_scaled_jacobian << " after "
-                 << rep.worst_cell_moves << " worst-cell moves; seconds: check "
-                 << rep.seconds_check << ", mark " << rep.seconds_mark << ", sides "
-                 << rep.seconds_sides << ", manifold " << rep.seconds_manifold << ", layers "
-                 << rep.seconds_layers << ", improve " << rep.seconds_improve << ", worst cells "
-                 << rep.seconds_worst_cells);
+                 << rep.inverted_before_improvement << " inverted before improvement, "
+                 << rep.improve.sweeps << " sweeps (" << rep.improve.free_nodes << " free, "
+                 << rep.improve.sliding_nodes << " sliding nodes), mean ratio min "
+                 << rep.improve.min_quality_after << ", scaled Jacobian min "
+                 << rep.min_scaled_jacobian << " after " << rep.worst_cell_moves
+                 << " worst-cell moves; seconds: check " << rep.seconds_check << ", mark "
+                 << rep.seconds_mark << ", sides " << rep.seconds_sides << ", manifold "
+                 << rep.seconds_manifold << ", layers " << rep.seconds_layers << ", improve "
+                 << rep.seconds_improve << ", worst cells " << rep.seconds_worst_cells);
   if (rep.inverted_after > 0)
     vtkWarningMacro(
       "Hex layer insertion: "
