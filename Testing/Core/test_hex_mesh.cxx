@@ -694,6 +694,7 @@ TEST(LayerInsertion, NonManifoldStairStepSurfaces)
       LayerInsertionParams p;
       p.check_intersections = false; // the touching blocks' triangles meet at the contact
       p.iterations = 5;
+      p.target_scaled_jacobian = 0; // topology, not quality: the blocks' corners stay sharp
       LayerInsertionReport rep;
       LayerInsertionResult r;
       ASSERT_NO_THROW(r = insert_hex_layers(grid, s, p, &rep));
