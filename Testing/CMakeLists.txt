@@ -120,7 +120,7 @@ add_test(NAME real.liver_default_tet
 set_tests_properties(real.liver_default_tet PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 # The real CT skull (same package), thresholded and meshed by hex layer insertion at 4 mm cells
 # (issue 24's acceptance: conformal, surface nodes on the surface, min scaled Jacobian >= 0.3,
-# bone volume within 2 %).
+# bone volume within 2 %). ~50 s of CPU, nearly all of it the serial hex improvement.
 add_test(NAME real.skull_hex_layers
   COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
     "${CMAKE_CURRENT_SOURCE_DIR}/RealData/test_real_skull_hex.py"
