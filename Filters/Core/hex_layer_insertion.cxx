@@ -590,7 +590,8 @@ V3 least_covered_point(const VolumeMesh& in, const std::vector<Quad>& quads,
 // projected back) to where the smallest scaled Jacobian of their hexes is largest; a move is
 // taken only when that smallest value rises, so no hex gets worse than the worst around the
 // node was. Pinned nodes and nodes on the grid's boundary stay. Rounds until nothing moves
-// (at most 8). Returns the smallest scaled Jacobian of the covered cells.
+// (at most 5; at most 200 trial positions per node and round). Returns the smallest scaled Jacobian
+// of the covered cells.
 double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
   const std::vector<int64_t>& pinned, const std::vector<uint8_t>& onSurface,
   const TriangleLocator& loc, double target, int64_t& moves)
