@@ -377,9 +377,7 @@ def test_hex_commands():
     assert "ScaledJacobian" in p.stdout
     # Layers along an image-derived surface (one material of the torso, the tet pipeline's
     # surface stage: fair + decimate).
-    # (The decimation's thickness sizing is off here: with it this surface's hexes reach SJ
-    # 0.197 under the layer insertion of today, the issue-24 work; restore it with that.)
-    run("surface", "phantom:torso:40", "--keep", "1", "--decimate-thickness", "0", "-o", path("body.vtp"))
+    run("surface", "phantom:torso:40", "--keep", "1", "-o", path("body.vtp"))
     p, _ = run("hex", "--surface", path("body.vtp"), "--cell-size", "2", "-o", path("body_hex.vtu"),
                "--report", path("body_hex.json"))
     g = read_vtu(path("body_hex.vtu"))
