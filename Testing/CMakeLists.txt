@@ -125,7 +125,7 @@ add_test(NAME real.skull_hex_layers
   COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
     "${CMAKE_CURRENT_SOURCE_DIR}/RealData/test_real_skull_hex.py"
     "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/real_skull" 4)
-set_tests_properties(real.skull_hex_layers PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+set_tests_properties(real.skull_hex_layers PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
 # The synthetic corpus of issue 23 (Filters/Core/phantom.h: thin sheets and tubes, diagonal
 # contacts, junctions, random blobs; 48^3) through `biomesh3d tet` with the defaults. Asserted:
