@@ -18,6 +18,18 @@ if(BIOMESH_BENCH_CGAL)
   find_package(CGAL REQUIRED)
   add_executable(biomesh_bench_cgal_mesh3 bench_cgal_mesh3.cxx)
   target_link_libraries(biomesh_bench_cgal_mesh3 PRIVATE CGAL::CGAL BioMesh3D::Filters)
+  # The same run with CGAL's parallel Mesh_3 (TBB, Parallel_tag, CGAL_CONCURRENT_MESH_3): how
+  # CGAL's users run it, and the wall-clock reference of issue 25.
+  find_package(TBB QUIET)
+  include(CGAL_TBB_support)
+  if(TARGET CGAL::TBB_support)
+    add_executable(biomesh_bench_cgal_mesh3_tbb bench_cgal_mesh3.cxx)
+    target_compile_definitions(biomesh_bench_cgal_mesh3_tbb PRIVATE CGAL_CONCURRENT_MESH_3)
+    target_link_libraries(biomesh_bench_cgal_mesh3_tbb PRIVATE CGAL::CGAL CGAL::TBB_support
+      BioMesh3D::Filters)
+  else()
+    message(STATUS "TBB not found: biomesh_bench_cgal_mesh3_tbb (parallel CGAL) is not built")
+  endif()
 endif()
 # End to end (biomesh3d tet on the 25 M-voxel liver phantom, stage by stage, against the CGAL
 # figures of issue 4): a script around the command-line tool.

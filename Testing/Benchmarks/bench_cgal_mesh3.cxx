@@ -10,13 +10,14 @@
 // Reads a raw uint8 NRRD (what `biomesh3d phantom` writes), meshes every nonzero label with
 // CGAL's labelled-image domain (facet angle 30, radius-edge 3, sizes in world units: defaults
 // chosen to give ~624 k tets on the 438x353x165 liver phantom), then sliver perturbation and
-// exudation as make_mesh_3 does by default, sequentially. Prints CPU and wall seconds per step,
-// peak memory, the number of tets and their quality (scaled Jacobian and minimum dihedral angle, by
-// the library's own metric functions), one `key value` per line for bench_pipeline.py --cgal.
-// make_mesh_3 gives the perturbation and the exudation each the refinement's time at most
-// (CGAL 5.5, refine_mesh_3.h); the steps are run here one by one with that same limit so that
-// their times can be told apart. --no-time-limit runs them to the end (the exudation then takes
-// ~6x the refinement on the liver).
+// exudation as make_mesh_3 does by default, sequentially (biomesh_bench_cgal_mesh3) or in
+// parallel with TBB (biomesh_bench_cgal_mesh3_tbb: Parallel_tag, CGAL_CONCURRENT_MESH_3). Prints
+// CPU and wall seconds per step, peak memory, the number of tets and their quality (scaled Jacobian
+// and minimum dihedral angle, by the library's own metric functions), one `key value` per line for
+// bench_pipeline.py --cgal. make_mesh_3 gives the perturbation and the exudation each the
+// refinement's time at most (CGAL 5.5, refine_mesh_3.h); the steps are run here one by one with
+// that same limit so that their times can be told apart. --no-time-limit runs them to the end (the
+// exudation then takes ~6x the refinement on the liver).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Image_3.h>
 #include <CGAL/Labeled_mesh_domain_3.h>
@@ -39,13 +40,19 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace
 {
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Domain = CGAL::Labeled_mesh_domain_3<K>;
-using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_tag>::type;
+#if defined(CGAL_CONCURRENT_MESH_3) && defined(CGAL_LINKED_WITH_TBB)
+using Concurrency = CGAL::Parallel_tag; // biomesh_bench_cgal_mesh3_tbb: TBB on every core
+#else
+using Concurrency = CGAL::Sequential_tag;
+#endif
+using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, Concurrency>::type;
 using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
 using Criteria = CGAL::Mesh_criteria_3<Tr>;
 namespace params = CGAL::parameters;
@@ -193,6 +200,8 @@ int main(int argc, char** argv)
       return 2;
     }
   }
+  std::printf("concurrency %s\n",
+    std::is_same<Concurrency, CGAL::Sequential_tag>::value ? "sequential" : "parallel (TBB)");
   const double c0 = cpu_seconds(), w0 = wall_seconds();
   std::array<int, 3> n;
   std::array<double, 3> h;

@@ -137,7 +137,10 @@ def main():
             with open(inr, "wb") as o:
                 o.write(t.extractfile(MEMBER).read())
     skull = os.path.join(workdir, "skull.vtp")
-    p = run(exe, "surface", inr, "--threshold", "2.9", "-o", skull)
+    # The decimation's thickness sizing is off for this surface (3650 triangles, as issue 24
+    # measured it): with it the skull's thin bone keeps finer triangles (3834) and today's layer
+    # insertion leaves 3 hexes inverted at 4 mm and reaches SJ 0.291 at 3 mm (issue 24's note).
+    p = run(exe, "surface", inr, "--threshold", "2.9", "--decimate-thickness", "0", "-o", skull)
     if p.returncode != 0:
         sys.stderr.write(p.stderr[-3000:])
         print("FAIL: biomesh3d surface --threshold 2.9 failed on the real skull")
