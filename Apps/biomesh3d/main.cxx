@@ -1631,10 +1631,10 @@ int main(int argc, char** argv)
   const std::string cmd = argc > 1 ? argv[1] : "";
   if (cmd == "tet" || cmd == "surface")
   {
-    for (const char* k : { "--resample", "--background", "--keep", "--fair-iterations",
-           "--threshold", "--decimate", "--decimate-min-angle", "--decimate-finish-angle",
-           "--decimate-max-edge", "--decimate-thickness", "--extract", "--nets-iterations",
-           "--min-wedge" })
+    for (const char* k :
+      { "--resample", "--background", "--keep", "--fair-iterations", "--threshold", "--decimate",
+        "--decimate-min-angle", "--decimate-finish-angle", "--decimate-max-edge",
+        "--decimate-thickness", "--extract", "--nets-iterations", "--min-wedge" })
       known[k] = true;
     known["--remesh"] = true;
     known["--remesh-adaptivity"] = true;
