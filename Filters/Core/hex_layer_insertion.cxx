@@ -276,24 +276,6 @@ Topo triangle_topology(const SurfaceMesh& s)
   return t;
 }
 
-// Solid angle / 4 pi of the triangles `faces` of s seen from x (generalised winding number).
-double winding_of(const SurfaceMesh& s, const std::vector<int64_t>& faces, const V3& x)
-{
-  long double sum = 0;
-  for (int64_t f : faces)
-  {
-    const V3 a = geom::sub(point(s.points, s.faces[size_t(3 * f)]), x);
-    const V3 b = geom::sub(point(s.points, s.faces[size_t(3 * f + 1)]), x);
-    const V3 c = geom::sub(point(s.points, s.faces[size_t(3 * f + 2)]), x);
-    const double la = geom::norm(a), lb = geom::norm(b), lc = geom::norm(c);
-    const double num = geom::dot(a, geom::cross(b, c));
-    const double den =
-      la * lb * lc + geom::dot(a, b) * lc + geom::dot(a, c) * lb + geom::dot(b, c) * la;
-    sum += 2.0L * std::atan2((long double)num, (long double)den);
-  }
-  return double(sum / (4.0L * 3.14159265358979323846L));
-}
-
 // The topology of a closed surface with non-manifold edges (2k triangles) and vertices (several
 // fans), as the hex interface sees it: the interface bounds the band side (the side the cut
 // hexes join), so at a non-manifold place the band side stays connected and the other side's
@@ -482,14 +464,14 @@ bool resolved_topology(const SurfaceMesh& s, bool bandInside, Topo& t, int64_t& 
         const int64_t f = loopFaces[k][0];
         const V3 y = dir(f);
         const double wn =
-          winding_of(s, loopFaces[k], geom::add(y, geom::mul(fn[size_t(f)], 1e-2 * tt)));
+          winding_number(s, loopFaces[k], geom::add(y, geom::mul(fn[size_t(f)], 1e-2 * tt)));
         const double wa =
-          winding_of(s, loopFaces[k], geom::sub(y, geom::mul(fn[size_t(f)], 1e-2 * tt)));
+          winding_number(s, loopFaces[k], geom::sub(y, geom::mul(fn[size_t(f)], 1e-2 * tt)));
         for (size_t l = 0; l < m; ++l)
         {
           if (l == k)
             continue;
-          const double w = winding_of(s, loopFaces[k], dir(loopFaces[l][0]));
+          const double w = winding_number(s, loopFaces[k], dir(loopFaces[l][0]));
           const bool normalSide = std::abs(w - wn) < std::abs(w - wa);
           other[k][l] = normalSide == otherIsNormalSide;
         }

@@ -321,15 +321,16 @@ bool TriangleLocator::vertex_in_box(
   return false;
 }
 
-double TriangleLocator::winding_number(const std::array<double, 3>& x) const
+double winding_number(
+  const SurfaceMesh& s, const std::vector<int64_t>& faces, const std::array<double, 3>& x)
 {
   // Van Oosterom and Strackee's solid angle per triangle.
   long double sum = 0;
-  for (int64_t f = 0; f < S.face_count(); ++f)
+  for (int64_t f : faces)
   {
-    const V3 a = geom::sub(point(S.points, S.faces[size_t(3 * f)]), x);
-    const V3 b = geom::sub(point(S.points, S.faces[size_t(3 * f + 1)]), x);
-    const V3 c = geom::sub(point(S.points, S.faces[size_t(3 * f + 2)]), x);
+    const V3 a = geom::sub(point(s.points, s.faces[size_t(3 * f)]), x);
+    const V3 b = geom::sub(point(s.points, s.faces[size_t(3 * f + 1)]), x);
+    const V3 c = geom::sub(point(s.points, s.faces[size_t(3 * f + 2)]), x);
     const double la = geom::norm(a), lb = geom::norm(b), lc = geom::norm(c);
     const double num = geom::dot(a, geom::cross(b, c));
     const double den =
@@ -337,5 +338,13 @@ double TriangleLocator::winding_number(const std::array<double, 3>& x) const
     sum += 2.0L * std::atan2((long double)num, (long double)den);
   }
   return double(sum / (4.0L * kPi));
+}
+
+double TriangleLocator::winding_number(const std::array<double, 3>& x) const
+{
+  std::vector<int64_t> all(size_t(S.face_count()));
+  for (int64_t f = 0; f < S.face_count(); ++f)
+    all[size_t(f)] = f;
+  return biomesh::winding_number(S, all, x);
 }
 } // namespace biomesh

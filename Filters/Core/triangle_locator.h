@@ -10,6 +10,11 @@
 
 namespace biomesh
 {
+/// Generalised winding number at x of the triangles `faces` of s (solid angle / 4 pi, Van
+/// Oosterom and Strackee). O(faces).
+double winding_number(
+  const SurfaceMesh& s, const std::vector<int64_t>& faces, const std::array<double, 3>& x);
+
 /// Closest-point, side and segment queries on a triangle surface (uniform grid of buckets).
 /// Read-only after construction, so queries may run in parallel.
 class TriangleLocator
