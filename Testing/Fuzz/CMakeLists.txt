@@ -12,7 +12,7 @@ if(NOT BIOMESH_FUZZ_VERDICT_CONFIG)
   target_include_directories(biomesh_fuzz_core PRIVATE "${PROJECT_SOURCE_DIR}/Filters/Core/compat")
 endif()
 target_compile_options(biomesh_fuzz_core PUBLIC -fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
-  -fno-sanitize-recover=undefined -g -O1)
+  -fno-sanitize-recover=undefined -gline-tables-only -O1)
 target_link_libraries(biomesh_fuzz_core PUBLIC VTK::CommonCore VTK::verdict VTK::exodusII Eigen3::Eigen "${TETGEN_LIBRARY}")
 foreach(t label_volume surface volume_mesh phantom_spec)
   add_executable(biomesh_fuzz_${t} fuzz_${t}.cxx)
