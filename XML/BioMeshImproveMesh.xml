@@ -47,10 +47,10 @@
         <Documentation>Boundary and interface nodes: fixed, or sliding on the input surface
         (default; nodes on junction curves and creases stay fixed).</Documentation>
       </IntVectorProperty>
-      <DoubleVectorProperty name="CreaseAngle" command="SetCreaseAngle" number_of_elements="1" default_values="25" panel_visibility="advanced">
+      <DoubleVectorProperty name="CreaseAngle" command="SetCreaseAngle" number_of_elements="1" default_values="10" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0" max="90"/>
         <Documentation>Surface nodes whose faces turn by more than this many degrees stay
-        fixed (default 25).</Documentation>
+        fixed (default 10).</Documentation>
       </DoubleVectorProperty>
       <IdTypeVectorProperty name="PinnedPoints" command="AddPinnedPoint" clean_command="RemoveAllPinnedPoints"
                             repeat_command="1" number_of_elements_per_command="1" number_of_elements="0" panel_visibility="advanced">

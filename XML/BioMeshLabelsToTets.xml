@@ -220,9 +220,16 @@
         <Documentation>Surface and interface nodes slide within the surface during improvement
         (off: they stay). Default on.</Documentation>
       </IntVectorProperty>
-      <DoubleVectorProperty name="CreaseAngle" command="SetCreaseAngle" number_of_elements="1" default_values="25">
+      <DoubleVectorProperty name="CreaseAngle" command="SetCreaseAngle" number_of_elements="1" default_values="10">
         <DoubleRangeDomain name="range" min="0" max="90"/>
-        <Documentation>Surface nodes on creases sharper than this (degrees) stay. Default 25.</Documentation>
+        <Documentation>Surface nodes on creases sharper than this (degrees) stay. Default 10.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Envelope" command="SetEnvelope" number_of_elements="1" default_values="0.25">
+        <DoubleRangeDomain name="range" min="0" max="0.5"/>
+        <Documentation>Where sliding is not enough, the improvement's passes over the worst tets
+        may move surface and interface nodes (junction curves and corners too) off the surface,
+        up to this many voxels; the outer boundary only moves inwards. Default 0.25; 0: surface
+        nodes stay on the surface.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="QualityArrays" command="SetQualityArrays" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
@@ -283,6 +290,7 @@
         <Property name="ImproveIterations"/>
         <Property name="SlideSurfaceNodes"/>
         <Property name="CreaseAngle"/>
+        <Property name="Envelope"/>
         <Property name="QualityArrays"/>
         <Property name="HistogramBins"/>
       </PropertyGroup>

@@ -96,7 +96,9 @@ const char* kUsage =
   "                [--electrode X,Y,Z,R,SIZE]... [--material-size LABEL:SIZE]... [--gradation G "
   "(1.3)]\n"
   "                [--tetgen-time-limit S] [--no-agreement] [--no-improve]\n"
-  "                [--method M] [--iterations N] [--fixed-surface] [--crease-angle DEG (25)]\n"
+  "                [--method M] [--iterations N] [--fixed-surface] [--crease-angle DEG (10)]\n"
+  "                [--envelope VOXELS (0.25: how far the worst-cell passes may move surface\n"
+  "                nodes off the surface; the outer boundary only inwards; 0: off)]\n"
   "  biomesh3d surface INPUT -o OUT.vtp [--resample F] [--background L] [--keep L,...]\n"
   "                [--extract stairstep|nets (surface nets skip fairing)] [--nets-iterations N]\n"
   "                [--no-fair] [--fair-iterations N] [--no-decimate] [--decimate REDUCTION]\n"
@@ -743,6 +745,9 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
   if (auto c = checked_number(
         a, "--crease-angle", [](double x) { return x >= 0 && x <= 90; }, "degrees in [0, 90]"))
     p.improve_params.crease_angle = *c;
+  if (auto e = checked_number(
+        a, "--envelope", [](double x) { return x >= 0 && x <= 0.5; }, "voxels in [0, 0.5]"))
+    p.envelope = *e;
   try
   {
     p.validate();
@@ -1644,9 +1649,10 @@ int main(int argc, char** argv)
   }
   if (cmd == "tet")
   {
-    for (const char* k : { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point",
-           "--electrode", "--gradation", "--material-size", "--interior-size",
-           "--tetgen-time-limit", "--bins", "--lattice-spacing", "--lattice-clearance" })
+    for (const char* k :
+      { "--radius-edge", "--min-dihedral", "--max-volume", "--extra-point", "--electrode",
+        "--gradation", "--material-size", "--interior-size", "--tetgen-time-limit", "--bins",
+        "--lattice-spacing", "--lattice-clearance", "--envelope" })
       known[k] = true;
     known["--keep-boundary"] = false;
     known["--split-boundary"] = false;

@@ -215,13 +215,26 @@ class WedgeWatch
 {
 public:
   WedgeWatch(const SurfaceMesh& out, const double* inPoints, const SurfaceFeatures& F,
-    const WedgeFloor& floor, double minChord)
+    const WedgeFloor& floor, double minChord, double minFeatureFaceDeg)
     : Fans(F.edges, F.edge_face_offsets, F.edge_faces)
     , Out(out)
     , In(inPoints)
     , F(F)
     , Floor(floor)
   {
+    // Faces between feature vertices only, with the floor of their smallest angle's cosine
+    // (the input's own smallest angle, where that is smaller, is not the fairing's doing).
+    const double cosFloor = std::cos(minFeatureFaceDeg * 3.14159265358979323846 / 180.0);
+    if (minFeatureFaceDeg > 0)
+      for (int64_t f = 0; f < out.face_count(); ++f)
+      {
+        const int64_t* t = out.faces.data() + 3 * f;
+        if (F.kind[size_t(t[0])] == VertexKind::Sheet ||
+            F.kind[size_t(t[1])] == VertexKind::Sheet || F.kind[size_t(t[2])] == VertexKind::Sheet)
+          continue;
+        FeatureFaces.push_back(f);
+        FeatureFaceCos.push_back(std::max(cosFloor, max_angle_cos(inPoints, t)));
+      }
     // Chords: sheet edges between two feature vertices (a narrow strip of sheet between two
     // junction curves, a curve's end at a corner). Decimation cannot remove them (they would
     // merge two curves), so fairing must not squeeze them: on the real liver two 0|127|255
@@ -292,6 +305,44 @@ public:
     return faces;
   }
 
+  // The largest cosine of a triangle's three angles (its smallest angle's), 1 when degenerate.
+  static double max_angle_cos(const double* pts, const int64_t* t)
+  {
+    double best = -1;
+    for (int i = 0; i < 3; ++i)
+    {
+      const double* a = pts + 3 * t[i];
+      const double* b = pts + 3 * t[(i + 1) % 3];
+      const double* c = pts + 3 * t[(i + 2) % 3];
+      double u[3], w[3], uu = 0, ww = 0, uw = 0;
+      for (int k = 0; k < 3; ++k)
+      {
+        u[k] = b[k] - a[k];
+        w[k] = c[k] - a[k];
+        uu += u[k] * u[k];
+        ww += w[k] * w[k];
+        uw += u[k] * w[k];
+      }
+      if (!(uu > 0 && ww > 0))
+        return 1.0;
+      best = std::max(best, uw / std::sqrt(uu * ww));
+    }
+    return best;
+  }
+
+  // Vertices of the feature faces that the smoothing made flatter than their floor.
+  std::vector<int64_t> flat_feature_face_vertices() const
+  {
+    std::vector<int64_t> v;
+    for (size_t i = 0; i < FeatureFaces.size(); ++i)
+    {
+      const int64_t* t = Out.faces.data() + 3 * FeatureFaces[i];
+      if (max_angle_cos(Out.points.data(), t) > FeatureFaceCos[i] + 1e-12)
+        v.insert(v.end(), { t[0], t[1], t[2] });
+    }
+    return v;
+  }
+
   // Endpoints of chords shorter than the minimum fraction of their input length.
   std::vector<int64_t> short_chord_vertices() const
   {
@@ -313,6 +364,8 @@ public:
 
 private:
   EdgeFans Fans;
+  std::vector<int64_t> FeatureFaces;
+  std::vector<double> FeatureFaceCos;
   std::vector<std::array<int64_t, 2>> Chords;
   std::vector<double> ChordMin2;
   const SurfaceMesh& Out;
@@ -379,9 +432,12 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
     wedges.moved(rv);
     const auto thin = wedges.thin_faces();
     const auto chords = wedges.short_chord_vertices();
+    const auto flat = wedges.flat_feature_face_vertices();
     for (int64_t v : chords)
       held[size_t(v)] = 1;
-    if (hits.empty() && thin.empty() && chords.empty())
+    for (int64_t v : flat)
+      held[size_t(v)] = 1;
+    if (hits.empty() && thin.empty() && chords.empty() && flat.empty())
     {
       int64_t kept = 0;
       for (int64_t v : rv)
@@ -414,6 +470,9 @@ SurfaceMesh fair(
     300.0 * double(input.face_count()) + 120.0 * double(input.point_count()));
   if (p.iterations < 0 || !(p.lambda > 0 && p.lambda < 1))
     throw InvalidInputError("fairing needs iterations >= 0 and 0 < lambda < 1");
+  if (!(p.min_feature_face_angle >= 0 && p.min_feature_face_angle < 60))
+    throw InvalidInputError(
+      "the smallest feature-face angle of fairing must be in [0, 60) degrees");
   const double mu = p.mu != 0 ? p.mu : taubin_mu(p.lambda, p.pass_band);
   if (!(mu < -p.lambda))
     throw InvalidInputError("Taubin's mu must be below -lambda (pass band too large?)");
@@ -591,18 +650,21 @@ SurfaceMesh fair(
     }
     // Material wedges: the input's own ratios discount what it already had (a stair-step
     // surface has 90 degrees or more everywhere).
-    WedgeWatch wedges(out, in.points.data(), F, p.wedge, p.min_chord);
+    WedgeWatch wedges(out, in.points.data(), F, p.wedge, p.min_chord, p.min_feature_face_angle);
     for (int round = 0; round < 12; ++round)
     {
       const auto hits = round == 0 ? firstHits : new_intersections(out, {}, preexisting);
       int64_t thinEdges = 0;
       const auto thin = wedges.thin_faces(&thinEdges);
       std::vector<int64_t> verts = wedges.short_chord_vertices();
+      const std::vector<int64_t> flat = wedges.flat_feature_face_vertices();
       if (round == 0 && report)
       {
         report->thin_wedge_edges = thinEdges;
         report->short_chords = int64_t(verts.size() / 2);
+        report->flat_feature_faces = int64_t(flat.size() / 3);
       }
+      verts.insert(verts.end(), flat.begin(), flat.end());
       if (hits.empty() && thin.empty() && verts.empty())
         break;
       for (const auto& h : hits)

@@ -52,6 +52,13 @@ struct FairParams
   /// shortened below this fraction of their input length. Two junction curves one voxel apart
   /// otherwise slide together into needles (the real liver: 3e-4 voxel). Default 0.25.
   double min_chord = 0.25;
+  /// With prevent_intersections: the same undoing for the vertices of triangles whose three
+  /// vertices are all junction-curve or corner vertices (decimation's relaxation cannot move
+  /// them) and whose smallest angle the smoothing took below this many degrees (and below the
+  /// input's). Smoothing a junction curve that turns around one voxel face pulls its middle
+  /// vertex onto the chord between two corners: a cap of 0.00-0.03 degrees, whose tets were the
+  /// worst of random label volumes (0.05 degrees). Default 10.
+  double min_feature_face_angle = 10.0;
 };
 
 /// What fair() did.
@@ -61,6 +68,7 @@ struct FairReport
   int64_t reverted_vertices = 0; ///< moves undone to avoid intersections and thin wedges
   int64_t thin_wedge_edges = 0; ///< edges whose wedges the smoothing made too thin (before undoing)
   int64_t short_chords = 0;     ///< chords it squeezed below min_chord (before undoing)
+  int64_t flat_feature_faces = 0; ///< feature faces it flattened below min_feature_face_angle
   int reverted_rounds = 0;
   int64_t resmoothed_vertices = 0; ///< of those, smoothed again by plain averaging (no fold)
   int64_t ear_flips = 0;           ///< chords flipped so that no triangle has two curve edges

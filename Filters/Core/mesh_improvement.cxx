@@ -133,6 +133,10 @@ VolumeMesh improve_mesh(
     40.0 * double(mesh.cell_count()) * mesh.verts_per_cell + 150.0 * double(mesh.point_count()));
   if (p.iterations < 0)
     throw InvalidInputError("iterations must be at least 0");
+  if (!(p.surface_envelope >= 0) || !std::isfinite(p.surface_envelope))
+    throw InvalidInputError("the surface envelope must be a finite length of at least 0");
+  if (!(p.envelope_volume_budget >= 0 && p.envelope_volume_budget <= 1))
+    throw InvalidInputError("the envelope's volume budget must be a fraction in [0, 1]");
   for (int64_t id : p.pinned)
     if (id < 0 || id >= mesh.point_count())
       throw InvalidInputError("pinned point id " + std::to_string(id) + " is out of range");
@@ -262,8 +266,21 @@ VolumeMesh improve_mesh(
         // 0.52 in split_quality (scaled Jacobian 0.208, 18.7 degrees), lies a little above the
         // figures users are promised (0.2, 18) so that cells the rounds leave just under it
         // still meet them.
+        // A round also counts as good when it lifted the worst cell (by 0.01 of the measure,
+        // 0.4 degrees or 0.004 of scaled Jacobian): the worst-cell moves and the envelope may
+        // lift the minimum while the count stays.
         const double bound = 0.52;
         int64_t bad = imp.count_below(bound);
+        auto worst_now = [&]
+        {
+          const std::vector<double> q = imp.split_qualities();
+          double w = kInf;
+          for (int64_t t = 0; t < imp.m.cell_count(); ++t)
+            if (imp.active[size_t(t)])
+              w = std::min(w, q[size_t(t)]);
+          return w;
+        };
+        double worst = worst_now();
         bool poor = false; // the previous round mended fewer than a tenth
         for (int k = 0; k < 16 && bad > 0; ++k)
         {
@@ -278,11 +295,13 @@ VolumeMesh improve_mesh(
             }
           }
           const int64_t left = imp.count_below(bound);
-          const bool poorNow = 10 * left > 9 * bad;
+          const double worstNow = worst_now();
+          const bool poorNow = 10 * left > 9 * bad && !(worstNow > worst + 0.01);
           if (changes == 0 || (poor && poorNow))
             break;
           poor = poorNow;
           bad = left;
+          worst = worstNow;
         }
         imp.maxmin_pass(bound);
         r.seconds_smoothing += secs(t0);

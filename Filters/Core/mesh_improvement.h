@@ -44,9 +44,11 @@ struct ImproveParams
   bool topological = true;
   SurfaceNodes surface_nodes = SurfaceNodes::Slide;
   /// Surface nodes whose faces turn by more than this (degrees) are fixed in Slide mode.
-  /// Default 1 (sliding stays exactly on the input surface only on near-flat patches; on a
-  /// curved patch the node is projected back onto the input triangles).
-  double crease_angle = 25.0;
+  /// Default 10. A node sliding on a curved umbrella stays on the input triangles, but its
+  /// faces then cut the umbrella's corners: at 25 degrees the default tet pipeline lost 2.1 %
+  /// of a 24^3 ball's volume and 0.7 % of the 64^3 liver phantom's, at 10 degrees 0.4 % and
+  /// 0.3 %, with the same worst tets (the envelope passes, `surface_envelope`, mend those).
+  double crease_angle = 10.0;
   /// Point ids that never move (e.g. electrodes).
   std::vector<int64_t> pinned;
   /// Point ids kept on an external surface (e.g. the nodes hex layer insertion put on a
@@ -66,6 +68,20 @@ struct ImproveParams
   std::vector<int64_t> cells;
   /// Stop the sweeps when the objective improves by less than this fraction. Default 1e-4.
   double tolerance = 1e-4;
+  /// Tets, Full method: how far (a length, in the mesh's units) the worst-cell passes may move
+  /// a boundary or interface node off the input surface, in any direction, where sliding
+  /// within the surface does not lift its cells above the quality bound. Junction-curve,
+  /// crease and corner nodes move too (pinned and projected nodes never do); a node on the
+  /// outer boundary only moves into the mesh or along it, never out of it. Cells stay valid,
+  /// so interfaces stay conforming. 0 (default): nodes stay on the input surface. The tet
+  /// pipeline sets it from the voxel size (TetPipelineParams::envelope).
+  double surface_envelope = 0.0;
+  /// With surface_envelope: the moves off the surface change no material's volume by more than
+  /// this fraction of it, summed over all of them (a move that would take a material's sum
+  /// beyond it is refused; moves that bring it back are always allowed). Quality-driven moves
+  /// alone grow small convex materials: +6.4 % for a 408-voxel organ of the 40^3 torso at a
+  /// quarter-voxel envelope. Default 0.002 (0.2 %).
+  double envelope_volume_budget = 0.002;
 };
 
 /// Quality figures before and after.
@@ -77,8 +93,10 @@ struct ImproveReport
   double mean_quality_before = 0, mean_quality_after = 0; ///< mean ratio
   int sweeps = 0;
   int64_t moves = 0, flips23 = 0, edge_removals = 0;
-  int64_t insertions = 0;  ///< nodes inserted (cavity insertions and edge splits)
-  int64_t edge_splits = 0; ///< of which interior edges split at tets with four surface nodes
+  int64_t insertions = 0;         ///< nodes inserted (cavity insertions and edge splits)
+  int64_t edge_splits = 0;        ///< of which interior edges split at tets with four surface nodes
+  int64_t envelope_moves = 0;     ///< surface nodes moved off the input surface (envelope)
+  double envelope_max_offset = 0; ///< the largest distance such a node ended from its input
   double seconds_smoothing = 0, seconds_topology = 0;
   std::string note;
 };

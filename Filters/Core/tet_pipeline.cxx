@@ -157,6 +157,7 @@ void TetPipelineParams::validate() const
   for (const auto& kv : tet.size_per_material)
     range_check(kv.second > 0, "a material size", "above 0");
   range_check(improve_params.iterations >= 0, "the improvement iterations", "at least 0");
+  range_check(envelope >= 0 && envelope <= 0.5, "the surface envelope", "voxels in [0, 0.5]");
   range_check(improve_params.crease_angle >= 0 && improve_params.crease_angle <= 90,
     "the crease angle", "degrees in [0, 90]");
 }
@@ -340,34 +341,6 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
   if (mesh.cell_count() == 0)
     throw SolverError("TetGen produced no tetrahedra");
 
-  // Volumes per material: tets against the voxels (the stair-step surface encloses exactly the
-  // voxel volume).
-  rep.materials.clear();
-  for (const auto& kv : voxelVolumes)
-    rep.materials[kv.first].voxel_volume = kv.second;
-  for (int64_t c = 0; c < mesh.cell_count(); ++c)
-  {
-    const int64_t* t = mesh.cells.data() + 4 * c;
-    const double* q[4];
-    for (int i = 0; i < 4; ++i)
-      q[i] = mesh.points.data() + 3 * t[i];
-    auto& m = rep.materials[mesh.material[size_t(c)]];
-    m.tet_volume += tet_signed_volume(q[0], q[1], q[2], q[3]);
-    m.tets += 1;
-  }
-  rep.materials.erase(p.background);
-
-  // Label agreement at voxel centres, on the grid that was meshed (after resampling).
-  rep.has_agreement = false;
-  if (p.agreement)
-  {
-    t0 = Clock::now();
-    rep.agreement = with_meshed_labels(
-      labels, p, [&](const auto& v) { return label_agreement(mesh, v, p.background); });
-    rep.has_agreement = true;
-    stages.add("label agreement", seconds_since(t0),
-      { { "voxels", double(rep.agreement.voxels) }, { "agreeing", double(rep.agreement.agree) } });
-  }
   prog(0.75);
 
   if (p.improve)
@@ -392,6 +365,13 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
           break;
         }
     rep.pinned_nodes = ip.pinned;
+    // The exact stair-step surface (no fairing, decimation or remeshing) stays exact.
+    const bool exactSurface = !policy.fair && !policy.decimate && !p.remesh &&
+                              p.extraction != SurfaceExtraction::SurfaceNets;
+    if (ip.surface_nodes != SurfaceNodes::Fixed && !exactSurface)
+      ip.surface_envelope = p.envelope *
+                            std::min({ labels.spacing[0], labels.spacing[1], labels.spacing[2] }) *
+                            double(p.resample);
     mesh = improve_mesh(mesh, ip, &rep.improve, prog.sub(0.75, 1.0));
     // Improvement moves nodes and flips edges: the electrode bounds are enforced again on the
     // improved mesh (edges had ended up to 18 % above the size inside the spheres).
@@ -407,7 +387,38 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
       stages.warn(
         "improve: " + std::to_string(rep.improve.inverted_after) + " cells are still inverted");
     stages.add("improve", seconds_since(t0),
-      { { "cells", double(mesh.cell_count()) }, { "points", double(mesh.point_count()) } });
+      { { "cells", double(mesh.cell_count()) }, { "points", double(mesh.point_count()) },
+        { "envelope_moves", double(rep.improve.envelope_moves) },
+        { "envelope_max_offset", rep.improve.envelope_max_offset } });
+  }
+  // Volumes per material of the final tets against the voxels (the stair-step surface encloses
+  // exactly the voxel volume).
+  rep.materials.clear();
+  for (const auto& kv : voxelVolumes)
+    rep.materials[kv.first].voxel_volume = kv.second;
+  for (int64_t c = 0; c < mesh.cell_count(); ++c)
+  {
+    const int64_t* t = mesh.cells.data() + 4 * c;
+    const double* q[4];
+    for (int i = 0; i < 4; ++i)
+      q[i] = mesh.points.data() + 3 * t[i];
+    auto& m = rep.materials[mesh.material[size_t(c)]];
+    m.tet_volume += tet_signed_volume(q[0], q[1], q[2], q[3]);
+    m.tets += 1;
+  }
+  rep.materials.erase(p.background);
+
+  // Label agreement of the final tets at voxel centres, on the grid that was meshed (after
+  // resampling).
+  rep.has_agreement = false;
+  if (p.agreement)
+  {
+    t0 = Clock::now();
+    rep.agreement = with_meshed_labels(
+      labels, p, [&](const auto& v) { return label_agreement(mesh, v, p.background); });
+    rep.has_agreement = true;
+    stages.add("label agreement", seconds_since(t0),
+      { { "voxels", double(rep.agreement.voxels) }, { "agreeing", double(rep.agreement.agree) } });
   }
   prog(1.0);
   return mesh;

@@ -1,9 +1,9 @@
 #pragma once
 // The default tet recipe, written once: label volume -> surface (stair-step or surface nets) ->
 // fairing -> topology-preserving decimation (or remeshing) -> surface check -> TetGen ->
-// volumes and voxel agreement -> mesh improvement. `biomesh3d tet`, the ParaView filter BioMesh
-// Labels To Tets (vtkBioMeshLabelsToTets) and pvpython's biomesh3d.mesh_labels all run
-// mesh_labels() with these parameters, so they give the same mesh for the same input.
+// mesh improvement -> volumes and voxel agreement of the final tets. `biomesh3d tet`, the ParaView
+// filter BioMesh Labels To Tets (vtkBioMeshLabelsToTets) and pvpython's biomesh3d.mesh_labels all
+// run mesh_labels() with these parameters, so they give the same mesh for the same input.
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -97,13 +97,21 @@ struct TetPipelineParams
   /// surface would mesh the inside at voxel size); 0: off; > 0: that factor.
   double interior_edge_factor = -1.0;
 
-  /// Voxel-centre label agreement of the tets (before improvement, on the grid that was meshed).
+  /// Voxel-centre label agreement of the final tets (on the grid that was meshed).
   /// Default true.
   bool agreement = true;
   /// Mesh improvement; the tet extra points and electrode centres stay where they are. Default
   /// true.
   bool improve = true;
   ImproveParams improve_params;
+  /// How far the improvement's worst-cell passes may move boundary and interface nodes off the
+  /// surface TetGen was given, in voxels of the meshed grid (the smallest spacing times
+  /// `resample`): ImproveParams::surface_envelope. The outer boundary only moves inwards.
+  /// Default 0.25 (a node stays within a quarter voxel of the faired surface, which itself lies
+  /// within about half a voxel of the voxel boundary). 0: nodes stay on the surface. At most 0.5.
+  /// Not used on the exact stair-step surface (without fairing, decimation and remeshing), whose
+  /// tets keep the voxel volumes exactly.
+  double envelope = 0.25;
 
   /// Throws InvalidInputError naming the field and its range for any value out of range.
   void validate() const;

@@ -102,7 +102,7 @@ protected:
   int NumberOfIterations = 20;
   bool Topological = true;
   int SurfaceNodes = 1;
-  double CreaseAngle = 25.0;
+  double CreaseAngle = 10.0;
   std::vector<vtkIdType> PinnedPoints;
   std::string PinnedArrayName;
   std::vector<int> Materials;

@@ -130,6 +130,7 @@ void vtkBioMeshLabelsToTets::SetParams(const biomesh::TetPipelineParams& p)
   this->ImproveIterations = p.improve_params.iterations;
   this->SlideSurfaceNodes = p.improve_params.surface_nodes == biomesh::SurfaceNodes::Slide;
   this->CreaseAngle = p.improve_params.crease_angle;
+  this->Envelope = p.envelope;
   this->ExtraPoints = p.tet.extra_points;
   this->Electrodes.clear();
   for (const auto& e : p.tet.electrodes)
@@ -185,6 +186,7 @@ biomesh::TetPipelineParams vtkBioMeshLabelsToTets::MakeParams() const
   p.improve_params.surface_nodes =
     this->SlideSurfaceNodes ? biomesh::SurfaceNodes::Slide : biomesh::SurfaceNodes::Fixed;
   p.improve_params.crease_angle = this->CreaseAngle;
+  p.envelope = this->Envelope;
   return p;
 }
 

@@ -147,7 +147,8 @@ public:
   ///@{
   /// Voxel-centre label agreement (default on); mesh improvement (default on) with its method
   /// (biomesh::ImproveMethod: 0 Laplacian ... 4 full), iterations, sliding surface nodes and
-  /// crease angle.
+  /// crease angle; the envelope (voxels) within which the worst-cell passes may move surface
+  /// nodes off the surface (biomesh::TetPipelineParams::envelope).
   vtkSetMacro(LabelAgreement, bool);
   vtkGetMacro(LabelAgreement, bool);
   vtkBooleanMacro(LabelAgreement, bool);
@@ -163,6 +164,8 @@ public:
   vtkBooleanMacro(SlideSurfaceNodes, bool);
   vtkSetMacro(CreaseAngle, double);
   vtkGetMacro(CreaseAngle, double);
+  vtkSetMacro(Envelope, double);
+  vtkGetMacro(Envelope, double);
   ///@}
 
   ///@{
@@ -224,6 +227,7 @@ protected:
   int ImproveMethod, ImproveIterations;
   bool SlideSurfaceNodes;
   double CreaseAngle;
+  double Envelope;
   bool QualityArrays;
   int HistogramBins;
 

@@ -196,8 +196,12 @@ TEST(ImproveAcceptance, DefaultPipelineTorso128)
   tp.interior_edge_factor = 1.6;
   const VolumeMesh before = tetrahedralize(t.decimated, tp);
   ImproveReport rep;
+  // The pipeline's envelope: a quarter voxel.
+  ImproveParams ip;
+  ip.surface_envelope =
+    0.25 * std::min({ t.volume.spacing[0], t.volume.spacing[1], t.volume.spacing[2] });
   const auto t0 = std::chrono::steady_clock::now();
-  const VolumeMesh after = improve_mesh(before, {}, &rep);
+  const VolumeMesh after = improve_mesh(before, ip, &rep);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   print_quality("TetGen", before);
   print_quality("improved", after);
@@ -240,8 +244,8 @@ TEST(ImproveAcceptance, DefaultPipelineTorso128)
       surfaceNodes.insert(k.begin(), k.end());
   }
   EXPECT_EQ(overshared, 0);
-  // Surface nodes on the input surface within 1e-6 of the bounding box diagonal (each node as
-  // a point-face, so that the sampled distance is the node's own).
+  // Surface nodes within the envelope of the input surface (each node as a point-face, so that
+  // the sampled distance is the node's own).
   SurfaceMesh nodes;
   nodes.verts_per_face = 3;
   for (int64_t v : surfaceNodes)
@@ -264,5 +268,5 @@ TEST(ImproveAcceptance, DefaultPipelineTorso128)
   const double off = one_sided_hausdorff(nodes, t.decimated);
   std::printf("%zu surface nodes, farthest from the input surface %.3g (%.3g of the diagonal)\n",
     surfaceNodes.size(), off, off / diag);
-  EXPECT_LE(off, 1e-6 * diag);
+  EXPECT_LE(off, ip.surface_envelope + 1e-6 * diag);
 }

@@ -73,7 +73,7 @@ def test_tet_phantom_with_report():
     r = json.load(open(rep))
     names = [s["name"] for s in r["stages"]]
     assert names[:9] == ["read", "stair-step surface", "fair", "decimate", "surface check",
-                         "tetrahedralize", "label agreement", "quality before", "improve"], names
+                         "tetrahedralize", "quality before", "improve", "label agreement"], names
     assert "quality_before_improvement" in r
     stages = {s["name"]: s for s in r["stages"]}
     assert stages["decimate"]["triangles"] < 0.2 * stages["stair-step surface"]["triangles"]

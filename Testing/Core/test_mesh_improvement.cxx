@@ -21,6 +21,7 @@
 #include "test_helpers.h"
 #include "tetrahedralize.h"
 #include "triangle_geometry.h"
+#include "triangle_locator.h"
 
 using namespace biomesh;
 using namespace biomesh::test;
@@ -423,7 +424,11 @@ TEST(MeshImprovement, FullSplitsEdgesAndSlidesJunctionNodes)
   tp.interior_edge_factor = 1.6;
   const VolumeMesh m = tetrahedralize(s, tp);
   ImproveReport r;
-  const VolumeMesh o = improve_mesh(m, {}, &r);
+  // Junction nodes slide where their curve and sheets bend by less than the crease angle: the
+  // junction circle of these small balls bends by more than the default 10 degrees.
+  ImproveParams ip;
+  ip.crease_angle = 25;
+  const VolumeMesh o = improve_mesh(m, ip, &r);
   EXPECT_EQ(count_inverted(o), 0);
   EXPECT_GT(r.edge_splits, 0) << "the caps are split";
   const auto qm = summarize_quality(mesh_quality(m), {}),
@@ -480,7 +485,7 @@ TEST(MeshImprovement, FullSplitsEdgesAndSlidesJunctionNodes)
   for (const auto& kv : v0)
     EXPECT_NEAR(v1.at(kv.first), kv.second, 0.01 * kv.second) << "material " << kv.first;
   // Deterministic.
-  const VolumeMesh again = improve_mesh(m, {});
+  const VolumeMesh again = improve_mesh(m, ip);
   EXPECT_EQ(again.points, o.points);
   EXPECT_EQ(again.cells, o.cells);
 }
@@ -605,4 +610,109 @@ TEST(RadixSort, EqualsStdSort)
       biomesh::stable_radix_sort_by(recs, [](const Rec& r) { return uint64_t(r.a) << 32 | r.b; });
       EXPECT_TRUE(recs == expectRecs) << "shape " << shape << ", n " << n << " (records)";
     }
+}
+
+// The envelope: where sliding within the surface does not lift the worst tets, the worst-cell
+// passes move surface nodes (junction curves and corners too) off the input surface, but never
+// further than the envelope, and outer-boundary nodes only inwards. On a random label volume
+// (junctions of 3-4 materials everywhere) the worst tets get better, the mesh stays valid and
+// conforming, and volumes and voxel agreement stay.
+TEST(MeshImprovement, EnvelopeMovesSurfaceNodesOffTheSurfaceWithinItOnly)
+{
+  PhantomParams pp;
+  pp.type = PhantomType::Random;
+  pp.dims = { 32, 32, 32 };
+  pp.seed = 1;
+  const LabelVolume labels = make_phantom(pp);
+  const SurfaceMesh s = decimate(fair(stair_step_surface(labels, {}), {}), {});
+  TetrahedralizeParams tp;
+  tp.keep_boundary = true;
+  tp.interior_edge_factor = 1.6;
+  const VolumeMesh m = tetrahedralize(s, tp);
+  const double voxel = std::min({ labels.spacing[0], labels.spacing[1], labels.spacing[2] });
+  ImproveParams off, on;
+  on.surface_envelope = 0.25 * voxel;
+  ImproveReport r0, r1;
+  const VolumeMesh o0 = improve_mesh(m, off, &r0);
+  const VolumeMesh o1 = improve_mesh(m, on, &r1);
+  EXPECT_EQ(r0.envelope_moves, 0);
+  EXPECT_GT(r1.envelope_moves, 0);
+  EXPECT_LE(r1.envelope_max_offset, on.surface_envelope * (1 + 1e-9));
+  const auto q0 = summarize_quality(mesh_quality(o0), {}),
+             q1 = summarize_quality(mesh_quality(o1), {});
+  std::printf("random 32^3: min SJ %.4f -> %.4f, min dihedral %.2f -> %.2f degrees with the "
+              "envelope (%lld moves, largest offset %.3f voxel)\n",
+    q0[0].minimum, q1[0].minimum, q0[4].minimum, q1[4].minimum, (long long)r1.envelope_moves,
+    r1.envelope_max_offset / voxel);
+  EXPECT_GT(q1[0].minimum, q0[0].minimum) << "the worst scaled Jacobian gets better";
+  EXPECT_GE(q1[4].minimum, q0[4].minimum) << "the smallest dihedral angle does not get worse";
+  // Valid, conforming, labels and volumes kept.
+  const TetMeshCheck c = check_tet_mesh(o1, labels);
+  EXPECT_EQ(c.non_positive, 0);
+  EXPECT_EQ(c.overshared_faces, 0);
+  EXPECT_GE(double(c.voxels_agree), 0.99 * double(c.voxels_checked));
+  const auto v0 = material_volumes(o0), v1 = material_volumes(o1);
+  for (const auto& kv : v0)
+    EXPECT_NEAR(v1.at(kv.first), kv.second, 0.005 * kv.second) << "material " << kv.first;
+  // Every input node on the surface ends within the envelope of the input surface; those on
+  // the outer boundary that left it are inside it.
+  const auto inTris = surface_triangles(m);
+  SurfaceMesh boundary;
+  boundary.points = m.points;
+  std::vector<int64_t> boundaryFaces;
+  {
+    static const int tf[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+    std::map<std::array<int64_t, 3>, std::vector<std::array<int64_t, 3>>> faces;
+    for (int64_t t = 0; t < m.cell_count(); ++t)
+      for (const auto& f : tf)
+      {
+        std::array<int64_t, 3> o{ m.cells[size_t(4 * t + f[0])], m.cells[size_t(4 * t + f[1])],
+          m.cells[size_t(4 * t + f[2])] };
+        std::array<int64_t, 3> k = o;
+        std::sort(k.begin(), k.end());
+        faces[k].push_back(o);
+      }
+    for (const auto& kv : faces)
+      if (kv.second.size() == 1)
+      {
+        boundaryFaces.push_back(boundary.face_count());
+        boundary.faces.insert(boundary.faces.end(), kv.second[0].begin(), kv.second[0].end());
+        boundary.materials.insert(boundary.materials.end(), { 0, 1 });
+      }
+  }
+  std::vector<char> onSurface(size_t(m.point_count()), 0), onBoundary(size_t(m.point_count()), 0);
+  for (const auto& t : inTris)
+    for (int64_t v : t)
+      onSurface[size_t(v)] = 1;
+  for (int64_t f : boundaryFaces)
+    for (int i = 0; i < 3; ++i)
+      onBoundary[size_t(boundary.faces[size_t(3 * f + i)])] = 1;
+  double worst = 0;
+  int64_t offSurface = 0;
+  for (int64_t v = 0; v < m.point_count(); ++v)
+  {
+    if (!onSurface[size_t(v)] || point(o1, v) == point(m, v))
+      continue;
+    double d = 1e300;
+    const geom::V3 x = point(o1, v);
+    for (const auto& t : inTris)
+      d = std::min(
+        d, geom::point_triangle_distance(x, point(m, t[0]), point(m, t[1]), point(m, t[2])));
+    worst = std::max(worst, d);
+    if (d > 1e-9 * voxel)
+    {
+      ++offSurface;
+      if (onBoundary[size_t(v)])
+        EXPECT_GT(winding_number(boundary, boundaryFaces, x), 0.5)
+          << "boundary node " << v << " moved out of the mesh";
+    }
+  }
+  EXPECT_GT(offSurface, 0);
+  EXPECT_LE(worst, on.surface_envelope * (1 + 1e-9)) << "a node left the envelope";
+  // Off by default: the same mesh as before the envelope existed (nodes on the surface).
+  EXPECT_EQ(improve_mesh(m, off).points, o0.points);
+  // Refused: a negative or non-finite envelope.
+  ImproveParams bad;
+  bad.surface_envelope = -1;
+  expect_invalid_input([&] { improve_mesh(m, bad); }, "envelope", "a negative envelope");
 }

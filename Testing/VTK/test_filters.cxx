@@ -542,7 +542,8 @@ TEST(LabelsToTetsFilter, TheRecipeInOneFilter)
     EXPECT_GT(quality->GetNumberOfRows(), 0);
     EXPECT_EQ(before->GetNumberOfRows(), quality->GetNumberOfRows());
     EXPECT_EQ(report->GetValueByName(0, "Stage").ToString(), "stair-step surface");
-    EXPECT_EQ(report->GetValueByName(report->GetNumberOfRows() - 1, "Stage").ToString(), "improve");
+    EXPECT_EQ(
+      report->GetValueByName(report->GetNumberOfRows() - 1, "Stage").ToString(), "label agreement");
     const auto& r = f->GetReport();
     EXPECT_EQ(r.improve.inverted_after, 0);
     // Off: the quality arrays; the mesh is the same.

@@ -256,6 +256,7 @@ TEST(XmlDefaults, LabelsToTets)
       { "ImproveIterations", [&] { return one(o->GetImproveIterations()); } },
       { "SlideSurfaceNodes", [&] { return one(o->GetSlideSurfaceNodes()); } },
       { "CreaseAngle", [&] { return one(o->GetCreaseAngle()); } },
+      { "Envelope", [&] { return one(o->GetEnvelope()); } },
       { "QualityArrays", [&] { return one(o->GetQualityArrays()); } },
       { "HistogramBins", [&] { return one(o->GetHistogramBins()); } } } });
 }

@@ -264,6 +264,19 @@ void Improver::classify_nodes(int64_t np)
     // Nodes on junction curves and creases are fixed but keep their surface triangles: an
     // edge split next to them projects its new node onto those of the edge's sheet.
     V3 n{ 0, 0, 0 };
+    u.anchor = pos(v);
+    // Boundary faces are stored as their cell sees them (outward, tf above).
+    for (size_t k = 0; k < u.tris.size(); ++k)
+      if (u.pairs[k].second == std::numeric_limits<int32_t>::min())
+      {
+        const auto& t = u.tris[k];
+        const V3 fn = geom::cross(geom::sub(t[1], t[0]), geom::sub(t[2], t[0]));
+        const double fl = geom::norm(fn);
+        if (fl > 0)
+          u.outward = geom::add(u.outward, geom::mul(fn, 1.0 / fl));
+      }
+    if (geom::norm(u.outward) > 0)
+      u.outward = geom::mul(u.outward, 1.0 / geom::norm(u.outward));
     state[size_t(v)] =
       onePair && flat_umbrella(u, cosCrease, n) ? NodeState::Slide : NodeState::Fixed;
     if (!onePair && curve_node(v, curveNbr[size_t(v)], curvePairs[size_t(v)], u, cosCrease, n))

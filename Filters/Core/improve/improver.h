@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -150,6 +151,8 @@ struct Umbrella
   std::vector<std::array<V3, 3>> tris;            // the original surface triangles around a node
   std::vector<std::pair<int32_t, int32_t>> pairs; // the material pair of each
   std::array<V3, 3> curve{};                      // Curve nodes: neighbour, node, neighbour
+  V3 anchor{};  // the node's input position (the centre of its envelope)
+  V3 outward{}; // unit outward normal of its outer-boundary faces (zero: none)
 };
 
 class Improver
@@ -330,6 +333,7 @@ public:
   bool cell_valid_with(int64_t c, int64_t node, const V3& x) const;
   double cell_quality_with(int64_t c, int64_t node, const V3& x) const;
   V3 constrain(int64_t v, const V3& x) const;
+  V3 envelope(int64_t v, const V3& x) const;
   void laplacian(int iterations);
   void smart_laplacian(int iterations);
   void untangle(int sweeps);
@@ -405,6 +409,8 @@ public:
   std::vector<int64_t> wideScratch; // rebuild(): the neighbour lists before packing
   std::vector<std::pair<uint64_t, int64_t>> sortScratch; // order_cells(): the radix sort's buffer
   std::vector<std::vector<int64_t>> colors;
+  // Envelope moves (maxmin_pass): each material's summed volume change and its allowance.
+  std::map<int32_t, double> envelopeDebt, envelopeBudget;
 };
 } // namespace improve
 } // namespace biomesh

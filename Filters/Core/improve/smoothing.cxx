@@ -113,6 +113,42 @@ V3 Improver::constrain(int64_t v, const V3& x) const
   return out;
 }
 
+// A trial position of surface node v within the envelope: at most P.surface_envelope from the
+// input surface (its sheet for a sliding node, its curve for a curve node, its input position
+// otherwise) and, on the outer boundary, on the inner side of each of its input boundary faces
+// (the outer boundary never grows into the background, where another part of it may be close).
+V3 Improver::envelope(int64_t v, const V3& x) const
+{
+  const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
+  const NodeState s = state[size_t(v)];
+  const V3 ref = (s == NodeState::Slide || s == NodeState::Curve) ? constrain(v, x) : u.anchor;
+  V3 d = geom::sub(x, ref);
+  if (geom::norm(u.outward) > 0)
+    for (int pass = 0; pass < 3; ++pass)
+      for (size_t k = 0; k < u.tris.size(); ++k)
+        if (u.pairs[k].second == std::numeric_limits<int32_t>::min())
+        {
+          const auto& t = u.tris[k];
+          V3 n = geom::cross(geom::sub(t[1], t[0]), geom::sub(t[2], t[0]));
+          const double nl = geom::norm(n);
+          if (!(nl > 0))
+            continue;
+          n = geom::mul(n, 1.0 / nl);
+          const double out = geom::dot(d, n);
+          if (out > 0)
+            d = geom::sub(d, geom::mul(n, out));
+        }
+  // Whatever the alternating projections left outside (two faces meeting at a sharp angle) is
+  // taken out along the mean outward normal.
+  const double outMean = geom::dot(d, u.outward);
+  if (outMean > 0)
+    d = geom::sub(d, geom::mul(u.outward, outMean));
+  const double dl = geom::norm(d);
+  if (dl > P.surface_envelope)
+    d = geom::mul(d, P.surface_envelope / dl);
+  return geom::add(ref, d);
+}
+
 void Improver::laplacian(int iterations)
 {
   for (int it = 0; it < iterations; ++it)
@@ -709,9 +745,64 @@ int64_t Improver::maxmin_pass(double threshold)
   std::sort(nodes.begin(), nodes.end());
   nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
   int64_t moves = 0;
+  // Nodes that may leave the input surface within the envelope: surface nodes (they have an
+  // umbrella; pinned ones have none) other than projected ones.
+  auto in_envelope = [&](int64_t v)
+  {
+    return P.surface_envelope > 0 && slot[size_t(v)] >= 0 && state[size_t(v)] != NodeState::Project;
+  };
+  if (P.surface_envelope > 0 && envelopeBudget.empty())
+  {
+    for (int64_t t = 0; t < m.cell_count(); ++t)
+    {
+      double p[4][3];
+      load<4>(t, p);
+      envelopeBudget[m.material[size_t(t)]] += tet_signed_volume(p[0], p[1], p[2], p[3]);
+    }
+    for (auto& kv : envelopeBudget)
+    {
+      kv.second *= P.envelope_volume_budget;
+      envelopeDebt[kv.first] = 0;
+    }
+  }
+  // The volume each material of v's cells gains when v moves from `from` to y.
+  std::vector<std::pair<int32_t, double>> gain;
+  auto volume_gain = [&](int64_t v, const V3& from, const V3& y)
+  {
+    gain.clear();
+    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+    {
+      const int64_t c = nc[size_t(i)];
+      double a[4][3], b[4][3];
+      load<4>(c, a, v, &from);
+      load<4>(c, b, v, &y);
+      const double d =
+        tet_signed_volume(b[0], b[1], b[2], b[3]) - tet_signed_volume(a[0], a[1], a[2], a[3]);
+      const int32_t mat = m.material[size_t(c)];
+      auto it =
+        std::find_if(gain.begin(), gain.end(), [&](const auto& g) { return g.first == mat; });
+      if (it == gain.end())
+        gain.emplace_back(mat, d);
+      else
+        it->second += d;
+    }
+  };
+  // Whether moving v from `from` to y keeps every material within its budget (or brings it
+  // closer).
+  auto within_budget = [&](int64_t v, const V3& from, const V3& y)
+  {
+    volume_gain(v, from, y);
+    for (const auto& g : gain)
+    {
+      const double now = envelopeDebt[g.first], next = now + g.second;
+      if (std::abs(next) > envelopeBudget[g.first] && std::abs(next) > std::abs(now))
+        return false;
+    }
+    return true;
+  };
   for (int64_t v : nodes)
   {
-    if (!movable(v))
+    if (!movable(v) && !in_envelope(v))
       continue;
     auto worst_with = [&](const V3& x)
     {
@@ -750,9 +841,11 @@ int64_t Improver::maxmin_pass(double threshold)
     }
     else if (state[size_t(v)] == NodeState::Project)
       continue;
-    bool moved = compass_maximise(
-      worst_with, x, f, axes, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); });
-    if (f < threshold)
+    bool moved = false;
+    if (movable(v))
+      moved = compass_maximise(
+        worst_with, x, f, axes, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); });
+    if (f < threshold && movable(v))
     {
       // Still below: the diagonals of the axes too (where two cells are equally worst, each
       // axis move helps one and hurts the other while a diagonal may help both).
@@ -776,6 +869,49 @@ int64_t Improver::maxmin_pass(double threshold)
       moved |= compass_maximise_dirs(
         worst_with, x, f, dirs, nd, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); },
         300);
+    }
+    if (f < threshold && in_envelope(v))
+    {
+      // Still below: off the surface, in any direction within the envelope.
+      V3 dirs[13];
+      int nd = 0;
+      for (int i = 0; i < 3; ++i)
+      {
+        dirs[nd] = { 0, 0, 0 };
+        dirs[nd++][size_t(i)] = 1;
+      }
+      for (int i = 0; i < 3; ++i)
+        for (int j = i + 1; j < 3; ++j)
+          for (double sg : { 1.0, -1.0 })
+          {
+            V3 d{ 0, 0, 0 };
+            d[size_t(i)] = 1 / std::sqrt(2.0);
+            d[size_t(j)] = sg / std::sqrt(2.0);
+            dirs[nd++] = d;
+          }
+      for (double s1 : { 1.0, -1.0 })
+        for (double s2 : { 1.0, -1.0 })
+          dirs[nd++] = geom::mul(V3{ 1, s1, s2 }, 1.0 / std::sqrt(3.0));
+      const double before = f;
+      const V3 from = x;
+      auto worst_within = [&](const V3& y)
+      { return within_budget(v, from, y) ? worst_with(y) : -kInf; };
+      if (compass_maximise_dirs(
+            worst_within, x, f, dirs, nd, std::min(step, 0.5 * P.surface_envelope), 1e-3 * h,
+            [&](const V3& y) { return envelope(v, y); }, 300) &&
+          f > before)
+      {
+        moved = true;
+        ++R.envelope_moves;
+        volume_gain(v, from, x);
+        for (const auto& g : gain)
+          envelopeDebt[g.first] += g.second;
+        const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
+        const NodeState s = state[size_t(v)];
+        const V3 ref =
+          (s == NodeState::Slide || s == NodeState::Curve) ? constrain(v, x) : u.anchor;
+        R.envelope_max_offset = std::max(R.envelope_max_offset, geom::norm(geom::sub(x, ref)));
+      }
     }
     if (moved)
     {
