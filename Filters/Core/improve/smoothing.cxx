@@ -894,12 +894,64 @@ int64_t Improver::maxmin_pass(double threshold)
           dirs[nd++] = geom::mul(V3{ 1, s1, s2 }, 1.0 / std::sqrt(3.0));
       const double before = f;
       const V3 from = x;
+      // Volume-neutral directions: orthogonal to the gradient of every material's volume in
+      // v's cells (volumes are affine in one node's position, so differences are exact). A
+      // sheet node keeps two directions, a curve node one, a corner none; what the curvature
+      // still changes is held by the budget.
+      std::vector<V3> basis;
+      {
+        std::vector<std::pair<int32_t, V3>> grads;
+        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+        {
+          const int64_t c = nc[size_t(i)];
+          double p[4][3];
+          load<4>(c, p);
+          const double v0 = tet_signed_volume(p[0], p[1], p[2], p[3]);
+          V3 g{ 0, 0, 0 };
+          for (int a = 0; a < 3; ++a)
+          {
+            V3 y = from;
+            y[size_t(a)] += 1.0;
+            load<4>(c, p, v, &y);
+            g[size_t(a)] = tet_signed_volume(p[0], p[1], p[2], p[3]) - v0;
+          }
+          const int32_t mat = m.material[size_t(c)];
+          auto it =
+            std::find_if(grads.begin(), grads.end(), [&](const auto& e) { return e.first == mat; });
+          if (it == grads.end())
+            grads.emplace_back(mat, g);
+          else
+            it->second = geom::add(it->second, g);
+        }
+        for (const auto& e : grads)
+        {
+          V3 g = e.second;
+          for (const V3& q : basis)
+            g = geom::sub(g, geom::mul(q, geom::dot(g, q)));
+          const double gl = geom::norm(g);
+          if (gl > 1e-9 * geom::norm(e.second) && gl > 0)
+            basis.push_back(geom::mul(g, 1.0 / gl));
+        }
+      }
+      auto neutral = [&](const V3& y)
+      {
+        V3 d = geom::sub(y, from);
+        for (const V3& q : basis)
+          d = geom::sub(d, geom::mul(q, geom::dot(d, q)));
+        return envelope(v, geom::add(from, d));
+      };
       auto worst_within = [&](const V3& y)
       { return within_budget(v, from, y) ? worst_with(y) : -kInf; };
-      if (compass_maximise_dirs(
-            worst_within, x, f, dirs, nd, std::min(step, 0.5 * P.surface_envelope), 1e-3 * h,
-            [&](const V3& y) { return envelope(v, y); }, 300) &&
-          f > before)
+      // Volume-neutral moves first; where they leave the cells below the bound, any move
+      // within the envelope and the budget.
+      const double envStep = std::min(step, 0.5 * P.surface_envelope);
+      if (basis.size() < 3)
+        compass_maximise_dirs(worst_within, x, f, dirs, nd, envStep, 1e-3 * h, neutral, 300);
+      if (f < threshold)
+        compass_maximise_dirs(
+          worst_within, x, f, dirs, nd, envStep, 1e-3 * h,
+          [&](const V3& y) { return envelope(v, y); }, 300);
+      if (f > before)
       {
         moved = true;
         ++R.envelope_moves;
