@@ -1,0 +1,359 @@
+#include "options.h"
+
+#include <cctype>
+#include <cmath>
+#include <sstream>
+
+namespace cli
+{
+void fail(const std::string& msg, int code)
+{
+  throw Failure{ msg, code };
+}
+
+namespace
+{
+constexpr unsigned kTetSurface = Tet | Surface;
+constexpr unsigned kLabels = Tet | Surface | Hex;    // commands that read a label volume
+constexpr unsigned kWriters = Tet | Export | Hex;    // commands that write solver formats
+constexpr unsigned kImprovers = Tet | Improve | Hex; // commands that run mesh improvement
+constexpr unsigned kBins = Tet | Quality | Improve | Refine | Hex; // commands with a histogram
+
+bool below60(double d)
+{
+  return d >= 0 && d < 60;
+}
+
+// The commands as the usage lists them, with what they take besides the options.
+struct CommandSpec
+{
+  const char* name;
+  Command bit;
+  const char* synopsis;
+};
+
+const CommandSpec kCommands[] = {
+  { "tet", Tet, "tet INPUT -o OUT.vtu|.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp" },
+  { "surface", Surface, "surface INPUT -o OUT.vtp" },
+  { "quality", Quality, "quality MESH.vtu" },
+  { "hex", Hex,
+    "hex LABELS -o OUT.vtu [options]\n"
+    "  biomesh3d hex --surface S.vtp [--surface S2.vtp]... --cell-size H -o OUT.vtu [options]\n"
+    "                (or LABELS and --surface: insert the layers into the label grid's hexes)" },
+  { "export", Export, "export MESH.vtu -o OUT.msh|.inp|.mesh|.node|.exo|.stl|.off|.vtp" },
+  { "improve", Improve, "improve MESH.vtu -o OUT.vtu" },
+  { "refine", Refine,
+    "refine MESH.vtu -o OUT.vtu (--materials L,... | --near X,Y,Z,R | --mark-array NAME)" },
+  { "phantom", Phantom,
+    "phantom torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine\n"
+    "                -o OUT.nrrd|.nii|.vti|.mha" },
+};
+
+// clang-format off
+const std::vector<OptionSpec> kOptions = {
+  // Common to every command.
+  { "-o", AllCommands, Takes::Value, "OUT", "the output file; its extension picks the format" },
+  { "--report", AllCommands, Takes::Value, "R.json",
+    "write the stages (times, counts, peak memory), materials and quality as JSON" },
+  { "--threads", AllCommands, Takes::Value, "N", "SMP threads" },
+  { "--memory-limit", AllCommands, Takes::Value, "MB",
+    "refuse stages that would need more; default BIOMESH_MEMORY_LIMIT_MB or 90 % of RAM" },
+  { "--verbose", AllCommands, Takes::Nothing, "", "VTK log messages" },
+  { "--help", AllCommands, Takes::Nothing, "", "this text" },
+  { "-h", AllCommands, Takes::Nothing, "", "this text" },
+
+  // The label volume.
+  { "--resample", kLabels, Takes::Value, "F",
+    "majority-vote resampling factor of the label grid (default 1: the voxels as they are)",
+    [](double x) { return x >= 1 && x <= 64; }, "a whole factor in [1, 64]" },
+  { "--background", kLabels, Takes::Value, "L",
+    "label treated as empty space, not meshed (default 0)" },
+  { "--keep", kLabels, Takes::Value, "L,L,...",
+    "labels to keep; the others merge into the background (default: all). hex --surface: "
+    "inside|outside|both, the side of the first surface kept (default inside)" },
+  { "--threshold", kLabels, Takes::Value, "T",
+    "voxels >= T become label 1, the rest 0 (for intensity images such as CT, of any voxel "
+    "type)" },
+
+  // The surface.
+  { "--extract", kTetSurface, Takes::Value, "stairstep|nets",
+    "surface extraction (default stairstep; surface nets skip fairing)" },
+  { "--nets-iterations", kTetSurface, Takes::Value, "N",
+    "surface-nets relaxation sweeps, 0 to 1000 (default 64)" },
+  { "--no-fair", kTetSurface, Takes::Nothing, "", "no fairing" },
+  { "--fair-iterations", kTetSurface, Takes::Value, "N",
+    "fairing iterations, at least 0 (fairs surface nets too)" },
+  { "--remesh", kTetSurface, Takes::OptionalNumber, "[EDGE_IN_VOXELS]",
+    "remesh to this edge (default 2) instead of decimating",
+    [](double x) { return x > 0 && x <= 1000; }, "the target edge length in voxels, in (0, 1000]" },
+  { "--remesh-adaptivity", kTetSurface, Takes::Value, "A", "remeshing's curvature tolerance",
+    [](double x) { return x >= 0 && x <= 10; }, "a tolerance fraction in [0, 10]" },
+  { "--remesh-max-edge", kTetSurface, Takes::Value, "VOXELS", "remeshing's longest edge",
+    [](double x) { return x > 0; }, "a length in voxels, above 0" },
+  { "--no-decimate", kTetSurface, Takes::Nothing, "", "no decimation" },
+  { "--decimate", kTetSurface, Takes::Value, "REDUCTION", "decimate (with this target reduction)",
+    [](double x) { return x >= 0 && x < 1; }, "the fraction of triangles to remove, in [0, 1)" },
+  { "--decimate-min-angle", kTetSurface, Takes::Value, "DEG",
+    "no collapse may create a smaller triangle angle (15)", below60, "degrees in [0, 60)" },
+  { "--decimate-finish-angle", kTetSurface, Takes::Value, "DEG",
+    "the finishing clean-up's angle (22)", below60, "degrees in [0, 60)" },
+  { "--decimate-max-edge", kTetSurface, Takes::Value, "VOXELS",
+    "longest edge a collapse may create, x the median input edge (0: none)",
+    [](double x) { return x == 0 || x >= 1; },
+    "0 (no bound) or a multiple of the voxel size >= 1" },
+  { "--decimate-thickness", kTetSurface, Takes::Value, "F",
+    "edges <= F x the local layer thickness (2; 0: off)",
+    [](double x) { return x == 0 || (x >= 0.5 && x <= 1e6); },
+    "0 (off) or a multiple of the local layer thickness in [0.5, 1e6]" },
+  { "--min-wedge", kTetSurface, Takes::Value, "DEG",
+    "smallest material wedge fairing and decimation leave (20)",
+    [](double x) { return x >= 0 && x < 120; }, "degrees in [0, 120)" },
+  { "--quads", Surface, Takes::Nothing, "", "voxel faces as quads (with --no-fair --no-decimate)" },
+
+  // TetGen.
+  { "--radius-edge", Tet, Takes::Value, "R", "TetGen's radius-edge ratio bound",
+    [](double x) { return x >= 0 && x <= 100; },
+    "a ratio bound in [0, 100] (0: no quality refinement)" },
+  { "--min-dihedral", Tet, Takes::Value, "DEG", "TetGen's smallest dihedral angle",
+    [](double x) { return x >= 0 && x < 70; }, "degrees in [0, 70)" },
+  { "--max-volume", Tet, Takes::Value, "V", "largest tet volume",
+    [](double x) { return x >= 0; }, "a volume >= 0 (0: none)" },
+  { "--interior-size", Tet, Takes::Value, "F",
+    "interior volume bound, x the mean surface edge (1.6 unless --no-decimate or --max-volume)",
+    [](double x) { return x >= 0 && x <= 1000; },
+    "a factor of the mean surface edge in [0, 1000] (0: off)" },
+  { "--no-lattice", Tet, Takes::Nothing, "", "no interior lattice points" },
+  { "--lattice-spacing", Tet, Takes::Value, "F", "interior lattice spacing (0.95)",
+    [](double x) { return x >= 0.05 && x <= 10; },
+    "a factor in [0.05, 10] of the edge of the volume bound's regular tet" },
+  { "--lattice-clearance", Tet, Takes::Value, "F",
+    "the lattice's distance from the surface (0.8)",
+    [](double x) { return x >= 0.25 && x <= 10; },
+    "a factor in [0.25, 10] of the lattice spacing" },
+  { "--keep-boundary", Tet, Takes::Nothing, "",
+    "TetGen keeps the surface as it is (-Y; the default after decimation)" },
+  { "--split-boundary", Tet, Takes::Nothing, "", "TetGen may split the surface" },
+  { "--extra-point", Tet, Takes::Value, "X,Y,Z", "a node of the mesh (repeatable)" },
+  { "--electrode", Tet, Takes::Value, "X,Y,Z,R,SIZE",
+    "a sphere of this radius meshed at this edge length (repeatable)" },
+  { "--material-size", Tet, Takes::Value, "LABEL:SIZE",
+    "target edge length in one material (repeatable)" },
+  { "--gradation", Tet, Takes::Value, "G", "growth of the sizes away from them (1.3)",
+    [](double x) { return x > 1 && x <= 10; }, "a growth factor in (1, 10]" },
+  { "--tetgen-time-limit", Tet, Takes::Value, "S", "stop TetGen after this many seconds",
+    [](double x) { return x >= 0; }, "seconds >= 0 (0: none)" },
+  { "--no-agreement", Tet, Takes::Nothing, "", "skip the voxel-centre label agreement" },
+
+  // Improvement.
+  { "--no-improve", kImprovers, Takes::Nothing, "", "no mesh improvement (hex: of the layers)" },
+  { "--improve", Hex, Takes::Nothing, "", "improve the hexes from labels" },
+  { "--method", kImprovers, Takes::Value, "M",
+    "improvement: full|shape|untangle|smart-laplacian|laplacian" },
+  { "--iterations", kImprovers, Takes::Value, "N",
+    "improvement iterations (hex layers: 30)" },
+  { "--fixed-surface", kImprovers, Takes::Nothing, "", "improvement keeps the surface nodes" },
+  { "--crease-angle", Tet | Improve, Takes::Value, "DEG",
+    "surface nodes on creases sharper than this stay on them (25)",
+    [](double x) { return x >= 0 && x <= 90; }, "degrees in [0, 90]" },
+
+  // Hexes.
+  { "--surface", Hex, Takes::Value, "S.vtp",
+    "insert hex layers along this surface (repeatable; surface k's inside becomes material k)" },
+  { "--cell-size", Hex, Takes::Value, "H", "the edge of the grid's cubes (with --surface alone)" },
+  { "--intersected", Hex, Takes::Value, "inside|outside",
+    "the side cut hexes go to (default inside)" },
+  { "--offset", Hex, Takes::Value, "F", "distance of the pulled-apart nodes from the surface, x the local hex edge (0.35)" },
+  { "--rings", Hex, Takes::Value, "N", "the improvement covers the layers and this many rings of hexes around them (3)" },
+
+  // Refinement.
+  { "--materials", Refine, Takes::Value, "L,L,...", "refine the cells of these materials" },
+  { "--near", Refine, Takes::Value, "X,Y,Z,R", "refine the cells in this sphere (repeatable)" },
+  { "--mark-array", Refine, Takes::Value, "NAME", "refine the cells this cell array marks" },
+  { "--levels", Refine, Takes::Value, "N", "refinement levels (1 to 8 for tets, 4 for hexes)" },
+  { "--scheme", Refine, Takes::Value, "auto|convex|node", "hex refinement scheme" },
+  { "--smooth", Refine, Takes::Nothing, "", "smooth the refined hexes" },
+
+  // Output.
+  { "--bins", kBins, Takes::Value, "N", "scaled Jacobian histogram bins" },
+  { "--msh-version", kWriters, Takes::Value, "V", "Gmsh format version (2.2 or 4.1)" },
+  { "--split-interface", kWriters, Takes::Value, "A,B",
+    "duplicate the nodes between labels A and B (repeatable)" },
+  { "--per-interface", kWriters, Takes::Nothing, "", "surfaces per interface" },
+
+  // Phantoms.
+  { "--dims", Phantom, Takes::Value, "NXxNYxNZ", "voxels (the phantom's own size by default)" },
+  { "--spacing", Phantom, Takes::Value, "SXxSYxSZ", "voxel size (1)" },
+  { "--seed", Phantom, Takes::Value, "N", "random phantoms' seed" },
+};
+// clang-format on
+
+const OptionSpec* find_option(const std::string& name)
+{
+  for (const OptionSpec& o : kOptions)
+    if (name == o.name)
+      return &o;
+  return nullptr;
+}
+
+unsigned command_bit(const std::string& name)
+{
+  for (const CommandSpec& c : kCommands)
+    if (name == c.name)
+      return c.bit;
+  return 0;
+}
+
+// `text` in lines of at most `width` characters, each after `indent` spaces.
+std::string wrapped(const std::string& text, size_t indent, size_t width)
+{
+  std::string out, line;
+  std::istringstream in(text);
+  std::string word;
+  while (in >> word)
+  {
+    if (!line.empty() && indent + line.size() + 1 + word.size() > width)
+    {
+      out += std::string(indent, ' ') + line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+  }
+  if (!line.empty())
+    out += std::string(indent, ' ') + line + "\n";
+  return out;
+}
+} // namespace
+
+const std::vector<OptionSpec>& option_table()
+{
+  return kOptions;
+}
+
+const OptionSpec& option(const std::string& name)
+{
+  const OptionSpec* o = find_option(name);
+  if (!o)
+    fail("internal: " + name + " is not in the option table");
+  return *o;
+}
+
+std::string usage_text()
+{
+  std::string s = "usage:\n";
+  for (const CommandSpec& c : kCommands)
+  {
+    const std::string synopsis = c.synopsis;
+    s += "  biomesh3d " + synopsis +
+         (synopsis.find("[options]") == std::string::npos ? " [options]\n" : "\n");
+  }
+  s += "INPUT: a label volume (.nrrd .nhdr .nii .nii.gz .mha .mhd .vti .inr .inr.gz) or "
+       "phantom:NAME[:DIMS[:SPACING]]\n"
+       "  e.g. phantom:torso, phantom:torso:96, phantom:liver:438x353x165:0.8x0.8x1.5\n"
+       "options (the commands that take them in brackets):\n";
+  for (const OptionSpec& o : kOptions)
+  {
+    std::string head = std::string("  ") + o.name;
+    if (*o.metavar)
+      head += std::string(" ") + o.metavar;
+    std::string which;
+    if (o.commands == AllCommands)
+      which = "all";
+    else
+      for (const CommandSpec& c : kCommands)
+        if (o.commands & c.bit)
+          which += (which.empty() ? "" : " ") + std::string(c.name);
+    s += head + "  [" + which + "]\n";
+    std::string help = o.help;
+    if (o.range)
+      help += "; " + std::string(o.range);
+    s += wrapped(help, 6, 100);
+  }
+  return s;
+}
+
+Args parse(int argc, char** argv)
+{
+  Args a;
+  a.command = argc > 1 ? argv[1] : "";
+  const unsigned bit = command_bit(a.command);
+  for (int i = 2; i < argc; ++i)
+  {
+    std::string s = argv[i];
+    if (s.size() > 1 && s[0] == '-' && !(s.size() > 1 && (std::isdigit(s[1]) || s[1] == '.')))
+    {
+      const OptionSpec* o = find_option(s);
+      // An unknown command takes the common options only (and then fails as unknown).
+      if (!o || (!(o->commands & bit) && o->commands != AllCommands))
+        fail("unknown option '" + s + "' for '" + a.command + "'", 2);
+      if (o->takes == Takes::OptionalNumber)
+      {
+        // Optional value: a number.
+        const bool value = i + 1 < argc && (std::isdigit(argv[i + 1][0]) || argv[i + 1][0] == '.');
+        a.options[s].push_back(value ? argv[++i] : "");
+      }
+      else if (o->takes == Takes::Value)
+      {
+        if (i + 1 >= argc)
+          fail("option " + s + " needs a value", 2);
+        a.options[s].push_back(argv[++i]);
+      }
+      else
+      {
+        a.options[s].push_back("");
+      }
+    }
+    else
+    {
+      a.positional.push_back(s);
+    }
+  }
+  return a;
+}
+
+double to_double(const std::string& s, const std::string& what)
+{
+  try
+  {
+    size_t used = 0;
+    const double v = std::stod(s, &used);
+    if (used != s.size() || !std::isfinite(v))
+      throw 1;
+    return v;
+  }
+  catch (...)
+  {
+    fail(what + " must be a number, got '" + s + "'", 2);
+  }
+}
+
+std::optional<double> checked_number(const Args& a, const std::string& opt)
+{
+  if (!a.has(opt))
+    return std::nullopt;
+  const OptionSpec* o = find_option(opt);
+  const double v = to_double(a.get(opt), opt);
+  if (!o || !o->ok || !o->range)
+    fail("internal: " + opt + " has no range in the option table");
+  if (!o->ok(v))
+    fail(opt + " takes " + o->range, 2);
+  return v;
+}
+
+int to_int(const std::string& s, const std::string& what)
+{
+  const double v = to_double(s, what);
+  if (v != std::floor(v) || std::abs(v) > 2e9)
+    fail(what + " must be a whole number, got '" + s + "'", 2);
+  return int(v);
+}
+
+std::vector<double> to_list(const std::string& s, const std::string& what)
+{
+  std::vector<double> v;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+    v.push_back(to_double(item, what));
+  return v;
+}
+} // namespace cli
