@@ -45,7 +45,9 @@ set(core_sources
   Core/mesh_improvement.cxx
   Core/parallel.cxx
   Core/phantom.cxx
-  Core/quadric_decimation.cxx
+  Core/decimate.cxx
+  Core/decimate_intersection_grid.cxx
+  Core/decimate_relax.cxx
   Core/quality.cxx
   Core/stair_step_surface.cxx
   Core/surface_thickness.cxx
@@ -85,7 +87,8 @@ set(core_headers
   Core/parallel.h
   Core/phantom.h
   Core/progress.h
-  Core/quadric_decimation.h
+  Core/decimate.h
+  Core/decimate_internal.h
   Core/quality.h
   Core/radix_sort.h
   Core/stair_step_surface.h

@@ -17,7 +17,7 @@
 #include "mesh_agreement.h"
 #include "mesh_improvement.h"
 #include "progress.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "quality.h"
 #include "remesh.h"
 #include "surface_check.h"

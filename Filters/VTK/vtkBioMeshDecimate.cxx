@@ -6,7 +6,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPolyData.h>
 
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "vtkBioMeshConvert.h"
 
 vtkStandardNewMacro(vtkBioMeshDecimate);

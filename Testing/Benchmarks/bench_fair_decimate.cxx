@@ -13,7 +13,7 @@
 
 #include "bench_common.h"
 #include "fair.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "vtkBioMeshConvert.h"
 
 int main(int argc, char** argv)

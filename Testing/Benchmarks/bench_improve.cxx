@@ -9,7 +9,7 @@
 #include "fair.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "quality.h"
 #include "stair_step_surface.h"
 #include "tetgen_process.h"

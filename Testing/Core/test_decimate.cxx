@@ -6,7 +6,7 @@
 #include "errors.h"
 #include "fair.h"
 #include "phantom.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
 #include "surface_features.h"

@@ -14,7 +14,7 @@
 #include "fair.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "quality.h"
 #include "radix_sort.h"
 #include "stair_step_surface.h"

@@ -21,7 +21,7 @@
 #include "mesh_export.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "quality.h"
 #include "remesh.h"
 #include "stair_step_surface.h"

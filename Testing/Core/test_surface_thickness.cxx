@@ -10,7 +10,7 @@
 
 #include "errors.h"
 #include "fair.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "stair_step_surface.h"
 #include "surface_thickness.h"
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "fair.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
 #include "surface_features.h"

@@ -10,7 +10,7 @@
 #include "hex_from_labels.h"
 #include "label_volume.h"
 #include "parallel.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
 #include "surface_nets.h"

@@ -7,7 +7,7 @@
 #include "fair.h"
 #include "fill_holes.h"
 #include "fuzz_common.h"
-#include "quadric_decimation.h"
+#include "decimate.h"
 #include "remesh.h"
 #include "surface_check.h"
 #include "surface_edit.h"
