@@ -12,12 +12,12 @@
 #include <utility>
 #include <vector>
 
+#include "decimate.h"
 #include "fair.h"
 #include "label_volume.h"
 #include "mesh_agreement.h"
 #include "mesh_improvement.h"
 #include "progress.h"
-#include "decimate.h"
 #include "quality.h"
 #include "remesh.h"
 #include "surface_check.h"

@@ -13,11 +13,11 @@
 #include <map>
 #include <set>
 
+#include "decimate.h"
 #include "fair.h"
 #include "mesh_agreement.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
-#include "decimate.h"
 #include "quality.h"
 #include "remesh.h"
 #include "stair_step_surface.h"

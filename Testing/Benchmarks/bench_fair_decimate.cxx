@@ -12,8 +12,8 @@
 #include <vtkWindowedSincPolyDataFilter.h>
 
 #include "bench_common.h"
-#include "fair.h"
 #include "decimate.h"
+#include "fair.h"
 #include "vtkBioMeshConvert.h"
 
 int main(int argc, char** argv)

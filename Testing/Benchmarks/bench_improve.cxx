@@ -6,10 +6,10 @@
 #include <cstdio>
 
 #include "bench_common.h"
+#include "decimate.h"
 #include "fair.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
-#include "decimate.h"
 #include "quality.h"
 #include "stair_step_surface.h"
 #include "tetgen_process.h"

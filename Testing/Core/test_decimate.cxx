@@ -3,10 +3,10 @@
 #include <cstdio>
 #include <set>
 
+#include "decimate.h"
 #include "errors.h"
 #include "fair.h"
 #include "phantom.h"
-#include "decimate.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
 #include "surface_features.h"

@@ -10,11 +10,11 @@
 #include <random>
 #include <set>
 
+#include "decimate.h"
 #include "errors.h"
 #include "fair.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
-#include "decimate.h"
 #include "quality.h"
 #include "radix_sort.h"
 #include "stair_step_surface.h"

@@ -11,6 +11,7 @@
 #include <set>
 #include <string>
 
+#include "decimate.h"
 #include "ellipsoid.h"
 #include "errors.h"
 #include "fair.h"
@@ -21,7 +22,6 @@
 #include "mesh_export.h"
 #include "mesh_improvement.h"
 #include "phantom.h"
-#include "decimate.h"
 #include "quality.h"
 #include "remesh.h"
 #include "stair_step_surface.h"

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <limits>
 
+#include "decimate.h"
 #include "errors.h"
 #include "fair.h"
-#include "decimate.h"
 #include "stair_step_surface.h"
 #include "surface_thickness.h"
 

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <vector>
 
-#include "fair.h"
 #include "decimate.h"
+#include "fair.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
 #include "surface_features.h"

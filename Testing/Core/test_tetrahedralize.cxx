@@ -7,10 +7,10 @@
 #include <set>
 #include <string>
 
+#include "decimate.h"
 #include "errors.h"
 #include "fair.h"
 #include "phantom.h"
-#include "decimate.h"
 #include "quality.h"
 #include "stair_step_surface.h"
 #include "surface_topology.h"

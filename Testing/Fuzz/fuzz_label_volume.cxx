@@ -4,13 +4,13 @@
 #include <cstdint>
 #include <map>
 
+#include "decimate.h"
 #include "errors.h"
 #include "fair.h"
 #include "fuzz_common.h"
 #include "hex_from_labels.h"
 #include "label_volume.h"
 #include "parallel.h"
-#include "decimate.h"
 #include "stair_step_surface.h"
 #include "surface_check.h"
 #include "surface_nets.h"

@@ -3,11 +3,11 @@
 // and editing. They must refuse bad input with InvalidInputError / TopologyError, never crash.
 #include <cstdint>
 
+#include "decimate.h"
 #include "errors.h"
 #include "fair.h"
 #include "fill_holes.h"
 #include "fuzz_common.h"
-#include "decimate.h"
 #include "remesh.h"
 #include "surface_check.h"
 #include "surface_edit.h"
