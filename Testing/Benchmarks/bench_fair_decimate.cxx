@@ -12,8 +12,8 @@
 #include <vtkWindowedSincPolyDataFilter.h>
 
 #include "bench_common.h"
+#include "decimate.h"
 #include "fair.h"
-#include "quadric_decimation.h"
 #include "vtkBioMeshConvert.h"
 
 int main(int argc, char** argv)
