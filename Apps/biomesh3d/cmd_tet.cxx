@@ -188,6 +188,8 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
     p.improve_params.surface_nodes = biomesh::SurfaceNodes::Fixed;
   if (auto c = checked_number(a, "--crease-angle"))
     p.improve_params.crease_angle = *c;
+  if (auto e = checked_number(a, "--envelope"))
+    p.envelope = *e;
   try
   {
     p.validate();

@@ -153,8 +153,12 @@ const std::vector<OptionSpec> kOptions = {
     "improvement iterations (hex layers: 30)" },
   { "--fixed-surface", kImprovers, Takes::Nothing, "", "improvement keeps the surface nodes" },
   { "--crease-angle", Tet | Improve, Takes::Value, "DEG",
-    "surface nodes on creases sharper than this stay on them (25)",
+    "surface nodes on creases sharper than this stay on them (10)",
     [](double x) { return x >= 0 && x <= 90; }, "degrees in [0, 90]" },
+  { "--envelope", Tet, Takes::Value, "VOXELS",
+    "how far the worst-cell passes may move surface nodes off the surface (0.25; the outer "
+    "boundary only inwards; 0: off)",
+    [](double x) { return x >= 0 && x <= 0.5; }, "voxels in [0, 0.5]" },
 
   // Hexes.
   { "--surface", Hex, Takes::Value, "S.vtp",
