@@ -31,6 +31,7 @@ set(core_sources
   Core/hex_layer_insertion.cxx
   Core/hex_refine.cxx
   Core/hex_templates.cxx
+  Core/hex_worst_cell.cxx
   Core/improve/classify.cxx
   Core/improve/flips.cxx
   Core/improve/insertion.cxx
@@ -74,6 +75,7 @@ set(core_headers
   Core/ellipsoid.h
   Core/hex_from_labels.h
   Core/hex_layer_insertion.h
+  Core/hex_layer_internal.h
   Core/hex_mesh.h
   Core/hex_refine.h
   Core/hex_templates.h
