@@ -3,6 +3,7 @@
 // once at the wrapper boundary. Private to the filter library (not wrapped).
 #include <array>
 #include <cstdint>
+#include <initializer_list>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -145,6 +146,21 @@ void copy_cell_data_from_parents(vtkDataSet* in, const std::vector<int64_t>& par
 /// with `error` set when the array is missing.
 bool cell_marks(
   vtkDataSet* ds, const std::string& name, std::vector<uint8_t>& marks, std::string& error);
+
+/// A property's value and the closed range it must lie in (hi = VTK_DOUBLE_MAX: no upper bound).
+struct PropertyRange
+{
+  const char* name;
+  double value;
+  double lo;
+  double hi;
+};
+
+/// The wrappers' setters store any value (vtkSetMacro, not a setter that clamps silently)
+/// and RequestData refuses one out of range here: reports the first property outside its range
+/// on `algo` ("<who>: <name> must be in [lo, hi], not <value>") and returns false; true when
+/// every value lies in its range. NaN lies in no range.
+bool check_ranges(vtkAlgorithm* algo, const char* who, std::initializer_list<PropertyRange> ranges);
 
 /// A ProgressFn that forwards to algo->UpdateProgress(lo + (hi-lo) f) and stops when the
 /// algorithm's AbortExecute flag is set. Only call it from the thread running RequestData.

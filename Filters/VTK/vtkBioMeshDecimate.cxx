@@ -29,6 +29,14 @@ void vtkBioMeshDecimate::RemoveAllPinnedPoints()
 int vtkBioMeshDecimate::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(this, "Decimate",
+        { { "TargetReduction", this->TargetReduction, 0.0, 0.999 },
+          { "MinimumAngle", this->MinimumAngle, 0.0, 59.0 },
+          { "FinishAngle", this->FinishAngle, 0.0, 59.0 },
+          { "MaximumEdge", this->MaximumEdge, 0.0, 1e9 },
+          { "ThicknessFactor", this->ThicknessFactor, 0.0, 1e9 },
+          { "MaximumNormalChange", this->MaximumNormalChange, 1.0, 180.0 } }))
+    return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   biomesh::SurfaceMesh s;

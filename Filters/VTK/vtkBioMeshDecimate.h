@@ -31,7 +31,7 @@ public:
 
   ///@{
   /// Fraction of triangles to remove (default 0.9).
-  vtkSetClampMacro(TargetReduction, double, 0.0, 0.999);
+  vtkSetMacro(TargetReduction, double);
   vtkGetMacro(TargetReduction, double);
   ///@}
 
@@ -44,31 +44,31 @@ public:
 
   ///@{
   /// Minimum triangle angle in degrees a collapse may create (default 15).
-  vtkSetClampMacro(MinimumAngle, double, 0.0, 59.0);
+  vtkSetMacro(MinimumAngle, double);
   vtkGetMacro(MinimumAngle, double);
   ///@}
 
   ///@{
   /// Last clean-up: triangles with an angle below this (degrees) are flipped or collapsed
   /// away (default 22; 0 = off).
-  vtkSetClampMacro(FinishAngle, double, 0.0, 59.0);
+  vtkSetMacro(FinishAngle, double);
   vtkGetMacro(FinishAngle, double);
   ///@}
 
   ///@{
   /// Longest edge a collapse may create, as a multiple of the median input edge (one voxel on
   /// stair-step surfaces); 0 (default) = no bound.
-  vtkSetClampMacro(MaximumEdge, double, 0.0, 1e9);
+  vtkSetMacro(MaximumEdge, double);
   vtkGetMacro(MaximumEdge, double);
   /// Thickness sizing: no collapse lengthens an edge beyond this multiple of the local
   /// thickness of the layer (the distance to the nearest facing sheet); 0 off. Default 2.
-  vtkSetClampMacro(ThicknessFactor, double, 0.0, 1e9);
+  vtkSetMacro(ThicknessFactor, double);
   vtkGetMacro(ThicknessFactor, double);
   ///@}
 
   ///@{
   /// Largest normal change of a face in one collapse, degrees (default 60).
-  vtkSetClampMacro(MaximumNormalChange, double, 1.0, 180.0);
+  vtkSetMacro(MaximumNormalChange, double);
   vtkGetMacro(MaximumNormalChange, double);
   ///@}
 

@@ -18,6 +18,10 @@ vtkBioMeshEllipsoidSource::vtkBioMeshEllipsoidSource()
 int vtkBioMeshEllipsoidSource::RequestData(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(this, "Ellipsoid source",
+        { { "BumpAmplitude", this->BumpAmplitude, -0.89, 0.89 },
+          { "Subdivisions", double(this->Subdivisions), 0, 8 } }))
+    return 0;
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   if (this->InsideLabel == this->OutsideLabel)
   {

@@ -26,11 +26,11 @@ public:
   vtkGetVector3Macro(Center, double);
   vtkSetVector3Macro(Radii, double);
   vtkGetVector3Macro(Radii, double);
-  vtkSetClampMacro(BumpAmplitude, double, -0.89, 0.89);
+  vtkSetMacro(BumpAmplitude, double);
   vtkGetMacro(BumpAmplitude, double);
   vtkSetMacro(BumpFrequency, double);
   vtkGetMacro(BumpFrequency, double);
-  vtkSetClampMacro(Subdivisions, int, 0, 8);
+  vtkSetMacro(Subdivisions, int);
   vtkGetMacro(Subdivisions, int);
   vtkSetMacro(InsideLabel, int);
   vtkGetMacro(InsideLabel, int);

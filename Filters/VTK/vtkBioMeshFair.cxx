@@ -29,6 +29,11 @@ void vtkBioMeshFair::RemoveAllPinnedPoints()
 int vtkBioMeshFair::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(this, "Fair",
+        { { "NumberOfIterations", double(this->NumberOfIterations), 0, 100000 },
+          { "Lambda", this->Lambda, 0.01, 0.99 }, { "PassBand", this->PassBand, 0.001, 1.0 },
+          { "Weighting", double(this->Weighting), UNIFORM, COTANGENT } }))
+    return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   biomesh::SurfaceMesh s;

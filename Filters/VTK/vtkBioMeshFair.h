@@ -37,19 +37,19 @@ public:
 
   ///@{
   /// lambda|mu step pairs (default 30).
-  vtkSetClampMacro(NumberOfIterations, int, 0, 100000);
+  vtkSetMacro(NumberOfIterations, int);
   vtkGetMacro(NumberOfIterations, int);
   ///@}
 
   ///@{
   /// Positive step factor lambda (default 0.5).
-  vtkSetClampMacro(Lambda, double, 0.01, 0.99);
+  vtkSetMacro(Lambda, double);
   vtkGetMacro(Lambda, double);
   ///@}
 
   ///@{
   /// Pass band k_PB = 1/lambda + 1/mu (default 0.1), giving mu = 1 / (k_PB - 1/lambda).
-  vtkSetClampMacro(PassBand, double, 0.001, 1.0);
+  vtkSetMacro(PassBand, double);
   vtkGetMacro(PassBand, double);
   ///@}
 
@@ -61,7 +61,7 @@ public:
 
   ///@{
   /// Edge weights (default UNIFORM).
-  vtkSetClampMacro(Weighting, int, UNIFORM, COTANGENT);
+  vtkSetMacro(Weighting, int);
   vtkGetMacro(Weighting, int);
   void SetWeightingToUniform() { this->SetWeighting(UNIFORM); }
   void SetWeightingToCotangent() { this->SetWeighting(COTANGENT); }

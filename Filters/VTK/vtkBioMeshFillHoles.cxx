@@ -17,6 +17,9 @@ vtkStandardNewMacro(vtkBioMeshFillHoles);
 int vtkBioMeshFillHoles::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(
+        this, "Fill holes", { { "MaximumHoleEdges", double(this->MaximumHoleEdges), 3, 100000 } }))
+    return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   this->HolesFilled = this->HolesLeft = 0;

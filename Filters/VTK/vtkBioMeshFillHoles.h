@@ -24,7 +24,7 @@ public:
 
   ///@{
   /// Largest hole (boundary edges) to fill (default 500).
-  vtkSetClampMacro(MaximumHoleEdges, int, 3, 100000);
+  vtkSetMacro(MaximumHoleEdges, int);
   vtkGetMacro(MaximumHoleEdges, int);
   ///@}
 

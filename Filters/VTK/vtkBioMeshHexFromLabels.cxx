@@ -50,6 +50,9 @@ int vtkBioMeshHexFromLabels::FillInputPortInformation(int, vtkInformation* info)
 int vtkBioMeshHexFromLabels::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(
+        this, "Hex from labels", { { "ResampleFactor", double(this->ResampleFactor), 1, 64 } }))
+    return 0;
   vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   if (!image)

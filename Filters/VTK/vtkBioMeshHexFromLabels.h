@@ -27,7 +27,7 @@ public:
 
   ///@{
   /// Majority-vote downsampling factor (1 = one hex per voxel; default 1).
-  vtkSetClampMacro(ResampleFactor, int, 1, 64);
+  vtkSetMacro(ResampleFactor, int);
   vtkGetMacro(ResampleFactor, int);
   ///@}
 

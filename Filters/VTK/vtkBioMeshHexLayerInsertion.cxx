@@ -41,6 +41,13 @@ int vtkBioMeshHexLayerInsertion::FillInputPortInformation(int port, vtkInformati
 int vtkBioMeshHexLayerInsertion::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(this, "Hex layer insertion",
+        { { "IntersectedSide", double(this->IntersectedSide), 1, 2 },
+          { "Keep", double(this->Keep), KEEP_BOTH, KEEP_SIDE2 },
+          { "Offset", this->Offset, 0.01, 0.49 },
+          { "NumberOfIterations", double(this->NumberOfIterations), 0, 1000 },
+          { "Rings", double(this->Rings), 0, 20 } }))
+    return 0;
   vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
   vtkPolyData* surface = vtkPolyData::GetData(inputVector[1], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);

@@ -49,7 +49,7 @@ public:
 
   ///@{
   /// Side (1 = inside / behind, 2 = outside / in front) the cut hexes join (default 1).
-  vtkSetClampMacro(IntersectedSide, int, 1, 2);
+  vtkSetMacro(IntersectedSide, int);
   vtkGetMacro(IntersectedSide, int);
   ///@}
 
@@ -64,14 +64,14 @@ public:
 
   ///@{
   /// Output both sides (default), only side 1 (e.g. inside a skull) or only side 2.
-  vtkSetClampMacro(Keep, int, KEEP_BOTH, KEEP_SIDE2);
+  vtkSetMacro(Keep, int);
   vtkGetMacro(Keep, int);
   ///@}
 
   ///@{
   /// Distance of the pulled-apart interface nodes from the surface, as a fraction of the local
   /// hex size (default 0.35).
-  vtkSetClampMacro(Offset, double, 0.01, 0.49);
+  vtkSetMacro(Offset, double);
   vtkGetMacro(Offset, double);
   ///@}
 
@@ -81,9 +81,9 @@ public:
   vtkSetMacro(Improve, vtkTypeBool);
   vtkGetMacro(Improve, vtkTypeBool);
   vtkBooleanMacro(Improve, vtkTypeBool);
-  vtkSetClampMacro(NumberOfIterations, int, 0, 1000);
+  vtkSetMacro(NumberOfIterations, int);
   vtkGetMacro(NumberOfIterations, int);
-  vtkSetClampMacro(Rings, int, 0, 20);
+  vtkSetMacro(Rings, int);
   vtkGetMacro(Rings, int);
   ///@}
 

@@ -49,6 +49,12 @@ void vtkBioMeshImproveMesh::RemoveAllMaterials()
 int vtkBioMeshImproveMesh::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(this, "Improve mesh",
+        { { "Method", double(this->Method), LAPLACIAN, FULL },
+          { "NumberOfIterations", double(this->NumberOfIterations), 0, 10000 },
+          { "SurfaceNodes", double(this->SurfaceNodes), 0, 1 },
+          { "CreaseAngle", this->CreaseAngle, 0.0, 90.0 } }))
+    return 0;
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   biomesh::VolumeMesh mesh;

@@ -45,13 +45,13 @@ public:
 
   ///@{
   /// The method (default FULL).
-  vtkSetClampMacro(Method, int, LAPLACIAN, FULL);
+  vtkSetMacro(Method, int);
   vtkGetMacro(Method, int);
   ///@}
 
   ///@{
   /// Sweeps (default 20).
-  vtkSetClampMacro(NumberOfIterations, int, 0, 10000);
+  vtkSetMacro(NumberOfIterations, int);
   vtkGetMacro(NumberOfIterations, int);
   ///@}
 
@@ -64,13 +64,13 @@ public:
 
   ///@{
   /// Boundary and interface nodes: 0 fixed, 1 slide on the input surface (default 1).
-  vtkSetClampMacro(SurfaceNodes, int, 0, 1);
+  vtkSetMacro(SurfaceNodes, int);
   vtkGetMacro(SurfaceNodes, int);
   ///@}
 
   ///@{
   /// Surface nodes whose faces turn by more than this many degrees stay fixed (default 25).
-  vtkSetClampMacro(CreaseAngle, double, 0.0, 90.0);
+  vtkSetMacro(CreaseAngle, double);
   vtkGetMacro(CreaseAngle, double);
   ///@}
 

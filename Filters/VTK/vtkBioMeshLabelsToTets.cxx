@@ -205,6 +205,9 @@ int vtkBioMeshLabelsToTets::FillOutputPortInformation(int port, vtkInformation* 
 int vtkBioMeshLabelsToTets::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(
+        this, "Labels to tets", { { "HistogramBins", double(this->HistogramBins), 1, 10000 } }))
+    return 0;
   vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   vtkTable* quality = vtkTable::GetData(outputVector, 1);

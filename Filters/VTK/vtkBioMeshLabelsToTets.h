@@ -174,7 +174,7 @@ public:
   vtkSetMacro(QualityArrays, bool);
   vtkGetMacro(QualityArrays, bool);
   vtkBooleanMacro(QualityArrays, bool);
-  vtkSetClampMacro(HistogramBins, int, 1, 10000);
+  vtkSetMacro(HistogramBins, int);
   vtkGetMacro(HistogramBins, int);
   ///@}
 

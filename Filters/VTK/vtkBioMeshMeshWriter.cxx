@@ -83,6 +83,12 @@ int vtkBioMeshMeshWriter::FillInputPortInformation(int, vtkInformation* info)
 
 void vtkBioMeshMeshWriter::WriteData()
 {
+  if (!biomesh::vtkconv::check_ranges(
+        this, "Mesh writer", { { "Format", double(this->Format), AUTO, EXODUS } }))
+  {
+    this->SetErrorCode(1);
+    return;
+  }
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::SafeDownCast(this->GetInput());
   if (!this->FileName || !*this->FileName)
   {

@@ -54,7 +54,7 @@ public:
 
   ///@{
   /// Format (default AUTO: from the extension).
-  vtkSetClampMacro(Format, int, AUTO, EXODUS);
+  vtkSetMacro(Format, int);
   vtkGetMacro(Format, int);
   ///@}
 

@@ -44,6 +44,9 @@ int vtkBioMeshPhantomSource::RequestInformation(
 int vtkBioMeshPhantomSource::RequestData(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(this, "Phantom",
+        { { "PhantomType", double(this->PhantomType), NESTED_SPHERES, RANDOM_FINE } }))
+    return 0;
   vtkImageData* image = vtkImageData::GetData(outputVector, 0);
   biomesh::PhantomParams p;
   p.type = static_cast<biomesh::PhantomType>(this->PhantomType);

@@ -41,7 +41,7 @@ public:
 
   ///@{
   /// Which phantom (default TORSO).
-  vtkSetClampMacro(PhantomType, int, NESTED_SPHERES, RANDOM_FINE);
+  vtkSetMacro(PhantomType, int);
   vtkGetMacro(PhantomType, int);
   void SetPhantomTypeToNestedSpheres() { this->SetPhantomType(NESTED_SPHERES); }
   void SetPhantomTypeToTorso() { this->SetPhantomType(TORSO); }

@@ -34,7 +34,7 @@ public:
 
   ///@{
   /// Bins of the scaled-Jacobian histogram (default 20).
-  vtkSetClampMacro(HistogramBins, int, 1, 10000);
+  vtkSetMacro(HistogramBins, int);
   vtkGetMacro(HistogramBins, int);
   ///@}
 

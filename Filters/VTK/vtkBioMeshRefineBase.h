@@ -51,7 +51,7 @@ public:
 
   ///@{
   /// Refinement levels (default 1).
-  vtkSetClampMacro(NumberOfLevels, int, 0, 8);
+  vtkSetMacro(NumberOfLevels, int);
   vtkGetMacro(NumberOfLevels, int);
   ///@}
 

@@ -15,6 +15,9 @@ vtkStandardNewMacro(vtkBioMeshRefineHex);
 int vtkBioMeshRefineHex::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(
+        this, "Refine hex", { { "Scheme", double(this->Scheme), AUTOMATIC, NODE } }))
+    return 0;
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   biomesh::VolumeMesh mesh;

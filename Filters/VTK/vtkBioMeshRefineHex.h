@@ -39,7 +39,7 @@ public:
 
   ///@{
   /// The scheme (default AUTOMATIC).
-  vtkSetClampMacro(Scheme, int, AUTOMATIC, NODE);
+  vtkSetMacro(Scheme, int);
   vtkGetMacro(Scheme, int);
   ///@}
 

@@ -29,6 +29,13 @@ void vtkBioMeshRemesh::RemoveAllPinnedPoints()
 int vtkBioMeshRemesh::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(this, "Remesh",
+        { { "TargetEdgeLength", this->TargetEdgeLength, 1e-12, 1e12 },
+          { "Adaptivity", this->Adaptivity, 0.0, 10.0 },
+          { "MinimumEdgeLength", this->MinimumEdgeLength, 0.0, 1e12 },
+          { "MaximumEdgeLength", this->MaximumEdgeLength, 0.0, 1e12 },
+          { "NumberOfIterations", double(this->NumberOfIterations), 0, 1000 } }))
+    return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   biomesh::SurfaceMesh s;

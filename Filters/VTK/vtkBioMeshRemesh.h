@@ -30,25 +30,25 @@ public:
 
   ///@{
   /// Target edge length in input units (default 2).
-  vtkSetClampMacro(TargetEdgeLength, double, 1e-12, 1e12);
+  vtkSetMacro(TargetEdgeLength, double);
   vtkGetMacro(TargetEdgeLength, double);
   ///@}
   ///@{
   /// Curvature adaptivity: 0 (default) uniform, > 0 the approximation tolerance as a fraction
   /// of the target edge length.
-  vtkSetClampMacro(Adaptivity, double, 0.0, 10.0);
+  vtkSetMacro(Adaptivity, double);
   vtkGetMacro(Adaptivity, double);
   ///@}
   ///@{
   /// Bounds of the local target in adaptive mode; 0 (default): target/4 and target*4.
-  vtkSetClampMacro(MinimumEdgeLength, double, 0.0, 1e12);
+  vtkSetMacro(MinimumEdgeLength, double);
   vtkGetMacro(MinimumEdgeLength, double);
-  vtkSetClampMacro(MaximumEdgeLength, double, 0.0, 1e12);
+  vtkSetMacro(MaximumEdgeLength, double);
   vtkGetMacro(MaximumEdgeLength, double);
   ///@}
   ///@{
   /// Rounds of split / collapse / flip / relax (default 8).
-  vtkSetClampMacro(NumberOfIterations, int, 0, 1000);
+  vtkSetMacro(NumberOfIterations, int);
   vtkGetMacro(NumberOfIterations, int);
   ///@}
   ///@{

@@ -58,6 +58,9 @@ int vtkBioMeshStairStepSurface::FillInputPortInformation(int, vtkInformation* in
 int vtkBioMeshStairStepSurface::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(
+        this, "Stair-step surface", { { "ResampleFactor", double(this->ResampleFactor), 1, 64 } }))
+    return 0;
   vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   if (!image)

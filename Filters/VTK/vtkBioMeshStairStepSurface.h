@@ -49,7 +49,7 @@ public:
 
   ///@{
   /// Integer downsampling factor with majority vote, applied first (default 1: none).
-  vtkSetClampMacro(ResampleFactor, int, 1, 64);
+  vtkSetMacro(ResampleFactor, int);
   vtkGetMacro(ResampleFactor, int);
   ///@}
 

@@ -52,6 +52,12 @@ int vtkBioMeshSurfaceNets::FillInputPortInformation(int, vtkInformation* info)
 int vtkBioMeshSurfaceNets::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(this, "Surface nets",
+        { { "ResampleFactor", double(this->ResampleFactor), 1, 64 },
+          { "NumberOfIterations", double(this->NumberOfIterations), 0, 100000 },
+          { "RelaxationFactor", this->RelaxationFactor, 1e-6, 1.0 },
+          { "Constraint", this->Constraint, 0.0, 0.5 } }))
+    return 0;
   vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   if (!image)

@@ -43,17 +43,17 @@ public:
   ///@}
   ///@{
   /// Integer downsampling factor with majority vote, applied first (default 1: none).
-  vtkSetClampMacro(ResampleFactor, int, 1, 64);
+  vtkSetMacro(ResampleFactor, int);
   vtkGetMacro(ResampleFactor, int);
   ///@}
   ///@{
   /// Relaxation sweeps (default 64).
-  vtkSetClampMacro(NumberOfIterations, int, 0, 100000);
+  vtkSetMacro(NumberOfIterations, int);
   vtkGetMacro(NumberOfIterations, int);
   ///@}
   ///@{
   /// Relaxation factor in (0, 1] (default 0.5).
-  vtkSetClampMacro(RelaxationFactor, double, 1e-6, 1.0);
+  vtkSetMacro(RelaxationFactor, double);
   vtkGetMacro(RelaxationFactor, double);
   ///@}
   ///@{
@@ -64,7 +64,7 @@ public:
   ///@}
   ///@{
   /// Half-width, in voxels, of the box each vertex stays in around its corner (default 0.5).
-  vtkSetClampMacro(Constraint, double, 0.0, 0.5);
+  vtkSetMacro(Constraint, double);
   vtkGetMacro(Constraint, double);
   ///@}
   ///@{

@@ -107,6 +107,17 @@ int vtkBioMeshTetrahedralize::FillInputPortInformation(int port, vtkInformation*
 int vtkBioMeshTetrahedralize::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  if (!biomesh::vtkconv::check_ranges(this, "Tetrahedralize",
+        { { "RadiusEdgeRatio", this->RadiusEdgeRatio, 0.0, 100.0 },
+          { "MinDihedralAngle", this->MinDihedralAngle, 0.0, 60.0 },
+          { "MaxVolume", this->MaxVolume, 0.0, VTK_DOUBLE_MAX },
+          { "InteriorEdgeFactor", this->InteriorEdgeFactor, 0.0, 1000.0 },
+          { "LatticeSpacing", this->LatticeSpacing, 0.05, 10.0 },
+          { "LatticeClearance", this->LatticeClearance, 0.25, 10.0 },
+          { "Gradation", this->Gradation, 1.01, 10.0 },
+          { "TimeLimit", this->TimeLimit, 0.0, VTK_DOUBLE_MAX },
+          { "MemoryLimitMB", this->MemoryLimitMB, 0.0, VTK_DOUBLE_MAX } }))
+    return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   biomesh::SurfaceMesh surface;

@@ -34,19 +34,19 @@ public:
 
   ///@{
   /// Radius-edge ratio bound (TetGen -q), default 1.414; 0 disables quality refinement.
-  vtkSetClampMacro(RadiusEdgeRatio, double, 0.0, 100.0);
+  vtkSetMacro(RadiusEdgeRatio, double);
   vtkGetMacro(RadiusEdgeRatio, double);
   ///@}
 
   ///@{
   /// Minimum dihedral angle bound in degrees (TetGen -q.../angle), default 0 (TetGen's own).
-  vtkSetClampMacro(MinDihedralAngle, double, 0.0, 60.0);
+  vtkSetMacro(MinDihedralAngle, double);
   vtkGetMacro(MinDihedralAngle, double);
   ///@}
 
   ///@{
   /// Maximum tet volume for all materials (TetGen -a), default 0: no bound.
-  vtkSetClampMacro(MaxVolume, double, 0.0, VTK_DOUBLE_MAX);
+  vtkSetMacro(MaxVolume, double);
   vtkGetMacro(MaxVolume, double);
   ///@}
 
@@ -80,7 +80,7 @@ public:
   /// surface's mean edge length, so that the inside is meshed at the surface's resolution
   /// (default 0: TetGen grades freely; `biomesh3d tet` uses 1.6 on decimated and remeshed
   /// surfaces, whose triangles are much larger than a voxel).
-  vtkSetClampMacro(InteriorEdgeFactor, double, 0.0, 1000.0);
+  vtkSetMacro(InteriorEdgeFactor, double);
   vtkGetMacro(InteriorEdgeFactor, double);
   ///@}
 
@@ -98,9 +98,9 @@ public:
   /// Lattice cube edge as a multiple of the edge of the regular tet of the volume bound
   /// (default 0.95), and the distance kept from every face as a multiple of that edge
   /// (default 0.8).
-  vtkSetClampMacro(LatticeSpacing, double, 0.05, 10.0);
+  vtkSetMacro(LatticeSpacing, double);
   vtkGetMacro(LatticeSpacing, double);
-  vtkSetClampMacro(LatticeClearance, double, 0.25, 10.0);
+  vtkSetMacro(LatticeClearance, double);
   vtkGetMacro(LatticeClearance, double);
   ///@}
 
@@ -121,7 +121,7 @@ public:
   ///@{
   /// Growth of the electrode and material sizes away from where they are set: the sizing
   /// field grows by (Gradation - 1) per unit of distance over its own size (default 1.3).
-  vtkSetClampMacro(Gradation, double, 1.01, 10.0);
+  vtkSetMacro(Gradation, double);
   vtkGetMacro(Gradation, double);
   ///@}
 
@@ -135,13 +135,13 @@ public:
 
   ///@{
   /// Wall-clock limit per TetGen run in seconds (default 0: none; child process only).
-  vtkSetClampMacro(TimeLimit, double, 0.0, VTK_DOUBLE_MAX);
+  vtkSetMacro(TimeLimit, double);
   vtkGetMacro(TimeLimit, double);
   ///@}
 
   ///@{
   /// Memory limit of the TetGen child in MiB (default 0: none).
-  vtkSetClampMacro(MemoryLimitMB, double, 0.0, VTK_DOUBLE_MAX);
+  vtkSetMacro(MemoryLimitMB, double);
   vtkGetMacro(MemoryLimitMB, double);
   ///@}
 

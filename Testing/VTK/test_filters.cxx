@@ -1,6 +1,7 @@
 // Pipeline tests of the VTK wrappers: output types, array names, counts, invariants and the
 // failure of RequestData (with a message) on bad input. No rendering.
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <gtest/gtest.h>
 
@@ -29,6 +30,7 @@
 
 #include <set>
 #include <string>
+#include <vector>
 
 #include "mesh_improvement.h"
 #include "surface_topology.h"
@@ -44,6 +46,7 @@
 #include "vtkBioMeshHexLayerInsertion.h"
 #include "vtkBioMeshImproveMesh.h"
 #include "vtkBioMeshLabelsToTets.h"
+#include "vtkBioMeshMeshWriter.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshQuality.h"
 #include "vtkBioMeshRefineHex.h"
@@ -1026,4 +1029,126 @@ TEST(RefineFilters, CellDataCarriedAndBadInput)
   noArray->SetMarkArrayName("Missing");
   noArray->Update();
   EXPECT_NE(e3.text.find("Missing"), std::string::npos) << e3.text;
+}
+
+namespace
+{
+// Ranges: one property per wrapper. A value outside its range makes RequestData fail with a
+// message naming the property and its range, with no output (the setters do not clamp); a
+// value inside it still gives an output.
+struct RangeCase
+{
+  const char* property;
+  std::function<vtkIdType(bool inRange, std::string& errors)> run;
+};
+
+template <class T>
+struct NotDeduced
+{
+  using type = T;
+};
+
+// T: the filter; B: the class declaring the setter (T or a base).
+template <class B, class V, class T = B>
+RangeCase range_case(const char* property, void (B::*set)(V), V bad, V good,
+  std::vector<vtkSmartPointer<vtkDataObject>> inputs = {},
+  typename NotDeduced<std::function<void(T*)>>::type prepare = {})
+{
+  return { property, [=](bool inRange, std::string& errors)
+    {
+      vtkNew<T> f;
+      Errors e(f);
+      for (size_t i = 0; i < inputs.size(); ++i)
+        f->SetInputDataObject(int(i), inputs[i]);
+      if (prepare)
+        prepare(f);
+      (f.GetPointer()->*set)(inRange ? good : bad);
+      f->Update();
+      errors = e.text;
+      vtkDataSet* out = vtkDataSet::SafeDownCast(f->GetOutputDataObject(0));
+      return out ? out->GetNumberOfCells() : vtkIdType(0);
+    } };
+}
+} // namespace
+
+TEST(RangeChecks, OutOfRangeRefusedInRangeKept)
+{
+  using Img = vtkSmartPointer<vtkDataObject>;
+  const Img image = image_of<vtkIntArray>(biomesh::test::block2());
+  const Img surface = surface_of(vtkImageData::SafeDownCast(image));
+  const Img balls = image_of<vtkIntArray>(biomesh::test::nested_balls(12, 4.5, 2.5));
+  vtkNew<vtkBioMeshTetrahedralize> t;
+  t->SetInputData(surface);
+  t->Update();
+  const Img tets = t->GetOutput();
+  vtkNew<vtkBioMeshHexFromLabels> hx;
+  hx->SetInputData(image_of<vtkIntArray>(biomesh::test::make_volume(6, 6, 6, 1)));
+  hx->Update();
+  const Img hexes = hx->GetOutput();
+  vtkNew<vtkBioMeshHexFromLabels> grid;
+  grid->SetInputData(image_of<vtkIntArray>(
+    biomesh::test::make_volume(16, 14, 12, 0, { 1.5, 1.5, 1.5 }, { -12, -10.5, -9 })));
+  grid->IncludeBackgroundOn();
+  grid->Update();
+  vtkNew<vtkBioMeshEllipsoidSource> ell;
+  ell->SetRadii(8, 6, 5);
+  ell->SetSubdivisions(3);
+  ell->Update();
+  const std::vector<Img> layers = { Img(grid->GetOutput()), Img(ell->GetOutput()) };
+  using Hli = vtkBioMeshHexLayerInsertion;
+  using Rh = vtkBioMeshRefineHex;
+  const RangeCase cases[] = {
+    range_case("TargetReduction", &vtkBioMeshDecimate::SetTargetReduction, 1.5, 0.5, { surface }),
+    range_case(
+      "MergeTolerance", &vtkBioMeshEditSurface::SetMergeTolerance, -1.0, 0.01, { surface }),
+    range_case("Subdivisions", &vtkBioMeshEllipsoidSource::SetSubdivisions, 9, 2),
+    range_case("BumpAmplitude", &vtkBioMeshEllipsoidSource::SetBumpAmplitude, 0.95, 0.3),
+    range_case("Lambda", &vtkBioMeshFair::SetLambda, 1.5, 0.5, { surface }),
+    range_case("MaximumHoleEdges", &vtkBioMeshFillHoles::SetMaximumHoleEdges, 2, 10, { surface }),
+    range_case("ResampleFactor", &vtkBioMeshHexFromLabels::SetResampleFactor, 0, 2, { balls }),
+    range_case("Offset", &Hli::SetOffset, 0.6, 0.3, layers, [](Hli* f) { f->ImproveOff(); }),
+    range_case("CreaseAngle", &vtkBioMeshImproveMesh::SetCreaseAngle, 100.0, 30.0, { tets }),
+    range_case("HistogramBins", &vtkBioMeshLabelsToTets::SetHistogramBins, 0, 20, { balls }),
+    range_case("PhantomType", &vtkBioMeshPhantomSource::SetPhantomType, 99, 1, {},
+      [](vtkBioMeshPhantomSource* f) { f->SetDimensions(12, 12, 12); }),
+    range_case("HistogramBins", &vtkBioMeshQuality::SetHistogramBins, 0, 20, { tets }),
+    range_case<vtkBioMeshRefineBase, int, vtkBioMeshRefineTet>("NumberOfLevels",
+      &vtkBioMeshRefineTet::SetNumberOfLevels, 9, 1, { tets },
+      [](vtkBioMeshRefineTet* f) { f->AddMaterial(1); }),
+    range_case("Scheme", &Rh::SetScheme, 7, int(Rh::CONVEX), { hexes },
+      [](Rh* f) { f->AddSphere(3, 3, 3, 1.0); }),
+    range_case("NumberOfIterations", &vtkBioMeshRemesh::SetNumberOfIterations, -1, 2, { surface }),
+    range_case("ResampleFactor", &vtkBioMeshStairStepSurface::SetResampleFactor, 65, 2, { balls }),
+    range_case(
+      "RelaxationFactor", &vtkBioMeshSurfaceNets::SetRelaxationFactor, 0.0, 0.5, { balls }),
+    range_case(
+      "RadiusEdgeRatio", &vtkBioMeshTetrahedralize::SetRadiusEdgeRatio, -1.0, 2.0, { surface }),
+  };
+  for (const RangeCase& c : cases)
+  {
+    SCOPED_TRACE(c.property);
+    std::string errors;
+    EXPECT_EQ(c.run(false, errors), 0);
+    EXPECT_NE(errors.find(std::string(c.property) + " must be"), std::string::npos) << errors;
+    EXPECT_GT(c.run(true, errors), 0) << errors;
+    EXPECT_EQ(errors.find("must be"), std::string::npos) << errors;
+  }
+}
+
+TEST(RangeChecks, MeshWriterRefusesAnUnknownFormat)
+{
+  const biomesh::LabelVolume v = biomesh::test::block2();
+  vtkNew<vtkBioMeshTetrahedralize> t;
+  t->SetInputData(surface_of(image_of<vtkIntArray>(v)));
+  const std::string path = testing::TempDir() + "biomesh_range_check.msh";
+  vtkNew<vtkBioMeshMeshWriter> w;
+  Errors e(w);
+  w->SetInputConnection(t->GetOutputPort());
+  w->SetFileName(path.c_str());
+  w->SetFormat(9);
+  EXPECT_EQ(w->Write(), 0);
+  EXPECT_NE(e.text.find("Format must be in [-1, 5]"), std::string::npos) << e.text;
+  w->SetFormat(vtkBioMeshMeshWriter::GMSH);
+  EXPECT_EQ(w->Write(), 1) << e.text;
+  std::remove(path.c_str());
 }
