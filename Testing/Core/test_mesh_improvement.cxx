@@ -406,6 +406,17 @@ geom::V3 point(const VolumeMesh& m, int64_t v)
 {
   return { m.points[size_t(3 * v)], m.points[size_t(3 * v + 1)], m.points[size_t(3 * v + 2)] };
 }
+
+// Distance from x to the triangles `tris` of m (brute force).
+double distance_to(
+  const VolumeMesh& m, const std::vector<std::array<int64_t, 3>>& tris, const geom::V3& x)
+{
+  double d = 1e300;
+  for (const auto& t : tris)
+    d =
+      std::min(d, geom::point_triangle_distance(x, point(m, t[0]), point(m, t[1]), point(m, t[2])));
+  return d;
+}
 } // namespace
 
 // The default pipeline's mesh of two balls sharing an interface disc inside a third
@@ -463,12 +474,7 @@ TEST(MeshImprovement, FullSplitsEdgesAndSlidesJunctionNodes)
   {
     if (!onSurface[size_t(v)])
       continue;
-    double d = 1e300;
-    const geom::V3 x = point(o, v);
-    for (const auto& t : inTris)
-      d = std::min(
-        d, geom::point_triangle_distance(x, point(m, t[0]), point(m, t[1]), point(m, t[2])));
-    worst = std::max(worst, d);
+    worst = std::max(worst, distance_to(m, inTris, point(o, v)));
   }
   EXPECT_LE(worst, 1e-9 * diag) << "a surface node left the input surface";
   // Nodes of three materials (the junction circle: balls 2, 3 and the outer ball 1) moved.
@@ -693,11 +699,8 @@ TEST(MeshImprovement, EnvelopeMovesSurfaceNodesOffTheSurfaceWithinItOnly)
   {
     if (!onSurface[size_t(v)] || point(o1, v) == point(m, v))
       continue;
-    double d = 1e300;
     const geom::V3 x = point(o1, v);
-    for (const auto& t : inTris)
-      d = std::min(
-        d, geom::point_triangle_distance(x, point(m, t[0]), point(m, t[1]), point(m, t[2])));
+    const double d = distance_to(m, inTris, x);
     worst = std::max(worst, d);
     if (d > 1e-9 * voxel)
     {
