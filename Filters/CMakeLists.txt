@@ -43,7 +43,7 @@ set(core_sources
   Core/mesh_export.cxx
   Core/exodus_export.cxx
   Core/memory_budget.cxx
-  Core/mesh_improvement.cxx
+  Core/improve_mesh.cxx
   Core/parallel.cxx
   Core/phantom.cxx
   Core/decimate.cxx
@@ -85,7 +85,7 @@ set(core_headers
   Core/mesh_agreement.h
   Core/mesh_export.h
   Core/memory_budget.h
-  Core/mesh_improvement.h
+  Core/improve_mesh.h
   Core/parallel.h
   Core/phantom.h
   Core/progress.h

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "mesh_improvement.h"
+#include "improve_mesh.h"
 #include "progress.h"
 #include "surface_mesh.h"
 #include "volume_mesh.h"

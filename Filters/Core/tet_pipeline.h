@@ -14,9 +14,9 @@
 
 #include "decimate.h"
 #include "fair.h"
+#include "improve_mesh.h"
 #include "label_volume.h"
 #include "mesh_agreement.h"
-#include "mesh_improvement.h"
 #include "progress.h"
 #include "quality.h"
 #include "remesh.h"

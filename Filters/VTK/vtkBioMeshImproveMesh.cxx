@@ -11,7 +11,7 @@
 
 #include <algorithm>
 
-#include "mesh_improvement.h"
+#include "improve_mesh.h"
 #include "vtkBioMeshConvert.h"
 
 vtkStandardNewMacro(vtkBioMeshImproveMesh);

@@ -7,7 +7,7 @@
 #include <vtkUnstructuredGrid.h>
 
 #include "hex_refine.h"
-#include "mesh_improvement.h"
+#include "improve_mesh.h"
 #include "vtkBioMeshConvert.h"
 
 vtkStandardNewMacro(vtkBioMeshRefineHex);

@@ -15,8 +15,8 @@
 
 #include "decimate.h"
 #include "fair.h"
+#include "improve_mesh.h"
 #include "mesh_agreement.h"
-#include "mesh_improvement.h"
 #include "phantom.h"
 #include "quality.h"
 #include "remesh.h"

@@ -13,8 +13,8 @@
 #include "hex_refine.h"
 #include "hex_templates.h"
 #include "hex_test_helpers.h"
+#include "improve_mesh.h"
 #include "memory_budget.h"
-#include "mesh_improvement.h"
 #include "phantom.h"
 #include "test_helpers.h"
 

@@ -4,8 +4,8 @@
 #include <set>
 
 #include "errors.h"
+#include "improve_mesh.h"
 #include "memory_budget.h"
-#include "mesh_improvement.h"
 #include "phantom.h"
 #include "quality.h"
 #include "stair_step_surface.h"

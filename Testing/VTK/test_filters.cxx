@@ -32,7 +32,7 @@
 #include <string>
 #include <vector>
 
-#include "mesh_improvement.h"
+#include "improve_mesh.h"
 #include "surface_topology.h"
 #include "test_helpers.h"
 #include "tet_pipeline.h"

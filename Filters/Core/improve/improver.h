@@ -1,5 +1,5 @@
 #pragma once
-// The improver behind improve_mesh() (mesh_improvement.h): the mesh being improved, its
+// The improver behind improve_mesh() (improve_mesh.h): the mesh being improved, its
 // node classification, adjacency, colouring and per-cell caches, shared by the passes in
 // improve/*.cxx (classification, smoothing, flips, insertion and splits, rebuild). Private
 // to Filters/Core (not installed).
@@ -14,7 +14,7 @@
 
 #include "cell_metrics.h"
 #include "cell_metrics_kernels.h"
-#include "mesh_improvement.h"
+#include "improve_mesh.h"
 #include "parallel.h"
 #include "triangle_geometry.h"
 #include "volume_mesh.h"

@@ -1,7 +1,7 @@
 // improve_mesh(): checks the input, numbers the nodes along a Morton curve (tets, full method),
 // runs the passes of the improver (improve/) in the order of the chosen method and reports
 // the quality before and after.
-#include "mesh_improvement.h"
+#include "improve_mesh.h"
 
 #include <algorithm>
 #include <array>

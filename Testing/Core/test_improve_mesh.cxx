@@ -13,7 +13,7 @@
 #include "decimate.h"
 #include "errors.h"
 #include "fair.h"
-#include "mesh_improvement.h"
+#include "improve_mesh.h"
 #include "phantom.h"
 #include "quality.h"
 #include "radix_sort.h"

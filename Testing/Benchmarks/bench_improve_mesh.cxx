@@ -8,7 +8,7 @@
 #include "bench_common.h"
 #include "decimate.h"
 #include "fair.h"
-#include "mesh_improvement.h"
+#include "improve_mesh.h"
 #include "phantom.h"
 #include "quality.h"
 #include "stair_step_surface.h"
