@@ -18,6 +18,7 @@
 #include "quality.h"
 #include "radix_sort.h"
 #include "stair_step_surface.h"
+#include "surface_check.h"
 #include "test_helpers.h"
 #include "tetrahedralize.h"
 #include "triangle_geometry.h"
@@ -660,8 +661,9 @@ TEST(MeshImprovement, EnvelopeMovesSurfaceNodesOffTheSurfaceWithinItOnly)
   const auto v0 = material_volumes(o0), v1 = material_volumes(o1);
   for (const auto& kv : v0)
     EXPECT_NEAR(v1.at(kv.first), kv.second, 0.005 * kv.second) << "material " << kv.first;
-  // Every input node on the surface ends within the envelope of the input surface; those on
-  // the outer boundary that left it are inside it.
+  // Every input node on the surface ends within the envelope of the input surface; outer
+  // boundary nodes move outwards only where the background outside them is clear, so the
+  // final outer boundary does not touch itself.
   const auto inTris = surface_triangles(m);
   SurfaceMesh boundary;
   boundary.points = m.points;
@@ -694,7 +696,7 @@ TEST(MeshImprovement, EnvelopeMovesSurfaceNodesOffTheSurfaceWithinItOnly)
     for (int i = 0; i < 3; ++i)
       onBoundary[size_t(boundary.faces[size_t(3 * f + i)])] = 1;
   double worst = 0;
-  int64_t offSurface = 0;
+  int64_t offSurface = 0, outwards = 0;
   for (int64_t v = 0; v < m.point_count(); ++v)
   {
     if (!onSurface[size_t(v)] || point(o1, v) == point(m, v))
@@ -705,12 +707,17 @@ TEST(MeshImprovement, EnvelopeMovesSurfaceNodesOffTheSurfaceWithinItOnly)
     if (d > 1e-9 * voxel)
     {
       ++offSurface;
-      if (onBoundary[size_t(v)])
-        EXPECT_GT(winding_number(boundary, boundaryFaces, x), 0.5)
-          << "boundary node " << v << " moved out of the mesh";
+      outwards += onBoundary[size_t(v)] && winding_number(boundary, boundaryFaces, x) < 0.5;
     }
   }
   EXPECT_GT(offSurface, 0);
+  std::printf("%lld surface nodes off the surface, %lld of them outside the input boundary\n",
+    (long long)offSurface, (long long)outwards);
+  {
+    SurfaceMesh after = boundary;
+    after.points = o1.points;
+    EXPECT_TRUE(find_intersections(after).empty()) << "the outer boundary touches itself";
+  }
   EXPECT_LE(worst, on.surface_envelope * (1 + 1e-9)) << "a node left the envelope";
   // Off by default: the same mesh as before the envelope existed (nodes on the surface).
   EXPECT_EQ(improve_mesh(m, off).points, o0.points);

@@ -411,6 +411,7 @@ public:
   std::vector<std::vector<int64_t>> colors;
   // Envelope moves (maxmin_pass): each material's summed volume change and its allowance.
   std::map<int32_t, double> envelopeDebt, envelopeBudget;
+  std::vector<char> outwardClear; // maxmin_pass: boundary nodes that may move outwards
 };
 } // namespace improve
 } // namespace biomesh

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "improver.h"
+#include "triangle_locator.h"
 
 namespace biomesh
 {
@@ -123,7 +124,9 @@ V3 Improver::envelope(int64_t v, const V3& x) const
   const NodeState s = state[size_t(v)];
   const V3 ref = (s == NodeState::Slide || s == NodeState::Curve) ? constrain(v, x) : u.anchor;
   V3 d = geom::sub(x, ref);
-  if (geom::norm(u.outward) > 0)
+  const bool inwards =
+    geom::norm(u.outward) > 0 && !(size_t(v) < outwardClear.size() && outwardClear[size_t(v)]);
+  if (inwards)
     for (int pass = 0; pass < 3; ++pass)
       for (size_t k = 0; k < u.tris.size(); ++k)
         if (u.pairs[k].second == std::numeric_limits<int32_t>::min())
@@ -141,7 +144,7 @@ V3 Improver::envelope(int64_t v, const V3& x) const
   // Whatever the alternating projections left outside (two faces meeting at a sharp angle) is
   // taken out along the mean outward normal.
   const double outMean = geom::dot(d, u.outward);
-  if (outMean > 0)
+  if (inwards && outMean > 0)
     d = geom::sub(d, geom::mul(u.outward, outMean));
   const double dl = geom::norm(d);
   if (dl > P.surface_envelope)
@@ -753,6 +756,45 @@ int64_t Improver::maxmin_pass(double threshold)
   };
   if (P.surface_envelope > 0 && envelopeBudget.empty())
   {
+    // Outer-boundary nodes with clear background outside: no other part of the boundary within
+    // four envelopes along their outward normal (a segment from just outside the node), so
+    // that even if both sides move out by the envelope a gap remains.
+    outwardClear.assign(size_t(m.point_count()), 0);
+    {
+      static const int fv[4][3] = { { 1, 2, 3 }, { 0, 3, 2 }, { 0, 1, 3 }, { 0, 2, 1 } };
+      SurfaceMesh b;
+      b.points = m.points;
+      for (int64_t t = 0; t < m.cell_count(); ++t)
+        for (int k = 0; k < 4; ++k)
+        {
+          const int64_t* c = m.cells.data() + 4 * t;
+          if (face_neighbour(t, c[fv[k][0]], c[fv[k][1]], c[fv[k][2]]) < 0)
+          {
+            b.faces.insert(b.faces.end(), { c[fv[k][0]], c[fv[k][1]], c[fv[k][2]] });
+            b.materials.insert(b.materials.end(), { 0, 1 });
+          }
+        }
+      if (b.face_count() > 0)
+      {
+        const TriangleLocator loc(b);
+        const double e = P.surface_envelope;
+        parallel_for(m.point_count(), 1024,
+          [&](int64_t lo, int64_t hi)
+          {
+            for (int64_t v = lo; v < hi; ++v)
+            {
+              if (slot[size_t(v)] < 0)
+                continue;
+              const V3& n = umbrella[size_t(slot[size_t(v)])].outward;
+              if (!(geom::norm(n) > 0))
+                continue;
+              const V3 x = pos(v);
+              outwardClear[size_t(v)] = !loc.segment_hits(
+                geom::add(x, geom::mul(n, 1e-3 * e)), geom::add(x, geom::mul(n, 4 * e)));
+            }
+          });
+      }
+    }
     for (int64_t t = 0; t < m.cell_count(); ++t)
     {
       double p[4][3];
