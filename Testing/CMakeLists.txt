@@ -112,7 +112,7 @@ endforeach()
 set_tests_properties(cli.torso_96_end_to_end cli.large_anisotropic_volume_resample_3 PROPERTIES RUN_SERIAL TRUE)
 
 # Real scans (Debian's libcgal-demo, installed by .ci/install-deps.sh): the real liver CT meshed
-# end to end with the defaults (~45 s).
+# end to end with the defaults (~45 s), asserting fidelity and the quality floors.
 find_program(SYSTEM_PYTHON3_REAL python3 PATHS /usr/bin NO_DEFAULT_PATH)
 add_test(NAME real.liver_default_tet
   COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/RealData/test_real_scans.py"

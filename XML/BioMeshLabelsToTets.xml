@@ -228,7 +228,8 @@
         <DoubleRangeDomain name="range" min="0" max="0.5"/>
         <Documentation>Where sliding is not enough, the improvement's passes over the worst tets
         may move surface and interface nodes (junction curves and corners too) off the surface,
-        up to this many voxels; the outer boundary only moves inwards. Default 0.25; 0: surface
+        up to this many voxels; the outer boundary moves outwards only where no other part of it
+        lies within four times that outside. Default 0.25; 0: surface
         nodes stay on the surface.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="QualityArrays" command="SetQualityArrays" number_of_elements="1" default_values="1">

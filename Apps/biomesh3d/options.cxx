@@ -157,7 +157,7 @@ const std::vector<OptionSpec> kOptions = {
     [](double x) { return x >= 0 && x <= 90; }, "degrees in [0, 90]" },
   { "--envelope", Tet, Takes::Value, "VOXELS",
     "how far the worst-cell passes may move surface nodes off the surface (0.25; the outer "
-    "boundary only inwards; 0: off)",
+    "boundary outwards only where the background outside is clear; 0: off)",
     [](double x) { return x >= 0 && x <= 0.5; }, "voxels in [0, 0.5]" },
 
   // Hexes.

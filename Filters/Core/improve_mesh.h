@@ -72,7 +72,8 @@ struct ImproveParams
   /// a boundary or interface node off the input surface, in any direction, where sliding
   /// within the surface does not lift its cells above the quality bound. Junction-curve,
   /// crease and corner nodes move too (pinned and projected nodes never do); a node on the
-  /// outer boundary only moves into the mesh or along it, never out of it. Cells stay valid,
+  /// outer boundary moves out of the mesh only where no boundary face lies within four envelopes
+  /// along its outward normal (else only into the mesh or along it). Cells stay valid,
   /// so interfaces stay conforming. 0 (default): nodes stay on the input surface. The tet
   /// pipeline sets it from the voxel size (TetPipelineParams::envelope).
   double surface_envelope = 0.0;

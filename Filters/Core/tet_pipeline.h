@@ -106,11 +106,11 @@ struct TetPipelineParams
   ImproveParams improve_params;
   /// How far the improvement's worst-cell passes may move boundary and interface nodes off the
   /// surface TetGen was given, in voxels of the meshed grid (the smallest spacing times
-  /// `resample`): ImproveParams::surface_envelope. The outer boundary only moves inwards.
-  /// Default 0.25 (a node stays within a quarter voxel of the faired surface, which itself lies
-  /// within about half a voxel of the voxel boundary). 0: nodes stay on the surface. At most 0.5.
-  /// Not used on the exact stair-step surface (without fairing, decimation and remeshing), whose
-  /// tets keep the voxel volumes exactly.
+  /// `resample`): ImproveParams::surface_envelope (the outer boundary moves outwards only where the
+  /// background outside is clear). Default 0.25 (a node stays within a quarter voxel of the faired
+  /// surface, which itself lies within about half a voxel of the voxel boundary). 0: nodes stay on
+  /// the surface. At most 0.5. Not used on the exact stair-step surface (without fairing,
+  /// decimation and remeshing), whose tets keep the voxel volumes exactly.
   double envelope = 0.25;
 
   /// Throws InvalidInputError naming the field and its range for any value out of range.

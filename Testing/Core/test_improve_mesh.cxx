@@ -621,7 +621,8 @@ TEST(RadixSort, EqualsStdSort)
 
 // The envelope: where sliding within the surface does not lift the worst tets, the worst-cell
 // passes move surface nodes (junction curves and corners too) off the input surface, but never
-// further than the envelope, and outer-boundary nodes only inwards. On a random label volume
+// further than the envelope, and outer-boundary nodes outwards only where the background is
+// clear. On a random label volume
 // (junctions of 3-4 materials everywhere) the worst tets get better, the mesh stays valid and
 // conforming, and volumes and voxel agreement stay.
 TEST(MeshImprovement, EnvelopeMovesSurfaceNodesOffTheSurfaceWithinItOnly)

@@ -3,7 +3,8 @@ its defaults: the real liver CT (438x353x165, labels 0/84/85/127/255, label 84 t
 
 Asserts what a mesher must keep on a real scan: it meshes (no failure on a valid
 segmentation), every label survives, no tet is inverted, voxel-centre agreement >= 0.99, each
-material of 1000 voxels or more within 1 % of its voxel volume, and the output reads back.
+material of 1000 voxels or more within 1 % of its voxel volume, the quality floors of issue 23
+(scaled Jacobian >= 0.2, smallest dihedral angle >= 15 degrees), and the output reads back.
 Exits 77 (skipped) only when libcgal-demo's data is not installed (.ci/install-deps.sh installs it).
 
     test_real_scans.py BIOMESH3D WORKDIR
@@ -61,6 +62,11 @@ def main():
     dih = [q for q in r["quality"] if q["metric"] == "MinDihedralAngle" and q["material"] == "all"][0]
     print("real liver: %d tets, agreement %.4f, SJ min %.4f avg %.4f, min dihedral %.3f deg" %
           (sj["cells"], r["label_agreement"], sj["minimum"], sj["average"], dih["minimum"]))
+    # Issue 23's quality floors, met on the real liver since the envelope.
+    if sj["minimum"] < 0.2:
+        failures.append("scaled Jacobian minimum %.4f < 0.2" % sj["minimum"])
+    if dih["minimum"] < 15.0:
+        failures.append("min dihedral angle %.3f < 15 degrees" % dih["minimum"])
     # The mesh reads back (VTK's reader, as ParaView reads it).
     q = subprocess.run([exe, "quality", out], capture_output=True, text=True)
     if q.returncode != 0 or str(sj["cells"]) not in q.stdout:
