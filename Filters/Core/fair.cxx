@@ -10,6 +10,7 @@
 #include "parallel.h"
 #include "surface_check.h"
 #include "surface_features.h"
+#include "triangle_geometry.h"
 #include "union_find.h"
 
 namespace biomesh
@@ -222,9 +223,8 @@ public:
     , F(F)
     , Floor(floor)
   {
-    // Faces between feature vertices only, with the floor of their smallest angle's cosine
-    // (the input's own smallest angle, where that is smaller, is not the fairing's doing).
-    const double cosFloor = std::cos(minFeatureFaceDeg * 3.14159265358979323846 / 180.0);
+    // Faces between feature vertices only, with the floor of their smallest angle (the input's
+    // own smallest angle, where that is smaller, is not the fairing's doing).
     if (minFeatureFaceDeg > 0)
       for (int64_t f = 0; f < out.face_count(); ++f)
       {
@@ -233,7 +233,7 @@ public:
             F.kind[size_t(t[1])] == VertexKind::Sheet || F.kind[size_t(t[2])] == VertexKind::Sheet)
           continue;
         FeatureFaces.push_back(f);
-        FeatureFaceCos.push_back(std::max(cosFloor, max_angle_cos(inPoints, t)));
+        FeatureFaceDeg.push_back(std::min(minFeatureFaceDeg, min_angle_deg(inPoints, t)));
       }
     // Chords: sheet edges between two feature vertices (a narrow strip of sheet between two
     // junction curves, a curve's end at a corner). Decimation cannot remove them (they would
@@ -305,29 +305,13 @@ public:
     return faces;
   }
 
-  // The largest cosine of a triangle's three angles (its smallest angle's), 1 when degenerate.
-  static double max_angle_cos(const double* pts, const int64_t* t)
+  // The smallest angle of triangle t of the points pts, degrees (0 when degenerate).
+  static double min_angle_deg(const double* pts, const int64_t* t)
   {
-    double best = -1;
-    for (int i = 0; i < 3; ++i)
-    {
-      const double* a = pts + 3 * t[i];
-      const double* b = pts + 3 * t[(i + 1) % 3];
-      const double* c = pts + 3 * t[(i + 2) % 3];
-      double u[3], w[3], uu = 0, ww = 0, uw = 0;
-      for (int k = 0; k < 3; ++k)
-      {
-        u[k] = b[k] - a[k];
-        w[k] = c[k] - a[k];
-        uu += u[k] * u[k];
-        ww += w[k] * w[k];
-        uw += u[k] * w[k];
-      }
-      if (!(uu > 0 && ww > 0))
-        return 1.0;
-      best = std::max(best, uw / std::sqrt(uu * ww));
-    }
-    return best;
+    auto at = [&](int i) {
+      return geom::V3{ pts[3 * t[i]], pts[3 * t[i] + 1], pts[3 * t[i] + 2] };
+    };
+    return geom::min_angle_deg(at(0), at(1), at(2));
   }
 
   // Vertices of the feature faces that the smoothing made flatter than their floor.
@@ -337,7 +321,7 @@ public:
     for (size_t i = 0; i < FeatureFaces.size(); ++i)
     {
       const int64_t* t = Out.faces.data() + 3 * FeatureFaces[i];
-      if (max_angle_cos(Out.points.data(), t) > FeatureFaceCos[i] + 1e-12)
+      if (min_angle_deg(Out.points.data(), t) < FeatureFaceDeg[i])
         v.insert(v.end(), { t[0], t[1], t[2] });
     }
     return v;
@@ -365,7 +349,7 @@ public:
 private:
   EdgeFans Fans;
   std::vector<int64_t> FeatureFaces;
-  std::vector<double> FeatureFaceCos;
+  std::vector<double> FeatureFaceDeg;
   std::vector<std::array<int64_t, 2>> Chords;
   std::vector<double> ChordMin2;
   const SurfaceMesh& Out;

@@ -334,6 +334,8 @@ public:
   double cell_quality_with(int64_t c, int64_t node, const V3& x) const;
   V3 constrain(int64_t v, const V3& x) const;
   V3 envelope(int64_t v, const V3& x) const;
+  V3 envelope_centre(int64_t v, const V3& x) const;
+  static int axis_directions(const V3 (&axes)[3], V3 (&dirs)[13]);
   void laplacian(int iterations);
   void smart_laplacian(int iterations);
   void untangle(int sweeps);

@@ -114,6 +114,39 @@ V3 Improver::constrain(int64_t v, const V3& x) const
   return out;
 }
 
+// The input-surface point the envelope of surface node v is measured from, for v at x: the
+// closest point of its sheet (sliding node) or curve (curve node), else its input position.
+V3 Improver::envelope_centre(int64_t v, const V3& x) const
+{
+  const NodeState s = state[size_t(v)];
+  return (s == NodeState::Slide || s == NodeState::Curve)
+           ? constrain(v, x)
+           : umbrella[size_t(slot[size_t(v)])].anchor;
+}
+
+// The directions of a compass search over the nonzero axes (the leading ones): the axes, the
+// diagonals of each pair and, with three axes, the four diagonals of all three. Returns how
+// many.
+int Improver::axis_directions(const V3 (&axes)[3], V3 (&dirs)[13])
+{
+  int nd = 0;
+  for (int i = 0; i < 3; ++i)
+    if (geom::norm(axes[i]) > 0)
+      dirs[nd++] = axes[i];
+  const int na = nd;
+  for (int i = 0; i < na; ++i)
+    for (int j = i + 1; j < na; ++j)
+      for (double sg : { 1.0, -1.0 })
+        dirs[nd++] = geom::mul(geom::add(axes[i], geom::mul(axes[j], sg)), 1.0 / std::sqrt(2.0));
+  if (na == 3)
+    for (double s1 : { 1.0, -1.0 })
+      for (double s2 : { 1.0, -1.0 })
+        dirs[nd++] =
+          geom::mul(geom::add(axes[0], geom::add(geom::mul(axes[1], s1), geom::mul(axes[2], s2))),
+            1.0 / std::sqrt(3.0));
+  return nd;
+}
+
 // A trial position of surface node v within the envelope: at most P.surface_envelope from the
 // input surface (its sheet for a sliding node, its curve for a curve node, its input position
 // otherwise) and, on the outer boundary, on the inner side of each of its input boundary faces
@@ -121,8 +154,7 @@ V3 Improver::constrain(int64_t v, const V3& x) const
 V3 Improver::envelope(int64_t v, const V3& x) const
 {
   const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
-  const NodeState s = state[size_t(v)];
-  const V3 ref = (s == NodeState::Slide || s == NodeState::Curve) ? constrain(v, x) : u.anchor;
+  const V3 ref = envelope_centre(v, x);
   V3 d = geom::sub(x, ref);
   const bool inwards =
     geom::norm(u.outward) > 0 && !(size_t(v) < outwardClear.size() && outwardClear[size_t(v)]);
@@ -892,22 +924,7 @@ int64_t Improver::maxmin_pass(double threshold)
       // Still below: the diagonals of the axes too (where two cells are equally worst, each
       // axis move helps one and hurts the other while a diagonal may help both).
       V3 dirs[13];
-      int nd = 0;
-      for (int i = 0; i < 3; ++i)
-        if (geom::norm(axes[i]) > 0)
-          dirs[nd++] = axes[i];
-      const int na = nd;
-      for (int i = 0; i < na; ++i)
-        for (int j = i + 1; j < na; ++j)
-          for (double sg : { 1.0, -1.0 })
-            dirs[nd++] =
-              geom::mul(geom::add(axes[i], geom::mul(axes[j], sg)), 1.0 / std::sqrt(2.0));
-      if (na == 3)
-        for (double s1 : { 1.0, -1.0 })
-          for (double s2 : { 1.0, -1.0 })
-            dirs[nd++] = geom::mul(
-              geom::add(axes[0], geom::add(geom::mul(axes[1], s1), geom::mul(axes[2], s2))),
-              1.0 / std::sqrt(3.0));
+      const int nd = axis_directions(axes, dirs);
       moved |= compass_maximise_dirs(
         worst_with, x, f, dirs, nd, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); },
         300);
@@ -915,25 +932,9 @@ int64_t Improver::maxmin_pass(double threshold)
     if (f < threshold && in_envelope(v))
     {
       // Still below: off the surface, in any direction within the envelope.
+      static const V3 xyz[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
       V3 dirs[13];
-      int nd = 0;
-      for (int i = 0; i < 3; ++i)
-      {
-        dirs[nd] = { 0, 0, 0 };
-        dirs[nd++][size_t(i)] = 1;
-      }
-      for (int i = 0; i < 3; ++i)
-        for (int j = i + 1; j < 3; ++j)
-          for (double sg : { 1.0, -1.0 })
-          {
-            V3 d{ 0, 0, 0 };
-            d[size_t(i)] = 1 / std::sqrt(2.0);
-            d[size_t(j)] = sg / std::sqrt(2.0);
-            dirs[nd++] = d;
-          }
-      for (double s1 : { 1.0, -1.0 })
-        for (double s2 : { 1.0, -1.0 })
-          dirs[nd++] = geom::mul(V3{ 1, s1, s2 }, 1.0 / std::sqrt(3.0));
+      const int nd = axis_directions(xyz, dirs);
       const double before = f;
       const V3 from = x;
       // Volume-neutral directions: orthogonal to the gradient of every material's volume in
@@ -942,36 +943,27 @@ int64_t Improver::maxmin_pass(double threshold)
       // still changes is held by the budget.
       std::vector<V3> basis;
       {
-        std::vector<std::pair<int32_t, V3>> grads;
-        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+        // volume_gain lists the materials in the order of v's cells, the same for each axis.
+        std::vector<V3> grads;
+        for (int a = 0; a < 3; ++a)
         {
-          const int64_t c = nc[size_t(i)];
-          double p[4][3];
-          load<4>(c, p);
-          const double v0 = tet_signed_volume(p[0], p[1], p[2], p[3]);
-          V3 g{ 0, 0, 0 };
-          for (int a = 0; a < 3; ++a)
-          {
-            V3 y = from;
-            y[size_t(a)] += 1.0;
-            load<4>(c, p, v, &y);
-            g[size_t(a)] = tet_signed_volume(p[0], p[1], p[2], p[3]) - v0;
-          }
-          const int32_t mat = m.material[size_t(c)];
-          auto it =
-            std::find_if(grads.begin(), grads.end(), [&](const auto& e) { return e.first == mat; });
-          if (it == grads.end())
-            grads.emplace_back(mat, g);
-          else
-            it->second = geom::add(it->second, g);
+          V3 y = from;
+          y[size_t(a)] += 1.0;
+          // From v's stored position, not from `from` where the sliding search above moved
+          // it: then the difference also holds the volume of that move (to be fixed on its own,
+          // with the corpus measured again).
+          volume_gain(v, pos(v), y);
+          grads.resize(gain.size(), V3{ 0, 0, 0 });
+          for (size_t k = 0; k < gain.size(); ++k)
+            grads[k][size_t(a)] = gain[k].second;
         }
-        for (const auto& e : grads)
+        for (const V3& e : grads)
         {
-          V3 g = e.second;
+          V3 g = e;
           for (const V3& q : basis)
             g = geom::sub(g, geom::mul(q, geom::dot(g, q)));
           const double gl = geom::norm(g);
-          if (gl > 1e-9 * geom::norm(e.second) && gl > 0)
+          if (gl > 1e-9 * geom::norm(e) && gl > 0)
             basis.push_back(geom::mul(g, 1.0 / gl));
         }
       }
@@ -1000,11 +992,8 @@ int64_t Improver::maxmin_pass(double threshold)
         volume_gain(v, from, x);
         for (const auto& g : gain)
           envelopeDebt[g.first] += g.second;
-        const Umbrella& u = umbrella[size_t(slot[size_t(v)])];
-        const NodeState s = state[size_t(v)];
-        const V3 ref =
-          (s == NodeState::Slide || s == NodeState::Curve) ? constrain(v, x) : u.anchor;
-        R.envelope_max_offset = std::max(R.envelope_max_offset, geom::norm(geom::sub(x, ref)));
+        R.envelope_max_offset =
+          std::max(R.envelope_max_offset, geom::norm(geom::sub(x, envelope_centre(v, x))));
       }
     }
     if (moved)
