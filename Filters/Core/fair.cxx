@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numeric>
+
+#include <Eigen/Dense>
 
 #include "errors.h"
 #include "memory_budget.h"
@@ -441,6 +444,130 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
 }
 } // namespace
 
+namespace
+{
+// Volume enclosed by each material (by its faces: a face adds to materials[2f] and takes from
+// materials[2f+1], measured from `ref` to keep the terms small).
+std::map<int32_t, double> material_volumes(
+  const SurfaceMesh& s, const std::vector<double>& x, const double ref[3])
+{
+  std::map<int32_t, double> v;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    const int64_t* t = s.faces.data() + 3 * f;
+    double a[3], b[3], c[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      a[k] = x[size_t(3 * t[0] + k)] - ref[k];
+      b[k] = x[size_t(3 * t[1] + k)] - ref[k];
+      c[k] = x[size_t(3 * t[2] + k)] - ref[k];
+    }
+    const double vol = (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
+                         a[2] * (b[0] * c[1] - b[1] * c[0])) /
+                       6.0;
+    v[s.materials[size_t(2 * f)]] += vol;
+    v[s.materials[size_t(2 * f + 1)]] -= vol;
+  }
+  return v;
+}
+
+// Gives every material back the volume it had before smoothing: each sheet (material pair)
+// moves its movable sheet vertices by one common offset along their normals, the offsets the
+// minimum-norm solution of the linear volume balance (a sheet between a and b moving by d
+// along its normal adds d x its area to a and takes it from b), two Newton rounds. Taubin's
+// filter inflates small closed structures (a 1080-voxel spine grew 3.5 % on the 64^3 torso)
+// and shrinks thin ones. Returns the largest offset applied.
+double restore_volumes(const SurfaceMesh& s, const SurfaceFeatures& F,
+  const std::vector<uint8_t>& movable, const std::vector<double>& before, std::vector<double>& x)
+{
+  const int64_t nv = s.point_count();
+  double ref[3] = { 0, 0, 0 };
+  for (int64_t v = 0; v < nv; ++v)
+    for (int k = 0; k < 3; ++k)
+      ref[k] += before[size_t(3 * v + k)] / double(std::max<int64_t>(nv, 1));
+  const std::map<int32_t, double> target = material_volumes(s, before, ref);
+  // Sheets: one per material pair; per vertex the pair of its faces (sheet vertices have one).
+  std::map<std::pair<int32_t, int32_t>, int> sheetOf;
+  std::vector<int> vertexSheet(size_t(nv), -1);
+  for (int64_t v = 0; v < nv; ++v)
+  {
+    if (!movable[size_t(v)] || F.kind[size_t(v)] != VertexKind::Sheet ||
+        F.vertex_face_offsets[size_t(v)] == F.vertex_face_offsets[size_t(v + 1)])
+      continue;
+    const int64_t f = F.vertex_faces[size_t(F.vertex_face_offsets[size_t(v)])];
+    const auto key = std::make_pair(s.materials[size_t(2 * f)], s.materials[size_t(2 * f + 1)]);
+    const auto it = sheetOf.emplace(key, int(sheetOf.size())).first;
+    vertexSheet[size_t(v)] = it->second;
+  }
+  if (sheetOf.empty())
+    return 0;
+  std::map<int32_t, int> row;
+  for (const auto& kv : target)
+    row.emplace(kv.first, int(row.size()));
+  double largest = 0;
+  for (int round = 0; round < 2; ++round)
+  {
+    // Unit normals (area-weighted, oriented from materials[0] to materials[1]) and the area
+    // each sheet vertex stands for (a third of its faces').
+    std::vector<double> normal(size_t(3 * nv), 0.0), area(size_t(nv), 0.0);
+    for (int64_t f = 0; f < s.face_count(); ++f)
+    {
+      const int64_t* t = s.faces.data() + 3 * f;
+      const double* a = x.data() + 3 * t[0];
+      const double* b = x.data() + 3 * t[1];
+      const double* c = x.data() + 3 * t[2];
+      const double u[3] = { b[0] - a[0], b[1] - a[1], b[2] - a[2] };
+      const double w[3] = { c[0] - a[0], c[1] - a[1], c[2] - a[2] };
+      const double n[3] = { u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2],
+        u[0] * w[1] - u[1] * w[0] };
+      const double A = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      for (int i = 0; i < 3; ++i)
+      {
+        area[size_t(t[i])] += A / 3.0;
+        for (int k = 0; k < 3; ++k)
+          normal[size_t(3 * t[i] + k)] += n[k];
+      }
+    }
+    std::vector<double> sheetArea(sheetOf.size(), 0.0);
+    for (int64_t v = 0; v < nv; ++v)
+    {
+      const int sh = vertexSheet[size_t(v)];
+      double* n = normal.data() + 3 * v;
+      const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      if (sh < 0 || !(l > 0))
+        continue;
+      for (int k = 0; k < 3; ++k)
+        n[k] /= l;
+      sheetArea[size_t(sh)] += area[size_t(v)];
+    }
+    const std::map<int32_t, double> now = material_volumes(s, x, ref);
+    Eigen::MatrixXd K =
+      Eigen::MatrixXd::Zero(Eigen::Index(row.size()), Eigen::Index(sheetOf.size()));
+    Eigen::VectorXd r(Eigen::Index(row.size()));
+    for (const auto& kv : row)
+      r(kv.second) = target.at(kv.first) - now.at(kv.first);
+    for (const auto& kv : sheetOf)
+    {
+      K(row.at(kv.first.first), kv.second) += sheetArea[size_t(kv.second)];
+      K(row.at(kv.first.second), kv.second) -= sheetArea[size_t(kv.second)];
+    }
+    const Eigen::VectorXd d = K.completeOrthogonalDecomposition().solve(r);
+    if (!d.allFinite())
+      return largest;
+    for (int64_t v = 0; v < nv; ++v)
+    {
+      const int sh = vertexSheet[size_t(v)];
+      if (sh < 0)
+        continue;
+      for (int k = 0; k < 3; ++k)
+        x[size_t(3 * v + k)] += d(sh) * normal[size_t(3 * v + k)];
+    }
+    largest = std::max(largest, d.cwiseAbs().maxCoeff());
+  }
+  return largest;
+}
+} // namespace
+
 SurfaceMesh fair(
   const SurfaceMesh& input, const FairParams& p, FairReport* report, const ProgressFn& progress)
 {
@@ -610,6 +737,18 @@ SurfaceMesh fair(
   }
   out.points = cur;
   const int64_t kept = keep_small_bubbles(in, F, out);
+  if (p.preserve_volumes && p.iterations > 0)
+  {
+    // The bubbles kept as they were stay (their volume is the input's already).
+    std::vector<uint8_t> free = movable;
+    for (int64_t v = 0; v < nv; ++v)
+      if (free[size_t(v)] && std::equal(out.points.begin() + 3 * v, out.points.begin() + 3 * v + 3,
+                               in.points.begin() + 3 * v))
+        free[size_t(v)] = 0;
+    const double d = restore_volumes(in, F, free, in.points, out.points);
+    if (report)
+      report->volume_offset = d;
+  }
   if (report)
     report->kept_bubbles = kept;
 

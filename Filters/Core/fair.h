@@ -59,6 +59,11 @@ struct FairParams
   /// vertex onto the chord between two corners: a cap of 0.00-0.03 degrees, whose tets were the
   /// worst of random label volumes (0.05 degrees). Default 10.
   double min_feature_face_angle = 10.0;
+  /// After smoothing, give every material back its volume: each material pair's sheet moves
+  /// by one common offset along its normals (the minimum-norm offsets that balance all the
+  /// materials' volumes at once). Taubin's filter is not volume-preserving: it inflated the
+  /// 64^3 torso's 1080-voxel spine by 3.5 %. Default true.
+  bool preserve_volumes = true;
 };
 
 /// What fair() did.
@@ -76,6 +81,8 @@ struct FairReport
   /// fairing would have shrunk to less than half their volume: kept as they were.
   int64_t kept_bubbles = 0;
   double mu = 0;
+  /// The largest sheet offset preserve_volumes applied (surface units).
+  double volume_offset = 0;
 };
 
 /// mu for a given lambda and pass band.

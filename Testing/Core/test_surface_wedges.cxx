@@ -224,6 +224,7 @@ TEST(SurfaceWedges, FairingKeepsSmallBlobsAtInterfacesOpen)
     loose.wedge.material_deg = 0;
     loose.wedge.background_deg = 0;
     loose.min_chord = 0;
+    loose.preserve_volumes = false; // Taubin's filter alone (the volume balance inflates blobs)
     const SurfaceMesh f2 = fair(s, loose);
     const EdgeFans f2fans(f2);
     folded += f2fans.smallest_material_wedge(f2, f2.points.data(), 0) < fp.wedge.material_deg;

@@ -949,10 +949,7 @@ int64_t Improver::maxmin_pass(double threshold)
         {
           V3 y = from;
           y[size_t(a)] += 1.0;
-          // From v's stored position, not from `from` where the sliding search above moved
-          // it: then the difference also holds the volume of that move (to be fixed on its own,
-          // with the corpus measured again).
-          volume_gain(v, pos(v), y);
+          volume_gain(v, from, y);
           grads.resize(gain.size(), V3{ 0, 0, 0 });
           for (size_t k = 0; k < gain.size(); ++k)
             grads[k][size_t(a)] = gain[k].second;
