@@ -1,4 +1,6 @@
 #include "decimate_internal.h"
+#include "fair.h"
+#include "surface_check.h"
 
 namespace biomesh
 {
@@ -896,6 +898,69 @@ SurfaceMesh decimate(
     }
     else
       r.finish_dropped = true;
+  }
+  if (p.preserve_volume && out.face_count() > 0)
+  {
+    // The collapses keep each sheet's volume locally, yet small materials still drift by
+    // 0.5-5 % (the 40^3 torso's 556-voxel heart 5.4 %, a 2x2-voxel tube -25 %): the whole
+    // surface gets its materials' input volumes back by per-sheet normal offsets
+    // (restore_material_volumes, fair.h). Where the offsets fold an edge, make a face
+    // degenerate or make the surface touch itself, the vertices there and their neighbours are
+    // held and the offsets solved again without them (undone locally), up to four times; then
+    // the restoration is dropped.
+    std::vector<int64_t> held;
+    if (!p.pinned.empty())
+    {
+      const std::vector<int64_t> src = d.result_sources();
+      std::vector<int64_t> pins = p.pinned;
+      std::sort(pins.begin(), pins.end());
+      for (int64_t v = 0; v < out.point_count(); ++v)
+        if (std::binary_search(pins.begin(), pins.end(), src[size_t(v)]))
+          held.push_back(v);
+    }
+    SurfaceCheckParams cp;
+    cp.intersections = false;
+    const SurfaceCheckReport before = check_surface(out, cp);
+    cp.intersections = p.prevent_intersections && outClean;
+    const std::map<int32_t, double> target = surface_material_volumes(s);
+    std::vector<std::vector<int64_t>> ring;
+    for (int attempt = 0; attempt < 5; ++attempt)
+    {
+      SurfaceMesh restored = out;
+      const double moved = restore_material_volumes(restored, target, held);
+      if (!(moved > 0))
+        break;
+      const SurfaceCheckReport after = check_surface(restored, cp);
+      std::vector<int64_t> bad;
+      if (after.folded_edges.size() > before.folded_edges.size())
+        for (const auto& e : after.folded_edges)
+          bad.insert(bad.end(), { e.first, e.second });
+      if (after.degenerate_faces.size() > before.degenerate_faces.size())
+        for (int64_t f : after.degenerate_faces)
+          bad.insert(bad.end(), out.faces.begin() + 3 * f, out.faces.begin() + 3 * f + 3);
+      for (const auto& h : after.intersecting_pairs)
+        for (int64_t f : { h.first, h.second })
+          bad.insert(bad.end(), out.faces.begin() + 3 * f, out.faces.begin() + 3 * f + 3);
+      if (bad.empty())
+      {
+        out = std::move(restored);
+        r.volume_offset = moved;
+        r.volume_held_vertices = int64_t(held.size());
+        break;
+      }
+      if (ring.empty())
+      {
+        ring.resize(size_t(out.point_count()));
+        for (int64_t f = 0; f < out.face_count(); ++f)
+          for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j)
+              ring[size_t(out.faces[size_t(3 * f + i)])].push_back(out.faces[size_t(3 * f + j)]);
+      }
+      for (int64_t v : bad)
+        held.insert(held.end(), ring[size_t(v)].begin(), ring[size_t(v)].end());
+      std::sort(held.begin(), held.end());
+      held.erase(std::unique(held.begin(), held.end()), held.end());
+    }
   }
   r.output_faces = out.face_count();
   prog(1.0);

@@ -96,6 +96,10 @@ struct DecimateReport
   /// the vertices there pinned (0 on nearly every input).
   int64_t redone_intersections = 0;
   double max_error_used = 0;
+  /// The largest sheet offset the final volume restoration applied (0: none or dropped).
+  double volume_offset = 0;
+  /// Vertices the volume restoration held where its offsets folded or crossed the surface.
+  int64_t volume_held_vertices = 0;
 };
 
 /// Decimates a closed or open triangle surface with `materials` by edge collapses ordered by

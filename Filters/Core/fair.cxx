@@ -478,14 +478,10 @@ std::map<int32_t, double> material_volumes(
 // filter inflates small closed structures (a 1080-voxel spine grew 3.5 % on the 64^3 torso)
 // and shrinks thin ones. Returns the largest offset applied.
 double restore_volumes(const SurfaceMesh& s, const SurfaceFeatures& F,
-  const std::vector<uint8_t>& movable, const std::vector<double>& before, std::vector<double>& x)
+  const std::vector<uint8_t>& movable, const std::map<int32_t, double>& target, const double ref[3],
+  std::vector<double>& x)
 {
   const int64_t nv = s.point_count();
-  double ref[3] = { 0, 0, 0 };
-  for (int64_t v = 0; v < nv; ++v)
-    for (int k = 0; k < 3; ++k)
-      ref[k] += before[size_t(3 * v + k)] / double(std::max<int64_t>(nv, 1));
-  const std::map<int32_t, double> target = material_volumes(s, before, ref);
   // Sheets: one per material pair; per vertex the pair of its faces (sheet vertices have one).
   std::map<std::pair<int32_t, int32_t>, int> sheetOf;
   std::vector<int> vertexSheet(size_t(nv), -1);
@@ -502,8 +498,13 @@ double restore_volumes(const SurfaceMesh& s, const SurfaceFeatures& F,
   if (sheetOf.empty())
     return 0;
   std::map<int32_t, int> row;
-  for (const auto& kv : target)
-    row.emplace(kv.first, int(row.size()));
+  for (int32_t m : s.materials)
+    row.emplace(m, 0);
+  {
+    int i = 0;
+    for (auto& kv : row)
+      kv.second = i++;
+  }
   double largest = 0;
   for (int round = 0; round < 2; ++round)
   {
@@ -545,7 +546,10 @@ double restore_volumes(const SurfaceMesh& s, const SurfaceFeatures& F,
       Eigen::MatrixXd::Zero(Eigen::Index(row.size()), Eigen::Index(sheetOf.size()));
     Eigen::VectorXd r(Eigen::Index(row.size()));
     for (const auto& kv : row)
-      r(kv.second) = target.at(kv.first) - now.at(kv.first);
+    {
+      const auto t = target.find(kv.first);
+      r(kv.second) = (t == target.end() ? 0.0 : t->second) - now.at(kv.first);
+    }
     for (const auto& kv : sheetOf)
     {
       K(row.at(kv.first.first), kv.second) += sheetArea[size_t(kv.second)];
@@ -567,6 +571,27 @@ double restore_volumes(const SurfaceMesh& s, const SurfaceFeatures& F,
   return largest;
 }
 } // namespace
+
+std::map<int32_t, double> surface_material_volumes(const SurfaceMesh& s)
+{
+  const double ref[3] = { 0, 0, 0 };
+  return material_volumes(s, s.points, ref);
+}
+
+double restore_material_volumes(
+  SurfaceMesh& s, const std::map<int32_t, double>& target, const std::vector<int64_t>& pinned)
+{
+  if (s.verts_per_face != 3 || s.materials.size() != size_t(2 * s.face_count()))
+    throw InvalidInputError(
+      "restoring volumes needs a triangle surface with two materials per face");
+  const SurfaceFeatures F = classify_surface(s);
+  std::vector<uint8_t> movable(size_t(s.point_count()), 1);
+  for (int64_t id : pinned)
+    if (id >= 0 && id < s.point_count())
+      movable[size_t(id)] = 0;
+  const double ref[3] = { 0, 0, 0 };
+  return restore_volumes(s, F, movable, target, ref, s.points);
+}
 
 SurfaceMesh fair(
   const SurfaceMesh& input, const FairParams& p, FairReport* report, const ProgressFn& progress)
@@ -745,7 +770,13 @@ SurfaceMesh fair(
       if (free[size_t(v)] && std::equal(out.points.begin() + 3 * v, out.points.begin() + 3 * v + 3,
                                in.points.begin() + 3 * v))
         free[size_t(v)] = 0;
-    const double d = restore_volumes(in, F, free, in.points, out.points);
+    // Volumes are measured from the input's centroid, to keep the terms small.
+    double ref[3] = { 0, 0, 0 };
+    for (int64_t v = 0; v < in.point_count(); ++v)
+      for (int k = 0; k < 3; ++k)
+        ref[k] += in.points[size_t(3 * v + k)] / double(in.point_count());
+    const double d =
+      restore_volumes(in, F, free, material_volumes(in, in.points, ref), ref, out.points);
     if (report)
       report->volume_offset = d;
   }

@@ -6,6 +6,7 @@
 // move with their sheet neighbours, junction-curve vertices along their curve, corners and
 // pinned points stay.
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "progress.h"
@@ -84,6 +85,15 @@ struct FairReport
   /// The largest sheet offset preserve_volumes applied (surface units).
   double volume_offset = 0;
 };
+
+/// Volume each material encloses (a face adds to materials[2f], takes from materials[2f+1]).
+std::map<int32_t, double> surface_material_volumes(const SurfaceMesh& s);
+
+/// Moves the sheet vertices of each material pair by one common offset along their normals so
+/// that every material gets back its `target` volume (minimum-norm offsets, two Newton rounds;
+/// junction-curve vertices, corners and `pinned` stay). Returns the largest offset.
+double restore_material_volumes(
+  SurfaceMesh& s, const std::map<int32_t, double>& target, const std::vector<int64_t>& pinned = {});
 
 /// mu for a given lambda and pass band.
 double taubin_mu(double lambda, double pass_band);

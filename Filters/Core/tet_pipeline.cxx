@@ -256,8 +256,9 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
                   std::to_string(int(dp.min_angle)) +
                   " degrees (between vertices that cannot move)");
     stages.add("decimate", seconds_since(t0),
-      { { "triangles", double(surface.face_count()) },
-        { "points", double(surface.point_count()) } });
+      { { "triangles", double(surface.face_count()) }, { "points", double(surface.point_count()) },
+        { "volume_offset", dr.volume_offset },
+        { "volume_held_vertices", double(dr.volume_held_vertices) } });
   }
   if (p.remesh)
   {
