@@ -224,7 +224,7 @@
         <DoubleRangeDomain name="range" min="0" max="90"/>
         <Documentation>Surface nodes on creases sharper than this (degrees) stay. Default 10.</Documentation>
       </DoubleVectorProperty>
-      <DoubleVectorProperty name="Envelope" command="SetEnvelope" number_of_elements="1" default_values="0.25">
+      <DoubleVectorProperty name="Envelope" command="SetEnvelope" number_of_elements="1" default_values="0.5">
         <DoubleRangeDomain name="range" min="0" max="0.5"/>
         <Documentation>Where sliding is not enough, the improvement's passes over the worst tets
         may move surface and interface nodes (junction curves and corners too) off the surface,

@@ -156,7 +156,7 @@ const std::vector<OptionSpec> kOptions = {
     "surface nodes on creases sharper than this stay on them (10)",
     [](double x) { return x >= 0 && x <= 90; }, "degrees in [0, 90]" },
   { "--envelope", Tet, Takes::Value, "VOXELS",
-    "how far the worst-cell passes may move surface nodes off the surface (0.25; the outer "
+    "how far the worst-cell passes may move surface nodes off the surface (0.5; the outer "
     "boundary outwards only where the background outside is clear; 0: off)",
     [](double x) { return x >= 0 && x <= 0.5; }, "voxels in [0, 0.5]" },
 

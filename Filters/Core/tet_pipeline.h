@@ -107,11 +107,12 @@ struct TetPipelineParams
   /// How far the improvement's worst-cell passes may move boundary and interface nodes off the
   /// surface TetGen was given, in voxels of the meshed grid (the smallest spacing times
   /// `resample`): ImproveParams::surface_envelope (the outer boundary moves outwards only where the
-  /// background outside is clear). Default 0.25 (a node stays within a quarter voxel of the faired
-  /// surface, which itself lies within about half a voxel of the voxel boundary). 0: nodes stay on
-  /// the surface. At most 0.5. Not used on the exact stair-step surface (without fairing,
+  /// background outside is clear). Default 0.5 (a node stays within half a voxel of the faired
+  /// surface, which itself lies within about half a voxel of the voxel boundary; a quarter voxel
+  /// left caps of two interface faces at SJ 0.18-0.195 on the torso at 96, 128, 144 and 176). 0:
+  /// nodes stay on the surface. At most 0.5. Not used on the exact stair-step surface (without fairing,
   /// decimation and remeshing), whose tets keep the voxel volumes exactly.
-  double envelope = 0.25;
+  double envelope = 0.5;
 
   /// Throws InvalidInputError naming the field and its range for any value out of range.
   void validate() const;

@@ -196,10 +196,10 @@ TEST(ImproveAcceptance, DefaultPipelineTorso128)
   tp.interior_edge_factor = 1.6;
   const VolumeMesh before = tetrahedralize(t.decimated, tp);
   ImproveReport rep;
-  // The pipeline's envelope: a quarter voxel.
+  // The pipeline's envelope: half a voxel.
   ImproveParams ip;
   ip.surface_envelope =
-    0.25 * std::min({ t.volume.spacing[0], t.volume.spacing[1], t.volume.spacing[2] });
+    0.5 * std::min({ t.volume.spacing[0], t.volume.spacing[1], t.volume.spacing[2] });
   const auto t0 = std::chrono::steady_clock::now();
   const VolumeMesh after = improve_mesh(before, ip, &rep);
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

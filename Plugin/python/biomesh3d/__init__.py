@@ -182,7 +182,7 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
     fair, decimate, improve: switch stages off; the other arguments are the stage parameters
     (None = the filter's default, the same default the CLI uses).
     envelope: how far (voxels, 0-0.5) the improvement may move surface nodes off the surface
-    where sliding does not mend the worst tets (`biomesh3d tet --envelope`; default 0.25).
+    where sliding does not mend the worst tets (`biomesh3d tet --envelope`; default 0.5).
     """
     if kind not in ("tet", "surface"):
         raise ValueError("kind must be 'tet' or 'surface', not %r" % (kind,))
