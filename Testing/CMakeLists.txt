@@ -32,6 +32,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_surface_thickness.cxx
   Core/test_surface_wedges.cxx
   Core/test_tetgen_process.cxx
+  Core/test_tet_pipeline.cxx
   Core/test_tetrahedralize.cxx
   Core/test_tet_refine.cxx
   Core/test_union_find.cxx)
@@ -127,17 +128,20 @@ add_test(NAME real.skull_hex_layers
     "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/real_skull" 4)
 set_tests_properties(real.skull_hex_layers PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 
-# The synthetic corpus of issue 23 (Filters/Core/phantom.h: thin sheets and tubes, diagonal
-# contacts, junctions, random blobs; 48^3) through `biomesh3d tet` with the defaults. Asserted:
-# a mesh for each, none inverted, voxel agreement >= 0.99, volumes of materials of 1000+ voxels
-# within 1 %, every component of every material kept. Printed per row, not asserted (they miss
-# today): min dihedral >= 15 degrees, scaled Jacobian >= 0.2, thin materials within 3 %, and
-# where the three worst tets of each input sit.
-add_test(NAME corpus.synthetic_default_tet
+# The corpus of issue 23 at its small sizes through `biomesh3d tet` with the defaults: the torso
+# at 64 and 72, three balls at 96, the liver phantom, and the synthetic phantoms at 48^3
+# (Filters/Core/phantom.h: thin sheets and tubes, diagonal contacts, junctions, random blobs).
+# Every floor is asserted on every row, with no exception list: a mesh, min dihedral >= 15
+# degrees, scaled Jacobian >= 0.2, none inverted, voxel agreement >= 0.99, volumes of materials
+# of 1000+ voxels within 1 %, thin materials within 3 %, every component of every material
+# kept. A row that misses prints where its three worst tets sit. The real liver has its own
+# test (real.liver_default_tet); the whole sweep (torso 64-192) is the benchmark bench_corpus.py.
+add_test(NAME corpus.default_tet_floors
   COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
-    --synthetic-only --assert mesh,inverted,agreement,volume,components --cli "$<TARGET_FILE:biomesh3d>"
-    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_synthetic")
-set_tests_properties(corpus.synthetic_default_tet PROPERTIES TIMEOUT 600)
+    --sizes 64,72 --synthetic-dims 48 --only torso,balls,liver_phantom,thin,contacts,junctions,random
+    --assert all --cli "$<TARGET_FILE:biomesh3d>"
+    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_small")
+set_tests_properties(corpus.default_tet_floors PROPERTIES TIMEOUT 600)
 
 # The plain VTK program runs its pipeline and reads its output back.
 add_test(NAME example.vtk_pipeline

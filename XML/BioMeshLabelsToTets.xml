@@ -229,9 +229,17 @@
         <Documentation>Where sliding is not enough, the improvement's passes over the worst tets
         may move surface and interface nodes (junction curves and corners too) off the surface,
         up to this many voxels; the outer boundary moves outwards only where no other part of it
-        lies within four times that outside. Default 0.25; 0: surface
+        lies within four times that outside. Default 0.5 (half a voxel); 0: surface
         nodes stay on the surface.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Fallback" command="SetFallback" number_of_elements="1" default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>Where the chosen route cannot give TetGen a surface with one label per
+        region (the surface check or the region labels fail), mesh the volume again by the next
+        safer route, with a warning naming the place: surface nets or remeshing, then the default
+        stair-step route (fair, decimate), then the exact stair-step surface. Default on; off:
+        stop with the error.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="QualityArrays" command="SetQualityArrays" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
         <Documentation>Per-cell Verdict metrics on the output mesh. Default on.</Documentation>
@@ -292,6 +300,7 @@
         <Property name="SlideSurfaceNodes"/>
         <Property name="CreaseAngle"/>
         <Property name="Envelope"/>
+        <Property name="Fallback"/>
         <Property name="QualityArrays"/>
         <Property name="HistogramBins"/>
       </PropertyGroup>

@@ -163,6 +163,7 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
   // Checks and improvement.
   p.agreement = !a.has("--no-agreement");
   p.improve = !a.has("--no-improve");
+  p.fallback = !a.has("--no-fallback");
   if (a.has("--method"))
   {
     const std::string m = a.get("--method");

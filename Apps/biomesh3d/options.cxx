@@ -146,6 +146,10 @@ const std::vector<OptionSpec> kOptions = {
 
   // Improvement.
   { "--no-improve", kImprovers, Takes::Nothing, "", "no mesh improvement (hex: of the layers)" },
+  { "--no-fallback", Tet, Takes::Nothing, "",
+    "stop with the error where the route cannot give TetGen a surface with one label per region "
+    "(default: mesh again by the next safer route, nets or remesh -> fair and decimate -> the "
+    "exact stair-step surface, with a warning)" },
   { "--improve", Hex, Takes::Nothing, "", "improve the hexes from labels" },
   { "--method", kImprovers, Takes::Value, "M",
     "improvement: full|shape|untangle|smart-laplacian|laplacian" },

@@ -319,20 +319,64 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
   ProgressRange prog(progress);
   Stages stages{ &rep, on_stage };
   std::map<int32_t, double> voxelVolumes;
-  const SurfaceMesh surface =
-    surface_from_labels(labels, p, &rep, on_stage, &voxelVolumes, prog.sub(0.0, 0.45));
-  const TetPipelinePolicy policy = resolve_policy(p);
-
-  auto t0 = Clock::now();
-  TetrahedralizeParams tp = p.tet;
-  tp.background = p.background;
-  tp.keep_boundary = policy.keep_boundary;
-  tp.interior_edge_factor = policy.interior_edge_factor;
-  VolumeMesh mesh = tetrahedralize(surface, tp, &rep.tetrahedralize, prog.sub(0.45, 0.7));
+  // The route actually taken: where a smoothed route cannot give TetGen a surface it meshes
+  // with one label per region (the surface check or the region labels fail), the volume is
+  // meshed again by the next safer route, with a warning naming the place: surface nets or
+  // remeshing -> the default stair-step route (fair, decimate) -> the exact stair-step surface
+  // (no fairing, decimation or remeshing), which encloses every material exactly and which
+  // TetGen meshes. A valid segmentation therefore always gives a mesh.
+  TetPipelineParams q = p;
+  TetPipelinePolicy policy;
+  TetrahedralizeParams tp;
+  VolumeMesh mesh;
+  for (;;)
+  {
+    policy = resolve_policy(q);
+    try
+    {
+      const SurfaceMesh surface =
+        surface_from_labels(labels, q, &rep, on_stage, &voxelVolumes, prog.sub(0.0, 0.45));
+      auto t0 = Clock::now();
+      tp = q.tet;
+      tp.background = q.background;
+      tp.keep_boundary = policy.keep_boundary;
+      tp.interior_edge_factor = policy.interior_edge_factor;
+      mesh = tetrahedralize(surface, tp, &rep.tetrahedralize, prog.sub(0.45, 0.7));
+      const TetrahedralizeReport& tr0 = rep.tetrahedralize;
+      stages.add("tetrahedralize", seconds_since(t0),
+        { { "tets", double(mesh.cell_count()) }, { "points", double(mesh.point_count()) },
+          { "regions", double(tr0.regions.size()) },
+          { "lattice_points", double(tr0.lattice_points) } });
+      break;
+    }
+    catch (const TopologyError& e)
+    {
+      const bool nets = q.extraction == SurfaceExtraction::SurfaceNets;
+      const bool exact = !nets && !policy.fair && !policy.decimate && !q.remesh;
+      if (exact || !p.fallback)
+        throw;
+      std::string route;
+      if (nets || q.remesh)
+      {
+        q.extraction = SurfaceExtraction::StairStep;
+        q.remesh = false;
+        q.fair = Toggle::Auto;
+        q.decimate = Toggle::Auto;
+        q.keep_boundary = Toggle::Auto;
+        route = "the default stair-step route (fair, decimate)";
+      }
+      else
+      {
+        q.fair = Toggle::Off;
+        q.decimate = Toggle::Off;
+        route = "the exact stair-step surface (no fairing or decimation)";
+      }
+      stages.warn(std::string(e.what()) + "; meshed again with " + route);
+      rep.fallbacks.push_back(route);
+    }
+  }
   const TetrahedralizeReport& tr = rep.tetrahedralize;
-  stages.add("tetrahedralize", seconds_since(t0),
-    { { "tets", double(mesh.cell_count()) }, { "points", double(mesh.point_count()) },
-      { "regions", double(tr.regions.size()) }, { "lattice_points", double(tr.lattice_points) } });
+  auto t0 = Clock::now();
   if (!tp.electrodes.empty())
     stages.add("electrode sizing", 0.0,
       { { "tets_in_spheres", double(tr.electrode_tets) },
@@ -367,8 +411,8 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
         }
     rep.pinned_nodes = ip.pinned;
     // The exact stair-step surface (no fairing, decimation or remeshing) stays exact.
-    const bool exactSurface = !policy.fair && !policy.decimate && !p.remesh &&
-                              p.extraction != SurfaceExtraction::SurfaceNets;
+    const bool exactSurface = !policy.fair && !policy.decimate && !q.remesh &&
+                              q.extraction != SurfaceExtraction::SurfaceNets;
     if (ip.surface_nodes != SurfaceNodes::Fixed && !exactSurface)
       ip.surface_envelope = p.envelope *
                             std::min({ labels.spacing[0], labels.spacing[1], labels.spacing[2] }) *

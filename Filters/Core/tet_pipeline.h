@@ -110,9 +110,14 @@ struct TetPipelineParams
   /// background outside is clear). Default 0.5 (a node stays within half a voxel of the faired
   /// surface, which itself lies within about half a voxel of the voxel boundary; a quarter voxel
   /// left caps of two interface faces at SJ 0.18-0.195 on the torso at 96, 128, 144 and 176). 0:
-  /// nodes stay on the surface. At most 0.5. Not used on the exact stair-step surface (without fairing,
-  /// decimation and remeshing), whose tets keep the voxel volumes exactly.
+  /// nodes stay on the surface. At most 0.5. Not used on the exact stair-step surface (without
+  /// fairing, decimation and remeshing), whose tets keep the voxel volumes exactly.
   double envelope = 0.5;
+  /// Where the asked route cannot give TetGen a surface with one label per region (the surface
+  /// check or the region labels fail, a TopologyError), mesh the volume again by the next safer
+  /// route with a warning: surface nets or remeshing -> the default stair-step route -> the
+  /// exact stair-step surface. Default true; false: stop with the error.
+  bool fallback = true;
 
   /// Throws InvalidInputError naming the field and its range for any value out of range.
   void validate() const;
@@ -158,6 +163,10 @@ struct TetPipelineReport
   int64_t surface_triangles = 0, surface_points = 0;
   /// Nodes of the final mesh that are extra points or electrode centres (kept in place).
   std::vector<int64_t> pinned_nodes;
+  /// The safer routes the volume was meshed again with, in order, where the asked route could
+  /// not give TetGen a surface with one label per region (TetPipelineParams::fallback; empty:
+  /// the asked route).
+  std::vector<std::string> fallbacks;
 };
 
 /// Called after each stage with what it did (for printing progress as it happens).

@@ -131,6 +131,7 @@ void vtkBioMeshLabelsToTets::SetParams(const biomesh::TetPipelineParams& p)
   this->SlideSurfaceNodes = p.improve_params.surface_nodes == biomesh::SurfaceNodes::Slide;
   this->CreaseAngle = p.improve_params.crease_angle;
   this->Envelope = p.envelope;
+  this->Fallback = p.fallback;
   this->ExtraPoints = p.tet.extra_points;
   this->Electrodes.clear();
   for (const auto& e : p.tet.electrodes)
@@ -187,6 +188,7 @@ biomesh::TetPipelineParams vtkBioMeshLabelsToTets::MakeParams() const
     this->SlideSurfaceNodes ? biomesh::SurfaceNodes::Slide : biomesh::SurfaceNodes::Fixed;
   p.improve_params.crease_angle = this->CreaseAngle;
   p.envelope = this->Envelope;
+  p.fallback = this->Fallback;
   return p;
 }
 

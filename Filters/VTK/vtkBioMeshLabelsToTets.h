@@ -166,6 +166,11 @@ public:
   vtkGetMacro(CreaseAngle, double);
   vtkSetMacro(Envelope, double);
   vtkGetMacro(Envelope, double);
+  /// Where the asked route cannot give TetGen a surface with one label per region, mesh again by
+  /// the next safer route (TetPipelineParams::fallback). Default on.
+  vtkSetMacro(Fallback, bool);
+  vtkGetMacro(Fallback, bool);
+  vtkBooleanMacro(Fallback, bool);
   ///@}
 
   ///@{
@@ -228,6 +233,7 @@ protected:
   bool SlideSurfaceNodes;
   double CreaseAngle;
   double Envelope;
+  bool Fallback;
   bool QualityArrays;
   int HistogramBins;
 

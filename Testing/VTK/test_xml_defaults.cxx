@@ -257,6 +257,7 @@ TEST(XmlDefaults, LabelsToTets)
       { "SlideSurfaceNodes", [&] { return one(o->GetSlideSurfaceNodes()); } },
       { "CreaseAngle", [&] { return one(o->GetCreaseAngle()); } },
       { "Envelope", [&] { return one(o->GetEnvelope()); } },
+      { "Fallback", [&] { return one(o->GetFallback()); } },
       { "QualityArrays", [&] { return one(o->GetQualityArrays()); } },
       { "HistogramBins", [&] { return one(o->GetHistogramBins()); } } } });
 }

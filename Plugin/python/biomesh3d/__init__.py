@@ -170,7 +170,8 @@ def _table_columns(table):
 def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None, fair=True,
                 fair_iterations=None, decimate=True, reduction=None, radius_edge=None, max_volume=None,
                 min_dihedral=None, keep_boundary=None, improve=True, method=None, iterations=None,
-                bins=None, msh_version=None, envelope=None):
+                bins=None, msh_version=None, envelope=None,
+                fallback=None):
     """Meshes a label volume; returns a Result (mesh, quality, histogram, proxies).
 
     input: a file path or phantom spec (see open_labels) or a ParaView proxy of a label image.
@@ -183,6 +184,8 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
     (None = the filter's default, the same default the CLI uses).
     envelope: how far (voxels, 0-0.5) the improvement may move surface nodes off the surface
     where sliding does not mend the worst tets (`biomesh3d tet --envelope`; default 0.5).
+    fallback: where the route cannot give TetGen a surface with one label per region, mesh again
+    by the next safer route with a warning (default True; `biomesh3d tet --no-fallback`: False).
     """
     if kind not in ("tet", "surface"):
         raise ValueError("kind must be 'tet' or 'surface', not %r" % (kind,))
@@ -226,6 +229,8 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
             tet.ImproveIterations = int(iterations)
         if envelope is not None:
             tet.Envelope = float(envelope)
+        if fallback is not None:
+            tet.Fallback = 1 if fallback else 0
         if bins is not None:
             tet.HistogramBins = int(bins)
         proxies["labels to tets"] = tet
