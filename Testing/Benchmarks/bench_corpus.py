@@ -26,9 +26,9 @@ is 1 when a row misses one of the floors named by --assert (default: all of them
 --worst N prints, for each row that misses an angle floor, its N worst tets (worst_tets.py
 under pvpython: scaled Jacobian, dihedral, centroid, material, the materials around).
 --quick runs the two smallest inputs only (ctest keeps the script working with it, without
-asserting the floors). --synthetic-only runs the synthetic phantoms only (the ctest
-corpus.synthetic_default_tet, with --assert mesh,inverted,agreement,volume,components: what
-holds today).
+asserting the floors). --synthetic-only runs the synthetic phantoms only. The ctest
+corpus.default_tet_floors runs the small sizes (--sizes 64,72 --synthetic-dims 48, the real
+liver left out: it has its own test) and asserts every floor.
 """
 import argparse
 import json
