@@ -45,6 +45,7 @@ set(core_sources
   Core/memory_budget.cxx
   Core/improve_mesh.cxx
   Core/parallel.cxx
+  Core/param_ranges.cxx
   Core/phantom.cxx
   Core/decimate.cxx
   Core/decimate_intersection_grid.cxx
@@ -87,6 +88,7 @@ set(core_headers
   Core/memory_budget.h
   Core/improve_mesh.h
   Core/parallel.h
+  Core/param_ranges.h
   Core/phantom.h
   Core/progress.h
   Core/decimate.h

@@ -20,6 +20,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_label_volume.cxx
   Core/test_mesh_agreement.cxx
   Core/test_improve_mesh.cxx
+  Core/test_param_ranges.cxx
   Core/test_phantom.cxx
   Core/test_properties.cxx
   Core/test_quality.cxx
