@@ -14,22 +14,26 @@ namespace biomesh
 /// Parameters of decimate().
 struct DecimateParams
 {
-  /// Fraction of the triangles to remove, in [0, 1). Default 0.9.
+  /// Fraction of the triangles to remove. Default 0.9.
   double target_reduction = 0.9;
+  static constexpr ParamRange TargetReduction = ranges::closed_open("TargetReduction", 0, 1);
   /// Largest allowed quadric error, as a distance (square root of the summed squared distances
   /// to the planes of the original faces merged into a vertex), in surface units; collapses
   /// beyond it are not made. 0 (default): twice the median input edge length (two voxels
   /// for stair-step surfaces; the sum over many planes overestimates the distance: measured
   /// Hausdorff distances stay near half a voxel). Negative: no bound.
   double max_error = 0.0;
+  static constexpr ParamRange MaximumError = ranges::finite("MaximumError");
   /// No collapse may create a triangle with an angle below this (degrees), unless the
   /// triangles it replaces were already worse. Default 15.
   double min_angle = 15.0;
+  static constexpr ParamRange MinimumAngle = ranges::closed_open("MinimumAngle", 0, 60);
   /// Longest edge a collapse may create, as a multiple of the median input edge (one voxel on
   /// stair-step surfaces); 0 (default): no bound. Large flat regions otherwise end as a few
   /// huge triangles, which TetGen must keep when the boundary is preserved (-Y) and which
   /// leave badly shaped tets under them.
   double max_edge = 0.0;
+  static constexpr ParamRange MaximumEdge = ranges::at_least("MaximumEdge", 1).or_zero();
   /// Thickness sizing: no collapse may lengthen an edge beyond this multiple of the local
   /// thickness at its ends, the distance across the material layer to the nearest facing
   /// sheet (face_thickness(), surface_thickness.h; a vertex takes the thinnest of its input
@@ -37,9 +41,13 @@ struct DecimateParams
   /// the tissue between the 160^3 torso's lungs and its top (slivers of 6 degrees that no
   /// improvement mends). 0 turns it off. Default 2.
   double thickness_factor = 2.0;
+  static constexpr ParamRange ThicknessFactor =
+    ranges::closed("ThicknessFactor", 0.5, 1e6).or_zero();
   /// Largest change of a face normal a collapse may cause, degrees (< 90 rejects flips).
   /// Default 60.
   double max_normal_change = 60.0;
+  static constexpr ParamRange MaximumNormalChange =
+    ranges::open_closed("MaximumNormalChange", 0, 180);
   /// Place sheet vertices so that the volume on either side of their sheet is unchanged
   /// (a linear constraint on the quadric optimum). Default true.
   bool preserve_volume = true;
@@ -56,11 +64,13 @@ struct DecimateParams
   /// between, so that triangles get rounder (what TetGen's quality refinement needs). 0 turns
   /// it off. Default 3 (more passes measured no better).
   int relax_iterations = 3;
+  static constexpr ParamRange RelaxIterations = ranges::at_least("RelaxIterations", 0);
   /// A last clean-up after the relaxation: triangles with an angle below this (degrees) get
   /// an edge flip, else a collapse of their shortest edge (new triangles still bounded by
   /// min_angle), then one more relaxation pass. Fewer thin triangles for TetGen to stand
   /// tets on (torso 128^3: triangles under 20 degrees 449 -> 51). 0 turns it off. Default 22.
   double finish_angle = 22.0;
+  static constexpr ParamRange FinishAngle = ranges::closed_open("FinishAngle", 0, 60);
   /// Point ids that must stay (e.g. electrodes); they are never removed or moved.
   std::vector<int64_t> pinned;
   /// No collapse, flip or relaxation move may leave a material wedge (the angle of a
@@ -71,6 +81,10 @@ struct DecimateParams
   /// a material wedge bounds the dihedral angles of the tets in it. Default: WedgeFloor's
   /// 20 / 1 degrees.
   WedgeFloor wedge;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// What decimate() did.

@@ -25,14 +25,19 @@ struct FairParams
 {
   /// lambda|mu step pairs. Default 30.
   int iterations = 30;
-  /// Positive (shrinking) step factor, 0 < lambda < 1. Default 0.5.
+  static constexpr ParamRange NumberOfIterations = ranges::at_least("NumberOfIterations", 0);
+  /// Positive (shrinking) step factor lambda. Default 0.5.
   double lambda = 0.5;
+  static constexpr ParamRange Lambda = ranges::open("Lambda", 0, 1);
   /// Pass-band frequency k_PB = 1/lambda + 1/mu (Taubin recommends 0.01-0.1); mu follows as
   /// 1 / (k_PB - 1/lambda). Default 0.1 (mu = -0.526).
   double pass_band = 0.1;
+  static constexpr ParamRange PassBand = ranges::closed("PassBand", 0.001, 1);
   /// Explicit mu (< -lambda) overriding pass_band when non-zero. Default 0.
   double mu = 0.0;
+  static constexpr ParamRange Mu = ranges::finite("Mu");
   FairWeighting weighting = FairWeighting::Uniform;
+  static constexpr ParamRange Weighting = ranges::closed("Weighting", 0, 1);
   /// Move junction-curve vertices along their curves (1D smoothing). Default true.
   bool smooth_curves = true;
   /// Point ids that never move.
@@ -52,6 +57,7 @@ struct FairParams
   /// shortened below this fraction of their input length. Two junction curves one voxel apart
   /// otherwise slide together into needles (the real liver: 3e-4 voxel). Default 0.25.
   double min_chord = 0.25;
+  static constexpr ParamRange MinimumChord = ranges::closed("MinimumChord", 0, 1);
   /// With prevent_intersections: the same undoing for the vertices of triangles whose three
   /// vertices are all junction-curve or corner vertices (decimation's relaxation cannot move
   /// them) and whose smallest angle the smoothing took below this many degrees (and below the
@@ -59,6 +65,12 @@ struct FairParams
   /// vertex onto the chord between two corners: a cap of 0.00-0.03 degrees, whose tets were the
   /// worst of random label volumes (0.05 degrees). Default 10.
   double min_feature_face_angle = 10.0;
+  static constexpr ParamRange MinimumFeatureFaceAngle =
+    ranges::closed_open("MinimumFeatureFaceAngle", 0, 60);
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it, or
+  /// for a mu (given or from the pass band) not below -lambda (param_ranges.h).
+  void validate() const;
 };
 
 /// What fair() did.

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "param_ranges.h"
 #include "progress.h"
 #include "surface_mesh.h"
 
@@ -40,6 +41,7 @@ struct FillHolesParams
   /// triangulation takes O(n^3) time and O(n^2) memory (500 edges: about 0.5 s and 28 MB).
   /// Default 500.
   int64_t max_hole_edges = 500;
+  static constexpr ParamRange MaximumHoleEdges = ranges::closed("MaximumHoleEdges", 3, 100000);
   /// Refine the triangulation (Liepa's centroid splits and Delaunay flips) so that its edges
   /// match the lengths around the hole. Default true.
   bool refine = true;
@@ -47,15 +49,22 @@ struct FillHolesParams
   /// its centroid to each of its vertices exceeds the local edge length, both at the centroid
   /// and at that vertex. Larger values give denser patches. Default sqrt(2).
   double density = 1.4142135623730951;
+  static constexpr ParamRange Density = ranges::above("Density", 0);
   /// Fair the new points of each patch (only when refinement created some). Default true.
   bool fair_patch = true;
   /// Fairing operator. Default ThinPlate.
   PatchFairing fairing = PatchFairing::ThinPlate;
+  static constexpr ParamRange Fairing = ranges::closed("Fairing", 0, 1);
   /// Gauss-Seidel sweeps for PatchFairing::Umbrella (ThinPlate is solved exactly). Default 20.
   int fair_iterations = 20;
+  static constexpr ParamRange FairIterations = ranges::at_least("FairIterations", 0);
   /// After fairing, look for patch triangles that intersect other triangles and undo the
   /// fairing of those patches (they keep the flat refined triangulation). Default true.
   bool check_intersections = true;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// Outcome of one boundary loop.

@@ -15,12 +15,17 @@ struct HexFromLabelsParams
 {
   /// Majority-vote downsampling factor (1 = one hex per voxel). Default 1.
   int resample = 1;
+  static constexpr ParamRange ResampleFactor = ResampleParams::ResampleFactor;
   /// The label that is not meshed (unless include_background). Default 0.
   int32_t background = 0;
   /// Labels to mesh; empty (default): every label but the background.
   std::vector<int32_t> keep;
   /// Mesh the background too (a box-filling mesh). Default false.
   bool include_background = false;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 struct HexFromLabelsReport
@@ -43,7 +48,8 @@ VolumeMesh hex_from_labels(const LabelVolume& labels, const HexFromLabelsParams&
   HexFromLabelsReport* report = nullptr, const ProgressFn& progress = {});
 
 /// A box [lo, hi] filled with cubes of edge about h (the count per axis is rounded up, the
-/// spacing adjusted to fit exactly), all with `label`.
+/// spacing adjusted to fit exactly), all with `label`. h must lie in kHexCellSize.
+inline constexpr ParamRange kHexCellSize = ranges::above("CellSize", 0);
 VolumeMesh regular_hex_grid(
   const std::array<double, 3>& lo, const std::array<double, 3>& hi, double h, int32_t label = 0);
 } // namespace biomesh

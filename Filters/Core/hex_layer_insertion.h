@@ -32,29 +32,39 @@ struct LayerInsertionParams
 {
   /// Side the hexes cut by the surface join. Default Side1.
   HexSide intersected = HexSide::Side1;
+  static constexpr ParamRange IntersectedSide = ranges::closed("IntersectedSide", 1, 2);
   /// Material of side-1 / side-2 hexes (and of their new layer); negative: keep the input's
   /// `material`. Defaults: side 1 becomes 1, side 2 keeps its material.
   int32_t side1_label = 1;
   int32_t side2_label = -1;
   /// Which hexes the output keeps. Default both.
   KeepSides keep = KeepSides::Both;
+  static constexpr ParamRange Keep = ranges::closed("Keep", 0, 2);
   /// Distance of each pulled-apart interface node from the surface, as a fraction of the local
   /// hex edge length. Default 0.35.
   double offset = 0.35;
+  static constexpr ParamRange Offset = ranges::open("Offset", 0, 0.5);
   /// Untangle and shape-optimise the hexes around the new layers (new surface nodes slide on
   /// the surface; nodes on earlier interfaces stay put). Default true.
   bool improve = true;
   /// Improvement sweeps. Default 30 (20 left the worst hex of a decimated body surface at SJ
   /// 0.196, 30 at 0.213; the sweeps stop earlier once they converge).
   int iterations = 30;
+  static constexpr ParamRange NumberOfIterations = ranges::closed("NumberOfIterations", 0, 1000);
   /// Worst-cell pass after the improvement: the nodes of hexes whose scaled Jacobian is below
   /// this move, one at a time (surface nodes on the surface), to where the smallest scaled
   /// Jacobian of their hexes is largest. Default 0.4; 0: off.
   double target_scaled_jacobian = 0.4;
+  static constexpr ParamRange TargetScaledJacobian = ranges::closed("TargetScaledJacobian", 0, 1);
   /// The improvement covers the new layers and this many rings of hexes around them. Default 3.
   int rings = 3;
+  static constexpr ParamRange Rings = ranges::closed("Rings", 0, 20);
   /// Refuse self-intersecting surfaces. Default true.
   bool check_intersections = true;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 struct LayerInsertionReport

@@ -16,6 +16,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "param_ranges.h"
 #include "progress.h"
 #include "volume_mesh.h"
 
@@ -37,7 +38,13 @@ struct HexRefineParams
     near; ///< spheres (x, y, z, radius): nodes inside, hexes whose centre is inside
   std::vector<uint8_t> marked; ///< per input cell, non-zero = refine; empty: none
   int levels = 1;              ///< repeat; children inherit their parent's cell mark
+  static constexpr ParamRange NumberOfLevels = ranges::closed("NumberOfLevels", 0, 4);
   HexRefineScheme scheme = HexRefineScheme::Automatic;
+  static constexpr ParamRange Scheme = ranges::closed("Scheme", 0, 2);
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 struct HexRefineReport

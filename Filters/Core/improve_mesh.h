@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cell_metrics.h" // tet_mean_ratio, hex_mean_ratio, count_inverted, ...
+#include "param_ranges.h"
 #include "progress.h"
 #include "volume_mesh.h"
 
@@ -36,19 +37,24 @@ enum class SurfaceNodes
 struct ImproveParams
 {
   ImproveMethod method = ImproveMethod::Full;
+  static constexpr ParamRange Method = ranges::closed("Method", 0, 4);
   /// Sweeps over the free nodes (Laplacian, smart Laplacian, shape), or the upper bound of
   /// sweeps for untangling. Default 20.
   int iterations = 20;
+  static constexpr ParamRange NumberOfIterations = ranges::at_least("NumberOfIterations", 0);
   /// Tets only: interleave flips (2-3 face removal, edge removal: 3-2, 4-4 and up to 7
   /// tets around an edge) with the smoothing, keeping boundary and interface faces. Default true.
   bool topological = true;
   SurfaceNodes surface_nodes = SurfaceNodes::Slide;
+  /// (named ...Range: a member SurfaceNodes would hide the enum.)
+  static constexpr ParamRange SurfaceNodesRange = ranges::closed("SurfaceNodes", 0, 1);
   /// Surface nodes whose faces turn by more than this (degrees) are fixed in Slide mode.
   /// Default 10. A node sliding on a curved umbrella stays on the input triangles, but its
   /// faces then cut the umbrella's corners: at 25 degrees the default tet pipeline lost 2.1 %
   /// of a 24^3 ball's volume and 0.7 % of the 64^3 liver phantom's, at 10 degrees 0.4 % and
   /// 0.3 %, with the same worst tets (the envelope passes, `surface_envelope`, mend those).
   double crease_angle = 10.0;
+  static constexpr ParamRange CreaseAngle = ranges::closed("CreaseAngle", 0, 90);
   /// Point ids that never move (e.g. electrodes).
   std::vector<int64_t> pinned;
   /// Point ids kept on an external surface (e.g. the nodes hex layer insertion put on a
@@ -68,6 +74,7 @@ struct ImproveParams
   std::vector<int64_t> cells;
   /// Stop the sweeps when the objective improves by less than this fraction. Default 1e-4.
   double tolerance = 1e-4;
+  static constexpr ParamRange Tolerance = ranges::at_least("Tolerance", 0);
   /// Tets, Full method: how far (a length, in the mesh's units) the worst-cell passes may move
   /// a boundary or interface node off the input surface, in any direction, where sliding
   /// within the surface does not lift its cells above the quality bound. Junction-curve,
@@ -77,12 +84,18 @@ struct ImproveParams
   /// so interfaces stay conforming. 0 (default): nodes stay on the input surface. The tet
   /// pipeline sets it from the voxel size (TetPipelineParams::envelope).
   double surface_envelope = 0.0;
+  static constexpr ParamRange SurfaceEnvelope = ranges::at_least("SurfaceEnvelope", 0);
   /// With surface_envelope: the moves off the surface change no material's volume by more than
   /// this fraction of it, summed over all of them (a move that would take a material's sum
   /// beyond it is refused; moves that bring it back are always allowed). Quality-driven moves
   /// alone grow small convex materials: +6.4 % for a 408-voxel organ of the 40^3 torso at a
   /// quarter-voxel envelope. Default 0.002 (0.2 %).
   double envelope_volume_budget = 0.002;
+  static constexpr ParamRange EnvelopeVolumeBudget = ranges::closed("EnvelopeVolumeBudget", 0, 1);
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// Quality figures before and after.

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "param_ranges.h"
 #include "progress.h"
 
 namespace biomesh
@@ -79,9 +80,14 @@ struct ResampleParams
 {
   /// Integer reduction factor per axis (1 = no change). Default 1.
   int factor = 1;
+  static constexpr ParamRange ResampleFactor = ranges::closed("ResampleFactor", 1, 64);
   /// Label that loses ties: on a tie the smallest non-background label among the tied ones
   /// wins, so thin structures are not eaten by the background. Default 0.
   int32_t background = 0;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// Downsamples by an integer factor with a majority vote over each factor^3 block (blocks at

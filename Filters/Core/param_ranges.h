@@ -5,7 +5,7 @@
 // validate() that checks every one of them and throws InvalidInputError naming the property and
 // its range. The Core entry points call validate() first; the VTK wrappers call it before they
 // convert their input (vtkconv::params_valid), the command line checks its options against the
-// same ranges.
+// same ranges, and the XML test compares the server-manager domains with param_tables().
 #include <limits>
 #include <string>
 #include <vector>
@@ -102,4 +102,20 @@ void check_range(const char* who, const ParamRange& range, double value);
 /// A number as the refusals print it: the shortest form that reads back as the same double
 /// ("0.1", "1e6", "nan").
 std::string format_param(double v);
+
+/// One filter's ranges, by the names its messages use.
+struct ParamTable
+{
+  const char* who; ///< "Decimate", "Labels to tets", ...
+  std::vector<ParamRange> ranges;
+};
+
+/// Every filter's table: the ranges its parameter struct's validate() checks (and the ranges of
+/// the function arguments without a struct: "Quality" HistogramBins, "Edit surface"
+/// MergeTolerance, "Hex grid" CellSize), for the tests that compare the XML domains and the
+/// command line with them.
+const std::vector<ParamTable>& param_tables();
+
+/// The range of `property` in the table of `who`; nullptr when there is none.
+const ParamRange* find_param_range(const std::string& who, const std::string& property);
 } // namespace biomesh

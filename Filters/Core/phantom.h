@@ -87,15 +87,24 @@ enum class PhantomType
 struct PhantomParams
 {
   PhantomType type = PhantomType::Torso;
+  /// (named ...Range: a member PhantomType would hide the enum.)
+  static constexpr ParamRange PhantomTypeRange = ranges::closed("PhantomType", 0, 8);
   /// Voxels per axis. Default 64^3.
   std::array<int64_t, 3> dims{ 64, 64, 64 };
+  static constexpr ParamRange Dimensions = ranges::closed("Dimensions", 1, 100000);
   /// Voxel size per axis (any unit, e.g. mm). Default 1.
   std::array<double, 3> spacing{ 1, 1, 1 };
+  static constexpr ParamRange Spacing = ranges::above("Spacing", 0);
   /// Centre of voxel (0,0,0). Default 0.
   std::array<double, 3> origin{ 0, 0, 0 };
+  static constexpr ParamRange Origin = ranges::finite("Origin");
   /// Seed for the random parts (the Liver phantom's stray voxels, the Random phantoms).
   /// Default 1.
   uint32_t seed = 1;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// Shapes are defined in normalized coordinates u = (p - centre) / half_extent, where centre

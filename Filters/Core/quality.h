@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "param_ranges.h"
 #include "volume_mesh.h"
 
 namespace biomesh
@@ -59,6 +60,11 @@ struct MetricSummary
 std::vector<MetricSummary> summarize_quality(
   const std::vector<CellMetrics>& metrics, const std::vector<int32_t>& material);
 
-/// Histogram with `bins` equal bins over [lo, hi]; values outside are counted in the end bins.
+/// The bins of the scaled Jacobian histograms (BioMesh Quality's and BioMesh Labels To Tets'
+/// HistogramBins, biomesh3d --bins).
+inline constexpr ParamRange kHistogramBins = ranges::closed("HistogramBins", 1, 10000);
+
+/// Histogram with `bins` equal bins (in kHistogramBins) over [lo, hi]; values outside are
+/// counted in the end bins.
 std::vector<int64_t> histogram(const std::vector<double>& values, int bins, double lo, double hi);
 } // namespace biomesh

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "param_ranges.h"
 #include "progress.h"
 #include "surface_mesh.h"
 
@@ -17,16 +18,26 @@ struct RemeshParams
 {
   /// Target edge length (input units). Required (> 0).
   double target_edge = 0;
+  static constexpr ParamRange TargetEdgeLength = ranges::above("TargetEdgeLength", 0);
   /// Curvature adaptivity: 0 (default) uniform; > 0 the approximation tolerance as a fraction
   /// of the target edge, giving local targets sqrt(6 e / k - 3 e^2) (Dunyach) clamped to
   /// [min_edge, max_edge].
   double adaptivity = 0;
-  /// Local target bounds for adaptive mode; 0: target/4 and target*4. Defaults 0.
+  static constexpr ParamRange Adaptivity = ranges::closed("Adaptivity", 0, 10);
+  /// Local target bounds for adaptive mode; 0: target/4 and target*4. Defaults 0. The bounds
+  /// they give must not cross.
   double min_edge = 0, max_edge = 0;
+  static constexpr ParamRange MinimumEdgeLength = ranges::at_least("MinimumEdgeLength", 0);
+  static constexpr ParamRange MaximumEdgeLength = ranges::at_least("MaximumEdgeLength", 0);
   /// Split / collapse / flip / relax / project rounds. Default 8.
   int iterations = 8;
+  static constexpr ParamRange NumberOfIterations = ranges::closed("NumberOfIterations", 0, 1000);
   /// Vertex ids of the input that must survive, unmoved (treated as corners).
   std::vector<int64_t> pinned;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it, or
+  /// for a minimum edge above the maximum (param_ranges.h).
+  void validate() const;
 };
 
 /// What remesh() did.

@@ -18,8 +18,13 @@ struct StairStepParams
   std::vector<int32_t> keep;
   /// Integer resampling factor applied first, by majority vote (resample_majority). Default 1.
   int resample = 1;
+  static constexpr ParamRange ResampleFactor = ResampleParams::ResampleFactor;
   /// Output triangles (true, default; each voxel face split along one diagonal) or quads.
   bool triangles = true;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// Builds one surface holding every face between two voxels of different labels exactly once

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "param_ranges.h"
 #include "surface_mesh.h"
 
 namespace biomesh
@@ -82,7 +83,8 @@ SurfaceMesh add_triangles(const SurfaceMesh& surface, const std::vector<int64_t>
 /// Merged points are removed from the point array (points_merged, points_removed); unused
 /// points that were not merged stay. Non-finite points are never merged. `old_to_new`
 /// (optional) receives the new id of every input point.
-/// \throw InvalidInputError a negative or NaN tolerance, or an invalid surface.
+/// \throw InvalidInputError a tolerance outside kMergeTolerance, or an invalid surface.
+inline constexpr ParamRange kMergeTolerance = ranges::at_least("MergeTolerance", 0);
 SurfaceMesh merge_duplicate_points(const SurfaceMesh& surface, double tolerance,
   EditReport* report = nullptr, std::vector<int64_t>* old_to_new = nullptr);
 

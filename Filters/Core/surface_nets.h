@@ -20,17 +20,21 @@ struct SurfaceNetsParams
   std::vector<int32_t> keep;
   /// Majority-vote resampling factor applied first. Default 1.
   int resample = 1;
-  /// Relaxation sweeps (each a lambda step and, with taubin, a mu step). Default 32 (on spheres of
+  static constexpr ParamRange ResampleFactor = ResampleParams::ResampleFactor;
+  /// Relaxation sweeps (each a lambda step and, with taubin, a mu step). Default 64 (on spheres of
   /// radius 10-27 voxels: bias < 0.03 voxel, worst vertex ~0.4 voxel).
   int iterations = 64;
-  /// Relaxation factor of the smoothing step, 0 < lambda <= 1. Default 0.5.
+  static constexpr ParamRange NumberOfIterations = ranges::closed("NumberOfIterations", 0, 100000);
+  /// Relaxation factor of the smoothing step (lambda). Default 0.5.
   double relaxation = 0.5;
+  static constexpr ParamRange RelaxationFactor = ranges::open_closed("RelaxationFactor", 0, 1);
   /// Follow every relaxation step with Taubin's inflating mu step (pass band 0.1), so that
   /// convex parts do not shrink towards the inner side of their cells. Default true.
   bool taubin = true;
   /// Half-width of the box each vertex stays in, in voxels around its voxel corner
   /// (Frisken's constraint: 0.5, the vertex's own cell of the dual grid). Default 0.5.
   double constraint = 0.5;
+  static constexpr ParamRange Constraint = ranges::closed("Constraint", 0, 0.5);
   /// Junction-curve vertices relax along their curve (two curve neighbours); corners stay.
   /// Default true.
   bool smooth_curves = true;
@@ -40,6 +44,10 @@ struct SurfaceNetsParams
   /// Undo relaxation around any triangles that intersect others, widening the undone region
   /// until the surface is intersection free (triangles only). Default true.
   bool prevent_intersections = true;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// What surface_nets() did.

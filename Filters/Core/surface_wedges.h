@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "param_ranges.h"
 #include "surface_mesh.h"
 
 namespace biomesh
@@ -25,11 +26,17 @@ struct WedgeFloor
   /// Smallest wedge of a material sector, degrees. Default 20: the quality floor of the tets is
   /// at most this (see above); stair-step surfaces have 90 degrees everywhere.
   double material_deg = 20.0;
+  static constexpr ParamRange MinimumWedgeAngle = ranges::closed_open("MinimumWedgeAngle", 0, 120);
   /// Smallest wedge of a background sector (not meshed, but a fold there still makes two facets
   /// nearly overlap for TetGen), degrees. Default 1.
   double background_deg = 1.0;
+  static constexpr ParamRange MinimumBackgroundWedgeAngle =
+    ranges::closed_open("MinimumBackgroundWedgeAngle", 0, 120);
   /// The label of empty space. Default 0.
   int32_t background = 0;
+
+  /// Throws InvalidInputError "<who>: <property> must be ..." for an angle outside its range.
+  void validate(const char* who) const;
 };
 
 /// One face around an edge (a, b): its third vertex, its normal (any length, by the face's own

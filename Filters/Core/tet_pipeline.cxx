@@ -21,12 +21,6 @@ double seconds_since(Clock::time_point t0)
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-void range_check(bool ok, const std::string& field, const std::string& range)
-{
-  if (!ok)
-    throw InvalidInputError(field + " must be " + range);
-}
-
 // Records a stage in the report and tells the caller.
 struct Stages
 {
@@ -112,55 +106,6 @@ auto with_meshed_labels(const LabelView<T>& labels, const TetPipelineParams& p, 
   return f(view_of(v));
 }
 } // namespace
-
-void TetPipelineParams::validate() const
-{
-  range_check(resample >= 1 && resample <= 64, "the resampling factor", "between 1 and 64");
-  range_check(nets_iterations >= 0 && nets_iterations <= 1000, "the surface-nets iterations",
-    "between 0 and 1000");
-  range_check(fair_params.iterations >= 0, "the fairing iterations", "at least 0");
-  range_check(
-    remesh_edge > 0 && remesh_edge <= 1000, "the remeshing target edge", "in (0, 1000] voxels");
-  range_check(remesh_max_edge >= 0, "the remeshing longest edge", "0 (default) or above 0");
-  range_check(remesh_adaptivity >= 0 && remesh_adaptivity <= 10, "the remeshing adaptivity",
-    "a tolerance fraction in [0, 10]");
-  const DecimateParams& d = decimate_params;
-  range_check(d.target_reduction >= 0 && d.target_reduction < 1, "the decimation reduction",
-    "the fraction of triangles to remove, in [0, 1)");
-  range_check(
-    d.min_angle >= 0 && d.min_angle < 60, "the decimation minimum angle", "degrees in [0, 60)");
-  range_check(d.finish_angle >= 0 && d.finish_angle < 60, "the decimation finish angle",
-    "degrees in [0, 60)");
-  range_check(d.max_edge == 0 || d.max_edge >= 1, "the decimation longest edge",
-    "0 (no bound) or a multiple of the voxel size >= 1");
-  range_check(d.thickness_factor == 0 || (d.thickness_factor >= 0.5 && d.thickness_factor <= 1e6),
-    "the decimation thickness factor", "0 (off) or in [0.5, 1e6]");
-  for (const WedgeFloor* w : { &fair_params.wedge, &decimate_params.wedge })
-    range_check(w->material_deg >= 0 && w->material_deg < 120 && w->background_deg >= 0 &&
-                  w->background_deg < 120,
-      "the material wedge floor", "degrees in [0, 120)");
-  range_check(tet.radius_edge_ratio >= 0 && tet.radius_edge_ratio <= 100,
-    "the radius-edge ratio bound", "in [0, 100] (0: no quality refinement)");
-  range_check(tet.min_dihedral >= 0 && tet.min_dihedral < 70, "the TetGen dihedral bound",
-    "degrees in [0, 70)");
-  range_check(tet.max_volume >= 0, "the maximum tet volume", "0 (none) or above 0");
-  range_check(interior_edge_factor < 0 || interior_edge_factor <= 1000, "the interior size",
-    "a factor of the mean surface edge in [0, 1000] (negative: the recipe's choice)");
-  range_check(tet.lattice_spacing >= 0.05 && tet.lattice_spacing <= 10, "the lattice spacing",
-    "a factor in [0.05, 10] of the edge of the volume bound's regular tet");
-  range_check(tet.lattice_clearance >= 0.25 && tet.lattice_clearance <= 10, "the lattice clearance",
-    "a factor in [0.25, 10] of the lattice spacing");
-  range_check(tet.gradation > 1 && tet.gradation <= 10, "the size gradation", "in (1, 10]");
-  range_check(tet.time_limit >= 0, "the TetGen time limit", "0 (none) or above 0 seconds");
-  for (const auto& e : tet.electrodes)
-    range_check(e.radius > 0 && e.size > 0, "an electrode's radius and size", "above 0");
-  for (const auto& kv : tet.size_per_material)
-    range_check(kv.second > 0, "a material size", "above 0");
-  range_check(improve_params.iterations >= 0, "the improvement iterations", "at least 0");
-  range_check(envelope >= 0 && envelope <= 0.5, "the surface envelope", "voxels in [0, 0.5]");
-  range_check(improve_params.crease_angle >= 0 && improve_params.crease_angle <= 90,
-    "the crease angle", "degrees in [0, 90]");
-}
 
 TetPipelinePolicy resolve_policy(const TetPipelineParams& p)
 {

@@ -45,15 +45,18 @@ enum class SurfaceExtraction
 };
 
 /// Everything mesh_labels() does, with the recipe's defaults. Each stage's own parameter struct
-/// keeps its documented defaults; the fields here are the policy that joins them.
+/// keeps its documented defaults; the fields here are the policy that joins them. The ranges
+/// are named by BioMesh Labels To Tets' properties; those of the stages' parameters are the
+/// stages' own ranges under the recipe's names.
 struct TetPipelineParams
 {
   /// Label treated as empty space (not meshed), also assumed outside the volume. Default 0.
   int32_t background = 0;
   /// Labels to keep; others merge into the background. Empty (default): all.
   std::vector<int32_t> keep;
-  /// Majority-vote resampling factor, 1-64. Default 1 (the voxels as they are).
+  /// Majority-vote resampling factor. Default 1 (the voxels as they are).
   int resample = 1;
+  static constexpr ParamRange ResampleFactor = ResampleParams::ResampleFactor;
   /// Direction matrix of the image (row major), applied to the surface about the labels'
   /// origin; identity (default) for axis-aligned images.
   std::array<double, 9> direction = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
@@ -63,20 +66,42 @@ struct TetPipelineParams
   bool triangles = true;
   /// Surface extraction. Default StairStep.
   SurfaceExtraction extraction = SurfaceExtraction::StairStep;
+  static constexpr ParamRange Extraction = ranges::closed("Extraction", 0, 1);
   /// Surface-nets relaxation sweeps (SurfaceNets only). Default: SurfaceNetsParams' 64.
   int nets_iterations = SurfaceNetsParams().iterations;
+  static constexpr ParamRange NetsIterations =
+    SurfaceNetsParams::NumberOfIterations.named("NetsIterations");
   /// Fairing. Auto (default): on for stair-step surfaces, off for surface nets.
   Toggle fair = Toggle::Auto;
+  static constexpr ParamRange Fair = ranges::closed("Fair", -1, 1);
   FairParams fair_params;
+  static constexpr ParamRange FairIterations =
+    FairParams::NumberOfIterations.named("FairIterations");
   /// Remeshing to `remesh_edge` voxels (of the resampled grid's smallest spacing) instead of
   /// decimation. Default false.
   bool remesh = false;
-  double remesh_edge = 2.0;     ///< target edge in voxels, (0, 1000]. Default 2.
+  double remesh_edge = 2.0; ///< target edge in voxels. Default 2.
+  static constexpr ParamRange RemeshEdge = ranges::open_closed("RemeshEdge", 0, 1000);
   double remesh_max_edge = 0.0; ///< longest edge in voxels, 0 = RemeshParams' default.
-  double remesh_adaptivity = RemeshParams().adaptivity; ///< curvature tolerance, [0, 10]
+  static constexpr ParamRange RemeshMaxEdge = ranges::at_least("RemeshMaxEdge", 0);
+  double remesh_adaptivity = RemeshParams().adaptivity; ///< curvature tolerance
+  static constexpr ParamRange RemeshAdaptivity = RemeshParams::Adaptivity.named("RemeshAdaptivity");
   /// Decimation. Auto (default): on unless remeshing.
   Toggle decimate = Toggle::Auto;
+  static constexpr ParamRange Decimate = ranges::closed("Decimate", -1, 1);
   DecimateParams decimate_params;
+  static constexpr ParamRange TargetReduction = DecimateParams::TargetReduction;
+  static constexpr ParamRange DecimateMinimumAngle =
+    DecimateParams::MinimumAngle.named("DecimateMinimumAngle");
+  static constexpr ParamRange DecimateFinishAngle =
+    DecimateParams::FinishAngle.named("DecimateFinishAngle");
+  static constexpr ParamRange DecimateMaximumEdge =
+    DecimateParams::MaximumEdge.named("DecimateMaximumEdge");
+  static constexpr ParamRange DecimateThicknessFactor =
+    DecimateParams::ThicknessFactor.named("DecimateThicknessFactor");
+  /// The material wedge floor of fairing and decimation (fair_params.wedge.material_deg and
+  /// decimate_params.wedge.material_deg, which the filter and the command line set together).
+  static constexpr ParamRange MinimumWedgeAngle = WedgeFloor::MinimumWedgeAngle;
   /// Intersection check of the surface before TetGen (TetGen fails or crashes on intersecting
   /// triangles). Default true.
   bool check_intersections = true;
@@ -85,17 +110,28 @@ struct TetPipelineParams
   /// - keep_boundary (-Y): `keep_boundary` below;
   /// - interior_edge_factor: `interior_edge_factor` below.
   TetrahedralizeParams tet;
+  static constexpr ParamRange RadiusEdgeRatio = TetrahedralizeParams::RadiusEdgeRatio;
+  static constexpr ParamRange MinDihedralAngle = TetrahedralizeParams::MinDihedralAngle;
+  static constexpr ParamRange MaxVolume = TetrahedralizeParams::MaxVolume;
+  static constexpr ParamRange LatticeSpacing = TetrahedralizeParams::LatticeSpacing;
+  static constexpr ParamRange LatticeClearance = TetrahedralizeParams::LatticeClearance;
+  static constexpr ParamRange Gradation = TetrahedralizeParams::Gradation;
+  static constexpr ParamRange TimeLimit = TetrahedralizeParams::TimeLimit;
   /// Keep the surface as it is in TetGen (-Y). Auto (default): on when the surface was decimated
   /// or remeshed
   /// (TetGen's refinement otherwise splits the large decimated triangles that interior points
   /// encroach: torso 128^3, 19 k triangles grow back to 103 k and the mesh to 440 k tets; with
   /// -Y 71 k tets, and the boundary is exactly the surface the check passed).
   Toggle keep_boundary = Toggle::Auto;
+  static constexpr ParamRange KeepBoundary = ranges::closed("KeepBoundary", -1, 1);
   /// Interior volume bound as a factor of the mean surface edge. Negative (default): 1.6 when the
   /// surface was decimated or remeshed and no max volume is set (average scaled Jacobian after
   /// improvement 0.57 -> 0.65 on the 128^3 torso), 0 otherwise (the dense stair-step or nets
-  /// surface would mesh the inside at voxel size); 0: off; > 0: that factor.
+  /// surface would mesh the inside at voxel size); 0: off; > 0: that factor (at most
+  /// TetrahedralizeParams::InteriorEdgeFactor's 1000).
   double interior_edge_factor = -1.0;
+  static constexpr ParamRange InteriorEdgeFactor =
+    ranges::at_most("InteriorEdgeFactor", TetrahedralizeParams::InteriorEdgeFactor.hi);
 
   /// Voxel-centre label agreement of the final tets (on the grid that was meshed).
   /// Default true.
@@ -104,16 +140,24 @@ struct TetPipelineParams
   /// true.
   bool improve = true;
   ImproveParams improve_params;
+  /// (named ...Range: a member ImproveMethod would hide the enum.)
+  static constexpr ParamRange ImproveMethodRange = ImproveParams::Method.named("ImproveMethod");
+  static constexpr ParamRange ImproveIterations =
+    ImproveParams::NumberOfIterations.named("ImproveIterations");
+  static constexpr ParamRange CreaseAngle = ImproveParams::CreaseAngle;
   /// How far the improvement's worst-cell passes may move boundary and interface nodes off the
   /// surface TetGen was given, in voxels of the meshed grid (the smallest spacing times
   /// `resample`): ImproveParams::surface_envelope (the outer boundary moves outwards only where the
   /// background outside is clear). Default 0.25 (a node stays within a quarter voxel of the faired
   /// surface, which itself lies within about half a voxel of the voxel boundary). 0: nodes stay on
-  /// the surface. At most 0.5. Not used on the exact stair-step surface (without fairing,
-  /// decimation and remeshing), whose tets keep the voxel volumes exactly.
+  /// the surface. Not used on the exact stair-step surface (without fairing, decimation and
+  /// remeshing), whose tets keep the voxel volumes exactly.
   double envelope = 0.25;
+  static constexpr ParamRange Envelope = ranges::closed("Envelope", 0, 0.5);
 
-  /// Throws InvalidInputError naming the field and its range for any value out of range.
+  /// Throws InvalidInputError naming the property and its range ("Labels to tets:
+  /// DecimateMinimumAngle must be in [0, 60), got 75") for any value outside it, then runs the
+  /// stages' own validate() on fair_params, decimate_params, tet and improve_params.
   void validate() const;
 };
 

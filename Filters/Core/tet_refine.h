@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "param_ranges.h"
 #include "progress.h"
 #include "volume_mesh.h"
 
@@ -25,9 +26,15 @@ struct TetRefineParams
   /// Levels: each level halves the longest edge of every marked tet: its descendants are
   /// bisected until none has an edge longer than half the tet's longest edge. Default 1.
   int levels = 1;
+  static constexpr ParamRange NumberOfLevels = ranges::closed("NumberOfLevels", 0, 8);
   /// 0 (default): levels halve the longest edge as above. 1-3: instead bisect each marked tet
   /// (and its marked descendants) this many times per level (3: volume / 8).
   int bisections_per_level = 0;
+  static constexpr ParamRange BisectionsPerLevel = ranges::closed("BisectionsPerLevel", 0, 3);
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// What refine_tets() did.

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "param_ranges.h"
 #include "progress.h"
 #include "surface_mesh.h"
 #include "volume_mesh.h"
@@ -17,15 +18,19 @@ struct TetrahedralizeParams
   /// Radius-edge ratio bound (-q): refine until every tet's circumradius / shortest edge is at
   /// most this. 0 disables quality refinement. Default 1.414 (TetGen's recommended bound).
   double radius_edge_ratio = 1.414;
+  static constexpr ParamRange RadiusEdgeRatio = ranges::closed("RadiusEdgeRatio", 0, 100);
   /// Minimum dihedral angle bound in degrees (-q.../angle); 0 leaves TetGen's default. Default 0.
   double min_dihedral = 0.0;
+  static constexpr ParamRange MinDihedralAngle = ranges::closed_open("MinDihedralAngle", 0, 70);
   /// Maximum tet volume for every material (-a), in the surface's units cubed; 0 = none.
   double max_volume = 0.0;
+  static constexpr ParamRange MaxVolume = ranges::at_least("MaxVolume", 0);
   /// When > 0 and max_volume is 0: max_volume becomes the volume of a regular tet whose edge
   /// is this factor times the mean edge of the input surface, so that the inside is meshed at
   /// about the surface's resolution (better-shaped tets than Delaunay grading up to organ
   /// size). Default 0 (off); the command line and the ParaView filter use 1.6.
   double interior_edge_factor = 0.0;
+  static constexpr ParamRange InteriorEdgeFactor = ranges::closed("InteriorEdgeFactor", 0, 1000);
   /// Seed the inside with a body-centred cubic (BCC) lattice of points wherever one global
   /// bound sets the size (max_volume, or the one interior_edge_factor gives) and no
   /// per-material sizes or bounds are set: the points (isolated PLC vertices, at least
@@ -37,11 +42,14 @@ struct TetrahedralizeParams
   /// Lattice cube edge as a multiple of the edge of the regular tet whose volume is the bound
   /// (default 0.95: the lattice's tets have 0.6 of the bound's volume).
   double lattice_spacing = 0.95;
+  static constexpr ParamRange LatticeSpacing = ranges::closed("LatticeSpacing", 0.05, 10);
   /// Lattice points closer than this multiple of the spacing to a face are dropped (default
-  /// 0.8). Valid range [0.25, 10].
+  /// 0.8).
   double lattice_clearance = 0.8;
-  /// Maximum tet volume per material label, overriding max_volume for those labels.
+  static constexpr ParamRange LatticeClearance = ranges::closed("LatticeClearance", 0.25, 10);
+  /// Maximum tet volume per material label, overriding max_volume for those labels (0: none).
   std::map<int32_t, double> max_volume_per_material;
+  static constexpr ParamRange MaterialMaxVolume = ranges::at_least("MaterialMaxVolume", 0);
   /// Keep the input surface unsplit (-Y): boundary and interface triangles are not refined,
   /// so the surface mesh is exactly the tet mesh's boundary. Default false.
   bool keep_boundary = false;
@@ -49,6 +57,7 @@ struct TetrahedralizeParams
   /// TetGen as isolated PLC vertices. Points outside every material are dropped with the
   /// exterior.
   std::vector<double> extra_points;
+  static constexpr ParamRange ExtraPoints = ranges::finite("ExtraPoints");
   /// Electrodes: a point that becomes a mesh node and a sphere around it (radius) whose tets
   /// get edges no longer than `size`. Outside, the size grows linearly with the distance from
   /// the sphere (slope gradation - 1), so neighbouring tets differ in size by about the
@@ -59,14 +68,19 @@ struct TetrahedralizeParams
     double x, y, z, radius, size;
   };
   std::vector<Electrode> electrodes;
+  static constexpr ParamRange ElectrodeCentre = ranges::finite("ElectrodeCentre");
+  static constexpr ParamRange ElectrodeRadius = ranges::above("ElectrodeRadius", 0);
+  static constexpr ParamRange ElectrodeSize = ranges::above("ElectrodeSize", 0);
   /// Target edge length per material label: TetGen refines that material's tets to it
   /// (volume bounds of regular tets of that edge), and the sizing field grades from it into
   /// the neighbouring materials by the gradation (a node's size is at most a neighbour's plus
   /// (gradation - 1) times their distance).
   std::map<int32_t, double> size_per_material;
-  /// Growth of the electrode and material sizing fields away from where they are set (> 1).
+  static constexpr ParamRange MaterialSize = ranges::above("MaterialSize", 0);
+  /// Growth of the electrode and material sizing fields away from where they are set.
   /// Default 1.3.
   double gradation = 1.3;
+  static constexpr ParamRange Gradation = ranges::open_closed("Gradation", 1, 10);
   /// Label of empty space: regions found to carry it (enclosed pockets) stay empty. Default 0.
   int32_t background = 0;
   /// Run TetGen in a child process so that its crashes, aborts and exit() calls cannot take
@@ -74,8 +88,15 @@ struct TetrahedralizeParams
   bool isolate = true;
   /// Wall-clock limit for each TetGen run in seconds (isolated runs only); 0 = none.
   double time_limit = 0.0;
-  /// Address-space limit for the TetGen child in bytes (isolated runs only); 0 = none.
+  static constexpr ParamRange TimeLimit = ranges::at_least("TimeLimit", 0);
+  /// Address-space limit for the TetGen child in bytes (isolated runs only); 0 = none. Its
+  /// range is stated in MiB, as BioMesh Tetrahedralize's MemoryLimitMB sets it.
   int64_t memory_limit = 0;
+  static constexpr ParamRange MemoryLimitMB = ranges::at_least("MemoryLimitMB", 0);
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// The volume bound that interior_edge_factor gives on surface s: the volume of a regular tet

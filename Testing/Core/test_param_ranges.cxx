@@ -1,5 +1,6 @@
 // ParamRange: which values a range holds (its ends open or closed, 0 besides, never NaN or an
-// infinity), how it states itself, and the refusal check_range() throws.
+// infinity), how it states itself, and the refusal check_range() throws; every parameter
+// struct's validate() and the tables of ranges.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,8 +8,23 @@
 #include <limits>
 #include <string>
 
+#include "decimate.h"
+#include "ellipsoid.h"
 #include "errors.h"
+#include "fair.h"
+#include "fill_holes.h"
+#include "hex_from_labels.h"
+#include "hex_layer_insertion.h"
+#include "hex_refine.h"
+#include "improve_mesh.h"
 #include "param_ranges.h"
+#include "phantom.h"
+#include "remesh.h"
+#include "stair_step_surface.h"
+#include "surface_nets.h"
+#include "tet_pipeline.h"
+#include "tet_refine.h"
+#include "tetrahedralize.h"
 
 using namespace biomesh;
 
@@ -128,4 +144,274 @@ TEST(ParamRange, FormatParamReadsBackExactly)
   const double below = std::nextafter(60.0, 0.0);
   EXPECT_EQ(std::strtod(format_param(below).c_str(), nullptr), below);
   EXPECT_NE(format_param(below), "60");
+}
+
+// Every parameter struct's validate(): its defaults pass, a value out of range is refused with
+// the filter, the property and the range named (never clamped), NaN too.
+namespace
+{
+template <class P>
+void expect_refusal(const P& p, const std::string& message)
+{
+  try
+  {
+    p.validate();
+    ADD_FAILURE() << "accepted; expected: " << message;
+  }
+  catch (const InvalidInputError& e)
+  {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
+
+RemeshParams remesh_params()
+{
+  RemeshParams p;
+  p.target_edge = 2; // required
+  return p;
+}
+} // namespace
+
+TEST(Validate, DefaultsAreInRange)
+{
+  EXPECT_NO_THROW(ResampleParams().validate());
+  EXPECT_NO_THROW(StairStepParams().validate());
+  EXPECT_NO_THROW(SurfaceNetsParams().validate());
+  EXPECT_NO_THROW(FairParams().validate());
+  EXPECT_NO_THROW(DecimateParams().validate());
+  EXPECT_NO_THROW(remesh_params().validate());
+  EXPECT_NO_THROW(TetrahedralizeParams().validate());
+  EXPECT_NO_THROW(ImproveParams().validate());
+  EXPECT_NO_THROW(HexFromLabelsParams().validate());
+  EXPECT_NO_THROW(LayerInsertionParams().validate());
+  EXPECT_NO_THROW(HexRefineParams().validate());
+  EXPECT_NO_THROW(TetRefineParams().validate());
+  EXPECT_NO_THROW(FillHolesParams().validate());
+  EXPECT_NO_THROW(PhantomParams().validate());
+  EXPECT_NO_THROW(EllipsoidParams().validate());
+  EXPECT_NO_THROW(TetPipelineParams().validate());
+  EXPECT_THROW(RemeshParams().validate(), InvalidInputError) << "the target edge is required";
+}
+
+TEST(Validate, SurfaceStages)
+{
+  ResampleParams rs;
+  rs.factor = 65;
+  expect_refusal(rs, "Resample: ResampleFactor must be in [1, 64], got 65");
+  StairStepParams ss;
+  ss.resample = 0;
+  expect_refusal(ss, "Stair-step surface: ResampleFactor must be in [1, 64], got 0");
+  SurfaceNetsParams sn;
+  sn.relaxation = 0;
+  expect_refusal(sn, "Surface nets: RelaxationFactor must be in (0, 1], got 0");
+  sn = {};
+  sn.iterations = 100001;
+  expect_refusal(sn, "Surface nets: NumberOfIterations must be in [0, 100000], got 100001");
+  sn = {};
+  sn.constraint = std::nan("");
+  expect_refusal(sn, "Surface nets: Constraint must be in [0, 0.5], got nan");
+}
+
+TEST(Validate, FairAndDecimate)
+{
+  FairParams f;
+  f.lambda = 1.5;
+  expect_refusal(f, "Fair: Lambda must be in (0, 1), got 1.5");
+  f = {};
+  f.weighting = static_cast<FairWeighting>(2);
+  expect_refusal(f, "Fair: Weighting must be in [0, 1], got 2");
+  f = {};
+  f.iterations = -1;
+  expect_refusal(f, "Fair: NumberOfIterations must be >= 0, got -1");
+  f = {};
+  f.mu = 0.3;
+  expect_refusal(f, "Fair: Mu must be below -Lambda (-0.5), got 0.3");
+  f = {};
+  f.wedge.material_deg = 120;
+  expect_refusal(f, "Fair: MinimumWedgeAngle must be in [0, 120), got 120");
+  DecimateParams d;
+  d.min_angle = 75;
+  expect_refusal(d, "Decimate: MinimumAngle must be in [0, 60), got 75");
+  d = {};
+  d.max_edge = 0.5;
+  expect_refusal(d, "Decimate: MaximumEdge must be 0 or >= 1, got 0.5");
+  d.max_edge = 0;
+  EXPECT_NO_THROW(d.validate()) << "0: no bound";
+  d.thickness_factor = 0.3;
+  expect_refusal(d, "Decimate: ThicknessFactor must be 0 or in [0.5, 1e6], got 0.3");
+  d = {};
+  d.max_normal_change = 0;
+  expect_refusal(d, "Decimate: MaximumNormalChange must be in (0, 180], got 0");
+  d = {};
+  d.target_reduction = std::nan("");
+  expect_refusal(d, "Decimate: TargetReduction must be in [0, 1), got nan");
+}
+
+TEST(Validate, Remesh)
+{
+  RemeshParams r = remesh_params();
+  r.iterations = 1001;
+  expect_refusal(r, "Remesh: NumberOfIterations must be in [0, 1000], got 1001");
+  r = remesh_params();
+  r.adaptivity = 11;
+  expect_refusal(r, "Remesh: Adaptivity must be in [0, 10], got 11");
+  r = remesh_params();
+  r.min_edge = 5;
+  r.max_edge = 3;
+  expect_refusal(r, "Remesh: the MinimumEdgeLength (5) must not exceed the MaximumEdgeLength (3)");
+  r.max_edge = 0; // 4 x the target: 8
+  EXPECT_NO_THROW(r.validate());
+}
+
+TEST(Validate, TetrahedralizeAndImprove)
+{
+  TetrahedralizeParams t;
+  t.min_dihedral = 70;
+  expect_refusal(t, "Tetrahedralize: MinDihedralAngle must be in [0, 70), got 70");
+  t = {};
+  t.gradation = 1;
+  expect_refusal(t, "Tetrahedralize: Gradation must be in (1, 10], got 1");
+  t = {};
+  t.electrodes = { { 0, 0, 0, -1, 1 } };
+  expect_refusal(t, "Tetrahedralize: ElectrodeRadius must be > 0, got -1");
+  t = {};
+  t.size_per_material[2] = 0;
+  expect_refusal(t, "Tetrahedralize: MaterialSize must be > 0, got 0");
+  t = {};
+  t.memory_limit = -1024 * 1024;
+  expect_refusal(t, "Tetrahedralize: MemoryLimitMB must be >= 0, got -1");
+  t = {};
+  t.extra_points = { 0, std::nan(""), 0 };
+  expect_refusal(t, "Tetrahedralize: ExtraPoints must be finite, got nan");
+  ImproveParams i;
+  i.crease_angle = 100;
+  expect_refusal(i, "Improve mesh: CreaseAngle must be in [0, 90], got 100");
+  i = {};
+  i.method = static_cast<ImproveMethod>(7);
+  expect_refusal(i, "Improve mesh: Method must be in [0, 4], got 7");
+  i = {};
+  i.surface_envelope = -1;
+  expect_refusal(i, "Improve mesh: SurfaceEnvelope must be >= 0, got -1");
+}
+
+TEST(Validate, HexesAndRefinement)
+{
+  HexFromLabelsParams h;
+  h.resample = 0;
+  expect_refusal(h, "Hex from labels: ResampleFactor must be in [1, 64], got 0");
+  LayerInsertionParams l;
+  l.offset = 0.5;
+  expect_refusal(l, "Hex layer insertion: Offset must be in (0, 0.5), got 0.5");
+  l = {};
+  l.rings = 21;
+  expect_refusal(l, "Hex layer insertion: Rings must be in [0, 20], got 21");
+  l = {};
+  l.intersected = static_cast<HexSide>(0);
+  expect_refusal(l, "Hex layer insertion: IntersectedSide must be in [1, 2], got 0");
+  HexRefineParams hr;
+  hr.levels = 5;
+  expect_refusal(hr, "Refine hex: NumberOfLevels must be in [0, 4], got 5");
+  hr = {};
+  hr.scheme = static_cast<HexRefineScheme>(3);
+  expect_refusal(hr, "Refine hex: Scheme must be in [0, 2], got 3");
+  TetRefineParams tr;
+  tr.levels = 9;
+  expect_refusal(tr, "Refine tet: NumberOfLevels must be in [0, 8], got 9");
+  tr = {};
+  tr.bisections_per_level = 4;
+  expect_refusal(tr, "Refine tet: BisectionsPerLevel must be in [0, 3], got 4");
+}
+
+TEST(Validate, FillHolesPhantomEllipsoid)
+{
+  FillHolesParams f;
+  f.max_hole_edges = 2;
+  expect_refusal(f, "Fill holes: MaximumHoleEdges must be in [3, 100000], got 2");
+  f = {};
+  f.density = 0;
+  expect_refusal(f, "Fill holes: Density must be > 0, got 0");
+  PhantomParams p;
+  p.type = static_cast<PhantomType>(99);
+  expect_refusal(p, "Phantom: PhantomType must be in [0, 8], got 99");
+  p = {};
+  p.spacing = { 1, -1, 1 };
+  expect_refusal(p, "Phantom: Spacing must be > 0, got -1");
+  p = {};
+  p.dims = { 64, 0, 64 };
+  expect_refusal(p, "Phantom: Dimensions must be in [1, 100000], got 0");
+  EllipsoidParams e;
+  e.subdivisions = 9;
+  expect_refusal(e, "Ellipsoid source: Subdivisions must be in [0, 8], got 9");
+  e = {};
+  e.amplitude = 0.9;
+  expect_refusal(e, "Ellipsoid source: BumpAmplitude must be in (-0.9, 0.9), got 0.9");
+  e = {};
+  e.radii = { 1, 0, 1 };
+  expect_refusal(e, "Ellipsoid source: Radii must be > 0, got 0");
+  e = {};
+  e.outside = e.inside;
+  expect_refusal(e, "Ellipsoid source: InsideLabel and OutsideLabel must differ, both are 1");
+}
+
+TEST(Validate, TheRecipeNamesItsPropertiesThenRunsTheStages)
+{
+  TetPipelineParams p;
+  p.decimate_params.min_angle = 75;
+  expect_refusal(p, "Labels to tets: DecimateMinimumAngle must be in [0, 60), got 75");
+  p = {};
+  p.nets_iterations = -1;
+  expect_refusal(p, "Labels to tets: NetsIterations must be in [0, 100000], got -1");
+  p = {};
+  p.interior_edge_factor = -1; // the recipe's choice
+  EXPECT_NO_THROW(p.validate());
+  p.interior_edge_factor = 5000;
+  expect_refusal(p, "Labels to tets: InteriorEdgeFactor must be <= 1000, got 5000");
+  p = {};
+  p.fair = static_cast<Toggle>(2);
+  expect_refusal(p, "Labels to tets: Fair must be in [-1, 1], got 2");
+  p = {};
+  p.envelope = 0.6;
+  expect_refusal(p, "Labels to tets: Envelope must be in [0, 0.5], got 0.6");
+  p = {};
+  p.tet.electrodes = { { 1, 2, 3, 1, -1 } };
+  expect_refusal(p, "Labels to tets: ElectrodeSize must be > 0, got -1");
+  // Stage parameters the recipe does not name: the stage's own validate().
+  p = {};
+  p.decimate_params.max_normal_change = 200;
+  expect_refusal(p, "Decimate: MaximumNormalChange must be in (0, 180], got 200");
+  p = {};
+  p.fair_params.lambda = 0;
+  expect_refusal(p, "Fair: Lambda must be in (0, 1), got 0");
+  p = {};
+  p.tet.interior_edge_factor = -2;
+  expect_refusal(p, "Tetrahedralize: InteriorEdgeFactor must be in [0, 1000], got -2");
+  p = {};
+  p.improve_params.envelope_volume_budget = 2;
+  expect_refusal(p, "Improve mesh: EnvelopeVolumeBudget must be in [0, 1], got 2");
+}
+
+TEST(ParamTables, EveryFilterNamesEachRangeOnce)
+{
+  for (const ParamTable& t : param_tables())
+  {
+    SCOPED_TRACE(t.who);
+    EXPECT_FALSE(t.ranges.empty());
+    for (size_t i = 0; i < t.ranges.size(); ++i)
+    {
+      EXPECT_GT(std::string(t.ranges[i].name).size(), 1u);
+      for (size_t j = 0; j < i; ++j)
+        EXPECT_STRNE(t.ranges[i].name, t.ranges[j].name);
+    }
+  }
+  const ParamRange* a = find_param_range("Decimate", "MinimumAngle");
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->text(), "[0, 60)");
+  // The recipe exposes the stages' ranges under its own names, with the stages' bounds.
+  const ParamRange* b = find_param_range("Labels to tets", "DecimateMinimumAngle");
+  ASSERT_NE(b, nullptr);
+  EXPECT_EQ(b->text(), a->text());
+  ASSERT_NE(find_param_range("Labels to tets", "HistogramBins"), nullptr);
+  ASSERT_NE(find_param_range("Tetrahedralize", "ElectrodeRadius"), nullptr);
+  EXPECT_EQ(find_param_range("Decimate", "NoSuchProperty"), nullptr);
+  EXPECT_EQ(find_param_range("NoSuchFilter", "MinimumAngle"), nullptr);
 }

@@ -575,13 +575,16 @@ TEST(LabelsToTetsFilter, OutOfRangeValuesAreRefusedNotClamped)
     std::function<void(vtkBioMeshLabelsToTets*)> set;
   };
   const Case cases[] = {
-    { "resampling factor", [](vtkBioMeshLabelsToTets* f) { f->SetResampleFactor(0); } },
-    { "radius-edge", [](vtkBioMeshLabelsToTets* f) { f->SetRadiusEdgeRatio(-1); } },
-    { "dihedral", [](vtkBioMeshLabelsToTets* f) { f->SetMinDihedralAngle(80); } },
-    { "decimation reduction", [](vtkBioMeshLabelsToTets* f) { f->SetTargetReduction(1.5); } },
-    { "gradation", [](vtkBioMeshLabelsToTets* f) { f->SetGradation(0.5); } },
-    { "wedge", [](vtkBioMeshLabelsToTets* f) { f->SetMinimumWedgeAngle(-3); } },
-    { "interior size", [](vtkBioMeshLabelsToTets* f) { f->SetInteriorEdgeFactor(5000); } },
+    { "ResampleFactor", [](vtkBioMeshLabelsToTets* f) { f->SetResampleFactor(0); } },
+    { "RadiusEdgeRatio", [](vtkBioMeshLabelsToTets* f) { f->SetRadiusEdgeRatio(-1); } },
+    { "MinDihedralAngle", [](vtkBioMeshLabelsToTets* f) { f->SetMinDihedralAngle(80); } },
+    { "TargetReduction", [](vtkBioMeshLabelsToTets* f) { f->SetTargetReduction(1.5); } },
+    { "Gradation", [](vtkBioMeshLabelsToTets* f) { f->SetGradation(0.5); } },
+    { "MinimumWedgeAngle", [](vtkBioMeshLabelsToTets* f) { f->SetMinimumWedgeAngle(-3); } },
+    { "InteriorEdgeFactor", [](vtkBioMeshLabelsToTets* f) { f->SetInteriorEdgeFactor(5000); } },
+    { "NetsIterations", [](vtkBioMeshLabelsToTets* f) { f->SetNetsIterations(100001); } },
+    { "DecimateMinimumAngle",
+      [](vtkBioMeshLabelsToTets* f) { f->SetDecimateMinimumAngle(std::nan("")); } },
   };
   for (const Case& c : cases)
   {
