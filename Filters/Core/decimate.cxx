@@ -785,6 +785,7 @@ using decimate_detail::Decimator;
 SurfaceMesh decimate(
   const SurfaceMesh& s, const DecimateParams& p, DecimateReport* report, const ProgressFn& progress)
 {
+  p.validate();
   ProgressRange prog(progress);
   if (s.verts_per_face != 3)
     throw InvalidInputError("decimation needs a triangle surface");

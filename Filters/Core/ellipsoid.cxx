@@ -21,6 +21,7 @@ using geom::V3;
 SurfaceMesh bumpy_ellipsoid(const std::array<double, 3>& c, const std::array<double, 3>& r,
   double amplitude, double frequency, int subdivisions, int32_t inside, int32_t outside)
 {
+  EllipsoidParams{ c, r, amplitude, frequency, subdivisions, inside, outside }.validate();
   if (subdivisions < 0 || subdivisions > 9)
     throw InvalidInputError("subdivisions must be between 0 and 9");
   check_memory(

@@ -444,6 +444,7 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
 SurfaceMesh fair(
   const SurfaceMesh& input, const FairParams& p, FairReport* report, const ProgressFn& progress)
 {
+  p.validate();
   ProgressRange prog(progress);
   if (input.verts_per_face != 3)
     throw InvalidInputError("fairing needs a triangle surface");

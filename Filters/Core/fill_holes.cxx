@@ -594,6 +594,7 @@ void split_simple(
 SurfaceMesh fill_holes(const SurfaceMesh& s, const FillHolesParams& p, FillHolesReport* report,
   const ProgressFn& progress)
 {
+  p.validate();
   ProgressRange prog(progress);
   if (s.points.size() % 3 != 0)
     throw InvalidInputError("fill_holes: the point array does not hold x,y,z triples");

@@ -149,6 +149,7 @@ VolumeMesh hexes_on_grid(const LabelVolume& grid, const std::array<double, 3>& l
 VolumeMesh hex_from_labels(const LabelVolume& input, const HexFromLabelsParams& p,
   HexFromLabelsReport* report, const ProgressFn& progress)
 {
+  p.validate();
   ProgressRange prog(progress);
   validate(input);
   if (input.voxel_count() == 0)
@@ -181,6 +182,7 @@ VolumeMesh hex_from_labels(const LabelVolume& input, const HexFromLabelsParams& 
 VolumeMesh regular_hex_grid(
   const std::array<double, 3>& lo, const std::array<double, 3>& hi, double h, int32_t label)
 {
+  check_range("Hex grid", kHexCellSize, h);
   if (!(h > 0) || !std::isfinite(h))
     throw InvalidInputError("the cell size must be positive");
   std::array<int64_t, 3> n{};

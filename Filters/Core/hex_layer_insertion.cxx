@@ -510,6 +510,7 @@ V3 least_covered_point(const VolumeMesh& in, const std::vector<Quad>& quads,
 LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& surface,
   const LayerInsertionParams& P, LayerInsertionReport* reportOut, const ProgressFn& progress)
 {
+  P.validate();
   ProgressRange prog(progress);
   auto clock = std::chrono::steady_clock::now();
   auto lap = [&clock](double& into)

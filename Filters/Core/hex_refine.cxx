@@ -456,6 +456,7 @@ std::vector<uint8_t> grow_hex_marks_convex(const VolumeMesh& mesh, std::vector<u
 HexRefineResult refine_hexes(const VolumeMesh& mesh, const HexRefineParams& p,
   HexRefineReport* report, const ProgressFn& progress)
 {
+  p.validate();
   validate_refine_input(mesh, 8,
     "hex refinement needs hexahedra (use BioMesh Refine Tet for tetrahedra)", p.levels, 4,
     p.marked.size(), p.near);

@@ -61,6 +61,7 @@ void summarize(const VolumeMesh& m, double& mn, double& mean, int64_t& inverted)
 VolumeMesh improve_mesh(
   const VolumeMesh& mesh, const ImproveParams& p, ImproveReport* report, const ProgressFn& progress)
 {
+  p.validate();
   ProgressRange prog(progress);
   if (mesh.verts_per_cell != 4 && mesh.verts_per_cell != 8)
     throw InvalidInputError("mesh improvement needs tetrahedra or hexahedra");

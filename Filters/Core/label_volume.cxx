@@ -142,6 +142,7 @@ template <typename T>
 LabelVolume resample_majority(
   const LabelView<T>& in, const ResampleParams& params, const ProgressFn& progress)
 {
+  params.validate();
   validate_geometry(in.dims, in.spacing, in.origin);
   const int f = params.factor;
   if (f < 1)
@@ -247,6 +248,7 @@ LabelVolume resample_majority(
 LabelVolume resample_majority(
   const LabelVolume& in, const ResampleParams& params, const ProgressFn& progress)
 {
+  params.validate();
   validate(in);
   if (params.factor == 1)
   {

@@ -544,6 +544,7 @@ bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::str
 
 LabelVolume make_phantom(const PhantomParams& p)
 {
+  p.validate();
   LabelVolume v;
   v.dims = p.dims;
   v.spacing = p.spacing;

@@ -278,6 +278,7 @@ std::vector<MetricSummary> summarize_quality(
 
 std::vector<int64_t> histogram(const std::vector<double>& values, int bins, double lo, double hi)
 {
+  check_range("Quality", kHistogramBins, bins);
   if (bins < 1 || !(hi > lo))
   {
     throw InvalidInputError("histogram needs at least one bin and a non-empty range");

@@ -817,6 +817,7 @@ void update_targets(Work& w, const RemeshParams& p, double lo, double hi)
 SurfaceMesh remesh(
   const SurfaceMesh& in, const RemeshParams& p, RemeshReport* report, const ProgressFn& progress)
 {
+  p.validate();
   if (in.verts_per_face != 3)
     throw InvalidInputError("remesh needs a triangle surface");
   if (in.materials.size() != size_t(2 * in.face_count()))

@@ -316,6 +316,7 @@ template <typename T>
 SurfaceMesh stair_step_surface(
   const LabelView<T>& input, const StairStepParams& params, const ProgressFn& progress)
 {
+  params.validate();
   validate_geometry(input.dims, input.spacing, input.origin);
   if (!input.labels)
   {
@@ -353,6 +354,7 @@ SurfaceMesh stair_step_surface(
 SurfaceMesh stair_step_surface(
   const LabelVolume& input, const StairStepParams& params, const ProgressFn& progress)
 {
+  params.validate();
   validate(input);
   return stair_step_surface(view_of(input), params, progress);
 }

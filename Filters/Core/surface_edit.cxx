@@ -222,6 +222,7 @@ SurfaceMesh add_triangles(const SurfaceMesh& s, const std::vector<int64_t>& trip
 SurfaceMesh merge_duplicate_points(
   const SurfaceMesh& s, double tolerance, EditReport* report, std::vector<int64_t>* old_to_new)
 {
+  check_range("Edit surface", kMergeTolerance, tolerance);
   check_memory("editing " + std::to_string(s.face_count()) + " faces",
     200.0 * double(s.face_count()) + 100.0 * double(s.point_count()));
   validate(s, "merge_duplicate_points");

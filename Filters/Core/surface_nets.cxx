@@ -105,6 +105,7 @@ SurfaceMesh triangulate_quads(const SurfaceMesh& q)
 SurfaceMesh surface_nets(const LabelVolume& volume, const SurfaceNetsParams& p,
   SurfaceNetsReport* report, const ProgressFn& progress)
 {
+  p.validate();
   if (p.iterations < 0 || p.iterations > 100000)
     throw InvalidInputError(
       "surface nets: iterations must be in [0, 100000], not " + std::to_string(p.iterations));

@@ -214,6 +214,7 @@ std::string describe_empty_marks(const VolumeMesh& m,
 VolumeMesh refine_tets(const VolumeMesh& mesh, const TetRefineParams& p, TetRefineReport* report,
   const ProgressFn& progress, std::vector<int64_t>* parent)
 {
+  p.validate();
   validate_refine_input(mesh, 4,
     "tet refinement needs tetrahedra (use BioMesh Refine Hex for hexahedra)", p.levels, 8,
     p.marked.size(), p.near);

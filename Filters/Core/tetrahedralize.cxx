@@ -845,6 +845,7 @@ std::string tetgen_switches(const TetrahedralizeParams& p)
 VolumeMesh tetrahedralize(const SurfaceMesh& input, const TetrahedralizeParams& params,
   TetrahedralizeReport* report, const ProgressFn& progress)
 {
+  params.validate();
   TetrahedralizeParams p = params; // the interior size below may set max_volume
   ProgressRange prog(progress);
   if (input.verts_per_face != 3 && input.verts_per_face != 4)

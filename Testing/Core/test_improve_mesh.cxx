@@ -725,5 +725,5 @@ TEST(MeshImprovement, EnvelopeMovesSurfaceNodesOffTheSurfaceWithinItOnly)
   // Refused: a negative or non-finite envelope.
   ImproveParams bad;
   bad.surface_envelope = -1;
-  expect_invalid_input([&] { improve_mesh(m, bad); }, "envelope", "a negative envelope");
+  expect_invalid_input([&] { improve_mesh(m, bad); }, "SurfaceEnvelope", "a negative envelope");
 }

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <string>
 
@@ -19,8 +20,10 @@
 #include "improve_mesh.h"
 #include "param_ranges.h"
 #include "phantom.h"
+#include "quality.h"
 #include "remesh.h"
 #include "stair_step_surface.h"
+#include "surface_edit.h"
 #include "surface_nets.h"
 #include "tet_pipeline.h"
 #include "tet_refine.h"
@@ -414,4 +417,113 @@ TEST(ParamTables, EveryFilterNamesEachRangeOnce)
   ASSERT_NE(find_param_range("Tetrahedralize", "ElectrodeRadius"), nullptr);
   EXPECT_EQ(find_param_range("Decimate", "NoSuchProperty"), nullptr);
   EXPECT_EQ(find_param_range("NoSuchFilter", "MinimumAngle"), nullptr);
+}
+
+// The Core entry points run validate() first: plain C++ callers get the same refusal as the
+// filters and the command line, before the input is looked at (the inputs here are empty).
+TEST(Validate, EntryPointsRefuseBeforeReadingTheirInput)
+{
+  auto refused = [](const char* what, const std::function<void()>& f, const std::string& message)
+  {
+    SCOPED_TRACE(what);
+    try
+    {
+      f();
+      ADD_FAILURE() << "accepted";
+    }
+    catch (const InvalidInputError& e)
+    {
+      EXPECT_EQ(std::string(e.what()), message);
+    }
+  };
+  const SurfaceMesh none;
+  const VolumeMesh noCells;
+  const LabelVolume noLabels;
+  FairParams f;
+  f.lambda = 1;
+  refused(
+    "fair", [&] { fair(none, f); }, "Fair: Lambda must be in (0, 1), got 1");
+  DecimateParams d;
+  d.finish_angle = 60;
+  refused(
+    "decimate", [&] { decimate(none, d); }, "Decimate: FinishAngle must be in [0, 60), got 60");
+  RemeshParams r;
+  refused(
+    "remesh", [&] { remesh(none, r); }, "Remesh: TargetEdgeLength must be > 0, got 0");
+  SurfaceNetsParams n;
+  n.constraint = 0.6;
+  refused(
+    "surface nets", [&] { surface_nets(noLabels, n); },
+    "Surface nets: Constraint must be in [0, 0.5], got 0.6");
+  StairStepParams ss;
+  ss.resample = 65;
+  refused(
+    "stair-step", [&] { stair_step_surface(noLabels, ss); },
+    "Stair-step surface: ResampleFactor must be in [1, 64], got 65");
+  ResampleParams rs;
+  rs.factor = 0;
+  refused(
+    "resample", [&] { resample_majority(noLabels, rs); },
+    "Resample: ResampleFactor must be in [1, 64], got 0");
+  TetrahedralizeParams t;
+  t.radius_edge_ratio = -1;
+  refused(
+    "tetrahedralize", [&] { tetrahedralize(none, t); },
+    "Tetrahedralize: RadiusEdgeRatio must be in [0, 100], got -1");
+  ImproveParams i;
+  i.iterations = -1;
+  refused(
+    "improve", [&] { improve_mesh(noCells, i); },
+    "Improve mesh: NumberOfIterations must be >= 0, got -1");
+  HexFromLabelsParams h;
+  h.resample = 0;
+  refused(
+    "hex from labels", [&] { hex_from_labels(noLabels, h); },
+    "Hex from labels: ResampleFactor must be in [1, 64], got 0");
+  refused(
+    "hex grid",
+    [&] {
+      regular_hex_grid({ 0, 0, 0 }, { 1, 1, 1 }, -1);
+    },
+    "Hex grid: CellSize must be > 0, got -1");
+  LayerInsertionParams l;
+  l.keep = static_cast<KeepSides>(3);
+  refused(
+    "layers", [&] { insert_hex_layers(noCells, none, l); },
+    "Hex layer insertion: Keep must be in [0, 2], got 3");
+  HexRefineParams hr;
+  hr.levels = -1;
+  refused(
+    "refine hexes", [&] { refine_hexes(noCells, hr); },
+    "Refine hex: NumberOfLevels must be in [0, 4], got -1");
+  TetRefineParams tr;
+  tr.levels = 9;
+  refused(
+    "refine tets", [&] { refine_tets(noCells, tr); },
+    "Refine tet: NumberOfLevels must be in [0, 8], got 9");
+  FillHolesParams fh;
+  fh.fair_iterations = -1;
+  refused(
+    "fill holes", [&] { fill_holes(none, fh); }, "Fill holes: FairIterations must be >= 0, got -1");
+  refused(
+    "merge", [&] { merge_duplicate_points(none, -1); },
+    "Edit surface: MergeTolerance must be >= 0, got -1");
+  PhantomParams ph;
+  ph.origin = { 0, std::nan(""), 0 };
+  refused(
+    "phantom", [&] { make_phantom(ph); }, "Phantom: Origin must be finite, got nan");
+  refused(
+    "ellipsoid",
+    [&] {
+      bumpy_ellipsoid({ 0, 0, 0 }, { 1, 1, 1 }, 0, 3, 4, 2, 2);
+    },
+    "Ellipsoid source: InsideLabel and OutsideLabel must differ, both are 2");
+  refused(
+    "histogram", [&] { histogram({ 0.5 }, 0, 0, 1); },
+    "Quality: HistogramBins must be in [1, 10000], got 0");
+  TetPipelineParams p;
+  p.envelope = -0.1;
+  refused(
+    "surface from labels", [&] { surface_from_labels(view_of(noLabels), p); },
+    "Labels to tets: Envelope must be in [0, 0.5], got -0.1");
 }

@@ -428,8 +428,9 @@ TEST(Tetrahedralize, InteriorLatticeSeedsTheInside)
   EXPECT_EQ(rp.lattice_points, 0);
   TetrahedralizeParams bad = p;
   bad.lattice_spacing = 0;
-  expect_invalid_input([&] { tetrahedralize(s, bad); }, "lattice spacing", "zero lattice spacing");
+  expect_invalid_input([&] { tetrahedralize(s, bad); }, "LatticeSpacing", "zero lattice spacing");
   bad = p;
   bad.lattice_clearance = 0.1;
-  expect_invalid_input([&] { tetrahedralize(s, bad); }, "clearance", "tiny lattice clearance");
+  expect_invalid_input(
+    [&] { tetrahedralize(s, bad); }, "LatticeClearance", "tiny lattice clearance");
 }
