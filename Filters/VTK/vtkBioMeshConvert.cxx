@@ -557,22 +557,18 @@ bool cell_marks(
   return true;
 }
 
-bool check_ranges(vtkAlgorithm* algo, const char* who, std::initializer_list<PropertyRange> ranges)
+bool refuse_invalid(vtkAlgorithm* algo, const std::function<void()>& check)
 {
-  for (const PropertyRange& r : ranges)
+  try
   {
-    if (r.value >= r.lo && r.value <= r.hi)
-      continue;
-    std::ostringstream range;
-    if (r.hi == VTK_DOUBLE_MAX)
-      range << "at least " << r.lo;
-    else
-      range << "in [" << r.lo << ", " << r.hi << "]";
-    vtkErrorWithObjectMacro(
-      algo, << who << ": " << r.name << " must be " << range.str() << ", not " << r.value);
+    check();
+    return true;
+  }
+  catch (const InvalidInputError& e)
+  {
+    vtkErrorWithObjectMacro(algo, << e.what());
     return false;
   }
-  return true;
 }
 
 ProgressFn progress_of(vtkAlgorithm* algo, double lo, double hi)

@@ -3,6 +3,7 @@
 // once at the wrapper boundary. Private to the filter library (not wrapped).
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <string>
 #include <type_traits>
@@ -12,6 +13,7 @@
 #include <vtkType.h>
 
 #include "label_volume.h"
+#include "param_ranges.h"
 #include "progress.h"
 #include "quality.h"
 #include "surface_mesh.h"
@@ -147,20 +149,25 @@ void copy_cell_data_from_parents(vtkDataSet* in, const std::vector<int64_t>& par
 bool cell_marks(
   vtkDataSet* ds, const std::string& name, std::vector<uint8_t>& marks, std::string& error);
 
-/// A property's value and the closed range it must lie in (hi = VTK_DOUBLE_MAX: no upper bound).
-struct PropertyRange
-{
-  const char* name;
-  double value;
-  double lo;
-  double hi;
-};
+/// The wrappers' setters store any value (vtkSetMacro, not a setter that clamps silently) and
+/// RequestData refuses one out of range through Core's ranges (param_ranges.h): runs `check` (a
+/// parameter struct's validate(), or check_range()), reports the InvalidInputError it throws on
+/// `algo` with vtkErrorMacro ("Decimate: MinimumAngle must be in [0, 60), got 75") and returns
+/// false; true when nothing was refused. RequestData then returns 0, with no output.
+bool refuse_invalid(vtkAlgorithm* algo, const std::function<void()>& check);
 
-/// The wrappers' setters store any value (vtkSetMacro, not a setter that clamps silently)
-/// and RequestData refuses one out of range here: reports the first property outside its range
-/// on `algo` ("<who>: <name> must be in [lo, hi], not <value>") and returns false; true when
-/// every value lies in its range. NaN lies in no range.
-bool check_ranges(vtkAlgorithm* algo, const char* who, std::initializer_list<PropertyRange> ranges);
+/// refuse_invalid() of the Core parameters the filter filled from its properties.
+template <class Params>
+bool params_valid(vtkAlgorithm* algo, const Params& params)
+{
+  return refuse_invalid(algo, [&params] { params.validate(); });
+}
+
+/// refuse_invalid() of one property that is an argument rather than a struct field.
+inline bool value_valid(vtkAlgorithm* algo, const char* who, const ParamRange& range, double value)
+{
+  return refuse_invalid(algo, [&] { check_range(who, range, value); });
+}
 
 /// A ProgressFn that forwards to algo->UpdateProgress(lo + (hi-lo) f) and stops when the
 /// algorithm's AbortExecute flag is set. Only call it from the thread running RequestData.

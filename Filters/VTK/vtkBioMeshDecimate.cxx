@@ -29,23 +29,6 @@ void vtkBioMeshDecimate::RemoveAllPinnedPoints()
 int vtkBioMeshDecimate::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(this, "Decimate",
-        { { "TargetReduction", this->TargetReduction, 0.0, 0.999 },
-          { "MinimumAngle", this->MinimumAngle, 0.0, 59.0 },
-          { "FinishAngle", this->FinishAngle, 0.0, 59.0 },
-          { "MaximumEdge", this->MaximumEdge, 0.0, 1e9 },
-          { "ThicknessFactor", this->ThicknessFactor, 0.0, 1e9 },
-          { "MaximumNormalChange", this->MaximumNormalChange, 1.0, 180.0 } }))
-    return 0;
-  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
-  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  biomesh::SurfaceMesh s;
-  std::string error;
-  if (!biomesh::vtkconv::polydata_to_surface(input, s, error))
-  {
-    vtkErrorMacro("Decimate: " << error);
-    return 0;
-  }
   biomesh::DecimateParams p;
   p.target_reduction = this->TargetReduction;
   p.max_error = this->MaximumError;
@@ -58,6 +41,17 @@ int vtkBioMeshDecimate::RequestData(
   p.preserve_boundary = this->PreserveBoundary;
   p.prevent_intersections = this->PreventIntersections;
   p.flip_edges = this->FlipEdges;
+  if (!biomesh::vtkconv::params_valid(this, p))
+    return 0;
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  biomesh::SurfaceMesh s;
+  std::string error;
+  if (!biomesh::vtkconv::polydata_to_surface(input, s, error))
+  {
+    vtkErrorMacro("Decimate: " << error);
+    return 0;
+  }
   if (!biomesh::vtkconv::pinned_points(
         input, this->PinnedPoints, this->PinnedArrayName, p.pinned, error))
   {

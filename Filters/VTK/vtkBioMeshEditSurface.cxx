@@ -46,8 +46,8 @@ void vtkBioMeshEditSurface::RemoveAllTriangles()
 int vtkBioMeshEditSurface::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(
-        this, "Edit surface", { { "MergeTolerance", this->MergeTolerance, 0.0, VTK_DOUBLE_MAX } }))
+  if (!biomesh::vtkconv::value_valid(
+        this, "Edit surface", biomesh::kMergeTolerance, this->MergeTolerance))
     return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);

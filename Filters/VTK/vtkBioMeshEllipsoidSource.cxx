@@ -18,22 +18,20 @@ vtkBioMeshEllipsoidSource::vtkBioMeshEllipsoidSource()
 int vtkBioMeshEllipsoidSource::RequestData(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(this, "Ellipsoid source",
-        { { "BumpAmplitude", this->BumpAmplitude, -0.89, 0.89 },
-          { "Subdivisions", double(this->Subdivisions), 0, 8 } }))
+  biomesh::EllipsoidParams p;
+  p.centre = { this->Center[0], this->Center[1], this->Center[2] };
+  p.radii = { this->Radii[0], this->Radii[1], this->Radii[2] };
+  p.amplitude = this->BumpAmplitude;
+  p.frequency = this->BumpFrequency;
+  p.subdivisions = this->Subdivisions;
+  p.inside = this->InsideLabel;
+  p.outside = this->OutsideLabel;
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  if (this->InsideLabel == this->OutsideLabel)
-  {
-    vtkErrorMacro("Ellipsoid source: the inside and outside labels must differ");
-    return 0;
-  }
   try
   {
-    const biomesh::SurfaceMesh s =
-      biomesh::bumpy_ellipsoid({ this->Center[0], this->Center[1], this->Center[2] },
-        { this->Radii[0], this->Radii[1], this->Radii[2] }, this->BumpAmplitude,
-        this->BumpFrequency, this->Subdivisions, this->InsideLabel, this->OutsideLabel);
+    const biomesh::SurfaceMesh s = biomesh::bumpy_ellipsoid(p);
     biomesh::vtkconv::surface_to_polydata(s, output);
   }
   catch (const std::exception& e)

@@ -29,10 +29,15 @@ void vtkBioMeshFair::RemoveAllPinnedPoints()
 int vtkBioMeshFair::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(this, "Fair",
-        { { "NumberOfIterations", double(this->NumberOfIterations), 0, 100000 },
-          { "Lambda", this->Lambda, 0.01, 0.99 }, { "PassBand", this->PassBand, 0.001, 1.0 },
-          { "Weighting", double(this->Weighting), UNIFORM, COTANGENT } }))
+  biomesh::FairParams p;
+  p.iterations = this->NumberOfIterations;
+  p.lambda = this->Lambda;
+  p.pass_band = this->PassBand;
+  p.mu = this->Mu;
+  p.weighting = static_cast<biomesh::FairWeighting>(this->Weighting);
+  p.smooth_curves = this->SmoothCurves;
+  p.prevent_intersections = this->PreventIntersections;
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
@@ -43,15 +48,6 @@ int vtkBioMeshFair::RequestData(
     vtkErrorMacro("Fair: " << error);
     return 0;
   }
-  biomesh::FairParams p;
-  p.iterations = this->NumberOfIterations;
-  p.lambda = this->Lambda;
-  p.pass_band = this->PassBand;
-  p.mu = this->Mu;
-  p.weighting = this->Weighting == COTANGENT ? biomesh::FairWeighting::Cotangent
-                                             : biomesh::FairWeighting::Uniform;
-  p.smooth_curves = this->SmoothCurves;
-  p.prevent_intersections = this->PreventIntersections;
   if (!biomesh::vtkconv::pinned_points(
         input, this->PinnedPoints, this->PinnedArrayName, p.pinned, error))
   {

@@ -17,8 +17,11 @@ vtkStandardNewMacro(vtkBioMeshFillHoles);
 int vtkBioMeshFillHoles::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(
-        this, "Fill holes", { { "MaximumHoleEdges", double(this->MaximumHoleEdges), 3, 100000 } }))
+  biomesh::FillHolesParams p;
+  p.max_hole_edges = this->MaximumHoleEdges;
+  p.refine = this->Refine;
+  p.fair_patch = this->FairPatch;
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
@@ -30,10 +33,6 @@ int vtkBioMeshFillHoles::RequestData(
     vtkErrorMacro("Fill holes: " << error);
     return 0;
   }
-  biomesh::FillHolesParams p;
-  p.max_hole_edges = this->MaximumHoleEdges;
-  p.refine = this->Refine;
-  p.fair_patch = this->FairPatch;
   biomesh::FillHolesReport r;
   biomesh::SurfaceMesh out;
   try

@@ -50,8 +50,12 @@ int vtkBioMeshHexFromLabels::FillInputPortInformation(int, vtkInformation* info)
 int vtkBioMeshHexFromLabels::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(
-        this, "Hex from labels", { { "ResampleFactor", double(this->ResampleFactor), 1, 64 } }))
+  biomesh::HexFromLabelsParams p;
+  p.resample = this->ResampleFactor;
+  p.background = this->BackgroundLabel;
+  p.include_background = this->IncludeBackground;
+  p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
@@ -78,11 +82,6 @@ int vtkBioMeshHexFromLabels::RequestData(
     return 0;
   }
   this->UpdateProgress(0.1);
-  biomesh::HexFromLabelsParams p;
-  p.resample = this->ResampleFactor;
-  p.background = this->BackgroundLabel;
-  p.include_background = this->IncludeBackground;
-  p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
   biomesh::HexFromLabelsReport rep;
   try
   {

@@ -41,12 +41,17 @@ int vtkBioMeshHexLayerInsertion::FillInputPortInformation(int port, vtkInformati
 int vtkBioMeshHexLayerInsertion::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(this, "Hex layer insertion",
-        { { "IntersectedSide", double(this->IntersectedSide), 1, 2 },
-          { "Keep", double(this->Keep), KEEP_BOTH, KEEP_SIDE2 },
-          { "Offset", this->Offset, 0.01, 0.49 },
-          { "NumberOfIterations", double(this->NumberOfIterations), 0, 1000 },
-          { "Rings", double(this->Rings), 0, 20 } }))
+  biomesh::LayerInsertionParams p;
+  p.intersected = static_cast<biomesh::HexSide>(this->IntersectedSide);
+  p.side1_label = this->Side1Label;
+  p.side2_label = this->Side2Label;
+  p.keep = static_cast<biomesh::KeepSides>(this->Keep);
+  p.offset = this->Offset;
+  p.improve = this->Improve;
+  p.iterations = this->NumberOfIterations;
+  p.rings = this->Rings;
+  p.check_intersections = this->CheckIntersections;
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
   vtkPolyData* surface = vtkPolyData::GetData(inputVector[1], 0);
@@ -74,16 +79,6 @@ int vtkBioMeshHexLayerInsertion::RequestData(
     vtkErrorMacro("Hex layer insertion: " << error);
     return 0;
   }
-  biomesh::LayerInsertionParams p;
-  p.intersected = this->IntersectedSide == 1 ? biomesh::HexSide::Side1 : biomesh::HexSide::Side2;
-  p.side1_label = this->Side1Label;
-  p.side2_label = this->Side2Label;
-  p.keep = static_cast<biomesh::KeepSides>(this->Keep);
-  p.offset = this->Offset;
-  p.improve = this->Improve;
-  p.iterations = this->NumberOfIterations;
-  p.rings = this->Rings;
-  p.check_intersections = this->CheckIntersections;
   biomesh::LayerInsertionReport rep;
   biomesh::LayerInsertionResult r;
   try

@@ -49,11 +49,14 @@ void vtkBioMeshImproveMesh::RemoveAllMaterials()
 int vtkBioMeshImproveMesh::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(this, "Improve mesh",
-        { { "Method", double(this->Method), LAPLACIAN, FULL },
-          { "NumberOfIterations", double(this->NumberOfIterations), 0, 10000 },
-          { "SurfaceNodes", double(this->SurfaceNodes), 0, 1 },
-          { "CreaseAngle", this->CreaseAngle, 0.0, 90.0 } }))
+  biomesh::ImproveParams p;
+  p.method = static_cast<biomesh::ImproveMethod>(this->Method);
+  p.iterations = this->NumberOfIterations;
+  p.topological = this->Topological;
+  p.surface_nodes = static_cast<biomesh::SurfaceNodes>(this->SurfaceNodes);
+  p.crease_angle = this->CreaseAngle;
+  p.materials.assign(this->Materials.begin(), this->Materials.end());
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
@@ -64,14 +67,6 @@ int vtkBioMeshImproveMesh::RequestData(
     vtkErrorMacro("Improve mesh: " << error);
     return 0;
   }
-  biomesh::ImproveParams p;
-  p.method = static_cast<biomesh::ImproveMethod>(this->Method);
-  p.iterations = this->NumberOfIterations;
-  p.topological = this->Topological;
-  p.surface_nodes =
-    this->SurfaceNodes ? biomesh::SurfaceNodes::Slide : biomesh::SurfaceNodes::Fixed;
-  p.crease_angle = this->CreaseAngle;
-  p.materials.assign(this->Materials.begin(), this->Materials.end());
   for (vtkIdType id : this->PinnedPoints)
   {
     if (id < 0 || id >= input->GetNumberOfPoints())

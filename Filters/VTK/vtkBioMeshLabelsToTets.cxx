@@ -205,8 +205,10 @@ int vtkBioMeshLabelsToTets::FillOutputPortInformation(int port, vtkInformation* 
 int vtkBioMeshLabelsToTets::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(
-        this, "Labels to tets", { { "HistogramBins", double(this->HistogramBins), 1, 10000 } }))
+  biomesh::TetPipelineParams p = this->MakeParams();
+  if (!biomesh::vtkconv::params_valid(this, p) ||
+      !biomesh::vtkconv::value_valid(
+        this, "Labels to tets", biomesh::kHistogramBins, this->HistogramBins))
     return 0;
   vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
@@ -224,7 +226,6 @@ int vtkBioMeshLabelsToTets::RequestData(
   vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
   array = biomesh::vtkconv::label_array(image, array, association);
   const bool cellData = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
-  biomesh::TetPipelineParams p = this->MakeParams();
   biomesh::vtkconv::image_direction(image, p.direction);
   const biomesh::StageFn onStage = [this](const biomesh::PipelineStage& s)
   {

@@ -83,8 +83,9 @@ int vtkBioMeshMeshWriter::FillInputPortInformation(int, vtkInformation* info)
 
 void vtkBioMeshMeshWriter::WriteData()
 {
-  if (!biomesh::vtkconv::check_ranges(
-        this, "Mesh writer", { { "Format", double(this->Format), AUTO, EXODUS } }))
+  // The formats are the writer's own (Core has one function per format).
+  constexpr biomesh::ParamRange formats = biomesh::ranges::closed("Format", AUTO, EXODUS);
+  if (!biomesh::vtkconv::value_valid(this, "Mesh writer", formats, this->Format))
   {
     this->SetErrorCode(1);
     return;

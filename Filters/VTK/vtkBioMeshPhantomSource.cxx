@@ -44,10 +44,6 @@ int vtkBioMeshPhantomSource::RequestInformation(
 int vtkBioMeshPhantomSource::RequestData(
   vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(this, "Phantom",
-        { { "PhantomType", double(this->PhantomType), NESTED_SPHERES, RANDOM_FINE } }))
-    return 0;
-  vtkImageData* image = vtkImageData::GetData(outputVector, 0);
   biomesh::PhantomParams p;
   p.type = static_cast<biomesh::PhantomType>(this->PhantomType);
   for (int a = 0; a < 3; ++a)
@@ -57,6 +53,9 @@ int vtkBioMeshPhantomSource::RequestData(
     p.origin[size_t(a)] = this->Origin[a];
   }
   p.seed = uint32_t(this->Seed);
+  if (!biomesh::vtkconv::params_valid(this, p))
+    return 0;
+  vtkImageData* image = vtkImageData::GetData(outputVector, 0);
   biomesh::LabelVolume v;
   try
   {

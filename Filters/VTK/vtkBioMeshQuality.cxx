@@ -44,8 +44,7 @@ int vtkBioMeshQuality::FillOutputPortInformation(int port, vtkInformation* info)
 int vtkBioMeshQuality::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(
-        this, "Quality", { { "HistogramBins", double(this->HistogramBins), 1, 10000 } }))
+  if (!biomesh::vtkconv::value_valid(this, "Quality", biomesh::kHistogramBins, this->HistogramBins))
     return 0;
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);

@@ -39,9 +39,6 @@ void vtkBioMeshRefineBase::RemoveAllSpheres()
 bool vtkBioMeshRefineBase::ReadInput(vtkInformationVector** inputVector, biomesh::VolumeMesh& mesh,
   std::vector<uint8_t>& marks, std::vector<int32_t>& materials, const char* who)
 {
-  if (!biomesh::vtkconv::check_ranges(
-        this, who, { { "NumberOfLevels", double(this->NumberOfLevels), 0, 8 } }))
-    return false;
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   std::string error;
   if (!biomesh::vtkconv::dataset_to_volume(input, mesh, false, error))

@@ -15,18 +15,17 @@ vtkStandardNewMacro(vtkBioMeshRefineHex);
 int vtkBioMeshRefineHex::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(
-        this, "Refine hex", { { "Scheme", double(this->Scheme), AUTOMATIC, NODE } }))
+  biomesh::HexRefineParams p;
+  p.near = this->Spheres;
+  p.levels = this->NumberOfLevels;
+  p.scheme = static_cast<biomesh::HexRefineScheme>(this->Scheme);
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   biomesh::VolumeMesh mesh;
-  biomesh::HexRefineParams p;
   if (!this->ReadInput(inputVector, mesh, p.marked, p.materials, "Refine hex"))
     return 0;
-  p.near = this->Spheres;
-  p.levels = this->NumberOfLevels;
-  p.scheme = static_cast<biomesh::HexRefineScheme>(this->Scheme);
   biomesh::HexRefineReport rep;
   biomesh::HexRefineResult res;
   try

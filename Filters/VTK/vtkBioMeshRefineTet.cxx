@@ -14,14 +14,16 @@ vtkStandardNewMacro(vtkBioMeshRefineTet);
 int vtkBioMeshRefineTet::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  biomesh::TetRefineParams p;
+  p.near = this->Spheres;
+  p.levels = this->NumberOfLevels;
+  if (!biomesh::vtkconv::params_valid(this, p))
+    return 0;
   vtkUnstructuredGrid* input = vtkUnstructuredGrid::GetData(inputVector[0], 0);
   vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
   biomesh::VolumeMesh mesh;
-  biomesh::TetRefineParams p;
   if (!this->ReadInput(inputVector, mesh, p.marked, p.materials, "Refine tet"))
     return 0;
-  p.near = this->Spheres;
-  p.levels = this->NumberOfLevels;
   biomesh::TetRefineReport rep;
   biomesh::VolumeMesh out;
   std::vector<int64_t> parent;

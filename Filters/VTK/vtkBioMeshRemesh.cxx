@@ -29,12 +29,13 @@ void vtkBioMeshRemesh::RemoveAllPinnedPoints()
 int vtkBioMeshRemesh::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(this, "Remesh",
-        { { "TargetEdgeLength", this->TargetEdgeLength, 1e-12, 1e12 },
-          { "Adaptivity", this->Adaptivity, 0.0, 10.0 },
-          { "MinimumEdgeLength", this->MinimumEdgeLength, 0.0, 1e12 },
-          { "MaximumEdgeLength", this->MaximumEdgeLength, 0.0, 1e12 },
-          { "NumberOfIterations", double(this->NumberOfIterations), 0, 1000 } }))
+  biomesh::RemeshParams p;
+  p.target_edge = this->TargetEdgeLength;
+  p.adaptivity = this->Adaptivity;
+  p.min_edge = this->MinimumEdgeLength;
+  p.max_edge = this->MaximumEdgeLength;
+  p.iterations = this->NumberOfIterations;
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
@@ -45,12 +46,6 @@ int vtkBioMeshRemesh::RequestData(
     vtkErrorMacro("Remesh: " << error);
     return 0;
   }
-  biomesh::RemeshParams p;
-  p.target_edge = this->TargetEdgeLength;
-  p.adaptivity = this->Adaptivity;
-  p.min_edge = this->MinimumEdgeLength;
-  p.max_edge = this->MaximumEdgeLength;
-  p.iterations = this->NumberOfIterations;
   if (!biomesh::vtkconv::pinned_points(
         input, this->PinnedPoints, this->PinnedArrayName, p.pinned, error))
   {

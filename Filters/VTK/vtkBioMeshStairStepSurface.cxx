@@ -58,8 +58,12 @@ int vtkBioMeshStairStepSurface::FillInputPortInformation(int, vtkInformation* in
 int vtkBioMeshStairStepSurface::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(
-        this, "Stair-step surface", { { "ResampleFactor", double(this->ResampleFactor), 1, 64 } }))
+  biomesh::StairStepParams p;
+  p.background = this->BackgroundLabel;
+  p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
+  p.resample = this->ResampleFactor;
+  p.triangles = this->OutputTriangles;
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
@@ -73,11 +77,6 @@ int vtkBioMeshStairStepSurface::RequestData(
   array = biomesh::vtkconv::label_array(image, array, association);
   std::string error;
   const bool cellData = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
-  biomesh::StairStepParams p;
-  p.background = this->BackgroundLabel;
-  p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
-  p.resample = this->ResampleFactor;
-  p.triangles = this->OutputTriangles;
   biomesh::SurfaceMesh surface;
   const biomesh::ProgressFn progress = biomesh::vtkconv::progress_of(this, 0, 0.9);
   try

@@ -52,11 +52,17 @@ int vtkBioMeshSurfaceNets::FillInputPortInformation(int, vtkInformation* info)
 int vtkBioMeshSurfaceNets::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(this, "Surface nets",
-        { { "ResampleFactor", double(this->ResampleFactor), 1, 64 },
-          { "NumberOfIterations", double(this->NumberOfIterations), 0, 100000 },
-          { "RelaxationFactor", this->RelaxationFactor, 1e-6, 1.0 },
-          { "Constraint", this->Constraint, 0.0, 0.5 } }))
+  biomesh::SurfaceNetsParams p;
+  p.background = this->BackgroundLabel;
+  p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
+  p.resample = this->ResampleFactor;
+  p.iterations = this->NumberOfIterations;
+  p.relaxation = this->RelaxationFactor;
+  p.taubin = this->Taubin;
+  p.constraint = this->Constraint;
+  p.smooth_curves = this->SmoothCurves;
+  p.triangles = this->OutputTriangles;
+  if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
@@ -76,16 +82,6 @@ int vtkBioMeshSurfaceNets::RequestData(
     vtkErrorMacro("Surface nets: " << error);
     return 0;
   }
-  biomesh::SurfaceNetsParams p;
-  p.background = this->BackgroundLabel;
-  p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
-  p.resample = this->ResampleFactor;
-  p.iterations = this->NumberOfIterations;
-  p.relaxation = this->RelaxationFactor;
-  p.taubin = this->Taubin;
-  p.constraint = this->Constraint;
-  p.smooth_curves = this->SmoothCurves;
-  p.triangles = this->OutputTriangles;
   biomesh::SurfaceMesh surface;
   biomesh::SurfaceNetsReport rep;
   try

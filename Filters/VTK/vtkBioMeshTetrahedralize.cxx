@@ -107,26 +107,10 @@ int vtkBioMeshTetrahedralize::FillInputPortInformation(int port, vtkInformation*
 int vtkBioMeshTetrahedralize::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::check_ranges(this, "Tetrahedralize",
-        { { "RadiusEdgeRatio", this->RadiusEdgeRatio, 0.0, 100.0 },
-          { "MinDihedralAngle", this->MinDihedralAngle, 0.0, 60.0 },
-          { "MaxVolume", this->MaxVolume, 0.0, VTK_DOUBLE_MAX },
-          { "InteriorEdgeFactor", this->InteriorEdgeFactor, 0.0, 1000.0 },
-          { "LatticeSpacing", this->LatticeSpacing, 0.05, 10.0 },
-          { "LatticeClearance", this->LatticeClearance, 0.25, 10.0 },
-          { "Gradation", this->Gradation, 1.01, 10.0 },
-          { "TimeLimit", this->TimeLimit, 0.0, VTK_DOUBLE_MAX },
-          { "MemoryLimitMB", this->MemoryLimitMB, 0.0, VTK_DOUBLE_MAX } }))
+  // MemoryLimitMB is converted to bytes below: checked first, in the unit the user gave.
+  if (!biomesh::vtkconv::value_valid(
+        this, "Tetrahedralize", biomesh::TetrahedralizeParams::MemoryLimitMB, this->MemoryLimitMB))
     return 0;
-  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
-  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
-  biomesh::SurfaceMesh surface;
-  std::string error;
-  if (!biomesh::vtkconv::polydata_to_surface(input, surface, error))
-  {
-    vtkErrorMacro("Tetrahedralize: " << error);
-    return 0;
-  }
   biomesh::TetrahedralizeParams p;
   p.radius_edge_ratio = this->RadiusEdgeRatio;
   p.min_dihedral = this->MinDihedralAngle;
@@ -161,6 +145,17 @@ int vtkBioMeshTetrahedralize::RequestData(
   p.isolate = this->RunInChildProcess;
   p.time_limit = this->TimeLimit;
   p.memory_limit = int64_t(this->MemoryLimitMB * 1024.0 * 1024.0);
+  if (!biomesh::vtkconv::params_valid(this, p))
+    return 0;
+  vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
+  vtkUnstructuredGrid* output = vtkUnstructuredGrid::GetData(outputVector, 0);
+  biomesh::SurfaceMesh surface;
+  std::string error;
+  if (!biomesh::vtkconv::polydata_to_surface(input, surface, error))
+  {
+    vtkErrorMacro("Tetrahedralize: " << error);
+    return 0;
+  }
 
   biomesh::VolumeMesh mesh;
   biomesh::TetrahedralizeReport report;

@@ -1037,10 +1037,11 @@ TEST(RefineFilters, CellDataCarriedAndBadInput)
 namespace
 {
 // Ranges: one property per wrapper. A value outside its range makes RequestData fail with a
-// message naming the property and its range, with no output (the setters do not clamp); a
-// value inside it still gives an output.
+// message naming the filter, the property and its range (Core's, param_ranges.h), with no
+// output (the setters do not clamp); a value inside it still gives an output.
 struct RangeCase
 {
+  const char* who; ///< the filter, as its messages and Core's range tables name it
   const char* property;
   std::function<vtkIdType(bool inRange, std::string& errors)> run;
 };
@@ -1053,11 +1054,12 @@ struct NotDeduced
 
 // T: the filter; B: the class declaring the setter (T or a base).
 template <class B, class V, class T = B>
-RangeCase range_case(const char* property, void (B::*set)(V), V bad, V good,
+RangeCase range_case(const char* who, const char* property, void (B::*set)(V), V bad, V good,
   std::vector<vtkSmartPointer<vtkDataObject>> inputs = {},
   typename NotDeduced<std::function<void(T*)>>::type prepare = {})
 {
-  return { property, [=](bool inRange, std::string& errors)
+  return { who, property,
+    [=](bool inRange, std::string& errors)
     {
       vtkNew<T> f;
       Errors e(f);
@@ -1101,38 +1103,62 @@ TEST(RangeChecks, OutOfRangeRefusedInRangeKept)
   using Hli = vtkBioMeshHexLayerInsertion;
   using Rh = vtkBioMeshRefineHex;
   const RangeCase cases[] = {
-    range_case("TargetReduction", &vtkBioMeshDecimate::SetTargetReduction, 1.5, 0.5, { surface }),
+    range_case("Decimate", "TargetReduction", &vtkBioMeshDecimate::SetTargetReduction, 1.5, 0.5,
+      { surface }),
+    range_case("Edit surface", "MergeTolerance", &vtkBioMeshEditSurface::SetMergeTolerance, -1.0,
+      0.01, { surface }),
     range_case(
-      "MergeTolerance", &vtkBioMeshEditSurface::SetMergeTolerance, -1.0, 0.01, { surface }),
-    range_case("Subdivisions", &vtkBioMeshEllipsoidSource::SetSubdivisions, 9, 2),
-    range_case("BumpAmplitude", &vtkBioMeshEllipsoidSource::SetBumpAmplitude, 0.95, 0.3),
-    range_case("Lambda", &vtkBioMeshFair::SetLambda, 1.5, 0.5, { surface }),
-    range_case("MaximumHoleEdges", &vtkBioMeshFillHoles::SetMaximumHoleEdges, 2, 10, { surface }),
-    range_case("ResampleFactor", &vtkBioMeshHexFromLabels::SetResampleFactor, 0, 2, { balls }),
-    range_case("Offset", &Hli::SetOffset, 0.6, 0.3, layers, [](Hli* f) { f->ImproveOff(); }),
-    range_case("CreaseAngle", &vtkBioMeshImproveMesh::SetCreaseAngle, 100.0, 30.0, { tets }),
-    range_case("HistogramBins", &vtkBioMeshLabelsToTets::SetHistogramBins, 0, 20, { balls }),
-    range_case("PhantomType", &vtkBioMeshPhantomSource::SetPhantomType, 99, 1, {},
+      "Ellipsoid source", "Subdivisions", &vtkBioMeshEllipsoidSource::SetSubdivisions, 9, 2),
+    range_case(
+      "Ellipsoid source", "BumpAmplitude", &vtkBioMeshEllipsoidSource::SetBumpAmplitude, 0.95, 0.3),
+    range_case("Fair", "Lambda", &vtkBioMeshFair::SetLambda, 1.5, 0.5, { surface }),
+    range_case("Fill holes", "MaximumHoleEdges", &vtkBioMeshFillHoles::SetMaximumHoleEdges, 2, 10,
+      { surface }),
+    range_case("Hex from labels", "ResampleFactor", &vtkBioMeshHexFromLabels::SetResampleFactor, 0,
+      2, { balls }),
+    range_case("Hex layer insertion", "Offset", &Hli::SetOffset, 0.6, 0.3, layers,
+      [](Hli* f) { f->ImproveOff(); }),
+    range_case(
+      "Improve mesh", "CreaseAngle", &vtkBioMeshImproveMesh::SetCreaseAngle, 100.0, 30.0, { tets }),
+    range_case("Labels to tets", "HistogramBins", &vtkBioMeshLabelsToTets::SetHistogramBins, 0, 20,
+      { balls }),
+    range_case("Phantom", "PhantomType", &vtkBioMeshPhantomSource::SetPhantomType, 99, 1, {},
       [](vtkBioMeshPhantomSource* f) { f->SetDimensions(12, 12, 12); }),
-    range_case("HistogramBins", &vtkBioMeshQuality::SetHistogramBins, 0, 20, { tets }),
-    range_case<vtkBioMeshRefineBase, int, vtkBioMeshRefineTet>("NumberOfLevels",
+    range_case("Quality", "HistogramBins", &vtkBioMeshQuality::SetHistogramBins, 0, 20, { tets }),
+    range_case<vtkBioMeshRefineBase, int, vtkBioMeshRefineTet>("Refine tet", "NumberOfLevels",
       &vtkBioMeshRefineTet::SetNumberOfLevels, 9, 1, { tets },
       [](vtkBioMeshRefineTet* f) { f->AddMaterial(1); }),
-    range_case("Scheme", &Rh::SetScheme, 7, int(Rh::CONVEX), { hexes },
+    range_case("Refine hex", "Scheme", &Rh::SetScheme, 7, int(Rh::CONVEX), { hexes },
       [](Rh* f) { f->AddSphere(3, 3, 3, 1.0); }),
-    range_case("NumberOfIterations", &vtkBioMeshRemesh::SetNumberOfIterations, -1, 2, { surface }),
-    range_case("ResampleFactor", &vtkBioMeshStairStepSurface::SetResampleFactor, 65, 2, { balls }),
     range_case(
-      "RelaxationFactor", &vtkBioMeshSurfaceNets::SetRelaxationFactor, 0.0, 0.5, { balls }),
+      "Remesh", "NumberOfIterations", &vtkBioMeshRemesh::SetNumberOfIterations, -1, 2, { surface }),
+    range_case("Stair-step surface", "ResampleFactor",
+      &vtkBioMeshStairStepSurface::SetResampleFactor, 65, 2, { balls }),
+    range_case("Surface nets", "RelaxationFactor", &vtkBioMeshSurfaceNets::SetRelaxationFactor, 0.0,
+      0.5, { balls }),
+    range_case("Tetrahedralize", "RadiusEdgeRatio", &vtkBioMeshTetrahedralize::SetRadiusEdgeRatio,
+      -1.0, 2.0, { surface }),
+    // Bounds that are Core's now: the open end of an angle, iteration counts without a cap.
     range_case(
-      "RadiusEdgeRatio", &vtkBioMeshTetrahedralize::SetRadiusEdgeRatio, -1.0, 2.0, { surface }),
+      "Decimate", "MinimumAngle", &vtkBioMeshDecimate::SetMinimumAngle, 60.0, 59.5, { surface }),
+    range_case("Fair", "NumberOfIterations", &vtkBioMeshFair::SetNumberOfIterations, -1, 200000,
+      { surface }),
+    range_case("Surface nets", "NumberOfIterations", &vtkBioMeshSurfaceNets::SetNumberOfIterations,
+      100001, 2, { balls }),
+    range_case("Tetrahedralize", "MemoryLimitMB", &vtkBioMeshTetrahedralize::SetMemoryLimitMB, -1.0,
+      0.0, { surface }),
   };
   for (const RangeCase& c : cases)
   {
     SCOPED_TRACE(c.property);
     std::string errors;
     EXPECT_EQ(c.run(false, errors), 0);
-    EXPECT_NE(errors.find(std::string(c.property) + " must be"), std::string::npos) << errors;
+    // The refusal is Core's: "<filter>: <Property> must be <range of Core's table>, got <v>".
+    const biomesh::ParamRange* range = biomesh::find_param_range(c.who, c.property);
+    ASSERT_NE(range, nullptr) << c.who << " has no Core range " << c.property;
+    EXPECT_NE(errors.find(std::string(c.who) + ": " + c.property + " must be"), std::string::npos)
+      << errors;
+    EXPECT_NE(errors.find(range->text() + ", got "), std::string::npos) << errors;
     EXPECT_GT(c.run(true, errors), 0) << errors;
     EXPECT_EQ(errors.find("must be"), std::string::npos) << errors;
   }
