@@ -51,6 +51,12 @@ if(NOT BIOMESH_SANITIZE)
     Acceptance/test_surface_pipeline.cxx)
 endif()
 
+# biomesh3d's option table against Core's ranges (the table's source only: it needs no VTK).
+biomesh_gtest(biomesh_cli_option_tests
+  CLI/test_option_ranges.cxx
+  "${PROJECT_SOURCE_DIR}/Apps/biomesh3d/options.cxx")
+target_include_directories(biomesh_cli_option_tests PRIVATE "${PROJECT_SOURCE_DIR}/Apps/biomesh3d")
+
 biomesh_gtest(biomesh_vtk_tests
   VTK/test_filters.cxx
   VTK/test_io.cxx

@@ -93,8 +93,7 @@ int cmd_hex(const Args& a)
       if (!a.has("--cell-size"))
         fail("hex --surface needs --cell-size H (the edge of the grid's cubes)", 2);
       const double h = to_double(a.get("--cell-size"), "--cell-size");
-      if (!(h > 0))
-        fail("--cell-size must be positive", 2);
+      check_option("--cell-size", biomesh::kHexCellSize, h);
       const auto t0 = Clock::now();
       biomesh::VolumeMesh grid;
       try

@@ -11,10 +11,12 @@
 
 #include "biomesh_io.h"
 #include "commands.h"
+#include "hex_refine.h"
 #include "io.h"
 #include "options.h"
 #include "phantom.h"
 #include "report.h"
+#include "tet_refine.h"
 #include "vtkBioMeshMeshWriter.h"
 #include "vtkBioMeshPhantomSource.h"
 #include "vtkBioMeshRefineHex.h"
@@ -96,9 +98,8 @@ int cmd_refine(const Args& a)
   if (a.has("--levels"))
   {
     const int n = to_int(a.get("--levels"), "--levels");
-    if (n < 1 || n > (hex ? 4 : 8))
-      fail(
-        std::string("--levels must be between 1 and ") + (hex ? "4 for hexes" : "8 for tets"), 2);
+    check_option(hex ? "--levels (hexes)" : "--levels (tets)",
+      hex ? biomesh::HexRefineParams::NumberOfLevels : biomesh::TetRefineParams::NumberOfLevels, n);
     r->SetNumberOfLevels(n);
   }
   if (a.has("--scheme") || a.has("--smooth"))

@@ -35,7 +35,9 @@ namespace cli
 namespace
 {
 // The recipe's parameters from the options (biomesh::TetPipelineParams holds the defaults and
-// the policy; the options only change them). Values are checked here with the option's name.
+// the policy; the options only change them). Values are checked against the recipe's Core ranges
+// with the option's name (checked_number, check_option); TetPipelineParams::validate() then
+// checks the whole.
 biomesh::TetPipelineParams pipeline_params(const Args& a)
 {
   biomesh::TetPipelineParams p;
@@ -51,25 +53,15 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
   if (a.has("--keep"))
     for (double l : to_list(a.get("--keep"), "--keep"))
       p.keep.push_back(int32_t(l));
-  if (a.has("--nets-iterations"))
-  {
-    const int n = to_int(a.get("--nets-iterations"), "--nets-iterations");
-    if (n < 0 || n > 1000)
-      fail("--nets-iterations must be between 0 and 1000", 2);
-    p.nets_iterations = n;
-  }
+  if (checked_number(a, "--nets-iterations"))
+    p.nets_iterations = to_int(a.get("--nets-iterations"), "--nets-iterations");
   // Surface nets are already smooth: no fairing unless asked for with --fair-iterations.
   if (a.has("--no-fair"))
     p.fair = biomesh::Toggle::Off;
   else if (a.has("--fair-iterations"))
     p.fair = biomesh::Toggle::On;
-  if (a.has("--fair-iterations"))
-  {
-    const int n = to_int(a.get("--fair-iterations"), "--fair-iterations");
-    if (n < 0)
-      fail("--fair-iterations must be at least 0", 2);
-    p.fair_params.iterations = n;
-  }
+  if (checked_number(a, "--fair-iterations"))
+    p.fair_params.iterations = to_int(a.get("--fair-iterations"), "--fair-iterations");
   // Remeshing replaces decimation (unless --decimate is given as well).
   p.remesh = a.has("--remesh");
   if (a.has("--no-decimate"))
@@ -93,9 +85,7 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
     // --remesh EDGE in voxels of the (resampled) image; the smallest spacing is one voxel.
     const std::string v = a.get("--remesh");
     const double voxels = v.empty() ? 2.0 : to_double(v, "--remesh");
-    const cli::OptionSpec& o = option("--remesh");
-    if (!o.ok(voxels))
-      fail(std::string("--remesh takes ") + o.range, 2);
+    check_option("--remesh", *option("--remesh").core, voxels);
     p.remesh_edge = voxels;
   }
   if (auto ad = checked_number(a, "--remesh-adaptivity"))
@@ -135,8 +125,8 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
       const auto e = to_list(s, "--electrode");
       if (e.size() != 5)
         fail("--electrode takes X,Y,Z,R,SIZE (position, radius, target edge length)", 2);
-      if (!(e[3] > 0 && e[4] > 0))
-        fail("--electrode's radius and size must be above 0", 2);
+      check_option("--electrode's radius R", biomesh::TetrahedralizeParams::ElectrodeRadius, e[3]);
+      check_option("--electrode's SIZE", biomesh::TetrahedralizeParams::ElectrodeSize, e[4]);
       t.electrodes.push_back({ e[0], e[1], e[2], e[3], e[4] });
     }
   if (auto f = checked_number(a, "--interior-size"))
@@ -153,8 +143,7 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
       if (c == std::string::npos)
         fail("--material-size takes LABEL:SIZE", 2);
       const double size = to_double(s.substr(c + 1), "--material-size");
-      if (!(size > 0))
-        fail("--material-size takes LABEL:SIZE with SIZE above 0", 2);
+      check_option("--material-size's SIZE", biomesh::TetrahedralizeParams::MaterialSize, size);
       t.size_per_material[to_int(s.substr(0, c), "--material-size")] = size;
     }
   if (auto g = checked_number(a, "--gradation"))
@@ -177,13 +166,8 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
       fail("--method must be laplacian, smart-laplacian, untangle, shape or full", 2);
     p.improve_params.method = it->second;
   }
-  if (a.has("--iterations"))
-  {
-    const int n = to_int(a.get("--iterations"), "--iterations");
-    if (n < 0 || n > 100000)
-      fail("--iterations must be between 0 and 100000", 2);
-    p.improve_params.iterations = n;
-  }
+  if (checked_number(a, "--iterations"))
+    p.improve_params.iterations = to_int(a.get("--iterations"), "--iterations");
   if (a.has("--fixed-surface"))
     p.improve_params.surface_nodes = biomesh::SurfaceNodes::Fixed;
   if (auto c = checked_number(a, "--crease-angle"))

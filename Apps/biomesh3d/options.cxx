@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "tet_pipeline.h"
+
 namespace cli
 {
 void fail(const std::string& msg, int code)
@@ -18,11 +20,6 @@ constexpr unsigned kLabels = Tet | Surface | Hex;    // commands that read a lab
 constexpr unsigned kWriters = Tet | Export | Hex;    // commands that write solver formats
 constexpr unsigned kImprovers = Tet | Improve | Hex; // commands that run mesh improvement
 constexpr unsigned kBins = Tet | Quality | Improve | Refine | Hex; // commands with a histogram
-
-bool below60(double d)
-{
-  return d >= 0 && d < 60;
-}
 
 // The commands as the usage lists them, with what they take besides the options.
 struct CommandSpec
@@ -49,6 +46,8 @@ const CommandSpec kCommands[] = {
     "                -o OUT.nrrd|.nii|.vti|.mha" },
 };
 
+using Recipe = biomesh::TetPipelineParams;
+
 // clang-format off
 const std::vector<OptionSpec> kOptions = {
   // Common to every command.
@@ -65,7 +64,7 @@ const std::vector<OptionSpec> kOptions = {
   // The label volume.
   { "--resample", kLabels, Takes::Value, "F",
     "majority-vote resampling factor of the label grid (default 1: the voxels as they are)",
-    [](double x) { return x >= 1 && x <= 64; }, "a whole factor in [1, 64]" },
+    &Recipe::ResampleFactor, "a whole factor in [1, 64]" },
   { "--background", kLabels, Takes::Value, "L",
     "label treated as empty space, not meshed (default 0)" },
   { "--keep", kLabels, Takes::Value, "L,L,...",
@@ -79,69 +78,67 @@ const std::vector<OptionSpec> kOptions = {
   { "--extract", kTetSurface, Takes::Value, "stairstep|nets",
     "surface extraction (default stairstep; surface nets skip fairing)" },
   { "--nets-iterations", kTetSurface, Takes::Value, "N",
-    "surface-nets relaxation sweeps, 0 to 1000 (default 64)" },
+    "surface-nets relaxation sweeps (default 64)", &Recipe::NetsIterations,
+    "sweeps in [0, 100000]" },
   { "--no-fair", kTetSurface, Takes::Nothing, "", "no fairing" },
   { "--fair-iterations", kTetSurface, Takes::Value, "N",
-    "fairing iterations, at least 0 (fairs surface nets too)" },
+    "fairing iterations (fairs surface nets too)", &Recipe::FairIterations, "iterations >= 0" },
   { "--remesh", kTetSurface, Takes::OptionalNumber, "[EDGE_IN_VOXELS]",
     "remesh to this edge (default 2) instead of decimating",
-    [](double x) { return x > 0 && x <= 1000; }, "the target edge length in voxels, in (0, 1000]" },
+    &Recipe::RemeshEdge, "the target edge length in voxels, in (0, 1000]" },
   { "--remesh-adaptivity", kTetSurface, Takes::Value, "A", "remeshing's curvature tolerance",
-    [](double x) { return x >= 0 && x <= 10; }, "a tolerance fraction in [0, 10]" },
+    &Recipe::RemeshAdaptivity, "a tolerance fraction in [0, 10]" },
   { "--remesh-max-edge", kTetSurface, Takes::Value, "VOXELS", "remeshing's longest edge",
-    [](double x) { return x > 0; }, "a length in voxels, above 0" },
+    &Recipe::RemeshMaxEdge, "a length in voxels >= 0 (0: 4 x the target edge)" },
   { "--no-decimate", kTetSurface, Takes::Nothing, "", "no decimation" },
   { "--decimate", kTetSurface, Takes::Value, "REDUCTION", "decimate (with this target reduction)",
-    [](double x) { return x >= 0 && x < 1; }, "the fraction of triangles to remove, in [0, 1)" },
+    &Recipe::TargetReduction, "the fraction of triangles to remove, in [0, 1)" },
   { "--decimate-min-angle", kTetSurface, Takes::Value, "DEG",
-    "no collapse may create a smaller triangle angle (15)", below60, "degrees in [0, 60)" },
+    "no collapse may create a smaller triangle angle (15)", &Recipe::DecimateMinimumAngle,
+    "degrees in [0, 60)" },
   { "--decimate-finish-angle", kTetSurface, Takes::Value, "DEG",
-    "the finishing clean-up's angle (22)", below60, "degrees in [0, 60)" },
+    "the finishing clean-up's angle (22)", &Recipe::DecimateFinishAngle, "degrees in [0, 60)" },
   { "--decimate-max-edge", kTetSurface, Takes::Value, "VOXELS",
-    "longest edge a collapse may create, x the median input edge (0: none)",
-    [](double x) { return x == 0 || x >= 1; },
-    "0 (no bound) or a multiple of the voxel size >= 1" },
+    "longest edge a collapse may create, x the median input edge (default 0)",
+    &Recipe::DecimateMaximumEdge, "a multiple of the voxel size, 0 or >= 1 (0: no bound)" },
   { "--decimate-thickness", kTetSurface, Takes::Value, "F",
-    "edges <= F x the local layer thickness (2; 0: off)",
-    [](double x) { return x == 0 || (x >= 0.5 && x <= 1e6); },
-    "0 (off) or a multiple of the local layer thickness in [0.5, 1e6]" },
+    "edges <= F x the local layer thickness (default 2)", &Recipe::DecimateThicknessFactor,
+    "a multiple of the local layer thickness, 0 or in [0.5, 1e6] (0: off)" },
   { "--min-wedge", kTetSurface, Takes::Value, "DEG",
-    "smallest material wedge fairing and decimation leave (20)",
-    [](double x) { return x >= 0 && x < 120; }, "degrees in [0, 120)" },
+    "smallest material wedge fairing and decimation leave (20)", &Recipe::MinimumWedgeAngle,
+    "degrees in [0, 120)" },
   { "--quads", Surface, Takes::Nothing, "", "voxel faces as quads (with --no-fair --no-decimate)" },
 
   // TetGen.
   { "--radius-edge", Tet, Takes::Value, "R", "TetGen's radius-edge ratio bound",
-    [](double x) { return x >= 0 && x <= 100; },
-    "a ratio bound in [0, 100] (0: no quality refinement)" },
+    &Recipe::RadiusEdgeRatio, "a ratio bound in [0, 100] (0: no quality refinement)" },
   { "--min-dihedral", Tet, Takes::Value, "DEG", "TetGen's smallest dihedral angle",
-    [](double x) { return x >= 0 && x < 70; }, "degrees in [0, 70)" },
+    &Recipe::MinDihedralAngle, "degrees in [0, 70)" },
   { "--max-volume", Tet, Takes::Value, "V", "largest tet volume",
-    [](double x) { return x >= 0; }, "a volume >= 0 (0: none)" },
+    &Recipe::MaxVolume, "a volume >= 0 (0: none)" },
   { "--interior-size", Tet, Takes::Value, "F",
     "interior volume bound, x the mean surface edge (1.6 unless --no-decimate or --max-volume)",
-    [](double x) { return x >= 0 && x <= 1000; },
+    &biomesh::TetrahedralizeParams::InteriorEdgeFactor,
     "a factor of the mean surface edge in [0, 1000] (0: off)" },
   { "--no-lattice", Tet, Takes::Nothing, "", "no interior lattice points" },
   { "--lattice-spacing", Tet, Takes::Value, "F", "interior lattice spacing (0.95)",
-    [](double x) { return x >= 0.05 && x <= 10; },
+    &Recipe::LatticeSpacing,
     "a factor in [0.05, 10] of the edge of the volume bound's regular tet" },
   { "--lattice-clearance", Tet, Takes::Value, "F",
     "the lattice's distance from the surface (0.8)",
-    [](double x) { return x >= 0.25 && x <= 10; },
-    "a factor in [0.25, 10] of the lattice spacing" },
+    &Recipe::LatticeClearance, "a factor in [0.25, 10] of the lattice spacing" },
   { "--keep-boundary", Tet, Takes::Nothing, "",
     "TetGen keeps the surface as it is (-Y; the default after decimation)" },
   { "--split-boundary", Tet, Takes::Nothing, "", "TetGen may split the surface" },
   { "--extra-point", Tet, Takes::Value, "X,Y,Z", "a node of the mesh (repeatable)" },
   { "--electrode", Tet, Takes::Value, "X,Y,Z,R,SIZE",
-    "a sphere of this radius meshed at this edge length (repeatable)" },
+    "a sphere of this radius meshed at this edge length (repeatable; R and SIZE > 0)" },
   { "--material-size", Tet, Takes::Value, "LABEL:SIZE",
-    "target edge length in one material (repeatable)" },
+    "target edge length in one material (repeatable; SIZE > 0)" },
   { "--gradation", Tet, Takes::Value, "G", "growth of the sizes away from them (1.3)",
-    [](double x) { return x > 1 && x <= 10; }, "a growth factor in (1, 10]" },
+    &Recipe::Gradation, "a growth factor in (1, 10]" },
   { "--tetgen-time-limit", Tet, Takes::Value, "S", "stop TetGen after this many seconds",
-    [](double x) { return x >= 0; }, "seconds >= 0 (0: none)" },
+    &Recipe::TimeLimit, "seconds >= 0 (0: none)" },
   { "--no-agreement", Tet, Takes::Nothing, "", "skip the voxel-centre label agreement" },
 
   // Improvement.
@@ -150,20 +147,21 @@ const std::vector<OptionSpec> kOptions = {
   { "--method", kImprovers, Takes::Value, "M",
     "improvement: full|shape|untangle|smart-laplacian|laplacian" },
   { "--iterations", kImprovers, Takes::Value, "N",
-    "improvement iterations (hex layers: 30)" },
+    "improvement iterations (hex layers: 30)", &Recipe::ImproveIterations, "iterations >= 0" },
   { "--fixed-surface", kImprovers, Takes::Nothing, "", "improvement keeps the surface nodes" },
   { "--crease-angle", Tet | Improve, Takes::Value, "DEG",
     "surface nodes on creases sharper than this stay on them (10)",
-    [](double x) { return x >= 0 && x <= 90; }, "degrees in [0, 90]" },
+    &Recipe::CreaseAngle, "degrees in [0, 90]" },
   { "--envelope", Tet, Takes::Value, "VOXELS",
     "how far the worst-cell passes may move surface nodes off the surface (0.25; the outer "
     "boundary outwards only where the background outside is clear; 0: off)",
-    [](double x) { return x >= 0 && x <= 0.5; }, "voxels in [0, 0.5]" },
+    &Recipe::Envelope, "voxels in [0, 0.5]" },
 
   // Hexes.
   { "--surface", Hex, Takes::Value, "S.vtp",
     "insert hex layers along this surface (repeatable; surface k's inside becomes material k)" },
-  { "--cell-size", Hex, Takes::Value, "H", "the edge of the grid's cubes (with --surface alone)" },
+  { "--cell-size", Hex, Takes::Value, "H",
+    "the edge of the grid's cubes (with --surface alone; H > 0)" },
   { "--intersected", Hex, Takes::Value, "inside|outside",
     "the side cut hexes go to (default inside)" },
   { "--offset", Hex, Takes::Value, "F", "distance of the pulled-apart nodes from the surface, x the local hex edge (0.35)" },
@@ -173,7 +171,8 @@ const std::vector<OptionSpec> kOptions = {
   { "--materials", Refine, Takes::Value, "L,L,...", "refine the cells of these materials" },
   { "--near", Refine, Takes::Value, "X,Y,Z,R", "refine the cells in this sphere (repeatable)" },
   { "--mark-array", Refine, Takes::Value, "NAME", "refine the cells this cell array marks" },
-  { "--levels", Refine, Takes::Value, "N", "refinement levels (1 to 8 for tets, 4 for hexes)" },
+  { "--levels", Refine, Takes::Value, "N",
+    "refinement levels (default 1; in [0, 8] for tets, [0, 4] for hexes)" },
   { "--scheme", Refine, Takes::Value, "auto|convex|node", "hex refinement scheme" },
   { "--smooth", Refine, Takes::Nothing, "", "smooth the refined hexes" },
 
@@ -336,11 +335,16 @@ std::optional<double> checked_number(const Args& a, const std::string& opt)
     return std::nullopt;
   const OptionSpec* o = find_option(opt);
   const double v = to_double(a.get(opt), opt);
-  if (!o || !o->ok || !o->range)
+  if (!o || !o->core || !o->range)
     fail("internal: " + opt + " has no range in the option table");
-  if (!o->ok(v))
-    fail(opt + " takes " + o->range, 2);
+  check_option(opt, *o->core, v);
   return v;
+}
+
+void check_option(const std::string& what, const biomesh::ParamRange& range, double v)
+{
+  if (!range.contains(v))
+    fail(what + " " + range.refusal(v), 2);
 }
 
 int to_int(const std::string& s, const std::string& what)

@@ -1,12 +1,15 @@
 // biomesh3d's options, named once: the table in options.cxx gives each option the commands that
-// take it, whether it takes a value, the range of a numeric value and its help. The usage text,
-// the options each command accepts and the range checks are read from it.
+// take it, whether it takes a value, the Core range of a numeric value (param_ranges.h: the
+// range the parameter struct's validate(), the VTK filters and the XML domains use) and its help.
+// The usage text, the options each command accepts and the range checks are read from it.
 #pragma once
 
 #include <map>
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "param_ranges.h"
 
 namespace cli
 {
@@ -49,9 +52,10 @@ struct OptionSpec
   Takes takes;
   const char* metavar; ///< the value as the usage shows it ("" for a switch)
   const char* help;
-  /// The range of a numeric value checked by checked_number(), and the range as its refusal
-  /// says it ("OPT takes RANGE"); null when the command checks the value itself.
-  bool (*ok)(double) = nullptr;
+  /// The Core range checked_number() checks the value against (the parameter the option sets),
+  /// and the range as the usage states it, with its unit; it contains core->text() (a test
+  /// checks). Null when the command checks the value itself (against the right Core range).
+  const biomesh::ParamRange* core = nullptr;
   const char* range = nullptr;
 };
 
@@ -85,7 +89,10 @@ double to_double(const std::string& s, const std::string& what);
 int to_int(const std::string& s, const std::string& what);
 std::vector<double> to_list(const std::string& s, const std::string& what);
 
-/// A numeric option's value when given: "OPT takes RANGE" (exit code 2) when the table's range
-/// refuses it.
+/// A numeric option's value when given: "OPT must be RANGE, got V" (exit code 2) when the
+/// table's Core range refuses it.
 std::optional<double> checked_number(const Args& a, const std::string& opt);
+
+/// Fails with "WHAT must be RANGE, got V" (exit code 2) unless `v` lies in Core's `range`.
+void check_option(const std::string& what, const biomesh::ParamRange& range, double v);
 } // namespace cli

@@ -311,8 +311,10 @@ def test_bad_inputs():
     for opt, val, says in (("--radius-edge", "-1", "[0, 100]"), ("--min-dihedral", "80", "[0, 70)"),
                            ("--gradation", "0.5", "(1, 10]"), ("--resample", "0", "[1, 64]"),
                            ("--interior-size", "-2", "[0, 1000]"), ("--min-wedge", "200", "[0, 120)"),
-                           ("--iterations", "-3", "between"), ("--max-volume", "-1", ">= 0"),
-                           ("--decimate", "1.5", "[0, 1)"), ("--electrode", "1,2,3,-1,1", "above 0")):
+                           ("--iterations", "-3", ">= 0"), ("--max-volume", "-1", ">= 0"),
+                           ("--decimate", "1.5", "[0, 1)"), ("--electrode", "1,2,3,-1,1", "> 0"),
+                           ("--nets-iterations", "100001", "[0, 100000]"),
+                           ("--material-size", "2:0", "> 0")):
         p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), opt, val, expect=2)
         one_line_error(p, opt)
         assert says in p.stderr, (opt, p.stderr)
