@@ -21,8 +21,8 @@
         <Documentation>A multi-material surface with the cell array Materials.</Documentation>
       </InputProperty>
       <DoubleVectorProperty name="TargetReduction" command="SetTargetReduction" number_of_elements="1" default_values="0.9">
-        <DoubleRangeDomain name="range" min="0" max="0.999"/>
-        <Documentation>Fraction of the triangles to remove (default 0.9).</Documentation>
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Fraction of the triangles to remove, in [0, 1) (default 0.9).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MaximumError" command="SetMaximumError" number_of_elements="1" default_values="0">
         <Documentation>Largest quadric error as a distance in the surface's units (mm for a CT
@@ -30,14 +30,14 @@
         negative: no bound.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MinimumAngle" command="SetMinimumAngle" number_of_elements="1" default_values="15">
-        <DoubleRangeDomain name="range" min="0" max="59"/>
+        <DoubleRangeDomain name="range" min="0" max="60"/>
         <Documentation>No collapse may create a triangle with an angle below this, in degrees
-        (default 15); thin triangles left by the input are flipped or collapsed away.</Documentation>
+        ([0, 60), default 15); thin triangles left by the input are flipped or collapsed away.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="FinishAngle" command="SetFinishAngle" number_of_elements="1" default_values="22" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0" max="59"/>
+        <DoubleRangeDomain name="range" min="0" max="60"/>
         <Documentation>A last clean-up after the relaxation: triangles with an angle below this
-        (degrees, default 22) get an edge flip or a collapse of their shortest edge, so that
+        (degrees in [0, 60), default 22) get an edge flip or a collapse of their shortest edge, so that
         TetGen has fewer thin triangles to stand tets on. 0 turns it off.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MaximumEdge" command="SetMaximumEdge" number_of_elements="1" default_values="0" panel_visibility="advanced">
@@ -46,15 +46,15 @@
         edge (one voxel on stair-step surfaces); 0 (default): no bound.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ThicknessFactor" command="SetThicknessFactor" number_of_elements="1" default_values="2" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0"/>
+        <DoubleRangeDomain name="range" min="0" max="1000000"/>
         <Documentation>Thickness sizing: no collapse may lengthen an edge beyond this multiple
         of the local thickness of the material layer, the distance across it to the nearest
         facing sheet, so that thin layers keep triangles no larger than about twice their
-        thickness (tets across them are otherwise flat). 0 turns it off. Default 2.</Documentation>
+        thickness (tets across them are otherwise flat). 0 turns it off; otherwise in [0.5, 1e6]. Default 2.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MaximumNormalChange" command="SetMaximumNormalChange" number_of_elements="1" default_values="60" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="1" max="180"/>
-        <Documentation>Largest change of a face normal one collapse may cause, degrees (default 60).</Documentation>
+        <DoubleRangeDomain name="range" min="0" max="180"/>
+        <Documentation>Largest change of a face normal one collapse may cause, degrees in (0, 180] (default 60).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="PreserveVolume" command="SetPreserveVolume" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>

@@ -17,8 +17,8 @@
         <Documentation>Semi-axes along x, y and z (default 10 8 7).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="BumpAmplitude" command="SetBumpAmplitude" number_of_elements="1" default_values="0">
-        <DoubleRangeDomain name="range" min="-0.89" max="0.89"/>
-        <Documentation>Relative height of the bumps (default 0: a smooth ellipsoid).</Documentation>
+        <DoubleRangeDomain name="range" min="-0.9" max="0.9"/>
+        <Documentation>Relative height of the bumps, in (-0.9, 0.9) (default 0: a smooth ellipsoid).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="BumpFrequency" command="SetBumpFrequency" number_of_elements="1" default_values="3">
         <Documentation>Frequency f of the bumps on the unit sphere (default 3).</Documentation>

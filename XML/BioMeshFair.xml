@@ -33,8 +33,8 @@
         curvature-normal cotangent weights recomputed each step.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Lambda" command="SetLambda" number_of_elements="1" default_values="0.5" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0.01" max="0.99"/>
-        <Documentation>Positive (shrinking) step factor (default 0.5).</Documentation>
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+        <Documentation>Positive (shrinking) step factor, in (0, 1) (default 0.5).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="PassBand" command="SetPassBand" number_of_elements="1" default_values="0.1" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0.001" max="1"/>

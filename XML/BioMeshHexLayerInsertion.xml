@@ -56,8 +56,8 @@
         <Documentation>Material of the side-2 hexes and their new layer; negative (default) keeps the input's Material (0 without one).</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Offset" command="SetOffset" number_of_elements="1" default_values="0.35" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0.01" max="0.49"/>
-        <Documentation>Distance of the pulled-apart interface nodes from the surface, as a fraction of the local hex size (default 0.35).</Documentation>
+        <DoubleRangeDomain name="range" min="0" max="0.5"/>
+        <Documentation>Distance of the pulled-apart interface nodes from the surface, as a fraction of the local hex size, in (0, 0.5) (default 0.35).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="Improve" command="SetImprove" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>

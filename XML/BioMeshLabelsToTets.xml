@@ -60,8 +60,8 @@
         not faired unless Fair is on).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NetsIterations" command="SetNetsIterations" number_of_elements="1" default_values="64">
-        <IntRangeDomain name="range" min="0" max="1000"/>
-        <Documentation>Surface-nets relaxation sweeps, 0-1000. Default 64.</Documentation>
+        <IntRangeDomain name="range" min="0" max="100000"/>
+        <Documentation>Surface-nets relaxation sweeps, 0-100000. Default 64.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Fair" command="SetFair" number_of_elements="1" default_values="-1">
         <EnumerationDomain name="enum">
@@ -81,7 +81,7 @@
         <Documentation>Isotropic remeshing instead of decimation. Default off.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="RemeshEdge" command="SetRemeshEdge" number_of_elements="1" default_values="2">
-        <DoubleRangeDomain name="range" min="0.01" max="1000"/>
+        <DoubleRangeDomain name="range" min="0" max="1000"/>
         <Documentation>Remeshing target edge in voxels of the (resampled) grid, in (0, 1000]. Default 2.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="RemeshMaxEdge" command="SetRemeshMaxEdge" number_of_elements="1" default_values="0">
@@ -103,15 +103,15 @@
         remeshing).</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="TargetReduction" command="SetTargetReduction" number_of_elements="1" default_values="0.9">
-        <DoubleRangeDomain name="range" min="0" max="0.999"/>
+        <DoubleRangeDomain name="range" min="0" max="1"/>
         <Documentation>Fraction of the triangles the decimation removes, in [0, 1). Default 0.9.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="DecimateMinimumAngle" command="SetDecimateMinimumAngle" number_of_elements="1" default_values="15">
-        <DoubleRangeDomain name="range" min="0" max="59.9"/>
+        <DoubleRangeDomain name="range" min="0" max="60"/>
         <Documentation>No collapse may make a triangle angle below this (degrees, [0, 60)). Default 15.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="DecimateFinishAngle" command="SetDecimateFinishAngle" number_of_elements="1" default_values="22">
-        <DoubleRangeDomain name="range" min="0" max="59.9"/>
+        <DoubleRangeDomain name="range" min="0" max="60"/>
         <Documentation>Triangles below this angle get a last flip or collapse (degrees, [0, 60); 0 off). Default 22.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="DecimateMaximumEdge" command="SetDecimateMaximumEdge" number_of_elements="1" default_values="0">
@@ -119,13 +119,13 @@
         <Documentation>Longest edge a collapse may make, in voxels (0: none, else at least 1). Default 0.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="DecimateThicknessFactor" command="SetDecimateThicknessFactor" number_of_elements="1" default_values="2">
-        <DoubleRangeDomain name="range" min="0"/>
+        <DoubleRangeDomain name="range" min="0" max="1000000"/>
         <Documentation>Thickness sizing of the decimation: no edge grows beyond this multiple of
         the local thickness of its material layer (the distance to the nearest facing sheet), so
-        that thin layers are not bridged by flat tets (0 off). Default 2.</Documentation>
+        that thin layers are not bridged by flat tets: 0 (off) or in [0.5, 1e6]. Default 2.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MinimumWedgeAngle" command="SetMinimumWedgeAngle" number_of_elements="1" default_values="20">
-        <DoubleRangeDomain name="range" min="0" max="119"/>
+        <DoubleRangeDomain name="range" min="0" max="120"/>
         <Documentation>The smallest angle of a material's sector around a surface edge that
         fairing and decimation may leave (degrees, [0, 120)). A material wedge bounds the
         dihedral angles of its tets there, and a wedge near 0 is a fold TetGen fails on. Default 20.</Documentation>
@@ -184,8 +184,8 @@
         <Documentation>Pairs (label, target edge length) of per-material sizes. Empty by default.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Gradation" command="SetGradation" number_of_elements="1" default_values="1.3">
-        <DoubleRangeDomain name="range" min="1.01" max="10"/>
-        <Documentation>Growth of the electrode and material sizes away from where they are set. Default 1.3.</Documentation>
+        <DoubleRangeDomain name="range" min="1" max="10"/>
+        <Documentation>Growth of the electrode and material sizes away from where they are set, in (1, 10]. Default 1.3.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="TimeLimit" command="SetTimeLimit" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>

@@ -27,8 +27,8 @@
         <Documentation>Which phantom to make (default Torso).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Dimensions" command="SetDimensions" number_of_elements="3" default_values="64 64 64">
-        <IntRangeDomain name="range" min="1 1 1"/>
-        <Documentation>Number of voxels along x, y and z (default 64 64 64).</Documentation>
+        <IntRangeDomain name="range" min="1 1 1" max="100000 100000 100000"/>
+        <Documentation>Number of voxels along x, y and z, 1-100000 each (default 64 64 64).</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="Spacing" command="SetSpacing" number_of_elements="3" default_values="1 1 1">
         <DoubleRangeDomain name="range" min="0 0 0"/>

@@ -19,8 +19,8 @@
         <Documentation>A tetrahedral or hexahedral mesh, ideally with the cell array Material.</Documentation>
       </InputProperty>
       <IntVectorProperty name="HistogramBins" command="SetHistogramBins" number_of_elements="1" default_values="20">
-        <IntRangeDomain name="range" min="1" max="1000"/>
-        <Documentation>Number of bins of the scaled-Jacobian histogram (default 20).</Documentation>
+        <IntRangeDomain name="range" min="1" max="10000"/>
+        <Documentation>Number of bins of the scaled-Jacobian histogram, 1-10000 (default 20).</Documentation>
       </IntVectorProperty>
       <OutputPort name="Mesh" index="0"/>
       <OutputPort name="Quality Table" index="1"/>

@@ -23,8 +23,8 @@
         <Documentation>A triangle surface with the cell array Materials.</Documentation>
       </InputProperty>
       <DoubleVectorProperty name="TargetEdgeLength" command="SetTargetEdgeLength" number_of_elements="1" default_values="2">
-        <DoubleRangeDomain name="range" min="0.001"/>
-        <Documentation>Target edge length in the units of the input (2 voxels of a unit-spacing
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Target edge length (above 0) in the units of the input (2 voxels of a unit-spacing
         image by default).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Adaptivity" command="SetAdaptivity" number_of_elements="1" default_values="0">
@@ -40,8 +40,8 @@
         <Documentation>Largest local target in adaptive mode; 0 (default): four times the target.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="NumberOfIterations" command="SetNumberOfIterations" number_of_elements="1" default_values="8">
-        <IntRangeDomain name="range" min="0" max="100"/>
-        <Documentation>Rounds of split, collapse, flip and relaxation. Default 8.</Documentation>
+        <IntRangeDomain name="range" min="0" max="1000"/>
+        <Documentation>Rounds of split, collapse, flip and relaxation, 0-1000. Default 8.</Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="PinnedPoints" command="AddPinnedPoint" clean_command="RemoveAllPinnedPoints"
                             repeat_command="1" number_of_elements_per_command="1" number_of_elements="0" panel_visibility="advanced">

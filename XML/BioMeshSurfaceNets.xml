@@ -47,15 +47,15 @@
         Default 1: none.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfIterations" command="SetNumberOfIterations" number_of_elements="1" default_values="64">
-        <IntRangeDomain name="range" min="0" max="1000"/>
+        <IntRangeDomain name="range" min="0" max="100000"/>
         <Documentation>Relaxation sweeps. Default 64: on spheres of 10-27 voxels radius the
         vertices end within 0.1 voxel RMS of the true surface (stair-step: 0.44). 0 gives the
-        stair-step surface.</Documentation>
+        stair-step surface; at most 100000.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="RelaxationFactor" command="SetRelaxationFactor" number_of_elements="1" default_values="0.5" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0.01" max="1"/>
+        <DoubleRangeDomain name="range" min="0" max="1"/>
         <Documentation>Fraction of the way each vertex moves towards the average of its
-        neighbours per step. Default 0.5.</Documentation>
+        neighbours per step, in (0, 1]. Default 0.5.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="Taubin" command="SetTaubin" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>

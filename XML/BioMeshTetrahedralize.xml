@@ -35,13 +35,13 @@
         <Documentation>Optional: points to insert as mesh nodes (e.g. electrode positions).</Documentation>
       </InputProperty>
       <DoubleVectorProperty name="RadiusEdgeRatio" command="SetRadiusEdgeRatio" number_of_elements="1" default_values="1.414">
-        <DoubleRangeDomain name="range" min="0" max="10"/>
+        <DoubleRangeDomain name="range" min="0" max="100"/>
         <Documentation>Quality bound (TetGen -q): refine until every tet's circumradius to
-        shortest edge ratio is at most this. 0 turns quality refinement off. Default 1.414.</Documentation>
+        shortest edge ratio is at most this, in [0, 100]. 0 turns quality refinement off. Default 1.414.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MinDihedralAngle" command="SetMinDihedralAngle" number_of_elements="1" default_values="0">
-        <DoubleRangeDomain name="range" min="0" max="60"/>
-        <Documentation>Minimum dihedral angle bound in degrees (TetGen -q ratio/angle). 0
+        <DoubleRangeDomain name="range" min="0" max="70"/>
+        <Documentation>Minimum dihedral angle bound in degrees, in [0, 70) (TetGen -q ratio/angle). 0
         (default) keeps TetGen's own bound.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MaxVolume" command="SetMaxVolume" number_of_elements="1" default_values="0">
@@ -50,11 +50,11 @@
         cubed (mm^3 for a CT in mm). 0 (default): no bound.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="InteriorEdgeFactor" command="SetInteriorEdgeFactor" number_of_elements="1" default_values="0">
-        <DoubleRangeDomain name="range" min="0" max="10"/>
+        <DoubleRangeDomain name="range" min="0" max="1000"/>
         <Documentation>When Max Volume is 0: tets are bounded by the volume of a regular tet
         whose edge is this factor times the surface's mean edge length, so that the inside is
         meshed at about the surface's resolution (better shapes than letting TetGen grade up to
-        organ size, for about twice the tets). Default 0 (off); 1.6 suits decimated or remeshed
+        organ size, for about twice the tets). In [0, 1000]; default 0 (off); 1.6 suits decimated or remeshed
         surfaces (the command line uses it there). On a stair-step surface the mean edge is a
         voxel, so any factor meshes the whole inside at voxel size.</Documentation>
       </DoubleVectorProperty>
@@ -112,9 +112,9 @@
         default.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="Gradation" command="SetGradation" number_of_elements="1" default_values="1.3">
-        <DoubleRangeDomain name="range" min="1.01" max="10"/>
+        <DoubleRangeDomain name="range" min="1" max="10"/>
         <Documentation>How fast the electrode and material sizes grow away from where they are
-        set: by (gradation - 1) per unit of distance (default 1.3).</Documentation>
+        set: by (gradation - 1) per unit of distance, in (1, 10] (default 1.3).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="RunInChildProcess" command="SetRunInChildProcess" number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>

@@ -1,4 +1,5 @@
-// The server-manager XML documents every property, and its defaults equal the C++ defaults.
+// The server-manager XML documents every property, its defaults equal the C++ defaults and its
+// domains are Core's ranges.
 #include <gtest/gtest.h>
 
 #include <vtkNew.h>
@@ -6,12 +7,15 @@
 #include <vtkXMLDataParser.h>
 
 #include <algorithm>
+#include <cmath>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "param_ranges.h"
 #include "surface_nets.h"
 #include "vtkBioMeshDecimate.h"
 #include "vtkBioMeshEditSurface.h"
@@ -384,4 +388,124 @@ TEST(XmlDefaults, RefineFilters)
       { "NumberOfLevels", [&] { return one(h->GetNumberOfLevels()); } },
       { "Scheme", [&] { return one(h->GetScheme()); } },
       { "Smooth", [&] { return one(h->GetSmooth()); } } } });
+}
+
+// Every range and enumeration domain of every XML is Core's range for the same property
+// (param_ranges.h): a finite end equals Core's end (an open end too: a domain cannot mark it
+// open, so the slider's last value is refused with the range named), an end Core leaves open
+// (no upper bound) may be a smaller slider bound or absent; an enumeration offers exactly the
+// whole numbers of Core's range.
+namespace
+{
+// The filter each proxy reports as ("Decimate: ..."): the name of its table of Core ranges.
+const std::map<std::string, std::string> kProxyFilter = {
+  { "BioMeshDecimate", "Decimate" },
+  { "BioMeshEditSurface", "Edit surface" },
+  { "BioMeshEllipsoidSource", "Ellipsoid source" },
+  { "BioMeshFair", "Fair" },
+  { "BioMeshFillHoles", "Fill holes" },
+  { "BioMeshHexFromLabels", "Hex from labels" },
+  { "BioMeshHexLayerInsertion", "Hex layer insertion" },
+  { "BioMeshImproveMesh", "Improve mesh" },
+  { "BioMeshLabelsToTets", "Labels to tets" },
+  { "BioMeshPhantomSource", "Phantom" },
+  { "BioMeshQuality", "Quality" },
+  { "BioMeshRefineHex", "Refine hex" },
+  { "BioMeshRefineTet", "Refine tet" },
+  { "BioMeshRemesh", "Remesh" },
+  { "BioMeshStairStepSurface", "Stair-step surface" },
+  { "BioMeshSurfaceNets", "Surface nets" },
+  { "BioMeshTetrahedralize", "Tetrahedralize" },
+};
+
+struct DomainCounts
+{
+  int ranges = 0, enumerations = 0;
+};
+
+void check_domains(vtkXMLDataElement* proxy, const std::string& file, DomainCounts& n)
+{
+  const std::string name = proxy->GetAttribute("name");
+  for (int i = 0; i < proxy->GetNumberOfNestedElements(); ++i)
+  {
+    vtkXMLDataElement* e = proxy->GetNestedElement(i);
+    if (std::string(e->GetName()).find("Property") == std::string::npos || !e->GetAttribute("name"))
+      continue;
+    const std::string property = e->GetAttribute("name");
+    for (int k = 0; k < e->GetNumberOfNestedElements(); ++k)
+    {
+      vtkXMLDataElement* d = e->GetNestedElement(k);
+      const std::string tag = d->GetName();
+      const bool range = tag == "DoubleRangeDomain" || tag == "IntRangeDomain";
+      if (!range && tag != "EnumerationDomain")
+        continue;
+      SCOPED_TRACE(file + ": " + name + "." + property);
+      const auto filter = kProxyFilter.find(name);
+      ASSERT_NE(filter, kProxyFilter.end()) << "a proxy with domains but no Core range table";
+      const biomesh::ParamRange* r = biomesh::find_param_range(filter->second, property);
+      ASSERT_NE(r, nullptr) << "the domain has no Core range (" << filter->second << " " << property
+                            << ")";
+      const double lowest = r->zero_too && r->lo > 0 ? 0.0 : r->lo; // the least value accepted
+      if (range)
+      {
+        ++n.ranges;
+        const std::vector<double> lo = parse_values(d->GetAttribute("min"));
+        const std::vector<double> hi = parse_values(d->GetAttribute("max"));
+        if (std::isfinite(r->lo))
+        {
+          EXPECT_FALSE(lo.empty()) << "no min; Core's range is " << r->text();
+          for (double v : lo)
+            EXPECT_EQ(v, lowest) << "min; Core's range is " << r->text();
+        }
+        if (std::isfinite(r->hi))
+        {
+          EXPECT_FALSE(hi.empty()) << "no max; Core's range is " << r->text();
+          for (double v : hi)
+            EXPECT_EQ(v, r->hi) << "max; Core's range is " << r->text();
+        }
+        else
+          for (double v : hi)
+            EXPECT_TRUE(r->contains(v)) << "the slider bound " << v << " is refused: " << r->text();
+      }
+      else
+      {
+        ++n.enumerations;
+        std::vector<double> values;
+        for (int j = 0; j < d->GetNumberOfNestedElements(); ++j)
+          if (const char* v = d->GetNestedElement(j)->GetAttribute("value"))
+            values.push_back(std::stod(v));
+        std::sort(values.begin(), values.end());
+        ASSERT_FALSE(values.empty());
+        EXPECT_EQ(values.front(), lowest) << r->text();
+        EXPECT_EQ(values.back(), r->hi) << r->text();
+        EXPECT_EQ(double(values.size()), r->hi - lowest + 1) << "every value of " << r->text();
+      }
+    }
+  }
+}
+} // namespace
+
+TEST(XmlRanges, EveryDomainIsCoresRange)
+{
+  DomainCounts n;
+  int files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(BIOMESH_XML_DIR))
+  {
+    if (entry.path().extension() != ".xml")
+      continue;
+    ++files;
+    vtkNew<vtkXMLDataParser> parser;
+    parser->SetFileName(entry.path().string().c_str());
+    ASSERT_TRUE(parser->Parse()) << entry.path();
+    vtkXMLDataElement* root = parser->GetRootElement();
+    for (int g = 0; g < root->GetNumberOfNestedElements(); ++g)
+    {
+      vtkXMLDataElement* group = root->GetNestedElement(g);
+      for (int p = 0; p < group->GetNumberOfNestedElements(); ++p)
+        check_domains(group->GetNestedElement(p), entry.path().filename().string(), n);
+    }
+  }
+  EXPECT_GE(files, 24);
+  EXPECT_GE(n.ranges, 60) << "domains went missing or the XML layout changed";
+  EXPECT_GE(n.enumerations, 12);
 }
