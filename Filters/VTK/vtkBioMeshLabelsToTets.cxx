@@ -205,6 +205,7 @@ int vtkBioMeshLabelsToTets::FillOutputPortInformation(int port, vtkInformation* 
 int vtkBioMeshLabelsToTets::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
+  *this->Report = biomesh::TetPipelineReport();
   biomesh::TetPipelineParams p = this->MakeParams();
   if (!biomesh::vtkconv::params_valid(this, p) ||
       !biomesh::vtkconv::value_valid(
@@ -216,7 +217,6 @@ int vtkBioMeshLabelsToTets::RequestData(
   vtkTable* histogram = vtkTable::GetData(outputVector, 2);
   vtkTable* report = vtkTable::GetData(outputVector, 3);
   vtkTable* before = vtkTable::GetData(outputVector, 4);
-  *this->Report = biomesh::TetPipelineReport();
   if (!image)
   {
     vtkErrorMacro("Labels to tets: the input is not an image");
