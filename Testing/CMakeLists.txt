@@ -20,6 +20,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_label_volume.cxx
   Core/test_mesh_agreement.cxx
   Core/test_improve_mesh.cxx
+  Core/test_param_ranges.cxx
   Core/test_phantom.cxx
   Core/test_properties.cxx
   Core/test_quality.cxx
@@ -50,6 +51,12 @@ if(NOT BIOMESH_SANITIZE)
   biomesh_gtest(biomesh_acceptance_tests
     Acceptance/test_surface_pipeline.cxx)
 endif()
+
+# biomesh3d's option table against Core's ranges (the table's source only: it needs no VTK).
+biomesh_gtest(biomesh_cli_option_tests
+  CLI/test_option_ranges.cxx
+  "${PROJECT_SOURCE_DIR}/Apps/biomesh3d/options.cxx")
+target_include_directories(biomesh_cli_option_tests PRIVATE "${PROJECT_SOURCE_DIR}/Apps/biomesh3d")
 
 biomesh_gtest(biomesh_vtk_tests
   VTK/test_filters.cxx

@@ -596,6 +596,7 @@ double restore_material_volumes(
 SurfaceMesh fair(
   const SurfaceMesh& input, const FairParams& p, FairReport* report, const ProgressFn& progress)
 {
+  p.validate();
   ProgressRange prog(progress);
   if (input.verts_per_face != 3)
     throw InvalidInputError("fairing needs a triangle surface");
