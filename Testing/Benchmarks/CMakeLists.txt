@@ -1,6 +1,6 @@
 # Side-by-side benchmarks (plain executables printing tables); see README "Benchmarks".
 # Each also runs in ctest with --quick (smallest size) so that it cannot rot.
-foreach(b phantom stair_step surface_nets remesh tetrahedralize quality fair_decimate improve_mesh hex refine)
+foreach(b phantom stair_step surface_nets remesh tetrahedralize quality fair decimate improve_mesh hex refine)
   add_executable(biomesh_bench_${b} bench_${b}.cxx)
   target_link_libraries(biomesh_bench_${b} PRIVATE BioMesh3D::Filters VTK::CommonCore
     VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersCore VTK::FiltersGeneral

@@ -1,7 +1,12 @@
 #pragma once
 // A small harness for the side-by-side benchmarks: best-of-N wall time, peak memory, and
 // a table row per input size with the ratio to the stock VTK / TetGen counterpart.
+#include <vtkBioMeshPhantomSource.h>
+#include <vtkBioMeshStairStepSurface.h>
+#include <vtkNew.h>
+#include <vtkPolyData.h>
 #include <vtkSMPTools.h>
+#include <vtkSmartPointer.h>
 
 #include <algorithm>
 #include <chrono>
@@ -12,6 +17,9 @@
 #include <string>
 
 #include <sys/resource.h>
+
+#include "surface_mesh.h"
+#include "vtkBioMeshConvert.h"
 
 namespace bench
 {
@@ -67,5 +75,27 @@ inline Options init(int argc, char** argv, const char* title, const char* growth
   std::printf("# %s\n# SMP backend %s, %d threads; best of %d runs\n# growth: %s\n", title,
     vtkSMPTools::GetBackend(), vtkSMPTools::GetEstimatedNumberOfThreads(), o.reps, growth);
   return o;
+}
+
+/// The stair-step surface of the n^3 torso phantom (the benchmarks' common input).
+inline vtkSmartPointer<vtkPolyData> torso_stair_step(int n)
+{
+  vtkNew<vtkBioMeshPhantomSource> src;
+  src->SetDimensions(n, n, n);
+  vtkNew<vtkBioMeshStairStepSurface> ss;
+  ss->SetInputConnection(src->GetOutputPort());
+  ss->Update();
+  vtkSmartPointer<vtkPolyData> pd = vtkSmartPointer<vtkPolyData>::New();
+  pd->ShallowCopy(ss->GetOutput());
+  return pd;
+}
+
+/// `pd` as a Core surface (the benchmarks' inputs are valid surfaces).
+inline biomesh::SurfaceMesh surface_of(vtkPolyData* pd)
+{
+  biomesh::SurfaceMesh s;
+  std::string err;
+  biomesh::vtkconv::polydata_to_surface(pd, s, err);
+  return s;
 }
 } // namespace bench

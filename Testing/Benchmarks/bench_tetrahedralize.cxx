@@ -7,8 +7,6 @@
 
 #include <vtkBioMeshDecimate.h>
 #include <vtkBioMeshFair.h>
-#include <vtkBioMeshPhantomSource.h>
-#include <vtkBioMeshStairStepSurface.h>
 #include <vtkBioMeshTetrahedralize.h>
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
@@ -76,12 +74,7 @@ int main(int argc, char** argv)
     "tets", "us/tet", "direct s", "tets", "ratio", "peak MiB", "child MiB");
   for (int n : sizes)
   {
-    vtkNew<vtkBioMeshPhantomSource> src;
-    src->SetDimensions(n, n, n);
-    vtkNew<vtkBioMeshStairStepSurface> ss;
-    ss->SetInputConnection(src->GetOutputPort());
-    ss->Update();
-    vtkPolyData* pd = ss->GetOutput();
+    const vtkSmartPointer<vtkPolyData> pd = bench::torso_stair_step(n);
     vtkNew<vtkBioMeshTetrahedralize> tet;
     tet->SetInputData(pd);
     vtkIdType ours = 0;
@@ -108,12 +101,8 @@ int main(int argc, char** argv)
     "lattice", "s", "tets", "no-lat s", "tets", "direct s", "tets", "lat/dir", "lat/nolat");
   for (int n : sizes)
   {
-    vtkNew<vtkBioMeshPhantomSource> src;
-    src->SetDimensions(n, n, n);
-    vtkNew<vtkBioMeshStairStepSurface> ss;
-    ss->SetInputConnection(src->GetOutputPort());
     vtkNew<vtkBioMeshFair> fair;
-    fair->SetInputConnection(ss->GetOutputPort());
+    fair->SetInputData(bench::torso_stair_step(n));
     vtkNew<vtkBioMeshDecimate> dec;
     dec->SetInputConnection(fair->GetOutputPort());
     dec->Update();
