@@ -830,6 +830,17 @@ SurfaceMesh decimate(
   // The result is checked as a whole; where it touches itself, the decimation is redone from
   // the input with the vertices there and their input neighbours pinned (undone locally), up to
   // three times.
+  // Per vertex the vertices of its faces (itself included, with repeats): the neighbourhood held
+  // where a result must be undone locally.
+  auto vertex_rings = [](const SurfaceMesh& m)
+  {
+    std::vector<std::vector<int64_t>> r(size_t(m.point_count()));
+    for (int64_t f = 0; f < m.face_count(); ++f)
+      for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+          r[size_t(m.faces[size_t(3 * f + i)])].push_back(m.faces[size_t(3 * f + j)]);
+    return r;
+  };
   std::vector<std::vector<int64_t>> inputRing;
   DecimateParams q = p;
   const int64_t target = int64_t(std::ceil(double(s.face_count()) * (1.0 - p.target_reduction)));
@@ -861,13 +872,7 @@ SurfaceMesh decimate(
     if (outClean || attempt == 3)
       break;
     if (inputRing.empty())
-    {
-      inputRing.resize(size_t(s.point_count()));
-      for (int64_t f = 0; f < s.face_count(); ++f)
-        for (int i = 0; i < 3; ++i)
-          for (int j = 0; j < 3; ++j)
-            inputRing[size_t(s.faces[size_t(3 * f + i)])].push_back(s.faces[size_t(3 * f + j)]);
-    }
+      inputRing = vertex_rings(s);
     const std::vector<int64_t> src = d.result_sources();
     for (const auto& h : hits)
       for (int64_t f : { h.first, h.second })
@@ -950,13 +955,7 @@ SurfaceMesh decimate(
         break;
       }
       if (ring.empty())
-      {
-        ring.resize(size_t(out.point_count()));
-        for (int64_t f = 0; f < out.face_count(); ++f)
-          for (int i = 0; i < 3; ++i)
-            for (int j = 0; j < 3; ++j)
-              ring[size_t(out.faces[size_t(3 * f + i)])].push_back(out.faces[size_t(3 * f + j)]);
-      }
+        ring = vertex_rings(out);
       for (int64_t v : bad)
         held.insert(held.end(), ring[size_t(v)].begin(), ring[size_t(v)].end());
       std::sort(held.begin(), held.end());
