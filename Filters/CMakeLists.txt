@@ -54,6 +54,7 @@ set(core_sources
   Core/stair_step_surface.cxx
   Core/surface_thickness.cxx
   Core/surface_wedges.cxx
+  Core/surface_adjacency.cxx
   Core/surface_check.cxx
   Core/surface_edit.cxx
   Core/surface_features.cxx
@@ -98,6 +99,7 @@ set(core_headers
   Core/stair_step_surface.h
   Core/surface_thickness.h
   Core/surface_wedges.h
+  Core/surface_adjacency.h
   Core/surface_check.h
   Core/surface_edit.h
   Core/surface_features.h

@@ -25,6 +25,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_properties.cxx
   Core/test_quality.cxx
   Core/test_stair_step.cxx
+  Core/test_surface_adjacency.cxx
   Core/test_surface_check.cxx
   Core/test_surface_edit.cxx
   Core/test_surface_nets.cxx
