@@ -7,7 +7,7 @@
 
 #include "errors.h"
 #include "parallel.h"
-#include "radix_sort.h"
+#include "surface_adjacency.h"
 
 namespace biomesh
 {
@@ -49,55 +49,28 @@ SurfaceFeatures classify_surface(const SurfaceMesh& s)
   SurfaceFeatures F;
   const int64_t nf = s.face_count(), nv = s.point_count();
 
-  // Edges: (a, b, face, direction) sorted.
-  struct Use
+  // Edges sorted by (a, b), each edge's faces by face (then local edge), from the shared
+  // adjacency (a radix sort: the fairing and decimation classify the 300 k-triangle liver
+  // surface five times).
   {
-    int64_t a, b, face;
-    int8_t dir;
-  };
-  std::vector<Use> uses;
-  uses.reserve(size_t(3 * nf));
-  for (int64_t f = 0; f < nf; ++f)
-  {
-    const int64_t* v = s.faces.data() + 3 * f;
-    for (int i = 0; i < 3; ++i)
+    SurfaceAdjacency A = surface_adjacency(s);
+    F.edges = std::move(A.edges);
+    F.edge_face_offsets = std::move(A.offsets);
+    F.edge_faces = std::move(A.faces);
+    F.edge_is_feature.resize(F.edges.size());
+    for (size_t e = 0; e < F.edges.size(); ++e)
     {
-      const int64_t p = v[i], q = v[(i + 1) % 3];
-      if (p == q)
-        continue;
-      uses.push_back({ std::min(p, q), std::max(p, q), f, int8_t(p < q ? 1 : -1) });
+      const int64_t i = F.edge_face_offsets[e];
+      bool sheet = F.edge_face_offsets[e + 1] - i == 2;
+      if (sheet)
+      {
+        const int64_t f0 = F.edge_faces[size_t(i)], f1 = F.edge_faces[size_t(i + 1)];
+        sheet = s.materials[size_t(2 * f0)] == s.materials[size_t(2 * f1)] &&
+                s.materials[size_t(2 * f0 + 1)] == s.materials[size_t(2 * f1 + 1)] &&
+                A.forward[size_t(i)] != A.forward[size_t(i + 1)];
+      }
+      F.edge_is_feature[e] = sheet ? 0 : 1;
     }
-  }
-  // Uses are pushed in face order and each face has an edge once, so a stable sort by the
-  // packed (a, b) is the sort by (a, b, face) (radix: the fairing and decimation classify the
-  // 300 k-triangle liver surface five times).
-  if (nv <= (int64_t(1) << 32))
-    stable_radix_sort_by(uses, [](const Use& x) { return uint64_t(x.a) << 32 | uint64_t(x.b); });
-  else
-    std::sort(uses.begin(), uses.end(),
-      [](const Use& x, const Use& y) {
-        return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
-      });
-  F.edge_face_offsets.push_back(0);
-  for (size_t i = 0; i < uses.size();)
-  {
-    size_t j = i;
-    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b)
-      ++j;
-    F.edges.push_back({ uses[i].a, uses[i].b });
-    for (size_t k = i; k < j; ++k)
-      F.edge_faces.push_back(uses[k].face);
-    F.edge_face_offsets.push_back(int64_t(F.edge_faces.size()));
-    bool sheet = j - i == 2;
-    if (sheet)
-    {
-      const int64_t f0 = uses[i].face, f1 = uses[i + 1].face;
-      sheet = s.materials[size_t(2 * f0)] == s.materials[size_t(2 * f1)] &&
-              s.materials[size_t(2 * f0 + 1)] == s.materials[size_t(2 * f1 + 1)] &&
-              uses[i].dir != uses[i + 1].dir;
-    }
-    F.edge_is_feature.push_back(sheet ? 0 : 1);
-    i = j;
   }
 
   F.edge_offsets.assign(size_t(nv) + 1, 0);
