@@ -11,6 +11,7 @@
 #include "errors.h"
 #include "memory_budget.h"
 #include "parallel.h"
+#include "surface_adjacency.h"
 #include "surface_check.h"
 #include "surface_features.h"
 #include "surface_topology.h"
@@ -119,17 +120,21 @@ struct CSR
   Span operator[](size_t i) const { return { ids.data() + off[i], ids.data() + off[i + 1] }; }
 };
 
+// The live faces' edges (surface_adjacency) iterated as ((a, b), faces).
 struct EdgeFaces
 {
-  std::vector<std::pair<int64_t, int64_t>> edges; // sorted, unique
-  CSR faces;
+  SurfaceAdjacency adj;
+  Span faces(size_t e) const
+  {
+    return { adj.faces.data() + adj.offsets[e], adj.faces.data() + adj.offsets[e + 1] };
+  }
   struct Iterator
   {
     const EdgeFaces* E;
     size_t i;
     std::pair<std::pair<int64_t, int64_t>, Span> operator*() const
     {
-      return { E->edges[i], E->faces[i] };
+      return { { E->adj.edges[i][0], E->adj.edges[i][1] }, E->faces(i) };
     }
     Iterator& operator++()
     {
@@ -139,13 +144,11 @@ struct EdgeFaces
     bool operator!=(const Iterator& o) const { return i != o.i; }
   };
   Iterator begin() const { return { this, 0 }; }
-  Iterator end() const { return { this, edges.size() }; }
+  Iterator end() const { return { this, adj.edges.size() }; }
   Span at(const std::pair<int64_t, int64_t>& e) const
   {
-    const auto it = std::lower_bound(edges.begin(), edges.end(), e);
-    if (it == edges.end() || *it != e)
-      return {};
-    return faces[size_t(it - edges.begin())];
+    const int64_t k = adj.find(e.first, e.second);
+    return k < 0 ? Span{} : faces(size_t(k));
   }
 };
 
@@ -156,19 +159,17 @@ struct Adjacency
   explicit Adjacency(const Work& w)
   {
     const size_t nv = w.P.size();
-    std::vector<std::array<int64_t, 3>> t; // (a, b, face), a < b
-    t.reserve(size_t(3 * w.nf()));
     vf.off.assign(nv + 1, 0);
+    std::vector<uint8_t> dead(size_t(w.nf()), 0);
     for (int64_t f = 0; f < w.nf(); ++f)
     {
       if (!w.alive(f))
-        continue;
-      for (int i = 0; i < 3; ++i)
       {
-        const int64_t a = w.T[size_t(f)][size_t(i)], b = w.T[size_t(f)][size_t((i + 1) % 3)];
-        ++vf.off[size_t(a + 1)];
-        t.push_back({ std::min(a, b), std::max(a, b), f });
+        dead[size_t(f)] = 1;
+        continue;
       }
+      for (int i = 0; i < 3; ++i)
+        ++vf.off[size_t(w.T[size_t(f)][size_t(i)] + 1)];
     }
     for (size_t v = 0; v < nv; ++v)
       vf.off[v + 1] += vf.off[v];
@@ -183,35 +184,27 @@ struct Adjacency
             vf.ids[size_t(fill[size_t(a)]++)] = f;
           }
     }
-    std::sort(t.begin(), t.end());
-    ef.faces.off.push_back(0);
-    for (size_t i = 0; i < t.size(); ++i)
-    {
-      if (i == 0 || t[i][0] != t[i - 1][0] || t[i][1] != t[i - 1][1])
-      {
-        if (i > 0)
-          ef.faces.off.push_back(int64_t(i));
-        ef.edges.emplace_back(t[i][0], t[i][1]);
-      }
-      ef.faces.ids.push_back(t[i][2]);
-    }
-    if (!t.empty())
-      ef.faces.off.push_back(int64_t(t.size()));
+    // The live faces have no repeated vertex (the input is checked, splits, collapses and
+    // flips make none), so the adjacency's dropping of zero-length edges changes nothing.
+    static_assert(sizeof(std::array<int64_t, 3>) == 3 * sizeof(int64_t), "faces as runs of ids");
+    SurfaceAdjacencyOptions o;
+    o.skip = &dead;
+    ef.adj = surface_adjacency(w.T.empty() ? nullptr : w.T[0].data(), w.nf(), 3, o);
     // Neighbours: edges are sorted by (a, b), so each vertex's list comes out sorted.
     vv.off.assign(nv + 1, 0);
-    for (const auto& e : ef.edges)
+    for (const auto& e : ef.adj.edges)
     {
-      ++vv.off[size_t(e.first + 1)];
-      ++vv.off[size_t(e.second + 1)];
+      ++vv.off[size_t(e[0] + 1)];
+      ++vv.off[size_t(e[1] + 1)];
     }
     for (size_t v = 0; v < nv; ++v)
       vv.off[v + 1] += vv.off[v];
     vv.ids.resize(size_t(vv.off.back()));
     std::vector<int64_t> fill(vv.off.begin(), vv.off.end() - 1);
-    for (const auto& e : ef.edges)
+    for (const auto& e : ef.adj.edges)
     {
-      vv.ids[size_t(fill[size_t(e.first)]++)] = e.second;
-      vv.ids[size_t(fill[size_t(e.second)]++)] = e.first;
+      vv.ids[size_t(fill[size_t(e[0])]++)] = e[1];
+      vv.ids[size_t(fill[size_t(e[1])]++)] = e[0];
     }
   }
   bool has_edge(int64_t a, int64_t b) const
