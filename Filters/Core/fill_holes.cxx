@@ -14,6 +14,7 @@
 
 #include "errors.h"
 #include "memory_budget.h"
+#include "surface_adjacency.h"
 #include "surface_check.h"
 #include "triangle_geometry.h"
 
@@ -622,30 +623,15 @@ SurfaceMesh fill_holes(const SurfaceMesh& s, const FillHolesParams& p, FillHoles
   out.verts_per_face = 3;
   prog(0.0);
 
-  // Edges of the input: (a < b, face, stored direction). Faces with a repeated vertex or equal
-  // labels are ignored.
-  struct Use
-  {
-    int64_t a, b, face, from, to;
-  };
-  std::vector<Use> uses;
-  uses.reserve(size_t(3 * nf));
+  // Edges of the input, each with its faces by face id and their directions. Faces with a
+  // repeated vertex or equal labels are ignored.
+  std::vector<uint8_t> sameLabels(static_cast<size_t>(nf), 0);
   for (int64_t f = 0; f < nf; ++f)
-  {
-    const int64_t* v = s.faces.data() + 3 * f;
-    if (v[0] == v[1] || v[1] == v[2] || v[2] == v[0] ||
-        s.materials[size_t(2 * f)] == s.materials[size_t(2 * f + 1)])
-      continue;
-    for (int i = 0; i < 3; ++i)
-    {
-      const int64_t a = v[i], b = v[(i + 1) % 3];
-      uses.push_back({ std::min(a, b), std::max(a, b), f, a, b });
-    }
-  }
-  std::sort(uses.begin(), uses.end(),
-    [](const Use& x, const Use& y) {
-      return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.face < y.face;
-    });
+    sameLabels[size_t(f)] = s.materials[size_t(2 * f)] == s.materials[size_t(2 * f + 1)];
+  SurfaceAdjacencyOptions adjOptions;
+  adjOptions.skip = &sameLabels;
+  adjOptions.skip_degenerate_faces = true;
+  const SurfaceAdjacency adj = surface_adjacency(s.faces.data(), nf, 3, adjOptions);
   Context ctx;
   ctx.points = &out.points;
   ctx.input_points = np;
@@ -656,7 +642,6 @@ SurfaceMesh fill_holes(const SurfaceMesh& s, const FillHolesParams& p, FillHoles
   };
   std::vector<LoopEdge> le;
   {
-    std::vector<EdgeKey> und;
     struct Open
     {
       int32_t label;
@@ -664,20 +649,16 @@ SurfaceMesh fill_holes(const SurfaceMesh& s, const FillHolesParams& p, FillHoles
       int64_t face;       // first face carrying the label
     };
     std::vector<Open> mats;
-    size_t i = 0;
-    while (i < uses.size())
+    for (int64_t e = 0; e < adj.edge_count(); ++e)
     {
-      size_t j = i;
-      while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b)
-        ++j;
-      und.push_back({ uses[i].a, uses[i].b });
+      const int64_t ea = adj.edges[size_t(e)][0], eb = adj.edges[size_t(e)][1];
       // Per material: how many of its faces use the edge, and in which directions (lo's
       // outward boundary is the face as stored, hi's the reversed face).
       mats.clear();
-      for (size_t k = i; k < j; ++k)
+      for (int64_t k = adj.offsets[size_t(e)]; k < adj.offsets[size_t(e + 1)]; ++k)
       {
-        const int dir = uses[k].from < uses[k].to ? 1 : -1;
-        const int64_t f = uses[k].face;
+        const int dir = adj.forward[size_t(k)] ? 1 : -1;
+        const int64_t f = adj.faces[size_t(k)];
         for (int side = 0; side < 2; ++side)
         {
           const int32_t l = s.materials[size_t(2 * f + side)];
@@ -709,7 +690,7 @@ SurfaceMesh fill_holes(const SurfaceMesh& s, const FillHolesParams& p, FillHoles
         if (std::abs(x->balance) == 1 && y->balance == -x->balance)
         {
           const int d = -x->balance;
-          const int64_t from = d > 0 ? uses[i].a : uses[i].b, to = d > 0 ? uses[i].b : uses[i].a;
+          const int64_t from = d > 0 ? ea : eb, to = d > 0 ? eb : ea;
           V3 n = face_normal(x->face);
           if (s.materials[size_t(2 * x->face)] != x->label)
             n = geom::mul(n, -1.0);
@@ -720,22 +701,21 @@ SurfaceMesh fill_holes(const SurfaceMesh& s, const FillHolesParams& p, FillHoles
       }
       else if (nopen > 0)
         ++rep.ambiguous_edges;
-      i = j;
     }
     ctx.offsets.assign(size_t(np + 1), 0);
-    for (const auto& e : und)
+    for (const auto& e : adj.edges)
     {
-      ctx.offsets[size_t(e.first + 1)]++;
-      ctx.offsets[size_t(e.second + 1)]++;
+      ctx.offsets[size_t(e[0] + 1)]++;
+      ctx.offsets[size_t(e[1] + 1)]++;
     }
     for (int64_t v = 0; v < np; ++v)
       ctx.offsets[size_t(v + 1)] += ctx.offsets[size_t(v)];
     ctx.nbrs.resize(size_t(ctx.offsets[size_t(np)]));
     std::vector<int64_t> fill(ctx.offsets.begin(), ctx.offsets.end() - 1);
-    for (const auto& e : und)
+    for (const auto& e : adj.edges)
     {
-      ctx.nbrs[size_t(fill[size_t(e.first)]++)] = e.second;
-      ctx.nbrs[size_t(fill[size_t(e.second)]++)] = e.first;
+      ctx.nbrs[size_t(fill[size_t(e[0])]++)] = e[1];
+      ctx.nbrs[size_t(fill[size_t(e[1])]++)] = e[0];
     }
     for (int64_t v = 0; v < np; ++v)
       std::sort(
