@@ -8,6 +8,7 @@
 #include "errors.h"
 #include "memory_budget.h"
 #include "parallel.h"
+#include "surface_adjacency.h"
 #include "surface_wedges.h"
 #include "triangle_geometry.h"
 #include "union_find.h"
@@ -375,49 +376,32 @@ SurfaceCheckReport check_surface(
   report(0.1);
 
   // Edges: per material, count faces; open if odd.
-  struct Use
-  {
-    int64_t a, b;
-    int32_t m;
-    int64_t f;
-  };
-  std::vector<Use> uses;
-  uses.reserve(size_t(6 * nf));
-  for (int64_t f = 0; f < nf; ++f)
-  {
-    const int64_t* v = s.faces.data() + 3 * f;
-    for (int i = 0; i < 3; ++i)
-    {
-      const int64_t p = v[i], q = v[(i + 1) % 3];
-      if (p == q)
-        continue;
-      uses.push_back({ std::min(p, q), std::max(p, q), s.materials[size_t(2 * f)], f });
-      uses.push_back({ std::min(p, q), std::max(p, q), s.materials[size_t(2 * f + 1)], f });
-    }
-  }
-  std::sort(uses.begin(), uses.end(),
-    [](const Use& x, const Use& y) {
-      return x.a != y.a ? x.a < y.a : x.b != y.b ? x.b < y.b : x.m < y.m;
-    });
+  const SurfaceAdjacency adj = surface_adjacency(s);
   std::vector<std::pair<int64_t, int64_t>> boundary;
-  for (size_t i = 0; i < uses.size();)
+  std::vector<int32_t> labels;
+  for (int64_t e = 0; e < adj.edge_count(); ++e)
   {
-    size_t j = i;
-    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b)
-      ++j;
-    const int64_t faces = int64_t(j - i) / 2;
+    const int64_t faces = adj.use_count(e);
+    labels.clear();
+    for (int64_t k = adj.offsets[size_t(e)]; k < adj.offsets[size_t(e + 1)]; ++k)
+    {
+      const int64_t f = adj.faces[size_t(k)];
+      labels.push_back(s.materials[size_t(2 * f)]);
+      labels.push_back(s.materials[size_t(2 * f + 1)]);
+    }
+    std::sort(labels.begin(), labels.end());
     int materials = 0;
     bool open = false;
-    for (size_t k = i; k < j;)
+    for (size_t k = 0; k < labels.size();)
     {
-      size_t e = k;
-      while (e < j && uses[e].m == uses[k].m)
-        ++e;
+      size_t x = k;
+      while (x < labels.size() && labels[x] == labels[k])
+        ++x;
       ++materials;
-      open |= (e - k) % 2 != 0;
-      k = e;
+      open |= (x - k) % 2 != 0;
+      k = x;
     }
-    const std::pair<int64_t, int64_t> edge(uses[i].a, uses[i].b);
+    const std::pair<int64_t, int64_t> edge(adj.edges[size_t(e)][0], adj.edges[size_t(e)][1]);
     if (open)
       r.open_edges.push_back(edge);
     if (faces == 1)
@@ -435,7 +419,6 @@ SurfaceCheckReport check_surface(
     {
       r.junction_edges++; // two faces of different pairs meeting: a sheet boundary
     }
-    i = j;
   }
   r.boundary_edges = int64_t(boundary.size());
   // Boundary loops: connected components of boundary edges (union-find over their points).
