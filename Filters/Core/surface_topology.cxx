@@ -5,37 +5,15 @@
 #include <unordered_map>
 
 #include "errors.h"
+#include "surface_adjacency.h"
 
 namespace biomesh
 {
-namespace
-{
-struct EdgeUse
-{
-  int64_t a, b;     // a < b
-  int32_t material; // label whose boundary this is
-  int32_t sign;     // +1 when that boundary traverses a->b, -1 for b->a
-  int64_t face;
-  bool operator<(const EdgeUse& o) const
-  {
-    if (a != o.a)
-      return a < o.a;
-    if (b != o.b)
-      return b < o.b;
-    if (material != o.material)
-      return material < o.material;
-    return face < o.face;
-  }
-};
-} // namespace
-
 SurfaceTopology surface_topology(const SurfaceMesh& s)
 {
   SurfaceTopology t;
   const int n = s.verts_per_face;
   const int64_t nf = s.face_count();
-  std::vector<EdgeUse> uses;
-  uses.reserve(size_t(nf * n * 2));
   std::vector<std::array<int64_t, 4>> keys;
   keys.reserve(size_t(nf));
   for (int64_t f = 0; f < nf; ++f)
@@ -60,15 +38,6 @@ SurfaceTopology surface_topology(const SurfaceMesh& s)
     {
       ++t.bad_material_pairs;
     }
-    for (int i = 0; i < n; ++i)
-    {
-      const int64_t p = v[i], q = v[(i + 1) % n];
-      const int64_t a = std::min(p, q), b = std::max(p, q);
-      const int32_t dir = p < q ? 1 : -1;
-      // lo's outward boundary is the face as given; hi's is the reversed face.
-      uses.push_back({ a, b, lo, dir, f });
-      uses.push_back({ a, b, hi, -dir, f });
-    }
   }
   std::sort(keys.begin(), keys.end());
   for (size_t i = 1; i < keys.size(); ++i)
@@ -78,18 +47,17 @@ SurfaceTopology surface_topology(const SurfaceMesh& s)
       ++t.duplicate_faces;
     }
   }
-  std::sort(uses.begin(), uses.end());
-  size_t i = 0;
-  while (i < uses.size())
+  // Degenerate faces (counted above) contribute no edge.
+  SurfaceAdjacencyOptions options;
+  options.skip_degenerate_faces = true;
+  const SurfaceAdjacency adj = surface_adjacency(s, options);
+  // Per edge, one (material, sign) per side of each face: lo's outward boundary is the face as
+  // given, hi's the reversed face; sign +1 when that boundary traverses a -> b.
+  std::vector<std::pair<int32_t, int32_t>> sides;
+  for (int64_t e = 0; e < adj.edge_count(); ++e)
   {
-    size_t j = i;
-    while (j < uses.size() && uses[j].a == uses[i].a && uses[j].b == uses[i].b)
-    {
-      ++j;
-    }
     ++t.edges;
-    // Each face contributes two uses (one per side): faces at the edge = uses / 2.
-    const int64_t faces = int64_t(j - i) / 2;
+    const int64_t faces = adj.use_count(e);
     if (faces == 1)
     {
       ++t.boundary_edges;
@@ -98,17 +66,26 @@ SurfaceTopology surface_topology(const SurfaceMesh& s)
     {
       ++t.nonmanifold_edges;
     }
-    int materials = 0;
-    size_t m = i;
-    while (m < j)
+    sides.clear();
+    for (int64_t k = adj.offsets[size_t(e)]; k < adj.offsets[size_t(e + 1)]; ++k)
     {
-      size_t e = m;
+      const int64_t f = adj.faces[size_t(k)];
+      const int32_t dir = adj.forward[size_t(k)] ? 1 : -1;
+      sides.emplace_back(s.materials[size_t(2 * f)], dir);
+      sides.emplace_back(s.materials[size_t(2 * f + 1)], -dir);
+    }
+    std::sort(sides.begin(), sides.end());
+    int materials = 0;
+    size_t m = 0;
+    while (m < sides.size())
+    {
+      size_t x = m;
       int64_t count = 0, balance = 0;
-      while (e < j && uses[e].material == uses[m].material)
+      while (x < sides.size() && sides[x].first == sides[m].first)
       {
         ++count;
-        balance += uses[e].sign;
-        ++e;
+        balance += sides[x].second;
+        ++x;
       }
       ++materials;
       const bool open = count % 2 != 0;
@@ -117,17 +94,16 @@ SurfaceTopology surface_topology(const SurfaceMesh& s)
       t.misoriented_material_edges += misoriented;
       if ((open || misoriented) && t.first_bad_edge[0] < 0)
       {
-        t.first_bad_edge[0] = uses[m].a;
-        t.first_bad_edge[1] = uses[m].b;
-        t.first_bad_material = uses[m].material;
+        t.first_bad_edge[0] = adj.edges[size_t(e)][0];
+        t.first_bad_edge[1] = adj.edges[size_t(e)][1];
+        t.first_bad_material = sides[m].first;
       }
-      m = e;
+      m = x;
     }
     if (materials >= 3)
     {
       ++t.junction_edges;
     }
-    i = j;
   }
   return t;
 }
