@@ -45,6 +45,7 @@ struct ExodusFile
 
 void write_exodus(const VolumeMesh& m, const std::string& path, const ExportOptions& o)
 {
+  o.validate();
   if (m.cell_count() == 0)
     throw InvalidInputError("the mesh has no cells: nothing to write");
   validate_cells(m, true);

@@ -188,6 +188,7 @@ int64_t split_interface_nodes(VolumeMesh& m, const std::vector<std::pair<int32_t
 
 void write_gmsh(const VolumeMesh& m, const std::string& path, const ExportOptions& o)
 {
+  o.validate();
   check_mesh(m);
   const bool tets = m.verts_per_cell == 4;
   const std::vector<int32_t> labels = labels_of(m);
@@ -318,6 +319,7 @@ void write_gmsh(const VolumeMesh& m, const std::string& path, const ExportOption
 
 void write_abaqus(const VolumeMesh& m, const std::string& path, const ExportOptions& o)
 {
+  o.validate();
   check_mesh(m);
   const bool tets = m.verts_per_cell == 4;
   const std::vector<MeshFace> faces = mesh_faces(m);
@@ -382,6 +384,7 @@ void write_abaqus(const VolumeMesh& m, const std::string& path, const ExportOpti
 
 void write_medit(const VolumeMesh& m, const std::string& path, const ExportOptions& o)
 {
+  o.validate();
   check_mesh(m);
   (void)o;
   const bool tets = m.verts_per_cell == 4;
@@ -415,6 +418,7 @@ void write_medit(const VolumeMesh& m, const std::string& path, const ExportOptio
 
 void write_tetgen(const VolumeMesh& m, const std::string& path, const ExportOptions& o)
 {
+  o.validate();
   check_mesh(m);
   (void)o;
   if (m.verts_per_cell != 4)

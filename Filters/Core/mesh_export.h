@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "param_ranges.h"
 #include "surface_mesh.h"
 #include "volume_mesh.h"
 
@@ -34,17 +35,26 @@ std::vector<MeshFace> mesh_faces(const VolumeMesh& mesh);
 int64_t split_interface_nodes(
   VolumeMesh& mesh, const std::vector<std::pair<int32_t, int32_t>>& pairs);
 
+/// The Gmsh format versions the writer writes.
+inline constexpr double kMshVersions[] = { 2.2, 4.1 };
+
 /// Options shared by the writers.
 struct ExportOptions
 {
-  /// Gmsh: 4.1 (default) or 2.2.
+  /// Gmsh: 4.1 (default) or 2.2 (one of kMshVersions; the range holds both).
   double msh_version = 4.1;
+  static constexpr ParamRange MshVersion = ranges::closed("MshVersion", 2.2, 4.1);
   /// Name of a material in group names: "material_<label>" unless given here.
   std::vector<std::pair<int32_t, std::string>> names;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h), and for a Gmsh version other than 2.2 and 4.1.
+  void validate() const;
 };
 
-/// Writers. Each throws InvalidInputError for meshes it cannot hold (hexes in TetGen format,
-/// empty meshes) and std::runtime_error when the file cannot be written (the message names
+/// Writers. Each throws InvalidInputError for options outside their ranges
+/// (ExportOptions::validate()) and meshes it cannot hold (hexes in TetGen format, empty meshes),
+/// and std::runtime_error when the file cannot be written (the message names
 /// the path and the system's reason).
 void write_gmsh(const VolumeMesh& mesh, const std::string& path, const ExportOptions& o = {});
 void write_abaqus(const VolumeMesh& mesh, const std::string& path, const ExportOptions& o = {});

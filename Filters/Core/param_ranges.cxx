@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 
 #include "decimate.h"
 #include "ellipsoid.h"
@@ -16,12 +17,15 @@
 #include "hex_refine.h"
 #include "improve_mesh.h"
 #include "label_volume.h"
+#include "mesh_export.h"
 #include "phantom.h"
 #include "quality.h"
 #include "remesh.h"
 #include "stair_step_surface.h"
+#include "surface_check.h"
 #include "surface_edit.h"
 #include "surface_nets.h"
+#include "surface_thickness.h"
 #include "surface_wedges.h"
 #include "tet_pipeline.h"
 #include "tet_refine.h"
@@ -128,6 +132,9 @@ const char* const kPhantom = "Phantom";
 const char* const kEllipsoid = "Ellipsoid source";
 const char* const kQuality = "Quality";
 const char* const kLabelsToTets = "Labels to tets";
+const char* const kSurfaceCheck = "Surface check";
+const char* const kThickness = "Surface thickness";
+const char* const kMeshWriter = "Mesh writer";
 
 struct Check
 {
@@ -331,6 +338,26 @@ void visit(const EllipsoidParams& p, F&& f)
   f(P::Subdivisions, p.subdivisions);
 }
 
+template <class F>
+void visit(const SurfaceCheckParams& p, F&& f)
+{
+  f(SurfaceCheckParams::DegenerateAreaRatio, p.degenerate_area_ratio);
+  f(SurfaceCheckParams::FoldAngle, p.fold_angle);
+}
+
+template <class F>
+void visit(const ThicknessParams& p, F&& f)
+{
+  f(ThicknessParams::MaximumDistance, p.max_distance);
+  f(ThicknessParams::FacingAngle, p.facing_angle);
+}
+
+template <class F>
+void visit(const ExportOptions& o, F&& f)
+{
+  f(ExportOptions::MshVersion, o.msh_version);
+}
+
 // The recipe's own fields under BioMesh Labels To Tets' property names; the stages' validate()
 // then check what the recipe does not name.
 template <class F>
@@ -474,6 +501,25 @@ void EllipsoidParams::validate() const
                             std::to_string(inside));
 }
 
+void SurfaceCheckParams::validate() const
+{
+  visit(*this, Check{ kSurfaceCheck });
+}
+
+void ThicknessParams::validate() const
+{
+  visit(*this, Check{ kThickness });
+}
+
+void ExportOptions::validate() const
+{
+  visit(*this, Check{ kMeshWriter });
+  if (std::find(std::begin(kMshVersions), std::end(kMshVersions), msh_version) ==
+      std::end(kMshVersions))
+    throw InvalidInputError(std::string(kMeshWriter) + ": MshVersion must be 2.2 or 4.1, got " +
+                            format_param(msh_version));
+}
+
 void TetPipelineParams::validate() const
 {
   visit(*this, Check{ kLabelsToTets });
@@ -517,6 +563,9 @@ const std::vector<ParamTable>& param_tables()
       { kEllipsoid, ranges_of(EllipsoidParams()) },
       { kQuality, { kHistogramBins } },
       { kLabelsToTets, labelsToTets },
+      { kSurfaceCheck, ranges_of(SurfaceCheckParams()) },
+      { kThickness, ranges_of(ThicknessParams()) },
+      { kMeshWriter, ranges_of(ExportOptions()) },
     };
   }();
   return tables;

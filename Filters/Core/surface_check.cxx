@@ -335,6 +335,7 @@ std::vector<SurfaceCheckRow> summary_rows(const SurfaceCheckReport& r)
 SurfaceCheckReport check_surface(
   const SurfaceMesh& s, const SurfaceCheckParams& params, const ProgressFn& progress)
 {
+  params.validate();
   ProgressRange report(progress);
   if (s.verts_per_face != 3)
     throw InvalidInputError("the surface check needs triangles (triangulate quads first)");

@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "param_ranges.h"
 #include "progress.h"
 #include "surface_mesh.h"
 
@@ -14,16 +15,24 @@ namespace biomesh
 struct SurfaceCheckParams
 {
   /// A triangle whose area is below this fraction of its longest edge squared is degenerate.
-  /// Default 1e-12.
+  /// Default 1e-12. In [0, 1) (an equilateral triangle has sqrt(3)/4).
   double degenerate_area_ratio = 1e-12;
+  static constexpr ParamRange DegenerateAreaRatio =
+    ranges::closed_open("DegenerateAreaRatio", 0, 1);
   /// Look for intersecting triangles (the expensive part). Default true.
   bool intersections = true;
   /// An edge where two consecutive faces around it are closer than this angle (degrees) is a
   /// fold: a material (or the background) squeezed to nothing there. TetGen fails on folds
   /// ("two facets nearly overlap") or meshes regions that would need two labels. Default 1.
+  /// The floor of a wedge (WedgeFloor): in [0, 120).
   double fold_angle = 1.0;
+  static constexpr ParamRange FoldAngle = ranges::closed_open("FoldAngle", 0, 120);
   /// The label of empty space (for the smallest material wedge). Default 0.
   int32_t background = 0;
+
+  /// Throws InvalidInputError naming the property and its range for any value outside it
+  /// (param_ranges.h).
+  void validate() const;
 };
 
 /// What check_surface() found. Face and edge lists are sorted.
@@ -77,6 +86,7 @@ std::vector<SurfaceCheckRow> summary_rows(const SurfaceCheckReport& r);
 /// Checks a triangle surface with `materials`. Intersections: uniform grid broad phase (cell
 /// size 1.5 mean edge lengths), exact-ish predicates in long double; parallel over grid
 /// cells, deterministic. Time ~O(F) for well-shaped surfaces.
+/// \throw InvalidInputError parameters outside their ranges (SurfaceCheckParams::validate()).
 SurfaceCheckReport check_surface(const SurfaceMesh& surface, const SurfaceCheckParams& params = {},
   const ProgressFn& progress = {});
 

@@ -63,12 +63,9 @@ double ray_triangle(const V3& o, const V3& d, const V3& a, const V3& b, const V3
 
 std::vector<double> face_thickness(const SurfaceMesh& s, const ThicknessParams& p)
 {
+  p.validate();
   if (s.verts_per_face != 3)
     throw InvalidInputError("face thickness needs triangles");
-  if (!(p.max_distance > 0) || !std::isfinite(p.max_distance))
-    throw InvalidInputError("the thickness ray length must be above 0");
-  if (!(p.facing_angle >= 0 && p.facing_angle <= 90))
-    throw InvalidInputError("the facing angle must be in [0, 90] degrees");
   const int64_t nf = s.face_count();
   std::vector<double> out(size_t(nf), kInf);
   if (nf == 0)

@@ -85,7 +85,10 @@ void vtkBioMeshMeshWriter::WriteData()
 {
   // The formats are the writer's own (Core has one function per format).
   constexpr biomesh::ParamRange formats = biomesh::ranges::closed("Format", AUTO, EXODUS);
-  if (!biomesh::vtkconv::value_valid(this, "Mesh writer", formats, this->Format))
+  biomesh::ExportOptions o;
+  o.msh_version = this->MshVersion;
+  if (!biomesh::vtkconv::value_valid(this, "Mesh writer", formats, this->Format) ||
+      !biomesh::vtkconv::params_valid(this, o))
   {
     this->SetErrorCode(1);
     return;
@@ -123,8 +126,6 @@ void vtkBioMeshMeshWriter::WriteData()
         pairs.emplace_back(this->SplitInterfaces[i], this->SplitInterfaces[i + 1]);
       biomesh::split_interface_nodes(mesh, pairs);
     }
-    biomesh::ExportOptions o;
-    o.msh_version = this->MshVersion;
     switch (format)
     {
       case GMSH:

@@ -59,7 +59,8 @@ public:
   ///@}
 
   ///@{
-  /// Gmsh format version: 4.1 (default) or 2.2.
+  /// Gmsh format version: 4.1 (default) or 2.2; the writer refuses any other value
+  /// (ExportOptions::validate()).
   vtkSetMacro(MshVersion, double);
   vtkGetMacro(MshVersion, double);
   ///@}

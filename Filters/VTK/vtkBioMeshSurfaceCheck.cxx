@@ -44,6 +44,10 @@ int vtkBioMeshSurfaceCheck::RequestData(
   vtkTable* table = vtkTable::GetData(outputVector, 1);
   vtkPolyData* edges = vtkPolyData::GetData(outputVector, 2);
   this->TetGenReady = false;
+  biomesh::SurfaceCheckParams p;
+  p.intersections = this->CheckIntersections;
+  if (!biomesh::vtkconv::params_valid(this, p))
+    return 0;
   biomesh::SurfaceMesh s;
   std::string error;
   if (!biomesh::vtkconv::polydata_to_surface(input, s, error))
@@ -51,8 +55,6 @@ int vtkBioMeshSurfaceCheck::RequestData(
     vtkErrorMacro("Surface check: " << error);
     return 0;
   }
-  biomesh::SurfaceCheckParams p;
-  p.intersections = this->CheckIntersections;
   biomesh::SurfaceCheckReport r;
   try
   {

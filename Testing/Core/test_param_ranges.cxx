@@ -18,13 +18,16 @@
 #include "hex_layer_insertion.h"
 #include "hex_refine.h"
 #include "improve_mesh.h"
+#include "mesh_export.h"
 #include "param_ranges.h"
 #include "phantom.h"
 #include "quality.h"
 #include "remesh.h"
 #include "stair_step_surface.h"
+#include "surface_check.h"
 #include "surface_edit.h"
 #include "surface_nets.h"
+#include "surface_thickness.h"
 #include "tet_pipeline.h"
 #include "tet_refine.h"
 #include "tetrahedralize.h"
@@ -193,6 +196,9 @@ TEST(Validate, DefaultsAreInRange)
   EXPECT_NO_THROW(PhantomParams().validate());
   EXPECT_NO_THROW(EllipsoidParams().validate());
   EXPECT_NO_THROW(TetPipelineParams().validate());
+  EXPECT_NO_THROW(SurfaceCheckParams().validate());
+  EXPECT_NO_THROW(ThicknessParams().validate());
+  EXPECT_NO_THROW(ExportOptions().validate());
   EXPECT_THROW(RemeshParams().validate(), InvalidInputError) << "the target edge is required";
 }
 
@@ -356,6 +362,29 @@ TEST(Validate, FillHolesPhantomEllipsoid)
   expect_refusal(e, "Ellipsoid source: InsideLabel and OutsideLabel must differ, both are 1");
 }
 
+TEST(Validate, SurfaceCheckThicknessExport)
+{
+  SurfaceCheckParams c;
+  c.fold_angle = 120;
+  expect_refusal(c, "Surface check: FoldAngle must be in [0, 120), got 120");
+  c = {};
+  c.degenerate_area_ratio = -1e-12;
+  expect_refusal(c, "Surface check: DegenerateAreaRatio must be in [0, 1), got -1e-12");
+  ThicknessParams t;
+  t.max_distance = 0;
+  expect_refusal(t, "Surface thickness: MaximumDistance must be > 0, got 0");
+  t = {};
+  t.facing_angle = 95;
+  expect_refusal(t, "Surface thickness: FacingAngle must be in [0, 90], got 95");
+  ExportOptions o;
+  o.msh_version = 5;
+  expect_refusal(o, "Mesh writer: MshVersion must be in [2.2, 4.1], got 5");
+  o.msh_version = 3;
+  expect_refusal(o, "Mesh writer: MshVersion must be 2.2 or 4.1, got 3");
+  o.msh_version = 2.2;
+  EXPECT_NO_THROW(o.validate());
+}
+
 TEST(Validate, TheRecipeNamesItsPropertiesThenRunsTheStages)
 {
   TetPipelineParams p;
@@ -505,6 +534,22 @@ TEST(Validate, EntryPointsRefuseBeforeReadingTheirInput)
   fh.fair_iterations = -1;
   refused(
     "fill holes", [&] { fill_holes(none, fh); }, "Fill holes: FairIterations must be >= 0, got -1");
+  SurfaceCheckParams sc;
+  sc.fold_angle = -1;
+  refused(
+    "surface check", [&] { check_surface(none, sc); },
+    "Surface check: FoldAngle must be in [0, 120), got -1");
+  ThicknessParams th;
+  th.facing_angle = 91;
+  refused(
+    "thickness", [&] { face_thickness(none, th); },
+    "Surface thickness: FacingAngle must be in [0, 90], got 91");
+  ExportOptions eo;
+  eo.msh_version = 4;
+  for (const auto& write : { write_gmsh, write_abaqus, write_medit, write_tetgen, write_exodus })
+    refused(
+      "writers", [&] { write(noCells, "unwritten.msh", eo); },
+      "Mesh writer: MshVersion must be 2.2 or 4.1, got 4");
   refused(
     "merge", [&] { merge_duplicate_points(none, -1); },
     "Edit surface: MergeTolerance must be >= 0, got -1");

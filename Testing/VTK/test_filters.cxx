@@ -1179,5 +1179,18 @@ TEST(RangeChecks, MeshWriterRefusesAnUnknownFormat)
   EXPECT_NE(e.text.find("Format must be in [-1, 5]"), std::string::npos) << e.text;
   w->SetFormat(vtkBioMeshMeshWriter::GMSH);
   EXPECT_EQ(w->Write(), 1) << e.text;
+  // The Gmsh version: Core's range (ExportOptions::validate()), and 2.2 or 4.1 only.
+  e.text.clear();
+  w->SetMshVersion(5);
+  EXPECT_EQ(w->Write(), 0);
+  EXPECT_NE(e.text.find("Mesh writer: MshVersion must be in [2.2, 4.1], got 5"), std::string::npos)
+    << e.text;
+  e.text.clear();
+  w->SetMshVersion(3);
+  EXPECT_EQ(w->Write(), 0);
+  EXPECT_NE(e.text.find("Mesh writer: MshVersion must be 2.2 or 4.1, got 3"), std::string::npos)
+    << e.text;
+  w->SetMshVersion(2.2);
+  EXPECT_EQ(w->Write(), 1) << e.text;
   std::remove(path.c_str());
 }
