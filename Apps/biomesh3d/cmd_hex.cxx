@@ -7,12 +7,14 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "biomesh_io.h"
 #include "commands.h"
 #include "hex_from_labels.h"
+#include "hex_layer_insertion.h"
 #include "io.h"
 #include "options.h"
 #include "report.h"
@@ -39,6 +41,28 @@ int cmd_hex(const Args& a)
       "hex writes .vtu, .vtk, .msh, .inp, .mesh, .exo, .stl, .off or .vtp, not '" + ext + "'", 2);
   if (a.positional.empty() && a.has("--threshold"))
     fail("--threshold applies to a LABELS volume; hex --surface alone reads none", 2);
+  // The numeric options, checked against their ranges before any stage runs.
+  const std::optional<double> resample = checked_number(a, "--resample");
+  const std::optional<double> background = checked_number(a, "--background");
+  const std::vector<int> keepLabels =
+    a.has("--keep") && !surfaces ? checked_labels(a.get("--keep"), "--keep") : std::vector<int>();
+  const std::optional<double> cellSize = checked_number(a, "--cell-size");
+  const std::optional<double> offset = checked_number(a, "--offset");
+  const std::optional<double> rings = checked_number(a, "--rings");
+  const std::string keep = a.get("--keep", "inside");
+  if (surfaces && keep != "inside" && keep != "outside" && keep != "both")
+    fail("--keep takes inside, outside or both", 2);
+  const std::string cut = a.get("--intersected", "inside");
+  if (cut != "inside" && cut != "outside")
+    fail("--intersected takes inside or outside", 2);
+  std::optional<int> iterations;
+  if (surfaces && a.has("--iterations"))
+  {
+    // The layers' improvement (the hexes from labels take ImproveParams' range: improve_stage).
+    iterations = to_int(a.get("--iterations"), "--iterations");
+    check_option(
+      "--iterations (hex layers)", biomesh::LayerInsertionParams::NumberOfIterations, *iterations);
+  }
   vtkSmartPointer<vtkUnstructuredGrid> mesh;
   if (!a.positional.empty())
   {
@@ -47,13 +71,12 @@ int cmd_hex(const Args& a)
     const auto t0 = Clock::now();
     vtkNew<vtkBioMeshHexFromLabels> hx;
     hx->SetInputData(image);
-    if (a.has("--resample"))
+    if (resample)
       hx->SetResampleFactor(to_int(a.get("--resample"), "--resample"));
-    if (a.has("--background"))
+    if (background)
       hx->SetBackgroundLabel(to_int(a.get("--background"), "--background"));
-    if (a.has("--keep") && !surfaces)
-      for (double l : to_list(a.get("--keep"), "--keep"))
-        hx->AddKeepLabel(int(l));
+    for (int l : keepLabels)
+      hx->AddKeepLabel(l);
     if (surfaces)
       hx->IncludeBackgroundOn(); // the layers need the grid on both sides of the surface
     run(hx.Get(), "hex from labels");
@@ -90,10 +113,9 @@ int cmd_hex(const Args& a)
       rep.input = files[0];
     if (!mesh)
     {
-      if (!a.has("--cell-size"))
+      if (!cellSize)
         fail("hex --surface needs --cell-size H (the edge of the grid's cubes)", 2);
-      const double h = to_double(a.get("--cell-size"), "--cell-size");
-      check_option("--cell-size", biomesh::kHexCellSize, h);
+      const double h = *cellSize;
       const auto t0 = Clock::now();
       biomesh::VolumeMesh grid;
       try
@@ -111,12 +133,6 @@ int cmd_hex(const Args& a)
         { { "hexes", double(mesh->GetNumberOfCells()) }, { "cell size", h } } });
       rep.print_last_stage();
     }
-    const std::string keep = a.get("--keep", "inside");
-    if (keep != "inside" && keep != "outside" && keep != "both")
-      fail("--keep takes inside, outside or both", 2);
-    const std::string cut = a.get("--intersected", "inside");
-    if (cut != "inside" && cut != "outside")
-      fail("--intersected takes inside or outside", 2);
     for (size_t i = 0; i < surf.size(); ++i)
     {
       const auto t0 = Clock::now();
@@ -132,12 +148,12 @@ int cmd_hex(const Args& a)
                                       : vtkBioMeshHexLayerInsertion::KEEP_SIDE2);
       if (a.has("--no-improve"))
         ins->ImproveOff();
-      if (a.has("--offset"))
-        ins->SetOffset(to_double(a.get("--offset"), "--offset"));
-      if (a.has("--rings"))
+      if (offset)
+        ins->SetOffset(*offset);
+      if (rings)
         ins->SetRings(to_int(a.get("--rings"), "--rings"));
-      if (a.has("--iterations"))
-        ins->SetNumberOfIterations(to_int(a.get("--iterations"), "--iterations"));
+      if (iterations)
+        ins->SetNumberOfIterations(*iterations);
       run(ins.Get(), "hex layer insertion");
       mesh = ins->GetOutput();
       rep.stages.push_back({ "layers along " + files[i], seconds_since(t0),

@@ -5,7 +5,9 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -82,15 +84,16 @@ int cmd_refine(const Args& a)
   vtkNew<vtkBioMeshRefineHex> rh;
   vtkBioMeshRefineBase* r = hex ? static_cast<vtkBioMeshRefineBase*>(rh) : rt;
   r->SetInputData(mesh);
-  for (double m :
-    a.has("--materials") ? to_list(a.get("--materials"), "--materials") : std::vector<double>())
-    r->AddMaterial(int(m));
+  for (int m :
+    a.has("--materials") ? checked_labels(a.get("--materials"), "--materials") : std::vector<int>())
+    r->AddMaterial(m);
   if (a.has("--near"))
     for (const auto& s : a.options.at("--near"))
     {
       const auto p = to_list(s, "--near");
       if (p.size() != 4)
         fail("--near takes X,Y,Z,R", 2);
+      check_option("--near's radius R", *option("--near").core, p[3]);
       r->AddSphere(p[0], p[1], p[2], p[3]);
     }
   if (a.has("--mark-array"))
@@ -178,6 +181,20 @@ int cmd_phantom(const Args& a)
                      "junctions, random, random_fine)"),
       2);
   const std::string out = output_of(a, ".nrrd");
+  // --dims N|NXxNYxNZ and --spacing S|SXxSYxSZ: each value in Core's range (PhantomParams).
+  for (const char* opt : { "--dims", "--spacing" })
+    if (a.has(opt))
+    {
+      std::string s = a.get(opt);
+      std::replace(s.begin(), s.end(), 'x', ',');
+      const std::vector<double> v = checked_list(s, opt);
+      if (v.size() != 1 && v.size() != 3)
+        fail(std::string(opt) + " takes one value or three (" + option(opt).metavar + ")", 2);
+      if (opt == std::string("--dims"))
+        for (double n : v)
+          to_int(biomesh::format_param(n), opt);
+    }
+  const std::optional<double> seed = checked_number(a, "--seed");
   // The phantom's own default size unless --dims is given.
   std::string error;
   biomesh::PhantomParams defaults;
@@ -187,7 +204,7 @@ int cmd_phantom(const Args& a)
   std::string spec =
     "phantom:" + a.positional[0] + ":" + a.get("--dims", dims0) + ":" + a.get("--spacing", "1");
   vtkSmartPointer<vtkImageData> image;
-  if (a.has("--seed"))
+  if (seed)
   {
     vtkNew<vtkBioMeshPhantomSource> src;
     // Parse through the spec reader for validation, then re-run with the seed.

@@ -48,10 +48,10 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
                                    : biomesh::SurfaceExtraction::StairStep;
   if (checked_number(a, "--resample"))
     p.resample = to_int(a.get("--resample"), "--resample");
-  if (a.has("--background"))
+  if (checked_number(a, "--background"))
     p.background = to_int(a.get("--background"), "--background");
   if (a.has("--keep"))
-    for (double l : to_list(a.get("--keep"), "--keep"))
+    for (int l : checked_labels(a.get("--keep"), "--keep"))
       p.keep.push_back(int32_t(l));
   if (checked_number(a, "--nets-iterations"))
     p.nets_iterations = to_int(a.get("--nets-iterations"), "--nets-iterations");
@@ -114,7 +114,7 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
   if (a.has("--extra-point"))
     for (const auto& s : a.options.at("--extra-point"))
     {
-      const auto pt = to_list(s, "--extra-point");
+      const auto pt = checked_list(s, "--extra-point");
       if (pt.size() != 3)
         fail("--extra-point takes X,Y,Z", 2);
       t.extra_points.insert(t.extra_points.end(), pt.begin(), pt.end());
@@ -424,7 +424,7 @@ int cmd_tet(const Args& a)
   vtkNew<vtkBioMeshLabelsToTets> tets;
   tets->SetParams(params);
   tets->QualityArraysOff(); // the solver formats and the .vtu carry Material only
-  if (a.has("--bins"))
+  if (checked_number(a, "--bins"))
     tets->SetHistogramBins(to_int(a.get("--bins"), "--bins"));
   const biomesh::StageFn print = stage_printer(rep);
   tets->SetStageCallback(

@@ -7,10 +7,12 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
+#include <iterator>
 #include <map>
 #include <sstream>
 #include <vector>
 
+#include "mesh_export.h"
 #include "vtkBioMeshImproveMesh.h"
 #include "vtkBioMeshMeshWriter.h"
 #include "vtkBioMeshQuality.h"
@@ -20,9 +22,7 @@ namespace cli
 // --threshold T: the value a voxel needs to be label 1 (the rest become 0); checked here.
 std::optional<double> threshold_of(const Args& a)
 {
-  if (!a.has("--threshold"))
-    return std::nullopt;
-  return to_double(a.get("--threshold"), "--threshold");
+  return checked_number(a, "--threshold");
 }
 
 // Replaces the voxel values of `a` (one component, any numeric type) by uint8 labels:
@@ -117,7 +117,7 @@ void quality_stage(vtkUnstructuredGrid* mesh, const Args& a, Report& rep, const 
   const auto t0 = Clock::now();
   vtkNew<vtkBioMeshQuality> q;
   q->SetInputData(mesh);
-  if (a.has("--bins"))
+  if (checked_number(a, "--bins"))
     q->SetHistogramBins(to_int(a.get("--bins"), "--bins"));
   run(q.Get(), "quality");
   rep.quality = vtkTable::SafeDownCast(q->GetOutputDataObject(1));
@@ -166,7 +166,8 @@ vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
       fail("--method must be laplacian, smart-laplacian, untangle, shape or full", 2);
     imp->SetMethod(it->second);
   }
-  if (a.has("--iterations"))
+  // The improvement's own range (ImproveParams::NumberOfIterations, the recipe's too).
+  if (checked_number(a, "--iterations"))
     imp->SetNumberOfIterations(to_int(a.get("--iterations"), "--iterations"));
   if (a.has("--fixed-surface"))
     imp->SetSurfaceNodes(0);
@@ -179,6 +180,41 @@ vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
       { "points", double(out->GetNumberOfPoints()) } } });
   rep.print_last_stage();
   return out;
+}
+
+namespace
+{
+// --msh-version V: the writer's range (ExportOptions::MshVersion), and one of the versions.
+std::optional<double> msh_version_of(const Args& a)
+{
+  const std::optional<double> v = checked_number(a, "--msh-version");
+  if (v && std::find(std::begin(biomesh::kMshVersions), std::end(biomesh::kMshVersions), *v) ==
+             std::end(biomesh::kMshVersions))
+    fail("--msh-version must be 2.2 or 4.1, got " + a.get("--msh-version"), 2);
+  return v;
+}
+
+// --split-interface A,B (repeatable): pairs of labels.
+std::vector<std::pair<int, int>> split_interfaces_of(const Args& a)
+{
+  std::vector<std::pair<int, int>> pairs;
+  if (a.has("--split-interface"))
+    for (const auto& s : a.options.at("--split-interface"))
+    {
+      const auto pr = checked_labels(s, "--split-interface");
+      if (pr.size() != 2)
+        fail("--split-interface takes two labels A,B", 2);
+      pairs.emplace_back(pr[0], pr[1]);
+    }
+  return pairs;
+}
+} // namespace
+
+void check_output_options(const Args& a)
+{
+  checked_number(a, "--bins");
+  msh_version_of(a);
+  split_interfaces_of(a);
 }
 
 void write_output(vtkDataObject* data, const std::string& path, Report& rep, const Args* a)
@@ -196,16 +232,13 @@ void write_output(vtkDataObject* data, const std::string& path, Report& rep, con
     w->SetFileName(path.c_str());
     if (a && a->has("--per-interface"))
       w->SetPerInterface(1);
-    if (a && a->has("--msh-version"))
-      w->SetMshVersion(to_double(a->get("--msh-version"), "--msh-version"));
-    if (a && a->has("--split-interface"))
-      for (const auto& s : a->options.at("--split-interface"))
-      {
-        const auto pr = to_list(s, "--split-interface");
-        if (pr.size() != 2)
-          fail("--split-interface takes two labels A,B", 2);
-        w->AddSplitInterface(int(pr[0]), int(pr[1]));
-      }
+    if (a)
+    {
+      if (auto v = msh_version_of(*a))
+        w->SetMshVersion(*v);
+      for (const auto& pr : split_interfaces_of(*a))
+        w->AddSplitInterface(pr.first, pr.second);
+    }
     w->Write();
     if (!cap.errors().empty())
       fail(cap.errors());

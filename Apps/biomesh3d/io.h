@@ -59,6 +59,10 @@ void quality_stage(vtkUnstructuredGrid* mesh, const Args& a, Report& rep, const 
 vtkSmartPointer<vtkUnstructuredGrid> improve_stage(
   vtkUnstructuredGrid* mesh, const Args& a, Report& rep);
 
+// Checks the values of --bins, --msh-version and --split-interface (exit code 2, the option
+// named) before any stage runs; write_output() and quality_stage() apply them.
+void check_output_options(const Args& a);
+
 void write_output(
   vtkDataObject* data, const std::string& path, Report& rep, const Args* a = nullptr);
 

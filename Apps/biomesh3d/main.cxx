@@ -24,6 +24,7 @@
 #include <unistd.h>
 
 #include "commands.h"
+#include "io.h"
 #include "memory_budget.h"
 #include "options.h"
 
@@ -85,20 +86,11 @@ int main(int argc, char** argv)
     }
     vtkLogger::SetStderrVerbosity(
       a.has("--verbose") ? vtkLogger::VERBOSITY_INFO : vtkLogger::VERBOSITY_WARNING);
-    if (a.has("--threads"))
-    {
-      const int n = cli::to_int(a.get("--threads"), "--threads");
-      if (n < 1)
-        cli::fail("--threads must be at least 1", 2);
-      vtkSMPTools::Initialize(n);
-    }
-    if (a.has("--memory-limit"))
-    {
-      const double mb = cli::to_double(a.get("--memory-limit"), "--memory-limit");
-      if (!(mb >= 1))
-        cli::fail("--memory-limit takes megabytes, at least 1", 2);
-      biomesh::set_memory_limit_bytes(int64_t(mb * 1048576.0));
-    }
+    if (cli::checked_number(a, "--threads"))
+      vtkSMPTools::Initialize(cli::to_int(a.get("--threads"), "--threads"));
+    if (auto mb = cli::checked_number(a, "--memory-limit"))
+      biomesh::set_memory_limit_bytes(int64_t(*mb * 1048576.0));
+    cli::check_output_options(a);
     if (cmd == "tet")
       return cli::cmd_tet(a);
     if (cmd == "surface")

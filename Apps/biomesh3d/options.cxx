@@ -4,6 +4,11 @@
 #include <cmath>
 #include <sstream>
 
+#include "hex_from_labels.h"
+#include "hex_layer_insertion.h"
+#include "mesh_export.h"
+#include "phantom.h"
+#include "quality.h"
 #include "tet_pipeline.h"
 
 namespace cli
@@ -47,6 +52,19 @@ const CommandSpec kCommands[] = {
 };
 
 using Recipe = biomesh::TetPipelineParams;
+using Layers = biomesh::LayerInsertionParams;
+namespace ranges = biomesh::ranges;
+
+// The ranges of the options that set no Core parameter (the command checks the value itself
+// or hands it to code that takes any value): named here, stated in the usage and checked like
+// Core's. A label is a whole number within what to_int() takes.
+constexpr biomesh::ParamRange kThreads = ranges::at_least("Threads", 1);
+constexpr biomesh::ParamRange kMemoryLimit = ranges::at_least("MemoryLimit", 1);
+constexpr biomesh::ParamRange kLabel = ranges::closed("Label", -2e9, 2e9);
+constexpr biomesh::ParamRange kThreshold = ranges::finite("Threshold");
+constexpr biomesh::ParamRange kSeed = ranges::closed("Seed", 0, 2e9);
+// --near X,Y,Z,R: the sphere's radius (the table's range); the centre is any finite point.
+constexpr biomesh::ParamRange kNearRadius = ranges::above("Radius", 0);
 
 // clang-format off
 const std::vector<OptionSpec> kOptions = {
@@ -54,9 +72,10 @@ const std::vector<OptionSpec> kOptions = {
   { "-o", AllCommands, Takes::Value, "OUT", "the output file; its extension picks the format" },
   { "--report", AllCommands, Takes::Value, "R.json",
     "write the stages (times, counts, peak memory), materials and quality as JSON" },
-  { "--threads", AllCommands, Takes::Value, "N", "SMP threads" },
+  { "--threads", AllCommands, Takes::Value, "N", "SMP threads", &kThreads, "threads >= 1" },
   { "--memory-limit", AllCommands, Takes::Value, "MB",
-    "refuse stages that would need more; default BIOMESH_MEMORY_LIMIT_MB or 90 % of RAM" },
+    "refuse stages that would need more; default BIOMESH_MEMORY_LIMIT_MB or 90 % of RAM",
+    &kMemoryLimit, "megabytes >= 1" },
   { "--verbose", AllCommands, Takes::Nothing, "", "VTK log messages" },
   { "--help", AllCommands, Takes::Nothing, "", "this text" },
   { "-h", AllCommands, Takes::Nothing, "", "this text" },
@@ -66,13 +85,14 @@ const std::vector<OptionSpec> kOptions = {
     "majority-vote resampling factor of the label grid (default 1: the voxels as they are)",
     &Recipe::ResampleFactor, "a whole factor in [1, 64]" },
   { "--background", kLabels, Takes::Value, "L",
-    "label treated as empty space, not meshed (default 0)" },
+    "label treated as empty space, not meshed (default 0)", &kLabel, "a label in [-2e9, 2e9]" },
   { "--keep", kLabels, Takes::Value, "L,L,...",
     "labels to keep; the others merge into the background (default: all). hex --surface: "
-    "inside|outside|both, the side of the first surface kept (default inside)" },
+    "inside|outside|both, the side of the first surface kept (default inside)", &kLabel,
+    "labels in [-2e9, 2e9]" },
   { "--threshold", kLabels, Takes::Value, "T",
     "voxels >= T become label 1, the rest 0 (for intensity images such as CT, of any voxel "
-    "type)" },
+    "type)", &kThreshold, "any finite value" },
 
   // The surface.
   { "--extract", kTetSurface, Takes::Value, "stairstep|nets",
@@ -130,7 +150,8 @@ const std::vector<OptionSpec> kOptions = {
   { "--keep-boundary", Tet, Takes::Nothing, "",
     "TetGen keeps the surface as it is (-Y; the default after decimation)" },
   { "--split-boundary", Tet, Takes::Nothing, "", "TetGen may split the surface" },
-  { "--extra-point", Tet, Takes::Value, "X,Y,Z", "a node of the mesh (repeatable)" },
+  { "--extra-point", Tet, Takes::Value, "X,Y,Z", "a node of the mesh (repeatable)",
+    &biomesh::TetrahedralizeParams::ExtraPoints, "coordinates, each finite" },
   { "--electrode", Tet, Takes::Value, "X,Y,Z,R,SIZE",
     "a sphere of this radius meshed at this edge length (repeatable; R and SIZE > 0)" },
   { "--material-size", Tet, Takes::Value, "LABEL:SIZE",
@@ -151,7 +172,8 @@ const std::vector<OptionSpec> kOptions = {
   { "--method", kImprovers, Takes::Value, "M",
     "improvement: full|shape|untangle|smart-laplacian|laplacian" },
   { "--iterations", kImprovers, Takes::Value, "N",
-    "improvement iterations (hex layers: 30)", &Recipe::ImproveIterations, "iterations >= 0" },
+    "improvement iterations (hex layers: 30)", &Recipe::ImproveIterations,
+    "iterations >= 0 (hex layers: in [0, 1000])" },
   { "--fixed-surface", kImprovers, Takes::Nothing, "", "improvement keeps the surface nodes" },
   { "--crease-angle", Tet | Improve, Takes::Value, "DEG",
     "surface nodes on creases sharper than this stay on them (10)",
@@ -165,15 +187,22 @@ const std::vector<OptionSpec> kOptions = {
   { "--surface", Hex, Takes::Value, "S.vtp",
     "insert hex layers along this surface (repeatable; surface k's inside becomes material k)" },
   { "--cell-size", Hex, Takes::Value, "H",
-    "the edge of the grid's cubes (with --surface alone; H > 0)" },
+    "the edge of the grid's cubes (with --surface alone)", &biomesh::kHexCellSize,
+    "a length > 0" },
   { "--intersected", Hex, Takes::Value, "inside|outside",
     "the side cut hexes go to (default inside)" },
-  { "--offset", Hex, Takes::Value, "F", "distance of the pulled-apart nodes from the surface, x the local hex edge (0.35)" },
-  { "--rings", Hex, Takes::Value, "N", "the improvement covers the layers and this many rings of hexes around them (3)" },
+  { "--offset", Hex, Takes::Value, "F",
+    "distance of the pulled-apart nodes from the surface, x the local hex edge (0.35)",
+    &Layers::Offset, "a fraction of the local hex edge in (0, 0.5)" },
+  { "--rings", Hex, Takes::Value, "N",
+    "the improvement covers the layers and this many rings of hexes around them (3)",
+    &Layers::Rings, "rings in [0, 20]" },
 
   // Refinement.
-  { "--materials", Refine, Takes::Value, "L,L,...", "refine the cells of these materials" },
-  { "--near", Refine, Takes::Value, "X,Y,Z,R", "refine the cells in this sphere (repeatable)" },
+  { "--materials", Refine, Takes::Value, "L,L,...", "refine the cells of these materials",
+    &kLabel, "labels in [-2e9, 2e9]" },
+  { "--near", Refine, Takes::Value, "X,Y,Z,R", "refine the cells in this sphere (repeatable)",
+    &kNearRadius, "a radius R > 0" },
   { "--mark-array", Refine, Takes::Value, "NAME", "refine the cells this cell array marks" },
   { "--levels", Refine, Takes::Value, "N",
     "refinement levels (default 1; in [0, 8] for tets, [0, 4] for hexes)" },
@@ -181,16 +210,21 @@ const std::vector<OptionSpec> kOptions = {
   { "--smooth", Refine, Takes::Nothing, "", "smooth the refined hexes" },
 
   // Output.
-  { "--bins", kBins, Takes::Value, "N", "scaled Jacobian histogram bins" },
-  { "--msh-version", kWriters, Takes::Value, "V", "Gmsh format version (2.2 or 4.1)" },
+  { "--bins", kBins, Takes::Value, "N", "scaled Jacobian histogram bins",
+    &biomesh::kHistogramBins, "bins in [1, 10000]" },
+  { "--msh-version", kWriters, Takes::Value, "V", "Gmsh format version",
+    &biomesh::ExportOptions::MshVersion, "2.2 or 4.1, in [2.2, 4.1]" },
   { "--split-interface", kWriters, Takes::Value, "A,B",
-    "duplicate the nodes between labels A and B (repeatable)" },
+    "duplicate the nodes between labels A and B (repeatable)", &kLabel,
+    "labels in [-2e9, 2e9]" },
   { "--per-interface", kWriters, Takes::Nothing, "", "surfaces per interface" },
 
   // Phantoms.
-  { "--dims", Phantom, Takes::Value, "NXxNYxNZ", "voxels (the phantom's own size by default)" },
-  { "--spacing", Phantom, Takes::Value, "SXxSYxSZ", "voxel size (1)" },
-  { "--seed", Phantom, Takes::Value, "N", "random phantoms' seed" },
+  { "--dims", Phantom, Takes::Value, "NXxNYxNZ", "voxels (the phantom's own size by default)",
+    &biomesh::PhantomParams::Dimensions, "voxels per axis in [1, 100000]" },
+  { "--spacing", Phantom, Takes::Value, "SXxSYxSZ", "voxel size (1)",
+    &biomesh::PhantomParams::Spacing, "a size > 0 per axis" },
+  { "--seed", Phantom, Takes::Value, "N", "random phantoms' seed", &kSeed, "a seed in [0, 2e9]" },
 };
 // clang-format on
 
@@ -349,6 +383,25 @@ void check_option(const std::string& what, const biomesh::ParamRange& range, dou
 {
   if (!range.contains(v))
     fail(what + " " + range.refusal(v), 2);
+}
+
+std::vector<double> checked_list(const std::string& s, const std::string& opt)
+{
+  const biomesh::ParamRange* range = option(opt).core;
+  if (!range)
+    fail("internal: " + opt + " has no range in the option table");
+  std::vector<double> v = to_list(s, opt);
+  for (double x : v)
+    check_option(opt, *range, x);
+  return v;
+}
+
+std::vector<int> checked_labels(const std::string& s, const std::string& opt)
+{
+  std::vector<int> labels;
+  for (double l : checked_list(s, opt))
+    labels.push_back(to_int(biomesh::format_param(l), opt));
+  return labels;
 }
 
 int to_int(const std::string& s, const std::string& what)

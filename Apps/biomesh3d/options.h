@@ -95,4 +95,11 @@ std::optional<double> checked_number(const Args& a, const std::string& opt);
 
 /// Fails with "WHAT must be RANGE, got V" (exit code 2) unless `v` lies in Core's `range`.
 void check_option(const std::string& what, const biomesh::ParamRange& range, double v);
+
+/// The comma-separated values `s` of `opt`, each checked against the table's range of `opt`
+/// (as checked_number() checks one value).
+std::vector<double> checked_list(const std::string& s, const std::string& opt);
+
+/// checked_list() of labels: each also a whole number.
+std::vector<int> checked_labels(const std::string& s, const std::string& opt);
 } // namespace cli

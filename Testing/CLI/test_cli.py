@@ -220,6 +220,10 @@ def test_improve_command():
     one_line_error(p, "--crease-angle")
     p, _ = run("improve", mesh, "-o", path("x.vtu"), "--method", "magic", expect=2)
     one_line_error(p, "--method")
+    # Passed on unchecked once (the filter refused it: exit 1); now the option's range.
+    for opt, bad, says in (("--iterations", "-1", ">= 0"), ("--bins", "0", "[1, 10000]")):
+        p, _ = run("improve", mesh, "-o", path("x.vtu"), opt, bad, expect=2)
+        one_line_error(p, opt, says)
     p, _ = run("improve", path("missing.vtu"), "-o", path("x.vtu"), expect=1)
     one_line_error(p, "cannot read")
 
@@ -335,6 +339,17 @@ def test_bad_inputs():
         one_line_error(p, opt)
     p, _ = run("surface", "phantom:torso:16", "-o", path("x.vtp"), "--quads", expect=2)
     one_line_error(p, "--quads")
+    # Options checked by their range in the option table (several were passed on unchecked).
+    for opt, val, says in (("--bins", "0", "[1, 10000]"), ("--threads", "0", ">= 1"),
+                           ("--memory-limit", "0.5", ">= 1"), ("--msh-version", "3", "2.2 or 4.1"),
+                           ("--msh-version", "5", "[2.2, 4.1]"), ("--split-interface", "1,2.5", "whole"),
+                           ("--threshold", "nan", "number"), ("--keep", "1,3e9", "[-2e9, 2e9]")):
+        p, _ = run("tet", "phantom:torso:16", "-o", path("x.msh"), opt, val, expect=2)
+        one_line_error(p, opt, says)
+    for opt, val, says in (("--dims", "0", "[1, 100000]"), ("--dims", "8x8", "three"),
+                           ("--spacing", "1x0x1", "> 0"), ("--seed", "-1", "[0, 2e9]")):
+        p, _ = run("phantom", "torso", "-o", path("x.nrrd"), opt, val, expect=2)
+        one_line_error(p, opt, says)
     p, _ = run(expect=2)
 
 
@@ -418,6 +433,17 @@ def test_hex_commands():
     one_line_error(p, "triangles")
     p, _ = run("hex", "-o", path("x.vtu"), expect=2)
     one_line_error(p, "hex takes")
+    # Out-of-range values: refused with the option and its range before any stage runs.
+    for opt, bad, says in (("--offset", "0.5", "(0, 0.5)"), ("--rings", "21", "[0, 20]"),
+                           ("--iterations", "2000", "[0, 1000]"), ("--cell-size", "0", "> 0"),
+                           ("--bins", "0", "[1, 10000]")):
+        p, _ = run("hex", "--surface", path("body.vtp"), "--cell-size", "2", opt, bad, "-o", path("x.vtu"),
+                   expect=2)
+        one_line_error(p, opt, says)
+    for opt, bad, says in (("--resample", "0", "[1, 64]"), ("--keep", "1.5", "whole number"),
+                           ("--background", "3e9", "[-2e9, 2e9]")):
+        p, _ = run("hex", "phantom:spheres:16", opt, bad, "-o", path("x.vtu"), expect=2)
+        one_line_error(p, opt, says)
 
 
 def test_refine_command():
@@ -467,6 +493,10 @@ def test_refine_command():
     one_line_error(p, "--scheme")
     p, _ = run("refine", mesh, "-o", path("x.vtu"), "--near", "1,2,3", expect=2)
     one_line_error(p, "X,Y,Z,R")
+    p, _ = run("refine", mesh, "-o", path("x.vtu"), "--near", "1,2,3,-1", expect=2)
+    one_line_error(p, "--near's radius R", "> 0")
+    p, _ = run("refine", mesh, "-o", path("x.vtu"), "--materials", "1.5", expect=2)
+    one_line_error(p, "--materials", "whole number")
     p, _ = run("refine", mesh, "-o", path("x.vtu"), "--mark-array", "Nope", expect=1)
     one_line_error(p, "Nope")
 

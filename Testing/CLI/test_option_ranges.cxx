@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "options.h"
 #include "param_ranges.h"
@@ -130,4 +132,67 @@ TEST(OptionRanges, CheckOptionNamesWhatWasGiven)
   }
   EXPECT_NO_THROW(
     cli::check_option("--levels", biomesh::ranges::closed("NumberOfLevels", 0, 4), 4));
+}
+
+// The options that were passed on unchecked (and failed in a filter, exit code 1) or checked by
+// hand: each refused by the table's range, named, with exit code 2.
+TEST(OptionRanges, OptionsOnceUncheckedAreRefusedByTheirRange)
+{
+  const struct
+  {
+    const char* option;
+    double bad;
+    const char* message;
+  } cases[] = {
+    { "--bins", 0, "--bins must be in [1, 10000], got 0" },
+    { "--offset", 0.5, "--offset must be in (0, 0.5), got 0.5" },
+    { "--rings", 21, "--rings must be in [0, 20], got 21" },
+    { "--resample", 65, "--resample must be in [1, 64], got 65" },
+    { "--iterations", -1, "--iterations must be >= 0, got -1" },
+    { "--threads", 0, "--threads must be >= 1, got 0" },
+    { "--memory-limit", 0.5, "--memory-limit must be >= 1, got 0.5" },
+    { "--background", 3e9, "--background must be in [-2e9, 2e9], got 3e9" },
+    { "--cell-size", 0, "--cell-size must be > 0, got 0" },
+    { "--msh-version", 5, "--msh-version must be in [2.2, 4.1], got 5" },
+    { "--seed", -1, "--seed must be in [0, 2e9], got -1" },
+    { "--dims", 0, "--dims must be in [1, 100000], got 0" },
+    { "--spacing", 0, "--spacing must be > 0, got 0" },
+    { "--near", 0, "--near must be > 0, got 0" },
+  };
+  for (const auto& c : cases)
+  {
+    SCOPED_TRACE(c.option);
+    const Outcome out = check(c.option, c.bad);
+    EXPECT_FALSE(out.ok);
+    EXPECT_EQ(out.failure.code, 2);
+    EXPECT_EQ(out.failure.message, c.message);
+  }
+}
+
+TEST(OptionRanges, ListsAreCheckedValueByValue)
+{
+  auto failure = [](const std::function<void()>& f)
+  {
+    try
+    {
+      f();
+    }
+    catch (const cli::Failure& e)
+    {
+      return e;
+    }
+    return cli::Failure{ "accepted", 0 };
+  };
+  EXPECT_EQ(cli::checked_labels("1,2,3", "--keep"), (std::vector<int>{ 1, 2, 3 }));
+  EXPECT_EQ(cli::checked_labels("-4,7", "--split-interface"), (std::vector<int>{ -4, 7 }));
+  cli::Failure f = failure([] { cli::checked_labels("1,3e9", "--materials"); });
+  EXPECT_EQ(f.code, 2);
+  EXPECT_EQ(f.message, "--materials must be in [-2e9, 2e9], got 3e9");
+  f = failure([] { cli::checked_labels("1,2.5", "--keep"); });
+  EXPECT_EQ(f.code, 2);
+  EXPECT_EQ(f.message, "--keep must be a whole number, got '2.5'");
+  f = failure([] { cli::checked_list("64,0,64", "--dims"); });
+  EXPECT_EQ(f.code, 2);
+  EXPECT_EQ(f.message, "--dims must be in [1, 100000], got 0");
+  EXPECT_EQ(cli::checked_list("1,-2.5,3", "--extra-point"), (std::vector<double>{ 1, -2.5, 3 }));
 }
