@@ -796,19 +796,6 @@ SurfaceMesh decimate(
   // Faces, vertex-face lists, quadrics, heap, reference copy and grids: ~400 bytes per face.
   check_memory("decimating " + std::to_string(s.face_count()) + " triangles",
     400.0 * double(s.face_count()) + 200.0 * double(s.point_count()));
-  if (!(p.target_reduction >= 0 && p.target_reduction < 1))
-    throw InvalidInputError("target reduction must be in [0, 1)");
-  if (p.min_angle < 0 || p.min_angle >= 60)
-    throw InvalidInputError("minimum angle must be in [0, 60) degrees");
-  if (!(p.finish_angle >= 0 && p.finish_angle < 60))
-    throw InvalidInputError("finish angle must be in [0, 60) degrees");
-  if (!(p.max_edge >= 0) || (p.max_edge > 0 && p.max_edge < 1))
-    throw InvalidInputError(
-      "maximum edge must be 0 (no bound) or at least 1 (x the median input edge)");
-  if (!(p.thickness_factor == 0 || (p.thickness_factor >= 0.5 && p.thickness_factor <= 1e6)))
-    throw InvalidInputError("the thickness factor must be 0 (off) or in [0.5, 1e6]");
-  if (!(p.max_normal_change > 0 && p.max_normal_change <= 180))
-    throw InvalidInputError("maximum normal change must be in (0, 180] degrees");
   for (int64_t id : s.faces)
     if (id < 0 || id >= s.point_count())
       throw InvalidInputError("a face uses point id " + std::to_string(id) + ", out of range");

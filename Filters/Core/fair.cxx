@@ -605,14 +605,8 @@ SurfaceMesh fair(
   // Positions (x3), classification and adjacency (~200 bytes per face), the output copy.
   check_memory("fairing " + std::to_string(input.face_count()) + " triangles",
     300.0 * double(input.face_count()) + 120.0 * double(input.point_count()));
-  if (p.iterations < 0 || !(p.lambda > 0 && p.lambda < 1))
-    throw InvalidInputError("fairing needs iterations >= 0 and 0 < lambda < 1");
-  if (!(p.min_feature_face_angle >= 0 && p.min_feature_face_angle < 60))
-    throw InvalidInputError(
-      "the smallest feature-face angle of fairing must be in [0, 60) degrees");
+  // Below -lambda (FairParams::validate()).
   const double mu = p.mu != 0 ? p.mu : taubin_mu(p.lambda, p.pass_band);
-  if (!(mu < -p.lambda))
-    throw InvalidInputError("Taubin's mu must be below -lambda (pass band too large?)");
   const int64_t nv = input.point_count();
   for (int64_t id : input.faces)
     if (id < 0 || id >= nv)

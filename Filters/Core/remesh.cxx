@@ -820,12 +820,6 @@ SurfaceMesh remesh(
   // Working mesh, snapshot, adjacency, per-sheet locators: ~600 bytes per face.
   check_memory(
     "remeshing " + std::to_string(in.face_count()) + " triangles", 600.0 * double(in.face_count()));
-  if (!(p.target_edge > 0) || !std::isfinite(p.target_edge))
-    throw InvalidInputError("remesh: the target edge length must be positive");
-  if (p.iterations < 0 || p.iterations > 1000)
-    throw InvalidInputError("remesh: iterations must be in [0, 1000]");
-  if (!(p.adaptivity >= 0))
-    throw InvalidInputError("remesh: adaptivity must be at least 0");
   for (double x : in.points)
     if (!std::isfinite(x))
       throw InvalidInputError("remesh: the surface has non-finite points");
@@ -833,10 +827,9 @@ SurfaceMesh remesh(
     if (v < 0 || v >= in.point_count())
       throw InvalidInputError(
         "remesh: a face refers to point " + std::to_string(v) + ", which does not exist");
+  // The bounds as RemeshParams documents them (validate() refused lo > hi).
   const double lo = p.min_edge > 0 ? p.min_edge : 0.25 * p.target_edge;
   const double hi = p.max_edge > 0 ? p.max_edge : 4.0 * p.target_edge;
-  if (!(lo <= hi))
-    throw InvalidInputError("remesh: the minimum edge length exceeds the maximum");
   const SurfaceTopology topo = surface_topology(in);
   if (!topo.closed_and_oriented() || topo.duplicate_faces || topo.bad_material_pairs)
     throw InvalidInputError(
