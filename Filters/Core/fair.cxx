@@ -13,6 +13,7 @@
 #include "parallel.h"
 #include "surface_check.h"
 #include "surface_features.h"
+#include "surface_topology.h"
 #include "triangle_geometry.h"
 #include "union_find.h"
 
@@ -446,31 +447,6 @@ int64_t resmooth_reverted(const SurfaceMesh& in, const SurfaceFeatures& F,
 
 namespace
 {
-// Volume enclosed by each material (by its faces: a face adds to materials[2f] and takes from
-// materials[2f+1], measured from `ref` to keep the terms small).
-std::map<int32_t, double> material_volumes(
-  const SurfaceMesh& s, const std::vector<double>& x, const double ref[3])
-{
-  std::map<int32_t, double> v;
-  for (int64_t f = 0; f < s.face_count(); ++f)
-  {
-    const int64_t* t = s.faces.data() + 3 * f;
-    double a[3], b[3], c[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      a[k] = x[size_t(3 * t[0] + k)] - ref[k];
-      b[k] = x[size_t(3 * t[1] + k)] - ref[k];
-      c[k] = x[size_t(3 * t[2] + k)] - ref[k];
-    }
-    const double vol = (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0]) +
-                         a[2] * (b[0] * c[1] - b[1] * c[0])) /
-                       6.0;
-    v[s.materials[size_t(2 * f)]] += vol;
-    v[s.materials[size_t(2 * f + 1)]] -= vol;
-  }
-  return v;
-}
-
 // Gives every material back the volume it had before smoothing: each sheet (material pair)
 // moves its movable sheet vertices by one common offset along their normals, the offsets the
 // minimum-norm solution of the linear volume balance (a sheet between a and b moving by d

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <array>
-#include <unordered_map>
+#include <map>
 
 #include "errors.h"
 #include "surface_adjacency.h"
@@ -177,12 +177,22 @@ SurfaceMesh triangulate(const SurfaceMesh& s)
 
 std::vector<double> material_volumes(const SurfaceMesh& s, const std::vector<int32_t>& labels)
 {
-  std::unordered_map<int32_t, size_t> where;
+  const double origin[3] = { 0, 0, 0 };
+  const std::map<int32_t, double> all = material_volumes(s, s.points, origin);
+  std::vector<double> vol(labels.size(), 0.0);
   for (size_t i = 0; i < labels.size(); ++i)
   {
-    where[labels[i]] = i;
+    const auto it = all.find(labels[i]);
+    if (it != all.end())
+      vol[i] = it->second;
   }
-  std::vector<double> vol(labels.size(), 0.0);
+  return vol;
+}
+
+std::map<int32_t, double> material_volumes(
+  const SurfaceMesh& s, const std::vector<double>& x, const double ref[3])
+{
+  std::map<int32_t, double> vol;
   const int n = s.verts_per_face;
   const int64_t nf = s.face_count();
   for (int64_t f = 0; f < nf; ++f)
@@ -190,25 +200,22 @@ std::vector<double> material_volumes(const SurfaceMesh& s, const std::vector<int
     const int64_t* v = s.faces.data() + f * n;
     double sum = 0;
     // Fan triangulation from v[0]; each triangle contributes det(p0,p1,p2)/6.
-    const double* p0 = s.points.data() + 3 * v[0];
+    double p0[3], p1[3], p2[3];
+    for (int k = 0; k < 3; ++k)
+      p0[k] = x[size_t(3 * v[0] + k)] - ref[k];
     for (int i = 1; i + 1 < n; ++i)
     {
-      const double* p1 = s.points.data() + 3 * v[i];
-      const double* p2 = s.points.data() + 3 * v[i + 1];
+      for (int k = 0; k < 3; ++k)
+      {
+        p1[k] = x[size_t(3 * v[i] + k)] - ref[k];
+        p2[k] = x[size_t(3 * v[i + 1] + k)] - ref[k];
+      }
       sum += (p0[0] * (p1[1] * p2[2] - p1[2] * p2[1]) - p0[1] * (p1[0] * p2[2] - p1[2] * p2[0]) +
                p0[2] * (p1[0] * p2[1] - p1[1] * p2[0])) /
              6.0;
     }
-    auto lo = where.find(s.materials[size_t(2 * f)]);
-    auto hi = where.find(s.materials[size_t(2 * f + 1)]);
-    if (lo != where.end())
-    {
-      vol[lo->second] += sum;
-    }
-    if (hi != where.end())
-    {
-      vol[hi->second] -= sum;
-    }
+    vol[s.materials[size_t(2 * f)]] += sum;
+    vol[s.materials[size_t(2 * f + 1)]] -= sum;
   }
   return vol;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Topological invariants of a multi-material surface: the checks a mesher's input must pass.
 #include <cstdint>
+#include <map>
 #include <vector>
 
 #include "surface_mesh.h"
@@ -49,6 +50,13 @@ SurfaceMesh triangulate(const SurfaceMesh& surface);
 /// by the labels in `labels` (same order). Exact for a closed, consistently oriented boundary.
 std::vector<double> material_volumes(
   const SurfaceMesh& surface, const std::vector<int32_t>& labels);
+
+/// The same for every label of the faces, with the points at `x` (3 coordinates per point of
+/// `surface`: positions being smoothed, say) measured from `ref` (subtracted from each point to
+/// keep the terms small): each face, fanned from its first vertex, adds its volume to
+/// materials[2f] and takes it from materials[2f+1].
+std::map<int32_t, double> material_volumes(
+  const SurfaceMesh& surface, const std::vector<double>& x, const double ref[3]);
 
 /// Sorted distinct labels appearing in `materials`.
 std::vector<int32_t> surface_labels(const SurfaceMesh& surface);
