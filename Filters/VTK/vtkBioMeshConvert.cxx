@@ -12,6 +12,7 @@
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
+#include <vtkInformationVector.h>
 #include <vtkIntArray.h>
 #include <vtkMatrix3x3.h>
 #include <vtkNew.h>
@@ -569,6 +570,64 @@ bool refuse_invalid(vtkAlgorithm* algo, const std::function<void()>& check)
     vtkErrorWithObjectMacro(algo, << e.what());
     return false;
   }
+}
+
+bool surface_input(vtkAlgorithm* algo, const char* who, const std::function<void()>& check,
+  vtkPolyData* input, SurfaceMesh& s)
+{
+  if (!refuse_invalid(algo, check))
+    return false;
+  std::string error;
+  if (!polydata_to_surface(input, s, error))
+  {
+    vtkErrorWithObjectMacro(algo, << who << ": " << error);
+    return false;
+  }
+  return true;
+}
+
+bool pinned_surface_input(vtkAlgorithm* algo, const char* who, const std::function<void()>& check,
+  vtkPolyData* input, const std::vector<vtkIdType>& ids, const std::string& arrayName,
+  SurfaceMesh& s, std::vector<int64_t>& pinned)
+{
+  if (!surface_input(algo, who, check, input, s))
+    return false;
+  std::string error;
+  if (!pinned_points(input, ids, arrayName, pinned, error))
+  {
+    vtkErrorWithObjectMacro(algo, << who << ": " << error);
+    return false;
+  }
+  return true;
+}
+
+bool label_image_input(vtkAlgorithm* algo, const char* who, vtkInformationVector** inputVector,
+  vtkDataArray* selected, int association, vtkImageData*& image, vtkDataArray*& array,
+  bool& cellData)
+{
+  image = vtkImageData::GetData(inputVector[0], 0);
+  if (!image)
+  {
+    vtkErrorWithObjectMacro(algo, << who << ": the input is not an image");
+    return false;
+  }
+  array = label_array(image, selected, association);
+  cellData = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  return true;
+}
+
+void label_surface_output(vtkAlgorithm* algo, const char* who, const SurfaceMesh& surface,
+  vtkImageData* image, vtkPolyData* output)
+{
+  if (surface.face_count() == 0)
+  {
+    vtkWarningWithObjectMacro(
+      algo, << who
+            << ": the image holds a single label after filtering (nothing but background or one "
+               "material filling everything), so there is no interface; the output is empty");
+  }
+  surface_to_polydata(surface, output);
+  apply_image_direction(image, output);
 }
 
 ProgressFn progress_of(vtkAlgorithm* algo, double lo, double hi)

@@ -1,6 +1,7 @@
 #pragma once
 // Conversions between VTK data objects and the plain arrays of Filters/Core. Each costs O(n)
 // once at the wrapper boundary. Private to the filter library (not wrapped).
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -22,6 +23,7 @@
 class vtkAlgorithm;
 class vtkDataSet;
 class vtkImageData;
+class vtkInformationVector;
 class vtkPolyData;
 class vtkTable;
 class vtkUnstructuredGrid;
@@ -167,6 +169,61 @@ bool params_valid(vtkAlgorithm* algo, const Params& params)
 inline bool value_valid(vtkAlgorithm* algo, const char* who, const ParamRange& range, double value)
 {
   return refuse_invalid(algo, [&] { check_range(who, range, value); });
+}
+
+/// The start of the surface filters' RequestData (Decimate, Fair, Remesh, Edit surface):
+/// refuses parameters out of range (`check`, as refuse_invalid()), then reads `input` into `s`
+/// (polydata_to_surface()), reporting a failure on `algo` as "<who>: <error>". False when
+/// RequestData is to return 0.
+bool surface_input(vtkAlgorithm* algo, const char* who, const std::function<void()>& check,
+  vtkPolyData* input, SurfaceMesh& s);
+
+/// surface_input() of a filter with a parameter struct `p` (its validate()) and pinned points:
+/// also reads the pinned ids and array (pinned_points()) into p.pinned.
+bool pinned_surface_input(vtkAlgorithm* algo, const char* who, const std::function<void()>& check,
+  vtkPolyData* input, const std::vector<vtkIdType>& ids, const std::string& arrayName,
+  SurfaceMesh& s, std::vector<int64_t>& pinned);
+
+template <class Params>
+bool pinned_surface_input(vtkAlgorithm* algo, const char* who, Params& p, vtkPolyData* input,
+  const std::vector<vtkIdType>& ids, const std::string& arrayName, SurfaceMesh& s)
+{
+  return pinned_surface_input(
+    algo, who, [&p] { p.validate(); }, input, ids, arrayName, s, p.pinned);
+}
+
+/// The label-image filters' input (Stair-step surface, Surface nets): the image on port 0 and
+/// its label array (label_array() of `selected`, the filter's input-array selection, with its
+/// association in `cellData`). Reports "<who>: the input is not an image" on `algo` and returns
+/// false without one.
+bool label_image_input(vtkAlgorithm* algo, const char* who, vtkInformationVector** inputVector,
+  vtkDataArray* selected, int association, vtkImageData*& image, vtkDataArray*& array,
+  bool& cellData);
+
+/// The label-image filters' output: `surface` into `output` through the image's direction, with
+/// a warning on `algo` ("<who>: ...") when it is empty (one label after filtering).
+void label_surface_output(vtkAlgorithm* algo, const char* who, const SurfaceMesh& surface,
+  vtkImageData* image, vtkPolyData* output);
+
+/// The wrappers' list properties (AddPinnedPoint / RemoveAllPinnedPoints and the like): appends
+/// `v` (not when `unique` and already there) or empties the list, with Modified() on `o` when
+/// the list changed.
+template <class T>
+void add_to_list(vtkObject* o, std::vector<T>& list, T v, bool unique = false)
+{
+  if (unique && std::find(list.begin(), list.end(), v) != list.end())
+    return;
+  list.push_back(v);
+  o->Modified();
+}
+
+template <class T>
+void clear_list(vtkObject* o, std::vector<T>& list)
+{
+  if (list.empty())
+    return;
+  list.clear();
+  o->Modified();
 }
 
 /// A ProgressFn that forwards to algo->UpdateProgress(lo + (hi-lo) f) and stops when the

@@ -13,17 +13,12 @@ vtkStandardNewMacro(vtkBioMeshDecimate);
 
 void vtkBioMeshDecimate::AddPinnedPoint(vtkIdType id)
 {
-  this->PinnedPoints.push_back(id);
-  this->Modified();
+  biomesh::vtkconv::add_to_list(this, this->PinnedPoints, id);
 }
 
 void vtkBioMeshDecimate::RemoveAllPinnedPoints()
 {
-  if (!this->PinnedPoints.empty())
-  {
-    this->PinnedPoints.clear();
-    this->Modified();
-  }
+  biomesh::vtkconv::clear_list(this, this->PinnedPoints);
 }
 
 int vtkBioMeshDecimate::RequestData(
@@ -41,23 +36,12 @@ int vtkBioMeshDecimate::RequestData(
   p.preserve_boundary = this->PreserveBoundary;
   p.prevent_intersections = this->PreventIntersections;
   p.flip_edges = this->FlipEdges;
-  if (!biomesh::vtkconv::params_valid(this, p))
-    return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   biomesh::SurfaceMesh s;
-  std::string error;
-  if (!biomesh::vtkconv::polydata_to_surface(input, s, error))
-  {
-    vtkErrorMacro("Decimate: " << error);
+  if (!biomesh::vtkconv::pinned_surface_input(
+        this, "Decimate", p, input, this->PinnedPoints, this->PinnedArrayName, s))
     return 0;
-  }
-  if (!biomesh::vtkconv::pinned_points(
-        input, this->PinnedPoints, this->PinnedArrayName, p.pinned, error))
-  {
-    vtkErrorMacro("Decimate: " << error);
-    return 0;
-  }
   biomesh::DecimateReport report;
   biomesh::SurfaceMesh out;
   try

@@ -13,17 +13,12 @@ vtkStandardNewMacro(vtkBioMeshEditSurface);
 
 void vtkBioMeshEditSurface::AddDeleteCell(vtkIdType id)
 {
-  this->DeleteCells.push_back(id);
-  this->Modified();
+  biomesh::vtkconv::add_to_list(this, this->DeleteCells, id);
 }
 
 void vtkBioMeshEditSurface::RemoveAllDeleteCells()
 {
-  if (!this->DeleteCells.empty())
-  {
-    this->DeleteCells.clear();
-    this->Modified();
-  }
+  biomesh::vtkconv::clear_list(this, this->DeleteCells);
 }
 
 void vtkBioMeshEditSurface::AddTriangle(vtkIdType a, vtkIdType b, vtkIdType c, int low, int high)
@@ -46,18 +41,15 @@ void vtkBioMeshEditSurface::RemoveAllTriangles()
 int vtkBioMeshEditSurface::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
-  if (!biomesh::vtkconv::value_valid(
-        this, "Edit surface", biomesh::kMergeTolerance, this->MergeTolerance))
-    return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   biomesh::SurfaceMesh s;
-  std::string error;
-  if (!biomesh::vtkconv::polydata_to_surface(input, s, error))
-  {
-    vtkErrorMacro("Edit surface: " << error);
+  const char* const who = "Edit surface";
+  if (!biomesh::vtkconv::surface_input(
+        this, who,
+        [&] { biomesh::check_range(who, biomesh::kMergeTolerance, this->MergeTolerance); }, input,
+        s))
     return 0;
-  }
   biomesh::EditReport r;
   try
   {

@@ -13,17 +13,12 @@ vtkStandardNewMacro(vtkBioMeshFair);
 
 void vtkBioMeshFair::AddPinnedPoint(vtkIdType id)
 {
-  this->PinnedPoints.push_back(id);
-  this->Modified();
+  biomesh::vtkconv::add_to_list(this, this->PinnedPoints, id);
 }
 
 void vtkBioMeshFair::RemoveAllPinnedPoints()
 {
-  if (!this->PinnedPoints.empty())
-  {
-    this->PinnedPoints.clear();
-    this->Modified();
-  }
+  biomesh::vtkconv::clear_list(this, this->PinnedPoints);
 }
 
 int vtkBioMeshFair::RequestData(
@@ -37,23 +32,12 @@ int vtkBioMeshFair::RequestData(
   p.weighting = static_cast<biomesh::FairWeighting>(this->Weighting);
   p.smooth_curves = this->SmoothCurves;
   p.prevent_intersections = this->PreventIntersections;
-  if (!biomesh::vtkconv::params_valid(this, p))
-    return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   biomesh::SurfaceMesh s;
-  std::string error;
-  if (!biomesh::vtkconv::polydata_to_surface(input, s, error))
-  {
-    vtkErrorMacro("Fair: " << error);
+  if (!biomesh::vtkconv::pinned_surface_input(
+        this, "Fair", p, input, this->PinnedPoints, this->PinnedArrayName, s))
     return 0;
-  }
-  if (!biomesh::vtkconv::pinned_points(
-        input, this->PinnedPoints, this->PinnedArrayName, p.pinned, error))
-  {
-    vtkErrorMacro("Fair: " << error);
-    return 0;
-  }
   biomesh::FairReport report;
   biomesh::SurfaceMesh out;
   try

@@ -13,17 +13,12 @@ vtkStandardNewMacro(vtkBioMeshRemesh);
 
 void vtkBioMeshRemesh::AddPinnedPoint(vtkIdType id)
 {
-  this->PinnedPoints.push_back(id);
-  this->Modified();
+  biomesh::vtkconv::add_to_list(this, this->PinnedPoints, id);
 }
 
 void vtkBioMeshRemesh::RemoveAllPinnedPoints()
 {
-  if (!this->PinnedPoints.empty())
-  {
-    this->PinnedPoints.clear();
-    this->Modified();
-  }
+  biomesh::vtkconv::clear_list(this, this->PinnedPoints);
 }
 
 int vtkBioMeshRemesh::RequestData(
@@ -35,23 +30,12 @@ int vtkBioMeshRemesh::RequestData(
   p.min_edge = this->MinimumEdgeLength;
   p.max_edge = this->MaximumEdgeLength;
   p.iterations = this->NumberOfIterations;
-  if (!biomesh::vtkconv::params_valid(this, p))
-    return 0;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
   biomesh::SurfaceMesh s;
-  std::string error;
-  if (!biomesh::vtkconv::polydata_to_surface(input, s, error))
-  {
-    vtkErrorMacro("Remesh: " << error);
+  if (!biomesh::vtkconv::pinned_surface_input(
+        this, "Remesh", p, input, this->PinnedPoints, this->PinnedArrayName, s))
     return 0;
-  }
-  if (!biomesh::vtkconv::pinned_points(
-        input, this->PinnedPoints, this->PinnedArrayName, p.pinned, error))
-  {
-    vtkErrorMacro("Remesh: " << error);
-    return 0;
-  }
   biomesh::RemeshReport rep;
   biomesh::SurfaceMesh out;
   try

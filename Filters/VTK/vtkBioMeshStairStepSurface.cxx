@@ -33,20 +33,12 @@ vtkBioMeshStairStepSurface::vtkBioMeshStairStepSurface()
 
 void vtkBioMeshStairStepSurface::AddKeepLabel(int label)
 {
-  if (std::find(this->KeepLabels.begin(), this->KeepLabels.end(), label) == this->KeepLabels.end())
-  {
-    this->KeepLabels.push_back(label);
-    this->Modified();
-  }
+  biomesh::vtkconv::add_to_list(this, this->KeepLabels, label, true);
 }
 
 void vtkBioMeshStairStepSurface::RemoveAllKeepLabels()
 {
-  if (!this->KeepLabels.empty())
-  {
-    this->KeepLabels.clear();
-    this->Modified();
-  }
+  biomesh::vtkconv::clear_list(this, this->KeepLabels);
 }
 
 int vtkBioMeshStairStepSurface::FillInputPortInformation(int, vtkInformation* info)
@@ -65,18 +57,16 @@ int vtkBioMeshStairStepSurface::RequestData(
   p.triangles = this->OutputTriangles;
   if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
-  vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  if (!image)
-  {
-    vtkErrorMacro("Stair-step surface: the input is not an image");
-    return 0;
-  }
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
-  array = biomesh::vtkconv::label_array(image, array, association);
+  vtkDataArray* selected = this->GetInputArrayToProcess(0, inputVector, association);
+  vtkImageData* image = nullptr;
+  vtkDataArray* array = nullptr;
+  bool cellData = false;
+  if (!biomesh::vtkconv::label_image_input(
+        this, "Stair-step surface", inputVector, selected, association, image, array, cellData))
+    return 0;
   std::string error;
-  const bool cellData = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
   biomesh::SurfaceMesh surface;
   const biomesh::ProgressFn progress = biomesh::vtkconv::progress_of(this, 0, 0.9);
   try
@@ -107,14 +97,7 @@ int vtkBioMeshStairStepSurface::RequestData(
     vtkErrorMacro("Stair-step surface: " << e.what());
     return 0;
   }
-  if (surface.face_count() == 0)
-  {
-    vtkWarningMacro("Stair-step surface: the image holds a single label after filtering "
-                    "(nothing but background or one material filling everything), so there "
-                    "is no interface; the output is empty");
-  }
-  biomesh::vtkconv::surface_to_polydata(surface, output);
-  biomesh::vtkconv::apply_image_direction(image, output);
+  biomesh::vtkconv::label_surface_output(this, "Stair-step surface", surface, image, output);
   this->UpdateProgress(1.0);
   return 1;
 }

@@ -27,20 +27,12 @@ vtkBioMeshSurfaceNets::vtkBioMeshSurfaceNets()
 
 void vtkBioMeshSurfaceNets::AddKeepLabel(int label)
 {
-  if (std::find(this->KeepLabels.begin(), this->KeepLabels.end(), label) == this->KeepLabels.end())
-  {
-    this->KeepLabels.push_back(label);
-    this->Modified();
-  }
+  biomesh::vtkconv::add_to_list(this, this->KeepLabels, label, true);
 }
 
 void vtkBioMeshSurfaceNets::RemoveAllKeepLabels()
 {
-  if (!this->KeepLabels.empty())
-  {
-    this->KeepLabels.clear();
-    this->Modified();
-  }
+  biomesh::vtkconv::clear_list(this, this->KeepLabels);
 }
 
 int vtkBioMeshSurfaceNets::FillInputPortInformation(int, vtkInformation* info)
@@ -64,17 +56,15 @@ int vtkBioMeshSurfaceNets::RequestData(
   p.triangles = this->OutputTriangles;
   if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
-  vtkImageData* image = vtkImageData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  if (!image)
-  {
-    vtkErrorMacro("Surface nets: the input is not an image");
-    return 0;
-  }
   int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
-  array = biomesh::vtkconv::label_array(image, array, association);
-  const bool cellData = association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  vtkDataArray* selected = this->GetInputArrayToProcess(0, inputVector, association);
+  vtkImageData* image = nullptr;
+  vtkDataArray* array = nullptr;
+  bool cellData = false;
+  if (!biomesh::vtkconv::label_image_input(
+        this, "Surface nets", inputVector, selected, association, image, array, cellData))
+    return 0;
   biomesh::LabelVolume volume;
   std::string error;
   if (!biomesh::vtkconv::image_to_labels(image, array, cellData, volume, error))
@@ -102,14 +92,7 @@ int vtkBioMeshSurfaceNets::RequestData(
     vtkErrorMacro("Surface nets: " << e.what());
     return 0;
   }
-  if (surface.face_count() == 0)
-  {
-    vtkWarningMacro("Surface nets: the image holds a single label after filtering (nothing but "
-                    "background or one material filling everything), so there is no interface; "
-                    "the output is empty");
-  }
-  biomesh::vtkconv::surface_to_polydata(surface, output);
-  biomesh::vtkconv::apply_image_direction(image, output);
+  biomesh::vtkconv::label_surface_output(this, "Surface nets", surface, image, output);
   this->UpdateProgress(1.0);
   return 1;
 }
