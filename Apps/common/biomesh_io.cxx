@@ -32,6 +32,7 @@
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
+#include <vtkXMLWriter.h>
 
 #include <algorithm>
 #include <cctype>
@@ -42,6 +43,7 @@
 #include <sstream>
 #include <sys/resource.h>
 #include <sys/stat.h>
+#include <type_traits>
 #include <vector>
 #include <zlib.h>
 
@@ -430,72 +432,72 @@ vtkSmartPointer<vtkImageData> read_label_image(
   return out;
 }
 
+namespace
+{
+// Writes `data` to `path` with a new `Writer` whose messages `cap` collects, after `setup` has
+// set the writer's format options; returns what Write() returns (1 for the writers whose
+// Write() returns nothing: they report failures as errors only).
+template <class Writer, class Setup>
+int run_writer(vtkDataObject* data, const std::string& path, MessageCapture& cap, Setup&& setup)
+{
+  vtkNew<Writer> w;
+  cap.watch(w);
+  w->SetInputData(data);
+  w->SetFileName(path.c_str());
+  setup(w.Get());
+  if constexpr (std::is_void_v<decltype(w->Write())>)
+  {
+    w->Write();
+    return 1;
+  }
+  else
+    return w->Write();
+}
+
+// A new `Reader` of `path`.
+template <class Reader>
+vtkSmartPointer<vtkAlgorithm> reader_of(const std::string& path)
+{
+  auto r = vtkSmartPointer<Reader>::New();
+  r->SetFileName(path.c_str());
+  return r;
+}
+} // namespace
+
 bool write_data(vtkDataObject* data, const std::string& path, std::string& error)
 {
   const std::string ext = extension(path);
   MessageCapture cap;
   int ok = 0;
+  // Binary XML; zlib level 1 for meshes and surfaces: the liver's 370 k tets written in 0.23 s
+  // instead of 0.49 s at VTK's default level 5, for a 5 % larger file (images keep level 5).
+  const auto binary = [](vtkXMLWriter* w) { w->SetDataModeToBinary(); };
+  const auto fast = [](vtkXMLWriter* w)
+  {
+    w->SetDataModeToBinary();
+    w->SetCompressionLevel(1);
+  };
   if (ext == ".vtu" && vtkUnstructuredGrid::SafeDownCast(data))
-  {
-    vtkNew<vtkXMLUnstructuredGridWriter> w;
-    cap.watch(w);
-    w->SetInputData(data);
-    w->SetFileName(path.c_str());
-    w->SetDataModeToBinary();
-    // zlib level 1: the liver's 370 k tets written in 0.23 s instead of 0.49 s at VTK's
-    // default level 5, for a 5 % larger file.
-    w->SetCompressionLevel(1);
-    ok = w->Write();
-  }
+    ok = run_writer<vtkXMLUnstructuredGridWriter>(data, path, cap, fast);
   else if (ext == ".vtp" && vtkPolyData::SafeDownCast(data))
-  {
-    vtkNew<vtkXMLPolyDataWriter> w;
-    cap.watch(w);
-    w->SetInputData(data);
-    w->SetFileName(path.c_str());
-    w->SetDataModeToBinary();
-    w->SetCompressionLevel(1);
-    ok = w->Write();
-  }
+    ok = run_writer<vtkXMLPolyDataWriter>(data, path, cap, fast);
   else if (ext == ".vti" && vtkImageData::SafeDownCast(data))
-  {
-    vtkNew<vtkXMLImageDataWriter> w;
-    cap.watch(w);
-    w->SetInputData(data);
-    w->SetFileName(path.c_str());
-    w->SetDataModeToBinary();
-    ok = w->Write();
-  }
+    ok = run_writer<vtkXMLImageDataWriter>(data, path, cap, binary);
   else if (ext == ".vtk")
-  {
-    vtkNew<vtkDataSetWriter> w;
-    cap.watch(w);
-    w->SetInputData(data);
-    w->SetFileName(path.c_str());
-    w->SetFileTypeToBinary();
-    ok = w->Write();
-  }
+    ok = run_writer<vtkDataSetWriter>(
+      data, path, cap, [](vtkDataSetWriter* w) { w->SetFileTypeToBinary(); });
   else if (ext == ".nrrd" && vtkImageData::SafeDownCast(data))
-  {
     return write_nrrd(vtkImageData::SafeDownCast(data), path, error);
-  }
+  // These two report failures as errors only.
   else if ((ext == ".nii" || ext == ".nii.gz") && vtkImageData::SafeDownCast(data))
   {
-    vtkNew<vtkNIFTIImageWriter> w;
-    cap.watch(w);
-    w->SetInputData(data);
-    w->SetFileName(path.c_str());
-    w->Write();
+    run_writer<vtkNIFTIImageWriter>(data, path, cap, [](vtkNIFTIImageWriter*) {});
     ok = cap.errors().empty();
   }
   else if ((ext == ".mha" || ext == ".mhd") && vtkImageData::SafeDownCast(data))
   {
-    vtkNew<vtkMetaImageWriter> w;
-    cap.watch(w);
-    w->SetInputData(data);
-    w->SetFileName(path.c_str());
-    w->SetCompression(false);
-    w->Write();
+    run_writer<vtkMetaImageWriter>(
+      data, path, cap, [](vtkMetaImageWriter* w) { w->SetCompression(false); });
     ok = cap.errors().empty();
   }
   else
@@ -527,29 +529,13 @@ vtkSmartPointer<vtkDataObject> read_data(const std::string& path, std::string& e
   const std::string ext = extension(path);
   vtkSmartPointer<vtkAlgorithm> reader;
   if (ext == ".vtu")
-  {
-    auto r = vtkSmartPointer<vtkXMLUnstructuredGridReader>::New();
-    r->SetFileName(path.c_str());
-    reader = r;
-  }
+    reader = reader_of<vtkXMLUnstructuredGridReader>(path);
   else if (ext == ".vtp")
-  {
-    auto r = vtkSmartPointer<vtkXMLPolyDataReader>::New();
-    r->SetFileName(path.c_str());
-    reader = r;
-  }
+    reader = reader_of<vtkXMLPolyDataReader>(path);
   else if (ext == ".vti")
-  {
-    auto r = vtkSmartPointer<vtkXMLImageDataReader>::New();
-    r->SetFileName(path.c_str());
-    reader = r;
-  }
+    reader = reader_of<vtkXMLImageDataReader>(path);
   else if (ext == ".vtk")
-  {
-    auto r = vtkSmartPointer<vtkDataSetReader>::New();
-    r->SetFileName(path.c_str());
-    reader = r;
-  }
+    reader = reader_of<vtkDataSetReader>(path);
   else
   {
     error = "unknown mesh format '" + ext + "' (use .vtu, .vtp, .vti or .vtk)";
