@@ -72,6 +72,14 @@
         <BooleanDomain name="bool"/>
         <Documentation>Flip edges afterwards where that raises the smaller angle (default on).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Blocks" command="SetBlocks" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="64"/>
+        <Documentation>Blocks decimated in parallel, then one pass over their seams: the
+        triangles are cut into this many slabs of about equal count across the longest axis
+        ([0, 64]). 0 (default): one block per 200,000 triangles, at most 8 (smaller surfaces in
+        one block); 1: serial. The mesh depends on the block count, never on the thread
+        count.</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="PinnedPoints" command="AddPinnedPoint" clean_command="RemoveAllPinnedPoints"
                             repeat_command="1" number_of_elements_per_command="1" number_of_elements="0" panel_visibility="advanced">
         <Documentation>Point ids that are never removed or moved. Empty by default.</Documentation>
@@ -87,6 +95,7 @@
         <Property name="FinishAngle"/>
         <Property name="MaximumEdge"/>
         <Property name="ThicknessFactor"/>
+        <Property name="Blocks"/>
       </PropertyGroup>
       <PropertyGroup label="Guarantees">
         <Property name="MaximumNormalChange"/>

@@ -74,6 +74,8 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
     p.decimate_params.min_angle = *d;
   if (auto d = checked_number(a, "--decimate-finish-angle"))
     p.decimate_params.finish_angle = *d;
+  if (checked_number(a, "--decimate-blocks"))
+    p.decimate_params.blocks = to_int(a.get("--decimate-blocks"), "--decimate-blocks");
   if (auto d = checked_number(a, "--decimate-max-edge"))
     p.decimate_params.max_edge = *d;
   if (auto d = checked_number(a, "--decimate-thickness"))

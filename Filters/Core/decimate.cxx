@@ -2,11 +2,14 @@
 #include "fair.h"
 #include "surface_check.h"
 
+#include <chrono>
+
 namespace biomesh
 {
 namespace decimate_detail
 {
-Decimator::Decimator(const SurfaceMesh& s, const DecimateParams& p, DecimateReport& r)
+Decimator::Decimator(
+  const SurfaceMesh& s, const DecimateParams& p, DecimateReport& r, const DecimatorSetup& setup)
   : P(p)
   , R(r)
 {
@@ -88,7 +91,9 @@ Decimator::Decimator(const SurfaceMesh& s, const DecimateParams& p, DecimateRepo
     }
   }
   std::sort(edgeLengths.begin(), edgeLengths.end());
-  medianEdge = edgeLengths.empty() ? 1.0 : edgeLengths[edgeLengths.size() / 2];
+  medianEdge = setup.median_edge > 0
+                 ? setup.median_edge
+                 : (edgeLengths.empty() ? 1.0 : edgeLengths[edgeLengths.size() / 2]);
   maxError = p.max_error > 0 ? p.max_error : (p.max_error == 0 ? 2.0 * medianEdge : -1.0);
   R.max_error_used = maxError;
   cosNormal = std::cos(p.max_normal_change * kPi / 180.0);
@@ -98,9 +103,14 @@ Decimator::Decimator(const SurfaceMesh& s, const DecimateParams& p, DecimateRepo
   {
     // Per vertex, the squared longest edge the thickness sizing allows (rays reach 32
     // median edges: thicker layers bound nothing the error bound does not).
-    ThicknessParams tp;
-    tp.max_distance = 32.0 * medianEdge;
-    const std::vector<double> t = point_thickness(s, face_thickness(s, tp));
+    std::vector<double> own;
+    if (!setup.thickness)
+    {
+      ThicknessParams tp;
+      tp.max_distance = 32.0 * medianEdge;
+      own = point_thickness(s, face_thickness(s, tp));
+    }
+    const std::vector<double>& t = setup.thickness ? *setup.thickness : own;
     limit2.resize(t.size());
     for (size_t i = 0; i < t.size(); ++i)
     {
@@ -783,6 +793,330 @@ bool Decimator::try_collapse(const Candidate& c)
 } // namespace decimate_detail
 
 using decimate_detail::Decimator;
+using decimate_detail::DecimatorSetup;
+
+namespace
+{
+struct PassTimes
+{
+  double setup = 0, collapse = 0, cleanup = 0, check = 0;
+};
+
+// Triangles per block of the automatic block count.
+constexpr int64_t kBlockFaces = 200000;
+
+int block_count(const SurfaceMesh& s, const DecimateParams& p)
+{
+  if (p.blocks > 0)
+    return p.blocks;
+  return int(std::clamp<int64_t>(s.face_count() / kBlockFaces, 1, 8));
+}
+
+double median_edge(const SurfaceMesh& s)
+{
+  std::vector<double> len;
+  len.reserve(size_t(3 * s.face_count()));
+  for (int64_t f = 0; f < s.face_count(); ++f)
+    for (int i = 0; i < 3; ++i)
+    {
+      const int64_t a = s.faces[size_t(3 * f + i)], b = s.faces[size_t(3 * f + (i + 1) % 3)];
+      double d2 = 0;
+      for (int k = 0; k < 3; ++k)
+      {
+        const double d = s.points[size_t(3 * a + k)] - s.points[size_t(3 * b + k)];
+        d2 += d * d;
+      }
+      len.push_back(std::sqrt(d2));
+    }
+  if (len.empty())
+    return 1.0;
+  std::nth_element(len.begin(), len.begin() + std::ptrdiff_t(len.size() / 2), len.end());
+  return len[len.size() / 2];
+}
+
+// Per vertex the vertices of its faces (itself included, with repeats): the neighbourhood held
+// where a result must be undone locally.
+std::vector<std::vector<int64_t>> vertex_rings(const SurfaceMesh& m)
+{
+  std::vector<std::vector<int64_t>> r(size_t(m.point_count()));
+  for (int64_t f = 0; f < m.face_count(); ++f)
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        r[size_t(m.faces[size_t(3 * f + i)])].push_back(m.faces[size_t(3 * f + j)]);
+  return r;
+}
+
+// The clean-up after the collapses: flips, small angles, relaxation.
+void clean_up(Decimator& d, const DecimateParams& p, DecimateReport& r)
+{
+  if (p.flip_edges)
+    r.flips = d.improve_by_flips(8);
+  r.small_angle_faces = d.remove_small_angles(6, p.min_angle);
+  if (p.relax_iterations > 0)
+  {
+    r.relaxed_moves = d.relax(p.relax_iterations);
+    r.small_angle_faces = d.remove_small_angles(3, p.min_angle);
+  }
+}
+
+// The finishing clean-up (finish_angle).
+void finish(Decimator& d, const DecimateParams& p, DecimateReport& r)
+{
+  d.remove_small_angles(3, p.finish_angle, true);
+  if (p.relax_iterations > 0)
+    r.relaxed_moves += d.relax(1);
+  r.valence3_removed = d.remove_valence3();
+}
+
+void add_counts(DecimateReport& to, const DecimateReport& r)
+{
+  to.collapses += r.collapses;
+  to.rejected_thickness += r.rejected_thickness;
+  to.flips += r.flips;
+  to.relaxed_moves += r.relaxed_moves;
+  to.valence3_removed += r.valence3_removed;
+  to.rejected_topology += r.rejected_topology;
+  to.rejected_normal += r.rejected_normal;
+  to.rejected_angle += r.rejected_angle;
+  to.rejected_intersection += r.rejected_intersection;
+  to.rejected_length += r.rejected_length;
+  to.rejected_error += r.rejected_error;
+  to.rejected_wedge += r.rejected_wedge;
+  to.max_error_used = std::max(to.max_error_used, r.max_error_used);
+}
+
+// Seam vertices and the vertices within this many edges of them are free in the seam pass.
+constexpr int kSeamRings = 3;
+
+// Decimation in blocks, on all threads: the faces are cut into `blocks` slabs of about equal
+// count across the longest axis of the box (by their centroids); each slab is decimated (all
+// passes, the finish included) with the vertices it shares with another slab held, in
+// parallel; then one pass over the merged surface decimates the seams: only the seam vertices
+// and those within kSeamRings edges of them are free there. Thickness and median edge are the
+// whole input's. The result depends on the block count, never on the thread count. `src` gets
+// the output points' input ids.
+SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, int blocks,
+  int64_t target, const std::vector<double>& thickness, double medianEdge, DecimateReport& r,
+  std::vector<int64_t>& src, PassTimes& times, const ProgressRange& prog)
+{
+  using Clock = std::chrono::steady_clock;
+  const auto t0 = Clock::now();
+  const int64_t nf = s.face_count(), nv = s.point_count();
+  const bool finishing = q.finish_angle > q.min_angle;
+  // The longest axis of the points' box, and the cuts at the quantiles of the centroids.
+  int axis = 0;
+  {
+    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+    for (int64_t v = 0; v < nv; ++v)
+      for (int k = 0; k < 3; ++k)
+      {
+        lo[k] = std::min(lo[k], s.points[size_t(3 * v + k)]);
+        hi[k] = std::max(hi[k], s.points[size_t(3 * v + k)]);
+      }
+    for (int k = 1; k < 3; ++k)
+      if (hi[k] - lo[k] > hi[axis] - lo[axis])
+        axis = k;
+  }
+  std::vector<double> c(static_cast<size_t>(nf));
+  for (int64_t f = 0; f < nf; ++f)
+    c[size_t(f)] = (s.points[size_t(3 * s.faces[size_t(3 * f)] + axis)] +
+                     s.points[size_t(3 * s.faces[size_t(3 * f + 1)] + axis)] +
+                     s.points[size_t(3 * s.faces[size_t(3 * f + 2)] + axis)]) /
+                   3.0;
+  std::vector<double> cuts;
+  {
+    std::vector<double> sorted = c;
+    for (int b = 1; b < blocks; ++b)
+    {
+      const auto k = std::ptrdiff_t(int64_t(b) * nf / blocks);
+      std::nth_element(sorted.begin(), sorted.begin() + k, sorted.end());
+      cuts.push_back(sorted[size_t(k)]);
+    }
+    std::sort(cuts.begin(), cuts.end());
+  }
+  std::vector<int> faceBlock(static_cast<size_t>(nf));
+  std::vector<int> firstBlock(size_t(nv), -1);
+  std::vector<char> seam(size_t(nv), 0), pin(size_t(nv), 0);
+  for (int64_t id : q.pinned)
+    pin[size_t(id)] = 1;
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int b = int(std::upper_bound(cuts.begin(), cuts.end(), c[size_t(f)]) - cuts.begin());
+    faceBlock[size_t(f)] = b;
+    for (int i = 0; i < 3; ++i)
+    {
+      const int64_t v = s.faces[size_t(3 * f + i)];
+      if (firstBlock[size_t(v)] < 0)
+        firstBlock[size_t(v)] = b;
+      else if (firstBlock[size_t(v)] != b)
+        seam[size_t(v)] = 1;
+    }
+  }
+  struct Block
+  {
+    SurfaceMesh in, out;
+    std::vector<int64_t> ids, src; // in's points' input ids; out's points' ids in `in`
+    DecimateParams p;
+    std::vector<double> thickness;
+    DecimateReport r;
+  };
+  std::vector<Block> B(static_cast<size_t>(blocks));
+  {
+    std::vector<int64_t> local(size_t(nv), -1);
+    for (int b = 0; b < blocks; ++b)
+    {
+      Block& k = B[size_t(b)];
+      k.p = q;
+      k.p.pinned.clear();
+      for (int64_t f = 0; f < nf; ++f)
+      {
+        if (faceBlock[size_t(f)] != b)
+          continue;
+        for (int i = 0; i < 3; ++i)
+        {
+          const int64_t v = s.faces[size_t(3 * f + i)];
+          if (local[size_t(v)] < 0)
+          {
+            local[size_t(v)] = int64_t(k.ids.size());
+            k.ids.push_back(v);
+          }
+          k.in.faces.push_back(local[size_t(v)]);
+        }
+        k.in.materials.push_back(s.materials[size_t(2 * f)]);
+        k.in.materials.push_back(s.materials[size_t(2 * f + 1)]);
+      }
+      for (size_t i = 0; i < k.ids.size(); ++i)
+      {
+        const int64_t v = k.ids[i];
+        k.in.points.insert(
+          k.in.points.end(), s.points.begin() + 3 * v, s.points.begin() + 3 * v + 3);
+        if (seam[size_t(v)] || pin[size_t(v)])
+          k.p.pinned.push_back(int64_t(i));
+        if (!thickness.empty())
+          k.thickness.push_back(thickness[size_t(v)]);
+        local[size_t(v)] = -1;
+      }
+    }
+  }
+  release_free_memory();
+  times.setup += std::chrono::duration<double>(Clock::now() - t0).count();
+  const auto t1 = Clock::now();
+  parallel_for(blocks, 1,
+    [&](int64_t b0, int64_t b1)
+    {
+      for (int64_t b = b0; b < b1; ++b)
+      {
+        Block& k = B[size_t(b)];
+        if (k.in.face_count() == 0)
+          continue;
+        DecimatorSetup setup;
+        setup.thickness = k.thickness.empty() ? nullptr : &k.thickness;
+        setup.median_edge = medianEdge;
+        const int64_t target =
+          int64_t(std::ceil(double(k.in.face_count()) * (1.0 - q.target_reduction)));
+        Decimator d(k.in, k.p, k.r, setup);
+        k.in = SurfaceMesh(); // copied by the decimator
+        // (No progress from the workers: a caller's callback need not be thread-safe.)
+        const ProgressFn none;
+        d.run(target, ProgressRange(none));
+        clean_up(d, k.p, k.r);
+        if (finishing)
+          finish(d, k.p, k.r);
+        k.out = d.result();
+        k.src = d.result_sources();
+      }
+    });
+  times.collapse += std::chrono::duration<double>(Clock::now() - t1).count();
+  prog(0.8);
+  const auto t2 = Clock::now();
+  // The merged surface: the surviving input points in input order (seam points once: held in
+  // every block, they are where the input has them), then the blocks' faces in block order.
+  std::vector<int64_t> merged(size_t(nv), -1);
+  std::vector<double> where(size_t(3 * nv));
+  for (const Block& k : B)
+    for (size_t j = 0; j < k.src.size(); ++j)
+    {
+      const int64_t v = k.ids[size_t(k.src[j])];
+      merged[size_t(v)] = 0;
+      std::copy(k.out.points.begin() + 3 * std::ptrdiff_t(j),
+        k.out.points.begin() + 3 * std::ptrdiff_t(j) + 3, where.begin() + 3 * v);
+    }
+  SurfaceMesh m;
+  std::vector<int64_t> mergedSrc;
+  for (int64_t v = 0; v < nv; ++v)
+    if (merged[size_t(v)] == 0)
+    {
+      merged[size_t(v)] = int64_t(mergedSrc.size());
+      mergedSrc.push_back(v);
+      m.points.insert(m.points.end(), where.begin() + 3 * v, where.begin() + 3 * v + 3);
+    }
+  for (Block& k : B)
+  {
+    for (int64_t id : k.out.faces)
+      m.faces.push_back(merged[size_t(k.ids[size_t(k.src[size_t(id)])])]);
+    m.materials.insert(m.materials.end(), k.out.materials.begin(), k.out.materials.end());
+    add_counts(r, k.r);
+    k = Block();
+  }
+  // What the workers freed goes back too: later stages allocate on this thread.
+  release_free_memory();
+  // The seam pass: free only near the seams (and never the caller's pins).
+  const int64_t mv = m.point_count();
+  std::vector<int> ring(size_t(mv), -1);
+  std::vector<int64_t> front;
+  for (int64_t v = 0; v < mv; ++v)
+    if (seam[size_t(mergedSrc[size_t(v)])])
+    {
+      ring[size_t(v)] = 0;
+      front.push_back(v);
+    }
+  const auto rings = vertex_rings(m);
+  for (int level = 1; level <= kSeamRings; ++level)
+  {
+    std::vector<int64_t> next;
+    for (int64_t v : front)
+      for (int64_t w : rings[size_t(v)])
+        if (ring[size_t(w)] < 0)
+        {
+          ring[size_t(w)] = level;
+          next.push_back(w);
+        }
+    front.swap(next);
+  }
+  DecimateParams p2 = q;
+  p2.pinned.clear();
+  std::vector<double> thickness2;
+  for (int64_t v = 0; v < mv; ++v)
+  {
+    const int64_t g = mergedSrc[size_t(v)];
+    if (ring[size_t(v)] < 0 || pin[size_t(g)])
+      p2.pinned.push_back(v);
+    if (!thickness.empty())
+      thickness2.push_back(thickness[size_t(g)]);
+  }
+  DecimatorSetup setup;
+  setup.thickness = thickness2.empty() ? nullptr : &thickness2;
+  setup.median_edge = medianEdge;
+  DecimateReport r2;
+  Decimator d(m, p2, r2, setup);
+  times.setup += std::chrono::duration<double>(Clock::now() - t2).count();
+  const auto t3 = Clock::now();
+  d.run(target, ProgressRange(prog.sub(0.8, 0.95)));
+  times.collapse += std::chrono::duration<double>(Clock::now() - t3).count();
+  const auto t4 = Clock::now();
+  clean_up(d, p2, r2);
+  if (finishing)
+    finish(d, p2, r2);
+  add_counts(r, r2);
+  r.small_angle_faces = d.count_small_angles(q.min_angle);
+  SurfaceMesh out = d.result();
+  src = d.result_sources();
+  for (int64_t& v : src)
+    v = mergedSrc[size_t(v)];
+  times.cleanup += std::chrono::duration<double>(Clock::now() - t4).count();
+  return out;
+}
+} // namespace
 
 SurfaceMesh decimate(
   const SurfaceMesh& s, const DecimateParams& p, DecimateReport* report, const ProgressFn& progress)
@@ -817,50 +1151,67 @@ SurfaceMesh decimate(
   // The result is checked as a whole; where it touches itself, the decimation is redone from
   // the input with the vertices there and their input neighbours pinned (undone locally), up to
   // three times.
-  // Per vertex the vertices of its faces (itself included, with repeats): the neighbourhood held
-  // where a result must be undone locally.
-  auto vertex_rings = [](const SurfaceMesh& m)
-  {
-    std::vector<std::vector<int64_t>> r(size_t(m.point_count()));
-    for (int64_t f = 0; f < m.face_count(); ++f)
-      for (int i = 0; i < 3; ++i)
-        for (int j = 0; j < 3; ++j)
-          r[size_t(m.faces[size_t(3 * f + i)])].push_back(m.faces[size_t(3 * f + j)]);
-    return r;
-  };
+  using Clock = std::chrono::steady_clock;
+  auto since = [](Clock::time_point t0)
+  { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+  PassTimes times;
   std::vector<std::vector<int64_t>> inputRing;
   DecimateParams q = p;
   const int64_t target = int64_t(std::ceil(double(s.face_count()) * (1.0 - p.target_reduction)));
+  const int blocks = block_count(s, p);
+  // Blocks: the thickness and the median edge of the whole input, shared by every pass.
+  std::vector<double> thickness;
+  double medianEdge = 0;
+  if (blocks > 1)
+  {
+    const auto t0 = Clock::now();
+    medianEdge = median_edge(s);
+    if (p.thickness_factor > 0)
+    {
+      ThicknessParams tp;
+      tp.max_distance = 32.0 * medianEdge;
+      thickness = point_thickness(s, face_thickness(s, tp));
+    }
+    times.setup += since(t0);
+  }
   std::unique_ptr<Decimator> dp;
   SurfaceMesh out;
+  std::vector<int64_t> src; // out's points' input ids
   bool outClean = !p.prevent_intersections;
   int64_t redone = 0;
   for (int attempt = 0;; ++attempt)
   {
     r = DecimateReport();
     r.input_faces = s.face_count();
-    dp = std::make_unique<Decimator>(s, q, r);
-    Decimator& d = *dp;
     prog(0.1);
-    d.run(target, ProgressRange(prog.sub(0.1, 0.9)));
-    if (p.flip_edges)
-      r.flips = d.improve_by_flips(8);
-    r.small_angle_faces = d.remove_small_angles(6, p.min_angle);
-    if (p.relax_iterations > 0)
+    if (blocks > 1)
+      out = decimate_in_blocks(s, q, blocks, target, thickness, medianEdge, r, src, times,
+        ProgressRange(prog.sub(0.1, 0.9)));
+    else
     {
-      r.relaxed_moves = d.relax(p.relax_iterations);
-      r.small_angle_faces = d.remove_small_angles(3, p.min_angle);
+      auto t0 = Clock::now();
+      dp = std::make_unique<Decimator>(s, q, r);
+      Decimator& d = *dp;
+      times.setup += since(t0);
+      t0 = Clock::now();
+      d.run(target, ProgressRange(prog.sub(0.1, 0.9)));
+      times.collapse += since(t0);
+      t0 = Clock::now();
+      clean_up(d, p, r);
+      out = d.result();
+      src = d.result_sources();
+      times.cleanup += since(t0);
     }
-    out = d.result();
     if (!p.prevent_intersections)
       break;
+    const auto t0 = Clock::now();
     const auto hits = find_intersections(out);
+    times.check += since(t0);
     outClean = hits.empty();
     if (outClean || attempt == 3)
       break;
     if (inputRing.empty())
       inputRing = vertex_rings(s);
-    const std::vector<int64_t> src = d.result_sources();
     for (const auto& h : hits)
       for (int64_t f : { h.first, h.second })
         for (int i = 0; i < 3; ++i)
@@ -873,25 +1224,26 @@ SurfaceMesh decimate(
     redone += int64_t(hits.size());
   }
   r.redone_intersections = redone;
-  Decimator& d = *dp;
-  if (p.finish_angle > p.min_angle)
+  auto t0 = Clock::now();
+  if (blocks == 1 && p.finish_angle > p.min_angle)
   {
-    d.remove_small_angles(3, p.finish_angle, true);
-    if (p.relax_iterations > 0)
-      r.relaxed_moves += d.relax(1);
-    r.valence3_removed = d.remove_valence3();
+    Decimator& d = *dp;
+    finish(d, p, r);
     SurfaceMesh finished = d.result();
     // The finish is optional, so it too is checked as a whole and dropped when it made the
-    // surface touch itself.
+    // surface touch itself. (The blocks finish within their passes, checked with the rest.)
     const bool keep = !p.prevent_intersections || find_intersections(finished).empty() || !outClean;
     if (keep)
     {
       out = std::move(finished);
+      src = d.result_sources();
       r.small_angle_faces = d.count_small_angles(p.min_angle);
     }
     else
       r.finish_dropped = true;
   }
+  times.cleanup += since(t0);
+  t0 = Clock::now();
   if (p.preserve_volume && out.face_count() > 0)
   {
     // The collapses keep each sheet's volume locally, yet small materials still drift by
@@ -904,7 +1256,6 @@ SurfaceMesh decimate(
     std::vector<int64_t> held;
     if (!p.pinned.empty())
     {
-      const std::vector<int64_t> src = d.result_sources();
       std::vector<int64_t> pins = p.pinned;
       std::sort(pins.begin(), pins.end());
       for (int64_t v = 0; v < out.point_count(); ++v)
@@ -949,6 +1300,12 @@ SurfaceMesh decimate(
       held.erase(std::unique(held.begin(), held.end()), held.end());
     }
   }
+  r.blocks = blocks;
+  r.seconds_setup = times.setup;
+  r.seconds_collapse = times.collapse;
+  r.seconds_cleanup = times.cleanup;
+  r.seconds_check = times.check;
+  r.seconds_volume = since(t0);
   r.output_faces = out.face_count();
   prog(1.0);
   return out;

@@ -81,6 +81,13 @@ struct DecimateParams
   /// a material wedge bounds the dihedral angles of the tets in it. Default: WedgeFloor's
   /// 20 / 1 degrees.
   WedgeFloor wedge;
+  /// Blocks decimated in parallel (then one pass over their seams): the faces are cut into
+  /// this many slabs of about equal count across the longest axis. 1: one block (the serial
+  /// decimation). 0 (default): one block per 200,000 triangles, at most 8 (surfaces under
+  /// 400,000 triangles in one block). The result depends on the block count, never on the
+  /// thread count.
+  int blocks = 0;
+  static constexpr ParamRange Blocks = ranges::closed("Blocks", 0, 64);
 
   /// Throws InvalidInputError naming the property and its range for any value outside it
   /// (param_ranges.h).
@@ -114,6 +121,12 @@ struct DecimateReport
   double volume_offset = 0;
   /// Vertices the volume restoration held where its offsets folded or crossed the surface.
   int64_t volume_held_vertices = 0;
+  /// Wall seconds by phase: setup (classification, quadrics, thickness, grid, heap), collapses,
+  /// clean-up (flips, small angles, relaxation, finish), checks of the whole result for
+  /// intersections (and the redos they cause), volume restoration.
+  int blocks = 1; ///< the blocks decimated in parallel (1: serial)
+  double seconds_setup = 0, seconds_collapse = 0, seconds_cleanup = 0, seconds_check = 0,
+         seconds_volume = 0;
 };
 
 /// Decimates a closed or open triangle surface with `materials` by edge collapses ordered by

@@ -69,10 +69,20 @@ struct Candidate
   V3 target;
 };
 
+// What a decimation of one block of a surface takes from the whole surface (decimate()'s
+// blocks): the per-point thickness and the median edge measured on the whole input, so that
+// the sizing and the bounds derived from the median edge are those of the whole surface.
+struct DecimatorSetup
+{
+  const std::vector<double>* thickness = nullptr; ///< point_thickness() per point of s
+  double median_edge = 0;                         ///< > 0: used instead of s's own
+};
+
 class Decimator
 {
 public:
-  Decimator(const SurfaceMesh& s, const DecimateParams& p, DecimateReport& r);
+  Decimator(const SurfaceMesh& s, const DecimateParams& p, DecimateReport& r,
+    const DecimatorSetup& setup = {});
 
   void run(int64_t targetFaces, const ProgressRange& prog);
 

@@ -5,6 +5,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <unistd.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 
 #include "errors.h"
 
@@ -53,5 +56,12 @@ void check_memory(const std::string& stage, double bytes)
     "needs less)",
     stage.c_str(), std::isfinite(bytes) ? bytes / 1048576.0 : 1e18, double(limit) / 1048576.0);
   throw MemoryLimitError(buf);
+}
+
+void release_free_memory()
+{
+#if defined(__GLIBC__)
+  malloc_trim(0);
+#endif
 }
 } // namespace biomesh

@@ -208,6 +208,7 @@ void visit(const DecimateParams& p, F&& f)
   f(P::MaximumNormalChange, p.max_normal_change);
   f(P::RelaxIterations, p.relax_iterations);
   f(P::FinishAngle, p.finish_angle);
+  f(P::Blocks, p.blocks);
   visit(p.wedge, f);
 }
 
@@ -377,6 +378,7 @@ void visit(const TetPipelineParams& p, F&& f)
   f(P::TargetReduction, d.target_reduction);
   f(P::DecimateMinimumAngle, d.min_angle);
   f(P::DecimateFinishAngle, d.finish_angle);
+  f(P::DecimateBlocks, d.blocks);
   f(P::DecimateMaximumEdge, d.max_edge);
   f(P::DecimateThicknessFactor, d.thickness_factor);
   f(P::MinimumWedgeAngle, p.fair_params.wedge.material_deg);

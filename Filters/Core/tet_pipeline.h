@@ -95,6 +95,7 @@ struct TetPipelineParams
     DecimateParams::MinimumAngle.named("DecimateMinimumAngle");
   static constexpr ParamRange DecimateFinishAngle =
     DecimateParams::FinishAngle.named("DecimateFinishAngle");
+  static constexpr ParamRange DecimateBlocks = DecimateParams::Blocks.named("DecimateBlocks");
   static constexpr ParamRange DecimateMaximumEdge =
     DecimateParams::MaximumEdge.named("DecimateMaximumEdge");
   static constexpr ParamRange DecimateThicknessFactor =

@@ -29,6 +29,7 @@ int vtkBioMeshDecimate::RequestData(
   p.max_error = this->MaximumError;
   p.min_angle = this->MinimumAngle;
   p.finish_angle = this->FinishAngle;
+  p.blocks = this->Blocks;
   p.max_edge = this->MaximumEdge;
   p.thickness_factor = this->ThicknessFactor;
   p.max_normal_change = this->MaximumNormalChange;
@@ -77,6 +78,7 @@ void vtkBioMeshDecimate::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MaximumError: " << this->MaximumError << "\n";
   os << indent << "MinimumAngle: " << this->MinimumAngle << "\n";
   os << indent << "FinishAngle: " << this->FinishAngle << "\n";
+  os << indent << "Blocks: " << this->Blocks << "\n";
   os << indent << "MaximumEdge: " << this->MaximumEdge << "\n";
   os << indent << "ThicknessFactor: " << this->ThicknessFactor << "\n";
   os << indent << "MaximumNormalChange: " << this->MaximumNormalChange << "\n";

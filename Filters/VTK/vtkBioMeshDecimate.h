@@ -56,6 +56,13 @@ public:
   ///@}
 
   ///@{
+  /// Blocks decimated in parallel, then their seams (DecimateParams::blocks): 0 (default) one
+  /// per 200,000 triangles, at most 8; 1 serial. The result depends on it, not on the threads.
+  vtkSetMacro(Blocks, int);
+  vtkGetMacro(Blocks, int);
+  ///@}
+
+  ///@{
   /// Longest edge a collapse may create, as a multiple of the median input edge (one voxel on
   /// stair-step surfaces); 0 (default) = no bound.
   vtkSetMacro(MaximumEdge, double);
@@ -122,6 +129,7 @@ protected:
   double MaximumError = 0.0;
   double MinimumAngle = 15.0;
   double FinishAngle = 22.0;
+  int Blocks = 0;
   double MaximumEdge = 0.0;
   double ThicknessFactor = 2.0;
   double MaximumNormalChange = 60.0;

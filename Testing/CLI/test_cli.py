@@ -197,6 +197,14 @@ def test_deterministic_across_threads_and_runs():
         run("tet", "phantom:torso:32", "--extract", "nets", "--remesh", "2", "-o", o, "--threads", threads)
         nets.append(open(o, "rb").read())
     assert nets[0] == nets[1], "surface nets + remesh: 1 and 2 threads differ"
+    # Decimation in blocks (the default above 400,000 triangles), forced on a small input.
+    blocks = []
+    for threads in ("1", "2"):
+        o = path("detb_%s.msh" % threads)
+        run("tet", "phantom:torso:40", "--decimate-blocks", "3", "-o", o, "--threads", threads)
+        blocks.append(open(o, "rb").read())
+    assert blocks[0] == blocks[1], "decimation in 3 blocks: 1 and 2 threads differ"
+    assert blocks[0] != outs[0], "--decimate-blocks 3 was not used"
 
 
 def test_improve_command():
@@ -334,7 +342,8 @@ def test_bad_inputs():
         p, _ = run("tet", "phantom:torso:16", "-o", path("x.vtu"), opt, bad, expect=2)
         one_line_error(p, opt)
     for opt, bad in (("--decimate-min-angle", "75"), ("--decimate-finish-angle", "-1"),
-                     ("--decimate-max-edge", "0.5")):
+                     ("--decimate-max-edge", "0.5"), ("--decimate-blocks", "65"),
+                     ("--decimate-blocks", "1.5")):
         p, _ = run("surface", "phantom:torso:16", "-o", path("x.vtp"), opt, bad, expect=2)
         one_line_error(p, opt)
     p, _ = run("surface", "phantom:torso:16", "-o", path("x.vtp"), "--quads", expect=2)

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <vtkSMPTools.h>
+
 #include <cstdio>
 #include <set>
 
@@ -72,6 +74,54 @@ TEST(Decimate, TorsoKeepsThePartition)
   TetrahedralizeParams tp;
   tp.keep_boundary = true;
   EXPECT_GT(tetrahedralize(out, tp).cell_count(), 0);
+}
+
+TEST(Decimate, BlocksKeepThePartitionAndDoNotDependOnTheThreads)
+{
+  // Decimation in blocks (the default above 400,000 triangles) forced onto small inputs: the
+  // seams between blocks must leave the same invariants as the serial decimation, and the
+  // result may depend on the block count only.
+  PhantomParams pp;
+  pp.dims = { 64, 64, 64 };
+  const SurfaceMesh in = fair(stair_step_surface(make_phantom(pp), {}), {});
+  DecimateParams p;
+  p.target_reduction = 0.85;
+  for (int blocks : { 2, 5 })
+  {
+    p.blocks = blocks;
+    vtkSMPTools::SetBackend("STDThread");
+    vtkSMPTools::Initialize(1);
+    DecimateReport r;
+    const SurfaceMesh a = decimate(in, p, &r);
+    vtkSMPTools::Initialize(2);
+    const SurfaceMesh b = decimate(in, p);
+    SCOPED_TRACE("blocks " + std::to_string(blocks));
+    std::printf("decimate torso 64^3 in %d blocks: %lld -> %lld triangles\n", blocks,
+      (long long)in.face_count(), (long long)a.face_count());
+    EXPECT_EQ(r.blocks, blocks);
+    EXPECT_EQ(a.points, b.points) << "same result for 1 and 2 threads";
+    EXPECT_EQ(a.faces, b.faces);
+    // The seams reach the target too (within 1 % of the input).
+    EXPECT_LE(double(a.face_count()), 0.16 * double(in.face_count()));
+    expect_decimation_invariants(in, a, p, 1.0, 0.015, r.small_angle_faces);
+    TetrahedralizeParams tp;
+    tp.keep_boundary = true;
+    EXPECT_GT(tetrahedralize(a, tp).cell_count(), 0);
+  }
+  // Pinned points stay in blocks too, on a seam or not.
+  p.blocks = 2;
+  p.pinned.clear();
+  for (int64_t i = 0; i < in.point_count(); i += in.point_count() / 7)
+    p.pinned.push_back(i);
+  const SurfaceMesh out = decimate(in, p);
+  std::set<std::array<double, 3>> outPts;
+  for (int64_t i = 0; i < out.point_count(); ++i)
+    outPts.insert(
+      { out.points[size_t(3 * i)], out.points[size_t(3 * i + 1)], out.points[size_t(3 * i + 2)] });
+  for (int64_t id : p.pinned)
+    EXPECT_TRUE(outPts.count(
+      { in.points[size_t(3 * id)], in.points[size_t(3 * id + 1)], in.points[size_t(3 * id + 2)] }))
+      << "pinned point " << id;
 }
 
 TEST(Decimate, RawStairStepAndThreeMaterialCorners)

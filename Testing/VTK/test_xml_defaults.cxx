@@ -298,6 +298,7 @@ TEST(XmlDefaults, Decimate)
       { "MaximumError", [&] { return one(o->GetMaximumError()); } },
       { "MinimumAngle", [&] { return one(o->GetMinimumAngle()); } },
       { "FinishAngle", [&] { return one(o->GetFinishAngle()); } },
+      { "Blocks", [&] { return one(o->GetBlocks()); } },
       { "MaximumEdge", [&] { return one(o->GetMaximumEdge()); } },
       { "ThicknessFactor", [&] { return one(o->GetThicknessFactor()); } },
       { "MaximumNormalChange", [&] { return one(o->GetMaximumNormalChange()); } },
