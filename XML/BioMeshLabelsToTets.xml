@@ -114,6 +114,10 @@
         <DoubleRangeDomain name="range" min="0" max="60"/>
         <Documentation>Triangles below this angle get a last flip or collapse (degrees, [0, 60); 0 off). Default 22.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="DecimateBlocks" command="SetDecimateBlocks" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0" max="64"/>
+        <Documentation>Blocks the decimation runs in parallel, then their seams ([0, 64]; 0: one per 200,000 triangles, at most 8; 1: serial). The mesh depends on it, never on the thread count. Default 0.</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="DecimateMaximumEdge" command="SetDecimateMaximumEdge" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>Longest edge a collapse may make, in voxels (0: none, else at least 1). Default 0.</Documentation>
@@ -273,6 +277,7 @@
         <Property name="TargetReduction"/>
         <Property name="DecimateMinimumAngle"/>
         <Property name="DecimateFinishAngle"/>
+        <Property name="DecimateBlocks"/>
         <Property name="DecimateMaximumEdge"/>
         <Property name="DecimateThicknessFactor"/>
         <Property name="MinimumWedgeAngle"/>

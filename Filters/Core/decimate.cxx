@@ -8,6 +8,59 @@ namespace biomesh
 {
 namespace decimate_detail
 {
+// Plane quadrics of the faces (unweighted: the cost is a sum of squared distances), plus
+// line quadrics along feature edges so that curves keep their course (into *Q unless null);
+// the lengths of F's edges.
+void initial_quadrics(const SurfaceMesh& s, const SurfaceFeatures& F, std::vector<Quadric>* Qp,
+  std::vector<double>& edgeLengths)
+{
+  auto at = [&](int64_t v) {
+    return V3{ s.points[size_t(3 * v)], s.points[size_t(3 * v + 1)], s.points[size_t(3 * v + 2)] };
+  };
+  edgeLengths.clear();
+  edgeLengths.reserve(F.edges.size());
+  for (size_t e = 0; e < F.edges.size(); ++e)
+    edgeLengths.push_back(geom::norm(geom::sub(at(F.edges[e][1]), at(F.edges[e][0]))));
+  if (!Qp)
+    return;
+  std::vector<Quadric>& Q = *Qp;
+  Q.assign(size_t(s.point_count()), Quadric());
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    const std::array<int64_t, 3> t{ s.faces[size_t(3 * f)], s.faces[size_t(3 * f + 1)],
+      s.faces[size_t(3 * f + 2)] };
+    const V3 p0 = at(t[0]);
+    V3 n = geom::cross(geom::sub(at(t[1]), p0), geom::sub(at(t[2]), p0));
+    const double len = geom::norm(n);
+    if (!(len > 0))
+      continue;
+    n = geom::mul(n, 1.0 / len);
+    const double d = -geom::dot(n, p0);
+    for (int64_t v : t)
+      Q[size_t(v)].add_plane(n, d);
+  }
+  for (size_t e = 0; e < F.edges.size(); ++e)
+  {
+    const int64_t a = F.edges[e][0], b = F.edges[e][1];
+    const V3 pa = at(a);
+    const V3 dir0 = geom::sub(at(b), pa);
+    const double len = edgeLengths[e];
+    if (!F.edge_is_feature[e] || !(len > 0))
+      continue;
+    // Two planes through the edge, perpendicular to each other and to the edge.
+    const V3 dir = geom::mul(dir0, 1.0 / len);
+    V3 any = std::abs(dir[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
+    V3 n1 = geom::cross(dir, any);
+    n1 = geom::mul(n1, 1.0 / geom::norm(n1));
+    const V3 n2 = geom::cross(dir, n1);
+    for (int64_t v : { a, b })
+    {
+      Q[size_t(v)].add_plane(n1, -geom::dot(n1, pa));
+      Q[size_t(v)].add_plane(n2, -geom::dot(n2, pa));
+    }
+  }
+}
+
 Decimator::Decimator(
   const SurfaceMesh& s, const DecimateParams& p, DecimateReport& r, const DecimatorSetup& setup)
   : P(p)
@@ -53,43 +106,10 @@ Decimator::Decimator(
   stamp.assign(size_t(nf), 0);
   aliveFaces = nf;
 
-  // Plane quadrics of the faces (unweighted: the cost is a sum of squared distances), plus
-  // line quadrics along feature edges so that curves keep their course.
-  Q.resize(size_t(nv));
   std::vector<double> edgeLengths;
-  for (int64_t f = 0; f < nf; ++f)
-  {
-    const auto& t = faces[size_t(f)];
-    V3 n = geom::cross(geom::sub(pos[size_t(t[1])], pos[size_t(t[0])]),
-      geom::sub(pos[size_t(t[2])], pos[size_t(t[0])]));
-    const double len = geom::norm(n);
-    if (!(len > 0))
-      continue;
-    n = geom::mul(n, 1.0 / len);
-    const double d = -geom::dot(n, pos[size_t(t[0])]);
-    for (int64_t v : t)
-      Q[size_t(v)].add_plane(n, d);
-  }
-  for (size_t e = 0; e < F.edges.size(); ++e)
-  {
-    const int64_t a = F.edges[e][0], b = F.edges[e][1];
-    const V3 dir0 = geom::sub(pos[size_t(b)], pos[size_t(a)]);
-    const double len = geom::norm(dir0);
-    edgeLengths.push_back(len);
-    if (!F.edge_is_feature[e] || !(len > 0))
-      continue;
-    // Two planes through the edge, perpendicular to each other and to the edge.
-    const V3 dir = geom::mul(dir0, 1.0 / len);
-    V3 any = std::abs(dir[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
-    V3 n1 = geom::cross(dir, any);
-    n1 = geom::mul(n1, 1.0 / geom::norm(n1));
-    const V3 n2 = geom::cross(dir, n1);
-    for (int64_t v : { a, b })
-    {
-      Q[size_t(v)].add_plane(n1, -geom::dot(n1, pos[size_t(a)]));
-      Q[size_t(v)].add_plane(n2, -geom::dot(n2, pos[size_t(a)]));
-    }
-  }
+  initial_quadrics(s, F, setup.quadrics ? nullptr : &Q, edgeLengths);
+  if (setup.quadrics)
+    Q = *setup.quadrics;
   std::sort(edgeLengths.begin(), edgeLengths.end());
   medianEdge = setup.median_edge > 0
                  ? setup.median_edge
@@ -958,8 +978,16 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
     std::vector<int64_t> ids, src; // in's points' input ids; out's points' ids in `in`
     DecimateParams p;
     std::vector<double> thickness;
+    std::vector<decimate_detail::Quadric> quadrics; // in's, then out's
     DecimateReport r;
   };
+  // The starting quadrics of the whole input (its planes, and lines along its features), so
+  // that the seam pass sums what each block merged into a point, as one decimation would.
+  std::vector<decimate_detail::Quadric> q0;
+  {
+    std::vector<double> unused;
+    decimate_detail::initial_quadrics(s, classify_surface(s), &q0, unused);
+  }
   std::vector<Block> B(static_cast<size_t>(blocks));
   {
     std::vector<int64_t> local(size_t(nv), -1);
@@ -994,6 +1022,7 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
           k.p.pinned.push_back(int64_t(i));
         if (!thickness.empty())
           k.thickness.push_back(thickness[size_t(v)]);
+        k.quadrics.push_back(q0[size_t(v)]);
         local[size_t(v)] = -1;
       }
     }
@@ -1012,6 +1041,7 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
         DecimatorSetup setup;
         setup.thickness = k.thickness.empty() ? nullptr : &k.thickness;
         setup.median_edge = medianEdge;
+        setup.quadrics = &k.quadrics;
         const int64_t target =
           int64_t(std::ceil(double(k.in.face_count()) * (1.0 - q.target_reduction)));
         Decimator d(k.in, k.p, k.r, setup);
@@ -1024,6 +1054,7 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
           finish(d, k.p, k.r);
         k.out = d.result();
         k.src = d.result_sources();
+        k.quadrics = d.result_quadrics();
       }
     });
   times.collapse += std::chrono::duration<double>(Clock::now() - t1).count();
@@ -1043,15 +1074,25 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
     }
   SurfaceMesh m;
   std::vector<int64_t> mergedSrc;
+  std::vector<decimate_detail::Quadric> mergedQ;
   for (int64_t v = 0; v < nv; ++v)
     if (merged[size_t(v)] == 0)
     {
       merged[size_t(v)] = int64_t(mergedSrc.size());
       mergedSrc.push_back(v);
+      mergedQ.push_back(q0[size_t(v)]);
       m.points.insert(m.points.end(), where.begin() + 3 * v, where.begin() + 3 * v + 3);
     }
   for (Block& k : B)
   {
+    // Each block adds what it merged into a point (its quadric less the starting one).
+    for (size_t j = 0; j < k.src.size(); ++j)
+    {
+      const int64_t v = k.ids[size_t(k.src[j])];
+      auto& q = mergedQ[size_t(merged[size_t(v)])].q;
+      for (int i = 0; i < 10; ++i)
+        q[i] += k.quadrics[j].q[i] - q0[size_t(v)].q[i];
+    }
     for (int64_t id : k.out.faces)
       m.faces.push_back(merged[size_t(k.ids[size_t(k.src[size_t(id)])])]);
     m.materials.insert(m.materials.end(), k.out.materials.begin(), k.out.materials.end());
@@ -1097,6 +1138,7 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
   DecimatorSetup setup;
   setup.thickness = thickness2.empty() ? nullptr : &thickness2;
   setup.median_edge = medianEdge;
+  setup.quadrics = &mergedQ;
   DecimateReport r2;
   Decimator d(m, p2, r2, setup);
   times.setup += std::chrono::duration<double>(Clock::now() - t2).count();

@@ -76,7 +76,11 @@ struct DecimatorSetup
 {
   const std::vector<double>* thickness = nullptr; ///< point_thickness() per point of s
   double median_edge = 0;                         ///< > 0: used instead of s's own
+  const std::vector<Quadric>* quadrics = nullptr; ///< per point of s: the starting quadrics
 };
+
+void initial_quadrics(const SurfaceMesh& s, const SurfaceFeatures& F, std::vector<Quadric>* Q,
+  std::vector<double>& edgeLengths);
 
 class Decimator
 {
@@ -235,6 +239,16 @@ public:
   }
 
   SurfaceMesh result() const;
+
+  // The quadrics of result()'s points, in its order.
+  std::vector<Quadric> result_quadrics() const
+  {
+    std::vector<Quadric> q;
+    for (size_t v = 0; v < pos.size(); ++v)
+      if (vertAlive[v] && !vf[v].empty())
+        q.push_back(Q[v]);
+    return q;
+  }
 
   // The input ids of result()'s points, in its order.
   std::vector<int64_t> result_sources() const

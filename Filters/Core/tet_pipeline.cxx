@@ -204,9 +204,9 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
       { { "triangles", double(surface.face_count()) }, { "points", double(surface.point_count()) },
         { "volume_offset", dr.volume_offset },
         { "volume_held_vertices", double(dr.volume_held_vertices) },
-        { "seconds_setup", dr.seconds_setup }, { "seconds_collapse", dr.seconds_collapse },
-        { "seconds_cleanup", dr.seconds_cleanup }, { "seconds_check", dr.seconds_check },
-        { "seconds_volume", dr.seconds_volume } });
+        { "blocks", double(dr.blocks) }, { "seconds_setup", dr.seconds_setup },
+        { "seconds_collapse", dr.seconds_collapse }, { "seconds_cleanup", dr.seconds_cleanup },
+        { "seconds_check", dr.seconds_check }, { "seconds_volume", dr.seconds_volume } });
   }
   if (p.remesh)
   {

@@ -111,6 +111,7 @@ void vtkBioMeshLabelsToTets::SetParams(const biomesh::TetPipelineParams& p)
   this->TargetReduction = p.decimate_params.target_reduction;
   this->DecimateMinimumAngle = p.decimate_params.min_angle;
   this->DecimateFinishAngle = p.decimate_params.finish_angle;
+  this->DecimateBlocks = p.decimate_params.blocks;
   this->DecimateMaximumEdge = p.decimate_params.max_edge;
   this->DecimateThicknessFactor = p.decimate_params.thickness_factor;
   this->MinimumWedgeAngle = p.decimate_params.wedge.material_deg;
@@ -160,6 +161,7 @@ biomesh::TetPipelineParams vtkBioMeshLabelsToTets::MakeParams() const
   p.decimate_params.target_reduction = this->TargetReduction;
   p.decimate_params.min_angle = this->DecimateMinimumAngle;
   p.decimate_params.finish_angle = this->DecimateFinishAngle;
+  p.decimate_params.blocks = this->DecimateBlocks;
   p.decimate_params.max_edge = this->DecimateMaximumEdge;
   p.decimate_params.thickness_factor = this->DecimateThicknessFactor;
   p.fair_params.wedge.material_deg = this->MinimumWedgeAngle;

@@ -97,6 +97,9 @@ public:
   vtkGetMacro(DecimateMinimumAngle, double);
   vtkSetMacro(DecimateFinishAngle, double);
   vtkGetMacro(DecimateFinishAngle, double);
+  /// Blocks the decimation runs in parallel (DecimateParams::blocks; 0 automatic, 1 serial).
+  vtkSetMacro(DecimateBlocks, int);
+  vtkGetMacro(DecimateBlocks, int);
   vtkSetMacro(DecimateMaximumEdge, double);
   vtkGetMacro(DecimateMaximumEdge, double);
   vtkSetMacro(DecimateThicknessFactor, double);
@@ -218,6 +221,7 @@ protected:
   int Decimate;
   double TargetReduction, DecimateMinimumAngle, DecimateFinishAngle, DecimateMaximumEdge;
   double DecimateThicknessFactor;
+  int DecimateBlocks;
   double MinimumWedgeAngle;
   double RadiusEdgeRatio, MinDihedralAngle, MaxVolume;
   int KeepBoundary;

@@ -240,6 +240,7 @@ TEST(XmlDefaults, LabelsToTets)
       { "TargetReduction", [&] { return one(o->GetTargetReduction()); } },
       { "DecimateMinimumAngle", [&] { return one(o->GetDecimateMinimumAngle()); } },
       { "DecimateFinishAngle", [&] { return one(o->GetDecimateFinishAngle()); } },
+      { "DecimateBlocks", [&] { return one(o->GetDecimateBlocks()); } },
       { "DecimateMaximumEdge", [&] { return one(o->GetDecimateMaximumEdge()); } },
       { "DecimateThicknessFactor", [&] { return one(o->GetDecimateThicknessFactor()); } },
       { "MinimumWedgeAngle", [&] { return one(o->GetMinimumWedgeAngle()); } },
