@@ -76,8 +76,8 @@
         <IntRangeDomain name="range" min="0" max="64"/>
         <Documentation>Blocks decimated in parallel, then one pass over their seams: the
         triangles are cut into this many slabs of about equal count across the longest axis
-        ([0, 64]). 0 (default): one block per 200,000 triangles, at most 8 (smaller surfaces in
-        one block); 1: serial. The mesh depends on the block count, never on the thread
+        ([0, 64]). 0 (default): one block under 100,000 triangles, else two per 800,000
+        triangles begun, at most 8; 1: serial. The mesh depends on the block count, never on the thread
         count.</Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="PinnedPoints" command="AddPinnedPoint" clean_command="RemoveAllPinnedPoints"

@@ -116,7 +116,7 @@
       </DoubleVectorProperty>
       <IntVectorProperty name="DecimateBlocks" command="SetDecimateBlocks" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="64"/>
-        <Documentation>Blocks the decimation runs in parallel, then their seams ([0, 64]; 0: one per 200,000 triangles, at most 8; 1: serial). The mesh depends on it, never on the thread count. Default 0.</Documentation>
+        <Documentation>Blocks the decimation runs in parallel, then their seams ([0, 64]; 0: serial under 100,000 triangles, else 2 per 800,000 triangles begun, at most 8; 1: serial). The mesh depends on it, never on the thread count. Default 0.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="DecimateMaximumEdge" command="SetDecimateMaximumEdge" number_of_elements="1" default_values="0">
         <DoubleRangeDomain name="range" min="0"/>

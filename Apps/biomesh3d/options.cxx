@@ -119,7 +119,7 @@ const std::vector<OptionSpec> kOptions = {
   { "--decimate-finish-angle", kTetSurface, Takes::Value, "DEG",
     "the finishing clean-up's angle (22)", &Recipe::DecimateFinishAngle, "degrees in [0, 60)" },
   { "--decimate-blocks", kTetSurface, Takes::Value, "N",
-    "decimate in N blocks in parallel, then their seams (0: one per 200,000 triangles, <= 8)",
+    "decimate in N blocks in parallel, then their seams (0: 2 per 800,000 triangles from 100,000, <= 8)",
     &Recipe::DecimateBlocks, "a block count in [0, 64] (0: automatic, 1: serial)" },
   { "--decimate-max-edge", kTetSurface, Takes::Value, "VOXELS",
     "longest edge a collapse may create, x the median input edge (default 0)",

@@ -822,14 +822,19 @@ struct PassTimes
   double setup = 0, collapse = 0, cleanup = 0, check = 0;
 };
 
-// Triangles per block of the automatic block count.
-constexpr int64_t kBlockFaces = 200000;
+// The automatic block count: one block under kSerialFaces triangles, else two per
+// kPairFaces begun, at most 8 (the count must not depend on the threads: the result depends
+// on it).
+constexpr int64_t kSerialFaces = 100000, kPairFaces = 800000;
 
 int block_count(const SurfaceMesh& s, const DecimateParams& p)
 {
   if (p.blocks > 0)
     return p.blocks;
-  return int(std::clamp<int64_t>(s.face_count() / kBlockFaces, 1, 8));
+  const int64_t f = s.face_count();
+  if (f < kSerialFaces)
+    return 1;
+  return int(std::min<int64_t>(8, 2 * ((f + kPairFaces - 1) / kPairFaces)));
 }
 
 double median_edge(const SurfaceMesh& s)

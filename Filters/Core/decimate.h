@@ -83,9 +83,9 @@ struct DecimateParams
   WedgeFloor wedge;
   /// Blocks decimated in parallel (then one pass over their seams): the faces are cut into
   /// this many slabs of about equal count across the longest axis. 1: one block (the serial
-  /// decimation). 0 (default): one block per 200,000 triangles, at most 8 (surfaces under
-  /// 400,000 triangles in one block). The result depends on the block count, never on the
-  /// thread count.
+  /// decimation). 0 (default): one block under 100,000 triangles, else two per 800,000
+  /// triangles begun, at most 8 (an even count, for two or more cores). The result depends on the
+  /// block count, never on the thread count.
   int blocks = 0;
   static constexpr ParamRange Blocks = ranges::closed("Blocks", 0, 64);
 

@@ -256,6 +256,8 @@ VolumeMesh improve_mesh(
         t0 = clock();
         // A last average-weighted smoothing, then the worst cells on the measures users see.
         imp.shape(1);
+        r.seconds_smoothing += secs(t0);
+        t0 = clock();
         // Up to 16 rounds while cells below the bound remain: smoothing and splits of the worst
         // cells, then (only while some are left) a flip pass over the cells around them, which
         // frees nodes that the smoothing had boxed in. Rounds stop once two rounds in a row
@@ -305,7 +307,7 @@ VolumeMesh improve_mesh(
           worst = worstNow;
         }
         imp.maxmin_pass(bound);
-        r.seconds_smoothing += secs(t0);
+        r.seconds_worst += secs(t0);
       }
       break;
     }

@@ -111,7 +111,9 @@ struct ImproveReport
   int64_t edge_splits = 0;        ///< of which interior edges split at tets with four surface nodes
   int64_t envelope_moves = 0;     ///< surface nodes moved off the input surface (envelope)
   double envelope_max_offset = 0; ///< the largest distance such a node ended from its input
-  double seconds_smoothing = 0, seconds_topology = 0;
+  /// Wall seconds: smoothing sweeps, topology rounds (flips, insertions, splits), and the
+  /// worst-cell rounds at the end (tets, Full method).
+  double seconds_smoothing = 0, seconds_topology = 0, seconds_worst = 0;
   std::string note;
 };
 

@@ -382,7 +382,10 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
     stages.add("improve", seconds_since(t0),
       { { "cells", double(mesh.cell_count()) }, { "points", double(mesh.point_count()) },
         { "envelope_moves", double(rep.improve.envelope_moves) },
-        { "envelope_max_offset", rep.improve.envelope_max_offset } });
+        { "envelope_max_offset", rep.improve.envelope_max_offset },
+        { "seconds_smoothing", rep.improve.seconds_smoothing },
+        { "seconds_topology", rep.improve.seconds_topology },
+        { "seconds_worst", rep.improve.seconds_worst } });
   }
   // Volumes per material of the final tets against the voxels (the stair-step surface encloses
   // exactly the voxel volume).

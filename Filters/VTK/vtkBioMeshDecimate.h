@@ -56,8 +56,9 @@ public:
   ///@}
 
   ///@{
-  /// Blocks decimated in parallel, then their seams (DecimateParams::blocks): 0 (default) one
-  /// per 200,000 triangles, at most 8; 1 serial. The result depends on it, not on the threads.
+  /// Blocks decimated in parallel, then their seams (DecimateParams::blocks): 0 (default) 1 under
+  /// 100,000 triangles, else 2 per 800,000 begun, at most 8; 1 serial. The result depends on it,
+  /// not on the threads.
   vtkSetMacro(Blocks, int);
   vtkGetMacro(Blocks, int);
   ///@}

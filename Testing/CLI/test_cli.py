@@ -197,7 +197,7 @@ def test_deterministic_across_threads_and_runs():
         run("tet", "phantom:torso:32", "--extract", "nets", "--remesh", "2", "-o", o, "--threads", threads)
         nets.append(open(o, "rb").read())
     assert nets[0] == nets[1], "surface nets + remesh: 1 and 2 threads differ"
-    # Decimation in blocks (the default above 400,000 triangles), forced on a small input.
+    # Decimation in blocks (the default from 100,000 triangles), forced on a small input.
     blocks = []
     for threads in ("1", "2"):
         o = path("detb_%s.msh" % threads)

@@ -78,7 +78,7 @@ TEST(Decimate, TorsoKeepsThePartition)
 
 TEST(Decimate, BlocksKeepThePartitionAndDoNotDependOnTheThreads)
 {
-  // Decimation in blocks (the default above 400,000 triangles) forced onto small inputs: the
+  // Decimation in blocks (the default from 100,000 triangles) forced onto small inputs: the
   // seams between blocks must leave the same invariants as the serial decimation, and the
   // result may depend on the block count only.
   PhantomParams pp;
