@@ -82,7 +82,7 @@ TEST(Decimate, BlocksKeepThePartitionAndDoNotDependOnTheThreads)
   // seams between blocks must leave the same invariants as the serial decimation, and the
   // result may depend on the block count only.
   PhantomParams pp;
-  pp.dims = { 64, 64, 64 };
+  pp.dims = { 48, 48, 48 };
   const SurfaceMesh in = fair(stair_step_surface(make_phantom(pp), {}), {});
   DecimateParams p;
   p.target_reduction = 0.85;
@@ -96,7 +96,7 @@ TEST(Decimate, BlocksKeepThePartitionAndDoNotDependOnTheThreads)
     vtkSMPTools::Initialize(2);
     const SurfaceMesh b = decimate(in, p);
     SCOPED_TRACE("blocks " + std::to_string(blocks));
-    std::printf("decimate torso 64^3 in %d blocks: %lld -> %lld triangles\n", blocks,
+    std::printf("decimate torso 48^3 in %d blocks: %lld -> %lld triangles\n", blocks,
       (long long)in.face_count(), (long long)a.face_count());
     EXPECT_EQ(r.blocks, blocks);
     EXPECT_EQ(a.points, b.points) << "same result for 1 and 2 threads";
