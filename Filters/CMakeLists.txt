@@ -48,6 +48,7 @@ set(core_sources
   Core/param_ranges.cxx
   Core/phantom.cxx
   Core/decimate.cxx
+  Core/decimate_blocks.cxx
   Core/decimate_intersection_grid.cxx
   Core/decimate_relax.cxx
   Core/quality.cxx

@@ -727,5 +727,31 @@ private:
   static bool pair_intersects(const std::array<V3, 3>& ta, const std::array<int64_t, 3>& ia,
     const std::array<V3, 3>& tb, const std::array<int64_t, 3>& ib);
 };
+// Wall seconds by phase of decimate() (DecimateReport's seconds_*).
+struct PassTimes
+{
+  double setup = 0, collapse = 0, cleanup = 0, check = 0;
+};
+
+// Per vertex the vertices of its faces (itself included, with repeats): the neighbourhood held
+// where a result must be undone locally.
+std::vector<std::vector<int64_t>> vertex_rings(const SurfaceMesh& m);
+
+// The clean-up after the collapses: flips, small angles, relaxation.
+void clean_up(Decimator& d, const DecimateParams& p, DecimateReport& r);
+
+// The finishing clean-up (finish_angle).
+void finish(Decimator& d, const DecimateParams& p, DecimateReport& r);
+
+// The blocks decimate() uses (DecimateParams::blocks; 0 resolved by the face count).
+int block_count(const SurfaceMesh& s, const DecimateParams& p);
+
+// The median edge length of s (1 when it has none).
+double median_edge(const SurfaceMesh& s);
+
+// Decimation in blocks (decimate_blocks.cxx): `src` gets the output points' input ids.
+SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, int blocks,
+  int64_t target, const std::vector<double>& thickness, double medianEdge, DecimateReport& r,
+  std::vector<int64_t>& src, PassTimes& times, const ProgressRange& prog);
 } // namespace decimate_detail
 } // namespace biomesh
