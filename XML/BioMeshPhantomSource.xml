@@ -10,7 +10,10 @@
         and 3 sharing an interface disc inside a ball 1. Thin: sheets and tubes 1, 2 and 3 voxels
         thick (labels 2-7) in a tissue 1. Contacts: materials touching only along edges or at
         corners. Junctions: eight and four labels meeting at points. Random, Random Fine: seeded
-        smooth random blobs. Shapes scale with the volume.
+        smooth random blobs. Thorax: 11 tissues (skin and fat 1, muscle 2, lungs 3 and 4,
+        myocardium 5, ventricle blood pools 6 and 7, aorta 8, spine 9, sternum 10, thin ribs 11;
+        at 512x512x111 voxels of 0.7x0.7x2.5 mm, a CT's size, the ribs are 4 voxels thick).
+        Shapes scale with the volume.
       </Documentation>
       <IntVectorProperty name="PhantomType" command="SetPhantomType" number_of_elements="1" default_values="1">
         <EnumerationDomain name="enum">
@@ -23,6 +26,7 @@
           <Entry value="6" text="Junctions"/>
           <Entry value="7" text="Random"/>
           <Entry value="8" text="Random Fine"/>
+          <Entry value="9" text="Thorax"/>
         </EnumerationDomain>
         <Documentation>Which phantom to make (default Torso).</Documentation>
       </IntVectorProperty>

@@ -177,9 +177,7 @@ int cmd_export(const Args& a)
 int cmd_phantom(const Args& a)
 {
   if (a.positional.size() != 1)
-    fail(std::string("phantom takes one NAME (torso, spheres, liver, balls, thin, contacts, "
-                     "junctions, random, random_fine)"),
-      2);
+    fail(std::string("phantom takes one NAME (") + biomesh::phantom_names + ")", 2);
   const std::string out = output_of(a, ".nrrd");
   // --dims N|NXxNYxNZ and --spacing S|SXxSYxSZ: each value in Core's range (PhantomParams).
   for (const char* opt : { "--dims", "--spacing" })
@@ -200,9 +198,13 @@ int cmd_phantom(const Args& a)
   biomesh::PhantomParams defaults;
   if (!biomesh::parse_phantom_spec("phantom:" + a.positional[0], defaults, error))
     fail(error);
-  const std::string dims0 = std::to_string(defaults.dims[0]);
-  std::string spec =
-    "phantom:" + a.positional[0] + ":" + a.get("--dims", dims0) + ":" + a.get("--spacing", "1");
+  // Without --spacing the spec leaves it out: the phantom's default for its dims
+  // (phantom_default_spacing: 1, or the thorax's 358.4 x 358.4 x 277.5 mm box).
+  const std::string dims0 = std::to_string(defaults.dims[0]) + "x" +
+                            std::to_string(defaults.dims[1]) + "x" +
+                            std::to_string(defaults.dims[2]);
+  std::string spec = "phantom:" + a.positional[0] + ":" + a.get("--dims", dims0) +
+                     (a.has("--spacing") ? ":" + a.get("--spacing") : std::string());
   vtkSmartPointer<vtkImageData> image;
   if (seed)
   {

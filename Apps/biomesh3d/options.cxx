@@ -47,7 +47,7 @@ const CommandSpec kCommands[] = {
   { "refine", Refine,
     "refine MESH.vtu -o OUT.vtu (--materials L,... | --near X,Y,Z,R | --mark-array NAME)" },
   { "phantom", Phantom,
-    "phantom torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine\n"
+    "phantom torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine|thorax\n"
     "                -o OUT.nrrd|.nii|.vti|.mha" },
 };
 
@@ -225,7 +225,8 @@ const std::vector<OptionSpec> kOptions = {
   // Phantoms.
   { "--dims", Phantom, Takes::Value, "NXxNYxNZ", "voxels (the phantom's own size by default)",
     &biomesh::PhantomParams::Dimensions, "voxels per axis in [1, 100000]" },
-  { "--spacing", Phantom, Takes::Value, "SXxSYxSZ", "voxel size (1)",
+  { "--spacing", Phantom, Takes::Value, "SXxSYxSZ",
+    "voxel size (1; thorax: its dims in a 358.4x358.4x277.5 mm box)",
     &biomesh::PhantomParams::Spacing, "a size > 0 per axis" },
   { "--seed", Phantom, Takes::Value, "N", "random phantoms' seed", &kSeed, "a seed in [0, 2e9]" },
 };

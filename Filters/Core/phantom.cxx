@@ -91,6 +91,129 @@ int32_t torso_label(const double u[3])
   return l;
 }
 
+// The Thorax phantom (PhantomType::Thorax), in the box-normalized coordinates u of
+// make_phantom(): x across, y front (-) to back (+), z along the body.
+namespace thorax
+{
+// Body: elliptic cylinders with flat caps, skin and fat outside, muscle inside.
+constexpr double body_cy = 0.02, fat_rx = 0.92, fat_ry = 0.66, fat_z = 0.96;
+constexpr double muscle_rx = 0.86, muscle_ry = 0.60, muscle_z = 0.90;
+// Ribs: pairs along the ellipse (rib_rx, rib_ry) about (0, body_cy), from the angle rib_phi0
+// (measured from the back, next to the spine) to rib_phi1 (in front, short of the sternum);
+// each drops by rib_drop towards the front; rib m sits at z = rib_z0 - m rib_pitch at its back
+// end. Cross-section: half thickness rib_half_r across the ellipse (u of x and y: 4.1 voxels
+// thick at 512 voxels across, 1.02 at 128), half height rib_half_z along z.
+constexpr double rib_rx = 0.78, rib_ry = 0.52, rib_phi0 = 0.22, rib_phi1 = 2.6;
+constexpr double rib_z0 = 0.62, rib_pitch = 0.17, rib_drop = 0.14;
+constexpr double rib_half_r = 0.008, rib_half_z = 0.03;
+constexpr int rib_pairs = 8;
+// Spine: vertebral bodies (a cylinder about (0, spine_cy)) with a spinous process behind, cut
+// into vertebrae of spine_pitch along z with discs of muscle spine_gap high between them.
+constexpr double spine_cy = 0.40, spine_r = 0.085, spine_z = 0.86, spine_pitch = 0.17,
+                 spine_gap = 0.035;
+constexpr double process_half_x = 0.03, process_y0 = 0.44, process_y1 = 0.54;
+// Sternum: a flat bar in front.
+constexpr double sternum_half_x = 0.07, sternum_y0 = -0.54, sternum_y1 = -0.48, sternum_z0 = -0.45,
+                 sternum_z1 = 0.55;
+// Aorta: a tube of aorta_r along a polyline: up out of the heart, over the arch, down beside
+// the spine.
+constexpr double aorta_r = 0.045;
+constexpr double aorta[5][3] = { { 0.03, -0.08, 0.12 }, { 0.03, -0.08, 0.45 },
+  { -0.04, 0.08, 0.62 }, { -0.13, 0.24, 0.50 }, { -0.13, 0.26, -0.80 } };
+
+bool in_ellipse(double x, double y, double rx, double ry)
+{
+  return (x / rx) * (x / rx) + (y / ry) * (y / ry) <= 1.0;
+}
+
+bool in_rib(const double u[3])
+{
+  const double X = u[0] / rib_rx, Y = (u[1] - body_cy) / rib_ry;
+  const double rho = std::sqrt(X * X + Y * Y);
+  if (rho < 0.9 || rho > 1.1)
+    return false;
+  // Distance across the ellipse to first order: (rho - 1) / |grad rho|.
+  const double g = std::sqrt((X / rib_rx) * (X / rib_rx) + (Y / rib_ry) * (Y / rib_ry)) / rho;
+  const double dr = (rho - 1.0) / g;
+  if (std::abs(dr) > rib_half_r)
+    return false;
+  const double phi = std::atan2(std::abs(X), Y); // 0 at the back, pi in front
+  if (phi < rib_phi0 || phi > rib_phi1)
+    return false;
+  // Height of this point's rib at its back end; the nearest rib.
+  const double z = u[2] + rib_drop * (phi - rib_phi0) / (rib_phi1 - rib_phi0);
+  const double m = std::round((rib_z0 - z) / rib_pitch);
+  if (m < 0 || m >= rib_pairs)
+    return false;
+  const double dz = z - (rib_z0 - m * rib_pitch);
+  return (dr / rib_half_r) * (dr / rib_half_r) + (dz / rib_half_z) * (dz / rib_half_z) <= 1.0;
+}
+
+bool in_spine(const double u[3])
+{
+  if (std::abs(u[2]) > spine_z)
+    return false;
+  const double t = (u[2] + spine_z) / spine_pitch;
+  const double f = (t - std::floor(t)) * spine_pitch; // height within this vertebra's pitch
+  if (f < 0.5 * spine_gap || f > spine_pitch - 0.5 * spine_gap)
+    return false;
+  const double dy = u[1] - spine_cy;
+  return u[0] * u[0] + dy * dy <= spine_r * spine_r ||
+         (std::abs(u[0]) <= process_half_x && u[1] >= process_y0 && u[1] <= process_y1);
+}
+
+bool in_aorta(const double u[3])
+{
+  // The tube's box (the closest point of a segment lies in the segment's box).
+  if (u[0] < -0.13 - aorta_r || u[0] > 0.03 + aorta_r || u[1] < -0.08 - aorta_r ||
+      u[1] > 0.26 + aorta_r || u[2] < -0.80 - aorta_r || u[2] > 0.62 + aorta_r)
+    return false;
+  for (int s = 0; s + 1 < 5; ++s)
+    if (segment_distance(u, aorta[s], aorta[s + 1]) <= aorta_r)
+      return true;
+  return false;
+}
+} // namespace thorax
+
+int32_t thorax_label(const double u[3])
+{
+  using namespace thorax;
+  const double y = u[1] - body_cy;
+  if (std::abs(u[2]) > fat_z || !in_ellipse(u[0], y, fat_rx, fat_ry))
+    return 0;
+  if (std::abs(u[2]) > muscle_z || !in_ellipse(u[0], y, muscle_rx, muscle_ry))
+    return 1;
+  int32_t l = 2;
+  static const Ellipsoid lungA{ { -0.41, 0.03, 0.10 }, { 0.27, 0.34, 0.60 } };
+  static const Ellipsoid lungB{ { 0.41, 0.03, 0.10 }, { 0.27, 0.34, 0.60 } };
+  // The heart over both lungs (it shares an interface with each), its two blood pools inside.
+  static const Ellipsoid heart{ { 0.08, -0.15, -0.10 }, { 0.28, 0.24, 0.30 } };
+  static const Ellipsoid leftVentricle{ { 0.17, -0.15, -0.12 }, { 0.10, 0.10, 0.17 } };
+  static const Ellipsoid rightVentricle{ { -0.05, -0.20, -0.10 }, { 0.09, 0.08, 0.16 } };
+  if (lungA.contains(u))
+    l = 3;
+  else if (lungB.contains(u))
+    l = 4;
+  if (heart.contains(u))
+  {
+    l = 5;
+    if (leftVentricle.contains(u))
+      l = 6;
+    else if (rightVentricle.contains(u))
+      l = 7;
+  }
+  if (in_aorta(u))
+    l = 8;
+  if (in_spine(u))
+    l = 9;
+  if (std::abs(u[0]) <= sternum_half_x && u[1] >= sternum_y0 && u[1] <= sternum_y1 &&
+      u[2] >= sternum_z0 && u[2] <= sternum_z1)
+    l = 10;
+  if (in_rib(u))
+    l = 11;
+  return l;
+}
+
 int32_t spheres_label(const double p[3], const double c[3], const std::array<double, 3>& r)
 {
   double d2 = 0;
@@ -509,14 +632,15 @@ bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::str
     p.type = PhantomType::Random;
   else if (name == "random_fine")
     p.type = PhantomType::RandomFine;
+  else if (name == "thorax")
+    p.type = PhantomType::Thorax;
   else
   {
-    error = "unknown phantom '" + name +
-            "' (torso, spheres, liver, balls, thin, contacts, junctions, random or random_fine)";
+    error = "unknown phantom '" + name + "' (" + phantom_names + ")";
     return false;
   }
-  const double n0 = int(p.type) >= int(PhantomType::Thin) ? 48 : 64;
-  double d[3] = { n0, n0, n0 }, s[3] = { 1, 1, 1 };
+  const auto n0 = phantom_default_dims(p.type);
+  double d[3] = { double(n0[0]), double(n0[1]), double(n0[2]) }, s[3] = { 1, 1, 1 };
   if (parts.size() > 1 && !parse_triple(parts[1], d))
   {
     error = "phantom dimensions '" + parts[1] + "' are not N or NXxNYxNZ";
@@ -526,6 +650,12 @@ bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::str
   {
     error = "phantom spacing '" + parts[2] + "' is not S or SXxSYxSZ";
     return false;
+  }
+  if (parts.size() <= 2 && d[0] >= 1 && d[1] >= 1 && d[2] >= 1)
+  {
+    const auto s0 = phantom_default_spacing(
+      p.type, { int64_t(std::floor(d[0])), int64_t(std::floor(d[1])), int64_t(std::floor(d[2])) });
+    std::copy(s0.begin(), s0.end(), s);
   }
   for (int i = 0; i < 3; ++i)
   {
@@ -626,6 +756,9 @@ LabelVolume make_phantom(const PhantomParams& p)
                 break;
               case PhantomType::Torso:
                 row[i] = torso_label(u);
+                break;
+              case PhantomType::Thorax:
+                row[i] = thorax_label(u);
                 break;
               case PhantomType::Balls:
               {
@@ -748,7 +881,36 @@ int32_t phantom_max_label(PhantomType type)
       return 6;
     case PhantomType::RandomFine:
       return 6;
+    case PhantomType::Thorax:
+      return 11;
   }
   return 0;
+}
+
+std::array<int64_t, 3> phantom_default_dims(PhantomType type)
+{
+  switch (type)
+  {
+    case PhantomType::Thorax:
+      return { 64, 64, 56 };
+    case PhantomType::Thin:
+    case PhantomType::Contacts:
+    case PhantomType::Junctions:
+    case PhantomType::Random:
+    case PhantomType::RandomFine:
+      return { 48, 48, 48 };
+    default:
+      return { 64, 64, 64 };
+  }
+}
+
+std::array<double, 3> phantom_default_spacing(PhantomType type, const std::array<int64_t, 3>& dims)
+{
+  if (type != PhantomType::Thorax)
+    return { 1, 1, 1 };
+  std::array<double, 3> s;
+  for (int a = 0; a < 3; ++a)
+    s[size_t(a)] = thorax_extent_mm[size_t(a)] / double(std::max<int64_t>(1, dims[size_t(a)]));
+  return s;
 }
 } // namespace biomesh

@@ -81,14 +81,41 @@ enum class PhantomType
   /// The same with finer, harsher structure: 6 labels, 24 bumps each of radii 0.04-0.1 of the
   /// smallest extent, threshold 0.3: small blobs, thin necks and diagonal contacts.
   RandomFine = 8,
+  /// A thorax of 11 tissues in the spirit of a 512x512x111 CT (0.7x0.7x2.5 mm: the spacing
+  /// phantom_default_spacing() gives at that size), shapes relative to the box (normalized
+  /// coordinates, x across, y front to back, z along the body), background 0:
+  /// 1, skin and fat: a shell about 0.06 of the half extent thick around
+  /// 2, muscle: the chest wall and the soft tissue between the organs;
+  /// 3 and 4, two lungs (x < 0 and x > 0);
+  /// 5, the myocardium, drawn over both lungs (an interface with each), around
+  /// 6 and 7, the blood pools of two ventricles (each touching the myocardium only);
+  /// 8, the aorta: a tube 0.045 of the half extent in radius up out of the heart, over an arch
+  ///    and down beside the spine;
+  /// 9, the spine: vertebral bodies with spinous processes, one component per vertebra (discs
+  ///    of muscle between);
+  /// 10, the sternum, a flat bar in front;
+  /// 11, eight pairs of ribs, curved tubes along an ellipse inside the chest wall, sloping down
+  ///    to the front, each its own component: thin, 0.008 of the half extent across (4.1 voxels
+  ///    thick at 512 voxels across, 2 at 256, 1 at 128: at 128 the 6-connected voxels of a rib
+  ///    break where it runs diagonally, its 26-connected ones do not) and 0.06 of the half extent
+  ///    along z (3.3 slices at 111).
+  Thorax = 9,
 };
+
+/// The names parse_phantom_spec() takes, for messages.
+inline constexpr const char* phantom_names =
+  "torso, spheres, liver, balls, thin, contacts, junctions, random, random_fine or thorax";
+
+/// Physical size of the Thorax phantom's box at its default spacing (mm): 512x512x111 voxels of
+/// 0.7x0.7x2.5 mm.
+inline constexpr std::array<double, 3> thorax_extent_mm{ 358.4, 358.4, 277.5 };
 
 /// Parameters of make_phantom().
 struct PhantomParams
 {
   PhantomType type = PhantomType::Torso;
   /// (named ...Range: a member PhantomType would hide the enum.)
-  static constexpr ParamRange PhantomTypeRange = ranges::closed("PhantomType", 0, 8);
+  static constexpr ParamRange PhantomTypeRange = ranges::closed("PhantomType", 0, 9);
   /// Voxels per axis. Default 64^3.
   std::array<int64_t, 3> dims{ 64, 64, 64 };
   static constexpr ParamRange Dimensions = ranges::closed("Dimensions", 1, 100000);
@@ -116,10 +143,10 @@ struct PhantomParams
 LabelVolume make_phantom(const PhantomParams& params);
 
 /// Parses a phantom spec as the command line takes it: "phantom:NAME[:DIMS[:SPACING]]" with
-/// NAME torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine, DIMS "N" or
-/// "NXxNYxNZ" (1..100000 each; default 64, 48 for thin, contacts, junctions and the random
-/// ones), SPACING "S" or "SXxSYxSZ" (positive, finite). Returns false with a message in `error`
-/// otherwise.
+/// NAME torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine|thorax, DIMS "N" or
+/// "NXxNYxNZ" (1..100000 each; default phantom_default_dims()), SPACING "S" or "SXxSYxSZ"
+/// (positive, finite; default phantom_default_spacing() of the dims). Returns false with a
+/// message in `error` otherwise.
 bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::string& error);
 
 /// Physical radii of the NestedSpheres phantom's spheres (labels 1, 2, 3), centred on the
@@ -145,6 +172,14 @@ std::vector<int32_t> phantom_thin_labels(PhantomType type);
 
 /// The largest label the phantom can hold (its labels lie in 0..this).
 int32_t phantom_max_label(PhantomType type);
+
+/// The size a phantom spec without DIMS gets: 64^3; 48^3 for Thin, Contacts, Junctions and the
+/// Random ones; 64x64x56 for Thorax.
+std::array<int64_t, 3> phantom_default_dims(PhantomType type);
+
+/// The spacing a phantom spec without SPACING gets: 1 on every axis; for Thorax the spacing that
+/// makes its box thorax_extent_mm (0.7x0.7x2.5 mm at 512x512x111, 2.8x2.8x2.5 at 128x128x111).
+std::array<double, 3> phantom_default_spacing(PhantomType type, const std::array<int64_t, 3>& dims);
 
 /// Number of stray voxels the Liver phantom places (label 3).
 constexpr int liver_stray_voxel_count = 7;

@@ -36,7 +36,8 @@ public:
     CONTACTS = 5,
     JUNCTIONS = 6,
     RANDOM = 7,
-    RANDOM_FINE = 8
+    RANDOM_FINE = 8,
+    THORAX = 9
   };
 
   ///@{
@@ -47,6 +48,7 @@ public:
   void SetPhantomTypeToTorso() { this->SetPhantomType(TORSO); }
   void SetPhantomTypeToLiver() { this->SetPhantomType(LIVER); }
   void SetPhantomTypeToBalls() { this->SetPhantomType(BALLS); }
+  void SetPhantomTypeToThorax() { this->SetPhantomType(THORAX); }
   ///@}
 
   ///@{

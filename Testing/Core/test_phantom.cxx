@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <map>
 #include <queue>
 #include <set>
 
@@ -438,4 +440,181 @@ TEST(Phantom, NewPhantomsParseWithTheirDefaultSize)
       EXPECT_EQ(v.labels, make_phantom(p).labels);
     }
   }
+}
+
+namespace
+{
+// Number of 26-connected components of a label (voxels sharing a face, an edge or a corner).
+int components26(const LabelVolume& v, int32_t label)
+{
+  std::vector<char> seen(v.labels.size(), 0);
+  int n = 0;
+  for (int64_t start = 0; start < v.voxel_count(); ++start)
+  {
+    if (v.labels[size_t(start)] != label || seen[size_t(start)])
+      continue;
+    ++n;
+    std::vector<int64_t> stack{ start };
+    seen[size_t(start)] = 1;
+    while (!stack.empty())
+    {
+      const int64_t c = stack.back();
+      stack.pop_back();
+      const int64_t i = c % v.dims[0], j = (c / v.dims[0]) % v.dims[1],
+                    k = c / (v.dims[0] * v.dims[1]);
+      for (int64_t dk = -1; dk <= 1; ++dk)
+        for (int64_t dj = -1; dj <= 1; ++dj)
+          for (int64_t di = -1; di <= 1; ++di)
+          {
+            const int64_t a = i + di, b = j + dj, cc = k + dk;
+            if (a < 0 || b < 0 || cc < 0 || a >= v.dims[0] || b >= v.dims[1] || cc >= v.dims[2])
+              continue;
+            const int64_t id = v.index(a, b, cc);
+            if (v.labels[size_t(id)] == label && !seen[size_t(id)])
+            {
+              seen[size_t(id)] = 1;
+              stack.push_back(id);
+            }
+          }
+    }
+  }
+  return n;
+}
+
+// The largest, over the rib voxels (label 11), of the shorter of the runs of rib voxels through
+// it along x and along y: the ribs' thickness in voxels across the body.
+int64_t thinnest_rib_run(const LabelVolume& v)
+{
+  auto run = [&](int64_t i, int64_t j, int64_t k, int axis)
+  {
+    int64_t n = 1;
+    for (int dir : { -1, 1 })
+      for (int64_t s = 1;; ++s)
+      {
+        const int64_t a = axis == 0 ? i + dir * s : i, b = axis == 1 ? j + dir * s : j;
+        if (a < 0 || b < 0 || a >= v.dims[0] || b >= v.dims[1] || v.at(a, b, k) != 11)
+          break;
+        ++n;
+      }
+    return n;
+  };
+  int64_t worst = 0;
+  for (int64_t k = 0; k < v.dims[2]; ++k)
+    for (int64_t j = 0; j < v.dims[1]; ++j)
+      for (int64_t i = 0; i < v.dims[0]; ++i)
+        if (v.at(i, j, k) == 11)
+          worst = std::max(worst, std::min(run(i, j, k, 0), run(i, j, k, 1)));
+  return worst;
+}
+
+LabelVolume thorax(const char* spec)
+{
+  PhantomParams p;
+  std::string err;
+  EXPECT_TRUE(parse_phantom_spec(spec, p, err)) << err;
+  EXPECT_EQ(p.type, PhantomType::Thorax);
+  return make_phantom(p);
+}
+
+// Every label's share of the voxels.
+std::map<int32_t, double> fractions(const LabelVolume& v)
+{
+  std::map<int32_t, double> f;
+  for (const auto& [l, n] : voxel_counts(v))
+    f[l] = double(n) / double(v.voxel_count());
+  return f;
+}
+} // namespace
+
+TEST(Phantom, ThoraxParsesWithTheSizeAndSpacingOfACT)
+{
+  PhantomParams p;
+  std::string err;
+  ASSERT_TRUE(parse_phantom_spec("phantom:thorax", p, err)) << err;
+  EXPECT_EQ(p.type, PhantomType::Thorax);
+  EXPECT_EQ(p.dims, (std::array<int64_t, 3>{ 64, 64, 56 }));
+  EXPECT_EQ(p.dims, phantom_default_dims(PhantomType::Thorax));
+  ASSERT_TRUE(parse_phantom_spec("phantom:thorax:512x512x111", p, err)) << err;
+  EXPECT_NEAR(p.spacing[0], 0.7, 1e-12);
+  EXPECT_NEAR(p.spacing[1], 0.7, 1e-12);
+  EXPECT_NEAR(p.spacing[2], 2.5, 1e-12);
+  ASSERT_TRUE(parse_phantom_spec("phantom:thorax:128x128x111", p, err)) << err;
+  EXPECT_NEAR(p.spacing[0], 2.8, 1e-12);
+  ASSERT_TRUE(parse_phantom_spec("phantom:thorax:40:0.5x0.5x2", p, err)) << err;
+  EXPECT_EQ(p.spacing, (std::array<double, 3>{ 0.5, 0.5, 2 }));
+  // The other phantoms keep spacing 1 by default.
+  ASSERT_TRUE(parse_phantom_spec("phantom:torso:40", p, err)) << err;
+  EXPECT_EQ(p.spacing, (std::array<double, 3>{ 1, 1, 1 }));
+  EXPECT_EQ(phantom_max_label(PhantomType::Thorax), 11);
+  // Tiny volumes are made too, within its labels.
+  for (int64_t d : { 1, 2, 5 })
+  {
+    p.dims = { d, d + 1, d };
+    for (int32_t l : make_phantom(p).labels)
+      EXPECT_TRUE(l >= 0 && l <= 11);
+  }
+}
+
+TEST(Phantom, ThoraxHasElevenTissuesAndThinSeparateRibs)
+{
+  const LabelVolume v = thorax("phantom:thorax:128x128x111");
+  EXPECT_EQ(v.labels, thorax("phantom:thorax:128x128x111").labels) << "deterministic";
+  const auto counts = voxel_counts(v);
+  EXPECT_EQ(counts.size(), 12u) << "background and 11 tissues";
+  for (int32_t l = 0; l <= 11; ++l)
+    EXPECT_GT(counts.count(l) ? counts.at(l) : 0, 0) << "label " << l;
+  for (int32_t l : { 3, 4, 5, 6, 7, 8, 10 })
+    EXPECT_EQ(components(v, l), 1) << "label " << l;
+  EXPECT_GE(components(v, 9), 8) << "vertebrae";
+  const auto c = contacts(v);
+  EXPECT_TRUE(c.count({ 3, 5 }) && c.count({ 4, 5 })) << "the heart touches each lung";
+  EXPECT_TRUE(c.count({ 0, 1 }) && c.count({ 1, 2 }));
+  EXPECT_FALSE(c.count({ 0, 2 })) << "the muscle inside the skin and fat";
+  for (int32_t l = 3; l <= 11; ++l)
+    EXPECT_FALSE(c.count({ 0, l }) || c.count({ 1, l })) << l << " inside the muscle";
+  for (int32_t pool : { 6, 7 })
+    for (int32_t l = 0; l <= 11; ++l)
+      if (l != 5 && l != pool)
+        EXPECT_FALSE(c.count({ std::min(l, pool), std::max(l, pool) }))
+          << "blood pool " << pool << " touches " << l;
+  EXPECT_TRUE(c.count({ 2, 11 }));
+  for (int32_t l = 3; l <= 10; ++l)
+    EXPECT_FALSE(c.count({ l, 11 })) << "ribs lie in muscle, not on " << l;
+  // Eight pairs of ribs, each its own component. About a voxel thick here: a rib's voxels stay
+  // connected through edges and corners but not through faces alone where it runs diagonally.
+  EXPECT_EQ(components26(v, 11), 16);
+  EXPECT_GT(components(v, 11), 16);
+  // At 256 across, 2 voxels thick: 16 components through faces as well.
+  const LabelVolume w = thorax("phantom:thorax:256x256x111");
+  EXPECT_EQ(components(w, 11), 16);
+  EXPECT_EQ(components26(w, 11), 16);
+  // Thin: across x or y, whichever is shorter, every rib voxel lies in a run of at most 2 rib
+  // voxels at 128 across.
+  EXPECT_LE(thinnest_rib_run(v), 2);
+}
+
+TEST(Phantom, ThoraxVolumesScaleWithTheVoxelCount)
+{
+  // The paper's size, 29 M voxels, and a quarter of it across: every tissue there, each taking
+  // the same share of the box (the shapes are relative to the box).
+  const LabelVolume small = thorax("phantom:thorax:128x128x111");
+  const LabelVolume big = thorax("phantom:thorax:512x512x111");
+  ASSERT_EQ(big.voxel_count(), 512 * 512 * 111);
+  const auto fs = fractions(small), fb = fractions(big);
+  ASSERT_EQ(fb.size(), 12u);
+  for (const auto& [l, f] : fb)
+  {
+    ASSERT_TRUE(fs.count(l)) << l;
+    // Volume = share x box volume: the same box, so counts x16 within 8 % (the thinnest: the
+    // sternum, 3.8 voxels deep at 128 across).
+    EXPECT_NEAR(fs.at(l) / f, 1.0, 0.08) << "label " << l;
+  }
+  // The ribs are 4 voxels thick here (up to 6 along x or y where a rib runs diagonally).
+  const int64_t t = thinnest_rib_run(big);
+  EXPECT_GE(t, 4);
+  EXPECT_LE(t, 7);
+  // The same physical volumes: both boxes are 358.4 x 358.4 x 277.5 mm.
+  const double box = thorax_extent_mm[0] * thorax_extent_mm[1] * thorax_extent_mm[2];
+  EXPECT_NEAR(small.voxel_volume() * double(small.voxel_count()), box, 1e-6 * box);
+  EXPECT_NEAR(big.voxel_volume() * double(big.voxel_count()), box, 1e-6 * box);
 }

@@ -118,13 +118,13 @@ def _run(proxy, stage, kind=None):
 def open_labels(spec):
     """A label-volume source: a file ParaView reads (.nrrd .nhdr .nii .mha .mhd .vti) or a
     phantom spec 'phantom:NAME[:DIMS[:SPACING]]' (torso, spheres, liver, balls, thin, contacts,
-    junctions, random, random_fine), as in the CLI."""
+    junctions, random, random_fine, thorax), as in the CLI."""
     simple = _simple()
     load_plugin()
     if spec.startswith("phantom:"):
         parts = spec[len("phantom:"):].split(":")
         types = {"spheres": 0, "torso": 1, "liver": 2, "balls": 3, "thin": 4, "contacts": 5,
-                 "junctions": 6, "random": 7, "random_fine": 8}
+                 "junctions": 6, "random": 7, "random_fine": 8, "thorax": 9}
         if not parts[0] or parts[0] not in types:
             raise PipelineError("unknown phantom '%s' (%s)" % (parts[0], ", ".join(types)))
 
@@ -135,9 +135,16 @@ def open_labels(spec):
             if len(v) != 3:
                 raise PipelineError("phantom %s '%s' is not N or NXxNYxNZ" % (what, s))
             return v
-        n0 = 48 if types[parts[0]] >= 4 else 64
-        dims = triple(parts[1], "dimensions") if len(parts) > 1 else [n0, n0, n0]
-        spacing = triple(parts[2], "spacing") if len(parts) > 2 else [1, 1, 1]
+        # Core's phantom_default_dims / phantom_default_spacing (phantom.h).
+        n0 = 48 if 4 <= types[parts[0]] <= 8 else 64
+        default_dims = [64, 64, 56] if parts[0] == "thorax" else [n0, n0, n0]
+        dims = triple(parts[1], "dimensions") if len(parts) > 1 else default_dims
+        if len(parts) > 2:
+            spacing = triple(parts[2], "spacing")
+        elif parts[0] == "thorax":  # a box of 358.4 x 358.4 x 277.5 mm (0.7x0.7x2.5 at 512x512x111)
+            spacing = [e / d for e, d in zip((358.4, 358.4, 277.5), dims)]
+        else:
+            spacing = [1, 1, 1]
         return simple.BioMeshPhantom(PhantomType=types[parts[0]], Dimensions=[int(d) for d in dims],
                                            Spacing=spacing)
     if not os.path.isfile(spec):
