@@ -150,6 +150,15 @@ add_test(NAME corpus.default_tet_floors
     --assert all --cli "$<TARGET_FILE:biomesh3d>"
     --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_small")
 set_tests_properties(corpus.default_tet_floors PROPERTIES TIMEOUT 600)
+# The 11-tissue thorax phantom (thin ribs) at 64x64x56, its default spacing, through `biomesh3d
+# tet` with the defaults: the quality floors (a mesh, min dihedral >= 15 degrees, SJ >= 0.2, none
+# inverted). Its fidelity rows (volumes, components: the ribs are half a voxel thick here and
+# break into hundreds of pieces) are printed, not asserted.
+add_test(NAME corpus.thorax_tet_floors
+  COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
+    --sizes 64 --only thorax_64x64x56 --assert mesh,dihedral,SJ,inverted --cli "$<TARGET_FILE:biomesh3d>"
+    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_thorax")
+set_tests_properties(corpus.thorax_tet_floors PROPERTIES TIMEOUT 600)
 
 # The plain VTK program runs its pipeline and reads its output back.
 add_test(NAME example.vtk_pipeline
