@@ -37,6 +37,12 @@ find_program(SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(SYSTEM_PYTHON3)
   add_test(NAME bench.smoke.pipeline COMMAND "${SYSTEM_PYTHON3}"
     "${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.py" --quick --cli $<TARGET_FILE:biomesh3d>)
+  # Issue 25's harness beside CGAL-TBB, on a 48^3 torso once each (only where CGAL-TBB is built).
+  if(TARGET biomesh_bench_cgal_mesh3_tbb)
+    add_test(NAME bench.smoke.pipeline_cgal_parallel COMMAND "${SYSTEM_PYTHON3}"
+      "${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.py" --quick --cli $<TARGET_FILE:biomesh3d>
+      --cgal-parallel $<TARGET_FILE:biomesh_bench_cgal_mesh3_tbb>)
+  endif()
   # The quality corpus (issue 23): --quick keeps the script working; the full run is a benchmark.
   add_test(NAME bench.smoke.corpus COMMAND "${SYSTEM_PYTHON3}"
     "${CMAKE_CURRENT_SOURCE_DIR}/bench_corpus.py" --quick --cli $<TARGET_FILE:biomesh3d>

@@ -19,14 +19,44 @@ N times and prints the lowest, median and highest CPU time.
 --quick meshes only the small volume (used by ctest so that the script cannot rot).
 --interior-size F is passed to `biomesh3d tet` (1.3 gives a mesh of CGAL's size, ~635 k tets;
 the default, 1.6, ~370 k).
+
+Issue 25's acceptance harness, wall clock against CGAL Mesh_3 in parallel:
+
+    python3 Testing/Benchmarks/bench_pipeline.py --cgal-parallel build/bin/biomesh_bench_cgal_mesh3_tbb
+        [--inputs liver,torso128,torso256,thorax128,thorax512] [--repeat N] [--cli B]
+        [--cgal-scale F] [--timeout S] [--quick]
+
+runs `biomesh3d tet` (defaults, --threads 2) and CGAL-TBB (Parallel_tag, make_mesh_3's default
+time-limited perturbation and exudation) on the same raw uint8 NRRD file, alternating, N pairs
+each (default 3), on: the real liver CT of Debian's libcgal-demo (liver.inr.gz converted to NRRD
+here, 438x353x165, 0.617x0.617x1.333 mm), the torso phantom at 128^3 and 256^3 and the 11-tissue
+thorax phantom at 128x128x111 and 512x512x111 (its default spacing, 2.8x2.8x2.5 and 0.7x0.7x2.5
+mm). Per run: wall clock, CPU (user + system of the process and its children: TetGen runs in a
+child) and peak resident memory of the process tree as the kernel reports it for the waited-for
+child (wait4), tets, scaled Jacobian min / mean and min dihedral angle of the final tets (ours
+from --report, quality row of material 'all'; CGAL's from its own output, computed with the same
+library functions). Ours writes its mesh (.vtu) inside the timed run, CGAL writes none. Per
+input: the median of the pair-by-pair wall ratios ours / CGAL, whether every run of ours met the
+floors (SJ >= 0.2, min dihedral >= 15 degrees) and the tet count ratio ours / CGAL (medians;
+issue 25's bar is >= 0.75). CGAL's sizes follow the voxel as the --cgal defaults do on the real
+liver: facet size = cell size = 3 g and facet distance = g, g the geometric mean of the spacing
+(g = 0.796 mm on the real liver: 2.39 / 2.39 / 0.80 mm, the --cgal defaults 2.4 / 2.4 / 0.8),
+times --cgal-scale (default 1). A run that fails or passes --timeout seconds (default 900) is a
+failure row, and the harness goes on. With --quick it meshes a 48^3 torso once each (a check
+that the script runs; no ctest needs CGAL).
 """
 import argparse
+import gzip
 import json
+import math
 import os
 import resource
+import signal
 import subprocess
 import sys
+import tarfile
 import tempfile
+import threading
 import time
 
 CGAL_CPU_S, CGAL_PEAK_MB, CGAL_TETS = 21.0, 355.0, 624_000
@@ -85,15 +115,250 @@ def quality(r, metric):
     return float("nan"), float("nan")
 
 
+CGAL_DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"
+# Issue 25's inputs: name -> (what, biomesh3d phantom arguments or None for the real liver).
+PARALLEL_INPUTS = {
+    "liver": ("real liver CT (libcgal-demo), 438x353x165", None),
+    "torso128": ("torso phantom 128^3", ["torso", "--dims", "128"]),
+    "torso256": ("torso phantom 256^3", ["torso", "--dims", "256"]),
+    "thorax128": ("thorax phantom 128x128x111", ["thorax", "--dims", "128x128x111"]),
+    "thorax512": ("thorax phantom 512x512x111", ["thorax", "--dims", "512x512x111"]),
+}
+QUICK_INPUTS = {"torso48": ("torso phantom 48^3 (--quick)", ["torso", "--dims", "48"])}
+FLOOR_SJ, FLOOR_DIHEDRAL, TET_RATIO_BAR = 0.2, 15.0, 0.75
+
+
+def inr_to_nrrd(inr_gz_bytes, path):
+    """An INRimage-4 volume (256-byte text header, XDIM= VX= TYPE= PIXSIZE=, raw voxels) as a raw
+    uint8 NRRD, the file both programs read. Returns (dims, spacing)."""
+    data = gzip.decompress(inr_gz_bytes)
+    end = data.index(b"##}") + 4  # the header ends with "##}\n", padded to a multiple of 256
+    header = data[:end].decode("ascii", "replace")
+    fields = dict(l.split("=", 1) for l in header.splitlines() if "=" in l)
+    dims = [int(fields[k]) for k in ("XDIM", "YDIM", "ZDIM")]
+    spacing = [float(fields.get(k, "1")) for k in ("VX", "VY", "VZ")]
+    if fields.get("TYPE") != "unsigned fixed" or fields.get("PIXSIZE", "").split()[0] != "8" or \
+            int(fields.get("VDIM", "1")) != 1:
+        raise ValueError("only 8-bit unsigned scalar INR volumes are converted (%s)" % fields)
+    voxels = data[end:end + dims[0] * dims[1] * dims[2]]
+    if len(voxels) != dims[0] * dims[1] * dims[2]:
+        raise ValueError("the INR volume has fewer voxels than its header says")
+    with open(path, "wb") as f:
+        f.write(("NRRD0004\n# converted from INRimage by bench_pipeline.py\ntype: uint8\ndimension: 3\n"
+                 "space: left-posterior-superior\nsizes: %d %d %d\nspace directions: (%r,0,0) (0,%r,0) "
+                 "(0,0,%r)\nspace origin: (0,0,0)\nkinds: domain domain domain\nendian: little\n"
+                 "encoding: raw\n\n" % (tuple(dims) + tuple(spacing))).encode("ascii"))
+        f.write(voxels)
+    return dims, spacing
+
+
+def parallel_input(cli, name, spec, workdir):
+    """The input's NRRD file (written once, untimed) and its spacing, or (None, reason)."""
+    path = os.path.join(workdir, name + ".nrrd")
+    if spec is None:
+        if not os.path.exists(CGAL_DATA):
+            return None, "%s missing (apt-get install libcgal-demo)" % CGAL_DATA
+        with tarfile.open(CGAL_DATA) as t:
+            _, spacing = inr_to_nrrd(t.extractfile("data/images/liver.inr.gz").read(), path)
+        return path, spacing
+    p = subprocess.run([cli, "phantom"] + spec + ["-o", path], capture_output=True, text=True)
+    if p.returncode != 0:
+        return None, "biomesh3d phantom failed: %s" % (p.stderr.strip().splitlines() or ["?"])[-1]
+    spacing = [1.0, 1.0, 1.0]
+    with open(path, "rb") as f:
+        for line in f.read(4096).split(b"\n\n")[0].decode("ascii", "replace").splitlines():
+            if line.startswith("space directions:"):
+                v = [float(x) for x in line.split(":", 1)[1].replace("(", " ").replace(")", " ")
+                     .replace(",", " ").split()]
+                spacing = [v[0], v[4], v[8]]
+    return path, spacing
+
+
+def timed(cmd, log, timeout):
+    """Runs cmd with stdout and stderr to `log`: (return code or None on timeout, wall s, CPU s,
+    peak MB). CPU and peak memory are wait4's: the process and its waited-for children."""
+    with open(log, "w") as out:
+        t0 = time.monotonic()
+        # Its own process group, so that a timeout ends its children (TetGen) too.
+        p = subprocess.Popen(cmd, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
+        killed = []
+
+        def kill():
+            killed.append(1)
+            try:
+                os.killpg(p.pid, signal.SIGKILL)
+            except OSError:
+                pass
+        timer = threading.Timer(timeout, kill)
+        timer.start()
+        _, status, ru = os.wait4(p.pid, 0)
+        wall = time.monotonic() - t0
+        timer.cancel()
+        p.returncode = os.waitstatus_to_exitcode(status)
+    rc = None if killed else p.returncode
+    return rc, wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0
+
+
+def tail(log):
+    try:
+        lines = [l for l in open(log).read().strip().splitlines() if l.strip()]
+    except OSError:
+        return "?"
+    return (lines or ["(no output)"])[-1][:100]
+
+
+def run_ours_parallel(cli, nrrd, workdir, tag, threads, timeout):
+    rep = os.path.join(workdir, tag + ".json")
+    if os.path.exists(rep):
+        os.remove(rep)
+    log = os.path.join(workdir, tag + ".log")
+    rc, wall, cpu, peak = timed([cli, "tet", nrrd, "-o", os.path.join(workdir, tag + ".vtu"), "--report", rep,
+                                 "--threads", str(threads)], log, timeout)
+    row = {"who": "ours", "wall": wall, "cpu": cpu, "peak": peak}
+    if rc is None:
+        row["failed"] = "timed out after %.0f s" % timeout
+    elif rc != 0:
+        row["failed"] = "exit %d: %s" % (rc, tail(log))
+    else:
+        r = json.load(open(rep))
+        sj, dh = quality(r, "ScaledJacobian"), quality(r, "MinDihedralAngle")
+        cells = next((q["cells"] for q in r.get("quality", [])
+                      if q["material"] == "all" and q["metric"] == "ScaledJacobian"), 0)
+        row.update(tets=cells, sj_min=sj[0], sj_mean=sj[1], dihedral=dh[0])
+    for f in (os.path.join(workdir, tag + ".vtu"),):
+        if os.path.exists(f):
+            os.remove(f)
+    return row
+
+
+def run_cgal_parallel(bench, nrrd, sizes, workdir, tag, timeout):
+    log = os.path.join(workdir, tag + ".log")
+    rc, wall, cpu, peak = timed([bench, nrrd, "--cell-size", "%.4g" % sizes[0], "--facet-size", "%.4g" % sizes[1],
+                                 "--facet-distance", "%.4g" % sizes[2]], log, timeout)
+    row = {"who": "CGAL-TBB", "wall": wall, "cpu": cpu, "peak": peak}
+    if rc is None:
+        row["failed"] = "timed out after %.0f s" % timeout
+    elif rc != 0:
+        row["failed"] = "exit %d: %s" % (rc, tail(log))
+    else:
+        r = {}
+        for line in open(log).read().splitlines():
+            k, _, v = line.partition(" ")
+            try:
+                r[k] = float(v)
+            except ValueError:
+                pass
+        if "tets" not in r:
+            row["failed"] = "no tets in its output: %s" % tail(log)
+        else:
+            row.update(tets=int(r["tets"]), sj_min=r.get("scaled_jacobian_min", float("nan")),
+                       sj_mean=r.get("scaled_jacobian_avg", float("nan")),
+                       dihedral=r.get("min_dihedral_deg", float("nan")), concurrency=r.get("concurrency"))
+    return row
+
+
+def median(xs):
+    xs = sorted(xs)
+    if not xs:
+        return float("nan")
+    n = len(xs)
+    return xs[n // 2] if n % 2 else 0.5 * (xs[n // 2 - 1] + xs[n // 2])
+
+
+def fmt_row(name, i, r):
+    head = "%-10s %-3d %-8s" % (name, i, r["who"])
+    if "failed" in r:
+        return "%s %8.1f %8.1f %8.0f  FAILED: %s" % (head, r["wall"], r["cpu"], r["peak"], r["failed"])
+    return "%s %8.1f %8.1f %8.0f %10d %7.4f %7.4f %8.2f" % (head, r["wall"], r["cpu"], r["peak"], r["tets"],
+                                                           r["sj_min"], r["sj_mean"], r["dihedral"])
+
+
+def cgal_parallel(a):
+    """Issue 25's harness: ours beside CGAL-TBB, alternating, per input."""
+    table = QUICK_INPUTS if a.quick else PARALLEL_INPUTS
+    names = list(table) if not a.inputs else [n.strip() for n in a.inputs.split(",") if n.strip()]
+    unknown = [n for n in names if n not in table]
+    if unknown:
+        sys.exit("unknown inputs %s (%s)" % (", ".join(unknown), ", ".join(table)))
+    repeat = 1 if a.quick else (a.repeat if a.repeat_given else 3)
+    if not os.access(a.cgal_parallel, os.X_OK):
+        sys.exit("%s is not an executable (configure with -DBIOMESH_BENCH_CGAL=ON and libtbb-dev)" % a.cgal_parallel)
+    print("biomesh3d tet (defaults, --threads %d) beside %s, alternating, %d pair(s) per input; wall clock, "
+          "CPU and peak memory of each process tree; timeout %.0f s per run" % (a.threads, a.cgal_parallel, repeat,
+                                                                                 a.timeout), flush=True)
+    hdr = "%-10s %-3s %-8s %8s %8s %8s %10s %7s %7s %8s" % ("input", "run", "who", "wall s", "CPU s", "peak MB",
+                                                           "tets", "SJ min", "SJ mean", "min dih")
+    summary = []
+    with tempfile.TemporaryDirectory(dir=a.workdir) as d:
+        for name in names:
+            what, spec = table[name]
+            nrrd, spacing = parallel_input(a.cli, name, spec, d)
+            if nrrd is None:
+                print("\n%s (%s): FAILED to make the input: %s" % (name, what, spacing), flush=True)
+                summary.append((name, None, None, None, None, "no input: " + spacing))
+                continue
+            g = (spacing[0] * spacing[1] * spacing[2]) ** (1.0 / 3.0)
+            sizes = (3 * g * a.cgal_scale, 3 * g * a.cgal_scale, g * a.cgal_scale)
+            print("\n%s: %s, spacing %s mm; CGAL cell size %.3g, facet size %.3g, facet distance %.3g; "
+                  "load average %.2f" % (name, what, "x".join("%.4g" % s for s in spacing), sizes[0], sizes[1],
+                                         sizes[2], os.getloadavg()[0]))
+            print(hdr, flush=True)
+            pairs = []
+            for i in range(1, repeat + 1):
+                ours = run_ours_parallel(a.cli, nrrd, d, "%s_ours_%d" % (name, i), a.threads, a.timeout)
+                print(fmt_row(name, i, ours), flush=True)
+                cg = run_cgal_parallel(a.cgal_parallel, nrrd, sizes, d, "%s_cgal_%d" % (name, i), a.timeout)
+                print(fmt_row(name, i, cg), flush=True)
+                pairs.append((ours, cg))
+            ok = [(o, c) for o, c in pairs if "failed" not in o and "failed" not in c]
+            ours_ok = [o for o, _ in pairs if "failed" not in o]
+            cgal_ok = [c for _, c in pairs if "failed" not in c]
+            ratio = median([o["wall"] / c["wall"] for o, c in ok]) if ok else float("nan")
+            floors = bool(ours_ok) and len(ours_ok) == len(pairs) and all(
+                o["sj_min"] >= FLOOR_SJ and o["dihedral"] >= FLOOR_DIHEDRAL for o in ours_ok)
+            tets = (median([o["tets"] for o in ours_ok]) / median([c["tets"] for c in cgal_ok])
+                    if ours_ok and cgal_ok else float("nan"))
+            note = "" if len(ok) == len(pairs) else "%d of %d pairs failed" % (len(pairs) - len(ok), len(pairs))
+            print("%s: median wall ours %.1f s, CGAL-TBB %.1f s; median pair ratio ours / CGAL %.2f; floors "
+                  "(SJ >= %.1f, min dihedral >= %.0f) %s; tets ours / CGAL %.2f (bar >= %.2f: %s)%s"
+                  % (name, median([o["wall"] for o in ours_ok]), median([c["wall"] for c in cgal_ok]), ratio,
+                     FLOOR_SJ, FLOOR_DIHEDRAL, "met" if floors else "MISSED", tets, TET_RATIO_BAR,
+                     "met" if tets >= TET_RATIO_BAR else "MISSED", "; " + note if note else ""), flush=True)
+            summary.append((name, ratio, floors, tets, len(ok), note))
+    print("\nsummary (issue 25: median wall ratio <= 1.0, floors met, tets >= %.2fx CGAL's):" % TET_RATIO_BAR)
+    print("%-10s %12s %8s %11s %s" % ("input", "wall ratio", "floors", "tets ratio", ""))
+    for name, ratio, floors, tets, n, note in summary:
+        if ratio is None:
+            print("%-10s %12s %8s %11s %s" % (name, "-", "-", "-", note))
+            continue
+        print("%-10s %12.2f %8s %11.2f %s" % (name, ratio, "met" if floors else "MISSED", tets, note))
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cli", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "bin", "biomesh3d"))
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--threads", type=int, default=2)
-    ap.add_argument("--repeat", type=int, default=1)
+    ap.add_argument("--repeat", type=int, default=None,
+                    help="runs of the full size (default 1); pairs per input with --cgal-parallel (default 3)")
     ap.add_argument("--interior-size", type=float, default=None)
     ap.add_argument("--cgal", default=None, help="biomesh_bench_cgal_mesh3: run CGAL Mesh_3 on the same volume")
+    ap.add_argument("--cgal-parallel", default=None, metavar="BENCH_TBB",
+                    help="biomesh_bench_cgal_mesh3_tbb: issue 25's wall-clock comparison on its five inputs")
+    ap.add_argument("--inputs", default=None,
+                    help="with --cgal-parallel, a subset: " + ",".join(PARALLEL_INPUTS))
+    ap.add_argument("--cgal-scale", type=float, default=1.0, help="with --cgal-parallel, CGAL's sizes times F")
+    ap.add_argument("--timeout", type=float, default=900.0, help="with --cgal-parallel, seconds per run")
+    ap.add_argument("--workdir", default=None, help="where the temporary files go (default: the system's)")
     a = ap.parse_args()
+    a.repeat_given = a.repeat is not None
+    if a.repeat is None:
+        a.repeat = 1
+    if a.repeat < 1:
+        ap.error("--repeat takes N >= 1")
+    if a.cgal_parallel:
+        sys.exit(cgal_parallel(a))
     extra = [] if a.interior_size is None else ["--interior-size", str(a.interior_size)]
     sizes = ["219x176x82"] if a.quick else ["219x176x82", "438x353x165"]
     rows = []
