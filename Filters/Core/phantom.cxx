@@ -651,7 +651,10 @@ bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::str
     error = "phantom spacing '" + parts[2] + "' is not S or SXxSYxSZ";
     return false;
   }
-  if (parts.size() <= 2 && d[0] >= 1 && d[1] >= 1 && d[2] >= 1)
+  // (Only for dimensions in range: a huge one would overflow the conversion to integers; the
+  // range check below refuses it.)
+  auto inRange = [](double x) { return x >= 1 && x <= 100000; };
+  if (parts.size() <= 2 && inRange(d[0]) && inRange(d[1]) && inRange(d[2]))
   {
     const auto s0 = phantom_default_spacing(
       p.type, { int64_t(std::floor(d[0])), int64_t(std::floor(d[1])), int64_t(std::floor(d[2])) });
