@@ -14,8 +14,8 @@ namespace biomesh
 {
 namespace metrics
 {
+using geom::kInf;
 using geom::V3;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Regular tet reference: W columns e1, (1/2, sqrt(3)/2, 0), (1/2, sqrt(3)/6, sqrt(2/3));
 // Winv is its inverse (upper triangular).

@@ -61,6 +61,30 @@ void initial_quadrics(const SurfaceMesh& s, const SurfaceFeatures& F, std::vecto
   }
 }
 
+double median_length(std::vector<double>& edgeLengths)
+{
+  if (edgeLengths.empty())
+    return 1.0;
+  const auto mid = edgeLengths.begin() + std::ptrdiff_t(edgeLengths.size() / 2);
+  std::nth_element(edgeLengths.begin(), mid, edgeLengths.end());
+  return *mid;
+}
+
+WholeInput measure_whole_input(const SurfaceMesh& s, const DecimateParams& p)
+{
+  WholeInput w;
+  std::vector<double> lengths;
+  initial_quadrics(s, classify_surface(s), &w.quadrics, lengths);
+  w.median_edge = median_length(lengths);
+  if (p.thickness_factor > 0)
+  {
+    ThicknessParams tp;
+    tp.max_distance = 32.0 * w.median_edge;
+    w.thickness = point_thickness(s, face_thickness(s, tp));
+  }
+  return w;
+}
+
 Decimator::Decimator(
   const SurfaceMesh& s, const DecimateParams& p, DecimateReport& r, const DecimatorSetup& setup)
   : P(p)
@@ -110,10 +134,7 @@ Decimator::Decimator(
   initial_quadrics(s, F, setup.quadrics ? nullptr : &Q, edgeLengths);
   if (setup.quadrics)
     Q = *setup.quadrics;
-  std::sort(edgeLengths.begin(), edgeLengths.end());
-  medianEdge = setup.median_edge > 0
-                 ? setup.median_edge
-                 : (edgeLengths.empty() ? 1.0 : edgeLengths[edgeLengths.size() / 2]);
+  medianEdge = setup.median_edge > 0 ? setup.median_edge : median_length(edgeLengths);
   maxError = p.max_error > 0 ? p.max_error : (p.max_error == 0 ? 2.0 * medianEdge : -1.0);
   R.max_error_used = maxError;
   cosNormal = std::cos(p.max_normal_change * kPi / 180.0);
@@ -851,9 +872,10 @@ using decimate_detail::clean_up;
 using decimate_detail::decimate_in_blocks;
 using decimate_detail::Decimator;
 using decimate_detail::finish;
-using decimate_detail::median_edge;
+using decimate_detail::measure_whole_input;
 using decimate_detail::PassTimes;
 using decimate_detail::vertex_rings;
+using decimate_detail::WholeInput;
 
 SurfaceMesh decimate(
   const SurfaceMesh& s, const DecimateParams& p, DecimateReport* report, const ProgressFn& progress)
@@ -889,27 +911,19 @@ SurfaceMesh decimate(
   // the input with the vertices there and their input neighbours pinned (undone locally), up to
   // three times.
   using Clock = std::chrono::steady_clock;
-  auto since = [](Clock::time_point t0)
-  { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   PassTimes times;
   std::vector<std::vector<int64_t>> inputRing;
   DecimateParams q = p;
   const int64_t target = int64_t(std::ceil(double(s.face_count()) * (1.0 - p.target_reduction)));
   const int blocks = block_count(s, p);
-  // Blocks: the thickness and the median edge of the whole input, shared by every pass.
-  std::vector<double> thickness;
-  double medianEdge = 0;
+  // Blocks: the starting quadrics, median edge and thickness of the whole input (as the serial
+  // decimator measures them), shared by every block, the seam pass and every redo.
+  WholeInput whole;
   if (blocks > 1)
   {
     const auto t0 = Clock::now();
-    medianEdge = median_edge(s);
-    if (p.thickness_factor > 0)
-    {
-      ThicknessParams tp;
-      tp.max_distance = 32.0 * medianEdge;
-      thickness = point_thickness(s, face_thickness(s, tp));
-    }
-    times.setup += since(t0);
+    whole = measure_whole_input(s, p);
+    times.setup += seconds_since(t0);
   }
   std::unique_ptr<Decimator> dp;
   SurfaceMesh out;
@@ -922,28 +936,28 @@ SurfaceMesh decimate(
     r.input_faces = s.face_count();
     prog(0.1);
     if (blocks > 1)
-      out = decimate_in_blocks(s, q, blocks, target, thickness, medianEdge, r, src, times,
-        ProgressRange(prog.sub(0.1, 0.9)));
+      out = decimate_in_blocks(
+        s, q, blocks, target, whole, r, src, times, ProgressRange(prog.sub(0.1, 0.9)));
     else
     {
       auto t0 = Clock::now();
       dp = std::make_unique<Decimator>(s, q, r);
       Decimator& d = *dp;
-      times.setup += since(t0);
+      times.setup += seconds_since(t0);
       t0 = Clock::now();
       d.run(target, ProgressRange(prog.sub(0.1, 0.9)));
-      times.collapse += since(t0);
+      times.collapse += seconds_since(t0);
       t0 = Clock::now();
       clean_up(d, p, r);
       out = d.result();
       src = d.result_sources();
-      times.cleanup += since(t0);
+      times.cleanup += seconds_since(t0);
     }
     if (!p.prevent_intersections)
       break;
     const auto t0 = Clock::now();
     const auto hits = find_intersections(out);
-    times.check += since(t0);
+    times.check += seconds_since(t0);
     outClean = hits.empty();
     if (outClean || attempt == 3)
       break;
@@ -979,7 +993,7 @@ SurfaceMesh decimate(
     else
       r.finish_dropped = true;
   }
-  times.cleanup += since(t0);
+  times.cleanup += seconds_since(t0);
   t0 = Clock::now();
   if (p.preserve_volume && out.face_count() > 0)
   {
@@ -1042,7 +1056,7 @@ SurfaceMesh decimate(
   r.seconds_collapse = times.collapse;
   r.seconds_cleanup = times.cleanup;
   r.seconds_check = times.check;
-  r.seconds_volume = since(t0);
+  r.seconds_volume = seconds_since(t0);
   r.output_faces = out.face_count();
   prog(1.0);
   return out;

@@ -45,28 +45,6 @@ int block_count(const SurfaceMesh& s, const DecimateParams& p)
   return int(std::min<int64_t>(8, 2 * ((f + kPairFaces - 1) / kPairFaces)));
 }
 
-double median_edge(const SurfaceMesh& s)
-{
-  std::vector<double> len;
-  len.reserve(size_t(3 * s.face_count()));
-  for (int64_t f = 0; f < s.face_count(); ++f)
-    for (int i = 0; i < 3; ++i)
-    {
-      const int64_t a = s.faces[size_t(3 * f + i)], b = s.faces[size_t(3 * f + (i + 1) % 3)];
-      double d2 = 0;
-      for (int k = 0; k < 3; ++k)
-      {
-        const double d = s.points[size_t(3 * a + k)] - s.points[size_t(3 * b + k)];
-        d2 += d * d;
-      }
-      len.push_back(std::sqrt(d2));
-    }
-  if (len.empty())
-    return 1.0;
-  std::nth_element(len.begin(), len.begin() + std::ptrdiff_t(len.size() / 2), len.end());
-  return len[len.size() / 2];
-}
-
 // Decimation in blocks, on all threads: the faces are cut into `blocks` slabs of about equal
 // count across the longest axis of the box (by their centroids); each slab is decimated (all
 // passes, the finish included) with the vertices it shares with another slab held, in
@@ -75,11 +53,14 @@ double median_edge(const SurfaceMesh& s)
 // whole input's. The result depends on the block count, never on the thread count. `src` gets
 // the output points' input ids.
 SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, int blocks,
-  int64_t target, const std::vector<double>& thickness, double medianEdge, DecimateReport& r,
-  std::vector<int64_t>& src, PassTimes& times, const ProgressRange& prog)
+  int64_t target, const WholeInput& whole, DecimateReport& r, std::vector<int64_t>& src,
+  PassTimes& times, const ProgressRange& prog)
 {
   using Clock = std::chrono::steady_clock;
   const auto t0 = Clock::now();
+  const std::vector<double>& thickness = whole.thickness;
+  const std::vector<decimate_detail::Quadric>& q0 = whole.quadrics;
+  const double medianEdge = whole.median_edge;
   const int64_t nf = s.face_count(), nv = s.point_count();
   const bool finishing = q.finish_angle > q.min_angle;
   // The longest axis of the points' box, and the cuts at the quantiles of the centroids.
@@ -140,13 +121,6 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
     std::vector<decimate_detail::Quadric> quadrics; // in's, then out's
     DecimateReport r;
   };
-  // The starting quadrics of the whole input (its planes, and lines along its features), so
-  // that the seam pass sums what each block merged into a point, as one decimation would.
-  std::vector<decimate_detail::Quadric> q0;
-  {
-    std::vector<double> unused;
-    decimate_detail::initial_quadrics(s, classify_surface(s), &q0, unused);
-  }
   std::vector<Block> B(static_cast<size_t>(blocks));
   {
     std::vector<int64_t> local(size_t(nv), -1);
@@ -187,7 +161,7 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
     }
   }
   release_free_memory();
-  times.setup += std::chrono::duration<double>(Clock::now() - t0).count();
+  times.setup += seconds_since(t0);
   const auto t1 = Clock::now();
   parallel_for(blocks, 1,
     [&](int64_t b0, int64_t b1)
@@ -216,7 +190,7 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
         k.quadrics = d.result_quadrics();
       }
     });
-  times.collapse += std::chrono::duration<double>(Clock::now() - t1).count();
+  times.collapse += seconds_since(t1);
   prog(0.8);
   const auto t2 = Clock::now();
   // The merged surface: the surviving input points in input order (seam points once: held in
@@ -300,10 +274,10 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
   setup.quadrics = &mergedQ;
   DecimateReport r2;
   Decimator d(m, p2, r2, setup);
-  times.setup += std::chrono::duration<double>(Clock::now() - t2).count();
+  times.setup += seconds_since(t2);
   const auto t3 = Clock::now();
   d.run(target, ProgressRange(prog.sub(0.8, 0.95)));
-  times.collapse += std::chrono::duration<double>(Clock::now() - t3).count();
+  times.collapse += seconds_since(t3);
   const auto t4 = Clock::now();
   clean_up(d, p2, r2);
   if (finishing)
@@ -314,7 +288,7 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
   src = d.result_sources();
   for (int64_t& v : src)
     v = mergedSrc[size_t(v)];
-  times.cleanup += std::chrono::duration<double>(Clock::now() - t4).count();
+  times.cleanup += seconds_since(t4);
   return out;
 }
 } // namespace decimate_detail

@@ -24,8 +24,8 @@ namespace biomesh
 {
 namespace decimate_detail
 {
+using geom::kPi;
 using geom::V3;
-constexpr double kPi = 3.14159265358979323846;
 
 // Symmetric 4x4 quadric: cost(x) = x^T A x + 2 b^T x + c, stored as the upper triangle.
 struct Quadric
@@ -81,6 +81,20 @@ struct DecimatorSetup
 
 void initial_quadrics(const SurfaceMesh& s, const SurfaceFeatures& F, std::vector<Quadric>* Q,
   std::vector<double>& edgeLengths);
+
+// The median of the distinct edges' lengths (1 when there is none): the unit of the
+// decimation's bounds. Reorders `edgeLengths`.
+double median_length(std::vector<double>& edgeLengths);
+
+// What the blocks of a decimation share, measured once on the whole input: the starting
+// quadrics, the median edge and the per-point thickness (empty without thickness sizing).
+struct WholeInput
+{
+  std::vector<Quadric> quadrics;
+  double median_edge = 1;
+  std::vector<double> thickness;
+};
+WholeInput measure_whole_input(const SurfaceMesh& s, const DecimateParams& p);
 
 class Decimator
 {
@@ -746,12 +760,9 @@ void finish(Decimator& d, const DecimateParams& p, DecimateReport& r);
 // The blocks decimate() uses (DecimateParams::blocks; 0 resolved by the face count).
 int block_count(const SurfaceMesh& s, const DecimateParams& p);
 
-// The median edge length of s (1 when it has none).
-double median_edge(const SurfaceMesh& s);
-
 // Decimation in blocks (decimate_blocks.cxx): `src` gets the output points' input ids.
 SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, int blocks,
-  int64_t target, const std::vector<double>& thickness, double medianEdge, DecimateReport& r,
-  std::vector<int64_t>& src, PassTimes& times, const ProgressRange& prog);
+  int64_t target, const WholeInput& whole, DecimateReport& r, std::vector<int64_t>& src,
+  PassTimes& times, const ProgressRange& prog);
 } // namespace decimate_detail
 } // namespace biomesh

@@ -22,8 +22,8 @@ namespace biomesh
 {
 namespace
 {
+using geom::kPi;
 using geom::V3;
-constexpr double kPi = 3.14159265358979323846;
 // Twice the area of a triangle below this times its longest edge squared: degenerate.
 constexpr double kDegenerate = 1e-10;
 

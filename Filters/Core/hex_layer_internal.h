@@ -23,10 +23,7 @@ inline const int kHexFace[6][4] = { { 0, 4, 7, 3 }, { 1, 2, 6, 5 }, { 0, 1, 5, 4
 inline const int kHexEdge[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4, 5 }, { 5, 6 },
   { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
 
-inline V3 point(const std::vector<double>& pts, int64_t i)
-{
-  return { pts[size_t(3 * i)], pts[size_t(3 * i + 1)], pts[size_t(3 * i + 2)] };
-}
+using geom::point;
 
 // Face neighbours of hexes: nbr[6c+f] = the cell across face f, or -1.
 std::vector<int64_t> hex_face_neighbours(const VolumeMesh& m);

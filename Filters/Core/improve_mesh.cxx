@@ -220,15 +220,13 @@ VolumeMesh improve_mesh(
         imp.untangle_robust(std::max(p.iterations, 1) * 5);
       const int rounds = std::max(1, p.iterations / 6);
       auto clock = [] { return std::chrono::steady_clock::now(); };
-      auto secs = [](std::chrono::steady_clock::time_point a)
-      { return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count(); };
       // Sweeps: 2 first, 1 per round, 1 at the end. Each visit takes one Newton step (free
       // nodes) or up to three gradient steps, and the fewer sweeps cost little quality (torso
       // 128^3 average scaled Jacobian 0.6598 -> 0.6581 with 4 / 2 / 2 sweeps; liver 0.708 ->
       // 0.707) for 2.3-2.5 s less CPU on the liver's 369 k tets.
       auto t0 = clock();
       imp.shape(2);
-      r.seconds_smoothing += secs(t0);
+      r.seconds_smoothing += seconds_since(t0);
       for (int round = 0; round < rounds; ++round)
       {
         int64_t changes = 0;
@@ -238,13 +236,13 @@ VolumeMesh improve_mesh(
           changes += imp.flip_pass();
           changes += imp.insert_pass(0.3);
           changes += imp.split_pass(0.5);
-          r.seconds_topology += secs(t0);
+          r.seconds_topology += seconds_since(t0);
         }
         // Later rounds weigh the worst cells more.
         imp.power = round == 0 ? 1 : 4;
         t0 = clock();
         imp.shape(1);
-        r.seconds_smoothing += secs(t0);
+        r.seconds_smoothing += seconds_since(t0);
         prog(0.1 + 0.85 * double(round + 1) / double(rounds));
         // Tets: stop when the flips found nothing; hexes (no flips): run every round.
         if (imp.tets && changes == 0 && round > 0)
@@ -256,7 +254,7 @@ VolumeMesh improve_mesh(
         t0 = clock();
         // A last average-weighted smoothing, then the worst cells on the measures users see.
         imp.shape(1);
-        r.seconds_smoothing += secs(t0);
+        r.seconds_smoothing += seconds_since(t0);
         t0 = clock();
         // Up to 16 rounds while cells below the bound remain: smoothing and splits of the worst
         // cells, then (only while some are left) a flip pass over the cells around them, which
@@ -307,7 +305,7 @@ VolumeMesh improve_mesh(
           worst = worstNow;
         }
         imp.maxmin_pass(bound);
-        r.seconds_worst += secs(t0);
+        r.seconds_worst += seconds_since(t0);
       }
       break;
     }

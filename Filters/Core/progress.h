@@ -1,11 +1,18 @@
 #pragma once
-// Progress reporting shared by every Core algorithm.
+// Progress reporting and stage timing shared by every Core algorithm.
+#include <chrono>
 #include <functional>
 
 #include "errors.h"
 
 namespace biomesh
 {
+/// Wall seconds since t0 (the stage times of the reports).
+inline double seconds_since(std::chrono::steady_clock::time_point t0)
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
 /// Called with the fraction done in [0,1]; return false to abort (the algorithm then throws
 /// CancelledError). An empty function means "no progress reporting".
 using ProgressFn = std::function<bool(double)>;

@@ -1,4 +1,5 @@
 #include "quality.h"
+#include "triangle_geometry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +16,7 @@ namespace biomesh
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
+using geom::kPi;
 
 void sub(const double* a, const double* b, double* r)
 {

@@ -1002,7 +1002,7 @@ SurfaceMesh remesh(
   R.locked_vertices = int64_t(std::count(w.frozen.begin(), w.frozen.end(), uint8_t(1)));
   SurfaceMesh out = to_surface(w);
   R.faces_out = out.face_count();
-  R.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  R.seconds = seconds_since(t0);
   if (report)
     *report = R;
   return out;

@@ -19,12 +19,6 @@ namespace
 {
 using geom::V3;
 
-V3 point(const SurfaceMesh& s, int64_t id)
-{
-  const double* p = s.points.data() + 3 * id;
-  return { p[0], p[1], p[2] };
-}
-
 // Uniform grid over the surface's bounding box; faces binned by their bounding boxes.
 struct Grid
 {

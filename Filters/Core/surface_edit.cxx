@@ -18,11 +18,6 @@ namespace
 {
 using geom::V3;
 
-V3 point(const SurfaceMesh& s, int64_t id)
-{
-  return { s.points[size_t(3 * id)], s.points[size_t(3 * id + 1)], s.points[size_t(3 * id + 2)] };
-}
-
 // Checks the array sizes and point ids of a surface; `what` names the caller in messages.
 void validate(const SurfaceMesh& s, const char* what)
 {

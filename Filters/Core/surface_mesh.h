@@ -1,5 +1,6 @@
 #pragma once
 // A multi-material boundary surface held as plain arrays.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -20,4 +21,11 @@ struct SurfaceMesh
   int64_t point_count() const { return int64_t(points.size() / 3); }
   int64_t face_count() const { return verts_per_face ? int64_t(faces.size()) / verts_per_face : 0; }
 };
+
+/// Point `id` of `s` (no range check).
+inline std::array<double, 3> point(const SurfaceMesh& s, int64_t id)
+{
+  const double* p = s.points.data() + 3 * id;
+  return { p[0], p[1], p[2] };
+}
 } // namespace biomesh

@@ -18,11 +18,6 @@ namespace biomesh
 {
 namespace
 {
-double seconds_since(std::chrono::steady_clock::time_point t0)
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // Smallest angle (radians) of triangle abc, and its unnormalised normal.
 double min_angle(const double* a, const double* b, const double* c, double n[3])
 {

@@ -17,7 +17,7 @@ namespace biomesh
 namespace
 {
 using V3 = std::array<double, 3>;
-constexpr double kInf = std::numeric_limits<double>::infinity();
+using geom::kInf;
 
 struct FaceGrid
 {
@@ -33,11 +33,6 @@ struct FaceGrid
     return std::clamp(int64_t(std::isfinite(c) ? c : 0.0), int64_t(0), n[size_t(a)] - 1);
   }
 };
-
-V3 point(const SurfaceMesh& s, int64_t v)
-{
-  return { s.points[size_t(3 * v)], s.points[size_t(3 * v + 1)], s.points[size_t(3 * v + 2)] };
-}
 
 // Distance t > tmin along o + t d to triangle (a, b, c), or +infinity.
 double ray_triangle(const V3& o, const V3& d, const V3& a, const V3& b, const V3& c, double tmin)

@@ -1,4 +1,5 @@
 #include "surface_wedges.h"
+#include "triangle_geometry.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +14,7 @@ namespace biomesh
 {
 namespace
 {
-constexpr double kPi = 3.14159265358979323846;
+using geom::kPi;
 
 // Sector angles around (a, b): calls sector(angle, label) for each sector between consecutive
 // faces; returns false for a degenerate edge or face (zero length, apex on the edge's line).

@@ -16,11 +16,6 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0)
-{
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
 // Records a stage in the report and tells the caller.
 struct Stages
 {

@@ -4,12 +4,24 @@
 // on planes) come out with the right sign far more often than in double.
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <vector>
 
 namespace biomesh
 {
 namespace geom
 {
 using V3 = std::array<double, 3>;
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Point i of a flat x, y, z array (no range check).
+inline V3 point(const std::vector<double>& pts, int64_t i)
+{
+  return { pts[size_t(3 * i)], pts[size_t(3 * i + 1)], pts[size_t(3 * i + 2)] };
+}
 
 inline V3 sub(const V3& a, const V3& b)
 {

@@ -14,13 +14,9 @@ namespace biomesh
 {
 namespace
 {
+using geom::kPi;
+using geom::point;
 using geom::V3;
-constexpr double kPi = 3.14159265358979323846;
-
-V3 point(const std::vector<double>& pts, int64_t i)
-{
-  return { pts[size_t(3 * i)], pts[size_t(3 * i + 1)], pts[size_t(3 * i + 2)] };
-}
 
 // Does the closed segment pq touch triangle abc? Exact-sign predicates; touching counts.
 bool segment_triangle(const V3& p, const V3& q, const V3& a, const V3& b, const V3& c)

@@ -51,7 +51,7 @@ int64_t differing_faces(const SurfaceMesh& a, const SurfaceMesh& b)
   return d;
 }
 
-std::vector<double> volumes(const SurfaceMesh& s)
+std::vector<double> label_volumes(const SurfaceMesh& s)
 {
   return material_volumes(s, surface_labels(s));
 }
@@ -148,7 +148,7 @@ TEST(SurfaceEdit, DeleteThenAddRestoresTheClosedSurface)
     EXPECT_LT(a.materials[size_t(2 * f)], a.materials[size_t(2 * f + 1)]) << "stored lo first";
   EXPECT_EQ(euler_characteristic(a, 0, 1), 2);
   EXPECT_EQ(euler_characteristic(a, 1, 2), 2);
-  const auto v0 = volumes(s), v1 = volumes(a);
+  const auto v0 = label_volumes(s), v1 = label_volumes(a);
   ASSERT_EQ(v0.size(), v1.size());
   for (size_t i = 0; i < v0.size(); ++i)
     EXPECT_NEAR(v1[i], v0[i], 1e-9 * std::abs(v0[i]));
