@@ -75,6 +75,18 @@ WholeInput measure_whole_input(const SurfaceMesh& s, const DecimateParams& p)
   WholeInput w;
   std::vector<double> lengths;
   initial_quadrics(s, classify_surface(s), &w.quadrics, lengths);
+  // The blocks' median edge is taken over the faces' edge uses (an edge counts once per face),
+  // not over the distinct edges as the serial decimator takes it. Switching the blocks to the
+  // serial definition was tried: torso 96-192 and the synthetic inputs at 96 gave the same
+  // meshes, but the real liver's thin label 84 (1-2 voxels) came out +5.4 % in volume instead
+  // of +0.27 %, over the corpus' 3 % floor. So the blocks keep the definition the corpus
+  // validated; the sensitivity itself is noted in issue 25.
+  lengths.clear();
+  lengths.reserve(size_t(3 * s.face_count()));
+  for (int64_t f = 0; f < s.face_count(); ++f)
+    for (int i = 0; i < 3; ++i)
+      lengths.push_back(geom::norm(geom::sub(
+        point(s, s.faces[size_t(3 * f + i)]), point(s, s.faces[size_t(3 * f + (i + 1) % 3)]))));
   w.median_edge = median_length(lengths);
   if (p.thickness_factor > 0)
   {

@@ -87,7 +87,8 @@ void initial_quadrics(const SurfaceMesh& s, const SurfaceFeatures& F, std::vecto
 double median_length(std::vector<double>& edgeLengths);
 
 // What the blocks of a decimation share, measured once on the whole input: the starting
-// quadrics, the median edge and the per-point thickness (empty without thickness sizing).
+// quadrics, the median edge (over the faces' edge uses) and the per-point thickness (empty
+// without thickness sizing).
 struct WholeInput
 {
   std::vector<Quadric> quadrics;
