@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cell_metrics_kernels.h"
+#include "parallel.h"
 
 namespace biomesh
 {
@@ -44,28 +45,39 @@ double hex_inverse_mean_ratio_and_gradient(const double p[8][3], int which, doub
 int64_t count_inverted(const VolumeMesh& m)
 {
   validate_cells(m);
-  int64_t n = 0;
   const int nv = m.verts_per_cell;
-  for (int64_t c = 0; c < m.cell_count(); ++c)
-  {
-    if (nv == 4)
+  // In parallel: a count per fixed chunk of cells, summed.
+  const int64_t grain = 16384;
+  std::vector<int64_t> part(size_t((m.cell_count() + grain - 1) / grain), 0);
+  parallel_for(m.cell_count(), grain,
+    [&](int64_t b, int64_t e)
     {
-      const int64_t* v = m.cells.data() + 4 * c;
-      n += !(tet_signed_volume(m.points.data() + 3 * v[0], m.points.data() + 3 * v[1],
-               m.points.data() + 3 * v[2], m.points.data() + 3 * v[3]) > 0);
-    }
-    else
-    {
-      double p[8][3];
-      for (int i = 0; i < 8; ++i)
-        for (int a = 0; a < 3; ++a)
-          p[i][a] = m.points[size_t(3 * m.cells[size_t(8 * c + i)] + a)];
-      bool bad = false;
-      for (int k = 0; k < 8; ++k)
-        bad |= !(corner_det(p, k) > 0);
-      n += bad;
-    }
-  }
+      int64_t n = 0;
+      for (int64_t c = b; c < e; ++c)
+      {
+        if (nv == 4)
+        {
+          const int64_t* v = m.cells.data() + 4 * c;
+          n += !(tet_signed_volume(m.points.data() + 3 * v[0], m.points.data() + 3 * v[1],
+                   m.points.data() + 3 * v[2], m.points.data() + 3 * v[3]) > 0);
+        }
+        else
+        {
+          double p[8][3];
+          for (int i = 0; i < 8; ++i)
+            for (int a = 0; a < 3; ++a)
+              p[i][a] = m.points[size_t(3 * m.cells[size_t(8 * c + i)] + a)];
+          bool bad = false;
+          for (int k = 0; k < 8; ++k)
+            bad |= !(corner_det(p, k) > 0);
+          n += bad;
+        }
+      }
+      part[size_t(b / grain)] = n;
+    });
+  int64_t n = 0;
+  for (int64_t x : part)
+    n += x;
   return n;
 }
 } // namespace biomesh

@@ -627,10 +627,13 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
   lap(R.seconds_mark);
 
   // (2) Flood fill the uncut hexes into connected groups; each group's side from one node.
-  const std::vector<int64_t> nbr = hex_face_neighbours(in);
-  std::vector<int64_t> comp(size_t(nc), -1);
+  // The cells around each node (for the face neighbours and the manifold repair; released
+  // after it) and the face neighbours (released once the interface is known).
+  NodeCells inCells = node_cells(in);
+  std::vector<int64_t> nbr = hex_face_neighbours(in, inCells);
   std::vector<uint8_t> side(size_t(nc), 0);
   {
+    std::vector<int64_t> comp(size_t(nc), -1);
     int64_t ncomp = 0;
     std::vector<int64_t> stack;
     for (int64_t s = 0; s < nc; ++s)
@@ -692,6 +695,7 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
   for (int64_t c = 0; c < nc; ++c)
     if (cut[size_t(c)])
       side[size_t(c)] = band;
+  cut = std::vector<uint8_t>();
   auto count_side = [&](uint8_t s) { return int64_t(std::count(side.begin(), side.end(), s)); };
   if (count_side(other) == 0)
     throw InvalidInputError(
@@ -702,7 +706,6 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
   lap(R.seconds_sides);
   // Make the interface a manifold: where quads meet 3+ at an edge, or in several fans at a
   // vertex, move one hex from the other side to the band side, and repeat.
-  const NodeCells inCells = node_cells(in);
   const std::vector<int64_t>& ncOff = inCells.off;
   const std::vector<int64_t>& ncIds = inCells.ids;
   for (int round = 0; round < 1000; ++round)
@@ -754,8 +757,21 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
   }
   R.side1 = count_side(1);
   R.side2 = count_side(2);
+  inCells = NodeCells();
   lap(R.seconds_manifold);
   const std::vector<Quad> quads = interface_quads(in, nbr, side);
+  // Nodes on the input's own interfaces (faces between different materials): they stay put
+  // in the improvement (with their side-1 copies).
+  std::vector<int64_t> earlier;
+  for (int64_t c = 0; c < nc; ++c)
+    for (int f = 0; f < 6; ++f)
+    {
+      const int64_t n = nbr[size_t(6 * c + f)];
+      if (n > c && in.material[size_t(n)] != in.material[size_t(c)])
+        for (int k = 0; k < 4; ++k)
+          earlier.push_back(in.cells[size_t(8 * c + kHexFace[f][k])]);
+    }
+  nbr = std::vector<int64_t>();
   R.interface_quads = int64_t(quads.size());
   if (quads.empty())
     throw InvalidInputError("the two sides do not touch: no interface to insert layers along");
@@ -860,8 +876,13 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     }
   }
   R.surface_nodes = ni;
-  // Materials: relabel the sides, then the layers take their side's hex's label.
-  std::vector<int32_t> mat(in.material);
+  // Materials: relabel the sides, then the layers take their side's hex's label. The arrays
+  // are reserved for the layers (appending to a copy of the grid's cells doubled their
+  // capacity: 64 bytes per grid hex for nothing).
+  const size_t ncOut = size_t(nc) + 2 * quads.size();
+  m.material.reserve(ncOut);
+  m.material.assign(in.material.begin(), in.material.end());
+  std::vector<int32_t>& mat = m.material;
   for (int64_t c = 0; c < nc; ++c)
   {
     if (side[size_t(c)] == 1 && P.side1_label >= 0)
@@ -869,7 +890,8 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     if (side[size_t(c)] == 2 && P.side2_label >= 0)
       mat[size_t(c)] = P.side2_label;
   }
-  m.cells = in.cells;
+  m.cells.reserve(8 * ncOut);
+  m.cells.assign(in.cells.begin(), in.cells.end());
   for (int64_t c = 0; c < nc; ++c)
     if (side[size_t(c)] == 1)
       for (int k = 0; k < 8; ++k)
@@ -878,8 +900,9 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
         if (copy1[size_t(v)] >= 0)
           v = copy1[size_t(v)];
       }
-  m.material = mat;
-  out.side = side;
+  out.side.reserve(ncOut);
+  out.side.assign(side.begin(), side.end());
+  side = std::vector<uint8_t>();
   for (const Quad& q : quads)
   {
     // Side-1 layer: (side-1 copies, surface nodes); side-2 layer: (surface nodes, side-2 nodes).
@@ -911,36 +934,29 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     ip.method = ImproveMethod::Full;
     ip.iterations = P.iterations;
     ip.surface_nodes = SurfaceNodes::Slide;
-    for (int64_t i = 0; i < ni; ++i)
-      ip.projected.push_back(np0 + 2 * i + 1);
     ip.project = [&loc](const std::array<double, 3>& x, std::array<double, 3>* n)
     {
       int64_t f;
       return loc.closest(x, &f, n);
     };
     // Earlier interfaces: nodes on faces between different input materials.
-    for (int64_t c = 0; c < nc; ++c)
-      for (int f = 0; f < 6; ++f)
-      {
-        const int64_t n = nbr[size_t(6 * c + f)];
-        if (n > c && in.material[size_t(n)] != in.material[size_t(c)])
-          for (int k = 0; k < 4; ++k)
-          {
-            const int64_t v = in.cells[size_t(8 * c + kHexFace[f][k])];
-            ip.pinned.push_back(v);
-            if (copy1[size_t(v)] >= 0)
-              ip.pinned.push_back(copy1[size_t(v)]);
-          }
-      }
-    // The cells within `rings` node-rings of the layers.
+    std::vector<uint8_t> pin(static_cast<size_t>(m.point_count()), 0);
+    for (int64_t v : earlier)
     {
-      VolumeMesh& mm = m;
-      const NodeCells around = node_cells(mm);
+      pin[size_t(v)] = 1;
+      if (copy1[size_t(v)] >= 0)
+        pin[size_t(copy1[size_t(v)])] = 1;
+    }
+    earlier = std::vector<int64_t>();
+    // The cells within `rings` node-rings of the layers, and the nodes that also belong to a
+    // cell outside them (they stay, as nodes of cells outside the improved ones do).
+    std::vector<uint8_t> inSet(static_cast<size_t>(m.cell_count()), 0);
+    {
+      const NodeCells around = node_cells(m);
       const std::vector<int64_t>& off = around.off;
       const std::vector<int64_t>& ids = around.ids;
-      std::vector<uint8_t> inSet(static_cast<size_t>(mm.cell_count()), 0);
       std::vector<int64_t> frontier;
-      for (int64_t c = nc; c < mm.cell_count(); ++c)
+      for (int64_t c = nc; c < m.cell_count(); ++c)
       {
         inSet[size_t(c)] = 1;
         frontier.push_back(c);
@@ -951,7 +967,7 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
         for (int64_t c : frontier)
           for (int k = 0; k < 8; ++k)
           {
-            const int64_t v = mm.cells[size_t(8 * c + k)];
+            const int64_t v = m.cells[size_t(8 * c + k)];
             for (int64_t i = off[size_t(v)]; i < off[size_t(v + 1)]; ++i)
             {
               const int64_t d = ids[size_t(i)];
@@ -964,31 +980,113 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
           }
         frontier.swap(next);
       }
-      for (int64_t c = 0; c < mm.cell_count(); ++c)
-        if (inSet[size_t(c)])
-          ip.cells.push_back(c);
+      parallel_for(m.point_count(), 4096,
+        [&](int64_t b, int64_t e)
+        {
+          for (int64_t v = b; v < e; ++v)
+          {
+            bool inside = false, outside = false;
+            for (int64_t i = off[size_t(v)]; i < off[size_t(v + 1)]; ++i)
+              (inSet[size_t(ids[size_t(i)])] ? inside : outside) = true;
+            if (inside && outside)
+              pin[size_t(v)] = 1;
+          }
+        });
     }
-    m = improve_mesh(m, ip, &R.improve, prog.sub(0.4, 0.95));
+    // The improvement and the worst-cell pass work on these cells alone, copied out with their
+    // nodes (both in their order in the mesh, so the node colouring is the one the whole mesh
+    // would give) and copied back: their state is then that of the band along the surface,
+    // not of the whole grid (the improver's node-cell and neighbour lists, face records and
+    // caches were most of the ~1 kB per grid hex at the peak).
+    std::vector<int64_t> subOf(static_cast<size_t>(m.point_count()), -1);
+    VolumeMesh sub;
+    sub.verts_per_cell = 8;
+    std::vector<int64_t> nodeOf; // sub-mesh node -> node of m
+    {
+      int64_t ncSub = 0;
+      for (uint8_t x : inSet)
+        ncSub += x;
+      sub.cells.reserve(size_t(8 * ncSub));
+      sub.material.reserve(size_t(ncSub));
+      for (int64_t c = 0; c < m.cell_count(); ++c)
+        if (inSet[size_t(c)])
+          for (int k = 0; k < 8; ++k)
+            subOf[size_t(m.cells[size_t(8 * c + k)])] = -2; // used
+      for (int64_t v = 0; v < m.point_count(); ++v)
+        if (subOf[size_t(v)] == -2)
+        {
+          subOf[size_t(v)] = int64_t(nodeOf.size());
+          nodeOf.push_back(v);
+        }
+      for (int64_t c = 0; c < m.cell_count(); ++c)
+        if (inSet[size_t(c)])
+        {
+          for (int k = 0; k < 8; ++k)
+            sub.cells.push_back(subOf[size_t(m.cells[size_t(8 * c + k)])]);
+          sub.material.push_back(m.material[size_t(c)]);
+        }
+      sub.points.resize(3 * nodeOf.size());
+      for (size_t k = 0; k < nodeOf.size(); ++k)
+        for (int a = 0; a < 3; ++a)
+          sub.points[3 * k + size_t(a)] = m.points[size_t(3 * nodeOf[k] + a)];
+    }
+    inSet = std::vector<uint8_t>();
+    std::vector<uint8_t> subOnSurface(nodeOf.size(), 0);
+    for (size_t k = 0; k < nodeOf.size(); ++k)
+    {
+      const int64_t v = nodeOf[k];
+      if (pin[size_t(v)])
+        ip.pinned.push_back(int64_t(k));
+      if (out.on_surface[size_t(v)])
+      {
+        ip.projected.push_back(int64_t(k));
+        subOnSurface[k] = 1;
+      }
+    }
+    pin = std::vector<uint8_t>();
+    subOf = std::vector<int64_t>();
+    sub = improve_mesh(sub, ip, &R.improve, prog.sub(0.4, 0.95));
     lap(R.seconds_improve);
+    std::vector<int64_t> all(static_cast<size_t>(sub.cell_count()));
+    for (int64_t c = 0; c < sub.cell_count(); ++c)
+      all[size_t(c)] = c;
     R.min_scaled_jacobian = worst_cell_pass(
-      m, ip.cells, ip.pinned, out.on_surface, loc, P.target_scaled_jacobian, R.worst_cell_moves);
+      sub, all, ip.pinned, subOnSurface, loc, P.target_scaled_jacobian, R.worst_cell_moves);
+    for (size_t k = 0; k < nodeOf.size(); ++k)
+      for (int a = 0; a < 3; ++a)
+        m.points[size_t(3 * nodeOf[k] + a)] = sub.points[3 * k + size_t(a)];
     lap(R.seconds_worst_cells);
   }
   // Hexes that stay inverted mean the grid cannot follow the surface there.
   {
-    int64_t bad = -1, count = 0;
-    for (int64_t c = 0; c < m.cell_count(); ++c)
-    {
-      double p[8][3];
-      for (int k = 0; k < 8; ++k)
-        for (int a = 0; a < 3; ++a)
-          p[k][a] = m.points[size_t(3 * m.cells[size_t(8 * c + k)] + a)];
-      if (!(hex_mean_ratio(p) > 0))
+    // Per chunk of cells (in parallel): how many, and the first.
+    const int64_t grain = 8192;
+    std::vector<std::pair<int64_t, int64_t>> per(
+      size_t((m.cell_count() + grain - 1) / grain), { 0, -1 });
+    parallel_for(m.cell_count(), grain,
+      [&](int64_t b, int64_t e)
       {
-        ++count;
-        if (bad < 0)
-          bad = c;
-      }
+        auto& r = per[size_t(b / grain)];
+        for (int64_t c = b; c < e; ++c)
+        {
+          double p[8][3];
+          for (int k = 0; k < 8; ++k)
+            for (int a = 0; a < 3; ++a)
+              p[k][a] = m.points[size_t(3 * m.cells[size_t(8 * c + k)] + a)];
+          if (!(hex_mean_ratio(p) > 0))
+          {
+            ++r.first;
+            if (r.second < 0)
+              r.second = c;
+          }
+        }
+      });
+    int64_t bad = -1, count = 0;
+    for (const auto& r : per)
+    {
+      count += r.first;
+      if (bad < 0)
+        bad = r.second;
     }
     R.inverted_after = count;
     if (count > 0 && P.improve)

@@ -52,8 +52,9 @@ struct LayerInsertionParams
   int iterations = 30;
   static constexpr ParamRange NumberOfIterations = ranges::closed("NumberOfIterations", 0, 1000);
   /// Worst-cell pass after the improvement: the nodes of hexes whose scaled Jacobian is below
-  /// this move, one at a time (surface nodes on the surface), to where the smallest scaled
-  /// Jacobian of their hexes is largest. Default 0.4; 0: off.
+  /// this move (surface nodes on the surface) to where the smallest scaled Jacobian of their
+  /// hexes is largest; nodes that share no hex move at the same time, in colours, so the
+  /// result does not depend on the thread count. Default 0.4; 0: off.
   double target_scaled_jacobian = 0.4;
   static constexpr ParamRange TargetScaledJacobian = ranges::closed("TargetScaledJacobian", 0, 1);
   /// The improvement covers the new layers and this many rings of hexes around them. Default 3.
@@ -79,6 +80,8 @@ struct LayerInsertionReport
   bool closed_surface = false;
   int64_t inverted_before_improvement = 0;
   int64_t inverted_after = 0; ///< without improvement (with it, any is an error)
+  /// The improvement's report. It runs on the hexes within `rings` of the layers, copied out
+  /// with their nodes, so its node counts and qualities are those of these hexes.
   ImproveReport improve;
   int64_t worst_cell_moves = 0;   ///< node moves of the worst-cell pass
   double min_scaled_jacobian = 0; ///< over the hexes the improvement covered, at the end

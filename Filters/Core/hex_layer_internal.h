@@ -7,6 +7,7 @@
 #include <limits>
 #include <vector>
 
+#include "mesh_adjacency.h"
 #include "triangle_geometry.h"
 #include "triangle_locator.h"
 #include "volume_mesh.h"
@@ -28,17 +29,23 @@ inline V3 point(const std::vector<double>& pts, int64_t i)
   return { pts[size_t(3 * i)], pts[size_t(3 * i + 1)], pts[size_t(3 * i + 2)] };
 }
 
-// Face neighbours of hexes: nbr[6c+f] = the cell across face f, or -1.
+// Face neighbours of hexes: nbr[6c+f] = the cell across face f, or -1. Found through the cells
+// around each face's first node (`around`, node_cells(m)), in parallel.
+// \throw InvalidInputError a face shared by more than two hexes (the smallest such cell named).
+std::vector<int64_t> hex_face_neighbours(const VolumeMesh& m, const NodeCells& around);
 std::vector<int64_t> hex_face_neighbours(const VolumeMesh& m);
 
 // Worst-cell pass on hexes (the improvement minimises the summed inverse mean ratio, which
 // leaves a few hexes with a poor scaled Jacobian where the surface turns sharply against the
-// grid): the nodes of the covered cells whose scaled Jacobian is below `target` are moved one at
-// a time by a compass search (steps from a fifth of their shortest edge down to 1/1000 of it,
+// grid): the nodes of the covered cells whose scaled Jacobian is below `target` are moved by a
+// compass search (steps from a fifth of their shortest edge down to 1/1000 of it,
 // along the axes and their diagonals; surface nodes within the surface's tangent plane and
 // projected back) to where the smallest scaled Jacobian of their hexes is largest; a move is
 // taken only when that smallest value rises, so no hex gets worse than the worst around the
-// node was. Pinned nodes and nodes on the grid's boundary stay. Rounds until nothing moves
+// node was. Pinned nodes, nodes on the mesh's boundary and nodes of cells outside `cells` stay.
+// The nodes of a round are coloured (in id order) so that no two of a colour share a hex; a
+// colour's nodes move in parallel, the colours in turn, so the result does not depend on the
+// thread count. Rounds until nothing moves
 // (at most 5; at most 200 trial positions per node and round). Returns the smallest scaled Jacobian
 // of the covered cells.
 double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,

@@ -15,6 +15,7 @@
 #include "errors.h"
 #include "improve/improver.h"
 #include "memory_budget.h"
+#include "parallel.h"
 #include "radix_sort.h"
 
 namespace biomesh
@@ -25,33 +26,50 @@ using improve::Improver;
 using improve::MortonFrame;
 using metrics::kInf;
 
+// The smallest and mean mean ratio and the inverted cells, in parallel: a minimum and a sum
+// per fixed chunk of cells, the sums added in chunk order (the same figures on any thread
+// count).
 void summarize(const VolumeMesh& m, double& mn, double& mean, int64_t& inverted)
 {
+  const int nv = m.verts_per_cell;
+  const int64_t grain = 8192;
+  const size_t chunks = size_t((m.cell_count() + grain - 1) / grain);
+  std::vector<double> lo(chunks, kInf), sum(chunks, 0.0);
+  parallel_for(m.cell_count(), grain,
+    [&](int64_t b, int64_t e)
+    {
+      double w = kInf, s = 0;
+      for (int64_t c = b; c < e; ++c)
+      {
+        double q;
+        if (nv == 4)
+        {
+          double p[4][3];
+          for (int i = 0; i < 4; ++i)
+            for (int a = 0; a < 3; ++a)
+              p[i][a] = m.points[size_t(3 * m.cells[size_t(4 * c + i)] + a)];
+          q = tet_mean_ratio(p);
+        }
+        else
+        {
+          double p[8][3];
+          for (int i = 0; i < 8; ++i)
+            for (int a = 0; a < 3; ++a)
+              p[i][a] = m.points[size_t(3 * m.cells[size_t(8 * c + i)] + a)];
+          q = hex_mean_ratio(p);
+        }
+        w = std::min(w, q);
+        s += q;
+      }
+      lo[size_t(b / grain)] = w;
+      sum[size_t(b / grain)] = s;
+    });
   mn = kInf;
   double s = 0;
-  inverted = 0;
-  const int nv = m.verts_per_cell;
-  for (int64_t c = 0; c < m.cell_count(); ++c)
+  for (size_t k = 0; k < chunks; ++k)
   {
-    double q;
-    if (nv == 4)
-    {
-      double p[4][3];
-      for (int i = 0; i < 4; ++i)
-        for (int a = 0; a < 3; ++a)
-          p[i][a] = m.points[size_t(3 * m.cells[size_t(4 * c + i)] + a)];
-      q = tet_mean_ratio(p);
-    }
-    else
-    {
-      double p[8][3];
-      for (int i = 0; i < 8; ++i)
-        for (int a = 0; a < 3; ++a)
-          p[i][a] = m.points[size_t(3 * m.cells[size_t(8 * c + i)] + a)];
-      q = hex_mean_ratio(p);
-    }
-    mn = std::min(mn, q);
-    s += q;
+    mn = std::min(mn, lo[k]);
+    s += sum[k];
   }
   inverted = count_inverted(m);
   mean = m.cell_count() ? s / double(m.cell_count()) : 0;

@@ -2,6 +2,8 @@
 // nodes on the surface, no inverted hexes, quality and volume bounds, bad inputs, determinism.
 #include <gtest/gtest.h>
 
+#include <vtkSMPTools.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -17,6 +19,7 @@
 #include "fair.h"
 #include "hex_from_labels.h"
 #include "hex_layer_insertion.h"
+#include "hex_layer_internal.h"
 #include "hex_test_helpers.h"
 #include "phantom.h"
 #include "quality.h"
@@ -707,4 +710,178 @@ TEST(LayerInsertion, NonManifoldStairStepSurfaces)
       const double want = enclosed_volume(s);
       EXPECT_NEAR(volume_of(r.mesh, r.side, 1), want, 0.02 * want);
     }
+}
+
+namespace
+{
+// A regular grid of n^3 unit hexes whose interior nodes are moved by up to `amount` in each
+// coordinate (a fixed pseudo-random sequence): valid hexes with poor scaled Jacobians.
+VolumeMesh shaken_grid(int n, double amount, uint32_t seed)
+{
+  VolumeMesh g = regular_hex_grid({ 0, 0, 0 }, { double(n), double(n), double(n) }, 1.0);
+  uint32_t r = seed;
+  auto rnd = [&]
+  {
+    r = r * 1664525u + 1013904223u;
+    return double(r >> 8) / double(1u << 24) * 2.0 - 1.0;
+  };
+  for (int64_t v = 0; v < g.point_count(); ++v)
+  {
+    bool interior = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x = g.points[size_t(3 * v + a)];
+      interior &= x > 0.5 && x < n - 0.5;
+    }
+    if (interior)
+      for (int a = 0; a < 3; ++a)
+        g.points[size_t(3 * v + a)] += amount * rnd();
+  }
+  return g;
+}
+
+double min_sj_of(const VolumeMesh& m, const std::vector<int64_t>& cells)
+{
+  double w = 1;
+  for (int64_t c : cells)
+  {
+    double p[8][3];
+    hex_points(m, c, p);
+    w = std::min(w, hex_metrics(p).scaled_jacobian);
+  }
+  return w;
+}
+} // namespace
+
+TEST(HexFaceNeighbours, MatchTheSharedFacesAndRefuseThreeHexesOnAFace)
+{
+  const VolumeMesh g = shaken_grid(4, 0.2, 3);
+  const std::vector<int64_t> nbr = hex_layers::hex_face_neighbours(g);
+  ASSERT_EQ(nbr.size(), size_t(6 * g.cell_count()));
+  // Against a map of the sorted faces.
+  std::map<std::array<int64_t, 4>, std::vector<int64_t>> faces;
+  for (int64_t c = 0; c < g.cell_count(); ++c)
+    for (int f = 0; f < 6; ++f)
+    {
+      std::array<int64_t, 4> k;
+      for (int i = 0; i < 4; ++i)
+        k[size_t(i)] = g.cells[size_t(8 * c + hex_layers::kHexFace[f][i])];
+      std::sort(k.begin(), k.end());
+      faces[k].push_back(c);
+    }
+  int64_t boundary = 0;
+  for (int64_t c = 0; c < g.cell_count(); ++c)
+    for (int f = 0; f < 6; ++f)
+    {
+      std::array<int64_t, 4> k;
+      for (int i = 0; i < 4; ++i)
+        k[size_t(i)] = g.cells[size_t(8 * c + hex_layers::kHexFace[f][i])];
+      std::sort(k.begin(), k.end());
+      const std::vector<int64_t>& l = faces[k];
+      const int64_t want = l.size() == 2 ? (l[0] == c ? l[1] : l[0]) : -1;
+      EXPECT_EQ(nbr[size_t(6 * c + f)], want) << "cell " << c << " face " << f;
+      boundary += want < 0;
+    }
+  EXPECT_EQ(boundary, 6 * 16);
+  // A third hex on the top face of hex 0: refused, naming the smallest of the three cells.
+  VolumeMesh three = regular_hex_grid({ 0, 0, 0 }, { 1, 1, 2 }, 1.0);
+  ASSERT_EQ(three.cell_count(), 2);
+  const int64_t np = three.point_count();
+  for (int k = 4; k < 8; ++k)
+    for (int a = 0; a < 3; ++a)
+      three.points.push_back(
+        three.points[size_t(3 * three.cells[size_t(k)] + a)] + (a == 0 ? 0.5 : 0.0));
+  for (int k = 4; k < 8; ++k)
+    three.cells.push_back(three.cells[size_t(k)]);
+  for (int k = 0; k < 4; ++k)
+    three.cells.push_back(np + k);
+  three.material.push_back(1);
+  expect_invalid_input([&] { hex_layers::hex_face_neighbours(three); },
+    "a face is shared by 3 hexes (cell 0)", "three hexes on one face");
+}
+
+TEST(HexWorstCell, RaisesTheWorstHexKeepsFixedNodesSameOnOneAndTwoThreads)
+{
+  const VolumeMesh g = shaken_grid(7, 0.22, 11);
+  const SurfaceMesh far = bumpy_ellipsoid({ 3.5, 3.5, 3.5 }, { 2, 2, 2 }, 0.0, 3.0, 2, 1, 0);
+  const TriangleLocator loc(far);
+  // The cells of the lower half (z < 4) are covered; one interior node is pinned.
+  std::vector<int64_t> cells;
+  for (int64_t c = 0; c < g.cell_count(); ++c)
+  {
+    double p[8][3];
+    hex_points(g, c, p);
+    if (p[0][2] < 3.5)
+      cells.push_back(c);
+  }
+  const int64_t pinnedNode = g.cells[size_t(8 * cells[100] + 6)];
+  const std::vector<int64_t> pinned = { pinnedNode };
+  const std::vector<uint8_t> onSurface(size_t(g.point_count()), 0);
+  const double before = min_sj_of(g, cells);
+  ASSERT_GT(before, 0) << "the shaken grid must be valid";
+  ASSERT_LT(before, 0.6);
+  vtkSMPTools::SetBackend("STDThread");
+  VolumeMesh out[2] = { g, g };
+  int64_t moves[2] = { 0, 0 };
+  double reported[2];
+  for (int t = 0; t < 2; ++t)
+  {
+    vtkSMPTools::Initialize(t + 1);
+    reported[t] = hex_layers::worst_cell_pass(out[t], cells, pinned, onSurface, loc, 0.6, moves[t]);
+  }
+  EXPECT_EQ(out[0].points, out[1].points) << "1 and 2 threads";
+  EXPECT_EQ(moves[0], moves[1]);
+  EXPECT_GT(moves[0], 0);
+  const double after = min_sj_of(out[0], cells);
+  EXPECT_EQ(reported[0], after);
+  EXPECT_GT(after, before + 0.05) << "before " << before;
+  EXPECT_EQ(quality(out[0]).inverted, 0);
+  // Boundary nodes, the pinned node and the nodes of uncovered cells stay where they were.
+  std::vector<uint8_t> covered(size_t(g.cell_count()), 0);
+  for (int64_t c : cells)
+    covered[size_t(c)] = 1;
+  std::vector<uint8_t> mayMove(size_t(g.point_count()), 1);
+  for (int64_t c = 0; c < g.cell_count(); ++c)
+    if (!covered[size_t(c)])
+      for (int k = 0; k < 8; ++k)
+        mayMove[size_t(g.cells[size_t(8 * c + k)])] = 0;
+  mayMove[size_t(pinnedNode)] = 0;
+  for (int64_t v = 0; v < g.point_count(); ++v)
+  {
+    bool boundary = false;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double x = g.points[size_t(3 * v + a)];
+      boundary |= x < 0.5 || x > 6.5;
+    }
+    if (boundary || !mayMove[size_t(v)])
+      for (int a = 0; a < 3; ++a)
+        EXPECT_EQ(out[0].points[size_t(3 * v + a)], g.points[size_t(3 * v + a)]) << "node " << v;
+  }
+}
+
+TEST_F(Skull, SameMeshOnOneAndTwoThreadsNoneInvertedQualityKept)
+{
+  // Issue 24: the hex improvement (untangling, shape sweeps, worst-cell pass) runs in
+  // colours of independent nodes; the mesh must not depend on the thread count.
+  vtkSMPTools::SetBackend("STDThread");
+  LayerInsertionResult r[2];
+  LayerInsertionReport rep[2];
+  for (int t = 0; t < 2; ++t)
+  {
+    vtkSMPTools::Initialize(t + 1);
+    r[t] = insert_hex_layers(grid, outer, {}, &rep[t]);
+  }
+  EXPECT_EQ(r[0].mesh.points, r[1].mesh.points);
+  EXPECT_EQ(r[0].mesh.cells, r[1].mesh.cells);
+  EXPECT_EQ(r[0].mesh.material, r[1].mesh.material);
+  EXPECT_EQ(r[0].side, r[1].side);
+  EXPECT_EQ(r[0].on_surface, r[1].on_surface);
+  EXPECT_EQ(rep[0].worst_cell_moves, rep[1].worst_cell_moves);
+  EXPECT_GT(rep[0].inverted_before_improvement, 0) << "the untangling must have had work";
+  EXPECT_GT(rep[0].worst_cell_moves, 0) << "the worst-cell pass must have had work";
+  const Quality q = quality(r[0].mesh);
+  EXPECT_EQ(q.inverted, 0);
+  // MIN_SJ_FLOOR
+  EXPECT_GE(q.minSJ, 0.2);
 }
