@@ -357,6 +357,9 @@ public:
     const double* g0 = nullptr, const double* H0 = nullptr) const;
   V3 tangential(int64_t v, V3 g, const V3& x) const;
   bool shape_node(int64_t v);
+  bool shape_skips(int64_t v) const;
+  template <class K>
+  static std::vector<int64_t> select_nodes(const std::vector<int64_t>& nodes, const K& keep);
   double total_inverse() const;
   int64_t maxmin_pass(double threshold);
 

@@ -14,6 +14,26 @@ namespace biomesh
 {
 namespace improve
 {
+// The nodes of `nodes` for which keep(v) holds, in their order; keep is evaluated in parallel
+// (chunks of fixed size, concatenated in order: the list does not depend on the threads).
+template <class K>
+std::vector<int64_t> Improver::select_nodes(const std::vector<int64_t>& nodes, const K& keep)
+{
+  const int64_t n = int64_t(nodes.size());
+  std::vector<char> flag(nodes.size(), 0);
+  parallel_for(n, 512,
+    [&](int64_t b, int64_t e)
+    {
+      for (int64_t k = b; k < e; ++k)
+        flag[size_t(k)] = keep(nodes[size_t(k)]) ? 1 : 0;
+    });
+  std::vector<int64_t> out;
+  for (int64_t k = 0; k < n; ++k)
+    if (flag[size_t(k)])
+      out.push_back(nodes[size_t(k)]);
+  return out;
+}
+
 double Improver::cell_inverse_quality(int64_t c, int64_t node, const V3& x, double grad[3]) const
 {
   // Inverse mean ratio of cell c with node `node` at x; gradient wrt that node (tets).
@@ -268,23 +288,27 @@ void Improver::untangle(int sweeps)
       break;
     for (const auto& color : colors)
     {
-      parallel_for(int64_t(color.size()), 256,
+      // The colour's tangled nodes first (nodes of one colour share no cell, so one's move
+      // cannot change whether another is tangled), then those alone in small chunks: late
+      // sweeps have a few tangled nodes, and chunks of 256 of the colour's nodes put them all
+      // in one or two chunks (one thread did the untangling of a 1 M-hex grid's layers).
+      const std::vector<int64_t> work = select_nodes(color,
+        [&](int64_t v)
+        {
+          // Only interior nodes untangle: sliding surface nodes would drag the surface's
+          // triangulation along (measured: one tet could stay inverted).
+          if (state[size_t(v)] != NodeState::Free && state[size_t(v)] != NodeState::Project)
+            return false;
+          for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+            if (cell_min_det(nc[size_t(i)]) < beta)
+              return true;
+          return false;
+        });
+      parallel_for(int64_t(work.size()), 2,
         [&](int64_t b, int64_t e)
         {
           for (int64_t k = b; k < e; ++k)
-          {
-            const int64_t v = color[size_t(k)];
-            // Only interior nodes untangle: sliding surface nodes would drag the surface's
-            // triangulation along (measured: one tet could stay inverted).
-            if (state[size_t(v)] != NodeState::Free && state[size_t(v)] != NodeState::Project)
-              continue;
-            bool tangled = false;
-            for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)] && !tangled; ++i)
-              tangled = cell_min_det(nc[size_t(i)]) < beta;
-            if (!tangled)
-              continue;
-            untangle_node(v, beta, eps);
-          }
+            untangle_node(work[size_t(k)], beta, eps);
         });
     }
     ++R.sweeps;
@@ -422,14 +446,19 @@ double Improver::shape(int sweeps)
   {
     for (const auto& color : colors)
     {
-      parallel_for(int64_t(color.size()), 128,
+      // The colour's dirty nodes that shape_node would not skip, then those alone in small
+      // chunks (after the first sweep they sit in a few runs of ids, which chunks of the
+      // colour's nodes gave to one thread). The skip test reads the qualities of the node's
+      // cells, which no other node of the colour changes.
+      const std::vector<int64_t> work =
+        select_nodes(color, [&](int64_t v) { return dirty[size_t(v)] && !shape_skips(v); });
+      parallel_for(int64_t(work.size()), 8,
         [&](int64_t b, int64_t e)
         {
           for (int64_t k = b; k < e; ++k)
           {
-            const int64_t v = color[size_t(k)];
-            if (dirty[size_t(v)])
-              moved[size_t(v)] = shape_node(v) ? 1 : 0;
+            const int64_t v = work[size_t(k)];
+            moved[size_t(v)] = shape_node(v) ? 1 : 0;
           }
         });
     }
@@ -658,17 +687,20 @@ V3 Improver::tangential(int64_t v, V3 g, const V3& x) const
   return g;
 }
 
+// Nodes whose cells are all good gain little: shape_node skips them (most of a TetGen mesh).
+bool Improver::shape_skips(int64_t v) const
+{
+  double worst = kInf;
+  for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+    worst = std::min(worst, meanCache.v[size_t(nc[size_t(i)])]);
+  return worst > skipAbove;
+}
+
 // Returns true when the node moved by more than 1e-3 of its local size.
 bool Improver::shape_node(int64_t v)
 {
-  // Nodes whose cells are all good gain little: skip them (most of a TetGen mesh).
-  {
-    double worst = kInf;
-    for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-      worst = std::min(worst, meanCache.v[size_t(nc[size_t(i)])]);
-    if (worst > skipAbove)
-      return false;
-  }
+  if (shape_skips(v))
+    return false;
   V3 x = pos(v);
   // Tets: the node's cells with their other corners copied once (the line search evaluates
   // them ~10 times; gathering the corners through the cell list each time cost more than the
