@@ -523,10 +523,13 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
   LayerInsertionReport& R = reportOut ? *reportOut : localReport;
   R = LayerInsertionReport();
   validate_hexes(in);
-  // The grid's copies (sides, layers, result), neighbour tables and the improvement state:
-  // measured ~1 kB per grid hex at peak.
+  // The grid's copy with the layers, the node-cell and face tables of the grid, and the
+  // improvement state of the band along the surface: measured 492 bytes per grid hex at peak
+  // on a 1.08 M-hex grid with an 82 k-triangle surface, 552 on 0.55 M with 20 k (the band is
+  // a larger share of a coarser grid), with the caller's grid; ~1 kB before the improvement
+  // worked on a copy of the band.
   check_memory("hex layer insertion into " + std::to_string(in.cell_count()) + " hexes",
-    1100.0 * double(in.cell_count()));
+    600.0 * double(in.cell_count()));
   if (surface.verts_per_face != 3)
     throw InvalidInputError("the surface must be made of triangles");
   if (surface.face_count() == 0)

@@ -207,8 +207,8 @@ int main(int argc, char** argv)
     "vtkCellLocator)",
     "hex from labels O(voxels), ~92 bytes per hex + 1 bit per grid corner; layer insertion: "
     "marking O(hexes near the surface x triangles per bucket), flood fill and sides O(hexes), "
-    "improvement O(hexes within 3 rings of the surface x sweeps); peak memory ~1 kB per grid hex "
-    "(the grid, its copy with layers, the improvement state)");
+    "improvement O(hexes within 3 rings of the surface x sweeps); peak memory ~0.5 kB per grid "
+    "hex (the grid, its copy with layers, the improvement state of the band; ~1 kB before)");
   if (o.quick)
     pairs = 1;
   // First, while this process has started no threads (the children fork from it).

@@ -882,6 +882,7 @@ TEST_F(Skull, SameMeshOnOneAndTwoThreadsNoneInvertedQualityKept)
   EXPECT_GT(rep[0].worst_cell_moves, 0) << "the worst-cell pass must have had work";
   const Quality q = quality(r[0].mesh);
   EXPECT_EQ(q.inverted, 0);
-  // MIN_SJ_FLOOR
-  EXPECT_GE(q.minSJ, 0.2);
+  // Not worse than the serial worst-cell pass on the whole grid gave here (main before issue
+  // 24's parallel improvement: 0.5822, 266 worst-cell moves; now 0.5822, 240 moves).
+  EXPECT_GE(q.minSJ, 0.58);
 }
