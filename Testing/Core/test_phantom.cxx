@@ -1,8 +1,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdlib>
 #include <map>
-#include <queue>
 #include <set>
 
 #include "errors.h"
@@ -14,9 +15,16 @@ using namespace biomesh::test;
 
 namespace
 {
-// Number of 6-connected components of a label.
-int components(const LabelVolume& v, int32_t label)
+// Number of connected components of a label: 6-connected (voxels sharing a face), or with
+// `corners` 26-connected (voxels sharing a face, an edge or a corner).
+int components(const LabelVolume& v, int32_t label, bool corners = false)
 {
+  std::vector<std::array<int64_t, 3>> steps;
+  for (int64_t dk = -1; dk <= 1; ++dk)
+    for (int64_t dj = -1; dj <= 1; ++dj)
+      for (int64_t di = -1; di <= 1; ++di)
+        if ((di || dj || dk) && (corners || std::abs(di) + std::abs(dj) + std::abs(dk) == 1))
+          steps.push_back({ di, dj, dk });
   std::vector<char> seen(v.labels.size(), 0);
   int n = 0;
   for (int64_t start = 0; start < v.voxel_count(); ++start)
@@ -24,27 +32,24 @@ int components(const LabelVolume& v, int32_t label)
     if (v.labels[size_t(start)] != label || seen[size_t(start)])
       continue;
     ++n;
-    std::queue<int64_t> q;
-    q.push(start);
+    std::vector<int64_t> stack{ start };
     seen[size_t(start)] = 1;
-    while (!q.empty())
+    while (!stack.empty())
     {
-      const int64_t c = q.front();
-      q.pop();
+      const int64_t c = stack.back();
+      stack.pop_back();
       const int64_t i = c % v.dims[0], j = (c / v.dims[0]) % v.dims[1],
                     k = c / (v.dims[0] * v.dims[1]);
-      const int64_t nb[6][3] = { { i - 1, j, k }, { i + 1, j, k }, { i, j - 1, k }, { i, j + 1, k },
-        { i, j, k - 1 }, { i, j, k + 1 } };
-      for (const auto& p : nb)
+      for (const auto& d : steps)
       {
-        if (p[0] < 0 || p[1] < 0 || p[2] < 0 || p[0] >= v.dims[0] || p[1] >= v.dims[1] ||
-            p[2] >= v.dims[2])
+        const int64_t a = i + d[0], b = j + d[1], cc = k + d[2];
+        if (a < 0 || b < 0 || cc < 0 || a >= v.dims[0] || b >= v.dims[1] || cc >= v.dims[2])
           continue;
-        const int64_t id = v.index(p[0], p[1], p[2]);
+        const int64_t id = v.index(a, b, cc);
         if (v.labels[size_t(id)] == label && !seen[size_t(id)])
         {
           seen[size_t(id)] = 1;
-          q.push(id);
+          stack.push_back(id);
         }
       }
     }
@@ -444,43 +449,6 @@ TEST(Phantom, NewPhantomsParseWithTheirDefaultSize)
 
 namespace
 {
-// Number of 26-connected components of a label (voxels sharing a face, an edge or a corner).
-int components26(const LabelVolume& v, int32_t label)
-{
-  std::vector<char> seen(v.labels.size(), 0);
-  int n = 0;
-  for (int64_t start = 0; start < v.voxel_count(); ++start)
-  {
-    if (v.labels[size_t(start)] != label || seen[size_t(start)])
-      continue;
-    ++n;
-    std::vector<int64_t> stack{ start };
-    seen[size_t(start)] = 1;
-    while (!stack.empty())
-    {
-      const int64_t c = stack.back();
-      stack.pop_back();
-      const int64_t i = c % v.dims[0], j = (c / v.dims[0]) % v.dims[1],
-                    k = c / (v.dims[0] * v.dims[1]);
-      for (int64_t dk = -1; dk <= 1; ++dk)
-        for (int64_t dj = -1; dj <= 1; ++dj)
-          for (int64_t di = -1; di <= 1; ++di)
-          {
-            const int64_t a = i + di, b = j + dj, cc = k + dk;
-            if (a < 0 || b < 0 || cc < 0 || a >= v.dims[0] || b >= v.dims[1] || cc >= v.dims[2])
-              continue;
-            const int64_t id = v.index(a, b, cc);
-            if (v.labels[size_t(id)] == label && !seen[size_t(id)])
-            {
-              seen[size_t(id)] = 1;
-              stack.push_back(id);
-            }
-          }
-    }
-  }
-  return n;
-}
-
 // The largest, over the rib voxels (label 11), of the shorter of the runs of rib voxels through
 // it along x and along y: the ribs' thickness in voxels across the body.
 int64_t thinnest_rib_run(const LabelVolume& v)
@@ -582,12 +550,12 @@ TEST(Phantom, ThoraxHasElevenTissuesAndThinSeparateRibs)
     EXPECT_FALSE(c.count({ l, 11 })) << "ribs lie in muscle, not on " << l;
   // Eight pairs of ribs, each its own component. About a voxel thick here: a rib's voxels stay
   // connected through edges and corners but not through faces alone where it runs diagonally.
-  EXPECT_EQ(components26(v, 11), 16);
+  EXPECT_EQ(components(v, 11, true), 16);
   EXPECT_GT(components(v, 11), 16);
   // At 256 across, 2 voxels thick: 16 components through faces as well.
   const LabelVolume w = thorax("phantom:thorax:256x256x111");
   EXPECT_EQ(components(w, 11), 16);
-  EXPECT_EQ(components26(w, 11), 16);
+  EXPECT_EQ(components(w, 11, true), 16);
   // Thin: across x or y, whichever is shorter, every rib voxel lies in a run of at most 2 rib
   // voxels at 128 across.
   EXPECT_LE(thinnest_rib_run(v), 2);
