@@ -759,25 +759,23 @@ TEST(HexFaceNeighbours, MatchTheSharedFacesAndRefuseThreeHexesOnAFace)
   const std::vector<int64_t> nbr = hex_layers::hex_face_neighbours(g);
   ASSERT_EQ(nbr.size(), size_t(6 * g.cell_count()));
   // Against a map of the sorted faces.
+  auto face_key = [&](int64_t c, int f)
+  {
+    std::array<int64_t, 4> k;
+    for (int i = 0; i < 4; ++i)
+      k[size_t(i)] = g.cells[size_t(8 * c + hex_layers::kHexFace[f][i])];
+    std::sort(k.begin(), k.end());
+    return k;
+  };
   std::map<std::array<int64_t, 4>, std::vector<int64_t>> faces;
   for (int64_t c = 0; c < g.cell_count(); ++c)
     for (int f = 0; f < 6; ++f)
-    {
-      std::array<int64_t, 4> k;
-      for (int i = 0; i < 4; ++i)
-        k[size_t(i)] = g.cells[size_t(8 * c + hex_layers::kHexFace[f][i])];
-      std::sort(k.begin(), k.end());
-      faces[k].push_back(c);
-    }
+      faces[face_key(c, f)].push_back(c);
   int64_t boundary = 0;
   for (int64_t c = 0; c < g.cell_count(); ++c)
     for (int f = 0; f < 6; ++f)
     {
-      std::array<int64_t, 4> k;
-      for (int i = 0; i < 4; ++i)
-        k[size_t(i)] = g.cells[size_t(8 * c + hex_layers::kHexFace[f][i])];
-      std::sort(k.begin(), k.end());
-      const std::vector<int64_t>& l = faces[k];
+      const std::vector<int64_t>& l = faces[face_key(c, f)];
       const int64_t want = l.size() == 2 ? (l[0] == c ? l[1] : l[0]) : -1;
       EXPECT_EQ(nbr[size_t(6 * c + f)], want) << "cell " << c << " face " << f;
       boundary += want < 0;
