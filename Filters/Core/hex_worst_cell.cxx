@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "errors.h"
+#include "greedy_colour.h"
 #include "hex_layer_internal.h"
 #include "mesh_adjacency.h"
 #include "parallel.h"
@@ -257,7 +258,6 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
   // moved.
   std::vector<uint8_t> dirty(size_t(np), 1);
   std::vector<int32_t> colour(size_t(np), -1);
-  std::vector<int64_t> seen;
   for (int round = 0; round < 5; ++round)
   {
     std::vector<int64_t> nodes;
@@ -271,32 +271,15 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
         }
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-    std::vector<std::vector<int64_t>> groups;
-    for (int64_t v : nodes)
-    {
-      // The smallest colour no node of v's hexes has taken this round (`seen` holds, per
-      // colour, the last node that met it).
-      for (int64_t i = around.off[size_t(v)]; i < around.off[size_t(v + 1)]; ++i)
-        for (int k = 0; k < 8; ++k)
-        {
-          const int32_t c = colour[size_t(m.cells[size_t(8 * around.ids[size_t(i)] + k)])];
-          if (c < 0)
-            continue;
-          if (size_t(c) >= seen.size())
-            seen.resize(size_t(c) + 1, -1);
-          seen[size_t(c)] = v;
-        }
-      int32_t col = 0;
-      while (size_t(col) < seen.size() && seen[size_t(col)] == v)
-        ++col;
-      colour[size_t(v)] = col;
-      if (size_t(col) >= groups.size())
-        groups.resize(size_t(col) + 1);
-      groups[size_t(col)].push_back(v);
-    }
+    const std::vector<std::vector<int64_t>> groups = greedy_colour(nodes, colour,
+      [&](int64_t v, const auto& note)
+      {
+        for (int64_t i = around.off[size_t(v)]; i < around.off[size_t(v + 1)]; ++i)
+          for (int k = 0; k < 8; ++k)
+            note(m.cells[size_t(8 * around.ids[size_t(i)] + k)]);
+      });
     for (int64_t v : nodes)
       colour[size_t(v)] = -1;
-    std::fill(seen.begin(), seen.end(), -1);
     int64_t moved = 0;
     for (const std::vector<int64_t>& g : groups)
     {

@@ -384,6 +384,9 @@ public:
   void order_cells();
   static double split_quality(const double p[4][3]);
   double split_quality(int64_t t) const;
+  /// split_quality(p) when that is above `bound`; otherwise some value at most `bound` (the
+  /// scaled Jacobian alone when it already decides, without the dihedral angles' arc cosines).
+  static double split_quality_above(const double p[4][3], double bound);
   std::vector<double> split_qualities() const;
   const std::vector<double>& mean_ratios() const;
   std::vector<char> cells_near_below(double threshold) const;

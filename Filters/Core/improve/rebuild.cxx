@@ -7,6 +7,8 @@
 #include <vector>
 
 #include "improver.h"
+
+#include "greedy_colour.h"
 #include "quality.h"
 #include "radix_sort.h"
 
@@ -159,43 +161,27 @@ void Improver::rebuild(const std::vector<char>* changed)
           wide.begin() + 3 * nc_off[size_t(v)] + (nb_off[size_t(v + 1)] - nb_off[size_t(v)]),
           nb.begin() + nb_off[size_t(v)]);
     });
-  // Greedy colouring of the movable nodes: no two nodes of a colour share a cell. Each node
-  // takes the smallest colour none of its already coloured cell neighbours has (`seen`
-  // stamps the colours met; for tets the cell neighbours are the edge neighbours).
-  colors.clear();
-  std::vector<int> color(size_t(np), -1);
-  std::vector<int64_t> seen;
-  auto note = [&](int64_t w, int64_t v)
-  {
-    const int c = color[size_t(w)];
-    if (c < 0)
-      return;
-    if (size_t(c) >= seen.size())
-      seen.resize(size_t(c) + 1, -1);
-    seen[size_t(c)] = v;
-  };
+  // Greedy colouring of the movable nodes in id order: no two nodes of a colour share a cell
+  // (for tets the cell neighbours are the edge neighbours).
+  std::vector<int64_t> nodes;
   for (int64_t v = 0; v < np; ++v)
-  {
-    if (!movable(v) || nc_off[size_t(v)] == nc_off[size_t(v + 1)])
-      continue;
-    if (tets)
-      for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
-        note(nb[size_t(i)], v);
-    else
-      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-      {
-        const int64_t c = nc[size_t(i)];
-        for (int k = 0; k < nvc; ++k)
-          note(m.cells[size_t(nvc * c + k)], v);
-      }
-    int col = 0;
-    while (size_t(col) < seen.size() && seen[size_t(col)] == v)
-      ++col;
-    color[size_t(v)] = col;
-    if (size_t(col) >= colors.size())
-      colors.resize(size_t(col) + 1);
-    colors[size_t(col)].push_back(v);
-  }
+    if (movable(v) && nc_off[size_t(v)] != nc_off[size_t(v + 1)])
+      nodes.push_back(v);
+  std::vector<int32_t> color(size_t(np), -1);
+  colors = greedy_colour(nodes, color,
+    [&](int64_t v, const auto& note)
+    {
+      if (tets)
+        for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
+          note(nb[size_t(i)]);
+      else
+        for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+        {
+          const int64_t c = nc[size_t(i)];
+          for (int k = 0; k < nvc; ++k)
+            note(m.cells[size_t(nvc * c + k)]);
+        }
+    });
 }
 
 // Drops the cells marked in `removed` (survivors keep their order), appends `added` (active),
@@ -289,6 +275,16 @@ double Improver::split_quality(const double p[4][3])
   double lo, hi;
   tet_dihedral_range(p, lo, hi);
   return std::min(2.5 * tet_scaled_jacobian(p), lo / 36.0);
+}
+
+double Improver::split_quality_above(const double p[4][3], double bound)
+{
+  const double sj = 2.5 * tet_scaled_jacobian(p);
+  if (!(sj > bound))
+    return sj;
+  double lo, hi;
+  tet_dihedral_range(p, lo, hi);
+  return std::min(sj, lo / 36.0);
 }
 
 double Improver::split_quality(int64_t t) const
