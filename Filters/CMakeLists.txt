@@ -76,6 +76,7 @@ set(core_headers
   Core/fair.h
   Core/fill_holes.h
   Core/ellipsoid.h
+  Core/greedy_colour.h
   Core/hex_from_labels.h
   Core/hex_layer_insertion.h
   Core/hex_layer_internal.h
