@@ -640,9 +640,18 @@ TEST(MeshImprovement, EnvelopeMovesSurfaceNodesOffTheSurfaceWithinItOnly)
   const double voxel = std::min({ labels.spacing[0], labels.spacing[1], labels.spacing[2] });
   ImproveParams off, on;
   on.surface_envelope = 0.25 * voxel;
-  ImproveReport r0, r1;
+  ImproveReport r0, r1, r2;
   const VolumeMesh o0 = improve_mesh(m, off, &r0);
+  vtkSMPTools::SetBackend("STDThread");
+  vtkSMPTools::Initialize(1);
   const VolumeMesh o1 = improve_mesh(m, on, &r1);
+  // The worst-cell moves run in colours with the envelope budget applied in order: the same
+  // mesh on any thread count.
+  vtkSMPTools::Initialize(2);
+  const VolumeMesh o2 = improve_mesh(m, on, &r2);
+  EXPECT_EQ(o1.points, o2.points);
+  EXPECT_EQ(o1.cells, o2.cells);
+  EXPECT_EQ(r1.envelope_moves, r2.envelope_moves);
   EXPECT_EQ(r0.envelope_moves, 0);
   EXPECT_GT(r1.envelope_moves, 0);
   EXPECT_LE(r1.envelope_max_offset, on.surface_envelope * (1 + 1e-9));

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "improver.h"
+
+#include "greedy_colour.h"
 #include "triangle_locator.h"
 
 namespace biomesh
@@ -796,8 +798,8 @@ double Improver::total_inverse() const
 }
 
 // Worst-cell smoothing (tets): the nodes of cells whose split_quality is below `threshold`
-// move, one at a time, to where the worst cell around them is best (a compass search on the
-// smallest of the qualities that Verdict reports, which the smooth mean-ratio objective of
+// move, in colours (below), to where the worst cell around them is best (a compass search on
+// the smallest of the qualities that Verdict reports, which the smooth mean-ratio objective of
 // shape() only approximates). Sliding nodes stay on their surface. Returns the moves made.
 int64_t Improver::maxmin_pass(double threshold)
 {
@@ -872,8 +874,8 @@ int64_t Improver::maxmin_pass(double threshold)
     }
   }
   // The volume each material of v's cells gains when v moves from `from` to y.
-  std::vector<std::pair<int32_t, double>> gain;
-  auto volume_gain = [&](int64_t v, const V3& from, const V3& y)
+  using Gains = std::vector<std::pair<int32_t, double>>;
+  auto volume_gain = [&](int64_t v, const V3& from, const V3& y, Gains& gain)
   {
     gain.clear();
     for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
@@ -894,38 +896,65 @@ int64_t Improver::maxmin_pass(double threshold)
     }
   };
   // Whether moving v from `from` to y keeps every material within its budget (or brings it
-  // closer).
-  auto within_budget = [&](int64_t v, const V3& from, const V3& y)
+  // closer), against the debts as they stand (read only: the searches of a colour run in
+  // parallel, and only the serial apply step below changes the debts).
+  auto within_budget = [&](int64_t v, const V3& from, const V3& y, Gains& gain)
   {
-    volume_gain(v, from, y);
+    volume_gain(v, from, y, gain);
     for (const auto& g : gain)
     {
-      const double now = envelopeDebt[g.first], next = now + g.second;
-      if (std::abs(next) > envelopeBudget[g.first] && std::abs(next) > std::abs(now))
+      const double now = envelopeDebt.at(g.first), next = now + g.second;
+      if (std::abs(next) > envelopeBudget.at(g.first) && std::abs(next) > std::abs(now))
         return false;
     }
     return true;
   };
-  for (int64_t v : nodes)
+  // One node's search from the positions as they stand: where it would move (`x`), whether
+  // that differs from where it is, and whether the last part was a move off the surface
+  // within the envelope (from `surfaceX`, where the moves along the surface had left it).
+  struct Search
   {
-    if (!movable(v) && !in_envelope(v))
-      continue;
-    auto worst_with = [&](const V3& x)
+    V3 x, surfaceX;
+    bool moved = false, movedOnSurface = false, offSurface = false;
+  };
+  auto search = [&](int64_t v, Search& out)
+  {
+    Gains gain;
+    // The worst split_quality of v's cells with v at x, exact when above `bound`; at most
+    // `bound` otherwise (the compass searches take a trial only when it beats the value they
+    // hold, so they stop a trial at the first cell that is no better: the same moves for a
+    // fraction of the quality evaluations). The cell that was worst at the last accepted
+    // position goes first, since a move that fails mostly fails there.
+    int64_t worstCell = nc_off[size_t(v)];
+    auto worst_below = [&](const V3& x, double bound)
     {
       double w = kInf;
-      for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+      const int64_t b = nc_off[size_t(v)], e = nc_off[size_t(v + 1)];
+      int64_t arg = worstCell;
+      for (int64_t k = 0; k < e - b; ++k)
       {
+        const int64_t i = k == 0 ? worstCell : (b + k - 1 < worstCell ? b + k - 1 : b + k);
         const int64_t c = nc[size_t(i)];
         double p[4][3];
         load<4>(c, p, v, &x);
         if (!(tet_signed_volume(p[0], p[1], p[2], p[3]) > 0))
           return -kInf;
-        w = std::min(w, split_quality(p));
+        const double qc = split_quality_above(p, bound);
+        if (qc < w)
+        {
+          w = qc;
+          arg = i;
+        }
+        if (!(w > bound))
+          return w;
       }
+      worstCell = arg;
       return w;
     };
     V3 x = pos(v);
-    double f = worst_with(x);
+    double f = worst_below(x, -kInf);
+    // Bounded by the value the search holds (f, which the compass searches update).
+    auto worst_with = [&](const V3& y) { return worst_below(y, f); };
     const double h = local_size(v);
     const double step = 0.1 * h;
     V3 axes[3] = { { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
@@ -945,8 +974,6 @@ int64_t Improver::maxmin_pass(double threshold)
       axes[0] = slideNormal[size_t(slot[size_t(v)])];
       axes[1] = axes[2] = { 0, 0, 0 };
     }
-    else if (state[size_t(v)] == NodeState::Project)
-      continue;
     bool moved = false;
     if (movable(v))
       moved = compass_maximise(
@@ -961,6 +988,8 @@ int64_t Improver::maxmin_pass(double threshold)
         worst_with, x, f, dirs, nd, step, 1e-3 * h, [&](const V3& y) { return constrain(v, y); },
         300);
     }
+    out.surfaceX = x;
+    out.movedOnSurface = moved;
     if (f < threshold && in_envelope(v))
     {
       // Still below: off the surface, in any direction within the envelope.
@@ -981,7 +1010,7 @@ int64_t Improver::maxmin_pass(double threshold)
         {
           V3 y = from;
           y[size_t(a)] += 1.0;
-          volume_gain(v, from, y);
+          volume_gain(v, from, y, gain);
           grads.resize(gain.size(), V3{ 0, 0, 0 });
           for (size_t k = 0; k < gain.size(); ++k)
             grads[k][size_t(a)] = gain[k].second;
@@ -1004,7 +1033,7 @@ int64_t Improver::maxmin_pass(double threshold)
         return envelope(v, geom::add(from, d));
       };
       auto worst_within = [&](const V3& y)
-      { return within_budget(v, from, y) ? worst_with(y) : -kInf; };
+      { return within_budget(v, from, y, gain) ? worst_with(y) : -kInf; };
       // Volume-neutral moves first; where they leave the cells below the bound, any move
       // within the envelope and the budget.
       const double envStep = std::min(step, 0.5 * P.surface_envelope);
@@ -1017,18 +1046,66 @@ int64_t Improver::maxmin_pass(double threshold)
       if (f > before)
       {
         moved = true;
-        ++R.envelope_moves;
-        volume_gain(v, from, x);
-        for (const auto& g : gain)
-          envelopeDebt[g.first] += g.second;
-        R.envelope_max_offset =
-          std::max(R.envelope_max_offset, geom::norm(geom::sub(x, envelope_centre(v, x))));
+        out.offSurface = true;
       }
     }
-    if (moved)
+    out.x = x;
+    out.moved = moved;
+  };
+  // The nodes in colours (greedy in id order; no two of a colour share a tet, i.e. an edge):
+  // a colour's nodes search in parallel, each reading only its own tets, whose other nodes no
+  // search of the colour moves. Then the moves are applied in the colour's order, each move
+  // off the surface checked again against the debts as the earlier ones of the colour left
+  // them (a move the budget no longer allows falls back to where it left the surface). The
+  // result depends on the colouring, which depends only on the mesh: any thread count gives
+  // the same mesh.
+  std::vector<int64_t> visit;
+  for (int64_t v : nodes)
+    if ((movable(v) || in_envelope(v)) && state[size_t(v)] != NodeState::Project)
+      visit.push_back(v);
+  std::vector<int32_t> colour(size_t(m.point_count()), -1);
+  const std::vector<std::vector<int64_t>> groups = greedy_colour(visit, colour,
+    [&](int64_t v, const auto& note)
     {
-      set(v, x);
-      ++moves;
+      for (int64_t i = nb_off[size_t(v)]; i < nb_off[size_t(v + 1)]; ++i)
+        note(nb[size_t(i)]);
+    });
+  std::vector<Search> found;
+  Gains gain;
+  for (const std::vector<int64_t>& g : groups)
+  {
+    found.assign(g.size(), Search());
+    parallel_for(int64_t(g.size()), 4,
+      [&](int64_t b, int64_t e)
+      {
+        for (int64_t k = b; k < e; ++k)
+          search(g[size_t(k)], found[size_t(k)]);
+      });
+    for (size_t k = 0; k < g.size(); ++k)
+    {
+      const int64_t v = g[k];
+      Search& r = found[k];
+      if (r.offSurface)
+      {
+        if (within_budget(v, r.surfaceX, r.x, gain))
+        {
+          ++R.envelope_moves;
+          for (const auto& d : gain)
+            envelopeDebt[d.first] += d.second;
+          R.envelope_max_offset =
+            std::max(R.envelope_max_offset, geom::norm(geom::sub(r.x, envelope_centre(v, r.x))));
+        }
+        else
+        {
+          r.x = r.surfaceX;
+          r.moved = r.movedOnSurface;
+        }
+      }
+      if (r.moved)
+      {
+        set(v, r.x);
+        ++moves;
+      }
     }
   }
   R.moves += moves;
