@@ -282,9 +282,31 @@ void Improver::untangle(int sweeps)
   std::nth_element(dets.begin(), dets.begin() + long(dets.size() / 2), dets.end());
   const double scale = dets.empty() ? 1.0 : std::max(dets[dets.size() / 2], 1e-300);
   const double beta = 0.02 * scale, eps = 1e-3 * scale;
+  // Cells that may be tangled: those tangled when the sweep starts and those a move of this
+  // sweep touched. A node's cells change only when one of their nodes moves, so a node with
+  // no such cell is not tangled and needs no test: the same nodes are selected as by testing
+  // every node of every colour, without the corner determinants of every node's cells per
+  // colour (85 % of a real skull's layer insertion at 4 mm went to those tests).
+  std::vector<char> hot(size_t(m.cell_count()), 0);
   for (int s = 0; s < sweeps; ++s)
   {
-    if (count_inverted_now() == 0)
+    std::vector<int64_t> counts(size_t((m.cell_count() + 4095) / 4096), 0);
+    parallel_for(m.cell_count(), 4096,
+      [&](int64_t b, int64_t e)
+      {
+        int64_t inv = 0;
+        for (int64_t c = b; c < e; ++c)
+        {
+          const double d = cell_min_det(c);
+          hot[size_t(c)] = d < beta ? 1 : 0;
+          inv += d > 0 ? 0 : 1;
+        }
+        counts[size_t(b / 4096)] = inv;
+      });
+    int64_t inverted = 0;
+    for (int64_t x : counts)
+      inverted += x;
+    if (inverted == 0)
       break;
     for (const auto& color : colors)
     {
@@ -300,7 +322,7 @@ void Improver::untangle(int sweeps)
           if (state[size_t(v)] != NodeState::Free && state[size_t(v)] != NodeState::Project)
             return false;
           for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
-            if (cell_min_det(nc[size_t(i)]) < beta)
+            if (hot[size_t(nc[size_t(i)])] && cell_min_det(nc[size_t(i)]) < beta)
               return true;
           return false;
         });
@@ -309,6 +331,17 @@ void Improver::untangle(int sweeps)
         {
           for (int64_t k = b; k < e; ++k)
             untangle_node(work[size_t(k)], beta, eps);
+        });
+      // The moved nodes' cells (nodes of one colour share no cell: no two threads write one).
+      parallel_for(int64_t(work.size()), 64,
+        [&](int64_t b, int64_t e)
+        {
+          for (int64_t k = b; k < e; ++k)
+          {
+            const int64_t v = work[size_t(k)];
+            for (int64_t i = nc_off[size_t(v)]; i < nc_off[size_t(v + 1)]; ++i)
+              hot[size_t(nc[size_t(i)])] = 1;
+          }
         });
     }
     ++R.sweeps;
