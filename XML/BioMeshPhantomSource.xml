@@ -13,6 +13,8 @@
         smooth random blobs. Thorax: 11 tissues (skin and fat 1, muscle 2, lungs 3 and 4,
         myocardium 5, ventricle blood pools 6 and 7, aorta 8, spine 9, sternum 10, thin ribs 11;
         at 512x512x111 voxels of 0.7x0.7x2.5 mm, a CT's size, the ribs are 4 voxels thick).
+        Head: four nested, non-concentric shells, scalp 1, skull 2, CSF 3, brain 4 (the skull
+        1.3 voxels thin at the temples at 64^3, 2.5-3 voxels at the top).
         Shapes scale with the volume.
       </Documentation>
       <IntVectorProperty name="PhantomType" command="SetPhantomType" number_of_elements="1" default_values="1">
@@ -27,6 +29,7 @@
           <Entry value="7" text="Random"/>
           <Entry value="8" text="Random Fine"/>
           <Entry value="9" text="Thorax"/>
+          <Entry value="10" text="Head"/>
         </EnumerationDomain>
         <Documentation>Which phantom to make (default Torso).</Documentation>
       </IntVectorProperty>

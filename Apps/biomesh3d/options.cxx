@@ -47,7 +47,7 @@ const CommandSpec kCommands[] = {
   { "refine", Refine,
     "refine MESH.vtu -o OUT.vtu (--materials L,... | --near X,Y,Z,R | --mark-array NAME)" },
   { "phantom", Phantom,
-    "phantom torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine|thorax\n"
+    "phantom torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine|thorax|head\n"
     "                -o OUT.nrrd|.nii|.vti|.mha" },
 };
 

@@ -214,6 +214,39 @@ int32_t thorax_label(const double u[3])
   return l;
 }
 
+// The Head phantom (PhantomType::Head), in the box-normalized coordinates u of make_phantom():
+// four shells about one centre, their radii along each direction from it set by smooth
+// functions of the direction, so that the thicknesses vary (the shells are not concentric).
+namespace head
+{
+constexpr double centre[3] = { 0.0, 0.03, -0.04 }, radii[3] = { 0.78, 0.90, 0.84 };
+} // namespace head
+
+int32_t head_label(const double u[3])
+{
+  using namespace head;
+  double q[3], r2 = 0;
+  for (int a = 0; a < 3; ++a)
+  {
+    q[a] = (u[a] - centre[a]) / radii[a];
+    r2 += q[a] * q[a];
+  }
+  if (r2 > 1.0)
+    return 0;
+  const double r = std::sqrt(r2);
+  if (!(r > 0))
+    return 4;
+  const double d[3] = { q[0] / r, q[1] / r, q[2] / r };
+  const HeadShells t = head_shells_at(d);
+  if (r > 1.0 - t.scalp)
+    return 1;
+  if (r > 1.0 - t.scalp - t.skull)
+    return 2;
+  if (r > 1.0 - t.scalp - t.skull - t.csf)
+    return 3;
+  return 4;
+}
+
 int32_t spheres_label(const double p[3], const double c[3], const std::array<double, 3>& r)
 {
   double d2 = 0;
@@ -537,6 +570,16 @@ int32_t random_label(
 }
 } // namespace
 
+HeadShells head_shells_at(const double d[3])
+{
+  // d: the unit direction in the scaled frame (x left-right, y front - to back +, z up).
+  HeadShells t;
+  t.scalp = 0.07 + 0.04 * std::max(0.0, -d[2]);                               // thicker below
+  t.skull = 0.055 + 0.05 * (1.0 - d[0] * d[0]) + 0.015 * std::max(0.0, d[1]); // thin at temples
+  t.csf = 0.06 + 0.025 * std::max(0.0, d[2]) + 0.01 * std::max(0.0, -d[1]);
+  return t;
+}
+
 std::array<double, 3> phantom_centre(const PhantomParams& p)
 {
   std::array<double, 3> c;
@@ -634,6 +677,8 @@ bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::str
     p.type = PhantomType::RandomFine;
   else if (name == "thorax")
     p.type = PhantomType::Thorax;
+  else if (name == "head")
+    p.type = PhantomType::Head;
   else
   {
     error = "unknown phantom '" + name + "' (" + phantom_names + ")";
@@ -763,6 +808,9 @@ LabelVolume make_phantom(const PhantomParams& p)
               case PhantomType::Thorax:
                 row[i] = thorax_label(u);
                 break;
+              case PhantomType::Head:
+                row[i] = head_label(u);
+                break;
               case PhantomType::Balls:
               {
                 double d0 = 0, d2 = 0, d3 = 0;
@@ -886,6 +934,8 @@ int32_t phantom_max_label(PhantomType type)
       return 6;
     case PhantomType::Thorax:
       return 11;
+    case PhantomType::Head:
+      return 4;
   }
   return 0;
 }

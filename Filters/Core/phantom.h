@@ -100,11 +100,20 @@ enum class PhantomType
   ///    break where it runs diagonally, its 26-connected ones do not) and 0.06 of the half extent
   ///    along z (3.3 slices at 111).
   Thorax = 9,
+  /// A head of four nested shells for EEG / MEG forward models, background 0: scalp 1, skull
+  /// 2, cerebrospinal fluid 3, brain 4. The shells share a centre, (0, 0.03, -0.04), and the
+  /// scaled frame of the scalp's ellipsoid (radii 0.78, 0.90, 0.84: x across, y front to back, z
+  /// up); along a unit direction d of that frame their thicknesses, as fractions of the
+  /// ellipsoid's radius there, are head_shells_at(d): the scalp 0.07-0.11 (thicker below), the
+  /// skull 0.055 at the temples (d = +-x) to 0.12 at the top and back, the CSF 0.06-0.095. So the
+  /// shells are not concentric and the skull is thin in places: at 64^3 1.3-1.4 voxels at the
+  /// temples and 2.5-3 voxels at the top (about 6 mm to 13 mm at a head's 22 cm length).
+  Head = 10,
 };
 
 /// The names parse_phantom_spec() takes, for messages.
 inline constexpr const char* phantom_names =
-  "torso, spheres, liver, balls, thin, contacts, junctions, random, random_fine or thorax";
+  "torso, spheres, liver, balls, thin, contacts, junctions, random, random_fine, thorax or head";
 
 /// Physical size of the Thorax phantom's box at its default spacing (mm): 512x512x111 voxels of
 /// 0.7x0.7x2.5 mm.
@@ -115,7 +124,7 @@ struct PhantomParams
 {
   PhantomType type = PhantomType::Torso;
   /// (named ...Range: a member PhantomType would hide the enum.)
-  static constexpr ParamRange PhantomTypeRange = ranges::closed("PhantomType", 0, 9);
+  static constexpr ParamRange PhantomTypeRange = ranges::closed("PhantomType", 0, 10);
   /// Voxels per axis. Default 64^3.
   std::array<int64_t, 3> dims{ 64, 64, 64 };
   static constexpr ParamRange Dimensions = ranges::closed("Dimensions", 1, 100000);
@@ -143,8 +152,8 @@ struct PhantomParams
 LabelVolume make_phantom(const PhantomParams& params);
 
 /// Parses a phantom spec as the command line takes it: "phantom:NAME[:DIMS[:SPACING]]" with
-/// NAME torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine|thorax, DIMS "N" or
-/// "NXxNYxNZ" (1..100000 each; default phantom_default_dims()), SPACING "S" or "SXxSYxSZ"
+/// NAME torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine|thorax|head, DIMS "N"
+/// or "NXxNYxNZ" (1..100000 each; default phantom_default_dims()), SPACING "S" or "SXxSYxSZ"
 /// (positive, finite; default phantom_default_spacing() of the dims). Returns false with a
 /// message in `error` otherwise.
 bool parse_phantom_spec(const std::string& spec, PhantomParams& params, std::string& error);
@@ -165,6 +174,14 @@ struct BallsGeometry
   double outer_radius, inner_radius, offset;
 };
 BallsGeometry balls_geometry(const PhantomParams& params);
+
+/// The Head phantom's shell thicknesses along a unit direction d of its scaled frame, as
+/// fractions of the scalp ellipsoid's radius along d (PhantomType::Head).
+struct HeadShells
+{
+  double scalp, skull, csf;
+};
+HeadShells head_shells_at(const double d[3]);
 
 /// Labels of the phantom's structures that are 1-3 voxels thick by construction (Thin: 2..7;
 /// the Liver phantom's single stray voxels: 3); empty for the others.

@@ -37,7 +37,8 @@ public:
     JUNCTIONS = 6,
     RANDOM = 7,
     RANDOM_FINE = 8,
-    THORAX = 9
+    THORAX = 9,
+    HEAD = 10
   };
 
   ///@{
@@ -49,6 +50,7 @@ public:
   void SetPhantomTypeToLiver() { this->SetPhantomType(LIVER); }
   void SetPhantomTypeToBalls() { this->SetPhantomType(BALLS); }
   void SetPhantomTypeToThorax() { this->SetPhantomType(THORAX); }
+  void SetPhantomTypeToHead() { this->SetPhantomType(HEAD); }
   ///@}
 
   ///@{

@@ -341,7 +341,7 @@ TEST(Validate, FillHolesPhantomEllipsoid)
   expect_refusal(f, "Fill holes: Density must be > 0, got 0");
   PhantomParams p;
   p.type = static_cast<PhantomType>(99);
-  expect_refusal(p, "Phantom: PhantomType must be in [0, 9], got 99");
+  expect_refusal(p, "Phantom: PhantomType must be in [0, 10], got 99");
   p = {};
   p.spacing = { 1, -1, 1 };
   expect_refusal(p, "Phantom: Spacing must be > 0, got -1");

@@ -586,3 +586,70 @@ TEST(Phantom, ThoraxVolumesScaleWithTheVoxelCount)
   EXPECT_NEAR(small.voxel_volume() * double(small.voxel_count()), box, 1e-6 * box);
   EXPECT_NEAR(big.voxel_volume() * double(big.voxel_count()), box, 1e-6 * box);
 }
+
+namespace
+{
+LabelVolume head(const std::string& spec)
+{
+  PhantomParams p;
+  std::string err;
+  EXPECT_TRUE(parse_phantom_spec(spec, p, err)) << err;
+  EXPECT_EQ(p.type, PhantomType::Head);
+  return make_phantom(p);
+}
+
+// Voxels of `label` on the ray from voxel (i, j, k) along step d, up to the volume's edge.
+int64_t run_along(
+  const LabelVolume& v, int32_t label, std::array<int64_t, 3> x, const std::array<int64_t, 3>& d)
+{
+  int64_t n = 0;
+  for (; x[0] >= 0 && x[1] >= 0 && x[2] >= 0 && x[0] < v.dims[0] && x[1] < v.dims[1] &&
+         x[2] < v.dims[2];
+       x[0] += d[0], x[1] += d[1], x[2] += d[2])
+    n += v.at(x[0], x[1], x[2]) == label;
+  return n;
+}
+} // namespace
+
+TEST(Phantom, HeadIsFourNestedShellsWithAThinSkullInPlaces)
+{
+  const LabelVolume v = head("phantom:head");
+  EXPECT_EQ(v.dims, (std::array<int64_t, 3>{ 64, 64, 64 }));
+  EXPECT_EQ(v.dims, phantom_default_dims(PhantomType::Head));
+  EXPECT_EQ(v.labels, head("phantom:head").labels) << "deterministic";
+  EXPECT_EQ(phantom_max_label(PhantomType::Head), 4);
+  const auto counts = voxel_counts(v);
+  ASSERT_EQ(counts.size(), 5u) << "background, scalp, skull, CSF, brain";
+  // Nested: each shell touches only the next one out and the next one in through faces; each
+  // is one piece. Through edges and corners a shell 1-2 voxels thick lets its two neighbours
+  // meet where it steps, but never lets the scalp or the background meet the CSF or the brain
+  // (the skull stays closed: its outer and inner surfaces do not touch).
+  const std::set<std::pair<int32_t, int32_t>> want{ { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 4 } };
+  EXPECT_EQ(contacts(v), want);
+  for (int offsets : { 2, 3 })
+    for (const auto& pr : touching(v, offsets))
+      EXPECT_FALSE(pr.first <= 1 && pr.second >= 3)
+        << pr.first << " meets " << pr.second << " through "
+        << (offsets == 2 ? "edges" : "corners");
+  for (int32_t l = 0; l <= 4; ++l)
+    EXPECT_EQ(components(v, l), 1) << "label " << l;
+  // The skull along the axes from the voxel at the shells' centre: thin at the temples (+-x),
+  // thicker at the top (+z) and at the back (+y); not concentric (the two temples and the
+  // top differ from the front and back in the other shells too).
+  const std::array<int64_t, 3> c{ 32, 33, 30 }; // (0, 0.03, -0.04) of the box, in voxels
+  ASSERT_EQ(v.at(c[0], c[1], c[2]), 4);
+  const int64_t left = run_along(v, 2, c, { -1, 0, 0 }), right = run_along(v, 2, c, { 1, 0, 0 });
+  const int64_t top = run_along(v, 2, c, { 0, 0, 1 }), back = run_along(v, 2, c, { 0, 1, 0 });
+  EXPECT_GE(std::min(left, right), 1);
+  EXPECT_LE(std::max(left, right), 2) << "1-2 voxels at the temples";
+  EXPECT_GE(top, 3);
+  EXPECT_GE(back, 3);
+  EXPECT_GT(run_along(v, 1, c, { 0, 0, -1 }), run_along(v, 1, c, { 0, 0, 1 }))
+    << "the scalp is thicker below";
+  // Shares of the box that scale with it (the shapes are relative to the box).
+  const LabelVolume big = head("phantom:head:128x128x120:0.5x0.5x0.6");
+  ASSERT_EQ(voxel_counts(big).size(), 5u);
+  const auto fs = fractions(v), fb = fractions(big);
+  for (const auto& [l, f] : fb)
+    EXPECT_NEAR(fs.at(l) / f, 1.0, 0.08) << "label " << l;
+}

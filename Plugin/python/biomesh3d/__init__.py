@@ -118,13 +118,14 @@ def _run(proxy, stage, kind=None):
 def open_labels(spec):
     """A label-volume source: a file ParaView reads (.nrrd .nhdr .nii .mha .mhd .vti) or a
     phantom spec 'phantom:NAME[:DIMS[:SPACING]]' (torso, spheres, liver, balls, thin, contacts,
-    junctions, random, random_fine, thorax), as in the CLI."""
+    junctions, random, random_fine, thorax, head), as in the CLI."""
     simple = _simple()
     load_plugin()
     if spec.startswith("phantom:"):
         parts = spec[len("phantom:"):].split(":")
         types = {"spheres": 0, "torso": 1, "liver": 2, "balls": 3, "thin": 4, "contacts": 5,
-                 "junctions": 6, "random": 7, "random_fine": 8, "thorax": 9}
+                 "junctions": 6, "random": 7, "random_fine": 8, "thorax": 9,
+                 "head": 10}
         if not parts[0] or parts[0] not in types:
             raise PipelineError("unknown phantom '%s' (%s)" % (parts[0], ", ".join(types)))
 
