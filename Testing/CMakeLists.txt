@@ -128,13 +128,22 @@ add_test(NAME real.liver_default_tet
     "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/real")
 set_tests_properties(real.liver_default_tet PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 # The real CT skull (same package), thresholded and meshed by hex layer insertion at 4 mm cells
-# (issue 24's acceptance: conformal, surface nodes on the surface, min scaled Jacobian >= 0.3,
-# bone volume within 2 %). ~50 s of CPU, nearly all of it the serial hex improvement.
+# with the default surface (issue 24's acceptance: conformal, surface nodes on the surface, min
+# scaled Jacobian >= 0.3, bone volume within 2 %). 111-113 s wall, ~77 s of CPU on a shared
+# machine, nearly all of it the hex improvement.
 add_test(NAME real.skull_hex_layers
   COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
     "${CMAKE_CURRENT_SOURCE_DIR}/RealData/test_real_skull_hex.py"
     "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/real_skull" 4)
 set_tests_properties(real.skull_hex_layers PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
+# The head phantom at 56^3 with the skull's outer and inner surfaces inserted into its label grid
+# (issue 24's head model: conformal, min scaled Jacobian >= 0.3, the five materials' volumes,
+# surface nodes on their surfaces). ~60 s wall, ~45 s of CPU, most of it the hex improvement.
+add_test(NAME cli.head_hex_layers
+  COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
+    "${CMAKE_CURRENT_SOURCE_DIR}/CLI/test_head_hex.py"
+    "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/cli_head_hex" 56)
+set_tests_properties(cli.head_hex_layers PROPERTIES TIMEOUT 300)
 
 # The corpus of issue 23 at its small sizes through `biomesh3d tet` with the defaults: the torso
 # at 64 and 72, three balls at 96, the liver phantom, and the synthetic phantoms at 48^3

@@ -10,8 +10,9 @@
         surface, or behind an open one) or Side 2. The hexes around the new layers are then
         untangled and shape-optimised with the surface nodes sliding on the surface. Output cell
         arrays: Material, Side (1 or 2); point array OnSurface. Apply again with a second
-        surface to add another interface (e.g. skull, then cranial cavity): nodes on earlier
-        interfaces stay where they are.
+        surface to add another interface (e.g. skull, then cranial cavity): the input's
+        OnSurface nodes stay where they are, and with the side labels the nodes of earlier
+        material interfaces too.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection" port_index="0">
         <ProxyGroupDomain name="groups">
@@ -49,6 +50,13 @@
         </EnumerationDomain>
         <Documentation>Which hexes the output keeps (default both; Side 1 drops the mesh outside, as the paper does outside the skull).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="Materials" command="SetMaterials" number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="From the side labels"/>
+          <Entry value="1" text="Regions of a label grid"/>
+        </EnumerationDomain>
+        <Documentation>How the input's materials follow the surface (default From the side labels: Side1Label and Side2Label). Regions of a label grid (e.g. BioMesh Hex From Labels' output with several labels): each material stays on the side where most of its hexes lie, hexes on the other side take their side's nearest such material, the layers their side's, and the nodes of the input's material interfaces that the surface replaces move (the others stay); the side labels are not used.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Side1Label" command="SetSide1Label" number_of_elements="1" default_values="1">
         <Documentation>Material of the side-1 hexes and their new layer; negative keeps the input's Material (default 1).</Documentation>
       </IntVectorProperty>
@@ -78,6 +86,7 @@
       <PropertyGroup label="Sides">
         <Property name="IntersectedSide"/>
         <Property name="Keep"/>
+        <Property name="Materials"/>
         <Property name="Side1Label"/>
         <Property name="Side2Label"/>
       </PropertyGroup>

@@ -140,9 +140,14 @@ int cmd_hex(const Args& a)
       ins->SetInputData(mesh);
       ins->SetSurfaceData(surf[i]);
       ins->SetIntersectedSide(cut == "inside" ? 1 : 2);
-      // Surface k (from 1): its inside becomes material k; the first surface's outside 0.
-      ins->SetSide1Label(int(i) + 1);
-      ins->SetSide2Label(i == 0 ? 0 : -1);
+      if (!a.positional.empty())
+        ins->SetMaterialsToRegions(); // the label grid's materials follow the surfaces
+      else
+      {
+        // Surface k (from 1): its inside becomes material k; the first surface's outside 0.
+        ins->SetSide1Label(int(i) + 1);
+        ins->SetSide2Label(i == 0 ? 0 : -1);
+      }
       if (i == 0 && keep != "both")
         ins->SetKeep(keep == "inside" ? vtkBioMeshHexLayerInsertion::KEEP_SIDE1
                                       : vtkBioMeshHexLayerInsertion::KEEP_SIDE2);

@@ -188,7 +188,8 @@ const std::vector<OptionSpec> kOptions = {
 
   // Hexes.
   { "--surface", Hex, Takes::Value, "S.vtp",
-    "insert hex layers along this surface (repeatable; surface k's inside becomes material k)" },
+    "insert hex layers along this surface (repeatable; surface k's inside becomes material k; "
+    "into a LABELS grid, the labels follow the surfaces)" },
   { "--cell-size", Hex, Takes::Value, "H",
     "the edge of the grid's cubes (with --surface alone)", &biomesh::kHexCellSize,
     "a length > 0" },

@@ -505,6 +505,60 @@ V3 least_covered_point(const VolumeMesh& in, const std::vector<Quad>& quads,
   return at;
 }
 
+// LayerMaterials::Regions: each material's home is the side holding most of its hexes; hexes
+// on the other side take the material of the nearest hex of their side whose material is at
+// home there (breadth-first over faces within the side, from every such hex at once, in id
+// order, so the result is deterministic); a side without any keeps its materials. Returns
+// the number of hexes relabelled.
+int64_t relabel_by_region(
+  const std::vector<int64_t>& nbr, const std::vector<uint8_t>& side, std::vector<int32_t>& mat)
+{
+  const int64_t nc = int64_t(mat.size());
+  std::vector<std::pair<int32_t, std::array<int64_t, 2>>> counts; // (material, on side 1 / 2)
+  {
+    std::vector<std::pair<int32_t, uint8_t>> ms(static_cast<size_t>(nc));
+    for (int64_t c = 0; c < nc; ++c)
+      ms[size_t(c)] = { mat[size_t(c)], side[size_t(c)] };
+    std::sort(ms.begin(), ms.end());
+    for (const auto& x : ms)
+    {
+      if (counts.empty() || counts.back().first != x.first)
+        counts.push_back({ x.first, { 0, 0 } });
+      ++counts.back().second[x.second == 1 ? 0 : 1];
+    }
+  }
+  auto home = [&](int32_t l)
+  {
+    const auto it = std::lower_bound(counts.begin(), counts.end(), l,
+      [](const std::pair<int32_t, std::array<int64_t, 2>>& a, int32_t b) { return a.first < b; });
+    return uint8_t(it->second[0] > it->second[1] ? 1 : 2);
+  };
+  std::vector<uint8_t> done(static_cast<size_t>(nc), 0);
+  std::vector<int64_t> queue;
+  for (int64_t c = 0; c < nc; ++c)
+    if (home(mat[size_t(c)]) == side[size_t(c)])
+    {
+      done[size_t(c)] = 1;
+      queue.push_back(c);
+    }
+  int64_t relabelled = 0;
+  for (size_t head = 0; head < queue.size(); ++head)
+  {
+    const int64_t c = queue[head];
+    for (int f = 0; f < 6; ++f)
+    {
+      const int64_t n = nbr[size_t(6 * c + f)];
+      if (n < 0 || done[size_t(n)] || side[size_t(n)] != side[size_t(c)])
+        continue;
+      done[size_t(n)] = 1;
+      mat[size_t(n)] = mat[size_t(c)];
+      ++relabelled;
+      queue.push_back(n);
+    }
+  }
+  return relabelled; // hexes that no home hex of their side reaches keep their material
+}
+
 } // namespace
 
 LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& surface,
@@ -763,17 +817,52 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
   inCells = NodeCells();
   lap(R.seconds_manifold);
   const std::vector<Quad> quads = interface_quads(in, nbr, side);
-  // Nodes on the input's own interfaces (faces between different materials): they stay put
-  // in the improvement (with their side-1 copies).
-  std::vector<int64_t> earlier;
+  // The input hexes' materials in the output: relabelled by side (Labels), or by region.
+  std::vector<int32_t> mat = in.material;
+  if (mat.size() != size_t(nc))
+    mat.assign(size_t(nc), 0);
+  if (P.materials == LayerMaterials::Labels)
+  {
+    for (int64_t c = 0; c < nc; ++c)
+    {
+      if (side[size_t(c)] == 1 && P.side1_label >= 0)
+        mat[size_t(c)] = P.side1_label;
+      if (side[size_t(c)] == 2 && P.side2_label >= 0)
+        mat[size_t(c)] = P.side2_label;
+    }
+  }
+  else
+    R.relabelled = relabel_by_region(nbr, side, mat);
+  // Nodes that stay put in the improvement (with their side-1 copies): with Labels, the nodes
+  // on the input's own interfaces (faces between different materials); with Regions, none of
+  // these: the interfaces the surface replaces are released, and `held` gets the nodes on the
+  // interfaces that remain (faces between two hexes of one side and different output
+  // materials), which slide within them in the improvement (its classification: creases,
+  // junctions and corners stay) and stay in the worst-cell pass (it moves nodes in any
+  // direction). Pinning them instead left 71 hexes inverted in the head phantom at 56^3 (the
+  // scalp's outer staircase and the brain's lie within the improvement's rings of the layers).
+  std::vector<int64_t> earlier, held;
   for (int64_t c = 0; c < nc; ++c)
     for (int f = 0; f < 6; ++f)
     {
       const int64_t n = nbr[size_t(6 * c + f)];
-      if (n > c && in.material[size_t(n)] != in.material[size_t(c)])
+      if (n <= c)
+        continue;
+      if (P.materials == LayerMaterials::Labels && in.material[size_t(n)] != in.material[size_t(c)])
         for (int k = 0; k < 4; ++k)
           earlier.push_back(in.cells[size_t(8 * c + kHexFace[f][k])]);
+      if (P.materials == LayerMaterials::Regions && side[size_t(n)] == side[size_t(c)] &&
+          mat[size_t(n)] != mat[size_t(c)])
+        for (int k = 0; k < 4; ++k)
+          held.push_back(in.cells[size_t(8 * c + kHexFace[f][k])]);
     }
+  for (int64_t v : P.earlier_surface_nodes)
+  {
+    if (v < 0 || v >= in.point_count())
+      throw InvalidInputError(
+        "an earlier surface node id, " + std::to_string(v) + ", is not a node of the hex mesh");
+    earlier.push_back(v);
+  }
   nbr = std::vector<int64_t>();
   R.interface_quads = int64_t(quads.size());
   if (quads.empty())
@@ -839,8 +928,25 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
       ifaceNodes.push_back(v);
   const int64_t ni = int64_t(ifaceNodes.size());
   m.points.resize(size_t(3 * (np0 + 2 * ni)));
-  std::vector<V3> projected(static_cast<size_t>(ni));
+  std::vector<V3> projected(static_cast<size_t>(ni)), place1(static_cast<size_t>(ni)),
+    place2(static_cast<size_t>(ni));
   std::vector<double> moved(static_cast<size_t>(ni));
+  // Which side of the surface a point is on, from its closest point's pseudo-normal: side 1
+  // lies behind the normals, or in front of them for a closed surface oriented inwards.
+  double orientation = 0;
+  for (int64_t f = 0; f < surface.face_count(); ++f)
+    orientation += geom::dot(point(surface.points, surface.faces[size_t(3 * f)]),
+      geom::cross(point(surface.points, surface.faces[size_t(3 * f + 1)]),
+        point(surface.points, surface.faces[size_t(3 * f + 2)])));
+  const double side1Sign = R.closed_surface && orientation < 0 ? 1.0 : -1.0;
+  auto on_side = [&](const V3& y, int want)
+  {
+    V3 nq;
+    const V3 q = loc.closest(y, nullptr, &nq);
+    const double s = side1Sign * geom::dot(geom::sub(y, q), nq);
+    return want == 1 ? s > 0 : s < 0;
+  };
+  std::vector<uint8_t> redirected(static_cast<size_t>(ni), 0);
   parallel_for(ni, 512,
     [&](int64_t b, int64_t e)
     {
@@ -848,11 +954,50 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
       {
         const int64_t v = ifaceNodes[size_t(i)];
         const V3 x = point(in.points, v);
-        projected[size_t(i)] = loc.closest(x);
-        moved[size_t(i)] = geom::norm(geom::sub(projected[size_t(i)], x)) /
-                           (edgeLen[size_t(v)] / double(edgeCount[size_t(v)]));
+        V3 ns;
+        const V3 p = loc.closest(x, nullptr, &ns);
+        const double h = edgeLen[size_t(v)] / double(edgeCount[size_t(v)]);
+        projected[size_t(i)] = p;
+        moved[size_t(i)] = geom::norm(geom::sub(p, x)) / h;
+        // Each copy sits on its own side, d from the surface along the interface's normal; a
+        // copy already that far on its side stays where it was. Where the interface's normal
+        // leaves the copy's side (at a sharp edge of the surface, or across a thin part, the
+        // staircase's normal can be up to ~55 degrees off the surface's), the copy goes along
+        // the surface's normal instead, and nearer, until it lies on its own side: a copy on
+        // the other side makes hexes that the improvement cannot untangle (it keeps the new
+        // surface nodes on the surface).
+        V3 n = nrm[size_t(v)];
+        const double nl = geom::norm(n);
+        n = nl > 0 ? geom::mul(n, 1.0 / nl) : V3{ 0, 0, 0 };
+        const double nsl = geom::norm(ns);
+        ns = nsl > 0 ? geom::mul(ns, -side1Sign / nsl) : n; // towards side 2
+        const double along = geom::dot(geom::sub(x, p), n);
+        for (int sd = 1; sd <= 2; ++sd)
+        {
+          const double sign = sd == 1 ? -1.0 : 1.0;
+          V3& y = sd == 1 ? place1[size_t(i)] : place2[size_t(i)];
+          const double d = P.offset * h;
+          if (sign * along >= d)
+          {
+            y = x;
+            continue;
+          }
+          y = geom::add(p, geom::mul(n, sign * d));
+          if (on_side(y, sd))
+            continue;
+          redirected[size_t(i)] = 1;
+          double t = d;
+          for (int k = 0; k < 6; ++k, t *= 0.5)
+          {
+            y = geom::add(p, geom::mul(ns, sign * t));
+            if (on_side(y, sd))
+              break;
+          }
+        }
       }
     });
+  for (uint8_t r : redirected)
+    R.redirected_copies += r;
   for (int64_t i = 0; i < ni; ++i)
   {
     const int64_t v = ifaceNodes[size_t(i)];
@@ -860,17 +1005,8 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     const int64_t c1 = np0 + 2 * i, ps = np0 + 2 * i + 1;
     copy1[size_t(v)] = c1;
     onS[size_t(v)] = ps;
-    V3 n = nrm[size_t(v)];
-    const double nl = geom::norm(n);
-    n = nl > 0 ? geom::mul(n, 1.0 / nl) : V3{ 0, 0, 0 };
-    const double d = P.offset * edgeLen[size_t(v)] / double(edgeCount[size_t(v)]);
     const V3 p = projected[size_t(i)];
-    const V3 x = point(in.points, v);
-    // Each copy sits on its own side, at least d from the surface; a copy already that far on
-    // its side stays where it was.
-    const double along = geom::dot(geom::sub(x, p), n);
-    const V3 x1 = along <= -d ? x : geom::sub(p, geom::mul(n, d));
-    const V3 x2 = along >= d ? x : geom::add(p, geom::mul(n, d));
+    const V3 x1 = place1[size_t(i)], x2 = place2[size_t(i)];
     for (int a = 0; a < 3; ++a)
     {
       m.points[size_t(3 * c1 + a)] = x1[size_t(a)];
@@ -879,20 +1015,18 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     }
   }
   R.surface_nodes = ni;
-  // Materials: relabel the sides, then the layers take their side's hex's label. The arrays
+  for (int64_t v : P.earlier_surface_nodes)
+    if (copy1[size_t(v)] >= 0)
+      throw InvalidInputError("the grid is too coarse to resolve the surface: it lies closer to "
+                              "an earlier surface than the hexes resolve, near " +
+                              where(point(in.points, v)) + "; use smaller hexes");
+  // Materials: the sides' (above), then the layers take their side's hex's label. The arrays
   // are reserved for the layers (appending to a copy of the grid's cells doubled their
   // capacity: 64 bytes per grid hex for nothing).
   const size_t ncOut = size_t(nc) + 2 * quads.size();
   m.material.reserve(ncOut);
-  m.material.assign(in.material.begin(), in.material.end());
-  std::vector<int32_t>& mat = m.material;
-  for (int64_t c = 0; c < nc; ++c)
-  {
-    if (side[size_t(c)] == 1 && P.side1_label >= 0)
-      mat[size_t(c)] = P.side1_label;
-    if (side[size_t(c)] == 2 && P.side2_label >= 0)
-      mat[size_t(c)] = P.side2_label;
-  }
+  m.material.assign(mat.begin(), mat.end());
+  mat = std::vector<int32_t>();
   m.cells.reserve(8 * ncOut);
   m.cells.assign(in.cells.begin(), in.cells.end());
   for (int64_t c = 0; c < nc; ++c)
@@ -913,18 +1047,21 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
       m.cells.push_back(copy1[size_t(q.v[size_t(k)])]);
     for (int k = 0; k < 4; ++k)
       m.cells.push_back(onS[size_t(q.v[size_t(k)])]);
-    m.material.push_back(mat[size_t(q.cell1)]);
+    const int32_t mat1 = m.material[size_t(q.cell1)], mat2 = m.material[size_t(q.cell2)];
+    m.material.push_back(mat1);
     out.side.push_back(1);
     for (int k = 0; k < 4; ++k)
       m.cells.push_back(onS[size_t(q.v[size_t(k)])]);
     for (int k = 0; k < 4; ++k)
       m.cells.push_back(q.v[size_t(k)]);
-    m.material.push_back(mat[size_t(q.cell2)]);
+    m.material.push_back(mat2);
     out.side.push_back(2);
   }
   out.on_surface.assign(size_t(m.point_count()), 0);
   for (int64_t i = 0; i < ni; ++i)
     out.on_surface[size_t(np0 + 2 * i + 1)] = 1;
+  for (int64_t v : P.earlier_surface_nodes)
+    out.on_surface[size_t(v)] = 1;
   R.inverted_before_improvement = count_inverted(m);
   prog(0.4);
   lap(R.seconds_layers);
@@ -951,6 +1088,14 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
         pin[size_t(copy1[size_t(v)])] = 1;
     }
     earlier = std::vector<int64_t>();
+    std::vector<uint8_t> hold(static_cast<size_t>(m.point_count()), 0);
+    for (int64_t v : held)
+    {
+      hold[size_t(v)] = 1;
+      if (copy1[size_t(v)] >= 0)
+        hold[size_t(copy1[size_t(v)])] = 1;
+    }
+    held = std::vector<int64_t>();
     // The cells within `rings` node-rings of the layers, and the nodes that also belong to a
     // cell outside them (they stay, as nodes of cells outside the improved ones do).
     std::vector<uint8_t> inSet(static_cast<size_t>(m.cell_count()), 0);
@@ -1046,7 +1191,13 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
         subOnSurface[k] = 1;
       }
     }
+    std::vector<int64_t> stay = ip.pinned;
+    for (size_t k = 0; k < nodeOf.size(); ++k)
+      if (hold[size_t(nodeOf[k])] && !pin[size_t(nodeOf[k])] && !subOnSurface[k])
+        stay.push_back(int64_t(k));
+    std::sort(stay.begin(), stay.end());
     pin = std::vector<uint8_t>();
+    hold = std::vector<uint8_t>();
     subOf = std::vector<int64_t>();
     sub = improve_mesh(sub, ip, &R.improve, prog.sub(0.4, 0.95));
     lap(R.seconds_improve);
@@ -1054,7 +1205,7 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     for (int64_t c = 0; c < sub.cell_count(); ++c)
       all[size_t(c)] = c;
     R.min_scaled_jacobian = worst_cell_pass(
-      sub, all, ip.pinned, subOnSurface, loc, P.target_scaled_jacobian, R.worst_cell_moves);
+      sub, all, stay, subOnSurface, loc, P.target_scaled_jacobian, R.worst_cell_moves);
     for (size_t k = 0; k < nodeOf.size(); ++k)
       for (int a = 0; a < 3; ++a)
         m.points[size_t(3 * nodeOf[k] + a)] = sub.points[3 * k + size_t(a)];

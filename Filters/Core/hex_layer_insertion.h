@@ -28,6 +28,23 @@ enum class KeepSides
   Side2 = 2
 };
 
+/// How the materials of the input's hexes follow the surface.
+enum class LayerMaterials
+{
+  /// side1_label / side2_label (or the input's material where negative).
+  Labels = 0,
+  /// For a multi-material grid (e.g. from a label image): each input material belongs to the
+  /// side where most of its hexes lie; a hex on the other side of the surface takes the material
+  /// of the nearest hex of its own side whose material belongs there (breadth-first over faces
+  /// within the side). So the surface becomes the one interface between the two sides'
+  /// materials.
+  /// Input interfaces that this removes (their two materials now one) no longer hold their
+  /// nodes; nodes on the interfaces that remain (between two materials of one side) slide
+  /// within them in the improvement (their creases, junction curves and corners stay) and stay
+  /// in the worst-cell pass. The side labels are not used.
+  Regions = 1
+};
+
 struct LayerInsertionParams
 {
   /// Side the hexes cut by the surface join. Default Side1.
@@ -37,6 +54,14 @@ struct LayerInsertionParams
   /// `material`. Defaults: side 1 becomes 1, side 2 keeps its material.
   int32_t side1_label = 1;
   int32_t side2_label = -1;
+  /// Labels (default) or Regions (a multi-material grid; the side labels are not used).
+  LayerMaterials materials = LayerMaterials::Labels;
+  static constexpr ParamRange Materials = ranges::closed("Materials", 0, 1);
+  /// Nodes of the input on an earlier inserted surface (the wrapper passes the input's
+  /// OnSurface nodes): they stay where they are and stay marked in on_surface. One that the
+  /// new interface would have to move (the surfaces closer than the grid resolves) is an
+  /// error. Default none.
+  std::vector<int64_t> earlier_surface_nodes;
   /// Which hexes the output keeps. Default both.
   KeepSides keep = KeepSides::Both;
   static constexpr ParamRange Keep = ranges::closed("Keep", 0, 2);
@@ -77,7 +102,11 @@ struct LayerInsertionReport
   int64_t interface_quads = 0; ///< = new hexes per layer
   int64_t surface_nodes = 0;   ///< nodes put on the surface
   double max_projection = 0;   ///< largest interface-node move onto the surface / local edge length
+  /// Interface nodes with a copy placed along the surface's normal instead of the interface's
+  /// (which would have put it on the other side of the surface).
+  int64_t redirected_copies = 0;
   bool closed_surface = false;
+  int64_t relabelled = 0; ///< input hexes given their side's material (Regions)
   int64_t inverted_before_improvement = 0;
   int64_t inverted_after = 0; ///< without improvement (with it, any is an error)
   /// The improvement's report. It runs on the hexes within `rings` of the layers, copied out
@@ -94,13 +123,16 @@ struct LayerInsertionReport
 struct LayerInsertionResult
 {
   VolumeMesh mesh;
-  std::vector<uint8_t> side;       ///< per cell: 1 or 2
-  std::vector<uint8_t> on_surface; ///< per point: 1 for the nodes on the surface
+  std::vector<uint8_t> side; ///< per cell: 1 or 2
+  /// Per point: 1 for the nodes on the surface (and the earlier_surface_nodes kept).
+  std::vector<uint8_t> on_surface;
 };
 
 /// Inserts two layers of hexes along `surface` (triangles) into the hex mesh `hexes` and
 /// returns the conformal result (every interior quad shared by two hexes, no hanging nodes).
-/// Repeatable: nodes on interfaces between materials of the input stay where they are.
+/// Repeatable: with LayerMaterials::Labels, nodes on interfaces between materials of the
+/// input stay where they are; with Regions, the interfaces the new surface replaces are
+/// released and the others slide within themselves; earlier_surface_nodes stay in both.
 /// \throw InvalidInputError not hexes / not triangles, empty inputs, a surface outside the
 /// grid, a self-intersecting surface (the faces named), a grid too coarse to resolve the
 /// surface (the topology of the hex interface differs from the surface's, or hexes stay

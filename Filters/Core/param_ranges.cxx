@@ -283,6 +283,7 @@ void visit(const LayerInsertionParams& p, F&& f)
   using P = LayerInsertionParams;
   f(P::IntersectedSide, double(int(p.intersected)));
   f(P::Keep, double(int(p.keep)));
+  f(P::Materials, double(int(p.materials)));
   f(P::Offset, p.offset);
   f(P::NumberOfIterations, p.iterations);
   f(P::TargetScaledJacobian, p.target_scaled_jacobian);

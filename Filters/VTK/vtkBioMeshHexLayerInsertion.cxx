@@ -1,6 +1,7 @@
 #include "vtkBioMeshHexLayerInsertion.h"
 
 #include <vtkCellData.h>
+#include <vtkDataArray.h>
 #include <vtkDataSet.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
@@ -46,6 +47,7 @@ int vtkBioMeshHexLayerInsertion::RequestData(
   p.side1_label = this->Side1Label;
   p.side2_label = this->Side2Label;
   p.keep = static_cast<biomesh::KeepSides>(this->Keep);
+  p.materials = static_cast<biomesh::LayerMaterials>(this->Materials);
   p.offset = this->Offset;
   p.improve = this->Improve;
   p.iterations = this->NumberOfIterations;
@@ -73,6 +75,20 @@ int vtkBioMeshHexLayerInsertion::RequestData(
   {
     vtkErrorMacro("Hex layer insertion: input 0 must be a mesh of hexahedra, it has tetrahedra");
     return 0;
+  }
+  // The nodes an earlier insertion put on its surface stay there.
+  if (vtkDataArray* earlier = input->GetPointData()->GetArray("OnSurface"))
+  {
+    if (earlier->GetNumberOfTuples() != input->GetNumberOfPoints())
+    {
+      vtkErrorMacro("Hex layer insertion: the input's OnSurface array has "
+                    << earlier->GetNumberOfTuples() << " values for " << input->GetNumberOfPoints()
+                    << " points");
+      return 0;
+    }
+    for (vtkIdType i = 0; i < earlier->GetNumberOfTuples(); ++i)
+      if (earlier->GetComponent(i, 0) != 0)
+        p.earlier_surface_nodes.push_back(int64_t(i));
   }
   if (!biomesh::vtkconv::polydata_to_triangles(surface, tris, error))
   {
@@ -133,6 +149,7 @@ void vtkBioMeshHexLayerInsertion::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Side1Label: " << this->Side1Label << "\n";
   os << indent << "Side2Label: " << this->Side2Label << "\n";
   os << indent << "Keep: " << this->Keep << "\n";
+  os << indent << "Materials: " << this->Materials << "\n";
   os << indent << "Offset: " << this->Offset << "\n";
   os << indent << "Improve: " << this->Improve << "\n";
   os << indent << "NumberOfIterations: " << this->NumberOfIterations << "\n";

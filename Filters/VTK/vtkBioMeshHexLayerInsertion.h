@@ -15,7 +15,8 @@
  * new nodes sliding on the surface (nodes on earlier material interfaces stay, so a second
  * surface can be inserted into the result). Output: the conformal hex mesh with cell arrays
  * `Material` (Side1Label / Side2Label, or the input's) and `Side` (1 or 2), point array
- * `OnSurface` (1 for nodes on the surface); optionally only one side (Keep).
+ * `OnSurface` (1 for nodes on the surface; an input's OnSurface nodes, from an earlier
+ * insertion, stay where they are and stay marked); optionally only one side (Keep).
  * Bad input (not hexes, no surface, not triangles, a surface outside the grid or intersecting
  * itself, a grid too coarse for the surface) fails with a message naming the problem.
  * @sa biomesh::insert_hex_layers
@@ -63,6 +64,24 @@ public:
   ///@}
 
   ///@{
+  /// How the input's materials follow the surface: MATERIALS_LABELS (default) sets them from
+  /// Side1Label / Side2Label; MATERIALS_REGIONS, for a multi-material grid such as BioMesh Hex
+  /// From Labels' output, keeps each material on the side where most of its hexes lie, gives
+  /// the hexes on the other side their side's nearest such material, and lets the nodes of
+  /// the input's interfaces that the surface replaces move (the others stay)
+  /// (biomesh::LayerMaterials).
+  enum MaterialModes
+  {
+    MATERIALS_LABELS = 0,
+    MATERIALS_REGIONS = 1
+  };
+  vtkSetClampMacro(Materials, int, MATERIALS_LABELS, MATERIALS_REGIONS);
+  vtkGetMacro(Materials, int);
+  void SetMaterialsToLabels() { this->SetMaterials(MATERIALS_LABELS); }
+  void SetMaterialsToRegions() { this->SetMaterials(MATERIALS_REGIONS); }
+  ///@}
+
+  ///@{
   /// Output both sides (default), only side 1 (e.g. inside a skull) or only side 2.
   vtkSetMacro(Keep, int);
   vtkGetMacro(Keep, int);
@@ -104,6 +123,7 @@ protected:
   int Side1Label = 1;
   int Side2Label = -1;
   int Keep = KEEP_BOTH;
+  int Materials = MATERIALS_LABELS;
   double Offset = 0.35;
   vtkTypeBool Improve = 1;
   int NumberOfIterations = 30;

@@ -588,6 +588,64 @@ TEST_F(Skull, SecondSurfaceIntoTheResultAndDropOutside)
   EXPECT_GT(rep.surface_nodes, 0);
 }
 
+TEST_F(Skull, RegionsOfALabelGridFollowTheSurface)
+{
+  // A label grid: 3 in the cells whose centre lies inside the smooth inner ellipsoid, 1 in those
+  // inside the bumpy outer surface (winding number), 0 outside: a staircase of the outer
+  // surface (1|0) and one well inside it (3|1). Inserting the outer surface with Regions: every
+  // hex on the inside keeps 1 or 3, every hex outside is 0 (the 1 hexes the cut band moved
+  // outside, and the 0 hexes inside, relabelled), the layers take their sides', conformal and
+  // valid, the surface's nodes on it, the volumes those of the surface and of the inner block.
+  // (The block is the inner ellipsoid at 0.7 of its size: 3 cells inside the outer surface at
+  // its nearest. At full size, 2 cells inside at the bottom, 396 hexes stayed inverted there:
+  // sliding interface nodes within the improvement's rings do not untangle.)
+  SurfaceMesh block = inner;
+  for (double& x : block.points)
+    x *= 0.7;
+  const TriangleLocator wo(outer), wi(block);
+  VolumeMesh g = grid;
+  double v3 = 0;
+  for (int64_t c = 0; c < g.cell_count(); ++c)
+  {
+    double p[8][3];
+    hex_points(g, c, p);
+    std::array<double, 3> x{ 0, 0, 0 };
+    for (int k = 0; k < 8; ++k)
+      for (size_t a = 0; a < 3; ++a)
+        x[a] += p[k][a] / 8;
+    const bool in3 = std::abs(wi.winding_number(x)) > 0.5;
+    g.material[size_t(c)] = in3 ? 3 : std::abs(wo.winding_number(x)) > 0.5 ? 1 : 0;
+    v3 += in3 ? hex_volume(p) : 0.0;
+  }
+  LayerInsertionParams p;
+  p.materials = LayerMaterials::Regions;
+  LayerInsertionReport rep;
+  const LayerInsertionResult r = insert_hex_layers(g, outer, p, &rep);
+  EXPECT_GT(rep.relabelled, 0);
+  const Conformity c = conformity(r.mesh);
+  EXPECT_EQ(c.overShared, 0);
+  EXPECT_EQ(c.openEdges, 0);
+  const Quality q = quality(r.mesh);
+  EXPECT_EQ(q.inverted, 0);
+  EXPECT_GE(q.minSJ, 0.2);
+  EXPECT_LE(max_surface_distance(r, outer), 1e-6 * 26.0);
+  double vol[4] = { 0, 0, 0, 0 };
+  for (int64_t cc = 0; cc < r.mesh.cell_count(); ++cc)
+  {
+    const int32_t m = r.mesh.material[size_t(cc)];
+    ASSERT_TRUE(m == 0 || m == 1 || m == 3) << m;
+    EXPECT_EQ(r.side[size_t(cc)] == 1, m != 0) << "hex " << cc << " material " << m;
+    double pp[8][3];
+    hex_points(r.mesh, cc, pp);
+    vol[m] += hex_volume(pp);
+  }
+  const double vout = enclosed_volume(outer);
+  EXPECT_NEAR(vol[1] + vol[3], vout, 0.02 * vout);
+  // The 3|1 interface remains (both inside): its nodes slide within it, its creases stay, so
+  // the block keeps its volume.
+  EXPECT_NEAR(vol[3], v3, 0.01 * v3);
+}
+
 TEST_F(Skull, BadInputs)
 {
   // Not triangles, empty, outside the grid, self-intersecting, too coarse.

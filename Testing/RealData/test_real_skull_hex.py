@@ -1,6 +1,6 @@
 """The real CT skull from Debian's libcgal-demo (skull_2.9.inr: 64^3 float voxels, 3.94 x 3.94 x
-3.65 mm), thresholded at 2.9 into bone / not bone, surfaced by `biomesh3d surface` and meshed by
-hex layer insertion with `--keep both` (issue 24's acceptance):
+3.65 mm), thresholded at 2.9 into bone / not bone, surfaced by `biomesh3d surface` with its
+defaults and meshed by hex layer insertion with `--keep both` (issue 24's acceptance):
 
 - no quad face in more than two hexes, and every face of one hex on the grid's outer box;
 - every node marked OnSurface within 1e-6 of the bone surface;
@@ -137,10 +137,10 @@ def main():
             with open(inr, "wb") as o:
                 o.write(t.extractfile(MEMBER).read())
     skull = os.path.join(workdir, "skull.vtp")
-    # The decimation's thickness sizing is off for this surface (3650 triangles, as issue 24
-    # measured it): with it the skull's thin bone keeps finer triangles (3834) and today's layer
-    # insertion leaves 3 hexes inverted at 4 mm and reaches SJ 0.291 at 3 mm (issue 24's note).
-    p = run(exe, "surface", inr, "--threshold", "2.9", "--decimate-thickness", "0", "-o", skull)
+    # The default surface (decimation with its thickness sizing: about 3836 triangles, sharp
+    # crests where the thin bone was decimated; issue 24 measured 3 hexes left inverted at 4 mm
+    # before interface-node copies were kept on their own side of the surface).
+    p = run(exe, "surface", inr, "--threshold", "2.9", "-o", skull)
     if p.returncode != 0:
         sys.stderr.write(p.stderr[-3000:])
         print("FAIL: biomesh3d surface --threshold 2.9 failed on the real skull")

@@ -359,6 +359,7 @@ TEST(XmlDefaults, HexFiltersAndEllipsoid)
   check({ "BioMeshHexLayerInsertion.xml", "BioMeshHexLayerInsertion",
     { { "IntersectedSide", [&] { return one(l->GetIntersectedSide()); } },
       { "Keep", [&] { return one(l->GetKeep()); } },
+      { "Materials", [&] { return one(l->GetMaterials()); } },
       { "Side1Label", [&] { return one(l->GetSide1Label()); } },
       { "Side2Label", [&] { return one(l->GetSide2Label()); } },
       { "Offset", [&] { return one(l->GetOffset()); } },
