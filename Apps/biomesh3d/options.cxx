@@ -47,7 +47,7 @@ const CommandSpec kCommands[] = {
   { "refine", Refine,
     "refine MESH.vtu -o OUT.vtu (--materials L,... | --near X,Y,Z,R | --mark-array NAME)" },
   { "phantom", Phantom,
-    "phantom torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine|thorax\n"
+    "phantom torso|spheres|liver|balls|thin|contacts|junctions|random|random_fine|thorax|head\n"
     "                -o OUT.nrrd|.nii|.vti|.mha" },
 };
 
@@ -188,7 +188,8 @@ const std::vector<OptionSpec> kOptions = {
 
   // Hexes.
   { "--surface", Hex, Takes::Value, "S.vtp",
-    "insert hex layers along this surface (repeatable; surface k's inside becomes material k)" },
+    "insert hex layers along this surface (repeatable; surface k's inside becomes material k; "
+    "into a LABELS grid, the labels follow the surfaces)" },
   { "--cell-size", Hex, Takes::Value, "H",
     "the edge of the grid's cubes (with --surface alone)", &biomesh::kHexCellSize,
     "a length > 0" },
