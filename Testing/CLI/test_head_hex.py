@@ -23,44 +23,14 @@ Runs with pvpython (VTK's readers and Verdict).
     pvpython test_head_hex.py BIOMESH3D WORKDIR [DIMS]   (default 56)
 """
 import os
-import subprocess
 import sys
 import time
 
-from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance, vtkMassProperties, vtkTriangleFilter
-from vtkmodules.vtkFiltersVerdict import vtkMeshQuality
-from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
+from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance
 from vtkmodules.vtkIOImage import vtkNrrdReader
 
-HEX_FACES = ((0, 4, 7, 3), (1, 2, 6, 5), (0, 1, 5, 4), (3, 7, 6, 2), (0, 3, 2, 1), (4, 5, 6, 7))
-
-
-def run(exe, *args):
-    t0 = time.time()
-    p = subprocess.run([exe] + [str(a) for a in args], capture_output=True, text=True)
-    print("$ biomesh3d %s -> exit %d in %.1f s" % (" ".join(str(a) for a in args), p.returncode,
-                                                  time.time() - t0))
-    if p.returncode != 0:
-        sys.stdout.write(p.stdout[-3000:])
-        sys.stderr.write(p.stderr[-3000:])
-    return p
-
-
-def read_surface(path):
-    r = vtkXMLPolyDataReader()
-    r.SetFileName(path)
-    r.Update()
-    t = vtkTriangleFilter()
-    t.SetInputData(r.GetOutput())
-    t.Update()
-    return t.GetOutput()
-
-
-def enclosed(surf):
-    mp = vtkMassProperties()
-    mp.SetInputData(surf)
-    mp.Update()
-    return mp.GetVolume()
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Common"))
+from hex_checks import cell_measure, conformity_failures, enclosed, read_hexes, read_surface, run  # noqa: E402
 
 
 def main():
@@ -80,56 +50,23 @@ def main():
             print("FAIL: biomesh3d %s failed" % s[0])
             return 1
     seconds = time.time() - t0
-    failures = []
-    r = vtkXMLUnstructuredGridReader()
-    r.SetFileName(out)
-    r.Update()
-    g = r.GetOutput()
+    g = read_hexes(out)
     n = g.GetNumberOfCells()
     pts = g.GetPoints()
     bounds = g.GetBounds()
-    conn = g.GetCells().GetConnectivityArray()
-    faces = {}
-    for c in range(n):
-        ids = [conn.GetValue(8 * c + k) for k in range(8)]
-        for f in HEX_FACES:
-            key = tuple(sorted(ids[k] for k in f))
-            faces[key] = faces.get(key, 0) + 1
-    over = sum(1 for v in faces.values() if v > 2)
-    if over:
-        failures.append("%d faces in more than two hexes" % over)
     tol = 1e-6 * (bounds[1] - bounds[0])
-    inner_open = 0
-    for key, count in faces.items():
-        if count == 1:
-            on_box = False
-            for a in range(3):
-                vals = [pts.GetPoint(v)[a] for v in key]
-                on_box |= all(abs(x - bounds[2 * a]) < tol for x in vals) or \
-                    all(abs(x - bounds[2 * a + 1]) < tol for x in vals)
-            inner_open += 0 if on_box else 1
-    if inner_open:
-        failures.append("%d faces of one hex inside the grid" % inner_open)
+    failures = conformity_failures(g)
     # Quality: the scaled Jacobian is the smallest corner's, so >= 0.3 means none inverted.
-    q = vtkMeshQuality()
-    q.SetInputData(g)
-    q.SetHexQualityMeasureToScaledJacobian()
-    q.Update()
-    sj = q.GetOutput().GetCellData().GetArray("Quality")
-    minSJ = min(sj.GetValue(c) for c in range(n))
+    minSJ = min(cell_measure(g, "ScaledJacobian"))
     if not minSJ >= 0.3:
         failures.append("min scaled Jacobian %.3f < 0.3" % minSJ)
     # Volumes per material against the label grid and the surfaces.
-    q2 = vtkMeshQuality()
-    q2.SetInputData(g)
-    q2.SetHexQualityMeasureToVolume()
-    q2.Update()
-    vol = q2.GetOutput().GetCellData().GetArray("Quality")
+    vol = cell_measure(g, "Volume")
     mat = g.GetCellData().GetArray("Material")
     got = {}
     for c in range(n):
         m = int(mat.GetValue(c))
-        got[m] = got.get(m, 0.0) + vol.GetValue(c)
+        got[m] = got.get(m, 0.0) + vol[c]
     nr = vtkNrrdReader()
     nr.SetFileName(labels)
     nr.Update()

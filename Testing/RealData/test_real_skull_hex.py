@@ -13,26 +13,17 @@ is not installed (.ci/install-deps.sh installs it).
     pvpython test_real_skull_hex.py BIOMESH3D WORKDIR [CELL_SIZE ...]   (default: 4)
 """
 import os
-import subprocess
 import sys
 import tarfile
 import time
 
-from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance, vtkMassProperties, vtkTriangleFilter
-from vtkmodules.vtkFiltersVerdict import vtkMeshQuality
-from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
+from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Common"))
+from hex_checks import cell_measure, conformity_failures, enclosed, read_hexes, read_surface, run  # noqa: E402
 
 DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"
 MEMBER = "data/images/skull_2.9.inr"
-HEX_FACES = ((0, 4, 7, 3), (1, 2, 6, 5), (0, 1, 5, 4), (3, 7, 6, 2), (0, 3, 2, 1), (4, 5, 6, 7))
-
-
-def run(exe, *args):
-    t0 = time.time()
-    p = subprocess.run([exe] + [str(a) for a in args], capture_output=True, text=True)
-    print("$ biomesh3d %s -> exit %d in %.1f s" % (" ".join(str(a) for a in args), p.returncode,
-                                                  time.time() - t0))
-    return p
 
 
 def check(exe, workdir, skull_vtp, h):
@@ -41,49 +32,15 @@ def check(exe, workdir, skull_vtp, h):
     p = run(exe, "hex", "--surface", skull_vtp, "--cell-size", h, "--keep", "both", "-o", out)
     seconds = time.time() - t0
     if p.returncode != 0:
-        sys.stdout.write(p.stdout[-3000:])
-        sys.stderr.write(p.stderr[-3000:])
         return ["cell size %g: biomesh3d hex failed (exit %d): %s" %
                 (h, p.returncode, p.stderr.strip().splitlines()[-1] if p.stderr.strip() else "")]
-    failures = []
-    r = vtkXMLUnstructuredGridReader()
-    r.SetFileName(out)
-    r.Update()
-    g = r.GetOutput()
+    g = read_hexes(out)
     n = g.GetNumberOfCells()
-    # Faces: at most two hexes each; faces of one hex only on the outer box.
     pts = g.GetPoints()
     bounds = g.GetBounds()
-    conn = g.GetCells().GetConnectivityArray()
-    faces = {}
-    for c in range(n):
-        ids = [conn.GetValue(8 * c + k) for k in range(8)]
-        for f in HEX_FACES:
-            key = tuple(sorted(ids[k] for k in f))
-            faces[key] = faces.get(key, 0) + 1
-    over = sum(1 for v in faces.values() if v > 2)
-    if over:
-        failures.append("cell size %g: %d faces in more than two hexes" % (h, over))
-    inner_open = 0
-    tol = 1e-6 * (bounds[1] - bounds[0])
-    for key, count in faces.items():
-        if count == 1:
-            on_box = False
-            for a in range(3):
-                vals = [pts.GetPoint(v)[a] for v in key]
-                on_box |= all(abs(x - bounds[2 * a]) < tol for x in vals) or \
-                    all(abs(x - bounds[2 * a + 1]) < tol for x in vals)
-            inner_open += 0 if on_box else 1
-    if inner_open:
-        failures.append("cell size %g: %d faces of one hex inside the grid" % (h, inner_open))
+    failures = conformity_failures(g, "cell size %g: " % h)
     # Surface nodes on the surface.
-    sr = vtkXMLPolyDataReader()
-    sr.SetFileName(skull_vtp)
-    sr.Update()
-    tri = vtkTriangleFilter()
-    tri.SetInputData(sr.GetOutput())
-    tri.Update()
-    surf = tri.GetOutput()
+    surf = read_surface(skull_vtp)
     dist = vtkImplicitPolyDataDistance()
     dist.SetInput(surf)
     on = g.GetPointData().GetArray("OnSurface")
@@ -96,23 +53,11 @@ def check(exe, workdir, skull_vtp, h):
         failures.append("cell size %g: %d surface nodes, the farthest %.3g from the surface" %
                         (h, onCount, worst))
     # Quality and volume.
-    q = vtkMeshQuality()
-    q.SetInputData(g)
-    q.SetHexQualityMeasureToScaledJacobian()
-    q.Update()
-    sj = q.GetOutput().GetCellData().GetArray("Quality")
-    minSJ = min(sj.GetValue(c) for c in range(n))
-    q2 = vtkMeshQuality()
-    q2.SetInputData(g)
-    q2.SetHexQualityMeasureToVolume()
-    q2.Update()
-    vol = q2.GetOutput().GetCellData().GetArray("Quality")
+    minSJ = min(cell_measure(g, "ScaledJacobian"))
+    vol = cell_measure(g, "Volume")
     side = g.GetCellData().GetArray("Side")
-    bone = sum(vol.GetValue(c) for c in range(n) if side.GetValue(c) == 1)
-    mp = vtkMassProperties()
-    mp.SetInputData(surf)
-    mp.Update()
-    want = mp.GetVolume()
+    bone = sum(vol[c] for c in range(n) if side.GetValue(c) == 1)
+    want = enclosed(surf)
     err = (bone - want) / want
     print("skull at %g mm: %d hexes, min scaled Jacobian %.3f, bone volume %.1f vs surface %.1f "
           "mm^3 (%+.2f %%), %d surface nodes, %.1f s" % (h, n, minSJ, bone, want, 100 * err,
