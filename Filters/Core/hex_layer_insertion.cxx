@@ -1079,23 +1079,22 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
       int64_t f;
       return loc.closest(x, &f, n);
     };
+    // A mark per node of `list` and of its layer copy; the list is released.
+    auto mark_with_copies = [&](std::vector<int64_t>& list)
+    {
+      std::vector<uint8_t> mark(static_cast<size_t>(m.point_count()), 0);
+      for (int64_t v : list)
+      {
+        mark[size_t(v)] = 1;
+        if (copy1[size_t(v)] >= 0)
+          mark[size_t(copy1[size_t(v)])] = 1;
+      }
+      list = std::vector<int64_t>();
+      return mark;
+    };
     // Earlier interfaces: nodes on faces between different input materials.
-    std::vector<uint8_t> pin(static_cast<size_t>(m.point_count()), 0);
-    for (int64_t v : earlier)
-    {
-      pin[size_t(v)] = 1;
-      if (copy1[size_t(v)] >= 0)
-        pin[size_t(copy1[size_t(v)])] = 1;
-    }
-    earlier = std::vector<int64_t>();
-    std::vector<uint8_t> hold(static_cast<size_t>(m.point_count()), 0);
-    for (int64_t v : held)
-    {
-      hold[size_t(v)] = 1;
-      if (copy1[size_t(v)] >= 0)
-        hold[size_t(copy1[size_t(v)])] = 1;
-    }
-    held = std::vector<int64_t>();
+    std::vector<uint8_t> pin = mark_with_copies(earlier);
+    std::vector<uint8_t> hold = mark_with_copies(held);
     // The cells within `rings` node-rings of the layers, and the nodes that also belong to a
     // cell outside them (they stay, as nodes of cells outside the improved ones do).
     std::vector<uint8_t> inSet(static_cast<size_t>(m.cell_count()), 0);
