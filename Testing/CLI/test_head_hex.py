@@ -26,11 +26,11 @@ import os
 import sys
 import time
 
-from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance
 from vtkmodules.vtkIOImage import vtkNrrdReader
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Common"))
-from hex_checks import cell_measure, conformity_failures, enclosed, read_hexes, read_surface, run  # noqa: E402
+from hex_checks import (cell_measure, conformity_failures, enclosed, read_hexes,  # noqa: E402
+                        read_surface, run, surface_nodes_off)
 
 
 def main():
@@ -52,7 +52,6 @@ def main():
     seconds = time.time() - t0
     g = read_hexes(out)
     n = g.GetNumberOfCells()
-    pts = g.GetPoints()
     bounds = g.GetBounds()
     tol = 1e-6 * (bounds[1] - bounds[0])
     failures = conformity_failures(g)
@@ -99,16 +98,7 @@ def main():
         if abs(e_label) > 0.02:
             failures.append("%s volume off its voxels' by %.2f %%" % (names[m], 100 * e_label))
     # Surface nodes on one of the two surfaces.
-    d_o, d_i = vtkImplicitPolyDataDistance(), vtkImplicitPolyDataDistance()
-    d_o.SetInput(so)
-    d_i.SetInput(si)
-    on = g.GetPointData().GetArray("OnSurface")
-    worst, count = 0.0, 0
-    for v in range(g.GetNumberOfPoints()):
-        if on.GetValue(v):
-            count += 1
-            x = pts.GetPoint(v)
-            worst = max(worst, min(abs(d_o.EvaluateFunction(x)), abs(d_i.EvaluateFunction(x))))
+    count, worst = surface_nodes_off(g, [so, si])
     if count == 0 or worst > tol:
         failures.append("%d surface nodes, the farthest %.3g from both surfaces" % (count, worst))
     print("head %d^3: %d hexes, min scaled Jacobian %.3f, %d surface nodes (farthest %.2g), %.1f s" %

@@ -4,7 +4,7 @@ import subprocess
 import sys
 import time
 
-from vtkmodules.vtkFiltersCore import vtkMassProperties, vtkTriangleFilter
+from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance, vtkMassProperties, vtkTriangleFilter
 from vtkmodules.vtkFiltersVerdict import vtkMeshQuality
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader, vtkXMLUnstructuredGridReader
 
@@ -88,3 +88,22 @@ def cell_measure(g, measure):
     q.Update()
     a = q.GetOutput().GetCellData().GetArray("Quality")
     return [a.GetValue(c) for c in range(g.GetNumberOfCells())]
+
+
+def surface_nodes_off(g, surfaces):
+    """The nodes marked OnSurface, and the largest distance of one of them from the nearest of
+    `surfaces`."""
+    dists = []
+    for surf in surfaces:
+        d = vtkImplicitPolyDataDistance()
+        d.SetInput(surf)
+        dists.append(d)
+    pts = g.GetPoints()
+    on = g.GetPointData().GetArray("OnSurface")
+    worst, count = 0.0, 0
+    for v in range(g.GetNumberOfPoints()):
+        if on.GetValue(v):
+            count += 1
+            x = pts.GetPoint(v)
+            worst = max(worst, min(abs(d.EvaluateFunction(x)) for d in dists))
+    return count, worst

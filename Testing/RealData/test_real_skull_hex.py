@@ -17,10 +17,9 @@ import sys
 import tarfile
 import time
 
-from vtkmodules.vtkFiltersCore import vtkImplicitPolyDataDistance
-
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Common"))
-from hex_checks import cell_measure, conformity_failures, enclosed, read_hexes, read_surface, run  # noqa: E402
+from hex_checks import (cell_measure, conformity_failures, enclosed, read_hexes,  # noqa: E402
+                        read_surface, run, surface_nodes_off)
 
 DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"
 MEMBER = "data/images/skull_2.9.inr"
@@ -36,19 +35,11 @@ def check(exe, workdir, skull_vtp, h):
                 (h, p.returncode, p.stderr.strip().splitlines()[-1] if p.stderr.strip() else "")]
     g = read_hexes(out)
     n = g.GetNumberOfCells()
-    pts = g.GetPoints()
     bounds = g.GetBounds()
     failures = conformity_failures(g, "cell size %g: " % h)
     # Surface nodes on the surface.
     surf = read_surface(skull_vtp)
-    dist = vtkImplicitPolyDataDistance()
-    dist.SetInput(surf)
-    on = g.GetPointData().GetArray("OnSurface")
-    worst, onCount = 0.0, 0
-    for v in range(g.GetNumberOfPoints()):
-        if on.GetValue(v):
-            onCount += 1
-            worst = max(worst, abs(dist.EvaluateFunction(pts.GetPoint(v))))
+    onCount, worst = surface_nodes_off(g, [surf])
     if onCount == 0 or worst > 1e-6 * (bounds[1] - bounds[0]):
         failures.append("cell size %g: %d surface nodes, the farthest %.3g from the surface" %
                         (h, onCount, worst))
