@@ -76,6 +76,8 @@
         <IntRangeDomain name="range" min="0" max="64"/>
         <Documentation>Blocks decimated in parallel, then one pass over their seams: the
         triangles are cut into this many slabs of about equal count across the longest axis
+        among those with the finest voxel spacing (the VoxelSpacing field array that Stair-step
+        surface and Surface nets write and Fair passes on; never across a CT's thick slices)
         ([0, 64]). 0 (default): one block under 100,000 triangles, else two per 800,000
         triangles begun, at most 8; 1: serial. The mesh depends on the block count, never on the thread
         count.</Documentation>

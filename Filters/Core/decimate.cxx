@@ -910,6 +910,9 @@ SurfaceMesh decimate(
   for (int64_t id : p.pinned)
     if (id < 0 || id >= s.point_count())
       throw InvalidInputError("pinned point id " + std::to_string(id) + " is out of range");
+  for (double h : p.voxel_spacing)
+    if (!(h >= 0) || !std::isfinite(h))
+      throw InvalidInputError("the voxel spacing must be finite and >= 0 (0: unknown)");
   DecimateReport local;
   DecimateReport& r = report ? *report : local;
   r = DecimateReport();
@@ -1064,6 +1067,13 @@ SurfaceMesh decimate(
     }
   }
   r.blocks = blocks;
+  // Counted on the result as returned: the volume restoration moves vertices after the passes
+  // counted theirs (a 20 x 20 x 40 torso in two blocks: 2 such triangles where 1 was reported).
+  r.small_angle_faces = 0;
+  for (int64_t f = 0; f < out.face_count(); ++f)
+    r.small_angle_faces += geom::min_angle_deg(point(out, out.faces[size_t(3 * f)]),
+                             point(out, out.faces[size_t(3 * f + 1)]),
+                             point(out, out.faces[size_t(3 * f + 2)])) < p.min_angle;
   r.seconds_setup = times.setup;
   r.seconds_collapse = times.collapse;
   r.seconds_cleanup = times.cleanup;

@@ -2,6 +2,7 @@
 // Topology-preserving quadric edge-collapse decimation of multi-material surfaces, after
 // Garland and Heckbert ("Surface simplification using quadric error metrics", SIGGRAPH 1997),
 // working on the whole non-manifold partition: sheets, junction curves and corners.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -82,12 +83,19 @@ struct DecimateParams
   /// 20 / 1 degrees.
   WedgeFloor wedge;
   /// Blocks decimated in parallel (then one pass over their seams): the faces are cut into
-  /// this many slabs of about equal count across the longest axis. 1: one block (the serial
+  /// this many slabs of about equal count across the longest axis of the box among those with
+  /// the finest voxel_spacing (all three when it is unknown). 1: one block (the serial
   /// decimation). 0 (default): one block under 100,000 triangles, else two per 800,000
   /// triangles begun, at most 8 (an even count, for two or more cores). The result depends on the
   /// block count, never on the thread count.
   int blocks = 0;
   static constexpr ParamRange Blocks = ranges::closed("Blocks", 0, 64);
+  /// The voxel spacing of the label image the surface was extracted from (after resampling),
+  /// or zeros when unknown. The blocks are never cut across a more coarsely sampled axis (the
+  /// slices of a CT): there the seams left four times the serial decimation's triangles below
+  /// min_angle. Set by the tet pipeline; the Decimate filter takes the `VoxelSpacing` field
+  /// array the surface filters write. Default unknown.
+  std::array<double, 3> voxel_spacing{ 0, 0, 0 };
 
   /// Throws InvalidInputError naming the property and its range for any value outside it
   /// (param_ranges.h).
@@ -125,6 +133,9 @@ struct DecimateReport
   /// clean-up (flips, small angles, relaxation, finish), checks of the whole result for
   /// intersections (and the redos they cause), volume restoration.
   int blocks = 1; ///< the blocks decimated in parallel (1: serial)
+  /// The axis (0 x, 1 y, 2 z) the blocks were cut across (-1: serial): the longest among the
+  /// axes along which the surface is sampled finest, never across a CT's slices.
+  int block_axis = -1;
   double seconds_setup = 0, seconds_collapse = 0, seconds_cleanup = 0, seconds_check = 0,
          seconds_volume = 0;
 };

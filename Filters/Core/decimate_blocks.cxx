@@ -45,8 +45,35 @@ int block_count(const SurfaceMesh& s, const DecimateParams& p)
   return int(std::min<int64_t>(8, 2 * ((f + kPairFaces - 1) / kPairFaces)));
 }
 
+// The axis the slabs are cut across: the longest of the points' box among the axes with the
+// finest voxel spacing (every axis when the spacing is unknown). Cuts across a coarsely sampled
+// axis (the slices of a CT: 2.5 mm against 0.7 mm in-plane) left far more triangles below the
+// angle bound than the serial decimation, up to 60 mm from the seams: a thorax at
+// 0.7 x 0.7 x 2.5 mm gave 9,402 in four slabs across z, 2,397 serial, 876 and 1,358 across x and
+// y. (Measuring the sampling from the faired surface was tried: fairing shortens the in-plane
+// edges of curved walls, so an isotropic torso measured 0.78, 0.78, 1.0 and spacings of 3, 1, 1
+// measured 1.5, 1.0, 1.0: no margin told both apart.)
+int cut_axis(const SurfaceMesh& s, const std::array<double, 3>& spacing)
+{
+  double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
+  for (int64_t v = 0; v < s.point_count(); ++v)
+    for (int k = 0; k < 3; ++k)
+    {
+      lo[k] = std::min(lo[k], s.points[size_t(3 * v + k)]);
+      hi[k] = std::max(hi[k], s.points[size_t(3 * v + k)]);
+    }
+  const bool known = spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0;
+  const double finest = std::min({ spacing[0], spacing[1], spacing[2] });
+  int axis = -1;
+  for (int k = 0; k < 3; ++k)
+    if ((!known || spacing[size_t(k)] <= finest * (1 + 1e-9)) &&
+        (axis < 0 || hi[k] - lo[k] > hi[axis] - lo[axis]))
+      axis = k;
+  return axis;
+}
+
 // Decimation in blocks, on all threads: the faces are cut into `blocks` slabs of about equal
-// count across the longest axis of the box (by their centroids); each slab is decimated (all
+// count across the cut axis (cut_axis(); by their centroids); each slab is decimated (all
 // passes, the finish included) with the vertices it shares with another slab held, in
 // parallel; then one pass over the merged surface decimates the seams: only the seam vertices
 // and those within kSeamRings edges of them are free there. Thickness and median edge are the
@@ -63,20 +90,8 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
   const double medianEdge = whole.median_edge;
   const int64_t nf = s.face_count(), nv = s.point_count();
   const bool finishing = q.finish_angle > q.min_angle;
-  // The longest axis of the points' box, and the cuts at the quantiles of the centroids.
-  int axis = 0;
-  {
-    double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
-    for (int64_t v = 0; v < nv; ++v)
-      for (int k = 0; k < 3; ++k)
-      {
-        lo[k] = std::min(lo[k], s.points[size_t(3 * v + k)]);
-        hi[k] = std::max(hi[k], s.points[size_t(3 * v + k)]);
-      }
-    for (int k = 1; k < 3; ++k)
-      if (hi[k] - lo[k] > hi[axis] - lo[axis])
-        axis = k;
-  }
+  const int axis = cut_axis(s, q.voxel_spacing);
+  r.block_axis = axis;
   std::vector<double> c(static_cast<size_t>(nf));
   for (int64_t f = 0; f < nf; ++f)
     c[size_t(f)] = (s.points[size_t(3 * s.faces[size_t(3 * f)] + axis)] +

@@ -760,6 +760,7 @@ void finish(Decimator& d, const DecimateParams& p, DecimateReport& r);
 
 // The blocks decimate() uses (DecimateParams::blocks; 0 resolved by the face count).
 int block_count(const SurfaceMesh& s, const DecimateParams& p);
+int cut_axis(const SurfaceMesh& s, const std::array<double, 3>& spacing);
 
 // Decimation in blocks (decimate_blocks.cxx): `src` gets the output points' input ids.
 SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, int blocks,

@@ -189,6 +189,8 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
     t0 = Clock::now();
     DecimateParams dp = p.decimate_params;
     dp.wedge.background = p.background;
+    for (int k = 0; k < 3; ++k)
+      dp.voxel_spacing[size_t(k)] = labels.spacing[size_t(k)] * double(p.resample);
     DecimateReport dr;
     surface = decimate(surface, dp, &dr, prog.sub(0.3, 0.6));
     if (dr.small_angle_faces > 0)
@@ -199,9 +201,10 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
       { { "triangles", double(surface.face_count()) }, { "points", double(surface.point_count()) },
         { "volume_offset", dr.volume_offset },
         { "volume_held_vertices", double(dr.volume_held_vertices) },
-        { "blocks", double(dr.blocks) }, { "seconds_setup", dr.seconds_setup },
-        { "seconds_collapse", dr.seconds_collapse }, { "seconds_cleanup", dr.seconds_cleanup },
-        { "seconds_check", dr.seconds_check }, { "seconds_volume", dr.seconds_volume } });
+        { "blocks", double(dr.blocks) }, { "block_axis", double(dr.block_axis) },
+        { "seconds_setup", dr.seconds_setup }, { "seconds_collapse", dr.seconds_collapse },
+        { "seconds_cleanup", dr.seconds_cleanup }, { "seconds_check", dr.seconds_check },
+        { "seconds_volume", dr.seconds_volume } });
   }
   if (p.remesh)
   {

@@ -9,6 +9,7 @@
 #include <vtkDataObject.h>
 #include <vtkDataSet.h>
 #include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
@@ -617,7 +618,7 @@ bool label_image_input(vtkAlgorithm* algo, const char* who, vtkInformationVector
 }
 
 void label_surface_output(vtkAlgorithm* algo, const char* who, const SurfaceMesh& surface,
-  vtkImageData* image, vtkPolyData* output)
+  vtkImageData* image, int resample, vtkPolyData* output)
 {
   if (surface.face_count() == 0)
   {
@@ -628,6 +629,43 @@ void label_surface_output(vtkAlgorithm* algo, const char* who, const SurfaceMesh
   }
   surface_to_polydata(surface, output);
   apply_image_direction(image, output);
+  if (image_is_axis_aligned(image))
+  {
+    vtkNew<vtkDoubleArray> h;
+    h->SetName(kVoxelSpacingName);
+    h->SetNumberOfComponents(3);
+    double sp[3];
+    image->GetSpacing(sp);
+    for (double& x : sp)
+      x = std::abs(x) * double(std::max(1, resample));
+    h->InsertNextTuple(sp);
+    output->GetFieldData()->AddArray(h);
+  }
+}
+
+void pass_voxel_spacing(vtkDataObject* input, vtkDataObject* output)
+{
+  if (!input || !output || !input->GetFieldData())
+    return;
+  if (vtkAbstractArray* a = input->GetFieldData()->GetAbstractArray(kVoxelSpacingName))
+    output->GetFieldData()->AddArray(a);
+}
+
+std::array<double, 3> voxel_spacing_of(vtkDataObject* input)
+{
+  std::array<double, 3> h{ 0, 0, 0 };
+  vtkDataArray* a =
+    input && input->GetFieldData() ? input->GetFieldData()->GetArray(kVoxelSpacingName) : nullptr;
+  if (!a || a->GetNumberOfComponents() != 3 || a->GetNumberOfTuples() < 1)
+    return h;
+  for (int k = 0; k < 3; ++k)
+  {
+    const double x = a->GetComponent(0, k);
+    if (!(x > 0) || !std::isfinite(x))
+      return { 0, 0, 0 };
+    h[size_t(k)] = x;
+  }
+  return h;
 }
 
 ProgressFn progress_of(vtkAlgorithm* algo, double lo, double hi)

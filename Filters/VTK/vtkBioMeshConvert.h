@@ -21,6 +21,7 @@
 #include "volume_mesh.h"
 
 class vtkAlgorithm;
+class vtkDataObject;
 class vtkDataSet;
 class vtkImageData;
 class vtkInformationVector;
@@ -201,9 +202,20 @@ bool label_image_input(vtkAlgorithm* algo, const char* who, vtkInformationVector
   bool& cellData);
 
 /// The label-image filters' output: `surface` into `output` through the image's direction, with
-/// a warning on `algo` ("<who>: ...") when it is empty (one label after filtering).
+/// a warning on `algo` ("<who>: ...") when it is empty (one label after filtering). An
+/// axis-aligned image's spacing times `resample` goes into the field array `VoxelSpacing`
+/// (kVoxelSpacingName), which the surface filters pass on and Decimate reads (its blocks are
+/// never cut across a CT's slices; DecimateParams::voxel_spacing).
 void label_surface_output(vtkAlgorithm* algo, const char* who, const SurfaceMesh& surface,
-  vtkImageData* image, vtkPolyData* output);
+  vtkImageData* image, int resample, vtkPolyData* output);
+
+constexpr const char* kVoxelSpacingName = "VoxelSpacing";
+
+/// `input`'s `VoxelSpacing` field array into `output`'s field data (nothing without one).
+void pass_voxel_spacing(vtkDataObject* input, vtkDataObject* output);
+
+/// `input`'s `VoxelSpacing` (three positive values), or zeros (unknown).
+std::array<double, 3> voxel_spacing_of(vtkDataObject* input);
 
 /// The wrappers' list properties (AddPinnedPoint / RemoveAllPinnedPoints and the like): appends
 /// `v` (not when `unique` and already there) or empties the list, with Modified() on `o` when

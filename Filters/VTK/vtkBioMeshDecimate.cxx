@@ -39,6 +39,7 @@ int vtkBioMeshDecimate::RequestData(
   p.flip_edges = this->FlipEdges;
   vtkPolyData* input = vtkPolyData::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  p.voxel_spacing = biomesh::vtkconv::voxel_spacing_of(input);
   biomesh::SurfaceMesh s;
   if (!biomesh::vtkconv::pinned_surface_input(
         this, "Decimate", p, input, this->PinnedPoints, this->PinnedArrayName, s))
@@ -66,6 +67,7 @@ int vtkBioMeshDecimate::RequestData(
                                  << p.min_angle << " degrees (between vertices that cannot move)");
   }
   biomesh::vtkconv::surface_to_polydata(out, output);
+  biomesh::vtkconv::pass_voxel_spacing(input, output);
   biomesh::vtkconv::add_vertex_kinds(out, output);
   this->UpdateProgress(1.0);
   return 1;

@@ -83,6 +83,7 @@ int vtkBioMeshEditSurface::RequestData(
                                 << " added, " << r.points_merged << " points merged, "
                                 << r.faces_flipped << " faces flipped");
   biomesh::vtkconv::surface_to_polydata(s, output);
+  biomesh::vtkconv::pass_voxel_spacing(input, output);
   this->UpdateProgress(1.0);
   return 1;
 }

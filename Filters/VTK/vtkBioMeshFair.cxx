@@ -62,6 +62,7 @@ int vtkBioMeshFair::RequestData(
                                 "made triangles intersect (thin structures)");
   }
   biomesh::vtkconv::surface_to_polydata(out, output);
+  biomesh::vtkconv::pass_voxel_spacing(input, output);
   biomesh::vtkconv::add_vertex_kinds(out, output);
   this->UpdateProgress(1.0);
   return 1;

@@ -57,6 +57,7 @@ int vtkBioMeshFillHoles::RequestData(
                                    << r.loops_rejected << " whose filling would duplicate faces)");
   }
   biomesh::vtkconv::surface_to_polydata(out, output);
+  biomesh::vtkconv::pass_voxel_spacing(input, output);
   vtkNew<vtkUnsignedCharArray> patch;
   patch->SetName("Patch");
   patch->SetNumberOfValues(out.face_count());

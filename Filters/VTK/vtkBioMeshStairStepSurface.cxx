@@ -97,7 +97,8 @@ int vtkBioMeshStairStepSurface::RequestData(
     vtkErrorMacro("Stair-step surface: " << e.what());
     return 0;
   }
-  biomesh::vtkconv::label_surface_output(this, "Stair-step surface", surface, image, output);
+  biomesh::vtkconv::label_surface_output(
+    this, "Stair-step surface", surface, image, this->ResampleFactor, output);
   this->UpdateProgress(1.0);
   return 1;
 }

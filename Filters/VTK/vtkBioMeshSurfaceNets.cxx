@@ -92,7 +92,8 @@ int vtkBioMeshSurfaceNets::RequestData(
     vtkErrorMacro("Surface nets: " << e.what());
     return 0;
   }
-  biomesh::vtkconv::label_surface_output(this, "Surface nets", surface, image, output);
+  biomesh::vtkconv::label_surface_output(
+    this, "Surface nets", surface, image, this->ResampleFactor, output);
   this->UpdateProgress(1.0);
   return 1;
 }

@@ -2,6 +2,7 @@
 
 #include <vtkSMPTools.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <set>
 
@@ -74,6 +75,47 @@ TEST(Decimate, TorsoKeepsThePartition)
   TetrahedralizeParams tp;
   tp.keep_boundary = true;
   EXPECT_GT(tetrahedralize(out, tp).cell_count(), 0);
+}
+
+TEST(Decimate, BlocksAreNeverCutAcrossACoarselySampledAxis)
+{
+  // The slabs go across the longest axis of the box among the finest-sampled ones: across the
+  // slices of a CT (z at 2.5 mm against 0.7 mm in-plane) the blocks left four times the serial
+  // decimation's triangles under the angle bound (a thorax, benchmarks.md). Each case: dims,
+  // spacing, and the axes allowed.
+  struct Case
+  {
+    std::array<int64_t, 3> dims;
+    std::array<double, 3> spacing;
+    std::set<int> axes;
+  };
+  const Case cases[] = {
+    { { 20, 20, 40 }, { 1, 1, 1 }, { 2 } },       // isotropic: the longest axis, z
+    { { 24, 24, 16 }, { 1, 1, 4 }, { 0, 1 } },    // z longest in mm, but four times coarser
+    { { 12, 30, 30 }, { 3, 1, 1 }, { 1, 2 } },    // x longest in mm, but coarse
+    { { 30, 20, 24 }, { 1, 1.5, 1 }, { 0 } },     // y coarse, x the longer of the fine ones
+    { { 24, 24, 16 }, { 0, 0, 0 }, { 0, 1, 2 } }, // (unknown: the longest axis, below)
+  };
+  for (const Case& c : cases)
+  {
+    PhantomParams pp;
+    pp.dims = c.dims;
+    pp.spacing = c.spacing[0] > 0 ? c.spacing : std::array<double, 3>{ 1, 1, 4 };
+    const SurfaceMesh in = fair(stair_step_surface(make_phantom(pp), {}), {});
+    DecimateParams p;
+    p.blocks = 2;
+    p.voxel_spacing = c.spacing;
+    DecimateReport r;
+    const SurfaceMesh out = decimate(in, p, &r);
+    SCOPED_TRACE("spacing " + std::to_string(pp.spacing[0]) + " " + std::to_string(pp.spacing[1]) +
+                 " " + std::to_string(pp.spacing[2]) + (c.spacing[0] > 0 ? "" : " (unknown)"));
+    EXPECT_EQ(r.blocks, 2);
+    EXPECT_EQ(c.axes.count(r.block_axis), 1u) << "cut across axis " << r.block_axis;
+    if (c.spacing[0] == 0)
+      EXPECT_EQ(r.block_axis, 2) << "spacing unknown: across the longest axis of the box";
+    expect_decimation_invariants(in, out, p,
+      *std::max_element(pp.spacing.begin(), pp.spacing.end()), 0.02, r.small_angle_faces);
+  }
 }
 
 TEST(Decimate, BlocksKeepThePartitionAndDoNotDependOnTheThreads)

@@ -32,6 +32,8 @@
 #include <string>
 #include <vector>
 
+#include "decimate.h"
+#include "fair.h"
 #include "improve_mesh.h"
 #include "surface_topology.h"
 #include "test_helpers.h"
@@ -782,6 +784,56 @@ TEST(DecimateFilter, ReducesAndKeepsMaterials)
   bad->SetInputData(pd);
   bad->Update();
   EXPECT_NE(e.text.find("Materials"), std::string::npos) << e.text;
+}
+
+TEST(DecimateFilter, BlocksFollowTheVoxelSpacingOfTheImage)
+{
+  // Stair-step surface and Surface nets write the image's spacing (times the resampling) as
+  // the field array VoxelSpacing; Fair passes it on and Decimate cuts its blocks by it, as the
+  // tet pipeline does from the label volume: the filter chain and the core give one mesh.
+  biomesh::PhantomParams pp;
+  pp.dims = { 24, 24, 16 };
+  pp.spacing = { 1, 1, 4 };
+  const biomesh::LabelVolume v = biomesh::make_phantom(pp);
+  vtkSmartPointer<vtkImageData> img = image_of<vtkIntArray>(v);
+  vtkNew<vtkBioMeshStairStepSurface> ss;
+  ss->SetInputData(img);
+  vtkNew<vtkBioMeshFair> f;
+  f->SetInputConnection(ss->GetOutputPort());
+  vtkNew<vtkBioMeshDecimate> d;
+  d->SetInputConnection(f->GetOutputPort());
+  d->SetBlocks(2);
+  d->Update();
+  EXPECT_EQ(biomesh::vtkconv::voxel_spacing_of(f->GetOutput()), (std::array<double, 3>{ 1, 1, 4 }));
+  EXPECT_EQ(biomesh::vtkconv::voxel_spacing_of(d->GetOutput()), (std::array<double, 3>{ 1, 1, 4 }));
+  biomesh::DecimateParams p;
+  p.blocks = 2;
+  p.voxel_spacing = pp.spacing;
+  biomesh::DecimateReport r;
+  const biomesh::SurfaceMesh core =
+    biomesh::decimate(biomesh::fair(biomesh::stair_step_surface(v, {}), {}), p, &r);
+  EXPECT_NE(r.block_axis, 2) << "never across the coarse z";
+  biomesh::SurfaceMesh out;
+  std::string err;
+  ASSERT_TRUE(biomesh::vtkconv::polydata_to_surface(d->GetOutput(), out, err)) << err;
+  EXPECT_EQ(out.points, core.points) << "the filter chain gives the core's mesh";
+  EXPECT_EQ(out.faces, core.faces);
+  // Resampled: the spacing of the voxels meshed; unknown when the image is rotated.
+  ss->SetResampleFactor(2);
+  ss->Update();
+  EXPECT_EQ(
+    biomesh::vtkconv::voxel_spacing_of(ss->GetOutput()), (std::array<double, 3>{ 2, 2, 8 }));
+  vtkNew<vtkBioMeshSurfaceNets> nets;
+  nets->SetInputData(img);
+  nets->Update();
+  EXPECT_EQ(
+    biomesh::vtkconv::voxel_spacing_of(nets->GetOutput()), (std::array<double, 3>{ 1, 1, 4 }));
+  const double rot[9] = { 0, -1, 0, 1, 0, 0, 0, 0, 1 };
+  img->SetDirectionMatrix(rot);
+  ss->SetResampleFactor(1);
+  ss->Update();
+  EXPECT_EQ(
+    biomesh::vtkconv::voxel_spacing_of(ss->GetOutput()), (std::array<double, 3>{ 0, 0, 0 }));
 }
 
 TEST(SurfaceCheckFilter, MarksProblemsAndSummarises)
