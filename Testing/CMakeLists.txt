@@ -181,3 +181,17 @@ if(SYSTEM_PYTHON3)
       "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/export" "${PVPYTHON_EXECUTABLE}")
   set_tests_properties(export.meshio_gmsh PROPERTIES TIMEOUT 300)
 endif()
+
+# The longest tests start first (CTest runs higher COST first; a fresh checkout has no timing
+# history, so without this they started in declaration order and the liver CT ran last on one
+# core). The costs are their seconds in a clean-clone CI run.
+foreach(cost_test real.skull_hex_layers:77 cli.head_hex_layers:57 corpus.default_tet_floors:54
+    real.liver_default_tet:36 cli.hex_commands:29 pvpython.plugin:28 pvpython.module:25
+    export.meshio_gmsh:25 gui.paraview_smoke:23)
+  string(REPLACE ":" ";" cost_pair "${cost_test}")
+  list(GET cost_pair 0 cost_name)
+  list(GET cost_pair 1 cost_seconds)
+  if(TEST ${cost_name})
+    set_tests_properties(${cost_name} PROPERTIES COST ${cost_seconds})
+  endif()
+endforeach()

@@ -7,6 +7,8 @@ foreach(b phantom stair_step surface_nets remesh tetrahedralize quality fair dec
     VTK::FiltersVerdict VTK::FiltersSources VTK::ImagingSources)
   add_test(NAME bench.smoke.${b} COMMAND biomesh_bench_${b} --quick)
 endforeach()
+# The hex bench's smoke run takes ~30 s: it starts among the first (Testing/CMakeLists.txt, COST).
+set_tests_properties(bench.smoke.hex PROPERTIES COST 30)
 target_link_libraries(biomesh_bench_refine PRIVATE VTK::FiltersModeling)
 target_include_directories(biomesh_bench_tetrahedralize PRIVATE "${TETGEN_INCLUDE_DIR}")
 target_link_libraries(biomesh_bench_tetrahedralize PRIVATE "${TETGEN_LIBRARY}")

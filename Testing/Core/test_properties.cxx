@@ -405,18 +405,20 @@ TEST(NamedVolumes, EveryLabelTouchesTheBorder)
   check_volume(v, "labels on the border");
 }
 
-TEST(NamedVolumes, Checkerboard48With3Labels)
+TEST(NamedVolumes, Checkerboard32With3Labels)
 {
   // The worst case for a partition: every voxel face is an interface and every edge a
-  // junction of 4 faces. Stair-step + TetGen must mesh it exactly.
-  LabelVolume v = make_volume(48, 48, 48);
-  for (int64_t k = 0; k < 48; ++k)
-    for (int64_t j = 0; j < 48; ++j)
-      for (int64_t i = 0; i < 48; ++i)
-        v.labels[size_t(i + 48 * (j + 48 * k))] = int32_t((i + j + k) % 3);
+  // junction of 4 faces. Stair-step + TetGen must mesh it exactly. (32^3: at 48^3 it took 43 s
+  // of CI's 30 minutes for the same paths; Properties.Checkerboard runs random ones.)
+  constexpr int64_t n = 32;
+  LabelVolume v = make_volume(n, n, n);
+  for (int64_t k = 0; k < n; ++k)
+    for (int64_t j = 0; j < n; ++j)
+      for (int64_t i = 0; i < n; ++i)
+        v.labels[size_t(i + n * (j + n * k))] = int32_t((i + j + k) % 3);
   const SurfaceMesh s = stair_step_surface(v, {});
   ASSERT_TRUE(surface_topology(s).closed_and_oriented());
-  std::printf("checkerboard 48^3: %lld triangles\n", (long long)s.face_count());
+  std::printf("checkerboard 32^3: %lld triangles\n", (long long)s.face_count());
   // Surface nets on it stay a partition without intersections.
   const SurfaceMesh nets = surface_nets(v, {});
   EXPECT_TRUE(surface_topology(nets).closed_and_oriented());
@@ -427,16 +429,16 @@ TEST(NamedVolumes, Checkerboard48With3Labels)
   {
     const VolumeMesh tets = tetrahedralize(s, tp);
     const TetMeshCheck c = check_tet_mesh(tets, v);
-    std::printf("checkerboard 48^3: %lld tets\n", (long long)tets.cell_count());
+    std::printf("checkerboard 32^3: %lld tets\n", (long long)tets.cell_count());
     EXPECT_EQ(c.non_positive, 0);
     EXPECT_EQ(c.overshared_faces, 0);
     EXPECT_EQ(c.bad_interface_faces, 0);
     EXPECT_EQ(c.voxels_agree, c.voxels_checked);
     const double vv = 1.0;
-    EXPECT_NEAR(
-      c.volume.at(1), double(std::count(v.labels.begin(), v.labels.end(), 1)) * vv, 1e-6 * 36864);
-    EXPECT_NEAR(
-      c.volume.at(2), double(std::count(v.labels.begin(), v.labels.end(), 2)) * vv, 1e-6 * 36864);
+    EXPECT_NEAR(c.volume.at(1), double(std::count(v.labels.begin(), v.labels.end(), 1)) * vv,
+      1e-6 * double(v.voxel_count()) / 3);
+    EXPECT_NEAR(c.volume.at(2), double(std::count(v.labels.begin(), v.labels.end(), 2)) * vv,
+      1e-6 * double(v.voxel_count()) / 3);
   }
   catch (const SolverError& e)
   {
