@@ -75,10 +75,9 @@
       <IntVectorProperty name="Blocks" command="SetBlocks" number_of_elements="1" default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0" max="64"/>
         <Documentation>Blocks decimated in parallel, then one pass over their seams: the
-        triangles are cut into this many slabs of about equal count across the longest axis
-        among those with the finest voxel spacing (the VoxelSpacing field array that Stair-step
-        surface and Surface nets write and Fair passes on; never across a CT's thick slices)
-        ([0, 64]). 0 (default): one block under 100,000 triangles, else two per 800,000
+        triangles are cut into this many slabs of about equal count across the axis with the
+        most voxels (by the VoxelSpacing field array that Stair-step surface and Surface nets
+        write and Fair passes on; the longest axis without it) ([0, 64]). 0 (default): one block under 100,000 triangles, else two per 800,000
         triangles begun, at most 8; 1: serial. The mesh depends on the block count, never on the thread
         count.</Documentation>
       </IntVectorProperty>

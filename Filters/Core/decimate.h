@@ -83,18 +83,18 @@ struct DecimateParams
   /// 20 / 1 degrees.
   WedgeFloor wedge;
   /// Blocks decimated in parallel (then one pass over their seams): the faces are cut into
-  /// this many slabs of about equal count across the longest axis of the box among those with
-  /// the finest voxel_spacing (all three when it is unknown). 1: one block (the serial
+  /// this many slabs of about equal count across the axis of the box with the most voxels
+  /// (voxel_spacing; the longest axis when it is unknown). 1: one block (the serial
   /// decimation). 0 (default): one block under 100,000 triangles, else two per 800,000
   /// triangles begun, at most 8 (an even count, for two or more cores). The result depends on the
   /// block count, never on the thread count.
   int blocks = 0;
   static constexpr ParamRange Blocks = ranges::closed("Blocks", 0, 64);
   /// The voxel spacing of the label image the surface was extracted from (after resampling),
-  /// or zeros when unknown. The blocks are never cut across a more coarsely sampled axis (the
-  /// slices of a CT): there the seams left four times the serial decimation's triangles below
-  /// min_angle. Set by the tet pipeline; the Decimate filter takes the `VoxelSpacing` field
-  /// array the surface filters write. Default unknown.
+  /// or zeros when unknown. The blocks are cut across the axis with the most voxels, not the
+  /// longest in millimetres: across a CT's thick slices the seams left four times the serial
+  /// decimation's triangles below min_angle. Set by the tet pipeline; the Decimate filter takes
+  /// the `VoxelSpacing` field array the surface filters write. Default unknown.
   std::array<double, 3> voxel_spacing{ 0, 0, 0 };
 
   /// Throws InvalidInputError naming the property and its range for any value outside it

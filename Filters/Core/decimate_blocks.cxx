@@ -45,14 +45,16 @@ int block_count(const SurfaceMesh& s, const DecimateParams& p)
   return int(std::min<int64_t>(8, 2 * ((f + kPairFaces - 1) / kPairFaces)));
 }
 
-// The axis the slabs are cut across: the longest of the points' box among the axes with the
-// finest voxel spacing (every axis when the spacing is unknown). Cuts across a coarsely sampled
-// axis (the slices of a CT: 2.5 mm against 0.7 mm in-plane) left far more triangles below the
-// angle bound than the serial decimation, up to 60 mm from the seams: a thorax at
-// 0.7 x 0.7 x 2.5 mm gave 9,402 in four slabs across z, 2,397 serial, 876 and 1,358 across x and
-// y. (Measuring the sampling from the faired surface was tried: fairing shortens the in-plane
-// edges of curved walls, so an isotropic torso measured 0.78, 0.78, 1.0 and spacings of 3, 1, 1
-// measured 1.5, 1.0, 1.0: no margin told both apart.)
+// The axis the slabs are cut across: the one with the most voxels (the points' box over the voxel
+// spacing), or the longest when the spacing is unknown. The longest axis in millimetres was the
+// rule before: on a CT with thick slices it can be the axis with the fewest voxels, and slabs
+// across it left far more triangles below the angle bound than the serial decimation, up to
+// 60 mm from the seams (a thorax at 0.7 x 0.7 x 2.5 mm, 96x96x111 voxels, four slabs: 9,402
+// across z, 876 across x, 1,358 across y, 2,397 serial). Cutting across only the finest-spaced
+// axes was tried and dropped: the thorax at 128x128x111 and 2.8 x 2.8 x 2.5 mm was then cut
+// across z and its tets ended at SJ 0.156 instead of 0.208. (Measuring the spacing from the
+// faired surface was tried too: fairing shortens the in-plane edges of curved walls, so an
+// isotropic torso measured 0.78, 0.78, 1.0 and a 3 x 1 x 1 volume 1.5, 1.0, 1.0.)
 int cut_axis(const SurfaceMesh& s, const std::array<double, 3>& spacing)
 {
   double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
@@ -63,12 +65,17 @@ int cut_axis(const SurfaceMesh& s, const std::array<double, 3>& spacing)
       hi[k] = std::max(hi[k], s.points[size_t(3 * v + k)]);
     }
   const bool known = spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0;
-  const double finest = std::min({ spacing[0], spacing[1], spacing[2] });
-  int axis = -1;
+  int axis = 0;
+  double most = -1;
   for (int k = 0; k < 3; ++k)
-    if ((!known || spacing[size_t(k)] <= finest * (1 + 1e-9)) &&
-        (axis < 0 || hi[k] - lo[k] > hi[axis] - lo[axis]))
+  {
+    const double n = (hi[k] - lo[k]) / (known ? spacing[size_t(k)] : 1.0);
+    if (n > most)
+    {
+      most = n;
       axis = k;
+    }
+  }
   return axis;
 }
 

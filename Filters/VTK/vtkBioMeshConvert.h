@@ -205,7 +205,7 @@ bool label_image_input(vtkAlgorithm* algo, const char* who, vtkInformationVector
 /// a warning on `algo` ("<who>: ...") when it is empty (one label after filtering). An
 /// axis-aligned image's spacing times `resample` goes into the field array `VoxelSpacing`
 /// (kVoxelSpacingName), which the surface filters pass on and Decimate reads (its blocks are
-/// never cut across a CT's slices; DecimateParams::voxel_spacing).
+/// cut across the axis with the most voxels; DecimateParams::voxel_spacing).
 void label_surface_output(vtkAlgorithm* algo, const char* who, const SurfaceMesh& surface,
   vtkImageData* image, int resample, vtkPolyData* output);
 

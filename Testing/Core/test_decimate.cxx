@@ -77,11 +77,12 @@ TEST(Decimate, TorsoKeepsThePartition)
   EXPECT_GT(tetrahedralize(out, tp).cell_count(), 0);
 }
 
-TEST(Decimate, BlocksAreNeverCutAcrossACoarselySampledAxis)
+TEST(Decimate, BlocksAreCutAcrossTheAxisWithTheMostVoxels)
 {
-  // The slabs go across the longest axis of the box among the finest-sampled ones: across the
-  // slices of a CT (z at 2.5 mm against 0.7 mm in-plane) the blocks left four times the serial
-  // decimation's triangles under the angle bound (a thorax, benchmarks.md). Each case: dims,
+  // The slabs go across the axis with the most voxels (the longest in millimetres when the
+  // spacing is unknown): across the slices of a CT (z at 2.5 mm against 0.7 mm in-plane, the
+  // longest axis in mm but the fewest voxels) the blocks left four times the serial
+  // decimation's triangles under the angle bound (a thorax, algorithms.md). Each case: dims,
   // spacing, and the axes allowed.
   struct Case
   {
@@ -91,9 +92,9 @@ TEST(Decimate, BlocksAreNeverCutAcrossACoarselySampledAxis)
   };
   const Case cases[] = {
     { { 20, 20, 40 }, { 1, 1, 1 }, { 2 } },       // isotropic: the longest axis, z
-    { { 24, 24, 16 }, { 1, 1, 4 }, { 0, 1 } },    // z longest in mm, but four times coarser
-    { { 12, 30, 30 }, { 3, 1, 1 }, { 1, 2 } },    // x longest in mm, but coarse
-    { { 30, 20, 24 }, { 1, 1.5, 1 }, { 0 } },     // y coarse, x the longer of the fine ones
+    { { 24, 24, 16 }, { 1, 1, 4 }, { 0, 1 } },    // z longest in mm, but the fewest voxels
+    { { 12, 30, 30 }, { 3, 1, 1 }, { 1, 2 } },    // x longest in mm, but the fewest voxels
+    { { 30, 20, 24 }, { 1, 1.5, 1 }, { 0 } },     // x the most voxels
     { { 24, 24, 16 }, { 0, 0, 0 }, { 0, 1, 2 } }, // (unknown: the longest axis, below)
   };
   for (const Case& c : cases)
