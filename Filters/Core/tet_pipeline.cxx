@@ -7,6 +7,7 @@
 #include <set>
 
 #include "errors.h"
+#include "memory_budget.h"
 #include "stair_step_surface.h"
 #include "surface_topology.h"
 
@@ -176,6 +177,10 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
     fp.wedge.background = p.background;
     FairReport fr;
     surface = fair(surface, fp, &fr, prog.sub(0.1, 0.3));
+    // The fairing's freed temporaries go back to the system before the decimation allocates
+    // (the real liver: 364 -> 218 MB resident between the two; the decimation's own peak,
+    // +370 MB for 550 k triangles in two blocks, is what sets the process peak: 612 -> 600 MB).
+    release_free_memory();
     const int64_t left = fr.reverted_vertices - fr.resmoothed_vertices;
     if (left > 0)
       stages.warn("fair: " + std::to_string(left) +
