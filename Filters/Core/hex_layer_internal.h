@@ -37,14 +37,22 @@ std::vector<int64_t> hex_face_neighbours(const VolumeMesh& m);
 // grid): the nodes of the covered cells whose scaled Jacobian is below `target` are moved by a
 // compass search (steps from a fifth of their shortest edge down to 1/1000 of it,
 // along the axes and their diagonals; surface nodes within the surface's tangent plane and
-// projected back) to where the smallest scaled Jacobian of their hexes is largest; a move is
-// taken only when that smallest value rises, so no hex gets worse than the worst around the
-// node was. Pinned nodes, nodes on the mesh's boundary and nodes of cells outside `cells` stay.
-// The nodes of a round are coloured (in id order) so that no two of a colour share a hex; a
-// colour's nodes move in parallel, the colours in turn, so the result does not depend on the
-// thread count. Rounds until nothing moves
-// (at most 5; at most 200 trial positions per node and round). Returns the smallest scaled Jacobian
-// of the covered cells.
+// projected back). A trial is compared with the current position by the scaled Jacobians of
+// the node's hexes, each capped at `target`, sorted ascending and compared lexicographically
+// (leximin): the smallest may not drop, and where several hexes tie as the worst (a node
+// balanced between them) a move that raises the others counts, so their nodes can go on
+// instead of stalling. Each surface node also searches with its layer column (the nodes across
+// its layer hexes' edges off the surface: its side-1 copy and its side-2 node) translated with
+// it, which keeps the thin layer hexes' shape where the node alone would shear them. Pinned
+// nodes, nodes on the mesh's boundary and nodes of cells outside `cells` stay (a column moves
+// without its pinned partners). The nodes of a round are coloured (in id order) so that no two
+// of a colour share a hex, then the columns (no two of a colour reading a hex the other
+// moves); a colour's nodes move in parallel, the colours in turn, so the result does not
+// depend on the thread count. A node is tried again only after a node of its hexes (or
+// column) moved. Rounds go on while the smallest scaled Jacobian still rises: they end when
+// nothing moves, after 5 rounds in a row that together raised it by less than 1e-4, or after
+// 100 (at most 200 trial positions per node or column and round). Returns the smallest scaled
+// Jacobian of the covered cells.
 double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
   const std::vector<int64_t>& pinned, const std::vector<uint8_t>& onSurface,
   const TriangleLocator& loc, double target, int64_t& moves);
