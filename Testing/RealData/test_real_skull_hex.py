@@ -25,12 +25,17 @@ DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"
 MEMBER = "data/images/skull_2.9.inr"
 
 
-def check(exe, workdir, skull_vtp, h):
+def check(exe, workdir, skull_vtp, h, figures=None):
+    """The failures at cell size h (empty: it passes); its figures appended to `figures` (a
+    list) when given: size, hexes, min_sj, volume_error (fraction), seconds."""
     out = os.path.join(workdir, "skull_hex_%g.vtu" % h)
     t0 = time.time()
     p = run(exe, "hex", "--surface", skull_vtp, "--cell-size", h, "--keep", "both", "-o", out)
     seconds = time.time() - t0
     if p.returncode != 0:
+        if figures is not None:
+            figures.append({"size": h, "hexes": 0, "min_sj": float("nan"),
+                            "volume_error": float("nan"), "seconds": seconds})
         return ["cell size %g: biomesh3d hex failed (exit %d): %s" %
                 (h, p.returncode, p.stderr.strip().splitlines()[-1] if p.stderr.strip() else "")]
     g = read_hexes(out)
@@ -53,6 +58,9 @@ def check(exe, workdir, skull_vtp, h):
     print("skull at %g mm: %d hexes, min scaled Jacobian %.3f, bone volume %.1f vs surface %.1f "
           "mm^3 (%+.2f %%), %d surface nodes, %.1f s" % (h, n, minSJ, bone, want, 100 * err,
                                                          onCount, seconds))
+    if figures is not None:
+        figures.append({"size": h, "hexes": n, "min_sj": minSJ, "volume_error": err,
+                        "seconds": seconds})
     if not minSJ >= 0.3:
         failures.append("cell size %g: min scaled Jacobian %.3f < 0.3" % (h, minSJ))
     if abs(err) > 0.02:
@@ -60,12 +68,9 @@ def check(exe, workdir, skull_vtp, h):
     return failures
 
 
-def main():
-    exe, workdir = sys.argv[1], sys.argv[2]
-    sizes = [float(x) for x in sys.argv[3:]] or [4.0]
-    if not os.path.exists(DATA):
-        print("skipped: %s is missing (apt-get install libcgal-demo)" % DATA)
-        return 77
+def prepare(exe, workdir):
+    """The default surface of the thresholded skull in workdir: its path, or None (the reason
+    printed)."""
     os.makedirs(workdir, exist_ok=True)
     inr = os.path.join(workdir, os.path.basename(MEMBER))
     if not os.path.exists(inr):
@@ -80,6 +85,18 @@ def main():
     if p.returncode != 0:
         sys.stderr.write(p.stderr[-3000:])
         print("FAIL: biomesh3d surface --threshold 2.9 failed on the real skull")
+        return None
+    return skull
+
+
+def main():
+    exe, workdir = sys.argv[1], sys.argv[2]
+    sizes = [float(x) for x in sys.argv[3:]] or [4.0]
+    if not os.path.exists(DATA):
+        print("skipped: %s is missing (apt-get install libcgal-demo)" % DATA)
+        return 77
+    skull = prepare(exe, workdir)
+    if skull is None:
         return 1
     failures = []
     for h in sizes:
