@@ -102,6 +102,8 @@ constexpr size_t kKey = 8;
 // by less than kMinRise each.
 constexpr int kMaxRounds = 100, kStallRounds = 5;
 constexpr double kMinRise = 1e-4;
+// Keys closer than this in an entry count as equal there.
+constexpr double kTie = 1e-12;
 using Key = std::array<double, kKey>;
 
 // Whether a is better than b: the worst no lower, and at the first entry that differs by more
@@ -118,6 +120,14 @@ bool better(const Key& a, const Key& b, double tol)
       return false;
   }
   return false;
+}
+
+// Adds y to the ascending key k, dropping its largest entry.
+void insert(Key& k, double y)
+{
+  for (size_t j = 0; j < kKey; ++j)
+    if (y < k[j])
+      std::swap(y, k[j]);
 }
 } // namespace
 
@@ -214,25 +224,17 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
   auto search = [&](int64_t v, V3* to)
   {
     // The scaled Jacobians of v's hexes with v at x, the smallest kKey in ascending order,
-    // each at most the target (hexes above it do not steer the search).
-    // A hex below `bound` ends the count: k[0] is then that value, which loses to any key
-    // whose worst is `bound`.
-    auto key_with = [&](const V3& x, double bound)
+    // each at most the target (hexes above it do not steer the search). With `rival`, the
+    // count ends once the key cannot beat it (more hexes only lower the entries).
+    auto key_with = [&](const V3& x, const Key* rival)
     {
       Key k;
       k.fill(target);
       for (int64_t i = around.off[size_t(v)]; i < around.off[size_t(v + 1)]; ++i)
       {
-        double y = std::min(target, sj(around.ids[size_t(i)], v, &x));
-        if (y < bound)
-        {
-          k[0] = y;
+        insert(k, std::min(target, sj(around.ids[size_t(i)], v, &x)));
+        if (rival && !better(k, *rival, kTie))
           return k;
-        }
-        // Insert into the sorted list, dropping its largest.
-        for (size_t j = 0; j < k.size(); ++j)
-          if (y < k[j])
-            std::swap(y, k[j]);
       }
       return k;
     };
@@ -277,7 +279,7 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
               const V3 d{ double(dx), double(dy), double(dz) };
               dirs[nd++] = geom::mul(d, 1.0 / geom::norm(d));
             }
-    Key f = key_with(x, -kInfinity);
+    Key f = key_with(x, nullptr);
     const Key f0 = f;
     // Compass search: the best of the directions at this step, or half the step.
     double step = 0.2 * h;
@@ -290,15 +292,15 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
         V3 y = geom::add(x, geom::mul(dirs[k], step));
         if (surf)
           y = loc.closest(y);
-        const Key fy = key_with(y, fb[0]);
+        const Key fy = key_with(y, &fb);
         ++evals;
-        if (better(fy, fb, 1e-12))
+        if (better(fy, fb, kTie))
         {
           fb = fy;
           best = y;
         }
       }
-      if (better(fb, f, 1e-12))
+      if (better(fb, f, kTie))
       {
         f = fb;
         x = best;
@@ -371,21 +373,15 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
     V3 x0[3];
     for (int j = 0; j < n; ++j)
       x0[j] = at[j] = point(m.points, ids[j]);
-    auto key_at = [&](const V3* pos, double bound)
+    auto key_at = [&](const V3* pos, const Key* rival)
     {
       Key k;
       k.fill(target);
       for (int64_t c : hexes)
       {
-        double y = std::min(target, sj_moved(c, ids, pos, n));
-        if (y < bound)
-        {
-          k[0] = y;
+        insert(k, std::min(target, sj_moved(c, ids, pos, n)));
+        if (rival && !better(k, *rival, kTie))
           return k;
-        }
-        for (size_t j = 0; j < k.size(); ++j)
-          if (y < k[j])
-            std::swap(y, k[j]);
       }
       return k;
     };
@@ -398,7 +394,7 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
         if (a == v || b == v)
           h = std::min(h, geom::norm(geom::sub(point(m.points, a), point(m.points, b))));
       }
-    Key f = key_at(at, -kInfinity);
+    Key f = key_at(at, nullptr);
     const Key f0 = f;
     double step = 0.2 * h;
     for (int evals = 0; step > 1e-3 * h && evals < 200;)
@@ -424,9 +420,9 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
           const V3 shift = geom::sub(y[0], at[0]);
           for (int j = 1; j < n; ++j)
             y[j] = geom::add(at[j], shift);
-          const Key fy = key_at(y, fb[0]);
+          const Key fy = key_at(y, &fb);
           ++evals;
-          if (better(fy, fb, 1e-12))
+          if (better(fy, fb, kTie))
           {
             fb = fy;
             for (int j = 0; j < n; ++j)
