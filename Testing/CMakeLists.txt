@@ -129,8 +129,8 @@ add_test(NAME real.liver_default_tet
 set_tests_properties(real.liver_default_tet PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 # The real CT skull (same package), thresholded and meshed by hex layer insertion at 4 mm cells
 # with the default surface (issue 24's acceptance: conformal, surface nodes on the surface, min
-# scaled Jacobian >= 0.3, bone volume within 2 %). 111-113 s wall, ~77 s of CPU on a shared
-# machine, nearly all of it the hex improvement.
+# scaled Jacobian >= 0.3, bone volume within 2 %). ~49 s wall (37 s of it the hex command, most
+# of that the hex improvement). 3 and 2 mm: Testing/Benchmarks/bench_skull_hex.py (over budget).
 add_test(NAME real.skull_hex_layers
   COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
     "${CMAKE_CURRENT_SOURCE_DIR}/RealData/test_real_skull_hex.py"
@@ -138,7 +138,8 @@ add_test(NAME real.skull_hex_layers
 set_tests_properties(real.skull_hex_layers PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77)
 # The head phantom at 56^3 with the skull's outer and inner surfaces inserted into its label grid
 # (issue 24's head model: conformal, min scaled Jacobian >= 0.3, the five materials' volumes,
-# surface nodes on their surfaces). ~60 s wall, ~45 s of CPU, most of it the hex improvement.
+# surface nodes on their surfaces). ~36 s wall (25 s the hex command), most of it the hex
+# improvement.
 add_test(NAME cli.head_hex_layers
   COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
     "${CMAKE_CURRENT_SOURCE_DIR}/CLI/test_head_hex.py"

@@ -3,7 +3,7 @@ insertion with `--keep both` on the default decimated surface, with the checks o
 Testing/RealData/test_real_skull_hex.py (conformity, surface nodes on the surface, no inverted
 corner, min scaled Jacobian >= 0.3, bone volume within 2 %) and a table of the figures.
 
-ctest runs 4 mm only (real.skull_hex_layers, ~2 min); 3 mm takes ~2 min more and 2 mm ~7 min
+ctest runs 4 mm only (real.skull_hex_layers, ~50 s); 3 mm takes ~1 min more and 2 mm ~4 min
 on two cores, over the CI budget, so they live here. Time it alone, e.g.
 
     flock /tmp/biomesh-bench.lock pvpython --force-offscreen-rendering \\
