@@ -185,8 +185,9 @@ endif()
 
 # The longest tests start first (CTest runs higher COST first; a fresh checkout has no timing
 # history, so without this they started in declaration order and the liver CT ran last on one
-# core). The costs are their seconds in a clean-clone CI run.
-foreach(cost_test real.skull_hex_layers:77 cli.head_hex_layers:57 corpus.default_tet_floors:54
+# core). The costs are their seconds in a clean-clone CI run (the hex ones after the faster
+# worst-cell pass).
+foreach(cost_test corpus.default_tet_floors:54 real.skull_hex_layers:49 cli.head_hex_layers:36
     real.liver_default_tet:36 cli.hex_commands:29 pvpython.plugin:28 pvpython.module:25
     export.meshio_gmsh:25 gui.paraview_smoke:23)
   string(REPLACE ":" ";" cost_pair "${cost_test}")
