@@ -861,11 +861,11 @@ void clean_up(Decimator& d, const DecimateParams& p, DecimateReport& r)
 {
   if (p.flip_edges)
     r.flips = d.improve_by_flips(8);
-  r.small_angle_faces = d.remove_small_angles(6, p.min_angle);
+  d.remove_small_angles(6, p.min_angle);
   if (p.relax_iterations > 0)
   {
     r.relaxed_moves = d.relax(p.relax_iterations);
-    r.small_angle_faces = d.remove_small_angles(3, p.min_angle);
+    d.remove_small_angles(3, p.min_angle);
   }
 }
 
@@ -1003,7 +1003,6 @@ SurfaceMesh decimate(
     {
       out = std::move(finished);
       src = d.result_sources();
-      r.small_angle_faces = d.count_small_angles(p.min_angle);
     }
     else
       r.finish_dropped = true;

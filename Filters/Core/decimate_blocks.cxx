@@ -305,7 +305,6 @@ SurfaceMesh decimate_in_blocks(const SurfaceMesh& s, const DecimateParams& q, in
   if (finishing)
     finish(d, p2, r2);
   add_counts(r, r2);
-  r.small_angle_faces = d.count_small_angles(q.min_angle);
   SurfaceMesh out = d.result();
   src = d.result_sources();
   for (int64_t& v : src)

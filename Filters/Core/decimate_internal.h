@@ -135,18 +135,6 @@ public:
   // bound and with every check of a collapse. Returns how many were removed.
   int64_t remove_valence3();
 
-  int64_t count_small_angles(double angle) const
-  {
-    int64_t n = 0;
-    for (size_t f = 0; f < faces.size(); ++f)
-      if (faceAlive[f])
-      {
-        const auto& t = faces[f];
-        n += face_min_angle(pos[size_t(t[0])], pos[size_t(t[1])], pos[size_t(t[2])]) < angle;
-      }
-    return n;
-  }
-
   // Tangential relaxation (after Botsch and Kobbelt's remeshing): each sheet vertex moves
   // halfway towards the centroid of its neighbours within its tangent plane, and is projected
   // back onto the input surface of its own sheet; moves that would turn a normal by more than
