@@ -54,7 +54,9 @@ int block_count(const SurfaceMesh& s, const DecimateParams& p)
 // axes was tried and dropped: the thorax at 128x128x111 and 2.8 x 2.8 x 2.5 mm was then cut
 // across z and its tets ended at SJ 0.156 instead of 0.208. (Measuring the spacing from the
 // faired surface was tried too: fairing shortens the in-plane edges of curved walls, so an
-// isotropic torso measured 0.78, 0.78, 1.0 and a 3 x 1 x 1 volume 1.5, 1.0, 1.0.)
+// isotropic torso measured 0.78, 0.78, 1.0 and a 3 x 1 x 1 volume 1.5, 1.0, 1.0.) Not solved:
+// that 96x96x111 thorax has more voxels along z (111) than along x (96), so this rule still cuts
+// it across z (9,402 in four slabs); the 256x256x111 copy and the 512 go across x.
 int cut_axis(const SurfaceMesh& s, const std::array<double, 3>& spacing)
 {
   double lo[3] = { 1e300, 1e300, 1e300 }, hi[3] = { -1e300, -1e300, -1e300 };
