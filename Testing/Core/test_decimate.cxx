@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <set>
 
 #include "decimate.h"
@@ -265,6 +266,13 @@ TEST(Decimate, DeterministicAndBadInput)
   bad.finish_angle = 22;
   bad.max_edge = 0.5;
   EXPECT_THROW(decimate(in, bad), InvalidInputError);
+  bad.max_edge = 0;
+  for (double h :
+    { -1.0, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity() })
+  {
+    bad.voxel_spacing = { 1, h, 1 };
+    EXPECT_THROW(decimate(in, bad), InvalidInputError) << "voxel spacing " << h;
+  }
   EXPECT_EQ(decimate(SurfaceMesh(), {}).face_count(), 0);
 }
 
