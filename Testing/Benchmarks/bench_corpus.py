@@ -2,7 +2,8 @@
 """The quality and fidelity corpus: `biomesh3d tet` with its defaults on every input, one table.
 
 Inputs: the torso phantom at a sweep of sizes (64 to 192 in steps of 8), the liver phantom, three
-balls, the 11-tissue thorax phantom at 64x64x56 and 128x128x111 (ribs 0.5 and 1 voxel thick), the
+balls, the 11-tissue thorax phantom at 64x64x56 and 128x128x111 (ribs 0.5 and 1 voxel thick) and
+at the paper's voxel size 0.7 x 0.7 x 2.5 mm (96x96x111 and 128x128x111, `thorax_paper_*`), the
 real liver CT from Debian's libcgal-demo (when installed), and the synthetic phantoms
 of issue 23 (Filters/Core/phantom.h): thin sheets and tubes 1-3 voxels thick, diagonal contacts,
 4+ materials meeting at points, seeded random blobs (three seeds) and a finer random volume.
@@ -46,6 +47,7 @@ ALL_CHECKS = ["mesh", "dihedral", "SJ", "inverted", "agreement", "volume", "thin
 THIN_VOXELS = 3
 SYNTHETIC = ["thin", "contacts", "junctions", "random:1", "random:2", "random:3", "random_fine:1"]
 THORAX_DIMS = ["64x64x56", "128x128x111"]
+THORAX_PAPER_DIMS = ["96x96x111", "128x128x111"]
 
 
 def real_liver(workdir):
@@ -163,6 +165,10 @@ def main():
                        ("liver_phantom_219x176x82", "phantom:liver:219x176x82:1.6x1.6x3", None)]
             # The 11-tissue thorax (its default spacing: a 358.4 x 358.4 x 277.5 mm box), thin ribs.
             inputs += [("thorax_%s" % d, "phantom:thorax:%s" % d, None) for d in THORAX_DIMS]
+            # The same anatomy at the paper's voxel (0.7 x 0.7 x 2.5 mm, slices 3.6x coarser than
+            # the pixels): a smaller body, skin and ribs 1-3 pixels thick with 2.5 mm steps.
+            inputs += [("thorax_paper_%s" % d, "phantom:thorax:%s:0.7x0.7x2.5" % d, None)
+                       for d in THORAX_PAPER_DIMS]
             liver = real_liver(work)
             if liver:
                 inputs.append(("real_liver", liver, None))
