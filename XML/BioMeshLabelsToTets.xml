@@ -63,6 +63,15 @@
         <IntRangeDomain name="range" min="0" max="100000"/>
         <Documentation>Surface-nets relaxation sweeps, 0-100000. Default 64.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SquareFaces" command="SetSquareFaces" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Anisotropic voxels (default off): cut each stair-step voxel face into
+        near-square pieces, every edge along an axis into round(spacing / smallest spacing)
+        equal parts, so that faces along a CT's coarse slice axis are not slivers that
+        decimation cannot coarsen within its angle floor (0.7 x 0.7 x 2.5 mm: 15.6 degree
+        triangles). The shape is unchanged. Isotropic voxels are not cut. Off by default: at a 1 : 2
+        ratio (a liver CT) it cost thin labels volume.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="Fair" command="SetFair" number_of_elements="1" default_values="-1">
         <EnumerationDomain name="enum">
           <Entry value="-1" text="Recipe (stair-step surfaces only)"/>
@@ -267,6 +276,7 @@
       <PropertyGroup label="Surface">
         <Property name="Extraction"/>
         <Property name="NetsIterations"/>
+        <Property name="SquareFaces"/>
         <Property name="Fair"/>
         <Property name="FairIterations"/>
         <Property name="Remesh"/>

@@ -48,6 +48,15 @@
         <BooleanDomain name="bool"/>
         <Documentation>Output two triangles per voxel face (default) or one quad.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SquareFaces" command="SetSquareFaces" number_of_elements="1" default_values="0" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Anisotropic voxels (off by default): cut each voxel face into near-square
+        pieces, every edge along an axis into round(spacing / smallest spacing) equal parts, so
+        that the faces along a CT's coarse slice axis are not slivers (0.7 x 0.7 x 2.5 mm voxels:
+        triangles of 15.6 degrees, which leave decimation no collapse within its angle floor).
+        The shape is unchanged: the new points lie exactly on the voxel edges. Isotropic voxels
+        are not cut. Off by default: at a 1 : 2 ratio (a liver CT) it cost thin labels volume.</Documentation>
+      </IntVectorProperty>
       <PropertyGroup label="Labels">
         <Property name="SelectInputScalars"/>
         <Property name="BackgroundLabel"/>
@@ -56,6 +65,7 @@
       <PropertyGroup label="Resolution and output">
         <Property name="ResampleFactor"/>
         <Property name="OutputTriangles"/>
+        <Property name="SquareFaces"/>
       </PropertyGroup>
       <Hints>
         <ShowInMenu category="BioMesh3D"/>

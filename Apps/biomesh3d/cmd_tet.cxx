@@ -56,6 +56,8 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
   if (checked_number(a, "--nets-iterations"))
     p.nets_iterations = to_int(a.get("--nets-iterations"), "--nets-iterations");
   // Surface nets are already smooth: no fairing unless asked for with --fair-iterations.
+  if (a.has("--square-faces"))
+    p.square_faces = true;
   if (a.has("--no-fair"))
     p.fair = biomesh::Toggle::Off;
   else if (a.has("--fair-iterations"))

@@ -100,6 +100,8 @@ const std::vector<OptionSpec> kOptions = {
   { "--nets-iterations", kTetSurface, Takes::Value, "N",
     "surface-nets relaxation sweeps (default 64)", &Recipe::NetsIterations,
     "sweeps in [0, 100000]" },
+  { "--square-faces", kTetSurface, Takes::Nothing, "",
+    "anisotropic voxels: cut each voxel face into near-square pieces (default: whole)" },
   { "--no-fair", kTetSurface, Takes::Nothing, "", "no fairing" },
   { "--fair-iterations", kTetSurface, Takes::Value, "N",
     "fairing iterations (fairs surface nets too)", &Recipe::FairIterations, "iterations >= 0" },

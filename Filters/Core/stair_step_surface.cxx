@@ -1,6 +1,7 @@
 #include "stair_step_surface.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <type_traits>
 
@@ -161,9 +162,55 @@ void slab_faces(const Rows<T>& R, const CornerIndex& C, int64_t k, Emit&& emit)
   }
 }
 // The extraction proper, on labels read in place.
+// The axis along which the segment p-q runs (the coordinate that differs), or -1.
+int edge_axis(const double* p, const double* q)
+{
+  int axis = -1;
+  for (int a = 0; a < 3; ++a)
+    if (p[a] != q[a])
+    {
+      if (axis >= 0)
+        return -1;
+      axis = a;
+    }
+  return axis;
+}
+
+// Triangles (a,b,c), (a,c,d) of each quad, with the quad's orientation and materials.
+SurfaceMesh triangulate_quads(SurfaceMesh q)
+{
+  SurfaceMesh t;
+  t.verts_per_face = 3;
+  t.points = std::move(q.points);
+  const int64_t n = q.face_count();
+  t.faces.resize(size_t(6 * n));
+  t.materials.resize(size_t(4 * n));
+  for (int64_t f = 0; f < n; ++f)
+  {
+    const int64_t* v = &q.faces[size_t(4 * f)];
+    const int64_t ids[6] = { v[0], v[1], v[2], v[0], v[2], v[3] };
+    std::copy(ids, ids + 6, t.faces.begin() + std::ptrdiff_t(6 * f));
+    t.materials[size_t(4 * f)] = t.materials[size_t(4 * f + 2)] = q.materials[size_t(2 * f)];
+    t.materials[size_t(4 * f + 1)] = t.materials[size_t(4 * f + 3)] =
+      q.materials[size_t(2 * f + 1)];
+  }
+  return t;
+}
+
 template <typename T>
 SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, ProgressRange& report)
 {
+  const std::array<int, 3> pieces = square_face_pieces(view.spacing);
+  if (params.square_faces && (pieces[0] > 1 || pieces[1] > 1 || pieces[2] > 1))
+  {
+    StairStepParams q = params;
+    q.square_faces = false;
+    q.triangles = false;
+    ProgressRange sub(report.sub(0.0, 0.7));
+    SurfaceMesh quads = split_anisotropic_faces(extract(view, q, sub), pieces);
+    report(0.85);
+    return params.triangles ? triangulate_quads(std::move(quads)) : quads;
+  }
   const LabelView<T>* vol = &view;
   const int64_t nx = vol->dims[0], ny = vol->dims[1], nz = vol->dims[2];
   const T bg = T(params.background);
@@ -349,6 +396,122 @@ SurfaceMesh stair_step_surface(
     return extract(view_of(small), params, report);
   }
   return extract(input, params, report);
+}
+
+std::array<int, 3> square_face_pieces(const std::array<double, 3>& spacing)
+{
+  const double h = std::min({ spacing[0], spacing[1], spacing[2] });
+  std::array<int, 3> k{ 1, 1, 1 };
+  if (!(h > 0) || !std::isfinite(h))
+    return k;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double r = std::round(spacing[size_t(a)] / h);
+    k[size_t(a)] = std::isfinite(r) ? int(std::clamp(r, 1.0, 64.0)) : 1;
+  }
+  return k;
+}
+
+SurfaceMesh split_anisotropic_faces(const SurfaceMesh& in, const std::array<int, 3>& pieces)
+{
+  if (in.verts_per_face != 4)
+    throw InvalidInputError("splitting anisotropic faces needs a quad surface");
+  for (int k : pieces)
+    if (k < 1 || k > 64)
+      throw InvalidInputError("faces can be cut into 1 to 64 pieces per axis");
+  const int64_t nf = in.face_count();
+  const double* P = in.points.data();
+  auto pieces_of = [&](int64_t u, int64_t v)
+  {
+    const int a = edge_axis(P + 3 * u, P + 3 * v);
+    return a < 0 ? 1 : pieces[size_t(a)];
+  };
+  // The edges to cut, once each (by their smaller point id first), and their first new point.
+  std::vector<std::array<int64_t, 2>> edges;
+  for (int64_t f = 0; f < nf; ++f)
+    for (int i = 0; i < 4; ++i)
+    {
+      const int64_t u = in.faces[size_t(4 * f + i)], v = in.faces[size_t(4 * f + (i + 1) % 4)];
+      if (pieces_of(u, v) > 1)
+        edges.push_back({ std::min(u, v), std::max(u, v) });
+    }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  SurfaceMesh out;
+  out.verts_per_face = 4;
+  out.points = in.points;
+  std::vector<int64_t> first(edges.size());
+  for (size_t e = 0; e < edges.size(); ++e)
+  {
+    const int64_t u = edges[e][0], v = edges[e][1];
+    const int a = edge_axis(P + 3 * u, P + 3 * v), k = pieces[size_t(a)];
+    first[e] = out.point_count();
+    for (int s = 1; s < k; ++s)
+    {
+      double x[3] = { P[3 * u], P[3 * u + 1], P[3 * u + 2] };
+      x[a] = P[3 * u + a] + (P[3 * v + a] - P[3 * u + a]) * double(s) / double(k);
+      out.points.insert(out.points.end(), x, x + 3);
+    }
+  }
+  // Point s (0..k) along the edge from u to v.
+  auto along = [&](int64_t u, int64_t v, int k, int s) -> int64_t
+  {
+    if (s == 0)
+      return u;
+    if (s == k)
+      return v;
+    const std::array<int64_t, 2> key{ std::min(u, v), std::max(u, v) };
+    const size_t e = size_t(std::lower_bound(edges.begin(), edges.end(), key) - edges.begin());
+    return first[e] + (u < v ? s : k - s) - 1;
+  };
+  out.faces.reserve(in.faces.size());
+  out.materials.reserve(in.materials.size());
+  std::vector<int64_t> grid;
+  for (int64_t f = 0; f < nf; ++f)
+  {
+    const int64_t* q = &in.faces[size_t(4 * f)];
+    const int k1 = pieces_of(q[0], q[1]), k2 = pieces_of(q[1], q[2]);
+    if (k1 == 1 && k2 == 1)
+    {
+      out.faces.insert(out.faces.end(), q, q + 4);
+      out.materials.insert(
+        out.materials.end(), { in.materials[size_t(2 * f)], in.materials[size_t(2 * f + 1)] });
+      continue;
+    }
+    // Grid point (s, t): s along q0 -> q1 (k1 pieces), t along q0 -> q3 (k2 pieces).
+    grid.assign(size_t((k1 + 1) * (k2 + 1)), -1);
+    auto g = [&](int s, int t) -> int64_t& { return grid[size_t(t * (k1 + 1) + s)]; };
+    for (int s = 0; s <= k1; ++s)
+    {
+      g(s, 0) = along(q[0], q[1], k1, s);
+      g(s, k2) = along(q[3], q[2], k1, s);
+    }
+    for (int t = 0; t <= k2; ++t)
+    {
+      g(0, t) = along(q[0], q[3], k2, t);
+      g(k1, t) = along(q[1], q[2], k2, t);
+    }
+    const int a2 = edge_axis(P + 3 * q[0], P + 3 * q[3]);
+    for (int t = 1; t < k2; ++t)
+      for (int s = 1; s < k1; ++s)
+      {
+        // Coordinate a1 from the bottom edge's point s, a2 from the left edge's point t.
+        const double* bottom = out.points.data() + 3 * g(s, 0);
+        const double* left = out.points.data() + 3 * g(0, t);
+        double x[3] = { bottom[0], bottom[1], bottom[2] };
+        x[a2] = left[a2];
+        g(s, t) = out.point_count();
+        out.points.insert(out.points.end(), x, x + 3);
+      }
+    for (int t = 0; t < k2; ++t)
+      for (int s = 0; s < k1; ++s)
+      {
+        out.faces.insert(out.faces.end(), { g(s, t), g(s + 1, t), g(s + 1, t + 1), g(s, t + 1) });
+        out.materials.insert(
+          out.materials.end(), { in.materials[size_t(2 * f)], in.materials[size_t(2 * f + 1)] });
+      }
+  }
+  return out;
 }
 
 SurfaceMesh stair_step_surface(

@@ -1,5 +1,6 @@
 #pragma once
 // Label volume to the exact stair-step boundary surface of every material at once.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -21,11 +22,29 @@ struct StairStepParams
   static constexpr ParamRange ResampleFactor = ResampleParams::ResampleFactor;
   /// Output triangles (true, default; each voxel face split along one diagonal) or quads.
   bool triangles = true;
+  /// Anisotropic voxels: each voxel face is cut into near-square pieces, every edge along
+  /// axis a into round(spacing[a] / smallest spacing) equal parts (split_anisotropic_faces()),
+  /// so that the faces along a CT's coarse slice axis are not slivers (0.7 x 2.5 mm: 15.6
+  /// degree triangles, which leave decimation no collapse that keeps its angle floor). The
+  /// shape is unchanged: the new points lie exactly on the voxel edges and faces. Default false
+  /// (measured in issue 25's note: it fixes the thorax at the paper's 0.7 x 0.7 x 2.5 mm voxel at
+  /// 96x96x111 but costs the real liver's thin label and the liver phantom's, at ratio 2).
+  bool square_faces = false;
 
   /// Throws InvalidInputError naming the property and its range for any value outside it
   /// (param_ranges.h).
   void validate() const;
 };
+
+/// How many pieces square_faces cuts an edge along each axis into: round(spacing[a] /
+/// smallest spacing), at least 1.
+std::array<int, 3> square_face_pieces(const std::array<double, 3>& spacing);
+
+/// Cuts every face of an axis-aligned quad surface (a stair-step surface, verts_per_face 4)
+/// into pieces[a] x pieces[b] quads, where a and b are the axes of its edges; points on an edge
+/// are shared by every face around it. Exact: new coordinates are interpolated along one axis
+/// at a time, so the pieces of an edge stay exactly on its line. Materials are copied.
+SurfaceMesh split_anisotropic_faces(const SurfaceMesh& quads, const std::array<int, 3>& pieces);
 
 /// Builds one surface holding every face between two voxels of different labels exactly once
 /// (voxels outside the volume count as background), with merged points at voxel corners and

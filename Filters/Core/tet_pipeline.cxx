@@ -146,6 +146,7 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
   sp.keep = p.keep;
   sp.resample = p.resample;
   sp.triangles = p.triangles;
+  sp.square_faces = p.square_faces;
   if (!nets || voxel_volumes)
     surface = stair_step_surface(labels, sp, prog.sub(0.0, 0.05));
   if (nets)

@@ -64,6 +64,9 @@ struct TetPipelineParams
   /// Triangles (default) or, for surface_from_labels() without fairing and decimation, the
   /// voxel faces as quads.
   bool triangles = true;
+  /// Anisotropic voxels: the stair-step surface's faces cut into near-square pieces
+  /// (StairStepParams::square_faces). Default false.
+  bool square_faces = false;
   /// Surface extraction. Default StairStep.
   SurfaceExtraction extraction = SurfaceExtraction::StairStep;
   static constexpr ParamRange Extraction = ranges::closed("Extraction", 0, 1);

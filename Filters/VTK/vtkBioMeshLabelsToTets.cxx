@@ -101,6 +101,7 @@ void vtkBioMeshLabelsToTets::SetParams(const biomesh::TetPipelineParams& p)
   this->ResampleFactor = p.resample;
   this->Extraction = int(p.extraction);
   this->NetsIterations = p.nets_iterations;
+  this->SquareFaces = p.square_faces;
   this->Fair = int(p.fair);
   this->FairIterations = p.fair_params.iterations;
   this->Remesh = p.remesh;
@@ -151,6 +152,7 @@ biomesh::TetPipelineParams vtkBioMeshLabelsToTets::MakeParams() const
   p.resample = this->ResampleFactor;
   p.extraction = static_cast<biomesh::SurfaceExtraction>(this->Extraction);
   p.nets_iterations = this->NetsIterations;
+  p.square_faces = this->SquareFaces;
   p.fair = static_cast<biomesh::Toggle>(this->Fair);
   p.fair_params.iterations = this->FairIterations;
   p.remesh = this->Remesh;
@@ -336,6 +338,7 @@ void vtkBioMeshLabelsToTets::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "BackgroundLabel: " << this->BackgroundLabel << "\n";
   os << indent << "ResampleFactor: " << this->ResampleFactor << "\n";
   os << indent << "Extraction: " << this->Extraction << "\n";
+  os << indent << "SquareFaces: " << this->SquareFaces << "\n";
   os << indent << "Fair: " << this->Fair << "\n";
   os << indent << "Decimate: " << this->Decimate << "\n";
   os << indent << "Remesh: " << this->Remesh << "\n";

@@ -66,7 +66,8 @@ public:
   ///@}
 
   ///@{
-  /// Surface: Extraction 0 stair-step (default), 1 surface nets; NetsIterations; Fair and
+  /// Surface: Extraction 0 stair-step (default), 1 surface nets; NetsIterations; SquareFaces
+  /// (anisotropic voxels' faces cut into near-square pieces, default off); Fair and
   /// Decimate -1 (the recipe: fair stair-step surfaces, decimate unless remeshing), 0 off, 1 on;
   /// FairIterations; Remesh with RemeshEdge / RemeshMaxEdge (voxels) and RemeshAdaptivity;
   /// TargetReduction, DecimateMinimumAngle, DecimateFinishAngle, DecimateMaximumEdge (voxels),
@@ -76,6 +77,9 @@ public:
   vtkGetMacro(Extraction, int);
   vtkSetMacro(NetsIterations, int);
   vtkGetMacro(NetsIterations, int);
+  vtkSetMacro(SquareFaces, bool);
+  vtkGetMacro(SquareFaces, bool);
+  vtkBooleanMacro(SquareFaces, bool);
   vtkSetMacro(Fair, int);
   vtkGetMacro(Fair, int);
   vtkSetMacro(FairIterations, int);
@@ -214,6 +218,7 @@ protected:
   int ResampleFactor;
   int Extraction;
   int NetsIterations;
+  bool SquareFaces;
   int Fair;
   int FairIterations;
   bool Remesh;

@@ -60,6 +60,14 @@ public:
   vtkBooleanMacro(OutputTriangles, bool);
   ///@}
 
+  ///@{
+  /// Anisotropic voxels: cut each voxel face into near-square pieces (default off; see
+  /// biomesh::StairStepParams::square_faces).
+  vtkSetMacro(SquareFaces, bool);
+  vtkGetMacro(SquareFaces, bool);
+  vtkBooleanMacro(SquareFaces, bool);
+  ///@}
+
 protected:
   vtkBioMeshStairStepSurface();
   ~vtkBioMeshStairStepSurface() override = default;
@@ -71,6 +79,7 @@ protected:
   std::vector<int> KeepLabels;
   int ResampleFactor = 1;
   bool OutputTriangles = true;
+  bool SquareFaces = false;
 
 private:
   vtkBioMeshStairStepSurface(const vtkBioMeshStairStepSurface&) = delete;

@@ -5,8 +5,10 @@
 #include "errors.h"
 #include "phantom.h"
 #include "stair_step_surface.h"
+#include "surface_check.h"
 #include "surface_topology.h"
 #include "test_helpers.h"
+#include "triangle_geometry.h"
 
 using namespace biomesh;
 using namespace biomesh::test;
@@ -35,6 +37,7 @@ void expect_partition(const LabelVolume& v, int32_t bg = 0)
   StairStepParams p;
   p.background = bg;
   p.triangles = false;
+  p.square_faces = false; // the voxel faces themselves (square_faces is checked below)
   const SurfaceMesh quads = stair_step_surface(v, p);
   // Exactly the faces between different labels, each once, with the right labels.
   EXPECT_EQ(quad_centres(quads), brute_force_faces(v, bg));
@@ -48,7 +51,9 @@ void expect_partition(const LabelVolume& v, int32_t bg = 0)
     pts.insert({ tris.points[size_t(3 * i)], tris.points[size_t(3 * i + 1)],
       tris.points[size_t(3 * i + 2)] });
   EXPECT_EQ(int64_t(pts.size()), tris.point_count());
-  for (const SurfaceMesh* s : { &quads, &tris })
+  p.square_faces = true;
+  const SurfaceMesh square = stair_step_surface(v, p);
+  for (const SurfaceMesh* s : { &quads, &tris, &square })
   {
     const SurfaceTopology t = surface_topology(*s);
     EXPECT_EQ(t.open_material_edges, 0) << "every material's boundary is closed";
@@ -241,4 +246,73 @@ TEST(StairStep, ViewsOfNarrowTypesMatchTheInt32Path)
   const SurfaceMesh s = stair_step_surface(a, neg);
   EXPECT_EQ(surface_labels(s).front(), -1);
   EXPECT_TRUE(surface_topology(s).closed_and_oriented());
+}
+
+// Anisotropic voxels: every voxel face cut into near-square pieces. The same partition (closed,
+// oriented, no overlap, exact volumes: expect_partition), no intersection, no sliver, and no
+// point off the voxel edges and faces; isotropic voxels are left whole.
+TEST(StairStep, SquareFacesOfAnisotropicVoxels)
+{
+  const std::array<double, 3> spacings[] = { { 0.7, 0.7, 2.5 }, { 1.0, 2.1, 0.5 },
+    { 3.0, 1.0, 1.0 } };
+  for (const auto& h : spacings)
+    for (uint32_t seed = 1; seed <= 4; ++seed)
+    {
+      SCOPED_TRACE(::testing::Message() << h[0] << "x" << h[1] << "x" << h[2] << " seed " << seed);
+      LabelVolume v = random_volume(6, 2 + int(seed % 3), seed);
+      v.spacing = h;
+      v.origin = { -1.5, 2.0, 7.25 };
+      expect_partition(v);
+      StairStepParams sq;
+      sq.square_faces = true;
+      const SurfaceMesh s = stair_step_surface(v, sq);
+      const SurfaceMesh plain = stair_step_surface(v, {});
+      EXPECT_GT(s.face_count(), plain.face_count());
+      const std::array<int, 3> k = square_face_pieces(h);
+      const double hmin = std::min({ h[0], h[1], h[2] });
+      double minAngle = 180, maxEdge = 0;
+      for (int64_t f = 0; f < s.face_count(); ++f)
+      {
+        const std::array<double, 3> a = point(s, s.faces[size_t(3 * f)]),
+                                    b = point(s, s.faces[size_t(3 * f + 1)]),
+                                    c = point(s, s.faces[size_t(3 * f + 2)]);
+        minAngle = std::min(minAngle, geom::min_angle_deg(a, b, c));
+        for (const auto& [x, y] : { std::pair{ a, b }, std::pair{ b, c }, std::pair{ c, a } })
+          maxEdge = std::max(maxEdge, geom::norm(geom::sub(x, y)));
+      }
+      EXPECT_GE(minAngle, 30.0) << "no sliver";
+      EXPECT_LE(maxEdge, 1.5 * std::sqrt(2.0) * hmin);
+      // Every point on the voxel lattice along at least two axes (on a voxel edge), its third
+      // coordinate a piece boundary.
+      for (int64_t i = 0; i < s.point_count(); ++i)
+      {
+        int onLattice = 0;
+        for (int a = 0; a < 3; ++a)
+        {
+          const double u = (s.points[size_t(3 * i + a)] - v.origin[size_t(a)]) / h[size_t(a)] + 0.5;
+          const double w = u * k[size_t(a)];
+          EXPECT_NEAR(w, std::round(w), 1e-9);
+          onLattice += std::abs(u - std::round(u)) < 1e-9;
+        }
+        EXPECT_GE(onLattice, 1);
+      }
+      const SurfaceCheckReport r = check_surface(s, {});
+      EXPECT_TRUE(r.intersecting_pairs.empty());
+      EXPECT_TRUE(r.degenerate_faces.empty());
+      EXPECT_TRUE(r.open_edges.empty());
+    }
+  // Isotropic (and nearly isotropic: 1.4 rounds to 1) voxels are not cut.
+  for (const std::array<double, 3> h : { std::array<double, 3>{ 1, 1, 1 }, { 2, 2, 2.8 } })
+  {
+    LabelVolume v = random_volume(6, 3, 5);
+    v.spacing = h;
+    StairStepParams sq;
+    sq.square_faces = true;
+    const SurfaceMesh a = stair_step_surface(v, sq), b = stair_step_surface(v, {});
+    EXPECT_EQ(a.points, b.points);
+    EXPECT_EQ(a.faces, b.faces);
+    EXPECT_EQ(a.materials, b.materials);
+  }
+  EXPECT_EQ(square_face_pieces({ 0.7, 0.7, 2.5 }), (std::array<int, 3>{ 1, 1, 4 }));
+  EXPECT_EQ(square_face_pieces({ 0.617, 0.617, 1.333 }), (std::array<int, 3>{ 1, 1, 2 }));
 }

@@ -155,8 +155,8 @@ TEST(XmlDefaults, StairStepSurface)
       { "KeepLabels",
         [&] { return std::vector<double>(size_t(o->GetNumberOfKeepLabels()), 0.0); } },
       { "ResampleFactor", [&] { return std::vector<double>{ double(o->GetResampleFactor()) }; } },
-      { "OutputTriangles",
-        [&] { return std::vector<double>{ double(o->GetOutputTriangles()) }; } } } });
+      { "OutputTriangles", [&] { return std::vector<double>{ double(o->GetOutputTriangles()) }; } },
+      { "SquareFaces", [&] { return std::vector<double>{ double(o->GetSquareFaces()) }; } } } });
 }
 
 TEST(XmlDefaults, SurfaceNets)
@@ -230,6 +230,7 @@ TEST(XmlDefaults, LabelsToTets)
       { "ResampleFactor", [&] { return one(o->GetResampleFactor()); } },
       { "Extraction", [&] { return one(o->GetExtraction()); } },
       { "NetsIterations", [&] { return one(o->GetNetsIterations()); } },
+      { "SquareFaces", [&] { return one(o->GetSquareFaces()); } },
       { "Fair", [&] { return one(o->GetFair()); } },
       { "FairIterations", [&] { return one(o->GetFairIterations()); } },
       { "Remesh", [&] { return one(o->GetRemesh()); } },
