@@ -29,6 +29,7 @@ set(core_sources
   Core/ellipsoid.cxx
   Core/hex_from_labels.cxx
   Core/hex_layer_insertion.cxx
+  Core/hex_layer_pinches.cxx
   Core/hex_refine.cxx
   Core/hex_templates.cxx
   Core/hex_worst_cell.cxx

@@ -939,13 +939,43 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
       geom::cross(point(surface.points, surface.faces[size_t(3 * f + 1)]),
         point(surface.points, surface.faces[size_t(3 * f + 2)])));
   const double side1Sign = R.closed_surface && orientation < 0 ? 1.0 : -1.0;
-  auto on_side = [&](const V3& y, int want)
+  // Pinches (non-manifold edges and vertices of a closed surface): the layers follow the band
+  // side united with tubes of half a cell around them, a neck one cell wide (hex_layer_internal.h).
+  Pinches pinches;
+  if (R.closed_surface)
+    pinches = find_pinches(surface);
+  {
+    double sum = 0, count = 0;
+    for (int64_t v = 0; v < np0; ++v)
+    {
+      sum += edgeLen[size_t(v)];
+      count += edgeCount[size_t(v)];
+    }
+    pinches.finish(kHexLayerNeckRadius * (count > 0 ? sum / count : 1.0));
+  }
+  R.pinch_edges = pinches.edges;
+  R.pinch_vertices = pinches.vertices;
+  R.neck_radius = pinches.empty() ? 0.0 : pinches.radius;
+  // The side of the surface y is on (the pseudo-normal at y's closest point; the winding number
+  // where that point is a pinch, whose pseudo-normal means nothing).
+  auto surface_side = [&](const V3& y)
   {
     V3 nq;
     const V3 q = loc.closest(y, nullptr, &nq);
-    const double s = side1Sign * geom::dot(geom::sub(y, q), nq);
-    return want == 1 ? s > 0 : s < 0;
+    if (!pinches.empty() && pinches.nearest(q, 1e-6 * pinches.radius) < kInfinity)
+      return std::abs(loc.winding_number(y)) > 0.5 ? 1 : 2;
+    return side1Sign * geom::dot(geom::sub(y, q), nq) > 0 ? 1 : 2;
   };
+  // The same for the band side with the necks (a point within a tube is on the band side).
+  auto on_side = [&](const V3& y, int want)
+  {
+    if (!pinches.empty() && pinches.nearest(y, pinches.radius) < pinches.radius)
+      return want == band;
+    return surface_side(y) == want;
+  };
+  const ProjectFn project = neck_projection(
+    loc, pinches, [&](const V3& y) { return surface_side(y) == band; },
+    band == 1 ? -side1Sign : side1Sign);
   std::vector<uint8_t> redirected(static_cast<size_t>(ni), 0);
   parallel_for(ni, 512,
     [&](int64_t b, int64_t e)
@@ -955,7 +985,7 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
         const int64_t v = ifaceNodes[size_t(i)];
         const V3 x = point(in.points, v);
         V3 ns;
-        const V3 p = loc.closest(x, nullptr, &ns);
+        const V3 p = project(x, &ns);
         const double h = edgeLen[size_t(v)] / double(edgeCount[size_t(v)]);
         projected[size_t(i)] = p;
         moved[size_t(i)] = geom::norm(geom::sub(p, x)) / h;
@@ -1074,11 +1104,7 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     ip.method = ImproveMethod::Full;
     ip.iterations = P.iterations;
     ip.surface_nodes = SurfaceNodes::Slide;
-    ip.project = [&loc](const std::array<double, 3>& x, std::array<double, 3>* n)
-    {
-      int64_t f;
-      return loc.closest(x, &f, n);
-    };
+    ip.project = project;
     // A mark per node of `list` and of its layer copy; the list is released.
     auto mark_with_copies = [&](std::vector<int64_t>& list)
     {
@@ -1204,11 +1230,28 @@ LayerInsertionResult insert_hex_layers(const VolumeMesh& in, const SurfaceMesh& 
     for (int64_t c = 0; c < sub.cell_count(); ++c)
       all[size_t(c)] = c;
     R.min_scaled_jacobian = worst_cell_pass(
-      sub, all, stay, subOnSurface, loc, P.target_scaled_jacobian, R.worst_cell_moves);
+      sub, all, stay, subOnSurface, project, P.target_scaled_jacobian, R.worst_cell_moves);
     for (size_t k = 0; k < nodeOf.size(); ++k)
       for (int a = 0; a < 3; ++a)
         m.points[size_t(3 * nodeOf[k] + a)] = sub.points[3 * k + size_t(a)];
     lap(R.seconds_worst_cells);
+  }
+  // Surface nodes on a neck (off the surface): marked 2 in on_surface, counted, the farthest
+  // measured.
+  {
+    const double tol = 1e-9 * geom::norm(geom::sub(loc.upper(), loc.lower()));
+    for (int64_t i = 0; i < ni && !pinches.empty(); ++i)
+    {
+      const int64_t v = np0 + 2 * i + 1;
+      const V3 y = point(m.points, v);
+      const double d = geom::norm(geom::sub(y, loc.closest(y)));
+      if (d > tol)
+      {
+        out.on_surface[size_t(v)] = 2;
+        ++R.neck_nodes;
+        R.max_neck_offset = std::max(R.max_neck_offset, d);
+      }
+    }
   }
   // Hexes that stay inverted mean the grid cannot follow the surface there.
   {

@@ -45,6 +45,22 @@ enum class LayerMaterials
   Regions = 1
 };
 
+/// Pinches: where two pieces of one side of a closed surface touch along an edge or at a
+/// vertex (non-manifold edges with 4, 6, ... triangles; vertices whose triangles form several
+/// fans joined across manifold edges: voxels touching along an edge or at a corner in a
+/// stair-step surface), the hex interface keeps the band side (the side the cut hexes join)
+/// connected through the pinch, and both of its passes through the pinch would be projected
+/// onto it: hexes of zero width (issue 24's CT skull at 2 mm: 3 hexes stayed inverted). The
+/// layers follow instead the boundary of the band side united with a tube of radius
+/// kHexLayerNeckRadius x the mean interface edge length around every pinch (a cylinder without
+/// caps around a non-manifold edge, a ball around a non-manifold vertex elsewhere): a neck one
+/// cell wide. A surface node there lies at exactly that radius from the pinch, on the other side
+/// of the surface, so within that radius of the surface but off it (on_surface 2,
+/// LayerInsertionReport::neck_nodes and max_neck_offset). Every other surface node lies on the
+/// surface. 0.5: a neck as wide as a cell, about as wide as the column of cut hexes through the
+/// pinch, so the layer hexes there keep about the shape of the others.
+inline constexpr double kHexLayerNeckRadius = 0.5;
+
 struct LayerInsertionParams
 {
   /// Side the hexes cut by the surface join. Default Side1.
@@ -107,6 +123,13 @@ struct LayerInsertionReport
   int64_t redirected_copies = 0;
   bool closed_surface = false;
   int64_t relabelled = 0; ///< input hexes given their side's material (Regions)
+  /// Pinches of a closed surface: non-manifold edges, and non-manifold vertices not on one.
+  int64_t pinch_edges = 0, pinch_vertices = 0;
+  double neck_radius = 0; ///< radius of the necks around them (0: no pinch), surface units
+  /// Surface nodes on a neck (on_surface 2: off the surface, at neck_radius from a pinch) and
+  /// the largest distance of one from the surface (<= neck_radius).
+  int64_t neck_nodes = 0;
+  double max_neck_offset = 0;
   int64_t inverted_before_improvement = 0;
   int64_t inverted_after = 0; ///< without improvement (with it, any is an error)
   /// The improvement's report. It runs on the hexes within `rings` of the layers, copied out
@@ -124,7 +147,9 @@ struct LayerInsertionResult
 {
   VolumeMesh mesh;
   std::vector<uint8_t> side; ///< per cell: 1 or 2
-  /// Per point: 1 for the nodes on the surface (and the earlier_surface_nodes kept).
+  /// Per point: 1 for the nodes on the surface (and the earlier_surface_nodes kept), 2 for the
+  /// surface nodes on a neck around a pinch (kHexLayerNeckRadius: off the surface by at most
+  /// report.neck_radius, at that distance from a non-manifold edge or vertex).
   std::vector<uint8_t> on_surface;
 };
 

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -25,6 +26,52 @@ inline const int kHexEdge[12][2] = { { 0, 1 }, { 1, 2 }, { 2, 3 }, { 3, 0 }, { 4
   { 6, 7 }, { 7, 4 }, { 0, 4 }, { 1, 5 }, { 2, 6 }, { 3, 7 } };
 
 using geom::point;
+
+// A projection onto the surface the hex layers follow: the point closest to x and the
+// surface normal there in *normal (when not null). Called from several threads at once.
+using ProjectFn = std::function<V3(const V3& x, V3* normal)>;
+
+// The pinches of a closed surface: its non-manifold edges (more than two triangles) as
+// segments, and its non-manifold vertices (more than one fan of triangles joined across
+// manifold edges) that are not on such an edge as points: where two pieces of one side touch
+// along a voxel edge or at a corner (hex_layer_pinches.cxx). The hex interface keeps the band
+// side connected through a pinch (resolved_topology), so both passes of the interface through
+// the pinch would land on it: the layers follow instead the band side united with the tubes
+// of `radius` around the pinches (a neck of width 2 radius; see `neck_projection`). An edge's
+// tube is a cylinder without caps (points whose foot on the edge's line lies within the edge;
+// caps bulged half a cell out of the faces at the edge's ends and cost quality there, measured
+// on two prisms touching along an edge: 0.400 -> 0.288), a vertex's a ball.
+struct Pinches
+{
+  std::vector<V3> a, b; // segment ends (a == b: a vertex)
+  int64_t edges = 0, vertices = 0;
+  double radius = 0;
+  bool empty() const { return a.empty(); }
+  // The pinch point closest to x within `reach` (an edge's only where x's foot on its line
+  // lies within it): its distance (infinity if none), the point in *at when not null.
+  double nearest(const V3& x, double reach, V3* at = nullptr) const;
+  // Buckets of the features (cube cells of side Cell), built by `finish`.
+  void finish(double r);
+
+private:
+  double Cell = 1;
+  std::vector<std::pair<std::array<int64_t, 3>, int64_t>> Buckets; // sorted (cell, feature)
+};
+
+// The pinches of `s` (empty for a surface without any).
+Pinches find_pinches(const SurfaceMesh& s);
+
+// The projection onto the boundary of (band side united with the tubes of p.radius around the
+// pinches): the closer to x of the closest surface point (when outside the tubes) and of the
+// point at p.radius from the pinch point nearest x, in x's direction (when on the other side of
+// the surface and outside the other tubes); the surface's closest point when neither applies.
+// Side tests near a pinch use the winding number (its pseudo-normal means nothing).
+// So a projected node is either on the surface or at exactly p.radius from a pinch (and then
+// within p.radius of the surface). `bandSide(y)`: y lies on the band side of the surface. The
+// normal at a tube point is the tube's, oriented as the surface's (`normalSign` * the
+// direction away from the band side). Without pinches: the locator's closest point.
+ProjectFn neck_projection(const TriangleLocator& loc, const Pinches& p,
+  std::function<bool(const V3&)> bandSide, double normalSign);
 
 // Face neighbours of hexes: nbr[6c+f] = the cell across face f, or -1. Found through the cells
 // around each face's first node (`around`, node_cells(m)), in parallel.
@@ -55,6 +102,6 @@ std::vector<int64_t> hex_face_neighbours(const VolumeMesh& m);
 // Jacobian of the covered cells.
 double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
   const std::vector<int64_t>& pinned, const std::vector<uint8_t>& onSurface,
-  const TriangleLocator& loc, double target, int64_t& moves);
+  const ProjectFn& project, double target, int64_t& moves);
 } // namespace hex_layers
 } // namespace biomesh

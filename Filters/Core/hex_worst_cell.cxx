@@ -134,7 +134,7 @@ void insert(Key& k, double y)
 // The worst-cell pass: see hex_layer_internal.h.
 double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
   const std::vector<int64_t>& pinned, const std::vector<uint8_t>& onSurface,
-  const TriangleLocator& loc, double target, int64_t& moves)
+  const ProjectFn& project, double target, int64_t& moves)
 {
   const int64_t np = m.point_count();
   const int64_t ncov = int64_t(cells.size());
@@ -257,7 +257,7 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
     if (surf)
     {
       V3 n;
-      loc.closest(x, nullptr, &n);
+      project(x, &n);
       V3 a = std::abs(n[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
       a = geom::sub(a, geom::mul(n, geom::dot(a, n)));
       a = geom::mul(a, 1.0 / geom::norm(a));
@@ -291,7 +291,7 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
       {
         V3 y = geom::add(x, geom::mul(dirs[k], step));
         if (surf)
-          y = loc.closest(y);
+          y = project(y, nullptr);
         const Key fy = key_with(y, &fb);
         ++evals;
         if (better(fy, fb, kTie))
@@ -400,7 +400,7 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
     for (int evals = 0; step > 1e-3 * h && evals < 200;)
     {
       V3 nrm;
-      loc.closest(at[0], nullptr, &nrm);
+      project(at[0], &nrm);
       V3 a = std::abs(nrm[0]) < 0.9 ? V3{ 1, 0, 0 } : V3{ 0, 1, 0 };
       a = geom::sub(a, geom::mul(nrm, geom::dot(a, nrm)));
       a = geom::mul(a, 1.0 / geom::norm(a));
@@ -416,7 +416,7 @@ double worst_cell_pass(VolumeMesh& m, const std::vector<int64_t>& cells,
           V3 d = geom::add(geom::mul(a, s1), geom::mul(b, s2));
           d = geom::mul(d, step / geom::norm(d));
           V3 y[3];
-          y[0] = loc.closest(geom::add(at[0], d));
+          y[0] = project(geom::add(at[0], d), nullptr);
           const V3 shift = geom::sub(y[0], at[0]);
           for (int j = 1; j < n; ++j)
             y[j] = geom::add(at[j], shift);

@@ -739,6 +739,48 @@ LabelVolume touching_blocks(bool edge, bool hollow)
 }
 } // namespace
 
+namespace
+{
+// Surface nodes: the largest distance from the surface of those marked 1 (on it), and whether
+// those marked 2 (on a neck) all lie at `radius` from the nearest pinch of `s` (non-manifold
+// edge or vertex, found independently of the insertion) and within `radius` of the surface.
+struct NeckCheck
+{
+  double onWorst = 0, neckWorst = 0;
+  int64_t neckNodes = 0, neckBad = 0;
+  double neckFarthestFromPinch = 0;
+};
+NeckCheck check_necks(const LayerInsertionResult& r, const SurfaceMesh& s, double radius)
+{
+  TriangleLocator loc(s);
+  const hex_layers::Pinches pin = hex_layers::find_pinches(s);
+  NeckCheck c;
+  for (int64_t v = 0; v < r.mesh.point_count(); ++v)
+  {
+    if (!r.on_surface[size_t(v)])
+      continue;
+    const hex_layers::V3 x = { r.mesh.points[size_t(3 * v)], r.mesh.points[size_t(3 * v + 1)],
+      r.mesh.points[size_t(3 * v + 2)] };
+    const double d = geom::norm(geom::sub(x, loc.closest(x)));
+    if (r.on_surface[size_t(v)] == 1)
+    {
+      c.onWorst = std::max(c.onWorst, d);
+      continue;
+    }
+    ++c.neckNodes;
+    c.neckWorst = std::max(c.neckWorst, d);
+    double dp = hex_layers::kInfinity;
+    for (size_t i = 0; i < pin.a.size(); ++i)
+      dp = std::min(
+        dp, geom::norm(geom::sub(x, geom::closest_point_on_segment(x, pin.a[i], pin.b[i]))));
+    c.neckFarthestFromPinch = std::max(c.neckFarthestFromPinch, dp);
+    if (!(std::abs(dp - radius) <= 1e-9 * radius) || d > radius * (1 + 1e-9))
+      ++c.neckBad;
+  }
+  return c;
+}
+} // namespace
+
 TEST(LayerInsertion, NonManifoldStairStepSurfaces)
 {
   // Stair-step surfaces of voxels that touch along an edge or at a corner have non-manifold
@@ -762,12 +804,91 @@ TEST(LayerInsertion, NonManifoldStairStepSurfaces)
       const Conformity c = conformity(r.mesh);
       EXPECT_EQ(c.overShared, 0);
       EXPECT_EQ(c.openEdges, 0);
-      EXPECT_LE(max_surface_distance(r, s), 1e-6 * 16.0);
+      // Surface nodes on the surface, or on the necks around the pinches (at their radius).
+      const NeckCheck nc = check_necks(r, s, rep.neck_radius);
+      EXPECT_LE(nc.onWorst, 1e-6 * 16.0);
+      EXPECT_EQ(nc.neckBad, 0);
       EXPECT_GT(rep.surface_nodes, 0);
       EXPECT_EQ(quality(r.mesh).inverted, 0);
       const double want = enclosed_volume(s);
       EXPECT_NEAR(volume_of(r.mesh, r.side, 1), want, 0.02 * want);
     }
+}
+
+namespace
+{
+// s rotated by `angle` radians about the axis (1, 2, 3) through `centre`.
+SurfaceMesh rotated(SurfaceMesh s, double angle, double centre)
+{
+  const double l = std::sqrt(14.0);
+  const double ax[3] = { 1 / l, 2 / l, 3 / l };
+  const double c = std::cos(angle), sn = std::sin(angle);
+  for (int64_t v = 0; v < s.point_count(); ++v)
+  {
+    double x[3];
+    for (int a = 0; a < 3; ++a)
+      x[a] = s.points[size_t(3 * v + a)] - centre;
+    const double d = ax[0] * x[0] + ax[1] * x[1] + ax[2] * x[2];
+    const double cr[3] = { ax[1] * x[2] - ax[2] * x[1], ax[2] * x[0] - ax[0] * x[2],
+      ax[0] * x[1] - ax[1] * x[0] };
+    for (int a = 0; a < 3; ++a)
+      s.points[size_t(3 * v + a)] = x[a] * c + cr[a] * sn + ax[a] * d * (1 - c) + centre;
+  }
+  return s;
+}
+} // namespace
+
+namespace
+{
+// Two faired blocks of voxels touching along an edge (turned against the grid) or at a corner:
+// the hex interface keeps the inside connected through the pinch, and projecting both of its
+// passes onto the pinch edge or vertex squeezed the hexes between them to nothing (issue 24's
+// skull at 2 mm: 3 hexes stayed inverted). Measured before the necks: the edge case stopped
+// with 5 hexes inverted, the corner case ended at min scaled Jacobian 0.196. With a neck of
+// half a cell around each pinch: every hex valid, min scaled Jacobian >= 0.3, and the surface
+// nodes off the surface only on the necks, at the neck radius from a pinch. `volumeTolerance`:
+// the blocks are 3 voxels across and the cells 0.7 of a voxel, so the layers' rounded block
+// corners cost up to 2.1 % (measured; the edge case 0.7 %).
+void expect_neck(bool edge, double volumeTolerance)
+{
+  SurfaceMesh s =
+    fair(stair_step_surface(touching_blocks(edge, false), StairStepParams()), FairParams());
+  if (edge)
+    s = rotated(s, 0.4, 6.0);
+  const VolumeMesh grid = regular_hex_grid({ -2.13, -2.07, -2.11 }, { 14.2, 14.3, 14.1 }, 0.7);
+  LayerInsertionParams p;
+  p.check_intersections = false; // the touching blocks' triangles meet at the contact
+  LayerInsertionReport rep;
+  LayerInsertionResult r;
+  ASSERT_NO_THROW(r = insert_hex_layers(grid, s, p, &rep));
+  EXPECT_EQ(rep.pinch_edges, edge ? 3 : 0); // the contact: three voxel edges
+  EXPECT_EQ(rep.pinch_vertices, edge ? 0 : 1);
+  EXPECT_NEAR(rep.neck_radius, 0.5 * 0.7, 0.05 * 0.7);
+  const Quality q = quality(r.mesh);
+  EXPECT_EQ(q.inverted, 0);
+  EXPECT_GE(q.minSJ, 0.3);
+  const Conformity c = conformity(r.mesh);
+  EXPECT_EQ(c.overShared, 0);
+  EXPECT_EQ(c.openEdges, 0);
+  const NeckCheck nc = check_necks(r, s, rep.neck_radius);
+  EXPECT_LE(nc.onWorst, 1e-6 * 16.0);
+  EXPECT_GT(nc.neckNodes, 0);
+  EXPECT_EQ(nc.neckNodes, rep.neck_nodes);
+  EXPECT_EQ(nc.neckBad, 0) << "neck nodes not at the neck radius from a pinch";
+  EXPECT_LE(nc.neckWorst, rep.max_neck_offset * (1 + 1e-9));
+  const double want = enclosed_volume(s);
+  EXPECT_NEAR(volume_of(r.mesh, r.side, 1), want, volumeTolerance * want);
+}
+} // namespace
+
+TEST(LayerInsertion, PinchEdgeGetsANeckOfHalfACell)
+{
+  expect_neck(true, 0.02);
+}
+
+TEST(LayerInsertion, PinchVertexGetsANeckOfHalfACell)
+{
+  expect_neck(false, 0.025);
 }
 
 namespace
@@ -883,7 +1004,10 @@ TEST(HexWorstCell, RaisesTheWorstHexKeepsFixedNodesSameOnOneAndTwoThreads)
   for (int t = 0; t < 2; ++t)
   {
     vtkSMPTools::Initialize(t + 1);
-    reported[t] = hex_layers::worst_cell_pass(out[t], cells, pinned, onSurface, loc, 0.6, moves[t]);
+    reported[t] = hex_layers::worst_cell_pass(
+      out[t], cells, pinned, onSurface,
+      [&loc](const hex_layers::V3& x, hex_layers::V3* n) { return loc.closest(x, nullptr, n); },
+      0.6, moves[t]);
   }
   EXPECT_EQ(out[0].points, out[1].points) << "1 and 2 threads";
   EXPECT_EQ(moves[0], moves[1]);
