@@ -164,6 +164,14 @@ int cmd_hex(const Args& a)
       rep.stages.push_back({ "layers along " + files[i], seconds_since(t0),
         { { "hexes", double(mesh->GetNumberOfCells()) },
           { "points", double(mesh->GetNumberOfPoints()) } } });
+      if (ins->GetNeckRadius() > 0)
+      {
+        // Pinches (non-manifold edges or vertices): surface nodes on their necks, off the surface.
+        auto& f = rep.stages.back().counts;
+        f.push_back({ "neck nodes", double(ins->GetNeckNodes()) });
+        f.push_back({ "neck radius", ins->GetNeckRadius() });
+        f.push_back({ "max neck offset", ins->GetMaxNeckOffset() });
+      }
       rep.print_last_stage();
     }
   }

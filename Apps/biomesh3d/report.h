@@ -7,6 +7,7 @@
 
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <map>
@@ -60,7 +61,8 @@ struct Report
     const Stage& s = stages.back();
     std::printf("  %-22s %8.3f s", s.name.c_str(), s.seconds);
     for (const auto& c : s.counts)
-      std::printf("  %s %.0f", c.first.c_str(), c.second);
+      std::printf(
+        c.second == std::floor(c.second) ? "  %s %.0f" : "  %s %.9g", c.first.c_str(), c.second);
     std::printf("  (peak %.0f MiB, CPU %.2f s)\n", s.peak_mb, stage_cpu(stages.size() - 1));
     std::fflush(stdout);
   }

@@ -97,6 +97,8 @@ int vtkBioMeshHexLayerInsertion::RequestData(
   }
   biomesh::LayerInsertionReport rep;
   biomesh::LayerInsertionResult r;
+  this->NeckNodes = 0;
+  this->MaxNeckOffset = this->NeckRadius = 0;
   try
   {
     r = biomesh::insert_hex_layers(
@@ -107,6 +109,9 @@ int vtkBioMeshHexLayerInsertion::RequestData(
     vtkErrorMacro("Hex layer insertion: " << e.what());
     return 0;
   }
+  this->NeckNodes = vtkIdType(rep.neck_nodes);
+  this->MaxNeckOffset = rep.max_neck_offset;
+  this->NeckRadius = rep.neck_radius;
   biomesh::vtkconv::volume_to_ugrid(r.mesh, output);
   vtkNew<vtkUnsignedCharArray> side;
   side->SetName("Side");
@@ -129,10 +134,14 @@ int vtkBioMeshHexLayerInsertion::RequestData(
                  << rep.improve.sliding_nodes << " sliding nodes), mean ratio min "
                  << rep.improve.min_quality_after << ", scaled Jacobian min "
                  << rep.min_scaled_jacobian << " after " << rep.worst_cell_moves
-                 << " worst-cell moves; seconds: check " << rep.seconds_check << ", mark "
-                 << rep.seconds_mark << ", sides " << rep.seconds_sides << ", manifold "
-                 << rep.seconds_manifold << ", layers " << rep.seconds_layers << ", improve "
-                 << rep.seconds_improve << ", worst cells " << rep.seconds_worst_cells);
+                 << " worst-cell moves; " << rep.pinch_edges << " non-manifold edges, "
+                 << rep.pinch_vertices << " vertices: " << rep.neck_nodes
+                 << " surface nodes on necks of radius " << rep.neck_radius << " (at most "
+                 << rep.max_neck_offset << " off the surface); seconds: check " << rep.seconds_check
+                 << ", mark " << rep.seconds_mark << ", sides " << rep.seconds_sides
+                 << ", manifold " << rep.seconds_manifold << ", layers " << rep.seconds_layers
+                 << ", improve " << rep.seconds_improve << ", worst cells "
+                 << rep.seconds_worst_cells);
   if (rep.inverted_after > 0)
     vtkWarningMacro(
       "Hex layer insertion: "

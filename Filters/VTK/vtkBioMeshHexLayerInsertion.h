@@ -15,8 +15,14 @@
  * new nodes sliding on the surface (nodes on earlier material interfaces stay, so a second
  * surface can be inserted into the result). Output: the conformal hex mesh with cell arrays
  * `Material` (Side1Label / Side2Label, or the input's) and `Side` (1 or 2), point array
- * `OnSurface` (1 for nodes on the surface; an input's OnSurface nodes, from an earlier
- * insertion, stay where they are and stay marked); optionally only one side (Keep).
+ * `OnSurface` (1 for nodes on the surface, 2 for nodes on a neck around a pinch, see below;
+ * an input's OnSurface nodes, from an earlier insertion, stay where they are and are marked 1);
+ * optionally only one side (Keep).
+ * Pinches (non-manifold edges and vertices of a closed surface, e.g. voxels touching along an
+ * edge in a stair-step surface): the layers follow the band side united with a tube of half a
+ * mean interface edge around each pinch, so the hexes through it keep a width; the surface
+ * nodes there lie on the tube, off the surface by at most its radius (GetNeckNodes,
+ * GetMaxNeckOffset, GetNeckRadius after an update; biomesh::kHexLayerNeckRadius).
  * Bad input (not hexes, no surface, not triangles, a surface outside the grid or intersecting
  * itself, a grid too coarse for the surface) fails with a message naming the problem.
  * @sa biomesh::insert_hex_layers
@@ -113,6 +119,14 @@ public:
   vtkBooleanMacro(CheckIntersections, vtkTypeBool);
   ///@}
 
+  ///@{
+  /// After an update: the surface nodes on a neck around a pinch (OnSurface 2), the largest
+  /// distance of one from the surface, and the necks' radius (0: the surface has no pinch).
+  vtkGetMacro(NeckNodes, vtkIdType);
+  vtkGetMacro(MaxNeckOffset, double);
+  vtkGetMacro(NeckRadius, double);
+  ///@}
+
 protected:
   vtkBioMeshHexLayerInsertion();
   ~vtkBioMeshHexLayerInsertion() override = default;
@@ -129,6 +143,9 @@ protected:
   int NumberOfIterations = 30;
   int Rings = 3;
   vtkTypeBool CheckIntersections = 1;
+  vtkIdType NeckNodes = 0;
+  double MaxNeckOffset = 0;
+  double NeckRadius = 0;
 
 private:
   vtkBioMeshHexLayerInsertion(const vtkBioMeshHexLayerInsertion&) = delete;
