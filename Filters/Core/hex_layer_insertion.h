@@ -52,13 +52,13 @@ enum class LayerMaterials
 /// connected through the pinch, and both of its passes through the pinch would be projected
 /// onto it: hexes of zero width (issue 24's CT skull at 2 mm: 3 hexes stayed inverted). The
 /// layers follow instead the boundary of the band side united with a tube of radius
-/// kHexLayerNeckRadius x the mean interface edge length around every pinch (a cylinder without
-/// caps around a non-manifold edge, a ball around a non-manifold vertex elsewhere): a neck one
-/// cell wide. A surface node there lies at exactly that radius from the pinch, on the other side
-/// of the surface, so within that radius of the surface but off it (on_surface 2,
-/// LayerInsertionReport::neck_nodes and max_neck_offset). Every other surface node lies on the
-/// surface. 0.5: a neck as wide as a cell, about as wide as the column of cut hexes through the
-/// pinch, so the layer hexes there keep about the shape of the others.
+/// kHexLayerNeckRadius x the mean interface edge length around every pinch (the points within
+/// that radius of a non-manifold edge or vertex): a neck one cell wide. A surface node there lies
+/// at exactly that radius from the pinch, on the other side of the surface, so within that radius
+/// of the surface but off it (on_surface 2, LayerInsertionReport::neck_nodes and max_neck_offset).
+/// Every other surface node lies on the surface. 0.5: a neck as wide as a cell, about as wide as
+/// the column of cut hexes through the pinch, so the layer hexes there keep about the shape of the
+/// others.
 inline constexpr double kHexLayerNeckRadius = 0.5;
 
 struct LayerInsertionParams

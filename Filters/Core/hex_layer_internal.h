@@ -37,19 +37,23 @@ using ProjectFn = std::function<V3(const V3& x, V3* normal)>;
 // along a voxel edge or at a corner (hex_layer_pinches.cxx). The hex interface keeps the band
 // side connected through a pinch (resolved_topology), so both passes of the interface through
 // the pinch would land on it: the layers follow instead the band side united with the tubes
-// of `radius` around the pinches (a neck of width 2 radius; see `neck_projection`). An edge's
-// tube is a cylinder without caps (points whose foot on the edge's line lies within the edge;
-// caps bulged half a cell out of the faces at the edge's ends and cost quality there, measured
-// on two prisms touching along an edge: 0.400 -> 0.288), a vertex's a ball.
+// of `radius` around the pinches (a neck of width 2 radius; see `neck_projection`): a capsule
+// (the points within `radius`) around an edge, a ball around a vertex. Measured: without the
+// caps (a cylinder only; the neck closes at the edge's ends) the skull at 4 mm, whose pinch
+// edges are about one cell long, ended with 4 hexes inverted 39 mm away from any pinch (the
+// untangling took rescue rounds and ran another course), and with half-length caps too; with
+// full caps two prisms touching along an edge, at one of 18 placements tried, ended at min
+// scaled Jacobian 0.288 (0.400 without necks): the caps bulge out of flat faces ending there.
 struct Pinches
 {
   std::vector<V3> a, b; // segment ends (a == b: a vertex)
   int64_t edges = 0, vertices = 0;
   double radius = 0;
   bool empty() const { return a.empty(); }
-  // The pinch point closest to x within `reach` (an edge's only where x's foot on its line
-  // lies within it): its distance (infinity if none), the point in *at when not null.
-  double nearest(const V3& x, double reach, V3* at = nullptr) const;
+  // The distance of x from the nearest pinch if within `reach` (else infinity); in *at the
+  // point of that pinch's tube boundary in x's direction (at `radius` from the pinch), in
+  // *normal that direction.
+  double nearest(const V3& x, double reach, V3* at = nullptr, V3* normal = nullptr) const;
   // Buckets of the features (cube cells of side Cell), built by `finish`.
   void finish(double r);
 

@@ -115,7 +115,7 @@ void Pinches::finish(double r)
   std::sort(Buckets.begin(), Buckets.end());
 }
 
-double Pinches::nearest(const V3& x, double reach, V3* at) const
+double Pinches::nearest(const V3& x, double reach, V3* at, V3* normal) const
 {
   double best = kInfinity;
   auto consider = [&](int64_t i)
@@ -124,15 +124,16 @@ double Pinches::nearest(const V3& x, double reach, V3* at) const
     const V3 e = geom::sub(b[size_t(i)], p);
     const double ll = geom::dot(e, e);
     const double t = ll > 0 ? geom::dot(geom::sub(x, p), e) / ll : 0.0;
-    if (t < 0 || t > 1)
-      return; // beyond the ends of an edge: its tube is a cylinder without caps
-    const V3 c = geom::add(p, geom::mul(e, t));
-    const double d = geom::norm(geom::sub(c, x));
+    const V3 foot = geom::add(p, geom::mul(e, std::clamp(t, 0.0, 1.0)));
+    const V3 w = geom::sub(x, foot);
+    const double d = geom::norm(w);
     if (d <= reach && d < best)
     {
       best = d;
       if (at)
-        *at = c;
+        *at = d > 0 ? geom::add(foot, geom::mul(w, radius / d)) : foot;
+      if (normal)
+        *normal = d > 0 ? geom::mul(w, 1.0 / d) : V3{ 0, 0, 0 };
     }
   };
   if (a.empty() || !(reach >= 0))
@@ -174,17 +175,16 @@ ProjectFn neck_projection(const TriangleLocator& loc, const Pinches& p,
     const V3 q = loc.closest(x, &f, &nq);
     const double r = p.radius;
     const double dx = geom::norm(geom::sub(x, q));
-    V3 c;
-    const double dc = p.nearest(x, dx + r, &c);
+    V3 t, u;
+    const double dc = p.nearest(x, dx + r, &t, &u);
     if (dc < kInfinity)
     {
-      // The surface point counts when it lies outside every tube; the tube point when it lies
-      // on the other side of the surface and outside the other tubes.
+      // The surface point counts when it lies outside every tube; the tube point (in x's
+      // direction from the pinch) when it lies on the other side of the surface and outside
+      // the other tubes.
       const bool surfaceOk = !(p.nearest(q, r) < r * (1 - 1e-9));
       if (dc > 1e-9 * r)
       {
-        const V3 u = geom::mul(geom::sub(x, c), 1.0 / dc);
-        const V3 t = geom::add(c, geom::mul(u, r));
         const bool tubeOk = !bandSide(t) && !(p.nearest(t, r) < r * (1 - 1e-6));
         if (tubeOk && (!surfaceOk || geom::norm(geom::sub(x, t)) < dx))
         {

@@ -846,7 +846,10 @@ namespace
 // skull at 2 mm: 3 hexes stayed inverted). Measured before the necks: the edge case stopped
 // with 5 hexes inverted, the corner case ended at min scaled Jacobian 0.196. With a neck of
 // half a cell around each pinch: every hex valid, min scaled Jacobian >= 0.3, and the surface
-// nodes off the surface only on the necks, at the neck radius from a pinch. `volumeTolerance`:
+// nodes off the surface only on the necks, at the neck radius from a pinch. The edge case is
+// marginal: it passes after the untangling's 6 rescue rounds (~11 s; turned 0.45 or 0.5 rad it
+// passes before and after in under 2 s; with 15 or 20 improvement iterations instead of 30 it
+// fails after too). `volumeTolerance`:
 // the blocks are 3 voxels across and the cells 0.7 of a voxel, so the layers' rounded block
 // corners cost up to 2.1 % (measured; the edge case 0.7 %).
 void expect_neck(bool edge, double volumeTolerance)
