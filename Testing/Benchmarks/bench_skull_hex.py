@@ -33,12 +33,13 @@ def main():
         f = skull.check(exe, workdir, surface, h, figures)
         failures += f
         rows.append((figures[0], not f))
-    print("\n| cell size (mm) | hexes | min scaled Jacobian | bone volume error | seconds | result |")
-    print("|---|---|---|---|---|---|")
+    print("\n| cell size (mm) | hexes | min scaled Jacobian | bone volume error | neck nodes "
+          "(max off surface, mm) | seconds | result |")
+    print("|---|---|---|---|---|---|---|")
     for r, ok in rows:
-        print("| %g | %d | %.3f | %+.2f %% | %.1f | %s |" % (
-            r["size"], r["hexes"], r["min_sj"], 100 * r["volume_error"], r["seconds"],
-            "pass" if ok else "FAIL"))
+        print("| %g | %d | %.3f | %+.2f %% | %d (%.3g) | %.1f | %s |" % (
+            r["size"], r["hexes"], r["min_sj"], 100 * r["volume_error"], r.get("neck_nodes", 0),
+            r.get("neck_offset", 0.0), r["seconds"], "pass" if ok else "FAIL"))
     for f in failures:
         print("FAIL: " + f)
     return 1 if failures else 0

@@ -3,7 +3,10 @@
 defaults and meshed by hex layer insertion with `--keep both` (issue 24's acceptance):
 
 - no quad face in more than two hexes, and every face of one hex on the grid's outer box;
-- every node marked OnSurface within 1e-6 of the bone surface;
+- every node marked OnSurface 1 within 1e-6 of the bone surface, and every node marked 2 (on
+  the neck around a pinch: the surface's 4 non-manifold edges and its non-manifold vertices,
+  where bone voxels touch along an edge or at a corner) at half a cell from a non-manifold edge
+  or vertex, so within half a cell of the surface;
 - no hex inverted at any corner, Verdict scaled Jacobian >= 0.3 (which implies the former);
 - the bone volume (hexes of side 1) within 2 % of the volume the surface encloses.
 
@@ -13,13 +16,14 @@ is not installed (.ci/install-deps.sh installs it).
     pvpython test_real_skull_hex.py BIOMESH3D WORKDIR [CELL_SIZE ...]   (default: 4)
 """
 import os
+import re
 import sys
 import tarfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "Common"))
-from hex_checks import (cell_measure, conformity_failures, enclosed, read_hexes,  # noqa: E402
-                        read_surface, run, surface_nodes_off)
+from hex_checks import (cell_measure, conformity_failures, enclosed, neck_failures,  # noqa: E402
+                        read_hexes, read_surface, run, surface_nodes_off)
 
 DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"
 MEMBER = "data/images/skull_2.9.inr"
@@ -42,12 +46,20 @@ def check(exe, workdir, skull_vtp, h, figures=None):
     n = g.GetNumberOfCells()
     bounds = g.GetBounds()
     failures = conformity_failures(g, "cell size %g: " % h)
-    # Surface nodes on the surface.
+    # Surface nodes on the surface (OnSurface 1), or on a neck around a pinch (OnSurface 2: at
+    # half a cell from a non-manifold edge or vertex, so within half a cell of the surface).
     surf = read_surface(skull_vtp)
-    onCount, worst = surface_nodes_off(g, [surf])
+    onCount, worst = surface_nodes_off(g, [surf], mark=1)
     if onCount == 0 or worst > 1e-6 * (bounds[1] - bounds[0]):
         failures.append("cell size %g: %d surface nodes, the farthest %.3g from the surface" %
                         (h, onCount, worst))
+    # The necks' radius, from the stage line (half the mean interface edge: about h / 2).
+    m = re.search(r"neck radius ([0-9.eE+-]+)", p.stdout)
+    radius = float(m.group(1)) if m else 0.0
+    if radius and not 0.45 * h <= radius <= 0.55 * h:
+        failures.append("cell size %g: neck radius %g, not about half a cell" % (h, radius))
+    neckFailures, neckCount, neckWorst = neck_failures(g, surf, radius, "cell size %g: " % h)
+    failures += neckFailures
     # Quality and volume.
     minSJ = min(cell_measure(g, "ScaledJacobian"))
     vol = cell_measure(g, "Volume")
@@ -56,11 +68,11 @@ def check(exe, workdir, skull_vtp, h, figures=None):
     want = enclosed(surf)
     err = (bone - want) / want
     print("skull at %g mm: %d hexes, min scaled Jacobian %.3f, bone volume %.1f vs surface %.1f "
-          "mm^3 (%+.2f %%), %d surface nodes, %.1f s" % (h, n, minSJ, bone, want, 100 * err,
-                                                         onCount, seconds))
+          "mm^3 (%+.2f %%), %d surface nodes on the surface, %d on necks (at most %.3g off), "
+          "%.1f s" % (h, n, minSJ, bone, want, 100 * err, onCount, neckCount, neckWorst, seconds))
     if figures is not None:
         figures.append({"size": h, "hexes": n, "min_sj": minSJ, "volume_error": err,
-                        "seconds": seconds})
+                        "seconds": seconds, "neck_nodes": neckCount, "neck_offset": neckWorst})
     if not minSJ >= 0.3:
         failures.append("cell size %g: min scaled Jacobian %.3f < 0.3" % (h, minSJ))
     if abs(err) > 0.02:
