@@ -128,8 +128,9 @@ add_test(NAME real.liver_default_tet
     "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/real")
 set_tests_properties(real.liver_default_tet PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 # The real CT skull (same package), thresholded and meshed by hex layer insertion at 4 mm cells
-# with the default surface (issue 24's acceptance: conformal, surface nodes on the surface, min
-# scaled Jacobian >= 0.3, bone volume within 2 %). ~49 s wall (37 s of it the hex command, most
+# with the default surface (issue 24's acceptance: conformal, surface nodes on the surface or,
+# at its 4 non-manifold edges, on necks at half a cell from them, min scaled Jacobian >= 0.3,
+# bone volume within 2 %). ~49 s wall (37 s of it the hex command, most
 # of that the hex improvement). 3 and 2 mm: Testing/Benchmarks/bench_skull_hex.py (over budget).
 add_test(NAME real.skull_hex_layers
   COMMAND "${PVPYTHON_EXECUTABLE}" --force-offscreen-rendering
