@@ -847,9 +847,10 @@ namespace
 // with 5 hexes inverted, the corner case ended at min scaled Jacobian 0.196. With a neck of
 // half a cell around each pinch: every hex valid, min scaled Jacobian >= 0.3, and the surface
 // nodes off the surface only on the necks, at the neck radius from a pinch. The edge case is
-// marginal: it passes after the untangling's 6 rescue rounds (~11 s; turned 0.45 or 0.5 rad it
-// passes before and after in under 2 s; with 15 or 20 improvement iterations instead of 30 it
-// fails after too). `volumeTolerance`:
+// marginal: it passes after the untangling's 6 rescue rounds (~11 s; turned 0.3, 0.45, 0.5 or
+// 0.55 rad, or on 0.75 cells, it passes before and after in about 1 s; with 15 or 20
+// improvement iterations instead of 30 it fails after too; on 0.65 cells the necks make it
+// worse, min scaled Jacobian 0.278 -> 0.216, algorithms.md). `volumeTolerance`:
 // the blocks are 3 voxels across and the cells 0.7 of a voxel, so the layers' rounded block
 // corners cost up to 2.1 % (measured; the edge case 0.7 %).
 void expect_neck(bool edge, double volumeTolerance)
