@@ -133,8 +133,8 @@ struct DecimateReport
   /// clean-up (flips, small angles, relaxation, finish), checks of the whole result for
   /// intersections (and the redos they cause), volume restoration.
   int blocks = 1; ///< the blocks decimated in parallel (1: serial)
-  /// The axis (0 x, 1 y, 2 z) the blocks were cut across (-1: serial): the longest among the
-  /// axes along which the surface is sampled finest, never across a CT's slices.
+  /// The axis (0 x, 1 y, 2 z) the blocks were cut across (-1: serial): the one with the most
+  /// voxels across the surface's box (voxel_spacing), or the longest when the spacing is unknown.
   int block_axis = -1;
   double seconds_setup = 0, seconds_collapse = 0, seconds_cleanup = 0, seconds_check = 0,
          seconds_volume = 0;
