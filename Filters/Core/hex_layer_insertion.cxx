@@ -254,20 +254,7 @@ bool resolved_topology(const SurfaceMesh& s, bool bandInside, Topo& t, int64_t& 
     return int64_t(-1);
   };
   UnionFind corners(3 * nf);
-  struct EF
-  {
-    int64_t a, b, f;
-    bool operator<(const EF& o) const { return a != o.a ? a < o.a : b != o.b ? b < o.b : f < o.f; }
-  };
-  std::vector<EF> ef;
-  ef.reserve(size_t(3 * nf));
-  for (int64_t f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-    {
-      const int64_t a = s.faces[size_t(3 * f + k)], b = s.faces[size_t(3 * f + (k + 1) % 3)];
-      ef.push_back({ std::min(a, b), std::max(a, b), f });
-    }
-  std::sort(ef.begin(), ef.end());
+  const std::vector<EdgeUse> ef = sorted_edge_uses(s);
   // Edge slots (face, edge k from corner k): joined where two triangles meet across an edge
   // of the resolved surface (a non-manifold edge becomes one edge per other-side wedge).
   UnionFind slots(3 * nf);

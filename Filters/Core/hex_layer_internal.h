@@ -65,6 +65,18 @@ private:
 // The pinches of `s` (empty for a surface without any).
 Pinches find_pinches(const SurfaceMesh& s);
 
+// One use of an edge by a triangle: its ends (a < b) and the face.
+struct EdgeUse
+{
+  int64_t a, b, f;
+  bool operator<(const EdgeUse& o) const
+  {
+    return a != o.a ? a < o.a : b != o.b ? b < o.b : f < o.f;
+  }
+};
+// Every edge use of the triangles of `s`, sorted: the uses of one edge are consecutive.
+std::vector<EdgeUse> sorted_edge_uses(const SurfaceMesh& s);
+
 // The projection onto the boundary of (band side united with the tubes of p.radius around the
 // pinches): the closer to x of the closest surface point (when outside the tubes) and of the
 // point at p.radius from the pinch point nearest x, in x's direction (when on the other side of

@@ -21,16 +21,10 @@ Key cell_of(const V3& x, double cell)
 }
 } // namespace
 
-Pinches find_pinches(const SurfaceMesh& s)
+std::vector<EdgeUse> sorted_edge_uses(const SurfaceMesh& s)
 {
-  Pinches p;
   const int64_t nf = s.face_count();
-  struct EF
-  {
-    int64_t a, b, f;
-    bool operator<(const EF& o) const { return a != o.a ? a < o.a : b != o.b ? b < o.b : f < o.f; }
-  };
-  std::vector<EF> ef;
+  std::vector<EdgeUse> ef;
   ef.reserve(size_t(3 * nf));
   for (int64_t f = 0; f < nf; ++f)
     for (int k = 0; k < 3; ++k)
@@ -39,6 +33,14 @@ Pinches find_pinches(const SurfaceMesh& s)
       ef.push_back({ std::min(a, b), std::max(a, b), f });
     }
   std::sort(ef.begin(), ef.end());
+  return ef;
+}
+
+Pinches find_pinches(const SurfaceMesh& s)
+{
+  Pinches p;
+  const int64_t nf = s.face_count();
+  const std::vector<EdgeUse> ef = sorted_edge_uses(s);
   std::vector<int64_t> onEdge; // vertices of non-manifold edges
   // Triangle corners joined across manifold edges: one root per fan of a vertex.
   UnionFind corners(3 * nf);
