@@ -163,7 +163,7 @@ void slab_faces(const Rows<T>& R, const CornerIndex& C, int64_t k, Emit&& emit)
 }
 // The extraction proper, on labels read in place.
 // The axis along which the segment p-q runs (the coordinate that differs), or -1.
-int edge_axis(const double* p, const double* q)
+int segment_axis(const double* p, const double* q)
 {
   int axis = -1;
   for (int a = 0; a < 3; ++a)
@@ -177,7 +177,7 @@ int edge_axis(const double* p, const double* q)
 }
 
 // Triangles (a,b,c), (a,c,d) of each quad, with the quad's orientation and materials.
-SurfaceMesh triangulate_quads(SurfaceMesh q)
+SurfaceMesh voxel_quads_to_triangles(SurfaceMesh q)
 {
   SurfaceMesh t;
   t.verts_per_face = 3;
@@ -209,7 +209,7 @@ SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, Pro
     ProgressRange sub(report.sub(0.0, 0.7));
     SurfaceMesh quads = split_anisotropic_faces(extract(view, q, sub), pieces);
     report(0.85);
-    return params.triangles ? triangulate_quads(std::move(quads)) : quads;
+    return params.triangles ? voxel_quads_to_triangles(std::move(quads)) : quads;
   }
   const LabelView<T>* vol = &view;
   const int64_t nx = vol->dims[0], ny = vol->dims[1], nz = vol->dims[2];
@@ -423,7 +423,7 @@ SurfaceMesh split_anisotropic_faces(const SurfaceMesh& in, const std::array<int,
   const double* P = in.points.data();
   auto pieces_of = [&](int64_t u, int64_t v)
   {
-    const int a = edge_axis(P + 3 * u, P + 3 * v);
+    const int a = segment_axis(P + 3 * u, P + 3 * v);
     return a < 0 ? 1 : pieces[size_t(a)];
   };
   // The edges to cut, once each (by their smaller point id first), and their first new point.
@@ -444,7 +444,7 @@ SurfaceMesh split_anisotropic_faces(const SurfaceMesh& in, const std::array<int,
   for (size_t e = 0; e < edges.size(); ++e)
   {
     const int64_t u = edges[e][0], v = edges[e][1];
-    const int a = edge_axis(P + 3 * u, P + 3 * v), k = pieces[size_t(a)];
+    const int a = segment_axis(P + 3 * u, P + 3 * v), k = pieces[size_t(a)];
     first[e] = out.point_count();
     for (int s = 1; s < k; ++s)
     {
@@ -491,7 +491,7 @@ SurfaceMesh split_anisotropic_faces(const SurfaceMesh& in, const std::array<int,
       g(0, t) = along(q[0], q[3], k2, t);
       g(k1, t) = along(q[1], q[2], k2, t);
     }
-    const int a2 = edge_axis(P + 3 * q[0], P + 3 * q[3]);
+    const int a2 = segment_axis(P + 3 * q[0], P + 3 * q[3]);
     for (int t = 1; t < k2; ++t)
       for (int s = 1; s < k1; ++s)
       {
