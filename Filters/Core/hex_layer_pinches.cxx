@@ -12,11 +12,11 @@ namespace hex_layers
 {
 namespace
 {
-using Key = std::array<int64_t, 3>;
+using PinchCell = std::array<int64_t, 3>;
 
-Key cell_of(const V3& x, double cell)
+PinchCell pinch_cell_of(const V3& x, double cell)
 {
-  return Key{ int64_t(std::floor(x[0] / cell)), int64_t(std::floor(x[1] / cell)),
+  return PinchCell{ int64_t(std::floor(x[0] / cell)), int64_t(std::floor(x[1] / cell)),
     int64_t(std::floor(x[2] / cell)) };
 }
 } // namespace
@@ -108,11 +108,11 @@ void Pinches::finish(double r)
       lo[size_t(k)] = std::min(a[i][size_t(k)], b[i][size_t(k)]);
       hi[size_t(k)] = std::max(a[i][size_t(k)], b[i][size_t(k)]);
     }
-    const Key l = cell_of(lo, Cell), h = cell_of(hi, Cell);
+    const PinchCell l = pinch_cell_of(lo, Cell), h = pinch_cell_of(hi, Cell);
     for (int64_t z = l[2]; z <= h[2]; ++z)
       for (int64_t y = l[1]; y <= h[1]; ++y)
         for (int64_t x = l[0]; x <= h[0]; ++x)
-          Buckets.push_back({ Key{ x, y, z }, int64_t(i) });
+          Buckets.push_back({ PinchCell{ x, y, z }, int64_t(i) });
   }
   std::sort(Buckets.begin(), Buckets.end());
 }
@@ -140,8 +140,8 @@ double Pinches::nearest(const V3& x, double reach, V3* at, V3* normal) const
   };
   if (a.empty() || !(reach >= 0))
     return best;
-  const Key l = cell_of(geom::sub(x, V3{ reach, reach, reach }), Cell),
-            h = cell_of(geom::add(x, V3{ reach, reach, reach }), Cell);
+  const PinchCell l = pinch_cell_of(geom::sub(x, V3{ reach, reach, reach }), Cell),
+                  h = pinch_cell_of(geom::add(x, V3{ reach, reach, reach }), Cell);
   const double cells = double(h[0] - l[0] + 1) * double(h[1] - l[1] + 1) * double(h[2] - l[2] + 1);
   if (cells > double(Buckets.size()))
   {
@@ -153,7 +153,7 @@ double Pinches::nearest(const V3& x, double reach, V3* at, V3* normal) const
     for (int64_t y = l[1]; y <= h[1]; ++y)
       for (int64_t xx = l[0]; xx <= h[0]; ++xx)
       {
-        const Key k{ xx, y, z };
+        const PinchCell k{ xx, y, z };
         auto it = std::lower_bound(Buckets.begin(), Buckets.end(), std::make_pair(k, int64_t(0)));
         for (; it != Buckets.end() && it->first == k; ++it)
           consider(it->second);
