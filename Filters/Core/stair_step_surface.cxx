@@ -8,6 +8,7 @@
 #include "errors.h"
 #include "memory_budget.h"
 #include "parallel.h"
+#include "surface_nets.h"
 
 namespace biomesh
 {
@@ -176,27 +177,6 @@ int segment_axis(const double* p, const double* q)
   return axis;
 }
 
-// Triangles (a,b,c), (a,c,d) of each quad, with the quad's orientation and materials.
-SurfaceMesh voxel_quads_to_triangles(SurfaceMesh q)
-{
-  SurfaceMesh t;
-  t.verts_per_face = 3;
-  t.points = std::move(q.points);
-  const int64_t n = q.face_count();
-  t.faces.resize(size_t(6 * n));
-  t.materials.resize(size_t(4 * n));
-  for (int64_t f = 0; f < n; ++f)
-  {
-    const int64_t* v = &q.faces[size_t(4 * f)];
-    const int64_t ids[6] = { v[0], v[1], v[2], v[0], v[2], v[3] };
-    std::copy(ids, ids + 6, t.faces.begin() + std::ptrdiff_t(6 * f));
-    t.materials[size_t(4 * f)] = t.materials[size_t(4 * f + 2)] = q.materials[size_t(2 * f)];
-    t.materials[size_t(4 * f + 1)] = t.materials[size_t(4 * f + 3)] =
-      q.materials[size_t(2 * f + 1)];
-  }
-  return t;
-}
-
 template <typename T>
 SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, ProgressRange& report)
 {
@@ -209,7 +189,7 @@ SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, Pro
     ProgressRange sub(report.sub(0.0, 0.7));
     SurfaceMesh quads = split_anisotropic_faces(extract(view, q, sub), pieces);
     report(0.85);
-    return params.triangles ? voxel_quads_to_triangles(std::move(quads)) : quads;
+    return params.triangles ? triangulate_quads(quads) : quads;
   }
   const LabelView<T>* vol = &view;
   const int64_t nx = vol->dims[0], ny = vol->dims[1], nz = vol->dims[2];
