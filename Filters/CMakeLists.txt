@@ -66,6 +66,7 @@ set(core_sources
   Core/tet_refine.cxx
   Core/tetgen_process.cxx
   Core/tet_pipeline.cxx
+  Core/tet_blocks.cxx
   Core/tetrahedralize.cxx
   Core/triangle_geometry.cxx
   Core/triangle_locator.cxx)
@@ -113,6 +114,7 @@ set(core_headers
   Core/tet_refine.h
   Core/tetgen_process.h
   Core/tet_pipeline.h
+  Core/tet_blocks.h
   Core/tetrahedralize.h
   Core/triangle_geometry.h
   Core/triangle_locator.h

@@ -170,6 +170,13 @@
         <Documentation>Interior tet size as a factor of the mean surface edge. -1 (default): the
         recipe's 1.6 on decimated or remeshed surfaces without a max volume, else off; 0: off.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="Blocks" command="SetBlocks" number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="64"/>
+        <Documentation>TetGen in this many blocks at once, cut along voxel planes across the
+        longest axis: the cut planes are meshed once as seams that every block keeps face for
+        face, and the blocks merge into one conforming mesh (the improvement then runs on the
+        whole mesh). Default 1 (one TetGen run). Not with electrodes or extra points.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="InteriorLattice" command="SetInteriorLattice" number_of_elements="1" default_values="1">
         <BooleanDomain name="bool"/>
         <Documentation>Seed the inside with a body-centred cubic lattice where one volume bound
@@ -298,6 +305,7 @@
         <Property name="MaxVolume"/>
         <Property name="KeepBoundary"/>
         <Property name="InteriorEdgeFactor"/>
+        <Property name="Blocks"/>
         <Property name="InteriorLattice"/>
         <Property name="LatticeSpacing"/>
         <Property name="LatticeClearance"/>

@@ -133,6 +133,8 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
       check_option("--electrode's SIZE", biomesh::TetrahedralizeParams::ElectrodeSize, e[4]);
       t.electrodes.push_back({ e[0], e[1], e[2], e[3], e[4] });
     }
+  if (checked_number(a, "--blocks"))
+    p.blocks = to_int(a.get("--blocks"), "--blocks");
   if (auto f = checked_number(a, "--interior-size"))
     p.interior_edge_factor = *f;
   t.interior_lattice = !a.has("--no-lattice");

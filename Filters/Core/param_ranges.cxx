@@ -389,6 +389,7 @@ void visit(const TetPipelineParams& p, F&& f)
   f(P::MaxVolume, p.tet.max_volume);
   f(P::KeepBoundary, double(int(p.keep_boundary)));
   f(P::InteriorEdgeFactor, p.interior_edge_factor);
+  f(P::Blocks, p.blocks);
   f(P::LatticeSpacing, p.tet.lattice_spacing);
   f(P::LatticeClearance, p.tet.lattice_clearance);
   visit_electrodes_and_sizes(p.tet, f);

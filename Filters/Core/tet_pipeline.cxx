@@ -260,6 +260,43 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
   return surface;
 }
 
+// The surface of the block copies of the labels (tet_blocks.h): the volume as meshed (kept
+// labels, resampled) is cut into blocks, each block's labels renumbered, and the surface stages
+// run on that, so that the cut planes become seams they mesh once. The image direction is
+// applied about the input's origin, as surface_from_labels() does; the voxel volumes are those
+// of the input labels.
+template <typename T>
+SurfaceMesh block_surface_from_labels(const LabelView<T>& labels, const TetPipelineParams& q,
+  TetPipelineReport& rep, const StageFn& on_stage, std::map<int32_t, double>& voxelVolumes,
+  const ProgressFn& progress)
+{
+  Stages stages{ &rep, on_stage };
+  std::map<int32_t, double> blockVolumes;
+  SurfaceMesh surface = with_meshed_labels(labels, q,
+    [&](const auto& v)
+    {
+      auto t0 = Clock::now();
+      rep.partition = plan_blocks(v, q.blocks, q.background);
+      const LabelVolume copies = block_labels(v, rep.partition);
+      std::vector<std::pair<std::string, double>> counts = {
+        { "blocks", double(rep.partition.blocks()) }, { "axis", double(rep.partition.axis) }
+      };
+      for (size_t k = 0; k < rep.partition.cuts.size(); ++k)
+        counts.push_back({ "cut" + std::to_string(k + 1), double(rep.partition.cuts[k]) });
+      stages.add("blocks", seconds_since(t0), std::move(counts));
+      TetPipelineParams qb = q;
+      qb.keep.clear();
+      qb.resample = 1;
+      qb.direction = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+      return surface_from_labels(view_of(copies), qb, &rep, on_stage, &blockVolumes, progress);
+    });
+  apply_direction(surface, q.direction, labels.origin);
+  voxelVolumes.clear();
+  for (const auto& kv : blockVolumes)
+    voxelVolumes[rep.partition.original_label(kv.first)] += kv.second;
+  return surface;
+}
+
 template <typename T>
 VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
   TetPipelineReport* report, const StageFn& on_stage, const ProgressFn& progress)
@@ -286,19 +323,41 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
     policy = resolve_policy(q);
     try
     {
-      const SurfaceMesh surface =
-        surface_from_labels(labels, q, &rep, on_stage, &voxelVolumes, prog.sub(0.0, 0.45));
+      const bool exactRoute = q.extraction == SurfaceExtraction::StairStep && !policy.fair &&
+                              !policy.decimate && !q.remesh;
+      const bool inBlocks = q.blocks > 1 && !exactRoute && q.tet.electrodes.empty() &&
+                            q.tet.extra_points.empty();
+      rep.partition = BlockPartition();
+      rep.blocks = BlockTetReport();
+      SurfaceMesh surface;
+      if (inBlocks)
+        surface = block_surface_from_labels(
+          labels, q, rep, on_stage, voxelVolumes, prog.sub(0.0, 0.45));
+      else
+        surface =
+          surface_from_labels(labels, q, &rep, on_stage, &voxelVolumes, prog.sub(0.0, 0.45));
       auto t0 = Clock::now();
       tp = q.tet;
       tp.background = q.background;
       tp.keep_boundary = policy.keep_boundary;
       tp.interior_edge_factor = policy.interior_edge_factor;
-      mesh = tetrahedralize(surface, tp, &rep.tetrahedralize, prog.sub(0.45, 0.7));
+      if (rep.partition.blocks() > 1)
+        mesh = tetrahedralize_blocks(
+          surface, tp, rep.partition, &rep.tetrahedralize, &rep.blocks, prog.sub(0.45, 0.7));
+      else
+        mesh = tetrahedralize(surface, tp, &rep.tetrahedralize, prog.sub(0.45, 0.7));
       const TetrahedralizeReport& tr0 = rep.tetrahedralize;
-      stages.add("tetrahedralize", seconds_since(t0),
-        { { "tets", double(mesh.cell_count()) }, { "points", double(mesh.point_count()) },
-          { "regions", double(tr0.regions.size()) },
-          { "lattice_points", double(tr0.lattice_points) } });
+      std::vector<std::pair<std::string, double>> counts = { { "tets", double(mesh.cell_count()) },
+        { "points", double(mesh.point_count()) }, { "regions", double(tr0.regions.size()) },
+        { "lattice_points", double(tr0.lattice_points) } };
+      if (rep.partition.blocks() > 1)
+      {
+        counts.push_back({ "blocks", double(rep.partition.blocks()) });
+        counts.push_back({ "seam_faces", double(rep.blocks.seam_faces) });
+        for (size_t b = 0; b < rep.blocks.block_seconds.size(); ++b)
+          counts.push_back({ "seconds_block" + std::to_string(b + 1), rep.blocks.block_seconds[b] });
+      }
+      stages.add("tetrahedralize", seconds_since(t0), std::move(counts));
       break;
     }
     catch (const TopologyError& e)

@@ -23,6 +23,7 @@
 #include "surface_check.h"
 #include "surface_mesh.h"
 #include "surface_nets.h"
+#include "tet_blocks.h"
 #include "tetrahedralize.h"
 #include "volume_mesh.h"
 
@@ -128,6 +129,15 @@ struct TetPipelineParams
   /// -Y 71 k tets, and the boundary is exactly the surface the check passed).
   Toggle keep_boundary = Toggle::Auto;
   static constexpr ParamRange KeepBoundary = ranges::closed("KeepBoundary", -1, 1);
+  /// TetGen in blocks on the SMP threads (tet_blocks.h): the (resampled) volume is cut into
+  /// this many blocks along voxel planes across its longest axis; the cut planes become seams
+  /// between two copies of each material that the surface stages mesh once, and that every
+  /// block's TetGen run keeps face for face (-Y), so the blocks merge into one conforming mesh;
+  /// the improvement then runs on the whole mesh, where the seams are inside a material.
+  /// 1 (default): one TetGen run. Not with electrodes or extra points (one run, with a
+  /// warning), nor on the exact stair-step route (one run).
+  int blocks = 1;
+  static constexpr ParamRange Blocks = ranges::closed("Blocks", 1, 64);
   /// Interior volume bound as a factor of the mean surface edge. Negative (default): 1.6 when the
   /// surface was decimated or remeshed and no max volume is set (average scaled Jacobian after
   /// improvement 0.57 -> 0.65 on the 128^3 torso), 0 otherwise (the dense stair-step or nets
@@ -211,6 +221,10 @@ struct TetPipelineReport
   int64_t surface_triangles = 0, surface_points = 0;
   /// Nodes of the final mesh that are extra points or electrode centres (kept in place).
   std::vector<int64_t> pinned_nodes;
+  /// TetGen blocks (TetPipelineParams::blocks): the partition used (one block: no cuts) and
+  /// each block's tets, seconds and the seam faces.
+  BlockPartition partition;
+  BlockTetReport blocks;
   /// The safer routes the volume was meshed again with, in order, where the asked route could
   /// not give TetGen a surface with one label per region (TetPipelineParams::fallback; empty:
   /// the asked route).

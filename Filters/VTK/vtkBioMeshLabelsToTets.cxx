@@ -121,6 +121,7 @@ void vtkBioMeshLabelsToTets::SetParams(const biomesh::TetPipelineParams& p)
   this->MaxVolume = p.tet.max_volume;
   this->KeepBoundary = int(p.keep_boundary);
   this->InteriorEdgeFactor = p.interior_edge_factor;
+  this->Blocks = p.blocks;
   this->InteriorLattice = p.tet.interior_lattice;
   this->LatticeSpacing = p.tet.lattice_spacing;
   this->LatticeClearance = p.tet.lattice_clearance;
@@ -173,6 +174,7 @@ biomesh::TetPipelineParams vtkBioMeshLabelsToTets::MakeParams() const
   p.tet.max_volume = this->MaxVolume;
   p.keep_boundary = static_cast<biomesh::Toggle>(this->KeepBoundary);
   p.interior_edge_factor = this->InteriorEdgeFactor;
+  p.blocks = this->Blocks;
   p.tet.interior_lattice = this->InteriorLattice;
   p.tet.lattice_spacing = this->LatticeSpacing;
   p.tet.lattice_clearance = this->LatticeClearance;
@@ -344,5 +346,6 @@ void vtkBioMeshLabelsToTets::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Remesh: " << this->Remesh << "\n";
   os << indent << "KeepBoundary: " << this->KeepBoundary << "\n";
   os << indent << "InteriorEdgeFactor: " << this->InteriorEdgeFactor << "\n";
+  os << indent << "Blocks: " << this->Blocks << "\n";
   os << indent << "Improve: " << this->Improve << "\n";
 }

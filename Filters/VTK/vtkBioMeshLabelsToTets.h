@@ -116,7 +116,10 @@ public:
   /// TetGen: RadiusEdgeRatio (0: no quality refinement), MinDihedralAngle, MaxVolume (0: none),
   /// KeepBoundary -1 (the recipe: keep a decimated surface) / 0 / 1, InteriorEdgeFactor (-1: the
   /// recipe's 1.6 on decimated or remeshed surfaces; 0 off), InteriorLattice, LatticeSpacing,
-  /// LatticeClearance, TimeLimit (seconds, 0 none).
+  /// LatticeClearance, TimeLimit (seconds, 0 none), Blocks (TetGen in that many blocks at once
+  /// with shared seams, merged into one mesh; 1: one run).
+  vtkSetMacro(Blocks, int);
+  vtkGetMacro(Blocks, int);
   vtkSetMacro(RadiusEdgeRatio, double);
   vtkGetMacro(RadiusEdgeRatio, double);
   vtkSetMacro(MinDihedralAngle, double);
@@ -231,6 +234,7 @@ protected:
   double RadiusEdgeRatio, MinDihedralAngle, MaxVolume;
   int KeepBoundary;
   double InteriorEdgeFactor;
+  int Blocks;
   bool InteriorLattice;
   double LatticeSpacing, LatticeClearance, TimeLimit;
   std::vector<double> ExtraPoints, Electrodes;

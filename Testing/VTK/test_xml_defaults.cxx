@@ -250,6 +250,7 @@ TEST(XmlDefaults, LabelsToTets)
       { "MaxVolume", [&] { return one(o->GetMaxVolume()); } },
       { "KeepBoundary", [&] { return one(o->GetKeepBoundary()); } },
       { "InteriorEdgeFactor", [&] { return one(o->GetInteriorEdgeFactor()); } },
+      { "Blocks", [&] { return one(o->GetBlocks()); } },
       { "InteriorLattice", [&] { return one(o->GetInteriorLattice()); } },
       { "LatticeSpacing", [&] { return one(o->GetLatticeSpacing()); } },
       { "LatticeClearance", [&] { return one(o->GetLatticeClearance()); } },
