@@ -35,6 +35,7 @@ biomesh_gtest(biomesh_core_tests
   Core/test_surface_wedges.cxx
   Core/test_tetgen_process.cxx
   Core/test_tet_pipeline.cxx
+  Core/test_tet_blocks.cxx
   Core/test_tetrahedralize.cxx
   Core/test_tet_refine.cxx
   Core/test_union_find.cxx)

@@ -185,8 +185,8 @@ LabelVolume block_labels(const LabelView<T>& labels, const BlockPartition& part)
           {
             const int64_t idx = i + nx * j + nxy * k;
             const int64_t s = part.axis == 0 ? i : part.axis == 1 ? j : k;
-            out.labels[size_t(idx)] = part.block_label(int32_t(labels.labels[idx]),
-              part.block_of_slice(s));
+            out.labels[size_t(idx)] =
+              part.block_label(int32_t(labels.labels[idx]), part.block_of_slice(s));
           }
     });
   return out;
@@ -228,7 +228,7 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
       const int b0 = part.block_of_label(m0), b1 = part.block_of_label(m1);
       if (b0 != b && b1 != b)
         continue;
-      if (b == 0 && b0 >= 0 && b1 >= 0 && b0 != b1 &&
+      if (b == std::min(b0, b1) && b0 >= 0 && b1 >= 0 && b0 != b1 &&
           part.original_label(m0) == part.original_label(m1))
         ++seamFaces;
       const int32_t n0 = b0 == b ? m0 : bg, n1 = b1 == b ? m1 : bg;
@@ -243,7 +243,8 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
           localOf[size_t(g)] = int64_t(globalOf[size_t(b)].size());
           globalOf[size_t(b)].push_back(g);
           used[size_t(g)] = 1;
-          sub.points.insert(sub.points.end(), s.points.begin() + 3 * g, s.points.begin() + 3 * g + 3);
+          sub.points.insert(
+            sub.points.end(), s.points.begin() + 3 * g, s.points.begin() + 3 * g + 3);
         }
         ids[i] = localOf[size_t(g)];
       }
@@ -281,12 +282,11 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
       pb.max_volume_per_material[part.block_label(kv.first, b)] = kv.second;
     for (const auto& kv : params.size_per_material)
       pb.size_per_material[part.block_label(kv.first, b)] = kv.second;
-    const std::string where = "block " + std::to_string(b + 1) + " of " + std::to_string(nb) +
-                              " (slices " + std::to_string(b == 0 ? 0 : part.cuts[size_t(b - 1)]) +
-                              " to " +
-                              (b + 1 < nb ? std::to_string(part.cuts[size_t(b)] - 1)
-                                          : std::string("the last")) +
-                              " along " + "xyz"[part.axis] + "): ";
+    const std::string where =
+      "block " + std::to_string(b + 1) + " of " + std::to_string(nb) + " (slices " +
+      std::to_string(b == 0 ? 0 : part.cuts[size_t(b - 1)]) + " to " +
+      (b + 1 < nb ? std::to_string(part.cuts[size_t(b)] - 1) : std::string("the last")) +
+      " along " + "xyz"[part.axis] + "): ";
     const auto t0 = std::chrono::steady_clock::now();
     try
     {

@@ -325,14 +325,17 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
     {
       const bool exactRoute = q.extraction == SurfaceExtraction::StairStep && !policy.fair &&
                               !policy.decimate && !q.remesh;
-      const bool inBlocks = q.blocks > 1 && !exactRoute && q.tet.electrodes.empty() &&
-                            q.tet.extra_points.empty();
+      const bool inBlocks =
+        q.blocks > 1 && !exactRoute && q.tet.electrodes.empty() && q.tet.extra_points.empty();
+      if (q.blocks > 1 && !inBlocks && !exactRoute)
+        stages.warn("blocks: electrodes and extra points are meshed in one TetGen run, not in " +
+                    std::to_string(q.blocks) + " blocks");
       rep.partition = BlockPartition();
       rep.blocks = BlockTetReport();
       SurfaceMesh surface;
       if (inBlocks)
-        surface = block_surface_from_labels(
-          labels, q, rep, on_stage, voxelVolumes, prog.sub(0.0, 0.45));
+        surface =
+          block_surface_from_labels(labels, q, rep, on_stage, voxelVolumes, prog.sub(0.0, 0.45));
       else
         surface =
           surface_from_labels(labels, q, &rep, on_stage, &voxelVolumes, prog.sub(0.0, 0.45));
@@ -355,7 +358,8 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
         counts.push_back({ "blocks", double(rep.partition.blocks()) });
         counts.push_back({ "seam_faces", double(rep.blocks.seam_faces) });
         for (size_t b = 0; b < rep.blocks.block_seconds.size(); ++b)
-          counts.push_back({ "seconds_block" + std::to_string(b + 1), rep.blocks.block_seconds[b] });
+          counts.push_back(
+            { "seconds_block" + std::to_string(b + 1), rep.blocks.block_seconds[b] });
       }
       stages.add("tetrahedralize", seconds_since(t0), std::move(counts));
       break;
