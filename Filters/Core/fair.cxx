@@ -143,14 +143,68 @@ std::vector<std::pair<int64_t, int64_t>> new_intersections(
 // removes shapes smaller than its pass band: an isolated voxel's cube ended as a flat speck
 // (the liver phantom's seven stray voxels, 6.72 mm^3, kept 5e-7 mm^3 and became seven flat
 // tets). The stair-step cube keeps the label's volume and meshes into proper tets.
-int64_t keep_small_bubbles(const SurfaceMesh& in, const SurfaceFeatures& F, SurfaceMesh& out)
+//
+// With `original` (labels that are copies of one material, FairParams::original_label) the
+// faces between two copies of a material (seams) are left out, pairs are those of the
+// materials copied, and a vertex counts as a sheet vertex when its other faces have one pair.
+int64_t keep_small_bubbles(const SurfaceMesh& in, const SurfaceFeatures& F, SurfaceMesh& out,
+  const std::function<int32_t(int32_t)>& original)
 {
   const int64_t nv = in.point_count(), nf = in.face_count();
+  auto pair_of = [&](int64_t f)
+  {
+    int32_t a = in.materials[size_t(2 * f)], b = in.materials[size_t(2 * f + 1)];
+    if (original)
+    {
+      a = original(a);
+      b = original(b);
+    }
+    return std::make_pair(std::min(a, b), std::max(a, b));
+  };
+  // The sign that orients a face from the smaller copied material to the larger.
+  auto sign_of = [&](int64_t f)
+  {
+    if (!original)
+      return 1.0;
+    return original(in.materials[size_t(2 * f)]) < original(in.materials[size_t(2 * f + 1)]) ? 1.0
+                                                                                             : -1.0;
+  };
+  auto seam = [&](int64_t f)
+  {
+    const auto pr = pair_of(f);
+    return original && pr.first == pr.second;
+  };
+  // Sheet vertices: one pair around them (seams aside).
+  std::vector<char> sheet(size_t(nv), 0);
+  for (int64_t v = 0; v < nv; ++v)
+  {
+    if (F.kind[size_t(v)] == VertexKind::Sheet || !original)
+    {
+      sheet[size_t(v)] = F.kind[size_t(v)] == VertexKind::Sheet;
+      continue;
+    }
+    bool one = true, any = false;
+    std::pair<int32_t, int32_t> pr{ 0, 0 };
+    for (int64_t k = F.vertex_face_offsets[size_t(v)]; k < F.vertex_face_offsets[size_t(v + 1)];
+         ++k)
+    {
+      const int64_t f = F.vertex_faces[size_t(k)];
+      if (seam(f))
+        continue;
+      if (!any)
+        pr = pair_of(f);
+      one &= pair_of(f) == pr;
+      any = true;
+    }
+    sheet[size_t(v)] = one && any;
+  }
   // Components by union-find over the faces' vertices (each set's root its smallest vertex).
   UnionFind components(nv);
   auto find = [&](int64_t x) { return components.find(x); };
   for (int64_t f = 0; f < nf; ++f)
   {
+    if (seam(f))
+      continue;
     const int64_t* t = in.faces.data() + 3 * f;
     for (int i = 1; i < 3; ++i)
       components.unite(t[0], t[i]);
@@ -170,24 +224,27 @@ int64_t keep_small_bubbles(const SurfaceMesh& in, const SurfaceFeatures& F, Surf
   };
   for (int64_t f = 0; f < nf; ++f)
   {
+    if (seam(f))
+      continue;
     const int64_t* t = in.faces.data() + 3 * f;
     Comp& c = comp[size_t(find(t[0]))];
-    const int32_t m0 = in.materials[size_t(2 * f)], m1 = in.materials[size_t(2 * f + 1)];
+    const auto pr = pair_of(f);
     if (!c.seen)
     {
       c.seen = true;
-      c.m0 = m0;
-      c.m1 = m1;
+      c.m0 = pr.first;
+      c.m1 = pr.second;
     }
-    if (m0 != c.m0 || m1 != c.m1)
+    if (pr.first != c.m0 || pr.second != c.m1)
       c.bubble = false;
     for (int i = 0; i < 3; ++i)
-      if (F.kind[size_t(t[i])] != VertexKind::Sheet)
+      if (!sheet[size_t(t[i])])
         c.bubble = false;
-    c.before +=
-      vol6(in.points.data() + 3 * t[0], in.points.data() + 3 * t[1], in.points.data() + 3 * t[2]);
-    c.after += vol6(
-      out.points.data() + 3 * t[0], out.points.data() + 3 * t[1], out.points.data() + 3 * t[2]);
+    const double s = sign_of(f);
+    c.before += s * vol6(in.points.data() + 3 * t[0], in.points.data() + 3 * t[1],
+                      in.points.data() + 3 * t[2]);
+    c.after += s * vol6(out.points.data() + 3 * t[0], out.points.data() + 3 * t[1],
+                     out.points.data() + 3 * t[2]);
   }
   std::vector<char> restore(static_cast<size_t>(nv), 0);
   int64_t kept = 0;
@@ -732,7 +789,7 @@ SurfaceMesh fair(
     prog(0.8 * double(it + 1) / double(std::max(p.iterations, 1)));
   }
   out.points = cur;
-  const int64_t kept = keep_small_bubbles(in, F, out);
+  const int64_t kept = keep_small_bubbles(in, F, out, p.original_label);
   if (p.preserve_volumes && p.iterations > 0)
   {
     // The bubbles kept as they were stay (their volume is the input's already).

@@ -6,6 +6,7 @@
 // move with their sheet neighbours, junction-curve vertices along their curve, corners and
 // pinned points stay.
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <vector>
 
@@ -43,6 +44,12 @@ struct FairParams
   bool smooth_curves = true;
   /// Point ids that never move.
   std::vector<int64_t> pinned;
+  /// Labels that are copies of one material (the TetGen blocks' labels, tet_blocks.h): the
+  /// material a label copies (empty: every label is its own). The bubble rule below then sees
+  /// through the seams between copies: a thin tube cut by a seam is still one closed component
+  /// of one material pair, kept where fairing would shrink it (the Thin phantom's one-voxel
+  /// tube, cut by a seam and faired as two open pieces, went from 24 to 594 voxel volumes).
+  std::function<int32_t(int32_t)> original_label;
   /// After smoothing, undo the moves of vertices whose triangles intersect others (growing the
   /// undone region until the surface is intersection free). Default true.
   bool prevent_intersections = true;

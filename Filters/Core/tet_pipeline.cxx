@@ -288,6 +288,8 @@ SurfaceMesh block_surface_from_labels(const LabelView<T>& labels, const TetPipel
       qb.keep.clear();
       qb.resample = 1;
       qb.direction = { 1, 0, 0, 0, 1, 0, 0, 0, 1 };
+      const BlockPartition part = rep.partition;
+      qb.fair_params.original_label = [part](int32_t l) { return part.original_label(l); };
       return surface_from_labels(view_of(copies), qb, &rep, on_stage, &blockVolumes, progress);
     });
   apply_direction(surface, q.direction, labels.origin);

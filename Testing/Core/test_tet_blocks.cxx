@@ -266,6 +266,41 @@ TEST(TetBlocks, SeamsConformAndKeepTheFloors)
   }
 }
 
+// A thin tube cut by a seam keeps its volume: the fairing's bubble rule sees through the seam
+// (FairParams::original_label). The Thin phantom's one-voxel tube (material 5, 24 voxels) crosses
+// the cut; faired as two open pieces it grew to 594 voxel volumes.
+TEST(TetBlocks, ThinTubeCutBySeamKeepsItsVolume)
+{
+  PhantomParams pp;
+  pp.type = PhantomType::Thin;
+  pp.dims = { 48, 48, 48 };
+  const LabelVolume v = make_phantom(pp);
+  TetPipelineReport rep;
+  const VolumeMesh m = mesh_labels(view_of(v), recipe(2), &rep);
+  ASSERT_EQ(rep.partition.blocks(), 2);
+  EXPECT_EQ(count_inverted(m), 0);
+  ASSERT_GE(rep.materials.size(), 7u);
+  for (const auto& kv : rep.materials)
+    EXPECT_NEAR(kv.second.tet_volume, kv.second.voxel_volume, 0.03 * kv.second.voxel_volume)
+      << "material " << kv.first;
+  double lo = 180, hi = 0;
+  double sj = 1;
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+  {
+    double p[4][3];
+    for (int i = 0; i < 4; ++i)
+      for (int a = 0; a < 3; ++a)
+        p[i][a] = m.points[size_t(3 * m.cells[size_t(4 * t + i)] + a)];
+    double l = 0, h = 0;
+    tet_dihedral_range(p, l, h);
+    lo = std::min(lo, l);
+    hi = std::max(hi, h);
+    sj = std::min(sj, tet_scaled_jacobian(p));
+  }
+  EXPECT_GE(lo, 15.0);
+  EXPECT_GE(sj, 0.2);
+}
+
 // The same block count gives the same mesh.
 TEST(TetBlocks, Deterministic)
 {
