@@ -56,7 +56,8 @@ def same_quality(a, b):
 
 # 1. pvpython -m biomesh3d and the CLI: same mesh, same quality (phantom and NRRD file input).
 run_cli("phantom", "torso", "-o", path("torso.nrrd"), "--dims", "32")
-for name, inp, extra in (("phantom", "phantom:torso:24", []), ("nrrd", path("torso.nrrd"), ["--resample", "2"])):
+for name, inp, extra in (("phantom", "phantom:torso:24", []), ("nrrd", path("torso.nrrd"), ["--resample", "2"]),
+                         ("blocks", path("torso.nrrd"), ["--blocks", "2"])):
     pv("-m", "biomesh3d", "tet", inp, "-o", path(name + "_pv.msh"), "--report", path(name + "_pv.json"), *extra)
     run_cli("tet", inp, "-o", path(name + "_cli.msh"), "--report", path(name + "_cli.json"), *extra)
     try:

@@ -179,7 +179,7 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
                 fair_iterations=None, decimate=True, reduction=None, radius_edge=None, max_volume=None,
                 min_dihedral=None, keep_boundary=None, improve=True, method=None, iterations=None,
                 bins=None, msh_version=None, envelope=None,
-                fallback=None):
+                fallback=None, blocks=None):
     """Meshes a label volume; returns a Result (mesh, quality, histogram, proxies).
 
     input: a file path or phantom spec (see open_labels) or a ParaView proxy of a label image.
@@ -194,6 +194,8 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
     where sliding does not mend the worst tets (`biomesh3d tet --envelope`; default 0.5).
     fallback: where the route cannot give TetGen a surface with one label per region, mesh again
     by the next safer route with a warning (default True; `biomesh3d tet --no-fallback`: False).
+    blocks: TetGen in this many blocks at once with shared seams, merged into one mesh
+    (`biomesh3d tet --blocks`; default 1).
     """
     if kind not in ("tet", "surface"):
         raise ValueError("kind must be 'tet' or 'surface', not %r" % (kind,))
@@ -239,6 +241,8 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
             tet.Envelope = float(envelope)
         if fallback is not None:
             tet.Fallback = 1 if fallback else 0
+        if blocks is not None:
+            tet.Blocks = int(blocks)
         if bins is not None:
             tet.HistogramBins = int(bins)
         proxies["labels to tets"] = tet

@@ -23,6 +23,7 @@ def main(argv=None):
     ap.add_argument("--radius-edge", type=float)
     ap.add_argument("--max-volume", type=float)
     ap.add_argument("--min-dihedral", type=float)
+    ap.add_argument("--blocks", type=int, help="TetGen in N blocks at once with shared seams (default 1)")
     ap.add_argument("--no-improve", action="store_true")
     ap.add_argument("--method", choices=["laplacian", "smart-laplacian", "untangle", "shape", "full"])
     ap.add_argument("--iterations", type=int)
@@ -44,7 +45,8 @@ def main(argv=None):
                                   fair_iterations=a.fair_iterations, decimate=not a.no_decimate,
                                   reduction=a.decimate, radius_edge=a.radius_edge, max_volume=a.max_volume,
                                   min_dihedral=a.min_dihedral, improve=not a.no_improve, method=a.method,
-                                  iterations=a.iterations, bins=a.bins, msh_version=a.msh_version)
+                                  iterations=a.iterations, bins=a.bins, msh_version=a.msh_version,
+                                  blocks=a.blocks)
     except (biomesh3d.PipelineError, ValueError) as e:
         print("biomesh3d: error: %s" % e, file=sys.stderr)
         return 1
