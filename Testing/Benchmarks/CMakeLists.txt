@@ -45,6 +45,9 @@ if(SYSTEM_PYTHON3)
       "${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.py" --quick --cli $<TARGET_FILE:biomesh3d>
       --cgal-parallel $<TARGET_FILE:biomesh_bench_cgal_mesh3_tbb>)
   endif()
+  # Issue 26's in-process blocks against one block, on a 48^3 torso once each.
+  add_test(NAME bench.smoke.pipeline_blocks COMMAND "${SYSTEM_PYTHON3}"
+    "${CMAKE_CURRENT_SOURCE_DIR}/bench_pipeline.py" --quick --blocks 2 --cli $<TARGET_FILE:biomesh3d>)
   # The quality corpus (issue 23): --quick keeps the script working; the full run is a benchmark.
   add_test(NAME bench.smoke.corpus COMMAND "${SYSTEM_PYTHON3}"
     "${CMAKE_CURRENT_SOURCE_DIR}/bench_corpus.py" --quick --cli $<TARGET_FILE:biomesh3d>

@@ -43,7 +43,17 @@ liver: facet size = cell size = 3 g and facet distance = g, g the geometric mean
 (g = 0.796 mm on the real liver: 2.39 / 2.39 / 0.80 mm, the --cgal defaults 2.4 / 2.4 / 0.8),
 times --cgal-scale (default 1). A run that fails or passes --timeout seconds (default 900) is a
 failure row, and the harness goes on. With --quick it meshes a 48^3 torso once each (a check
-that the script runs; no ctest needs CGAL).
+that the script runs; no ctest needs CGAL). --ours-args "A B" adds arguments to every run of ours
+(e.g. --ours-args "--blocks 2").
+
+Issue 26's in-process blocks, wall clock of `biomesh3d tet --blocks N` against `--blocks 1`:
+
+    python3 Testing/Benchmarks/bench_pipeline.py --blocks N [--inputs torso256,thorax128,...]
+        [--repeat N] [--threads 2] [--quick]
+
+runs the two alternating (N pairs per input, default 3) on the same inputs as --cgal-parallel and
+prints per run the same columns plus TetGen's wall seconds (the tetrahedralize stage) and per
+input the median pair ratio blocks N / blocks 1 of the whole run and of TetGen.
 """
 import argparse
 import gzip
@@ -51,6 +61,7 @@ import json
 import math
 import os
 import resource
+import shlex
 import signal
 import subprocess
 import sys
@@ -207,14 +218,14 @@ def tail(log):
     return (lines or ["(no output)"])[-1][:100]
 
 
-def run_ours_parallel(cli, nrrd, workdir, tag, threads, timeout):
+def run_ours_parallel(cli, nrrd, workdir, tag, threads, timeout, extra=(), who="ours"):
     rep = os.path.join(workdir, tag + ".json")
     if os.path.exists(rep):
         os.remove(rep)
     log = os.path.join(workdir, tag + ".log")
     rc, wall, cpu, peak = timed([cli, "tet", nrrd, "-o", os.path.join(workdir, tag + ".vtu"), "--report", rep,
-                                 "--threads", str(threads)], log, timeout)
-    row = {"who": "ours", "wall": wall, "cpu": cpu, "peak": peak}
+                                 "--threads", str(threads)] + list(extra), log, timeout)
+    row = {"who": who, "wall": wall, "cpu": cpu, "peak": peak}
     if rc is None:
         row["failed"] = "timed out after %.0f s" % timeout
     elif rc != 0:
@@ -224,7 +235,8 @@ def run_ours_parallel(cli, nrrd, workdir, tag, threads, timeout):
         sj, dh = quality(r, "ScaledJacobian"), quality(r, "MinDihedralAngle")
         cells = next((q["cells"] for q in r.get("quality", [])
                       if q["material"] == "all" and q["metric"] == "ScaledJacobian"), 0)
-        row.update(tets=cells, sj_min=sj[0], sj_mean=sj[1], dihedral=dh[0])
+        row.update(tets=cells, sj_min=sj[0], sj_mean=sj[1], dihedral=dh[0],
+                   tetgen=sum(s["seconds"] for s in r["stages"] if s["name"] == "tetrahedralize"))
     for f in (os.path.join(workdir, tag + ".vtu"),):
         if os.path.exists(f):
             os.remove(f)
@@ -305,7 +317,8 @@ def cgal_parallel(a):
             print(hdr, flush=True)
             pairs = []
             for i in range(1, repeat + 1):
-                ours = run_ours_parallel(a.cli, nrrd, d, "%s_ours_%d" % (name, i), a.threads, a.timeout)
+                ours = run_ours_parallel(a.cli, nrrd, d, "%s_ours_%d" % (name, i), a.threads, a.timeout,
+                                         a.ours_args)
                 print(fmt_row(name, i, ours), flush=True)
                 cg = run_cgal_parallel(a.cgal_parallel, nrrd, sizes, d, "%s_cgal_%d" % (name, i), a.timeout)
                 print(fmt_row(name, i, cg), flush=True)
@@ -335,6 +348,58 @@ def cgal_parallel(a):
     return 0
 
 
+def blocks_vs_one(a):
+    """Issue 26's in-process blocks: --blocks N against --blocks 1, alternating, per input."""
+    table = QUICK_INPUTS if a.quick else PARALLEL_INPUTS
+    names = list(table) if not a.inputs else [n.strip() for n in a.inputs.split(",") if n.strip()]
+    unknown = [n for n in names if n not in table]
+    if unknown:
+        sys.exit("unknown inputs %s (%s)" % (", ".join(unknown), ", ".join(table)))
+    repeat = 1 if a.quick else (a.repeat if a.repeat_given else 3)
+    print("biomesh3d tet --blocks %d beside --blocks 1 (--threads %d), alternating, %d pair(s) per input"
+          % (a.blocks, a.threads, repeat), flush=True)
+    hdr = "%-10s %-3s %-8s %8s %8s %8s %10s %7s %7s %8s %8s" % (
+        "input", "run", "who", "wall s", "CPU s", "peak MB", "tets", "SJ min", "SJ mean", "min dih", "TetGen s")
+    summary = []
+    with tempfile.TemporaryDirectory(dir=a.workdir) as d:
+        for name in names:
+            what, spec = table[name]
+            nrrd, spacing = parallel_input(a.cli, name, spec, d)
+            if nrrd is None:
+                summary.append((name, None, None, None, "no input: " + spacing))
+                continue
+            print("\n%s: %s, spacing %s mm; load average %.2f" % (
+                name, what, "x".join("%.4g" % s for s in spacing), os.getloadavg()[0]))
+            print(hdr, flush=True)
+            pairs = []
+            for i in range(1, repeat + 1):
+                row = []
+                for nb in (1, a.blocks):
+                    r = run_ours_parallel(a.cli, nrrd, d, "%s_b%d_%d" % (name, nb, i), a.threads, a.timeout,
+                                          list(a.ours_args) + ["--blocks", str(nb)], "blocks %d" % nb)
+                    line = fmt_row(name, i, r)
+                    if "failed" not in r:
+                        line += " %8.2f" % r["tetgen"]
+                    print(line, flush=True)
+                    row.append(r)
+                pairs.append(row)
+            ok = [(o, b) for o, b in pairs if "failed" not in o and "failed" not in b]
+            ratio = median([b["wall"] / o["wall"] for o, b in ok]) if ok else float("nan")
+            tg = median([b["tetgen"] / o["tetgen"] for o, b in ok if o["tetgen"] > 0]) if ok else float("nan")
+            floors = bool(ok) and all(b["sj_min"] >= FLOOR_SJ and b["dihedral"] >= FLOOR_DIHEDRAL for _, b in ok)
+            print("%s: median pair ratio blocks %d / blocks 1: wall %.2f, TetGen %.2f; floors with blocks %d %s"
+                  % (name, a.blocks, ratio, tg, a.blocks, "met" if floors else "MISSED"), flush=True)
+            summary.append((name, ratio, tg, floors, ""))
+    print("\nsummary (issue 26: --blocks 2 <= 0.65x the wall time of --blocks 1 on 256^3):")
+    print("%-10s %10s %10s %8s" % ("input", "wall", "TetGen", "floors"))
+    for name, ratio, tg, floors, note in summary:
+        if ratio is None:
+            print("%-10s %10s %10s %8s %s" % (name, "-", "-", "-", note))
+        else:
+            print("%-10s %10.2f %10.2f %8s" % (name, ratio, tg, "met" if floors else "MISSED"))
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cli", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "bin", "biomesh3d"))
@@ -351,12 +416,18 @@ def main():
     ap.add_argument("--cgal-scale", type=float, default=1.0, help="with --cgal-parallel, CGAL's sizes times F")
     ap.add_argument("--timeout", type=float, default=900.0, help="with --cgal-parallel, seconds per run")
     ap.add_argument("--workdir", default=None, help="where the temporary files go (default: the system's)")
+    ap.add_argument("--ours-args", default="", help="extra arguments for every run of ours (one string)")
+    ap.add_argument("--blocks", type=int, default=0, metavar="N",
+                    help="issue 26: --blocks N against --blocks 1 on the --cgal-parallel inputs")
     a = ap.parse_args()
+    a.ours_args = shlex.split(a.ours_args)
     a.repeat_given = a.repeat is not None
     if a.repeat is None:
         a.repeat = 1
     if a.repeat < 1:
         ap.error("--repeat takes N >= 1")
+    if a.blocks:
+        sys.exit(blocks_vs_one(a))
     if a.cgal_parallel:
         sys.exit(cgal_parallel(a))
     extra = [] if a.interior_size is None else ["--interior-size", str(a.interior_size)]
