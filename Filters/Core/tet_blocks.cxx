@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "cell_metrics.h"
 #include "errors.h"
 #include "parallel.h"
 
@@ -332,6 +333,8 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
     blockReport->seam_faces = seamFaces;
   }
   TetrahedralizeReport merged;
+  std::vector<int> firstBlock(size_t(out.point_count()), -1);
+  std::vector<char> shared(size_t(out.point_count()), 0);
   for (int b = 0; b < nb; ++b)
   {
     const VolumeMesh& m = meshes[size_t(b)];
@@ -341,7 +344,19 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
     out.points.insert(out.points.end(), m.points.begin() + 3 * nsurf, m.points.end());
     out.cells.reserve(out.cells.size() + m.cells.size());
     for (const int64_t id : m.cells)
-      out.cells.push_back(id < nsurf ? mergedOf[size_t(gl[size_t(id)])] : id + offset);
+    {
+      if (id < nsurf)
+      {
+        const int64_t g = mergedOf[size_t(gl[size_t(id)])];
+        if (firstBlock[size_t(g)] < 0)
+          firstBlock[size_t(g)] = b;
+        else if (firstBlock[size_t(g)] != b)
+          shared[size_t(g)] = 1;
+        out.cells.push_back(g);
+      }
+      else
+        out.cells.push_back(id + offset);
+    }
     for (const int32_t l : m.material)
       out.material.push_back(part.original_label(l));
     if (blockReport)
@@ -359,8 +374,212 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
       merged.switches = r.switches;
   }
   merged.seconds_mesh = wall;
+  if (blockReport)
+    for (size_t g = 0; g < shared.size(); ++g)
+      if (shared[g])
+        blockReport->seam_nodes.push_back(int64_t(g));
   if (report)
     *report = merged;
+  prog(1.0);
+  return out;
+}
+
+namespace
+{
+// A part of a tet mesh (some of its cells) as a mesh of its own, and where its nodes come from.
+struct MeshPart
+{
+  VolumeMesh mesh;
+  std::vector<int64_t> global; // part node -> mesh node
+  std::vector<int64_t> held;   // part nodes that stay
+};
+
+// The cells `cells` of m as a part; a node stays where `held` marks it (any non-zero value).
+MeshPart extract_part(const VolumeMesh& m, const std::vector<int64_t>& cells,
+  const std::vector<char>& held, std::vector<int64_t>& localOf)
+{
+  MeshPart part;
+  for (const int64_t c : cells)
+  {
+    for (int k = 0; k < 4; ++k)
+    {
+      const int64_t g = m.cells[size_t(4 * c + k)];
+      if (localOf[size_t(g)] < 0)
+      {
+        localOf[size_t(g)] = int64_t(part.global.size());
+        part.global.push_back(g);
+        part.mesh.points.insert(
+          part.mesh.points.end(), m.points.begin() + 3 * g, m.points.begin() + 3 * g + 3);
+        if (held[size_t(g)])
+          part.held.push_back(localOf[size_t(g)]);
+      }
+      part.mesh.cells.push_back(localOf[size_t(g)]);
+    }
+    part.mesh.material.push_back(m.material[size_t(c)]);
+  }
+  for (const int64_t g : part.global)
+    localOf[size_t(g)] = -1;
+  return part;
+}
+
+// Improves the parts on the SMP threads (each part's improvement on one thread).
+void improve_parts(
+  std::vector<MeshPart>& parts, const ImproveParams& params, std::vector<ImproveReport>& reports)
+{
+  reports.assign(parts.size(), ImproveReport());
+  parallel_for(int64_t(parts.size()), 1,
+    [&](int64_t b0, int64_t b1)
+    {
+      for (int64_t b = b0; b < b1; ++b)
+      {
+        MeshPart& part = parts[size_t(b)];
+        if (part.mesh.cell_count() == 0)
+          continue;
+        ImproveParams pb = params;
+        pb.pinned = part.held;
+        pb.cells.clear();
+        part.mesh = improve_mesh(part.mesh, pb, &reports[size_t(b)]);
+      }
+    });
+}
+
+// Puts improved parts back into m: their moved nodes where they were (held ones did not move),
+// their new nodes after m's, in part order, their cells in place of `cellsOf[part]`.
+VolumeMesh merge_parts(const VolumeMesh& m, const std::vector<MeshPart>& parts,
+  const std::vector<std::vector<int64_t>>& cellsOf)
+{
+  VolumeMesh out;
+  out.points = m.points;
+  std::vector<char> replaced(size_t(m.cell_count()), 0);
+  for (const auto& cs : cellsOf)
+    for (const int64_t c : cs)
+      replaced[size_t(c)] = 1;
+  for (int64_t c = 0; c < m.cell_count(); ++c)
+    if (!replaced[size_t(c)])
+    {
+      out.cells.insert(out.cells.end(), m.cells.begin() + 4 * c, m.cells.begin() + 4 * c + 4);
+      out.material.push_back(m.material[size_t(c)]);
+    }
+  for (const MeshPart& part : parts)
+  {
+    const int64_t nOld = int64_t(part.global.size());
+    if (nOld == 0)
+      continue;
+    for (int64_t i = 0; i < nOld; ++i)
+      std::copy(part.mesh.points.begin() + 3 * i, part.mesh.points.begin() + 3 * i + 3,
+        out.points.begin() + 3 * part.global[size_t(i)]);
+    const int64_t offset = out.point_count() - nOld;
+    out.points.insert(
+      out.points.end(), part.mesh.points.begin() + 3 * nOld, part.mesh.points.end());
+    for (const int64_t id : part.mesh.cells)
+      out.cells.push_back(id < nOld ? part.global[size_t(id)] : id + offset);
+    out.material.insert(out.material.end(), part.mesh.material.begin(), part.mesh.material.end());
+  }
+  return out;
+}
+
+void add_counts(ImproveReport& to, const ImproveReport& r)
+{
+  to.moves += r.moves;
+  to.flips23 += r.flips23;
+  to.edge_removals += r.edge_removals;
+  to.insertions += r.insertions;
+  to.edge_splits += r.edge_splits;
+  to.envelope_moves += r.envelope_moves;
+  to.envelope_max_offset = std::max(to.envelope_max_offset, r.envelope_max_offset);
+  to.seconds_smoothing += r.seconds_smoothing;
+  to.seconds_topology += r.seconds_topology;
+  to.seconds_worst += r.seconds_worst;
+}
+} // namespace
+
+VolumeMesh improve_blocks(const VolumeMesh& mesh, const BlockTetReport& blocks,
+  const ImproveParams& params, ImproveReport* report, const ProgressFn& progress)
+{
+  ProgressRange prog(progress);
+  const int nb = int(blocks.block_tets.size());
+  int64_t total = 0;
+  for (const int64_t n : blocks.block_tets)
+    total += n;
+  if (nb < 2 || total != mesh.cell_count() || mesh.verts_per_cell != 4 || !params.cells.empty() ||
+      !params.materials.empty() || !params.projected.empty())
+    return improve_mesh(mesh, params, report, progress);
+  const int64_t np = mesh.point_count();
+  std::vector<char> held(size_t(np), 0);
+  for (const int64_t v : blocks.seam_nodes)
+    if (v >= 0 && v < np)
+      held[size_t(v)] = 1;
+  for (const int64_t v : params.pinned)
+    if (v >= 0 && v < np)
+      held[size_t(v)] = 1;
+  std::vector<int64_t> localOf(size_t(np), -1);
+
+  // 1. Each block's tets as a mesh of its own, improved with the seam nodes held.
+  std::vector<std::vector<int64_t>> cellsOf(static_cast<size_t>(nb));
+  {
+    int64_t c = 0;
+    for (int b = 0; b < nb; ++b)
+      for (int64_t k = 0; k < blocks.block_tets[size_t(b)]; ++k)
+        cellsOf[size_t(b)].push_back(c++);
+  }
+  std::vector<MeshPart> parts;
+  for (int b = 0; b < nb; ++b)
+    parts.push_back(extract_part(mesh, cellsOf[size_t(b)], held, localOf));
+  std::vector<ImproveReport> reps;
+  improve_parts(parts, params, reps);
+  VolumeMesh merged = merge_parts(mesh, parts, cellsOf);
+  parts.clear();
+  prog(0.8);
+
+  // 2. The seam pass: the tets within two rings of the seam nodes, as one part whose nodes stay
+  // where tets outside it use them (the seam nodes and their first ring move).
+  const int64_t nm = merged.point_count();
+  std::vector<char> near(size_t(nm), 0);
+  for (const int64_t v : blocks.seam_nodes)
+    near[size_t(v)] = 1;
+  for (int ring = 0; ring < 2; ++ring)
+  {
+    std::vector<char> next = near;
+    for (int64_t c = 0; c < merged.cell_count(); ++c)
+    {
+      const int64_t* t = merged.cells.data() + 4 * c;
+      if (near[size_t(t[0])] || near[size_t(t[1])] || near[size_t(t[2])] || near[size_t(t[3])])
+        for (int k = 0; k < 4; ++k)
+          next[size_t(t[k])] = 1;
+    }
+    near.swap(next);
+  }
+  std::vector<std::vector<int64_t>> band(1);
+  std::vector<char> outside(size_t(nm), 0);
+  for (int64_t c = 0; c < merged.cell_count(); ++c)
+  {
+    const int64_t* t = merged.cells.data() + 4 * c;
+    if (near[size_t(t[0])] && near[size_t(t[1])] && near[size_t(t[2])] && near[size_t(t[3])])
+      band[0].push_back(c);
+    else
+      for (int k = 0; k < 4; ++k)
+        outside[size_t(t[k])] = 1;
+  }
+  for (const int64_t v : params.pinned)
+    if (v >= 0 && v < nm)
+      outside[size_t(v)] = 1;
+  localOf.assign(size_t(nm), -1);
+  std::vector<MeshPart> seam;
+  seam.push_back(extract_part(merged, band[0], outside, localOf));
+  std::vector<ImproveReport> seamRep;
+  improve_parts(seam, params, seamRep);
+  VolumeMesh out = merge_parts(merged, seam, band);
+  if (report)
+  {
+    *report = seamRep[0];
+    report->inverted_before = 0;
+    for (const ImproveReport& r : reps)
+    {
+      add_counts(*report, r);
+      report->inverted_before += r.inverted_before;
+    }
+    report->inverted_after = count_inverted(out);
+  }
   prog(1.0);
   return out;
 }

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "improve_mesh.h"
 #include "label_volume.h"
 #include "progress.h"
 #include "surface_mesh.h"
@@ -62,7 +63,18 @@ struct BlockTetReport
   std::vector<int64_t> block_tets;   ///< tets per block
   std::vector<double> block_seconds; ///< wall seconds of each block's TetGen run
   int64_t seam_faces = 0;            ///< surface triangles between two copies of a material
+  /// Nodes of the merged mesh that tets of two or more blocks use (on the cut planes), sorted.
+  std::vector<int64_t> seam_nodes;
 };
+
+/// Improves a mesh from tetrahedralize_blocks() block by block on the SMP threads, each with
+/// the seam nodes (BlockTetReport::seam_nodes) and `params.pinned` held, then once more on the
+/// tets within two rings of the seam nodes (the seam pass, where the seam nodes move too).
+/// The blocks are the consecutive cell ranges of `block_tets`. Returns the improved mesh; the
+/// report is the seam pass's, with the blocks' moves, flips and insertions added and
+/// inverted_after counted on the whole result. Depends on the block count, not the threads.
+VolumeMesh improve_blocks(const VolumeMesh& mesh, const BlockTetReport& blocks,
+  const ImproveParams& params, ImproveReport* report = nullptr, const ProgressFn& progress = {});
 
 /// TetGen on every block of `surface` (a surface of block labels, from block_labels()) at
 /// once, then the merge. Each block meshes the faces with one of its labels on a side, with

@@ -434,7 +434,10 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
       ip.surface_envelope = p.envelope *
                             std::min({ labels.spacing[0], labels.spacing[1], labels.spacing[2] }) *
                             double(p.resample);
-    mesh = improve_mesh(mesh, ip, &rep.improve, prog.sub(0.75, 1.0));
+    if (rep.partition.blocks() > 1 && p.improve_blocks)
+      mesh = improve_blocks(mesh, rep.blocks, ip, &rep.improve, prog.sub(0.75, 1.0));
+    else
+      mesh = improve_mesh(mesh, ip, &rep.improve, prog.sub(0.75, 1.0));
     // Improvement moves nodes and flips edges: the electrode bounds are enforced again on the
     // improved mesh (edges had ended up to 18 % above the size inside the spheres).
     if (!tp.electrodes.empty())

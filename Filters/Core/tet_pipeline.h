@@ -138,6 +138,10 @@ struct TetPipelineParams
   /// warning), nor on the exact stair-step route (one run).
   int blocks = 1;
   static constexpr ParamRange Blocks = ranges::closed("Blocks", 1, 64);
+  /// With blocks: improve block by block on the SMP threads with the seam nodes held, then the
+  /// tets around the seams (improve_blocks). False: the improvement on the whole mesh.
+  /// Default true.
+  bool improve_blocks = true;
   /// Interior volume bound as a factor of the mean surface edge. Negative (default): 1.6 when the
   /// surface was decimated or remeshed and no max volume is set (average scaled Jacobian after
   /// improvement 0.57 -> 0.65 on the 128^3 torso), 0 otherwise (the dense stair-step or nets
