@@ -9,7 +9,7 @@ PKGS="cmake g++ ninja-build paraview paraview-dev python3-paraview libtet1.5-dev
  libglew-dev libjpeg-dev libjsoncpp-dev liblz4-dev liblzma-dev libpng-dev libtiff-dev libtheora-dev libxml2-dev \
  libavcodec-dev libavformat-dev libswscale-dev mpi-default-dev libboost-dev python3-mpi4py libpython3-dev \
  libx11-dev libxt-dev libgl-dev zlib1g-dev libtbb-dev libproj-dev python3-numpy python3-meshio gmsh \
- clang clang-format libclang-rt-14-dev \
+ clang clang-format libclang-rt-14-dev openmpi-bin \
  libcgal-demo"
 missing=""
 for p in $PKGS; do

@@ -83,6 +83,14 @@ if(NOT BIOMESH_SANITIZE)
     COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_module.py" "${PVPYTHON_EXECUTABLE}"
       "$<TARGET_FILE:biomesh3d>" "${BIOMESH_PYTHON_BUILD_DIR}" "${CMAKE_CURRENT_BINARY_DIR}/module")
   set_tests_properties(pvpython.module PROPERTIES TIMEOUT 300)
+  # BioMesh Labels To Tets on 1, 2 and 4 MPI ranks of pvbatch: one conforming mesh from the pieces.
+  find_program(MPIEXEC_PROGRAM mpiexec REQUIRED)
+  find_program(PVBATCH_EXECUTABLE pvbatch REQUIRED)
+  add_test(NAME mpi.labels_to_tets_ranks
+    COMMAND "${SYSTEM_PYTHON3}" "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi.py" "${MPIEXEC_PROGRAM}"
+      "${PVBATCH_EXECUTABLE}" "${PVPYTHON_EXECUTABLE}" "${BIOMESH_PYTHON_BUILD_DIR}"
+      "${CMAKE_CURRENT_BINARY_DIR}/mpi")
+  set_tests_properties(mpi.labels_to_tets_ranks PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
   # What `cmake --install` puts down works: CLI, plugin auto-loading, Python module.
   add_test(NAME install.prefix
     COMMAND sh "${CMAKE_CURRENT_SOURCE_DIR}/Install/test_install.sh" "${PROJECT_BINARY_DIR}"

@@ -195,7 +195,7 @@ LabelVolume block_labels(const LabelView<T>& labels, const BlockPartition& part)
 
 VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParams& params,
   const BlockPartition& part, TetrahedralizeReport* report, BlockTetReport* blockReport,
-  const ProgressFn& progress)
+  const ProgressFn& progress, int only)
 {
   if (s.verts_per_face != 3)
     throw InvalidInputError("tetrahedralize: the surface must be made of triangles");
@@ -204,6 +204,9 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
   ProgressRange prog(progress);
   const int nb = part.blocks();
   const int32_t bg = part.background;
+  if (only >= nb)
+    throw InvalidInputError("block " + std::to_string(only + 1) +
+                            " asked for, but the volume is cut into " + std::to_string(nb));
 
   // One size for every block's inside: that of the whole surface.
   TetrahedralizeParams base = params;
@@ -218,10 +221,12 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
   std::vector<std::vector<int64_t>> globalOf(static_cast<size_t>(nb));
   std::vector<int64_t> localOf(size_t(s.point_count()), -1);
   std::vector<char> used(size_t(s.point_count()), 0);
+  std::vector<std::vector<char>> onSeam(static_cast<size_t>(nb));
   int64_t seamFaces = 0;
   for (int b = 0; b < nb; ++b)
   {
     SurfaceMesh& sub = subs[size_t(b)];
+    std::vector<char>& seamOf = onSeam[size_t(b)];
     std::fill(localOf.begin(), localOf.end(), -1);
     for (int64_t f = 0; f < s.face_count(); ++f)
     {
@@ -248,6 +253,10 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
             sub.points.end(), s.points.begin() + 3 * g, s.points.begin() + 3 * g + 3);
         }
         ids[i] = localOf[size_t(g)];
+        if (seamOf.size() <= size_t(ids[i]))
+          seamOf.resize(size_t(ids[i]) + 1, 0);
+        if (b0 >= 0 && b1 >= 0 && b0 != b1)
+          seamOf[size_t(ids[i])] = 1;
       }
       if (n0 < n1)
       {
@@ -310,7 +319,9 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   const auto t0 = std::chrono::steady_clock::now();
-  if (base.isolate)
+  if (only >= 0)
+    run(only);
+  else if (base.isolate)
     parallel_for(nb, 1,
       [&](int64_t b0, int64_t b1)
       {
@@ -333,6 +344,35 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
     blockReport->seam_faces = seamFaces;
   }
   TetrahedralizeReport merged;
+  if (only >= 0)
+  {
+    // One block alone: its mesh with the input labels, its nodes' ids in the merged numbering
+    // (-1 for its inner nodes), and its seam nodes.
+    VolumeMesh m = std::move(meshes[size_t(only)]);
+    for (int32_t& l : m.material)
+      l = part.original_label(l);
+    const std::vector<int64_t>& gl = globalOf[size_t(only)];
+    if (blockReport)
+    {
+      blockReport->block_tets[size_t(only)] = m.cell_count();
+      blockReport->merged_ids.assign(size_t(m.point_count()), -1);
+      for (size_t i = 0; i < gl.size(); ++i)
+      {
+        blockReport->merged_ids[i] = mergedOf[size_t(gl[i])];
+        if (i < onSeam[size_t(only)].size() && onSeam[size_t(only)][i])
+          blockReport->seam_nodes.push_back(int64_t(i));
+      }
+      blockReport->merged_surface_points = out.point_count();
+    }
+    merged = reps[size_t(only)];
+    for (TetrahedralizeReport::Region& reg : merged.regions)
+      reg.label = part.original_label(reg.label);
+    merged.seconds_mesh = wall;
+    if (report)
+      *report = merged;
+    prog(1.0);
+    return m;
+  }
   std::vector<int> firstBlock(size_t(out.point_count()), -1);
   std::vector<char> shared(size_t(out.point_count()), 0);
   for (int b = 0; b < nb; ++b)

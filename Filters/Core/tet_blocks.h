@@ -64,7 +64,13 @@ struct BlockTetReport
   std::vector<double> block_seconds; ///< wall seconds of each block's TetGen run
   int64_t seam_faces = 0;            ///< surface triangles between two copies of a material
   /// Nodes of the merged mesh that tets of two or more blocks use (on the cut planes), sorted.
+  /// With one block alone (`only`), that block's nodes on faces to other blocks.
   std::vector<int64_t> seam_nodes;
+  /// With one block alone: per node of its mesh, its id in the merged mesh (the surface points
+  /// a face uses, in the surface's order), -1 for its inner nodes; and how many such surface
+  /// points the merged mesh has (inner nodes of the blocks are numbered after them).
+  std::vector<int64_t> merged_ids;
+  int64_t merged_surface_points = 0;
 };
 
 /// Improves a mesh from tetrahedralize_blocks() block by block on the SMP threads, each with
@@ -90,8 +96,12 @@ VolumeMesh improve_blocks(const VolumeMesh& mesh, const BlockTetReport& blocks,
 /// Blocks run on the SMP threads when TetGen runs isolated (in child processes), one after the
 /// other otherwise. Time: that of the largest block's TetGen run when there are threads for
 /// all; memory: the blocks' TetGen children at once.
+/// With `only` >= 0, TetGen runs on that block alone and the result is that block's mesh (its
+/// surface points first, in the order its faces use them, then its inner points), with the
+/// input labels; BlockTetReport::merged_ids maps its nodes to the merged numbering, so that
+/// processes meshing one block each (MPI ranks) agree on the ids of the nodes they share.
 /// \throw the errors of tetrahedralize(), the message prefixed with the block and its slices.
 VolumeMesh tetrahedralize_blocks(const SurfaceMesh& surface, const TetrahedralizeParams& params,
   const BlockPartition& partition, TetrahedralizeReport* report = nullptr,
-  BlockTetReport* block_report = nullptr, const ProgressFn& progress = {});
+  BlockTetReport* block_report = nullptr, const ProgressFn& progress = {}, int only = -1);
 } // namespace biomesh

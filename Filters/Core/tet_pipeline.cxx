@@ -346,9 +346,17 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
       tp.background = q.background;
       tp.keep_boundary = policy.keep_boundary;
       tp.interior_edge_factor = policy.interior_edge_factor;
+      if (q.only_block >= rep.partition.blocks())
+      {
+        stages.warn("block " + std::to_string(q.only_block + 1) + ": the volume is cut into " +
+                    std::to_string(rep.partition.blocks()) + " blocks only; nothing to mesh here");
+        rep.materials.clear();
+        rep.has_agreement = false;
+        return VolumeMesh();
+      }
       if (rep.partition.blocks() > 1)
-        mesh = tetrahedralize_blocks(
-          surface, tp, rep.partition, &rep.tetrahedralize, &rep.blocks, prog.sub(0.45, 0.7));
+        mesh = tetrahedralize_blocks(surface, tp, rep.partition, &rep.tetrahedralize, &rep.blocks,
+          prog.sub(0.45, 0.7), q.only_block);
       else
         mesh = tetrahedralize(surface, tp, &rep.tetrahedralize, prog.sub(0.45, 0.7));
       const TetrahedralizeReport& tr0 = rep.tetrahedralize;
@@ -434,7 +442,13 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
       ip.surface_envelope = p.envelope *
                             std::min({ labels.spacing[0], labels.spacing[1], labels.spacing[2] }) *
                             double(p.resample);
-    if (rep.partition.blocks() > 1 && p.improve_blocks)
+    if (rep.partition.blocks() > 1 && p.only_block >= 0)
+    {
+      // One block of several processes: its seam nodes are the neighbours' too.
+      ip.pinned.insert(ip.pinned.end(), rep.blocks.seam_nodes.begin(), rep.blocks.seam_nodes.end());
+      mesh = improve_mesh(mesh, ip, &rep.improve, prog.sub(0.75, 1.0));
+    }
+    else if (rep.partition.blocks() > 1 && p.improve_blocks)
       mesh = improve_blocks(mesh, rep.blocks, ip, &rep.improve, prog.sub(0.75, 1.0));
     else
       mesh = improve_mesh(mesh, ip, &rep.improve, prog.sub(0.75, 1.0));
@@ -479,7 +493,7 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
   // Label agreement of the final tets at voxel centres, on the grid that was meshed (after
   // resampling).
   rep.has_agreement = false;
-  if (p.agreement)
+  if (p.agreement && !(p.only_block >= 0 && rep.partition.blocks() > 1))
   {
     t0 = Clock::now();
     rep.agreement = with_meshed_labels(

@@ -142,6 +142,14 @@ struct TetPipelineParams
   /// tets around the seams (improve_blocks). False: the improvement on the whole mesh.
   /// Default true.
   bool improve_blocks = true;
+  /// With blocks: mesh only this block (0-based; -1, default: all), for processes that mesh one
+  /// block each (the MPI ranks of a pvbatch or pvserver). The surface stages run on the whole
+  /// volume as always; TetGen and the improvement (seam nodes held, no seam pass) on this
+  /// block alone. The result is that block's tets, its node ids in the merged numbering in
+  /// TetPipelineReport::blocks (merged_ids, -1 for inner nodes); the voxel agreement is not
+  /// measured (has_agreement false) and the materials' tet volumes are this block's. A block
+  /// past the partition's (a volume too thin for that many) gives an empty mesh.
+  int only_block = -1;
   /// Interior volume bound as a factor of the mean surface edge. Negative (default): 1.6 when the
   /// surface was decimated or remeshed and no max volume is set (average scaled Jacobian after
   /// improvement 0.57 -> 0.65 on the 128^3 torso), 0 otherwise (the dense stair-step or nets

@@ -9,15 +9,18 @@
 #include <vtkDataObject.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkIntArray.h>
 #include <vtkLogger.h>
 #include <vtkMatrix3x3.h>
+#include <vtkMultiProcessController.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
 #include <vtkTable.h>
 #include <vtkUnstructuredGrid.h>
@@ -210,11 +213,50 @@ int vtkBioMeshLabelsToTets::FillOutputPortInformation(int port, vtkInformation* 
   return 1;
 }
 
+int vtkBioMeshLabelsToTets::RequestInformation(
+  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+{
+  outputVector->GetInformationObject(0)->Set(vtkAlgorithm::CAN_HANDLE_PIECE_REQUEST(), 1);
+  return 1;
+}
+
+int vtkBioMeshLabelsToTets::RequestUpdateExtent(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector*)
+{
+  // Every piece cuts its block from the whole volume (and the surface stages run on all of it).
+  vtkInformation* in = inputVector[0]->GetInformationObject(0);
+  if (!in)
+    return 1;
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  if (in->Has(SDDP::WHOLE_EXTENT()))
+    in->Set(SDDP::UPDATE_EXTENT(), in->Get(SDDP::WHOLE_EXTENT()), 6);
+  in->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
+  in->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
+  in->Set(SDDP::EXACT_EXTENT(), 1);
+  return 1;
+}
+
 int vtkBioMeshLabelsToTets::RequestData(
   vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
 {
   *this->Report = biomesh::TetPipelineReport();
   biomesh::TetPipelineParams p = this->MakeParams();
+  // Pieces: piece k of n meshes block k of n blocks; the pieces' ids agree where they meet.
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const int piece =
+    outInfo->Has(SDDP::UPDATE_PIECE_NUMBER()) ? outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()) : 0;
+  const int pieces = outInfo->Has(SDDP::UPDATE_NUMBER_OF_PIECES())
+                       ? outInfo->Get(SDDP::UPDATE_NUMBER_OF_PIECES())
+                       : 1;
+  vtkMultiProcessController* ctrl = vtkMultiProcessController::GetGlobalController();
+  const bool collective = pieces > 1 && ctrl && ctrl->GetNumberOfProcesses() == pieces &&
+                          ctrl->GetLocalProcessId() == piece;
+  if (pieces > 1)
+  {
+    p.blocks = std::min(pieces, 64);
+    p.only_block = piece < 64 ? piece : 64;
+  }
   if (!biomesh::vtkconv::params_valid(this, p) ||
       !biomesh::vtkconv::value_valid(
         this, "Labels to tets", biomesh::kHistogramBins, this->HistogramBins))
@@ -246,6 +288,7 @@ int vtkBioMeshLabelsToTets::RequestData(
   };
   biomesh::VolumeMesh mesh;
   std::string error;
+  bool failed = false;
   try
   {
     if (!biomesh::vtkconv::with_label_view(
@@ -258,19 +301,88 @@ int vtkBioMeshLabelsToTets::RequestData(
           error))
     {
       vtkErrorMacro("Labels to tets: " << error);
-      return 0;
+      failed = true;
     }
   }
   catch (const std::exception& e)
   {
-    vtkErrorMacro("Labels to tets: " << e.what());
+    vtkErrorMacro("Labels to tets: " << (pieces > 1 ? "block " + std::to_string(piece + 1) +
+                                                        " of " + std::to_string(pieces) + ": "
+                                                    : std::string())
+                                     << e.what());
+    failed = true;
+  }
+  // Pieces number their nodes and cells after each other's: every piece takes part in the
+  // exchange, also one that failed (it sends -1), so that none waits for it.
+  std::vector<vtkIdType> innerCounts(size_t(pieces), 0), cellCounts(size_t(pieces), 0);
+  const biomesh::BlockTetReport& br = this->Report->blocks;
+  const bool blockIds = !failed && pieces > 1 && !br.merged_ids.empty();
+  vtkIdType inner = 0;
+  if (blockIds)
+    for (int64_t i = 0; i < mesh.point_count(); ++i)
+      inner += size_t(i) >= br.merged_ids.size() || br.merged_ids[size_t(i)] < 0;
+  else if (!failed)
+    inner = vtkIdType(mesh.point_count());
+  if (collective)
+  {
+    const vtkIdType mine[2] = { failed ? -1 : inner, failed ? -1 : vtkIdType(mesh.cell_count()) };
+    std::vector<vtkIdType> all(size_t(2 * pieces), 0);
+    ctrl->AllGather(mine, all.data(), 2);
+    std::string bad;
+    for (int k = 0; k < pieces; ++k)
+    {
+      innerCounts[size_t(k)] = all[size_t(2 * k)];
+      cellCounts[size_t(k)] = all[size_t(2 * k + 1)];
+      if (all[size_t(2 * k)] < 0)
+        bad += (bad.empty() ? "" : ", ") + std::to_string(k + 1);
+    }
+    if (!bad.empty())
+    {
+      if (!failed)
+        vtkErrorMacro("Labels to tets: block " << bad << " of " << pieces
+                                               << " failed (its process reports why)");
+      return 0;
+    }
+  }
+  else if (failed)
     return 0;
+  else
+  {
+    innerCounts[size_t(piece)] = inner;
+    cellCounts[size_t(piece)] = vtkIdType(mesh.cell_count());
   }
   for (const std::string& w : this->Report->warnings)
     vtkWarningMacro("Labels to tets: " << w);
 
   vtkNew<vtkUnstructuredGrid> grid;
   biomesh::vtkconv::volume_to_ugrid(mesh, grid);
+  if (pieces > 1)
+  {
+    // Global ids: the shared surface numbering first, then each piece's inner nodes in piece
+    // order (without the other processes, pieces past this one start 2^40 apart).
+    vtkIdType innerBase = blockIds ? vtkIdType(br.merged_surface_points) : 0, cellBase = 0;
+    for (int k = 0; k < piece; ++k)
+    {
+      innerBase += collective ? innerCounts[size_t(k)] : (vtkIdType(1) << 40);
+      cellBase += collective ? cellCounts[size_t(k)] : (vtkIdType(1) << 40);
+    }
+    vtkNew<vtkIdTypeArray> pointIds, cellIds;
+    pointIds->SetName("GlobalPointIds");
+    cellIds->SetName("GlobalCellIds");
+    pointIds->SetNumberOfTuples(mesh.point_count());
+    vtkIdType next = innerBase;
+    for (int64_t i = 0; i < mesh.point_count(); ++i)
+    {
+      const int64_t m =
+        blockIds && size_t(i) < br.merged_ids.size() ? br.merged_ids[size_t(i)] : -1;
+      pointIds->SetValue(i, m >= 0 ? vtkIdType(m) : next++);
+    }
+    cellIds->SetNumberOfTuples(mesh.cell_count());
+    for (int64_t c = 0; c < mesh.cell_count(); ++c)
+      cellIds->SetValue(c, cellBase + c);
+    grid->GetPointData()->SetGlobalIds(pointIds);
+    grid->GetCellData()->SetGlobalIds(cellIds);
+  }
   // The quality tables (and per-cell metrics) as BioMesh Quality makes them.
   vtkNew<vtkBioMeshQuality> q;
   q->SetInputData(grid);

@@ -214,6 +214,10 @@ protected:
   ~vtkBioMeshLabelsToTets() override;
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int FillOutputPortInformation(int port, vtkInformation* info) override;
+  /// Pieces (the ranks of a pvbatch or pvserver): each piece meshes one block of the whole
+  /// volume (TetPipelineParams::only_block), so every piece asks for the whole image.
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   int BackgroundLabel;

@@ -1,0 +1,87 @@
+"""BioMesh Labels To Tets on 1, 2 and 4 MPI ranks of pvbatch (4 oversubscribed on 2 cores).
+
+    python3 test_mpi.py MPIEXEC PVBATCH PVPYTHON MODDIR WORKDIR [INPUT]
+
+Each rank meshes one block of the volume; the .pvtu pieces are merged by their GlobalPointIds
+(check_pieces.py) and checked: one conforming mesh (no face in more than two tets, no duplicate
+node, the pieces agree on every shared node's position, no inverted tet), the boundary area
+within 1 % of the one-rank mesh's, every material's tet volume within 1 % of its voxel volume,
+the quality floors (SJ >= 0.2, min dihedral >= 15 degrees) on the tets away from the seams, and
+the same pieces byte for byte from a second run with the same rank count. The seam tets' worst
+quality is printed beside the rest's (with the seam nodes held and no seam pass across ranks it
+can be lower: see the issue note).
+"""
+import json
+import os
+import subprocess
+import sys
+
+mpiexec, pvbatch, pvpython, moddir, work = sys.argv[1:6]
+spec = sys.argv[6] if len(sys.argv) > 6 else "phantom:torso:40"
+here = os.path.dirname(os.path.abspath(__file__))
+os.makedirs(work, exist_ok=True)
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+           OMPI_MCA_rmaps_base_oversubscribe="1")
+failures = []
+
+
+def check(ok, what):
+    print("%s: %s" % ("ok" if ok else "FAIL", what), flush=True)
+    if not ok:
+        failures.append(what)
+
+
+def run(n, tag):
+    out = os.path.join(work, "%s.pvtu" % tag)
+    p = subprocess.run([mpiexec, "-n", str(n), "--oversubscribe", pvbatch, "--force-offscreen-rendering",
+                        os.path.join(here, "mpi_tet.py"), moddir, spec, out],
+                       capture_output=True, text=True, env=env, timeout=600)
+    if p.returncode != 0:
+        print(p.stdout[-2000:], p.stderr[-4000:])
+        check(False, "%d ranks: pvbatch exit %d" % (n, p.returncode))
+        return None
+    q = subprocess.run([pvpython, "--force-offscreen-rendering", os.path.join(here, "check_pieces.py"), out],
+                       capture_output=True, text=True, timeout=600)
+    if q.returncode != 0:
+        print(q.stdout[-2000:], q.stderr[-4000:])
+        check(False, "%d ranks: check_pieces.py exit %d" % (n, q.returncode))
+        return None
+    r = json.loads(q.stdout.strip().splitlines()[-1])
+    r["dir"] = os.path.join(work, tag)
+    return r
+
+
+def pieces_bytes(d):
+    return [open(os.path.join(d, f), "rb").read() for f in sorted(os.listdir(d))]
+
+
+one = run(1, "n1")
+for n in (1, 2, 4):
+    r = one if n == 1 else run(n, "n%d" % n)
+    if r is None or one is None:
+        continue
+    print("%d ranks: %s" % (n, json.dumps({k: v for k, v in r.items() if k not in ("volumes", "voxel_volumes")})))
+    check(r["pieces"] == n, "%d ranks: %d pieces" % (n, r["pieces"]))
+    check(n == 1 or r["shared_nodes"] > 0, "%d ranks: the pieces share seam nodes (%d)" % (n, r["shared_nodes"]))
+    check(r["overshared_faces"] == 0, "%d ranks: no face in more than two tets (%d)" % (n, r["overshared_faces"]))
+    check(r["duplicates"] == 0, "%d ranks: no duplicate node (%d)" % (n, r["duplicates"]))
+    check(r["disagreeing_nodes"] == 0, "%d ranks: the pieces agree on shared nodes (%d)" % (n, r["disagreeing_nodes"]))
+    check(r["inverted"] == 0, "%d ranks: no inverted tet (%d)" % (n, r["inverted"]))
+    rel = abs(r["boundary_area"] - one["boundary_area"]) / one["boundary_area"]
+    check(rel <= 0.01, "%d ranks: boundary area within 1 %% of one rank's (%.3f %%)" % (n, 100 * rel))
+    for m, v in r["voxel_volumes"].items():
+        t = r["volumes"].get(m, 0.0)
+        check(abs(t - v) <= 0.01 * v, "%d ranks: material %s volume %.1f within 1 %% of %.1f" % (n, m, t, v))
+    check(r["rest_sj"] >= 0.2 and r["rest_dihedral"] >= 15.0,
+          "%d ranks: floors away from the seams (SJ %.4f, dihedral %.2f)" % (n, r["rest_sj"], r["rest_dihedral"]))
+    if n > 1:
+        print("%d ranks: seam tets %d, worst SJ %.4f, dihedral %.2f (rest %.4f, %.2f)" % (
+            n, r["seam_tets"], r["seam_sj"], r["seam_dihedral"], r["rest_sj"], r["rest_dihedral"]))
+again = run(2, "n2_again")
+if again is not None and os.path.isdir(os.path.join(work, "n2")):
+    check(pieces_bytes(os.path.join(work, "n2")) == pieces_bytes(os.path.join(work, "n2_again")),
+          "2 ranks twice: the same pieces byte for byte")
+if failures:
+    print("%d failures" % len(failures))
+    sys.exit(1)
+print("all passed")
