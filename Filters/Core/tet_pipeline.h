@@ -139,9 +139,13 @@ struct TetPipelineParams
   int blocks = 1;
   static constexpr ParamRange Blocks = ranges::closed("Blocks", 1, 64);
   /// With blocks: improve block by block on the SMP threads with the seam nodes held, then the
-  /// tets around the seams (improve_blocks). False: the improvement on the whole mesh.
-  /// Default true.
-  bool improve_blocks = true;
+  /// tets around the seams (improve_blocks), as processes that mesh one block each must. False
+  /// (default): the improvement on the whole merged mesh, where the seams are inside a material.
+  /// Measured on the corpus (blocks 2 and 4, 16 inputs each): the same floors met and missed,
+  /// except the real liver's thin label 84 at 4 blocks (3.06 % off its volume against 2.50 %, the
+  /// floor 3 %) and its SJ at 2 blocks (0.2032 against 0.2080, 35 mm from the seam: the blocks'
+  /// runs stop elsewhere than the whole mesh's); torso 256^3 improves in 4.4 s instead of 5.6.
+  bool improve_blocks = false;
   /// With blocks: mesh only this block (0-based; -1, default: all), for processes that mesh one
   /// block each (the MPI ranks of a pvbatch or pvserver). The surface stages run on the whole
   /// volume as always; TetGen and the improvement (seam nodes held, no seam pass) on this

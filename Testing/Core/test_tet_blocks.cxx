@@ -79,10 +79,11 @@ LabelVolume torso(int n)
   return make_phantom(pp);
 }
 
-TetPipelineParams recipe(int blocks)
+TetPipelineParams recipe(int blocks, bool improveBlocks = false)
 {
   TetPipelineParams p;
   p.blocks = blocks;
+  p.improve_blocks = improveBlocks;
   return p;
 }
 
@@ -179,11 +180,12 @@ TEST(TetBlocks, SeamsConformAndKeepTheFloors)
   const VolumeMesh one = mesh_labels(view_of(v), recipe(1), &rep1);
   const auto faces1 = tets_of_faces(one);
   const double area1 = boundary_area(one, faces1);
+  // Two blocks improved as one mesh (the default), four block by block with the seam pass.
   for (const int nb : { 2, 4 })
   {
     SCOPED_TRACE("blocks " + std::to_string(nb));
     TetPipelineReport rep;
-    const VolumeMesh m = mesh_labels(view_of(v), recipe(nb), &rep);
+    const VolumeMesh m = mesh_labels(view_of(v), recipe(nb, nb == 4), &rep);
     ASSERT_EQ(rep.partition.blocks(), nb);
     ASSERT_GT(rep.blocks.seam_faces, 0);
     const auto faces = tets_of_faces(m);
@@ -199,7 +201,10 @@ TEST(TetBlocks, SeamsConformAndKeepTheFloors)
     // The seam triangles (from the same surface the recipe meshed) and the tets of each block
     // before the improvement: each seam triangle is a face of one tet of each of its blocks.
     const LabelVolume copies = block_labels(view_of(v), rep.partition);
-    const SurfaceMesh s = surface_from_labels(view_of(copies), recipe(nb));
+    TetPipelineParams q = recipe(nb);
+    const BlockPartition part = rep.partition;
+    q.fair_params.original_label = [part](int32_t l) { return part.original_label(l); };
+    const SurfaceMesh s = surface_from_labels(view_of(copies), q);
     TetrahedralizeParams tp;
     tp.interior_edge_factor = resolve_policy(recipe(nb)).interior_edge_factor;
     BlockTetReport br;
