@@ -389,6 +389,13 @@ int vtkBioMeshLabelsToTets::RequestData(
   q->SetHistogramBins(this->HistogramBins);
   q->Update();
   output->ShallowCopy(this->QualityArrays ? q->GetOutput() : grid.Get());
+  if (pieces > 1)
+  {
+    // The pieces carry no ghost cells, and asking for them again would mesh the block again
+    // (ParaView's .pvtu writer asks for a ghost level of 1 after the update): this output is
+    // what any ghost level gets.
+    output->GetInformation()->Set(vtkDataObject::DATA_NUMBER_OF_GHOST_LEVELS(), 1 << 20);
+  }
   quality->ShallowCopy(vtkTable::SafeDownCast(q->GetOutputDataObject(1)));
   histogram->ShallowCopy(vtkTable::SafeDownCast(q->GetOutputDataObject(2)));
   biomesh::vtkconv::quality_table(this->Report->quality_before, before);

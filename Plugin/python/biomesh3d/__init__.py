@@ -175,6 +175,15 @@ def _table_columns(table):
             for c in range(table.GetNumberOfColumns())}
 
 
+def _ranks():
+    """The number of data processes (MPI ranks of pvbatch or of the pvserver connected to)."""
+    from paraview import servermanager as sm
+    try:
+        return sm.ActiveConnection.GetNumberOfDataPartitions()
+    except AttributeError:
+        return 1
+
+
 def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None, fair=True,
                 fair_iterations=None, decimate=True, reduction=None, radius_edge=None, max_volume=None,
                 min_dihedral=None, keep_boundary=None, improve=True, method=None, iterations=None,
@@ -190,6 +199,8 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
     keep: labels to keep (others become background); background: the outside label.
     fair, decimate, improve: switch stages off; the other arguments are the stage parameters
     (None = the filter's default, the same default the CLI uses).
+    Under MPI (mpiexec -n N pvbatch, or a pvserver of N ranks) each rank meshes one block of the
+    volume; the Result then has no mesh or tables (they stay distributed): write `out` as .pvtu.
     envelope: how far (voxels, 0-0.5) the improvement may move surface nodes off the surface
     where sliding does not mend the worst tets (`biomesh3d tet --envelope`; default 0.5).
     fallback: where the route cannot give TetGen a surface with one label per region, mesh again
@@ -254,6 +265,10 @@ def mesh_labels(input, kind="tet", out=None, resample=1, background=0, keep=None
         _run(tet, "labels to tets", "tetrahedra")
         if out:
             _save(simple, tet, out, msh_version)
+        if _ranks() > 1:
+            # MPI (pvbatch / pvserver): each rank holds one block's piece; fetching would run the
+            # filter again for other pieces. The mesh is in `out` (.pvtu: one piece per rank).
+            return Result(None, [], {}, proxies)
         return Result(sm.Fetch(tet), _table_rows(sm.Fetch(tet, idx=1)), _table_columns(sm.Fetch(tet, idx=2)),
                       proxies)
 

@@ -50,8 +50,15 @@ def main(argv=None):
     except (biomesh3d.PipelineError, ValueError) as e:
         print("biomesh3d: error: %s" % e, file=sys.stderr)
         return 1
-    print("biomesh3d %s %s -> %s: %d cells, %d points" % (a.command, a.input, a.output,
-                                                         r.mesh.GetNumberOfCells(), r.mesh.GetNumberOfPoints()))
+    if r.mesh is None:
+        # MPI: the mesh stays distributed (one piece per rank); the counts are ParaView's totals.
+        info = r.proxies["labels to tets"].GetDataInformation()
+        cells, points = info.GetNumberOfCells(), info.GetNumberOfPoints()
+        print("biomesh3d %s %s -> %s: %d cells, %d points (in %d pieces; points shared by pieces counted in "
+              "each)" % (a.command, a.input, a.output, cells, points, biomesh3d._ranks()))
+    else:
+        cells, points = r.mesh.GetNumberOfCells(), r.mesh.GetNumberOfPoints()
+        print("biomesh3d %s %s -> %s: %d cells, %d points" % (a.command, a.input, a.output, cells, points))
     if r.quality:
         print("\nquality (Verdict; dihedral angles in degrees)")
         print("  %-17s %-9s %10s %12s %12s %12s" % ("metric", "material", "cells", "low", "average", "high"))
@@ -61,10 +68,12 @@ def main(argv=None):
     if a.report:
         with open(a.report, "w") as f:
             json.dump({"command": a.command, "input": a.input, "output": a.output,
-                       "cells": r.mesh.GetNumberOfCells(), "points": r.mesh.GetNumberOfPoints(),
+                       "cells": cells, "points": points,
                        "quality": r.quality, "scaled_jacobian_histogram": r.histogram}, f, indent=1)
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    rc = main()
+    if rc:  # (pvbatch under MPI turns sys.exit(0) into an abort)
+        sys.exit(rc)
