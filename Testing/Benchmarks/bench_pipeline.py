@@ -285,14 +285,20 @@ def fmt_row(name, i, r):
                                                            r["sj_min"], r["sj_mean"], r["dihedral"])
 
 
-def cgal_parallel(a):
-    """Issue 25's harness: ours beside CGAL-TBB, alternating, per input."""
+def selected_inputs(a):
+    """The input table (--quick: the small one), the names asked for (--inputs) and the pairs per
+    input (--repeat, default 3; 1 with --quick)."""
     table = QUICK_INPUTS if a.quick else PARALLEL_INPUTS
     names = list(table) if not a.inputs else [n.strip() for n in a.inputs.split(",") if n.strip()]
     unknown = [n for n in names if n not in table]
     if unknown:
         sys.exit("unknown inputs %s (%s)" % (", ".join(unknown), ", ".join(table)))
-    repeat = 1 if a.quick else (a.repeat if a.repeat_given else 3)
+    return table, names, 1 if a.quick else (a.repeat if a.repeat_given else 3)
+
+
+def cgal_parallel(a):
+    """Issue 25's harness: ours beside CGAL-TBB, alternating, per input."""
+    table, names, repeat = selected_inputs(a)
     if not os.access(a.cgal_parallel, os.X_OK):
         sys.exit("%s is not an executable (configure with -DBIOMESH_BENCH_CGAL=ON and libtbb-dev)" % a.cgal_parallel)
     print("biomesh3d tet (defaults, --threads %d) beside %s, alternating, %d pair(s) per input; wall clock, "
@@ -350,12 +356,7 @@ def cgal_parallel(a):
 
 def blocks_vs_one(a):
     """Issue 26's in-process blocks: --blocks N against --blocks 1, alternating, per input."""
-    table = QUICK_INPUTS if a.quick else PARALLEL_INPUTS
-    names = list(table) if not a.inputs else [n.strip() for n in a.inputs.split(",") if n.strip()]
-    unknown = [n for n in names if n not in table]
-    if unknown:
-        sys.exit("unknown inputs %s (%s)" % (", ".join(unknown), ", ".join(table)))
-    repeat = 1 if a.quick else (a.repeat if a.repeat_given else 3)
+    table, names, repeat = selected_inputs(a)
     print("biomesh3d tet --blocks %d beside --blocks 1 (--threads %d), alternating, %d pair(s) per input"
           % (a.blocks, a.threads, repeat), flush=True)
     hdr = "%-10s %-3s %-8s %8s %8s %8s %10s %7s %7s %8s %8s" % (
