@@ -518,7 +518,7 @@ VolumeMesh merge_parts(const VolumeMesh& m, const std::vector<MeshPart>& parts,
   return out;
 }
 
-void add_counts(ImproveReport& to, const ImproveReport& r)
+void add_improve_counts(ImproveReport& to, const ImproveReport& r)
 {
   to.moves += r.moves;
   to.flips23 += r.flips23;
@@ -615,7 +615,7 @@ VolumeMesh improve_blocks(const VolumeMesh& mesh, const BlockTetReport& blocks,
     report->inverted_before = 0;
     for (const ImproveReport& r : reps)
     {
-      add_counts(*report, r);
+      add_improve_counts(*report, r);
       report->inverted_before += r.inverted_before;
     }
     report->inverted_after = count_inverted(out);
