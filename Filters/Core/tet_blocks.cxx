@@ -221,12 +221,12 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
   std::vector<std::vector<int64_t>> globalOf(static_cast<size_t>(nb));
   std::vector<int64_t> localOf(size_t(s.point_count()), -1);
   std::vector<char> used(size_t(s.point_count()), 0);
-  std::vector<std::vector<char>> onSeam(static_cast<size_t>(nb));
+  std::vector<std::vector<int>> onSeam(static_cast<size_t>(nb)); // neighbour block + 1
   int64_t seamFaces = 0;
   for (int b = 0; b < nb; ++b)
   {
     SurfaceMesh& sub = subs[size_t(b)];
-    std::vector<char>& seamOf = onSeam[size_t(b)];
+    std::vector<int>& seamOf = onSeam[size_t(b)];
     std::fill(localOf.begin(), localOf.end(), -1);
     for (int64_t f = 0; f < s.face_count(); ++f)
     {
@@ -256,7 +256,7 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
         if (seamOf.size() <= size_t(ids[i]))
           seamOf.resize(size_t(ids[i]) + 1, 0);
         if (b0 >= 0 && b1 >= 0 && b0 != b1)
-          seamOf[size_t(ids[i])] = 1;
+          seamOf[size_t(ids[i])] = (b0 == b ? b1 : b0) + 1;
       }
       if (n0 < n1)
       {
@@ -360,7 +360,10 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
       {
         blockReport->merged_ids[i] = mergedOf[size_t(gl[i])];
         if (i < onSeam[size_t(only)].size() && onSeam[size_t(only)][i])
+        {
           blockReport->seam_nodes.push_back(int64_t(i));
+          blockReport->seam_neighbours.push_back(onSeam[size_t(only)][i] - 1);
+        }
       }
       blockReport->merged_surface_points = out.point_count();
     }
@@ -532,6 +535,53 @@ void add_improve_counts(ImproveReport& to, const ImproveReport& r)
   to.seconds_worst += r.seconds_worst;
 }
 } // namespace
+
+MeshBand seam_band(
+  const VolumeMesh& mesh, const std::vector<int64_t>& seeds, const std::vector<char>& alsoHeld)
+{
+  const int64_t np = mesh.point_count();
+  std::vector<char> near(size_t(np), 0);
+  for (const int64_t v : seeds)
+    if (v >= 0 && v < np)
+      near[size_t(v)] = 1;
+  for (int ring = 0; ring < 2; ++ring)
+  {
+    std::vector<char> next = near;
+    for (int64_t c = 0; c < mesh.cell_count(); ++c)
+    {
+      const int64_t* t = mesh.cells.data() + 4 * c;
+      if (near[size_t(t[0])] || near[size_t(t[1])] || near[size_t(t[2])] || near[size_t(t[3])])
+        for (int k = 0; k < 4; ++k)
+          next[size_t(t[k])] = 1;
+    }
+    near.swap(next);
+  }
+  MeshBand band;
+  std::vector<char> outside(size_t(np), 0);
+  for (int64_t c = 0; c < mesh.cell_count(); ++c)
+  {
+    const int64_t* t = mesh.cells.data() + 4 * c;
+    if (near[size_t(t[0])] && near[size_t(t[1])] && near[size_t(t[2])] && near[size_t(t[3])])
+      band.cells.push_back(c);
+    else
+      for (int k = 0; k < 4; ++k)
+        outside[size_t(t[k])] = 1;
+  }
+  std::vector<int64_t> index(size_t(np), -1);
+  for (const int64_t c : band.cells)
+    for (int k = 0; k < 4; ++k)
+    {
+      const int64_t v = mesh.cells[size_t(4 * c + k)];
+      if (index[size_t(v)] < 0)
+      {
+        index[size_t(v)] = int64_t(band.nodes.size());
+        band.nodes.push_back(v);
+        band.held.push_back(
+          outside[size_t(v)] || (size_t(v) < alsoHeld.size() && alsoHeld[size_t(v)]) ? 1 : 0);
+      }
+    }
+  return band;
+}
 
 VolumeMesh improve_blocks(const VolumeMesh& mesh, const BlockTetReport& blocks,
   const ImproveParams& params, ImproveReport* report, const ProgressFn& progress)

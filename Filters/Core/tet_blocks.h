@@ -70,8 +70,22 @@ struct BlockTetReport
   /// a face uses, in the surface's order), -1 for its inner nodes; and how many such surface
   /// points the merged mesh has (inner nodes of the blocks are numbered after them).
   std::vector<int64_t> merged_ids;
+  /// With one block alone: the block on the other side of each seam node (as seam_nodes).
+  std::vector<int> seam_neighbours;
   int64_t merged_surface_points = 0;
 };
+
+/// The tets of a mesh within two rings of some seed nodes (all four nodes within), as processes
+/// that improve the tets along a seam together exchange them: the cells, their nodes in order
+/// of first use, and per node whether it must stay (a cell outside the band uses it, or
+/// `also_held` marks it).
+struct MeshBand
+{
+  std::vector<int64_t> cells, nodes;
+  std::vector<char> held;
+};
+MeshBand seam_band(
+  const VolumeMesh& mesh, const std::vector<int64_t>& seeds, const std::vector<char>& also_held);
 
 /// Improves a mesh from tetrahedralize_blocks() block by block on the SMP threads, each with
 /// the seam nodes (BlockTetReport::seam_nodes) and `params.pinned` held, then once more on the

@@ -442,6 +442,7 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
       ip.surface_envelope = p.envelope *
                             std::min({ labels.spacing[0], labels.spacing[1], labels.spacing[2] }) *
                             double(p.resample);
+    rep.improve_params = ip;
     if (rep.partition.blocks() > 1 && p.only_block >= 0)
     {
       // One block of several processes: its seam nodes are the neighbours' too.

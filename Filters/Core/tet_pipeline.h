@@ -241,6 +241,9 @@ struct TetPipelineReport
   /// each block's tets, seconds and the seam faces.
   BlockPartition partition;
   BlockTetReport blocks;
+  /// The improvement's parameters as the recipe ran them (its envelope from the voxel size, its
+  /// pins), for a seam pass that processes run together (vtkBioMeshLabelsToTets under MPI).
+  ImproveParams improve_params;
   /// The safer routes the volume was meshed again with, in order, where the asked route could
   /// not give TetGen a surface with one label per region (TetPipelineParams::fallback; empty:
   /// the asked route).

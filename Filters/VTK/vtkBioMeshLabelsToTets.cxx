@@ -25,7 +25,203 @@
 #include <vtkTable.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <map>
 #include <sstream>
+
+namespace
+{
+// The seam pass across pieces (MPI ranks). Piece k holds block k, improved with its seam nodes
+// held. For each cut plane the upper piece sends the lower one its tets within two rings of the
+// plane's seam nodes; the lower piece improves them together with its own such tets as one mesh
+// (node positions only: no flips or insertions, so every tet stays in its piece and no node is
+// created), with every node that a tet outside the two bands uses, or that lies on another
+// plane, held; and sends the upper piece its nodes' new positions. Both pieces then hold the
+// same positions for the shared nodes. Planes between pieces k-1 and k run in two rounds (k odd,
+// then k even), so that no piece takes part in two planes at once.
+const int kSeamTag = 86400;
+
+void seam_pass(vtkMultiProcessController* ctrl, biomesh::VolumeMesh& mesh,
+  const biomesh::TetPipelineReport& rep, int piece, int blocks)
+{
+  const biomesh::BlockTetReport& br = rep.blocks;
+  const int64_t np = mesh.point_count();
+  std::vector<int64_t> lower, upper;
+  std::vector<char> lowerMask(size_t(np), 0), upperMask(size_t(np), 0), pinned(size_t(np), 0);
+  for (size_t i = 0; i < br.seam_nodes.size() && i < br.seam_neighbours.size(); ++i)
+  {
+    const int64_t v = br.seam_nodes[i];
+    if (br.seam_neighbours[i] < piece)
+    {
+      lower.push_back(v);
+      lowerMask[size_t(v)] = 1;
+    }
+    else
+    {
+      upper.push_back(v);
+      upperMask[size_t(v)] = 1;
+    }
+  }
+  for (const int64_t v : rep.improve_params.pinned)
+    if (v >= 0 && v < np && !lowerMask[size_t(v)] && !upperMask[size_t(v)])
+      pinned[size_t(v)] = 1;
+  auto key = [&](int64_t v) -> vtkIdType
+  {
+    return size_t(v) < br.merged_ids.size() && br.merged_ids[size_t(v)] >= 0
+             ? vtkIdType(br.merged_ids[size_t(v)])
+             : -vtkIdType(v + 1);
+  };
+  biomesh::ImproveParams ip = rep.improve_params;
+  ip.topological = false;
+  ip.cells.clear();
+  ip.materials.clear();
+  for (int round = 0; round < 2; ++round)
+  {
+    const int parity = round == 0 ? 1 : 0;
+    if (piece >= 1 && piece < blocks && piece % 2 == parity)
+    {
+      // The upper piece of the plane below it.
+      std::vector<char> also(size_t(np), 0);
+      for (int64_t v = 0; v < np; ++v)
+        also[size_t(v)] = upperMask[size_t(v)] || pinned[size_t(v)];
+      const biomesh::MeshBand band = biomesh::seam_band(mesh, lower, also);
+      const vtkIdType nn = vtkIdType(band.nodes.size()), nc = vtkIdType(band.cells.size());
+      std::vector<vtkIdType> index(static_cast<size_t>(np), -1);
+      std::vector<vtkIdType> keys(static_cast<size_t>(nn)), held(static_cast<size_t>(nn)),
+        cells(static_cast<size_t>(4 * nc)), mats(static_cast<size_t>(nc));
+      std::vector<double> xyz(static_cast<size_t>(3 * nn));
+      for (vtkIdType i = 0; i < nn; ++i)
+      {
+        const int64_t v = band.nodes[size_t(i)];
+        index[size_t(v)] = i;
+        keys[size_t(i)] = key(v);
+        held[size_t(i)] = band.held[size_t(i)];
+        for (int a = 0; a < 3; ++a)
+          xyz[size_t(3 * i + a)] = mesh.points[size_t(3 * v + a)];
+      }
+      for (vtkIdType c = 0; c < nc; ++c)
+      {
+        for (int k = 0; k < 4; ++k)
+          cells[size_t(4 * c + k)] =
+            index[size_t(mesh.cells[size_t(4 * band.cells[size_t(c)] + k)])];
+        mats[size_t(c)] = mesh.material[size_t(band.cells[size_t(c)])];
+      }
+      const vtkIdType header[2] = { nn, nc };
+      const int to = piece - 1;
+      ctrl->Send(header, 2, to, kSeamTag);
+      if (nn > 0)
+      {
+        ctrl->Send(keys.data(), nn, to, kSeamTag + 1);
+        ctrl->Send(held.data(), nn, to, kSeamTag + 2);
+        ctrl->Send(xyz.data(), 3 * nn, to, kSeamTag + 3);
+      }
+      if (nc > 0)
+      {
+        ctrl->Send(cells.data(), 4 * nc, to, kSeamTag + 4);
+        ctrl->Send(mats.data(), nc, to, kSeamTag + 5);
+      }
+      if (nn > 0)
+      {
+        ctrl->Receive(xyz.data(), 3 * nn, to, kSeamTag + 6);
+        for (vtkIdType i = 0; i < nn; ++i)
+          for (int a = 0; a < 3; ++a)
+            mesh.points[size_t(3 * band.nodes[size_t(i)] + a)] = xyz[size_t(3 * i + a)];
+      }
+    }
+    if (piece + 1 < blocks && (piece + 1) % 2 == parity)
+    {
+      // The lower piece of the plane above it: both bands as one mesh.
+      const int from = piece + 1;
+      vtkIdType header[2] = { 0, 0 };
+      ctrl->Receive(header, 2, from, kSeamTag);
+      const vtkIdType nn = header[0], nc = header[1];
+      std::vector<vtkIdType> keys(static_cast<size_t>(nn)), held(static_cast<size_t>(nn)),
+        cells(static_cast<size_t>(4 * nc)), mats(static_cast<size_t>(nc));
+      std::vector<double> xyz(static_cast<size_t>(3 * nn));
+      if (nn > 0)
+      {
+        ctrl->Receive(keys.data(), nn, from, kSeamTag + 1);
+        ctrl->Receive(held.data(), nn, from, kSeamTag + 2);
+        ctrl->Receive(xyz.data(), 3 * nn, from, kSeamTag + 3);
+      }
+      if (nc > 0)
+      {
+        ctrl->Receive(cells.data(), 4 * nc, from, kSeamTag + 4);
+        ctrl->Receive(mats.data(), nc, from, kSeamTag + 5);
+      }
+      std::vector<char> also(size_t(np), 0);
+      for (int64_t v = 0; v < np; ++v)
+        also[size_t(v)] = lowerMask[size_t(v)] || pinned[size_t(v)];
+      const biomesh::MeshBand band = biomesh::seam_band(mesh, upper, also);
+      biomesh::VolumeMesh part;
+      std::vector<char> partHeld;
+      std::map<vtkIdType, int64_t> shared; // key >= 0 -> part node
+      std::vector<int64_t> index(static_cast<size_t>(np), -1);
+      for (size_t i = 0; i < band.nodes.size(); ++i)
+      {
+        const int64_t v = band.nodes[i];
+        index[size_t(v)] = int64_t(i);
+        part.points.insert(
+          part.points.end(), mesh.points.begin() + 3 * v, mesh.points.begin() + 3 * v + 3);
+        partHeld.push_back(band.held[i]);
+        if (key(v) >= 0)
+          shared[key(v)] = int64_t(i);
+      }
+      std::vector<int64_t> theirs(static_cast<size_t>(nn));
+      for (vtkIdType i = 0; i < nn; ++i)
+      {
+        const auto it = keys[size_t(i)] >= 0 ? shared.find(keys[size_t(i)]) : shared.end();
+        if (it != shared.end())
+        {
+          theirs[size_t(i)] = it->second;
+          partHeld[size_t(it->second)] = partHeld[size_t(it->second)] || held[size_t(i)];
+        }
+        else
+        {
+          theirs[size_t(i)] = part.point_count();
+          part.points.insert(part.points.end(), xyz.begin() + 3 * i, xyz.begin() + 3 * i + 3);
+          partHeld.push_back(char(held[size_t(i)] != 0));
+        }
+      }
+      for (const int64_t c : band.cells)
+      {
+        for (int k = 0; k < 4; ++k)
+          part.cells.push_back(index[size_t(mesh.cells[size_t(4 * c + k)])]);
+        part.material.push_back(mesh.material[size_t(c)]);
+      }
+      for (vtkIdType c = 0; c < nc; ++c)
+      {
+        for (int k = 0; k < 4; ++k)
+          part.cells.push_back(theirs[size_t(cells[size_t(4 * c + k)])]);
+        part.material.push_back(int32_t(mats[size_t(c)]));
+      }
+      biomesh::ImproveParams pp = ip;
+      pp.pinned.clear();
+      for (size_t i = 0; i < partHeld.size(); ++i)
+        if (partHeld[i])
+          pp.pinned.push_back(int64_t(i));
+      try
+      {
+        if (part.cell_count() > 0 && pp.pinned.size() < size_t(part.point_count()))
+          part = biomesh::improve_mesh(part, pp);
+      }
+      catch (const std::exception& e)
+      {
+        vtkGenericWarningMacro("Labels to tets: the seam pass between blocks "
+                               << from << " and " << from + 1
+                               << " left the seam as it was: " << e.what());
+      }
+      for (size_t i = 0; i < band.nodes.size(); ++i)
+        for (int a = 0; a < 3; ++a)
+          mesh.points[size_t(3 * band.nodes[i] + a)] = part.points[3 * i + size_t(a)];
+      for (vtkIdType i = 0; i < nn; ++i)
+        for (int a = 0; a < 3; ++a)
+          xyz[size_t(3 * i + a)] = part.points[size_t(3 * theirs[size_t(i)] + a)];
+      if (nn > 0)
+        ctrl->Send(xyz.data(), 3 * nn, from, kSeamTag + 6);
+    }
+  }
+}
+} // namespace
 
 vtkStandardNewMacro(vtkBioMeshLabelsToTets);
 
@@ -351,6 +547,10 @@ int vtkBioMeshLabelsToTets::RequestData(
     innerCounts[size_t(piece)] = inner;
     cellCounts[size_t(piece)] = vtkIdType(mesh.cell_count());
   }
+  // The seams, improved by the pieces on both sides together (positions only: the counts above
+  // stay).
+  if (collective && blockIds && p.improve && this->Report->partition.blocks() > 1)
+    seam_pass(ctrl, mesh, *this->Report, piece, this->Report->partition.blocks());
   for (const std::string& w : this->Report->warnings)
     vtkWarningMacro("Labels to tets: " << w);
 

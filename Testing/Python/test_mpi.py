@@ -6,10 +6,9 @@ Each rank meshes one block of the volume; the .pvtu pieces are merged by their G
 (check_pieces.py) and checked: one conforming mesh (no face in more than two tets, no duplicate
 node, the pieces agree on every shared node's position, no inverted tet), the boundary area
 within 1 % of the one-rank mesh's, every material's tet volume within 1 % of its voxel volume,
-the quality floors (SJ >= 0.2, min dihedral >= 15 degrees) on the tets away from the seams, and
-the same pieces byte for byte from a second run with the same rank count. The seam tets' worst
-quality is printed beside the rest's (with the seam nodes held and no seam pass across ranks it
-can be lower: see the issue note).
+the quality floors (SJ >= 0.2, min dihedral >= 15 degrees) on the tets that touch a seam node and
+on the others (the seam pass across ranks), and the same pieces byte for byte from a second run
+with the same rank count.
 """
 import json
 import os
@@ -75,8 +74,9 @@ for n in (1, 2, 4):
     check(r["rest_sj"] >= 0.2 and r["rest_dihedral"] >= 15.0,
           "%d ranks: floors away from the seams (SJ %.4f, dihedral %.2f)" % (n, r["rest_sj"], r["rest_dihedral"]))
     if n > 1:
-        print("%d ranks: seam tets %d, worst SJ %.4f, dihedral %.2f (rest %.4f, %.2f)" % (
-            n, r["seam_tets"], r["seam_sj"], r["seam_dihedral"], r["rest_sj"], r["rest_dihedral"]))
+        check(r["seam_tets"] > 0 and r["seam_sj"] >= 0.2 and r["seam_dihedral"] >= 15.0,
+              "%d ranks: floors on the %d tets at the seams (SJ %.4f, dihedral %.2f; rest %.4f, %.2f)" % (
+                  n, r["seam_tets"], r["seam_sj"], r["seam_dihedral"], r["rest_sj"], r["rest_dihedral"]))
 again = run(2, "n2_again")
 if again is not None and os.path.isdir(os.path.join(work, "n2")):
     check(pieces_bytes(os.path.join(work, "n2")) == pieces_bytes(os.path.join(work, "n2_again")),
