@@ -624,35 +624,15 @@ VolumeMesh improve_blocks(const VolumeMesh& mesh, const BlockTetReport& blocks,
   // 2. The seam pass: the tets within two rings of the seam nodes, as one part whose nodes stay
   // where tets outside it use them (the seam nodes and their first ring move).
   const int64_t nm = merged.point_count();
-  std::vector<char> near(size_t(nm), 0);
-  for (const int64_t v : blocks.seam_nodes)
-    near[size_t(v)] = 1;
-  for (int ring = 0; ring < 2; ++ring)
-  {
-    std::vector<char> next = near;
-    for (int64_t c = 0; c < merged.cell_count(); ++c)
-    {
-      const int64_t* t = merged.cells.data() + 4 * c;
-      if (near[size_t(t[0])] || near[size_t(t[1])] || near[size_t(t[2])] || near[size_t(t[3])])
-        for (int k = 0; k < 4; ++k)
-          next[size_t(t[k])] = 1;
-    }
-    near.swap(next);
-  }
-  std::vector<std::vector<int64_t>> band(1);
-  std::vector<char> outside(size_t(nm), 0);
-  for (int64_t c = 0; c < merged.cell_count(); ++c)
-  {
-    const int64_t* t = merged.cells.data() + 4 * c;
-    if (near[size_t(t[0])] && near[size_t(t[1])] && near[size_t(t[2])] && near[size_t(t[3])])
-      band[0].push_back(c);
-    else
-      for (int k = 0; k < 4; ++k)
-        outside[size_t(t[k])] = 1;
-  }
+  std::vector<char> pinnedMask(size_t(nm), 0);
   for (const int64_t v : params.pinned)
     if (v >= 0 && v < nm)
-      outside[size_t(v)] = 1;
+      pinnedMask[size_t(v)] = 1;
+  const MeshBand sb = seam_band(merged, blocks.seam_nodes, pinnedMask);
+  std::vector<std::vector<int64_t>> band{ sb.cells };
+  std::vector<char> outside(size_t(nm), 0);
+  for (size_t i = 0; i < sb.nodes.size(); ++i)
+    outside[size_t(sb.nodes[i])] = sb.held[i];
   localOf.assign(size_t(nm), -1);
   std::vector<MeshPart> seam;
   seam.push_back(extract_part(merged, band[0], outside, localOf));
