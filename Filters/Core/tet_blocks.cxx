@@ -215,18 +215,45 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
     base.max_volume = interior_max_volume(s, base.interior_edge_factor);
   base.interior_edge_factor = 0;
 
-  // Each block's part of the surface: its faces with the other blocks' labels as empty space
-  // (the face turned where that changes which label is the smaller).
+  // Which blocks' parts of the surface use each point (a part: the faces with one of the
+  // block's labels on a side): its seam points are those of two blocks' parts, also where two
+  // blocks touch only at a point or an edge. The merged mesh's surface points: those a face
+  // uses, in the surface's order.
+  const int64_t np = s.point_count();
+  std::vector<int> loBlock(size_t(np), nb), hiBlock(size_t(np), -1);
+  int64_t seamFaces = 0;
+  for (int64_t f = 0; f < s.face_count(); ++f)
+  {
+    const int32_t m0 = s.materials[size_t(2 * f)], m1 = s.materials[size_t(2 * f + 1)];
+    const int b0 = part.block_of_label(m0), b1 = part.block_of_label(m1);
+    if (b0 >= 0 && b1 >= 0 && b0 != b1 && part.original_label(m0) == part.original_label(m1))
+      ++seamFaces;
+    for (const int b : { b0, b1 })
+      if (b >= 0)
+        for (int i = 0; i < 3; ++i)
+        {
+          const int64_t g = s.faces[size_t(3 * f + i)];
+          loBlock[size_t(g)] = std::min(loBlock[size_t(g)], b);
+          hiBlock[size_t(g)] = std::max(hiBlock[size_t(g)], b);
+        }
+  }
+  std::vector<int64_t> mergedOf(size_t(np), -1);
+  VolumeMesh out;
+  for (int64_t g = 0; g < np; ++g)
+    if (hiBlock[size_t(g)] >= 0)
+    {
+      mergedOf[size_t(g)] = out.point_count();
+      out.points.insert(out.points.end(), s.points.begin() + 3 * g, s.points.begin() + 3 * g + 3);
+    }
+
+  // Each block's part of the surface, for the blocks to mesh, with the other blocks' labels as
+  // empty space (the face turned where that changes which label is the smaller).
   std::vector<SurfaceMesh> subs(static_cast<size_t>(nb));
   std::vector<std::vector<int64_t>> globalOf(static_cast<size_t>(nb));
-  std::vector<int64_t> localOf(size_t(s.point_count()), -1);
-  std::vector<char> used(size_t(s.point_count()), 0);
-  std::vector<std::vector<int>> onSeam(static_cast<size_t>(nb)); // neighbour block + 1
-  int64_t seamFaces = 0;
-  for (int b = 0; b < nb; ++b)
+  std::vector<int64_t> localOf(size_t(np), -1);
+  for (int b = only >= 0 ? only : 0; b < (only >= 0 ? only + 1 : nb); ++b)
   {
     SurfaceMesh& sub = subs[size_t(b)];
-    std::vector<int>& seamOf = onSeam[size_t(b)];
     std::fill(localOf.begin(), localOf.end(), -1);
     for (int64_t f = 0; f < s.face_count(); ++f)
     {
@@ -234,12 +261,7 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
       const int b0 = part.block_of_label(m0), b1 = part.block_of_label(m1);
       if (b0 != b && b1 != b)
         continue;
-      if (b == std::min(b0, b1) && b0 >= 0 && b1 >= 0 && b0 != b1 &&
-          part.original_label(m0) == part.original_label(m1))
-        ++seamFaces;
       const int32_t n0 = b0 == b ? m0 : bg, n1 = b1 == b ? m1 : bg;
-      if (n0 == n1)
-        continue; // both sides are other blocks' (cannot happen: one side is this block's)
       int64_t ids[3];
       for (int i = 0; i < 3; ++i)
       {
@@ -248,15 +270,10 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
         {
           localOf[size_t(g)] = int64_t(globalOf[size_t(b)].size());
           globalOf[size_t(b)].push_back(g);
-          used[size_t(g)] = 1;
           sub.points.insert(
             sub.points.end(), s.points.begin() + 3 * g, s.points.begin() + 3 * g + 3);
         }
         ids[i] = localOf[size_t(g)];
-        if (seamOf.size() <= size_t(ids[i]))
-          seamOf.resize(size_t(ids[i]) + 1, 0);
-        if (b0 >= 0 && b1 >= 0 && b0 != b1)
-          seamOf[size_t(ids[i])] = (b0 == b ? b1 : b0) + 1;
       }
       if (n0 < n1)
       {
@@ -270,15 +287,6 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
       }
     }
   }
-  // The merged mesh's surface points: those a face uses, in the surface's order.
-  std::vector<int64_t> mergedOf(size_t(s.point_count()), -1);
-  VolumeMesh out;
-  for (int64_t g = 0; g < s.point_count(); ++g)
-    if (used[size_t(g)])
-    {
-      mergedOf[size_t(g)] = out.point_count();
-      out.points.insert(out.points.end(), s.points.begin() + 3 * g, s.points.begin() + 3 * g + 3);
-    }
 
   std::vector<VolumeMesh> meshes(static_cast<size_t>(nb));
   std::vector<TetrahedralizeReport> reps(static_cast<size_t>(nb));
@@ -358,11 +366,13 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
       blockReport->merged_ids.assign(size_t(m.point_count()), -1);
       for (size_t i = 0; i < gl.size(); ++i)
       {
-        blockReport->merged_ids[i] = mergedOf[size_t(gl[i])];
-        if (i < onSeam[size_t(only)].size() && onSeam[size_t(only)][i])
+        const int64_t g = gl[i];
+        blockReport->merged_ids[i] = mergedOf[size_t(g)];
+        if (loBlock[size_t(g)] != hiBlock[size_t(g)])
         {
           blockReport->seam_nodes.push_back(int64_t(i));
-          blockReport->seam_neighbours.push_back(onSeam[size_t(only)][i] - 1);
+          blockReport->seam_neighbours.push_back(
+            loBlock[size_t(g)] == only ? hiBlock[size_t(g)] : loBlock[size_t(g)]);
         }
       }
       blockReport->merged_surface_points = out.point_count();
@@ -376,8 +386,6 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
     prog(1.0);
     return m;
   }
-  std::vector<int> firstBlock(size_t(out.point_count()), -1);
-  std::vector<char> shared(size_t(out.point_count()), 0);
   for (int b = 0; b < nb; ++b)
   {
     const VolumeMesh& m = meshes[size_t(b)];
@@ -388,17 +396,7 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
     out.cells.reserve(out.cells.size() + m.cells.size());
     for (const int64_t id : m.cells)
     {
-      if (id < nsurf)
-      {
-        const int64_t g = mergedOf[size_t(gl[size_t(id)])];
-        if (firstBlock[size_t(g)] < 0)
-          firstBlock[size_t(g)] = b;
-        else if (firstBlock[size_t(g)] != b)
-          shared[size_t(g)] = 1;
-        out.cells.push_back(g);
-      }
-      else
-        out.cells.push_back(id + offset);
+      out.cells.push_back(id < nsurf ? mergedOf[size_t(gl[size_t(id)])] : id + offset);
     }
     for (const int32_t l : m.material)
       out.material.push_back(part.original_label(l));
@@ -418,9 +416,9 @@ VolumeMesh tetrahedralize_blocks(const SurfaceMesh& s, const TetrahedralizeParam
   }
   merged.seconds_mesh = wall;
   if (blockReport)
-    for (size_t g = 0; g < shared.size(); ++g)
-      if (shared[g])
-        blockReport->seam_nodes.push_back(int64_t(g));
+    for (int64_t g = 0; g < np; ++g)
+      if (hiBlock[size_t(g)] >= 0 && loBlock[size_t(g)] != hiBlock[size_t(g)])
+        blockReport->seam_nodes.push_back(mergedOf[size_t(g)]);
   if (report)
     *report = merged;
   prog(1.0);

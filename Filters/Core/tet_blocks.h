@@ -63,8 +63,9 @@ struct BlockTetReport
   std::vector<int64_t> block_tets;   ///< tets per block
   std::vector<double> block_seconds; ///< wall seconds of each block's TetGen run
   int64_t seam_faces = 0;            ///< surface triangles between two copies of a material
-  /// Nodes of the merged mesh that tets of two or more blocks use (on the cut planes), sorted.
-  /// With one block alone (`only`), that block's nodes on faces to other blocks.
+  /// Nodes of the merged mesh that tets of two or more blocks use (the surface points that two
+  /// blocks' parts of the surface share: on the cut planes, also where blocks touch only at a
+  /// point or an edge), sorted. With one block alone (`only`), that block's such nodes.
   std::vector<int64_t> seam_nodes;
   /// With one block alone: per node of its mesh, its id in the merged mesh (the surface points
   /// a face uses, in the surface's order), -1 for its inner nodes; and how many such surface
