@@ -288,22 +288,9 @@ TEST(TetBlocks, ThinTubeCutBySeamKeepsItsVolume)
   for (const auto& kv : rep.materials)
     EXPECT_NEAR(kv.second.tet_volume, kv.second.voxel_volume, 0.03 * kv.second.voxel_volume)
       << "material " << kv.first;
-  double lo = 180, hi = 0;
-  double sj = 1;
-  for (int64_t t = 0; t < m.cell_count(); ++t)
-  {
-    double p[4][3];
-    for (int i = 0; i < 4; ++i)
-      for (int a = 0; a < 3; ++a)
-        p[i][a] = m.points[size_t(3 * m.cells[size_t(4 * t + i)] + a)];
-    double l = 0, h = 0;
-    tet_dihedral_range(p, l, h);
-    lo = std::min(lo, l);
-    hi = std::max(hi, h);
-    sj = std::min(sj, tet_scaled_jacobian(p));
-  }
-  EXPECT_GE(lo, 15.0);
-  EXPECT_GE(sj, 0.2);
+  const SplitQuality q = split_quality(m, {});
+  EXPECT_GE(q.dih_rest, 15.0);
+  EXPECT_GE(q.sj_rest, 0.2);
 }
 
 // The same block count gives the same mesh.
