@@ -40,6 +40,58 @@ namespace
 // then k even), so that no piece takes part in two planes at once.
 const int kSeamTag = 86400;
 
+// One piece's band of tets along a plane as it travels: the nodes' keys (the merged id, or minus
+// one more than the piece's own node id), whether each must stay, their positions, the tets (4
+// indices into the nodes) and their materials. The message order is the one place it is set.
+struct BandMessage
+{
+  std::vector<vtkIdType> keys, held, cells, mats;
+  std::vector<double> xyz;
+  vtkIdType nodes() const { return vtkIdType(keys.size()); }
+  vtkIdType tets() const { return vtkIdType(mats.size()); }
+  void resize(vtkIdType nn, vtkIdType nc)
+  {
+    keys.resize(size_t(nn));
+    held.resize(size_t(nn));
+    xyz.resize(size_t(3 * nn));
+    cells.resize(size_t(4 * nc));
+    mats.resize(size_t(nc));
+  }
+  void send(vtkMultiProcessController* ctrl, int to)
+  {
+    const vtkIdType header[2] = { nodes(), tets() };
+    ctrl->Send(header, 2, to, kSeamTag);
+    if (nodes() > 0)
+    {
+      ctrl->Send(keys.data(), nodes(), to, kSeamTag + 1);
+      ctrl->Send(held.data(), nodes(), to, kSeamTag + 2);
+      ctrl->Send(xyz.data(), 3 * nodes(), to, kSeamTag + 3);
+    }
+    if (tets() > 0)
+    {
+      ctrl->Send(cells.data(), 4 * tets(), to, kSeamTag + 4);
+      ctrl->Send(mats.data(), tets(), to, kSeamTag + 5);
+    }
+  }
+  void receive(vtkMultiProcessController* ctrl, int from)
+  {
+    vtkIdType header[2] = { 0, 0 };
+    ctrl->Receive(header, 2, from, kSeamTag);
+    resize(header[0], header[1]);
+    if (nodes() > 0)
+    {
+      ctrl->Receive(keys.data(), nodes(), from, kSeamTag + 1);
+      ctrl->Receive(held.data(), nodes(), from, kSeamTag + 2);
+      ctrl->Receive(xyz.data(), 3 * nodes(), from, kSeamTag + 3);
+    }
+    if (tets() > 0)
+    {
+      ctrl->Receive(cells.data(), 4 * tets(), from, kSeamTag + 4);
+      ctrl->Receive(mats.data(), tets(), from, kSeamTag + 5);
+    }
+  }
+};
+
 void seam_pass(vtkMultiProcessController* ctrl, biomesh::VolumeMesh& mesh,
   const biomesh::TetPipelineReport& rep, int piece, int blocks)
 {
@@ -86,68 +138,41 @@ void seam_pass(vtkMultiProcessController* ctrl, biomesh::VolumeMesh& mesh,
       const biomesh::MeshBand band = biomesh::seam_band(mesh, lower, also);
       const vtkIdType nn = vtkIdType(band.nodes.size()), nc = vtkIdType(band.cells.size());
       std::vector<vtkIdType> index(static_cast<size_t>(np), -1);
-      std::vector<vtkIdType> keys(static_cast<size_t>(nn)), held(static_cast<size_t>(nn)),
-        cells(static_cast<size_t>(4 * nc)), mats(static_cast<size_t>(nc));
-      std::vector<double> xyz(static_cast<size_t>(3 * nn));
+      BandMessage msg;
+      msg.resize(nn, nc);
       for (vtkIdType i = 0; i < nn; ++i)
       {
         const int64_t v = band.nodes[size_t(i)];
         index[size_t(v)] = i;
-        keys[size_t(i)] = key(v);
-        held[size_t(i)] = band.held[size_t(i)];
+        msg.keys[size_t(i)] = key(v);
+        msg.held[size_t(i)] = band.held[size_t(i)];
         for (int a = 0; a < 3; ++a)
-          xyz[size_t(3 * i + a)] = mesh.points[size_t(3 * v + a)];
+          msg.xyz[size_t(3 * i + a)] = mesh.points[size_t(3 * v + a)];
       }
       for (vtkIdType c = 0; c < nc; ++c)
       {
         for (int k = 0; k < 4; ++k)
-          cells[size_t(4 * c + k)] =
+          msg.cells[size_t(4 * c + k)] =
             index[size_t(mesh.cells[size_t(4 * band.cells[size_t(c)] + k)])];
-        mats[size_t(c)] = mesh.material[size_t(band.cells[size_t(c)])];
+        msg.mats[size_t(c)] = mesh.material[size_t(band.cells[size_t(c)])];
       }
-      const vtkIdType header[2] = { nn, nc };
       const int to = piece - 1;
-      ctrl->Send(header, 2, to, kSeamTag);
+      msg.send(ctrl, to);
       if (nn > 0)
       {
-        ctrl->Send(keys.data(), nn, to, kSeamTag + 1);
-        ctrl->Send(held.data(), nn, to, kSeamTag + 2);
-        ctrl->Send(xyz.data(), 3 * nn, to, kSeamTag + 3);
-      }
-      if (nc > 0)
-      {
-        ctrl->Send(cells.data(), 4 * nc, to, kSeamTag + 4);
-        ctrl->Send(mats.data(), nc, to, kSeamTag + 5);
-      }
-      if (nn > 0)
-      {
-        ctrl->Receive(xyz.data(), 3 * nn, to, kSeamTag + 6);
+        ctrl->Receive(msg.xyz.data(), 3 * nn, to, kSeamTag + 6);
         for (vtkIdType i = 0; i < nn; ++i)
           for (int a = 0; a < 3; ++a)
-            mesh.points[size_t(3 * band.nodes[size_t(i)] + a)] = xyz[size_t(3 * i + a)];
+            mesh.points[size_t(3 * band.nodes[size_t(i)] + a)] = msg.xyz[size_t(3 * i + a)];
       }
     }
     if (piece + 1 < blocks && (piece + 1) % 2 == parity)
     {
       // The lower piece of the plane above it: both bands as one mesh.
       const int from = piece + 1;
-      vtkIdType header[2] = { 0, 0 };
-      ctrl->Receive(header, 2, from, kSeamTag);
-      const vtkIdType nn = header[0], nc = header[1];
-      std::vector<vtkIdType> keys(static_cast<size_t>(nn)), held(static_cast<size_t>(nn)),
-        cells(static_cast<size_t>(4 * nc)), mats(static_cast<size_t>(nc));
-      std::vector<double> xyz(static_cast<size_t>(3 * nn));
-      if (nn > 0)
-      {
-        ctrl->Receive(keys.data(), nn, from, kSeamTag + 1);
-        ctrl->Receive(held.data(), nn, from, kSeamTag + 2);
-        ctrl->Receive(xyz.data(), 3 * nn, from, kSeamTag + 3);
-      }
-      if (nc > 0)
-      {
-        ctrl->Receive(cells.data(), 4 * nc, from, kSeamTag + 4);
-        ctrl->Receive(mats.data(), nc, from, kSeamTag + 5);
-      }
+      BandMessage msg;
+      msg.receive(ctrl, from);
+      const vtkIdType nn = msg.nodes(), nc = msg.tets();
       std::vector<char> also(size_t(np), 0);
       for (int64_t v = 0; v < np; ++v)
         also[size_t(v)] = lowerMask[size_t(v)] || pinned[size_t(v)];
@@ -169,17 +194,18 @@ void seam_pass(vtkMultiProcessController* ctrl, biomesh::VolumeMesh& mesh,
       std::vector<int64_t> theirs(static_cast<size_t>(nn));
       for (vtkIdType i = 0; i < nn; ++i)
       {
-        const auto it = keys[size_t(i)] >= 0 ? shared.find(keys[size_t(i)]) : shared.end();
+        const auto it = msg.keys[size_t(i)] >= 0 ? shared.find(msg.keys[size_t(i)]) : shared.end();
         if (it != shared.end())
         {
           theirs[size_t(i)] = it->second;
-          partHeld[size_t(it->second)] = partHeld[size_t(it->second)] || held[size_t(i)];
+          partHeld[size_t(it->second)] = partHeld[size_t(it->second)] || msg.held[size_t(i)];
         }
         else
         {
           theirs[size_t(i)] = part.point_count();
-          part.points.insert(part.points.end(), xyz.begin() + 3 * i, xyz.begin() + 3 * i + 3);
-          partHeld.push_back(char(held[size_t(i)] != 0));
+          part.points.insert(
+            part.points.end(), msg.xyz.begin() + 3 * i, msg.xyz.begin() + 3 * i + 3);
+          partHeld.push_back(char(msg.held[size_t(i)] != 0));
         }
       }
       for (const int64_t c : band.cells)
@@ -191,8 +217,8 @@ void seam_pass(vtkMultiProcessController* ctrl, biomesh::VolumeMesh& mesh,
       for (vtkIdType c = 0; c < nc; ++c)
       {
         for (int k = 0; k < 4; ++k)
-          part.cells.push_back(theirs[size_t(cells[size_t(4 * c + k)])]);
-        part.material.push_back(int32_t(mats[size_t(c)]));
+          part.cells.push_back(theirs[size_t(msg.cells[size_t(4 * c + k)])]);
+        part.material.push_back(int32_t(msg.mats[size_t(c)]));
       }
       biomesh::ImproveParams pp = ip;
       pp.pinned.clear();
@@ -215,9 +241,9 @@ void seam_pass(vtkMultiProcessController* ctrl, biomesh::VolumeMesh& mesh,
           mesh.points[size_t(3 * band.nodes[i] + a)] = part.points[3 * i + size_t(a)];
       for (vtkIdType i = 0; i < nn; ++i)
         for (int a = 0; a < 3; ++a)
-          xyz[size_t(3 * i + a)] = part.points[size_t(3 * theirs[size_t(i)] + a)];
+          msg.xyz[size_t(3 * i + a)] = part.points[size_t(3 * theirs[size_t(i)] + a)];
       if (nn > 0)
-        ctrl->Send(xyz.data(), 3 * nn, from, kSeamTag + 6);
+        ctrl->Send(msg.xyz.data(), 3 * nn, from, kSeamTag + 6);
     }
   }
 }
