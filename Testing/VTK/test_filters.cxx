@@ -584,6 +584,7 @@ TEST(LabelsToTetsFilter, OutOfRangeValuesAreRefusedNotClamped)
     { "Gradation", [](vtkBioMeshLabelsToTets* f) { f->SetGradation(0.5); } },
     { "MinimumWedgeAngle", [](vtkBioMeshLabelsToTets* f) { f->SetMinimumWedgeAngle(-3); } },
     { "InteriorEdgeFactor", [](vtkBioMeshLabelsToTets* f) { f->SetInteriorEdgeFactor(5000); } },
+    { "Blocks", [](vtkBioMeshLabelsToTets* f) { f->SetBlocks(0); } },
     { "NetsIterations", [](vtkBioMeshLabelsToTets* f) { f->SetNetsIterations(100001); } },
     { "DecimateMinimumAngle",
       [](vtkBioMeshLabelsToTets* f) { f->SetDecimateMinimumAngle(std::nan("")); } },
