@@ -528,10 +528,14 @@ int vtkBioMeshLabelsToTets::RequestData(
   }
   catch (const std::exception& e)
   {
-    vtkErrorMacro("Labels to tets: " << (pieces > 1 ? "block " + std::to_string(piece + 1) +
-                                                        " of " + std::to_string(pieces) + ": "
-                                                    : std::string())
-                                     << e.what());
+    // (TetGen's errors in a block name the block and its slices already.)
+    const std::string what = e.what();
+    const bool named = what.compare(0, 6, "block ") == 0;
+    vtkErrorMacro(
+      "Labels to tets: " << (pieces > 1 && !named ? "block " + std::to_string(piece + 1) + " of " +
+                                                      std::to_string(pieces) + ": "
+                                                  : std::string())
+                         << what);
     failed = true;
   }
   // Pieces number their nodes and cells after each other's: every piece takes part in the

@@ -1,4 +1,5 @@
-"""mpiexec -n N pvbatch mpi_tet.py MODDIR INPUT OUT.pvtu: BioMesh Labels To Tets on N ranks.
+"""mpiexec -n N pvbatch mpi_tet.py MODDIR INPUT OUT.pvtu [PROPERTY=VALUE ...]: BioMesh Labels To
+Tets on N ranks, with the filter's properties set as given (numbers).
 
 Each rank meshes one block of the volume (the filter's pieces); the .pvtu holds one piece per rank
 with GlobalPointIds that agree where the pieces meet. Prints the cells and points ParaView reports
@@ -14,7 +15,12 @@ import paraview.simple as S  # noqa: E402
 biomesh3d.load_plugin()
 src = biomesh3d.open_labels(spec)
 tet = S.BioMeshLabelsToTets(Input=src)
+for kv in sys.argv[4:]:
+    k, v = kv.split("=", 1)
+    setattr(tet, k, float(v))
 tet.UpdatePipeline()
 info = tet.GetDataInformation()
 print("mesh: %d cells, %d points" % (info.GetNumberOfCells(), info.GetNumberOfPoints()))
+if info.GetNumberOfCells() == 0:
+    sys.exit(1)  # (pvbatch turns this into an MPI abort: the job ends with a non-zero code)
 S.SaveData(out, proxy=tet)

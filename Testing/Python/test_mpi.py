@@ -9,6 +9,11 @@ within 1 % of the one-rank mesh's, every material's tet volume within 1 % of its
 the quality floors (SJ >= 0.2, min dihedral >= 15 degrees) on the tets that touch a seam node and
 on the others (the seam pass across ranks), and the same pieces byte for byte from a second run
 with the same rank count.
+
+Then failures stay contained: a job whose ranks' TetGen runs all exceed their time limit, and a job
+whose second rank alone runs out of its memory budget (an MPMD launch gives that rank
+BIOMESH_MEMORY_LIMIT_MB=1), each end within two minutes with a non-zero code, every failing rank
+naming its block (and for TetGen the slices), and the healthy rank saying which block failed.
 """
 import json
 import os
@@ -81,6 +86,34 @@ again = run(2, "n2_again")
 if again is not None and os.path.isdir(os.path.join(work, "n2")):
     check(pieces_bytes(os.path.join(work, "n2")) == pieces_bytes(os.path.join(work, "n2_again")),
           "2 ranks twice: the same pieces byte for byte")
+
+
+def run_failing(tag, cmd):
+    try:
+        p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=120)
+    except subprocess.TimeoutExpired:
+        check(False, "%s: the job ends (it hung for 120 s)" % tag)
+        return ""
+    check(p.returncode != 0, "%s: the job ends with a non-zero code (%d)" % (tag, p.returncode))
+    return p.stdout + p.stderr
+
+
+pv = [pvbatch, "--force-offscreen-rendering"]
+log = run_failing("TetGen time limit on 2 ranks",
+                  [mpiexec, "-n", "2", "--oversubscribe"] + pv +
+                  [os.path.join(here, "mpi_tet.py"), moddir, spec, os.path.join(work, "fail_t.pvtu"),
+                   "TimeLimit=0.0001"])
+for k in (1, 2):
+    check(("block %d of 2 (slices " % k) in log and "TetGen exceeded the time limit" in log,
+          "TetGen time limit: rank %d names its block, its slices and the cause" % k)
+main = [os.path.join(moddir, "biomesh3d", "__main__.py"), "tet", spec, "-o", os.path.join(work, "fail_m.pvtu")]
+log = run_failing("rank 2 out of memory",
+                  [mpiexec, "--oversubscribe", "-x", "PYTHONPATH=" + moddir, "-n", "1"] + pv + main +
+                  [":", "-n", "1", "-x", "BIOMESH_MEMORY_LIMIT_MB=1"] + pv + main)
+check("block 2 of 2: " in log and "memory limit of 1 MiB" in log,
+      "rank 2 out of memory: it names its block and the limit")
+check("biomesh3d: error: labels to tets: Labels to tets: block 2 of 2 failed (its process reports why)" in log,
+      "rank 2 out of memory: rank 1's command line says which block failed")
 if failures:
     print("%d failures" % len(failures))
     sys.exit(1)

@@ -99,9 +99,13 @@ class _Capture:
         lines = []
         for block in self._win.GetOutput().split("\n\n"):
             if "ERROR" in block:
-                # "ERROR: In file, line N\nvtkClass (0x...): message" -> the message
-                msg = block.strip().splitlines()[-1]
-                lines.append(msg.split("): ", 1)[-1])
+                # "ERROR: In file, line N\nvtkClass (0x...): message" -> the message. The
+                # executive's "returned failure for request" (with its request dumped) repeats
+                # what the filter said.
+                body = block.strip().splitlines()
+                msg = " ".join(body[1:] if len(body) > 1 else body).split("): ", 1)[-1]
+                if "returned failure for request" not in msg:
+                    lines.append(msg)
         return "; ".join(lines)
 
 
