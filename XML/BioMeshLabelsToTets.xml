@@ -63,14 +63,20 @@
         <IntRangeDomain name="range" min="0" max="100000"/>
         <Documentation>Surface-nets relaxation sweeps, 0-100000. Default 64.</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="SquareFaces" command="SetSquareFaces" number_of_elements="1" default_values="0" panel_visibility="advanced">
-        <BooleanDomain name="bool"/>
-        <Documentation>Anisotropic voxels (default off): cut each stair-step voxel face into
-        near-square pieces, every edge along an axis into round(spacing / smallest spacing)
-        equal parts, so that faces along a CT's coarse slice axis are not slivers that
-        decimation cannot coarsen within its angle floor (0.7 x 0.7 x 2.5 mm: 15.6 degree
-        triangles). The shape is unchanged. Isotropic voxels are not cut. Off by default: at a 1 : 2
-        ratio (a liver CT) it cost thin labels volume.</Documentation>
+      <IntVectorProperty name="SquareFaces" command="SetSquareFaces" number_of_elements="1" default_values="2" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off"/>
+          <Entry value="1" text="On"/>
+          <Entry value="2" text="Auto"/>
+        </EnumerationDomain>
+        <Documentation>Anisotropic voxels: cut each stair-step voxel face into near-square
+        pieces, every edge along an axis into round(spacing / smallest spacing) equal parts, so
+        that faces along a CT's coarse slice axis are not slivers that decimation cannot coarsen
+        within its angle floor (0.7 x 0.7 x 2.5 mm: 15.6 degree triangles). The shape is
+        unchanged. Auto (default) cuts when the uncut faces' triangles would have an angle
+        below the decimation's finishing angle (22 degrees: a spacing ratio above 2.48); a
+        liver CT's 1 : 2.2 voxels (25 degrees) stay whole, where cutting cost thin labels
+        volume. On cuts any anisotropic voxels; Off never.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Fair" command="SetFair" number_of_elements="1" default_values="-1">
         <EnumerationDomain name="enum">

@@ -48,14 +48,19 @@
         <BooleanDomain name="bool"/>
         <Documentation>Output two triangles per voxel face (default) or one quad.</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="SquareFaces" command="SetSquareFaces" number_of_elements="1" default_values="0" panel_visibility="advanced">
-        <BooleanDomain name="bool"/>
-        <Documentation>Anisotropic voxels (off by default): cut each voxel face into near-square
-        pieces, every edge along an axis into round(spacing / smallest spacing) equal parts, so
-        that the faces along a CT's coarse slice axis are not slivers (0.7 x 0.7 x 2.5 mm voxels:
-        triangles of 15.6 degrees, which leave decimation no collapse within its angle floor).
-        The shape is unchanged: the new points lie exactly on the voxel edges. Isotropic voxels
-        are not cut. Off by default: at a 1 : 2 ratio (a liver CT) it cost thin labels volume.</Documentation>
+      <IntVectorProperty name="SquareFaces" command="SetSquareFaces" number_of_elements="1" default_values="2" panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Off"/>
+          <Entry value="1" text="On"/>
+          <Entry value="2" text="Auto"/>
+        </EnumerationDomain>
+        <Documentation>Anisotropic voxels: cut each voxel face into near-square pieces, every
+        edge along an axis into round(spacing / smallest spacing) equal parts, so that the faces
+        along a CT's coarse slice axis are not slivers (0.7 x 0.7 x 2.5 mm voxels: triangles of
+        15.6 degrees, which leave decimation no collapse within its angle floor). The shape is
+        unchanged: the new points lie exactly on the voxel edges. Auto (default, as BioMesh
+        Labels To Tets) cuts when the faces' triangles would have an angle below 22 degrees (a
+        spacing ratio above 2.48); On cuts any anisotropic voxels; Off never.</Documentation>
       </IntVectorProperty>
       <PropertyGroup label="Labels">
         <Property name="SelectInputScalars"/>

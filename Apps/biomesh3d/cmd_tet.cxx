@@ -57,7 +57,14 @@ biomesh::TetPipelineParams pipeline_params(const Args& a)
     p.nets_iterations = to_int(a.get("--nets-iterations"), "--nets-iterations");
   // Surface nets are already smooth: no fairing unless asked for with --fair-iterations.
   if (a.has("--square-faces"))
-    p.square_faces = true;
+  {
+    const std::string sq = a.get("--square-faces");
+    if (sq != "auto" && sq != "on" && sq != "off")
+      fail("--square-faces takes auto, on or off, not '" + sq + "'", 2);
+    p.square_faces = sq == "on"
+                       ? biomesh::SquareFaces::On
+                       : (sq == "off" ? biomesh::SquareFaces::Off : biomesh::SquareFaces::Auto);
+  }
   if (a.has("--no-fair"))
     p.fair = biomesh::Toggle::Off;
   else if (a.has("--fair-iterations"))

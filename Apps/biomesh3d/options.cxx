@@ -100,8 +100,9 @@ const std::vector<OptionSpec> kOptions = {
   { "--nets-iterations", kTetSurface, Takes::Value, "N",
     "surface-nets relaxation sweeps (default 64)", &Recipe::NetsIterations,
     "sweeps in [0, 100000]" },
-  { "--square-faces", kTetSurface, Takes::Nothing, "",
-    "anisotropic voxels: cut each voxel face into near-square pieces (default: whole)" },
+  { "--square-faces", kTetSurface, Takes::Value, "auto|on|off",
+    "anisotropic voxels: cut each voxel face into near-square pieces; auto (default) where its "
+    "triangles would have angles below the decimation's finishing angle (spacing ratio > 2.48)" },
   { "--no-fair", kTetSurface, Takes::Nothing, "", "no fairing" },
   { "--fair-iterations", kTetSurface, Takes::Value, "N",
     "fairing iterations (fairs surface nets too)", &Recipe::FairIterations, "iterations >= 0" },

@@ -163,6 +163,7 @@ template <class F>
 void visit(const StairStepParams& p, F&& f)
 {
   f(StairStepParams::ResampleFactor, p.resample);
+  f(StairStepParams::SquareFacesMode, double(int(p.square_faces)));
 }
 
 template <class F>
@@ -368,6 +369,7 @@ void visit(const TetPipelineParams& p, F&& f)
   using P = TetPipelineParams;
   f(P::ResampleFactor, p.resample);
   f(P::Extraction, double(int(p.extraction)));
+  f(P::SquareFacesMode, double(int(p.square_faces)));
   f(P::NetsIterations, p.nets_iterations);
   f(P::Fair, double(int(p.fair)));
   f(P::FairIterations, p.fair_params.iterations);

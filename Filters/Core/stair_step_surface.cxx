@@ -180,11 +180,11 @@ int segment_axis(const double* p, const double* q)
 template <typename T>
 SurfaceMesh extract(const LabelView<T>& view, const StairStepParams& params, ProgressRange& report)
 {
-  const std::array<int, 3> pieces = square_face_pieces(view.spacing);
-  if (params.square_faces && (pieces[0] > 1 || pieces[1] > 1 || pieces[2] > 1))
+  const std::array<int, 3> pieces = square_face_pieces(params, view.spacing);
+  if (pieces[0] > 1 || pieces[1] > 1 || pieces[2] > 1)
   {
     StairStepParams q = params;
-    q.square_faces = false;
+    q.square_faces = SquareFaces::Off;
     q.triangles = false;
     ProgressRange sub(report.sub(0.0, 0.7));
     SurfaceMesh quads = split_anisotropic_faces(extract(view, q, sub), pieces);
@@ -390,6 +390,23 @@ std::array<int, 3> square_face_pieces(const std::array<double, 3>& spacing)
     k[size_t(a)] = std::isfinite(r) ? int(std::clamp(r, 1.0, 64.0)) : 1;
   }
   return k;
+}
+
+std::array<int, 3> square_face_pieces(
+  const StairStepParams& params, const std::array<double, 3>& spacing)
+{
+  const std::array<int, 3> none{ 1, 1, 1 };
+  if (params.square_faces == SquareFaces::Off)
+    return none;
+  if (params.square_faces == SquareFaces::Auto)
+  {
+    const double lo = std::min({ spacing[0], spacing[1], spacing[2] });
+    const double hi = std::max({ spacing[0], spacing[1], spacing[2] });
+    if (!(lo > 0) || !std::isfinite(hi) ||
+        std::atan(lo / hi) * 180.0 / 3.14159265358979323846 >= params.auto_angle)
+      return none;
+  }
+  return square_face_pieces(spacing);
 }
 
 SurfaceMesh split_anisotropic_faces(const SurfaceMesh& in, const std::array<int, 3>& pieces)

@@ -10,6 +10,14 @@
 
 namespace biomesh
 {
+/// Whether stair_step_surface() cuts the voxel faces into near-square pieces.
+enum class SquareFaces : int
+{
+  Off = 0,
+  On = 1,  ///< whenever the voxels are not isotropic (some edge is cut into 2 or more pieces)
+  Auto = 2 ///< when the voxel faces' triangles have an angle below StairStepParams::auto_angle
+};
+
 /// Parameters of stair_step_surface().
 struct StairStepParams
 {
@@ -26,10 +34,19 @@ struct StairStepParams
   /// axis a into round(spacing[a] / smallest spacing) equal parts (split_anisotropic_faces()),
   /// so that the faces along a CT's coarse slice axis are not slivers (0.7 x 2.5 mm: 15.6
   /// degree triangles, which leave decimation no collapse that keeps its angle floor). The
-  /// shape is unchanged: the new points lie exactly on the voxel edges and faces. Default false
-  /// (measured in issue 25's note: it fixes the thorax at the paper's 0.7 x 0.7 x 2.5 mm voxel at
-  /// 96x96x111 but costs the real liver's thin label and the liver phantom's, at ratio 2).
-  bool square_faces = false;
+  /// shape is unchanged: the new points lie exactly on the voxel edges and faces.
+  /// Default Auto: cut only where the uncut faces would be thinner than the surface stages can
+  /// mend (auto_angle). Measured (algorithms.md): at 0.7 x 0.7 x 2.5 mm cutting is what lets
+  /// the decimation work within its angle floor, while at a liver CT's 0.62 x 0.62 x 1.33 mm
+  /// (25 degree triangles, which the decimation coarsens well) cutting cost thin labels volume.
+  SquareFaces square_faces = SquareFaces::Auto;
+  static constexpr ParamRange SquareFacesMode = ranges::closed("SquareFaces", 0, 2);
+  /// Auto cuts when the smaller angle of a voxel face's triangle, atan(short edge / long edge),
+  /// is below this (degrees), i.e. when the longest spacing exceeds the smallest by more than
+  /// 1 / tan(auto_angle). The tet pipeline passes its decimation's finishing angle (22: faces
+  /// thinner than what the decimation's clean-up is there to remove; a ratio above 2.48).
+  /// Default 22.
+  double auto_angle = 22.0;
 
   /// Throws InvalidInputError naming the property and its range for any value outside it
   /// (param_ranges.h).
@@ -39,6 +56,10 @@ struct StairStepParams
 /// How many pieces square_faces cuts an edge along each axis into: round(spacing[a] /
 /// smallest spacing), at least 1.
 std::array<int, 3> square_face_pieces(const std::array<double, 3>& spacing);
+
+/// The pieces stair_step_surface() cuts each axis's edges into under `params` (all 1: no cut).
+std::array<int, 3> square_face_pieces(
+  const StairStepParams& params, const std::array<double, 3>& spacing);
 
 /// Cuts every face of an axis-aligned quad surface (a stair-step surface, verts_per_face 4)
 /// into pieces[a] x pieces[b] quads, where a and b are the axes of its edges; points on an edge

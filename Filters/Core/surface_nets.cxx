@@ -120,6 +120,7 @@ SurfaceMesh surface_nets(const LabelVolume& volume, const SurfaceNetsParams& p,
   sp.keep = p.keep;
   sp.resample = p.resample;
   sp.triangles = false;
+  sp.square_faces = SquareFaces::Off; // the nets' cells are the voxels
   SurfaceMesh q = stair_step_surface(volume, sp, prog.sub(0.0, 0.25));
   R.seconds_extract = seconds_since(t0);
   const int64_t nv = q.point_count();

@@ -146,7 +146,10 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
   sp.keep = p.keep;
   sp.resample = p.resample;
   sp.triangles = p.triangles;
-  sp.square_faces = p.square_faces;
+  // (Surface nets only measure the voxel volumes on the stair-step surface: the whole faces.)
+  sp.square_faces = nets ? SquareFaces::Off : p.square_faces;
+  sp.auto_angle = p.decimate_params.finish_angle > 0 ? p.decimate_params.finish_angle
+                                                     : p.decimate_params.min_angle;
   if (!nets || voxel_volumes)
     surface = stair_step_surface(labels, sp, prog.sub(0.0, 0.05));
   if (nets)
@@ -210,7 +213,15 @@ SurfaceMesh surface_from_labels(const LabelView<T>& labels, const TetPipelinePar
         { "blocks", double(dr.blocks) }, { "block_axis", double(dr.block_axis) },
         { "seconds_setup", dr.seconds_setup }, { "seconds_collapse", dr.seconds_collapse },
         { "seconds_cleanup", dr.seconds_cleanup }, { "seconds_check", dr.seconds_check },
-        { "seconds_volume", dr.seconds_volume } });
+        { "seconds_volume", dr.seconds_volume }, { "max_error", dr.max_error_used },
+        { "rejected_error", double(dr.rejected_error) },
+        { "rejected_thickness", double(dr.rejected_thickness) },
+        { "rejected_angle", double(dr.rejected_angle) },
+        { "rejected_wedge", double(dr.rejected_wedge) },
+        { "rejected_normal", double(dr.rejected_normal) },
+        { "rejected_length", double(dr.rejected_length) },
+        { "rejected_topology", double(dr.rejected_topology) },
+        { "rejected_intersection", double(dr.rejected_intersection) } });
   }
   if (p.remesh)
   {

@@ -20,6 +20,7 @@
 #include "progress.h"
 #include "quality.h"
 #include "remesh.h"
+#include "stair_step_surface.h"
 #include "surface_check.h"
 #include "surface_mesh.h"
 #include "surface_nets.h"
@@ -66,8 +67,10 @@ struct TetPipelineParams
   /// voxel faces as quads.
   bool triangles = true;
   /// Anisotropic voxels: the stair-step surface's faces cut into near-square pieces
-  /// (StairStepParams::square_faces). Default false.
-  bool square_faces = false;
+  /// (StairStepParams::square_faces; Auto takes the decimation's finish_angle, or its min_angle
+  /// when that is 0, as StairStepParams::auto_angle). Default Auto.
+  SquareFaces square_faces = SquareFaces::Auto;
+  static constexpr ParamRange SquareFacesMode = StairStepParams::SquareFacesMode;
   /// Surface extraction. Default StairStep.
   SurfaceExtraction extraction = SurfaceExtraction::StairStep;
   static constexpr ParamRange Extraction = ranges::closed("Extraction", 0, 1);

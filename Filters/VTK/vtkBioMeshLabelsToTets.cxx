@@ -326,7 +326,7 @@ void vtkBioMeshLabelsToTets::SetParams(const biomesh::TetPipelineParams& p)
   this->ResampleFactor = p.resample;
   this->Extraction = int(p.extraction);
   this->NetsIterations = p.nets_iterations;
-  this->SquareFaces = p.square_faces;
+  this->SquareFaces = static_cast<int>(p.square_faces);
   this->Fair = int(p.fair);
   this->FairIterations = p.fair_params.iterations;
   this->Remesh = p.remesh;
@@ -378,7 +378,7 @@ biomesh::TetPipelineParams vtkBioMeshLabelsToTets::MakeParams() const
   p.resample = this->ResampleFactor;
   p.extraction = static_cast<biomesh::SurfaceExtraction>(this->Extraction);
   p.nets_iterations = this->NetsIterations;
-  p.square_faces = this->SquareFaces;
+  p.square_faces = static_cast<biomesh::SquareFaces>(this->SquareFaces);
   p.fair = static_cast<biomesh::Toggle>(this->Fair);
   p.fair_params.iterations = this->FairIterations;
   p.remesh = this->Remesh;

@@ -67,9 +67,9 @@ public:
 
   ///@{
   /// Surface: Extraction 0 stair-step (default), 1 surface nets; NetsIterations; SquareFaces
-  /// (anisotropic voxels' faces cut into near-square pieces, default off); Fair and
-  /// Decimate -1 (the recipe: fair stair-step surfaces, decimate unless remeshing), 0 off, 1 on;
-  /// FairIterations; Remesh with RemeshEdge / RemeshMaxEdge (voxels) and RemeshAdaptivity;
+  /// (anisotropic voxels' faces cut into near-square pieces: 0 off, 1 on, 2 auto, the default);
+  /// Fair and Decimate -1 (the recipe: fair stair-step surfaces, decimate unless remeshing), 0 off,
+  /// 1 on; FairIterations; Remesh with RemeshEdge / RemeshMaxEdge (voxels) and RemeshAdaptivity;
   /// TargetReduction, DecimateMinimumAngle, DecimateFinishAngle, DecimateMaximumEdge (voxels),
   /// DecimateThicknessFactor; MinimumWedgeAngle: the smallest material wedge fairing and decimation
   /// may leave (degrees).
@@ -77,9 +77,8 @@ public:
   vtkGetMacro(Extraction, int);
   vtkSetMacro(NetsIterations, int);
   vtkGetMacro(NetsIterations, int);
-  vtkSetMacro(SquareFaces, bool);
-  vtkGetMacro(SquareFaces, bool);
-  vtkBooleanMacro(SquareFaces, bool);
+  vtkSetMacro(SquareFaces, int);
+  vtkGetMacro(SquareFaces, int);
   vtkSetMacro(Fair, int);
   vtkGetMacro(Fair, int);
   vtkSetMacro(FairIterations, int);
@@ -225,7 +224,7 @@ protected:
   int ResampleFactor;
   int Extraction;
   int NetsIterations;
-  bool SquareFaces;
+  int SquareFaces;
   int Fair;
   int FairIterations;
   bool Remesh;

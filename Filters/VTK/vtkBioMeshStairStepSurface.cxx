@@ -55,7 +55,7 @@ int vtkBioMeshStairStepSurface::RequestData(
   p.keep.assign(this->KeepLabels.begin(), this->KeepLabels.end());
   p.resample = this->ResampleFactor;
   p.triangles = this->OutputTriangles;
-  p.square_faces = this->SquareFaces;
+  p.square_faces = static_cast<biomesh::SquareFaces>(this->SquareFaces);
   if (!biomesh::vtkconv::params_valid(this, p))
     return 0;
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);

@@ -61,11 +61,10 @@ public:
   ///@}
 
   ///@{
-  /// Anisotropic voxels: cut each voxel face into near-square pieces (default off; see
-  /// biomesh::StairStepParams::square_faces).
-  vtkSetMacro(SquareFaces, bool);
-  vtkGetMacro(SquareFaces, bool);
-  vtkBooleanMacro(SquareFaces, bool);
+  /// Anisotropic voxels: cut each voxel face into near-square pieces: 0 off, 1 on, 2 auto
+  /// (default; see biomesh::StairStepParams::square_faces).
+  vtkSetMacro(SquareFaces, int);
+  vtkGetMacro(SquareFaces, int);
   ///@}
 
 protected:
@@ -79,7 +78,7 @@ protected:
   std::vector<int> KeepLabels;
   int ResampleFactor = 1;
   bool OutputTriangles = true;
-  bool SquareFaces = false;
+  int SquareFaces = 2;
 
 private:
   vtkBioMeshStairStepSurface(const vtkBioMeshStairStepSurface&) = delete;

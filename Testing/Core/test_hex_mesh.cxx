@@ -335,6 +335,7 @@ void expect_hexes_match_stair_step(const LabelVolume& v, int f, const std::strin
   HexFromLabelsParams p;
   p.resample = f;
   StairStepParams sp;
+  sp.square_faces = SquareFaces::Off; // the voxel faces, as the hexes have them
   sp.resample = f;
   sp.triangles = false;
   const FaceSet hex = hex_interfaces(hex_from_labels(v, p), p.background);

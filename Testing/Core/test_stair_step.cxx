@@ -37,7 +37,7 @@ void expect_partition(const LabelVolume& v, int32_t bg = 0)
   StairStepParams p;
   p.background = bg;
   p.triangles = false;
-  p.square_faces = false; // the voxel faces themselves (square_faces is checked below)
+  p.square_faces = SquareFaces::Off; // the voxel faces themselves (cut ones are checked below)
   const SurfaceMesh quads = stair_step_surface(v, p);
   // Exactly the faces between different labels, each once, with the right labels.
   EXPECT_EQ(quad_centres(quads), brute_force_faces(v, bg));
@@ -51,7 +51,7 @@ void expect_partition(const LabelVolume& v, int32_t bg = 0)
     pts.insert({ tris.points[size_t(3 * i)], tris.points[size_t(3 * i + 1)],
       tris.points[size_t(3 * i + 2)] });
   EXPECT_EQ(int64_t(pts.size()), tris.point_count());
-  p.square_faces = true;
+  p.square_faces = SquareFaces::On;
   const SurfaceMesh square = stair_step_surface(v, p);
   for (const SurfaceMesh* s : { &quads, &tris, &square })
   {
@@ -263,10 +263,11 @@ TEST(StairStep, SquareFacesOfAnisotropicVoxels)
       v.spacing = h;
       v.origin = { -1.5, 2.0, 7.25 };
       expect_partition(v);
-      StairStepParams sq;
-      sq.square_faces = true;
+      StairStepParams sq, whole;
+      sq.square_faces = SquareFaces::On;
+      whole.square_faces = SquareFaces::Off;
       const SurfaceMesh s = stair_step_surface(v, sq);
-      const SurfaceMesh plain = stair_step_surface(v, {});
+      const SurfaceMesh plain = stair_step_surface(v, whole);
       EXPECT_GT(s.face_count(), plain.face_count());
       const std::array<int, 3> k = square_face_pieces(h);
       const double hmin = std::min({ h[0], h[1], h[2] });
@@ -306,13 +307,53 @@ TEST(StairStep, SquareFacesOfAnisotropicVoxels)
   {
     LabelVolume v = random_volume(6, 3, 5);
     v.spacing = h;
-    StairStepParams sq;
-    sq.square_faces = true;
-    const SurfaceMesh a = stair_step_surface(v, sq), b = stair_step_surface(v, {});
+    StairStepParams sq, whole;
+    sq.square_faces = SquareFaces::On;
+    whole.square_faces = SquareFaces::Off;
+    const SurfaceMesh a = stair_step_surface(v, sq), b = stair_step_surface(v, whole);
     EXPECT_EQ(a.points, b.points);
     EXPECT_EQ(a.faces, b.faces);
     EXPECT_EQ(a.materials, b.materials);
   }
   EXPECT_EQ(square_face_pieces({ 0.7, 0.7, 2.5 }), (std::array<int, 3>{ 1, 1, 4 }));
   EXPECT_EQ(square_face_pieces({ 0.617, 0.617, 1.333 }), (std::array<int, 3>{ 1, 1, 2 }));
+}
+
+// Auto (the default) cuts only when the uncut faces' triangles have an angle below auto_angle:
+// the paper's 0.7 x 0.7 x 2.5 mm (15.6 degrees) and 1 : 3 voxels are cut, a liver CT's
+// 0.617 x 0.617 x 1.333 (24.8 degrees) and 1 : 2 voxels are not; the threshold follows
+// auto_angle, and Off and On override it.
+TEST(StairStep, SquareFacesAutoCutsOnlyThinFaces)
+{
+  StairStepParams p;
+  EXPECT_EQ(p.square_faces, SquareFaces::Auto);
+  using A = std::array<int, 3>;
+  EXPECT_EQ(square_face_pieces(p, { 0.7, 0.7, 2.5 }), (A{ 1, 1, 4 }));
+  EXPECT_EQ(square_face_pieces(p, { 3.0, 1.0, 1.0 }), (A{ 3, 1, 1 }));
+  EXPECT_EQ(square_face_pieces(p, { 0.617, 0.617, 1.333 }), (A{ 1, 1, 1 }));
+  EXPECT_EQ(square_face_pieces(p, { 1.0, 2.0, 1.0 }), (A{ 1, 1, 1 }));
+  EXPECT_EQ(square_face_pieces(p, { 1, 1, 1 }), (A{ 1, 1, 1 }));
+  p.auto_angle = 30; // 1 : 2 is 26.6 degrees
+  EXPECT_EQ(square_face_pieces(p, { 1.0, 2.0, 1.0 }), (A{ 1, 2, 1 }));
+  p.square_faces = SquareFaces::Off;
+  EXPECT_EQ(square_face_pieces(p, { 0.7, 0.7, 2.5 }), (A{ 1, 1, 1 }));
+  p.square_faces = SquareFaces::On;
+  EXPECT_EQ(square_face_pieces(p, { 0.617, 0.617, 1.333 }), (A{ 1, 1, 2 }));
+  // The surfaces themselves: auto on 1 : 3 voxels is the cut surface, on 1 : 2 the whole one.
+  LabelVolume v = random_volume(6, 3, 2);
+  StairStepParams on, off, automatic;
+  on.square_faces = SquareFaces::On;
+  off.square_faces = SquareFaces::Off;
+  for (const auto& [h, cut] : { std::pair{ std::array<double, 3>{ 1, 1, 3 }, true },
+         std::pair{ std::array<double, 3>{ 1, 1, 2 }, false } })
+  {
+    v.spacing = h;
+    const SurfaceMesh a = stair_step_surface(v, automatic);
+    const SurfaceMesh b = stair_step_surface(v, cut ? on : off);
+    EXPECT_EQ(a.points, b.points);
+    EXPECT_EQ(a.faces, b.faces);
+  }
+  StairStepParams bad;
+  bad.square_faces = static_cast<SquareFaces>(3);
+  EXPECT_THROW(bad.validate(), InvalidInputError);
 }

@@ -181,6 +181,7 @@ TEST(SurfaceNets, QuadsAnisotropicSpacingAndResample)
   EXPECT_EQ(q.verts_per_face, 4);
   StairStepParams sp;
   sp.triangles = false;
+  sp.square_faces = SquareFaces::Off; // the voxel faces, one per nets quad
   const SurfaceMesh st = stair_step_surface(v, sp);
   EXPECT_EQ(q.face_count(), st.face_count());
   EXPECT_EQ(q.materials, st.materials);
@@ -191,6 +192,7 @@ TEST(SurfaceNets, QuadsAnisotropicSpacingAndResample)
   p.resample = 2;
   StairStepParams sp2;
   sp2.resample = 2;
+  sp2.square_faces = SquareFaces::Off;
   expect_partition(surface_nets(v, p), stair_step_surface(v, sp2), 0.1);
 }
 
@@ -235,6 +237,7 @@ TEST(SurfaceNets, BadInputAndEmptyVolumes)
   p = {};
   p.iterations = 0;
   StairStepParams sp;
+  sp.square_faces = SquareFaces::Off;
   const SurfaceMesh z = surface_nets(v, p);
   EXPECT_EQ(z.points, stair_step_surface(v, sp).points);
 }

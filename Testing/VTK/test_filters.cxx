@@ -585,6 +585,7 @@ TEST(LabelsToTetsFilter, OutOfRangeValuesAreRefusedNotClamped)
     { "MinimumWedgeAngle", [](vtkBioMeshLabelsToTets* f) { f->SetMinimumWedgeAngle(-3); } },
     { "InteriorEdgeFactor", [](vtkBioMeshLabelsToTets* f) { f->SetInteriorEdgeFactor(5000); } },
     { "Blocks", [](vtkBioMeshLabelsToTets* f) { f->SetBlocks(0); } },
+    { "SquareFaces", [](vtkBioMeshLabelsToTets* f) { f->SetSquareFaces(3); } },
     { "NetsIterations", [](vtkBioMeshLabelsToTets* f) { f->SetNetsIterations(100001); } },
     { "DecimateMinimumAngle",
       [](vtkBioMeshLabelsToTets* f) { f->SetDecimateMinimumAngle(std::nan("")); } },
