@@ -179,6 +179,14 @@ add_test(NAME corpus.thorax_tet_floors
     --sizes 64 --only thorax_64x64x56 --assert mesh,dihedral,SJ,inverted --cli "$<TARGET_FILE:biomesh3d>"
     --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_thorax")
 set_tests_properties(corpus.thorax_tet_floors PROPERTIES TIMEOUT 600)
+# The same thorax at the paper's voxel, 0.7 x 0.7 x 2.5 mm, 96x96x111, and the torso phantom at
+# 1 x 1 x 3 mm: every floor. The default cuts their voxel faces into squares (StairStepParams::
+# square_faces Auto); uncut, the thorax's faces are 15.6-degree slivers and it ended at SJ 0.097.
+add_test(NAME corpus.thick_slices_tet_floors
+  COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
+    --sizes 64 --only thorax_paper_96x96x111,aniso_torso --assert all --cli "$<TARGET_FILE:biomesh3d>"
+    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_thick_slices")
+set_tests_properties(corpus.thick_slices_tet_floors PROPERTIES TIMEOUT 600)
 
 # The plain VTK program runs its pipeline and reads its output back.
 add_test(NAME example.vtk_pipeline

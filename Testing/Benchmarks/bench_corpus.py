@@ -3,7 +3,8 @@
 
 Inputs: the torso phantom at a sweep of sizes (64 to 192 in steps of 8), the liver phantom, three
 balls, the 11-tissue thorax phantom at 64x64x56 and 128x128x111 (ribs 0.5 and 1 voxel thick) and
-at the paper's voxel size 0.7 x 0.7 x 2.5 mm (96x96x111 and 128x128x111, `thorax_paper_*`), the
+at the paper's voxel size 0.7 x 0.7 x 2.5 mm (96x96x111, 128x128x111 and 256x256x111,
+`thorax_paper_*`), the torso, balls and liver phantoms with slices 2.7-3x their pixels (`aniso_*`), the
 real liver CT from Debian's libcgal-demo (when installed), and the synthetic phantoms
 of issue 23 (Filters/Core/phantom.h): thin sheets and tubes 1-3 voxels thick, diagonal contacts,
 4+ materials meeting at points, seeded random blobs (three seeds) and a finer random volume.
@@ -47,7 +48,11 @@ ALL_CHECKS = ["mesh", "dihedral", "SJ", "inverted", "agreement", "volume", "thin
 THIN_VOXELS = 3
 SYNTHETIC = ["thin", "contacts", "junctions", "random:1", "random:2", "random:3", "random_fine:1"]
 THORAX_DIMS = ["64x64x56", "128x128x111"]
-THORAX_PAPER_DIMS = ["96x96x111", "128x128x111"]
+THORAX_PAPER_DIMS = ["96x96x111", "128x128x111", "256x256x111"]
+# Thick slices (spacing ratios 2.7-3, where the default cuts the voxel faces into squares).
+ANISOTROPIC = [("aniso_torso_96x96x32", "phantom:torso:96x96x32:1x1x3"),
+               ("aniso_balls_64x64x24", "phantom:balls:64x64x24:1x1x2.7"),
+               ("aniso_liver_110x88x27", "phantom:liver:110x88x27:1.6x1.6x4.5")]
 
 
 def real_liver(workdir):
@@ -169,6 +174,7 @@ def main():
             # the pixels): a smaller body, skin and ribs 1-3 pixels thick with 2.5 mm steps.
             inputs += [("thorax_paper_%s" % d, "phantom:thorax:%s:0.7x0.7x2.5" % d, None)
                        for d in THORAX_PAPER_DIMS]
+            inputs += [(n, s, None) for n, s in ANISOTROPIC]
             liver = real_liver(work)
             if liver:
                 inputs.append(("real_liver", liver, None))

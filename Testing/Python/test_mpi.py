@@ -10,6 +10,10 @@ the quality floors (SJ >= 0.2, min dihedral >= 15 degrees) on the tets that touc
 on the others (the seam pass across ranks), and the same pieces byte for byte from a second run
 with the same rank count.
 
+A pvserver of 2 ranks with a pvpython client (the GUI's client-server path: Connect, the plugin
+loaded on the server, the filter run there) writes the same pieces, byte for byte, as pvbatch on
+2 ranks.
+
 Then failures stay contained: a job whose ranks' TetGen runs all exceed their time limit, and a job
 whose second rank alone runs out of its memory budget (an MPMD launch gives that rank
 BIOMESH_MEMORY_LIMIT_MB=1), each end within two minutes with a non-zero code, every failing rank
@@ -17,11 +21,14 @@ naming its block (and for TetGen the slices), and the healthy rank saying which 
 """
 import json
 import os
+import socket
 import subprocess
 import sys
+import time
 
 mpiexec, pvbatch, pvpython, moddir, work = sys.argv[1:6]
 spec = sys.argv[6] if len(sys.argv) > 6 else "phantom:torso:40"
+pvserver = os.path.join(os.path.dirname(pvbatch), "pvserver")
 here = os.path.dirname(os.path.abspath(__file__))
 os.makedirs(work, exist_ok=True)
 env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
@@ -86,6 +93,35 @@ again = run(2, "n2_again")
 if again is not None and os.path.isdir(os.path.join(work, "n2")):
     check(pieces_bytes(os.path.join(work, "n2")) == pieces_bytes(os.path.join(work, "n2_again")),
           "2 ranks twice: the same pieces byte for byte")
+
+# The client-server path: pvserver on 2 ranks, a pvpython client.
+with socket.socket() as s:
+    s.bind(("localhost", 0))
+    port = s.getsockname()[1]
+server_log = os.path.join(work, "pvserver.log")
+with open(server_log, "w") as f:
+    server = subprocess.Popen([mpiexec, "-n", "2", "--oversubscribe", pvserver, "--force-offscreen-rendering",
+                               "--server-port=%d" % port], stdout=f, stderr=subprocess.STDOUT, env=env)
+try:
+    for _ in range(600):  # until it prints "Accepting connection(s): host:port" (or exits)
+        if server.poll() is not None or "Accepting connection" in open(server_log).read():
+            break
+        time.sleep(0.1)
+    c = subprocess.run([pvpython, "--force-offscreen-rendering", os.path.join(here, "pvserver_client.py"), moddir,
+                        spec, os.path.join(work, "pvs.pvtu"), str(port)],
+                       capture_output=True, text=True, env=env, timeout=600)
+    if c.returncode != 0:
+        print(c.stdout[-2000:], c.stderr[-4000:])
+    check(c.returncode == 0 and "server mesh:" in c.stdout, "pvserver on 2 ranks: the client runs the filter there")
+    if c.returncode == 0 and os.path.isdir(os.path.join(work, "n2")):
+        check(pieces_bytes(os.path.join(work, "pvs")) == pieces_bytes(os.path.join(work, "n2")),
+              "pvserver on 2 ranks: the same pieces byte for byte as pvbatch on 2 ranks")
+finally:
+    try:
+        server.wait(timeout=60)  # the server exits when its client disconnects
+    except subprocess.TimeoutExpired:
+        server.kill()
+        check(False, "pvserver exits after its client")
 
 
 def run_failing(tag, cmd):
