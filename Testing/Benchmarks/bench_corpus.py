@@ -2,7 +2,8 @@
 """The quality and fidelity corpus: `biomesh3d tet` with its defaults on every input, one table.
 
 Inputs: the torso phantom at a sweep of sizes (64 to 192 in steps of 8), the liver phantom, three
-balls, the 11-tissue thorax phantom at 64x64x56 and 128x128x111 (ribs 0.5 and 1 voxel thick) and
+balls, the 11-tissue thorax phantom at 64x64x56 and 128x128x111 (ribs 0.5 and 1 voxel thick), the
+latter's voxel with twice the slices (128x128x222, `thorax_tall_*`), and
 at the paper's voxel size 0.7 x 0.7 x 2.5 mm (96x96x111, 128x128x111 and 256x256x111,
 `thorax_paper_*`), the torso, balls and liver phantoms with slices 2.7-3x their pixels (`aniso_*`), the
 real liver CT from Debian's libcgal-demo (when installed), and the synthetic phantoms
@@ -170,6 +171,9 @@ def main():
                        ("liver_phantom_219x176x82", "phantom:liver:219x176x82:1.6x1.6x3", None)]
             # The 11-tissue thorax (its default spacing: a 358.4 x 358.4 x 277.5 mm box), thin ribs.
             inputs += [("thorax_%s" % d, "phantom:thorax:%s" % d, None) for d in THORAX_DIMS]
+            # Its voxel at 128x128x111 (2.8 x 2.8 x 2.5 mm) with twice the slices: a body twice as
+            # tall, ribs one voxel across (the weak-scaling input of bench_mpi.py).
+            inputs.append(("thorax_tall_128x128x222", "phantom:thorax:128x128x222:2.8x2.8x2.5", None))
             # The same anatomy at the paper's voxel (0.7 x 0.7 x 2.5 mm, slices 3.6x coarser than
             # the pixels): a smaller body, skin and ribs 1-3 pixels thick with 2.5 mm steps.
             inputs += [("thorax_paper_%s" % d, "phantom:thorax:%s:0.7x0.7x2.5" % d, None)
