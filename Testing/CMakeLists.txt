@@ -187,6 +187,15 @@ add_test(NAME corpus.thick_slices_tet_floors
     --sizes 64 --only thorax_paper_96x96x111,aniso_torso --assert all --cli "$<TARGET_FILE:biomesh3d>"
     --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_thick_slices")
 set_tests_properties(corpus.thick_slices_tet_floors PROPERTIES TIMEOUT 600)
+# The thorax at its 2.8 x 2.8 x 2.5 mm voxel with twice the slices (128x128x222): ribs one voxel
+# across whose voxels meet along edges. The quality floors (a mesh, min dihedral >= 15, SJ >=
+# 0.2, none inverted): fairing holds the pinches' stars (FairParams::hold_pinches); without that
+# it ended at SJ 0.189.
+add_test(NAME corpus.thorax_ribs_tet_floors
+  COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
+    --sizes 64 --only thorax_tall --assert mesh,dihedral,SJ,inverted --cli "$<TARGET_FILE:biomesh3d>"
+    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_thorax_ribs")
+set_tests_properties(corpus.thorax_ribs_tet_floors PROPERTIES TIMEOUT 600)
 
 # The plain VTK program runs its pipeline and reads its output back.
 add_test(NAME example.vtk_pipeline

@@ -669,8 +669,43 @@ SurfaceMesh fair(
                          (p.smooth_curves && F.kind[size_t(v)] == VertexKind::Curve);
   for (int64_t id : p.pinned)
     movable[size_t(id)] = 0;
+  int64_t pinchHeld = 0;
+  if (p.hold_pinches)
+  {
+    std::vector<uint8_t> end(size_t(nv), 0); // the ends of pinch edges
+    for (size_t e = 0; e < F.edges.size(); ++e)
+    {
+      const int64_t b = F.edge_face_offsets[e];
+      if (F.edge_face_offsets[e + 1] - b != 4)
+        continue;
+      bool onePair = true;
+      std::pair<int32_t, int32_t> first{ 0, 0 };
+      for (int64_t k = 0; k < 4; ++k)
+      {
+        const int64_t f = F.edge_faces[size_t(b + k)];
+        const int32_t m0 = in.materials[size_t(2 * f)], m1 = in.materials[size_t(2 * f + 1)];
+        const std::pair<int32_t, int32_t> pr{ std::min(m0, m1), std::max(m0, m1) };
+        if (k == 0)
+          first = pr;
+        onePair = onePair && pr == first;
+      }
+      if (onePair)
+        end[size_t(F.edges[e][0])] = end[size_t(F.edges[e][1])] = 1;
+    }
+    for (int64_t v = 0; v < nv; ++v)
+      if (end[size_t(v)])
+        for (int64_t k = F.vertex_face_offsets[size_t(v)]; k < F.vertex_face_offsets[size_t(v + 1)];
+             ++k)
+          for (int i = 0; i < 3; ++i)
+          {
+            const int64_t w = in.faces[size_t(3 * F.vertex_faces[size_t(k)] + i)];
+            pinchHeld += movable[size_t(w)];
+            movable[size_t(w)] = 0;
+          }
+  }
   if (report)
   {
+    report->pinch_held = pinchHeld;
     report->sheet_vertices = F.count(VertexKind::Sheet);
     report->curve_vertices = F.count(VertexKind::Curve);
     report->corners = F.count(VertexKind::Corner);

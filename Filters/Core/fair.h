@@ -44,6 +44,13 @@ struct FairParams
   bool smooth_curves = true;
   /// Point ids that never move.
   std::vector<int64_t> pinned;
+  /// Hold the stars of pinches: the vertices of every face around a pinch edge (four faces
+  /// of one material pair: two voxels of a material touching only along that edge) stay where
+  /// they are. Smoothing rounds a one-voxel column and closes its sectors at the pinch to the
+  /// wedge floor, leaving tets there no room (the 11-tissue thorax's one-voxel ribs, diagonal
+  /// chains of voxels: SJ 0.075 and 7 degrees at 0.7 x 0.7 x 2.5 mm, 128x128x111; held, 0.198
+  /// and 18.7). The stars keep their four right-angled sectors. Default true.
+  bool hold_pinches = true;
   /// Labels that are copies of one material (the TetGen blocks' labels, tet_blocks.h): the
   /// material a label copies (empty: every label is its own). The bubble rule below then sees
   /// through the seams between copies: a thin tube cut by a seam is still one closed component
@@ -90,6 +97,7 @@ struct FairParams
 struct FairReport
 {
   int64_t sheet_vertices = 0, curve_vertices = 0, corners = 0, pinned = 0;
+  int64_t pinch_held = 0; ///< vertices held by hold_pinches (pinch edges' ends and their rings)
   int64_t reverted_vertices = 0; ///< moves undone to avoid intersections and thin wedges
   int64_t thin_wedge_edges = 0; ///< edges whose wedges the smoothing made too thin (before undoing)
   int64_t short_chords = 0;     ///< chords it squeezed below min_chord (before undoing)

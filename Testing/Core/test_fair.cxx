@@ -133,6 +133,53 @@ TEST(Fair, CornersAndPinnedPointsStayAndResultIsDeterministic)
   EXPECT_TRUE(surface_topology(a).closed_and_oriented());
 }
 
+// Voxels of label 1 along a diagonal inside label 2 touch only along z edges (pinches: four
+// faces of one material pair around an edge). The vertices of every face around a pinch edge
+// keep their places (FairParams::hold_pinches), the rest of the surface is faired; without the
+// hold, fairing moves some of them.
+TEST(Fair, PinchStarsStay)
+{
+  LabelVolume v = make_volume(14, 14, 8);
+  for (int k = 1; k < 7; ++k)
+    for (int j = 1; j < 13; ++j)
+      for (int i = 1; i < 13; ++i)
+        set(v, i, j, k, (i == j && i > 2 && i < 11 && k > 1 && k < 6) ? 1 : 2);
+  const SurfaceMesh s = stair_step_surface(v, {});
+  const SurfaceFeatures F = classify_surface(s);
+  std::set<int64_t> star;
+  for (size_t e = 0; e < F.edges.size(); ++e)
+  {
+    const int64_t b = F.edge_face_offsets[e];
+    if (F.edge_face_offsets[e + 1] - b == 4)
+      for (int64_t k = 0; k < 4; ++k)
+        for (int i = 0; i < 3; ++i)
+          star.insert(s.faces[size_t(3 * F.edge_faces[size_t(b + k)] + i)]);
+  }
+  ASSERT_GT(star.size(), 0u);
+  auto moved = [&](const SurfaceMesh& out, int64_t i)
+  {
+    return !std::equal(
+      s.points.begin() + 3 * i, s.points.begin() + 3 * i + 3, out.points.begin() + 3 * i);
+  };
+  FairParams p;
+  FairReport r;
+  const SurfaceMesh held = fair(s, p, &r);
+  EXPECT_GT(r.pinch_held, 0);
+  int64_t movedElsewhere = 0;
+  for (int64_t i = 0; i < s.point_count(); ++i)
+    if (star.count(i))
+      EXPECT_FALSE(moved(held, i)) << "vertex " << i;
+    else
+      movedElsewhere += moved(held, i);
+  EXPECT_GT(movedElsewhere, 0);
+  p.hold_pinches = false;
+  const SurfaceMesh free = fair(s, p);
+  int64_t movedInStars = 0;
+  for (int64_t i : star)
+    movedInStars += moved(free, i);
+  EXPECT_GT(movedInStars, 0);
+}
+
 TEST(Fair, ThinLayerDoesNotSelfIntersect)
 {
   // A one-voxel-thin sheet of label 2 between two blocks: fairing must not cross it.

@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "cell_metrics.h"
 #include "errors.h"
 #include "phantom.h"
+#include "quality.h"
 #include "tet_pipeline.h"
 #include "tetrahedralize.h"
 
@@ -79,4 +81,61 @@ TEST(TetPipeline, FallbackIsDeterministic)
   EXPECT_EQ(a.cells, b.cells);
   EXPECT_EQ(a.points, b.points);
   EXPECT_EQ(a.material, b.material);
+}
+
+namespace
+{
+// One-voxel columns of label 1 along a diagonal, inside a block of label 2 (background
+// around): each column touches the next only along a z edge, a pinch. The 11-tissue thorax's
+// ribs at a voxel across are such chains.
+LabelVolume diagonal_rib(double h, double dz, int nz)
+{
+  LabelVolume v;
+  v.dims = { 20, 20, nz };
+  v.spacing = { h, h, dz };
+  v.labels.assign(size_t(20 * 20 * nz), 0);
+  auto at = [&](int i, int j, int k) -> int32_t&
+  { return v.labels[size_t((k * 20 + j) * 20 + i)]; };
+  for (int k = 1; k < nz - 1; ++k)
+    for (int j = 1; j < 19; ++j)
+      for (int i = 1; i < 19; ++i)
+        at(i, j, k) = 2;
+  for (int t = 3; t < 17; ++t)
+    for (int k = 2; k < nz - 2; ++k)
+      at(t, t, k) = 1;
+  return v;
+}
+
+void worst_quality(const VolumeMesh& m, double& sj, double& dih)
+{
+  sj = 1;
+  dih = 180;
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+  {
+    double p[4][3], lo = 0, hi = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int a = 0; a < 3; ++a)
+        p[i][a] = m.points[size_t(3 * m.cells[size_t(4 * t + i)] + a)];
+    tet_dihedral_range(p, lo, hi);
+    sj = std::min(sj, tet_scaled_jacobian(p));
+    dih = std::min(dih, lo);
+  }
+}
+} // namespace
+
+// A chain of one-voxel columns touching along edges keeps the quality floors with the
+// defaults, on cubic voxels and on the thorax's 2.8 x 2.8 x 2.5 mm. (Without holding the
+// pinches' stars these small chains keep them too; the thorax's ribs did not, see the corpus
+// rows thorax_tall and thorax_paper_128 and ctest corpus.thorax_ribs_tet_floors.)
+TEST(TetPipeline, DiagonalOneVoxelChainKeepsTheFloors)
+{
+  for (auto [h, dz, nz] : { std::tuple{ 1.0, 1.0, 8 }, std::tuple{ 2.8, 2.5, 16 } })
+  {
+    SCOPED_TRACE(::testing::Message() << h << " x " << h << " x " << dz);
+    const VolumeMesh m = mesh_labels(view_of(diagonal_rib(h, dz, nz)), TetPipelineParams{});
+    double sj = 0, dih = 0;
+    worst_quality(m, sj, dih);
+    EXPECT_GE(sj, 0.2);
+    EXPECT_GE(dih, 15.0);
+  }
 }
