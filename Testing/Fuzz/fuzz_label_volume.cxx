@@ -33,9 +33,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   {
     StairStepParams p;
     p.background = 0;
+    p.square_faces = SquareFaces::Off; // the voxel faces, one per nets quad (compared below)
     const SurfaceMesh s = stair_step_surface(v, p);
     if (s.face_count() > 0 && !surface_topology(s).closed_and_oriented())
       fuzz::broken("stair-step surface not closed and oriented");
+    p.square_faces = SquareFaces::On;
+    const SurfaceMesh cut = stair_step_surface(v, p);
+    if (cut.face_count() > 0 && !surface_topology(cut).closed_and_oriented())
+      fuzz::broken("stair-step surface with square faces not closed and oriented");
     SurfaceNetsParams np;
     np.iterations = 1 + b.next() % 8;
     const SurfaceMesh nets = surface_nets(v, np);
