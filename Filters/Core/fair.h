@@ -49,8 +49,11 @@ struct FairParams
   /// they are. Smoothing rounds a one-voxel column and closes its sectors at the pinch to the
   /// wedge floor, leaving tets there no room (the 11-tissue thorax's one-voxel ribs, diagonal
   /// chains of voxels: SJ 0.075 and 7 degrees at 0.7 x 0.7 x 2.5 mm, 128x128x111; held, 0.198
-  /// and 18.7). The stars keep their four right-angled sectors. Default true.
-  bool hold_pinches = true;
+  /// and 18.7). The stars keep their four right-angled sectors. Default false: a surface for
+  /// other uses (hex layer insertion, viewing) is better smooth there (the real CT skull's layers
+  /// at 4 mm hexes folded with the stars held); the tet pipeline turns it on
+  /// (TetPipelineParams::hold_pinches).
+  bool hold_pinches = false;
   /// Labels that are copies of one material (the TetGen blocks' labels, tet_blocks.h): the
   /// material a label copies (empty: every label is its own). The bubble rule below then sees
   /// through the seams between copies: a thin tube cut by a seam is still one closed component

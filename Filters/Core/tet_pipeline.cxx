@@ -328,6 +328,8 @@ VolumeMesh mesh_labels(const LabelView<T>& labels, const TetPipelineParams& p,
   // (no fairing, decimation or remeshing), which encloses every material exactly and which
   // TetGen meshes. A valid segmentation therefore always gives a mesh.
   TetPipelineParams q = p;
+  if (q.hold_pinches)
+    q.fair_params.hold_pinches = true;
   TetPipelinePolicy policy;
   TetrahedralizeParams tp;
   VolumeMesh mesh;

@@ -131,6 +131,11 @@ struct TetPipelineParams
   /// encroach: torso 128^3, 19 k triangles grow back to 103 k and the mesh to 440 k tets; with
   /// -Y 71 k tets, and the boundary is exactly the surface the check passed).
   Toggle keep_boundary = Toggle::Auto;
+  /// Tets: fairing holds the stars of pinches (FairParams::hold_pinches), so that the sectors
+  /// of one-voxel structures at pinches keep room for tets. Applied by mesh_labels() only:
+  /// surface_from_labels() alone (`biomesh3d surface`, the surface for hex layers) takes
+  /// fair_params as given. Default true.
+  bool hold_pinches = true;
   static constexpr ParamRange KeepBoundary = ranges::closed("KeepBoundary", -1, 1);
   /// TetGen in blocks on the SMP threads (tet_blocks.h): the (resampled) volume is cut into
   /// this many blocks along voxel planes across its longest axis; the cut planes become seams

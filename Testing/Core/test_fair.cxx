@@ -135,8 +135,8 @@ TEST(Fair, CornersAndPinnedPointsStayAndResultIsDeterministic)
 
 // Voxels of label 1 along a diagonal inside label 2 touch only along z edges (pinches: four
 // faces of one material pair around an edge). The vertices of every face around a pinch edge
-// keep their places (FairParams::hold_pinches), the rest of the surface is faired; without the
-// hold, fairing moves some of them.
+// keep their places with FairParams::hold_pinches (the tet pipeline's setting), the rest of the
+// surface is faired; without the hold (fair()'s default), fairing moves some of them.
 TEST(Fair, PinchStarsStay)
 {
   LabelVolume v = make_volume(14, 14, 8);
@@ -162,6 +162,8 @@ TEST(Fair, PinchStarsStay)
       s.points.begin() + 3 * i, s.points.begin() + 3 * i + 3, out.points.begin() + 3 * i);
   };
   FairParams p;
+  EXPECT_FALSE(p.hold_pinches) << "off for fair() alone; the tet pipeline turns it on";
+  p.hold_pinches = true;
   FairReport r;
   const SurfaceMesh held = fair(s, p, &r);
   EXPECT_GT(r.pinch_held, 0);
