@@ -156,6 +156,16 @@ add_test(NAME cli.head_hex_layers
     "$<TARGET_FILE:biomesh3d>" "${CMAKE_CURRENT_BINARY_DIR}/cli_head_hex" 56)
 set_tests_properties(cli.head_hex_layers PROPERTIES TIMEOUT 300)
 
+# A corpus ctest: bench_corpus.py through `biomesh3d tet` on the rows given (--only, --sizes,
+# --synthetic-dims) asserting the floors given (--assert), printing where a missing row's three
+# worst tets sit; NAME, the output directory under the build tree, then bench_corpus.py's options.
+function(biomesh_corpus_test name outdir)
+  add_test(NAME ${name}
+    COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py" ${ARGN}
+      --cli "$<TARGET_FILE:biomesh3d>" --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}"
+      --out "${CMAKE_CURRENT_BINARY_DIR}/${outdir}")
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endfunction()
 # The corpus of issue 23 at its small sizes through `biomesh3d tet` with the defaults: the torso
 # at 64 and 72, three balls at 96, the liver phantom, and the synthetic phantoms at 48^3
 # (Filters/Core/phantom.h: thin sheets and tubes, diagonal contacts, junctions, random blobs).
@@ -164,38 +174,26 @@ set_tests_properties(cli.head_hex_layers PROPERTIES TIMEOUT 300)
 # of 1000+ voxels within 1 %, thin materials within 3 %, every component of every material
 # kept. A row that misses prints where its three worst tets sit. The real liver has its own
 # test (real.liver_default_tet); the whole sweep (torso 64-192) is the benchmark bench_corpus.py.
-add_test(NAME corpus.default_tet_floors
-  COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
-    --sizes 64,72 --synthetic-dims 48 --only torso,balls,liver_phantom,thin,contacts,junctions,random
-    --assert all --cli "$<TARGET_FILE:biomesh3d>"
-    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_small")
-set_tests_properties(corpus.default_tet_floors PROPERTIES TIMEOUT 600)
+biomesh_corpus_test(corpus.default_tet_floors corpus_small
+  --sizes 64,72 --synthetic-dims 48 --only torso,balls,liver_phantom,thin,contacts,junctions,random
+  --assert all)
 # The 11-tissue thorax phantom (thin ribs) at 64x64x56, its default spacing, through `biomesh3d
 # tet` with the defaults: the quality floors (a mesh, min dihedral >= 15 degrees, SJ >= 0.2, none
 # inverted). Its fidelity rows (volumes, components: the ribs are half a voxel thick here and
 # break into hundreds of pieces) are printed, not asserted.
-add_test(NAME corpus.thorax_tet_floors
-  COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
-    --sizes 64 --only thorax_64x64x56 --assert mesh,dihedral,SJ,inverted --cli "$<TARGET_FILE:biomesh3d>"
-    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_thorax")
-set_tests_properties(corpus.thorax_tet_floors PROPERTIES TIMEOUT 600)
+biomesh_corpus_test(corpus.thorax_tet_floors corpus_thorax
+  --sizes 64 --only thorax_64x64x56 --assert mesh,dihedral,SJ,inverted)
 # The same thorax at the paper's voxel, 0.7 x 0.7 x 2.5 mm, 96x96x111, and the torso phantom at
 # 1 x 1 x 3 mm: every floor. The default cuts their voxel faces into squares (StairStepParams::
 # square_faces Auto); uncut, the thorax's faces are 15.6-degree slivers and it ended at SJ 0.097.
-add_test(NAME corpus.thick_slices_tet_floors
-  COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
-    --sizes 64 --only thorax_paper_96x96x111,aniso_torso --assert all --cli "$<TARGET_FILE:biomesh3d>"
-    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_thick_slices")
-set_tests_properties(corpus.thick_slices_tet_floors PROPERTIES TIMEOUT 600)
+biomesh_corpus_test(corpus.thick_slices_tet_floors corpus_thick_slices
+  --sizes 64 --only thorax_paper_96x96x111,aniso_torso --assert all)
 # The thorax at its 2.8 x 2.8 x 2.5 mm voxel with twice the slices (128x128x222): ribs one voxel
 # across whose voxels meet along edges. The quality floors (a mesh, min dihedral >= 15, SJ >=
-# 0.2, none inverted): fairing holds the pinches' stars (FairParams::hold_pinches); without that
-# it ended at SJ 0.189.
-add_test(NAME corpus.thorax_ribs_tet_floors
-  COMMAND "${SYSTEM_PYTHON3_REAL}" "${CMAKE_CURRENT_SOURCE_DIR}/Benchmarks/bench_corpus.py"
-    --sizes 64 --only thorax_tall --assert mesh,dihedral,SJ,inverted --cli "$<TARGET_FILE:biomesh3d>"
-    --worst 3 --pvpython "${PVPYTHON_EXECUTABLE}" --out "${CMAKE_CURRENT_BINARY_DIR}/corpus_thorax_ribs")
-set_tests_properties(corpus.thorax_ribs_tet_floors PROPERTIES TIMEOUT 600)
+# 0.2, none inverted): fairing holds the pinches' stars (TetPipelineParams::hold_pinches); without
+# that it ended at SJ 0.189.
+biomesh_corpus_test(corpus.thorax_ribs_tet_floors corpus_thorax_ribs
+  --sizes 64 --only thorax_tall --assert mesh,dihedral,SJ,inverted)
 
 # The plain VTK program runs its pipeline and reads its output back.
 add_test(NAME example.vtk_pipeline
