@@ -57,38 +57,38 @@ struct BandMessage
     cells.resize(size_t(4 * nc));
     mats.resize(size_t(nc));
   }
+  // The parts after the header, in message order: (data, count, tag offset).
+  template <class F>
+  void each_part(F&& f)
+  {
+    f(keys.data(), nodes(), 1);
+    f(held.data(), nodes(), 2);
+    f(xyz.data(), 3 * nodes(), 3);
+    f(cells.data(), 4 * tets(), 4);
+    f(mats.data(), tets(), 5);
+  }
   void send(vtkMultiProcessController* ctrl, int to)
   {
     const vtkIdType header[2] = { nodes(), tets() };
     ctrl->Send(header, 2, to, kSeamTag);
-    if (nodes() > 0)
-    {
-      ctrl->Send(keys.data(), nodes(), to, kSeamTag + 1);
-      ctrl->Send(held.data(), nodes(), to, kSeamTag + 2);
-      ctrl->Send(xyz.data(), 3 * nodes(), to, kSeamTag + 3);
-    }
-    if (tets() > 0)
-    {
-      ctrl->Send(cells.data(), 4 * tets(), to, kSeamTag + 4);
-      ctrl->Send(mats.data(), tets(), to, kSeamTag + 5);
-    }
+    each_part(
+      [&](auto* data, vtkIdType n, int k)
+      {
+        if (n > 0)
+          ctrl->Send(data, n, to, kSeamTag + k);
+      });
   }
   void receive(vtkMultiProcessController* ctrl, int from)
   {
     vtkIdType header[2] = { 0, 0 };
     ctrl->Receive(header, 2, from, kSeamTag);
     resize(header[0], header[1]);
-    if (nodes() > 0)
-    {
-      ctrl->Receive(keys.data(), nodes(), from, kSeamTag + 1);
-      ctrl->Receive(held.data(), nodes(), from, kSeamTag + 2);
-      ctrl->Receive(xyz.data(), 3 * nodes(), from, kSeamTag + 3);
-    }
-    if (tets() > 0)
-    {
-      ctrl->Receive(cells.data(), 4 * tets(), from, kSeamTag + 4);
-      ctrl->Receive(mats.data(), tets(), from, kSeamTag + 5);
-    }
+    each_part(
+      [&](auto* data, vtkIdType n, int k)
+      {
+        if (n > 0)
+          ctrl->Receive(data, n, from, kSeamTag + k);
+      });
   }
 };
 
