@@ -15,6 +15,7 @@
 
 #include "label_volume.h"
 #include "phantom.h"
+#include "quality.h"
 #include "stair_step_surface.h"
 #include "surface_mesh.h"
 #include "volume_mesh.h"
@@ -513,5 +514,44 @@ inline const BallsFixture& balls()
   static const BallsFixture f;
   return f;
 }
+// Smallest scaled Jacobian and dihedral angle of the tets with a node marked in `seamNode`
+// (the seam fields) and of the others (the rest; all tets when `seamNode` is empty).
+struct SplitQuality
+{
+  double sj_seam = 1, dih_seam = 180, sj_rest = 1, dih_rest = 180;
+  int64_t seam_tets = 0;
+};
+inline SplitQuality split_quality(const VolumeMesh& m, const std::vector<char>& seamNode)
+{
+  SplitQuality q;
+  for (int64_t t = 0; t < m.cell_count(); ++t)
+  {
+    const int64_t* c = m.cells.data() + 4 * t;
+    double p[4][3];
+    bool seam = false;
+    for (int i = 0; i < 4; ++i)
+    {
+      for (int a = 0; a < 3; ++a)
+        p[i][a] = m.points[size_t(3 * c[i] + a)];
+      seam |= size_t(c[i]) < seamNode.size() && seamNode[size_t(c[i])];
+    }
+    const double sj = tet_scaled_jacobian(p);
+    double dih = 0, hi = 0;
+    tet_dihedral_range(p, dih, hi);
+    if (seam)
+    {
+      ++q.seam_tets;
+      q.sj_seam = std::min(q.sj_seam, sj);
+      q.dih_seam = std::min(q.dih_seam, dih);
+    }
+    else
+    {
+      q.sj_rest = std::min(q.sj_rest, sj);
+      q.dih_rest = std::min(q.dih_rest, dih);
+    }
+  }
+  return q;
+}
+
 } // namespace test
 } // namespace biomesh

@@ -87,44 +87,6 @@ TetPipelineParams recipe(int blocks, bool improveBlocks = false)
   return p;
 }
 
-// Smallest scaled Jacobian and dihedral angle of the tets with a node in `nodes` (first) and
-// of the others (second).
-struct SplitQuality
-{
-  double sj_seam = 1, dih_seam = 180, sj_rest = 1, dih_rest = 180;
-  int64_t seam_tets = 0;
-};
-SplitQuality split_quality(const VolumeMesh& m, const std::vector<char>& seamNode)
-{
-  SplitQuality q;
-  for (int64_t t = 0; t < m.cell_count(); ++t)
-  {
-    const int64_t* c = m.cells.data() + 4 * t;
-    double p[4][3];
-    bool seam = false;
-    for (int i = 0; i < 4; ++i)
-    {
-      for (int a = 0; a < 3; ++a)
-        p[i][a] = m.points[size_t(3 * c[i] + a)];
-      seam |= size_t(c[i]) < seamNode.size() && seamNode[size_t(c[i])];
-    }
-    const double sj = tet_scaled_jacobian(p);
-    double dih = 0, hi = 0;
-    tet_dihedral_range(p, dih, hi);
-    if (seam)
-    {
-      ++q.seam_tets;
-      q.sj_seam = std::min(q.sj_seam, sj);
-      q.dih_seam = std::min(q.dih_seam, dih);
-    }
-    else
-    {
-      q.sj_rest = std::min(q.sj_rest, sj);
-      q.dih_rest = std::min(q.dih_rest, dih);
-    }
-  }
-  return q;
-}
 } // namespace
 
 // Block labels: each block's copy of a label is distinct, maps back, and the background stays.
@@ -252,7 +214,7 @@ TEST(TetBlocks, SeamsConformAndKeepTheFloors)
     ASSERT_GE(m.point_count(), next);
 
     // Quality floors, and no worse along the seams (tets with a node on a seam triangle).
-    const SplitQuality sq = split_quality(m, seamNode);
+    const test::SplitQuality sq = test::split_quality(m, seamNode);
     EXPECT_GT(sq.seam_tets, 0);
     EXPECT_GE(sq.sj_seam, 0.2);
     EXPECT_GE(sq.dih_seam, 15.0);
@@ -288,7 +250,7 @@ TEST(TetBlocks, ThinTubeCutBySeamKeepsItsVolume)
   for (const auto& kv : rep.materials)
     EXPECT_NEAR(kv.second.tet_volume, kv.second.voxel_volume, 0.03 * kv.second.voxel_volume)
       << "material " << kv.first;
-  const SplitQuality q = split_quality(m, {});
+  const test::SplitQuality q = test::split_quality(m, {});
   EXPECT_GE(q.dih_rest, 15.0);
   EXPECT_GE(q.sj_rest, 0.2);
 }

@@ -7,7 +7,7 @@
 #include "cell_metrics.h"
 #include "errors.h"
 #include "phantom.h"
-#include "quality.h"
+#include "test_helpers.h"
 #include "tet_pipeline.h"
 #include "tetrahedralize.h"
 
@@ -106,21 +106,6 @@ LabelVolume diagonal_rib(double h, double dz, int nz)
   return v;
 }
 
-void worst_quality(const VolumeMesh& m, double& sj, double& dih)
-{
-  sj = 1;
-  dih = 180;
-  for (int64_t t = 0; t < m.cell_count(); ++t)
-  {
-    double p[4][3], lo = 0, hi = 0;
-    for (int i = 0; i < 4; ++i)
-      for (int a = 0; a < 3; ++a)
-        p[i][a] = m.points[size_t(3 * m.cells[size_t(4 * t + i)] + a)];
-    tet_dihedral_range(p, lo, hi);
-    sj = std::min(sj, tet_scaled_jacobian(p));
-    dih = std::min(dih, lo);
-  }
-}
 } // namespace
 
 // A chain of one-voxel columns touching along edges keeps the quality floors with the
@@ -133,9 +118,8 @@ TEST(TetPipeline, DiagonalOneVoxelChainKeepsTheFloors)
   {
     SCOPED_TRACE(::testing::Message() << h << " x " << h << " x " << dz);
     const VolumeMesh m = mesh_labels(view_of(diagonal_rib(h, dz, nz)), TetPipelineParams{});
-    double sj = 0, dih = 0;
-    worst_quality(m, sj, dih);
-    EXPECT_GE(sj, 0.2);
-    EXPECT_GE(dih, 15.0);
+    const test::SplitQuality q = test::split_quality(m, {});
+    EXPECT_GE(q.sj_rest, 0.2);
+    EXPECT_GE(q.dih_rest, 15.0);
   }
 }
