@@ -107,12 +107,12 @@ try:
         if server.poll() is not None or "Accepting connection" in open(server_log).read():
             break
         time.sleep(0.1)
-    c = subprocess.run([pvpython, "--force-offscreen-rendering", os.path.join(here, "pvserver_client.py"), moddir,
-                        spec, os.path.join(work, "pvs.pvtu"), str(port)],
+    c = subprocess.run([pvpython, "--force-offscreen-rendering", os.path.join(here, "mpi_tet.py"), moddir,
+                        spec, os.path.join(work, "pvs.pvtu"), "--connect=%d" % port],
                        capture_output=True, text=True, env=env, timeout=600)
     if c.returncode != 0:
         print(c.stdout[-2000:], c.stderr[-4000:])
-    check(c.returncode == 0 and "server mesh:" in c.stdout, "pvserver on 2 ranks: the client runs the filter there")
+    check(c.returncode == 0 and "mesh:" in c.stdout, "pvserver on 2 ranks: the client runs the filter there")
     if c.returncode == 0 and os.path.isdir(os.path.join(work, "n2")):
         check(pieces_bytes(os.path.join(work, "pvs")) == pieces_bytes(os.path.join(work, "n2")),
               "pvserver on 2 ranks: the same pieces byte for byte as pvbatch on 2 ranks")
